@@ -1,0 +1,43 @@
+cmake_minimum_required(VERSION 3.22)
+project(coalesce VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "" FORCE)
+endif()
+
+option(COALESCE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(COALESCE_WERROR "Treat warnings as errors" ON)
+
+# Determinism is a build setting: no fused multiply-add contraction, so the same
+# scenario and seed give the same trajectories bit for bit.
+add_compile_options(-ffp-contract=off -Wall -Wextra)
+if(COALESCE_WERROR)
+  add_compile_options(-Werror)
+endif()
+if(COALESCE_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(box2d REQUIRED)
+find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+find_package(PNG REQUIRED)
+find_package(GTest REQUIRED)
+
+enable_testing()
+
+# Every target includes from the repository root: #include "sim/world.h".
+include_directories(${PROJECT_SOURCE_DIR})
+
+add_subdirectory(allocation)
+add_subdirectory(sim)
+add_subdirectory(behaviors)
+add_subdirectory(tools)
+add_subdirectory(tests)

@@ -1,0 +1,13 @@
+# coalesce::allocation: the problem model and every coalition method. Pure and
+# deterministic: the standard library and Eigen only, never sim/ or an engine.
+add_library(coalesce_allocation STATIC
+  tree.cc
+  model.cc
+  registry.cc
+  leader_follower.cc
+  vig_adams.cc
+  hierarchical.cc
+  iq_asymtre.cc
+  optimal.cc
+)
+target_link_libraries(coalesce_allocation PUBLIC Eigen3::Eigen)

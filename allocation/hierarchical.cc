@@ -1,0 +1,8 @@
+// Placeholder until the method lands: registers nothing.
+#include "allocation/method.h"
+
+namespace coalesce::allocation {
+
+void RegisterHierarchical(Registry& registry) { (void)registry; }
+
+}  // namespace coalesce::allocation

@@ -1,0 +1,211 @@
+// The allocation problem: one snapshot of a team and its tasks, as every
+// coalition method sees it. Plain structs; the loader (tools/cli) or the live
+// task manager (behaviors/) fills them, ValidateProblem checks them, and the
+// methods only read them. Nothing here knows about physics engines.
+#ifndef COALESCE_ALLOCATION_MODEL_H_
+#define COALESCE_ALLOCATION_MODEL_H_
+
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "allocation/tree.h"
+
+namespace coalesce::allocation {
+
+// How the values of one resource dimension combine over a coalition
+// (Ren et al., eq. 3-4): capacities add, ranges take the best, tolerances the worst.
+enum class Combine { kSum, kMax, kMin };
+
+// One numeric attribute of a device kind (Chen et al.'s functional element
+// (p_l)_k, eq. 1): `max` normalises robot values into [0, 1].
+struct AttributeSpec {
+  std::string name;
+  double max = 1;
+  Combine combine = Combine::kSum;
+};
+
+// A device kind in the resource space. Rarity 1 is the rarest, most expensive
+// kind (Chen et al.'s key resource comes first).
+struct ResourceKind {
+  std::string name;
+  int rarity = 1;
+  std::vector<AttributeSpec> attributes;
+};
+
+// The resource space. Every robot and task is expressed in its dimensions:
+// in the device form each kind K gives a count dimension "K" (combine sum) and
+// one dimension "K.attr" per attribute; in the plain numeric form the
+// dimensions are the declared resource names.
+struct ResourceSpace {
+  std::vector<ResourceKind> kinds;  // device form; sorted by rarity, then name
+  struct Dimension {
+    std::string name;
+    Combine combine = Combine::kSum;
+    double max = 0;                 // 0: no normalisation maximum declared
+  };
+  std::vector<Dimension> dimensions;  // both forms; filled by FinishResourceSpace
+
+  int KindIndex(const std::string& kind) const;       // -1 when undeclared
+  int DimensionIndex(const std::string& name) const;  // -1 when undeclared
+};
+
+struct Device {
+  std::string kind;
+  std::string name;                        // unique on its robot
+  std::map<std::string, double> attributes;
+  double Attr(const std::string& key, double fallback) const {
+    auto it = attributes.find(key);
+    return it == attributes.end() ? fallback : it->second;
+  }
+};
+
+struct Position {
+  double x = 0;
+  double y = 0;
+  double theta = 0;  // rad
+};
+
+struct Robot {
+  std::string id;
+  std::string type;                 // robot class (Vig and Adams, section IV-D)
+  std::vector<Device> devices;      // device form; working devices only
+  std::vector<double> resources;    // one value per ResourceSpace dimension
+  std::vector<std::string> group;   // manager path, top manager first (Ren et al.)
+  bool busy = false;                // serving a task already: never allocated
+  std::optional<Position> pose;     // world frame, metres
+};
+
+// A device requirement: `count` devices of `kind`, each with at least `min`
+// of the named attributes (Chen et al. eq. 8). A need with a slot name is a
+// CSP variable of Vig and Adams (count must then be 1).
+struct Need {
+  std::string slot;
+  std::string kind;
+  int count = 1;
+  std::map<std::string, double> min;
+  double weight = 1;                // Chen et al.'s lambda_{j,k}, eq. 11
+};
+
+// A locational constraint over slots (Vig and Adams, section IV-B): the named
+// slots must be filled by the same robot, or by pairwise different robots.
+struct Constraint {
+  enum class Kind { kSame, kDifferent };
+  Kind kind = Kind::kDifferent;
+  std::vector<std::string> slots;
+};
+
+struct Task {
+  std::string id;
+  std::string type;                 // navigate, box_push, forage, sentry, ... or "" (pure allocation)
+  double value = 0;                 // value or reward, >= 0
+  double priority = 0;              // higher first
+  double arrival = 0;               // s, simulated time it is announced
+  std::optional<Position> place;
+  std::vector<Need> needs;
+  std::vector<Constraint> constraints;
+  std::vector<double> coalition_requires;       // coalition-level vector, per dimension (0: none)
+  std::vector<double> robot_requires;  // every member must have at least this (Ren et al.)
+  int max_size = 0;                 // 0: unbounded
+  Tree params;                      // method-specific task data (a map or null)
+};
+
+// What a robot's device perceives of another robot now.
+struct Sighting {
+  double range = 0;          // m
+  double bearing = 0;        // rad, in the observer's sensor frame
+  double relative_heading = 0;  // rad
+  double quality = 0;        // information quality in [0, 1]
+};
+
+// The visibility query: whether device `device` (index into
+// robots[observer].devices) of robot `observer` perceives robot `target` now,
+// within range and field of view and unoccluded. The live loop answers it from
+// the simulated sensors; allocation-only files answer it from poses (no
+// occlusion) or from an explicit table.
+class Visibility {
+ public:
+  virtual ~Visibility() = default;
+  virtual std::optional<Sighting> Sees(int observer, int device, int target) const = 0;
+};
+
+struct Problem {
+  std::string name;
+  ResourceSpace space;
+  std::vector<Robot> robots;
+  std::vector<Task> tasks;
+  std::shared_ptr<const Visibility> visibility;  // may be null: methods that need it use poses
+  double time = 0;                               // s, the instant of this snapshot
+
+  int RobotIndex(const std::string& id) const;  // -1 when absent
+  int TaskIndex(const std::string& id) const;   // -1 when absent
+};
+
+// Fills `dimensions` from `kinds` (device form); keeps declared plain dimensions.
+void FinishResourceSpace(ResourceSpace& space);
+// Derives robot.resources from its devices: counts add, attributes combine by
+// their rule over the robot's devices of that kind.
+void DeriveRobotResources(const ResourceSpace& space, Robot& robot);
+
+// One coalition assigned to one task. Robots and the task are indices into
+// the problem; `score` is the measure the method's paper defines (utility,
+// net value, matching degree, expected cost, quality), named by `score_name`.
+struct Assignment {
+  int task = -1;
+  std::vector<int> robots;          // sorted ascending
+  double score = 0;
+  std::string score_name;
+  int leader = -1;                  // robot index, where the method has leaders
+  std::map<std::string, int> slots;  // slot name -> robot index, where slots were filled
+  std::map<std::string, double> details;  // further named figures (balance, ftc, cost, ...)
+};
+
+struct Unassigned {
+  int task = -1;
+  std::string reason;
+};
+
+struct Stats {
+  long long generated = 0;   // candidate coalitions formed
+  long long evaluated = 0;   // candidates whose value or utility was computed
+  long long feasible = 0;    // candidates meeting the task's resource requirements
+  long long executable = 0;  // feasible and executable now (sensing, IQ-ASyMTRe)
+  long long messages = 0;    // messages a distributed run would send
+  long long message_bytes = 0;
+  std::map<std::string, double> extra;
+};
+
+// Why a candidate was kept or dropped, in the order the method decided.
+struct TraceEntry {
+  std::string step;          // the paper's step: "A.2", "B.3.3", "stage 2", "Algorithm 1 line 7"
+  int task = -1;
+  std::vector<int> robots;
+  std::string verdict;       // kept | dropped | selected | submitted | ...
+  std::string why;
+  double score = 0;
+};
+
+struct Result {
+  std::string method;
+  std::vector<Assignment> assignments;  // in the order the method made them
+  std::vector<Unassigned> unassigned;   // every task not in assignments, with a reason
+  std::vector<int> idle;                // robots in no coalition (busy ones included)
+  Stats stats;
+  std::vector<TraceEntry> trace;
+};
+
+// The sum of the values of the tasks a result assigns: the common measure by
+// which every method is compared with `optimal`.
+double TotalValue(const Problem& problem, const Result& result);
+
+// Checks a problem for bad input a method cannot be asked to handle: negative
+// values, requirements on undeclared dimensions or kinds, duplicate ids,
+// inconsistent group depths, constraints naming unknown slots. Throws
+// InputError with the key path of the first problem found.
+void ValidateProblem(const Problem& problem);
+
+}  // namespace coalesce::allocation
+
+#endif  // COALESCE_ALLOCATION_MODEL_H_

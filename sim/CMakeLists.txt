@@ -1,0 +1,7 @@
+# coalesce::sim: the engine-neutral world interface, the Box2D backend, robot
+# drives, sensor models, the off-screen renderer and the recorder.
+add_library(coalesce_sim STATIC
+  validate.cc
+  box2d_world.cc
+)
+target_link_libraries(coalesce_sim PUBLIC box2d::box2d Eigen3::Eigen PkgConfig::OSMESA PNG::PNG)

@@ -1,0 +1,5 @@
+add_subdirectory(cli)
+
+# The `coalesce` command; everything it does lives in tools/cli.
+add_executable(coalesce main.cc)
+target_link_libraries(coalesce PRIVATE coalesce_cli)

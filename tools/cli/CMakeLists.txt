@@ -1,0 +1,11 @@
+# coalesce::cli: input loading (strict YAML with file:line:col), the
+# subcommands and benchmarks behind the `coalesce` executable.
+add_library(coalesce_cli STATIC
+  yaml_reader.cc
+  app.cc
+  cmd_run.cc
+  cmd_allocate.cc
+  bench_sim.cc
+  bench_allocation.cc
+)
+target_link_libraries(coalesce_cli PUBLIC coalesce_allocation coalesce_sim yaml-cpp)

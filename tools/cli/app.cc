@@ -1,0 +1,58 @@
+#include "tools/cli/app.h"
+
+#include <ostream>
+
+#include "tools/cli/yaml_reader.h"
+
+namespace coalesce::cli {
+namespace {
+
+constexpr const char* kUsage = R"(usage: coalesce COMMAND [ARGS...]
+
+Heterogeneous robots form coalitions for multi-robot tasks and carry them out
+in a physics world, headless.
+
+commands:
+  run SCENARIO        run a scenario headless; write summary, events, trajectories,
+                      snapshots and video; check its expectations
+  allocate PROBLEM    form coalitions for a problem file with one method
+  bench sim           simulation throughput and rendering figures
+  bench allocation    time and optimality ratio of every allocation method
+
+Run 'coalesce COMMAND --help' for the flags of one command.
+exit codes: 0 success, 1 an expectation failed, 2 bad input
+)";
+
+int Bench(const std::vector<std::string>& args, Io& io) {
+  if (args.empty() || args[0] == "--help" || args[0] == "-h") {
+    io.out << "usage: coalesce bench sim|allocation [--help]\n";
+    return args.empty() ? kExitBadInput : kExitOk;
+  }
+  const std::vector<std::string> rest(args.begin() + 1, args.end());
+  if (args[0] == "sim") return BenchSimCommand(rest, io);
+  if (args[0] == "allocation") return BenchAllocationCommand(rest, io);
+  io.err << "coalesce bench: unknown benchmark '" << args[0] << "' (sim, allocation)\n";
+  return kExitBadInput;
+}
+
+}  // namespace
+
+int Main(const std::vector<std::string>& args, Io& io) {
+  if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
+    io.out << kUsage;
+    return args.empty() ? kExitBadInput : kExitOk;
+  }
+  const std::vector<std::string> rest(args.begin() + 1, args.end());
+  try {
+    if (args[0] == "run") return RunCommand(rest, io);
+    if (args[0] == "allocate") return AllocateCommand(rest, io);
+    if (args[0] == "bench") return Bench(rest, io);
+  } catch (const LoadError& e) {
+    io.err << e.what() << "\n";
+    return kExitBadInput;
+  }
+  io.err << "coalesce: unknown command '" << args[0] << "'; see 'coalesce --help'\n";
+  return kExitBadInput;
+}
+
+}  // namespace coalesce::cli

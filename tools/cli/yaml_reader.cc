@@ -1,0 +1,283 @@
+#include "tools/cli/yaml_reader.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+namespace coalesce::cli {
+namespace {
+
+std::string FormatError(const Mark& mark, const std::string& path, const std::string& expected,
+                        const std::string& got) {
+  std::ostringstream os;
+  os << mark.file << ":" << mark.line << ":" << mark.col << ": " << (path.empty() ? "(top)" : path)
+     << ": expected " << expected << ", got " << got;
+  return os.str();
+}
+
+Mark ToMark(const std::string& file, const YAML::Mark& m) {
+  // yaml-cpp counts from 0 and uses -1 for "unknown".
+  return Mark{file, m.line < 0 ? 0 : m.line + 1, m.column < 0 ? 0 : m.column + 1};
+}
+
+// Parses a scalar as a number only when it reads as one in full, so "3m" and
+// "true" are not numbers.
+std::optional<double> ScalarNumber(const YAML::Node& n) {
+  if (!n.IsScalar() || n.Tag() == "!") return std::nullopt;  // quoted: a string
+  const std::string& s = n.Scalar();
+  if (s.empty()) return std::nullopt;
+  if (s == ".inf" || s == "+.inf" || s == ".Inf") return INFINITY;
+  if (s == "-.inf" || s == "-.Inf") return -INFINITY;
+  if (s == ".nan" || s == ".NaN" || s == "nan") return NAN;
+  char* end = nullptr;
+  const double v = std::strtod(s.c_str(), &end);
+  if (end == s.c_str() || *end != '\0') return std::nullopt;
+  // strtod takes "inf" and "nan" spelled out and hex floats; YAML does not.
+  for (char c : s) {
+    if (std::isalpha(static_cast<unsigned char>(c)) && c != 'e' && c != 'E') return std::nullopt;
+  }
+  return v;
+}
+
+std::optional<bool> ScalarBool(const YAML::Node& n) {
+  if (!n.IsScalar() || n.Tag() == "!") return std::nullopt;
+  const std::string& s = n.Scalar();
+  if (s == "true" || s == "True" || s == "TRUE") return true;
+  if (s == "false" || s == "False" || s == "FALSE") return false;
+  return std::nullopt;
+}
+
+std::string FormatNumber(double v) {
+  std::ostringstream os;
+  os << v;
+  return os.str();
+}
+
+}  // namespace
+
+LoadError::LoadError(const Mark& mark, const std::string& path, const std::string& expected,
+                     const std::string& got)
+    : std::runtime_error(FormatError(mark, path, expected, got)),
+      mark_(mark), path_(path), expected_(expected), got_(got) {}
+
+std::string JoinPath(const std::string& parent, const std::string& key) {
+  if (parent.empty()) return key;
+  if (!key.empty() && key[0] == '[') return parent + key;
+  return parent + "." + key;
+}
+
+Node::Node(YAML::Node node, std::string path, const Document* doc)
+    : node_(std::move(node)), path_(std::move(path)), doc_(doc) {}
+
+Mark Node::mark() const {
+  if (node_.IsDefined()) {
+    Mark m = ToMark(doc_->file(), node_.Mark());
+    if (m.line > 0) return m;
+  }
+  return doc_->MarkOf(path_);
+}
+
+std::string Node::Describe() const {
+  if (IsNull()) return "nothing";
+  if (node_.IsMap()) return "a map";
+  if (node_.IsSequence()) return "a list of " + std::to_string(node_.size());
+  if (auto b = ScalarBool(node_)) return *b ? "true" : "false";
+  if (auto v = ScalarNumber(node_)) return "the number " + FormatNumber(*v);
+  return "the string \"" + node_.Scalar() + "\"";
+}
+
+void Node::Fail(const std::string& expected) const { Fail(expected, Describe()); }
+void Node::Fail(const std::string& expected, const std::string& got) const {
+  throw LoadError(mark(), path_, expected, got);
+}
+
+std::optional<Node> Node::Find(const std::string& key) const {
+  if (IsNull()) return std::nullopt;
+  if (!node_.IsMap()) Fail("a map");
+  for (auto it = node_.begin(); it != node_.end(); ++it) {
+    if (it->first.IsScalar() && it->first.Scalar() == key) {
+      return Node(it->second, JoinPath(path_, key), doc_);
+    }
+  }
+  return std::nullopt;
+}
+
+Node Node::Get(const std::string& key) const {
+  if (auto n = Find(key)) return *n;
+  throw LoadError(mark(), JoinPath(path_, key), "a value (required key)", "nothing");
+}
+
+void Node::CheckKeys(const std::vector<std::string>& allowed) const {
+  if (IsNull()) return;
+  if (!node_.IsMap()) Fail("a map");
+  for (auto it = node_.begin(); it != node_.end(); ++it) {
+    const std::string key = it->first.IsScalar() ? it->first.Scalar() : "?";
+    if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
+      std::string list;
+      for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+      throw LoadError(ToMark(doc_->file(), it->first.Mark()), JoinPath(path_, key),
+                      "one of the keys {" + list + "}", "unknown key '" + key + "'");
+    }
+  }
+}
+
+std::vector<std::pair<std::string, Node>> Node::Entries() const {
+  std::vector<std::pair<std::string, Node>> out;
+  if (IsNull()) return out;
+  if (!node_.IsMap()) Fail("a map");
+  for (auto it = node_.begin(); it != node_.end(); ++it) {
+    if (!it->first.IsScalar()) {
+      throw LoadError(ToMark(doc_->file(), it->first.Mark()), path_, "a plain key", "a complex key");
+    }
+    const std::string key = it->first.Scalar();
+    for (const auto& [k, v] : out) {
+      if (k == key) {
+        throw LoadError(ToMark(doc_->file(), it->first.Mark()), JoinPath(path_, key),
+                        "a key given once", "a duplicate key");
+      }
+    }
+    out.emplace_back(key, Node(it->second, JoinPath(path_, key), doc_));
+  }
+  return out;
+}
+
+std::vector<Node> Node::Items() const {
+  std::vector<Node> out;
+  if (!node_.IsSequence()) Fail("a list");
+  for (size_t i = 0; i < node_.size(); ++i) {
+    out.emplace_back(node_[i], path_ + "[" + std::to_string(i) + "]", doc_);
+  }
+  return out;
+}
+
+double Node::Number() const {
+  auto v = ScalarNumber(node_);
+  if (!v) Fail("a number");
+  if (!std::isfinite(*v)) Fail("a finite number");
+  return *v;
+}
+double Node::PositiveNumber() const {
+  const double v = Number();
+  if (!(v > 0)) Fail("a positive number");
+  return v;
+}
+double Node::NonNegativeNumber() const {
+  const double v = Number();
+  if (v < 0) Fail("a number >= 0");
+  return v;
+}
+double Node::NumberIn(double lo, double hi) const {
+  const double v = Number();
+  if (v < lo || v > hi) Fail("a number in [" + FormatNumber(lo) + ", " + FormatNumber(hi) + "]");
+  return v;
+}
+long long Node::Int(long long lo, long long hi) const {
+  auto v = ScalarNumber(node_);
+  const std::string want = "a whole number in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+  if (!v || !std::isfinite(*v) || *v != std::floor(*v) || *v < static_cast<double>(lo) ||
+      *v > static_cast<double>(hi)) {
+    Fail(want);
+  }
+  return static_cast<long long>(*v);
+}
+bool Node::Bool() const {
+  auto b = ScalarBool(node_);
+  if (!b) Fail("true or false");
+  return *b;
+}
+std::string Node::String() const {
+  if (!node_.IsScalar() || IsNull()) Fail("a string");
+  return node_.Scalar();
+}
+std::string Node::OneOf(const std::vector<std::string>& choices) const {
+  std::string list;
+  for (const auto& c : choices) list += (list.empty() ? "" : "|") + c;
+  if (!node_.IsScalar()) Fail(list);
+  const std::string s = node_.Scalar();
+  if (std::find(choices.begin(), choices.end(), s) == choices.end()) Fail(list);
+  return s;
+}
+std::vector<double> Node::Numbers(size_t n) const {
+  const std::string want = n == 0 ? "a list of numbers" : "a list of " + std::to_string(n) + " numbers";
+  if (!node_.IsSequence() || (n != 0 && node_.size() != n)) Fail(want);
+  std::vector<double> out;
+  for (const Node& item : Items()) out.push_back(item.Number());
+  return out;
+}
+std::vector<std::string> Node::Strings() const {
+  if (!node_.IsSequence()) Fail("a list of strings");
+  std::vector<std::string> out;
+  for (const Node& item : Items()) out.push_back(item.String());
+  return out;
+}
+
+allocation::Tree Node::ToTree() const {
+  using allocation::Tree;
+  if (IsNull()) return Tree::Null(path_);
+  if (node_.IsMap()) {
+    Tree t = Tree::Map(path_);
+    for (const auto& [k, v] : Entries()) t.Set(k, v.ToTree());
+    return t;
+  }
+  if (node_.IsSequence()) {
+    Tree t = Tree::List(path_);
+    for (const Node& item : Items()) t.Add(item.ToTree());
+    return t;
+  }
+  if (auto b = ScalarBool(node_)) return Tree::Bool(*b, path_);
+  if (auto v = ScalarNumber(node_)) return Tree::Number(*v, path_);
+  return Tree::String(node_.Scalar(), path_);
+}
+
+std::unique_ptr<Document> Document::Load(const std::string& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw LoadError(Mark{file, 0, 0}, "", "a readable YAML file", "no such file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return Parse(ss.str(), file);
+}
+
+std::unique_ptr<Document> Document::Parse(const std::string& text, const std::string& file) {
+  std::unique_ptr<Document> doc(new Document());
+  doc->file_ = file;
+  try {
+    doc->root_ = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw LoadError(ToMark(file, e.mark), "", "well-formed YAML", e.msg);
+  }
+  doc->Index(doc->root_, "");
+  return doc;
+}
+
+void Document::Index(const YAML::Node& node, const std::string& path) {
+  if (!node.IsDefined()) return;
+  marks_[path] = ToMark(file_, node.Mark());
+  if (node.IsMap()) {
+    for (auto it = node.begin(); it != node.end(); ++it) {
+      if (it->first.IsScalar()) Index(it->second, JoinPath(path, it->first.Scalar()));
+    }
+  } else if (node.IsSequence()) {
+    for (size_t i = 0; i < node.size(); ++i) Index(node[i], path + "[" + std::to_string(i) + "]");
+  }
+}
+
+Node Document::Root() const { return Node(root_, "", this); }
+
+Mark Document::MarkOf(const std::string& path) const {
+  std::string p = path;
+  while (true) {
+    auto it = marks_.find(p);
+    if (it != marks_.end() && it->second.line > 0) return it->second;
+    if (p.empty()) return Mark{file_, 0, 0};
+    const size_t cut = p.find_last_of(".[");
+    p = cut == std::string::npos ? "" : p.substr(0, cut);
+  }
+}
+
+LoadError Document::ErrorAt(const std::string& path, const std::string& expected,
+                            const std::string& got) const {
+  return LoadError(MarkOf(path), path, expected, got);
+}
+
+}  // namespace coalesce::cli
