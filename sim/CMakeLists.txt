@@ -1,6 +1,7 @@
 # coalesce::sim: the engine-neutral world interface, the Box2D backend, robot
 # drives, sensor models, the off-screen renderer and the recorder.
 add_library(coalesce_sim STATIC
+  json.cc
   validate.cc
   box2d_world.cc
 )

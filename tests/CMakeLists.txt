@@ -11,3 +11,4 @@ function(coalesce_test name)
 endfunction()
 
 coalesce_test(cli_tests SOURCES cli/yaml_reader_test.cc LIBS coalesce_cli)
+coalesce_test(sim_json_tests SOURCES sim/json_test.cc LIBS coalesce_sim)

@@ -1,0 +1,48 @@
+// Loads allocation problem files (and the allocation part of scenario files)
+// into allocation::Problem. Three forms, documented in allocation/README.md:
+// the device form (resource_space + robot_types/robots with devices), the
+// plain numeric form (resources + robots with resources), and the explicit
+// form of the coalition-formation literature (n_agents, n_tasks, values).
+#ifndef COALESCE_TOOLS_CLI_PROBLEM_LOADER_H_
+#define COALESCE_TOOLS_CLI_PROBLEM_LOADER_H_
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "allocation/explicit_form.h"
+#include "allocation/model.h"
+#include "allocation/tree.h"
+#include "tools/cli/yaml_reader.h"
+
+namespace coalesce::cli {
+
+// One pass criterion on an allocation (the file's `expect:` list).
+struct AllocationExpectation {
+  std::string method;          // empty: the file's allocation.method
+  allocation::Tree params;     // null: the file's allocation.params
+  allocation::Tree check;      // the entry itself: task, robots, leader, score, unassigned, stats, ...
+  Mark mark;
+};
+
+struct ProblemFile {
+  std::string path;
+  std::unique_ptr<Document> doc;   // kept so later errors still get file:line:col
+  bool is_explicit = false;
+  allocation::Problem problem;     // device or plain form
+  allocation::ExplicitProblem explicit_problem;  // explicit form
+  std::string method;              // allocation.method ("" when absent)
+  allocation::Tree params;         // allocation.params (null when absent)
+  std::vector<AllocationExpectation> expectations;
+};
+
+// Reads a problem or scenario file. Bad input throws LoadError with
+// file:line:col: key.path: expected X, got Y.
+ProblemFile LoadProblemFile(const std::string& path);
+// The same from text (tests).
+ProblemFile ParseProblemText(const std::string& text, const std::string& file);
+
+}  // namespace coalesce::cli
+
+#endif  // COALESCE_TOOLS_CLI_PROBLEM_LOADER_H_
