@@ -1,2 +1,6 @@
-# coalesce::behaviors: task controllers and the live allocation loop (issue 4).
-# No sources yet.
+# coalesce::behaviors: controllers that turn sensor readings into wheel
+# commands; sees sim's sensor interfaces only, never an engine header.
+add_library(coalesce_behaviors STATIC
+  wander.cc
+)
+target_link_libraries(coalesce_behaviors PUBLIC coalesce_sim)

@@ -12,3 +12,21 @@ endfunction()
 
 coalesce_test(cli_tests SOURCES cli/yaml_reader_test.cc LIBS coalesce_cli)
 coalesce_test(sim_json_tests SOURCES sim/json_test.cc LIBS coalesce_sim)
+
+# Every scenario is a regression test with its own pass criteria (`expect:`),
+# without a line of C++: files with a world run in physics (`coalesce run`),
+# allocation-only files through `coalesce allocate`; both exit 1 when a
+# criterion fails.
+file(GLOB coalesce_scenarios CONFIGURE_DEPENDS
+     ${PROJECT_SOURCE_DIR}/scenarios/*.yaml ${PROJECT_SOURCE_DIR}/scenarios/papers/*.yaml)
+foreach(file ${coalesce_scenarios})
+  get_filename_component(name ${file} NAME_WE)
+  file(STRINGS ${file} world_lines REGEX "^(world|arena):")
+  if(world_lines)
+    add_test(NAME scenario.${name}
+             COMMAND coalesce run ${file} --quiet --out ${CMAKE_BINARY_DIR}/scenario-out/${name})
+  else()
+    add_test(NAME scenario.${name} COMMAND coalesce allocate ${file})
+  endif()
+  set_tests_properties(scenario.${name} PROPERTIES WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+endforeach()

@@ -1,14 +1,258 @@
-// Placeholder until this command lands.
-#include <ostream>
+// `coalesce bench sim`: simulation throughput with and without sensors
+// against bare Box2D stepping the same bodies in the same run, the sensor
+// system alone (grid versus brute force), and the cost of a rendered frame.
+#include <box2d/box2d.h>
+#include <sys/utsname.h>
+#include <unistd.h>
 
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "behaviors/wander.h"
+#include "sim/render_bench.h"
+#include "sim/rng.h"
+#include "sim/sensor_bench.h"
+#include "sim/sensors.h"
+#include "sim/world.h"
 #include "tools/cli/app.h"
 
 namespace coalesce::cli {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double Seconds(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double>(b - a).count();
+}
+
+double Median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0 : v[v.size() / 2];
+}
+
+std::string CpuModel() {
+  std::ifstream in("/proc/cpuinfo");
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
+  }
+  return "unknown CPU";
+}
+
+b2PolygonShape BoxOf(const sim::Shape& s) {
+  b2PolygonShape p;
+  if (s.kind == sim::ShapeKind::kPolygon) {
+    std::vector<b2Vec2> v;
+    for (const sim::Vec2& q : s.vertices) v.emplace_back(static_cast<float>(q.x), static_cast<float>(q.y));
+    p.Set(v.data(), static_cast<int>(v.size()));
+  } else {
+    p.SetAsBox(static_cast<float>(s.half_extents.x), static_cast<float>(s.half_extents.y));
+  }
+  return p;
+}
+
+void AddShape(b2Body* body, const sim::Shape& s, float density) {
+  b2FixtureDef fd;
+  fd.density = density;
+  fd.friction = 0.3f;
+  b2CircleShape circle;
+  b2PolygonShape poly;
+  if (s.kind == sim::ShapeKind::kCircle) {
+    circle.m_radius = static_cast<float>(s.radius);
+    fd.shape = &circle;
+  } else {
+    poly = BoxOf(s);
+    fd.shape = &poly;
+  }
+  body->CreateFixture(&fd);
+}
+
+// Bare Box2D: the same walls, obstacles, pucks and robot bodies, each movable
+// body held by a friction joint to the ground, robots driven by setting their
+// velocity along their heading: what any Box2D program pays at least.
+double BareBox2dSeconds(const sim::WorldDef& def, std::int64_t steps) {
+  b2World world(b2Vec2(0, 0));
+  b2BodyDef ground_def;
+  b2Body* ground = world.CreateBody(&ground_def);
+  const float w = static_cast<float>(def.arena.width), h = static_cast<float>(def.arena.height);
+  const float t = static_cast<float>(def.arena.wall_thickness);
+  const float walls[4][4] = {{w / 2, -t / 2, w / 2 + t, t / 2}, {w / 2, h + t / 2, w / 2 + t, t / 2},
+                             {-t / 2, h / 2, t / 2, h / 2 + t}, {w + t / 2, h / 2, t / 2, h / 2 + t}};
+  for (const auto& wall : walls) {
+    b2PolygonShape box;
+    box.SetAsBox(wall[2], wall[3], b2Vec2(wall[0], wall[1]), 0);
+    ground->CreateFixture(&box, 0);
+  }
+  auto make = [&](const sim::Shape& shape, const sim::Pose2& pose, b2BodyType type, double mass) {
+    b2BodyDef bd;
+    bd.type = type;
+    bd.position.Set(static_cast<float>(pose.x), static_cast<float>(pose.y));
+    bd.angle = static_cast<float>(pose.theta);
+    b2Body* b = world.CreateBody(&bd);
+    AddShape(b, shape, 1.0f);
+    if (type == b2_dynamicBody) {
+      b2MassData md;
+      b->GetMassData(&md);
+      md.mass = static_cast<float>(mass);
+      b->SetMassData(&md);
+      b2FrictionJointDef fj;
+      fj.Initialize(ground, b, b->GetWorldCenter());
+      fj.maxForce = static_cast<float>(0.5 * mass * 9.81);
+      fj.maxTorque = static_cast<float>(0.1 * mass * 9.81);
+      world.CreateJoint(&fj);
+    }
+    return b;
+  };
+  for (const sim::ObstacleDef& o : def.obstacles) make(o.shape, o.pose, b2_staticBody, 0);
+  for (const sim::ObjectDef& o : def.objects) make(o.shape, o.pose, b2_dynamicBody, o.mass);
+  std::vector<b2Body*> robots;
+  for (const sim::RobotDef& r : def.robots) {
+    const sim::RobotTypeDef& type = def.robot_types.at(r.type);
+    robots.push_back(make(type.shape, r.pose, b2_dynamicBody, type.mass));
+  }
+  const float dt = static_cast<float>(def.physics.time_step);
+  const auto start = Clock::now();
+  for (std::int64_t i = 0; i < steps; ++i) {
+    for (b2Body* b : robots) {
+      const float a = b->GetAngle();
+      b->SetLinearVelocity(b2Vec2(0.4f * std::cos(a), 0.4f * std::sin(a)));
+      b->SetAngularVelocity(0.2f);
+    }
+    world.Step(dt, def.physics.velocity_iterations, def.physics.position_iterations);
+  }
+  return Seconds(start, Clock::now());
+}
+
+// Our Box2D world with wandering robots; with sensors the wander controller
+// reads the laser and bumper, without it drives blind on the same streams.
+double CoalesceSeconds(const sim::WorldDef& def, std::int64_t steps, bool sensors_on,
+                       double* sensor_seconds) {
+  std::unique_ptr<sim::World> world = sim::MakeBox2dWorld(def);
+  sim::SensorSystem sensors(def, 7);
+  std::vector<behaviors::WanderController> controllers;
+  for (const sim::RobotDef& r : def.robots) {
+    controllers.emplace_back(behaviors::WanderParams{}, sim::DeriveStream(7, r.id + "/wander"));
+  }
+  sim::RobotReadings blind;
+  double in_sensors = 0;
+  const auto start = Clock::now();
+  for (std::int64_t i = 0; i < steps; ++i) {
+    const double t = world->Time();
+    for (size_t r = 0; r < controllers.size(); ++r) {
+      const behaviors::WheelCommand c =
+          controllers[r].Update(t, sensors_on ? sensors.Readings(static_cast<int>(r)) : blind);
+      world->SetWheelSpeeds(static_cast<int>(r), c.left, c.right);
+    }
+    world->Step();
+    if (sensors_on) {
+      const auto s0 = Clock::now();
+      sensors.Update(world->Time(), world->Bodies(), world->Contacts());
+      in_sensors += Seconds(s0, Clock::now());
+    }
+  }
+  if (sensor_seconds != nullptr) *sensor_seconds = in_sensors;
+  return Seconds(start, Clock::now());
+}
+
+constexpr const char* kHelp = R"(usage: coalesce bench sim [--quick] [--reps N]
+
+Prints, for 10, 100 and 1000 wandering robots at 60 Hz physics, steps per
+second and the real-time factor of bare Box2D stepping the same bodies, of
+Coalesce's world without sensors, and with bumper, fiducial, camera and a
+16-beam laser on every robot at 10 Hz; the sensor system alone with its grid
+and brute force; and the time to draw and encode a 640x480 frame of 100
+robots. Medians over --reps runs (default 3). Wall-clock figures of this
+machine, for reports; never used by tests.
+)";
+
+}  // namespace
 
 int BenchSimCommand(const std::vector<std::string>& args, Io& io) {
-  (void)args;
-  io.err << "coalesce: this command is not built yet\n";
-  return kExitBadInput;
+  int reps = 3;
+  bool quick = false;
+  for (size_t i = 0; i < args.size(); ++i) {
+    if (args[i] == "--help" || args[i] == "-h") {
+      io.out << kHelp;
+      return kExitOk;
+    } else if (args[i] == "--quick") {
+      quick = true;
+    } else if (args[i] == "--reps" && i + 1 < args.size()) {
+      reps = std::max(1, std::atoi(args[++i].c_str()));
+    } else {
+      io.err << "coalesce bench sim: unknown argument '" << args[i] << "'\n";
+      return kExitBadInput;
+    }
+  }
+  utsname u{};
+  uname(&u);
+  io.out << "coalesce bench sim on " << CpuModel() << " (" << u.machine << ", "
+         << sysconf(_SC_NPROCESSORS_ONLN) << " cores), one thread; medians of " << reps << " runs\n\n";
+  char line[256];
+  std::snprintf(line, sizeof line, "%6s %8s | %10s %7s | %10s %7s %6s | %10s %7s | %9s\n", "robots",
+                "sim s", "bare st/s", "bare RT", "no-sens", "RT", "ratio", "sensors", "RT",
+                "sens ms/st");
+  io.out << line;
+  for (int n : {10, 100, 1000}) {
+    const double sim_seconds = quick ? 2 : (n <= 100 ? 20 : 10);
+    const sim::WorldDef def = sim::MakeSensorBenchWorld(n, 1, 10);
+    const std::int64_t steps = static_cast<std::int64_t>(sim_seconds / def.physics.time_step);
+    std::vector<double> bare, plain, full, sens;
+    for (int r = 0; r < reps; ++r) {
+      bare.push_back(BareBox2dSeconds(def, steps));
+      plain.push_back(CoalesceSeconds(def, steps, false, nullptr));
+      double s = 0;
+      full.push_back(CoalesceSeconds(def, steps, true, &s));
+      sens.push_back(s);
+    }
+    const double b = Median(bare), p = Median(plain), f = Median(full), s = Median(sens);
+    std::snprintf(line, sizeof line,
+                  "%6d %8.0f | %10.0f %6.1fx | %10.0f %6.1fx %5.2fx | %10.0f %6.1fx | %9.3f\n", n,
+                  sim_seconds, steps / b, sim_seconds / b, steps / p, sim_seconds / p, p / b,
+                  steps / f, sim_seconds / f, 1000 * s / steps);
+    io.out << line;
+  }
+  io.out << "\n(ratio: wall time of Coalesce without sensors over bare Box2D; RT: simulated over wall time)\n\n";
+
+  io.out << "sensor system alone (1 s simulated, 60 Hz ticks, sensors at 10 Hz):\n";
+  for (int n : {100, 1000}) {
+    sim::SensorBenchOptions o;
+    o.robots = n;
+    o.seconds = quick ? 0.5 : 2;
+    std::vector<double> grid, brute;
+    for (int r = 0; r < reps; ++r) {
+      grid.push_back(sim::RunSensorBench(o).seconds_per_tick);
+      if (n <= 100 || !quick) {
+        sim::SensorBenchOptions b = o;
+        b.brute_force = true;
+        b.seconds = n <= 100 ? o.seconds : 0.5;
+        brute.push_back(sim::RunSensorBench(b).seconds_per_tick);
+      }
+    }
+    std::snprintf(line, sizeof line, "  %5d robots: grid %.3f ms/tick, brute force %.3f ms/tick (%.1fx)\n",
+                  n, 1000 * Median(grid), 1000 * Median(brute),
+                  Median(grid) > 0 ? Median(brute) / Median(grid) : 0.0);
+    io.out << line;
+  }
+
+  const std::string scratch =
+      (std::filesystem::temp_directory_path() / ("coalesce-bench-" + std::to_string(getpid()))).string();
+  std::filesystem::create_directories(scratch);
+  const sim::RenderBenchResult rb = sim::BenchRender(100, 640, 480, quick ? 10 : 60, scratch);
+  std::filesystem::remove_all(scratch);
+  std::snprintf(line, sizeof line,
+                "\nrendering 640x480, 100 robots (%s), median of %d frames:\n"
+                "  draw %.2f ms, PNG level 1 %.2f ms, draw + PNG %.2f ms, video frame piped %.2f ms\n",
+                rb.gl_info.c_str(), rb.frames, rb.draw_ms, rb.png_ms, rb.draw_png_ms, rb.video_frame_ms);
+  io.out << line;
+  if (!rb.video_error.empty()) io.out << "  video: " << rb.video_error << "\n";
+  return kExitOk;
 }
 
 }  // namespace coalesce::cli

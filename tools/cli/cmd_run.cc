@@ -1,14 +1,377 @@
-// Placeholder until this command lands.
-#include <ostream>
+// `coalesce run`: one scenario, headless, as fast as it goes (or paced),
+// writing summary.json, events.jsonl, trajectories.csv, PNG snapshots and an
+// MP4 video into an output folder that appears only when the run is complete.
+#include <unistd.h>
 
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <ostream>
+#include <set>
+#include <thread>
+
+#include "behaviors/wander.h"
+#include "sim/recorder.h"
+#include "sim/render.h"
+#include "sim/rng.h"
+#include "sim/sensors.h"
+#include "sim/world.h"
 #include "tools/cli/app.h"
+#include "tools/cli/problem_loader.h"
+#include "tools/cli/run_expectations.h"
+#include "tools/cli/scenario_loader.h"
 
 namespace coalesce::cli {
+namespace {
+
+constexpr const char* kHelp = R"(usage: coalesce run SCENARIO [flags]
+
+Runs SCENARIO headless and writes into the output folder:
+  summary.json       seed, engine, duration, per-robot distance, per-object
+                     displacement and rotation, warnings, expectation results
+  events.jsonl       one JSON object per event (contacts, detections)
+  trajectories.csv   t,id,x,y,theta of every robot and object
+  snapshots/*.png    top-down snapshots
+  video.mp4          H.264 video (with --video)
+The folder appears only when the run completes; a failed run leaves nothing.
+
+flags:
+  --out DIR              output folder (default out/<scenario name>)
+  --seed N               override the scenario's seed
+  --duration S           override the simulated duration [s]
+  --snapshot-every S     a PNG snapshot every S simulated seconds (0: first and last)
+  --video                also write video.mp4 (needs ffmpeg)
+  --no-video             do not write a video even if the scenario asks for one
+  --realtime-factor X    pace the run at X times real time (default: as fast as it goes)
+  --quiet                no progress bar and no per-criterion lines
+  --help                 this text
+
+exit codes: 0 every expectation passed, 1 an expectation failed,
+            2 bad input (file:line:col: key: expected X, got Y), 3 the run failed
+)";
+
+struct RunFlags {
+  std::string scenario;
+  std::string out;
+  std::optional<std::uint64_t> seed;
+  std::optional<double> duration;
+  std::optional<double> snapshot_every;
+  std::optional<bool> video;
+  double realtime_factor = 0;
+  bool quiet = false;
+};
+
+// Flags are checked like any input: a bad one is exit code 2 with the flag
+// named.
+bool ParseDouble(const std::string& s, double* v) {
+  char* end = nullptr;
+  *v = std::strtod(s.c_str(), &end);
+  return !s.empty() && end != s.c_str() && *end == '\0' && std::isfinite(*v);
+}
+
+int ParseFlags(const std::vector<std::string>& args, RunFlags& f, Io& io) {
+  for (size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    auto value = [&](double lo) -> std::optional<double> {
+      double v = 0;
+      if (i + 1 >= args.size() || !ParseDouble(args[i + 1], &v) || v < lo) {
+        io.err << "coalesce run: " << a << ": expected a number >= " << lo << ", got "
+               << (i + 1 < args.size() ? "\"" + args[i + 1] + "\"" : "nothing") << "\n";
+        return std::nullopt;
+      }
+      ++i;
+      return v;
+    };
+    if (a == "--help" || a == "-h") {
+      io.out << kHelp;
+      return -1;
+    } else if (a == "--out") {
+      if (i + 1 >= args.size()) {
+        io.err << "coalesce run: --out: expected a folder, got nothing\n";
+        return kExitBadInput;
+      }
+      f.out = args[++i];
+    } else if (a == "--seed") {
+      auto v = value(0);
+      if (!v || *v != std::floor(*v)) return kExitBadInput;
+      f.seed = static_cast<std::uint64_t>(*v);
+    } else if (a == "--duration") {
+      auto v = value(1e-9);
+      if (!v) return kExitBadInput;
+      f.duration = *v;
+    } else if (a == "--snapshot-every") {
+      auto v = value(0);
+      if (!v) return kExitBadInput;
+      f.snapshot_every = *v;
+    } else if (a == "--realtime-factor") {
+      auto v = value(1e-6);
+      if (!v) return kExitBadInput;
+      f.realtime_factor = *v;
+    } else if (a == "--video") {
+      f.video = true;
+    } else if (a == "--no-video") {
+      f.video = false;
+    } else if (a == "--quiet") {
+      f.quiet = true;
+    } else if (!a.empty() && a[0] == '-') {
+      io.err << "coalesce run: unknown flag '" << a << "'; see 'coalesce run --help'\n";
+      return kExitBadInput;
+    } else if (f.scenario.empty()) {
+      f.scenario = a;
+    } else {
+      io.err << "coalesce run: expected one scenario, got a second: '" << a << "'\n";
+      return kExitBadInput;
+    }
+  }
+  if (f.scenario.empty()) {
+    io.err << "coalesce run: expected a scenario file; see 'coalesce run --help'\n";
+    return kExitBadInput;
+  }
+  return kExitOk;
+}
+
+std::unique_ptr<behaviors::Controller> MakeController(const Scenario& s, int robot) {
+  const ControllerSpec& spec = s.controllers[robot];
+  if (spec.behavior == "wander") {
+    behaviors::WanderParams p;
+    p.speed = spec.speed;
+    p.avoid_distance = spec.avoid_distance;
+    p.turn_speed = spec.turn_speed;
+    return std::make_unique<behaviors::WanderController>(
+        p, sim::DeriveStream(s.seed, s.world.robots[robot].id + "/wander"));
+  }
+  std::vector<behaviors::ScriptController::Step> steps;
+  if (spec.behavior == "script") {
+    for (const ScriptCommand& c : s.script) {
+      if (c.robot == robot) steps.push_back({c.at, {c.left, c.right}});
+    }
+  }
+  return std::make_unique<behaviors::ScriptController>(std::move(steps));
+}
+
+// The overlay of a plain run: every robot's sensing devices as wedges and
+// what its fiducial sensors see as sight lines.
+sim::RenderOverlay MakeOverlay(const Scenario& s, const sim::SensorSystem& sensors,
+                               const sim::World& world, double time) {
+  sim::RenderOverlay o;
+  o.time = time;
+  for (int r = 0; r < static_cast<int>(s.world.robots.size()); ++r) {
+    const sim::RobotReadings& readings = sensors.Readings(r);
+    for (const sim::DeviceReading& d : readings.devices) {
+      if (d.def == nullptr || !d.enabled) continue;
+      if (s.render.fov && (d.kind == sim::DeviceKind::kFiducial || d.kind == sim::DeviceKind::kCamera)) {
+        sim::FovWedge w;
+        w.robot = r;
+        w.mount = d.def->mount;
+        w.fov_deg = d.def->Attr("fov", d.kind == sim::DeviceKind::kCamera ? 60 : 180);
+        w.range = d.def->Attr("range", d.kind == sim::DeviceKind::kCamera ? 6 : 4);
+        w.color = d.kind == sim::DeviceKind::kCamera ? sim::ColorA{255, 170, 0, 35}
+                                                     : sim::ColorA{60, 120, 255, 35};
+        o.fov_wedges.push_back(w);
+      }
+      if (s.render.sight_lines && d.kind == sim::DeviceKind::kFiducial && d.valid) {
+        for (const sim::FiducialDetection& det : d.fiducial.detections) {
+          o.sight_lines.push_back({world.RobotBody(r), det.body, sim::ColorA{0, 150, 0, 200}});
+        }
+      }
+    }
+  }
+  return o;
+}
+
+// Pairs of bodies in contact, a stable set to diff between steps.
+std::set<std::pair<int, int>> ContactPairs(const std::vector<sim::Contact>& contacts) {
+  std::set<std::pair<int, int>> pairs;
+  for (const sim::Contact& c : contacts) {
+    pairs.insert({std::min(c.body_a, c.body_b), std::max(c.body_a, c.body_b)});
+  }
+  return pairs;
+}
+
+void ShowProgress(Io& io, double t, double duration, double wall) {
+  const int width = 30;
+  const int filled = static_cast<int>(width * std::min(1.0, t / duration));
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "\r[%-*s] t = %7.2f / %.2f s  %6.1fx real time ", width,
+                std::string(filled, '#').c_str(), t, duration, wall > 0 ? t / wall : 0.0);
+  io.err << buf << std::flush;
+}
+
+}  // namespace
 
 int RunCommand(const std::vector<std::string>& args, Io& io) {
-  (void)args;
-  io.err << "coalesce: this command is not built yet\n";
-  return kExitBadInput;
+  RunFlags flags;
+  if (int rc = ParseFlags(args, flags, io); rc != kExitOk) return rc < 0 ? kExitOk : rc;
+
+  Scenario s = LoadScenario(flags.scenario);
+  // The allocation part (tasks, method, allocation criteria) is checked as
+  // strictly as `coalesce allocate` checks it, before anything runs.
+  std::optional<ProblemFile> problem;
+  if (s.doc->Root().Find("tasks")) problem = LoadProblemFile(flags.scenario);
+  if (flags.seed) s.seed = *flags.seed;
+  if (flags.duration) s.duration = *flags.duration;
+  if (flags.snapshot_every) s.render.snapshot_every = *flags.snapshot_every;
+  if (flags.video) s.render.video = *flags.video;
+  const std::string out = flags.out.empty() ? "out/" + s.name : flags.out;
+
+  try {
+    std::unique_ptr<sim::World> world = sim::MakeBox2dWorld(s.world);
+    sim::SensorSystem sensors(s.world, s.seed);
+    std::vector<std::unique_ptr<behaviors::Controller>> controllers;
+    for (int r = 0; r < static_cast<int>(s.world.robots.size()); ++r) {
+      controllers.push_back(MakeController(s, r));
+    }
+    sim::RecorderOptions ropts;
+    ropts.trajectory_rate = s.trajectory_rate;
+    ropts.video.fps = s.render.video_fps;
+    sim::Recorder recorder(out, sim::RunInfo{flags.scenario, s.seed, world->EngineName()}, ropts);
+    sim::RenderOptions render_options;
+    render_options.width = s.render.width;
+    render_options.height = s.render.height;
+    sim::Renderer renderer(render_options);
+
+    const double dt = s.world.physics.time_step;
+    const std::int64_t steps = static_cast<std::int64_t>(std::ceil(s.duration / dt - 1e-9));
+    const double end_time = static_cast<double>(steps) * dt;
+    std::vector<double> snapshot_times = s.render.snapshots_at;
+    if (s.render.snapshot_every > 0) {
+      for (double t = 0; t <= end_time + 1e-9; t += s.render.snapshot_every) snapshot_times.push_back(t);
+    } else {
+      snapshot_times.push_back(0);
+    }
+    snapshot_times.push_back(end_time);
+    std::sort(snapshot_times.begin(), snapshot_times.end());
+    size_t next_snapshot = 0;
+    std::int64_t next_frame = 0;
+
+    auto render_due = [&](double t, bool last) {
+      const bool snapshot = next_snapshot < snapshot_times.size() &&
+                            snapshot_times[next_snapshot] <= t + 1e-9;
+      const bool frame = s.render.video && t + 1e-9 >= static_cast<double>(next_frame) / s.render.video_fps;
+      if (!snapshot && !frame && !last) return;
+      sim::Image image = renderer.Render(s.world, world->Bodies(), MakeOverlay(s, sensors, *world, t));
+      if (snapshot || last) {
+        recorder.WriteSnapshot(t, image);
+        while (next_snapshot < snapshot_times.size() && snapshot_times[next_snapshot] <= t + 1e-9) {
+          ++next_snapshot;
+        }
+      }
+      if (frame) {
+        recorder.AddVideoFrame(image);
+        while (static_cast<double>(next_frame) / s.render.video_fps <= t + 1e-9) ++next_frame;
+      }
+    };
+
+    std::set<std::pair<int, int>> touching;
+    std::vector<std::set<int>> seen(s.world.robots.size());
+    auto record_events = [&](double t) {
+      const std::vector<sim::BodyState>& bodies = world->Bodies();
+      std::set<std::pair<int, int>> now = ContactPairs(world->Contacts());
+      for (const auto& p : now) {
+        if (!touching.count(p)) {
+          recorder.Event(t, "contact_began",
+                         sim::JsonValue::Object({{"a", bodies[p.first].id}, {"b", bodies[p.second].id}}));
+        }
+      }
+      for (const auto& p : touching) {
+        if (!now.count(p)) {
+          recorder.Event(t, "contact_ended",
+                         sim::JsonValue::Object({{"a", bodies[p.first].id}, {"b", bodies[p.second].id}}));
+        }
+      }
+      touching = std::move(now);
+      for (int r = 0; r < static_cast<int>(seen.size()); ++r) {
+        std::set<int> now_seen;
+        for (const sim::DeviceReading& d : sensors.Readings(r).devices) {
+          if (d.kind != sim::DeviceKind::kFiducial || !d.valid) continue;
+          for (const sim::FiducialDetection& det : d.fiducial.detections) now_seen.insert(det.body);
+        }
+        for (int b : now_seen) {
+          if (!seen[r].count(b)) {
+            recorder.Event(t, "detection_began",
+                           sim::JsonValue::Object({{"robot", s.world.robots[r].id}, {"sees", bodies[b].id}}));
+          }
+        }
+        for (int b : seen[r]) {
+          if (!now_seen.count(b)) {
+            recorder.Event(t, "detection_ended",
+                           sim::JsonValue::Object({{"robot", s.world.robots[r].id}, {"sees", bodies[b].id}}));
+          }
+        }
+        seen[r] = std::move(now_seen);
+      }
+    };
+
+    const auto wall_start = std::chrono::steady_clock::now();
+    auto wall_seconds = [&] {
+      return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+    };
+    double last_progress = -1;
+    const bool progress = io.interactive && !flags.quiet;
+
+    sensors.Update(world->Time(), world->Bodies(), world->Contacts());
+    recorder.Record(world->Time(), world->Bodies());
+    record_events(world->Time());
+    render_due(world->Time(), false);
+    for (std::int64_t i = 0; i < steps; ++i) {
+      const double t = world->Time();
+      for (int r = 0; r < static_cast<int>(controllers.size()); ++r) {
+        const behaviors::WheelCommand c = controllers[r]->Update(t, sensors.Readings(r));
+        world->SetWheelSpeeds(r, c.left, c.right);
+      }
+      world->Step();
+      const double now = world->Time();
+      sensors.Update(now, world->Bodies(), world->Contacts());
+      recorder.Record(now, world->Bodies());
+      record_events(now);
+      render_due(now, i + 1 == steps);
+      if (flags.realtime_factor > 0) {
+        const double ahead = now / flags.realtime_factor - wall_seconds();
+        if (ahead > 0) std::this_thread::sleep_for(std::chrono::duration<double>(ahead));
+      }
+      if (progress && wall_seconds() - last_progress > 0.2) {
+        last_progress = wall_seconds();
+        ShowProgress(io, now, end_time, last_progress);
+      }
+    }
+    const double wall = wall_seconds();
+    if (progress) {
+      ShowProgress(io, world->Time(), end_time, wall);
+      io.err << "\n";
+    }
+
+    std::vector<CriterionResult> results = EvaluateRunExpectations(s, recorder.motions());
+    bool all_passed = true;
+    for (const CriterionResult& r : results) all_passed = all_passed && r.passed;
+    recorder.SetSection("expectations", CriteriaJson(results));
+    recorder.SetSection("passed", all_passed);
+    recorder.SetSection("timing", sim::JsonValue::Object({{"wall_seconds", wall},
+                                                          {"real_time_factor", wall > 0 ? world->Time() / wall : 0.0},
+                                                          {"note", "wall-clock figures: not part of the deterministic result"}}));
+    recorder.Commit();
+
+    if (!flags.quiet) {
+      for (const CriterionResult& r : results) {
+        io.out << (r.passed ? "PASS " : "FAIL ") << r.text << " (measured " << r.measured << ")\n";
+      }
+    }
+    char buf[200];
+    std::snprintf(buf, sizeof buf, "%s: %.2f s simulated in %.2f s wall (%.1fx real time), %lld steps\n",
+                  s.name.c_str(), world->Time(), wall, wall > 0 ? world->Time() / wall : 0.0,
+                  static_cast<long long>(world->StepCount()));
+    io.out << buf << "wrote " << out << "/\n";
+    return all_passed ? kExitOk : kExitExpectFailed;
+  } catch (const LoadError&) {
+    throw;
+  } catch (const std::exception& e) {
+    io.err << "coalesce run: " << flags.scenario << ": the run failed: " << e.what()
+           << " (nothing was written to " << out << ")\n";
+    return 3;
+  }
 }
 
 }  // namespace coalesce::cli

@@ -1,0 +1,74 @@
+#include "tools/cli/run_expectations.h"
+
+#include <cmath>
+#include <cstdio>
+
+namespace coalesce::cli {
+namespace {
+
+std::string Fmt(double v, const char* unit) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.4g%s%s", v, *unit ? " " : "", unit);
+  return buf;
+}
+
+void CheckBound(const allocation::Tree& check, const std::string& key, const std::string& who,
+                const char* unit, double measured, const Mark& mark,
+                std::vector<CriterionResult>& out) {
+  const allocation::Tree* bound = check.Find(key);
+  if (bound == nullptr) return;
+  const std::string name = key == "rotation_deg" ? "rotation" : key;
+  if (const allocation::Tree* min = bound->Find("min")) {
+    out.push_back({who + " " + name + " >= " + Fmt(min->AsNumber(), unit), Fmt(measured, unit),
+                   measured >= min->AsNumber(), mark});
+  }
+  if (const allocation::Tree* max = bound->Find("max")) {
+    out.push_back({who + " " + name + " <= " + Fmt(max->AsNumber(), unit), Fmt(measured, unit),
+                   measured <= max->AsNumber(), mark});
+  }
+}
+
+}  // namespace
+
+std::vector<CriterionResult> EvaluateRunExpectations(const Scenario& scenario,
+                                                     const std::vector<sim::BodyMotion>& motions) {
+  std::vector<CriterionResult> out;
+  for (const RunExpectation& e : scenario.expect) {
+    const allocation::Tree& c = e.check;
+    const bool is_object = c.Find("object") != nullptr;
+    const std::string id = is_object ? c.At("object").AsString() : c.At("robot").AsString();
+    const sim::BodyMotion* motion = nullptr;
+    for (const sim::BodyMotion& m : motions) {
+      if (m.id == id && (m.kind == sim::BodyKind::kObject) == is_object) motion = &m;
+    }
+    if (motion == nullptr) {
+      out.push_back({id + " recorded", "not recorded", false, e.mark});
+      continue;
+    }
+    CheckBound(c, "displacement", id, "m", motion->displacement, e.mark, out);
+    CheckBound(c, "rotation_deg", id, "deg", std::abs(motion->rotation) * 180.0 / M_PI, e.mark, out);
+    CheckBound(c, "distance", id, "m", motion->distance, e.mark, out);
+    if (const allocation::Tree* p = c.Find("position")) {
+      const double x = p->AsList()[0].AsNumber(), y = p->AsList()[1].AsNumber();
+      const double within = c.At("within").AsNumber();
+      const double d = std::hypot(motion->last.x - x, motion->last.y - y);
+      out.push_back({id + " ends within " + Fmt(within, "m") + " of (" + Fmt(x, "") + ", " +
+                         Fmt(y, "") + ")",
+                     Fmt(d, "m") + " away", d <= within, e.mark});
+    }
+  }
+  return out;
+}
+
+sim::JsonValue CriteriaJson(const std::vector<CriterionResult>& results) {
+  sim::JsonValue list = sim::JsonValue::Array();
+  for (const CriterionResult& r : results) {
+    list.Push(sim::JsonValue::Object({{"criterion", r.text},
+                                      {"measured", r.measured},
+                                      {"passed", r.passed},
+                                      {"line", r.mark.line}}));
+  }
+  return list;
+}
+
+}  // namespace coalesce::cli

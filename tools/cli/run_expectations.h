@@ -1,0 +1,31 @@
+// Evaluates a scenario's run criteria (what happened in the world) against
+// the recorder's measurements.
+#ifndef COALESCE_TOOLS_CLI_RUN_EXPECTATIONS_H_
+#define COALESCE_TOOLS_CLI_RUN_EXPECTATIONS_H_
+
+#include <string>
+#include <vector>
+
+#include "sim/json_value.h"
+#include "sim/recorder.h"
+#include "tools/cli/scenario_loader.h"
+
+namespace coalesce::cli {
+
+struct CriterionResult {
+  std::string text;      // "crate1 displacement >= 1 m"
+  std::string measured;  // "1.23 m"
+  bool passed = false;
+  Mark mark;
+};
+
+// One result per bound: an entry {object: crate1, displacement: {min: 1},
+// rotation_deg: {max: 10}} gives two.
+std::vector<CriterionResult> EvaluateRunExpectations(const Scenario& scenario,
+                                                     const std::vector<sim::BodyMotion>& motions);
+
+sim::JsonValue CriteriaJson(const std::vector<CriterionResult>& results);
+
+}  // namespace coalesce::cli
+
+#endif  // COALESCE_TOOLS_CLI_RUN_EXPECTATIONS_H_

@@ -1,0 +1,221 @@
+#include "tools/cli/scenario_loader.h"
+
+#include <algorithm>
+#include <filesystem>
+#include <map>
+
+#include "tools/cli/world_loader.h"
+
+namespace coalesce::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Keys the allocation side reads (problem_loader); a run accepts them here
+// and the problem loader checks them.
+const std::vector<std::string>& AllocationKeys() {
+  static const std::vector<std::string> keys = {"resource_space", "resources", "tasks",
+                                                "allocation", "visibility"};
+  return keys;
+}
+
+std::vector<std::string> DeclaredKinds(const Node& root) {
+  std::vector<std::string> kinds;
+  if (auto space = root.Find("resource_space")) {
+    for (const auto& [k, v] : space->Entries()) kinds.push_back(k);
+  }
+  return kinds;
+}
+
+ControllerSpec ReadController(const Node& n, const ControllerSpec& base) {
+  n.CheckKeys({"behavior", "speed", "avoid_distance", "turn_speed"});
+  if (!n.IsMap()) n.Fail("a map");
+  ControllerSpec c = base;
+  if (auto v = n.Find("behavior")) c.behavior = v->OneOf({"idle", "wander", "script"});
+  if (auto v = n.Find("speed")) c.speed = v->PositiveNumber();
+  if (auto v = n.Find("avoid_distance")) c.avoid_distance = v->PositiveNumber();
+  if (auto v = n.Find("turn_speed")) c.turn_speed = v->PositiveNumber();
+  return c;
+}
+
+void ReadControllers(const Node& n, Scenario& s) {
+  if (!n.IsMap()) n.Fail("a map of robot id (or 'default') to controller");
+  ControllerSpec base;
+  if (auto d = n.Find("default")) base = ReadController(*d, base);
+  s.controllers.assign(s.world.robots.size(), base);
+  for (const auto& [key, value] : n.Entries()) {
+    if (key == "default") continue;
+    auto it = std::find_if(s.world.robots.begin(), s.world.robots.end(),
+                           [&](const sim::RobotDef& r) { return r.id == key; });
+    if (it == s.world.robots.end()) {
+      throw LoadError(value.mark(), value.path(), "a robot id or 'default'", "\"" + key + "\"");
+    }
+    s.controllers[it - s.world.robots.begin()] = ReadController(value, base);
+  }
+}
+
+void ReadScript(const Node& n, Scenario& s) {
+  for (const Node& item : n.Items()) {
+    item.CheckKeys({"robot", "at", "left", "right"});
+    if (!item.IsMap()) item.Fail("a map");
+    ScriptCommand c;
+    const Node robot = item.Get("robot");
+    const std::string id = robot.String();
+    auto it = std::find_if(s.world.robots.begin(), s.world.robots.end(),
+                           [&](const sim::RobotDef& r) { return r.id == id; });
+    if (it == s.world.robots.end()) robot.Fail("a robot id");
+    c.robot = static_cast<int>(it - s.world.robots.begin());
+    c.at = item.Get("at").NonNegativeNumber();
+    c.left = item.Get("left").Number();
+    c.right = item.Get("right").Number();
+    s.script.push_back(c);
+    // A scripted robot follows its script unless the file says otherwise.
+    if (s.controllers[c.robot].behavior == "idle") s.controllers[c.robot].behavior = "script";
+  }
+  std::stable_sort(s.script.begin(), s.script.end(), [](const ScriptCommand& a, const ScriptCommand& b) {
+    return a.at != b.at ? a.at < b.at : a.robot < b.robot;
+  });
+}
+
+void ReadRender(const Node& n, RenderSpec& r) {
+  n.CheckKeys({"width", "height", "snapshot_every", "snapshots_at", "video", "video_fps", "fov",
+               "sight_lines"});
+  if (!n.IsMap()) n.Fail("a map");
+  if (auto v = n.Find("width")) r.width = static_cast<int>(v->Int(16, 4096));
+  if (auto v = n.Find("height")) r.height = static_cast<int>(v->Int(16, 4096));
+  if (auto v = n.Find("snapshot_every")) r.snapshot_every = v->NonNegativeNumber();
+  if (auto v = n.Find("snapshots_at")) {
+    for (const Node& t : v->Items()) r.snapshots_at.push_back(t.NonNegativeNumber());
+  }
+  if (auto v = n.Find("video")) r.video = v->Bool();
+  if (auto v = n.Find("video_fps")) r.video_fps = v->NumberIn(1, 120);
+  if (auto v = n.Find("fov")) r.fov = v->Bool();
+  if (auto v = n.Find("sight_lines")) r.sight_lines = v->Bool();
+}
+
+void ReadExpectations(const Node& n, Scenario& s) {
+  for (const Node& item : n.Items()) {
+    if (!item.IsMap()) item.Fail("a map");
+    // Allocation criteria (task, method, stats, total_value) are the problem
+    // loader's; run criteria name an object or a robot.
+    if (!item.Find("object") && !item.Find("robot")) continue;
+    item.CheckKeys({"object", "robot", "displacement", "rotation_deg", "distance", "position",
+                    "within"});
+    RunExpectation e;
+    e.check = item.ToTree();
+    e.mark = item.mark();
+    if (auto o = item.Find("object")) {
+      const std::string id = o->String();
+      if (std::none_of(s.world.objects.begin(), s.world.objects.end(),
+                       [&](const sim::ObjectDef& d) { return d.id == id; })) {
+        o->Fail("an object id of the world");
+      }
+    }
+    if (auto r = item.Find("robot")) {
+      const std::string id = r->String();
+      if (std::none_of(s.world.robots.begin(), s.world.robots.end(),
+                       [&](const sim::RobotDef& d) { return d.id == id; })) {
+        r->Fail("a robot id of the scenario");
+      }
+    }
+    for (const char* bound : {"displacement", "rotation_deg", "distance"}) {
+      if (auto b = item.Find(bound)) {
+        b->CheckKeys({"min", "max"});
+        if (!b->IsMap() || (!b->Find("min") && !b->Find("max"))) b->Fail("a map {min: X, max: Y}");
+        if (auto v = b->Find("min")) v->Number();
+        if (auto v = b->Find("max")) v->Number();
+      }
+    }
+    if (auto p = item.Find("position")) {
+      p->Numbers(2);
+      item.Get("within").PositiveNumber();
+    }
+    s.expect.push_back(std::move(e));
+  }
+}
+
+Scenario ReadScenario(std::unique_ptr<Document> doc) {
+  Scenario s;
+  s.path = doc->file();
+  const Node root = doc->Root();
+  if (!root.IsMap()) root.Fail("a scenario map");
+  root.CheckKeys(ScenarioKeys());
+  s.name = fs::path(s.path).stem().string();
+  if (auto n = root.Find("name")) s.name = n->String();
+  const std::vector<std::string> kinds = DeclaredKinds(root);
+
+  if (auto w = root.Find("world")) {
+    if (w->IsMap()) {
+      w->CheckKeys(WorldFileKeys());
+      ReadWorldKeys(*w, s.world);
+      if (auto t = w->Find("robot_types")) ReadRobotTypes(*t, s.world, kinds);
+      if (auto r = w->Find("robots")) ReadRobots(*r, s.world);
+    } else {
+      const std::string file = ResolveInclude(s.path, w->String());
+      if (file.empty()) w->Fail("the path of a world file", "\"" + w->String() + "\" (not found)");
+      WorldFile world = LoadWorld(file);
+      s.world = std::move(world.def);
+      s.world_doc = std::move(world.doc);
+    }
+  }
+  ReadWorldKeys(root, s.world);
+  if (auto t = root.Find("robot_types")) ReadRobotTypes(*t, s.world, kinds);
+  if (auto r = root.Find("robots")) {
+    if (!s.world.robots.empty()) {
+      r->Fail("robots declared in one place", "robots here and in the world");
+    }
+    ReadRobots(*r, s.world);
+  }
+  if (s.world.robots.empty() && s.world.objects.empty()) {
+    root.Fail("a world with robots or objects (keys world, robots)", "an empty world");
+  }
+  CheckWorld(*doc, s.world);
+
+  if (auto e = root.Find("engine")) s.engine = e->OneOf({"box2d"});
+  if (auto n = root.Find("seed")) s.seed = static_cast<std::uint64_t>(n->Int(0, (1LL << 53)));
+  if (auto n = root.Find("duration")) s.duration = n->PositiveNumber();
+  s.controllers.assign(s.world.robots.size(), ControllerSpec{});
+  if (auto c = root.Find("controllers")) ReadControllers(*c, s);
+  if (auto c = root.Find("script")) ReadScript(*c, s);
+  if (auto r = root.Find("render")) ReadRender(*r, s.render);
+  if (auto r = root.Find("record")) {
+    r->CheckKeys({"trajectory_rate"});
+    if (auto v = r->Find("trajectory_rate")) s.trajectory_rate = v->PositiveNumber();
+  }
+  if (auto e = root.Find("expect")) ReadExpectations(*e, s);
+  s.doc = std::move(doc);
+  return s;
+}
+
+}  // namespace
+
+const std::vector<std::string>& ScenarioKeys() {
+  static const std::vector<std::string> keys = [] {
+    std::vector<std::string> k = {"name",       "description", "world",  "engine", "seed",
+                                  "duration",   "robot_types", "robots", "controllers",
+                                  "script",     "render",      "record", "expect"};
+    for (const std::string& w : WorldKeys()) k.push_back(w);
+    for (const std::string& a : AllocationKeys()) k.push_back(a);
+    return k;
+  }();
+  return keys;
+}
+
+std::string ResolveInclude(const std::string& from_file, const std::string& name) {
+  const fs::path p(name);
+  if (p.is_absolute()) return fs::exists(p) ? name : "";
+  fs::path dir = fs::absolute(fs::path(from_file)).parent_path();
+  while (true) {
+    const fs::path candidate = dir / p;
+    if (fs::exists(candidate)) return candidate.lexically_normal().string();
+    if (dir == dir.root_path() || dir.empty()) return "";
+    dir = dir.parent_path();
+  }
+}
+
+Scenario LoadScenario(const std::string& path) { return ReadScenario(Document::Load(path)); }
+Scenario ParseScenario(const std::string& text, const std::string& file) {
+  return ReadScenario(Document::Parse(text, file));
+}
+
+}  // namespace coalesce::cli

@@ -1,0 +1,84 @@
+// Loads a scenario: a world (a file or inline), robots, tasks, a method, run
+// settings and pass criteria. The world keys are read by world_loader, the
+// allocation keys (resource_space, tasks, allocation, allocation
+// expectations) by problem_loader; this file reads what a run adds. Keys are
+// documented in scenarios/README.md.
+#ifndef COALESCE_TOOLS_CLI_SCENARIO_LOADER_H_
+#define COALESCE_TOOLS_CLI_SCENARIO_LOADER_H_
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "allocation/tree.h"
+#include "sim/world_def.h"
+#include "tools/cli/yaml_reader.h"
+
+namespace coalesce::cli {
+
+// A scripted wheel command: from time `at` [s] on, robot `robot` drives its
+// wheels at `left`, `right` [m/s] until its next command.
+struct ScriptCommand {
+  int robot = 0;  // index into WorldDef::robots
+  double at = 0;
+  double left = 0;
+  double right = 0;
+};
+
+// The controller of one robot when no task drives it.
+struct ControllerSpec {
+  std::string behavior = "idle";  // idle | wander | script
+  double speed = 0.4;             // m/s, wander cruise speed
+  double avoid_distance = 0.7;    // m, wander turns away from anything nearer
+  double turn_speed = 0.3;        // m/s, wheel speed difference when turning
+};
+
+struct RenderSpec {
+  int width = 640;
+  int height = 480;
+  double snapshot_every = 0;        // s; 0: first and last instant only
+  std::vector<double> snapshots_at;  // s, further instants
+  bool video = false;
+  double video_fps = 30;            // frames per simulated second
+  bool fov = true;                  // draw sensor fields of view
+  bool sight_lines = true;          // draw fiducial sight lines
+};
+
+// One pass criterion on what happened in the world.
+struct RunExpectation {
+  allocation::Tree check;  // {object|robot, displacement|rotation_deg|distance|position...}
+  Mark mark;
+};
+
+struct Scenario {
+  std::string path;
+  std::string name;
+  std::unique_ptr<Document> doc;
+  std::unique_ptr<Document> world_doc;  // null when the world is inline
+  sim::WorldDef world;
+  std::string engine = "box2d";
+  std::uint64_t seed = 1;
+  double duration = 10;             // s
+  double trajectory_rate = 10;      // rows per simulated second
+  std::vector<ControllerSpec> controllers;  // one per robot
+  std::vector<ScriptCommand> script;        // sorted by time, then robot
+  RenderSpec render;
+  std::vector<RunExpectation> expect;
+};
+
+// The top-level keys a scenario may hold.
+const std::vector<std::string>& ScenarioKeys();
+
+// Reads and checks a scenario; bad input throws LoadError.
+Scenario LoadScenario(const std::string& path);
+Scenario ParseScenario(const std::string& text, const std::string& file);
+
+// Resolves `name` as written in `from_file`: against the folder of
+// `from_file` first, then against each of its ancestor folders, so
+// "worlds/arena.yaml" works from scenarios/papers/. Empty when not found.
+std::string ResolveInclude(const std::string& from_file, const std::string& name);
+
+}  // namespace coalesce::cli
+
+#endif  // COALESCE_TOOLS_CLI_SCENARIO_LOADER_H_
