@@ -2,10 +2,12 @@
 # subcommands and benchmarks behind the `coalesce` executable.
 add_library(coalesce_cli STATIC
   yaml_reader.cc
+  scenario_loader.cc
+  run_expectations.cc
   app.cc
   cmd_run.cc
   cmd_allocate.cc
   bench_sim.cc
   bench_allocation.cc
 )
-target_link_libraries(coalesce_cli PUBLIC coalesce_allocation coalesce_sim yaml-cpp)
+target_link_libraries(coalesce_cli PUBLIC coalesce_allocation coalesce_behaviors coalesce_sim yaml-cpp)

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -26,11 +27,18 @@
 namespace coalesce::cli {
 namespace {
 
-using Clock = std::chrono::steady_clock;
+// This thread's CPU time: on a shared two-core machine it is steadier than
+// wall time, and the loop is single-threaded, so it is the cost that matters.
+struct Clock {
+  using time_point = double;
+  static double now() {
+    timespec ts{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+  }
+};
 
-double Seconds(Clock::time_point a, Clock::time_point b) {
-  return std::chrono::duration<double>(b - a).count();
-}
+double Seconds(double a, double b) { return b - a; }
 
 double Median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
@@ -168,8 +176,9 @@ second and the real-time factor of bare Box2D stepping the same bodies, of
 Coalesce's world without sensors, and with bumper, fiducial, camera and a
 16-beam laser on every robot at 10 Hz; the sensor system alone with its grid
 and brute force; and the time to draw and encode a 640x480 frame of 100
-robots. Medians over --reps runs (default 3). Wall-clock figures of this
-machine, for reports; never used by tests.
+robots. Medians over --reps runs (default 3) of this thread's CPU time (the
+loop is single-threaded; CPU time is steadier than wall time on a shared
+machine); rendering in wall time. Figures for reports; never used by tests.
 )";
 
 }  // namespace
@@ -201,7 +210,9 @@ int BenchSimCommand(const std::vector<std::string>& args, Io& io) {
   io.out << line;
   for (int n : {10, 100, 1000}) {
     const double sim_seconds = quick ? 2 : (n <= 100 ? 20 : 10);
-    const sim::WorldDef def = sim::MakeSensorBenchWorld(n, 1, 10);
+    sim::SensorBenchOptions world_options;
+    world_options.robots = n;
+    const sim::WorldDef def = sim::MakeSensorBenchWorld(world_options);
     const std::int64_t steps = static_cast<std::int64_t>(sim_seconds / def.physics.time_step);
     std::vector<double> bare, plain, full, sens;
     for (int r = 0; r < reps; ++r) {
@@ -227,12 +238,12 @@ int BenchSimCommand(const std::vector<std::string>& args, Io& io) {
     o.seconds = quick ? 0.5 : 2;
     std::vector<double> grid, brute;
     for (int r = 0; r < reps; ++r) {
-      grid.push_back(sim::RunSensorBench(o).seconds_per_tick);
+      grid.push_back(sim::RunSensorBench(o).cpu_seconds_per_tick);
       if (n <= 100 || !quick) {
         sim::SensorBenchOptions b = o;
         b.brute_force = true;
         b.seconds = n <= 100 ? o.seconds : 0.5;
-        brute.push_back(sim::RunSensorBench(b).seconds_per_tick);
+        brute.push_back(sim::RunSensorBench(b).cpu_seconds_per_tick);
       }
     }
     std::snprintf(line, sizeof line, "  %5d robots: grid %.3f ms/tick, brute force %.3f ms/tick (%.1fx)\n",

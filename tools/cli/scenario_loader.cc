@@ -38,7 +38,7 @@ ControllerSpec ReadController(const Node& n, const ControllerSpec& base) {
   return c;
 }
 
-void ReadControllers(const Node& n, Scenario& s) {
+void ReadControllers(const Node& n, Scenario& s, std::vector<bool>& explicit_controller) {
   if (!n.IsMap()) n.Fail("a map of robot id (or 'default') to controller");
   ControllerSpec base;
   if (auto d = n.Find("default")) base = ReadController(*d, base);
@@ -51,10 +51,11 @@ void ReadControllers(const Node& n, Scenario& s) {
       throw LoadError(value.mark(), value.path(), "a robot id or 'default'", "\"" + key + "\"");
     }
     s.controllers[it - s.world.robots.begin()] = ReadController(value, base);
+    explicit_controller[it - s.world.robots.begin()] = true;
   }
 }
 
-void ReadScript(const Node& n, Scenario& s) {
+void ReadScript(const Node& n, Scenario& s, const std::vector<bool>& explicit_controller) {
   for (const Node& item : n.Items()) {
     item.CheckKeys({"robot", "at", "left", "right"});
     if (!item.IsMap()) item.Fail("a map");
@@ -69,8 +70,9 @@ void ReadScript(const Node& n, Scenario& s) {
     c.left = item.Get("left").Number();
     c.right = item.Get("right").Number();
     s.script.push_back(c);
-    // A scripted robot follows its script unless the file says otherwise.
-    if (s.controllers[c.robot].behavior == "idle") s.controllers[c.robot].behavior = "script";
+    // A scripted robot follows its script unless its own controller entry
+    // says otherwise; the `default` entry does not override a script.
+    if (!explicit_controller[c.robot]) s.controllers[c.robot].behavior = "script";
   }
   std::stable_sort(s.script.begin(), s.script.end(), [](const ScriptCommand& a, const ScriptCommand& b) {
     return a.at != b.at ? a.at < b.at : a.robot < b.robot;
@@ -159,24 +161,33 @@ Scenario ReadScenario(std::unique_ptr<Document> doc) {
     }
   }
   ReadWorldKeys(root, s.world);
-  if (auto t = root.Find("robot_types")) ReadRobotTypes(*t, s.world, kinds);
-  if (auto r = root.Find("robots")) {
-    if (!s.world.robots.empty()) {
-      r->Fail("robots declared in one place", "robots here and in the world");
-    }
-    ReadRobots(*r, s.world);
+  // A scenario's robot types add to (or replace by name) the world file's;
+  // its robots replace the world file's team, so one arena serves many teams.
+  const auto types = root.Find("robot_types");
+  const auto robots = root.Find("robots");
+  if (types) ReadRobotTypes(*types, s.world, kinds);
+  if (robots) {
+    s.world.robots.clear();
+    ReadRobots(*robots, s.world);
   }
   if (s.world.robots.empty() && s.world.objects.empty()) {
     root.Fail("a world with robots or objects (keys world, robots)", "an empty world");
   }
-  CheckWorld(*doc, s.world);
+  if (s.world_doc == nullptr) {
+    CheckWorld(*doc, s.world);
+  } else if (types || robots) {
+    CheckWorld(*s.world_doc, *doc, s.world);
+  } else {
+    CheckWorld(*s.world_doc, s.world);
+  }
 
   if (auto e = root.Find("engine")) s.engine = e->OneOf({"box2d"});
   if (auto n = root.Find("seed")) s.seed = static_cast<std::uint64_t>(n->Int(0, (1LL << 53)));
   if (auto n = root.Find("duration")) s.duration = n->PositiveNumber();
   s.controllers.assign(s.world.robots.size(), ControllerSpec{});
-  if (auto c = root.Find("controllers")) ReadControllers(*c, s);
-  if (auto c = root.Find("script")) ReadScript(*c, s);
+  std::vector<bool> explicit_controller(s.world.robots.size(), false);
+  if (auto c = root.Find("controllers")) ReadControllers(*c, s, explicit_controller);
+  if (auto c = root.Find("script")) ReadScript(*c, s, explicit_controller);
   if (auto r = root.Find("render")) ReadRender(*r, s.render);
   if (auto r = root.Find("record")) {
     r->CheckKeys({"trajectory_rate"});
