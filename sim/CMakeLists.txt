@@ -3,6 +3,7 @@
 add_library(coalesce_sim STATIC
   json.cc
   validate.cc
+  overlap.cc
   box2d_world.cc
 )
 target_link_libraries(coalesce_sim PUBLIC box2d::box2d Eigen3::Eigen PkgConfig::OSMESA PNG::PNG)

@@ -1,8 +1,344 @@
-// Placeholder: the simulation-core work fills this in.
+// ValidateWorldDef: physical nonsense is rejected before a backend is built.
+// Every issue names the element by the key path the loader uses, so the
+// loader can point at file:line:col.
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <sstream>
+#include <string>
+
+#include "sim/overlap.h"
 #include "sim/world_def.h"
 
 namespace coalesce::sim {
+namespace {
 
-std::vector<DefIssue> ValidateWorldDef(const WorldDef&) { return {}; }
+// Bodies closer than this count as touching, not overlapping.
+constexpr double kTouchTolerance = 1e-9;
+// Box2D welds polygon vertices closer than half its linear slop (2.5 mm); a
+// polygon with such vertices would silently change shape.
+constexpr double kMinPolygonEdge = 0.005;
+constexpr size_t kMaxPolygonVertices = 8;
+
+std::string Num(double v) {
+  std::ostringstream os;
+  os << v;
+  return os.str();
+}
+std::string Quote(const std::string& s) { return "\"" + s + "\""; }
+std::string NumberGot(double v) { return "the number " + Num(v); }
+
+class Validator {
+ public:
+  explicit Validator(const WorldDef& def) : def_(def) {}
+
+  std::vector<DefIssue> Run() {
+    CheckPhysics();
+    CheckArena();
+    for (const auto& [name, type] : def_.robot_types) CheckRobotType(name, type);
+    CheckIds();
+    CheckObstacles();
+    CheckObjects();
+    CheckRobots();
+    return std::move(issues_);
+  }
+
+ private:
+  void Add(const std::string& path, const std::string& expected, const std::string& got) {
+    issues_.push_back({path, expected, got});
+  }
+
+  // A finite number > 0; returns whether it was.
+  bool Positive(const std::string& path, double v) {
+    if (!std::isfinite(v)) {
+      Add(path, "a finite number", NumberGot(v));
+      return false;
+    }
+    if (!(v > 0)) {
+      Add(path, "a positive number", NumberGot(v));
+      return false;
+    }
+    return true;
+  }
+  bool NonNegative(const std::string& path, double v) {
+    if (!std::isfinite(v)) {
+      Add(path, "a finite number", NumberGot(v));
+      return false;
+    }
+    if (v < 0) {
+      Add(path, "a number >= 0", NumberGot(v));
+      return false;
+    }
+    return true;
+  }
+  bool FinitePose(const std::string& path, const Pose2& p) {
+    if (std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.theta)) return true;
+    Add(path, "a pose of finite numbers", "(" + Num(p.x) + ", " + Num(p.y) + ", " + Num(p.theta) + ")");
+    return false;
+  }
+
+  // `prefix` is the map holding the shape keys (size, radius, vertices).
+  bool CheckShape(const std::string& prefix, const Shape& s) {
+    switch (s.kind) {
+      case ShapeKind::kCircle:
+        return Positive(prefix + ".radius", s.radius);
+      case ShapeKind::kBox: {
+        const std::string path = prefix + ".size";
+        for (double h : {s.half_extents.x, s.half_extents.y}) {
+          if (!std::isfinite(h) || !(h > 0)) {
+            Add(path, "two finite positive sizes",
+                "(" + Num(2 * s.half_extents.x) + ", " + Num(2 * s.half_extents.y) + ")");
+            return false;
+          }
+        }
+        return CheckSkin(path, s);
+      }
+      case ShapeKind::kPolygon:
+        return CheckPolygon(prefix + ".vertices", s.vertices) && CheckSkin(prefix + ".vertices", s);
+    }
+    return false;
+  }
+
+  bool CheckSkin(const std::string& path, const Shape& s) {
+    if (!InsetOutline(s, kPolygonSkin, kMinInsetEdge).empty()) return true;
+    Add(path, "a shape at least " + Num(2 * kPolygonSkin + kMinInsetEdge) +
+                  " m across everywhere (physics rounds polygons with a " + Num(kPolygonSkin) + " m skin)",
+        "a shape too thin");
+    return false;
+  }
+
+  bool CheckPolygon(const std::string& path, const std::vector<Vec2>& v) {
+    const size_t n = v.size();
+    if (n < 3 || n > kMaxPolygonVertices) {
+      Add(path, "3 to " + std::to_string(kMaxPolygonVertices) + " vertices", std::to_string(n) + " vertices");
+      return false;
+    }
+    for (const Vec2& p : v) {
+      if (!std::isfinite(p.x) || !std::isfinite(p.y)) {
+        Add(path, "finite vertices", "(" + Num(p.x) + ", " + Num(p.y) + ")");
+        return false;
+      }
+    }
+    for (size_t i = 0; i < n; ++i) {
+      const Vec2 a = v[i], b = v[(i + 1) % n], c = v[(i + 2) % n];
+      if (Norm(b - a) < kMinPolygonEdge) {
+        Add(path, "vertices at least " + Num(kMinPolygonEdge) + " m apart",
+            "vertices " + std::to_string(i) + " and " + std::to_string((i + 1) % n) + " " +
+                Num(Norm(b - a)) + " m apart");
+        return false;
+      }
+      if (!(Cross(b - a, c - b) > 0)) {
+        Add(path, "convex counter-clockwise vertices",
+            "a reflex or straight corner at vertex " + std::to_string((i + 1) % n));
+        return false;
+      }
+    }
+    // Every corner turning left is not enough: a star winds around twice.
+    double turning = 0;
+    for (size_t i = 0; i < n; ++i) {
+      const Vec2 e1 = v[(i + 1) % n] - v[i], e2 = v[(i + 2) % n] - v[(i + 1) % n];
+      turning += std::atan2(Cross(e1, e2), Dot(e1, e2));
+    }
+    if (turning > 2 * M_PI + 1e-6) {
+      Add(path, "convex counter-clockwise vertices", "a self-intersecting outline");
+      return false;
+    }
+    return true;
+  }
+
+  void CheckPhysics() {
+    const PhysicsDef& p = def_.physics;
+    if (!std::isfinite(p.time_step) || !(p.time_step > 0) || p.time_step > 0.1) {
+      Add("physics.time_step", "a time step in (0, 0.1] s", NumberGot(p.time_step));
+    }
+    if (p.velocity_iterations < 1 || p.velocity_iterations > 1000) {
+      Add("physics.velocity_iterations", "a whole number in [1, 1000]", NumberGot(p.velocity_iterations));
+    }
+    if (p.position_iterations < 1 || p.position_iterations > 1000) {
+      Add("physics.position_iterations", "a whole number in [1, 1000]", NumberGot(p.position_iterations));
+    }
+    Positive("physics.gravity", p.gravity);
+  }
+
+  void CheckArena() {
+    const ArenaDef& a = def_.arena;
+    arena_ok_ = Positive("arena.width", a.width);
+    arena_ok_ = Positive("arena.height", a.height) && arena_ok_;
+    if (a.walls) arena_ok_ = Positive("arena.wall_thickness", a.wall_thickness) && arena_ok_;
+  }
+
+  void CheckRobotType(const std::string& name, const RobotTypeDef& t) {
+    const std::string body = "robot_types." + name + ".body";
+    bool ok = CheckShape(body, t.shape);
+    ok = Positive(body + ".mass", t.mass) && ok;
+    ok = Positive(body + ".wheel_base", t.wheel_base) && ok;
+    ok = Positive(body + ".max_wheel_speed", t.max_wheel_speed) && ok;
+    ok = Positive(body + ".max_force", t.max_force) && ok;
+    ok = NonNegative(body + ".friction", t.ground_friction) && ok;
+    std::map<std::string, size_t> names;
+    for (size_t j = 0; j < t.devices.size(); ++j) {
+      const DeviceDef& d = t.devices[j];
+      const std::string dp = "robot_types." + name + ".devices[" + std::to_string(j) + "]";
+      if (d.kind.empty()) Add(dp + ".kind", "a device kind", "an empty string");
+      if (!d.name.empty()) {
+        auto [it, fresh] = names.emplace(d.name, j);
+        if (!fresh) {
+          Add(dp + ".name", "a device name unique on its robot type",
+              Quote(d.name) + ", also devices[" + std::to_string(it->second) + "]");
+        }
+      }
+      for (const auto& [key, value] : d.attributes) {
+        if (!std::isfinite(value)) Add(dp + "." + key, "a finite number", NumberGot(value));
+      }
+      FinitePose(dp + ".mount", d.mount);
+    }
+    type_ok_[name] = ok;
+  }
+
+  // Ids name bodies for sensors, the renderer and expectations, so they are
+  // unique across robots, objects and obstacles together.
+  void CheckIds() {
+    std::map<std::string, std::string> seen;  // id -> where first defined
+    auto check = [&](const std::string& path, const std::string& id) {
+      if (id.empty()) {
+        Add(path, "a non-empty id", "an empty string");
+        return;
+      }
+      auto [it, fresh] = seen.emplace(id, path);
+      if (!fresh) Add(path, "an id not used before", Quote(id) + ", already " + it->second);
+    };
+    for (size_t i = 0; i < def_.obstacles.size(); ++i) {
+      check("obstacles[" + std::to_string(i) + "].id", def_.obstacles[i].id);
+    }
+    for (size_t i = 0; i < def_.objects.size(); ++i) {
+      check("objects[" + std::to_string(i) + "].id", def_.objects[i].id);
+    }
+    for (size_t i = 0; i < def_.robots.size(); ++i) {
+      check("robots[" + std::to_string(i) + "].id", def_.robots[i].id);
+    }
+  }
+
+  void CheckObstacles() {
+    for (size_t i = 0; i < def_.obstacles.size(); ++i) {
+      const ObstacleDef& o = def_.obstacles[i];
+      const std::string p = "obstacles[" + std::to_string(i) + "]";
+      bool ok = CheckShape(p, o.shape);
+      ok = FinitePose(p + ".pose", o.pose) && ok;
+      obstacle_ok_.push_back(ok);
+    }
+  }
+
+  // Checks a movable body's start pose against the arena and the walls;
+  // returns false when it is outside (then overlap tests are moot).
+  bool CheckInArena(const std::string& path, const Shape& shape, const Pose2& pose) {
+    if (!arena_ok_) return false;
+    const ArenaDef& a = def_.arena;
+    if (pose.x < 0 || pose.x > a.width || pose.y < 0 || pose.y > a.height) {
+      Add(path, "a pose inside the arena [0, " + Num(a.width) + "] x [0, " + Num(a.height) + "]",
+          "(" + Num(pose.x) + ", " + Num(pose.y) + ")");
+      return false;
+    }
+    if (!a.walls) return true;
+    // The walls fill the outside of the rectangle, so a shape overlaps a wall
+    // exactly when its extent leaves the rectangle.
+    const Bounds b = WorldBounds(shape, pose);
+    const double past = std::max({-b.lo.x, -b.lo.y, b.hi.x - a.width, b.hi.y - a.height});
+    if (past > kTouchTolerance) {
+      Add(path, "a start pose clear of the arena walls", "an overlap of " + Num(past) + " m");
+      return false;
+    }
+    return true;
+  }
+
+  void CheckObjects() {
+    for (size_t i = 0; i < def_.objects.size(); ++i) {
+      const ObjectDef& o = def_.objects[i];
+      const std::string p = "objects[" + std::to_string(i) + "]";
+      bool ok = CheckShape(p, o.shape);
+      ok = Positive(p + ".mass", o.mass) && ok;
+      ok = NonNegative(p + ".friction", o.ground_friction) && ok;
+      if (o.kind.empty()) Add(p + ".kind", "an object kind", "an empty string");
+      ok = FinitePose(p + ".pose", o.pose) && ok;
+      ok = ok && CheckInArena(p + ".pose", o.shape, o.pose);
+      if (ok) ok = ClearOfStatic(p + ".pose", o.shape, o.pose);
+      for (size_t j = 0; ok && j < i; ++j) {
+        if (!object_ok_[j]) continue;
+        const ObjectDef& other = def_.objects[j];
+        const double depth = Penetration(o.shape, o.pose, other.shape, other.pose);
+        if (depth > kTouchTolerance) {
+          Add(p + ".pose", "a start pose clear of object " + other.id, "an overlap of " + Num(depth) + " m");
+          ok = false;
+        }
+      }
+      object_ok_.push_back(ok);
+    }
+  }
+
+  bool ClearOfStatic(const std::string& path, const Shape& shape, const Pose2& pose) {
+    for (size_t j = 0; j < def_.obstacles.size(); ++j) {
+      if (!obstacle_ok_[j]) continue;
+      const ObstacleDef& ob = def_.obstacles[j];
+      const double depth = Penetration(shape, pose, ob.shape, ob.pose);
+      if (depth > kTouchTolerance) {
+        Add(path, "a start pose clear of obstacle " + ob.id, "an overlap of " + Num(depth) + " m");
+        return false;
+      }
+    }
+    return true;
+  }
+
+  void CheckRobots() {
+    std::vector<bool> robot_ok;
+    for (size_t i = 0; i < def_.robots.size(); ++i) {
+      const RobotDef& r = def_.robots[i];
+      const std::string p = "robots[" + std::to_string(i) + "]";
+      bool ok = FinitePose(p + ".pose", r.pose);
+      auto type = def_.robot_types.find(r.type);
+      if (type == def_.robot_types.end()) {
+        std::string known;
+        for (const auto& [name, t] : def_.robot_types) known += (known.empty() ? "" : ", ") + name;
+        Add(p + ".type", "a robot type defined in robot_types (" + (known.empty() ? "none" : known) + ")",
+            Quote(r.type));
+        robot_ok.push_back(false);
+        continue;
+      }
+      const Shape& shape = type->second.shape;
+      ok = ok && type_ok_[r.type];
+      ok = ok && CheckInArena(p + ".pose", shape, r.pose);
+      if (ok) ok = ClearOfStatic(p + ".pose", shape, r.pose);
+      for (size_t j = 0; ok && j < def_.objects.size(); ++j) {
+        if (!object_ok_[j]) continue;
+        const ObjectDef& o = def_.objects[j];
+        const double depth = Penetration(shape, r.pose, o.shape, o.pose);
+        if (depth > kTouchTolerance) {
+          Add(p + ".pose", "a start pose clear of object " + o.id, "an overlap of " + Num(depth) + " m");
+          ok = false;
+        }
+      }
+      for (size_t j = 0; ok && j < i; ++j) {
+        if (!robot_ok[j]) continue;
+        const RobotDef& other = def_.robots[j];
+        const Shape& other_shape = def_.robot_types.at(other.type).shape;
+        const double depth = Penetration(shape, r.pose, other_shape, other.pose);
+        if (depth > kTouchTolerance) {
+          Add(p + ".pose", "a start pose clear of robot " + other.id, "an overlap of " + Num(depth) + " m");
+          ok = false;
+        }
+      }
+      robot_ok.push_back(ok);
+    }
+  }
+
+  const WorldDef& def_;
+  std::vector<DefIssue> issues_;
+  bool arena_ok_ = false;
+  std::map<std::string, bool> type_ok_;
+  std::vector<bool> obstacle_ok_;
+  std::vector<bool> object_ok_;
+};
+
+}  // namespace
+
+std::vector<DefIssue> ValidateWorldDef(const WorldDef& def) { return Validator(def).Run(); }
 
 }  // namespace coalesce::sim

@@ -33,7 +33,7 @@ struct DeviceDef {
 // A differential-drive robot body.
 struct RobotTypeDef {
   std::string name;
-  Shape shape;                  // default: 0.45 x 0.38 box
+  Shape shape{ShapeKind::kBox, 0, {0.225, 0.19}, {}};  // default: 0.45 x 0.38 box (length x width)
   double mass = 9;              // kg
   double wheel_base = 0.33;     // m, distance between the wheels
   double max_wheel_speed = 0.7; // m/s

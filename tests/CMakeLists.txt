@@ -12,3 +12,6 @@ endfunction()
 
 coalesce_test(cli_tests SOURCES cli/yaml_reader_test.cc LIBS coalesce_cli)
 coalesce_test(sim_json_tests SOURCES sim/json_test.cc LIBS coalesce_sim)
+coalesce_test(sim_world_tests
+  SOURCES sim/box2d_world_test.cc sim/determinism_test.cc sim/validate_test.cc
+  LIBS coalesce_sim)
