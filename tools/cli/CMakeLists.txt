@@ -2,6 +2,7 @@
 # subcommands and benchmarks behind the `coalesce` executable.
 add_library(coalesce_cli STATIC
   yaml_reader.cc
+  world_loader.cc
   app.cc
   cmd_run.cc
   cmd_allocate.cc

@@ -1,0 +1,4 @@
+robot_types:
+  pusher:
+    devices:
+      - {kind: camera, fov: wide, range: 6}

@@ -1,0 +1,2 @@
+obstacles:
+  - {id: wall1, shape: box, size: [.inf, 1], pose: [5, 5]}

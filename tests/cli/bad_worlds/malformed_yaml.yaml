@@ -1,0 +1,2 @@
+arena: {width: 10, height: 10
+objects: []

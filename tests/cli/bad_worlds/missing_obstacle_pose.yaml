@@ -1,0 +1,4 @@
+obstacles:
+  - id: pillar
+    shape: box
+    size: [1, 0.5]

@@ -1,0 +1,2 @@
+physics:
+  time_step: 0.5

@@ -1,0 +1,1 @@
+physics: {time_step: 0}

@@ -1,0 +1,1 @@
+arena: {width: 10, heigth: 10}

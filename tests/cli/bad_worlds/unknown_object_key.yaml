@@ -1,0 +1,2 @@
+objects:
+  - {id: box1, shape: box, size: [0.5, 0.5], pose: [5, 5], weight: 3}

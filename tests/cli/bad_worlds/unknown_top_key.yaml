@@ -1,0 +1,2 @@
+name: t
+arenas: {width: 10, height: 10}

@@ -1,0 +1,1 @@
+arena: {width: 10, height: 10, walls: 1}

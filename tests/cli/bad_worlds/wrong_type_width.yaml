@@ -1,0 +1,3 @@
+arena:
+  width: ten
+  height: 10

@@ -1,0 +1,148 @@
+// World loading: the example worlds load into the structs they describe, and
+// every file in tests/cli/bad_worlds/ fails with exactly the message in its
+// sidecar .expected file (file:line:col: path: expected X, got Y).
+#include "tools/cli/world_loader.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "sim/world.h"
+
+namespace coalesce::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string ReadText(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::string Trim(std::string s) {
+  while (!s.empty() && (s.back() == '\n' || s.back() == '\r' || s.back() == ' ')) s.pop_back();
+  return s;
+}
+
+TEST(WorldLoaderTest, EveryBadWorldFailsWithItsExpectedMessage) {
+  const fs::path dir = fs::path(COALESCE_SOURCE_DIR) / "tests/cli/bad_worlds";
+  std::vector<fs::path> files;
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    if (entry.path().extension() == ".yaml") files.push_back(entry.path());
+  }
+  std::sort(files.begin(), files.end());
+  EXPECT_GE(files.size(), 25u);
+  for (const fs::path& file : files) {
+    SCOPED_TRACE(file.filename().string());
+    fs::path expected_file = file;
+    expected_file.replace_extension(".expected");
+    ASSERT_TRUE(fs::exists(expected_file)) << "no expectation for " << file;
+    const std::string expected = Trim(ReadText(expected_file));
+    const std::string name = "bad_worlds/" + file.filename().string();
+    try {
+      ParseWorld(ReadText(file), name);
+      ADD_FAILURE() << name << " loaded without error";
+    } catch (const LoadError& e) {
+      EXPECT_EQ(e.what(), expected);
+    }
+  }
+}
+
+TEST(WorldLoaderTest, ExampleArenaLoadsAndBuilds) {
+  const std::string path = std::string(COALESCE_SOURCE_DIR) + "/worlds/arena_10x10.yaml";
+  const sim::WorldDef def = LoadWorldFile(path);
+  EXPECT_EQ(def.name, "arena_10x10");
+  EXPECT_EQ(def.arena.width, 10);
+  EXPECT_TRUE(def.arena.walls);
+  ASSERT_GE(def.obstacles.size(), 3u);
+  ASSERT_GE(def.objects.size(), 4u);
+  const sim::ObjectDef& crate = def.objects[0];
+  EXPECT_EQ(crate.id, "crate1");
+  EXPECT_EQ(crate.kind, "box");
+  EXPECT_EQ(crate.mass, 15);
+  EXPECT_EQ(crate.ground_friction, 0.25);
+  EXPECT_EQ(crate.fiducial_id, 101);
+  EXPECT_EQ(crate.shape.half_extents.x, 0.5);
+  ASSERT_TRUE(def.robot_types.count("pusher"));
+  const sim::RobotTypeDef& pusher = def.robot_types.at("pusher");
+  EXPECT_EQ(pusher.max_force, 25);
+  ASSERT_EQ(pusher.devices.size(), 3u);
+  EXPECT_EQ(pusher.devices[1].kind, "camera");
+  EXPECT_EQ(pusher.devices[1].name, "camera");
+  EXPECT_EQ(pusher.devices[1].Attr("fov", 0), 60);
+  EXPECT_EQ(pusher.devices[2].mount.x, 0.2);
+  ASSERT_GE(def.robots.size(), 2u);
+  EXPECT_EQ(def.robots[0].group, (std::vector<std::string>{"m2_1", "m3_1"}));
+  auto world = sim::MakeBox2dWorld(def);
+  EXPECT_EQ(world->Bodies().size(), 4 + def.obstacles.size() + def.objects.size() + def.robots.size());
+}
+
+TEST(WorldLoaderTest, ColorsPolygonsAndDeviceNames) {
+  WorldFile w = ParseWorld(R"(
+obstacles:
+  - {id: wedge, shape: polygon, vertices: [[0, 0], [0, 1], [1, 0]], pose: [7, 7]}
+objects:
+  - {id: p1, kind: puck, shape: circle, radius: 0.05, pose: [2, 8], color: red}
+  - {id: p2, kind: puck, shape: circle, radius: 0.05, pose: [3, 8], color_name: blue}
+  - {id: p3, kind: puck, shape: circle, radius: 0.05, pose: [4, 8], color: [1, 2, 3], color_name: dark}
+robot_types:
+  eye:
+    devices: [{kind: camera}, {kind: camera}, {kind: sonar, name: s}]
+)",
+                           "w.yaml");
+  // Clockwise vertices are reversed into counter-clockwise order.
+  const auto& v = w.def.obstacles[0].shape.vertices;
+  ASSERT_EQ(v.size(), 3u);
+  EXPECT_EQ(v[0].x, 1);
+  EXPECT_EQ(v[2].y, 0);
+  EXPECT_EQ(w.def.objects[0].color_name, "red");
+  EXPECT_EQ(w.def.objects[0].color.r, 220);
+  EXPECT_EQ(w.def.objects[1].color_name, "blue");
+  EXPECT_EQ(w.def.objects[1].color.b, 220);
+  EXPECT_EQ(w.def.objects[2].color_name, "dark");
+  EXPECT_EQ(w.def.objects[2].color.g, 2);
+  const auto& d = w.def.robot_types.at("eye").devices;
+  EXPECT_EQ(d[0].name, "camera");
+  EXPECT_EQ(d[1].name, "camera_2");
+  EXPECT_EQ(d[2].name, "s");
+}
+
+TEST(WorldLoaderTest, PiecesServeAScenarioLoader) {
+  // A scenario holds world keys beside its own and declares extra kinds.
+  auto doc = Document::Parse(R"(
+seed: 3
+arena: {width: 6, height: 4}
+robot_types:
+  lifter:
+    devices: [{kind: gripper, lift: 4}]
+robots:
+  - {id: r1, type: lifter, pose: [1, 1]}
+  - {id: r2, type: lifter, pose: [1.2, 1]}
+)",
+                             "s.yaml");
+  const Node root = doc->Root();
+  root.CheckKeys({"seed", "arena", "robot_types", "robots"});
+  sim::WorldDef def;
+  ReadWorldKeys(root, def);
+  EXPECT_THROW(ReadRobotTypes(root.Get("robot_types"), def, {}), LoadError);
+  ReadRobotTypes(root.Get("robot_types"), def, {"gripper"});
+  EXPECT_EQ(def.robot_types.at("lifter").devices[0].Attr("lift", 0), 4);
+  ReadRobots(root.Get("robots"), def);
+  EXPECT_EQ(def.arena.width, 6);
+  try {
+    CheckWorld(*doc, def);
+    FAIL() << "overlapping robots were accepted";
+  } catch (const LoadError& e) {
+    EXPECT_EQ(e.mark().line, 9);
+    EXPECT_EQ(e.path(), "robots[1].pose");
+    EXPECT_EQ(e.expected(), "a start pose clear of robot r1");
+  }
+}
+
+}  // namespace
+}  // namespace coalesce::cli
