@@ -196,6 +196,7 @@ void Box2dWorld::Build() {
     const RobotTypeDef& type = def_.robot_types.at(r.type);
     const int body_index = static_cast<int>(bodies_.size());
     RobotRuntime rt;
+    rt.type = &type;
     rt.body = AddBody(true, type.shape, r.pose, type.mass, body_index);
     body_ptrs_.push_back(rt.body);
     const int fiducial = r.fiducial_id >= 0 ? r.fiducial_id : static_cast<int>(i) + 1;
@@ -241,7 +242,7 @@ double Box2dWorld::Time() const { return static_cast<double>(steps_) * def_.phys
 void Box2dWorld::SetWheelSpeeds(int robot, double left, double right) {
   RobotRuntime& r = robots_.at(static_cast<size_t>(robot));
   if (!r.enabled) return;
-  const double vmax = def_.robot_types.at(def_.robots[static_cast<size_t>(robot)].type).max_wheel_speed;
+  const double vmax = r.type->max_wheel_speed;
   // NaN commands count as stop rather than poisoning the state.
   r.left = std::isfinite(left) ? std::clamp(left, -vmax, vmax) : 0;
   r.right = std::isfinite(right) ? std::clamp(right, -vmax, vmax) : 0;
@@ -266,7 +267,8 @@ void Box2dWorld::SetRobotEnabled(int robot, bool enabled) {
 
 bool Box2dWorld::RobotEnabled(int robot) const { return robots_.at(static_cast<size_t>(robot)).enabled; }
 
-void Box2dWorld::ApplyDrive(RobotRuntime& r, const RobotTypeDef& type) {
+void Box2dWorld::ApplyDrive(RobotRuntime& r) {
+  const RobotTypeDef& type = *r.type;
   b2Body* body = r.body;
   // The no-slip line follows the robot: it passes through the axle midpoint
   // along the heading at the start of the step.
@@ -300,9 +302,8 @@ void Box2dWorld::ApplyDrive(RobotRuntime& r, const RobotTypeDef& type) {
 }
 
 void Box2dWorld::Step() {
-  for (size_t i = 0; i < robots_.size(); ++i) {
-    RobotRuntime& r = robots_[i];
-    if (r.enabled) ApplyDrive(r, def_.robot_types.at(def_.robots[i].type));
+  for (RobotRuntime& r : robots_) {
+    if (r.enabled) ApplyDrive(r);
   }
   world_->Step(static_cast<float>(def_.physics.time_step), def_.physics.velocity_iterations,
                def_.physics.position_iterations);

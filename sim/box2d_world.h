@@ -80,6 +80,7 @@ class Box2dWorld : public World {
 
  private:
   struct RobotRuntime {
+    const RobotTypeDef* type = nullptr;  // into def_, which never changes
     b2Body* body = nullptr;
     b2Body* track = nullptr;            // kinematic, carries the no-slip line
     b2WheelJoint* no_slip = nullptr;    // null while disabled
@@ -92,7 +93,7 @@ class Box2dWorld : public World {
 
   void Build();
   b2Body* AddBody(bool dynamic, const Shape& shape, const Pose2& pose, double mass, int body_index);
-  void ApplyDrive(RobotRuntime& r, const RobotTypeDef& type);
+  void ApplyDrive(RobotRuntime& r);
   void AttachNoSlip(RobotRuntime& r);
   void RefreshStates();
 

@@ -2,6 +2,9 @@
 // replays bit for bit (and, under ASan, without leaking).
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <cmath>
 
 #include "sim/world.h"
@@ -111,6 +114,31 @@ TEST(DeterminismTest, HundredResetsReplayTheSameRun) {
     Drive(*w, 120, 0);
     ASSERT_EQ(w->StateHash(), after) << "reset " << i;
   }
+}
+
+TEST(DeterminismTest, AnotherProcessComputesTheSameState) {
+  int fds[2];
+  ASSERT_EQ(pipe(fds), 0);
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    // A fresh world in a separate address space: no state shared with the parent's.
+    auto w = MakeBox2dWorld(Scene());
+    Drive(*w, 600, 0);
+    const std::uint64_t h = w->StateHash();
+    const bool ok = write(fds[1], &h, sizeof h) == static_cast<ssize_t>(sizeof h);
+    _exit(ok ? 0 : 1);
+  }
+  close(fds[1]);
+  std::uint64_t from_child = 0;
+  ASSERT_EQ(read(fds[0], &from_child, sizeof from_child), static_cast<ssize_t>(sizeof from_child));
+  close(fds[0]);
+  int status = 0;
+  waitpid(child, &status, 0);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+  auto w = MakeBox2dWorld(Scene());
+  Drive(*w, 600, 0);
+  EXPECT_EQ(w->StateHash(), from_child);
 }
 
 }  // namespace
