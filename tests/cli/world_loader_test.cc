@@ -119,26 +119,30 @@ seed: 3
 arena: {width: 6, height: 4}
 robot_types:
   lifter:
+    cost: 3
     devices: [{kind: gripper, lift: 4}]
 robots:
   - {id: r1, type: lifter, pose: [1, 1]}
-  - {id: r2, type: lifter, pose: [1.2, 1]}
+  - {id: r2, type: lifter, pose: [1.2, 1], busy: true}
 )",
                              "s.yaml");
   const Node root = doc->Root();
   root.CheckKeys({"seed", "arena", "robot_types", "robots"});
   sim::WorldDef def;
   ReadWorldKeys(root, def);
-  EXPECT_THROW(ReadRobotTypes(root.Get("robot_types"), def, {}), LoadError);
-  ReadRobotTypes(root.Get("robot_types"), def, {"gripper"});
+  EXPECT_THROW(ReadRobotTypes(root.Get("robot_types"), def, {"gripper"}), LoadError);  // cost
+  EXPECT_THROW(ReadRobotTypes(root.Get("robot_types"), def, {}, {"cost"}), LoadError);  // gripper
+  ReadRobotTypes(root.Get("robot_types"), def, {"gripper"}, {"cost"});
   EXPECT_EQ(def.robot_types.at("lifter").devices[0].Attr("lift", 0), 4);
-  ReadRobots(root.Get("robots"), def);
+  EXPECT_THROW(ReadRobots(root.Get("robots"), def), LoadError);  // busy
+  def.robots.clear();
+  ReadRobots(root.Get("robots"), def, {"busy"});
   EXPECT_EQ(def.arena.width, 6);
   try {
     CheckWorld(*doc, def);
     FAIL() << "overlapping robots were accepted";
   } catch (const LoadError& e) {
-    EXPECT_EQ(e.mark().line, 9);
+    EXPECT_EQ(e.mark().line, 10);
     EXPECT_EQ(e.path(), "robots[1].pose");
     EXPECT_EQ(e.expected(), "a start pose clear of robot r1");
   }

@@ -133,10 +133,16 @@ sim::DeviceDef ReadDevice(const Node& item, const std::vector<std::string>& decl
   return d;
 }
 
+std::vector<std::string> With(std::vector<std::string> keys, const std::vector<std::string>& extra) {
+  keys.insert(keys.end(), extra.begin(), extra.end());
+  return keys;
+}
+
 void ReadRobotType(const std::string& name, const Node& n, sim::RobotTypeDef& t,
-                   const std::vector<std::string>& declared_kinds) {
+                   const std::vector<std::string>& declared_kinds,
+                   const std::vector<std::string>& extra_keys) {
   if (!n.IsMap()) n.Fail("a map");
-  n.CheckKeys({"body", "color", "devices"});
+  n.CheckKeys(With({"body", "color", "devices"}, extra_keys));
   t.name = name;
   if (auto body = n.Find("body")) {
     if (!body->IsMap()) body->Fail("a map");
@@ -270,19 +276,20 @@ void ReadWorldKeys(const Node& map, sim::WorldDef& def) {
 }
 
 void ReadRobotTypes(const Node& robot_types, sim::WorldDef& def,
-                    const std::vector<std::string>& declared_kinds) {
+                    const std::vector<std::string>& declared_kinds,
+                    const std::vector<std::string>& extra_type_keys) {
   if (!robot_types.IsMap()) robot_types.Fail("a map of robot type names to types");
   for (const auto& [name, node] : robot_types.Entries()) {
     sim::RobotTypeDef t;
-    ReadRobotType(name, node, t, declared_kinds);
+    ReadRobotType(name, node, t, declared_kinds, extra_type_keys);
     def.robot_types[name] = std::move(t);
   }
 }
 
-void ReadRobots(const Node& robots, sim::WorldDef& def) {
+void ReadRobots(const Node& robots, sim::WorldDef& def, const std::vector<std::string>& extra_robot_keys) {
   for (const Node& item : robots.Items()) {
     if (!item.IsMap()) item.Fail("a map");
-    item.CheckKeys({"id", "type", "pose", "group", "fiducial"});
+    item.CheckKeys(With({"id", "type", "pose", "group", "fiducial"}, extra_robot_keys));
     sim::RobotDef r;
     r.id = ReadId(item);
     r.type = item.Get("type").String();

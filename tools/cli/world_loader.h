@@ -33,12 +33,17 @@ void ReadWorldKeys(const Node& map, sim::WorldDef& def);
 // Reads the `robot_types` map (name -> {body, color, devices}) into
 // def.robot_types, replacing types of the same name. A device kind must be a
 // built-in kind or one of `declared_kinds` (a scenario's resource_space).
+// `extra_type_keys` are further keys allowed in a type's map that another
+// reader (e.g. the allocation problem loader) handles; they are skipped here.
 void ReadRobotTypes(const Node& robot_types, sim::WorldDef& def,
-                    const std::vector<std::string>& declared_kinds);
+                    const std::vector<std::string>& declared_kinds,
+                    const std::vector<std::string>& extra_type_keys = {});
 
 // Appends the `robots` list to def.robots. Types are resolved later, by
 // ValidateWorldDef (CheckWorld), so robot_types may come after robots.
-void ReadRobots(const Node& robots, sim::WorldDef& def);
+// `extra_robot_keys` are further keys allowed in a robot's map, skipped here.
+void ReadRobots(const Node& robots, sim::WorldDef& def,
+                const std::vector<std::string>& extra_robot_keys = {});
 
 // Building blocks, shared with other loaders.
 // A pose [x, y] or [x, y, theta]: metres, radians.
