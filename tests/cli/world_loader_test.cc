@@ -148,5 +148,31 @@ robots:
   }
 }
 
+TEST(WorldLoaderTest, IssuesPointIntoTheFileTheyCameFrom) {
+  auto world = Document::Parse("objects:\n  - {id: crate, shape: box, size: [1, 1], pose: [5, 5]}\n", "w.yaml");
+  auto scenario = Document::Parse(
+      "robot_types:\n  pusher: {}\nrobots:\n  - {id: r1, type: pusher, pose: [4.6, 5]}\n", "s.yaml");
+  sim::WorldDef def;
+  ReadWorldKeys(world->Root(), def);
+  ReadRobotTypes(scenario->Root().Get("robot_types"), def, {});
+  ReadRobots(scenario->Root().Get("robots"), def);
+  try {
+    CheckWorld(*world, *scenario, def);
+    FAIL();
+  } catch (const LoadError& e) {
+    EXPECT_STREQ(e.what(),
+                 "s.yaml:4:34: robots[0].pose: expected a start pose clear of object crate, got an overlap of 0.325 m");
+  }
+  def.robots[0].pose = {2, 2, 0};
+  def.objects[0].pose = {9.8, 5, 0};
+  try {
+    CheckWorld(*world, *scenario, def);
+    FAIL();
+  } catch (const LoadError& e) {
+    EXPECT_EQ(e.mark().file, "w.yaml");
+    EXPECT_EQ(e.path(), "objects[0].pose");
+  }
+}
+
 }  // namespace
 }  // namespace coalesce::cli

@@ -123,6 +123,21 @@ TEST(Box2dWorldTest, SpinInPlaceTurnsAtWheelSpeedDifferenceOverWheelBase) {
   EXPECT_LT(std::hypot(s.pose.x - 5, s.pose.y - 5), 1e-3);
 }
 
+TEST(Box2dWorldTest, TractionIsLimitedToHalfTheMaximumForcePerWheel) {
+  WorldDef def = Arena();
+  AddRobot(def, "r1", {2, 5, 0});
+  AddRobot(def, "r2", {6, 5, 0});
+  auto w = MakeBox2dWorld(def);
+  w->SetWheelSpeeds(0, 0.7, 0.7);
+  w->SetWheelSpeeds(1, -0.7, 0.7);
+  RunFor(*w, 0.1);  // 6 steps, every one saturated
+  // Straight: both wheels at 12.5 N, a = 25 N / 9 kg.
+  EXPECT_NEAR(ForwardSpeed(Robot(*w, 0)), 0.1 * 25 / 9, 1e-4);
+  // Spin: torque 2 * 12.5 N * b / 2 against I = m (0.45^2 + 0.38^2) / 12.
+  const double inertia = 9 * (0.45 * 0.45 + 0.38 * 0.38) / 12;
+  EXPECT_NEAR(Robot(*w, 1).angular_velocity, 0.1 * 25 * 0.33 / 2 / inertia, 1e-3);
+}
+
 // Sum of the sideways steps of a robot: each step's displacement projected on
 // the left normal of the heading at the start of that step.
 double LateralDrift(World& w, int robot, double seconds) {

@@ -305,6 +305,14 @@ void CheckWorld(const Document& doc, const sim::WorldDef& def) {
   if (!issues.empty()) throw doc.ErrorAt(issues[0].path, issues[0].expected, issues[0].got);
 }
 
+void CheckWorld(const Document& world_doc, const Document& robots_doc, const sim::WorldDef& def) {
+  const std::vector<sim::DefIssue> issues = sim::ValidateWorldDef(def);
+  if (issues.empty()) return;
+  const sim::DefIssue& i = issues[0];
+  const bool robots = i.path.rfind("robots", 0) == 0 || i.path.rfind("robot_types", 0) == 0;
+  throw (robots ? robots_doc : world_doc).ErrorAt(i.path, i.expected, i.got);
+}
+
 namespace {
 WorldFile ReadWorldDocument(std::unique_ptr<Document> doc) {
   WorldFile out;

@@ -62,6 +62,10 @@ sim::Shape ReadShape(const Node& map);
 // Runs sim::ValidateWorldDef and throws the first issue as a LoadError at the
 // position of its key path in `doc`.
 void CheckWorld(const Document& doc, const sim::WorldDef& def);
+// The same when the world keys came from `world_doc` (a world file named by a
+// scenario) and robot_types/robots from `robots_doc` (the scenario): issues
+// under robots or robot_types point into robots_doc, the others into world_doc.
+void CheckWorld(const Document& world_doc, const Document& robots_doc, const sim::WorldDef& def);
 
 // A loaded world file; the document is kept so later errors keep positions.
 struct WorldFile {
