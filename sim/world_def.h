@@ -97,7 +97,7 @@ struct WorldDef {
 };
 
 // One problem found in a definition. `path` names the element as the loader
-// spells it ("robots[3].pose", "robot_types.pusher.mass"), so the loader can
+// spells it ("robots[3].pose", "robot_types.pusher.body.mass"), so the loader can
 // turn it into file:line:col.
 struct DefIssue {
   std::string path;
