@@ -33,7 +33,7 @@ struct DeviceDef {
 // A differential-drive robot body.
 struct RobotTypeDef {
   std::string name;
-  Shape shape;                  // default: 0.45 x 0.38 box
+  Shape shape{ShapeKind::kBox, 0, {0.225, 0.19}, {}};  // default: 0.45 x 0.38 box (length x width)
   double mass = 9;              // kg
   double wheel_base = 0.33;     // m, distance between the wheels
   double max_wheel_speed = 0.7; // m/s
@@ -97,7 +97,7 @@ struct WorldDef {
 };
 
 // One problem found in a definition. `path` names the element as the loader
-// spells it ("robots[3].pose", "robot_types.pusher.mass"), so the loader can
+// spells it ("robots[3].pose", "robot_types.pusher.body.mass"), so the loader can
 // turn it into file:line:col.
 struct DefIssue {
   std::string path;

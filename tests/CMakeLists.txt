@@ -30,3 +30,8 @@ foreach(file ${coalesce_scenarios})
   endif()
   set_tests_properties(scenario.${name} PROPERTIES WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 endforeach()
+coalesce_test(sim_world_tests
+  SOURCES sim/box2d_world_test.cc sim/determinism_test.cc sim/validate_test.cc
+  LIBS coalesce_sim)
+coalesce_test(cli_world_tests SOURCES cli/world_loader_test.cc LIBS coalesce_cli)
+target_compile_definitions(cli_world_tests PRIVATE COALESCE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -4,6 +4,7 @@ add_library(coalesce_cli STATIC
   yaml_reader.cc
   scenario_loader.cc
   run_expectations.cc
+  world_loader.cc
   app.cc
   cmd_run.cc
   cmd_allocate.cc
