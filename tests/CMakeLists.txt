@@ -12,3 +12,5 @@ endfunction()
 
 coalesce_test(cli_tests SOURCES cli/yaml_reader_test.cc LIBS coalesce_cli)
 coalesce_test(sim_json_tests SOURCES sim/json_test.cc LIBS coalesce_sim)
+coalesce_test(sim_render_tests SOURCES sim/render_test.cc LIBS coalesce_sim)
+coalesce_test(sim_recorder_tests SOURCES sim/recorder_test.cc LIBS coalesce_sim)

@@ -1,0 +1,107 @@
+#include "sim/render_bench.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <stdexcept>
+#include <vector>
+
+#include "sim/image.h"
+#include "sim/render.h"
+#include "sim/video.h"
+
+namespace coalesce::sim {
+namespace {
+
+double Median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+double MsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+}
+
+}  // namespace
+
+RenderBenchResult BenchRender(int robots, int width, int height, int frames,
+                              const std::string& scratch_dir) {
+  RenderBenchResult result;
+  result.frames = frames;
+  result.robots = robots;
+  result.width = width;
+  result.height = height;
+
+  WorldDef def;
+  def.name = "render_bench";
+  RobotTypeDef type;
+  type.name = "bench";
+  type.shape.kind = ShapeKind::kBox;
+  type.shape.half_extents = {0.225, 0.19};
+  type.color = {200, 40, 40};
+  def.robot_types[type.name] = type;
+  const int side = std::max(1, static_cast<int>(std::ceil(std::sqrt(static_cast<double>(robots)))));
+  std::vector<BodyState> bodies;
+  for (int i = 0; i < robots; ++i) {
+    BodyState b;
+    b.kind = BodyKind::kRobot;
+    b.index = i;
+    b.id = "r" + std::to_string(i + 1);
+    b.shape = type.shape;
+    b.color = {static_cast<std::uint8_t>(60 + (i * 37) % 180), 80, static_cast<std::uint8_t>(200 - (i * 53) % 150)};
+    b.pose = {0.5 + 9.0 * (i % side) / side, 0.5 + 9.0 * (i / side) / side, 0.1 * i};
+    bodies.push_back(b);
+  }
+  RenderOverlay overlay;
+  for (int i = 0; i < robots; i += 4) overlay.fov_wedges.push_back({i, {0.2, 0, 0}, 60, 1.5, {60, 120, 255, 50}});
+
+  RenderOptions options;
+  options.width = width;
+  options.height = height;
+  Renderer renderer(options);
+  result.gl_info = renderer.GlInfo();
+  std::unique_ptr<VideoWriter> video;
+  const std::string video_path = (std::filesystem::path(scratch_dir) / "bench.mp4").string();
+  try {
+    video = std::make_unique<VideoWriter>(video_path, width, height);
+  } catch (const std::runtime_error& e) {
+    result.video_error = e.what();
+  }
+
+  std::vector<double> draw, png, vid;
+  const std::string png_path = (std::filesystem::path(scratch_dir) / "bench.png").string();
+  for (int f = 0; f < frames; ++f) {
+    for (BodyState& b : bodies) b.pose.theta += 0.05;
+    overlay.time = f / 30.0;
+    auto t0 = std::chrono::steady_clock::now();
+    const Image image = renderer.Render(def, bodies, overlay);
+    draw.push_back(MsSince(t0));
+    t0 = std::chrono::steady_clock::now();
+    WritePng(png_path, image, 1);
+    png.push_back(MsSince(t0));
+    if (video) {
+      t0 = std::chrono::steady_clock::now();
+      if (video->WriteFrame(image)) {
+        vid.push_back(MsSince(t0));
+      } else {
+        result.video_error = video->error();
+        video.reset();
+      }
+    }
+  }
+  if (video && video->Close() != 0) result.video_error = video->error();
+  result.draw_ms = Median(draw);
+  result.png_ms = Median(png);
+  result.video_frame_ms = result.video_error.empty() ? Median(vid) : -1;
+  std::error_code ec;
+  std::filesystem::remove(png_path, ec);
+  std::filesystem::remove(video_path, ec);
+  return result;
+}
+
+}  // namespace coalesce::sim

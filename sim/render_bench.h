@@ -1,0 +1,30 @@
+// Timing of the snapshot and video path, for `coalesce bench sim`.
+#ifndef COALESCE_SIM_RENDER_BENCH_H_
+#define COALESCE_SIM_RENDER_BENCH_H_
+
+#include <string>
+
+namespace coalesce::sim {
+
+struct RenderBenchResult {
+  int frames = 0;
+  int robots = 0;
+  int width = 0;
+  int height = 0;
+  double draw_ms = 0;         // median Renderer::Render, including the read-back
+  double png_ms = 0;          // median WritePng at level 1
+  double video_frame_ms = 0;  // median VideoWriter::WriteFrame; < 0: ffmpeg unavailable
+  std::string gl_info;        // GL_VERSION / GL_RENDERER
+  std::string video_error;    // why video_frame_ms < 0
+};
+
+// Renders `frames` frames of a 10 m x 10 m arena with `robots` robots on a
+// grid moving a little each frame, writes each as a PNG into `scratch_dir`
+// (which must exist; the files are removed) and pipes each into ffmpeg.
+// Wall-clock timing; the numbers are for reports, never results.
+RenderBenchResult BenchRender(int robots, int width, int height, int frames,
+                              const std::string& scratch_dir);
+
+}  // namespace coalesce::sim
+
+#endif  // COALESCE_SIM_RENDER_BENCH_H_

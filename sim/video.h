@@ -1,0 +1,70 @@
+// H.264 MP4 output by piping raw RGB frames into an ffmpeg child process.
+#ifndef COALESCE_SIM_VIDEO_H_
+#define COALESCE_SIM_VIDEO_H_
+
+#include <sys/types.h>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "sim/image.h"
+
+namespace coalesce::sim {
+
+struct VideoOptions {
+  double fps = 30;                  // frames per simulated-and-played second
+  int crf = 23;                     // x264 constant rate factor
+  std::string preset = "veryfast";  // x264 preset
+  std::string ffmpeg = "ffmpeg";    // executable, searched on PATH when it has no '/'
+};
+
+// Runs `ffmpeg -loglevel error -y -f rawvideo -pix_fmt rgb24 -s WxH -r FPS -i -
+// -c:v libx264 -pix_fmt yuv420p -crf CRF -preset PRESET OUT` with its stdin a
+// pipe. yuv420p needs even sizes: an odd width or height is padded by one
+// column or row repeating the edge pixels. Not copyable; the destructor closes.
+class VideoWriter {
+ public:
+  // Starts ffmpeg for frames of width x height pixels. Throws
+  // std::runtime_error with a clear message when ffmpeg cannot be found or
+  // started or the size is not positive.
+  VideoWriter(const std::string& path, int width, int height, const VideoOptions& options = {});
+  ~VideoWriter();
+  VideoWriter(const VideoWriter&) = delete;
+  VideoWriter& operator=(const VideoWriter&) = delete;
+
+  // Sends one frame; it must be width x height. Returns false (and keeps the
+  // reason in error()) when ffmpeg has gone away or the size is wrong; later
+  // frames are then ignored.
+  bool WriteFrame(const Image& frame);
+
+  // Closes the pipe and waits for ffmpeg. Returns ffmpeg's exit status (0:
+  // the file is complete), or -1 when it died from a signal or a frame could
+  // not be sent; error() says why. Calling it again returns the same value.
+  int Close();
+
+  const std::string& error() const { return error_; }
+  const std::string& path() const { return path_; }
+  int frames() const { return frames_; }
+  int width() const { return width_; }
+  int height() const { return height_; }
+
+ private:
+  std::string path_;
+  int width_ = 0;
+  int height_ = 0;
+  int out_width_ = 0;   // padded to even
+  int out_height_ = 0;
+  int fd_ = -1;         // write end of ffmpeg's stdin
+  pid_t pid_ = -1;
+  int frames_ = 0;
+  bool failed_ = false;
+  bool closed_ = false;
+  int status_ = 0;
+  std::string error_;
+  std::vector<std::uint8_t> padded_;
+};
+
+}  // namespace coalesce::sim
+
+#endif  // COALESCE_SIM_VIDEO_H_
