@@ -69,7 +69,7 @@ void WritePng(const std::string& path, const Image& image, int compression_level
     throw std::runtime_error(path + ": PNG compression level must be 0..9, got " +
                              std::to_string(compression_level));
   }
-  std::FILE* file = std::fopen(path.c_str(), "wb");
+  std::FILE* file = std::fopen(path.c_str(), "wbe");  // close-on-exec
   if (file == nullptr) {
     throw std::runtime_error(path + ": cannot open for writing: " + std::strerror(errno));
   }

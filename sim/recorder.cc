@@ -22,7 +22,8 @@ std::string StripTrailingSlashes(std::string s) {
 }
 
 std::FILE* OpenForWriting(const fs::path& path) {
-  std::FILE* f = std::fopen(path.c_str(), "wb");
+  // "e": close-on-exec, so the ffmpeg child does not inherit our files.
+  std::FILE* f = std::fopen(path.c_str(), "wbe");
   if (f == nullptr) {
     throw std::runtime_error(path.string() + ": cannot open for writing: " + std::strerror(errno));
   }
@@ -33,6 +34,14 @@ void WriteText(std::FILE* f, const std::string& text, const std::string& name) {
   if (std::fwrite(text.data(), 1, text.size(), f) != text.size()) {
     throw std::runtime_error(name + ": write failed: " + std::strerror(errno));
   }
+}
+
+// Ids are identifiers in practice; quote any that would break a CSV field.
+std::string CsvField(const std::string& s) {
+  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
+  std::string out = "\"";
+  for (char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
 }
 
 JsonValue PoseJson(const Pose2& p) { return JsonValue::Array({p.x, p.y, p.theta}); }
@@ -126,7 +135,7 @@ void Recorder::Record(double time, const std::vector<BodyState>& bodies) {
     const BodyState& b = bodies[tracked_[k]];
     std::snprintf(line, sizeof line, "%.6f,", time);
     rows += line;
-    rows += b.id;
+    rows += CsvField(b.id);
     // Nine decimals (nanometres, nanoradians) carry every step's motion; a
     // fixed format keeps the text identical for identical states.
     std::snprintf(line, sizeof line, ",%.9f,%.9f,%.9f\n", b.pose.x, b.pose.y, b.pose.theta);

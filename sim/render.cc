@@ -9,6 +9,14 @@
 #include <cstring>
 #include <stdexcept>
 
+#if defined(__SANITIZE_ADDRESS__)
+// Mesa's OSMesa keeps each framebuffer it creates on a global list and never
+// frees it (a few hundred bytes per context, owned by the library, not us);
+// LeakSanitizer in the ASan build would otherwise fail every program that
+// renders. Only allocations made inside libOSMesa are exempted.
+extern "C" const char* __lsan_default_suppressions() { return "leak:libOSMesa.so\n"; }
+#endif
+
 namespace coalesce::sim {
 namespace {
 

@@ -65,15 +65,9 @@ RenderBenchResult BenchRender(int robots, int width, int height, int frames,
   options.height = height;
   Renderer renderer(options);
   result.gl_info = renderer.GlInfo();
-  std::unique_ptr<VideoWriter> video;
-  const std::string video_path = (std::filesystem::path(scratch_dir) / "bench.mp4").string();
-  try {
-    video = std::make_unique<VideoWriter>(video_path, width, height);
-  } catch (const std::runtime_error& e) {
-    result.video_error = e.what();
-  }
-
-  std::vector<double> draw, png, vid;
+  // Draw and PNG first, with no ffmpeg running: its encoder threads would
+  // compete for the same cores and inflate the drawing figures.
+  std::vector<double> draw, png, both, vid;
   const std::string png_path = (std::filesystem::path(scratch_dir) / "bench.png").string();
   for (int f = 0; f < frames; ++f) {
     for (BodyState& b : bodies) b.pose.theta += 0.05;
@@ -81,20 +75,33 @@ RenderBenchResult BenchRender(int robots, int width, int height, int frames,
     auto t0 = std::chrono::steady_clock::now();
     const Image image = renderer.Render(def, bodies, overlay);
     draw.push_back(MsSince(t0));
-    t0 = std::chrono::steady_clock::now();
+    const auto t1 = std::chrono::steady_clock::now();
     WritePng(png_path, image, 1);
-    png.push_back(MsSince(t0));
-    if (video) {
-      t0 = std::chrono::steady_clock::now();
-      if (video->WriteFrame(image)) {
-        vid.push_back(MsSince(t0));
-      } else {
-        result.video_error = video->error();
-        video.reset();
-      }
+    png.push_back(MsSince(t1));
+    both.push_back(MsSince(t0));
+  }
+
+  std::unique_ptr<VideoWriter> video;
+  const std::string video_path = (std::filesystem::path(scratch_dir) / "bench.mp4").string();
+  try {
+    video = std::make_unique<VideoWriter>(video_path, width, height);
+  } catch (const std::runtime_error& e) {
+    result.video_error = e.what();
+  }
+  for (int f = 0; f < frames && video; ++f) {
+    for (BodyState& b : bodies) b.pose.theta += 0.05;
+    overlay.time = f / 30.0;
+    const Image image = renderer.Render(def, bodies, overlay);
+    const auto t0 = std::chrono::steady_clock::now();
+    if (video->WriteFrame(image)) {
+      vid.push_back(MsSince(t0));
+    } else {
+      result.video_error = video->error();
+      video.reset();
     }
   }
   if (video && video->Close() != 0) result.video_error = video->error();
+  result.draw_png_ms = Median(both);
   result.draw_ms = Median(draw);
   result.png_ms = Median(png);
   result.video_frame_ms = result.video_error.empty() ? Median(vid) : -1;

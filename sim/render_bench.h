@@ -13,14 +13,17 @@ struct RenderBenchResult {
   int height = 0;
   double draw_ms = 0;         // median Renderer::Render, including the read-back
   double png_ms = 0;          // median WritePng at level 1
+  double draw_png_ms = 0;     // median of draw + PNG per frame (the snapshot cost)
   double video_frame_ms = 0;  // median VideoWriter::WriteFrame; < 0: ffmpeg unavailable
   std::string gl_info;        // GL_VERSION / GL_RENDERER
   std::string video_error;    // why video_frame_ms < 0
 };
 
 // Renders `frames` frames of a 10 m x 10 m arena with `robots` robots on a
-// grid moving a little each frame, writes each as a PNG into `scratch_dir`
-// (which must exist; the files are removed) and pipes each into ffmpeg.
+// grid turning a little each frame (a field-of-view wedge on every fourth)
+// and writes each as a PNG into `scratch_dir` (which must exist; the files
+// are removed); then renders `frames` more and pipes each into ffmpeg, timing
+// only the pipe write (which blocks while ffmpeg is behind).
 // Wall-clock timing; the numbers are for reports, never results.
 RenderBenchResult BenchRender(int robots, int width, int height, int frames,
                               const std::string& scratch_dir);

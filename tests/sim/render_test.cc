@@ -200,6 +200,37 @@ TEST_F(RenderTest, ScaleBarIsOneMetreLong) {
   EXPECT_NEAR(best, ppm, 1.5);
 }
 
+TEST_F(RenderTest, WallBodiesLabelsAndFullCircleWedges) {
+  BodyState wall;
+  wall.kind = BodyKind::kWall;
+  wall.id = "wall_w";
+  wall.shape.kind = ShapeKind::kBox;
+  wall.shape.half_extents = {0.05, 5.1};
+  wall.pose = {-0.05, 5, 0};
+  wall.color = {60, 60, 70};
+  scene_.bodies.insert(scene_.bodies.begin(), wall);
+  RenderOverlay overlay;
+  overlay.labels.push_back({{5, 9}, "AB", {0, 0, 200, 255}});
+  overlay.fov_wedges.push_back({0, {0, 0, 0}, 360, 1.0, {255, 0, 0, 100}});
+  const Image image = renderer_.Render(scene_.def, scene_.bodies, overlay);
+  EXPECT_TRUE(Same(PixelAt(image, {-0.05, 5}), Color{60, 60, 70}));
+  // With wall bodies listed, the renderer draws only those: no wall at x = 10.
+  EXPECT_TRUE(Same(PixelAt(image, {10.05, 5}), RenderOptions{}.background));
+  const Vec2 p = renderer_.WorldToPixel(scene_.def.arena, {5, 9});
+  int blue = 0;
+  for (int y = static_cast<int>(p.y); y < static_cast<int>(p.y) + 14; ++y) {
+    for (int x = static_cast<int>(p.x); x < static_cast<int>(p.x) + TextWidth("AB", 2); ++x) {
+      blue += Same(image.At(x, y), Color{0, 0, 200});
+    }
+  }
+  EXPECT_GT(blue, 40);
+  // A 360 degree field of view tints behind the robot too.
+  const Color behind = PixelAt(image, {2 - 0.7, 3});
+  EXPECT_FALSE(Same(behind, RenderOptions{}.floor));
+  EXPECT_GT(behind.r, behind.b);
+  EXPECT_TRUE(Same(PixelAt(image, {2 - 1.2, 3}), RenderOptions{}.floor));
+}
+
 TEST_F(RenderTest, DeterministicAndSeveralContexts) {
   RenderOverlay overlay;
   overlay.time = 3;
