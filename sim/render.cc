@@ -462,19 +462,24 @@ Image Renderer::Render(const WorldDef& def, const std::vector<BodyState>& bodies
     }
   }
 
-  // Scale bar: 1 m, bottom-left, under the arena.
+  // Scale bar, bottom-left under the arena: 1 m, or 10 m, 100 m, ... when
+  // 1 m would be shorter than 20 px on a large arena.
   {
     const int s = options_.text_scale;
+    double metres = 1;
+    while (metres * view.scale < 20 && metres < 1e6) metres *= 10;
     const double wall = def.arena.walls ? def.arena.wall_thickness : 0.0;
     const int x0 = std::max(4, static_cast<int>(std::lround(view.origin_x - wall * view.scale)));
-    const int bar = std::max(1, static_cast<int>(std::lround(view.scale)));
+    const int bar = std::max(1, static_cast<int>(std::lround(metres * view.scale)));
     const int text_top = h - 4 - kGlyphHeight * s;
     const int bar_y = text_top + (kGlyphHeight * s) / 2 - 1;
+    char label[32];
+    std::snprintf(label, sizeof label, "%.0f m", metres);
     SetColor(Color{20, 20, 20});
     FillRect(x0, bar_y, x0 + bar, bar_y + 3);
     FillRect(x0, bar_y - 4, x0 + 2, bar_y + 7);
     FillRect(x0 + bar - 2, bar_y - 4, x0 + bar, bar_y + 7);
-    DrawText("1 m", x0 + bar + 6, text_top, s);
+    DrawText(label, x0 + bar + 6, text_top, s);
   }
 
   if (overlay.time >= 0) {

@@ -198,6 +198,21 @@ TEST_F(RenderTest, ScaleBarIsOneMetreLong) {
     }
   }
   EXPECT_NEAR(best, ppm, 1.5);
+
+  // On a 200 m arena 1 m is 2 px: the bar becomes 10 m.
+  scene_.def.arena.width = scene_.def.arena.height = 200;
+  const Image big = renderer_.Render(scene_.def, {});
+  const double big_ppm = renderer_.PixelsPerMetre(scene_.def.arena);
+  ASSERT_LT(big_ppm, 20);
+  best = 0;
+  for (int y = 452; y < 480; ++y) {
+    int run = 0;
+    for (int x = 0; x < 640; ++x) {
+      run = Dark(big.At(x, y)) ? run + 1 : 0;
+      best = std::max(best, run);
+    }
+  }
+  EXPECT_NEAR(best, 10 * big_ppm, 1.5);
 }
 
 TEST_F(RenderTest, WallBodiesLabelsAndFullCircleWedges) {
