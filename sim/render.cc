@@ -370,7 +370,16 @@ Image Renderer::Render(const WorldDef& def, const std::vector<BodyState>& bodies
     rect(aw, 0, aw + t, ah);
   }
 
-  // Fields of view under the bodies, so bodies keep their own colors.
+  // Fields of view under the bodies, so bodies keep their own colors, and
+  // clipped to the floor: the walls stop every sensor.
+  {
+    const Vec2 a = px({0, 0}), b = px({def.arena.width, def.arena.height});
+    const int x0 = static_cast<int>(std::lround(a.x)), x1 = static_cast<int>(std::lround(b.x));
+    const int top = static_cast<int>(std::lround(b.y)), bottom = static_cast<int>(std::lround(a.y));
+    // GL counts scissor rows from the bottom of the image.
+    glScissor(x0, h - bottom, std::max(0, x1 - x0), std::max(0, bottom - top));
+    glEnable(GL_SCISSOR_TEST);
+  }
   glEnable(GL_BLEND);
   for (const FovWedge& f : overlay.fov_wedges) {
     const BodyState* r = find_robot(f.robot);
@@ -391,6 +400,7 @@ Image Renderer::Render(const WorldDef& def, const std::vector<BodyState>& bodies
     FillConvex(fan);
   }
   glDisable(GL_BLEND);
+  glDisable(GL_SCISSOR_TEST);
 
   // Obstacles, objects, robots in the order Bodies() lists them.
   for (const BodyState& b : bodies) {

@@ -246,6 +246,16 @@ TEST_F(RenderTest, WallBodiesLabelsAndFullCircleWedges) {
   EXPECT_TRUE(Same(PixelAt(image, {2 - 1.2, 3}), RenderOptions{}.floor));
 }
 
+TEST_F(RenderTest, FovWedgesStopAtTheWalls) {
+  scene_.bodies[2].pose = {0.5, 5, M_PI};  // facing the west wall from 0.5 m
+  RenderOverlay overlay;
+  overlay.fov_wedges.push_back({0, {0, 0, 0}, 60, 2.0, {255, 0, 0, 100}});
+  const Image image = renderer_.Render(scene_.def, scene_.bodies, overlay);
+  EXPECT_FALSE(Same(PixelAt(image, {0.1, 5}), RenderOptions{}.floor));
+  EXPECT_TRUE(Same(PixelAt(image, {-0.05, 5}), RenderOptions{}.wall));
+  EXPECT_TRUE(Same(PixelAt(image, {-0.6, 5}), RenderOptions{}.background));
+}
+
 TEST_F(RenderTest, DeterministicAndSeveralContexts) {
   RenderOverlay overlay;
   overlay.time = 3;
