@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <filesystem>
 #include <memory>
 #include <stdexcept>
@@ -21,6 +22,14 @@ double Median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   const std::size_t n = v.size();
   return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+// CPU time of the whole process (all of llvmpipe's threads) [ms]: less
+// sensitive than wall time to other processes sharing the cores.
+double ProcessCpuMs() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
 }
 
 double MsSince(std::chrono::steady_clock::time_point start) {
@@ -67,18 +76,22 @@ RenderBenchResult BenchRender(int robots, int width, int height, int frames,
   result.gl_info = renderer.GlInfo();
   // Draw and PNG first, with no ffmpeg running: its encoder threads would
   // compete for the same cores and inflate the drawing figures.
-  std::vector<double> draw, png, both, vid;
+  std::vector<double> draw, png, both, vid, draw_cpu, png_cpu;
   const std::string png_path = (std::filesystem::path(scratch_dir) / "bench.png").string();
   for (int f = 0; f < frames; ++f) {
     for (BodyState& b : bodies) b.pose.theta += 0.05;
     overlay.time = f / 30.0;
+    const double c0 = ProcessCpuMs();
     auto t0 = std::chrono::steady_clock::now();
     const Image image = renderer.Render(def, bodies, overlay);
     draw.push_back(MsSince(t0));
+    const double c1 = ProcessCpuMs();
     const auto t1 = std::chrono::steady_clock::now();
     WritePng(png_path, image, 1);
     png.push_back(MsSince(t1));
     both.push_back(MsSince(t0));
+    png_cpu.push_back(ProcessCpuMs() - c1);
+    draw_cpu.push_back(c1 - c0);
   }
 
   std::unique_ptr<VideoWriter> video;
@@ -102,6 +115,8 @@ RenderBenchResult BenchRender(int robots, int width, int height, int frames,
   }
   if (video && video->Close() != 0) result.video_error = video->error();
   result.draw_png_ms = Median(both);
+  result.draw_cpu_ms = Median(draw_cpu);
+  result.png_cpu_ms = Median(png_cpu);
   result.draw_ms = Median(draw);
   result.png_ms = Median(png);
   result.video_frame_ms = result.video_error.empty() ? Median(vid) : -1;

@@ -14,6 +14,8 @@ struct RenderBenchResult {
   double draw_ms = 0;         // median Renderer::Render, including the read-back
   double png_ms = 0;          // median WritePng at level 1
   double draw_png_ms = 0;     // median of draw + PNG per frame (the snapshot cost)
+  double draw_cpu_ms = 0;     // median process CPU time of a draw (all threads)
+  double png_cpu_ms = 0;      // median process CPU time of a PNG encode
   double video_frame_ms = 0;  // median VideoWriter::WriteFrame; < 0: ffmpeg unavailable
   std::string gl_info;        // GL_VERSION / GL_RENDERER
   std::string video_error;    // why video_frame_ms < 0
