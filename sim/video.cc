@@ -81,10 +81,16 @@ VideoWriter::VideoWriter(const std::string& path, int width, int height, const V
   if (::pipe2(fds, O_CLOEXEC) != 0) {
     throw std::runtime_error(path + ": cannot create a pipe for ffmpeg: " + std::strerror(errno));
   }
+  // ffmpeg's messages go to an unlinked temporary file, so a failure can be
+  // reported with ffmpeg's own reason instead of interleaving with ours.
+  char log_name[] = "/tmp/coalesce-ffmpeg-XXXXXX";
+  log_fd_ = ::mkostemp(log_name, O_CLOEXEC);
+  if (log_fd_ >= 0) ::unlink(log_name);
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
-  // dup2 clears close-on-exec on the child's stdin; both pipe ends close on exec.
+  // dup2 clears close-on-exec on the child's copies; our ends close on exec.
   posix_spawn_file_actions_adddup2(&actions, fds[0], STDIN_FILENO);
+  if (log_fd_ >= 0) posix_spawn_file_actions_adddup2(&actions, log_fd_, STDERR_FILENO);
   const int rc = posix_spawnp(&pid_, options.ffmpeg.c_str(), &actions, nullptr, argv.data(), environ);
   posix_spawn_file_actions_destroy(&actions);
   ::close(fds[0]);
@@ -103,7 +109,26 @@ VideoWriter::VideoWriter(const std::string& path, int width, int height, const V
   }
 }
 
-VideoWriter::~VideoWriter() { Close(); }
+VideoWriter::~VideoWriter() {
+  Close();
+  if (log_fd_ >= 0) ::close(log_fd_);
+}
+
+std::string VideoWriter::FfmpegLog() const {
+  if (log_fd_ < 0) return "";
+  // The last 2 kB hold the reason; earlier lines are usually repeats.
+  const off_t end = ::lseek(log_fd_, 0, SEEK_END);
+  if (end <= 0) return "";
+  const off_t start = end > 2048 ? end - 2048 : 0;
+  std::string text(static_cast<std::size_t>(end - start), '\0');
+  const ssize_t n = ::pread(log_fd_, text.data(), text.size(), start);
+  text.resize(n > 0 ? static_cast<std::size_t>(n) : 0);
+  while (!text.empty() && (text.back() == '\n' || text.back() == '\r')) text.pop_back();
+  for (char& c : text) {
+    if (c == '\n' || c == '\r') c = ' ';
+  }
+  return text;
+}
 
 bool VideoWriter::WriteFrame(const Image& frame) {
   if (closed_ || failed_) return false;
@@ -155,15 +180,17 @@ int VideoWriter::Close() {
     error_ = path_ + ": cannot wait for ffmpeg: " + std::strerror(errno);
     return status_ = -1;
   }
+  const std::string said = FfmpegLog();
+  const std::string because = said.empty() ? "" : ": ffmpeg said: " + said;
   if (WIFEXITED(wstatus)) {
     status_ = WEXITSTATUS(wstatus);
-    if (status_ != 0 && error_.empty()) {
-      error_ = path_ + ": ffmpeg exited with status " + std::to_string(status_) +
-               (status_ == 127 ? " (could not run it)" : "");
+    if (status_ != 0) {
+      error_ = (error_.empty() ? path_ : error_) + "; ffmpeg exited with status " +
+               std::to_string(status_) + (status_ == 127 ? " (could not run it)" : "") + because;
     }
   } else {
     status_ = -1;
-    if (error_.empty()) error_ = path_ + ": ffmpeg was killed by a signal";
+    error_ = (error_.empty() ? path_ : error_) + "; ffmpeg was killed by a signal" + because;
   }
   if (failed_ && status_ == 0) status_ = -1;
   return status_;

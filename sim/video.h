@@ -40,7 +40,8 @@ class VideoWriter {
 
   // Closes the pipe and waits for ffmpeg. Returns ffmpeg's exit status (0:
   // the file is complete), or -1 when it died from a signal or a frame could
-  // not be sent; error() says why. Calling it again returns the same value.
+  // not be sent; error() says why, quoting what ffmpeg wrote to its stderr
+  // (which is captured, not shown). Calling it again returns the same value.
   int Close();
 
   const std::string& error() const { return error_; }
@@ -55,7 +56,10 @@ class VideoWriter {
   int height_ = 0;
   int out_width_ = 0;   // padded to even
   int out_height_ = 0;
+  std::string FfmpegLog() const;
+
   int fd_ = -1;         // write end of ffmpeg's stdin
+  int log_fd_ = -1;     // ffmpeg's stderr, an unlinked temporary file
   pid_t pid_ = -1;
   int frames_ = 0;
   bool failed_ = false;

@@ -384,7 +384,8 @@ TEST(VideoWriterTest, FailingFfmpegReportsItsStatus) {
   for (int i = 0; i < 3 && video.WriteFrame(frame); ++i) {
   }
   EXPECT_NE(video.Close(), 0);
-  EXPECT_FALSE(video.error().empty());
+  EXPECT_NE(video.error().find("exited with status"), std::string::npos) << video.error();
+  EXPECT_NE(video.error().find("No such file or directory"), std::string::npos) << video.error();
 }
 
 }  // namespace
