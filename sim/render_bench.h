@@ -1,0 +1,35 @@
+// Timing of the snapshot and video path, for `coalesce bench sim`.
+#ifndef COALESCE_SIM_RENDER_BENCH_H_
+#define COALESCE_SIM_RENDER_BENCH_H_
+
+#include <string>
+
+namespace coalesce::sim {
+
+struct RenderBenchResult {
+  int frames = 0;
+  int robots = 0;
+  int width = 0;
+  int height = 0;
+  double draw_ms = 0;         // median Renderer::Render, including the read-back
+  double png_ms = 0;          // median WritePng at level 1
+  double draw_png_ms = 0;     // median of draw + PNG per frame (the snapshot cost)
+  double draw_cpu_ms = 0;     // median process CPU time of a draw (all threads)
+  double png_cpu_ms = 0;      // median process CPU time of a PNG encode
+  double video_frame_ms = 0;  // median VideoWriter::WriteFrame; < 0: ffmpeg unavailable
+  std::string gl_info;        // GL_VERSION / GL_RENDERER
+  std::string video_error;    // why video_frame_ms < 0
+};
+
+// Renders `frames` frames of a 10 m x 10 m arena with `robots` robots on a
+// grid turning a little each frame (a field-of-view wedge on every fourth)
+// and writes each as a PNG into `scratch_dir` (which must exist; the files
+// are removed); then renders `frames` more and pipes each into ffmpeg, timing
+// only the pipe write (which blocks while ffmpeg is behind).
+// Wall-clock timing; the numbers are for reports, never results.
+RenderBenchResult BenchRender(int robots, int width, int height, int frames,
+                              const std::string& scratch_dir);
+
+}  // namespace coalesce::sim
+
+#endif  // COALESCE_SIM_RENDER_BENCH_H_
