@@ -37,3 +37,5 @@ coalesce_test(cli_world_tests SOURCES cli/world_loader_test.cc LIBS coalesce_cli
 target_compile_definitions(cli_world_tests PRIVATE COALESCE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 coalesce_test(sim_render_tests SOURCES sim/render_test.cc LIBS coalesce_sim)
 coalesce_test(sim_recorder_tests SOURCES sim/recorder_test.cc LIBS coalesce_sim)
+coalesce_test(cli_run_tests SOURCES cli/run_test.cc LIBS coalesce_cli)
+target_compile_definitions(cli_run_tests PRIVATE COALESCE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

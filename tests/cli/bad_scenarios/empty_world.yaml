@@ -1,0 +1,1 @@
+world: {arena: {width: 6, height: 6}}

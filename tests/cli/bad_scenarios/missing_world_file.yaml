@@ -1,0 +1,1 @@
+world: worlds/no_such_world.yaml

@@ -1,0 +1,233 @@
+// `coalesce run` end to end through the library entry point: the outputs a
+// user gets, what they show, bit-for-bit reproducibility, exit codes, and
+// that bad input leaves nothing behind.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <unistd.h>
+
+#include "sim/image.h"
+#include "sim/render.h"
+#include "tools/cli/app.h"
+#include "tools/cli/scenario_loader.h"
+
+namespace coalesce::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string ReadText(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::string Trim(std::string s) {
+  while (!s.empty() && (s.back() == '\n' || s.back() == '\r' || s.back() == ' ')) s.pop_back();
+  return s;
+}
+
+class RunTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("coalesce-run-test-" + std::to_string(getpid()) + "-" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  fs::path Write(const std::string& name, const std::string& text) {
+    const fs::path p = dir_ / name;
+    std::ofstream(p) << text;
+    return p;
+  }
+  int Run(std::vector<std::string> args) {
+    out_.str("");
+    err_.str("");
+    Io io{out_, err_, false};
+    args.insert(args.begin(), "run");
+    return Main(args, io);
+  }
+
+  fs::path dir_;
+  std::ostringstream out_, err_;
+};
+
+// One scripted robot drives east at 0.3 m/s for 2 s, then stops; a
+// wanderer with a laser roams. Inline world, no world file.
+constexpr const char* kScenario = R"(name: drive_east
+seed: 11
+duration: 3
+world:
+  arena: {width: 6, height: 4}
+  objects:
+    - {id: box1, kind: box, shape: box, size: [0.4, 0.4], pose: [4.5, 3.0, 0], mass: 2, color: yellow}
+robot_types:
+  bot:
+    body: {shape: box, size: [0.45, 0.38], mass: 9, wheel_base: 0.33, max_wheel_speed: 0.7, max_force: 25}
+    color: red
+    devices: [{kind: bumper}, {kind: laser, fov: 180, range: 3, beams: 16}, {kind: fiducial, fov: 180, range: 4}]
+robots:
+  - {id: a, type: bot, pose: [1.0, 1.0, 0.0]}
+  - {id: b, type: bot, pose: [3.0, 2.5, 1.0]}
+controllers: {default: {behavior: wander, speed: 0.3}}
+script:
+  - {robot: a, at: 0, left: 0.3, right: 0.3}
+  - {robot: a, at: 2, left: 0, right: 0}
+render: {width: 320, height: 240, snapshot_every: 1}
+expect:
+  - {robot: a, position: [1.6, 1.0], within: 0.1}
+  - {robot: a, distance: {min: 0.55, max: 0.65}}
+  - {object: box1, displacement: {max: 0.01}}
+)";
+
+TEST_F(RunTest, WritesEveryOutputAndTheSnapshotShowsTheRobotWhereItIs) {
+  const fs::path scenario = Write("s.yaml", kScenario);
+  const fs::path out = dir_ / "out";
+  ASSERT_EQ(Run({scenario.string(), "--out", out.string(), "--quiet"}), kExitOk) << err_.str();
+  for (const char* f : {"summary.json", "events.jsonl", "trajectories.csv"}) {
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  }
+  // Snapshots at 0, 1, 2 and 3 s.
+  for (const char* f : {"t0000.00.png", "t0001.00.png", "t0002.00.png", "t0003.00.png"}) {
+    EXPECT_TRUE(fs::exists(out / "snapshots" / f)) << f;
+  }
+  EXPECT_FALSE(fs::exists(out / "video.mp4"));
+  const std::string summary = ReadText(out / "summary.json");
+  EXPECT_NE(summary.find("\"seed\": 11"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("\"passed\": true"), std::string::npos) << summary;
+  EXPECT_EQ(ReadText(out / "trajectories.csv").rfind("t,id,x,y,theta\n", 0), 0u);
+
+  // The last snapshot has robot a, red, where the script left it (1.6, 1.0),
+  // and the floor where it started.
+  sim::RenderOptions options;
+  options.width = 320;
+  options.height = 240;
+  sim::Renderer renderer(options);
+  sim::ArenaDef arena;
+  arena.width = 6;
+  arena.height = 4;
+  const sim::Image image = sim::ReadPng((out / "snapshots/t0003.00.png").string());
+  ASSERT_EQ(image.width, 320);
+  // Sample beside the heading mark (which runs along the robot's axis).
+  const sim::Vec2 at = renderer.WorldToPixel(arena, {1.6 - 0.12, 1.0 + 0.12});
+  const sim::Color robot = image.At(static_cast<int>(at.x), static_cast<int>(at.y));
+  EXPECT_GT(robot.r, 150);
+  EXPECT_LT(robot.g, 100);
+  EXPECT_LT(robot.b, 100);
+  const sim::Vec2 start = renderer.WorldToPixel(arena, {1.0 - 0.12, 1.0 + 0.12});
+  const sim::Color floor = image.At(static_cast<int>(start.x), static_cast<int>(start.y));
+  EXPECT_FALSE(floor.r > 150 && floor.g < 100 && floor.b < 100) << "robot still drawn at its start";
+}
+
+TEST_F(RunTest, SameSeedSameBitsDifferentSeedDifferentWalk) {
+  const fs::path scenario = Write("s.yaml", kScenario);
+  ASSERT_EQ(Run({scenario.string(), "--out", (dir_ / "a").string(), "--quiet"}), kExitOk);
+  ASSERT_EQ(Run({scenario.string(), "--out", (dir_ / "b").string(), "--quiet"}), kExitOk);
+  ASSERT_EQ(Run({scenario.string(), "--out", (dir_ / "c").string(), "--quiet", "--seed", "12"}),
+            kExitOk);
+  EXPECT_EQ(ReadText(dir_ / "a/trajectories.csv"), ReadText(dir_ / "b/trajectories.csv"));
+  EXPECT_EQ(ReadText(dir_ / "a/events.jsonl"), ReadText(dir_ / "b/events.jsonl"));
+  EXPECT_NE(ReadText(dir_ / "a/trajectories.csv"), ReadText(dir_ / "c/trajectories.csv"));
+  EXPECT_NE(ReadText(dir_ / "c/summary.json").find("\"seed\": 12"), std::string::npos);
+}
+
+TEST_F(RunTest, FailedExpectationExitsOneAndStillWritesTheRecord) {
+  std::string text = kScenario;
+  text.replace(text.find("within: 0.1"), 11, "within: 0.01");
+  text.replace(text.find("[1.6, 1.0]"), 10, "[2.6, 1.0]");
+  const fs::path scenario = Write("s.yaml", text);
+  const fs::path out = dir_ / "out";
+  EXPECT_EQ(Run({scenario.string(), "--out", out.string()}), kExitExpectFailed);
+  EXPECT_NE(out_.str().find("FAIL a ends within"), std::string::npos) << out_.str();
+  EXPECT_NE(ReadText(out / "summary.json").find("\"passed\": false"), std::string::npos);
+}
+
+TEST_F(RunTest, BadInputExitsTwoWithPositionAndLeavesNoOutputFolder) {
+  std::string text = kScenario;
+  text.replace(text.find("mass: 9"), 7, "mass: -9");
+  const fs::path scenario = Write("bad.yaml", text);
+  const fs::path out = dir_ / "out";
+  EXPECT_EQ(Run({scenario.string(), "--out", out.string()}), kExitBadInput);
+  EXPECT_NE(err_.str().find("bad.yaml:11:"), std::string::npos) << err_.str();
+  EXPECT_NE(err_.str().find("robot_types.bot.body.mass: expected a positive number"),
+            std::string::npos)
+      << err_.str();
+  EXPECT_FALSE(fs::exists(out));
+  for (const auto& entry : fs::directory_iterator(dir_)) {
+    EXPECT_EQ(entry.path().filename().string().find("out.partial"), std::string::npos);
+  }
+}
+
+TEST_F(RunTest, FlagsAreCheckedAndDocumented) {
+  EXPECT_EQ(Run({"--help"}), kExitOk);
+  for (const char* flag : {"--out", "--seed", "--duration", "--snapshot-every", "--video", "--quiet",
+                           "--realtime-factor"}) {
+    EXPECT_NE(out_.str().find(flag), std::string::npos) << flag;
+  }
+  const fs::path scenario = Write("s.yaml", kScenario);
+  EXPECT_EQ(Run({scenario.string(), "--duration", "-1"}), kExitBadInput);
+  EXPECT_NE(err_.str().find("--duration: expected a number"), std::string::npos);
+  EXPECT_EQ(Run({scenario.string(), "--frobnicate"}), kExitBadInput);
+  EXPECT_EQ(Run({}), kExitBadInput);
+}
+
+TEST_F(RunTest, DurationOverrideAndRealtimePacing) {
+  const fs::path scenario = Write("s.yaml", kScenario);
+  const auto start = std::chrono::steady_clock::now();
+  // 0.5 s simulated at 2x real time takes at least 0.25 s of wall time.
+  ASSERT_EQ(Run({scenario.string(), "--out", (dir_ / "o").string(), "--quiet", "--duration", "0.5",
+                 "--realtime-factor", "2"}),
+            kExitExpectFailed);  // the script's end point is not reached in 0.5 s
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_GE(wall, 0.24);
+  EXPECT_NE(ReadText(dir_ / "o/summary.json").find("\"duration\": 0.5"), std::string::npos);
+}
+
+TEST(ScenarioLoaderTest, EveryBadScenarioFailsWithItsExpectedMessage) {
+  const fs::path dir = fs::path(COALESCE_SOURCE_DIR) / "tests/cli/bad_scenarios";
+  std::vector<fs::path> files;
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    if (entry.path().extension() == ".yaml") files.push_back(entry.path());
+  }
+  std::sort(files.begin(), files.end());
+  EXPECT_GE(files.size(), 15u);
+  for (const fs::path& file : files) {
+    SCOPED_TRACE(file.filename().string());
+    fs::path expected_file = file;
+    expected_file.replace_extension(".expected");
+    ASSERT_TRUE(fs::exists(expected_file)) << "no expectation for " << file;
+    const std::string expected = Trim(ReadText(expected_file));
+    // Paths in messages are relative to the source tree so the files are portable.
+    const std::string name = "bad_scenarios/" + file.filename().string();
+    try {
+      ParseScenario(ReadText(file), (dir / file.filename()).string());
+      ADD_FAILURE() << name << " loaded without error";
+    } catch (const LoadError& e) {
+      std::string what = e.what();
+      const std::string prefix = dir.string() + "/";
+      if (what.rfind(prefix, 0) == 0) what = "bad_scenarios/" + what.substr(prefix.size());
+      EXPECT_EQ(what, expected);
+    }
+  }
+}
+
+TEST(ScenarioLoaderTest, DemoScenarioLoads) {
+  const Scenario s = LoadScenario(std::string(COALESCE_SOURCE_DIR) + "/scenarios/demo.yaml");
+  EXPECT_EQ(s.name, "demo");
+  EXPECT_EQ(s.world.robots.size(), 6u);
+  EXPECT_EQ(s.controllers[0].behavior, "script");  // r1 is scripted despite the default
+  EXPECT_EQ(s.controllers[3].behavior, "wander");
+  EXPECT_EQ(s.expect.size(), 4u);
+}
+
+}  // namespace
+}  // namespace coalesce::cli
