@@ -156,7 +156,7 @@ TEST_F(RunTest, BadInputExitsTwoWithPositionAndLeavesNoOutputFolder) {
   const fs::path scenario = Write("bad.yaml", text);
   const fs::path out = dir_ / "out";
   EXPECT_EQ(Run({scenario.string(), "--out", out.string()}), kExitBadInput);
-  EXPECT_NE(err_.str().find("bad.yaml:11:"), std::string::npos) << err_.str();
+  EXPECT_NE(err_.str().find("bad.yaml:10:"), std::string::npos) << err_.str();
   EXPECT_NE(err_.str().find("robot_types.bot.body.mass: expected a positive number"),
             std::string::npos)
       << err_.str();

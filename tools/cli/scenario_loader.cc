@@ -48,7 +48,7 @@ void ReadControllers(const Node& n, Scenario& s, std::vector<bool>& explicit_con
     auto it = std::find_if(s.world.robots.begin(), s.world.robots.end(),
                            [&](const sim::RobotDef& r) { return r.id == key; });
     if (it == s.world.robots.end()) {
-      throw LoadError(value.mark(), value.path(), "a robot id or 'default'", "\"" + key + "\"");
+      throw LoadError(value.mark(), value.path(), "a robot id or 'default'", "the key '" + key + "'");
     }
     s.controllers[it - s.world.robots.begin()] = ReadController(value, base);
     explicit_controller[it - s.world.robots.begin()] = true;
@@ -207,7 +207,11 @@ const std::vector<std::string>& ScenarioKeys() {
                                   "script",     "render",      "record", "expect"};
     for (const std::string& w : WorldKeys()) k.push_back(w);
     for (const std::string& a : AllocationKeys()) k.push_back(a);
-    return k;
+    std::vector<std::string> unique;
+    for (const std::string& key : k) {
+      if (std::find(unique.begin(), unique.end(), key) == unique.end()) unique.push_back(key);
+    }
+    return unique;
   }();
   return keys;
 }
