@@ -4,5 +4,11 @@ add_library(coalesce_sim STATIC
   json.cc
   validate.cc
   box2d_world.cc
+  rng.cc
+  spatial_index.cc
+  sensor_readings.cc
+  sensors.cc
+  sensor_scene.cc
+  sensor_bench.cc
 )
 target_link_libraries(coalesce_sim PUBLIC box2d::box2d Eigen3::Eigen PkgConfig::OSMESA PNG::PNG)

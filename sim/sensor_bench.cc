@@ -1,0 +1,163 @@
+#include "sim/sensor_bench.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "sim/rng.h"
+#include "sim/sensor_scene.h"
+#include "sim/sensors.h"
+
+namespace coalesce::sim {
+
+namespace {
+
+void HashBytes(std::uint64_t& h, const void* data, std::size_t n) {
+  const unsigned char* p = static_cast<const unsigned char*>(data);
+  for (std::size_t i = 0; i < n; ++i) {
+    h ^= p[i];
+    h *= 0x100000001b3ull;
+  }
+}
+void HashDouble(std::uint64_t& h, double v) { HashBytes(h, &v, sizeof v); }
+
+}  // namespace
+
+WorldDef MakeSensorBenchWorld(int robots, std::uint64_t seed, double sensor_hz) {
+  WorldDef def;
+  def.name = "sensor_bench";
+  const double pitch = 2.0;
+  const int extra = robots / 10;
+  const int cells_needed = robots + 2 * extra;
+  const int side = std::max(1, static_cast<int>(std::ceil(std::sqrt(cells_needed))));
+  def.arena.width = def.arena.height = side * pitch;
+
+  RobotTypeDef type;
+  type.name = "bench";
+  type.shape.kind = ShapeKind::kBox;
+  type.shape.half_extents = {0.225, 0.19};
+  auto device = [&](const std::string& kind, std::map<std::string, double> attrs) {
+    DeviceDef d;
+    d.kind = kind;
+    d.attributes = std::move(attrs);
+    type.devices.push_back(d);
+  };
+  device("bumper", {});
+  device("fiducial", {{"fov", 180}, {"range", 4}, {"rate", sensor_hz}});
+  device("camera", {{"fov", 60}, {"range", 6}, {"rate", sensor_hz}});
+  device("laser", {{"fov", 180}, {"range", 8}, {"beams", 16}, {"rate", sensor_hz}});
+  def.robot_types[type.name] = type;
+
+  // Shuffle the lattice cells (Fisher-Yates on our own stream); a body within
+  // 0.5 m of its cell centre and under 0.35 m in radius cannot touch another.
+  Rng rng = DeriveStream(seed, "sensor_bench/layout");
+  std::vector<int> cells(side * side);
+  for (int i = 0; i < side * side; ++i) cells[i] = i;
+  for (int i = side * side - 1; i > 0; --i) {
+    const int j = static_cast<int>(rng.NextU64() % static_cast<std::uint64_t>(i + 1));
+    std::swap(cells[i], cells[j]);
+  }
+  auto place = [&](int k) {
+    const int c = cells[k];
+    return Pose2{(c % side + 0.5) * pitch + rng.Uniform(-0.5, 0.5),
+                 (c / side + 0.5) * pitch + rng.Uniform(-0.5, 0.5), rng.Uniform(-M_PI, M_PI)};
+  };
+  int k = 0;
+  for (int i = 0; i < robots; ++i) {
+    RobotDef r;
+    r.id = "r" + std::to_string(i);
+    r.type = type.name;
+    r.pose = place(k++);
+    def.robots.push_back(r);
+  }
+  for (int i = 0; i < extra; ++i) {
+    ObstacleDef o;
+    o.id = "obstacle" + std::to_string(i);
+    o.shape.kind = ShapeKind::kBox;
+    o.shape.half_extents = {0.3, 0.15};
+    o.pose = place(k++);
+    def.obstacles.push_back(o);
+  }
+  for (int i = 0; i < extra; ++i) {
+    ObjectDef o;
+    o.id = "puck" + std::to_string(i);
+    o.kind = "puck";
+    o.shape.kind = ShapeKind::kCircle;
+    o.shape.radius = 0.1;
+    o.pose = place(k++);
+    o.color_name = "red";
+    def.objects.push_back(o);
+  }
+  return def;
+}
+
+SensorBenchResult RunSensorBench(const SensorBenchOptions& options) {
+  const WorldDef def = MakeSensorBenchWorld(options.robots, options.seed, options.sensor_hz);
+  std::vector<BodyState> bodies = BodiesFromDef(def);
+  SensorOptions sensor_options;
+  sensor_options.brute_force = options.brute_force;
+  sensor_options.cell_size = options.cell_size;
+  SensorSystem sensors(def, options.seed, sensor_options);
+
+  // Each robot drives forward at 0.3 m/s on its own constant turn rate and
+  // turns back when it leaves the arena; poses change every tick, so the
+  // grid is rebuilt on every sensing tick as it would be in a run.
+  Rng motion = DeriveStream(options.seed, "sensor_bench/motion");
+  const int first_robot = static_cast<int>(bodies.size()) - options.robots;
+  for (int i = first_robot; i < static_cast<int>(bodies.size()); ++i)
+    bodies[i].angular_velocity = motion.Uniform(-0.5, 0.5);
+  const std::vector<Contact> contacts;
+  const double dt = 1.0 / options.tick_hz;
+  const int ticks = static_cast<int>(std::lround(options.seconds * options.tick_hz));
+
+  SensorBenchResult result;
+  result.robots = options.robots;
+  result.bodies = static_cast<int>(bodies.size());
+  result.ticks = ticks;
+  std::uint64_t h = 0xcbf29ce484222325ull;
+  double wall = 0;
+  for (int t = 0; t < ticks; ++t) {
+    const double time = t * dt;
+    if (t > 0) {
+      for (int i = first_robot; i < static_cast<int>(bodies.size()); ++i) {
+        BodyState& b = bodies[i];
+        b.pose.theta = WrapAngle(b.pose.theta + b.angular_velocity * dt);
+        b.velocity = {0.3 * std::cos(b.pose.theta), 0.3 * std::sin(b.pose.theta)};
+        b.pose.x += b.velocity.x * dt;
+        b.pose.y += b.velocity.y * dt;
+        if (b.pose.x < 0.3 || b.pose.x > def.arena.width - 0.3 || b.pose.y < 0.3 ||
+            b.pose.y > def.arena.height - 0.3)
+          b.pose.theta = WrapAngle(b.pose.theta + M_PI);
+      }
+    }
+    const auto start = std::chrono::steady_clock::now();
+    sensors.Update(time, bodies, contacts);
+    wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    for (int r = 0; r < sensors.RobotCount(); ++r) {
+      for (const DeviceReading& d : sensors.Readings(r).devices) {
+        if (!d.valid || d.stamp != time) continue;
+        result.detections += static_cast<std::int64_t>(d.fiducial.detections.size() +
+                                                       d.camera.blobs.size());
+        for (const FiducialDetection& f : d.fiducial.detections) {
+          HashBytes(h, &f.body, sizeof f.body);
+          HashDouble(h, f.range);
+        }
+        for (const CameraBlob& c : d.camera.blobs) {
+          HashBytes(h, &c.body, sizeof c.body);
+          HashDouble(h, c.distance);
+        }
+        for (double v : d.scan.ranges) HashDouble(h, v);
+      }
+    }
+  }
+  result.device_updates = sensors.DeviceUpdates();
+  result.wall_seconds = wall;
+  result.seconds_per_tick = ticks > 0 ? wall / ticks : 0;
+  result.checksum = h;
+  return result;
+}
+
+}  // namespace coalesce::sim

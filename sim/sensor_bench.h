@@ -1,0 +1,44 @@
+// Micro-benchmark of the sensor models, called by `coalesce bench sim`: N
+// robots with bumper, fiducial, camera and a 16-beam laser, all at 10 Hz, in
+// a random non-overlapping layout, moved kinematically (no physics) at 60 Hz
+// ticks. Wall-clock time is measured here and nowhere else in sim/.
+#ifndef COALESCE_SIM_SENSOR_BENCH_H_
+#define COALESCE_SIM_SENSOR_BENCH_H_
+
+#include <cstdint>
+
+#include "sim/world_def.h"
+
+namespace coalesce::sim {
+
+struct SensorBenchOptions {
+  int robots = 100;
+  double seconds = 1.0;      // simulated time to run
+  double tick_hz = 60;       // Update calls per simulated second
+  double sensor_hz = 10;     // rate of the fiducial, camera and laser
+  std::uint64_t seed = 1;
+  bool brute_force = false;  // test every body on every ray instead of the grid
+  double cell_size = 1.0;    // m, grid pitch
+};
+
+struct SensorBenchResult {
+  int robots = 0;
+  int bodies = 0;                 // walls + obstacles + pucks + robots
+  int ticks = 0;
+  std::int64_t device_updates = 0;
+  std::int64_t detections = 0;    // fiducial + camera detections, summed over the run
+  double wall_seconds = 0;        // total wall time of the Update calls
+  double seconds_per_tick = 0;    // wall_seconds / ticks
+  std::uint64_t checksum = 0;     // hash of every reading: equal for grid and brute force
+};
+
+// The benchmark world: a square arena of about 4 m^2 per robot, robots on a
+// jittered 2 m lattice with random headings, robots / 10 box obstacles and
+// robots / 10 coloured pucks on free lattice cells.
+WorldDef MakeSensorBenchWorld(int robots, std::uint64_t seed, double sensor_hz = 10);
+
+SensorBenchResult RunSensorBench(const SensorBenchOptions& options);
+
+}  // namespace coalesce::sim
+
+#endif  // COALESCE_SIM_SENSOR_BENCH_H_

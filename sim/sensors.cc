@@ -1,0 +1,583 @@
+#include "sim/sensors.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+#include <utility>
+
+namespace coalesce::sim {
+
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+constexpr double kDueSlack = 1e-9;  // s; tick times accumulate rounding
+
+std::string FormatNumber(double v) {
+  std::ostringstream os;
+  os.precision(17);
+  os << v;
+  return os.str();
+}
+
+// Reads and checks one numeric attribute; `path` prefixes the key in errors.
+class AttrReader {
+ public:
+  AttrReader(const DeviceDef& def, std::string path) : def_(def), path_(std::move(path)) {}
+
+  double Positive(const std::string& key, double fallback) const {
+    const double v = def_.Attr(key, fallback);
+    if (!(v > 0) || !std::isfinite(v)) Fail(key, "a finite number > 0", v);
+    return v;
+  }
+  double NonNegative(const std::string& key, double fallback) const {
+    const double v = def_.Attr(key, fallback);
+    if (!(v >= 0) || !std::isfinite(v)) Fail(key, "a finite number >= 0", v);
+    return v;
+  }
+  // A field of view in degrees, (0, 360]; returned in radians.
+  double Fov(double fallback_deg) const {
+    const double v = def_.Attr("fov", fallback_deg);
+    if (!(v > 0 && v <= 360)) Fail("fov", "degrees in (0, 360]", v);
+    return v * kDeg;
+  }
+  int IntAtLeast(const std::string& key, int fallback, int min) const {
+    const double v = def_.Attr(key, fallback);
+    if (!(v >= min) || v != std::floor(v) || v > 1e6)
+      Fail(key, "an integer >= " + std::to_string(min), v);
+    return static_cast<int>(v);
+  }
+
+ private:
+  [[noreturn]] void Fail(const std::string& key, const std::string& expected, double got) const {
+    throw std::invalid_argument(path_ + "." + key + ": expected " + expected + ", got " +
+                                FormatNumber(got));
+  }
+  const DeviceDef& def_;
+  std::string path_;
+};
+
+void ClearReading(DeviceReading& r) {
+  r.valid = false;
+  r.bumper = BumperReading{};
+  r.fiducial.detections.clear();
+  r.camera.blobs.clear();
+  r.scan.bearings.clear();
+  r.scan.ranges.clear();
+  r.scan.hit_body.clear();
+  r.pose = PoseReading{};
+}
+
+bool UsesIndex(DeviceKind k) {
+  return k == DeviceKind::kFiducial || k == DeviceKind::kCamera || k == DeviceKind::kLaser ||
+         k == DeviceKind::kSonar;
+}
+
+bool HasReading(DeviceKind k) {
+  return k != DeviceKind::kArm && k != DeviceKind::kContainer && k != DeviceKind::kComm &&
+         k != DeviceKind::kOther;
+}
+
+// Half extents of the shape's bounding box in its own body frame.
+Vec2 BodyHalfExtents(const Shape& shape) {
+  switch (shape.kind) {
+    case ShapeKind::kCircle: return {shape.radius, shape.radius};
+    case ShapeKind::kBox: return shape.half_extents;
+    case ShapeKind::kPolygon: {
+      Vec2 h;
+      for (const Vec2& v : shape.vertices) {
+        h.x = std::max(h.x, std::fabs(v.x));
+        h.y = std::max(h.y, std::fabs(v.y));
+      }
+      return h;
+    }
+  }
+  return {1, 1};
+}
+
+BumpSide SideOf(Vec2 p, Vec2 half) {
+  const double nx = std::fabs(p.x) / std::max(half.x, 1e-12);
+  const double ny = std::fabs(p.y) / std::max(half.y, 1e-12);
+  if (nx >= ny) return p.x >= 0 ? BumpSide::kFront : BumpSide::kBack;
+  return p.y >= 0 ? BumpSide::kLeft : BumpSide::kRight;
+}
+
+}  // namespace
+
+SensorSystem::SensorSystem(const WorldDef& def, std::uint64_t seed, SensorOptions options)
+    : seed_(seed), options_(options), index_(options.cell_size, options.brute_force) {
+  for (const ObjectDef& o : def.objects) object_color_names_.push_back(o.color_name);
+  robots_.resize(def.robots.size());
+  for (std::size_t r = 0; r < def.robots.size(); ++r) {
+    const RobotDef& rd = def.robots[r];
+    auto type_it = def.robot_types.find(rd.type);
+    if (type_it == def.robot_types.end())
+      throw std::invalid_argument("robots[" + std::to_string(r) +
+                                  "].type: expected a declared robot type, got " + rd.type);
+    const RobotTypeDef& type = type_it->second;
+    RobotState& rs = robots_[r];
+    rs.id = rd.id;
+    rs.shape = type.shape;
+    rs.start_pose = rd.pose;
+    rs.readings.robot = static_cast<int>(r);
+    rs.readings.robot_id = rd.id;
+    std::map<std::string, int> per_kind;
+    for (std::size_t i = 0; i < type.devices.size(); ++i) {
+      const DeviceDef& dd = type.devices[i];
+      const std::string path = "robot_types." + type.name + ".devices[" + std::to_string(i) + "]";
+      DeviceState ds;
+      ds.def = dd;
+      if (ds.def.name.empty()) {
+        const int n = ++per_kind[dd.kind];
+        ds.def.name = n == 1 ? dd.kind : dd.kind + "_" + std::to_string(n);
+      }
+      for (const DeviceState& other : rs.devices)
+        if (other.def.name == ds.def.name)
+          throw std::invalid_argument(path + ".name: expected a name unique on the robot, got " +
+                                      ds.def.name);
+      ds.kind = ParseDeviceKind(dd.kind);
+      const AttrReader a(dd, path);
+      ds.rate = a.Positive("rate", 10);
+      switch (ds.kind) {
+        case DeviceKind::kFiducial:
+          ds.fov = a.Fov(180);
+          ds.range = a.Positive("range", 4);
+          ds.noise_range = a.NonNegative("noise_range", 0.02);
+          ds.noise_bearing = a.NonNegative("noise_bearing", 0.01);
+          ds.noise_heading = a.NonNegative("noise_heading", 0.02);
+          ds.quality_a = a.Positive("quality_a", 2);
+          ds.quality_b = a.Positive("quality_b", 2);
+          break;
+        case DeviceKind::kCamera:
+          ds.fov = a.Fov(60);
+          ds.range = a.Positive("range", 6);
+          ds.resolution_x = a.Positive("resolution_x", 640);
+          ds.noise_range = a.NonNegative("noise_range", 0.05);
+          ds.noise_bearing = a.NonNegative("noise_bearing", 0.005);
+          break;
+        case DeviceKind::kLaser:
+          ds.fov = a.Fov(180);
+          ds.range = a.Positive("range", 8);
+          ds.beams = a.IntAtLeast("beams", 16, 1);
+          ds.noise_range = a.NonNegative("noise_range", 0.01);
+          break;
+        case DeviceKind::kSonar:
+          ds.count = a.IntAtLeast("count", 8, 1);
+          ds.fov = a.Fov(30);
+          ds.range = a.Positive("range", 5);
+          ds.rays = a.IntAtLeast("rays", 3, 1);
+          ds.noise_range = a.NonNegative("noise_range", 0.02);
+          break;
+        case DeviceKind::kGps:
+          ds.noise_xy = a.NonNegative("noise_xy", 0.05);
+          ds.noise_theta = a.NonNegative("noise_theta", 0.02);
+          break;
+        case DeviceKind::kOdometry:
+          ds.noise_v = a.NonNegative("noise_v", 0.05);
+          ds.noise_w = a.NonNegative("noise_w", 0.05);
+          break;
+        case DeviceKind::kComm:
+          ds.range = a.Positive("range", 10);
+          break;
+        default:
+          break;
+      }
+      ds.stream_name = rd.id + "/" + ds.def.name;
+      ds.rng = DeriveStream(seed_, ds.stream_name);
+      rs.devices.push_back(std::move(ds));
+    }
+  }
+  // Pointers into devices are taken only now that no vector grows any more.
+  for (RobotState& rs : robots_) {
+    rs.readings.devices.resize(rs.devices.size());
+    for (std::size_t i = 0; i < rs.devices.size(); ++i) {
+      DeviceReading& out = rs.readings.devices[i];
+      out.name = rs.devices[i].def.name;
+      out.kind = rs.devices[i].kind;
+      out.def = &rs.devices[i].def;
+    }
+  }
+  contacts_of_robot_.resize(robots_.size());
+  Reset();
+}
+
+void SensorSystem::Reset() {
+  for (RobotState& rs : robots_) {
+    for (std::size_t i = 0; i < rs.devices.size(); ++i) {
+      DeviceState& ds = rs.devices[i];
+      ds.rng = DeriveStream(seed_, ds.stream_name);
+      ds.next_k = 0;
+      ds.odom = Pose2{};
+      ds.odom_started = false;
+      DeviceReading& out = rs.readings.devices[i];
+      ClearReading(out);
+      out.enabled = true;
+      out.stamp = 0;
+      out.updates = 0;
+    }
+  }
+  robot_positions_.clear();
+  for (const RobotState& rs : robots_) robot_positions_.push_back({rs.start_pose.x, rs.start_pose.y});
+  device_updates_ = 0;
+  last_time_ = 0;
+  has_time_ = false;
+}
+
+const RobotReadings& SensorSystem::Readings(int robot) const {
+  if (robot < 0 || robot >= RobotCount())
+    throw std::out_of_range("SensorSystem::Readings: no robot " + std::to_string(robot));
+  return robots_[robot].readings;
+}
+
+SensorSystem::DeviceState& SensorSystem::FindDevice(int robot, const std::string& device) {
+  return const_cast<DeviceState&>(std::as_const(*this).FindDevice(robot, device));
+}
+
+const SensorSystem::DeviceState& SensorSystem::FindDevice(int robot,
+                                                          const std::string& device) const {
+  if (robot < 0 || robot >= RobotCount())
+    throw std::out_of_range("SensorSystem: no robot " + std::to_string(robot));
+  for (const DeviceState& d : robots_[robot].devices)
+    if (d.def.name == device) return d;
+  throw std::out_of_range("SensorSystem: robot " + robots_[robot].id + " has no device " + device);
+}
+
+void SensorSystem::SetDeviceEnabled(int robot, const std::string& device, bool enabled) {
+  const DeviceState& ds = FindDevice(robot, device);
+  RobotState& rs = robots_[robot];
+  DeviceReading& out = rs.readings.devices[&ds - rs.devices.data()];
+  if (out.enabled == enabled) return;
+  out.enabled = enabled;
+  if (!enabled) ClearReading(out);
+}
+
+bool SensorSystem::DeviceEnabled(int robot, const std::string& device) const {
+  const DeviceState& ds = FindDevice(robot, device);
+  const RobotState& rs = robots_[robot];
+  return rs.readings.devices[&ds - rs.devices.data()].enabled;
+}
+
+bool SensorSystem::InCommRange(int robot_a, int robot_b) const {
+  if (robot_a < 0 || robot_a >= RobotCount() || robot_b < 0 || robot_b >= RobotCount())
+    throw std::out_of_range("SensorSystem::InCommRange: no such robot");
+  auto comm_range = [&](int r) {
+    const RobotState& rs = robots_[r];
+    for (std::size_t i = 0; i < rs.devices.size(); ++i)
+      if (rs.devices[i].kind == DeviceKind::kComm && rs.readings.devices[i].enabled)
+        return rs.devices[i].range;
+    return -1.0;
+  };
+  const double ra = comm_range(robot_a), rb = comm_range(robot_b);
+  if (ra < 0 || rb < 0) return false;
+  return Norm(robot_positions_[robot_a] - robot_positions_[robot_b]) <= std::min(ra, rb);
+}
+
+void SensorSystem::MapBodies(const std::vector<BodyState>& bodies) {
+  robot_body_.assign(robots_.size(), -1);
+  body_robot_.assign(bodies.size(), -1);
+  for (std::size_t i = 0; i < bodies.size(); ++i) {
+    const BodyState& b = bodies[i];
+    if (b.kind == BodyKind::kRobot && b.index >= 0 && b.index < RobotCount()) {
+      robot_body_[b.index] = static_cast<int>(i);
+      body_robot_[i] = b.index;
+    }
+  }
+  for (int r = 0; r < RobotCount(); ++r)
+    if (robot_body_[r] < 0)
+      throw std::invalid_argument("SensorSystem::Update: robot " + robots_[r].id +
+                                  " has no body in the body list");
+}
+
+Pose2 SensorSystem::SensorPose(const BodyState& body, const DeviceDef& dev) const {
+  const Vec2 p = ToWorld(body.pose, {dev.mount.x, dev.mount.y});
+  return {p.x, p.y, body.pose.theta + dev.mount.theta};
+}
+
+bool SensorSystem::Sees(Vec2 origin, int self, const BodyState& target, int target_index,
+                        double* angular_width) const {
+  const Vec2 centre{target.pose.x, target.pose.y};
+  const Vec2 delta = centre - origin;
+  const double d = Norm(delta);
+  *angular_width = 2 * M_PI;
+  if (d < 1e-12) return true;
+  const Vec2 u = (1.0 / d) * delta, n{-u.y, u.x};
+  // The silhouette's two extreme points as seen from the origin.
+  Vec2 left, right;
+  if (target.shape.kind == ShapeKind::kCircle) {
+    const double r = target.shape.radius;
+    if (d <= r) return true;  // the sensor is inside the target
+    const double alpha = std::asin(r / d);
+    const double l = std::sqrt(d * d - r * r);
+    const double ca = std::cos(alpha), sa = std::sin(alpha);
+    left = origin + l * (ca * u + sa * n);
+    right = origin + l * (ca * u - (sa * n));
+    *angular_width = 2 * alpha;
+  } else {
+    // A box's corners live on the stack: this runs for every candidate.
+    Vec2 box[4];
+    const Vec2* corners = target.shape.vertices.data();
+    std::size_t count = target.shape.vertices.size();
+    if (target.shape.kind == ShapeKind::kBox) {
+      const Vec2 h = target.shape.half_extents;
+      box[0] = {h.x, h.y};
+      box[1] = {-h.x, h.y};
+      box[2] = {-h.x, -h.y};
+      box[3] = {h.x, -h.y};
+      corners = box;
+      count = 4;
+    }
+    double lo = 0, hi = 0;
+    bool first = true;
+    for (std::size_t k = 0; k < count; ++k) {
+      const Vec2 w = ToWorld(target.pose, corners[k]);
+      const Vec2 v = w - origin;
+      const double ang = std::atan2(Cross(u, v), Dot(u, v));
+      if (first || ang > hi) { hi = ang; left = w; }
+      if (first || ang < lo) { lo = ang; right = w; }
+      first = false;
+    }
+    *angular_width = std::min(hi - lo, 2 * M_PI);
+  }
+  if (!index_.Occluded(origin, centre, self, target_index)) return true;
+  return !index_.Occluded(origin, left, self, target_index) ||
+         !index_.Occluded(origin, right, self, target_index);
+}
+
+void SensorSystem::RunBumper(int robot, DeviceState&, DeviceReading& out,
+                             const std::vector<BodyState>& bodies,
+                             const std::vector<Contact>& contacts) {
+  const int self = robot_body_[robot];
+  const BodyState& me = bodies[self];
+  const Vec2 half = BodyHalfExtents(me.shape);
+  BumperReading& b = out.bumper;
+  b.contact = b.front = b.back = b.left = b.right = false;
+  b.contacts.clear();
+  for (int k : contacts_of_robot_[robot]) {
+    const Contact& c = contacts[k];
+    BumpContact bc;
+    bc.body = c.body_a == self ? c.body_b : c.body_a;
+    bc.point = ToBody(me.pose, c.point);
+    bc.side = SideOf(bc.point, half);
+    b.contact = true;
+    switch (bc.side) {
+      case BumpSide::kFront: b.front = true; break;
+      case BumpSide::kBack: b.back = true; break;
+      case BumpSide::kLeft: b.left = true; break;
+      case BumpSide::kRight: b.right = true; break;
+    }
+    b.contacts.push_back(bc);
+  }
+}
+
+void SensorSystem::RunFiducial(int robot, DeviceState& dev, DeviceReading& out,
+                               const std::vector<BodyState>& bodies) {
+  const int self = robot_body_[robot];
+  const Pose2 sp = SensorPose(bodies[self], dev.def);
+  const Vec2 o{sp.x, sp.y};
+  out.fiducial.detections.clear();
+  index_.QueryCircle(o, dev.range, &candidates_);
+  for (int id : candidates_) {
+    if (id == self) continue;
+    const BodyState& t = bodies[id];
+    if (t.fiducial_id < 0) continue;
+    const Vec2 delta = Vec2{t.pose.x, t.pose.y} - o;
+    const double d2 = Dot(delta, delta);
+    if (d2 > dev.range * dev.range) continue;
+    const double bearing = WrapAngle(std::atan2(delta.y, delta.x) - sp.theta);
+    if (std::fabs(bearing) > 0.5 * dev.fov) continue;
+    double width;
+    if (!Sees(o, self, t, id, &width)) continue;
+    const double d = std::sqrt(d2);
+    FiducialDetection det;
+    det.fiducial_id = t.fiducial_id;
+    det.body = id;
+    det.range = std::max(0.0, dev.rng.Normal(d, dev.noise_range));
+    det.bearing = WrapAngle(dev.rng.Normal(bearing, dev.noise_bearing));
+    det.heading = WrapAngle(dev.rng.Normal(WrapAngle(t.pose.theta - sp.theta), dev.noise_heading));
+    det.quality = FiducialQuality(d, bearing, dev.range, dev.fov, dev.quality_a, dev.quality_b);
+    out.fiducial.detections.push_back(det);
+  }
+}
+
+void SensorSystem::RunCamera(int robot, DeviceState& dev, DeviceReading& out,
+                             const std::vector<BodyState>& bodies) {
+  const int self = robot_body_[robot];
+  const Pose2 sp = SensorPose(bodies[self], dev.def);
+  const Vec2 o{sp.x, sp.y};
+  out.camera.blobs.clear();
+  index_.QueryCircle(o, dev.range, &candidates_);
+  for (int id : candidates_) {
+    if (id == self) continue;
+    const BodyState& t = bodies[id];
+    const std::string* color_name = nullptr;
+    if (t.kind == BodyKind::kObject && t.index >= 0 &&
+        t.index < static_cast<int>(object_color_names_.size()) &&
+        !object_color_names_[t.index].empty())
+      color_name = &object_color_names_[t.index];
+    if (color_name == nullptr && t.fiducial_id < 0) continue;
+    const Vec2 delta = Vec2{t.pose.x, t.pose.y} - o;
+    const double d2 = Dot(delta, delta);
+    if (d2 > dev.range * dev.range) continue;
+    const double bearing = WrapAngle(std::atan2(delta.y, delta.x) - sp.theta);
+    if (std::fabs(bearing) > 0.5 * dev.fov) continue;
+    double width;
+    if (!Sees(o, self, t, id, &width)) continue;
+    CameraBlob blob;
+    blob.body = id;
+    if (color_name != nullptr) blob.color_name = *color_name;
+    blob.color = t.color;
+    blob.fiducial_id = t.fiducial_id;
+    blob.bearing = WrapAngle(dev.rng.Normal(bearing, dev.noise_bearing));
+    blob.distance = std::max(0.0, dev.rng.Normal(std::sqrt(d2), dev.noise_range));
+    blob.angular_width = width;
+    blob.width_px = width / dev.fov * dev.resolution_x;
+    out.camera.blobs.push_back(std::move(blob));
+  }
+}
+
+void SensorSystem::RunRanges(int robot, DeviceState& dev, DeviceReading& out,
+                             const std::vector<BodyState>& bodies) {
+  const int self = robot_body_[robot];
+  const Pose2 sp = SensorPose(bodies[self], dev.def);
+  const Vec2 o{sp.x, sp.y};
+  RangeScan& scan = out.scan;
+  scan.max_range = dev.range;
+  scan.bearings.clear();
+  scan.ranges.clear();
+  scan.hit_body.clear();
+  auto cast = [&](double bearing) {
+    const double a = sp.theta + bearing;
+    return index_.FirstHit(o, {std::cos(a), std::sin(a)}, dev.range, self);
+  };
+  auto record = [&](double bearing, const RayHit& hit) {
+    scan.bearings.push_back(bearing);
+    scan.hit_body.push_back(hit.body);
+    scan.ranges.push_back(hit.body < 0 ? dev.range
+                                       : std::clamp(dev.rng.Normal(hit.distance, dev.noise_range),
+                                                    0.0, dev.range));
+  };
+  if (dev.kind == DeviceKind::kLaser) {
+    // Beams span the field of view edge to edge; a full circle would put the
+    // first and last beam on the same line, so it is divided into equal gaps.
+    const bool full = dev.fov >= 2 * M_PI - 1e-12;
+    const double step =
+        dev.beams == 1 ? 0.0 : (full ? dev.fov / dev.beams : dev.fov / (dev.beams - 1));
+    for (int i = 0; i < dev.beams; ++i) {
+      const double b = dev.beams == 1 ? 0.0 : WrapAngle(-0.5 * dev.fov + i * step);
+      record(b, cast(b));
+    }
+    return;
+  }
+  // Sonar: transducers evenly around the ring, each the nearest echo over
+  // `rays` rays spread across its cone.
+  for (int i = 0; i < dev.count; ++i) {
+    const double axis = WrapAngle(i * (2 * M_PI / dev.count));
+    RayHit best;
+    best.distance = dev.range;
+    for (int j = 0; j < dev.rays; ++j) {
+      const double off = -0.5 * dev.fov + (j + 0.5) * (dev.fov / dev.rays);
+      const RayHit hit = cast(axis + off);
+      if (hit.body >= 0 && (best.body < 0 || hit.distance < best.distance)) best = hit;
+    }
+    record(axis, best);
+  }
+}
+
+void SensorSystem::RunGps(int robot, DeviceState& dev, DeviceReading& out,
+                          const std::vector<BodyState>& bodies) {
+  const Pose2& p = bodies[robot_body_[robot]].pose;
+  out.pose.pose.x = dev.rng.Normal(p.x, dev.noise_xy);
+  out.pose.pose.y = dev.rng.Normal(p.y, dev.noise_xy);
+  out.pose.pose.theta = WrapAngle(dev.rng.Normal(p.theta, dev.noise_theta));
+}
+
+void SensorSystem::IntegrateOdometry(int robot, DeviceState& dev,
+                                     const std::vector<BodyState>& bodies, double dt) {
+  const BodyState& b = bodies[robot_body_[robot]];
+  if (!dev.odom_started) {
+    // Odometry starts from the true pose at its first update: the robot knows
+    // where it was put down, then only its wheels.
+    dev.odom = b.pose;
+    dev.odom_started = true;
+    return;
+  }
+  if (!(dt > 0)) return;
+  // The body's velocity after a step is the one the integrator applied over
+  // that step, so it is used for the interval that ends now. A differential
+  // drive measures forward and angular speed; lateral slip goes unseen.
+  const double v_true = Dot(b.velocity, {std::cos(b.pose.theta), std::sin(b.pose.theta)});
+  const double v = v_true * (1.0 + dev.rng.Normal(0, dev.noise_v));
+  const double w = b.angular_velocity * (1.0 + dev.rng.Normal(0, dev.noise_w));
+  Pose2& p = dev.odom;
+  const double dth = w * dt;
+  if (std::fabs(dth) < 1e-9) {
+    p.x += v * dt * std::cos(p.theta + 0.5 * dth);
+    p.y += v * dt * std::sin(p.theta + 0.5 * dth);
+  } else {
+    // Exact integration of a constant-curvature arc.
+    p.x += v / w * (std::sin(p.theta + dth) - std::sin(p.theta));
+    p.y -= v / w * (std::cos(p.theta + dth) - std::cos(p.theta));
+  }
+  p.theta = WrapAngle(p.theta + dth);
+}
+
+void SensorSystem::Update(double time, const std::vector<BodyState>& bodies,
+                          const std::vector<Contact>& contacts) {
+  MapBodies(bodies);
+  const double dt = has_time_ ? time - last_time_ : 0.0;
+  for (auto& list : contacts_of_robot_) list.clear();
+  for (std::size_t k = 0; k < contacts.size(); ++k) {
+    const Contact& c = contacts[k];
+    const int n = static_cast<int>(bodies.size());
+    const int ra = c.body_a >= 0 && c.body_a < n ? body_robot_[c.body_a] : -1;
+    const int rb = c.body_b >= 0 && c.body_b < n ? body_robot_[c.body_b] : -1;
+    if (ra >= 0) contacts_of_robot_[ra].push_back(static_cast<int>(k));
+    if (rb >= 0 && rb != ra) contacts_of_robot_[rb].push_back(static_cast<int>(k));
+  }
+  bool index_built = false;
+  for (int r = 0; r < RobotCount(); ++r) {
+    RobotState& rs = robots_[r];
+    robot_positions_[r] = {bodies[robot_body_[r]].pose.x, bodies[robot_body_[r]].pose.y};
+    for (std::size_t i = 0; i < rs.devices.size(); ++i) {
+      DeviceState& dev = rs.devices[i];
+      DeviceReading& out = rs.readings.devices[i];
+      if (!out.enabled) continue;
+      if (!HasReading(dev.kind)) {
+        // Pure resources: present and working while enabled.
+        out.valid = true;
+        out.stamp = time;
+        continue;
+      }
+      if (dev.kind == DeviceKind::kOdometry) IntegrateOdometry(r, dev, bodies, dt);
+      if (dev.kind != DeviceKind::kBumper) {
+        if (time < static_cast<double>(dev.next_k) / dev.rate - kDueSlack) continue;
+        dev.next_k = std::max(dev.next_k,
+                              static_cast<std::int64_t>(std::floor(time * dev.rate + kDueSlack))) +
+                     1;
+      }
+      if (UsesIndex(dev.kind) && !index_built) {
+        index_.Build(bodies);
+        index_built = true;
+      }
+      switch (dev.kind) {
+        case DeviceKind::kBumper: RunBumper(r, dev, out, bodies, contacts); break;
+        case DeviceKind::kFiducial: RunFiducial(r, dev, out, bodies); break;
+        case DeviceKind::kCamera: RunCamera(r, dev, out, bodies); break;
+        case DeviceKind::kLaser:
+        case DeviceKind::kSonar: RunRanges(r, dev, out, bodies); break;
+        case DeviceKind::kGps: RunGps(r, dev, out, bodies); break;
+        case DeviceKind::kOdometry: out.pose.pose = dev.odom; break;
+        default: break;
+      }
+      out.valid = true;
+      out.stamp = time;
+      ++out.updates;
+      ++device_updates_;
+    }
+  }
+  last_time_ = time;
+  has_time_ = true;
+}
+
+}  // namespace coalesce::sim

@@ -1,0 +1,175 @@
+// The simulated sensors: turn the world's bodies and contacts into each
+// robot's device readings, each device at its own rate in simulated time,
+// with noise from its own random stream. Engine-neutral: it reads only the
+// definition, the body states and the contacts (World::Bodies(),
+// World::Contacts()), so it is tested without physics and runs on any backend.
+//
+// Device kinds and their attributes (DeviceDef::attributes), defaults in
+// brackets; angles in degrees, lengths in metres, noise values are standard
+// deviations of zero-mean Gaussians drawn from the device's stream:
+//   every sensor  rate [10] Hz (bumper: every Update, the rate is ignored)
+//   bumper        -
+//   fiducial      fov [180], range [4], noise_range [0.02], noise_bearing [0.01 rad],
+//                 noise_heading [0.02 rad], quality_a [2], quality_b [2]
+//   camera        fov [60], range [6], resolution_x [640], noise_range [0.05],
+//                 noise_bearing [0.005 rad]
+//   laser         fov [180], range [8], beams [16], noise_range [0.01]
+//   sonar         count [8], fov [30] per transducer, range [5], rays [3] per cone,
+//                 noise_range [0.02]
+//   gps           noise_xy [0.05], noise_theta [0.02 rad]   ("localization" is a synonym)
+//   odometry      noise_v [0.05], noise_w [0.05]: relative (multiplicative) noise on the
+//                 forward and angular speed, drawn every Update
+//   arm, container, comm and other kinds: resources without a reading (lift, capacity,
+//                 range [10] for comm, ... are read from DeviceDef by whoever needs them)
+//
+// Visibility (fiducial and camera): a body is a candidate when its centre is
+// within range and within the field of view of the sensor. It is seen when
+// the segment from the sensor origin to its centre, or to one of the two
+// extreme points of its silhouette (tangent points of a circle, the extreme
+// vertices of a box or polygon as seen from the sensor), meets no other body
+// (walls, obstacles, objects, robots; the observing robot itself is ignored).
+// The silhouette points make a large target half hidden behind a small
+// obstacle count as seen, as it would be for a real sensor that needs only
+// part of the target.
+#ifndef COALESCE_SIM_SENSORS_H_
+#define COALESCE_SIM_SENSORS_H_
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "sim/rng.h"
+#include "sim/sensor_readings.h"
+#include "sim/spatial_index.h"
+#include "sim/world.h"
+#include "sim/world_def.h"
+
+namespace coalesce::sim {
+
+// What controllers see of the sensors: per robot, its devices' last
+// readings. Behaviors depend on this interface only.
+class RobotSensors {
+ public:
+  virtual ~RobotSensors() = default;
+  virtual int RobotCount() const = 0;
+  // robot: index into WorldDef::robots. The reference stays valid as long as
+  // the sensor system lives; its contents change on each Update.
+  virtual const RobotReadings& Readings(int robot) const = 0;
+};
+
+struct SensorOptions {
+  double cell_size = 1.0;    // m, pitch of the spatial grid
+  bool brute_force = false;  // test every body on every ray (reference, benchmark)
+};
+
+class SensorSystem final : public RobotSensors {
+ public:
+  // Copies what it needs from `def` (robot ids, types and devices, object
+  // colour names). Each device's stream is DeriveStream(seed, robot_id + "/" +
+  // device_name). Unnamed devices are named kind, kind_2, kind_3, ... on their
+  // robot. Throws std::invalid_argument naming the key path on a bad
+  // attribute ("robot_types.pusher.devices[2].beams: expected an integer >= 1,
+  // got 0") or an unknown robot type.
+  SensorSystem(const WorldDef& def, std::uint64_t seed, SensorOptions options = {});
+  SensorSystem(const SensorSystem&) = delete;
+  SensorSystem& operator=(const SensorSystem&) = delete;
+
+  // Runs every enabled device that is due at simulated time `time` [s]: a
+  // device with rate f updates at the first Update with time >= k / f for
+  // k = 0, 1, 2, ... (a late Update runs it once and skips the missed
+  // instants). The bumper runs on every call, odometry integrates on every
+  // call. `bodies` is World::Bodies() (every robot of the definition must be
+  // present, kind kRobot with its index), `contacts` World::Contacts().
+  // Times must not decrease between calls except after Reset().
+  void Update(double time, const std::vector<BodyState>& bodies,
+              const std::vector<Contact>& contacts);
+
+  // Back to the state at construction: streams re-derived, readings invalid,
+  // schedules at zero, odometry uninitialised, every device enabled.
+  void Reset();
+
+  int RobotCount() const override { return static_cast<int>(robots_.size()); }
+  const RobotReadings& Readings(int robot) const override;
+
+  // Kills (false) or revives (true) a device. A dead device goes silent: its
+  // reading is marked invalid and cleared, it draws no noise and odometry
+  // stops integrating. Revived, a device runs at the next Update (odometry
+  // resumes from its last estimate, missing the motion while it was dead).
+  // Throws std::out_of_range for an unknown robot or device name.
+  void SetDeviceEnabled(int robot, const std::string& device, bool enabled);
+  bool DeviceEnabled(int robot, const std::string& device) const;
+
+  // True when both robots have an enabled comm device and their body centres
+  // are within the smaller of the two comm ranges, at the poses of the last
+  // Update (the definition's poses before the first).
+  bool InCommRange(int robot_a, int robot_b) const;
+
+  // The index built at the last Update that needed it (for reuse by the
+  // allocation layer's visibility queries on the same tick).
+  const SpatialIndex& Index() const { return index_; }
+  // Number of device updates run since construction or Reset (all robots).
+  std::int64_t DeviceUpdates() const { return device_updates_; }
+
+ private:
+  struct DeviceState {
+    DeviceDef def;
+    DeviceKind kind = DeviceKind::kOther;
+    std::string stream_name;
+    Rng rng;
+    double rate = 10;          // Hz
+    std::int64_t next_k = 0;   // due at next_k / rate
+    // Cached attributes (angles in radians).
+    double fov = 0, range = 0, noise_range = 0, noise_bearing = 0, noise_heading = 0;
+    double quality_a = 2, quality_b = 2, resolution_x = 640;
+    int beams = 16, count = 8, rays = 3;
+    double noise_xy = 0, noise_theta = 0, noise_v = 0, noise_w = 0;
+    Pose2 odom;                // odometry estimate, world frame
+    bool odom_started = false;
+  };
+  struct RobotState {
+    std::string id;
+    Shape shape;
+    Pose2 start_pose;
+    std::vector<DeviceState> devices;
+    RobotReadings readings;
+  };
+
+  DeviceState& FindDevice(int robot, const std::string& device);
+  const DeviceState& FindDevice(int robot, const std::string& device) const;
+  void MapBodies(const std::vector<BodyState>& bodies);
+  Pose2 SensorPose(const BodyState& body, const DeviceDef& dev) const;
+  // Visibility test of body `target` from `origin`, ignoring `self`; also
+  // returns the angular width of the target's silhouette [rad].
+  bool Sees(Vec2 origin, int self, const BodyState& target, int target_index,
+            double* angular_width) const;
+  void RunBumper(int robot, DeviceState& dev, DeviceReading& out,
+                 const std::vector<BodyState>& bodies, const std::vector<Contact>& contacts);
+  void RunFiducial(int robot, DeviceState& dev, DeviceReading& out,
+                   const std::vector<BodyState>& bodies);
+  void RunCamera(int robot, DeviceState& dev, DeviceReading& out,
+                 const std::vector<BodyState>& bodies);
+  void RunRanges(int robot, DeviceState& dev, DeviceReading& out,
+                 const std::vector<BodyState>& bodies);
+  void RunGps(int robot, DeviceState& dev, DeviceReading& out,
+              const std::vector<BodyState>& bodies);
+  void IntegrateOdometry(int robot, DeviceState& dev, const std::vector<BodyState>& bodies,
+                         double dt);
+
+  std::uint64_t seed_;
+  SensorOptions options_;
+  std::vector<RobotState> robots_;
+  std::vector<std::string> object_color_names_;  // by object index
+  std::vector<int> robot_body_;                  // robot index -> body index
+  std::vector<int> body_robot_;                  // body index -> robot index or -1
+  std::vector<Vec2> robot_positions_;            // at the last Update
+  std::vector<std::vector<int>> contacts_of_robot_;  // scratch, per tick
+  std::vector<int> candidates_;                  // scratch
+  SpatialIndex index_;
+  std::int64_t device_updates_ = 0;
+  double last_time_ = 0;
+  bool has_time_ = false;
+};
+
+}  // namespace coalesce::sim
+
+#endif  // COALESCE_SIM_SENSORS_H_

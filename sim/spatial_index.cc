@@ -1,0 +1,345 @@
+#include "sim/spatial_index.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace coalesce::sim {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// Ray against a box centred on the origin (body frame): the slab method.
+double RayBoxLocal(Vec2 half, Vec2 o, Vec2 d, double max_t) {
+  double t_lo = 0, t_hi = max_t;
+  const double oo[2] = {o.x, o.y}, dd[2] = {d.x, d.y}, hh[2] = {half.x, half.y};
+  for (int i = 0; i < 2; ++i) {
+    if (dd[i] == 0) {
+      if (oo[i] < -hh[i] || oo[i] > hh[i]) return -1;
+      continue;
+    }
+    double t1 = (-hh[i] - oo[i]) / dd[i];
+    double t2 = (hh[i] - oo[i]) / dd[i];
+    if (t1 > t2) std::swap(t1, t2);
+    t_lo = std::max(t_lo, t1);
+    t_hi = std::min(t_hi, t2);
+    if (t_lo > t_hi) return -1;
+  }
+  return t_lo;
+}
+
+// Ray against a convex counter-clockwise polygon (body frame): Cyrus-Beck
+// clipping of the parameter interval by each edge's half plane.
+double RayPolygonLocal(const Vec2* v, int n, Vec2 o, Vec2 d, double max_t) {
+  if (n < 3) return -1;
+  double t_lo = 0, t_hi = max_t;
+  for (int i = 0; i < n; ++i) {
+    const Vec2 a = v[i], b = v[(i + 1) % n];
+    const Vec2 normal{b.y - a.y, a.x - b.x};  // outward for CCW order
+    const double num = Dot(normal, a - o);    // inside: t * den <= num
+    const double den = Dot(normal, d);
+    if (den == 0) {
+      if (num < 0) return -1;
+      continue;
+    }
+    const double t = num / den;
+    if (den < 0) {
+      t_lo = std::max(t_lo, t);
+    } else {
+      t_hi = std::min(t_hi, t);
+    }
+    if (t_lo > t_hi) return -1;
+  }
+  return t_lo;
+}
+
+double RayCircle(Vec2 centre, double r, Vec2 o, Vec2 d, double max_t) {
+  const Vec2 m = o - centre;
+  const double c = Dot(m, m) - r * r;
+  if (c <= 0) return 0;  // origin inside
+  const double b = Dot(m, d);
+  if (b > 0) return -1;  // outside and pointing away
+  const double disc = b * b - c;
+  if (disc < 0) return -1;
+  const double t = -b - std::sqrt(disc);
+  return t <= max_t ? std::max(t, 0.0) : -1;
+}
+
+inline Vec2 ToLocal(Vec2 p, Vec2 pos, double c, double s) {
+  const Vec2 q = p - pos;
+  return {c * q.x + s * q.y, -s * q.x + c * q.y};
+}
+inline Vec2 RotateToLocal(Vec2 d, double c, double s) {
+  return {c * d.x + s * d.y, -s * d.x + c * d.y};
+}
+
+bool AabbMeetsDisc(const Aabb& b, Vec2 centre, double r) {
+  const double dx = std::max({b.lo.x - centre.x, 0.0, centre.x - b.hi.x});
+  const double dy = std::max({b.lo.y - centre.y, 0.0, centre.y - b.hi.y});
+  return dx * dx + dy * dy <= r * r;
+}
+
+}  // namespace
+
+Aabb ShapeAabb(const Shape& shape, const Pose2& pose) {
+  const Vec2 p{pose.x, pose.y};
+  switch (shape.kind) {
+    case ShapeKind::kCircle:
+      return {{p.x - shape.radius, p.y - shape.radius}, {p.x + shape.radius, p.y + shape.radius}};
+    case ShapeKind::kBox: {
+      const double c = std::fabs(std::cos(pose.theta)), s = std::fabs(std::sin(pose.theta));
+      const double ex = c * shape.half_extents.x + s * shape.half_extents.y;
+      const double ey = s * shape.half_extents.x + c * shape.half_extents.y;
+      return {{p.x - ex, p.y - ey}, {p.x + ex, p.y + ey}};
+    }
+    case ShapeKind::kPolygon: {
+      if (shape.vertices.empty()) return {p, p};
+      Aabb box{{kInf, kInf}, {-kInf, -kInf}};
+      for (const Vec2& v : shape.vertices) {
+        const Vec2 w = ToWorld(pose, v);
+        box.lo.x = std::min(box.lo.x, w.x);
+        box.lo.y = std::min(box.lo.y, w.y);
+        box.hi.x = std::max(box.hi.x, w.x);
+        box.hi.y = std::max(box.hi.y, w.y);
+      }
+      return box;
+    }
+  }
+  return {p, p};
+}
+
+double RayCastShape(const Shape& shape, const Pose2& pose, Vec2 origin, Vec2 dir,
+                    double max_range) {
+  const Vec2 pos{pose.x, pose.y};
+  if (shape.kind == ShapeKind::kCircle) return RayCircle(pos, shape.radius, origin, dir, max_range);
+  const double c = std::cos(pose.theta), s = std::sin(pose.theta);
+  const Vec2 o = ToLocal(origin, pos, c, s), d = RotateToLocal(dir, c, s);
+  if (shape.kind == ShapeKind::kBox) return RayBoxLocal(shape.half_extents, o, d, max_range);
+  return RayPolygonLocal(shape.vertices.data(), static_cast<int>(shape.vertices.size()), o, d,
+                         max_range);
+}
+
+SpatialIndex::SpatialIndex(double cell_size, bool brute_force)
+    : requested_cell_(cell_size > 0 ? cell_size : 1.0), brute_force_(brute_force) {}
+
+void SpatialIndex::Build(const std::vector<BodyState>& bodies) {
+  const int n = static_cast<int>(bodies.size());
+  entries_.assign(n, Entry{});
+  poly_.clear();
+  all_ids_.resize(n);
+  Aabb world{{kInf, kInf}, {-kInf, -kInf}};
+  for (int i = 0; i < n; ++i) {
+    const BodyState& b = bodies[i];
+    Entry& e = entries_[i];
+    all_ids_[i] = i;
+    e.kind = b.shape.kind;
+    e.pos = {b.pose.x, b.pose.y};
+    e.c = std::cos(b.pose.theta);
+    e.s = std::sin(b.pose.theta);
+    switch (b.shape.kind) {
+      case ShapeKind::kCircle:
+        e.radius = b.shape.radius;
+        e.bound = b.shape.radius;
+        break;
+      case ShapeKind::kBox:
+        e.half = b.shape.half_extents;
+        e.bound = Norm(b.shape.half_extents);
+        break;
+      case ShapeKind::kPolygon:
+        e.poly_begin = static_cast<int>(poly_.size());
+        e.poly_count = static_cast<int>(b.shape.vertices.size());
+        for (const Vec2& v : b.shape.vertices) {
+          poly_.push_back(v);
+          e.bound = std::max(e.bound, Norm(v));
+        }
+        break;
+    }
+    e.box = ShapeAabb(b.shape, b.pose);
+    world.lo.x = std::min(world.lo.x, e.box.lo.x);
+    world.lo.y = std::min(world.lo.y, e.box.lo.y);
+    world.hi.x = std::max(world.hi.x, e.box.hi.x);
+    world.hi.y = std::max(world.hi.y, e.box.hi.y);
+  }
+  cell_start_.clear();
+  cell_bodies_.clear();
+  nx_ = ny_ = 0;
+  if (brute_force_ || n == 0) return;
+
+  grid_lo_ = world.lo;
+  const double w = std::max(world.hi.x - world.lo.x, 1e-9);
+  const double h = std::max(world.hi.y - world.lo.y, 1e-9);
+  cell_ = requested_cell_;
+  const double cap = 4.0 * n + 1024.0;
+  const double cells = std::ceil(w / cell_) * std::ceil(h / cell_);
+  if (cells > cap) cell_ *= std::sqrt(cells / cap) * 1.0001;
+  nx_ = std::max(1, static_cast<int>(std::ceil(w / cell_)));
+  ny_ = std::max(1, static_cast<int>(std::ceil(h / cell_)));
+
+  auto cell_x = [&](double x) {
+    return std::clamp(static_cast<int>(std::floor((x - grid_lo_.x) / cell_)), 0, nx_ - 1);
+  };
+  auto cell_y = [&](double y) {
+    return std::clamp(static_cast<int>(std::floor((y - grid_lo_.y) / cell_)), 0, ny_ - 1);
+  };
+  // Two passes (count, then fill) give a compact cell -> bodies table with
+  // bodies in ascending order within each cell.
+  cell_start_.assign(static_cast<std::size_t>(nx_) * ny_ + 1, 0);
+  for (const Entry& e : entries_) {
+    for (int iy = cell_y(e.box.lo.y); iy <= cell_y(e.box.hi.y); ++iy)
+      for (int ix = cell_x(e.box.lo.x); ix <= cell_x(e.box.hi.x); ++ix)
+        ++cell_start_[static_cast<std::size_t>(iy) * nx_ + ix + 1];
+  }
+  for (std::size_t k = 1; k < cell_start_.size(); ++k) cell_start_[k] += cell_start_[k - 1];
+  cell_bodies_.resize(cell_start_.back());
+  std::vector<int> fill(cell_start_.begin(), cell_start_.end() - 1);
+  for (int i = 0; i < n; ++i) {
+    const Entry& e = entries_[i];
+    for (int iy = cell_y(e.box.lo.y); iy <= cell_y(e.box.hi.y); ++iy)
+      for (int ix = cell_x(e.box.lo.x); ix <= cell_x(e.box.hi.x); ++ix)
+        cell_bodies_[fill[static_cast<std::size_t>(iy) * nx_ + ix]++] = i;
+  }
+}
+
+double SpatialIndex::CastEntry(const Entry& e, Vec2 origin, Vec2 dir, double max_t) const {
+  // Cheap rejection by the bounding circle; the margin keeps rounding from
+  // rejecting a ray that the exact test would accept.
+  const Vec2 m = e.pos - origin;
+  const double tc = Dot(m, dir);
+  const double bound = e.bound * (1 + 1e-9) + 1e-12;
+  if (tc + bound < 0 || tc - bound > max_t) return -1;
+  if (Dot(m, m) - tc * tc > bound * bound) return -1;
+  if (e.kind == ShapeKind::kCircle) return RayCircle(e.pos, e.radius, origin, dir, max_t);
+  const Vec2 o = ToLocal(origin, e.pos, e.c, e.s), d = RotateToLocal(dir, e.c, e.s);
+  if (e.kind == ShapeKind::kBox) return RayBoxLocal(e.half, o, d, max_t);
+  return RayPolygonLocal(poly_.data() + e.poly_begin, e.poly_count, o, d, max_t);
+}
+
+void SpatialIndex::TestList(const int* ids, int count, Vec2 origin, Vec2 dir, double max_t,
+                            int ignore_a, int ignore_b, bool any_hit, int* best_body,
+                            double* best_t) const {
+  for (int k = 0; k < count; ++k) {
+    const int id = ids[k];
+    if (id == ignore_a || id == ignore_b) continue;
+    const double limit = *best_body >= 0 ? *best_t : max_t;
+    const double t = CastEntry(entries_[id], origin, dir, limit);
+    if (t < 0) continue;
+    if (*best_body < 0 || t < *best_t || (t == *best_t && id < *best_body)) {
+      *best_body = id;
+      *best_t = t;
+      if (any_hit) return;
+    }
+  }
+}
+
+void SpatialIndex::Cast(Vec2 origin, Vec2 dir, double max_t, int ignore_a, int ignore_b,
+                        bool any_hit, int* best_body, double* best_t) const {
+  *best_body = -1;
+  *best_t = max_t;
+  if (entries_.empty() || !(max_t >= 0)) return;
+  if (brute_force_) {
+    TestList(all_ids_.data(), static_cast<int>(all_ids_.size()), origin, dir, max_t, ignore_a,
+             ignore_b, any_hit, best_body, best_t);
+    return;
+  }
+  // Clip the ray to the grid rectangle, then walk the cells it crosses in
+  // order (Amanatides and Woo); a hit inside the current cell ends the walk,
+  // since every body reaching a later cell's part of the ray is farther.
+  const Vec2 hi{grid_lo_.x + nx_ * cell_, grid_lo_.y + ny_ * cell_};
+  double t0 = 0, t1 = max_t;
+  const double oo[2] = {origin.x, origin.y}, dd[2] = {dir.x, dir.y};
+  const double lo_b[2] = {grid_lo_.x, grid_lo_.y}, hi_b[2] = {hi.x, hi.y};
+  for (int i = 0; i < 2; ++i) {
+    if (dd[i] == 0) {
+      if (oo[i] < lo_b[i] || oo[i] > hi_b[i]) return;
+      continue;
+    }
+    double a = (lo_b[i] - oo[i]) / dd[i], b = (hi_b[i] - oo[i]) / dd[i];
+    if (a > b) std::swap(a, b);
+    t0 = std::max(t0, a);
+    t1 = std::min(t1, b);
+  }
+  if (t0 > t1) return;
+  const Vec2 p = origin + t0 * dir;
+  int ix = std::clamp(static_cast<int>(std::floor((p.x - grid_lo_.x) / cell_)), 0, nx_ - 1);
+  int iy = std::clamp(static_cast<int>(std::floor((p.y - grid_lo_.y) / cell_)), 0, ny_ - 1);
+  const int step_x = dir.x > 0 ? 1 : (dir.x < 0 ? -1 : 0);
+  const int step_y = dir.y > 0 ? 1 : (dir.y < 0 ? -1 : 0);
+  double t_max_x = kInf, t_max_y = kInf, t_delta_x = kInf, t_delta_y = kInf;
+  if (step_x != 0) {
+    const double edge = grid_lo_.x + (ix + (step_x > 0 ? 1 : 0)) * cell_;
+    t_max_x = (edge - origin.x) / dir.x;
+    t_delta_x = cell_ / std::fabs(dir.x);
+  }
+  if (step_y != 0) {
+    const double edge = grid_lo_.y + (iy + (step_y > 0 ? 1 : 0)) * cell_;
+    t_max_y = (edge - origin.y) / dir.y;
+    t_delta_y = cell_ / std::fabs(dir.y);
+  }
+  for (;;) {
+    const std::size_t k = static_cast<std::size_t>(iy) * nx_ + ix;
+    TestList(cell_bodies_.data() + cell_start_[k], cell_start_[k + 1] - cell_start_[k], origin,
+             dir, max_t, ignore_a, ignore_b, any_hit, best_body, best_t);
+    if (any_hit && *best_body >= 0) return;
+    const double t_exit = std::min(t_max_x, t_max_y);
+    // Strictly less: a tie on the cell boundary may belong to a lower index
+    // listed only in the next cell.
+    if (*best_body >= 0 && *best_t < t_exit) return;
+    if (t_exit > t1) return;
+    if (t_max_x < t_max_y) {
+      ix += step_x;
+      t_max_x += t_delta_x;
+    } else {
+      iy += step_y;
+      t_max_y += t_delta_y;
+    }
+    if (ix < 0 || ix >= nx_ || iy < 0 || iy >= ny_) return;
+  }
+}
+
+RayHit SpatialIndex::FirstHit(Vec2 origin, Vec2 dir, double max_range, int ignore_a,
+                              int ignore_b) const {
+  RayHit hit;
+  Cast(origin, dir, max_range, ignore_a, ignore_b, false, &hit.body, &hit.distance);
+  hit.point = origin + hit.distance * dir;
+  return hit;
+}
+
+bool SpatialIndex::Occluded(Vec2 from, Vec2 to, int ignore_a, int ignore_b) const {
+  const Vec2 delta = to - from;
+  const double dist = Norm(delta);
+  const double max_t = dist - 1e-9;
+  if (max_t <= 0) return false;
+  int body;
+  double t;
+  Cast(from, (1.0 / dist) * delta, max_t, ignore_a, ignore_b, true, &body, &t);
+  return body >= 0;
+}
+
+void SpatialIndex::QueryCircle(Vec2 centre, double radius, std::vector<int>* out) const {
+  out->clear();
+  if (entries_.empty()) return;
+  if (brute_force_) {
+    for (int i = 0; i < static_cast<int>(entries_.size()); ++i)
+      if (AabbMeetsDisc(entries_[i].box, centre, radius)) out->push_back(i);
+    return;
+  }
+  auto cx = [&](double x) {
+    return std::clamp(static_cast<int>(std::floor((x - grid_lo_.x) / cell_)), 0, nx_ - 1);
+  };
+  auto cy = [&](double y) {
+    return std::clamp(static_cast<int>(std::floor((y - grid_lo_.y) / cell_)), 0, ny_ - 1);
+  };
+  for (int iy = cy(centre.y - radius); iy <= cy(centre.y + radius); ++iy)
+    for (int ix = cx(centre.x - radius); ix <= cx(centre.x + radius); ++ix) {
+      const std::size_t k = static_cast<std::size_t>(iy) * nx_ + ix;
+      for (int j = cell_start_[k]; j < cell_start_[k + 1]; ++j) {
+        const int id = cell_bodies_[j];
+        if (AabbMeetsDisc(entries_[id].box, centre, radius)) out->push_back(id);
+      }
+    }
+  std::sort(out->begin(), out->end());
+  out->erase(std::unique(out->begin(), out->end()), out->end());
+}
+
+}  // namespace coalesce::sim

@@ -1,0 +1,117 @@
+// Analytic ray casts against the world's bodies and a uniform grid that culls
+// them, so that sensing costs grow with what a sensor can reach rather than
+// with the number of bodies. Engine-neutral: it reads only BodyState (shape
+// and pose), never a physics engine's own ray cast.
+//
+// Frames and units: world frame, metres; ray directions are unit vectors and
+// ray parameters are distances along them.
+#ifndef COALESCE_SIM_SPATIAL_INDEX_H_
+#define COALESCE_SIM_SPATIAL_INDEX_H_
+
+#include <cstdint>
+#include <vector>
+
+#include "sim/geometry.h"
+#include "sim/world.h"
+
+namespace coalesce::sim {
+
+// Axis-aligned bounding box in the world frame.
+struct Aabb {
+  Vec2 lo;
+  Vec2 hi;
+};
+
+// The world-frame bounding box of `shape` placed at `pose`.
+Aabb ShapeAabb(const Shape& shape, const Pose2& pose);
+
+// The distance along the ray origin + t * dir (|dir| = 1) at which it enters
+// `shape` placed at `pose`, for t in [0, max_range]; a negative value when it
+// does not. An origin inside the shape gives 0. Boxes and convex polygons use
+// a slab / Cyrus-Beck clip in the body frame; circles the quadratic.
+double RayCastShape(const Shape& shape, const Pose2& pose, Vec2 origin, Vec2 dir,
+                    double max_range);
+
+// Result of a ray cast: `body` indexes the body vector given to Build(), -1
+// when nothing was hit within range (then distance == max_range).
+struct RayHit {
+  int body = -1;
+  double distance = 0;  // m along the ray
+  Vec2 point;           // world frame; origin + distance * dir
+};
+
+// A snapshot of the bodies' shapes and poses with a uniform grid over their
+// bounding boxes. Rebuild it whenever the poses change (once per sensing
+// tick). Queries are const and allocate nothing except QueryCircle's output.
+class SpatialIndex {
+ public:
+  // cell_size [m]: grid pitch; about the range of a short sensor or a few
+  // robot diameters works well. brute_force: skip the grid and test every
+  // body (the reference the grid is checked and benchmarked against).
+  explicit SpatialIndex(double cell_size = 1.0, bool brute_force = false);
+
+  // Copies shapes and poses of `bodies` (indices are kept). The grid spans
+  // the union of their bounding boxes; its cell count is capped near
+  // 4 * bodies + 1024 by coarsening the pitch in sparse worlds.
+  void Build(const std::vector<BodyState>& bodies);
+
+  // The nearest body hit by origin + t * dir, t in [0, max_range], skipping
+  // the bodies `ignore_a` and `ignore_b` (-1: none). Ties go to the lower
+  // body index, so grid and brute force agree exactly.
+  RayHit FirstHit(Vec2 origin, Vec2 dir, double max_range, int ignore_a = -1,
+                  int ignore_b = -1) const;
+
+  // True when some body other than `ignore_a` and `ignore_b` meets the open
+  // segment from `from` to `to` (hits closer than 1e-9 m to `to` do not
+  // count, so a point on another body's surface is not occluded by it).
+  bool Occluded(Vec2 from, Vec2 to, int ignore_a = -1, int ignore_b = -1) const;
+
+  // Indices, ascending, of the bodies whose bounding box meets the disc of
+  // `radius` around `centre` (a superset of the bodies that reach into it).
+  void QueryCircle(Vec2 centre, double radius, std::vector<int>* out) const;
+
+  int BodyCount() const { return static_cast<int>(entries_.size()); }
+  bool brute_force() const { return brute_force_; }
+  // Grid geometry (for tests and the benchmark's report).
+  int CellsX() const { return nx_; }
+  int CellsY() const { return ny_; }
+  double CellSize() const { return cell_; }
+
+ private:
+  // A body prepared for ray tests: pose trig and body-frame geometry cached.
+  struct Entry {
+    ShapeKind kind = ShapeKind::kBox;
+    Vec2 pos;
+    double c = 1, s = 0;     // cos and sin of the heading
+    double radius = 0;       // circle radius
+    Vec2 half;               // box half extents
+    int poly_begin = 0;      // into poly_
+    int poly_count = 0;
+    double bound = 0;        // radius of a bounding circle about pos
+    Aabb box;
+  };
+
+  // Entry distance in [0, max_t] or -1, for one prepared body.
+  double CastEntry(const Entry& e, Vec2 origin, Vec2 dir, double max_t) const;
+  // Tests the bodies of one cell (or all of them) and keeps the best hit.
+  void TestList(const int* ids, int count, Vec2 origin, Vec2 dir, double max_t, int ignore_a,
+                int ignore_b, bool any_hit, int* best_body, double* best_t) const;
+  // Shared by FirstHit and Occluded: any_hit stops at the first hit found.
+  void Cast(Vec2 origin, Vec2 dir, double max_t, int ignore_a, int ignore_b, bool any_hit,
+            int* best_body, double* best_t) const;
+
+  double requested_cell_;
+  bool brute_force_;
+  double cell_ = 1;
+  Vec2 grid_lo_;
+  int nx_ = 0, ny_ = 0;
+  std::vector<Entry> entries_;
+  std::vector<Vec2> poly_;          // body-frame polygon vertices, all bodies
+  std::vector<int> all_ids_;        // 0..n-1, for the brute-force path
+  std::vector<int> cell_start_;     // CSR: bodies of cell k are
+  std::vector<int> cell_bodies_;    //   cell_bodies_[cell_start_[k] .. cell_start_[k+1])
+};
+
+}  // namespace coalesce::sim
+
+#endif  // COALESCE_SIM_SPATIAL_INDEX_H_
