@@ -1,1 +1,204 @@
+#include "sim/spatial_index.h"
+
 #include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "sim/rng.h"
+
+namespace coalesce::sim {
+namespace {
+
+Shape Circle(double r) {
+  Shape s;
+  s.kind = ShapeKind::kCircle;
+  s.radius = r;
+  return s;
+}
+Shape Box(double hx, double hy) {
+  Shape s;
+  s.kind = ShapeKind::kBox;
+  s.half_extents = {hx, hy};
+  return s;
+}
+Shape Polygon(std::vector<Vec2> v) {
+  Shape s;
+  s.kind = ShapeKind::kPolygon;
+  s.vertices = std::move(v);
+  return s;
+}
+Shape Hexagon(double r) {
+  std::vector<Vec2> v;
+  for (int k = 0; k < 6; ++k) v.push_back({r * std::cos(k * M_PI / 3), r * std::sin(k * M_PI / 3)});
+  return Polygon(v);
+}
+BodyState Body(Shape shape, Pose2 pose, BodyKind kind = BodyKind::kObstacle) {
+  BodyState b;
+  b.kind = kind;
+  b.shape = std::move(shape);
+  b.pose = pose;
+  return b;
+}
+Vec2 Dir(double angle) { return {std::cos(angle), std::sin(angle)}; }
+
+TEST(RayCast, CircleHeadOnAndOffset) {
+  EXPECT_NEAR(RayCastShape(Circle(1), {5, 0, 0}, {0, 0}, {1, 0}, 10), 4.0, 1e-12);
+  // Offset by 0.6: enters at x = 5 - sqrt(1 - 0.36) = 4.2.
+  EXPECT_NEAR(RayCastShape(Circle(1), {5, 0.6, 0}, {0, 0}, {1, 0}, 10), 4.2, 1e-12);
+  EXPECT_LT(RayCastShape(Circle(1), {5, 1.01, 0}, {0, 0}, {1, 0}, 10), 0);   // passes by
+  EXPECT_LT(RayCastShape(Circle(1), {5, 0, 0}, {0, 0}, {-1, 0}, 10), 0);    // behind
+  EXPECT_LT(RayCastShape(Circle(1), {5, 0, 0}, {0, 0}, {1, 0}, 3.9), 0);    // out of range
+  EXPECT_EQ(RayCastShape(Circle(1), {5, 0, 0}, {5.5, 0}, {1, 0}, 10), 0.0); // inside
+}
+
+TEST(RayCast, AxisAlignedAndRotatedBoxes) {
+  EXPECT_NEAR(RayCastShape(Box(1, 0.5), {5, 0, 0}, {0, 0.25}, {1, 0}, 10), 4.0, 1e-12);
+  // Rotated 45 degrees the corner points at the origin: sqrt(2) nearer.
+  EXPECT_NEAR(RayCastShape(Box(1, 1), {5, 0, M_PI / 4}, {0, 0}, {1, 0}, 10), 5 - std::sqrt(2.0),
+              1e-12);
+  // Rotated 90 degrees a 2 x 0.5 box shows its short side: the face at 5 - 0.25.
+  EXPECT_NEAR(RayCastShape(Box(1, 0.25), {5, 0, M_PI / 2}, {0, 0}, {1, 0}, 10), 4.75, 1e-12);
+  // Turned, its long side spans y in [0.3 - 1, 0.3 + 1]: hit at y = 1.25, missed at 1.35.
+  EXPECT_NEAR(RayCastShape(Box(1, 0.25), {5, 0.3, M_PI / 2}, {0, 1.25}, {1, 0}, 10), 4.75, 1e-12);
+  EXPECT_LT(RayCastShape(Box(1, 0.25), {5, 0.3, M_PI / 2}, {0, 1.35}, {1, 0}, 10), 0);
+  // A slanted ray onto a wall face at x = 10: 10 / cos(30 deg).
+  EXPECT_NEAR(RayCastShape(Box(0.5, 100), {10.5, 0, 0}, {0, 0}, Dir(M_PI / 6), 100),
+              10 / std::cos(M_PI / 6), 1e-12);
+  EXPECT_EQ(RayCastShape(Box(1, 1), {0, 0, 0.3}, {0.2, 0.1}, {1, 0}, 10), 0.0);  // inside
+}
+
+TEST(RayCast, ConvexPolygons) {
+  // Triangle (0,1), (-1,-1), (1,-1) turned 90 degrees at (0, 5): world
+  // vertices (-1,5), (1,4), (1,6); the ray up the y axis enters the edge
+  // (-1,5)-(1,4) at y = 4.5.
+  const Shape tri = Polygon({{0, 1}, {-1, -1}, {1, -1}});
+  EXPECT_NEAR(RayCastShape(tri, {0, 5, M_PI / 2}, {0, 0}, {0, 1}, 10), 4.5, 1e-12);
+  // Unrotated, the base y = -1 is met at 4.
+  EXPECT_NEAR(RayCastShape(tri, {0, 5, 0}, {0, 0}, {0, 1}, 10), 4.0, 1e-12);
+  // A hexagon of circumradius 1: vertex first at 0 rad, flat face at 30 deg.
+  EXPECT_NEAR(RayCastShape(Hexagon(1), {5, 0, 0}, {0, 0}, {1, 0}, 10), 4.0, 1e-12);
+  EXPECT_NEAR(RayCastShape(Hexagon(1), {5, 0, M_PI / 6}, {0, 0}, {1, 0}, 10),
+              5 - std::cos(M_PI / 6), 1e-12);
+  EXPECT_LT(RayCastShape(Hexagon(1), {5, 1.5, 0}, {0, 0}, {1, 0}, 10), 0);
+  EXPECT_EQ(RayCastShape(Hexagon(1), {5, 0, 0}, {5.2, 0.1}, {0, 1}, 10), 0.0);
+}
+
+TEST(SpatialIndex, FirstHitIgnoreAndOcclusion) {
+  std::vector<BodyState> bodies = {
+      Body(Circle(0.5), {3, 0, 0}),       // 0
+      Body(Box(0.5, 0.5), {6, 0, 0}),     // 1
+      Body(Circle(0.2), {0, 0, 0}),       // 2: the "self" at the origin
+  };
+  for (bool brute : {false, true}) {
+    SpatialIndex index(1.0, brute);
+    index.Build(bodies);
+    RayHit h = index.FirstHit({0, 0}, {1, 0}, 10, 2);
+    EXPECT_EQ(h.body, 0);
+    EXPECT_NEAR(h.distance, 2.5, 1e-12);
+    EXPECT_NEAR(h.point.x, 2.5, 1e-12);
+    h = index.FirstHit({0, 0}, {1, 0}, 10, 2, 0);
+    EXPECT_EQ(h.body, 1);
+    EXPECT_NEAR(h.distance, 5.5, 1e-12);
+    h = index.FirstHit({0, 0}, {1, 0}, 2.4, 2);
+    EXPECT_EQ(h.body, -1);
+    EXPECT_EQ(h.distance, 2.4);
+    h = index.FirstHit({0, 0}, {0, 1}, 10, 2);
+    EXPECT_EQ(h.body, -1);
+    // Self not ignored: the origin is inside it.
+    EXPECT_EQ(index.FirstHit({0, 0}, {1, 0}, 10).body, 2);
+
+    EXPECT_TRUE(index.Occluded({0, 0}, {6, 0}, 2, 1));   // body 0 in between
+    EXPECT_FALSE(index.Occluded({0, 0}, {3, 0}, 2, 0));  // only the target
+    EXPECT_FALSE(index.Occluded({0, 0}, {2.5, 0}, 2));   // ends on body 0's surface
+    EXPECT_FALSE(index.Occluded({0, 1}, {6, 1}, 2));     // passes above both
+  }
+}
+
+// Random scenes of every shape kind: the grid must give exactly the brute
+// force answers, including for rays that start outside the grid.
+TEST(SpatialIndex, GridMatchesBruteForceOnRandomScenes) {
+  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+    Rng rng = DeriveStream(seed, "spatial_index_test");
+    std::vector<BodyState> bodies;
+    const int n = 150;
+    for (int i = 0; i < n; ++i) {
+      const Pose2 pose{rng.Uniform(0, 30), rng.Uniform(0, 30), rng.Uniform(-M_PI, M_PI)};
+      const double size = rng.Uniform(0.05, 0.8);
+      switch (i % 4) {
+        case 0: bodies.push_back(Body(Circle(size), pose)); break;
+        case 1: bodies.push_back(Body(Box(size, 0.5 * size), pose)); break;
+        case 2: bodies.push_back(Body(Hexagon(size), pose)); break;
+        default:  // a long thin wall
+          bodies.push_back(Body(Box(rng.Uniform(1, 6), 0.05), pose, BodyKind::kWall));
+      }
+    }
+    for (double cell : {0.3, 1.0, 4.0}) {
+      SpatialIndex grid(cell, false), brute(cell, true);
+      grid.Build(bodies);
+      brute.Build(bodies);
+      ASSERT_GT(grid.CellsX() * grid.CellsY(), 1);
+      int hits = 0;
+      for (int k = 0; k < 400; ++k) {
+        const Vec2 o{rng.Uniform(-5, 35), rng.Uniform(-5, 35)};
+        // Axis-aligned directions exercise the zero-step branches.
+        const double angle = k % 10 == 0 ? (k / 10 % 4) * M_PI / 2 : rng.Uniform(-M_PI, M_PI);
+        const Vec2 d = Dir(angle);
+        const double range = rng.Uniform(0.5, 40);
+        const int ignore = static_cast<int>(rng.NextU64() % n);
+        const RayHit a = grid.FirstHit(o, d, range, ignore);
+        const RayHit b = brute.FirstHit(o, d, range, ignore);
+        ASSERT_EQ(a.body, b.body) << "seed " << seed << " cell " << cell << " ray " << k;
+        ASSERT_EQ(a.distance, b.distance);
+        hits += a.body >= 0;
+        // And both equal the plain per-shape reference.
+        int ref_body = -1;
+        double ref_t = range;
+        for (int i = 0; i < n; ++i) {
+          if (i == ignore) continue;
+          const double t = RayCastShape(bodies[i].shape, bodies[i].pose, o, d, range);
+          if (t >= 0 && (ref_body < 0 || t < ref_t)) {
+            ref_body = i;
+            ref_t = t;
+          }
+        }
+        ASSERT_EQ(a.body, ref_body);
+        ASSERT_NEAR(a.distance, ref_t, 1e-9);
+
+        const Vec2 to{rng.Uniform(0, 30), rng.Uniform(0, 30)};
+        ASSERT_EQ(grid.Occluded(o, to, ignore), brute.Occluded(o, to, ignore));
+
+        std::vector<int> qa, qb;
+        const Vec2 c{rng.Uniform(0, 30), rng.Uniform(0, 30)};
+        const double r = rng.Uniform(0.1, 8);
+        grid.QueryCircle(c, r, &qa);
+        brute.QueryCircle(c, r, &qb);
+        ASSERT_EQ(qa, qb);
+      }
+      EXPECT_GT(hits, 100);  // the scenes are not trivially empty
+    }
+  }
+}
+
+TEST(SpatialIndex, SparseWorldCapsTheCellCount) {
+  std::vector<BodyState> bodies = {Body(Circle(0.1), {0, 0, 0}), Body(Circle(0.1), {1000, 1000, 0})};
+  SpatialIndex index(0.1);
+  index.Build(bodies);
+  EXPECT_LE(index.CellsX() * index.CellsY(), 4 * 2 + 1024 + 64);
+  EXPECT_EQ(index.FirstHit({0, 5}, {0, -1}, 10).body, 0);
+  EXPECT_EQ(index.FirstHit({500, 500}, Dir(M_PI / 4), 1000).body, 1);
+}
+
+TEST(SpatialIndex, ShapeAabbOfRotatedShapes) {
+  const Aabb a = ShapeAabb(Box(1, 0.5), {2, 3, M_PI / 2});
+  EXPECT_NEAR(a.lo.x, 1.5, 1e-12);
+  EXPECT_NEAR(a.hi.x, 2.5, 1e-12);
+  EXPECT_NEAR(a.lo.y, 2.0, 1e-12);
+  EXPECT_NEAR(a.hi.y, 4.0, 1e-12);
+  const Aabb h = ShapeAabb(Hexagon(1), {0, 0, 0});
+  EXPECT_NEAR(h.hi.y, std::sin(M_PI / 3), 1e-12);
+  EXPECT_NEAR(h.lo.x, -1, 1e-12);
+}
+
+}  // namespace
+}  // namespace coalesce::sim
