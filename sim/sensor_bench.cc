@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstring>
+#include <ctime>
 #include <string>
 #include <vector>
 
@@ -26,7 +26,10 @@ void HashDouble(std::uint64_t& h, double v) { HashBytes(h, &v, sizeof v); }
 
 }  // namespace
 
-WorldDef MakeSensorBenchWorld(int robots, std::uint64_t seed, double sensor_hz) {
+WorldDef MakeSensorBenchWorld(const SensorBenchOptions& options) {
+  const int robots = options.robots;
+  const std::uint64_t seed = options.seed;
+  const double sensor_hz = options.sensor_hz;
   WorldDef def;
   def.name = "sensor_bench";
   const double pitch = 2.0;
@@ -46,9 +49,10 @@ WorldDef MakeSensorBenchWorld(int robots, std::uint64_t seed, double sensor_hz) 
     type.devices.push_back(d);
   };
   device("bumper", {});
-  device("fiducial", {{"fov", 180}, {"range", 4}, {"rate", sensor_hz}});
-  device("camera", {{"fov", 60}, {"range", 6}, {"rate", sensor_hz}});
-  device("laser", {{"fov", 180}, {"range", 8}, {"beams", 16}, {"rate", sensor_hz}});
+  if (options.fiducial) device("fiducial", {{"fov", 180}, {"range", 4}, {"rate", sensor_hz}});
+  if (options.camera) device("camera", {{"fov", 60}, {"range", 6}, {"rate", sensor_hz}});
+  if (options.laser)
+    device("laser", {{"fov", 180}, {"range", 8}, {"beams", 16}, {"rate", sensor_hz}});
   def.robot_types[type.name] = type;
 
   // Shuffle the lattice cells (Fisher-Yates on our own stream); a body within
@@ -95,7 +99,7 @@ WorldDef MakeSensorBenchWorld(int robots, std::uint64_t seed, double sensor_hz) 
 }
 
 SensorBenchResult RunSensorBench(const SensorBenchOptions& options) {
-  const WorldDef def = MakeSensorBenchWorld(options.robots, options.seed, options.sensor_hz);
+  const WorldDef def = MakeSensorBenchWorld(options);
   std::vector<BodyState> bodies = BodiesFromDef(def);
   SensorOptions sensor_options;
   sensor_options.brute_force = options.brute_force;
@@ -118,7 +122,7 @@ SensorBenchResult RunSensorBench(const SensorBenchOptions& options) {
   result.bodies = static_cast<int>(bodies.size());
   result.ticks = ticks;
   std::uint64_t h = 0xcbf29ce484222325ull;
-  double wall = 0;
+  double wall = 0, cpu = 0;
   for (int t = 0; t < ticks; ++t) {
     const double time = t * dt;
     if (t > 0) {
@@ -133,9 +137,11 @@ SensorBenchResult RunSensorBench(const SensorBenchOptions& options) {
           b.pose.theta = WrapAngle(b.pose.theta + M_PI);
       }
     }
+    const std::clock_t cpu_start = std::clock();
     const auto start = std::chrono::steady_clock::now();
     sensors.Update(time, bodies, contacts);
     wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    cpu += static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
     for (int r = 0; r < sensors.RobotCount(); ++r) {
       for (const DeviceReading& d : sensors.Readings(r).devices) {
         if (!d.valid || d.stamp != time) continue;
@@ -156,6 +162,8 @@ SensorBenchResult RunSensorBench(const SensorBenchOptions& options) {
   result.device_updates = sensors.DeviceUpdates();
   result.wall_seconds = wall;
   result.seconds_per_tick = ticks > 0 ? wall / ticks : 0;
+  result.cpu_seconds = cpu;
+  result.cpu_seconds_per_tick = ticks > 0 ? cpu / ticks : 0;
   result.checksum = h;
   return result;
 }

@@ -1,7 +1,7 @@
 // Micro-benchmark of the sensor models, called by `coalesce bench sim`: N
 // robots with bumper, fiducial, camera and a 16-beam laser, all at 10 Hz, in
 // a random non-overlapping layout, moved kinematically (no physics) at 60 Hz
-// ticks. Wall-clock time is measured here and nowhere else in sim/.
+// ticks. Wall-clock and CPU time are measured here and nowhere else in sim/.
 #ifndef COALESCE_SIM_SENSOR_BENCH_H_
 #define COALESCE_SIM_SENSOR_BENCH_H_
 
@@ -18,7 +18,11 @@ struct SensorBenchOptions {
   double sensor_hz = 10;     // rate of the fiducial, camera and laser
   std::uint64_t seed = 1;
   bool brute_force = false;  // test every body on every ray instead of the grid
-  double cell_size = 1.0;    // m, grid pitch
+  double cell_size = 2.0;    // m, grid pitch
+  // Which sensors the robots carry (the bumper always); to see what each costs.
+  bool fiducial = true;
+  bool camera = true;
+  bool laser = true;
 };
 
 struct SensorBenchResult {
@@ -29,13 +33,17 @@ struct SensorBenchResult {
   std::int64_t detections = 0;    // fiducial + camera detections, summed over the run
   double wall_seconds = 0;        // total wall time of the Update calls
   double seconds_per_tick = 0;    // wall_seconds / ticks
+  double cpu_seconds = 0;         // process CPU time of the Update calls (steadier on a
+  double cpu_seconds_per_tick = 0;  // loaded machine than wall time)
   std::uint64_t checksum = 0;     // hash of every reading: equal for grid and brute force
 };
 
 // The benchmark world: a square arena of about 4 m^2 per robot, robots on a
 // jittered 2 m lattice with random headings, robots / 10 box obstacles and
 // robots / 10 coloured pucks on free lattice cells.
-WorldDef MakeSensorBenchWorld(int robots, std::uint64_t seed, double sensor_hz = 10);
+// `options` selects sensor_hz and the sensors carried; robots and seed are
+// taken from it too.
+WorldDef MakeSensorBenchWorld(const SensorBenchOptions& options);
 
 SensorBenchResult RunSensorBench(const SensorBenchOptions& options);
 

@@ -69,6 +69,24 @@ void ClearReading(DeviceReading& r) {
   r.pose = PoseReading{};
 }
 
+// WrapAngle for angles already within (-3 pi, 3 pi): one exact subtraction
+// (Sterbenz) instead of std::remainder, with the same result.
+inline double WrapNear(double a) {
+  if (a > M_PI) return a < 3 * M_PI ? a - 2 * M_PI : WrapAngle(a);
+  if (a <= -M_PI) return a > -3 * M_PI ? a + 2 * M_PI : WrapAngle(a);
+  return a;
+}
+
+// Whether a target at `local` (sensor frame) is within half the field of
+// view; its bearing goes to `bearing`. The cosine test rejects most targets
+// outside a narrow field before the atan2.
+inline bool InFieldOfView(Vec2 local, double dist, double fov, double cos_margin,
+                          double* bearing) {
+  if (fov < 2 * M_PI && local.x < dist * cos_margin) return false;
+  *bearing = std::atan2(local.y, local.x);
+  return std::fabs(*bearing) <= 0.5 * fov;
+}
+
 bool UsesIndex(DeviceKind k) {
   return k == DeviceKind::kFiducial || k == DeviceKind::kCamera || k == DeviceKind::kLaser ||
          k == DeviceKind::kSonar;
@@ -183,6 +201,30 @@ SensorSystem::SensorSystem(const WorldDef& def, std::uint64_t seed, SensorOption
         default:
           break;
       }
+      if (ds.kind == DeviceKind::kLaser) {
+        // Beams span the field of view edge to edge; a full circle would put
+        // the first and last beam on the same line, so it is divided into
+        // equal gaps instead.
+        const bool full = ds.fov >= 2 * M_PI - 1e-12;
+        const double step =
+            ds.beams == 1 ? 0.0 : (full ? ds.fov / ds.beams : ds.fov / (ds.beams - 1));
+        for (int b = 0; b < ds.beams; ++b) {
+          const double bearing = ds.beams == 1 ? 0.0 : WrapAngle(-0.5 * ds.fov + b * step);
+          ds.beam_bearings.push_back(bearing);
+          ds.ray_dirs.push_back({std::cos(bearing), std::sin(bearing)});
+        }
+      } else if (ds.kind == DeviceKind::kSonar) {
+        // Transducers evenly around the ring, rays spread across each cone.
+        for (int b = 0; b < ds.count; ++b) {
+          const double axis = WrapAngle(b * (2 * M_PI / ds.count));
+          ds.beam_bearings.push_back(axis);
+          for (int j = 0; j < ds.rays; ++j) {
+            const double ray = axis - 0.5 * ds.fov + (j + 0.5) * (ds.fov / ds.rays);
+            ds.ray_dirs.push_back({std::cos(ray), std::sin(ray)});
+          }
+        }
+      }
+      if (ds.fov > 0) ds.fov_cos_margin = std::cos(std::min(0.5 * ds.fov + 1e-6, M_PI));
       ds.stream_name = rd.id + "/" + ds.def.name;
       ds.rng = DeriveStream(seed_, ds.stream_name);
       rs.devices.push_back(std::move(ds));
@@ -294,54 +336,80 @@ Pose2 SensorSystem::SensorPose(const BodyState& body, const DeviceDef& dev) cons
   return {p.x, p.y, body.pose.theta + dev.mount.theta};
 }
 
-bool SensorSystem::Sees(Vec2 origin, int self, const BodyState& target, int target_index,
-                        double* angular_width) const {
+bool SensorSystem::Silhouette(Vec2 origin, const BodyState& target, Vec2* left, Vec2* right,
+                              double* angular_width) {
   const Vec2 centre{target.pose.x, target.pose.y};
   const Vec2 delta = centre - origin;
   const double d = Norm(delta);
   *angular_width = 2 * M_PI;
-  if (d < 1e-12) return true;
+  if (d < 1e-12) return false;
   const Vec2 u = (1.0 / d) * delta, n{-u.y, u.x};
-  // The silhouette's two extreme points as seen from the origin.
-  Vec2 left, right;
   if (target.shape.kind == ShapeKind::kCircle) {
     const double r = target.shape.radius;
-    if (d <= r) return true;  // the sensor is inside the target
+    if (d <= r) return false;  // the sensor is inside the target
     const double alpha = std::asin(r / d);
     const double l = std::sqrt(d * d - r * r);
     const double ca = std::cos(alpha), sa = std::sin(alpha);
-    left = origin + l * (ca * u + sa * n);
-    right = origin + l * (ca * u - (sa * n));
+    *left = origin + l * (ca * u + sa * n);
+    *right = origin + l * (ca * u - (sa * n));
     *angular_width = 2 * alpha;
-  } else {
-    // A box's corners live on the stack: this runs for every candidate.
-    Vec2 box[4];
-    const Vec2* corners = target.shape.vertices.data();
-    std::size_t count = target.shape.vertices.size();
-    if (target.shape.kind == ShapeKind::kBox) {
-      const Vec2 h = target.shape.half_extents;
-      box[0] = {h.x, h.y};
-      box[1] = {-h.x, h.y};
-      box[2] = {-h.x, -h.y};
-      box[3] = {h.x, -h.y};
-      corners = box;
-      count = 4;
-    }
-    double lo = 0, hi = 0;
-    bool first = true;
-    for (std::size_t k = 0; k < count; ++k) {
-      const Vec2 w = ToWorld(target.pose, corners[k]);
-      const Vec2 v = w - origin;
-      const double ang = std::atan2(Cross(u, v), Dot(u, v));
-      if (first || ang > hi) { hi = ang; left = w; }
-      if (first || ang < lo) { lo = ang; right = w; }
-      first = false;
-    }
-    *angular_width = std::min(hi - lo, 2 * M_PI);
+    return true;
   }
-  if (!index_.Occluded(origin, centre, self, target_index)) return true;
-  return !index_.Occluded(origin, left, self, target_index) ||
-         !index_.Occluded(origin, right, self, target_index);
+  // A box's corners live on the stack: this runs for many candidates.
+  Vec2 box[4];
+  const Vec2* corners = target.shape.vertices.data();
+  std::size_t count = target.shape.vertices.size();
+  if (target.shape.kind == ShapeKind::kBox) {
+    const Vec2 h = target.shape.half_extents;
+    box[0] = {h.x, h.y};
+    box[1] = {-h.x, h.y};
+    box[2] = {-h.x, -h.y};
+    box[3] = {h.x, -h.y};
+    corners = box;
+    count = 4;
+  }
+  if (count == 0) return false;
+  // Every corner lies ahead of the origin when it is outside the corners'
+  // bounding circle, and then the cross product orders them by angle; only
+  // the two extremes need an atan2.
+  double bound2 = 0;
+  for (std::size_t k = 0; k < count; ++k) bound2 = std::max(bound2, Dot(corners[k], corners[k]));
+  if (d * d <= bound2) return false;  // too close to order the corners; treat as wide open
+  Vec2 lv = ToWorld(target.pose, corners[0]) - origin, rv = lv;
+  for (std::size_t k = 1; k < count; ++k) {
+    const Vec2 v = ToWorld(target.pose, corners[k]) - origin;
+    if (Cross(lv, v) > 0) lv = v;
+    if (Cross(rv, v) < 0) rv = v;
+  }
+  *left = origin + lv;
+  *right = origin + rv;
+  *angular_width = std::atan2(Cross(u, lv), Dot(u, lv)) - std::atan2(Cross(u, rv), Dot(u, rv));
+  return true;
+}
+
+bool SensorSystem::Sees(Vec2 origin, int self, const BodyState& target, int target_index) {
+  // The fiducial sensor and the camera of one robot often share the mount
+  // point and many targets; within one Update the answer is the same.
+  if (memo_.self != self || memo_.origin.x != origin.x || memo_.origin.y != origin.y) {
+    memo_.self = self;
+    memo_.origin = origin;
+    memo_.seen.clear();
+  }
+  for (const auto& [id, visible] : memo_.seen)
+    if (id == target_index) return visible;
+  const Vec2 centre{target.pose.x, target.pose.y};
+  bool visible = !index_.Occluded(origin, centre, self, target_index);
+  if (!visible) {
+    Vec2 left, right;
+    double width;
+    // Without a silhouette (the origin inside or among the corners) the
+    // centre ray alone decides.
+    if (Silhouette(origin, target, &left, &right, &width))
+      visible = !index_.Occluded(origin, left, self, target_index) ||
+                !index_.Occluded(origin, right, self, target_index);
+  }
+  memo_.seen.emplace_back(target_index, visible);
+  return visible;
 }
 
 void SensorSystem::RunBumper(int robot, DeviceState&, DeviceReading& out,
@@ -374,9 +442,13 @@ void SensorSystem::RunFiducial(int robot, DeviceState& dev, DeviceReading& out,
                                const std::vector<BodyState>& bodies) {
   const int self = robot_body_[robot];
   const Pose2 sp = SensorPose(bodies[self], dev.def);
-  const Vec2 o{sp.x, sp.y};
+  const Vec2 o{sp.x, sp.y}, axis{std::cos(sp.theta), std::sin(sp.theta)};
   out.fiducial.detections.clear();
-  index_.QueryCircle(o, dev.range, &candidates_);
+  if (dev.fov <= M_PI) {
+    index_.QueryCentresAhead(o, dev.range, axis, &candidates_);
+  } else {
+    index_.QueryCentres(o, dev.range, &candidates_);
+  }
   for (int id : candidates_) {
     if (id == self) continue;
     const BodyState& t = bodies[id];
@@ -384,16 +456,17 @@ void SensorSystem::RunFiducial(int robot, DeviceState& dev, DeviceReading& out,
     const Vec2 delta = Vec2{t.pose.x, t.pose.y} - o;
     const double d2 = Dot(delta, delta);
     if (d2 > dev.range * dev.range) continue;
-    const double bearing = WrapAngle(std::atan2(delta.y, delta.x) - sp.theta);
-    if (std::fabs(bearing) > 0.5 * dev.fov) continue;
-    double width;
-    if (!Sees(o, self, t, id, &width)) continue;
+    double bearing;
+    if (!InFieldOfView({Dot(axis, delta), Cross(axis, delta)}, std::sqrt(d2), dev.fov,
+                       dev.fov_cos_margin, &bearing))
+      continue;
+    if (!Sees(o, self, t, id)) continue;
     const double d = std::sqrt(d2);
     FiducialDetection det;
     det.fiducial_id = t.fiducial_id;
     det.body = id;
     det.range = std::max(0.0, dev.rng.Normal(d, dev.noise_range));
-    det.bearing = WrapAngle(dev.rng.Normal(bearing, dev.noise_bearing));
+    det.bearing = WrapNear(dev.rng.Normal(bearing, dev.noise_bearing));
     det.heading = WrapAngle(dev.rng.Normal(WrapAngle(t.pose.theta - sp.theta), dev.noise_heading));
     det.quality = FiducialQuality(d, bearing, dev.range, dev.fov, dev.quality_a, dev.quality_b);
     out.fiducial.detections.push_back(det);
@@ -404,9 +477,13 @@ void SensorSystem::RunCamera(int robot, DeviceState& dev, DeviceReading& out,
                              const std::vector<BodyState>& bodies) {
   const int self = robot_body_[robot];
   const Pose2 sp = SensorPose(bodies[self], dev.def);
-  const Vec2 o{sp.x, sp.y};
+  const Vec2 o{sp.x, sp.y}, axis{std::cos(sp.theta), std::sin(sp.theta)};
   out.camera.blobs.clear();
-  index_.QueryCircle(o, dev.range, &candidates_);
+  if (dev.fov <= M_PI) {
+    index_.QueryCentresAhead(o, dev.range, axis, &candidates_);
+  } else {
+    index_.QueryCentres(o, dev.range, &candidates_);
+  }
   for (int id : candidates_) {
     if (id == self) continue;
     const BodyState& t = bodies[id];
@@ -419,16 +496,20 @@ void SensorSystem::RunCamera(int robot, DeviceState& dev, DeviceReading& out,
     const Vec2 delta = Vec2{t.pose.x, t.pose.y} - o;
     const double d2 = Dot(delta, delta);
     if (d2 > dev.range * dev.range) continue;
-    const double bearing = WrapAngle(std::atan2(delta.y, delta.x) - sp.theta);
-    if (std::fabs(bearing) > 0.5 * dev.fov) continue;
+    double bearing;
+    if (!InFieldOfView({Dot(axis, delta), Cross(axis, delta)}, std::sqrt(d2), dev.fov,
+                       dev.fov_cos_margin, &bearing))
+      continue;
+    if (!Sees(o, self, t, id)) continue;
+    Vec2 left, right;
     double width;
-    if (!Sees(o, self, t, id, &width)) continue;
+    Silhouette(o, t, &left, &right, &width);
     CameraBlob blob;
     blob.body = id;
     if (color_name != nullptr) blob.color_name = *color_name;
     blob.color = t.color;
     blob.fiducial_id = t.fiducial_id;
-    blob.bearing = WrapAngle(dev.rng.Normal(bearing, dev.noise_bearing));
+    blob.bearing = WrapNear(dev.rng.Normal(bearing, dev.noise_bearing));
     blob.distance = std::max(0.0, dev.rng.Normal(std::sqrt(d2), dev.noise_range));
     blob.angular_width = width;
     blob.width_px = width / dev.fov * dev.resolution_x;
@@ -446,41 +527,25 @@ void SensorSystem::RunRanges(int robot, DeviceState& dev, DeviceReading& out,
   scan.bearings.clear();
   scan.ranges.clear();
   scan.hit_body.clear();
-  auto cast = [&](double bearing) {
-    const double a = sp.theta + bearing;
-    return index_.FirstHit(o, {std::cos(a), std::sin(a)}, dev.range, self);
+  const double ca = std::cos(sp.theta), sa = std::sin(sp.theta);
+  auto cast = [&](Vec2 local) {
+    return index_.FirstHit(o, {ca * local.x - sa * local.y, sa * local.x + ca * local.y},
+                           dev.range, self);
   };
-  auto record = [&](double bearing, const RayHit& hit) {
-    scan.bearings.push_back(bearing);
-    scan.hit_body.push_back(hit.body);
-    scan.ranges.push_back(hit.body < 0 ? dev.range
-                                       : std::clamp(dev.rng.Normal(hit.distance, dev.noise_range),
-                                                    0.0, dev.range));
-  };
-  if (dev.kind == DeviceKind::kLaser) {
-    // Beams span the field of view edge to edge; a full circle would put the
-    // first and last beam on the same line, so it is divided into equal gaps.
-    const bool full = dev.fov >= 2 * M_PI - 1e-12;
-    const double step =
-        dev.beams == 1 ? 0.0 : (full ? dev.fov / dev.beams : dev.fov / (dev.beams - 1));
-    for (int i = 0; i < dev.beams; ++i) {
-      const double b = dev.beams == 1 ? 0.0 : WrapAngle(-0.5 * dev.fov + i * step);
-      record(b, cast(b));
-    }
-    return;
-  }
-  // Sonar: transducers evenly around the ring, each the nearest echo over
-  // `rays` rays spread across its cone.
-  for (int i = 0; i < dev.count; ++i) {
-    const double axis = WrapAngle(i * (2 * M_PI / dev.count));
+  const int per_beam = dev.kind == DeviceKind::kLaser ? 1 : dev.rays;
+  for (std::size_t i = 0; i < dev.beam_bearings.size(); ++i) {
+    // Sonar: the nearest echo over the rays of the transducer's cone.
     RayHit best;
     best.distance = dev.range;
-    for (int j = 0; j < dev.rays; ++j) {
-      const double off = -0.5 * dev.fov + (j + 0.5) * (dev.fov / dev.rays);
-      const RayHit hit = cast(axis + off);
+    for (int j = 0; j < per_beam; ++j) {
+      const RayHit hit = cast(dev.ray_dirs[i * per_beam + j]);
       if (hit.body >= 0 && (best.body < 0 || hit.distance < best.distance)) best = hit;
     }
-    record(axis, best);
+    scan.bearings.push_back(dev.beam_bearings[i]);
+    scan.hit_body.push_back(best.body);
+    scan.ranges.push_back(best.body < 0 ? dev.range
+                                        : std::clamp(dev.rng.Normal(best.distance, dev.noise_range),
+                                                     0.0, dev.range));
   }
 }
 
@@ -536,6 +601,7 @@ void SensorSystem::Update(double time, const std::vector<BodyState>& bodies,
     if (rb >= 0 && rb != ra) contacts_of_robot_[rb].push_back(static_cast<int>(k));
   }
   bool index_built = false;
+  memo_.self = -1;  // bodies moved: no visibility carries over between updates
   for (int r = 0; r < RobotCount(); ++r) {
     RobotState& rs = robots_[r];
     robot_positions_[r] = {bodies[robot_body_[r]].pose.x, bodies[robot_body_[r]].pose.y};

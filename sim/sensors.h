@@ -36,6 +36,7 @@
 
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "sim/rng.h"
@@ -58,7 +59,7 @@ class RobotSensors {
 };
 
 struct SensorOptions {
-  double cell_size = 1.0;    // m, pitch of the spatial grid
+  double cell_size = 2.0;    // m, pitch of the spatial grid
   bool brute_force = false;  // test every body on every ray (reference, benchmark)
 };
 
@@ -121,6 +122,12 @@ class SensorSystem final : public RobotSensors {
     // Cached attributes (angles in radians).
     double fov = 0, range = 0, noise_range = 0, noise_bearing = 0, noise_heading = 0;
     double quality_a = 2, quality_b = 2, resolution_x = 640;
+    double fov_cos_margin = -1;  // cos(fov / 2 + 1e-6): field-of-view pre-test
+    // Laser and sonar: bearing of each beam or transducer, and the unit
+    // direction of each ray in the sensor frame (one per laser beam, `rays`
+    // per sonar transducer), computed once.
+    std::vector<double> beam_bearings;
+    std::vector<Vec2> ray_dirs;
     int beams = 16, count = 8, rays = 3;
     double noise_xy = 0, noise_theta = 0, noise_v = 0, noise_w = 0;
     Pose2 odom;                // odometry estimate, world frame
@@ -138,10 +145,14 @@ class SensorSystem final : public RobotSensors {
   const DeviceState& FindDevice(int robot, const std::string& device) const;
   void MapBodies(const std::vector<BodyState>& bodies);
   Pose2 SensorPose(const BodyState& body, const DeviceDef& dev) const;
-  // Visibility test of body `target` from `origin`, ignoring `self`; also
-  // returns the angular width of the target's silhouette [rad].
-  bool Sees(Vec2 origin, int self, const BodyState& target, int target_index,
-            double* angular_width) const;
+  // The two extreme points of `target`'s silhouette seen from `origin`
+  // (world frame) and its angular width [rad]; false (width 2 pi) when the
+  // origin is inside the target or within its corners' bounding circle.
+  static bool Silhouette(Vec2 origin, const BodyState& target, Vec2* left, Vec2* right,
+                         double* angular_width);
+  // The visibility rule above, for body `target_index` from `origin`,
+  // ignoring body `self`; memoised per (self, origin) within one Update.
+  bool Sees(Vec2 origin, int self, const BodyState& target, int target_index);
   void RunBumper(int robot, DeviceState& dev, DeviceReading& out,
                  const std::vector<BodyState>& bodies, const std::vector<Contact>& contacts);
   void RunFiducial(int robot, DeviceState& dev, DeviceReading& out,
@@ -164,6 +175,12 @@ class SensorSystem final : public RobotSensors {
   std::vector<Vec2> robot_positions_;            // at the last Update
   std::vector<std::vector<int>> contacts_of_robot_;  // scratch, per tick
   std::vector<int> candidates_;                  // scratch
+  struct VisibilityMemo {
+    int self = -1;
+    Vec2 origin;
+    std::vector<std::pair<int, bool>> seen;  // (target body, visible)
+  };
+  VisibilityMemo memo_;
   SpatialIndex index_;
   std::int64_t device_updates_ = 0;
   double last_time_ = 0;

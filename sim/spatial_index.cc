@@ -19,8 +19,10 @@ double RayBoxLocal(Vec2 half, Vec2 o, Vec2 d, double max_t) {
       if (oo[i] < -hh[i] || oo[i] > hh[i]) return -1;
       continue;
     }
-    double t1 = (-hh[i] - oo[i]) / dd[i];
-    double t2 = (hh[i] - oo[i]) / dd[i];
+    // One division per axis: this is the innermost test of every ray.
+    const double inv = 1.0 / dd[i];
+    double t1 = (-hh[i] - oo[i]) * inv;
+    double t2 = (hh[i] - oo[i]) * inv;
     if (t1 > t2) std::swap(t1, t2);
     t_lo = std::max(t_lo, t1);
     t_hi = std::min(t_hi, t2);
@@ -163,6 +165,8 @@ void SpatialIndex::Build(const std::vector<BodyState>& bodies) {
   }
   cell_start_.clear();
   cell_bodies_.clear();
+  centre_start_.clear();
+  centre_bodies_.clear();
   nx_ = ny_ = 0;
   if (brute_force_ || n == 0) return;
 
@@ -186,18 +190,31 @@ void SpatialIndex::Build(const std::vector<BodyState>& bodies) {
   // bodies in ascending order within each cell.
   cell_start_.assign(static_cast<std::size_t>(nx_) * ny_ + 1, 0);
   for (const Entry& e : entries_) {
-    for (int iy = cell_y(e.box.lo.y); iy <= cell_y(e.box.hi.y); ++iy)
-      for (int ix = cell_x(e.box.lo.x); ix <= cell_x(e.box.hi.x); ++ix)
-        ++cell_start_[static_cast<std::size_t>(iy) * nx_ + ix + 1];
+    const int ix0 = cell_x(e.box.lo.x), ix1 = cell_x(e.box.hi.x);
+    const int iy0 = cell_y(e.box.lo.y), iy1 = cell_y(e.box.hi.y);
+    for (int iy = iy0; iy <= iy1; ++iy)
+      for (int ix = ix0; ix <= ix1; ++ix) ++cell_start_[static_cast<std::size_t>(iy) * nx_ + ix + 1];
   }
   for (std::size_t k = 1; k < cell_start_.size(); ++k) cell_start_[k] += cell_start_[k - 1];
   cell_bodies_.resize(cell_start_.back());
   std::vector<int> fill(cell_start_.begin(), cell_start_.end() - 1);
   for (int i = 0; i < n; ++i) {
     const Entry& e = entries_[i];
-    for (int iy = cell_y(e.box.lo.y); iy <= cell_y(e.box.hi.y); ++iy)
-      for (int ix = cell_x(e.box.lo.x); ix <= cell_x(e.box.hi.x); ++ix)
+    const int ix0 = cell_x(e.box.lo.x), ix1 = cell_x(e.box.hi.x);
+    const int iy0 = cell_y(e.box.lo.y), iy1 = cell_y(e.box.hi.y);
+    for (int iy = iy0; iy <= iy1; ++iy)
+      for (int ix = ix0; ix <= ix1; ++ix)
         cell_bodies_[fill[static_cast<std::size_t>(iy) * nx_ + ix]++] = i;
+  }
+  centre_start_.assign(cell_start_.size(), 0);
+  for (const Entry& e : entries_)
+    ++centre_start_[static_cast<std::size_t>(cell_y(e.pos.y)) * nx_ + cell_x(e.pos.x) + 1];
+  for (std::size_t k = 1; k < centre_start_.size(); ++k) centre_start_[k] += centre_start_[k - 1];
+  centre_bodies_.resize(n);
+  fill.assign(centre_start_.begin(), centre_start_.end() - 1);
+  for (int i = 0; i < n; ++i) {
+    const Entry& e = entries_[i];
+    centre_bodies_[fill[static_cast<std::size_t>(cell_y(e.pos.y)) * nx_ + cell_x(e.pos.x)]++] = i;
   }
 }
 
@@ -246,15 +263,16 @@ void SpatialIndex::Cast(Vec2 origin, Vec2 dir, double max_t, int ignore_a, int i
   // order (Amanatides and Woo); a hit inside the current cell ends the walk,
   // since every body reaching a later cell's part of the ray is farther.
   const Vec2 hi{grid_lo_.x + nx_ * cell_, grid_lo_.y + ny_ * cell_};
+  const double inv_x = dir.x != 0 ? 1.0 / dir.x : 0.0, inv_y = dir.y != 0 ? 1.0 / dir.y : 0.0;
   double t0 = 0, t1 = max_t;
-  const double oo[2] = {origin.x, origin.y}, dd[2] = {dir.x, dir.y};
+  const double oo[2] = {origin.x, origin.y}, dd[2] = {dir.x, dir.y}, inv[2] = {inv_x, inv_y};
   const double lo_b[2] = {grid_lo_.x, grid_lo_.y}, hi_b[2] = {hi.x, hi.y};
   for (int i = 0; i < 2; ++i) {
     if (dd[i] == 0) {
       if (oo[i] < lo_b[i] || oo[i] > hi_b[i]) return;
       continue;
     }
-    double a = (lo_b[i] - oo[i]) / dd[i], b = (hi_b[i] - oo[i]) / dd[i];
+    double a = (lo_b[i] - oo[i]) * inv[i], b = (hi_b[i] - oo[i]) * inv[i];
     if (a > b) std::swap(a, b);
     t0 = std::max(t0, a);
     t1 = std::min(t1, b);
@@ -268,13 +286,13 @@ void SpatialIndex::Cast(Vec2 origin, Vec2 dir, double max_t, int ignore_a, int i
   double t_max_x = kInf, t_max_y = kInf, t_delta_x = kInf, t_delta_y = kInf;
   if (step_x != 0) {
     const double edge = grid_lo_.x + (ix + (step_x > 0 ? 1 : 0)) * cell_;
-    t_max_x = (edge - origin.x) / dir.x;
-    t_delta_x = cell_ / std::fabs(dir.x);
+    t_max_x = (edge - origin.x) * inv_x;
+    t_delta_x = cell_ * std::fabs(inv_x);
   }
   if (step_y != 0) {
     const double edge = grid_lo_.y + (iy + (step_y > 0 ? 1 : 0)) * cell_;
-    t_max_y = (edge - origin.y) / dir.y;
-    t_delta_y = cell_ / std::fabs(dir.y);
+    t_max_y = (edge - origin.y) * inv_y;
+    t_delta_y = cell_ * std::fabs(inv_y);
   }
   for (;;) {
     const std::size_t k = static_cast<std::size_t>(iy) * nx_ + ix;
@@ -330,8 +348,10 @@ void SpatialIndex::QueryCircle(Vec2 centre, double radius, std::vector<int>* out
   auto cy = [&](double y) {
     return std::clamp(static_cast<int>(std::floor((y - grid_lo_.y) / cell_)), 0, ny_ - 1);
   };
-  for (int iy = cy(centre.y - radius); iy <= cy(centre.y + radius); ++iy)
-    for (int ix = cx(centre.x - radius); ix <= cx(centre.x + radius); ++ix) {
+  const int ix0 = cx(centre.x - radius), ix1 = cx(centre.x + radius);
+  const int iy0 = cy(centre.y - radius), iy1 = cy(centre.y + radius);
+  for (int iy = iy0; iy <= iy1; ++iy)
+    for (int ix = ix0; ix <= ix1; ++ix) {
       const std::size_t k = static_cast<std::size_t>(iy) * nx_ + ix;
       for (int j = cell_start_[k]; j < cell_start_[k + 1]; ++j) {
         const int id = cell_bodies_[j];
@@ -340,6 +360,66 @@ void SpatialIndex::QueryCircle(Vec2 centre, double radius, std::vector<int>* out
     }
   std::sort(out->begin(), out->end());
   out->erase(std::unique(out->begin(), out->end()), out->end());
+}
+
+void SpatialIndex::QueryCentres(Vec2 centre, double radius, std::vector<int>* out) const {
+  CentresIn(centre, radius, nullptr, out);
+}
+
+void SpatialIndex::QueryCentresAhead(Vec2 centre, double radius, Vec2 forward,
+                                     std::vector<int>* out) const {
+  CentresIn(centre, radius, &forward, out);
+}
+
+void SpatialIndex::CentresIn(Vec2 centre, double radius, const Vec2* forward,
+                             std::vector<int>* out) const {
+  out->clear();
+  if (entries_.empty()) return;
+  const double r2 = radius * radius;
+  auto inside = [&](int id) {
+    const Vec2 d = entries_[id].pos - centre;
+    return Dot(d, d) <= r2 && (forward == nullptr || Dot(*forward, d) >= 0);
+  };
+  if (brute_force_) {
+    for (int i = 0; i < static_cast<int>(entries_.size()); ++i)
+      if (inside(i)) out->push_back(i);
+    return;
+  }
+  auto cx = [&](double x) {
+    return std::clamp(static_cast<int>(std::floor((x - grid_lo_.x) / cell_)), 0, nx_ - 1);
+  };
+  auto cy = [&](double y) {
+    return std::clamp(static_cast<int>(std::floor((y - grid_lo_.y) / cell_)), 0, ny_ - 1);
+  };
+  // Cell rectangles are widened by a hair so that rounding in floor() never
+  // skips a cell whose centre lies on its edge.
+  const double eps = 1e-9 * (1 + cell_);
+  const int ix0 = cx(centre.x - radius), ix1 = cx(centre.x + radius);
+  const int iy0 = cy(centre.y - radius), iy1 = cy(centre.y + radius);
+  for (int iy = iy0; iy <= iy1; ++iy) {
+    const double y0 = grid_lo_.y + iy * cell_ - eps, y1 = y0 + cell_ + 2 * eps;
+    for (int ix = ix0; ix <= ix1; ++ix) {
+      const double x0 = grid_lo_.x + ix * cell_ - eps, x1 = x0 + cell_ + 2 * eps;
+      // Skip cells that miss the disc or lie wholly behind the half plane.
+      // Border cells may hold centres clamped in from the rectangle's edge,
+      // so they are always scanned.
+      const bool border = ix == 0 || iy == 0 || ix == nx_ - 1 || iy == ny_ - 1;
+      if (!border) {
+        const double dx = std::max({x0 - centre.x, 0.0, centre.x - x1});
+        const double dy = std::max({y0 - centre.y, 0.0, centre.y - y1});
+        if (dx * dx + dy * dy > r2) continue;
+        if (forward != nullptr) {
+          const double ahead = std::max(forward->x * (x0 - centre.x), forward->x * (x1 - centre.x)) +
+                               std::max(forward->y * (y0 - centre.y), forward->y * (y1 - centre.y));
+          if (ahead < 0) continue;
+        }
+      }
+      const std::size_t k = static_cast<std::size_t>(iy) * nx_ + ix;
+      for (int j = centre_start_[k]; j < centre_start_[k + 1]; ++j)
+        if (inside(centre_bodies_[j])) out->push_back(centre_bodies_[j]);
+    }
+  }
+  std::sort(out->begin(), out->end());
 }
 
 }  // namespace coalesce::sim

@@ -48,7 +48,7 @@ class SpatialIndex {
   // cell_size [m]: grid pitch; about the range of a short sensor or a few
   // robot diameters works well. brute_force: skip the grid and test every
   // body (the reference the grid is checked and benchmarked against).
-  explicit SpatialIndex(double cell_size = 1.0, bool brute_force = false);
+  explicit SpatialIndex(double cell_size = 2.0, bool brute_force = false);
 
   // Copies shapes and poses of `bodies` (indices are kept). The grid spans
   // the union of their bounding boxes; its cell count is capped near
@@ -69,6 +69,16 @@ class SpatialIndex {
   // Indices, ascending, of the bodies whose bounding box meets the disc of
   // `radius` around `centre` (a superset of the bodies that reach into it).
   void QueryCircle(Vec2 centre, double radius, std::vector<int>* out) const;
+
+  // Indices, ascending, of the bodies whose centre (pose position) lies in
+  // the closed disc of `radius` around `centre`: exact, not a superset. The
+  // sensors' candidate query; each body sits in one cell of a centre grid,
+  // so no duplicates arise.
+  void QueryCentres(Vec2 centre, double radius, std::vector<int>* out) const;
+  // The same restricted to centres p with Dot(forward, p - centre) >= 0 (the
+  // closed half plane ahead of a sensor with axis `forward`); grid cells
+  // wholly behind are skipped, which halves the work of a narrow sensor.
+  void QueryCentresAhead(Vec2 centre, double radius, Vec2 forward, std::vector<int>* out) const;
 
   int BodyCount() const { return static_cast<int>(entries_.size()); }
   bool brute_force() const { return brute_force_; }
@@ -96,6 +106,8 @@ class SpatialIndex {
   // Tests the bodies of one cell (or all of them) and keeps the best hit.
   void TestList(const int* ids, int count, Vec2 origin, Vec2 dir, double max_t, int ignore_a,
                 int ignore_b, bool any_hit, int* best_body, double* best_t) const;
+  // Shared by QueryCentres and QueryCentresAhead; forward == nullptr: no half plane.
+  void CentresIn(Vec2 centre, double radius, const Vec2* forward, std::vector<int>* out) const;
   // Shared by FirstHit and Occluded: any_hit stops at the first hit found.
   void Cast(Vec2 origin, Vec2 dir, double max_t, int ignore_a, int ignore_b, bool any_hit,
             int* best_body, double* best_t) const;
@@ -110,6 +122,8 @@ class SpatialIndex {
   std::vector<int> all_ids_;        // 0..n-1, for the brute-force path
   std::vector<int> cell_start_;     // CSR: bodies of cell k are
   std::vector<int> cell_bodies_;    //   cell_bodies_[cell_start_[k] .. cell_start_[k+1])
+  std::vector<int> centre_start_;   // CSR of the centre grid (same cells)
+  std::vector<int> centre_bodies_;
 };
 
 }  // namespace coalesce::sim
