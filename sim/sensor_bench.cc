@@ -168,4 +168,16 @@ SensorBenchResult RunSensorBench(const SensorBenchOptions& options) {
   return result;
 }
 
+SensorBenchComparison CompareSensorBench(const SensorBenchOptions& options) {
+  SensorBenchOptions o = options;
+  SensorBenchComparison c;
+  o.brute_force = false;
+  c.grid = RunSensorBench(o);
+  o.brute_force = true;
+  c.brute_force = RunSensorBench(o);
+  c.speedup = c.grid.cpu_seconds > 0 ? c.brute_force.cpu_seconds / c.grid.cpu_seconds : 0;
+  c.same_readings = c.grid.checksum == c.brute_force.checksum;
+  return c;
+}
+
 }  // namespace coalesce::sim

@@ -47,6 +47,16 @@ WorldDef MakeSensorBenchWorld(const SensorBenchOptions& options);
 
 SensorBenchResult RunSensorBench(const SensorBenchOptions& options);
 
+// The same scene run with the grid and with brute force (options.brute_force
+// is ignored), for `coalesce bench sim` to print the gain.
+struct SensorBenchComparison {
+  SensorBenchResult grid;
+  SensorBenchResult brute_force;
+  double speedup = 0;           // brute_force.cpu_seconds / grid.cpu_seconds
+  bool same_readings = false;   // checksums equal: the grid changes nothing but time
+};
+SensorBenchComparison CompareSensorBench(const SensorBenchOptions& options);
+
 }  // namespace coalesce::sim
 
 #endif  // COALESCE_SIM_SENSOR_BENCH_H_

@@ -143,7 +143,8 @@ SensorSystem::SensorSystem(const WorldDef& def, std::uint64_t seed, SensorOption
     std::map<std::string, int> per_kind;
     for (std::size_t i = 0; i < type.devices.size(); ++i) {
       const DeviceDef& dd = type.devices[i];
-      const std::string path = "robot_types." + type.name + ".devices[" + std::to_string(i) + "]";
+      const std::string path =
+          "robot_types." + type_it->first + ".devices[" + std::to_string(i) + "]";
       DeviceState ds;
       ds.def = dd;
       if (ds.def.name.empty()) {
@@ -374,16 +375,30 @@ bool SensorSystem::Silhouette(Vec2 origin, const BodyState& target, Vec2* left, 
   // the two extremes need an atan2.
   double bound2 = 0;
   for (std::size_t k = 0; k < count; ++k) bound2 = std::max(bound2, Dot(corners[k], corners[k]));
-  if (d * d <= bound2) return false;  // too close to order the corners; treat as wide open
   Vec2 lv = ToWorld(target.pose, corners[0]) - origin, rv = lv;
+  if (d * d > bound2) {
+    for (std::size_t k = 1; k < count; ++k) {
+      const Vec2 v = ToWorld(target.pose, corners[k]) - origin;
+      if (Cross(lv, v) > 0) lv = v;
+      if (Cross(rv, v) < 0) rv = v;
+    }
+    *left = origin + lv;
+    *right = origin + rv;
+    *angular_width = std::atan2(Cross(u, lv), Dot(u, lv)) - std::atan2(Cross(u, rv), Dot(u, rv));
+    return true;
+  }
+  // Close up some corners may lie beside or behind the origin: order them by
+  // their angle from the centre direction instead.
+  double lo = std::atan2(Cross(u, lv), Dot(u, lv)), hi = lo;
   for (std::size_t k = 1; k < count; ++k) {
     const Vec2 v = ToWorld(target.pose, corners[k]) - origin;
-    if (Cross(lv, v) > 0) lv = v;
-    if (Cross(rv, v) < 0) rv = v;
+    const double ang = std::atan2(Cross(u, v), Dot(u, v));
+    if (ang > hi) { hi = ang; lv = v; }
+    if (ang < lo) { lo = ang; rv = v; }
   }
   *left = origin + lv;
   *right = origin + rv;
-  *angular_width = std::atan2(Cross(u, lv), Dot(u, lv)) - std::atan2(Cross(u, rv), Dot(u, rv));
+  *angular_width = std::min(hi - lo, 2 * M_PI);
   return true;
 }
 

@@ -31,6 +31,21 @@
 // The silhouette points make a large target half hidden behind a small
 // obstacle count as seen, as it would be for a real sensor that needs only
 // part of the target.
+//
+// Geometry of the readings (see sensor_readings.h for the frames):
+//   fiducial  range and bearing to the target's centre; quality is
+//             FiducialQuality(true range, true bearing, range, fov, quality_a, quality_b).
+//   camera    angular_width is the silhouette's true angular extent; width_px maps
+//             it linearly, width / fov * resolution_x (an equiangular image).
+//   laser     beams from -fov/2 to +fov/2 inclusive, evenly spaced (fov = 360:
+//             `beams` equal gaps starting at -180 deg); a beam that hits nothing
+//             reads exactly `range` with no noise.
+//   sonar     transducer i on the axis at i * 360 / count deg; its reading is the
+//             nearest hit over `rays` rays at the centres of equal slices of its cone.
+//   gps       the robot body's pose (not the mount's) with noise.
+//   odometry  starts at the true pose on the first Update, then integrates the
+//             body's forward speed (velocity projected on its heading) and angular
+//             speed, each times (1 + N(0, noise)), along exact arcs.
 #ifndef COALESCE_SIM_SENSORS_H_
 #define COALESCE_SIM_SENSORS_H_
 
@@ -147,7 +162,7 @@ class SensorSystem final : public RobotSensors {
   Pose2 SensorPose(const BodyState& body, const DeviceDef& dev) const;
   // The two extreme points of `target`'s silhouette seen from `origin`
   // (world frame) and its angular width [rad]; false (width 2 pi) when the
-  // origin is inside the target or within its corners' bounding circle.
+  // origin is inside a circle target or at its centre.
   static bool Silhouette(Vec2 origin, const BodyState& target, Vec2* left, Vec2* right,
                          double* angular_width);
   // The visibility rule above, for body `target_index` from `origin`,

@@ -291,6 +291,49 @@ TEST(Camera, SeesFiducialRobotsAndNotOccludedOnes) {
   EXPECT_NEAR(blobs[1].angular_width, 2 * std::asin(0.2 / std::hypot(2, 0.5)), 1e-12);
 }
 
+TEST(Camera, ApparentWidthOfBoxesFarAndClose) {
+  const std::map<std::string, double> attrs = {
+      {"fov", 60}, {"range", 6}, {"noise_range", 0}, {"noise_bearing", 0}};
+  // A 0.4 x 2 m crate face on: far, its near corners (d - 0.2, +-1) bound it;
+  // at 0.5 m (inside its corners' bounding circle) the same corners do.
+  for (double d : {4.0, 0.5}) {
+    Scene scene({Dev("camera", attrs)}, {{2, 5, 0}});
+    scene.AddObject(Scene::BoxShape(0.2, 1.0), {2 + d, 5, 0}, "red");
+    SensorSystem s(scene.def, 1);
+    s.Update(0, scene.Bodies(), {});
+    const auto& blobs = Reading(s, 0, "camera").camera.blobs;
+    ASSERT_EQ(blobs.size(), 1u) << d;
+    EXPECT_NEAR(blobs[0].angular_width, 2 * std::atan2(1.0, d - 0.2), 1e-12) << d;
+  }
+  // Turned 90 degrees the same crate shows its 0.4 m side: corners (d - 1, +-0.2).
+  Scene scene({Dev("camera", attrs)}, {{2, 5, 0}});
+  scene.AddObject(Scene::BoxShape(0.2, 1.0), {6, 5, M_PI / 2}, "red");
+  SensorSystem s(scene.def, 1);
+  s.Update(0, scene.Bodies(), {});
+  ASSERT_EQ(Reading(s, 0, "camera").camera.blobs.size(), 1u);
+  EXPECT_NEAR(Reading(s, 0, "camera").camera.blobs[0].angular_width, 2 * std::atan2(0.2, 3.0), 1e-12);
+}
+
+TEST(Camera, EdgeOfRangeAndFieldOfView) {
+  const std::map<std::string, double> attrs = {
+      {"fov", 60}, {"range", 6}, {"noise_range", 0}, {"noise_bearing", 0}};
+  struct Case {
+    double distance, deg;
+    bool seen;
+  };
+  for (const Case& c : {Case{5.99, 0, true}, Case{6.01, 0, false}, Case{3, 29.9, true},
+                        Case{3, 30.1, false}, Case{3, -29.9, true}, Case{3, -30.1, false}}) {
+    Scene scene({Dev("camera", attrs)}, {{2, 5, 0}});
+    const double a = c.deg * kDeg;
+    scene.AddObject(Scene::CircleShape(0.1), {2 + c.distance * std::cos(a), 5 + c.distance * std::sin(a), 0},
+                    "red");
+    SensorSystem s(scene.def, 1);
+    s.Update(0, scene.Bodies(), {});
+    EXPECT_EQ(Reading(s, 0, "camera").camera.blobs.size(), c.seen ? 1u : 0u)
+        << c.distance << " m at " << c.deg << " deg";
+  }
+}
+
 TEST(Camera, DistanceNoiseMatchesTheModel) {
   Scene scene({Dev("camera", {{"noise_range", 0.1}, {"noise_bearing", 0.01}})}, {{5, 5, 0}});
   scene.AddObject(Scene::CircleShape(0.1), {8, 5, 0}, "red");
@@ -631,6 +674,32 @@ TEST(Determinism, GridAndBruteForceGiveTheSameReadings) {
   EXPECT_EQ(grid.ticks, 30);
   // bumper every tick, three sensors at 10 Hz over 0.5 s.
   EXPECT_EQ(grid.device_updates, 60 * (30 + 3 * 5));
+}
+
+TEST(Bench, LayoutDoesNotOverlapAndCarriesTheFourSensors) {
+  SensorBenchOptions options;
+  options.robots = 200;
+  options.seed = 4;
+  const WorldDef def = MakeSensorBenchWorld(options);
+  const std::vector<BodyState> bodies = BodiesFromDef(def);
+  ASSERT_EQ(def.robots.size(), 200u);
+  EXPECT_EQ(def.robot_types.at("bench").devices.size(), 4u);
+  int inside = 0;
+  for (std::size_t i = 4; i < bodies.size(); ++i) {  // skip the walls
+    const Aabb box = ShapeAabb(bodies[i].shape, bodies[i].pose);
+    inside += box.lo.x >= 0 && box.lo.y >= 0 && box.hi.x <= def.arena.width &&
+              box.hi.y <= def.arena.height;
+    for (std::size_t j = 4; j < i; ++j) {
+      const Aabb other = ShapeAabb(bodies[j].shape, bodies[j].pose);
+      const bool overlap = box.lo.x < other.hi.x && other.lo.x < box.hi.x &&
+                           box.lo.y < other.hi.y && other.lo.y < box.hi.y;
+      ASSERT_FALSE(overlap) << bodies[i].id << " and " << bodies[j].id;
+    }
+  }
+  EXPECT_EQ(inside, static_cast<int>(bodies.size()) - 4);
+  const SensorBenchComparison c = CompareSensorBench(SensorBenchOptions{.robots = 30, .seconds = 0.2});
+  EXPECT_TRUE(c.same_readings);
+  EXPECT_GT(c.grid.detections, 0);
 }
 
 // ------------------------------------------------- faults, comm, interface
