@@ -129,12 +129,11 @@ void SpatialIndex::Build(const std::vector<BodyState>& bodies) {
   const int n = static_cast<int>(bodies.size());
   entries_.assign(n, Entry{});
   poly_.clear();
-  all_ids_.resize(n);
+  all_items_.resize(n);
   Aabb world{{kInf, kInf}, {-kInf, -kInf}};
   for (int i = 0; i < n; ++i) {
     const BodyState& b = bodies[i];
     Entry& e = entries_[i];
-    all_ids_[i] = i;
     e.kind = b.shape.kind;
     e.pos = {b.pose.x, b.pose.y};
     e.c = std::cos(b.pose.theta);
@@ -158,13 +157,14 @@ void SpatialIndex::Build(const std::vector<BodyState>& bodies) {
         break;
     }
     e.box = ShapeAabb(b.shape, b.pose);
+    all_items_[i] = {e.pos.x, e.pos.y, e.bound * (1 + 1e-9) + 1e-12, i};
     world.lo.x = std::min(world.lo.x, e.box.lo.x);
     world.lo.y = std::min(world.lo.y, e.box.lo.y);
     world.hi.x = std::max(world.hi.x, e.box.hi.x);
     world.hi.y = std::max(world.hi.y, e.box.hi.y);
   }
   cell_start_.clear();
-  cell_bodies_.clear();
+  cell_items_.clear();
   centre_start_.clear();
   centre_bodies_.clear();
   nx_ = ny_ = 0;
@@ -196,7 +196,7 @@ void SpatialIndex::Build(const std::vector<BodyState>& bodies) {
       for (int ix = ix0; ix <= ix1; ++ix) ++cell_start_[static_cast<std::size_t>(iy) * nx_ + ix + 1];
   }
   for (std::size_t k = 1; k < cell_start_.size(); ++k) cell_start_[k] += cell_start_[k - 1];
-  cell_bodies_.resize(cell_start_.back());
+  cell_items_.resize(cell_start_.back());
   std::vector<int> fill(cell_start_.begin(), cell_start_.end() - 1);
   for (int i = 0; i < n; ++i) {
     const Entry& e = entries_[i];
@@ -204,7 +204,7 @@ void SpatialIndex::Build(const std::vector<BodyState>& bodies) {
     const int iy0 = cell_y(e.box.lo.y), iy1 = cell_y(e.box.hi.y);
     for (int iy = iy0; iy <= iy1; ++iy)
       for (int ix = ix0; ix <= ix1; ++ix)
-        cell_bodies_[fill[static_cast<std::size_t>(iy) * nx_ + ix]++] = i;
+        cell_items_[fill[static_cast<std::size_t>(iy) * nx_ + ix]++] = all_items_[i];
   }
   centre_start_.assign(cell_start_.size(), 0);
   for (const Entry& e : entries_)
@@ -218,31 +218,29 @@ void SpatialIndex::Build(const std::vector<BodyState>& bodies) {
   }
 }
 
-double SpatialIndex::CastEntry(const Entry& e, Vec2 origin, Vec2 dir, double max_t) const {
-  // Cheap rejection by the bounding circle; the margin keeps rounding from
-  // rejecting a ray that the exact test would accept.
-  const Vec2 m = e.pos - origin;
-  const double tc = Dot(m, dir);
-  const double bound = e.bound * (1 + 1e-9) + 1e-12;
-  if (tc + bound < 0 || tc - bound > max_t) return -1;
-  if (Dot(m, m) - tc * tc > bound * bound) return -1;
+double SpatialIndex::CastExact(const Entry& e, Vec2 origin, Vec2 dir, double max_t) const {
   if (e.kind == ShapeKind::kCircle) return RayCircle(e.pos, e.radius, origin, dir, max_t);
   const Vec2 o = ToLocal(origin, e.pos, e.c, e.s), d = RotateToLocal(dir, e.c, e.s);
   if (e.kind == ShapeKind::kBox) return RayBoxLocal(e.half, o, d, max_t);
   return RayPolygonLocal(poly_.data() + e.poly_begin, e.poly_count, o, d, max_t);
 }
 
-void SpatialIndex::TestList(const int* ids, int count, Vec2 origin, Vec2 dir, double max_t,
+void SpatialIndex::TestList(const Item* items, int count, Vec2 origin, Vec2 dir, double max_t,
                             int ignore_a, int ignore_b, bool any_hit, int* best_body,
                             double* best_t) const {
   for (int k = 0; k < count; ++k) {
-    const int id = ids[k];
-    if (id == ignore_a || id == ignore_b) continue;
+    const Item& item = items[k];
+    if (item.id == ignore_a || item.id == ignore_b) continue;
     const double limit = *best_body >= 0 ? *best_t : max_t;
-    const double t = CastEntry(entries_[id], origin, dir, limit);
+    // Cheap rejection by the bounding circle before the exact test.
+    const double mx = item.x - origin.x, my = item.y - origin.y;
+    const double tc = mx * dir.x + my * dir.y;
+    if (tc + item.bound < 0 || tc - item.bound > limit) continue;
+    if (mx * mx + my * my - tc * tc > item.bound * item.bound) continue;
+    const double t = CastExact(entries_[item.id], origin, dir, limit);
     if (t < 0) continue;
-    if (*best_body < 0 || t < *best_t || (t == *best_t && id < *best_body)) {
-      *best_body = id;
+    if (*best_body < 0 || t < *best_t || (t == *best_t && item.id < *best_body)) {
+      *best_body = item.id;
       *best_t = t;
       if (any_hit) return;
     }
@@ -255,7 +253,7 @@ void SpatialIndex::Cast(Vec2 origin, Vec2 dir, double max_t, int ignore_a, int i
   *best_t = max_t;
   if (entries_.empty() || !(max_t >= 0)) return;
   if (brute_force_) {
-    TestList(all_ids_.data(), static_cast<int>(all_ids_.size()), origin, dir, max_t, ignore_a,
+    TestList(all_items_.data(), static_cast<int>(all_items_.size()), origin, dir, max_t, ignore_a,
              ignore_b, any_hit, best_body, best_t);
     return;
   }
@@ -296,7 +294,7 @@ void SpatialIndex::Cast(Vec2 origin, Vec2 dir, double max_t, int ignore_a, int i
   }
   for (;;) {
     const std::size_t k = static_cast<std::size_t>(iy) * nx_ + ix;
-    TestList(cell_bodies_.data() + cell_start_[k], cell_start_[k + 1] - cell_start_[k], origin,
+    TestList(cell_items_.data() + cell_start_[k], cell_start_[k + 1] - cell_start_[k], origin,
              dir, max_t, ignore_a, ignore_b, any_hit, best_body, best_t);
     if (any_hit && *best_body >= 0) return;
     const double t_exit = std::min(t_max_x, t_max_y);
@@ -354,7 +352,7 @@ void SpatialIndex::QueryCircle(Vec2 centre, double radius, std::vector<int>* out
     for (int ix = ix0; ix <= ix1; ++ix) {
       const std::size_t k = static_cast<std::size_t>(iy) * nx_ + ix;
       for (int j = cell_start_[k]; j < cell_start_[k + 1]; ++j) {
-        const int id = cell_bodies_[j];
+        const int id = cell_items_[j].id;
         if (AabbMeetsDisc(entries_[id].box, centre, radius)) out->push_back(id);
       }
     }

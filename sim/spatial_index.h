@@ -101,10 +101,17 @@ class SpatialIndex {
     Aabb box;
   };
 
-  // Entry distance in [0, max_t] or -1, for one prepared body.
-  double CastEntry(const Entry& e, Vec2 origin, Vec2 dir, double max_t) const;
+  // What a cell lists per body: the bounding circle beside the index, so the
+  // common early rejection reads one contiguous array.
+  struct Item {
+    double x = 0, y = 0;  // centre
+    double bound = 0;     // bounding radius, widened so rounding never rejects a hit
+    int id = 0;
+  };
+  // Exact entry distance in [0, max_t] or -1, for one prepared body.
+  double CastExact(const Entry& e, Vec2 origin, Vec2 dir, double max_t) const;
   // Tests the bodies of one cell (or all of them) and keeps the best hit.
-  void TestList(const int* ids, int count, Vec2 origin, Vec2 dir, double max_t, int ignore_a,
+  void TestList(const Item* items, int count, Vec2 origin, Vec2 dir, double max_t, int ignore_a,
                 int ignore_b, bool any_hit, int* best_body, double* best_t) const;
   // Shared by QueryCentres and QueryCentresAhead; forward == nullptr: no half plane.
   void CentresIn(Vec2 centre, double radius, const Vec2* forward, std::vector<int>* out) const;
@@ -119,9 +126,9 @@ class SpatialIndex {
   int nx_ = 0, ny_ = 0;
   std::vector<Entry> entries_;
   std::vector<Vec2> poly_;          // body-frame polygon vertices, all bodies
-  std::vector<int> all_ids_;        // 0..n-1, for the brute-force path
-  std::vector<int> cell_start_;     // CSR: bodies of cell k are
-  std::vector<int> cell_bodies_;    //   cell_bodies_[cell_start_[k] .. cell_start_[k+1])
+  std::vector<Item> all_items_;     // every body, for the brute-force path
+  std::vector<int> cell_start_;     // CSR: the bodies of cell k are
+  std::vector<Item> cell_items_;    //   cell_items_[cell_start_[k] .. cell_start_[k+1])
   std::vector<int> centre_start_;   // CSR of the centre grid (same cells)
   std::vector<int> centre_bodies_;
 };
