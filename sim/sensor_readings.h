@@ -112,7 +112,7 @@ struct DeviceReading {
   bool enabled = true;
   bool valid = false;
   double stamp = 0;          // s, simulated time of the last update
-  std::int64_t updates = 0;  // number of updates so far
+  std::int64_t updates = 0;  // number of updates so far (pure resources: 0, only valid)
   BumperReading bumper;
   FiducialReading fiducial;
   CameraReading camera;
