@@ -2,5 +2,6 @@
 # commands; sees sim's sensor interfaces only, never an engine header.
 add_library(coalesce_behaviors STATIC
   wander.cc
+  task_behavior.cc
 )
 target_link_libraries(coalesce_behaviors PUBLIC coalesce_sim)

@@ -1,0 +1,92 @@
+// Task behaviors: the controllers that carry out an allocated task with the
+// coalition the allocation formed. A behavior drives all members of one
+// coalition, sees each member's sensor readings and a message channel among
+// them (the comm device), and never an engine type: the same behavior runs on
+// any backend. The task manager (the live loop) starts one behavior per
+// allocated task, steps it every physics step, and judges the outcome from
+// the world itself; the behavior reports what it believes (done, stuck).
+#ifndef COALESCE_BEHAVIORS_TASK_BEHAVIOR_H_
+#define COALESCE_BEHAVIORS_TASK_BEHAVIOR_H_
+
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "behaviors/controller.h"
+#include "sim/geometry.h"
+#include "sim/sensor_readings.h"
+#include "sim/world_def.h"
+
+namespace coalesce::behaviors {
+
+// What the scenario and the allocation say about one task.
+struct TaskSpec {
+  std::string id;
+  std::string type;                 // navigate | box_push | forage | cleanup | sentry | find_entity
+  std::optional<sim::Vec2> goal;    // world frame [m]: navigate's goal, forage's goal area centre
+  double goal_radius = 0.3;         // m: arrival tolerance / goal area radius
+  std::string target;               // object id (box_push: the box; find_entity: a robot id)
+  double distance = 1.0;            // m: box_push's required displacement
+  sim::Vec2 direction{1, 0};        // box_push: world direction to push in (unit)
+  double time_limit = 0;            // s from start; 0: none
+  std::vector<sim::Vec2> posts;     // sentry: posts, one per member in order
+  int count = 0;                    // forage/cleanup: pucks to deliver
+  std::map<std::string, double> numbers;  // further numeric parameters by name
+};
+
+// One coalition member as the behavior sees it.
+struct Member {
+  int robot = -1;                   // index into WorldDef::robots
+  std::string id;
+  std::string role;                 // the slot it fills ("push_a", "leader", "follower", ...); may be empty
+  const sim::RobotTypeDef* type = nullptr;  // body limits and devices (read-only)
+};
+
+// The coalition's messages. A message posted by a member is readable by every
+// member within comm range of the sender at the step it was posted (the live
+// loop decides range with the sensors' comm model; tests may connect all).
+struct Message {
+  int from = -1;                    // robot index
+  double time = 0;                  // s
+  std::string topic;                // "pose", "ready", "push", "done", ...
+  std::vector<double> values;       // payload, e.g. x, y, theta
+};
+
+class Channel {
+ public:
+  virtual ~Channel() = default;
+  virtual void Post(const Message& message) = 0;
+  // Messages receivable by `robot`, oldest first, posted since the behavior
+  // started; the latest of a topic is usually what matters.
+  virtual std::vector<Message> Received(int robot) const = 0;
+};
+
+enum class BehaviorState { kRunning, kDone, kFailed };
+
+struct BehaviorStatus {
+  BehaviorState state = BehaviorState::kRunning;
+  std::string phase;                // what it is doing now: "approach", "align", "wait", "push", ...
+  std::string reason;               // why it failed or what it believes it achieved
+};
+
+class TaskBehavior {
+ public:
+  virtual ~TaskBehavior() = default;
+  // Called once when the coalition starts the task at simulated time `time`.
+  virtual void Start(double time, const TaskSpec& task, const std::vector<Member>& members) = 0;
+  // Called every physics step with each member's readings (same order as
+  // `members` in Start). Returns one wheel command per member.
+  virtual std::vector<WheelCommand> Step(double time,
+                                         const std::vector<const sim::RobotReadings*>& readings,
+                                         Channel& channel) = 0;
+  virtual BehaviorStatus Status() const = 0;
+};
+
+// Makes the behavior for a task type; nullptr for an unknown type.
+std::unique_ptr<TaskBehavior> MakeTaskBehavior(const std::string& type);
+
+}  // namespace coalesce::behaviors
+
+#endif  // COALESCE_BEHAVIORS_TASK_BEHAVIOR_H_
