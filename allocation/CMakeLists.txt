@@ -9,5 +9,9 @@ add_library(coalesce_allocation STATIC
   hierarchical.cc
   iq_asymtre.cc
   optimal.cc
+  explicit_form.cc
+  requirements.cc
+  visibility.cc
+  instances.cc
 )
 target_link_libraries(coalesce_allocation PUBLIC Eigen3::Eigen)

@@ -1,8 +1,298 @@
-// Placeholder until the method lands: registers nothing.
+// Method `optimal`: the exact optimum of total task value over disjoint
+// coalitions (each robot in at most one coalition, each task served at most
+// once), feasibility judged by MeetsTask.
+//
+// Step 1 (EnumerateMinimalCoalitions): per task, the inclusion-minimal
+// feasible coalitions, smallest first. A superset of a feasible coalition adds
+// nothing to the total value (values belong to tasks, not coalitions) and only
+// uses more robots, so an optimum built from minimal coalitions always exists.
+// Robots that are busy or fail the task's robot_requires can never be members
+// and are left out before enumerating.
+// Step 2 (SearchAssignments): depth-first branch and bound over the tasks in
+// index order; each task takes one of its candidates disjoint from the robots
+// used so far, or none. Bound: the value so far plus the values of the later
+// tasks that still have a disjoint candidate.
+// Ties: the larger total value wins; then fewer robots in total; then the
+// first found, i.e. the lexicographically smallest choice sequence (task 0's
+// coalition by size then robot indices, then task 1's, ...; "none" last).
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
 #include "allocation/method.h"
+#include "allocation/requirements.h"
 
 namespace coalesce::allocation {
+namespace {
 
-void RegisterOptimal(Registry& registry) { (void)registry; }
+struct Candidate {
+  std::vector<int> robots;  // sorted
+  std::map<std::string, int> slots;
+};
+
+class OptimalMethod : public Method {
+ public:
+  Result Allocate(const Problem& problem, const Tree& params) const override;
+};
+
+struct Search {
+  const Problem* problem = nullptr;
+  std::vector<std::vector<Candidate>> candidates;  // per task
+  long long node_limit = 0;
+  long long nodes = 0;
+  bool limit_hit = false;
+
+  std::vector<char> used;
+  std::vector<int> current;  // candidate index per task, -1 none
+  double current_value = 0;
+  int current_robots = 0;
+
+  bool have_best = false;
+  std::vector<int> best;
+  double best_value = 0;
+  int best_robots = 0;
+
+  bool Disjoint(const Candidate& c) const {
+    for (int r : c.robots) {
+      if (used[r]) return false;
+    }
+    return true;
+  }
+
+  double Bound(size_t t) const {
+    double b = 0;
+    for (size_t u = t; u < candidates.size(); ++u) {
+      for (const Candidate& c : candidates[u]) {
+        if (Disjoint(c)) {
+          b += problem->tasks[u].value;
+          break;
+        }
+      }
+    }
+    return b;
+  }
+
+  static bool Better(double v, int robots, double best_v, int best_r) {
+    const double eps = 1e-9 * (1 + std::fabs(best_v));
+    if (v > best_v + eps) return true;
+    if (v < best_v - eps) return false;
+    return robots < best_r;
+  }
+
+  void Run(size_t t) {
+    if (limit_hit) return;
+    if (++nodes > node_limit) {
+      limit_hit = true;
+      return;
+    }
+    if (t == candidates.size()) {
+      if (!have_best || Better(current_value, current_robots, best_value, best_robots)) {
+        have_best = true;
+        best = current;
+        best_value = current_value;
+        best_robots = current_robots;
+      }
+      return;
+    }
+    if (have_best) {
+      const double bound = current_value + Bound(t);
+      const double eps = 1e-9 * (1 + std::fabs(best_value));
+      // No completion can beat the best in value, nor tie it with fewer robots.
+      if (bound < best_value - eps) return;
+      if (bound <= best_value + eps && current_robots >= best_robots) return;
+    }
+    const double value = problem->tasks[t].value;
+    for (size_t c = 0; c < candidates[t].size(); ++c) {
+      const Candidate& cand = candidates[t][c];
+      if (!Disjoint(cand)) continue;
+      for (int r : cand.robots) used[r] = 1;
+      current[t] = static_cast<int>(c);
+      current_value += value;
+      current_robots += static_cast<int>(cand.robots.size());
+      Run(t + 1);
+      current_value -= value;
+      current_robots -= static_cast<int>(cand.robots.size());
+      current[t] = -1;
+      for (int r : cand.robots) used[r] = 0;
+      if (limit_hit) return;
+    }
+    Run(t + 1);
+  }
+};
+
+bool ContainsAny(const std::vector<int>& subset, const std::vector<Candidate>& found) {
+  for (const Candidate& c : found) {
+    if (std::includes(subset.begin(), subset.end(), c.robots.begin(), c.robots.end())) return true;
+  }
+  return false;
+}
+
+// Step 1. Returns false when the node budget ran out (the list may then miss
+// coalitions).
+bool EnumerateMinimalCoalitions(const Problem& problem, int task, int max_size,
+                                long long& budget, Stats& stats, std::vector<Candidate>& out,
+                                std::string& none_reason) {
+  const Task& t = problem.tasks[task];
+  const auto& dims = problem.space.dimensions;
+  std::vector<int> eligible;
+  int busy = 0, screened = 0;
+  for (int r = 0; r < static_cast<int>(problem.robots.size()); ++r) {
+    const Robot& robot = problem.robots[r];
+    if (robot.busy) {
+      ++busy;
+      continue;
+    }
+    bool ok = true;
+    for (size_t d = 0; d < t.robot_requires.size() && d < dims.size(); ++d) {
+      if (t.robot_requires[d] > 0 && robot.resources[d] < t.robot_requires[d]) ok = false;
+    }
+    if (!ok) {
+      ++screened;
+      continue;
+    }
+    eligible.push_back(r);
+  }
+  const int n = static_cast<int>(eligible.size());
+  int k_max = n;
+  if (t.max_size > 0) k_max = std::min(k_max, t.max_size);
+  if (max_size > 0) k_max = std::min(k_max, max_size);
+  none_reason.clear();
+  if (n == 0) {
+    none_reason = "no eligible robot (" + std::to_string(busy) + " busy, " +
+                  std::to_string(screened) + " below robot_requires)";
+    return true;
+  }
+  std::string last_why;
+  for (int k = 1; k <= k_max; ++k) {
+    // Combinations of k eligible robots in lexicographic order.
+    std::vector<int> idx(k);
+    for (int i = 0; i < k; ++i) idx[i] = i;
+    std::vector<int> subset(k);
+    while (true) {
+      if (--budget < 0) return false;
+      for (int i = 0; i < k; ++i) subset[i] = eligible[idx[i]];
+      ++stats.generated;
+      if (!ContainsAny(subset, out)) {
+        ++stats.evaluated;
+        Candidate c;
+        std::string why;
+        if (MeetsTask(problem, task, subset, &why, &c.slots)) {
+          ++stats.feasible;
+          c.robots = subset;
+          out.push_back(std::move(c));
+        } else if (k == k_max) {
+          last_why = why;
+        }
+      }
+      int i = k - 1;
+      while (i >= 0 && idx[i] == n - k + i) --i;
+      if (i < 0) break;
+      ++idx[i];
+      for (int j = i + 1; j < k; ++j) idx[j] = idx[j - 1] + 1;
+    }
+  }
+  if (out.empty()) {
+    std::string why;
+    MeetsTask(problem, task, eligible, &why);
+    none_reason = "no feasible coalition of at most " + std::to_string(k_max) + " robots" +
+                  (why.empty() ? "" : " (all eligible robots together: " + why + ")");
+  }
+  return true;
+}
+
+Result OptimalMethod::Allocate(const Problem& problem, const Tree& params) const {
+  params.CheckKeys({"max_coalition_size", "node_limit"});
+  const int max_size = params.Find("max_coalition_size") != nullptr
+                           ? static_cast<int>(params.At("max_coalition_size").AsInt(0, 1000000))
+                           : 0;
+  const long long node_limit = params.Find("node_limit") != nullptr
+                                   ? params.At("node_limit").AsInt(1, 1000000000000LL)
+                                   : 5000000;
+  Result result;
+  result.method = "optimal";
+  Search search;
+  search.problem = &problem;
+  search.node_limit = node_limit;
+  search.candidates.resize(problem.tasks.size());
+  std::vector<std::string> none_reason(problem.tasks.size());
+  long long budget = node_limit;
+  bool complete = true;
+  for (int t = 0; t < static_cast<int>(problem.tasks.size()); ++t) {
+    if (!complete) {
+      none_reason[t] = "not enumerated: node limit reached";
+      continue;
+    }
+    complete = EnumerateMinimalCoalitions(problem, t, max_size, budget, result.stats,
+                                          search.candidates[t], none_reason[t]);
+    TraceEntry e;
+    e.step = "step 1: minimal feasible coalitions";
+    e.task = t;
+    e.verdict = complete ? "enumerated" : "truncated";
+    e.why = std::to_string(search.candidates[t].size()) + " inclusion-minimal feasible coalition(s)" +
+            (none_reason[t].empty() ? "" : "; " + none_reason[t]);
+    result.trace.push_back(e);
+  }
+  // The search gets what enumeration left of the budget.
+  search.node_limit = std::max<long long>(budget, 1);
+  search.used.assign(problem.robots.size(), 0);
+  search.current.assign(problem.tasks.size(), -1);
+  if (complete) search.Run(0);
+  const bool proven = complete && !search.limit_hit;
+
+  result.stats.extra["search_nodes"] = static_cast<double>(search.nodes);
+  result.stats.extra["proven_optimal"] = proven ? 1 : 0;
+  result.stats.extra["node_limit_hit"] = proven ? 0 : 1;
+  if (search.have_best) {
+    for (int t = 0; t < static_cast<int>(problem.tasks.size()); ++t) {
+      const int c = search.best[t];
+      if (c < 0) continue;
+      const Candidate& cand = search.candidates[t][c];
+      Assignment a;
+      a.task = t;
+      a.robots = cand.robots;
+      a.score = problem.tasks[t].value;
+      a.score_name = "value";
+      a.slots = cand.slots;
+      result.assignments.push_back(a);
+      result.trace.push_back(
+          {"step 2: branch and bound", t, cand.robots, "selected", "part of the best assignment",
+           a.score});
+    }
+  }
+  for (int t = 0; t < static_cast<int>(problem.tasks.size()); ++t) {
+    if (search.have_best && search.best[t] >= 0) continue;
+    std::string reason = none_reason[t];
+    if (reason.empty()) {
+      reason = problem.tasks[t].value <= 0
+                   ? "value 0: serving it adds nothing"
+                   : "its feasible coalitions need robots that serve more value elsewhere";
+    }
+    result.unassigned.push_back({t, reason});
+  }
+  if (!proven) {
+    std::ostringstream os;
+    os << "node limit " << node_limit << " reached: the result is the best found, "
+       << "not proven optimal";
+    result.trace.push_back({"step 2: branch and bound", -1, {}, "limit", os.str(), 0});
+  }
+  return result;
+}
+
+}  // namespace
+
+void RegisterOptimal(Registry& registry) {
+  registry.Register(MethodInfo{
+      "optimal",
+      "exact optimum of total task value over disjoint coalitions (minimal feasible coalitions, "
+      "branch and bound)",
+      {
+          {"max_coalition_size", "integer", "0", "k >= 0 (0: only the tasks' max_size)",
+           "largest coalition enumerated; a bound below the optimum's sizes loses optimality"},
+          {"node_limit", "integer", "5000000", "n >= 1",
+           "coalitions enumerated plus search nodes; when reached the result is not proven "
+           "optimal (stats.extra.proven_optimal = 0)"},
+      },
+      [] { return std::make_unique<OptimalMethod>(); }});
+}
 
 }  // namespace coalesce::allocation

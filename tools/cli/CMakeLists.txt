@@ -2,6 +2,8 @@
 # subcommands and benchmarks behind the `coalesce` executable.
 add_library(coalesce_cli STATIC
   yaml_reader.cc
+  problem_loader.cc
+  expectations.cc
   app.cc
   cmd_run.cc
   cmd_allocate.cc

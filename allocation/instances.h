@@ -1,0 +1,32 @@
+// Seeded random allocation problems, shared by the contract tests and
+// `coalesce bench allocation`. The same options and seed give the same
+// problem on every platform (own integer-based sampling, no std
+// distributions).
+#ifndef COALESCE_ALLOCATION_INSTANCES_H_
+#define COALESCE_ALLOCATION_INSTANCES_H_
+
+#include <cstdint>
+
+#include "allocation/model.h"
+
+namespace coalesce::allocation {
+
+struct InstanceOptions {
+  int robots = 8;
+  int tasks = 3;
+  bool device_form = true;   // false: the plain numeric form (no needs)
+  int group_depth = 2;       // manager layers above the robots (Ren et al.); 0: none
+  int group_min = 3;         // robots per bottom-layer group, drawn in [group_min, group_max]
+  int group_max = 5;
+  double busy_fraction = 0.1;
+  double arena = 10;         // m, poses uniform in [0, arena]^2
+  bool constraints = true;   // locational constraints over named slots
+  bool vectors = true;       // coalition-level and robot-level requirement vectors
+};
+
+// A validated problem with a GeometricVisibility from the generated poses.
+Problem RandomInstance(const InstanceOptions& options, std::uint64_t seed);
+
+}  // namespace coalesce::allocation
+
+#endif  // COALESCE_ALLOCATION_INSTANCES_H_
