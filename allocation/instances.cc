@@ -189,4 +189,25 @@ Problem RandomInstance(const InstanceOptions& o, std::uint64_t seed) {
   return p;
 }
 
+ExplicitProblem RandomExplicitInstance(int n_agents, int n_tasks, bool partition,
+                                       std::uint64_t seed, double lo, double hi,
+                                       bool superadditive) {
+  Rng rng(seed);
+  ExplicitProblem p;
+  p.n_agents = n_agents;
+  p.n_tasks = n_tasks;
+  p.partition = partition;
+  const size_t rows = size_t{1} << n_agents;
+  p.values.assign(rows, std::vector<double>(n_tasks, 0.0));
+  for (size_t c = 0; c < rows; ++c) {
+    const int size = __builtin_popcountll(c);
+    for (int t = 0; t < n_tasks; ++t) {
+      double v = rng.Real(lo, hi);
+      if (superadditive && c != 0) v += size * (hi - lo);
+      p.values[c][t] = v;
+    }
+  }
+  return p;
+}
+
 }  // namespace coalesce::allocation

@@ -7,6 +7,7 @@
 
 #include <cstdint>
 
+#include "allocation/explicit_form.h"
 #include "allocation/model.h"
 
 namespace coalesce::allocation {
@@ -26,6 +27,14 @@ struct InstanceOptions {
 
 // A validated problem with a GeometricVisibility from the generated poses.
 Problem RandomInstance(const InstanceOptions& options, std::uint64_t seed);
+
+// An explicit-form problem with values[C][t] uniform in [lo, hi) (rows for
+// the empty coalition included). `superadditive` adds |C| * (hi - lo) to each
+// non-empty row, so no coalition is dominated by a subset: the worst case for
+// the non-partition DP's pruning.
+ExplicitProblem RandomExplicitInstance(int n_agents, int n_tasks, bool partition,
+                                       std::uint64_t seed, double lo = 0, double hi = 1,
+                                       bool superadditive = false);
 
 }  // namespace coalesce::allocation
 

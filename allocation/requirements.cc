@@ -25,8 +25,8 @@ struct Slot {
 // devices; `filler` the robot that fills each slot so far (-1: open).
 class SlotSearch {
  public:
-  SlotSearch(const Task& task, std::vector<Slot> slots)
-      : task_(task), slots_(std::move(slots)), filler_(slots_.size(), -1),
+  SlotSearch(const Task& task, std::vector<Slot> slots, bool use_constraints)
+      : task_(task), use_constraints_(use_constraints), slots_(std::move(slots)), filler_(slots_.size(), -1),
         device_(slots_.size(), -1) {
     for (size_t i = 0; i < slots_.size(); ++i) {
       if (!slots_[i].name.empty()) slot_index_[slots_[i].name] = static_cast<int>(i);
@@ -46,6 +46,7 @@ class SlotSearch {
 
  private:
   bool Consistent() const {
+    if (!use_constraints_) return true;
     for (const Constraint& c : task_.constraints) {
       std::vector<int> fillers;
       for (const std::string& s : c.slots) {
@@ -90,6 +91,7 @@ class SlotSearch {
   }
 
   const Task& task_;
+  bool use_constraints_;
   std::vector<Slot> slots_;
   std::vector<int> filler_;
   std::vector<int> device_;  // candidate index per slot
@@ -204,7 +206,11 @@ bool MeetsTask(const Problem& problem, int task, const std::vector<int>& robots,
         all.push_back(Slot{static_cast<int>(n), c, need.slot, candidates});
       }
     }
-    SlotSearch search(t, all);
+    // Without the constraints first, so the reason names the real shortage.
+    if (!t.constraints.empty() && !SlotSearch(t, all, false).Run()) {
+      return fail("the devices cannot fill every slot (one device per slot)");
+    }
+    SlotSearch search(t, all, true);
     if (!search.Run()) {
       return fail(t.constraints.empty()
                       ? "the devices cannot fill every slot (one device per slot)"

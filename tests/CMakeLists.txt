@@ -10,5 +10,10 @@ function(coalesce_test name)
                        DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60)
 endfunction()
 
-coalesce_test(cli_tests SOURCES cli/yaml_reader_test.cc LIBS coalesce_cli)
+coalesce_test(cli_tests SOURCES cli/yaml_reader_test.cc cli/problem_loader_test.cc LIBS coalesce_cli)
 coalesce_test(sim_json_tests SOURCES sim/json_test.cc LIBS coalesce_sim)
+coalesce_test(allocation_tests
+  SOURCES allocation/model_test.cc allocation/requirements_test.cc allocation/visibility_test.cc
+          allocation/optimal_test.cc allocation/contract_test.cc
+  LIBS coalesce_allocation)
+coalesce_test(allocation_cli_tests SOURCES allocation/registry_test.cc LIBS coalesce_cli)

@@ -1,14 +1,256 @@
-// Placeholder until this command lands.
-#include <ostream>
+// coalesce bench allocation [--seeds N] [--quick]
+//
+// 1. Time per method (median over repetitions) against team size, on seeded
+//    random device-form instances (allocation/instances.h); 180 robots is Ren
+//    et al.'s team with bottom groups of 3 to 12. A method that throws for a
+//    size (e.g. a team-size limit) is reported as skipped with its message; a
+//    method whose run at one size exceeds the time budget is skipped at the
+//    larger sizes; `optimal` is exponential and runs only up to 20 robots.
+// 2. Each method's TotalValue over optimal's, on `seeds` random instances of
+//    8 robots and 3 tasks (where the optimum is computable and proven).
+// 3. The explicit-form optimum (SolveExplicit) for n = 16, m = 8 (random and
+//    superadditive values) and for an 18-agent partition.
+// Wall-clock figures appear here only; no result depends on them.
+#include <sys/utsname.h>
 
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <map>
+#include <ostream>
+#include <sstream>
+
+#include "allocation/explicit_form.h"
+#include "allocation/instances.h"
+#include "allocation/method.h"
 #include "tools/cli/app.h"
 
 namespace coalesce::cli {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double Seconds(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double>(b - a).count();
+}
+
+std::string CpuModel() {
+  std::ifstream in("/proc/cpuinfo");
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("model name", 0) == 0) {
+      const size_t colon = line.find(':');
+      if (colon != std::string::npos) return line.substr(colon + 2);
+    }
+  }
+  return "unknown";
+}
+
+std::string Machine() {
+  utsname u{};
+  if (uname(&u) != 0) return "unknown";
+  return u.machine;
+}
+
+double Median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  if (v.empty()) return 0;
+  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+}
+
+std::string FormatTime(double s) {
+  std::ostringstream os;
+  os << std::fixed;
+  if (s < 1e-3) {
+    os << std::setprecision(1) << s * 1e6 << " us";
+  } else if (s < 1) {
+    os << std::setprecision(2) << s * 1e3 << " ms";
+  } else {
+    os << std::setprecision(2) << s << " s";
+  }
+  return os.str();
+}
+
+allocation::InstanceOptions TeamOptions(int robots) {
+  allocation::InstanceOptions o;
+  o.robots = robots;
+  o.tasks = std::clamp(robots / 10, 3, 20);
+  o.arena = std::max(10.0, std::sqrt(static_cast<double>(robots)) * 3);
+  if (robots >= 180) {
+    o.group_min = 3;  // Ren et al.: groups of 3 to 12 robots
+    o.group_max = 12;
+  }
+  return o;
+}
+
+void TimingSection(std::ostream& out, bool quick) {
+  const std::vector<int> sizes = quick ? std::vector<int>{10, 20, 50, 180}
+                                       : std::vector<int>{10, 20, 50, 180, 500, 1000};
+  const double budget = quick ? 1.0 : 5.0;  // s per run before larger sizes are skipped
+  out << "\n== time per allocation round (median; device-form random instances, seed 1) ==\n";
+  out << "budget: a run over " << budget << " s skips the method at larger sizes\n";
+  out << std::left << std::setw(18) << "method";
+  for (int n : sizes) out << std::setw(14) << (std::to_string(n) + " robots");
+  out << "\n";
+  std::vector<std::string> notes;
+  for (const allocation::MethodInfo* info : allocation::Registry::Global().List()) {
+    out << std::left << std::setw(18) << info->name;
+    std::string skip_reason;
+    for (int n : sizes) {
+      if (!skip_reason.empty()) {
+        out << std::setw(14) << "skipped";
+        continue;
+      }
+      if (info->name == "optimal" && n > 20) {
+        skip_reason = "optimal: exponential exact search, run up to 20 robots";
+        notes.push_back(skip_reason);
+        out << std::setw(14) << "skipped";
+        continue;
+      }
+      const allocation::Problem p = allocation::RandomInstance(TeamOptions(n), 1);
+      const int reps = n <= 50 ? 5 : (n <= 180 ? 3 : 1);
+      std::vector<double> times;
+      try {
+        for (int r = 0; r < reps; ++r) {
+          const auto t0 = Clock::now();
+          allocation::RunMethod(info->name, p, allocation::Tree());
+          times.push_back(Seconds(t0, Clock::now()));
+          if (times.back() > budget) break;
+        }
+      } catch (const std::exception& e) {
+        skip_reason = info->name + " at " + std::to_string(n) + " robots: " + e.what();
+        notes.push_back(skip_reason);
+        out << std::setw(14) << "skipped";
+        continue;
+      }
+      const double med = Median(times);
+      out << std::setw(14) << FormatTime(med);
+      if (times.back() > budget) {
+        skip_reason = info->name + " took " + FormatTime(times.back()) + " at " +
+                      std::to_string(n) + " robots (> " + FormatTime(budget) + " budget)";
+        notes.push_back(skip_reason);
+      }
+    }
+    out << "\n";
+  }
+  for (const std::string& n : notes) out << "  skipped: " << n << "\n";
+}
+
+void RatioSection(std::ostream& out, int seeds) {
+  out << "\n== TotalValue(method) / TotalValue(optimal), " << seeds
+      << " random instances (8 robots, 3 tasks, device and plain forms alternating) ==\n";
+  struct Acc {
+    double sum = 0, min = 1e300;
+    int n = 0, equal = 0, errors = 0;
+    std::string first_error;
+  };
+  std::map<std::string, Acc> acc;
+  int skipped = 0;
+  const auto methods = allocation::Registry::Global().List();
+  for (int s = 0; s < seeds; ++s) {
+    allocation::InstanceOptions o;
+    o.robots = 8;
+    o.tasks = 3;
+    o.device_form = s % 2 == 0;
+    const allocation::Problem p = allocation::RandomInstance(o, 1000 + s);
+    const allocation::Result opt = allocation::RunMethod("optimal", p, allocation::Tree());
+    const double best = allocation::TotalValue(p, opt);
+    if (best <= 0 || opt.stats.extra.at("proven_optimal") != 1) {
+      ++skipped;
+      continue;
+    }
+    for (const allocation::MethodInfo* info : methods) {
+      Acc& a = acc[info->name];
+      try {
+        const allocation::Result r = allocation::RunMethod(info->name, p, allocation::Tree());
+        const double ratio = allocation::TotalValue(p, r) / best;
+        a.sum += ratio;
+        a.min = std::min(a.min, ratio);
+        ++a.n;
+        if (std::fabs(ratio - 1) < 1e-9) ++a.equal;
+      } catch (const std::exception& e) {
+        if (a.errors++ == 0) a.first_error = e.what();
+      }
+    }
+  }
+  out << std::left << std::setw(18) << "method" << std::setw(12) << "mean" << std::setw(12)
+      << "min" << std::setw(14) << "= optimum" << "errors\n";
+  for (const auto& [name, a] : acc) {
+    out << std::left << std::setw(18) << name;
+    if (a.n > 0) {
+      out << std::setw(12) << std::setprecision(4) << a.sum / a.n << std::setw(12) << a.min
+          << std::setw(14) << (std::to_string(a.equal) + "/" + std::to_string(a.n));
+    } else {
+      out << std::setw(12) << "-" << std::setw(12) << "-" << std::setw(14) << "-";
+    }
+    out << a.errors << (a.errors ? " (" + a.first_error + ")" : "") << "\n";
+  }
+  out << "instances without a positive proven optimum (left out): " << skipped << "\n";
+}
+
+void ExplicitSection(std::ostream& out, bool quick) {
+  out << "\n== explicit form: SolveExplicit (exact DP over subsets) ==\n";
+  struct Case {
+    const char* name;
+    int n, m;
+    bool partition, superadditive;
+  };
+  std::vector<Case> cases = {{"n=16 m=8 random", 16, 8, false, false},
+                             {"n=16 m=8 superadditive (no pruning)", 16, 8, false, true},
+                             {"n=18 m=4 partition", 18, 4, true, false}};
+  if (quick) cases.pop_back();
+  for (const Case& c : cases) {
+    const allocation::ExplicitProblem p =
+        allocation::RandomExplicitInstance(c.n, c.m, c.partition, 7, 0, 1, c.superadditive);
+    std::vector<double> times;
+    allocation::ExplicitSolution sol;
+    for (int r = 0; r < 3; ++r) {
+      const auto t0 = Clock::now();
+      sol = allocation::SolveExplicit(p);
+      times.push_back(Seconds(t0, Clock::now()));
+    }
+    out << std::left << std::setw(40) << c.name << std::setw(12) << FormatTime(Median(times))
+        << "value " << std::setprecision(10) << sol.value << "  states " << sol.states << "\n";
+  }
+}
+
+}  // namespace
 
 int BenchAllocationCommand(const std::vector<std::string>& args, Io& io) {
-  (void)args;
-  io.err << "coalesce: this command is not built yet\n";
-  return kExitBadInput;
+  int seeds = 100;
+  bool quick = false;
+  for (size_t i = 0; i < args.size(); ++i) {
+    if (args[i] == "--help" || args[i] == "-h") {
+      io.out << "usage: coalesce bench allocation [--seeds N] [--quick]\n"
+                "  time per method against team size, each method's total value over the\n"
+                "  optimum's on N random instances (default 100), explicit-form DP timings\n";
+      return kExitOk;
+    } else if (args[i] == "--quick") {
+      quick = true;
+    } else if (args[i] == "--seeds" && i + 1 < args.size()) {
+      char* end = nullptr;
+      const long v = std::strtol(args[++i].c_str(), &end, 10);
+      if (*end != '\0' || v < 1 || v > 100000) {
+        io.err << "coalesce bench allocation: --seeds: expected a whole number in [1, 100000], got \""
+               << args[i] << "\"\n";
+        return kExitBadInput;
+      }
+      seeds = static_cast<int>(v);
+    } else {
+      io.err << "coalesce bench allocation: unknown argument '" << args[i] << "'\n";
+      return kExitBadInput;
+    }
+  }
+  if (quick && seeds == 100) seeds = 20;
+  io.out << "coalesce bench allocation  machine " << Machine() << "  cpu " << CpuModel() << "\n";
+  io.out << "methods:";
+  for (const auto* m : allocation::Registry::Global().List()) io.out << " " << m->name;
+  io.out << "\n";
+  TimingSection(io.out, quick);
+  RatioSection(io.out, seeds);
+  ExplicitSection(io.out, quick);
+  return kExitOk;
 }
 
 }  // namespace coalesce::cli

@@ -1,0 +1,118 @@
+// The contract every registered method keeps, on seeded random instances:
+// each coalition meets its task (MeetsTask), no robot serves two coalitions,
+// busy robots are never used, no task is served twice, indices are valid,
+// results are deterministic, and no method beats `optimal`.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <set>
+
+#include "allocation/instances.h"
+#include "allocation/method.h"
+#include "allocation/requirements.h"
+
+namespace coalesce::allocation {
+namespace {
+
+constexpr int kInstances = 40;
+
+std::vector<std::string> MethodNames() {
+  std::vector<std::string> names;
+  for (const MethodInfo* m : Registry::Global().List()) names.push_back(m->name);
+  return names;
+}
+
+Problem Instance(int i) {
+  InstanceOptions o;
+  o.robots = 6 + i % 4;  // 6..9 robots: optimal stays exact and fast
+  o.tasks = 2 + i % 3;
+  o.device_form = i % 3 != 2;
+  o.busy_fraction = 0.15;
+  return RandomInstance(o, 5000 + i);
+}
+
+// A task whose meaning is the method's own (e.g. IQ-ASyMTRe motor schemas)
+// carries no needs and no requirement vectors; only those skip MeetsTask.
+bool HasRequirements(const Task& t) {
+  if (!t.needs.empty()) return true;
+  for (double v : t.coalition_requires) {
+    if (v > 0) return true;
+  }
+  for (double v : t.robot_requires) {
+    if (v > 0) return true;
+  }
+  return false;
+}
+
+class MethodContractTest : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(MethodContractTest, KeepsTheContractOnRandomInstances) {
+  const std::string method = GetParam();
+  int assignments = 0;
+  for (int i = 0; i < kInstances; ++i) {
+    SCOPED_TRACE("instance " + std::to_string(i));
+    const Problem p = Instance(i);
+    const int n = static_cast<int>(p.robots.size());
+    const int m = static_cast<int>(p.tasks.size());
+    Result r;
+    ASSERT_NO_THROW(r = RunMethod(method, p, Tree()));
+    std::set<int> robots_used, tasks_served;
+    for (const Assignment& a : r.assignments) {
+      ASSERT_GE(a.task, 0);
+      ASSERT_LT(a.task, m);
+      EXPECT_TRUE(tasks_served.insert(a.task).second) << "task served twice";
+      EXPECT_FALSE(a.robots.empty());
+      EXPECT_TRUE(std::is_sorted(a.robots.begin(), a.robots.end()));
+      for (int x : a.robots) {
+        ASSERT_GE(x, 0);
+        ASSERT_LT(x, n);
+        EXPECT_FALSE(p.robots[x].busy) << "busy robot " << p.robots[x].id << " used";
+        EXPECT_TRUE(robots_used.insert(x).second) << "robot in two coalitions";
+      }
+      if (a.leader >= 0) {
+        EXPECT_TRUE(std::binary_search(a.robots.begin(), a.robots.end(), a.leader));
+      }
+      for (const auto& [slot, x] : a.slots) {
+        EXPECT_TRUE(std::binary_search(a.robots.begin(), a.robots.end(), x)) << slot;
+      }
+      if (HasRequirements(p.tasks[a.task])) {
+        std::string why;
+        EXPECT_TRUE(MeetsTask(p, a.task, a.robots, &why))
+            << p.tasks[a.task].id << ": " << why;
+      }
+      ++assignments;
+    }
+    // RunMethod's bookkeeping: every task either served or explained.
+    EXPECT_EQ(r.assignments.size() + r.unassigned.size(), static_cast<size_t>(m));
+    EXPECT_EQ(robots_used.size() + r.idle.size(), static_cast<size_t>(n));
+
+    const Result again = RunMethod(method, p, Tree());
+    ASSERT_EQ(again.assignments.size(), r.assignments.size()) << "not deterministic";
+    for (size_t k = 0; k < r.assignments.size(); ++k) {
+      EXPECT_EQ(again.assignments[k].task, r.assignments[k].task);
+      EXPECT_EQ(again.assignments[k].robots, r.assignments[k].robots);
+      EXPECT_EQ(again.assignments[k].leader, r.assignments[k].leader);
+      EXPECT_EQ(again.assignments[k].score, r.assignments[k].score);
+    }
+
+    const Result best = RunMethod("optimal", p, Tree());
+    ASSERT_EQ(best.stats.extra.at("proven_optimal"), 1);
+    EXPECT_LE(TotalValue(p, r), TotalValue(p, best) + 1e-9) << "beat the optimum";
+  }
+  // The instances are not vacuous for the exact method itself.
+  if (method == "optimal") {
+    EXPECT_GE(assignments, kInstances);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(AllMethods, MethodContractTest, ::testing::ValuesIn(MethodNames()),
+                         [](const ::testing::TestParamInfo<std::string>& info) {
+                           std::string s = info.param;
+                           for (char& c : s) {
+                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+                           }
+                           return s;
+                         });
+
+}  // namespace
+}  // namespace coalesce::allocation
