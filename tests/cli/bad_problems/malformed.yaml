@@ -1,0 +1,4 @@
+name: malformed
+resources:
+  lift: {combine: sum
+robots: []

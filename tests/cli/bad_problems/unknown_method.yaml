@@ -1,0 +1,7 @@
+name: unknown_method
+resources: {lift: {combine: sum}}
+robots:
+  - {id: r1, resources: {lift: 3}}
+tasks:
+  - {id: t1, value: 10, requires: {lift: 2}}
+allocation: {method: leader-folower}
