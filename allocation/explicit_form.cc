@@ -68,6 +68,7 @@ ExplicitSolution SolveExplicit(const ExplicitProblem& p) {
   long long states = 0;
   std::vector<std::uint32_t> useful;
   std::vector<double> best_sub(rows);
+  std::vector<std::uint32_t> arg_sub(rows);
 
   for (int t = 0; t < m; ++t) {
     // A contiguous column: the row-major input is cache-hostile.
@@ -78,20 +79,39 @@ ExplicitSolution SolveExplicit(const ExplicitProblem& p) {
       // best_sub[T] = g(T) = max(0, max of v over the non-empty subsets of T),
       // the 0 being the idle option; T is useful only when v(T) beats g of
       // every T minus one agent.
+      // arg_sub[T]: the subset attaining g(T) (0: idle).
       useful.clear();
       best_sub[0] = 0;
+      arg_sub[0] = 0;
       for (size_t T = 1; T < rows; ++T) {
         double b = 0;
+        std::uint32_t arg = 0;
         for (std::uint32_t rest = static_cast<std::uint32_t>(T); rest != 0; rest &= rest - 1) {
           const std::uint32_t sub = static_cast<std::uint32_t>(T) & ~(rest & (~rest + 1));
-          b = std::max(b, best_sub[sub]);
+          if (best_sub[sub] > b) {
+            b = best_sub[sub];
+            arg = arg_sub[sub];
+          }
         }
-        best_sub[T] = std::max(b, v[T]);
-        if (v[T] > b) useful.push_back(static_cast<std::uint32_t>(T));
+        if (v[T] > b) {
+          useful.push_back(static_cast<std::uint32_t>(T));
+          best_sub[T] = v[T];
+          arg_sub[T] = static_cast<std::uint32_t>(T);
+        } else {
+          best_sub[T] = b;
+          arg_sub[T] = arg;
+        }
       }
       cur = prev;
       std::fill(ch.begin(), ch.end(), 0u);
-      if (last) {
+      if (t == 0 && !last) {
+        // f_0 = 0: the first task alone takes the best subset of S, g(S).
+        for (size_t S = 0; S < rows; ++S) {
+          cur[S] = best_sub[S];
+          ch[S] = arg_sub[S];
+        }
+        states += static_cast<long long>(rows);
+      } else if (last) {
         double best = prev[full];
         std::uint32_t arg = 0;
         for (std::uint32_t T : useful) {
@@ -110,31 +130,47 @@ ExplicitSolution SolveExplicit(const ExplicitProblem& p) {
           while (true) {
             const double val = prev[x] + vt;
             const std::uint32_t S = x | T;
-            if (val > cur[S]) { cur[S] = val; ch[S] = T; }
-            ++states;
+            const bool better = val > cur[S];
+            cur[S] = better ? val : cur[S];
+            ch[S] = better ? T : ch[S];
             if (x == 0) break;
             x = (x - 1) & comp;
           }
+          states += 1LL << __builtin_popcount(comp);
         }
       }
     } else {
+      // From the second task on f_{t-1} is finite everywhere (f_1(S) = v(S, 0)),
+      // so the inner loop needs no -inf test; the selects compile to
+      // conditional moves, which keeps the loop free of unpredictable branches.
+      // Submasks come in pairs, with and without S's lowest agent: two
+      // independent running maxima halve the loop and its dependency chain.
       const auto eval = [&](std::uint32_t S) {
-        double best = kNegInf;
-        std::uint32_t arg = 0;
-        // T runs over all submasks of S, the empty one included.
-        std::uint32_t T = S;
-        while (true) {
-          const double f = prev[S ^ T];
-          if (f != kNegInf) {
-            const double val = f + v[T];
-            if (val > best) { best = val; arg = T; }
-          }
-          ++states;
-          if (T == 0) break;
-          T = (T - 1) & S;
+        states += 1LL << __builtin_popcount(S);
+        if (S == 0) {
+          cur[0] = prev[0] + v[0];
+          ch[0] = 0;
+          return;
         }
-        cur[S] = best;
-        ch[S] = arg;
+        const std::uint32_t low = S & (~S + 1);
+        const std::uint32_t rest = S ^ low;
+        double best0 = kNegInf, best1 = kNegInf;
+        std::uint32_t arg0 = 0, arg1 = low;
+        for (std::uint32_t T = rest;; T = (T - 1) & rest) {
+          const std::uint32_t T1 = T | low;
+          const double val0 = prev[S ^ T] + v[T];
+          const double val1 = prev[S ^ T1] + v[T1];
+          const bool better0 = val0 > best0;
+          const bool better1 = val1 > best1;
+          best0 = better0 ? val0 : best0;
+          arg0 = better0 ? T : arg0;
+          best1 = better1 ? val1 : best1;
+          arg1 = better1 ? T1 : arg1;
+          if (T == 0) break;
+        }
+        const bool take1 = best1 > best0;
+        cur[S] = take1 ? best1 : best0;
+        ch[S] = take1 ? arg1 : arg0;
       };
       std::fill(cur.begin(), cur.end(), kNegInf);
       if (t == 0) {

@@ -249,8 +249,8 @@ TEST(ProblemLoaderTest, FailedExpectationExits1AndParamOverrides) {
   }
   std::string out, err;
   EXPECT_EQ(RunCli({"allocate", path}, &out, &err), kExitExpectFailed);
-  EXPECT_NE(out.find("PASS  " + path + ":6  [optimal] expected t robots [a, b]; measured t robots "
-                     "[a, b]"),
+  EXPECT_NE(out.find("PASS  " + path + ":6  [optimal] expected task t robots [a, b]; measured task t "
+                     "robots [a, b]"),
             std::string::npos)
       << out;
   EXPECT_NE(out.find("FAIL  " + path + ":7  [optimal] expected total_value >= 6; measured "

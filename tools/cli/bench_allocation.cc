@@ -10,11 +10,11 @@
 //    8 robots and 3 tasks (where the optimum is computable and proven).
 // 3. The explicit-form optimum (SolveExplicit) for n = 16, m = 8 (random and
 //    superadditive values) and for an 18-agent partition.
-// Wall-clock figures appear here only; no result depends on them.
+// Timing figures (thread CPU time) appear here only; no result depends on them.
 #include <sys/utsname.h>
+#include <time.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <fstream>
 #include <iomanip>
@@ -30,11 +30,18 @@
 namespace coalesce::cli {
 namespace {
 
-using Clock = std::chrono::steady_clock;
+// The machine is shared, so the figures are this thread's CPU time, not wall
+// time: other processes' load does not inflate them.
+struct Clock {
+  using time_point = double;
+  static double now() {
+    timespec ts{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+  }
+};
 
-double Seconds(Clock::time_point a, Clock::time_point b) {
-  return std::chrono::duration<double>(b - a).count();
-}
+double Seconds(double a, double b) { return b - a; }
 
 std::string CpuModel() {
   std::ifstream in("/proc/cpuinfo");
@@ -88,7 +95,7 @@ void TimingSection(std::ostream& out, bool quick) {
   const std::vector<int> sizes = quick ? std::vector<int>{10, 20, 50, 180}
                                        : std::vector<int>{10, 20, 50, 180, 500, 1000};
   const double budget = quick ? 1.0 : 5.0;  // s per run before larger sizes are skipped
-  out << "\n== time per allocation round (median; device-form random instances, seed 1) ==\n";
+  out << "\n== CPU time per allocation round (median; device-form random instances, seed 1) ==\n";
   out << "budget: a run over " << budget << " s skips the method at larger sizes\n";
   out << std::left << std::setw(18) << "method";
   for (int n : sizes) out << std::setw(14) << (std::to_string(n) + " robots");
@@ -198,8 +205,9 @@ void ExplicitSection(std::ostream& out, bool quick) {
   };
   std::vector<Case> cases = {{"n=16 m=8 random", 16, 8, false, false},
                              {"n=16 m=8 superadditive (no pruning)", 16, 8, false, true},
+                             {"n=18 m=3 partition", 18, 3, true, false},
                              {"n=18 m=4 partition", 18, 4, true, false}};
-  if (quick) cases.pop_back();
+  if (quick) cases.resize(2);
   for (const Case& c : cases) {
     const allocation::ExplicitProblem p =
         allocation::RandomExplicitInstance(c.n, c.m, c.partition, 7, 0, 1, c.superadditive);

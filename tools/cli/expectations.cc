@@ -85,9 +85,9 @@ ExpectationOutcome EvaluateExpectation(const Tree& check, const MeasuredAllocati
 
   if (const Tree* task_ref = check.Find("task")) {
     const int task = RefIndex(*task_ref, false, p);
-    const std::string tid = task >= 0 && task < static_cast<int>(p.tasks.size())
-                                ? p.tasks[task].id
-                                : std::to_string(task);
+    const std::string tid = "task " + (task >= 0 && task < static_cast<int>(p.tasks.size())
+                                           ? p.tasks[task].id
+                                           : std::to_string(task));
     const Assignment* a = nullptr;
     for (const Assignment& x : r.assignments) {
       if (x.task == task) a = &x;
