@@ -7,7 +7,8 @@
 // nothing to the total value (values belong to tasks, not coalitions) and only
 // uses more robots, so an optimum built from minimal coalitions always exists.
 // Robots that are busy or fail the task's robot_requires can never be members
-// and are left out before enumerating.
+// and are left out before enumerating, as are robots that contribute to none
+// of the task's needs and summed or maximal requirements (CanContribute).
 // Step 2 (SearchAssignments): depth-first branch and bound over the tasks in
 // index order; each task takes one of its candidates disjoint from the robots
 // used so far, or none. Bound: the value so far plus the values of the later
@@ -17,6 +18,7 @@
 // coalition by size then robot indices, then task 1's, ...; "none" last).
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <sstream>
 
 #include "allocation/method.h"
@@ -127,6 +129,25 @@ bool ContainsAny(const std::vector<int>& subset, const std::vector<Candidate>& f
   return false;
 }
 
+// Whether a robot adds to a need or to a summed or maximal requirement of
+// the task: a device filling a need, a positive value in a summed dimension,
+// or a value reaching the requirement of a maximal dimension.
+bool CanContribute(const Problem& problem, const Task& t, const Robot& robot) {
+  for (const Need& need : t.needs) {
+    for (const Device& d : robot.devices) {
+      if (DeviceFillsNeed(d, need)) return true;
+    }
+  }
+  const auto& dims = problem.space.dimensions;
+  for (size_t d = 0; d < t.coalition_requires.size() && d < dims.size(); ++d) {
+    const double req = t.coalition_requires[d];
+    if (req <= 0) continue;
+    if (dims[d].combine == Combine::kSum && robot.resources[d] > 0) return true;
+    if (dims[d].combine == Combine::kMax && robot.resources[d] >= req) return true;
+  }
+  return false;
+}
+
 // Step 1. Returns false when the node budget ran out (the list may then miss
 // coalitions).
 bool EnumerateMinimalCoalitions(const Problem& problem, int task, int max_size,
@@ -134,6 +155,16 @@ bool EnumerateMinimalCoalitions(const Problem& problem, int task, int max_size,
                                 std::string& none_reason) {
   const Task& t = problem.tasks[task];
   const auto& dims = problem.space.dimensions;
+  // When the task asks for a device or a summed or maximal resource, a robot
+  // that contributes to none of them is in no inclusion-minimal feasible
+  // coalition: dropping it keeps the slots filled, sums and maxima met,
+  // minima no lower, and the coalition non-empty.
+  bool has_monotone_requirement = !t.needs.empty();
+  for (size_t d = 0; d < t.coalition_requires.size() && d < dims.size(); ++d) {
+    if (t.coalition_requires[d] > 0 && dims[d].combine != Combine::kMin) {
+      has_monotone_requirement = true;
+    }
+  }
   std::vector<int> eligible;
   int busy = 0, screened = 0;
   for (int r = 0; r < static_cast<int>(problem.robots.size()); ++r) {
@@ -150,6 +181,7 @@ bool EnumerateMinimalCoalitions(const Problem& problem, int task, int max_size,
       ++screened;
       continue;
     }
+    if (has_monotone_requirement && !CanContribute(problem, t, robot)) continue;
     eligible.push_back(r);
   }
   const int n = static_cast<int>(eligible.size());
@@ -159,10 +191,15 @@ bool EnumerateMinimalCoalitions(const Problem& problem, int task, int max_size,
   none_reason.clear();
   if (n == 0) {
     none_reason = "no eligible robot (" + std::to_string(busy) + " busy, " +
-                  std::to_string(screened) + " below robot_requires)";
+                  std::to_string(screened) + " below robot_requires, the rest contribute "
+                  "nothing)";
     return true;
   }
   std::string last_why;
+  // Up to 64 eligible robots, "contains a minimal coalition already found" is
+  // a mask test (positions in `eligible`).
+  const bool use_masks = n <= 64;
+  std::vector<std::uint64_t> found_masks;
   for (int k = 1; k <= k_max; ++k) {
     // Combinations of k eligible robots in lexicographic order.
     std::vector<int> idx(k);
@@ -170,9 +207,24 @@ bool EnumerateMinimalCoalitions(const Problem& problem, int task, int max_size,
     std::vector<int> subset(k);
     while (true) {
       if (--budget < 0) return false;
-      for (int i = 0; i < k; ++i) subset[i] = eligible[idx[i]];
+      std::uint64_t mask = 0;
+      for (int i = 0; i < k; ++i) {
+        subset[i] = eligible[idx[i]];
+        if (use_masks) mask |= std::uint64_t{1} << idx[i];
+      }
       ++stats.generated;
-      if (!ContainsAny(subset, out)) {
+      bool contains = false;
+      if (use_masks) {
+        for (std::uint64_t f : found_masks) {
+          if ((f & ~mask) == 0) {
+            contains = true;
+            break;
+          }
+        }
+      } else {
+        contains = ContainsAny(subset, out);
+      }
+      if (!contains) {
         ++stats.evaluated;
         Candidate c;
         std::string why;
@@ -180,6 +232,7 @@ bool EnumerateMinimalCoalitions(const Problem& problem, int task, int max_size,
           ++stats.feasible;
           c.robots = subset;
           out.push_back(std::move(c));
+          found_masks.push_back(mask);
         } else if (k == k_max) {
           last_why = why;
         }
