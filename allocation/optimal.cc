@@ -148,6 +148,146 @@ bool CanContribute(const Problem& problem, const Task& t, const Robot& robot) {
   return false;
 }
 
+// Depth-first enumeration of the k-robot coalitions over `eligible` (in
+// index order), for k = 1, 2, ...: so every feasible proper subset of a
+// coalition has been found before it, and a coalition containing one is
+// skipped as not minimal. A prefix is cut when it already contains a found
+// coalition, or when even the best completion cannot meet a monotone part of
+// the task (a relaxation, so never wrong): per summed dimension the prefix sum
+// plus min(suffix sum, remaining slots x suffix maximum), per maximal
+// dimension the larger of the prefix and suffix maxima, per need the
+// qualifying devices likewise.
+class CoalitionSearch {
+ public:
+  CoalitionSearch(const Problem& problem, int task, const std::vector<int>& eligible,
+                  long long& budget, Stats& stats, std::vector<Candidate>& out)
+      : problem_(problem), task_(task), eligible_(eligible), budget_(budget), stats_(stats),
+        out_(out), n_(static_cast<int>(eligible.size())), use_masks_(n_ <= 64) {
+    const Task& t = problem.tasks[task];
+    const auto& dims = problem.space.dimensions;
+    for (size_t d = 0; d < t.coalition_requires.size() && d < dims.size(); ++d) {
+      if (t.coalition_requires[d] > 0 && dims[d].combine != Combine::kMin) {
+        Bound b;
+        b.sum = dims[d].combine == Combine::kSum;
+        b.required = t.coalition_requires[d];
+        for (int r : eligible) b.value.push_back(problem.robots[r].resources[d]);
+        bounds_.push_back(std::move(b));
+      }
+    }
+    for (const Need& need : t.needs) {
+      Bound b;
+      b.sum = true;
+      b.required = need.count;
+      for (int r : eligible) {
+        int c = 0;
+        for (const Device& dev : problem.robots[r].devices) c += DeviceFillsNeed(dev, need) ? 1 : 0;
+        b.value.push_back(c);
+      }
+      bounds_.push_back(std::move(b));
+    }
+    for (Bound& b : bounds_) {
+      b.suffix_sum.assign(n_ + 1, 0);
+      b.suffix_max.assign(n_ + 1, 0);
+      for (int p = n_ - 1; p >= 0; --p) {
+        b.suffix_sum[p] = b.suffix_sum[p + 1] + b.value[p];
+        b.suffix_max[p] = std::max(b.suffix_max[p + 1], b.value[p]);
+      }
+    }
+  }
+
+  // Enumerates the k-robot coalitions; false when the budget ran out.
+  bool Run(int k) {
+    k_ = k;
+    positions_.assign(k, 0);
+    levels_.assign(k + 1, std::vector<double>(bounds_.size(), 0.0));
+    return Extend(0, 0, 0);
+  }
+
+ private:
+  struct Bound {
+    bool sum = true;      // sum: add up; otherwise the maximum
+    double required = 0;
+    std::vector<double> value;  // per eligible position
+    std::vector<double> suffix_sum, suffix_max;
+  };
+
+  bool ContainsFound(int len, std::uint64_t mask) const {
+    if (use_masks_) {
+      for (std::uint64_t f : found_masks_) {
+        if ((f & ~mask) == 0) return true;
+      }
+      return false;
+    }
+    std::vector<int> prefix;
+    for (int i = 0; i < len; ++i) prefix.push_back(eligible_[positions_[i]]);
+    return ContainsAny(prefix, out_);
+  }
+
+  // Whether `more` robots from positions >= from can still complete level `len`.
+  bool Completable(int len, int from, int more) const {
+    for (size_t i = 0; i < bounds_.size(); ++i) {
+      const Bound& b = bounds_[i];
+      const double have = levels_[len][i];
+      double best;
+      if (more == 0) {
+        best = have;
+      } else if (b.sum) {
+        best = have + std::min(b.suffix_sum[from], more * b.suffix_max[from]);
+      } else {
+        best = std::max(have, b.suffix_max[from]);
+      }
+      // The tolerance only weakens the cut, against rounding in the sums.
+      if (best + 1e-9 * (1 + b.required) < b.required) return false;
+    }
+    return true;
+  }
+
+  bool Extend(int len, int from, std::uint64_t mask) {
+    if (len == k_) {
+      ++stats_.evaluated;
+      std::vector<int> subset(k_);
+      for (int i = 0; i < k_; ++i) subset[i] = eligible_[positions_[i]];
+      Candidate c;
+      if (MeetsTask(problem_, task_, subset, nullptr, &c.slots)) {
+        ++stats_.feasible;
+        c.robots = std::move(subset);
+        out_.push_back(std::move(c));
+        found_masks_.push_back(mask);
+      }
+      return true;
+    }
+    for (int p = from; p <= n_ - (k_ - len); ++p) {
+      if (--budget_ < 0) return false;
+      ++stats_.generated;
+      positions_[len] = p;
+      const std::uint64_t m = use_masks_ ? (mask | (std::uint64_t{1} << p)) : 0;
+      for (size_t i = 0; i < bounds_.size(); ++i) {
+        const Bound& b = bounds_[i];
+        levels_[len + 1][i] =
+            b.sum ? levels_[len][i] + b.value[p] : std::max(levels_[len][i], b.value[p]);
+      }
+      if (ContainsFound(len + 1, m)) continue;
+      if (!Completable(len + 1, p + 1, k_ - len - 1)) continue;
+      if (!Extend(len + 1, p + 1, m)) return false;
+    }
+    return true;
+  }
+
+  const Problem& problem_;
+  int task_;
+  const std::vector<int>& eligible_;
+  long long& budget_;
+  Stats& stats_;
+  std::vector<Candidate>& out_;
+  int n_;
+  bool use_masks_;
+  int k_ = 0;
+  std::vector<Bound> bounds_;
+  std::vector<int> positions_;
+  std::vector<std::vector<double>> levels_;  // per prefix length: sums or maxima per bound
+  std::vector<std::uint64_t> found_masks_;
+};
+
 // Step 1. Returns false when the node budget ran out (the list may then miss
 // coalitions).
 bool EnumerateMinimalCoalitions(const Problem& problem, int task, int max_size,
@@ -195,54 +335,9 @@ bool EnumerateMinimalCoalitions(const Problem& problem, int task, int max_size,
                   "nothing)";
     return true;
   }
-  std::string last_why;
-  // Up to 64 eligible robots, "contains a minimal coalition already found" is
-  // a mask test (positions in `eligible`).
-  const bool use_masks = n <= 64;
-  std::vector<std::uint64_t> found_masks;
+  CoalitionSearch search(problem, task, eligible, budget, stats, out);
   for (int k = 1; k <= k_max; ++k) {
-    // Combinations of k eligible robots in lexicographic order.
-    std::vector<int> idx(k);
-    for (int i = 0; i < k; ++i) idx[i] = i;
-    std::vector<int> subset(k);
-    while (true) {
-      if (--budget < 0) return false;
-      std::uint64_t mask = 0;
-      for (int i = 0; i < k; ++i) {
-        subset[i] = eligible[idx[i]];
-        if (use_masks) mask |= std::uint64_t{1} << idx[i];
-      }
-      ++stats.generated;
-      bool contains = false;
-      if (use_masks) {
-        for (std::uint64_t f : found_masks) {
-          if ((f & ~mask) == 0) {
-            contains = true;
-            break;
-          }
-        }
-      } else {
-        contains = ContainsAny(subset, out);
-      }
-      if (!contains) {
-        ++stats.evaluated;
-        Candidate c;
-        std::string why;
-        if (MeetsTask(problem, task, subset, &why, &c.slots)) {
-          ++stats.feasible;
-          c.robots = subset;
-          out.push_back(std::move(c));
-          found_masks.push_back(mask);
-        } else if (k == k_max) {
-          last_why = why;
-        }
-      }
-      int i = k - 1;
-      while (i >= 0 && idx[i] == n - k + i) --i;
-      if (i < 0) break;
-      ++idx[i];
-      for (int j = i + 1; j < k; ++j) idx[j] = idx[j - 1] + 1;
-    }
+    if (!search.Run(k)) return false;
   }
   if (out.empty()) {
     std::string why;

@@ -138,9 +138,9 @@ std::pair<double, int> BruteResource(const Problem& p) {
 
 TEST(OptimalMethodTest, EqualsBruteForceOnSmallInstances) {
   int nontrivial = 0;
-  for (int seed = 0; seed < 30; ++seed) {
+  for (int seed = 0; seed < 40; ++seed) {
     InstanceOptions o;
-    o.robots = 6;
+    o.robots = 6 + seed % 3;
     o.tasks = 3;
     o.device_form = seed % 2 == 0;
     const Problem p = RandomInstance(o, seed);
@@ -156,7 +156,7 @@ TEST(OptimalMethodTest, EqualsBruteForceOnSmallInstances) {
     EXPECT_EQ(r.stats.extra.at("proven_optimal"), 1);
     if (value > 0) ++nontrivial;
   }
-  EXPECT_GE(nontrivial, 20);  // the generator makes mostly satisfiable tasks
+  EXPECT_GE(nontrivial, 28);  // the generator makes mostly satisfiable tasks
 }
 
 TEST(OptimalMethodTest, PicksTheHigherValueWhenRobotsConflict) {

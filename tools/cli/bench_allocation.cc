@@ -5,7 +5,8 @@
 //    et al.'s team with bottom groups of 3 to 12. A method that throws for a
 //    size (e.g. a team-size limit) is reported as skipped with its message; a
 //    method whose run at one size exceeds the time budget is skipped at the
-//    larger sizes; `optimal` is exponential and runs only up to 20 robots.
+//    larger sizes; `optimal` is exponential and runs only up to 50 robots
+//    (a * marks a run that hit its node limit: not proven optimal).
 // 2. Each method's TotalValue over optimal's, on `seeds` random instances of
 //    8 robots and 3 tasks (where the optimum is computable and proven).
 // 3. The explicit-form optimum (SolveExplicit) for n = 16, m = 8 (random and
@@ -109,8 +110,8 @@ void TimingSection(std::ostream& out, bool quick) {
         out << std::setw(14) << "skipped";
         continue;
       }
-      if (info->name == "optimal" && n > 20) {
-        skip_reason = "optimal: exponential exact search, run up to 20 robots";
+      if (info->name == "optimal" && n > 50) {
+        skip_reason = "optimal: exponential exact search, run up to 50 robots";
         notes.push_back(skip_reason);
         out << std::setw(14) << "skipped";
         continue;
@@ -118,11 +119,14 @@ void TimingSection(std::ostream& out, bool quick) {
       const allocation::Problem p = allocation::RandomInstance(TeamOptions(n), 1);
       const int reps = n <= 50 ? 5 : (n <= 180 ? 3 : 1);
       std::vector<double> times;
+      bool unproven = false;
       try {
         for (int r = 0; r < reps; ++r) {
           const auto t0 = Clock::now();
-          allocation::RunMethod(info->name, p, allocation::Tree());
+          const allocation::Result res = allocation::RunMethod(info->name, p, allocation::Tree());
           times.push_back(Seconds(t0, Clock::now()));
+          auto it = res.stats.extra.find("proven_optimal");
+          unproven = it != res.stats.extra.end() && it->second == 0;
           if (times.back() > budget) break;
         }
       } catch (const std::exception& e) {
@@ -132,7 +136,11 @@ void TimingSection(std::ostream& out, bool quick) {
         continue;
       }
       const double med = Median(times);
-      out << std::setw(14) << FormatTime(med);
+      out << std::setw(14) << (FormatTime(med) + (unproven ? "*" : ""));
+      if (unproven) {
+        notes.push_back(info->name + " at " + std::to_string(n) +
+                        " robots: node limit reached, not proven optimal (*)");
+      }
       if (times.back() > budget) {
         skip_reason = info->name + " took " + FormatTime(times.back()) + " at " +
                       std::to_string(n) + " robots (> " + FormatTime(budget) + " budget)";
@@ -141,7 +149,7 @@ void TimingSection(std::ostream& out, bool quick) {
     }
     out << "\n";
   }
-  for (const std::string& n : notes) out << "  skipped: " << n << "\n";
+  for (const std::string& n : notes) out << "  note: " << n << "\n";
 }
 
 void RatioSection(std::ostream& out, int seeds) {
