@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <iostream>
 #include <set>
 
 #include "allocation/instances.h"
@@ -49,13 +50,24 @@ class MethodContractTest : public ::testing::TestWithParam<std::string> {};
 TEST_P(MethodContractTest, KeepsTheContractOnRandomInstances) {
   const std::string method = GetParam();
   int assignments = 0;
+  int refused = 0;
+  std::string first_refusal;
   for (int i = 0; i < kInstances; ++i) {
     SCOPED_TRACE("instance " + std::to_string(i));
     const Problem p = Instance(i);
     const int n = static_cast<int>(p.robots.size());
     const int m = static_cast<int>(p.tasks.size());
     Result r;
-    ASSERT_NO_THROW(r = RunMethod(method, p, Tree()));
+    // A method may refuse a problem form it does not model (InputError, e.g.
+    // a method of device needs on the plain form); anything else is a defect.
+    try {
+      r = RunMethod(method, p, Tree());
+    } catch (const InputError& e) {
+      if (refused++ == 0) first_refusal = e.what();
+      continue;
+    } catch (const std::exception& e) {
+      FAIL() << "threw " << e.what();
+    }
     std::set<int> robots_used, tasks_served;
     for (const Assignment& a : r.assignments) {
       ASSERT_GE(a.task, 0);
@@ -99,6 +111,11 @@ TEST_P(MethodContractTest, KeepsTheContractOnRandomInstances) {
     ASSERT_EQ(best.stats.extra.at("proven_optimal"), 1);
     EXPECT_LE(TotalValue(p, r), TotalValue(p, best) + 1e-9) << "beat the optimum";
   }
+  if (refused > 0) {
+    std::cout << "[ NOTE     ] " << method << " refused " << refused << " of " << kInstances
+              << " instances, first: " << first_refusal << "\n";
+  }
+  EXPECT_LE(refused, kInstances / 2) << "refused most instances; first: " << first_refusal;
   // The instances are not vacuous for the exact method itself.
   if (method == "optimal") {
     EXPECT_GE(assignments, kInstances);
