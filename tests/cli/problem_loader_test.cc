@@ -30,7 +30,7 @@ const BadCase kBadCases[] = {
      "depth 1"},
     {"unknown_key.yaml",
      "4:36: robots[0].speed: expected one of the keys {id, type, devices, resources, pose, group, "
-     "busy, fiducial_id, color, controller}, got unknown key 'speed'"},
+     "busy, fiducial, fiducial_id, color, controller}, got unknown key 'speed'"},
     {"wrong_type.yaml", "7:12: tasks[0].value: expected a number, got the string \"high\""},
     {"explicit_rows.json",
      "2:12: values: expected a list of 2^2 = 4 rows (one per coalition bitmask), got a list of 3"},
@@ -127,6 +127,10 @@ tasks:
 allocation: {method: optimal, params: {node_limit: 1000}}
 world: worlds/arena_10x10.yaml
 seed: 7
+expect:
+  - {object: crate1, displacement: {min: 1.0}}
+  - {task: t1, outcome: succeeded}
+  - {task: t1, unassigned: true}
 )", "demo.yaml");
   const allocation::Problem& p = f.problem;
   EXPECT_FALSE(f.is_explicit);
@@ -164,6 +168,9 @@ seed: 7
   EXPECT_EQ(t.params.At("k").path(), "tasks[0].params.k");
   EXPECT_EQ(f.method, "optimal");
   EXPECT_EQ(f.params.At("node_limit").path(), "allocation.params.node_limit");
+  // Run criteria belong to `coalesce run`: only the allocation one is kept.
+  ASSERT_EQ(f.expectations.size(), 1u);
+  EXPECT_NE(f.expectations[0].check.Find("unassigned"), nullptr);
   // The default visibility is geometric from poses: r1 at (1, 2) facing 0.5 rad
   // cannot see r2 at (3, 4) (bearing 0.785 - 0.5 = 0.285 rad, camera_2's half
   // field 45 deg, distance 2.83 of 4).

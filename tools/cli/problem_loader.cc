@@ -22,7 +22,7 @@ using allocation::Task;
 // ignored by `coalesce allocate`.
 const std::vector<std::string> kScenarioKeys = {
     "world", "engine", "seed", "duration", "run", "objects", "obstacles", "arena",
-    "physics", "faults", "controllers", "render"};
+    "physics", "faults", "controllers", "render", "description", "script", "record"};
 // Task keys that belong to the task's behavior in a scenario (ignored here).
 const std::vector<std::string> kBehaviorTaskKeys = {"target", "distance", "area", "radius",
                                                     "deadline", "goal", "route", "objects"};
@@ -166,8 +166,8 @@ struct Loader {
     auto robots = root.Find("robots");
     if (!robots) return;
     for (const Node& rn : robots->Items()) {
-      rn.CheckKeys({"id", "type", "devices", "resources", "pose", "group", "busy", "fiducial_id",
-                    "color", "controller"});
+      rn.CheckKeys({"id", "type", "devices", "resources", "pose", "group", "busy", "fiducial",
+                    "fiducial_id", "color", "controller"});
       Robot r;
       r.id = rn.Get("id").String();
       if (auto type = rn.Find("type")) {
@@ -200,7 +200,8 @@ struct Loader {
       if (auto pose = rn.Find("pose")) r.pose = ParsePose(*pose);
       if (auto group = rn.Find("group")) r.group = group->Strings();
       if (auto busy = rn.Find("busy")) r.busy = busy->Bool();
-      if (auto fid = rn.Find("fiducial_id")) fid->Int(-1, 1000000);
+      if (auto fid = rn.Find("fiducial")) fid->Int(0, 1000000000);
+      if (auto fid = rn.Find("fiducial_id")) fid->Int(-1, 1000000000);
       if (auto color = rn.Find("color")) CheckColor(*color);
       if (auto ctl = rn.Find("controller")) ctl->String();
       out.problem.robots.push_back(r);
@@ -329,6 +330,10 @@ struct Loader {
     auto expect = root.Find("expect");
     if (!expect) return;
     for (const Node& en : expect->Items()) {
+      if (!en.IsMap()) en.Fail("a map");
+      // Run criteria (an object's or robot's motion, a task's outcome in the
+      // world) belong to `coalesce run`.
+      if (en.Find("object") || en.Find("robot") || en.Find("outcome")) continue;
       en.CheckKeys({"method", "params", "task", "robots", "leader", "score", "unassigned",
                     "stats", "total_value", "size", "slots"});
       AllocationExpectation e;
