@@ -10,7 +10,7 @@ function(coalesce_test name)
                        DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60)
 endfunction()
 
-coalesce_test(cli_tests SOURCES cli/yaml_reader_test.cc LIBS coalesce_cli)
+coalesce_test(cli_tests SOURCES cli/yaml_reader_test.cc cli/problem_loader_test.cc LIBS coalesce_cli)
 coalesce_test(sim_json_tests SOURCES sim/json_test.cc LIBS coalesce_sim)
 
 # Every scenario is a regression test with its own pass criteria (`expect:`),
@@ -41,3 +41,8 @@ coalesce_test(cli_run_tests SOURCES cli/run_test.cc LIBS coalesce_cli)
 target_compile_definitions(cli_run_tests PRIVATE COALESCE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 coalesce_test(sim_sensor_tests SOURCES sim/sensors_test.cc sim/spatial_index_test.cc sim/rng_test.cc LIBS coalesce_sim)
 coalesce_test(behaviors_tests SOURCES behaviors/wander_test.cc LIBS coalesce_behaviors)
+coalesce_test(allocation_tests
+  SOURCES allocation/model_test.cc allocation/requirements_test.cc allocation/visibility_test.cc
+          allocation/optimal_test.cc allocation/contract_test.cc
+  LIBS coalesce_allocation)
+coalesce_test(allocation_cli_tests SOURCES allocation/registry_test.cc LIBS coalesce_cli)

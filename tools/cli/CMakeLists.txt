@@ -5,6 +5,8 @@ add_library(coalesce_cli STATIC
   scenario_loader.cc
   run_expectations.cc
   world_loader.cc
+  problem_loader.cc
+  expectations.cc
   app.cc
   cmd_run.cc
   cmd_allocate.cc
