@@ -3,5 +3,8 @@
 add_library(coalesce_behaviors STATIC
   wander.cc
   task_behavior.cc
+  task_motion.cc
+  box_push.cc
+  forage.cc
 )
 target_link_libraries(coalesce_behaviors PUBLIC coalesce_sim)

@@ -33,6 +33,7 @@ struct TaskSpec {
   double time_limit = 0;            // s from start; 0: none
   std::vector<sim::Vec2> posts;     // sentry: posts, one per member in order
   int count = 0;                    // forage/cleanup: pucks to deliver
+  std::string color;                // camera color name: box_push's box, forage's pucks ("" any)
   std::map<std::string, double> numbers;  // further numeric parameters by name
 };
 

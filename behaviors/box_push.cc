@@ -1,0 +1,493 @@
+#include "behaviors/box_push.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+namespace coalesce::behaviors {
+namespace {
+
+constexpr double kApproachSpeed = 0.4;  // m/s
+constexpr double kArrive = 0.06;        // m, staging point tolerance
+constexpr double kAlignTolerance = 0.03;  // rad
+constexpr double kStallAdvance = 0.1;   // m per stall_time
+constexpr double kWatcherFresh = 1.0;   // s, a watcher report older than this is ignored
+
+double Number(const TaskSpec& t, const char* key, double fallback) {
+  auto it = t.numbers.find(key);
+  return it == t.numbers.end() ? fallback : it->second;
+}
+
+const sim::DeviceReading* PoseDevice(const sim::RobotReadings& r) {
+  for (sim::DeviceKind kind : {sim::DeviceKind::kGps, sim::DeviceKind::kOdometry}) {
+    for (const sim::DeviceReading* d : r.AllOf(kind)) {
+      if (d->valid && d->enabled) return d;
+    }
+  }
+  return nullptr;
+}
+
+// The heading among `psi + k pi/2` nearest to `reference` [rad]: a box's
+// face normals are its heading turned by multiples of 90 degrees.
+double NearestFaceNormal(double psi, double reference) {
+  const double k = std::round(sim::WrapAngle(reference - psi) / (M_PI / 2));
+  return sim::WrapAngle(psi + k * M_PI / 2);
+}
+
+std::string Fmt(const char* format, double a, double b = 0, double c = 0) {
+  char buf[160];
+  std::snprintf(buf, sizeof buf, format, a, b, c);
+  return buf;
+}
+
+}  // namespace
+
+bool BoxPushBehavior::MatchesBox(int fiducial_id, const std::string& color_name) const {
+  if (fiducial_ >= 0) return fiducial_id == fiducial_;
+  return !task_.color.empty() && color_name == task_.color;
+}
+
+void BoxPushBehavior::Start(double time, const TaskSpec& task, const std::vector<Member>& members) {
+  task_ = task;
+  start_ = time;
+  status_ = BehaviorStatus{};
+  agents_.clear();
+  const double n = sim::Norm(task.direction);
+  dir_ = n > 1e-9 ? (1.0 / n) * task.direction : sim::Vec2{1, 0};
+  perp_ = {-dir_.y, dir_.x};
+  half_length_ = 0.5 * Number(task, "box_length", 1.0);
+  half_width_ = 0.5 * Number(task, "box_width", 1.0);
+  fiducial_ = static_cast<int>(Number(task, "fiducial", -1));
+  push_speed_ = Number(task, "push_speed", 0.2);
+  standoff_ = Number(task, "standoff", 0.3);
+  stall_time_ = Number(task, "stall_time", 3.0);
+  watch_distance_ = Number(task, "watch_distance", 2.5);
+  margin_ = Number(task, "margin", 0.05);
+  pushers_ = 0;
+  has_watcher_ = false;
+  watcher_robot_ = -1;
+  watcher_reports_ = 0;
+
+  for (const Member& m : members) {
+    Agent a;
+    a.member = m;
+    if (m.role == "watcher" ||
+        (!HasDevice(m.type, sim::DeviceKind::kBumper) && HasDevice(m.type, sim::DeviceKind::kCamera) &&
+         !has_watcher_)) {
+      if (!has_watcher_) {
+        a.role = Role::kWatcher;
+        has_watcher_ = true;
+        watcher_robot_ = m.robot;
+      }
+    } else if (HasDevice(m.type, sim::DeviceKind::kBumper)) {
+      a.role = Role::kPusher;
+      ++pushers_;
+    }
+    a.phase = a.role == Role::kIdle ? Phase::kIdle : Phase::kApproach;
+    a.phase_since = time;
+    a.box = task.goal.value_or(sim::Vec2{});
+    a.face_heading = std::atan2(dir_.y, dir_.x);
+    agents_.push_back(std::move(a));
+  }
+  // Slots along the face in role-name order, member order breaking ties.
+  std::vector<std::size_t> order;
+  for (std::size_t i = 0; i < agents_.size(); ++i) {
+    if (agents_[i].role == Role::kPusher) order.push_back(i);
+  }
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) {
+    return agents_[x].member.role < agents_[y].member.role;
+  });
+  for (std::size_t s = 0; s < order.size(); ++s) agents_[order[s]].slot = static_cast<int>(s);
+
+  if (!task.goal) {
+    status_ = {BehaviorState::kFailed, "start", "box_push needs the box's expected position (goal)"};
+  } else if (pushers_ == 0) {
+    status_ = {BehaviorState::kFailed, "start", "box_push has no member with a bumper"};
+  } else {
+    status_.phase = "approach";
+  }
+}
+
+sim::Vec2 BoxPushBehavior::StagingPoint(const Agent& a) const {
+  const sim::Vec2 n{std::cos(a.face_heading), std::sin(a.face_heading)};
+  const sim::Vec2 side{-n.y, n.x};
+  const double spacing = 2.0 * half_width_ / pushers_;
+  // Slot 0 on the right (negative side) when looking along the push.
+  const double offset = (a.slot - 0.5 * (pushers_ - 1)) * spacing;
+  const double back = half_length_ + standoff_ + FrontReach(a.member.type);
+  return a.box - back * n + offset * side;
+}
+
+bool BoxPushBehavior::SenseBox(Agent& a, const sim::RobotReadings& r, const sim::Pose2& pose) {
+  bool seen = false;
+  const double reference = std::atan2(dir_.y, dir_.x);
+  auto add_fix = [&](sim::Vec2 p) {
+    // Running mean over the last ten fixes: the sensors' noise averages out
+    // while the box is still.
+    ++a.box_fixes;
+    a.box = a.box + (1.0 / std::min(a.box_fixes, 10)) * (p - a.box);
+    seen = true;
+  };
+  bool heading_from_laser = false;
+  for (const sim::DeviceReading* d : r.AllOf(sim::DeviceKind::kLaser)) {
+    if (!d->valid || a.box_fixes == 0) continue;
+    // Fit a line to the beam hits on the box (near the estimate): the face's
+    // direction is the principal axis of those points.
+    std::vector<sim::Vec2> pts;
+    for (std::size_t i = 0; i < d->scan.ranges.size() && i < d->scan.bearings.size(); ++i) {
+      if (d->scan.ranges[i] >= d->scan.max_range) continue;
+      const sim::Vec2 p = SensedPoint(pose, *d, d->scan.ranges[i], d->scan.bearings[i]);
+      if (std::abs(sim::Dot(p - a.box, dir_)) < half_length_ + 0.1 &&
+          std::abs(sim::Dot(p - a.box, perp_)) < half_width_ + 0.1 &&
+          sim::Dot(p - a.box, dir_) < -0.5 * half_length_) {
+        pts.push_back(p);
+      }
+    }
+    if (pts.size() < 3) continue;
+    sim::Vec2 mean;
+    for (const sim::Vec2& p : pts) mean = mean + p;
+    mean = (1.0 / pts.size()) * mean;
+    double sxx = 0, sxy = 0, syy = 0;
+    for (const sim::Vec2& p : pts) {
+      const sim::Vec2 q = p - mean;
+      sxx += q.x * q.x;
+      sxy += q.x * q.y;
+      syy += q.y * q.y;
+    }
+    const double face_angle = 0.5 * std::atan2(2 * sxy, sxx - syy);
+    a.face_heading = NearestFaceNormal(face_angle, reference);
+    heading_from_laser = true;
+  }
+  for (const sim::DeviceReading* d : r.AllOf(sim::DeviceKind::kFiducial)) {
+    if (!d->valid) continue;
+    for (const sim::FiducialDetection& det : d->fiducial.detections) {
+      if (!MatchesBox(det.fiducial_id, "")) continue;
+      add_fix(SensedPoint(pose, *d, det.range, det.bearing));
+      if (!heading_from_laser) {
+        const double mount = d->def != nullptr ? d->def->mount.theta : 0.0;
+        a.face_heading = NearestFaceNormal(pose.theta + mount + det.heading, reference);
+      }
+    }
+  }
+  for (const sim::DeviceReading* d : r.AllOf(sim::DeviceKind::kCamera)) {
+    if (!d->valid) continue;
+    for (const sim::CameraBlob& b : d->camera.blobs) {
+      if (MatchesBox(b.fiducial_id, b.color_name)) add_fix(SensedPoint(pose, *d, b.distance, b.bearing));
+    }
+  }
+  // A face more than 30 degrees off the requested direction is not the rear
+  // face; keep the requested direction.
+  if (std::abs(sim::WrapAngle(a.face_heading - reference)) > M_PI / 6) a.face_heading = reference;
+  if (seen) a.box_seen = true;
+  return seen;
+}
+
+void BoxPushBehavior::ReadMessages(double time, Agent& a, const Channel& channel) {
+  (void)time;
+  for (const Message& m : NewMessages(channel, a.member.robot, &a.cursor)) {
+    if (m.topic == "ready") {
+      if (std::find(a.ready_from.begin(), a.ready_from.end(), m.from) == a.ready_from.end()) {
+        a.ready_from.push_back(m.from);
+      }
+    } else if (m.topic == "push") {
+      a.push_go = true;
+    } else if (m.topic == "box_progress" && !m.values.empty()) {
+      a.watcher_progress = m.values[0];
+      a.watcher_stamp = m.time;
+    } else if (m.topic == "done") {
+      a.peer_done = true;
+    } else if (m.topic == "stall") {
+      a.peer_stalled = true;
+    }
+  }
+}
+
+WheelCommand BoxPushBehavior::StepPusher(double time, Agent& a, const sim::RobotReadings& r,
+                                         Channel& channel) {
+  ReadMessages(time, a, channel);
+  const sim::DeviceReading* pose_dev = PoseDevice(r);
+  if (pose_dev == nullptr) return {};
+  const sim::Pose2 pose = pose_dev->pose.pose;
+  a.filter.Add(pose_dev->stamp, {pose.x, pose.y});
+  const double wheel_base = a.member.type != nullptr ? a.member.type->wheel_base : 0.33;
+  auto set_phase = [&](Phase p) {
+    a.phase = p;
+    a.phase_since = time;
+  };
+  if (a.peer_stalled && a.phase != Phase::kDone) set_phase(Phase::kStalled);
+  if (a.peer_done && a.phase != Phase::kStalled) set_phase(Phase::kDone);
+
+  switch (a.phase) {
+    case Phase::kApproach: {
+      if (!a.box_frozen) SenseBox(a, r, pose);
+      const sim::Vec2 p{pose.x, pose.y};
+      const sim::Vec2 n{std::cos(a.face_heading), std::sin(a.face_heading)};
+      // In front of the rear face, a straight line to the staging point
+      // would run through the box: go round by its side first.
+      if (time == a.phase_since && sim::Dot(p - a.box, n) > -(half_length_ + 0.2)) a.detour = true;
+      if (a.detour) {
+        const double s = sim::Cross(n, p - a.box) >= 0 ? 1.0 : -1.0;
+        const sim::Vec2 side_point =
+            a.box + s * (half_width_ + FrontReach(a.member.type) + 0.6) * sim::Vec2{-n.y, n.x} -
+            (half_length_ + 0.3) * n;
+        if (sim::Norm(side_point - p) < 0.2) a.detour = false;
+        return DriveTo(pose, side_point, kApproachSpeed, wheel_base);
+      }
+      const sim::Vec2 target = StagingPoint(a);
+      if (sim::Norm(target - p) < kArrive) {
+        set_phase(Phase::kAlign);
+        return {};
+      }
+      return DriveTo(pose, target, kApproachSpeed, wheel_base);
+    }
+    case Phase::kAlign: {
+      if (!a.box_frozen) SenseBox(a, r, pose);
+      if (sim::Norm(StagingPoint(a) - sim::Vec2{pose.x, pose.y}) > 2.5 * kArrive) {
+        // The estimate moved the staging point: go there again.
+        set_phase(Phase::kApproach);
+        return {};
+      }
+      const double error = sim::WrapAngle(a.face_heading - pose.theta);
+      if (std::abs(error) < kAlignTolerance && time - a.phase_since > 0.5 && a.box_seen) {
+        a.box_frozen = true;
+        set_phase(Phase::kWait);
+        channel.Post({a.member.robot, time, "ready", {static_cast<double>(a.slot)}});
+        a.ready_posted = true;
+        return {};
+      }
+      if (!a.box_seen && time - a.phase_since > 8.0) {
+        status_ = {BehaviorState::kFailed, "align",
+                   a.member.id + " did not find the box near its expected position"};
+      }
+      return TurnTo(pose, a.face_heading, 0.15);
+    }
+    case Phase::kWait: {
+      if (a.slot == 0 && !a.push_posted) {
+        int ready_pushers = 0;
+        bool watcher_ready = !has_watcher_;
+        for (int robot : a.ready_from) {
+          if (robot == watcher_robot_) watcher_ready = true;
+          else ++ready_pushers;
+        }
+        if (ready_pushers >= pushers_ && watcher_ready) {
+          // The synchronizing message: everybody starts on it.
+          channel.Post({a.member.robot, time, "push", {time}});
+          a.push_posted = true;
+        }
+      }
+      if (a.push_go) {
+        set_phase(Phase::kPush);
+        a.progress_log.clear();
+      }
+      return {};
+    }
+    case Phase::kPush: {
+      const sim::Vec2 n{std::cos(a.face_heading), std::sin(a.face_heading)};
+      const double s = sim::Dot(a.filter.value(), n);
+      const sim::DeviceReading* bumper = r.FirstOf(sim::DeviceKind::kBumper);
+      if (!a.in_contact && bumper != nullptr && bumper->valid && bumper->bumper.front) {
+        a.in_contact = true;
+        a.contact_s = s;
+      }
+      a.own_progress = a.in_contact ? std::max(0.0, s - a.contact_s) : 0.0;
+      const bool watcher_fresh =
+          has_watcher_ && a.watcher_stamp >= 0 && time - a.watcher_stamp < kWatcherFresh;
+      a.belief = watcher_fresh ? a.watcher_progress : a.own_progress;
+      if (a.belief >= task_.distance + margin_) {
+        channel.Post({a.member.robot, time, "done", {a.belief}});
+        set_phase(Phase::kDone);
+        return {};
+      }
+      // Stuck: less than kStallAdvance along the push axis in stall_time.
+      a.progress_log.push_back({time, s});
+      while (a.progress_log.size() > 1 && a.progress_log.front().first < time - stall_time_) {
+        a.progress_log.pop_front();
+      }
+      if (time - a.phase_since > stall_time_ + 0.5 &&
+          s - a.progress_log.front().second < kStallAdvance) {
+        channel.Post({a.member.robot, time, "stall", {a.own_progress}});
+        set_phase(Phase::kStalled);
+        return {};
+      }
+      const double error = sim::WrapAngle(a.face_heading - pose.theta);
+      const double w = std::clamp(2.0 * error, -0.5, 0.5);
+      return {push_speed_ - 0.5 * w * wheel_base, push_speed_ + 0.5 * w * wheel_base};
+    }
+    case Phase::kDone:
+    case Phase::kStalled:
+    case Phase::kIdle:
+      return {};
+  }
+  return {};
+}
+
+WheelCommand BoxPushBehavior::StepWatcher(double time, Agent& a, const sim::RobotReadings& r,
+                                          Channel& channel) {
+  ReadMessages(time, a, channel);
+  const std::optional<sim::Pose2> pose = OwnPose(r);
+  const double wheel_base = a.member.type != nullptr ? a.member.type->wheel_base : 0.3;
+  auto set_phase = [&](Phase p) {
+    a.phase = p;
+    a.phase_since = time;
+  };
+  if (a.peer_done || a.peer_stalled) set_phase(Phase::kDone);
+
+  // The box as the camera sees it now: in the world frame with a pose, else
+  // in the watcher's own body frame (it keeps still while watching).
+  bool fresh = false;
+  const sim::CameraBlob* blob = nullptr;
+  sim::Vec2 sample;
+  for (const sim::DeviceReading* d : r.AllOf(sim::DeviceKind::kCamera)) {
+    if (!d->valid) continue;
+    for (const sim::CameraBlob& b : d->camera.blobs) {
+      if (!MatchesBox(b.fiducial_id, b.color_name)) continue;
+      blob = &b;
+      sample = SensedPoint(pose.value_or(sim::Pose2{}), *d, b.distance, b.bearing);
+      if (d->stamp > a.last_camera_stamp) {
+        fresh = true;
+        a.last_camera_stamp = d->stamp;
+      }
+      break;
+    }
+    if (blob != nullptr) break;
+  }
+
+  switch (a.phase) {
+    case Phase::kApproach: {
+      if (pose) {
+        const sim::Vec2 p{pose->x, pose->y};
+        if (time == a.phase_since) a.slot = sim::Dot(p - a.box, perp_) >= 0 ? 1 : -1;
+        const sim::Vec2 target = a.box + (a.slot * watch_distance_) * perp_;
+        if (sim::Norm(target - p) < 0.1) {
+          set_phase(Phase::kAlign);
+          return {};
+        }
+        return DriveTo(*pose, target, kApproachSpeed, wheel_base);
+      }
+      // No pose: find the box by turning, then close in on its bearing.
+      if (blob == nullptr) return {-0.15, 0.15};
+      const double range_error = blob->distance - watch_distance_;
+      if (range_error < 0.05) {
+        set_phase(Phase::kAlign);
+        return {};
+      }
+      const double v = 0.3 * std::clamp(range_error / 0.5, 0.2, 1.0);
+      const double w = std::clamp(2.0 * blob->bearing, -1.0, 1.0);
+      return {v - 0.5 * w * wheel_base, v + 0.5 * w * wheel_base};
+    }
+    case Phase::kAlign: {
+      double error;
+      if (pose) {
+        error = sim::WrapAngle(std::atan2(a.box.y - pose->y, a.box.x - pose->x) - pose->theta);
+      } else if (blob != nullptr) {
+        error = blob->bearing;
+      } else {
+        return {-0.1, 0.1};
+      }
+      if (std::abs(error) < 0.05) {
+        set_phase(Phase::kWait);
+        a.samples.clear();
+        return {};
+      }
+      const double w = std::clamp(error / 0.35, -1.0, 1.0) * 0.12;
+      return {-w, w};
+    }
+    case Phase::kWait:
+    case Phase::kPush: {
+      if (fresh && time - a.phase_since > 0.3) {
+        a.samples.push_back(sample);
+        if (a.samples.size() > 5) a.samples.pop_front();
+      }
+      sim::Vec2 mean;
+      for (const sim::Vec2& s : a.samples) mean = mean + s;
+      if (!a.samples.empty()) mean = (1.0 / a.samples.size()) * mean;
+      if (a.phase == Phase::kWait) {
+        if (a.samples.size() >= 5) {
+          a.baseline = mean;
+          a.has_baseline = true;
+          if (!a.ready_posted) {
+            channel.Post({a.member.robot, time, "ready", {-1.0}});
+            a.ready_posted = true;
+          }
+        }
+        if (a.push_go && a.has_baseline) {
+          set_phase(Phase::kPush);
+          a.samples.clear();
+        }
+        return {};
+      }
+      if (fresh && a.samples.size() >= 3) {
+        // Progress from the mean of the last few fixes against the
+        // baseline: along the push direction with a world pose, else the
+        // size of the displacement in the watcher's still frame.
+        const sim::Vec2 moved = mean - a.baseline;
+        const double progress = pose ? sim::Dot(moved, dir_) : sim::Norm(moved);
+        a.belief = progress;
+        channel.Post({a.member.robot, time, "box_progress", {progress}});
+        ++watcher_reports_;
+      }
+      return {};
+    }
+    case Phase::kDone:
+    case Phase::kStalled:
+    case Phase::kIdle:
+      return {};
+  }
+  return {};
+}
+
+std::vector<WheelCommand> BoxPushBehavior::Step(double time,
+                                                const std::vector<const sim::RobotReadings*>& readings,
+                                                Channel& channel) {
+  std::vector<WheelCommand> out(agents_.size());
+  if (status_.state != BehaviorState::kRunning) return out;
+  for (std::size_t i = 0; i < agents_.size() && i < readings.size(); ++i) {
+    Agent& a = agents_[i];
+    if (readings[i] == nullptr) continue;
+    if (a.role == Role::kPusher) {
+      out[i] = StepPusher(time, a, *readings[i], channel);
+    } else if (a.role == Role::kWatcher) {
+      out[i] = StepWatcher(time, a, *readings[i], channel);
+    }
+  }
+  if (status_.state != BehaviorState::kRunning) {
+    std::fill(out.begin(), out.end(), WheelCommand{});
+    return out;
+  }
+
+  // The coalition's state: stalled if any pusher is, done when every pusher
+  // believes the box went far enough.
+  int done = 0;
+  const Agent* lead = nullptr;
+  for (const Agent& a : agents_) {
+    if (a.role != Role::kPusher) continue;
+    if (lead == nullptr || a.slot < lead->slot) lead = &a;
+    if (a.phase == Phase::kStalled) {
+      status_ = {BehaviorState::kFailed, "stalled",
+                 a.member.id + Fmt(" stalled at t=%.2f s: the box moved %.2f m of %.2f m", time,
+                                   a.own_progress, task_.distance)};
+      std::fill(out.begin(), out.end(), WheelCommand{});
+      return out;
+    }
+    if (a.phase == Phase::kDone) ++done;
+  }
+  if (done == pushers_) {
+    const bool watched = has_watcher_ && lead->watcher_stamp >= 0;
+    status_ = {BehaviorState::kDone, "done", ""};
+    status_.reason = Fmt("the box moved %.2f m", lead->belief) +
+                     (watched ? " (watcher's estimate)" : " (pushers' own progress)") +
+                     Fmt(" at t=%.2f s", time);
+    return out;
+  }
+  if (task_.time_limit > 0 && time - start_ >= task_.time_limit) {
+    status_ = {BehaviorState::kFailed, "timeout",
+               Fmt("time limit %.1f s reached; the box moved %.2f m", task_.time_limit, lead->belief)};
+    std::fill(out.begin(), out.end(), WheelCommand{});
+    return out;
+  }
+  static const char* kNames[] = {"approach", "align", "wait", "push", "done", "stalled", "idle"};
+  status_.phase = kNames[static_cast<int>(lead->phase)];
+  return out;
+}
+
+}  // namespace coalesce::behaviors

@@ -1,0 +1,135 @@
+// Cooperative box pushing (Vig and Adams, section V: "two robots form a
+// coalition to push a large box through a straight distance of one metre",
+// a tightly coupled task with synchronous message passing), optionally with
+// a watcher that tracks the box (the pusher-watcher task of their Fig. 1,
+// after Gerkey and Mataric).
+//
+// Members and roles:
+// - Pushers: members with a bumper, unless their role is "watcher". They are
+//   placed along the box's rear face in the order of their role names
+//   ("push_a", "push_b", ...; ties in member order), the first on the right
+//   when looking along TaskSpec::direction. Each needs gps or odometry for
+//   its own pose.
+// - Watcher: the member with role "watcher", or a member without a bumper
+//   that has a camera. It stands beside the box (with a pose source) or
+//   approaches it by camera alone (without one), stays still, and posts its
+//   camera estimate of the box's progress; pushers then believe it instead
+//   of their own progress.
+//
+// Task fields read: goal (the box's expected centre, world frame [m];
+// required), direction (unit, world frame), distance [m], time_limit [s],
+// color (the box's camera color name), numbers:
+//   fiducial      the box's fiducial id (-1: recognise it by color only)
+//   box_length    m, extent along the push direction [1.0]
+//   box_width     m, extent along the face [1.0]
+//   push_speed    m/s, the common pushing speed [0.2]
+//   standoff      m, gap between bumper and face while waiting [0.3]
+//   stall_time    s, a pusher that advances less than 0.1 m in this long while
+//                 pushing is stuck [3]
+//   watch_distance m, the watcher's distance from the box [2.5]
+//   margin        m, pushed beyond `distance` so that the belief's error (gps
+//                 noise, about 2 cm after filtering) still leaves the box at
+//                 least `distance` from its start [0.05]
+//
+// Phases of a pusher: approach (drive to its staging point behind its slot of
+// the face, by a side waypoint when it starts in front of the box), align
+// (turn perpendicular to the face: the laser's fit of the face when it has a
+// laser, else the fiducial's relative heading, else the push direction
+// checked against the camera bearing), wait (posts "ready"; the first pusher
+// posts "push" once every pusher and the watcher are ready: the synchronizing
+// message), push (common speed, heading held; progress counted from the
+// first front bump), done or stalled. Messages: "ready" {slot}, "push"
+// {time}, "box_progress" {metres} (watcher), "done" {metres}, "stall"
+// {metres}.
+#ifndef COALESCE_BEHAVIORS_BOX_PUSH_H_
+#define COALESCE_BEHAVIORS_BOX_PUSH_H_
+
+#include <cstddef>
+#include <deque>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "behaviors/task_behavior.h"
+#include "behaviors/task_motion.h"
+
+namespace coalesce::behaviors {
+
+class BoxPushBehavior final : public TaskBehavior {
+ public:
+  void Start(double time, const TaskSpec& task, const std::vector<Member>& members) override;
+  std::vector<WheelCommand> Step(double time, const std::vector<const sim::RobotReadings*>& readings,
+                                 Channel& channel) override;
+  BehaviorStatus Status() const override { return status_; }
+
+  // What member `i` believes the box moved [m] (its own progress, or the
+  // watcher's estimate when it has one); for tests and the recorder.
+  double Belief(std::size_t i) const { return agents_.at(i).belief; }
+  // Number of "box_progress" messages the watcher posted.
+  int WatcherReports() const { return watcher_reports_; }
+
+ private:
+  enum class Role { kIdle, kPusher, kWatcher };
+  enum class Phase { kApproach, kAlign, kWait, kPush, kDone, kStalled, kIdle };
+  struct Agent {
+    Member member;
+    Role role = Role::kIdle;
+    Phase phase = Phase::kIdle;
+    int slot = -1;                 // pusher's place along the face
+    std::size_t cursor = 0;        // channel messages read
+    sim::Vec2 box;                 // its estimate of the box centre, world frame
+    int box_fixes = 0;
+    bool box_seen = false;
+    bool box_frozen = false;       // estimate fixed once aligned
+    double face_heading = 0;       // rad, world: push heading perpendicular to the face
+    bool detour = false;           // still going to the side waypoint
+    double phase_since = 0;
+    bool ready_posted = false;
+    PositionFilter filter;
+    bool in_contact = false;
+    double contact_s = 0;          // filtered position along the push axis at first bump
+    std::deque<std::pair<double, double>> progress_log;  // (time, own progress)
+    double own_progress = 0;
+    double watcher_progress = -1;  // last "box_progress" received, -1 none
+    double watcher_stamp = -1;
+    double belief = 0;
+    // Watcher: samples of the box position (its own frame, or world with a pose).
+    std::deque<sim::Vec2> samples;
+    sim::Vec2 baseline;
+    bool has_baseline = false;
+    double last_camera_stamp = -1;
+    // What it has heard on the channel.
+    std::vector<int> ready_from;   // robots that posted "ready"
+    bool push_go = false;          // "push" received
+    bool peer_done = false;        // "done" received
+    bool peer_stalled = false;     // "stall" received
+    bool push_posted = false;
+  };
+
+  WheelCommand StepPusher(double time, Agent& a, const sim::RobotReadings& r, Channel& channel);
+  WheelCommand StepWatcher(double time, Agent& a, const sim::RobotReadings& r, Channel& channel);
+  void ReadMessages(double time, Agent& a, const Channel& channel);
+  // Refines the agent's box estimate and face heading from its fiducial,
+  // camera and laser; returns whether it saw the box this step.
+  bool SenseBox(Agent& a, const sim::RobotReadings& r, const sim::Pose2& pose);
+  sim::Vec2 StagingPoint(const Agent& a) const;
+  bool MatchesBox(int fiducial_id, const std::string& color_name) const;
+
+  TaskSpec task_;
+  double start_ = 0;
+  sim::Vec2 dir_{1, 0};
+  sim::Vec2 perp_{0, 1};
+  double half_length_ = 0.5, half_width_ = 0.5;
+  int fiducial_ = -1;
+  double push_speed_ = 0.2, standoff_ = 0.3, stall_time_ = 3, watch_distance_ = 2.5, margin_ = 0.05;
+  int pushers_ = 0;
+  bool has_watcher_ = false;
+  int watcher_robot_ = -1;
+  std::vector<Agent> agents_;
+  int watcher_reports_ = 0;
+  BehaviorStatus status_;
+};
+
+}  // namespace coalesce::behaviors
+
+#endif  // COALESCE_BEHAVIORS_BOX_PUSH_H_

@@ -1,0 +1,144 @@
+// Box pushing in real physics: the arena's 15 kg crate (mu 0.25: 36.8 N of
+// ground friction) needs both pushers' 25 N each; the 3 kg light box (14.7
+// N) needs one. Outcomes are measured on the world's bodies.
+#include "behaviors/box_push.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "tests/behaviors/task_harness.h"
+
+namespace coalesce::behaviors {
+namespace {
+
+using testing::TaskRun;
+
+constexpr double kDeg = M_PI / 180;
+
+// A 10 x 10 m arena with the crate at (5, 5) and the light box at (5, 2);
+// pushers start behind (west of) them.
+sim::WorldDef PushArena(bool watcher) {
+  sim::WorldDef def;
+  def.robot_types["pusher"] = testing::PusherType();
+  def.robot_types["watcher"] = testing::WatcherType();
+  def.objects.push_back(testing::BoxObject("crate1", 1.0, {5, 5, 0}, 15, 0.25, "orange", 101));
+  def.objects.push_back(testing::BoxObject("box2", 0.4, {5, 2, 0}, 3, 0.5, "yellow", -1));
+  def.robots.push_back(testing::Robot("r1", "pusher", {2.0, 4.3, 0.2}));
+  def.robots.push_back(testing::Robot("r2", "pusher", {2.0, 5.7, -0.2}));
+  def.robots.push_back(testing::Robot("r3", "pusher", {2.0, 2.0, 0.0}));
+  if (watcher) def.robots.push_back(testing::Robot("w1", "watcher", {5.6, 8.3, -1.2}));
+  return def;
+}
+
+TaskSpec CrateTask() {
+  TaskSpec t;
+  t.id = "push_crate";
+  t.type = "box_push";
+  t.goal = sim::Vec2{5, 5};
+  t.target = "crate1";
+  t.distance = 1.0;
+  t.direction = {1, 0};
+  t.time_limit = 40;
+  t.color = "orange";
+  t.numbers = {{"fiducial", 101}, {"box_length", 1.0}, {"box_width", 1.0}, {"stall_time", 3}};
+  return t;
+}
+
+TaskSpec LightBoxTask() {
+  TaskSpec t;
+  t.id = "push_box2";
+  t.type = "box_push";
+  t.goal = sim::Vec2{5, 2};
+  t.target = "box2";
+  t.distance = 1.0;
+  t.direction = {1, 0};
+  t.time_limit = 40;
+  t.color = "yellow";
+  t.numbers = {{"box_length", 0.4}, {"box_width", 0.4}};
+  return t;
+}
+
+TEST(BoxPushTest, TwoPushersMoveTheHeavyCrateStraight) {
+  TaskRun run(PushArena(false), 7);
+  BoxPushBehavior push;
+  const double end = run.Run(push, CrateTask(),
+                             {run.MemberFor("r1", "push_a"), run.MemberFor("r2", "push_b")}, 40);
+  const BehaviorStatus& s = push.Status();
+  EXPECT_EQ(s.state, BehaviorState::kDone) << s.phase << ": " << s.reason;
+  const sim::Pose2 crate = run.Object(0).pose;
+  EXPECT_GE(crate.x - 5.0, 1.0) << s.reason;
+  EXPECT_NEAR(crate.y, 5.0, 0.15);
+  EXPECT_LT(std::abs(sim::WrapAngle(crate.theta)), 10 * kDeg);
+  EXPECT_LT(end, 40.0);
+  // The push started on the synchronizing message, after both were ready.
+  EXPECT_EQ(run.Messages().Count("ready"), 2);
+  EXPECT_EQ(run.Messages().Count("push"), 1);
+  // Nothing else moved the light box.
+  EXPECT_NEAR(run.Object(1).pose.x, 5.0, 1e-6);
+}
+
+TEST(BoxPushTest, OnePusherStallsOnTheCrateButMovesTheLightBox) {
+  {
+    TaskRun run(PushArena(false), 7);
+    BoxPushBehavior push;
+    TaskSpec task = CrateTask();
+    run.Run(push, task, {run.MemberFor("r1", "push_a")}, 40);
+    const BehaviorStatus& s = push.Status();
+    EXPECT_EQ(s.state, BehaviorState::kFailed) << s.reason;
+    EXPECT_EQ(s.phase, "stalled") << s.reason;
+    EXPECT_EQ(run.Messages().Count("stall"), 1);
+    // 25 N against 36.8 N: the crate did not budge.
+    EXPECT_NEAR(run.Object(0).pose.x, 5.0, 0.02);
+  }
+  {
+    TaskRun run(PushArena(false), 7);
+    BoxPushBehavior push;
+    run.Run(push, LightBoxTask(), {run.MemberFor("r3", "push_a")}, 40);
+    const BehaviorStatus& s = push.Status();
+    EXPECT_EQ(s.state, BehaviorState::kDone) << s.phase << ": " << s.reason;
+    const sim::Pose2 box = run.Object(1).pose;
+    EXPECT_GE(box.x - 5.0, 1.0) << s.reason;
+    EXPECT_NEAR(box.y, 2.0, 0.15);
+    EXPECT_LT(std::abs(sim::WrapAngle(box.theta)), 10 * kDeg);
+  }
+}
+
+TEST(BoxPushTest, PusherWatcherCoalitionPushesOnTheWatchersEstimate) {
+  TaskRun run(PushArena(true), 7);
+  BoxPushBehavior push;
+  const double end = run.Run(push, CrateTask(),
+                             {run.MemberFor("r1", "push_a"), run.MemberFor("r2", "push_b"),
+                              run.MemberFor("w1", "watcher")},
+                             40);
+  const BehaviorStatus& s = push.Status();
+  EXPECT_EQ(s.state, BehaviorState::kDone) << s.phase << ": " << s.reason;
+  EXPECT_NE(s.reason.find("watcher"), std::string::npos) << s.reason;
+  // The watcher was ready before the push began and reported while it ran.
+  EXPECT_EQ(run.Messages().Count("ready"), 3);
+  EXPECT_GT(push.WatcherReports(), 20);
+  const sim::Pose2 crate = run.Object(0).pose;
+  EXPECT_GE(crate.x - 5.0, 1.0) << s.reason;
+  EXPECT_LT(std::abs(sim::WrapAngle(crate.theta)), 10 * kDeg);
+  // The watcher's estimate is the crate's real displacement within its
+  // camera noise.
+  EXPECT_NEAR(push.Belief(0), crate.x - 5.0, 0.1);
+  EXPECT_LT(end, 40.0);
+}
+
+TEST(BoxPushTest, SameSeedSameTrajectory) {
+  auto trace = [](std::uint64_t seed) {
+    TaskRun run(PushArena(false), seed);
+    BoxPushBehavior push;
+    std::vector<std::uint64_t> hashes;
+    run.Run(push, CrateTask(), {run.MemberFor("r1", "push_a"), run.MemberFor("r2", "push_b")}, 15,
+            [&] { hashes.push_back(run.World().StateHash()); });
+    return hashes;
+  };
+  const std::vector<std::uint64_t> a = trace(7), b = trace(7), c = trace(8);
+  EXPECT_EQ(a, b);
+  EXPECT_NE(a, c);
+}
+
+}  // namespace
+}  // namespace coalesce::behaviors

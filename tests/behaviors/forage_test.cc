@@ -1,0 +1,98 @@
+// Foraging and cleanup in real physics: foragers random-walk, see red pucks
+// with the camera and push them where they belong; a green puck is not
+// theirs. Outcomes are measured on the pucks' real positions.
+#include "behaviors/forage.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "tests/behaviors/task_harness.h"
+
+namespace coalesce::behaviors {
+namespace {
+
+using testing::TaskRun;
+
+sim::RobotTypeDef ForagerType() {
+  sim::RobotTypeDef t = testing::PusherType();
+  t.name = "forager";
+  t.devices = {testing::Device("bumper"),
+               testing::Device("camera", {{"fov", 60}, {"range", 6}, {"rate", 10}}),
+               testing::Device("sonar", {{"count", 8}, {"range", 5}, {"rate", 10}}),
+               testing::Device("gps", {{"rate", 10}})};
+  return t;
+}
+
+// A 6 x 6 m arena: three red pucks, one green, two foragers.
+sim::WorldDef ForageArena() {
+  sim::WorldDef def;
+  def.arena.width = 6;
+  def.arena.height = 6;
+  def.robot_types["forager"] = ForagerType();
+  def.objects.push_back(testing::Puck("red1", {2.5, 3.5}, "red"));
+  def.objects.push_back(testing::Puck("red2", {4.0, 2.0}, "red"));
+  def.objects.push_back(testing::Puck("red3", {4.5, 4.5}, "red"));
+  def.objects.push_back(testing::Puck("green1", {5.2, 3.8}, "green"));
+  def.robots.push_back(testing::Robot("f1", "forager", {1.0, 1.0, 0.8}));
+  def.robots.push_back(testing::Robot("f2", "forager", {5.0, 1.0, 2.0}));
+  return def;
+}
+
+TaskSpec ForageTask() {
+  TaskSpec t;
+  t.id = "forage1";
+  t.type = "forage";
+  t.goal = sim::Vec2{1.0, 5.0};
+  t.goal_radius = 0.6;
+  t.count = 2;
+  t.color = "red";
+  t.time_limit = 60;
+  return t;
+}
+
+int RedPucksIn(const TaskRun& run, sim::Vec2 centre, double radius) {
+  int n = 0;
+  for (int i = 0; i < 3; ++i) {
+    const sim::Pose2 p = run.Object(i).pose;
+    n += std::hypot(p.x - centre.x, p.y - centre.y) < radius ? 1 : 0;
+  }
+  return n;
+}
+
+TEST(ForageTest, DeliversTwoRedPucksIntoTheGoalArea) {
+  TaskRun run(ForageArena(), 5);
+  ForageBehavior forage(false);
+  const TaskSpec task = ForageTask();
+  const double end = run.Run(forage, task, {run.MemberFor("f1", ""), run.MemberFor("f2", "")}, 60);
+  const BehaviorStatus& s = forage.Status();
+  EXPECT_EQ(s.state, BehaviorState::kDone) << s.phase << ": " << s.reason;
+  EXPECT_LT(end, 60.0);
+  EXPECT_GE(RedPucksIn(run, *task.goal, task.goal_radius), 2);
+  EXPECT_EQ(run.Messages().Count("delivered"), forage.Delivered());
+  // The green puck is not the task's colour: nobody went for it or took it
+  // to the goal.
+  const sim::Pose2 green = run.Object(3).pose;
+  EXPECT_GT(std::hypot(green.x - 1.0, green.y - 5.0), task.goal_radius);
+  for (const Message& m : run.Messages().All()) {
+    if (m.topic != "claim") continue;
+    EXPECT_GT(std::hypot(m.values[0] - 5.2, m.values[1] - 3.8), 0.3) << "claimed the green puck";
+  }
+}
+
+TEST(ForageTest, SameSeedSameTrajectory) {
+  auto trace = [](double seed) {
+    TaskRun run(ForageArena(), 5);
+    ForageBehavior forage(false);
+    TaskSpec task = ForageTask();
+    task.numbers["seed"] = seed;
+    std::vector<std::uint64_t> hashes;
+    run.Run(forage, task, {run.MemberFor("f1", ""), run.MemberFor("f2", "")}, 12,
+            [&] { hashes.push_back(run.World().StateHash()); });
+    return hashes;
+  };
+  EXPECT_EQ(trace(1), trace(1));
+}
+
+}  // namespace
+}  // namespace coalesce::behaviors
