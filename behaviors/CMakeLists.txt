@@ -6,5 +6,6 @@ add_library(coalesce_behaviors STATIC
   task_motion.cc
   box_push.cc
   forage.cc
+  sentry.cc
 )
 target_link_libraries(coalesce_behaviors PUBLIC coalesce_sim)

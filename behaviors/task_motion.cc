@@ -58,6 +58,13 @@ WheelCommand DriveTo(const sim::Pose2& pose, sim::Vec2 target, double speed, dou
   const sim::Vec2 d = target - sim::Vec2{pose.x, pose.y};
   const double dist = sim::Norm(d);
   const double error = sim::WrapAngle(std::atan2(d.y, d.x) - pose.theta);
+  if (dist < 0.2) {
+    // Close in along the heading only: at this range the bearing of a noisy
+    // fix swings wildly, and turning on it would make the robot dither.
+    const double along = dist * std::cos(error);
+    const double v = std::clamp(1.5 * along, -0.15, 0.15);
+    return {v, v};
+  }
   if (std::abs(error) > 0.6) return TurnTo(pose, std::atan2(d.y, d.x), 0.5 * speed);
   const double v = speed * std::clamp(dist / 0.5, 0.15, 1.0) * std::cos(error);
   // Yaw rate that would remove the error in about half a second.

@@ -41,7 +41,8 @@ WheelCommand TurnTo(const sim::Pose2& pose, double heading, double speed);
 // Wheel commands that drive toward `target` [world frame] at up to `speed`
 // [m/s]: turn in place while the target is more than 35 degrees off the
 // heading, otherwise drive forward with proportional steering, slowing within
-// half a metre.
+// half a metre, and within 0.2 m only moving along the heading (forward or
+// back) onto the target's projection.
 WheelCommand DriveTo(const sim::Pose2& pose, sim::Vec2 target, double speed, double wheel_base);
 
 // The messages of `channel` for `robot` that arrived since `*cursor` (an

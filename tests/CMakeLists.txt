@@ -42,5 +42,5 @@ target_compile_definitions(cli_run_tests PRIVATE COALESCE_SOURCE_DIR="${PROJECT_
 coalesce_test(sim_sensor_tests SOURCES sim/sensors_test.cc sim/spatial_index_test.cc sim/rng_test.cc LIBS coalesce_sim)
 coalesce_test(behaviors_tests SOURCES behaviors/wander_test.cc LIBS coalesce_behaviors)
 coalesce_test(behaviors_task_tests
-  SOURCES behaviors/box_push_test.cc behaviors/forage_test.cc
+  SOURCES behaviors/box_push_test.cc behaviors/forage_test.cc behaviors/sentry_test.cc
   LIBS coalesce_behaviors)

@@ -94,5 +94,45 @@ TEST(ForageTest, SameSeedSameTrajectory) {
   EXPECT_EQ(trace(1), trace(1));
 }
 
+// Cleanup (Vig and Adams' real-robot variant): pucks go to the nearest wall.
+TEST(CleanupTest, PushesTwoPucksToTheirNearestWalls) {
+  sim::WorldDef def;
+  def.arena.width = 6;
+  def.arena.height = 6;
+  def.robot_types["forager"] = ForagerType();
+  def.objects.push_back(testing::Puck("red1", {1.3, 3.0}, "red"));   // west wall nearest
+  def.objects.push_back(testing::Puck("red2", {3.2, 4.7}, "red"));   // north wall nearest
+  def.robots.push_back(testing::Robot("f1", "forager", {3.0, 2.0, 2.4}));
+  def.robots.push_back(testing::Robot("f2", "forager", {4.5, 3.0, 1.8}));
+  TaskRun run(def, 5);
+  TaskSpec task;
+  task.id = "cleanup1";
+  task.type = "cleanup";
+  task.goal_radius = 0.3;
+  task.count = 2;
+  task.color = "red";
+  task.time_limit = 60;
+  task.numbers = {{"arena_width", 6}, {"arena_height", 6}};
+  std::unique_ptr<TaskBehavior> cleanup = MakeTaskBehavior("cleanup");
+  ASSERT_NE(cleanup, nullptr);
+  const double end = run.Run(*cleanup, task, {run.MemberFor("f1", ""), run.MemberFor("f2", "")}, 60);
+  const BehaviorStatus& s = cleanup->Status();
+  EXPECT_EQ(s.state, BehaviorState::kDone) << s.phase << ": " << s.reason;
+  EXPECT_LT(end, 60.0);
+  const sim::Pose2 a = run.Object(0).pose, b = run.Object(1).pose;
+  EXPECT_LT(a.x, 0.35) << a.x << ", " << a.y;          // at the west wall
+  EXPECT_GT(b.y, 6.0 - 0.35) << b.x << ", " << b.y;    // at the north wall
+}
+
+TEST(CleanupTest, WithoutTheArenaExtentItFailsAtStart) {
+  TaskSpec task;
+  task.type = "cleanup";
+  task.count = 1;
+  ForageBehavior cleanup(true);
+  cleanup.Start(0, task, {});
+  EXPECT_EQ(cleanup.Status().state, BehaviorState::kFailed);
+  EXPECT_NE(cleanup.Status().reason.find("arena_width"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace coalesce::behaviors

@@ -1,0 +1,199 @@
+#include "behaviors/sentry.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+namespace coalesce::behaviors {
+namespace {
+
+constexpr double kArrive = 0.1;        // m
+constexpr double kFaceTolerance = 0.04;  // rad
+constexpr double kMateRadius = 0.7;    // m: changes this near a teammate are the coalition
+constexpr double kPosePeriod = 0.5;    // s between "pose" posts
+
+double Number(const TaskSpec& t, const char* key, double fallback) {
+  auto it = t.numbers.find(key);
+  return it == t.numbers.end() ? fallback : it->second;
+}
+
+}  // namespace
+
+void SentryBehavior::Start(double time, const TaskSpec& task, const std::vector<Member>& members) {
+  task_ = task;
+  start_ = time;
+  status_ = BehaviorStatus{};
+  status_.phase = "go";
+  estimate_.reset();
+  detection_time_ = -1;
+  threshold_ = Number(task, "motion_threshold", 0.2);
+  settle_ = Number(task, "settle", 0.5);
+  heading_.reset();
+  centre_.reset();
+  if (task.numbers.count("heading") != 0) {
+    heading_ = task.numbers.at("heading");
+  } else if (task.numbers.count("centre_x") != 0 && task.numbers.count("centre_y") != 0) {
+    centre_ = sim::Vec2{task.numbers.at("centre_x"), task.numbers.at("centre_y")};
+  } else if (task.numbers.count("arena_width") != 0 && task.numbers.count("arena_height") != 0) {
+    centre_ = sim::Vec2{0.5 * task.numbers.at("arena_width"), 0.5 * task.numbers.at("arena_height")};
+  } else if (task.posts.size() >= 2) {
+    sim::Vec2 c;
+    for (const sim::Vec2& p : task.posts) c = c + p;
+    centre_ = (1.0 / task.posts.size()) * c;
+  }
+  agents_.clear();
+  for (std::size_t i = 0; i < members.size(); ++i) {
+    Agent a;
+    a.member = members[i];
+    a.phase_since = time;
+    if (i < task.posts.size()) {
+      a.has_post = true;
+      a.post = task.posts[i];
+    }
+    if (!HasDevice(members[i].type, sim::DeviceKind::kLaser)) {
+      status_ = {BehaviorState::kFailed, "start", members[i].id + " has no laser to watch with"};
+    }
+    agents_.push_back(std::move(a));
+  }
+}
+
+int SentryBehavior::Watching() const {
+  int n = 0;
+  for (const Agent& a : agents_) n += a.phase == Phase::kWatch ? 1 : 0;
+  return n;
+}
+
+WheelCommand SentryBehavior::StepAgent(double time, Agent& a, const sim::RobotReadings& r,
+                                       Channel& channel) {
+  for (const Message& m : NewMessages(channel, a.member.robot, &a.cursor)) {
+    if (m.topic != "pose" || m.from == a.member.robot || m.values.size() < 2) continue;
+    auto it = std::find_if(a.mates.begin(), a.mates.end(),
+                           [&](const Teammate& t) { return t.robot == m.from; });
+    if (it == a.mates.end()) it = a.mates.insert(a.mates.end(), Teammate{m.from, {}});
+    it->at = {m.values[0], m.values[1]};
+  }
+  const std::optional<sim::Pose2> pose_opt = OwnPose(r);
+  if (!pose_opt) return {};
+  const sim::Pose2 pose = *pose_opt;
+  if (const sim::DeviceReading* d = r.FirstOf(sim::DeviceKind::kGps); d != nullptr && d->valid) {
+    a.filter.Add(d->stamp, {pose.x, pose.y});
+  } else {
+    a.filter.Add(time, {pose.x, pose.y});
+  }
+  if (time - a.last_pose_post >= kPosePeriod) {
+    channel.Post({a.member.robot, time, "pose", {pose.x, pose.y, pose.theta}});
+    a.last_pose_post = time;
+  }
+  const double wheel_base = a.member.type != nullptr ? a.member.type->wheel_base : 0.3;
+  auto set_phase = [&](Phase p) {
+    a.phase = p;
+    a.phase_since = time;
+  };
+  switch (a.phase) {
+    case Phase::kGo: {
+      if (!a.has_post) {
+        a.has_post = true;
+        a.post = {pose.x, pose.y};
+      }
+      // Arrival on the filtered fix: one noisy gps fix near the post is not
+      // arrival.
+      if (sim::Norm(a.post - a.filter.value()) < kArrive) {
+        set_phase(Phase::kFace);
+        return {};
+      }
+      const sim::Vec2 f = a.filter.value();
+      return DriveTo({f.x, f.y, pose.theta}, a.post, 0.4, wheel_base);
+    }
+    case Phase::kFace: {
+      if (!a.heading_set) {
+        a.heading_set = true;
+        if (heading_) {
+          a.heading = *heading_;
+        } else if (centre_ && sim::Norm(*centre_ - a.post) > 0.2) {
+          a.heading = std::atan2(centre_->y - a.post.y, centre_->x - a.post.x);
+        } else {
+          a.heading = pose.theta;
+        }
+      }
+      if (std::abs(sim::WrapAngle(a.heading - pose.theta)) < kFaceTolerance) {
+        set_phase(Phase::kSettle);
+        return {};
+      }
+      return TurnTo(pose, a.heading, 0.2);
+    }
+    case Phase::kSettle:
+      if (time - a.phase_since >= settle_) {
+        set_phase(Phase::kWatch);
+        a.previous_stamp = -1;
+      }
+      return {};
+    case Phase::kWatch: {
+      const sim::DeviceReading* laser = r.FirstOf(sim::DeviceKind::kLaser);
+      if (laser == nullptr || !laser->valid || laser->stamp <= a.previous_stamp) return {};
+      if (laser->stamp < a.phase_since) return {};  // taken before it stood still
+      if (a.previous_stamp < 0) {
+        a.previous = laser->scan;
+        a.previous_stamp = laser->stamp;
+        return {};
+      }
+      const std::vector<sim::MotionBeam> moved = sim::DetectMotion(a.previous, laser->scan, threshold_);
+      a.previous = laser->scan;
+      a.previous_stamp = laser->stamp;
+      sim::Vec2 sum;
+      int n = 0;
+      for (const sim::MotionBeam& b : moved) {
+        // The moving thing is at the nearer end: it appeared in front of the
+        // background (current nearer) or left it (previous nearer).
+        const double range = std::min(b.previous, b.current);
+        if (range >= laser->scan.max_range) continue;
+        const sim::Vec2 p = SensedPoint(pose, *laser, range, b.bearing);
+        bool mate = false;
+        for (const Teammate& t : a.mates) mate = mate || sim::Norm(t.at - p) < kMateRadius;
+        if (mate) continue;
+        sum = sum + p;
+        ++n;
+      }
+      if (n > 0 && !estimate_) {
+        estimate_ = (1.0 / n) * sum;
+        detection_time_ = time;
+        channel.Post({a.member.robot, time, "intruder", {estimate_->x, estimate_->y, time}});
+        char buf[200];
+        std::snprintf(buf, sizeof buf, " saw an intruder at t=%.2f s near (%.2f, %.2f) m on %d beams",
+                      time, estimate_->x, estimate_->y, n);
+        status_ = {BehaviorState::kDone, "detected", a.member.id + buf};
+      }
+      return {};
+    }
+    case Phase::kIdle:
+      return {};
+  }
+  return {};
+}
+
+std::vector<WheelCommand> SentryBehavior::Step(double time,
+                                               const std::vector<const sim::RobotReadings*>& readings,
+                                               Channel& channel) {
+  std::vector<WheelCommand> out(agents_.size());
+  if (status_.state != BehaviorState::kRunning) return out;
+  for (std::size_t i = 0; i < agents_.size() && i < readings.size(); ++i) {
+    if (readings[i] != nullptr) out[i] = StepAgent(time, agents_[i], *readings[i], channel);
+    if (status_.state != BehaviorState::kRunning) break;
+  }
+  if (status_.state != BehaviorState::kRunning) {
+    std::fill(out.begin(), out.end(), WheelCommand{});
+    return out;
+  }
+  if (task_.time_limit > 0 && time - start_ >= task_.time_limit) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "time limit %.1f s reached: no intruder (%d of %zu watching)",
+                  task_.time_limit, Watching(), agents_.size());
+    status_ = {BehaviorState::kFailed, "timeout", buf};
+    std::fill(out.begin(), out.end(), WheelCommand{});
+    return out;
+  }
+  static const char* kNames[] = {"go", "face", "settle", "watch", "idle"};
+  status_.phase = agents_.empty() ? "idle" : kNames[static_cast<int>(agents_[0].phase)];
+  return out;
+}
+
+}  // namespace coalesce::behaviors
