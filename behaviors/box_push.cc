@@ -104,6 +104,13 @@ void BoxPushBehavior::Start(double time, const TaskSpec& task, const std::vector
   } else if (pushers_ == 0) {
     status_ = {BehaviorState::kFailed, "start", "box_push has no member with a bumper"};
   } else {
+    for (const Agent& a : agents_) {
+      if (a.role == Role::kPusher && !HasDevice(a.member.type, sim::DeviceKind::kGps) &&
+          !HasDevice(a.member.type, sim::DeviceKind::kOdometry)) {
+        status_ = {BehaviorState::kFailed, "start", a.member.id + " has no gps or odometry"};
+        return;
+      }
+    }
     status_.phase = "approach";
   }
 }
@@ -224,7 +231,10 @@ WheelCommand BoxPushBehavior::StepPusher(double time, Agent& a, const sim::Robot
       const sim::Vec2 n{std::cos(a.face_heading), std::sin(a.face_heading)};
       // In front of the rear face, a straight line to the staging point
       // would run through the box: go round by its side first.
-      if (time == a.phase_since && sim::Dot(p - a.box, n) > -(half_length_ + 0.2)) a.detour = true;
+      if (!a.started) {
+        a.started = true;
+        a.detour = sim::Dot(p - a.box, n) > -(half_length_ + 0.2);
+      }
       if (a.detour) {
         const double s = sim::Cross(n, p - a.box) >= 0 ? 1.0 : -1.0;
         const sim::Vec2 side_point =
@@ -356,7 +366,11 @@ WheelCommand BoxPushBehavior::StepWatcher(double time, Agent& a, const sim::Robo
     case Phase::kApproach: {
       if (pose) {
         const sim::Vec2 p{pose->x, pose->y};
-        if (time == a.phase_since) a.slot = sim::Dot(p - a.box, perp_) >= 0 ? 1 : -1;
+        if (!a.started) {
+          // Watch from the side it is on, clear of the pushers behind.
+          a.started = true;
+          a.slot = sim::Dot(p - a.box, perp_) >= 0 ? 1 : -1;
+        }
         const sim::Vec2 target = a.box + (a.slot * watch_distance_) * perp_;
         if (sim::Norm(target - p) < 0.1) {
           set_phase(Phase::kAlign);

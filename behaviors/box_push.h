@@ -82,6 +82,7 @@ class BoxPushBehavior final : public TaskBehavior {
     bool box_seen = false;
     bool box_frozen = false;       // estimate fixed once aligned
     double face_heading = 0;       // rad, world: push heading perpendicular to the face
+    bool started = false;          // first approach step taken
     bool detour = false;           // still going to the side waypoint
     double phase_since = 0;
     bool ready_posted = false;

@@ -126,6 +126,30 @@ TEST(BoxPushTest, PusherWatcherCoalitionPushesOnTheWatchersEstimate) {
   EXPECT_LT(end, 40.0);
 }
 
+// A pusher with a laser squares up to a box turned by 8.6 degrees: it fits
+// the rear face from its beams and pushes perpendicular to it.
+TEST(BoxPushTest, LaserPusherAlignsPerpendicularToATurnedFace) {
+  sim::WorldDef def = PushArena(false);
+  def.robot_types["pusher"].devices.push_back(testing::Device(
+      "laser", {{"fov", 180}, {"range", 4}, {"beams", 31}, {"rate", 10}}, {0.2, 0, 0}));
+  const double turn = 0.15;
+  def.objects[1].pose.theta = turn;
+  TaskRun run(def, 7);
+  BoxPushBehavior push;
+  double heading_at_push = 1e9;
+  run.Run(push, LightBoxTask(), {run.MemberFor("r3", "push_a")}, 40, [&] {
+    if (heading_at_push > 1e8 && push.Status().phase == "push") heading_at_push = run.Robot(2).pose.theta;
+  });
+  const BehaviorStatus& s = push.Status();
+  EXPECT_EQ(s.state, BehaviorState::kDone) << s.phase << ": " << s.reason;
+  EXPECT_NEAR(heading_at_push, turn, 3 * kDeg);
+  const sim::Pose2 box = run.Object(1).pose;
+  EXPECT_GE(std::hypot(box.x - 5.0, box.y - 2.0), 1.0);
+  EXPECT_LT(std::abs(sim::WrapAngle(box.theta - turn)), 10 * kDeg);
+  // It went along its face normal, not along the requested +x.
+  EXPECT_NEAR(std::atan2(box.y - 2.0, box.x - 5.0), turn, 5 * kDeg);
+}
+
 TEST(BoxPushTest, SameSeedSameTrajectory) {
   auto trace = [](std::uint64_t seed) {
     TaskRun run(PushArena(false), seed);

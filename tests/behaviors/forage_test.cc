@@ -81,17 +81,21 @@ TEST(ForageTest, DeliversTwoRedPucksIntoTheGoalArea) {
 }
 
 TEST(ForageTest, SameSeedSameTrajectory) {
-  auto trace = [](double seed) {
-    TaskRun run(ForageArena(), 5);
+  // The sensors' seed and the random walk's seed both shape the run.
+  auto trace = [](std::uint64_t sensor_seed, double walk_seed) {
+    TaskRun run(ForageArena(), sensor_seed);
     ForageBehavior forage(false);
     TaskSpec task = ForageTask();
-    task.numbers["seed"] = seed;
+    task.numbers["seed"] = walk_seed;
     std::vector<std::uint64_t> hashes;
-    run.Run(forage, task, {run.MemberFor("f1", ""), run.MemberFor("f2", "")}, 12,
+    run.Run(forage, task, {run.MemberFor("f1", ""), run.MemberFor("f2", "")}, 40,
             [&] { hashes.push_back(run.World().StateHash()); });
     return hashes;
   };
-  EXPECT_EQ(trace(1), trace(1));
+  const std::vector<std::uint64_t> a = trace(5, 1);
+  EXPECT_EQ(a, trace(5, 1));
+  EXPECT_NE(a, trace(6, 1));
+  EXPECT_NE(a, trace(5, 2));
 }
 
 // Cleanup (Vig and Adams' real-robot variant): pucks go to the nearest wall.
