@@ -12,7 +12,7 @@
 namespace coalesce::behaviors {
 namespace {
 
-using testing::TaskRun;
+using harness::TaskRun;
 
 constexpr double kDeg = M_PI / 180;
 
@@ -20,14 +20,14 @@ constexpr double kDeg = M_PI / 180;
 // pushers start behind (west of) them.
 sim::WorldDef PushArena(bool watcher) {
   sim::WorldDef def;
-  def.robot_types["pusher"] = testing::PusherType();
-  def.robot_types["watcher"] = testing::WatcherType();
-  def.objects.push_back(testing::BoxObject("crate1", 1.0, {5, 5, 0}, 15, 0.25, "orange", 101));
-  def.objects.push_back(testing::BoxObject("box2", 0.4, {5, 2, 0}, 3, 0.5, "yellow", -1));
-  def.robots.push_back(testing::Robot("r1", "pusher", {2.0, 4.3, 0.2}));
-  def.robots.push_back(testing::Robot("r2", "pusher", {2.0, 5.7, -0.2}));
-  def.robots.push_back(testing::Robot("r3", "pusher", {2.0, 2.0, 0.0}));
-  if (watcher) def.robots.push_back(testing::Robot("w1", "watcher", {5.6, 8.3, -1.2}));
+  def.robot_types["pusher"] = harness::PusherType();
+  def.robot_types["watcher"] = harness::WatcherType();
+  def.objects.push_back(harness::BoxObject("crate1", 1.0, {5, 5, 0}, 15, 0.25, "orange", 101));
+  def.objects.push_back(harness::BoxObject("box2", 0.4, {5, 2, 0}, 3, 0.5, "yellow", -1));
+  def.robots.push_back(harness::Robot("r1", "pusher", {2.0, 4.3, 0.2}));
+  def.robots.push_back(harness::Robot("r2", "pusher", {2.0, 5.7, -0.2}));
+  def.robots.push_back(harness::Robot("r3", "pusher", {2.0, 2.0, 0.0}));
+  if (watcher) def.robots.push_back(harness::Robot("w1", "watcher", {5.6, 8.3, -1.2}));
   return def;
 }
 
@@ -130,7 +130,7 @@ TEST(BoxPushTest, PusherWatcherCoalitionPushesOnTheWatchersEstimate) {
 // the rear face from its beams and pushes perpendicular to it.
 TEST(BoxPushTest, LaserPusherAlignsPerpendicularToATurnedFace) {
   sim::WorldDef def = PushArena(false);
-  def.robot_types["pusher"].devices.push_back(testing::Device(
+  def.robot_types["pusher"].devices.push_back(harness::Device(
       "laser", {{"fov", 180}, {"range", 4}, {"beams", 31}, {"rate", 10}}, {0.2, 0, 0}));
   const double turn = 0.15;
   def.objects[1].pose.theta = turn;
@@ -148,6 +148,36 @@ TEST(BoxPushTest, LaserPusherAlignsPerpendicularToATurnedFace) {
   EXPECT_LT(std::abs(sim::WrapAngle(box.theta - turn)), 10 * kDeg);
   // It went along its face normal, not along the requested +x.
   EXPECT_NEAR(std::atan2(box.y - 2.0, box.x - 5.0), turn, 5 * kDeg);
+}
+
+TEST(BoxPushTest, FailsAtTheTimeLimitAndOnMissingInputs) {
+  TaskRun run(PushArena(false), 7);
+  BoxPushBehavior push;
+  TaskSpec task = CrateTask();
+  task.time_limit = 5;  // not even enough to reach the crate
+  const double end =
+      run.Run(push, task, {run.MemberFor("r1", "push_a"), run.MemberFor("r2", "push_b")}, 20);
+  EXPECT_EQ(push.Status().state, BehaviorState::kFailed);
+  EXPECT_EQ(push.Status().phase, "timeout");
+  EXPECT_NEAR(end, 5.0, 0.05);
+  EXPECT_NEAR(run.Object(0).pose.x, 5.0, 1e-9);
+
+  BoxPushBehavior no_goal;
+  task.goal.reset();
+  no_goal.Start(0, task, {run.MemberFor("r1", "push_a")});
+  EXPECT_EQ(no_goal.Status().state, BehaviorState::kFailed);
+  TaskRun watched(PushArena(true), 7);
+  BoxPushBehavior no_pusher;
+  no_pusher.Start(0, CrateTask(), {watched.MemberFor("w1", "watcher")});
+  EXPECT_NE(no_pusher.Status().reason.find("bumper"), std::string::npos);
+  EXPECT_EQ(no_pusher.Status().state, BehaviorState::kFailed);
+}
+
+TEST(BoxPushTest, MakeTaskBehaviorKnowsTheseTypes) {
+  for (const char* type : {"box_push", "forage", "cleanup", "sentry"}) {
+    EXPECT_NE(MakeTaskBehavior(type), nullptr) << type;
+  }
+  EXPECT_EQ(MakeTaskBehavior("juggle"), nullptr);
 }
 
 TEST(BoxPushTest, SameSeedSameTrajectory) {

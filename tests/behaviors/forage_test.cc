@@ -12,15 +12,15 @@
 namespace coalesce::behaviors {
 namespace {
 
-using testing::TaskRun;
+using harness::TaskRun;
 
 sim::RobotTypeDef ForagerType() {
-  sim::RobotTypeDef t = testing::PusherType();
+  sim::RobotTypeDef t = harness::PusherType();
   t.name = "forager";
-  t.devices = {testing::Device("bumper"),
-               testing::Device("camera", {{"fov", 60}, {"range", 6}, {"rate", 10}}),
-               testing::Device("sonar", {{"count", 8}, {"range", 5}, {"rate", 10}}),
-               testing::Device("gps", {{"rate", 10}})};
+  t.devices = {harness::Device("bumper"),
+               harness::Device("camera", {{"fov", 60}, {"range", 6}, {"rate", 10}}),
+               harness::Device("sonar", {{"count", 8}, {"range", 5}, {"rate", 10}}),
+               harness::Device("gps", {{"rate", 10}})};
   return t;
 }
 
@@ -30,12 +30,12 @@ sim::WorldDef ForageArena() {
   def.arena.width = 6;
   def.arena.height = 6;
   def.robot_types["forager"] = ForagerType();
-  def.objects.push_back(testing::Puck("red1", {2.5, 3.5}, "red"));
-  def.objects.push_back(testing::Puck("red2", {4.0, 2.0}, "red"));
-  def.objects.push_back(testing::Puck("red3", {4.5, 4.5}, "red"));
-  def.objects.push_back(testing::Puck("green1", {5.2, 3.8}, "green"));
-  def.robots.push_back(testing::Robot("f1", "forager", {1.0, 1.0, 0.8}));
-  def.robots.push_back(testing::Robot("f2", "forager", {5.0, 1.0, 2.0}));
+  def.objects.push_back(harness::Puck("red1", {2.5, 3.5}, "red"));
+  def.objects.push_back(harness::Puck("red2", {4.0, 2.0}, "red"));
+  def.objects.push_back(harness::Puck("red3", {4.5, 4.5}, "red"));
+  def.objects.push_back(harness::Puck("green1", {5.2, 3.8}, "green"));
+  def.robots.push_back(harness::Robot("f1", "forager", {1.0, 1.0, 0.8}));
+  def.robots.push_back(harness::Robot("f2", "forager", {5.0, 1.0, 2.0}));
   return def;
 }
 
@@ -104,10 +104,10 @@ TEST(CleanupTest, PushesTwoPucksToTheirNearestWalls) {
   def.arena.width = 6;
   def.arena.height = 6;
   def.robot_types["forager"] = ForagerType();
-  def.objects.push_back(testing::Puck("red1", {1.3, 3.0}, "red"));   // west wall nearest
-  def.objects.push_back(testing::Puck("red2", {3.2, 4.7}, "red"));   // north wall nearest
-  def.robots.push_back(testing::Robot("f1", "forager", {3.0, 2.0, 2.4}));
-  def.robots.push_back(testing::Robot("f2", "forager", {4.5, 3.0, 1.8}));
+  def.objects.push_back(harness::Puck("red1", {1.3, 3.0}, "red"));   // west wall nearest
+  def.objects.push_back(harness::Puck("red2", {3.2, 4.7}, "red"));   // north wall nearest
+  def.robots.push_back(harness::Robot("f1", "forager", {3.0, 2.0, 2.4}));
+  def.robots.push_back(harness::Robot("f2", "forager", {4.5, 3.0, 1.8}));
   TaskRun run(def, 5);
   TaskSpec task;
   task.id = "cleanup1";

@@ -13,13 +13,13 @@
 namespace coalesce::behaviors {
 namespace {
 
-using testing::TaskRun;
+using harness::TaskRun;
 
 sim::RobotTypeDef SentryType() {
-  sim::RobotTypeDef t = testing::WatcherType();
+  sim::RobotTypeDef t = harness::WatcherType();
   t.name = "sentry";
-  t.devices = {testing::Device("laser", {{"fov", 180}, {"range", 8}, {"beams", 16}, {"rate", 10}}),
-               testing::Device("gps", {{"rate", 10}})};
+  t.devices = {harness::Device("laser", {{"fov", 180}, {"range", 8}, {"beams", 16}, {"rate", 10}}),
+               harness::Device("gps", {{"rate", 10}})};
   return t;
 }
 
@@ -31,9 +31,9 @@ sim::WorldDef SentryArena() {
   def.arena.height = 8;
   def.robot_types["sentry"] = SentryType();
   def.robot_types["walker"] = SentryType();
-  def.robots.push_back(testing::Robot("s1", "sentry", {1.5, 2.5, 1.0}));
-  def.robots.push_back(testing::Robot("s2", "sentry", {5.5, 1.5, 2.0}));
-  def.robots.push_back(testing::Robot("intruder", "walker", {0.8, 6.0, 0.0}));
+  def.robots.push_back(harness::Robot("s1", "sentry", {1.5, 2.5, 1.0}));
+  def.robots.push_back(harness::Robot("s2", "sentry", {5.5, 1.5, 2.0}));
+  def.robots.push_back(harness::Robot("intruder", "walker", {0.8, 6.0, 0.0}));
   return def;
 }
 

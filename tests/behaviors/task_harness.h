@@ -17,7 +17,7 @@
 #include "sim/sensors.h"
 #include "sim/world.h"
 
-namespace coalesce::behaviors::testing {
+namespace coalesce::behaviors::harness {
 
 // Every message reaches every member.
 class AllChannel final : public Channel {
@@ -176,6 +176,6 @@ inline sim::ObjectDef Puck(const std::string& id, sim::Vec2 at, const std::strin
   return o;
 }
 
-}  // namespace coalesce::behaviors::testing
+}  // namespace coalesce::behaviors::harness
 
 #endif  // COALESCE_TESTS_BEHAVIORS_TASK_HARNESS_H_
