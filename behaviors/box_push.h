@@ -34,8 +34,9 @@
 // Phases of a pusher: approach (drive to its staging point behind its slot of
 // the face, by a side waypoint when it starts in front of the box), align
 // (turn perpendicular to the face: the laser's fit of the face when it has a
-// laser, else the fiducial's relative heading, else the push direction
-// checked against the camera bearing), wait (posts "ready"; the first pusher
+// laser, else the fiducial's relative heading, else the push direction; a
+// camera gives no face orientation, but its fixes of the box centre place the
+// staging point, and a pusher is ready only once it has seen the box), wait (posts "ready"; the first pusher
 // posts "push" once every pusher and the watcher are ready: the synchronizing
 // message), push (common speed, heading held; progress counted from the
 // first front bump), done or stalled. Messages: "ready" {slot}, "push"
