@@ -46,3 +46,6 @@ coalesce_test(allocation_tests
           allocation/optimal_test.cc allocation/contract_test.cc
   LIBS coalesce_allocation)
 coalesce_test(allocation_cli_tests SOURCES allocation/registry_test.cc LIBS coalesce_cli)
+coalesce_test(behaviors_task_tests
+  SOURCES behaviors/box_push_test.cc behaviors/forage_test.cc behaviors/sentry_test.cc
+  LIBS coalesce_behaviors)

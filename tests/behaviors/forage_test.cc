@@ -1,0 +1,142 @@
+// Foraging and cleanup in real physics: foragers random-walk, see red pucks
+// with the camera and push them where they belong; a green puck is not
+// theirs. Outcomes are measured on the pucks' real positions.
+#include "behaviors/forage.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "tests/behaviors/task_harness.h"
+
+namespace coalesce::behaviors {
+namespace {
+
+using harness::TaskRun;
+
+sim::RobotTypeDef ForagerType() {
+  sim::RobotTypeDef t = harness::PusherType();
+  t.name = "forager";
+  t.devices = {harness::Device("bumper"),
+               harness::Device("camera", {{"fov", 60}, {"range", 6}, {"rate", 10}}),
+               harness::Device("sonar", {{"count", 8}, {"range", 5}, {"rate", 10}}),
+               harness::Device("gps", {{"rate", 10}})};
+  return t;
+}
+
+// A 6 x 6 m arena: three red pucks, one green, two foragers.
+sim::WorldDef ForageArena() {
+  sim::WorldDef def;
+  def.arena.width = 6;
+  def.arena.height = 6;
+  def.robot_types["forager"] = ForagerType();
+  def.objects.push_back(harness::Puck("red1", {2.5, 3.5}, "red"));
+  def.objects.push_back(harness::Puck("red2", {4.0, 2.0}, "red"));
+  def.objects.push_back(harness::Puck("red3", {4.5, 4.5}, "red"));
+  def.objects.push_back(harness::Puck("green1", {5.2, 3.8}, "green"));
+  def.robots.push_back(harness::Robot("f1", "forager", {1.0, 1.0, 0.8}));
+  def.robots.push_back(harness::Robot("f2", "forager", {5.0, 1.0, 2.0}));
+  return def;
+}
+
+TaskSpec ForageTask() {
+  TaskSpec t;
+  t.id = "forage1";
+  t.type = "forage";
+  t.goal = sim::Vec2{1.0, 5.0};
+  t.goal_radius = 0.6;
+  t.count = 2;
+  t.color = "red";
+  t.time_limit = 60;
+  return t;
+}
+
+int RedPucksIn(const TaskRun& run, sim::Vec2 centre, double radius) {
+  int n = 0;
+  for (int i = 0; i < 3; ++i) {
+    const sim::Pose2 p = run.Object(i).pose;
+    n += std::hypot(p.x - centre.x, p.y - centre.y) < radius ? 1 : 0;
+  }
+  return n;
+}
+
+TEST(ForageTest, DeliversTwoRedPucksIntoTheGoalArea) {
+  TaskRun run(ForageArena(), 5);
+  ForageBehavior forage(false);
+  const TaskSpec task = ForageTask();
+  const double end = run.Run(forage, task, {run.MemberFor("f1", ""), run.MemberFor("f2", "")}, 60);
+  const BehaviorStatus& s = forage.Status();
+  EXPECT_EQ(s.state, BehaviorState::kDone) << s.phase << ": " << s.reason;
+  EXPECT_LT(end, 60.0);
+  EXPECT_GE(RedPucksIn(run, *task.goal, task.goal_radius), 2);
+  EXPECT_EQ(run.Messages().Count("delivered"), forage.Delivered());
+  // The green puck is not the task's colour: nobody went for it or took it
+  // to the goal.
+  const sim::Pose2 green = run.Object(3).pose;
+  EXPECT_GT(std::hypot(green.x - 1.0, green.y - 5.0), task.goal_radius);
+  for (const Message& m : run.Messages().All()) {
+    if (m.topic != "claim") continue;
+    EXPECT_GT(std::hypot(m.values[0] - 5.2, m.values[1] - 3.8), 0.3) << "claimed the green puck";
+  }
+}
+
+TEST(ForageTest, SameSeedSameTrajectory) {
+  // The sensors' seed and the random walk's seed both shape the run.
+  auto trace = [](std::uint64_t sensor_seed, double walk_seed) {
+    TaskRun run(ForageArena(), sensor_seed);
+    ForageBehavior forage(false);
+    TaskSpec task = ForageTask();
+    task.numbers["seed"] = walk_seed;
+    std::vector<std::uint64_t> hashes;
+    run.Run(forage, task, {run.MemberFor("f1", ""), run.MemberFor("f2", "")}, 40,
+            [&] { hashes.push_back(run.World().StateHash()); });
+    return hashes;
+  };
+  const std::vector<std::uint64_t> a = trace(5, 1);
+  EXPECT_EQ(a, trace(5, 1));
+  EXPECT_NE(a, trace(6, 1));
+  EXPECT_NE(a, trace(5, 2));
+}
+
+// Cleanup (Vig and Adams' real-robot variant): pucks go to the nearest wall.
+TEST(CleanupTest, PushesTwoPucksToTheirNearestWalls) {
+  sim::WorldDef def;
+  def.arena.width = 6;
+  def.arena.height = 6;
+  def.robot_types["forager"] = ForagerType();
+  def.objects.push_back(harness::Puck("red1", {1.3, 3.0}, "red"));   // west wall nearest
+  def.objects.push_back(harness::Puck("red2", {3.2, 4.7}, "red"));   // north wall nearest
+  def.robots.push_back(harness::Robot("f1", "forager", {3.0, 2.0, 2.4}));
+  def.robots.push_back(harness::Robot("f2", "forager", {4.5, 3.0, 1.8}));
+  TaskRun run(def, 5);
+  TaskSpec task;
+  task.id = "cleanup1";
+  task.type = "cleanup";
+  task.goal_radius = 0.3;
+  task.count = 2;
+  task.color = "red";
+  task.time_limit = 60;
+  task.numbers = {{"arena_width", 6}, {"arena_height", 6}};
+  std::unique_ptr<TaskBehavior> cleanup = MakeTaskBehavior("cleanup");
+  ASSERT_NE(cleanup, nullptr);
+  const double end = run.Run(*cleanup, task, {run.MemberFor("f1", ""), run.MemberFor("f2", "")}, 60);
+  const BehaviorStatus& s = cleanup->Status();
+  EXPECT_EQ(s.state, BehaviorState::kDone) << s.phase << ": " << s.reason;
+  EXPECT_LT(end, 60.0);
+  const sim::Pose2 a = run.Object(0).pose, b = run.Object(1).pose;
+  EXPECT_LT(a.x, 0.35) << a.x << ", " << a.y;          // at the west wall
+  EXPECT_GT(b.y, 6.0 - 0.35) << b.x << ", " << b.y;    // at the north wall
+}
+
+TEST(CleanupTest, WithoutTheArenaExtentItFailsAtStart) {
+  TaskSpec task;
+  task.type = "cleanup";
+  task.count = 1;
+  ForageBehavior cleanup(true);
+  cleanup.Start(0, task, {});
+  EXPECT_EQ(cleanup.Status().state, BehaviorState::kFailed);
+  EXPECT_NE(cleanup.Status().reason.find("arena_width"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace coalesce::behaviors
