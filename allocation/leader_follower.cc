@@ -1,8 +1,829 @@
-// Placeholder until the method lands: registers nothing.
+// Chen, Yan, Chen and Sun's leader-follower coalition method and the
+// exhaustive comparison of their section V. See leader_follower.h.
+#include "allocation/leader_follower.h"
+
+#include <algorithm>
+#include <cmath>
+#include <charconv>
+#include <limits>
+#include <map>
+#include <memory>
+#include <numeric>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
 #include "allocation/method.h"
 
 namespace coalesce::allocation {
+namespace {
 
-void RegisterLeaderFollower(Registry& registry) { (void)registry; }
+// Four significant digits for trace texts; to_chars, because the trace of a
+// 1000-robot round formats tens of thousands of numbers.
+std::string Num(double v) {
+  char buf[32];
+  const auto res = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, 4);
+  return std::string(buf, res.ptr);
+}
+
+std::string RobotName(const Problem* problem, int r) {
+  if (problem != nullptr && r >= 0 && r < static_cast<int>(problem->robots.size())) {
+    return problem->robots[r].id;
+  }
+  return "#" + std::to_string(r);
+}
+
+std::string KindName(const Problem* problem, const ResourceConstraint& c) {
+  if (problem != nullptr && c.kind >= 0 && c.kind < static_cast<int>(problem->space.kinds.size())) {
+    return problem->space.kinds[c.kind].name;
+  }
+  return "kind " + std::to_string(c.kind);
+}
+
+// Rarity order of the declared kinds (rarity, then name), computed here rather
+// than trusted from the loader, so the method does not depend on who sorted.
+std::vector<int> RarityOrder(const ResourceSpace& space) {
+  std::vector<int> order(space.kinds.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+    const ResourceKind& ka = space.kinds[a];
+    const ResourceKind& kb = space.kinds[b];
+    if (ka.rarity != kb.rarity) return ka.rarity < kb.rarity;
+    return ka.name < kb.name;
+  });
+  return order;
+}
+
+// Why the method cannot serve a task it was given; "" when it can. Chen et
+// al. model devices only: plain resource vectors and locational constraints
+// are outside the model, so such a task is reported unassigned rather than
+// given a coalition that might not meet it.
+std::string UnsupportedReason(const Task& task) {
+  if (!task.constraints.empty()) {
+    return "leader-follower does not model locational constraints (Vig and Adams)";
+  }
+  for (double v : task.coalition_requires) {
+    if (v != 0) return "leader-follower models device needs only, not coalition resource vectors";
+  }
+  for (double v : task.robot_requires) {
+    if (v != 0) return "leader-follower models device needs only, not robot-level requirements";
+  }
+  return "";
+}
+
+std::vector<int> AvailableRobots(const Problem& problem, const std::vector<bool>& taken) {
+  std::vector<int> available;
+  for (int r = 0; r < static_cast<int>(problem.robots.size()); ++r) {
+    if (!taken[r] && !problem.robots[r].busy) available.push_back(r);
+  }
+  return available;
+}
+
+const Tree* ParamNode(const Tree& params, const std::string& key) {
+  return params.is_null() ? nullptr : params.Find(key);
+}
+
+std::string ParamPath(const Tree& node, const std::string& key) {
+  return node.path().empty() ? "allocation.params." + key : node.path();
+}
+
+double ReadMonitoringDistance(const Tree& params, double fallback) {
+  const Tree* node = ParamNode(params, "monitoring_distance");
+  if (node == nullptr) return fallback;
+  if (node->kind() != Tree::Kind::kNumber) {
+    throw InputError(ParamPath(*node, "monitoring_distance"), "a number of metres > 0",
+                     node->Describe());
+  }
+  const double d = node->AsNumber();
+  if (!(d > 0)) {
+    throw InputError(ParamPath(*node, "monitoring_distance"), "a number of metres > 0",
+                     node->Describe());
+  }
+  return d;
+}
+
+}  // namespace
+
+double FunctionalElementUtility(double normalised_value) {
+  return 1.0 - std::exp(-normalised_value);
+}
+
+TaskConstraints BuildTaskConstraints(const Problem& problem, int task) {
+  const ResourceSpace& space = problem.space;
+  const Task& t = problem.tasks[task];
+  const std::string task_path = "tasks[" + std::to_string(task) + "]";
+  std::vector<int> rank(space.kinds.size());
+  {
+    const std::vector<int> order = RarityOrder(space);
+    for (int i = 0; i < static_cast<int>(order.size()); ++i) rank[order[i]] = i;
+  }
+  // Keyed by rarity rank so the result comes out in rarity order.
+  std::map<int, ResourceConstraint> by_rank;
+  for (int n = 0; n < static_cast<int>(t.needs.size()); ++n) {
+    const Need& need = t.needs[n];
+    const std::string need_path = task_path + ".needs[" + std::to_string(n) + "]";
+    const int k = space.KindIndex(need.kind);
+    if (k < 0) {
+      throw InputError(need_path + ".kind", "a device kind declared in resource_space",
+                       "\"" + need.kind + "\"");
+    }
+    const ResourceKind& kind = space.kinds[k];
+    for (const AttributeSpec& a : kind.attributes) {
+      if (!(a.max > 0)) {
+        throw InputError("resource_space." + kind.name + ".attributes." + a.name + ".max",
+                         "a maximum > 0 (eq. 1 normalises by it)", Num(a.max));
+      }
+    }
+    if (need.count <= 0) continue;
+    auto [it, fresh] = by_rank.try_emplace(rank[k]);
+    ResourceConstraint& c = it->second;
+    if (fresh) {
+      c.kind = k;
+      c.min.assign(kind.attributes.size(), 0.0);
+      c.weight = need.weight;
+    }
+    c.count += need.count;
+    c.weight = std::max(c.weight, need.weight);
+    for (const auto& [attr, value] : need.min) {
+      int l = -1;
+      for (int i = 0; i < static_cast<int>(kind.attributes.size()); ++i) {
+        if (kind.attributes[i].name == attr) l = i;
+      }
+      if (l < 0) {
+        throw InputError(need_path + ".min." + attr,
+                         "an attribute declared for kind '" + kind.name + "'", "\"" + attr + "\"");
+      }
+      c.min[l] = std::max(c.min[l], value);
+    }
+  }
+  TaskConstraints out;
+  for (auto& [r, c] : by_rank) out.needs.push_back(std::move(c));
+  return out;
+}
+
+bool DeviceIsUseful(const ResourceSpace& space, const Device& device,
+                    const ResourceConstraint& constraint) {
+  const ResourceKind& kind = space.kinds[constraint.kind];
+  if (device.kind != kind.name) return false;
+  for (int l = 0; l < static_cast<int>(kind.attributes.size()); ++l) {
+    if (device.Attr(kind.attributes[l].name, 0.0) < constraint.min[l]) return false;
+  }
+  return true;
+}
+
+int UsefulDeviceCount(const ResourceSpace& space, const Robot& robot,
+                      const ResourceConstraint& constraint) {
+  int n = 0;
+  for (const Device& d : robot.devices) {
+    if (DeviceIsUseful(space, d, constraint)) ++n;
+  }
+  return n;
+}
+
+double ResourceUtility(const ResourceSpace& space, const Robot& robot,
+                       const ResourceConstraint& constraint) {
+  const ResourceKind& kind = space.kinds[constraint.kind];
+  const int elements = static_cast<int>(kind.attributes.size());  // L_k
+  double u = 0;
+  for (const Device& d : robot.devices) {
+    if (!DeviceIsUseful(space, d, constraint)) continue;
+    if (elements == 0) {
+      u += 1.0;
+      continue;
+    }
+    double sum = 0;
+    for (const AttributeSpec& a : kind.attributes) {
+      // (p_l)_{i,k} normalised by the maximum (p_l)_k of eq. 1. Values above
+      // the declared maximum are not clipped: the paper assumes they do not
+      // occur, and f stays monotone either way.
+      sum += FunctionalElementUtility(d.Attr(a.name, 0.0) / a.max);
+    }
+    u += sum / elements;
+  }
+  return u;
+}
+
+double RobotUtility(const ResourceSpace& space, const Robot& robot,
+                    const TaskConstraints& constraints, int from_need) {
+  double u = 0;
+  for (int q = std::max(0, from_need); q < static_cast<int>(constraints.needs.size()); ++q) {
+    const ResourceConstraint& c = constraints.needs[q];
+    u += c.weight * ResourceUtility(space, robot, c);
+  }
+  return u;
+}
+
+RobotProfile ProfileRobot(const ResourceSpace& space, const Robot& robot,
+                          const TaskConstraints& constraints) {
+  const int q_count = static_cast<int>(constraints.needs.size());
+  RobotProfile p;
+  p.useful.assign(q_count, 0);
+  p.held.assign(q_count, 0);
+  p.utility.assign(q_count, 0.0);
+  p.suffix.assign(q_count + 1, 0.0);
+  // One pass over the devices (the same sums as UsefulDeviceCount and
+  // ResourceUtility, in the same order): this runs for every robot and task.
+  for (int q = 0; q < q_count; ++q) {
+    const ResourceConstraint& c = constraints.needs[q];
+    const ResourceKind& kind = space.kinds[c.kind];
+    const int elements = static_cast<int>(kind.attributes.size());
+    double u = 0;
+    for (const Device& d : robot.devices) {
+      if (d.kind != kind.name) continue;
+      p.held[q] += 1;
+      if (!DeviceIsUseful(space, d, c)) continue;
+      p.useful[q] += 1;
+      if (elements == 0) {
+        u += 1.0;
+        continue;
+      }
+      double sum = 0;
+      for (const AttributeSpec& a : kind.attributes) {
+        sum += FunctionalElementUtility(d.Attr(a.name, 0.0) / a.max);
+      }
+      u += sum / elements;
+    }
+    p.utility[q] = c.weight * u;
+  }
+  // Each suffix summed rarest kind first, in eq. 11's order, so that the full
+  // utility suffix[0] is bit-identical to RobotUtility(..., 0).
+  for (int q = q_count - 1; q >= 0; --q) {
+    double s = 0;
+    for (int qq = q; qq < q_count; ++qq) s += p.utility[qq];
+    p.suffix[q] = s;
+  }
+  return p;
+}
+
+std::vector<RobotProfile> ProfileRobots(const Problem& problem,
+                                        const TaskConstraints& constraints) {
+  std::vector<RobotProfile> profiles;
+  profiles.reserve(problem.robots.size());
+  for (const Robot& r : problem.robots) profiles.push_back(ProfileRobot(problem.space, r, constraints));
+  return profiles;
+}
+
+std::vector<int> NominateLeaders(const std::vector<RobotProfile>& profiles,
+                                 const std::vector<int>& available) {
+  std::vector<int> leaders;
+  for (int r : available) {
+    if (!profiles[r].useful.empty() && profiles[r].useful[0] > 0) leaders.push_back(r);
+  }
+  std::sort(leaders.begin(), leaders.end());
+  return leaders;
+}
+
+std::vector<PreliminaryCoalition> FormPreliminaryCoalitions(
+    const Problem& problem, const std::vector<int>& leaders, const std::vector<int>& available,
+    double monitoring_distance) {
+  const double d = monitoring_distance;
+  const double d2 = d * d;
+  // Grid cells of side d: every robot within d of a leader lies in the
+  // leader's cell or one of its eight neighbours.
+  // Poses are copied into the grid so that the distance scan stays in one
+  // compact array instead of touching every Robot.
+  struct Entry {
+    long long cx, cy;
+    int robot;
+    double x, y;
+  };
+  constexpr double kMaxCell = 1e15;  // beyond this the cell index would overflow
+  bool grid_ok = true;
+  std::vector<Entry> grid;
+  grid.reserve(available.size());
+  for (int r : available) {
+    const auto& pose = problem.robots[r].pose;
+    if (!pose) continue;
+    const double fx = std::floor(pose->x / d);
+    const double fy = std::floor(pose->y / d);
+    if (!(std::fabs(fx) < kMaxCell && std::fabs(fy) < kMaxCell)) grid_ok = false;
+    grid.push_back({grid_ok ? static_cast<long long>(fx) : 0,
+                    grid_ok ? static_cast<long long>(fy) : 0, r, pose->x, pose->y});
+  }
+  auto less = [](const Entry& a, const Entry& b) {
+    if (a.cx != b.cx) return a.cx < b.cx;
+    if (a.cy != b.cy) return a.cy < b.cy;
+    return a.robot < b.robot;
+  };
+  if (grid_ok) std::sort(grid.begin(), grid.end(), less);
+
+  std::vector<PreliminaryCoalition> out;
+  out.reserve(leaders.size());
+  for (int leader : leaders) {
+    PreliminaryCoalition c;
+    c.leader = leader;
+    const auto& lpose = problem.robots[leader].pose;
+    if (lpose) {
+      const double lx = lpose->x;
+      const double ly = lpose->y;
+      auto consider = [&](const Entry& e) {
+        if (e.robot == leader) return;
+        const double dx = e.x - lx;
+        const double dy = e.y - ly;
+        if (dx * dx + dy * dy < d2) c.followers.push_back(e.robot);
+      };
+      if (grid_ok) {
+        const long long cx = static_cast<long long>(std::floor(lx / d));
+        const long long cy = static_cast<long long>(std::floor(ly / d));
+        for (long long dx = -1; dx <= 1; ++dx) {
+          for (long long dy = -1; dy <= 1; ++dy) {
+            const Entry lo{cx + dx, cy + dy, std::numeric_limits<int>::min(), 0, 0};
+            auto it = std::lower_bound(grid.begin(), grid.end(), lo, less);
+            for (; it != grid.end() && it->cx == cx + dx && it->cy == cy + dy; ++it) consider(*it);
+          }
+        }
+      } else {
+        for (const Entry& e : grid) consider(e);
+      }
+      std::sort(c.followers.begin(), c.followers.end());
+    }
+    out.push_back(std::move(c));
+  }
+  return out;
+}
+
+std::vector<int> SubmittedCoalition::Robots() const {
+  std::vector<int> robots = followers;
+  if (leader >= 0) robots.push_back(leader);
+  std::sort(robots.begin(), robots.end());
+  return robots;
+}
+
+SubmittedCoalition RefineCoalition(const TaskConstraints& constraints,
+                                   const std::vector<RobotProfile>& profiles,
+                                   const PreliminaryCoalition& coalition,
+                                   std::vector<TraceEntry>* trace, int task,
+                                   const Problem* problem) {
+  const int q_count = static_cast<int>(constraints.needs.size());
+  SubmittedCoalition sc;
+  sc.leader = coalition.leader;
+  // B.1 is the profiles (useful devices and utilities per robot, computed
+  // once per task). B.2: the leader comes in with its full eq. 11 utility.
+  const RobotProfile& lp = profiles[coalition.leader];
+  std::vector<int> covered(lp.useful.begin(), lp.useful.end());
+  sc.leader_utility = lp.suffix[0];
+  sc.utility = sc.leader_utility;
+  std::vector<char> remaining(coalition.followers.size(), 1);
+  std::string picks;
+  for (int q = 0; q < q_count; ++q) {
+    const ResourceConstraint& need = constraints.needs[q];
+    // B.3.1: enough useful s_k already? Otherwise B.3.2-B.3.3.
+    while (covered[q] < need.count) {
+      // B.3.2: utilities over s_k..s_K only; B.3.3: in decreasing order,
+      // the first robot holding a useful s_k, which is the best holder.
+      int best = -1;
+      for (int f = 0; f < static_cast<int>(coalition.followers.size()); ++f) {
+        if (!remaining[f]) continue;
+        const RobotProfile& p = profiles[coalition.followers[f]];
+        if (p.useful[q] <= 0) continue;
+        if (best < 0 || p.suffix[q] > profiles[coalition.followers[best]].suffix[q]) best = f;
+        // Followers are ascending, so on equal utility the lower index stays.
+      }
+      if (best < 0) {
+        // B.3.4: the coalition cannot provide s_k.
+        sc.failed_need = q;
+        if (trace != nullptr) {
+          trace->push_back({"B.3.4", task, sc.Robots(), "dropped",
+                            "C_" + RobotName(problem, coalition.leader) +
+                                " has insufficient useful " + KindName(problem, need) + " (" +
+                                std::to_string(covered[q]) + " of " + std::to_string(need.count) +
+                                ")",
+                            sc.utility});
+        }
+        return sc;
+      }
+      remaining[best] = 0;
+      const int robot = coalition.followers[best];
+      const RobotProfile& p = profiles[robot];
+      const double gain = p.suffix[q];
+      sc.followers.push_back(robot);
+      sc.gains.push_back(gain);
+      sc.utility += gain;
+      for (int qq = 0; qq < q_count; ++qq) covered[qq] += p.useful[qq];
+      if (trace != nullptr) {
+        picks += (picks.empty() ? "" : ", ") + RobotName(problem, robot) + " for " +
+                 KindName(problem, need) + " (+" + Num(gain) + ")";
+      }
+    }
+  }
+  sc.submitted = true;
+  if (trace != nullptr) {
+    if (!sc.followers.empty()) {
+      trace->push_back({"B.3.3", task, sc.followers, "selected",
+                        "C_" + RobotName(problem, coalition.leader) + " takes " + picks,
+                        sc.utility});
+    }
+    // B.2's leader utility is reported here rather than in an entry of its own.
+    trace->push_back({"B.4", task, sc.Robots(), "submitted",
+                      "SC_" + RobotName(problem, coalition.leader) + " u^SC = " + Num(sc.utility) +
+                          " (B.2 leader " + Num(sc.leader_utility) + ")",
+                      sc.utility});
+  }
+  return sc;
+}
+
+int AllocateByPrinciple15(const std::vector<CoalitionCandidate>& candidates) {
+  int best = -1;
+  for (int i = 0; i < static_cast<int>(candidates.size()); ++i) {
+    if (best < 0) {
+      best = i;
+      continue;
+    }
+    const CoalitionCandidate& a = candidates[i];
+    const CoalitionCandidate& b = candidates[best];
+    // (15): minimise I(t_j) first ...
+    if (a.robots.size() != b.robots.size()) {
+      if (a.robots.size() < b.robots.size()) best = i;
+      continue;
+    }
+    // ... then maximise u(t_j); a tie goes to the smaller robot set, then the
+    // lower leader index, so the choice never depends on candidate order.
+    if (a.utility > b.utility + kUtilityTieTolerance) {
+      best = i;
+      continue;
+    }
+    if (a.utility < b.utility - kUtilityTieTolerance) continue;
+    if (a.robots != b.robots) {
+      if (a.robots < b.robots) best = i;
+      continue;
+    }
+    if (a.leader < b.leader) best = i;
+  }
+  return best;
+}
+
+bool MeetsConstraints(const TaskConstraints& constraints,
+                      const std::vector<RobotProfile>& profiles, const std::vector<int>& robots) {
+  for (int q = 0; q < static_cast<int>(constraints.needs.size()); ++q) {
+    int n = 0;
+    for (int r : robots) n += profiles[r].useful[q];
+    if (n < constraints.needs[q].count) return false;
+  }
+  return true;
+}
+
+double CoalitionUtility(const TaskConstraints& constraints,
+                        const std::vector<RobotProfile>& profiles, int leader,
+                        const std::vector<int>& robots) {
+  PreliminaryCoalition c;
+  c.leader = leader;
+  for (int r : robots) {
+    if (r != leader) c.followers.push_back(r);
+  }
+  const SubmittedCoalition sc = RefineCoalition(constraints, profiles, c);
+  return sc.submitted ? sc.utility : -1.0;
+}
+
+std::vector<int> TaskOrder(const Problem& problem) {
+  std::vector<int> order(problem.tasks.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+    const Task& ta = problem.tasks[a];
+    const Task& tb = problem.tasks[b];
+    if (ta.priority != tb.priority) return ta.priority > tb.priority;
+    if (ta.arrival != tb.arrival) return ta.arrival < tb.arrival;
+    if (ta.id != tb.id) return ta.id < tb.id;
+    return a < b;
+  });
+  return order;
+}
+
+LeaderFollowerParams ParseLeaderFollowerParams(const Tree& params) {
+  LeaderFollowerParams p;
+  if (params.is_null()) return p;
+  params.CheckKeys({"monitoring_distance"});
+  p.monitoring_distance = ReadMonitoringDistance(params, p.monitoring_distance);
+  return p;
+}
+
+Exhaustive15Params ParseExhaustive15Params(const Tree& params) {
+  Exhaustive15Params p;
+  if (params.is_null()) return p;
+  params.CheckKeys({"monitoring_distance", "scope", "max_pool"});
+  p.monitoring_distance = ReadMonitoringDistance(params, p.monitoring_distance);
+  if (const Tree* node = ParamNode(params, "scope")) {
+    const std::string scope = node->kind() == Tree::Kind::kString ? node->AsString() : "";
+    if (scope == "monitoring") {
+      p.scope = Exhaustive15Params::Scope::kMonitoring;
+    } else if (scope == "all") {
+      p.scope = Exhaustive15Params::Scope::kAll;
+    } else {
+      throw InputError(ParamPath(*node, "scope"), "monitoring|all", node->Describe());
+    }
+  }
+  if (const Tree* node = ParamNode(params, "max_pool")) {
+    p.max_pool = static_cast<int>(node->AsInt(1, 30));
+  }
+  return p;
+}
+
+namespace {
+
+// The parts both online loops share: serve tasks in TaskOrder, skip what the
+// model cannot express, and take the chosen robots out of the pool.
+template <typename ServeTask>
+Result OnlineLoop(const Problem& problem, ServeTask serve) {
+  Result result;
+  std::vector<bool> taken(problem.robots.size(), false);
+  for (int t : TaskOrder(problem)) {
+    const Task& task = problem.tasks[t];
+    const std::string unsupported = UnsupportedReason(task);
+    if (!unsupported.empty()) {
+      result.unassigned.push_back({t, unsupported});
+      continue;
+    }
+    const TaskConstraints constraints = BuildTaskConstraints(problem, t);
+    if (constraints.needs.empty()) {
+      result.unassigned.push_back({t, "task has no device needs, so no key resource (A.1)"});
+      continue;
+    }
+    const std::vector<int> available = AvailableRobots(problem, taken);
+    const std::vector<RobotProfile> profiles = ProfileRobots(problem, constraints);
+    std::optional<Assignment> a = serve(t, constraints, available, profiles, result);
+    if (!a) continue;
+    for (int r : a->robots) taken[r] = true;
+    result.assignments.push_back(std::move(*a));
+  }
+  return result;
+}
+
+std::string KeyKindName(const Problem& problem, const TaskConstraints& constraints) {
+  return KindName(&problem, constraints.needs[0]);
+}
+
+// A.1's trace: the leaders, and the robots holding the key kind whose device
+// fails eq. 8 (the paper's r_2 for t_2).
+void TraceNomination(const Problem& problem, int t, const TaskConstraints& constraints,
+                     const std::vector<RobotProfile>& profiles, const std::vector<int>& available,
+                     const std::vector<int>& leaders, Result& result) {
+  const std::string key = KeyKindName(problem, constraints);
+  std::vector<int> unfit;
+  for (int r : available) {
+    if (profiles[r].held[0] > 0 && profiles[r].useful[0] == 0) unfit.push_back(r);
+  }
+  if (!leaders.empty()) {
+    result.trace.push_back(
+        {"A.1", t, leaders, "kept", "leaders: hold a useful " + key + " (key resource)", 0});
+  }
+  if (!unfit.empty()) {
+    result.trace.push_back(
+        {"A.1", t, unfit, "dropped", "their " + key + " does not meet the task's minimum (eq. 8)", 0});
+  }
+}
+
+}  // namespace
+
+Result AllocateLeaderFollower(const Problem& problem, const LeaderFollowerParams& params) {
+  const double d = params.monitoring_distance;
+  return OnlineLoop(problem, [&](int t, const TaskConstraints& constraints,
+                                 const std::vector<int>& available,
+                                 const std::vector<RobotProfile>& profiles,
+                                 Result& result) -> std::optional<Assignment> {
+    const Task& task = problem.tasks[t];
+    // The server announces the task to every available robot.
+    result.stats.messages += static_cast<long long>(available.size());
+    const std::vector<int> leaders = NominateLeaders(profiles, available);
+    TraceNomination(problem, t, constraints, profiles, available, leaders, result);
+    if (leaders.empty()) {
+      result.unassigned.push_back(
+          {t, "no available robot holds a useful " + KeyKindName(problem, constraints) + " (A.1)"});
+      return std::nullopt;
+    }
+    const std::vector<PreliminaryCoalition> preliminary =
+        FormPreliminaryCoalitions(problem, leaders, available, d);
+    result.trace.reserve(result.trace.size() + 4 * preliminary.size() + 4);
+    std::vector<SubmittedCoalition> submitted;
+    std::vector<CoalitionCandidate> candidates;
+    std::map<int, int> failures;  // need index -> preliminary coalitions that lacked it
+    for (const PreliminaryCoalition& c : preliminary) {
+      result.stats.generated += 1;
+      std::vector<int> members = c.followers;
+      members.insert(members.begin(), c.leader);
+      result.trace.push_back({"A.2", t, members, "kept",
+                              "C_" + problem.robots[c.leader].id + ": " +
+                                  std::to_string(c.followers.size()) + " followers within d = " +
+                                  Num(d) + " m",
+                              0});
+      result.stats.evaluated += 1;
+      SubmittedCoalition sc = RefineCoalition(constraints, profiles, c, &result.trace, t, &problem);
+      if (!sc.submitted) {
+        failures[sc.failed_need] += 1;
+        continue;
+      }
+      const std::vector<int> robots = sc.Robots();
+      if (task.max_size > 0 && static_cast<int>(robots.size()) > task.max_size) {
+        result.trace.push_back({"B.4", t, robots, "dropped",
+                                "larger than the task's max_size " + std::to_string(task.max_size),
+                                sc.utility});
+        continue;
+      }
+      result.stats.feasible += 1;
+      result.stats.messages += 1;  // the leader's bid to the server
+      candidates.push_back({sc.leader, robots, sc.utility});
+      submitted.push_back(std::move(sc));
+    }
+    const int win = AllocateByPrinciple15(candidates);
+    if (win < 0) {
+      std::string reason = "no preliminary coalition submitted (B.3.4):";
+      for (const auto& [q, n] : failures) {
+        reason += " " + std::to_string(n) + " lacked useful " + KindName(&problem, constraints.needs[q]);
+      }
+      if (failures.empty()) reason = "no submitted coalition within the task's max_size";
+      result.unassigned.push_back({t, reason});
+      return std::nullopt;
+    }
+    for (int i = 0; i < static_cast<int>(candidates.size()); ++i) {
+      const CoalitionCandidate& c = candidates[i];
+      std::string why;
+      if (i == win) {
+        why = "smallest (" + std::to_string(c.robots.size()) + " robots), then largest utility";
+      } else if (c.robots.size() > candidates[win].robots.size()) {
+        why = "larger (" + std::to_string(c.robots.size()) + " robots)";
+      } else if (c.utility < candidates[win].utility - kUtilityTieTolerance) {
+        why = "same size, lower utility";
+      } else {
+        why = "tie on size and utility: lower robot set / leader index wins";
+      }
+      result.trace.push_back({"(15)", t, c.robots, i == win ? "selected" : "dropped",
+                              "SC_" + problem.robots[c.leader].id + ": " + why, c.utility});
+    }
+    const SubmittedCoalition& sc = submitted[win];
+    Assignment a;
+    a.task = t;
+    a.robots = candidates[win].robots;
+    a.score = sc.utility;
+    a.score_name = "utility";
+    a.leader = sc.leader;
+    a.details["leader_utility"] = sc.leader_utility;
+    a.details["preliminary_coalitions"] = static_cast<double>(preliminary.size());
+    a.details["submitted_coalitions"] = static_cast<double>(candidates.size());
+    return a;
+  });
+}
+
+namespace {
+
+// Calls visit(combo) for every ascending combination of `size` elements of
+// `pool`, in lexicographic order.
+template <typename Visit>
+void ForEachCombination(const std::vector<int>& pool, int size, Visit visit) {
+  const int n = static_cast<int>(pool.size());
+  if (size < 0 || size > n) return;
+  std::vector<int> idx(size);
+  std::iota(idx.begin(), idx.end(), 0);
+  std::vector<int> combo(size);
+  while (true) {
+    for (int i = 0; i < size; ++i) combo[i] = pool[idx[i]];
+    visit(combo);
+    int i = size - 1;
+    while (i >= 0 && idx[i] == n - size + i) --i;
+    if (i < 0) return;
+    ++idx[i];
+    for (int j = i + 1; j < size; ++j) idx[j] = idx[j - 1] + 1;
+  }
+}
+
+}  // namespace
+
+Result AllocateExhaustive15(const Problem& problem, const Exhaustive15Params& params) {
+  const bool monitoring = params.scope == Exhaustive15Params::Scope::kMonitoring;
+  return OnlineLoop(problem, [&](int t, const TaskConstraints& constraints,
+                                 const std::vector<int>& available,
+                                 const std::vector<RobotProfile>& profiles,
+                                 Result& result) -> std::optional<Assignment> {
+    const Task& task = problem.tasks[t];
+    const std::vector<int> leaders = NominateLeaders(profiles, available);
+    TraceNomination(problem, t, constraints, profiles, available, leaders, result);
+    if (leaders.empty()) {
+      result.unassigned.push_back(
+          {t, "no available robot holds a useful " + KeyKindName(problem, constraints) + " (A.1)"});
+      return std::nullopt;
+    }
+    // The members a coalition led by each leader may draw on: within d of it
+    // (the eq. 12-13 structure) or, for scope all, every other available robot.
+    std::vector<PreliminaryCoalition> pools;
+    if (monitoring) {
+      pools = FormPreliminaryCoalitions(problem, leaders, available, params.monitoring_distance);
+    } else {
+      for (int l : leaders) {
+        PreliminaryCoalition c;
+        c.leader = l;
+        for (int r : available) {
+          if (r != l) c.followers.push_back(r);
+        }
+        pools.push_back(std::move(c));
+      }
+    }
+    int largest_pool = 0;
+    for (const PreliminaryCoalition& c : pools) {
+      largest_pool = std::max(largest_pool, static_cast<int>(c.followers.size()));
+    }
+    if (largest_pool > params.max_pool) {
+      result.unassigned.push_back({t, "a leader has " + std::to_string(largest_pool) +
+                                          " candidate members, more than max_pool " +
+                                          std::to_string(params.max_pool)});
+      return std::nullopt;
+    }
+    int max_size = largest_pool + 1;
+    if (task.max_size > 0) max_size = std::min(max_size, task.max_size);
+    struct Best {
+      double utility = -1;
+      int leader = -1;
+      bool feasible = false;
+    };
+    for (int size = 1; size <= max_size; ++size) {
+      // Every coalition of this size once, with its best leader: a map keyed
+      // by the sorted robot set, so the outcome is independent of which
+      // leader's pool produced it first.
+      std::map<std::vector<int>, Best> seen;
+      for (const PreliminaryCoalition& pool : pools) {
+        ForEachCombination(pool.followers, size - 1, [&](const std::vector<int>& combo) {
+          std::vector<int> robots = combo;
+          robots.insert(std::upper_bound(robots.begin(), robots.end(), pool.leader), pool.leader);
+          auto [it, fresh] = seen.try_emplace(robots);
+          Best& b = it->second;
+          if (fresh) {
+            result.stats.generated += 1;
+            b.feasible = MeetsConstraints(constraints, profiles, robots);
+            if (b.feasible) result.stats.feasible += 1;
+          }
+          if (!b.feasible) return;
+          result.stats.evaluated += 1;
+          const double u = CoalitionUtility(constraints, profiles, pool.leader, robots);
+          // Leaders are visited in ascending order: equal utility keeps the lower one.
+          if (u > b.utility + kUtilityTieTolerance) {
+            b.utility = u;
+            b.leader = pool.leader;
+          }
+        });
+      }
+      std::vector<CoalitionCandidate> candidates;
+      for (const auto& [robots, b] : seen) {
+        if (b.feasible) candidates.push_back({b.leader, robots, b.utility});
+      }
+      if (candidates.empty()) continue;
+      const int win = AllocateByPrinciple15(candidates);
+      const CoalitionCandidate& c = candidates[win];
+      result.trace.push_back({"(15)", t, c.robots, "selected",
+                              "best of " + std::to_string(candidates.size()) +
+                                  " feasible coalitions of the smallest size " +
+                                  std::to_string(size) + " (leader " +
+                                  problem.robots[c.leader].id + ")",
+                              c.utility});
+      Assignment a;
+      a.task = t;
+      a.robots = c.robots;
+      a.score = c.utility;
+      a.score_name = "utility";
+      a.leader = c.leader;
+      a.details["smallest_feasible"] = static_cast<double>(candidates.size());
+      return a;
+    }
+    result.unassigned.push_back(
+        {t, std::string("no coalition of the available robots meets the constraints") +
+                (monitoring ? " with every member within d of a leader" : "")});
+    return std::nullopt;
+  });
+}
+
+namespace {
+
+class LeaderFollowerMethod : public Method {
+ public:
+  Result Allocate(const Problem& problem, const Tree& params) const override {
+    return AllocateLeaderFollower(problem, ParseLeaderFollowerParams(params));
+  }
+};
+
+class Exhaustive15Method : public Method {
+ public:
+  Result Allocate(const Problem& problem, const Tree& params) const override {
+    return AllocateExhaustive15(problem, ParseExhaustive15Params(params));
+  }
+};
+
+}  // namespace
+
+void RegisterLeaderFollower(Registry& registry) {
+  registry.Register(
+      {"leader-follower",
+       "Chen et al. 2011: leaders hold the key resource, followers within the monitoring "
+       "distance, refinement B.1-B.4, smallest coalition then largest utility (15)",
+       {{"monitoring_distance", "number", "3", "d > 0",
+         "A.2 monitoring distance d [m]: followers lie closer than d to their leader"}},
+       [] { return std::make_unique<LeaderFollowerMethod>(); }});
+  registry.Register(
+      {"exhaustive-15",
+       "Chen et al. 2011 section V comparison: every feasible coalition, allocated by "
+       "principle (15)",
+       {{"monitoring_distance", "number", "3", "d > 0",
+         "with scope monitoring: members lie closer than d [m] to a leader"},
+        {"scope", "enum", "monitoring", "monitoring|all",
+         "monitoring: leader-follower coalitions only (the paper's comparison); all: every subset"},
+        {"max_pool", "integer", "20", "[1, 30]",
+         "a leader with more candidate members leaves the task unassigned (2^n search)"}},
+       [] { return std::make_unique<Exhaustive15Method>(); }});
+}
 
 }  // namespace coalesce::allocation
