@@ -377,8 +377,15 @@ SubmittedCoalition RefineCoalition(const TaskConstraints& constraints,
         if (!remaining[f]) continue;
         const RobotProfile& p = profiles[coalition.followers[f]];
         if (p.useful[q] <= 0) continue;
-        if (best < 0 || p.suffix[q] > profiles[coalition.followers[best]].suffix[q]) best = f;
-        // Followers are ascending, so on equal utility the lower index stays.
+        if (best < 0) {
+          best = f;
+          continue;
+        }
+        // Equal utilities (the paper's r3 and r6 for t3's containers) go to
+        // the lower robot index, whatever order the followers come in.
+        const int b = coalition.followers[best];
+        const double ub = profiles[b].suffix[q];
+        if (p.suffix[q] > ub || (p.suffix[q] == ub && coalition.followers[f] < b)) best = f;
       }
       if (best < 0) {
         // B.3.4: the coalition cannot provide s_k.

@@ -134,7 +134,8 @@ struct SubmittedCoalition {
 // those holding a useful s_k (B.3.3; equal utilities: lower robot index), and
 // adds that utility; a follower's devices of later kinds count towards those
 // kinds too. Fails (B.3.4) when no follower holds a useful s_k. When `trace`
-// is given, each B.2/B.3.3/B.3.4/B.4 decision is appended for task `task`.
+// is given, the B.3.3 selections, a B.3.4 failure or the B.4 submission (with
+// B.2's leader utility) are appended for task `task`.
 SubmittedCoalition RefineCoalition(const TaskConstraints& constraints,
                                    const std::vector<RobotProfile>& profiles,
                                    const PreliminaryCoalition& coalition,
