@@ -3,6 +3,7 @@
 #include "allocation/leader_follower.h"
 
 #include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <chrono>
@@ -61,8 +62,9 @@ ResourceSpace Section5Space() {
 
 // The instance of section V. scenarios/papers/chen2011_section5.yaml is the
 // source of truth (its comments say what was reconstructed and why); this
-// mirrors it exactly so the method can be tested without the loader. The
-// integrator adds a loader-based test on the file itself.
+// mirrors it exactly so the method can be tested without the loader;
+// Section5File.MirrorMatchesTheScenarioFile holds the two together (via
+// yaml-cpp directly). The integrator adds a loader-based test on the file.
 Problem Section5() {
   Problem p;
   p.name = "chen2011_section5";
@@ -602,6 +604,113 @@ TEST(LeaderFollowerMethod, UnsupportedTasksAreUnassignedWithAReason) {
   ASSERT_EQ(r.unassigned.size(), 2u);
   EXPECT_NE(r.unassigned[0].reason.find("locational"), std::string::npos);
   EXPECT_NE(r.unassigned[1].reason.find("no device needs"), std::string::npos);
+}
+
+// The scenario file and the C++ mirror above describe the same instance, and
+// every expectation the file states holds. yaml-cpp is read directly here so
+// this check does not wait for the problem loader.
+constexpr const char* kSection5File = "scenarios/papers/chen2011_section5.yaml";
+
+TEST(Section5File, MirrorMatchesTheScenarioFile) {
+  const YAML::Node file = YAML::LoadFile(kSection5File);
+  const Problem p = Section5();
+  EXPECT_EQ(file["name"].as<std::string>(), p.name);
+  const YAML::Node space = file["resource_space"];
+  ASSERT_EQ(space.size(), p.space.kinds.size());
+  for (const ResourceKind& k : p.space.kinds) {
+    SCOPED_TRACE(k.name);
+    ASSERT_TRUE(space[k.name]);
+    EXPECT_EQ(space[k.name]["rarity"].as<int>(), k.rarity);
+    ASSERT_EQ(space[k.name]["attributes"].size(), k.attributes.size());
+    for (const AttributeSpec& a : k.attributes) {
+      EXPECT_EQ(space[k.name]["attributes"][a.name]["max"].as<double>(), a.max);
+    }
+  }
+  const YAML::Node robots = file["robots"];
+  ASSERT_EQ(robots.size(), p.robots.size());
+  for (size_t i = 0; i < p.robots.size(); ++i) {
+    const Robot& r = p.robots[i];
+    SCOPED_TRACE(r.id);
+    EXPECT_EQ(robots[i]["id"].as<std::string>(), r.id);
+    const std::vector<double> pose = robots[i]["pose"].as<std::vector<double>>();
+    ASSERT_EQ(pose.size(), 3u);
+    EXPECT_EQ(pose[0], r.pose->x);
+    EXPECT_EQ(pose[1], r.pose->y);
+    const YAML::Node devices = robots[i]["devices"];
+    ASSERT_EQ(devices.size(), r.devices.size());
+    for (size_t d = 0; d < r.devices.size(); ++d) {
+      std::map<std::string, double> attributes;
+      for (const auto& kv : devices[d]) {
+        const std::string key = kv.first.as<std::string>();
+        if (key == "kind") {
+          EXPECT_EQ(kv.second.as<std::string>(), r.devices[d].kind);
+        } else {
+          attributes[key] = kv.second.as<double>();
+        }
+      }
+      EXPECT_EQ(attributes, r.devices[d].attributes);
+    }
+  }
+  const YAML::Node tasks = file["tasks"];
+  ASSERT_EQ(tasks.size(), p.tasks.size());
+  for (size_t j = 0; j < p.tasks.size(); ++j) {
+    const Task& t = p.tasks[j];
+    SCOPED_TRACE(t.id);
+    EXPECT_EQ(tasks[j]["id"].as<std::string>(), t.id);
+    EXPECT_EQ(tasks[j]["priority"].as<double>(), t.priority);
+    EXPECT_EQ(tasks[j]["value"].as<double>(), t.value);
+    const YAML::Node needs = tasks[j]["needs"];
+    ASSERT_EQ(needs.size(), t.needs.size());
+    for (size_t n = 0; n < t.needs.size(); ++n) {
+      EXPECT_EQ(needs[n]["kind"].as<std::string>(), t.needs[n].kind);
+      EXPECT_EQ(needs[n]["count"].as<int>(), t.needs[n].count);
+      EXPECT_EQ(needs[n]["weight"].as<double>(), t.needs[n].weight);
+      EXPECT_EQ((needs[n]["min"].as<std::map<std::string, double>>()), t.needs[n].min);
+    }
+  }
+  EXPECT_EQ(file["allocation"]["method"].as<std::string>(), "leader-follower");
+  EXPECT_EQ(file["allocation"]["params"]["monitoring_distance"].as<double>(), 3.0);
+}
+
+Tree ToParams(const YAML::Node& node) {
+  Tree t = Tree::Map("allocation.params");
+  for (const auto& kv : node) {
+    const std::string key = kv.first.as<std::string>();
+    double v = 0;
+    if (YAML::convert<double>::decode(kv.second, v)) {
+      t.Set(key, Tree::Number(v, "allocation.params." + key));
+    } else {
+      t.Set(key, Tree::String(kv.second.as<std::string>(), "allocation.params." + key));
+    }
+  }
+  return t;
+}
+
+TEST(Section5File, EveryExpectationOfTheFileHolds) {
+  const YAML::Node file = YAML::LoadFile(kSection5File);
+  const Problem p = Section5();
+  const YAML::Node expect = file["expect"];
+  ASSERT_GE(expect.size(), 10u);
+  for (size_t e = 0; e < expect.size(); ++e) {
+    const YAML::Node x = expect[e];
+    SCOPED_TRACE("expect[" + std::to_string(e) + "]");
+    const std::string method =
+        x["method"] ? x["method"].as<std::string>() : file["allocation"]["method"].as<std::string>();
+    Tree params = ToParams(file["allocation"]["params"]);
+    if (x["params"]) params = ToParams(x["params"]);
+    const Result r = RunMethod(method, p, params);
+    const Assignment* a = Find(r, p.TaskIndex(x["task"].as<std::string>()));
+    ASSERT_NE(a, nullptr);
+    if (x["robots"]) {
+      EXPECT_EQ(a->robots, Ids(p, x["robots"].as<std::vector<std::string>>()));
+    }
+    if (x["leader"]) {
+      EXPECT_EQ(a->leader, Idx(p, x["leader"].as<std::string>()));
+    }
+    if (x["score"]) {
+      EXPECT_NEAR(a->score, x["score"]["approx"].as<double>(), x["score"]["tol"].as<double>());
+    }
+  }
 }
 
 // ---------------------------------------------------------------- properties
