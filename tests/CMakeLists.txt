@@ -10,6 +10,40 @@ function(coalesce_test name)
                        DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60)
 endfunction()
 
-coalesce_test(cli_tests SOURCES cli/yaml_reader_test.cc LIBS coalesce_cli)
+coalesce_test(cli_tests SOURCES cli/yaml_reader_test.cc cli/problem_loader_test.cc LIBS coalesce_cli)
 coalesce_test(sim_json_tests SOURCES sim/json_test.cc LIBS coalesce_sim)
+
+# Every scenario is a regression test with its own pass criteria (`expect:`),
+# without a line of C++: files with a world run in physics (`coalesce run`),
+# allocation-only files through `coalesce allocate`; both exit 1 when a
+# criterion fails.
+file(GLOB coalesce_scenarios CONFIGURE_DEPENDS
+     ${PROJECT_SOURCE_DIR}/scenarios/*.yaml ${PROJECT_SOURCE_DIR}/scenarios/papers/*.yaml)
+foreach(file ${coalesce_scenarios})
+  get_filename_component(name ${file} NAME_WE)
+  file(STRINGS ${file} world_lines REGEX "^(world|arena):")
+  if(world_lines)
+    add_test(NAME scenario.${name}
+             COMMAND coalesce run ${file} --quiet --out ${CMAKE_BINARY_DIR}/scenario-out/${name})
+  else()
+    add_test(NAME scenario.${name} COMMAND coalesce allocate ${file})
+  endif()
+  set_tests_properties(scenario.${name} PROPERTIES WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+endforeach()
+coalesce_test(sim_world_tests
+  SOURCES sim/box2d_world_test.cc sim/determinism_test.cc sim/validate_test.cc
+  LIBS coalesce_sim)
+coalesce_test(cli_world_tests SOURCES cli/world_loader_test.cc LIBS coalesce_cli)
+target_compile_definitions(cli_world_tests PRIVATE COALESCE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+coalesce_test(sim_render_tests SOURCES sim/render_test.cc LIBS coalesce_sim)
+coalesce_test(sim_recorder_tests SOURCES sim/recorder_test.cc LIBS coalesce_sim)
+coalesce_test(cli_run_tests SOURCES cli/run_test.cc LIBS coalesce_cli)
+target_compile_definitions(cli_run_tests PRIVATE COALESCE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+coalesce_test(sim_sensor_tests SOURCES sim/sensors_test.cc sim/spatial_index_test.cc sim/rng_test.cc LIBS coalesce_sim)
+coalesce_test(behaviors_tests SOURCES behaviors/wander_test.cc LIBS coalesce_behaviors)
+coalesce_test(allocation_tests
+  SOURCES allocation/model_test.cc allocation/requirements_test.cc allocation/visibility_test.cc
+          allocation/optimal_test.cc allocation/contract_test.cc
+  LIBS coalesce_allocation)
+coalesce_test(allocation_cli_tests SOURCES allocation/registry_test.cc LIBS coalesce_cli)
 coalesce_test(leader_follower_tests SOURCES allocation/leader_follower_test.cc LIBS coalesce_allocation yaml-cpp)
