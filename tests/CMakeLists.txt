@@ -47,3 +47,4 @@ coalesce_test(allocation_tests
   LIBS coalesce_allocation)
 coalesce_test(allocation_cli_tests SOURCES allocation/registry_test.cc LIBS coalesce_cli)
 coalesce_test(leader_follower_tests SOURCES allocation/leader_follower_test.cc LIBS coalesce_allocation yaml-cpp)
+coalesce_test(leader_follower_file_tests SOURCES allocation/leader_follower_file_test.cc LIBS coalesce_cli)
