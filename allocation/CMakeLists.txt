@@ -6,6 +6,7 @@ add_library(coalesce_allocation STATIC
   registry.cc
   leader_follower.cc
   vig_adams.cc
+  csp.cc
   hierarchical.cc
   iq_asymtre.cc
   optimal.cc

@@ -1,8 +1,757 @@
-// Placeholder until the method lands: registers nothing.
-#include "allocation/method.h"
+#include "allocation/vig_adams.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "allocation/csp.h"
 
 namespace coalesce::allocation {
+namespace {
 
-void RegisterVigAdams(Registry& registry) { (void)registry; }
+constexpr double kRelTol = 1e-9;
+
+// Strictly greater beyond rounding: ties between mathematically equal values
+// (all exact coalitions of Fig. 4 have e = 55) must stay ties.
+bool Greater(double a, double b) {
+  return a > b + kRelTol * std::max({1.0, std::fabs(a), std::fabs(b)});
+}
+
+std::string PathOr(const Tree& node, const std::string& fallback) {
+  return node.path().empty() ? fallback : node.path();
+}
+
+double NumberIn(const Tree& node, const std::string& fallback_path, double lo, double hi,
+                bool lo_open, const std::string& range) {
+  if (node.kind() != Tree::Kind::kNumber) {
+    throw InputError(PathOr(node, fallback_path), "a number in " + range, node.Describe());
+  }
+  const double v = node.AsNumber();
+  if (v < lo || v > hi || (lo_open && v == lo)) {
+    throw InputError(PathOr(node, fallback_path), "a number in " + range, node.Describe());
+  }
+  return v;
+}
+
+UnusedCost ParseUnusedCost(const Tree& node, const std::string& fallback_path) {
+  UnusedCost cost;
+  if (node.is_map()) {
+    cost.by_dimension = true;
+    for (const auto& [name, value] : node.AsMap()) {
+      cost.per_dimension[name] =
+          NumberIn(value, fallback_path + "." + name, 0, std::numeric_limits<double>::max(),
+                   false, "[0, inf)");
+    }
+  } else {
+    cost.scalar = NumberIn(node, fallback_path, 0, std::numeric_limits<double>::max(), false,
+                           "[0, inf) or a map of dimension -> cost");
+  }
+  return cost;
+}
+
+std::string Join(const std::vector<int>& robots, const Problem& problem) {
+  std::string out;
+  for (int r : robots) out += (out.empty() ? "" : ",") + problem.robots[r].id;
+  return "{" + out + "}";
+}
+
+std::string Fmt(double v) {
+  std::ostringstream os;
+  os.precision(6);
+  os << v;
+  return os.str();
+}
+
+// Section IV-D: robots with the same type and the same devices and
+// capabilities are interchangeable.
+std::string ClassKey(const Robot& robot, const std::vector<double>& caps) {
+  std::ostringstream os;
+  os.precision(17);
+  os << robot.type << '|';
+  for (double c : caps) os << c << ',';
+  for (const Device& d : robot.devices) {
+    os << '|' << d.kind;
+    for (const auto& [k, v] : d.attributes) os << ';' << k << '=' << v;
+  }
+  return os.str();
+}
+
+struct RobotClass {
+  std::vector<int> members;  // ascending robot index; available ones only
+  std::vector<double> caps;
+};
+
+struct PairEval {
+  int task = -1;
+  double e = 0;        // expected net outcome
+  double unused = 0;   // cost of unutilised resources
+  double bc = 0;       // eq. 3
+  double ftc = 0;      // eq. 18 (0 when the FTC is off)
+  bool dead = false;   // a false positive of arc consistency
+};
+
+struct Candidate {
+  std::vector<std::pair<int, int>> parts;  // (class, count), class ascending
+  int size = 0;
+  std::vector<double> caps;                // B_C
+  std::vector<PairEval> pairs;             // feasible pairs, task ascending
+};
+
+// The concrete members: the lowest-index available robots of each class.
+std::vector<int> Concretize(const Candidate& c, const std::vector<RobotClass>& classes) {
+  std::vector<int> robots;
+  for (const auto& [cls, count] : c.parts) {
+    for (int i = 0; i < count; ++i) robots.push_back(classes[cls].members[i]);
+  }
+  std::sort(robots.begin(), robots.end());
+  return robots;
+}
+
+bool Alive(const Candidate& c, const std::vector<RobotClass>& classes) {
+  for (const auto& [cls, count] : c.parts) {
+    if (static_cast<int>(classes[cls].members.size()) < count) return false;
+  }
+  return true;
+}
+
+// Per-dimension cost c_u for one task: the task's own `params.cost_unused`
+// overrides the method's.
+std::vector<double> CostVector(const std::vector<ResourceSpace::Dimension>& dims,
+                               const std::vector<double>& requirement, const UnusedCost& cost,
+                               const std::string& path) {
+  std::vector<double> out(dims.size(), 0.0);
+  if (!cost.by_dimension) {
+    for (size_t u = 0; u < dims.size(); ++u) {
+      if (requirement[u] > 0) out[u] = cost.scalar;
+    }
+    return out;
+  }
+  for (const auto& [name, c] : cost.per_dimension) {
+    size_t u = 0;
+    while (u < dims.size() && dims[u].name != name) ++u;
+    if (u == dims.size()) {
+      std::string names;
+      for (const auto& d : dims) names += (names.empty() ? "" : ", ") + d.name;
+      throw InputError(path + "." + name, "a resource dimension (one of {" + names + "})",
+                       "'" + name + "'");
+    }
+    out[u] = c;
+  }
+  return out;
+}
+
+double UnusedCostOf(const std::vector<double>& coalition, const std::vector<double>& requirement,
+                    const std::vector<double>& cost) {
+  double total = 0;
+  for (size_t u = 0; u < coalition.size(); ++u) {
+    if (cost[u] > 0) total += cost[u] * std::max(0.0, coalition[u] - requirement[u]);
+  }
+  return total;
+}
+
+// Number of class multisets of total size 1..k (the stage-1 enumeration),
+// as a double so that it cannot overflow.
+double CountCandidates(const std::vector<int>& capacity, int k) {
+  std::vector<double> ways(k + 1, 0.0);
+  ways[0] = 1;
+  for (int cap : capacity) {
+    std::vector<double> next(k + 1, 0.0);
+    for (int s = 0; s <= k; ++s) {
+      for (int c = 0; c <= cap && s + c <= k; ++c) next[s + c] += ways[s];
+    }
+    ways = std::move(next);
+  }
+  double total = 0;
+  for (int s = 1; s <= k; ++s) total += ways[s];
+  return total;
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------- options
+
+VigAdamsOptions VigAdamsOptions::FromParams(const Tree& params) {
+  VigAdamsOptions o;
+  if (params.is_null()) return o;
+  if (!params.is_map()) throw InputError(PathOr(params, "allocation.params"), "a map", params.Describe());
+  params.CheckKeys({"k", "window", "balance", "ftc", "cost_unused", "class_reduction",
+                    "max_candidates"});
+  const std::string base = params.path().empty() ? "allocation.params" : params.path();
+  if (const Tree* t = params.Find("k")) {
+    if (t->kind() != Tree::Kind::kNumber) throw InputError(PathOr(*t, base + ".k"), "a whole number in [1, 64]", t->Describe());
+    const double v = t->AsNumber();
+    if (v != std::floor(v) || v < 1 || v > 64) {
+      throw InputError(PathOr(*t, base + ".k"), "a whole number in [1, 64]", t->Describe());
+    }
+    o.k = static_cast<int>(v);
+  }
+  if (const Tree* t = params.Find("window")) {
+    o.window = NumberIn(*t, base + ".window", 0, 1, false, "[0, 1]");
+  }
+  if (const Tree* t = params.Find("balance")) {
+    if (t->kind() == Tree::Kind::kBool) {
+      o.balance = t->AsBool() ? 1.0 : 0.0;
+    } else {
+      o.balance = NumberIn(*t, base + ".balance", 0, 1, false, "true, false or [0, 1]");
+    }
+  }
+  if (const Tree* t = params.Find("ftc")) {
+    if (t->kind() == Tree::Kind::kBool) {
+      o.ftc = t->AsBool();
+    } else if (t->is_map()) {
+      t->CheckKeys({"enabled", "w_balance", "lambda", "size_function"});
+      const std::string fb = base + ".ftc";
+      o.ftc = true;
+      if (const Tree* e = t->Find("enabled")) {
+        if (e->kind() != Tree::Kind::kBool) throw InputError(PathOr(*e, fb + ".enabled"), "true or false", e->Describe());
+        o.ftc = e->AsBool();
+      }
+      if (const Tree* w = t->Find("w_balance")) o.w_balance = NumberIn(*w, fb + ".w_balance", 0, 1, false, "[0, 1]");
+      if (const Tree* l = t->Find("lambda")) o.lambda = NumberIn(*l, fb + ".lambda", 0, 1, true, "(0, 1]");
+      if (const Tree* s = t->Find("size_function")) {
+        const std::string v = s->kind() == Tree::Kind::kString ? s->AsString() : "";
+        if (v == "increasing") {
+          o.size_function = SizeFunctionKind::kIncreasing;
+        } else if (v == "decreasing") {
+          o.size_function = SizeFunctionKind::kDecreasing;
+        } else {
+          throw InputError(PathOr(*s, fb + ".size_function"), "increasing or decreasing", s->Describe());
+        }
+      }
+    } else {
+      throw InputError(PathOr(*t, base + ".ftc"), "true, false or a map {enabled, w_balance, lambda, size_function}", t->Describe());
+    }
+  }
+  if (const Tree* t = params.Find("cost_unused")) o.cost_unused = ParseUnusedCost(*t, PathOr(*t, base + ".cost_unused"));
+  if (const Tree* t = params.Find("class_reduction")) {
+    if (t->kind() != Tree::Kind::kBool) throw InputError(PathOr(*t, base + ".class_reduction"), "true or false", t->Describe());
+    o.class_reduction = t->AsBool();
+  }
+  if (const Tree* t = params.Find("max_candidates")) {
+    if (t->kind() != Tree::Kind::kNumber) throw InputError(PathOr(*t, base + ".max_candidates"), "a whole number in [1, 1e12]", t->Describe());
+    const double v = t->AsNumber();
+    if (v != std::floor(v) || v < 1 || v > 1e12) {
+      throw InputError(PathOr(*t, base + ".max_candidates"), "a whole number in [1, 1e12]", t->Describe());
+    }
+    o.max_candidates = static_cast<long long>(v);
+  }
+  return o;
+}
+
+std::vector<ParamSpec> VigAdamsParamSpecs() {
+  return {
+      {"k", "integer", "3", "[1, 64]", "maximum coalition size"},
+      {"window", "number", "0.05", "[0, 1]",
+       "stage 2 keeps the pairs whose value is within this fraction of the best value"},
+      {"balance", "bool|number", "true", "true|false|[0, 1]",
+       "rank the window by the balance coefficient (eq. 3); false ranks by value; a number w "
+       "ranks by w*BC + (1-w)*e/e_max (extension)"},
+      {"ftc.enabled", "bool", "false (true when an ftc map is given)", "true|false",
+       "rank the window by the fault-tolerance coefficient (eq. 18) instead"},
+      {"ftc.w_balance", "number", "0.5", "[0, 1]", "w1 of eq. 18 (w2 = 1 - w1)"},
+      {"ftc.lambda", "number", "0.5", "(0, 1]", "lambda of the size function, eq. 19"},
+      {"ftc.size_function", "enum", "increasing", "increasing|decreasing",
+       "f(n) = 1 - exp(-lambda n) favours larger coalitions; -f(n) smaller ones (Fig. 4)"},
+      {"cost_unused", "number|map", "1", ">= 0",
+       "cost per unit of unutilised capability: a scalar on the task's required dimensions, or "
+       "a map dimension -> cost; a task's params.cost_unused overrides it"},
+      {"class_reduction", "bool", "true", "true|false",
+       "enumerate multisets of interchangeable robots (section IV-D) instead of subsets"},
+      {"max_candidates", "integer", "20000000", "[1, 1e12]",
+       "refuse a stage-1 enumeration larger than this"},
+  };
+}
+
+// ---------------------------------------------------------- the paper's steps
+
+std::vector<ResourceSpace::Dimension> VigAdams::Dimensions(const ResourceSpace& space) {
+  if (!space.dimensions.empty() || space.kinds.empty()) return space.dimensions;
+  std::vector<ResourceSpace::Dimension> dims;
+  for (const ResourceKind& kind : space.kinds) {
+    dims.push_back({kind.name, Combine::kSum, 0});
+    for (const AttributeSpec& a : kind.attributes) {
+      dims.push_back({kind.name + "." + a.name, a.combine, a.max});
+    }
+  }
+  return dims;
+}
+
+std::vector<double> VigAdams::CapabilityVector(const ResourceSpace& space,
+                                               const std::vector<ResourceSpace::Dimension>& dims,
+                                               const Robot& robot) {
+  std::vector<double> caps(dims.size(), 0.0);
+  if (space.kinds.empty()) {
+    for (size_t u = 0; u < dims.size() && u < robot.resources.size(); ++u) caps[u] = robot.resources[u];
+    return caps;
+  }
+  for (size_t u = 0; u < dims.size(); ++u) {
+    const std::string& name = dims[u].name;
+    const size_t dot = name.find('.');
+    const std::string kind = dot == std::string::npos ? name : name.substr(0, dot);
+    bool first = true;
+    double value = 0;
+    for (const Device& d : robot.devices) {
+      if (d.kind != kind) continue;
+      if (dot == std::string::npos) {
+        value += 1;
+        continue;
+      }
+      const double a = d.Attr(name.substr(dot + 1), 0.0);
+      switch (dims[u].combine) {
+        case Combine::kSum: value += a; break;
+        case Combine::kMax: value = first ? a : std::max(value, a); break;
+        case Combine::kMin: value = first ? a : std::min(value, a); break;
+      }
+      first = false;
+    }
+    caps[u] = value;
+  }
+  return caps;
+}
+
+std::vector<double> VigAdams::CoalitionCapabilities(
+    const std::vector<ResourceSpace::Dimension>& dims,
+    const std::vector<std::vector<double>>& members) {
+  std::vector<double> caps(dims.size(), 0.0);
+  for (size_t u = 0; u < dims.size(); ++u) {
+    for (size_t i = 0; i < members.size(); ++i) {
+      const double v = members[i][u];
+      switch (dims[u].combine) {
+        case Combine::kSum: caps[u] += v; break;
+        case Combine::kMax: caps[u] = i == 0 ? v : std::max(caps[u], v); break;
+        case Combine::kMin: caps[u] = i == 0 ? v : std::min(caps[u], v); break;
+      }
+    }
+  }
+  return caps;
+}
+
+std::vector<double> VigAdams::RequirementVector(const std::vector<ResourceSpace::Dimension>& dims,
+                                                const Task& task) {
+  std::vector<double> req(dims.size(), 0.0);
+  for (size_t u = 0; u < dims.size() && u < task.coalition_requires.size(); ++u) {
+    req[u] = task.coalition_requires[u];
+  }
+  std::map<std::string, int> slots_per_kind;
+  for (const Need& need : task.needs) slots_per_kind[need.kind] += need.slot.empty() ? need.count : 1;
+  for (size_t u = 0; u < dims.size(); ++u) {
+    auto it = slots_per_kind.find(dims[u].name);
+    if (it != slots_per_kind.end()) req[u] = std::max(req[u], static_cast<double>(it->second));
+  }
+  return req;
+}
+
+double VigAdams::ExpectedNetOutcome(double task_value,
+                                    const std::vector<ResourceSpace::Dimension>& dims,
+                                    const std::vector<double>& coalition,
+                                    const std::vector<double>& requirement,
+                                    const UnusedCost& cost) {
+  return task_value -
+         UnusedCostOf(coalition, requirement, CostVector(dims, requirement, cost, "cost_unused"));
+}
+
+std::vector<double> VigAdams::NetContributions(double task_value,
+                                               const std::vector<std::vector<double>>& members,
+                                               const std::vector<double>& coalition,
+                                               const std::vector<double>& requirement) {
+  const size_t n = members.size();
+  std::vector<double> share(n, 0.0);
+  int dims_used = 0;
+  for (size_t u = 0; u < coalition.size(); ++u) {
+    if (requirement[u] <= 0) continue;
+    double total = 0;
+    for (const auto& m : members) total += m[u];
+    if (total <= 0) continue;
+    ++dims_used;
+    for (size_t i = 0; i < n; ++i) share[i] += members[i][u] / total;
+  }
+  std::vector<double> r(n);
+  for (size_t i = 0; i < n; ++i) {
+    r[i] = task_value * (dims_used == 0 ? 1.0 / static_cast<double>(n) : share[i] / dims_used);
+  }
+  return r;
+}
+
+double VigAdams::BalanceCoefficient(const std::vector<double>& contributions, double task_value) {
+  const double n = static_cast<double>(contributions.size());
+  if (contributions.empty() || task_value <= 0) return 0;
+  // (prod r_i) / (T/n)^n, as a product of ratios so that large n cannot overflow.
+  double bc = 1;
+  for (double r : contributions) bc *= r / (task_value / n);
+  return bc;
+}
+
+double VigAdams::SizeFunction(int n, double lambda, SizeFunctionKind kind) {
+  const double f = 1.0 - std::exp(-lambda * static_cast<double>(n));
+  return kind == SizeFunctionKind::kIncreasing ? f : -f;
+}
+
+double VigAdams::FaultToleranceCoefficient(double balance, int n, double w_balance, double lambda,
+                                           SizeFunctionKind kind) {
+  return w_balance * balance + (1.0 - w_balance) * SizeFunction(n, lambda, kind);
+}
+
+// ---------------------------------------------------------------- the method
+
+Result VigAdams::Allocate(const Problem& problem, const Tree& params) const {
+  return Allocate(problem, VigAdamsOptions::FromParams(params));
+}
+
+Result VigAdams::Allocate(const Problem& problem, const VigAdamsOptions& opt) const {
+  Result result;
+  result.method = "vig-adams";
+  const auto dims = Dimensions(problem.space);
+  const int n_robots = static_cast<int>(problem.robots.size());
+  const int n_tasks = static_cast<int>(problem.tasks.size());
+
+  std::vector<std::vector<double>> robot_caps(n_robots);
+  for (int r = 0; r < n_robots; ++r) robot_caps[r] = CapabilityVector(problem.space, dims, problem.robots[r]);
+
+  // Robot classes (section IV-D), in order of their lowest member.
+  std::vector<RobotClass> classes;
+  {
+    std::vector<std::string> keys;
+    for (int r = 0; r < n_robots; ++r) {
+      if (problem.robots[r].busy) continue;
+      const std::string key = opt.class_reduction ? ClassKey(problem.robots[r], robot_caps[r])
+                                                  : std::to_string(r);
+      size_t c = 0;
+      while (c < keys.size() && keys[c] != key) ++c;
+      if (c == keys.size()) {
+        keys.push_back(key);
+        classes.push_back({{}, robot_caps[r]});
+      }
+      classes[c].members.push_back(r);
+    }
+  }
+  std::vector<int> capacity;
+  int n_available = 0;
+  for (const RobotClass& c : classes) {
+    capacity.push_back(std::min<int>(static_cast<int>(c.members.size()), opt.k));
+    n_available += static_cast<int>(c.members.size());
+  }
+  const double count = CountCandidates(capacity, opt.k);
+  if (count > static_cast<double>(opt.max_candidates)) {
+    throw InputError("allocation.params.k",
+                     "a k giving at most " + std::to_string(opt.max_candidates) +
+                         " stage-1 coalitions (lower k, or class_reduction: true)",
+                     "k = " + std::to_string(opt.k) + " giving " + Fmt(count) + " coalitions of " +
+                         std::to_string(classes.size()) + " robot classes");
+  }
+
+  // Per-task requirement vectors and cost vectors.
+  std::vector<std::vector<double>> requirement(n_tasks), cost(n_tasks), robot_req(n_tasks);
+  for (int t = 0; t < n_tasks; ++t) {
+    const Task& task = problem.tasks[t];
+    requirement[t] = RequirementVector(dims, task);
+    UnusedCost task_cost = opt.cost_unused;
+    std::string cost_path = "allocation.params.cost_unused";
+    if (const Tree* c = task.params.is_map() ? task.params.Find("cost_unused") : nullptr) {
+      cost_path = PathOr(*c, "tasks[" + std::to_string(t) + "].params.cost_unused");
+      task_cost = ParseUnusedCost(*c, cost_path);
+    }
+    cost[t] = CostVector(dims, requirement[t], task_cost, cost_path);
+    robot_req[t].assign(dims.size(), 0.0);
+    for (size_t u = 0; u < dims.size() && u < task.robot_requires.size(); ++u) robot_req[t][u] = task.robot_requires[u];
+  }
+
+  // ---- Stage 1: preliminary coalition evaluation.
+  std::vector<Candidate> candidates;
+  long long ac_runs = 0, ac_rejects = 0, ac_revisions = 0;
+  std::vector<long long> feasible_per_task(n_tasks, 0);
+  std::vector<int> best_per_task(n_tasks, -1);
+  std::vector<std::pair<int, int>> parts;
+  auto evaluate = [&](int size) {
+    Candidate cand;
+    cand.parts = parts;
+    cand.size = size;
+    std::vector<std::vector<double>> members;
+    for (const auto& [cls, cnt] : parts) {
+      for (int i = 0; i < cnt; ++i) members.push_back(classes[cls].caps);
+    }
+    cand.caps = CoalitionCapabilities(dims, members);  // step 1
+    std::vector<int> concrete;
+    for (int t = 0; t < n_tasks; ++t) {                // step 2
+      const Task& task = problem.tasks[t];
+      ++result.stats.evaluated;
+      if (task.max_size > 0 && size > task.max_size) continue;
+      bool covers = true;                              // steps a-b
+      for (size_t u = 0; u < dims.size() && covers; ++u) {
+        if (requirement[t][u] > 0 && Greater(requirement[t][u], cand.caps[u])) covers = false;
+      }
+      for (const auto& [cls, cnt] : parts) {
+        for (size_t u = 0; u < dims.size() && covers; ++u) {
+          if (robot_req[t][u] > 0 && Greater(robot_req[t][u], classes[cls].caps[u])) covers = false;
+        }
+      }
+      if (!covers) continue;
+      if (!task.needs.empty()) {                       // step c: arc consistency
+        if (concrete.empty()) concrete = Concretize(cand, classes);
+        LocationalCsp csp = BuildLocationalCsp(problem, t, concrete);
+        ++ac_runs;
+        if (!EnforceArcConsistency(csp, &ac_revisions)) {
+          ++ac_rejects;
+          continue;
+        }
+      }
+      ++result.stats.feasible;
+      ++feasible_per_task[t];
+      PairEval pair;                                   // step d
+      pair.task = t;
+      pair.unused = UnusedCostOf(cand.caps, requirement[t], cost[t]);
+      pair.e = task.value - pair.unused;
+      pair.bc = BalanceCoefficient(NetContributions(task.value, members, cand.caps, requirement[t]),
+                                   task.value);
+      if (opt.ftc) {
+        pair.ftc = FaultToleranceCoefficient(pair.bc, size, opt.w_balance, opt.lambda, opt.size_function);
+      }
+      cand.pairs.push_back(pair);
+    }
+    ++result.stats.generated;
+    if (!cand.pairs.empty()) {
+      const int idx = static_cast<int>(candidates.size());
+      for (const PairEval& p : cand.pairs) {
+        const int b = best_per_task[p.task];
+        if (b < 0) {
+          best_per_task[p.task] = idx;
+          continue;
+        }
+        for (const PairEval& q : candidates[b].pairs) {
+          if (q.task == p.task && Greater(p.e, q.e)) best_per_task[p.task] = idx;
+        }
+      }
+      candidates.push_back(std::move(cand));
+    }
+  };
+  // Enumerate the class multisets of size 1..k, smaller coalitions first.
+  for (int size = 1; size <= opt.k; ++size) {
+    auto recurse = [&](auto&& self, int cls, int remaining) -> void {
+      if (remaining == 0) {
+        evaluate(size);
+        return;
+      }
+      if (cls == static_cast<int>(classes.size())) return;
+      for (int c = std::min(remaining, capacity[cls]); c >= 0; --c) {
+        if (c > 0) parts.emplace_back(cls, c);
+        self(self, cls + 1, remaining - c);
+        if (c > 0) parts.pop_back();
+      }
+    };
+    recurse(recurse, 0, size);
+  }
+  for (int t = 0; t < n_tasks; ++t) {
+    TraceEntry entry{"stage 1", t, {}, "kept", "", 0};
+    if (best_per_task[t] < 0) {
+      entry.verdict = "dropped";
+      entry.why = "no coalition of at most k robots covers the task and passes arc consistency";
+    } else {
+      const Candidate& b = candidates[best_per_task[t]];
+      entry.robots = Concretize(b, classes);
+      for (const PairEval& p : b.pairs) {
+        if (p.task == t) entry.score = p.e;
+      }
+      entry.why = std::to_string(feasible_per_task[t]) + " feasible coalitions; best e = " + Fmt(entry.score);
+    }
+    result.trace.push_back(entry);
+  }
+  result.stats.extra["stage1.candidates"] = static_cast<double>(candidates.size());
+  result.stats.extra["csp.arc_consistency_runs"] = static_cast<double>(ac_runs);
+  result.stats.extra["csp.arc_consistency_rejects"] = static_cast<double>(ac_rejects);
+  result.stats.extra["csp.arc_revisions"] = static_cast<double>(ac_revisions);
+  {
+    // Eq. 1 and eq. 2 for n identical robots: coalitions per agent with the
+    // Shehory-Kraus split (perfect distribution) and with Vig and Adams's
+    // "evaluate the coalitions you are a member of".
+    double with = 0, without = 0, binom_n = 1, binom_n1 = 1;
+    const int n = n_available;
+    for (int w = 1; w <= opt.k && w <= n; ++w) {
+      binom_n = binom_n * (n - w + 1) / w;
+      with += binom_n;
+    }
+    for (int w = 0; w <= opt.k - 1 && w <= n - 1; ++w) {
+      if (w > 0) binom_n1 = binom_n1 * (n - w) / w;
+      without += binom_n1;
+    }
+    result.stats.extra["eq1.coalitions_per_agent_split"] = n > 0 ? with / n : 0;
+    result.stats.extra["eq2.coalitions_per_agent_member"] = n > 0 ? without : 0;
+  }
+
+  // ---- Stage 2: final coalition formation.
+  std::vector<bool> task_alive(n_tasks, true);
+  int tasks_left = n_tasks;
+  long long false_positives = 0, csp_nodes = 0;
+  const long long round1_bytes = 12 + 8;
+  const long long round2_bytes = 12 + 4 + (n_robots + 7) / 8 + 8 + 8;
+  int iteration = 1;
+  while (tasks_left > 0) {
+    int active = 0;
+    for (const RobotClass& c : classes) active += static_cast<int>(c.members.size());
+    if (active == 0) break;
+    const long long fanout = static_cast<long long>(active) * (active - 1);
+    const std::string it_key = "stage2.iteration" + std::to_string(iteration);
+    // Step 1 (round 1: every agent broadcasts its best value): H_CT holds each
+    // live coalition's best live task.
+    struct Live { int cand; int pair; };
+    std::vector<Live> h_ct;
+    for (int ci = 0; ci < static_cast<int>(candidates.size()); ++ci) {
+      const Candidate& c = candidates[ci];
+      if (!Alive(c, classes)) continue;
+      int best = -1;
+      for (int pi = 0; pi < static_cast<int>(c.pairs.size()); ++pi) {
+        const PairEval& p = c.pairs[pi];
+        if (p.dead || !task_alive[p.task] || p.e <= 0) continue;
+        if (best < 0 || Greater(p.e, c.pairs[best].e)) best = pi;
+      }
+      if (best >= 0) h_ct.push_back({ci, best});
+    }
+    result.stats.messages += fanout;
+    result.stats.message_bytes += fanout * round1_bytes;
+    result.stats.extra[it_key + ".messages"] += static_cast<double>(fanout);
+    result.stats.extra[it_key + ".bytes"] += static_cast<double>(fanout * round1_bytes);
+    if (h_ct.empty()) break;  // none of the possible coalitions is beneficial
+    double e_max = 0;
+    int max_at = -1;
+    for (int i = 0; i < static_cast<int>(h_ct.size()); ++i) {
+      const double e = candidates[h_ct[i].cand].pairs[h_ct[i].pair].e;
+      if (max_at < 0 || Greater(e, e_max)) {
+        e_max = e;
+        max_at = i;
+      }
+    }
+    // Step 2: the window around e_max.
+    const double threshold = e_max * (1.0 - opt.window);
+    struct Ranked { int cand; int pair; double key; std::vector<int> robots; };
+    std::vector<Ranked> window;
+    for (const Live& l : h_ct) {
+      const PairEval& p = candidates[l.cand].pairs[l.pair];
+      if (Greater(threshold, p.e)) continue;
+      double key = p.e;                                       // plain Shehory-Kraus
+      if (opt.ftc) {
+        key = p.ftc;                                          // eq. 18
+      } else if (opt.balance > 0) {
+        key = opt.balance * p.bc + (1.0 - opt.balance) * p.e / e_max;  // step 3, eq. 3
+      }
+      window.push_back({l.cand, l.pair, key, Concretize(candidates[l.cand], classes)});
+    }
+    // Steps 4-5 (round 2): the window pair with the highest key; ties go to
+    // the higher value, then the smaller coalition, then the lower robot
+    // indices, then the lower task index.
+    auto better = [&](const Ranked& a, const Ranked& b) {
+      const PairEval& pa = candidates[a.cand].pairs[a.pair];
+      const PairEval& pb = candidates[b.cand].pairs[b.pair];
+      if (Greater(a.key, b.key)) return true;
+      if (Greater(b.key, a.key)) return false;
+      if (Greater(pa.e, pb.e)) return true;
+      if (Greater(pb.e, pa.e)) return false;
+      if (a.robots.size() != b.robots.size()) return a.robots.size() < b.robots.size();
+      if (a.robots != b.robots) return a.robots < b.robots;
+      return pa.task < pb.task;
+    };
+    std::sort(window.begin(), window.end(), better);
+    result.stats.messages += fanout;
+    result.stats.message_bytes += fanout * round2_bytes;
+    result.stats.extra[it_key + ".messages"] += static_cast<double>(fanout);
+    result.stats.extra[it_key + ".bytes"] += static_cast<double>(fanout * round2_bytes);
+    {
+      const Live& m = h_ct[max_at];
+      result.trace.push_back({"stage 2", candidates[m.cand].pairs[m.pair].task,
+                              Concretize(candidates[m.cand], classes), "e_max",
+                              "iteration " + std::to_string(iteration) + ": best value " + Fmt(e_max) +
+                                  ", window keeps e >= " + Fmt(threshold) + " (" +
+                                  std::to_string(window.size()) + " pairs)",
+                              e_max});
+    }
+    const size_t kMaxWindowTrace = 20;
+    for (size_t i = 0; i < window.size() && i < kMaxWindowTrace; ++i) {
+      const PairEval& p = candidates[window[i].cand].pairs[window[i].pair];
+      result.trace.push_back({"window", p.task, window[i].robots, i == 0 ? "top" : "kept",
+                              "e = " + Fmt(p.e) + ", BC = " + Fmt(p.bc) +
+                                  (opt.ftc ? ", FTC = " + Fmt(p.ftc) : ""),
+                              window[i].key});
+    }
+    if (window.size() > kMaxWindowTrace) {
+      result.trace.push_back({"window", -1, {}, "kept",
+                              std::to_string(window.size() - kMaxWindowTrace) + " more pairs not listed", 0});
+    }
+    const Ranked& chosen = window.front();
+    PairEval& pick = candidates[chosen.cand].pairs[chosen.pair];
+    const Task& task = problem.tasks[pick.task];
+    // The full CSP solve of the chosen coalition (section IV-B).
+    std::map<std::string, int> slots;
+    if (!task.needs.empty()) {
+      LocationalCsp csp = BuildLocationalCsp(problem, pick.task, chosen.robots);
+      const auto solution = SolveLocationalCsp(csp, &csp_nodes);
+      if (!solution) {
+        ++false_positives;
+        pick.dead = true;
+        result.trace.push_back({"csp", pick.task, chosen.robots, "dropped",
+                                "false positive: arc consistent, but no assignment of the slots "
+                                "exists; the next best pair is chosen",
+                                pick.e});
+        continue;
+      }
+      std::string why;
+      for (size_t v = 0; v < csp.variables.size(); ++v) {
+        const int r = (*solution)[v].robot;
+        if (!csp.variables[v].anonymous) slots[csp.variables[v].name] = r;
+        why += (why.empty() ? "" : ", ") + csp.variables[v].name + " = " + problem.robots[r].id;
+      }
+      result.trace.push_back({"csp", pick.task, chosen.robots, "kept", "solved: " + why, pick.e});
+    }
+    Assignment a;
+    a.task = pick.task;
+    a.robots = chosen.robots;
+    a.score = pick.e;
+    a.score_name = "expected net outcome (task value - cost of unutilised resources)";
+    a.slots = std::move(slots);
+    a.details["net_value"] = pick.e;
+    a.details["value"] = task.value;
+    a.details["unused_cost"] = pick.unused;
+    a.details["balance"] = pick.bc;
+    if (opt.ftc) a.details["ftc"] = pick.ftc;
+    a.details["key"] = chosen.key;
+    a.details["iteration"] = iteration;
+    result.trace.push_back({"stage 2", pick.task, a.robots, "selected",
+                            "iteration " + std::to_string(iteration) + ": " +
+                                Join(a.robots, problem) + " forms for " + task.id,
+                            chosen.key});
+    result.assignments.push_back(std::move(a));
+    // Steps 6-8: the members join; coalitions with them and the task are deleted.
+    for (int r : chosen.robots) {
+      for (RobotClass& c : classes) {
+        auto it = std::find(c.members.begin(), c.members.end(), r);
+        if (it != c.members.end()) c.members.erase(it);
+      }
+    }
+    task_alive[pick.task] = false;
+    --tasks_left;
+    ++iteration;
+  }
+  result.stats.extra["csp.false_positives"] = static_cast<double>(false_positives);
+  result.stats.extra["csp.search_nodes"] = static_cast<double>(csp_nodes);
+  for (int t = 0; t < n_tasks; ++t) {
+    if (!task_alive[t]) continue;
+    result.unassigned.push_back(
+        {t, best_per_task[t] < 0
+                ? "no coalition of at most k robots meets the requirements and locational constraints"
+                : "no beneficial coalition left among the remaining robots"});
+  }
+  std::vector<bool> used(n_robots, false);
+  for (const Assignment& a : result.assignments) {
+    for (int r : a.robots) used[r] = true;
+  }
+  for (int r = 0; r < n_robots; ++r) {
+    if (!used[r]) result.idle.push_back(r);
+  }
+  return result;
+}
+
+void RegisterVigAdams(Registry& registry) {
+  registry.Register({"vig-adams",
+                     "Vig and Adams: Shehory-Kraus coalition formation modified for robots "
+                     "(CSP locational constraints, balance and fault-tolerance coefficients)",
+                     VigAdamsParamSpecs(), [] { return std::make_unique<VigAdams>(); }});
+}
 
 }  // namespace coalesce::allocation

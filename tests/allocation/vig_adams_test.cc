@@ -1,0 +1,645 @@
+// Vig and Adams (IEEE T-RO 2006): unit tests per step of the method and the
+// reproductions of section V. The reproduction instances are built here in
+// C++ and mirror scenarios/papers/vig_adams_*.yaml exactly; the YAML files
+// are the source of truth (their comments say what was reconstructed).
+#include "allocation/vig_adams.h"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+#include "allocation/csp.h"
+#include "allocation/method.h"
+
+namespace coalesce::allocation {
+namespace {
+
+// ------------------------------------------------------------- builders
+
+Device Dev(const std::string& kind, std::map<std::string, double> attrs = {}) {
+  Device d;
+  d.kind = kind;
+  d.name = kind;
+  d.attributes = std::move(attrs);
+  return d;
+}
+
+Robot MakeRobot(const std::string& id, const std::string& type, std::vector<Device> devices) {
+  Robot r;
+  r.id = id;
+  r.type = type;
+  r.devices = std::move(devices);
+  for (size_t i = 0; i < r.devices.size(); ++i) r.devices[i].name += std::to_string(i);
+  return r;
+}
+
+// Plain numeric form with one summed dimension `capability` (Table I).
+Problem TableOneReading(double r1, double r2, double r3, double t1, double t2) {
+  Problem p;
+  p.name = "vig_adams_table1";
+  p.space.dimensions = {{"capability", Combine::kSum, 0}};
+  const double caps[3] = {r1, r2, r3};
+  for (int i = 0; i < 3; ++i) {
+    Robot r;
+    r.id = "robot" + std::to_string(i + 1);
+    r.resources = {caps[i]};
+    p.robots.push_back(r);
+  }
+  const double values[2] = {t1, t2};
+  for (int j = 0; j < 2; ++j) {
+    Task t;
+    t.id = "task" + std::to_string(j + 1);
+    t.value = values[j];
+    t.coalition_requires = {values[j]};
+    p.tasks.push_back(t);
+  }
+  return p;
+}
+
+VigAdamsOptions TableOneOptions(bool with_bc) {
+  VigAdamsOptions o;
+  o.k = 2;
+  o.window = 0.3;
+  o.balance = with_bc ? 1 : 0;
+  return o;
+}
+
+// The 40-robot, 55-unit box-pushing instance of section V-A (device form).
+Problem FtcForty() {
+  Problem p;
+  p.name = "vig_adams_ftc40";
+  p.space.kinds = {{"laser", 1, {}}, {"bumper", 2, {{"force", 25, Combine::kSum}}}, {"comm", 3, {}}};
+  p.space.dimensions = VigAdams::Dimensions(p.space);
+  for (int i = 1; i <= 40; ++i) {
+    const double force = i <= 20 ? 5 : (i <= 33 ? 15 : 25);
+    const std::string type = i <= 20 ? "small" : (i <= 33 ? "medium" : "large");
+    p.robots.push_back(MakeRobot("r" + std::to_string(i), type,
+                                 {Dev("bumper", {{"force", force}}), Dev("laser"), Dev("comm")}));
+  }
+  Task t;
+  t.id = "push_box";
+  t.type = "box_push";
+  t.value = 55;
+  t.coalition_requires.assign(p.space.dimensions.size(), 0.0);
+  t.robot_requires.assign(p.space.dimensions.size(), 0.0);
+  t.coalition_requires[p.space.DimensionIndex("bumper.force")] = 55;
+  t.robot_requires[p.space.DimensionIndex("laser")] = 1;
+  t.robot_requires[p.space.DimensionIndex("comm")] = 1;
+  p.tasks.push_back(t);
+  return p;
+}
+
+VigAdamsOptions FtcOptions(char variant) {
+  VigAdamsOptions o;
+  o.k = 15;
+  o.window = 0.05;
+  o.class_reduction = true;
+  if (variant == 'a') {
+    o.balance = 0;
+  } else {
+    o.ftc = true;
+    o.w_balance = 0.5;
+    o.lambda = 0.5;
+    o.size_function = variant == 'b' ? SizeFunctionKind::kDecreasing : SizeFunctionKind::kIncreasing;
+  }
+  return o;
+}
+
+std::vector<std::string> Ids(const Problem& p, const std::vector<int>& robots) {
+  std::vector<std::string> out;
+  for (int r : robots) out.push_back(p.robots[r].id);
+  return out;
+}
+
+// The pusher-watcher box-pushing task of Fig. 1: two pushers (bumper and
+// camera each) and a watcher (laser and camera); the laser and the watcher's
+// camera on one robot, the bumpers on different robots, neither bumper on the
+// laser's robot.
+Problem PusherWatcher() {
+  Problem p;
+  p.space.kinds = {{"bumper", 1, {}}, {"laser", 2, {}}, {"camera", 3, {}}};
+  p.space.dimensions = VigAdams::Dimensions(p.space);
+  p.robots.push_back(MakeRobot("p1", "pusher", {Dev("bumper"), Dev("camera")}));
+  p.robots.push_back(MakeRobot("p2", "pusher", {Dev("bumper"), Dev("camera")}));
+  p.robots.push_back(MakeRobot("w", "watcher", {Dev("laser"), Dev("camera")}));
+  p.robots.push_back(MakeRobot("x", "spotter", {Dev("camera")}));
+  Task t;
+  t.id = "push";
+  t.value = 100;
+  for (const auto& [slot, kind] : std::vector<std::pair<std::string, std::string>>{
+           {"bumper_1", "bumper"}, {"bumper_2", "bumper"}, {"laser", "laser"},
+           {"camera_1", "camera"}, {"camera_2", "camera"}, {"camera_3", "camera"}}) {
+    Need n;
+    n.slot = slot;
+    n.kind = kind;
+    t.needs.push_back(n);
+  }
+  using K = Constraint::Kind;
+  t.constraints = {{K::kSame, {"laser", "camera_3"}},     {K::kSame, {"bumper_1", "camera_1"}},
+                   {K::kSame, {"bumper_2", "camera_2"}},  {K::kDifferent, {"bumper_1", "bumper_2"}},
+                   {K::kDifferent, {"bumper_1", "laser"}}, {K::kDifferent, {"bumper_2", "laser"}}};
+  p.tasks.push_back(t);
+  return p;
+}
+
+std::vector<int> DomainRobots(const CspVariable& v) {
+  std::vector<int> robots;
+  for (const CspValue& x : v.domain) robots.push_back(x.robot);
+  return robots;
+}
+
+const CspVariable& Var(const LocationalCsp& csp, const std::string& name) {
+  for (const CspVariable& v : csp.variables) {
+    if (v.name == name) return v;
+  }
+  ADD_FAILURE() << "no variable " << name;
+  return csp.variables.front();
+}
+
+// ------------------------------------------------------------- the CSP (IV-B)
+
+TEST(VigAdamsCsp, ArcConsistencyPrunesTheSpotterFromEverySlot) {
+  const Problem p = PusherWatcher();
+  LocationalCsp csp = BuildLocationalCsp(p, 0, {0, 1, 2, 3});
+  ASSERT_EQ(csp.variables.size(), 6u);
+  // Before: every camera slot may take any of the four cameras.
+  EXPECT_EQ(DomainRobots(Var(csp, "camera_3")), (std::vector<int>{0, 1, 2, 3}));
+  ASSERT_TRUE(EnforceArcConsistency(csp));
+  // camera_3 is bound to the laser's robot, camera_1/2 to a bumper's robot.
+  EXPECT_EQ(DomainRobots(Var(csp, "camera_3")), (std::vector<int>{2}));
+  EXPECT_EQ(DomainRobots(Var(csp, "camera_1")), (std::vector<int>{0, 1}));
+  EXPECT_EQ(DomainRobots(Var(csp, "camera_2")), (std::vector<int>{0, 1}));
+  EXPECT_EQ(DomainRobots(Var(csp, "laser")), (std::vector<int>{2}));
+}
+
+TEST(VigAdamsCsp, FullSolveAssignsPushersAndWatcher) {
+  const Problem p = PusherWatcher();
+  const LocationalCsp csp = BuildLocationalCsp(p, 0, {0, 1, 2});
+  const auto solution = SolveLocationalCsp(csp);
+  ASSERT_TRUE(solution.has_value());
+  std::map<std::string, int> by_slot;
+  for (size_t v = 0; v < csp.variables.size(); ++v) by_slot[csp.variables[v].name] = (*solution)[v].robot;
+  EXPECT_EQ(by_slot["laser"], 2);
+  EXPECT_EQ(by_slot["camera_3"], 2);
+  EXPECT_NE(by_slot["bumper_1"], by_slot["bumper_2"]);
+  EXPECT_EQ(by_slot["camera_1"], by_slot["bumper_1"]);
+  EXPECT_EQ(by_slot["camera_2"], by_slot["bumper_2"]);
+}
+
+TEST(VigAdamsCsp, OneBumperCannotFillBothBumperSlots) {
+  const Problem p = PusherWatcher();
+  LocationalCsp csp = BuildLocationalCsp(p, 0, {0, 2});  // p1 and the watcher only
+  EXPECT_FALSE(EnforceArcConsistency(csp));
+}
+
+TEST(VigAdamsMethod, PusherWatcherCoalitionAndSlots) {
+  const Problem p = PusherWatcher();
+  VigAdamsOptions o;
+  o.k = 4;
+  const Result r = VigAdams().Allocate(p, o);
+  ASSERT_EQ(r.assignments.size(), 1u);
+  // x adds an unutilised camera (cost 1), so {p1, p2, w} is best: e = 100.
+  EXPECT_EQ(Ids(p, r.assignments[0].robots), (std::vector<std::string>{"p1", "p2", "w"}));
+  EXPECT_DOUBLE_EQ(r.assignments[0].score, 100);
+  EXPECT_EQ(r.assignments[0].slots.at("laser"), 2);
+  EXPECT_EQ(r.assignments[0].slots.at("camera_3"), 2);
+  EXPECT_EQ(r.assignments[0].slots.at("bumper_1"), 0);
+  EXPECT_EQ(r.assignments[0].slots.at("bumper_2"), 1);
+}
+
+// Three lasers that must sit on three different robots: a and b carry three
+// lasers each, c one. Arc consistency passes {a,c}, {b,c} and {a,b} (every
+// value has a supporting value on another robot), but only {a,b,c} can be
+// assigned: the method falls back three times.
+Problem ThreeDifferentLasers() {
+  Problem p;
+  p.space.kinds = {{"laser", 1, {}}};
+  p.space.dimensions = VigAdams::Dimensions(p.space);
+  p.robots.push_back(MakeRobot("a", "tri", {Dev("laser"), Dev("laser"), Dev("laser")}));
+  p.robots.push_back(MakeRobot("b", "tri", {Dev("laser"), Dev("laser"), Dev("laser")}));
+  p.robots.push_back(MakeRobot("c", "mono", {Dev("laser")}));
+  Task t;
+  t.id = "triangulate";
+  t.value = 10;
+  for (const char* s : {"l1", "l2", "l3"}) {
+    Need n;
+    n.slot = s;
+    n.kind = "laser";
+    t.needs.push_back(n);
+  }
+  t.constraints = {{Constraint::Kind::kDifferent, {"l1", "l2", "l3"}}};
+  p.tasks.push_back(t);
+  return p;
+}
+
+TEST(VigAdamsCsp, ArcConsistencyFalsePositive) {
+  const Problem p = ThreeDifferentLasers();
+  LocationalCsp csp = BuildLocationalCsp(p, 0, {0, 2});
+  EXPECT_TRUE(EnforceArcConsistency(csp));
+  EXPECT_FALSE(SolveLocationalCsp(csp).has_value());
+}
+
+TEST(VigAdamsMethod, FalsePositiveFallsBackToNextBestCoalition) {
+  const Problem p = ThreeDifferentLasers();
+  VigAdamsOptions o;
+  o.k = 3;
+  o.balance = 0;
+  o.class_reduction = false;
+  const Result r = VigAdams().Allocate(p, o);
+  ASSERT_EQ(r.assignments.size(), 1u);
+  EXPECT_EQ(Ids(p, r.assignments[0].robots), (std::vector<std::string>{"a", "b", "c"}));
+  // 7 lasers for 3 slots: 4 unutilised at cost 1.
+  EXPECT_DOUBLE_EQ(r.assignments[0].score, 6);
+  EXPECT_EQ(r.stats.extra.at("csp.false_positives"), 3);
+  int dropped = 0;
+  for (const TraceEntry& e : r.trace) dropped += e.step == "csp" && e.verdict == "dropped";
+  EXPECT_EQ(dropped, 3);
+}
+
+// ---------------------------------------------- values, BC and FTC (eq. 3, 18-21)
+
+TEST(VigAdamsValues, ExpectedNetOutcomeSubtractsUnutilisedCost) {
+  const std::vector<ResourceSpace::Dimension> dims = {{"force", Combine::kSum, 0},
+                                                      {"laser", Combine::kSum, 0}};
+  UnusedCost scalar;  // 1 per unit on required dimensions only
+  EXPECT_DOUBLE_EQ(VigAdams::ExpectedNetOutcome(55, dims, {65, 3}, {55, 0}, scalar), 45);
+  UnusedCost map;
+  map.by_dimension = true;
+  map.per_dimension = {{"laser", 2}};
+  EXPECT_DOUBLE_EQ(VigAdams::ExpectedNetOutcome(55, dims, {65, 3}, {55, 0}, map), 49);
+  map.per_dimension = {{"sonar", 2}};
+  EXPECT_THROW(VigAdams::ExpectedNetOutcome(55, dims, {65, 3}, {55, 0}, map), InputError);
+}
+
+TEST(VigAdamsValues, BalanceCoefficientByHand) {
+  // Eq. 3 with taskvalue 55: 25*25*5 / (55/3)^3 = 84375 / 166375 = 0.5071375.
+  EXPECT_NEAR(VigAdams::BalanceCoefficient({25, 25, 5}, 55), 0.5071375, 1e-6);
+  // 15*15*25 / (55/3)^3 = 151875 / 166375 = 0.9128475.
+  EXPECT_NEAR(VigAdams::BalanceCoefficient({15, 15, 25}, 55), 0.9128475, 1e-6);
+  EXPECT_NEAR(VigAdams::BalanceCoefficient(std::vector<double>(11, 5.0), 55), 1.0, 1e-12);
+  // Table I reading 1: 40*60 / 50^2 = 0.96; reading 3: 45*25 / 35^2 = 0.918367.
+  EXPECT_NEAR(VigAdams::BalanceCoefficient({40, 60}, 100), 0.96, 1e-12);
+  EXPECT_NEAR(VigAdams::BalanceCoefficient({45, 25}, 70), 0.918367, 1e-6);
+}
+
+TEST(VigAdamsValues, NetContributionsSumToTaskValue) {
+  // An over-supplied coalition (25+25+15 = 65 for 55): shares scale to 55,
+  // so the BC stays below 1 (the corollary of eq. 17).
+  const auto r = VigAdams::NetContributions(55, {{25}, {25}, {15}}, {65}, {55});
+  ASSERT_EQ(r.size(), 3u);
+  EXPECT_NEAR(r[0] + r[1] + r[2], 55, 1e-12);
+  EXPECT_NEAR(r[0], 55.0 * 25 / 65, 1e-12);
+  const double bc = VigAdams::BalanceCoefficient(r, 55);
+  EXPECT_NEAR(bc, 27.0 * (25.0 / 65) * (25.0 / 65) * (15.0 / 65), 1e-12);
+  EXPECT_LT(bc, 1.0);
+}
+
+TEST(VigAdamsValues, FaultToleranceCoefficientByHand) {
+  // Eq. 19 with lambda 0.5: f(3) = 1 - e^-1.5 = 0.776870, f(11) = 1 - e^-5.5 = 0.995913.
+  EXPECT_NEAR(VigAdams::SizeFunction(3, 0.5, SizeFunctionKind::kIncreasing), 0.776870, 1e-6);
+  EXPECT_NEAR(VigAdams::SizeFunction(11, 0.5, SizeFunctionKind::kIncreasing), 0.995913, 1e-6);
+  EXPECT_NEAR(VigAdams::SizeFunction(3, 0.5, SizeFunctionKind::kDecreasing), -0.776870, 1e-6);
+  // Eq. 20: 0.5 * 0.5071375 + 0.5 * 0.776870 = 0.6420036.
+  EXPECT_NEAR(VigAdams::FaultToleranceCoefficient(0.5071375, 3, 0.5, 0.5, SizeFunctionKind::kIncreasing),
+              0.6420036, 1e-6);
+  // Decreasing: 0.5 * 0.9128475 - 0.5 * 0.776870 = 0.0679888.
+  EXPECT_NEAR(VigAdams::FaultToleranceCoefficient(0.9128475, 3, 0.5, 0.5, SizeFunctionKind::kDecreasing),
+              0.0679888, 1e-6);
+  // Fig. 4(c): 0.5 * 1 + 0.5 * 0.995913 = 0.997957.
+  EXPECT_NEAR(VigAdams::FaultToleranceCoefficient(1.0, 11, 0.5, 0.5, SizeFunctionKind::kIncreasing),
+              0.997957, 1e-6);
+}
+
+TEST(VigAdamsValues, CapabilityVectorFromDevices) {
+  ResourceSpace space;
+  space.kinds = {{"bumper", 1, {{"force", 25, Combine::kSum}}}, {"camera", 2, {{"range", 6, Combine::kMax}}}};
+  const auto dims = VigAdams::Dimensions(space);
+  ASSERT_EQ(dims.size(), 4u);
+  EXPECT_EQ(dims[1].name, "bumper.force");
+  const Robot r = MakeRobot("r", "t", {Dev("bumper", {{"force", 5}}), Dev("bumper", {{"force", 7}}),
+                                       Dev("camera", {{"range", 3}}), Dev("camera", {{"range", 4}})});
+  EXPECT_EQ(VigAdams::CapabilityVector(space, dims, r), (std::vector<double>{2, 12, 2, 4}));
+}
+
+// ------------------------------------------------ window and class reduction
+
+TEST(VigAdamsStage2, WindowDecidesWhetherTheBcCanActOnTableOneReadingOne) {
+  const Problem p = TableOneReading(40, 40, 60, 80, 100);
+  VigAdamsOptions o = TableOneOptions(true);
+  o.window = 0.05;  // task 1's 80 lies 20% below e_max = 100: outside the window
+  Result r = VigAdams().Allocate(p, o);
+  ASSERT_EQ(r.assignments.size(), 1u);
+  EXPECT_EQ(Ids(p, r.assignments[0].robots), (std::vector<std::string>{"robot1", "robot3"}));
+  o.window = 0.2;  // the smallest window that holds task 1
+  r = VigAdams().Allocate(p, o);
+  ASSERT_EQ(r.assignments.size(), 1u);
+  EXPECT_EQ(Ids(p, r.assignments[0].robots), (std::vector<std::string>{"robot1", "robot2"}));
+}
+
+Problem MixedTeam() {
+  Problem p;
+  p.space.kinds = {{"laser", 1, {}}, {"bumper", 2, {{"force", 25, Combine::kSum}}}, {"camera", 3, {}}};
+  p.space.dimensions = VigAdams::Dimensions(p.space);
+  for (int i = 0; i < 12; ++i) {
+    const int kind = i % 3;
+    std::vector<Device> d = {Dev("bumper", {{"force", 5.0 + 10 * kind}})};
+    if (kind == 1) d.push_back(Dev("laser"));
+    if (kind == 2) d.push_back(Dev("camera"));
+    p.robots.push_back(MakeRobot("m" + std::to_string(i), "type" + std::to_string(kind), d));
+  }
+  const int force = p.space.DimensionIndex("bumper.force");
+  Task a;
+  a.id = "push_heavy";
+  a.value = 40;
+  a.coalition_requires.assign(p.space.dimensions.size(), 0.0);
+  a.coalition_requires[force] = 40;
+  Need watch;
+  watch.slot = "watch";
+  watch.kind = "laser";
+  a.needs = {watch};
+  Task b = a;
+  b.id = "push_light";
+  b.value = 20;
+  b.coalition_requires[force] = 20;
+  b.needs[0].kind = "camera";
+  p.tasks = {a, b};
+  return p;
+}
+
+TEST(VigAdamsStage1, ClassReductionKeepsTheResultWithFewerCandidates) {
+  const Problem p = MixedTeam();
+  for (const bool ftc : {false, true}) {
+    VigAdamsOptions o;
+    o.k = 3;
+    o.ftc = ftc;
+    o.class_reduction = false;
+    const Result plain = VigAdams().Allocate(p, o);
+    o.class_reduction = true;
+    const Result reduced = VigAdams().Allocate(p, o);
+    ASSERT_EQ(plain.assignments.size(), 2u);
+    ASSERT_EQ(reduced.assignments.size(), plain.assignments.size());
+    for (size_t i = 0; i < plain.assignments.size(); ++i) {
+      EXPECT_EQ(reduced.assignments[i].task, plain.assignments[i].task);
+      EXPECT_EQ(reduced.assignments[i].robots, plain.assignments[i].robots);
+      EXPECT_DOUBLE_EQ(reduced.assignments[i].score, plain.assignments[i].score);
+      EXPECT_EQ(reduced.assignments[i].slots, plain.assignments[i].slots);
+    }
+    // 12 robots, k = 3: C(12,1)+C(12,2)+C(12,3) = 12+66+220 = 298 subsets;
+    // 3 classes of 4 (capped at 3): the multisets of size 1-3 number 3+6+10 = 19.
+    EXPECT_EQ(plain.stats.generated, 298);
+    EXPECT_EQ(reduced.stats.generated, 19);
+  }
+}
+
+TEST(VigAdamsStage1, RefusesAnEnumerationBeyondTheGuard) {
+  VigAdamsOptions o = FtcOptions('a');
+  o.class_reduction = false;  // C(40, <=15) is about 6e10 subsets
+  try {
+    VigAdams().Allocate(FtcForty(), o);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.path(), "allocation.params.k");
+  }
+}
+
+// ------------------------------------------------ params
+
+TEST(VigAdamsParams, BadParamsNameTheirPath) {
+  Tree params = Tree::Map("allocation.params");
+  params.Set("k", Tree::Number(0, "allocation.params.k"));
+  try {
+    VigAdams().Allocate(FtcForty(), params);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.path(), "allocation.params.k");
+  }
+  Tree ftc = Tree::Map("allocation.params.ftc");
+  ftc.Set("lambda", Tree::Number(0, "allocation.params.ftc.lambda"));
+  Tree p2 = Tree::Map("allocation.params");
+  p2.Set("ftc", ftc);
+  try {
+    VigAdamsOptions::FromParams(p2);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.path(), "allocation.params.ftc.lambda");
+  }
+  Tree p3 = Tree::Map("allocation.params");
+  p3.Set("windwo", Tree::Number(0.1, "allocation.params.windwo"));
+  EXPECT_THROW(VigAdamsOptions::FromParams(p3), InputError);
+  Tree p4 = Tree::Map("allocation.params");
+  Tree f4 = Tree::Map("allocation.params.ftc");
+  f4.Set("size_function", Tree::String("sideways", "allocation.params.ftc.size_function"));
+  p4.Set("ftc", f4);
+  try {
+    VigAdamsOptions::FromParams(p4);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.path(), "allocation.params.ftc.size_function");
+  }
+}
+
+TEST(VigAdamsParams, ParsesTheFtcMap) {
+  Tree ftc = Tree::Map();
+  ftc.Set("w_balance", Tree::Number(0.25));
+  ftc.Set("lambda", Tree::Number(0.2));
+  ftc.Set("size_function", Tree::String("decreasing"));
+  Tree params = Tree::Map();
+  params.Set("ftc", ftc);
+  params.Set("k", Tree::Number(5));
+  params.Set("balance", Tree::Bool(false));
+  params.Set("class_reduction", Tree::Bool(false));
+  const VigAdamsOptions o = VigAdamsOptions::FromParams(params);
+  EXPECT_TRUE(o.ftc);  // an ftc map enables it unless it says enabled: false
+  EXPECT_EQ(o.k, 5);
+  EXPECT_DOUBLE_EQ(o.w_balance, 0.25);
+  EXPECT_DOUBLE_EQ(o.lambda, 0.2);
+  EXPECT_EQ(o.size_function, SizeFunctionKind::kDecreasing);
+  EXPECT_DOUBLE_EQ(o.balance, 0);
+  EXPECT_FALSE(o.class_reduction);
+}
+
+TEST(VigAdamsRegistry, RegisteredWithParamSpecs) {
+  const MethodInfo* info = Registry::Global().Find("vig-adams");
+  ASSERT_NE(info, nullptr);
+  bool has_lambda = false;
+  for (const ParamSpec& s : info->params) has_lambda |= s.name == "ftc.lambda" && s.range == "(0, 1]";
+  EXPECT_TRUE(has_lambda);
+  const Result r = RunMethod("vig-adams", FtcForty(), Tree());
+  EXPECT_EQ(r.method, "vig-adams");
+  EXPECT_EQ(r.assignments.size(), 1u);
+}
+
+// ------------------------------------------------ messages (Fig. 13 model)
+
+TEST(VigAdamsMessages, CountedPerRound) {
+  const Problem p = TableOneReading(40, 40, 60, 80, 100);
+  const Result r = VigAdams().Allocate(p, TableOneOptions(true));
+  // Iteration 1: 3 agents, two rounds of 3*2 messages; round 1 carries 12+8
+  // bytes, round 2 12+4+1+8+8 = 33 (a 1-byte bitmask for 3 robots).
+  // Iteration 2: one agent left, nothing to send, no beneficial coalition.
+  EXPECT_EQ(r.stats.messages, 12);
+  EXPECT_EQ(r.stats.message_bytes, 6 * 20 + 6 * 33);
+  EXPECT_EQ(r.stats.extra.at("stage2.iteration1.messages"), 12);
+  // Eq. 2 for n = 3, k = 2: C(2,0) + C(2,1) = 3 coalitions per agent.
+  EXPECT_EQ(r.stats.extra.at("eq2.coalitions_per_agent_member"), 3);
+}
+
+// ------------------------------------------------ section V-B, Table I
+
+struct Reading {
+  int number;
+  double r1, r2, r3, t1, t2;
+  std::vector<std::string> with_bc;     // members, empty: no coalition
+  std::vector<std::string> without_bc;
+  double bc_with, bc_without;           // the BC our formulas give
+};
+
+TEST(VigAdamsReproduction, TableOneRealBoxPushing) {
+  // Table I of section V-B: robot capabilities, task values, the coalitions
+  // formed with and without the BC (k = 2, window 0.3; see the YAML).
+  const std::vector<Reading> readings = {
+      {1, 40, 40, 60, 80, 100, {"robot1", "robot2"}, {"robot1", "robot3"}, 1.0, 0.96},
+      {2, 20, 20, 30, 40, 50, {"robot1", "robot2"}, {"robot1", "robot3"}, 1.0, 0.96},
+      // Table I prints BC 0.968 without the BC; eq. 3 gives 45*25/35^2 = 0.918.
+      {3, 45, 25, 25, 50, 70, {"robot2", "robot3"}, {"robot1", "robot2"}, 1.0, 0.918367},
+      {4, 25, 20, 20, 50, 70, {}, {}, 0, 0},
+      {5, 15, 20, 10, 50, 60, {}, {}, 0, 0},
+      {6, 35, 35, 40, 100, 80, {}, {}, 0, 0},
+      {7, 10, 15, 15, 20, 30, {"robot2", "robot3"}, {"robot2", "robot3"}, 1.0, 1.0},
+      {8, 20, 25, 25, 70, 50, {"robot2", "robot3"}, {"robot2", "robot3"}, 1.0, 1.0},
+      {9, 30, 30, 30, 50, 60, {"robot1", "robot2"}, {"robot1", "robot2"}, 1.0, 1.0},
+  };
+  for (const Reading& x : readings) {
+    SCOPED_TRACE("Table I reading " + std::to_string(x.number));
+    const Problem p = TableOneReading(x.r1, x.r2, x.r3, x.t1, x.t2);
+    for (const bool with_bc : {true, false}) {
+      const Result r = VigAdams().Allocate(p, TableOneOptions(with_bc));
+      const auto& expected = with_bc ? x.with_bc : x.without_bc;
+      if (expected.empty()) {
+        EXPECT_TRUE(r.assignments.empty());
+        continue;
+      }
+      ASSERT_EQ(r.assignments.size(), 1u) << (with_bc ? "with BC" : "without BC");
+      EXPECT_EQ(Ids(p, r.assignments[0].robots), expected) << (with_bc ? "with BC" : "without BC");
+      EXPECT_NEAR(r.assignments[0].details.at("balance"), with_bc ? x.bc_with : x.bc_without, 1e-6);
+    }
+  }
+}
+
+TEST(VigAdamsReproduction, TableOneNeedsTheWiderWindow) {
+  // With the 5% window of section IV-C, readings 1-3 "with BC" give the
+  // "without BC" coalitions: the paper's real-robot runs cannot have used it.
+  for (const auto& [r, expected] : std::vector<std::pair<std::vector<double>, std::vector<std::string>>>{
+           {{40, 40, 60, 80, 100}, {"robot1", "robot3"}},
+           {{20, 20, 30, 40, 50}, {"robot1", "robot3"}},
+           {{45, 25, 25, 50, 70}, {"robot1", "robot2"}}}) {
+    const Problem p = TableOneReading(r[0], r[1], r[2], r[3], r[4]);
+    VigAdamsOptions o = TableOneOptions(true);
+    o.window = 0.05;
+    const Result res = VigAdams().Allocate(p, o);
+    ASSERT_EQ(res.assignments.size(), 1u);
+    EXPECT_EQ(Ids(p, res.assignments[0].robots), expected);
+  }
+}
+
+TEST(VigAdamsReproduction, TableOneFtcEqualsBcWhenSizeIsConstant) {
+  // Section V-B: "Since the size is constant ..., the FTC is equivalent to the BC."
+  const Problem p = TableOneReading(45, 25, 25, 50, 70);
+  VigAdamsOptions o = TableOneOptions(true);
+  o.ftc = true;
+  const Result r = VigAdams().Allocate(p, o);
+  ASSERT_EQ(r.assignments.size(), 1u);
+  EXPECT_EQ(Ids(p, r.assignments[0].robots), (std::vector<std::string>{"robot2", "robot3"}));
+}
+
+// ------------------------------------------------ section V-A, Fig. 4
+
+TEST(VigAdamsReproduction, Fig4aWithoutFtc) {
+  const Problem p = FtcForty();
+  const Result r = VigAdams().Allocate(p, FtcOptions('a'));
+  ASSERT_EQ(r.assignments.size(), 1u);
+  // Fig. 4(a): R1, R34, R35; BC 0.51 (paper), 0.5071375 by eq. 3.
+  EXPECT_EQ(Ids(p, r.assignments[0].robots), (std::vector<std::string>{"r1", "r34", "r35"}));
+  EXPECT_NEAR(r.assignments[0].details.at("balance"), 0.5071375, 1e-6);
+  EXPECT_DOUBLE_EQ(r.assignments[0].score, 55);
+  // Paper's FTC for this coalition: 0.60; eq. 20-21 give 0.6420036.
+  EXPECT_NEAR(VigAdams::FaultToleranceCoefficient(r.assignments[0].details.at("balance"), 3, 0.5, 0.5,
+                                                  SizeFunctionKind::kIncreasing),
+              0.6420036, 1e-6);
+}
+
+TEST(VigAdamsReproduction, Fig4bFtcDecreasingSize) {
+  const Problem p = FtcForty();
+  const Result r = VigAdams().Allocate(p, FtcOptions('b'));
+  ASSERT_EQ(r.assignments.size(), 1u);
+  // Fig. 4(b): R21, R22, R34; BC 0.91 (paper), 0.9128475 by eq. 3. The paper
+  // prints FTC 0.80; eq. 20 with -f(n) gives 0.0679888 (with +f(n): 0.8448587).
+  EXPECT_EQ(Ids(p, r.assignments[0].robots), (std::vector<std::string>{"r21", "r22", "r34"}));
+  EXPECT_NEAR(r.assignments[0].details.at("balance"), 0.9128475, 1e-6);
+  EXPECT_NEAR(r.assignments[0].details.at("ftc"), 0.0679888, 1e-6);
+}
+
+TEST(VigAdamsReproduction, Fig4cFtcIncreasingSize) {
+  const Problem p = FtcForty();
+  const Result r = VigAdams().Allocate(p, FtcOptions('c'));
+  ASSERT_EQ(r.assignments.size(), 1u);
+  // Fig. 4(c): R1..R11, perfectly balanced; FTC 0.996 (paper), 0.997957 by eq. 20.
+  std::vector<std::string> expected;
+  for (int i = 1; i <= 11; ++i) expected.push_back("r" + std::to_string(i));
+  EXPECT_EQ(Ids(p, r.assignments[0].robots), expected);
+  EXPECT_NEAR(r.assignments[0].details.at("balance"), 1.0, 1e-9);
+  EXPECT_NEAR(r.assignments[0].details.at("ftc"), 0.997957, 1e-6);
+}
+
+// ------------------------------------------------ benchmark (disabled)
+
+// Quoted in the report: vig-adams, k = 3, 40 robots, 7 tasks.
+TEST(VigAdamsBenchmark, DISABLED_FortyRobotsSevenTasks) {
+  Problem p;
+  p.space.kinds = {{"laser", 1, {}}, {"bumper", 2, {{"force", 25, Combine::kSum}}},
+                   {"camera", 3, {}}, {"sonar", 4, {}}};
+  p.space.dimensions = VigAdams::Dimensions(p.space);
+  for (int i = 0; i < 40; ++i) {
+    std::vector<Device> d = {Dev("bumper", {{"force", 5.0 + 5 * (i % 5)}})};
+    if (i % 2 == 0) d.push_back(Dev("laser"));
+    if (i % 3 == 0) d.push_back(Dev("camera"));
+    if (i % 4 == 1) d.push_back(Dev("sonar"));
+    Robot r = MakeRobot("b" + std::to_string(i), "", d);
+    r.type = "t" + std::to_string(i);  // all distinct: no class reduction
+    p.robots.push_back(r);
+  }
+  const int force = p.space.DimensionIndex("bumper.force");
+  for (int j = 0; j < 7; ++j) {
+    Task t;
+    t.id = "t" + std::to_string(j);
+    t.value = 20 + 5 * j;
+    t.coalition_requires.assign(p.space.dimensions.size(), 0.0);
+    t.coalition_requires[force] = 20 + 5 * j;
+    Need n1;
+    n1.slot = "eyes";
+    n1.kind = j % 2 ? "laser" : "camera";
+    Need n2;
+    n2.slot = "ears";
+    n2.kind = "sonar";
+    t.needs = {n1};
+    if (j % 3 == 0) {
+      t.needs.push_back(n2);
+      t.constraints = {{Constraint::Kind::kDifferent, {"eyes", "ears"}}};
+    }
+    p.tasks.push_back(t);
+  }
+  VigAdamsOptions o;
+  o.k = 3;
+  o.ftc = true;
+  const auto start = std::chrono::steady_clock::now();
+  const Result r = VigAdams().Allocate(p, o);
+  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  std::printf("vig-adams k=3, 40 robots, 7 tasks: %.2f ms, %zu assignments, %lld coalitions\n", ms,
+              r.assignments.size(), r.stats.generated);
+  EXPECT_LT(ms, 100);
+}
+
+}  // namespace
+}  // namespace coalesce::allocation
