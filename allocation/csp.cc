@@ -40,38 +40,23 @@ std::vector<std::vector<const CspArc*>> ArcsBetween(const LocationalCsp& csp) {
 
 }  // namespace
 
-LocationalCsp BuildLocationalCsp(const Problem& problem, int task_index,
-                                 const std::vector<int>& coalition) {
+LocationalCsp LocationalCspTemplate(const Problem& problem, int task_index) {
   const Task& task = problem.tasks[task_index];
   const std::string task_path = "tasks[" + std::to_string(task_index) + "]";
   LocationalCsp csp;
-  std::vector<const Need*> need_of_variable;
   for (size_t j = 0; j < task.needs.size(); ++j) {
     const Need& need = task.needs[j];
+    const int need_index = static_cast<int>(j);
     if (!need.slot.empty()) {
       if (need.count != 1) {
         throw InputError(task_path + ".needs[" + std::to_string(j) + "].count",
                          "1 for a named slot (a CSP variable is one device)",
                          std::to_string(need.count));
       }
-      csp.variables.push_back({need.slot, false, {}});
-      need_of_variable.push_back(&need);
+      csp.variables.push_back({need.slot, false, need_index, {}});
     } else {
       for (int c = 0; c < need.count; ++c) {
-        csp.variables.push_back({need.kind + "#" + std::to_string(c + 1), true, {}});
-        need_of_variable.push_back(&need);
-      }
-    }
-  }
-  std::vector<int> members = coalition;
-  std::sort(members.begin(), members.end());
-  for (size_t v = 0; v < csp.variables.size(); ++v) {
-    for (int r : members) {
-      const Robot& robot = problem.robots[r];
-      for (size_t d = 0; d < robot.devices.size(); ++d) {
-        if (DeviceServes(robot.devices[d], *need_of_variable[v])) {
-          csp.variables[v].domain.push_back({r, static_cast<int>(d)});
-        }
+        csp.variables.push_back({need.kind + "#" + std::to_string(c + 1), true, need_index, {}});
       }
     }
   }
@@ -95,6 +80,30 @@ LocationalCsp BuildLocationalCsp(const Problem& problem, int task_index,
       }
     }
   }
+  return csp;
+}
+
+void FillCspDomains(const Problem& problem, int task_index, const std::vector<int>& coalition,
+                    LocationalCsp& csp) {
+  const Task& task = problem.tasks[task_index];
+  std::vector<int> members = coalition;
+  std::sort(members.begin(), members.end());
+  for (CspVariable& var : csp.variables) {
+    var.domain.clear();
+    const Need& need = task.needs[var.need];
+    for (int r : members) {
+      const Robot& robot = problem.robots[r];
+      for (size_t d = 0; d < robot.devices.size(); ++d) {
+        if (DeviceServes(robot.devices[d], need)) var.domain.push_back({r, static_cast<int>(d)});
+      }
+    }
+  }
+}
+
+LocationalCsp BuildLocationalCsp(const Problem& problem, int task_index,
+                                 const std::vector<int>& coalition) {
+  LocationalCsp csp = LocationalCspTemplate(problem, task_index);
+  FillCspDomains(problem, task_index, coalition, csp);
   return csp;
 }
 

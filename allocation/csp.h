@@ -30,6 +30,7 @@ struct CspValue {
 struct CspVariable {
   std::string name;
   bool anonymous = false;
+  int need = -1;                 // index into the task's needs
   std::vector<CspValue> domain;  // ascending robot, then device
 };
 
@@ -56,6 +57,12 @@ struct LocationalCsp {
 // and (path "tasks[i].constraints[j]") for a constraint naming an unknown slot.
 LocationalCsp BuildLocationalCsp(const Problem& problem, int task,
                                  const std::vector<int>& coalition);
+// The same in two steps, so that stage 1 builds the coalition-independent
+// part once per task: the variables (empty domains) and arcs, then the
+// domains for one coalition (replacing any previous ones).
+LocationalCsp LocationalCspTemplate(const Problem& problem, int task);
+void FillCspDomains(const Problem& problem, int task, const std::vector<int>& coalition,
+                    LocationalCsp& csp);
 
 // AC-3 over all arcs and the implicit device-distinctness arcs: removes every
 // value without support. Returns false when a domain becomes empty (the

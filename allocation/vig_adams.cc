@@ -456,6 +456,11 @@ Result VigAdams::Allocate(const Problem& problem, const VigAdamsOptions& opt) co
     for (size_t u = 0; u < dims.size() && u < task.robot_requires.size(); ++u) robot_req[t][u] = task.robot_requires[u];
   }
 
+  // The coalition-independent part of each task's CSP, built once (and
+  // checked: a constraint naming an unknown slot is bad input).
+  std::vector<LocationalCsp> csp_work;
+  for (int t = 0; t < n_tasks; ++t) csp_work.push_back(LocationalCspTemplate(problem, t));
+
   // ---- Stage 1: preliminary coalition evaluation.
   std::vector<Candidate> candidates;
   long long ac_runs = 0, ac_rejects = 0, ac_revisions = 0;
@@ -466,11 +471,22 @@ Result VigAdams::Allocate(const Problem& problem, const VigAdamsOptions& opt) co
     Candidate cand;
     cand.parts = parts;
     cand.size = size;
-    std::vector<std::vector<double>> members;
-    for (const auto& [cls, cnt] : parts) {
-      for (int i = 0; i < cnt; ++i) members.push_back(classes[cls].caps);
+    // Step 1: B_C, combined class by class (a class of c identical robots
+    // adds c times its vector under the sum rule).
+    cand.caps.assign(dims.size(), 0.0);
+    for (size_t u = 0; u < dims.size(); ++u) {
+      bool first = true;
+      for (const auto& [cls, cnt] : parts) {
+        const double v = classes[cls].caps[u];
+        switch (dims[u].combine) {
+          case Combine::kSum: cand.caps[u] += cnt * v; break;
+          case Combine::kMax: cand.caps[u] = first ? v : std::max(cand.caps[u], v); break;
+          case Combine::kMin: cand.caps[u] = first ? v : std::min(cand.caps[u], v); break;
+        }
+        first = false;
+      }
     }
-    cand.caps = CoalitionCapabilities(dims, members);  // step 1
+    std::vector<std::vector<double>> members;
     std::vector<int> concrete;
     for (int t = 0; t < n_tasks; ++t) {                // step 2
       const Task& task = problem.tasks[t];
@@ -488,7 +504,8 @@ Result VigAdams::Allocate(const Problem& problem, const VigAdamsOptions& opt) co
       if (!covers) continue;
       if (!task.needs.empty()) {                       // step c: arc consistency
         if (concrete.empty()) concrete = Concretize(cand, classes);
-        LocationalCsp csp = BuildLocationalCsp(problem, t, concrete);
+        LocationalCsp& csp = csp_work[t];
+        FillCspDomains(problem, t, concrete, csp);
         ++ac_runs;
         if (!EnforceArcConsistency(csp, &ac_revisions)) {
           ++ac_rejects;
@@ -497,6 +514,11 @@ Result VigAdams::Allocate(const Problem& problem, const VigAdamsOptions& opt) co
       }
       ++result.stats.feasible;
       ++feasible_per_task[t];
+      if (members.empty()) {
+        for (const auto& [cls, cnt] : parts) {
+          for (int i = 0; i < cnt; ++i) members.push_back(classes[cls].caps);
+        }
+      }
       PairEval pair;                                   // step d
       pair.task = t;
       pair.unused = UnusedCostOf(cand.caps, requirement[t], cost[t]);
