@@ -267,8 +267,12 @@ std::vector<ParamSpec> VigAdamsParamSpecs() {
 
 std::vector<ResourceSpace::Dimension> VigAdams::Dimensions(const ResourceSpace& space) {
   if (!space.dimensions.empty() || space.kinds.empty()) return space.dimensions;
+  std::vector<ResourceKind> kinds = space.kinds;
+  std::stable_sort(kinds.begin(), kinds.end(), [](const ResourceKind& a, const ResourceKind& b) {
+    return a.rarity != b.rarity ? a.rarity < b.rarity : a.name < b.name;
+  });
   std::vector<ResourceSpace::Dimension> dims;
-  for (const ResourceKind& kind : space.kinds) {
+  for (const ResourceKind& kind : kinds) {
     dims.push_back({kind.name, Combine::kSum, 0});
     for (const AttributeSpec& a : kind.attributes) {
       dims.push_back({kind.name + "." + a.name, a.combine, a.max});
@@ -734,6 +738,10 @@ Result VigAdams::Allocate(const Problem& problem, const VigAdamsOptions& opt) co
     if (opt.ftc) a.details["ftc"] = pick.ftc;
     a.details["key"] = chosen.key;
     a.details["iteration"] = iteration;
+    // The same figures by task id, so that problem files can check them.
+    result.stats.extra["balance." + task.id] = pick.bc;
+    if (opt.ftc) result.stats.extra["ftc." + task.id] = pick.ftc;
+    result.stats.extra["net_value." + task.id] = pick.e;
     result.trace.push_back({"stage 2", pick.task, a.robots, "selected",
                             "iteration " + std::to_string(iteration) + ": " +
                                 Join(a.robots, problem) + " forms for " + task.id,

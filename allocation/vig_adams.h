@@ -79,6 +79,13 @@ struct VigAdamsOptions {
 // The method's parameters, for --help.
 std::vector<ParamSpec> VigAdamsParamSpecs();
 
+// Result details: each assignment's score is the expected net outcome e;
+// details hold "net_value", "value", "unused_cost", "balance" (BC, eq. 3),
+// "ftc" (eq. 18, when enabled), "key" (the stage-2 ranking key) and
+// "iteration". stats.extra holds "balance.<task id>", "ftc.<task id>" and
+// "net_value.<task id>" for each formed coalition, the CSP counters
+// ("csp.false_positives", ...), the per-agent loads of eq. 1 and eq. 2 and
+// the messages and bytes of each stage-2 iteration ("stage2.iteration<i>.*").
 class VigAdams : public Method {
  public:
   Result Allocate(const Problem& problem, const Tree& params) const override;
@@ -86,7 +93,7 @@ class VigAdams : public Method {
 
   // The resource dimensions: problem.space.dimensions, or, when the device
   // form left them empty, "K" (count, sum) and "K.attr" per kind and
-  // attribute in declaration order (mirrors FinishResourceSpace).
+  // attribute, kinds by rarity then name (mirrors FinishResourceSpace).
   static std::vector<ResourceSpace::Dimension> Dimensions(const ResourceSpace& space);
   // A robot's capability vector B_{A_i} over `dims` (section III-A). Device
   // form: counts of devices per kind and attributes combined over the robot's

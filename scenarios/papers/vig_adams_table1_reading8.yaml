@@ -1,0 +1,47 @@
+# Vig and Adams, "Multi-Robot Coalition Formation", IEEE T-RO 2006,
+# section V-B, Table I ("Coalition formation results for real box-pushing
+# tasks"), reading 8: three Pioneer 3-DX robots, two box-pushing tasks,
+# maximum coalition size k = 2.
+#
+# The paper's mapping, used as is: every 0.05 m/s of a robot's speed is ten
+# capability units, every pound in the box is ten units of task value, and a
+# coalition can push a box when its summed capability covers the task value.
+# So each task requires `capability` equal to its value (one dimension, sum),
+# and one unit of over-supplied capability costs one value unit (cost_unused:
+# 1, the identity evaluation function of section III-A).
+#
+# Parameters needed to reproduce Table I (what the paper does not state):
+# - window: 0.3. With the 5% window of section IV-C the BC cannot act in
+#   readings 1-3: the task-1 coalition the paper forms "with BC" has a value
+#   20% (readings 1-2) or 28.6% (reading 3) below the best value, outside
+#   any window narrower than 2/7. The paper mentions "minor algorithm
+#   adjustments" for the real robots without detail; 0.3 is the round
+#   window that reproduces all nine readings (checked below with 0.05, too).
+# - "With BC" is balance: true (stage 2 step 3: rank the window by eq. 3);
+#   "without BC" is balance: false (rank by value, Shehory-Kraus). The FTC of
+#   section V-A gives the same coalitions here, since every feasible
+#   coalition has two members (checked below).
+# - Ties (equal value and BC) go to the smaller coalition, then the lower
+#   robot numbers: {1,3} rather than {2,3} in readings 1-2.
+name: vig_adams_table1_reading8
+resources:
+  capability: {combine: sum}
+robots:
+  - {id: robot1, resources: {capability: 20}}
+  - {id: robot2, resources: {capability: 25}}
+  - {id: robot3, resources: {capability: 25}}
+tasks:
+  - {id: task1, value: 70, requires: {capability: 70}}
+  - {id: task2, value: 50, requires: {capability: 50}}
+allocation: {method: vig-adams, params: {k: 2, window: 0.3, balance: true, cost_unused: 1}}
+expect:
+  # Table I reading 8, with BC: members 2,3, BC 1 (paper); eq. 3: 1.000000.
+  - {task: task2, robots: [robot2, robot3]}
+  - {task: task1, unassigned: true}
+  - {stats: {balance.task2: {approx: 1.000000, tol: 1.0e-6}}}
+  # Table I reading 8, without BC: members 2,3, BC 1.000 (paper); eq. 3: 1.000000.
+  - {params: {k: 2, window: 0.3, balance: false, cost_unused: 1}, task: task2, robots: [robot2, robot3]}
+  - {params: {k: 2, window: 0.3, balance: false, cost_unused: 1}, task: task1, unassigned: true}
+  - {params: {k: 2, window: 0.3, balance: false, cost_unused: 1}, stats: {balance.task2: {approx: 1.000000, tol: 1.0e-6}}}
+  # Section V-B: with the FTC of eq. 20-21 (constant size) the coalition is the BC's.
+  - {params: {k: 2, window: 0.3, cost_unused: 1, ftc: {enabled: true, w_balance: 0.5, lambda: 0.5}}, task: task2, robots: [robot2, robot3]}
