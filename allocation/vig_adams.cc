@@ -581,7 +581,7 @@ Result VigAdams::Allocate(const Problem& problem, const VigAdamsOptions& opt) co
     }
     result.trace.push_back(entry);
   }
-  result.stats.extra["stage1.candidates"] = static_cast<double>(candidates.size());
+  result.stats.extra["stage1.coalitions_with_a_feasible_task"] = static_cast<double>(candidates.size());
   result.stats.extra["csp.arc_consistency_runs"] = static_cast<double>(ac_runs);
   result.stats.extra["csp.arc_consistency_rejects"] = static_cast<double>(ac_rejects);
   result.stats.extra["csp.arc_revisions"] = static_cast<double>(ac_revisions);

@@ -19,7 +19,7 @@
 # - Ties (all exact coalitions have value 55) go to the smaller coalition,
 #   then the lower robot numbers; robots of one type are interchangeable
 #   (section IV-D, class_reduction: true, needed here: C(40, <= 15) is about
-#   6e10 subsets), and a class contributes its lowest-numbered robots.
+#   8.5e10 subsets), and a class contributes its lowest-numbered robots.
 #
 # Where the paper's FTC values disagree with eq. 20-21 (trusting the formulas):
 # - Fig. 4(a) {R1, R34, R35}: paper BC 0.51, FTC 0.60; eq. 3: 0.507137,
@@ -92,6 +92,6 @@ expect:
   - {task: push_box, robots: [r1, r34, r35]}
   - {task: push_box, score: 55}
   - {stats: {balance.push_box: {approx: 0.507137, tol: 1.0e-6}}}
-  # Without class reduction the same team would need ~6e10 subsets (refused);
-  # with it, 3 classes capped at 15/13/7 give the stage-1 multisets.
-  - {stats: {csp.false_positives: 0}}
+  # Section IV-D: 3 classes capped at 15/13/7 give 691 stage-1 multisets
+  # instead of the 84,585,398,827 subsets of at most 15 of 40 robots.
+  - {stats: {generated: 691}}

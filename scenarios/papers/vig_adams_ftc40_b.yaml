@@ -19,7 +19,7 @@
 # - Ties (all exact coalitions have value 55) go to the smaller coalition,
 #   then the lower robot numbers; robots of one type are interchangeable
 #   (section IV-D, class_reduction: true, needed here: C(40, <= 15) is about
-#   6e10 subsets), and a class contributes its lowest-numbered robots.
+#   8.5e10 subsets), and a class contributes its lowest-numbered robots.
 #
 # Where the paper's FTC values disagree with eq. 20-21 (trusting the formulas):
 # - Fig. 4(a) {R1, R34, R35}: paper BC 0.51, FTC 0.60; eq. 3: 0.507137,

@@ -396,7 +396,7 @@ TEST(VigAdamsStage1, ClassReductionKeepsTheResultWithFewerCandidates) {
 
 TEST(VigAdamsStage1, RefusesAnEnumerationBeyondTheGuard) {
   VigAdamsOptions o = FtcOptions('a');
-  o.class_reduction = false;  // C(40, <=15) is about 6e10 subsets
+  o.class_reduction = false;  // sum_{w<=15} C(40, w) = 84,585,398,827 subsets
   try {
     VigAdams().Allocate(FtcForty(), o);
     FAIL() << "expected InputError";
@@ -565,6 +565,9 @@ TEST(VigAdamsReproduction, Fig4aWithoutFtc) {
   EXPECT_EQ(Ids(p, r.assignments[0].robots), (std::vector<std::string>{"r1", "r34", "r35"}));
   EXPECT_NEAR(r.assignments[0].details.at("balance"), 0.5071375, 1e-6);
   EXPECT_DOUBLE_EQ(r.assignments[0].score, 55);
+  // Section IV-D: classes of 20, 13 and 7 robots capped at k = 15 give 691
+  // multisets of size 1-15.
+  EXPECT_EQ(r.stats.generated, 691);
   // Paper's FTC for this coalition: 0.60; eq. 20-21 give 0.6420036.
   EXPECT_NEAR(VigAdams::FaultToleranceCoefficient(r.assignments[0].details.at("balance"), 3, 0.5, 0.5,
                                                   SizeFunctionKind::kIncreasing),
