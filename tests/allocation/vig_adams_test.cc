@@ -6,10 +6,12 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <ctime>
+#include <set>
 
 #include "allocation/csp.h"
 #include "allocation/method.h"
@@ -595,6 +597,177 @@ TEST(VigAdamsReproduction, Fig4cFtcIncreasingSize) {
   EXPECT_EQ(Ids(p, r.assignments[0].robots), expected);
   EXPECT_NEAR(r.assignments[0].details.at("balance"), 1.0, 1e-9);
   EXPECT_NEAR(r.assignments[0].details.at("ftc"), 0.997957, 1e-6);
+}
+
+// ------------------------------------------------ section V-C.2, Table IV
+
+// The box-pushing, cleanup/foraging and sentry-duty tasks of section V-C.2,
+// as in scenarios/papers/vig_adams_table{3,4}_reading*.yaml.
+void AddMultipleTasks(Problem& p, int boxes, const std::string& cleanup_name, int cleanups,
+                      int sentries) {
+  const auto slots = [](const std::string& kind, std::vector<std::string> names) {
+    std::vector<Need> needs;
+    for (const auto& n : names) {
+      Need need;
+      need.slot = n;
+      need.kind = kind;
+      needs.push_back(need);
+    }
+    return needs;
+  };
+  const size_t dims = p.space.dimensions.size();
+  for (int i = 1; i <= boxes; ++i) {
+    Task t;
+    t.id = "box" + std::to_string(i);
+    t.value = 20;
+    t.max_size = 2;
+    t.needs = slots("laser", {"left", "right"});
+    t.constraints = {{Constraint::Kind::kDifferent, {"left", "right"}}};
+    t.robot_requires.assign(dims, 0.0);
+    t.robot_requires[p.space.DimensionIndex("comm")] = 1;
+    p.tasks.push_back(t);
+  }
+  for (int i = 1; i <= cleanups; ++i) {
+    Task t;
+    t.id = cleanup_name + std::to_string(i);
+    t.value = 40;
+    t.max_size = 4;
+    t.needs = slots("camera", {"eye1", "eye2", "eye3", "eye4"});
+    t.constraints = {{Constraint::Kind::kDifferent, {"eye1", "eye2", "eye3", "eye4"}}};
+    t.robot_requires.assign(dims, 0.0);
+    t.robot_requires[p.space.DimensionIndex("sonar")] = 1;
+    p.tasks.push_back(t);
+  }
+  for (int i = 1; i <= sentries; ++i) {
+    Task t;
+    t.id = "sentry" + std::to_string(i);
+    t.value = 20;
+    t.max_size = 2;
+    t.needs = slots("laser", {"post_a", "post_b"});
+    t.constraints = {{Constraint::Kind::kDifferent, {"post_a", "post_b"}}};
+    p.tasks.push_back(t);
+  }
+}
+
+// Table IV: 13 Pioneers, 8 with lasers and 5 with cameras.
+Problem TableFour(int boxes, int cleanups, int sentries) {
+  Problem p;
+  p.space.kinds = {{"laser", 1, {}}, {"camera", 2, {}}, {"sonar", 3, {}}, {"comm", 4, {}}};
+  p.space.dimensions = VigAdams::Dimensions(p.space);
+  for (int i = 1; i <= 8; ++i) {
+    p.robots.push_back(MakeRobot("l" + std::to_string(i), "laser_pioneer", {Dev("laser"), Dev("sonar"), Dev("comm")}));
+  }
+  for (int i = 1; i <= 5; ++i) {
+    p.robots.push_back(MakeRobot("c" + std::to_string(i), "camera_pioneer", {Dev("camera"), Dev("sonar"), Dev("comm")}));
+  }
+  AddMultipleTasks(p, boxes, "cleanup", cleanups, sentries);
+  return p;
+}
+
+// Table III: 40 simulated robots of four types (reconstructed).
+Problem TableThree(int boxes, int foraging, int sentries) {
+  Problem p;
+  p.space.kinds = {{"laser", 1, {}}, {"camera", 2, {}}, {"bumper", 3, {}}, {"sonar", 4, {}}, {"comm", 5, {}}};
+  p.space.dimensions = VigAdams::Dimensions(p.space);
+  for (int i = 1; i <= 40; ++i) {
+    const std::string id = "r" + std::to_string(i);
+    if (i <= 14) {
+      p.robots.push_back(MakeRobot(id, "laser_bot", {Dev("laser"), Dev("sonar"), Dev("comm")}));
+    } else if (i <= 20) {
+      p.robots.push_back(MakeRobot(id, "laser_camera_bot", {Dev("laser"), Dev("camera"), Dev("sonar"), Dev("comm")}));
+    } else if (i <= 32) {
+      p.robots.push_back(MakeRobot(id, "camera_bot", {Dev("camera"), Dev("sonar"), Dev("comm")}));
+    } else {
+      p.robots.push_back(MakeRobot(id, "bumper_bot", {Dev("bumper"), Dev("sonar"), Dev("comm")}));
+    }
+  }
+  AddMultipleTasks(p, boxes, "forage", foraging, sentries);
+  return p;
+}
+
+std::map<std::string, int> AllocatedByKind(const Problem& p, const Result& r) {
+  std::map<std::string, int> out;
+  for (const Assignment& a : r.assignments) {
+    const std::string& id = p.tasks[a.task].id;
+    out[id.substr(0, id.find_first_of("0123456789"))] += 1;
+  }
+  return out;
+}
+
+TEST(VigAdamsReproduction, TableFourRealRobotsMultipleTasks) {
+  VigAdamsOptions o;
+  o.k = 4;
+  o.ftc = true;
+  // Table IV reading 1: 2/2 box pushing, 1/1 cleanup, 2/2 sentry duty allocated.
+  {
+    const Problem p = TableFour(2, 1, 2);
+    const Result r = VigAdams().Allocate(p, o);
+    EXPECT_EQ(AllocatedByKind(p, r), (std::map<std::string, int>{{"box", 2}, {"cleanup", 1}, {"sentry", 2}}));
+    EXPECT_TRUE(r.unassigned.empty());
+  }
+  // Table IV reading 2: the paper allocates 2 box, 1 cleanup, 4 sentry; with
+  // eight laser robots at most four two-laser coalitions exist: 2 box + 2 sentry.
+  {
+    const Problem p = TableFour(2, 4, 10);
+    const Result r = VigAdams().Allocate(p, o);
+    EXPECT_EQ(AllocatedByKind(p, r), (std::map<std::string, int>{{"box", 2}, {"cleanup", 1}, {"sentry", 2}}));
+  }
+  // Table IV reading 3: 1/1, 1/1, 2/2.
+  {
+    const Problem p = TableFour(1, 1, 2);
+    const Result r = VigAdams().Allocate(p, o);
+    EXPECT_EQ(AllocatedByKind(p, r), (std::map<std::string, int>{{"box", 1}, {"cleanup", 1}, {"sentry", 2}}));
+    EXPECT_TRUE(r.unassigned.empty());
+    for (const Assignment& a : r.assignments) {
+      // Every slot is filled by a coalition member, each on its own robot.
+      std::set<int> fillers;
+      for (const auto& [slot, robot] : a.slots) fillers.insert(robot);
+      EXPECT_EQ(fillers.size(), a.robots.size());
+    }
+  }
+}
+
+TEST(VigAdamsReproduction, TableThreeSimulatedMultipleTasks) {
+  VigAdamsOptions o;
+  o.k = 4;
+  o.ftc = true;
+  // Table III readings 1-3: every task allocated, (4,1,2), (3,2,2), (4,2,2).
+  const std::vector<std::array<int, 3>> readings = {{4, 1, 2}, {3, 2, 2}, {4, 2, 2}};
+  for (size_t i = 0; i < readings.size(); ++i) {
+    SCOPED_TRACE("Table III reading " + std::to_string(i + 1));
+    const auto [b, f, s] = readings[i];
+    const Problem p = TableThree(b, f, s);
+    const Result r = VigAdams().Allocate(p, o);
+    EXPECT_EQ(AllocatedByKind(p, r), (std::map<std::string, int>{{"box", b}, {"forage", f}, {"sentry", s}}));
+    EXPECT_TRUE(r.unassigned.empty());
+    if (i == 0) {
+      const int forage = p.TaskIndex("forage1");
+      for (const Assignment& a : r.assignments) {
+        if (a.task == forage) {
+          EXPECT_EQ(Ids(p, a.robots), (std::vector<std::string>{"r15", "r16", "r17", "r18"}));
+        }
+      }
+    }
+  }
+}
+
+// ------------------------------------------------ balance as a weight
+
+TEST(VigAdamsStage2, BalanceWeightBlendsBcWithValue) {
+  // Reading 1 of Table I, window 0.3. Key = w*BC + (1-w)*e/e_max:
+  // w = 0.5: {1,2}/task1 0.5*1 + 0.5*0.8 = 0.90 < {1,3}/task2 0.5*0.96 + 0.5 = 0.98.
+  const Problem p = TableOneReading(40, 40, 60, 80, 100);
+  VigAdamsOptions o = TableOneOptions(true);
+  o.balance = 0.5;
+  Result r = VigAdams().Allocate(p, o);
+  ASSERT_EQ(r.assignments.size(), 1u);
+  EXPECT_EQ(Ids(p, r.assignments[0].robots), (std::vector<std::string>{"robot1", "robot3"}));
+  EXPECT_NEAR(r.assignments[0].details.at("key"), 0.98, 1e-12);
+  // w = 0.9: 0.9 + 0.08 = 0.98 > 0.864 + 0.1 = 0.964.
+  o.balance = 0.9;
+  r = VigAdams().Allocate(p, o);
+  ASSERT_EQ(r.assignments.size(), 1u);
+  EXPECT_EQ(Ids(p, r.assignments[0].robots), (std::vector<std::string>{"robot1", "robot2"}));
 }
 
 // ------------------------------------------------ benchmark (disabled)
