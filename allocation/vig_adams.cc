@@ -471,6 +471,8 @@ Result VigAdams::Allocate(const Problem& problem, const VigAdamsOptions& opt) co
   std::vector<long long> feasible_per_task(n_tasks, 0);
   std::vector<int> best_per_task(n_tasks, -1);
   std::vector<std::pair<int, int>> parts;
+  std::vector<long long> per_class_load(classes.size(), 0);
+  long long member_evaluations = 0;
   auto evaluate = [&](int size) {
     Candidate cand;
     cand.parts = parts;
@@ -535,6 +537,11 @@ Result VigAdams::Allocate(const Problem& problem, const VigAdamsOptions& opt) co
       cand.pairs.push_back(pair);
     }
     ++result.stats.generated;
+    // Section IV-A: every member evaluates the coalition (no stage-1 messages).
+    for (const auto& [cls, cnt] : parts) {
+      ++per_class_load[cls];
+      member_evaluations += cnt;
+    }
     if (!cand.pairs.empty()) {
       const int idx = static_cast<int>(candidates.size());
       for (const PairEval& p : cand.pairs) {
@@ -585,6 +592,10 @@ Result VigAdams::Allocate(const Problem& problem, const VigAdamsOptions& opt) co
   result.stats.extra["csp.arc_consistency_runs"] = static_cast<double>(ac_runs);
   result.stats.extra["csp.arc_consistency_rejects"] = static_cast<double>(ac_rejects);
   result.stats.extra["csp.arc_revisions"] = static_cast<double>(ac_revisions);
+  result.stats.extra["stage1.member_evaluations"] = static_cast<double>(member_evaluations);
+  result.stats.extra["stage1.max_coalitions_per_agent"] =
+      per_class_load.empty() ? 0.0
+                             : static_cast<double>(*std::max_element(per_class_load.begin(), per_class_load.end()));
   {
     // Eq. 1 and eq. 2 for n identical robots: coalitions per agent with the
     // Shehory-Kraus split (perfect distribution) and with Vig and Adams's

@@ -14,6 +14,9 @@
 // consistency falls back to the next best pair), the coalition is formed and
 // its members and task are deleted.
 //
+// Coalitions have at most k members: Table I forms pairs with k = 2 (the
+// text of section V-B says "fewer than k", which would forbid them).
+//
 // Reading of stage 2 used here (the printed steps are ambiguous): e_max is
 // the best value over all agents' lists (Shehory-Kraus's original exchange of
 // best values, one broadcast round), and the window pair with the highest
@@ -23,7 +26,11 @@
 //
 // Distributed cost model (section IV-A, Fig. 13), simulated centrally but
 // counted: stage 1 needs no messages, since each agent evaluates the
-// coalitions it is a member of (eq. 2); stage 2 sends, per selection round,
+// coalitions it is a member of (eq. 2; stats.extra "stage1.member_evaluations"
+// sums the members of every enumerated coalition, i.e. the evaluations the
+// team makes in all, and "stage1.max_coalitions_per_agent" is the busiest
+// agent's list; eq. 1 and eq. 2 are also reported for n identical robots, the
+// per-agent loads with and without the Shehory-Kraus split); stage 2 sends, per selection round,
 // one message from every active agent to every other active agent. A message
 // is a 12-byte header (sender, iteration, round; 4 bytes each) plus its
 // payload: round 1 carries the agent's best value (8 bytes); round 2 carries

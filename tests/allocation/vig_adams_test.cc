@@ -485,8 +485,22 @@ TEST(VigAdamsMessages, CountedPerRound) {
   EXPECT_EQ(r.stats.messages, 12);
   EXPECT_EQ(r.stats.message_bytes, 6 * 20 + 6 * 33);
   EXPECT_EQ(r.stats.extra.at("stage2.iteration1.messages"), 12);
-  // Eq. 2 for n = 3, k = 2: C(2,0) + C(2,1) = 3 coalitions per agent.
+  // Eq. 2 for n = 3, k = 2: C(2,0) + C(2,1) = 3 coalitions per agent; eq. 1:
+  // (C(3,1) + C(3,2)) / 3 = 2.
   EXPECT_EQ(r.stats.extra.at("eq2.coalitions_per_agent_member"), 3);
+  EXPECT_EQ(r.stats.extra.at("eq1.coalitions_per_agent_split"), 2);
+  // Robots 1 and 2 (40 each) are one class A, robot 3 is B: the multisets
+  // {A}, {B}, {A,A}, {A,B} carry 1 + 1 + 2 + 2 = 6 member evaluations, and A
+  // is in 3 of them.
+  EXPECT_EQ(r.stats.extra.at("stage1.member_evaluations"), 6);
+  EXPECT_EQ(r.stats.extra.at("stage1.max_coalitions_per_agent"), 3);
+  VigAdamsOptions plain = TableOneOptions(true);
+  plain.class_reduction = false;
+  const Result q = VigAdams().Allocate(p, plain);
+  // Without classes: 3 singletons and 3 pairs, 3 + 6 = 9 member evaluations,
+  // and each agent's list holds eq. 2's 3 coalitions.
+  EXPECT_EQ(q.stats.extra.at("stage1.member_evaluations"), 9);
+  EXPECT_EQ(q.stats.extra.at("stage1.max_coalitions_per_agent"), 3);
 }
 
 // ------------------------------------------------ section V-B, Table I
