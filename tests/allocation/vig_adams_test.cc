@@ -407,6 +407,47 @@ TEST(VigAdamsStage1, RefusesAnEnumerationBeyondTheGuard) {
   }
 }
 
+TEST(VigAdamsStage1, HundredIdenticalRobotsGiveTenCandidates) {
+  // Section IV-D: 100 robots with one camera and one laser each, k = 10:
+  // "the number of candidate coalitions drops from ~100^10 to 10".
+  Problem p;
+  p.space.kinds = {{"laser", 1, {}}, {"camera", 2, {}}};
+  p.space.dimensions = VigAdams::Dimensions(p.space);
+  for (int i = 1; i <= 100; ++i) {
+    p.robots.push_back(MakeRobot("u" + std::to_string(i), "scout", {Dev("camera"), Dev("laser")}));
+  }
+  Task t;
+  t.id = "survey";
+  t.value = 100;
+  t.coalition_requires.assign(p.space.dimensions.size(), 0.0);
+  t.coalition_requires[p.space.DimensionIndex("camera")] = 6;
+  p.tasks.push_back(t);
+  VigAdamsOptions o;
+  o.k = 10;
+  const Result r = VigAdams().Allocate(p, o);
+  EXPECT_EQ(r.stats.generated, 10);
+  ASSERT_EQ(r.assignments.size(), 1u);
+  EXPECT_EQ(r.assignments[0].robots, (std::vector<int>{0, 1, 2, 3, 4, 5}));
+}
+
+TEST(VigAdamsStage1, PerAgentLoadMatchesEquationTwo) {
+  // Section IV-A, n = 40, k = 3: eq. 2 = C(39,0) + C(39,1) + C(39,2) = 781
+  // coalitions per agent; eq. 1 = (40 + 780 + 9880) / 40 = 267.5.
+  VigAdamsOptions o;
+  o.k = 3;
+  o.class_reduction = false;
+  const Result r = VigAdams().Allocate(FtcForty(), o);
+  EXPECT_EQ(r.stats.generated, 10700);
+  EXPECT_EQ(r.stats.extra.at("eq2.coalitions_per_agent_member"), 781);
+  EXPECT_EQ(r.stats.extra.at("eq1.coalitions_per_agent_split"), 267.5);
+  EXPECT_EQ(r.stats.extra.at("stage1.max_coalitions_per_agent"), 781);
+  EXPECT_EQ(r.stats.extra.at("stage1.member_evaluations"), 40 * 781);
+  // Of the exact three-robot coalitions (25+25+5 and 15+15+25), the BC (on
+  // by default) prefers the balanced one, as Fig. 4(b) does with k = 15.
+  ASSERT_EQ(r.assignments.size(), 1u);
+  EXPECT_EQ(Ids(FtcForty(), r.assignments[0].robots), (std::vector<std::string>{"r21", "r22", "r34"}));
+}
+
 // ------------------------------------------------ params
 
 TEST(VigAdamsParams, BadParamsNameTheirPath) {
