@@ -1,8 +1,10 @@
 #include "allocation/vig_adams.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
+#include <span>
 #include <sstream>
 
 #include "allocation/csp.h"
@@ -82,34 +84,40 @@ struct RobotClass {
   std::vector<double> caps;
 };
 
+// A feasible, beneficial coalition-task pair. The cost of unutilised
+// resources is value - e, and the BC and FTC are computed for the pairs that
+// reach the stage-2 window only: stage 1 of a large team keeps millions of
+// these.
 struct PairEval {
   int task = -1;
-  double e = 0;        // expected net outcome
-  double unused = 0;   // cost of unutilised resources
-  double bc = 0;       // eq. 3
-  double ftc = 0;      // eq. 18 (0 when the FTC is off)
   bool dead = false;   // a false positive of arc consistency
+  double e = 0;        // expected net outcome
 };
 
+using Parts = std::span<const std::pair<int, int>>;  // (class, count), class ascending
+
+// A stage-1 coalition: its parts and feasible pairs (task ascending) live in
+// flat arrays, so that a candidate costs no allocation of its own.
 struct Candidate {
-  std::vector<std::pair<int, int>> parts;  // (class, count), class ascending
+  int parts_begin = 0;
+  int parts_len = 0;
   int size = 0;
-  std::vector<double> caps;                // B_C
-  std::vector<PairEval> pairs;             // feasible pairs, task ascending
+  int pairs_begin = 0;
+  int pairs_len = 0;
 };
 
 // The concrete members: the lowest-index available robots of each class.
-std::vector<int> Concretize(const Candidate& c, const std::vector<RobotClass>& classes) {
+std::vector<int> Concretize(Parts parts, const std::vector<RobotClass>& classes) {
   std::vector<int> robots;
-  for (const auto& [cls, count] : c.parts) {
+  for (const auto& [cls, count] : parts) {
     for (int i = 0; i < count; ++i) robots.push_back(classes[cls].members[i]);
   }
   std::sort(robots.begin(), robots.end());
   return robots;
 }
 
-bool Alive(const Candidate& c, const std::vector<RobotClass>& classes) {
-  for (const auto& [cls, count] : c.parts) {
+bool Alive(Parts parts, const std::vector<RobotClass>& classes) {
+  for (const auto& [cls, count] : parts) {
     if (static_cast<int>(classes[cls].members.size()) < count) return false;
   }
   return true;
@@ -148,6 +156,34 @@ double UnusedCostOf(const std::vector<double>& coalition, const std::vector<doub
     if (cost[u] > 0) total += cost[u] * std::max(0.0, coalition[u] - requirement[u]);
   }
   return total;
+}
+
+// Eq. 3 over a class multiset, with the net contributions of
+// VigAdams::NetContributions: a member of class c has share s_c, the
+// average over the required dimensions of caps_c[u] / B_C,u (by sums).
+double ClassBalance(Parts parts, const std::vector<RobotClass>& classes,
+                    const std::vector<double>& requirement, double task_value, int n) {
+  if (task_value <= 0 || n == 0) return 0;
+  std::array<double, 64> share{};
+  int dims_used = 0;
+  for (size_t u = 0; u < requirement.size(); ++u) {
+    if (requirement[u] <= 0) continue;
+    double total = 0;
+    for (const auto& [cls, cnt] : parts) {
+      for (int i = 0; i < cnt; ++i) total += classes[cls].caps[u];
+    }
+    if (total <= 0) continue;
+    ++dims_used;
+    for (size_t i = 0; i < parts.size(); ++i) share[i] += classes[parts[i].first].caps[u] / total;
+  }
+  double bc = 1;
+  const double fair = task_value / static_cast<double>(n);
+  for (size_t i = 0; i < parts.size(); ++i) {
+    const double s = dims_used == 0 ? 1.0 / static_cast<double>(n) : share[i] / dims_used;
+    const double r = task_value * s;
+    for (int c = 0; c < parts[i].second; ++c) bc *= r / fair;
+  }
+  return bc;
 }
 
 // Number of class multisets of total size 1..k (the stage-1 enumeration),
@@ -467,6 +503,16 @@ Result VigAdams::Allocate(const Problem& problem, const VigAdamsOptions& opt) co
 
   // ---- Stage 1: preliminary coalition evaluation.
   std::vector<Candidate> candidates;
+  std::vector<std::pair<int, int>> all_parts;
+  std::vector<PairEval> all_pairs;
+  const auto parts_of = [&](const Candidate& c) {
+    return Parts(all_parts.data() + c.parts_begin, static_cast<size_t>(c.parts_len));
+  };
+  const auto pair_of = [&](const Candidate& c, int i) -> PairEval& {
+    return all_pairs[static_cast<size_t>(c.pairs_begin + i)];
+  };
+  std::vector<double> caps(dims.size());
+  std::vector<PairEval> pairs_buf;
   long long ac_runs = 0, ac_rejects = 0, ac_revisions = 0;
   std::vector<long long> feasible_per_task(n_tasks, 0);
   std::vector<int> best_per_task(n_tasks, -1);
@@ -474,25 +520,23 @@ Result VigAdams::Allocate(const Problem& problem, const VigAdamsOptions& opt) co
   std::vector<long long> per_class_load(classes.size(), 0);
   long long member_evaluations = 0;
   auto evaluate = [&](int size) {
-    Candidate cand;
-    cand.parts = parts;
-    cand.size = size;
     // Step 1: B_C, combined class by class (a class of c identical robots
     // adds c times its vector under the sum rule).
-    cand.caps.assign(dims.size(), 0.0);
+    std::fill(caps.begin(), caps.end(), 0.0);
     for (size_t u = 0; u < dims.size(); ++u) {
       bool first = true;
       for (const auto& [cls, cnt] : parts) {
         const double v = classes[cls].caps[u];
         switch (dims[u].combine) {
-          case Combine::kSum: cand.caps[u] += cnt * v; break;
-          case Combine::kMax: cand.caps[u] = first ? v : std::max(cand.caps[u], v); break;
-          case Combine::kMin: cand.caps[u] = first ? v : std::min(cand.caps[u], v); break;
+          case Combine::kSum: caps[u] += cnt * v; break;
+          case Combine::kMax: caps[u] = first ? v : std::max(caps[u], v); break;
+          case Combine::kMin: caps[u] = first ? v : std::min(caps[u], v); break;
         }
         first = false;
       }
     }
-    std::vector<std::vector<double>> members;
+    const Parts view(parts.data(), parts.size());
+    pairs_buf.clear();
     std::vector<int> concrete;
     for (int t = 0; t < n_tasks; ++t) {                // step 2
       const Task& task = problem.tasks[t];
@@ -500,7 +544,7 @@ Result VigAdams::Allocate(const Problem& problem, const VigAdamsOptions& opt) co
       if (task.max_size > 0 && size > task.max_size) continue;
       bool covers = true;                              // steps a-b
       for (size_t u = 0; u < dims.size() && covers; ++u) {
-        if (requirement[t][u] > 0 && Greater(requirement[t][u], cand.caps[u])) covers = false;
+        if (requirement[t][u] > 0 && Greater(requirement[t][u], caps[u])) covers = false;
       }
       for (const auto& [cls, cnt] : parts) {
         for (size_t u = 0; u < dims.size() && covers; ++u) {
@@ -509,7 +553,7 @@ Result VigAdams::Allocate(const Problem& problem, const VigAdamsOptions& opt) co
       }
       if (!covers) continue;
       if (!task.needs.empty()) {                       // step c: arc consistency
-        if (concrete.empty()) concrete = Concretize(cand, classes);
+        if (concrete.empty()) concrete = Concretize(view, classes);
         LocationalCsp& csp = csp_work[t];
         FillCspDomains(problem, t, concrete, csp);
         ++ac_runs;
@@ -520,21 +564,11 @@ Result VigAdams::Allocate(const Problem& problem, const VigAdamsOptions& opt) co
       }
       ++result.stats.feasible;
       ++feasible_per_task[t];
-      if (members.empty()) {
-        for (const auto& [cls, cnt] : parts) {
-          for (int i = 0; i < cnt; ++i) members.push_back(classes[cls].caps);
-        }
-      }
       PairEval pair;                                   // step d
       pair.task = t;
-      pair.unused = UnusedCostOf(cand.caps, requirement[t], cost[t]);
-      pair.e = task.value - pair.unused;
-      pair.bc = BalanceCoefficient(NetContributions(task.value, members, cand.caps, requirement[t]),
-                                   task.value);
-      if (opt.ftc) {
-        pair.ftc = FaultToleranceCoefficient(pair.bc, size, opt.w_balance, opt.lambda, opt.size_function);
-      }
-      cand.pairs.push_back(pair);
+      pair.e = task.value - UnusedCostOf(caps, requirement[t], cost[t]);
+      if (pair.e <= 0) continue;  // never beneficial: stage 2 would skip it
+      pairs_buf.push_back(pair);
     }
     ++result.stats.generated;
     // Section IV-A: every member evaluates the coalition (no stage-1 messages).
@@ -542,19 +576,28 @@ Result VigAdams::Allocate(const Problem& problem, const VigAdamsOptions& opt) co
       ++per_class_load[cls];
       member_evaluations += cnt;
     }
-    if (!cand.pairs.empty()) {
+    if (!pairs_buf.empty()) {
       const int idx = static_cast<int>(candidates.size());
-      for (const PairEval& p : cand.pairs) {
+      for (const PairEval& p : pairs_buf) {
         const int b = best_per_task[p.task];
         if (b < 0) {
           best_per_task[p.task] = idx;
           continue;
         }
-        for (const PairEval& q : candidates[b].pairs) {
+        for (int i = 0; i < candidates[b].pairs_len; ++i) {
+          const PairEval& q = pair_of(candidates[b], i);
           if (q.task == p.task && Greater(p.e, q.e)) best_per_task[p.task] = idx;
         }
       }
-      candidates.push_back(std::move(cand));
+      Candidate cand;
+      cand.parts_begin = static_cast<int>(all_parts.size());
+      cand.parts_len = static_cast<int>(parts.size());
+      cand.size = size;
+      cand.pairs_begin = static_cast<int>(all_pairs.size());
+      cand.pairs_len = static_cast<int>(pairs_buf.size());
+      all_parts.insert(all_parts.end(), parts.begin(), parts.end());
+      all_pairs.insert(all_pairs.end(), pairs_buf.begin(), pairs_buf.end());
+      candidates.push_back(cand);
     }
   };
   // Enumerate the class multisets of size 1..k, smaller coalitions first.
@@ -577,12 +620,15 @@ Result VigAdams::Allocate(const Problem& problem, const VigAdamsOptions& opt) co
     TraceEntry entry{"stage 1", t, {}, "kept", "", 0};
     if (best_per_task[t] < 0) {
       entry.verdict = "dropped";
-      entry.why = "no coalition of at most k robots covers the task and passes arc consistency";
+      entry.why = feasible_per_task[t] == 0
+                      ? "no coalition of at most k robots covers the task and passes arc consistency"
+                      : std::to_string(feasible_per_task[t]) +
+                            " feasible coalitions, none beneficial (e <= 0)";
     } else {
       const Candidate& b = candidates[best_per_task[t]];
-      entry.robots = Concretize(b, classes);
-      for (const PairEval& p : b.pairs) {
-        if (p.task == t) entry.score = p.e;
+      entry.robots = Concretize(parts_of(b), classes);
+      for (int i = 0; i < b.pairs_len; ++i) {
+        if (pair_of(b, i).task == t) entry.score = pair_of(b, i).e;
       }
       entry.why = std::to_string(feasible_per_task[t]) + " feasible coalitions; best e = " + Fmt(entry.score);
     }
@@ -633,12 +679,12 @@ Result VigAdams::Allocate(const Problem& problem, const VigAdamsOptions& opt) co
     std::vector<Live> h_ct;
     for (int ci = 0; ci < static_cast<int>(candidates.size()); ++ci) {
       const Candidate& c = candidates[ci];
-      if (!Alive(c, classes)) continue;
+      if (!Alive(parts_of(c), classes)) continue;
       int best = -1;
-      for (int pi = 0; pi < static_cast<int>(c.pairs.size()); ++pi) {
-        const PairEval& p = c.pairs[pi];
+      for (int pi = 0; pi < c.pairs_len; ++pi) {
+        const PairEval& p = pair_of(c, pi);
         if (p.dead || !task_alive[p.task] || p.e <= 0) continue;
-        if (best < 0 || Greater(p.e, c.pairs[best].e)) best = pi;
+        if (best < 0 || Greater(p.e, pair_of(c, best).e)) best = pi;
       }
       if (best >= 0) h_ct.push_back({ci, best});
     }
@@ -650,7 +696,7 @@ Result VigAdams::Allocate(const Problem& problem, const VigAdamsOptions& opt) co
     double e_max = 0;
     int max_at = -1;
     for (int i = 0; i < static_cast<int>(h_ct.size()); ++i) {
-      const double e = candidates[h_ct[i].cand].pairs[h_ct[i].pair].e;
+      const double e = pair_of(candidates[h_ct[i].cand], h_ct[i].pair).e;
       if (max_at < 0 || Greater(e, e_max)) {
         e_max = e;
         max_at = i;
@@ -658,25 +704,31 @@ Result VigAdams::Allocate(const Problem& problem, const VigAdamsOptions& opt) co
     }
     // Step 2: the window around e_max.
     const double threshold = e_max * (1.0 - opt.window);
-    struct Ranked { int cand; int pair; double key; std::vector<int> robots; };
+    struct Ranked { int cand; int pair; double key; double bc; double ftc; std::vector<int> robots; };
     std::vector<Ranked> window;
     for (const Live& l : h_ct) {
-      const PairEval& p = candidates[l.cand].pairs[l.pair];
+      const PairEval& p = pair_of(candidates[l.cand], l.pair);
       if (Greater(threshold, p.e)) continue;
       double key = p.e;                                       // plain Shehory-Kraus
+      const Candidate& c = candidates[l.cand];
+      const double bc = ClassBalance(parts_of(c), classes, requirement[p.task],
+                                     problem.tasks[p.task].value, c.size);  // eq. 3
+      const double ftc = opt.ftc ? FaultToleranceCoefficient(bc, c.size, opt.w_balance, opt.lambda,
+                                                             opt.size_function)
+                                 : 0.0;
       if (opt.ftc) {
-        key = p.ftc;                                          // eq. 18
+        key = ftc;                                            // eq. 18
       } else if (opt.balance > 0) {
-        key = opt.balance * p.bc + (1.0 - opt.balance) * p.e / e_max;  // step 3, eq. 3
+        key = opt.balance * bc + (1.0 - opt.balance) * p.e / e_max;  // step 3
       }
-      window.push_back({l.cand, l.pair, key, Concretize(candidates[l.cand], classes)});
+      window.push_back({l.cand, l.pair, key, bc, ftc, Concretize(parts_of(c), classes)});
     }
     // Steps 4-5 (round 2): the window pair with the highest key; ties go to
     // the higher value, then the smaller coalition, then the lower robot
     // indices, then the lower task index.
     auto better = [&](const Ranked& a, const Ranked& b) {
-      const PairEval& pa = candidates[a.cand].pairs[a.pair];
-      const PairEval& pb = candidates[b.cand].pairs[b.pair];
+      const PairEval& pa = pair_of(candidates[a.cand], a.pair);
+      const PairEval& pb = pair_of(candidates[b.cand], b.pair);
       if (Greater(a.key, b.key)) return true;
       if (Greater(b.key, a.key)) return false;
       if (Greater(pa.e, pb.e)) return true;
@@ -692,8 +744,8 @@ Result VigAdams::Allocate(const Problem& problem, const VigAdamsOptions& opt) co
     result.stats.extra[it_key + ".bytes"] += static_cast<double>(fanout * round2_bytes);
     {
       const Live& m = h_ct[max_at];
-      result.trace.push_back({"stage 2", candidates[m.cand].pairs[m.pair].task,
-                              Concretize(candidates[m.cand], classes), "e_max",
+      result.trace.push_back({"stage 2", pair_of(candidates[m.cand], m.pair).task,
+                              Concretize(parts_of(candidates[m.cand]), classes), "e_max",
                               "iteration " + std::to_string(iteration) + ": best value " + Fmt(e_max) +
                                   ", window keeps e >= " + Fmt(threshold) + " (" +
                                   std::to_string(window.size()) + " pairs)",
@@ -701,10 +753,10 @@ Result VigAdams::Allocate(const Problem& problem, const VigAdamsOptions& opt) co
     }
     const size_t kMaxWindowTrace = 20;
     for (size_t i = 0; i < window.size() && i < kMaxWindowTrace; ++i) {
-      const PairEval& p = candidates[window[i].cand].pairs[window[i].pair];
+      const PairEval& p = pair_of(candidates[window[i].cand], window[i].pair);
       result.trace.push_back({"window", p.task, window[i].robots, i == 0 ? "top" : "kept",
-                              "e = " + Fmt(p.e) + ", BC = " + Fmt(p.bc) +
-                                  (opt.ftc ? ", FTC = " + Fmt(p.ftc) : ""),
+                              "e = " + Fmt(p.e) + ", BC = " + Fmt(window[i].bc) +
+                                  (opt.ftc ? ", FTC = " + Fmt(window[i].ftc) : ""),
                               window[i].key});
     }
     if (window.size() > kMaxWindowTrace) {
@@ -712,7 +764,7 @@ Result VigAdams::Allocate(const Problem& problem, const VigAdamsOptions& opt) co
                               std::to_string(window.size() - kMaxWindowTrace) + " more pairs not listed", 0});
     }
     const Ranked& chosen = window.front();
-    PairEval& pick = candidates[chosen.cand].pairs[chosen.pair];
+    PairEval& pick = pair_of(candidates[chosen.cand], chosen.pair);
     const Task& task = problem.tasks[pick.task];
     // The full CSP solve of the chosen coalition (section IV-B).
     std::map<std::string, int> slots;
@@ -744,14 +796,14 @@ Result VigAdams::Allocate(const Problem& problem, const VigAdamsOptions& opt) co
     a.slots = std::move(slots);
     a.details["net_value"] = pick.e;
     a.details["value"] = task.value;
-    a.details["unused_cost"] = pick.unused;
-    a.details["balance"] = pick.bc;
-    if (opt.ftc) a.details["ftc"] = pick.ftc;
+    a.details["unused_cost"] = task.value - pick.e;
+    a.details["balance"] = chosen.bc;
+    if (opt.ftc) a.details["ftc"] = chosen.ftc;
     a.details["key"] = chosen.key;
     a.details["iteration"] = iteration;
     // The same figures by task id, so that problem files can check them.
-    result.stats.extra["balance." + task.id] = pick.bc;
-    if (opt.ftc) result.stats.extra["ftc." + task.id] = pick.ftc;
+    result.stats.extra["balance." + task.id] = chosen.bc;
+    if (opt.ftc) result.stats.extra["ftc." + task.id] = chosen.ftc;
     result.stats.extra["net_value." + task.id] = pick.e;
     result.trace.push_back({"stage 2", pick.task, a.robots, "selected",
                             "iteration " + std::to_string(iteration) + ": " +
@@ -774,7 +826,7 @@ Result VigAdams::Allocate(const Problem& problem, const VigAdamsOptions& opt) co
   for (int t = 0; t < n_tasks; ++t) {
     if (!task_alive[t]) continue;
     result.unassigned.push_back(
-        {t, best_per_task[t] < 0
+        {t, feasible_per_task[t] == 0
                 ? "no coalition of at most k robots meets the requirements and locational constraints"
                 : "no beneficial coalition left among the remaining robots"});
   }
