@@ -806,6 +806,24 @@ TEST(VigAdamsReproduction, TableThreeSimulatedMultipleTasks) {
   }
 }
 
+TEST(VigAdamsMessages, TrafficFallsAsRobotsLeave) {
+  // Fig. 13: "as more tasks are allocated, fewer robots remain, and the
+  // number of transmitted messages decreases with each iteration". Table III
+  // reading 3 (40 robots, 8 tasks): iteration 1 sends 2 rounds x 40*39.
+  VigAdamsOptions o;
+  o.k = 4;
+  o.ftc = true;
+  const Result r = VigAdams().Allocate(TableThree(4, 2, 2), o);
+  ASSERT_EQ(r.assignments.size(), 8u);
+  EXPECT_EQ(r.stats.extra.at("stage2.iteration1.messages"), 2 * 40 * 39);
+  double previous = 1e18;
+  for (int i = 1; i <= 8; ++i) {
+    const double m = r.stats.extra.at("stage2.iteration" + std::to_string(i) + ".messages");
+    EXPECT_LT(m, previous) << "iteration " << i;
+    previous = m;
+  }
+}
+
 // ------------------------------------------------ balance as a weight
 
 TEST(VigAdamsStage2, BalanceWeightBlendsBcWithValue) {
