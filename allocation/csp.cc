@@ -66,7 +66,8 @@ LocationalCsp LocationalCspTemplate(const Problem& problem, int task_index) {
     for (const std::string& slot : constraint.slots) {
       int found = -1;
       for (size_t v = 0; v < csp.variables.size(); ++v) {
-        if (!csp.variables[v].anonymous && csp.variables[v].name == slot) found = static_cast<int>(v);
+        if (!csp.variables[v].anonymous && csp.variables[v].name == slot)
+          found = static_cast<int>(v);
       }
       if (found < 0) {
         throw InputError(task_path + ".constraints[" + std::to_string(j) + "]",
@@ -164,11 +165,10 @@ bool Backtrack(const LocationalCsp& csp, const std::vector<std::vector<const Csp
     for (int w = 0; w < n && !wiped; ++w) {
       if (w == var || chosen[w] >= 0) continue;
       auto& dw = domains[w];
-      dw.erase(std::remove_if(dw.begin(), dw.end(),
-                              [&](const CspValue& y) {
-                                return !Compatible(between, var, x, w, y, n);
-                              }),
-               dw.end());
+      dw.erase(
+          std::remove_if(dw.begin(), dw.end(),
+                         [&](const CspValue& y) { return !Compatible(between, var, x, w, y, n); }),
+          dw.end());
       wiped = dw.empty();
     }
     if (!wiped) {

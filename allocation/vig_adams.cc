@@ -41,9 +41,8 @@ UnusedCost ParseUnusedCost(const Tree& node, const std::string& fallback_path) {
   if (node.is_map()) {
     cost.by_dimension = true;
     for (const auto& [name, value] : node.AsMap()) {
-      cost.per_dimension[name] =
-          NumberIn(value, fallback_path + "." + name, 0, std::numeric_limits<double>::max(),
-                   false, "[0, inf)");
+      cost.per_dimension[name] = NumberIn(value, fallback_path + "." + name, 0,
+                                          std::numeric_limits<double>::max(), false, "[0, inf)");
     }
   } else {
     cost.scalar = NumberIn(node, fallback_path, 0, std::numeric_limits<double>::max(), false,
@@ -90,8 +89,8 @@ struct RobotClass {
 // these.
 struct PairEval {
   int task = -1;
-  bool dead = false;   // a false positive of arc consistency
-  double e = 0;        // expected net outcome
+  bool dead = false;  // a false positive of arc consistency
+  double e = 0;       // expected net outcome
 };
 
 using Parts = std::span<const std::pair<int, int>>;  // (class, count), class ascending
@@ -210,12 +209,14 @@ double CountCandidates(const std::vector<int>& capacity, int k) {
 VigAdamsOptions VigAdamsOptions::FromParams(const Tree& params) {
   VigAdamsOptions o;
   if (params.is_null()) return o;
-  if (!params.is_map()) throw InputError(PathOr(params, "allocation.params"), "a map", params.Describe());
-  params.CheckKeys({"k", "window", "balance", "ftc", "cost_unused", "class_reduction",
-                    "max_candidates"});
+  if (!params.is_map())
+    throw InputError(PathOr(params, "allocation.params"), "a map", params.Describe());
+  params.CheckKeys(
+      {"k", "window", "balance", "ftc", "cost_unused", "class_reduction", "max_candidates"});
   const std::string base = params.path().empty() ? "allocation.params" : params.path();
   if (const Tree* t = params.Find("k")) {
-    if (t->kind() != Tree::Kind::kNumber) throw InputError(PathOr(*t, base + ".k"), "a whole number in [1, 64]", t->Describe());
+    if (t->kind() != Tree::Kind::kNumber)
+      throw InputError(PathOr(*t, base + ".k"), "a whole number in [1, 64]", t->Describe());
     const double v = t->AsNumber();
     if (v != std::floor(v) || v < 1 || v > 64) {
       throw InputError(PathOr(*t, base + ".k"), "a whole number in [1, 64]", t->Describe());
@@ -240,11 +241,14 @@ VigAdamsOptions VigAdamsOptions::FromParams(const Tree& params) {
       const std::string fb = base + ".ftc";
       o.ftc = true;
       if (const Tree* e = t->Find("enabled")) {
-        if (e->kind() != Tree::Kind::kBool) throw InputError(PathOr(*e, fb + ".enabled"), "true or false", e->Describe());
+        if (e->kind() != Tree::Kind::kBool)
+          throw InputError(PathOr(*e, fb + ".enabled"), "true or false", e->Describe());
         o.ftc = e->AsBool();
       }
-      if (const Tree* w = t->Find("w_balance")) o.w_balance = NumberIn(*w, fb + ".w_balance", 0, 1, false, "[0, 1]");
-      if (const Tree* l = t->Find("lambda")) o.lambda = NumberIn(*l, fb + ".lambda", 0, 1, true, "(0, 1]");
+      if (const Tree* w = t->Find("w_balance"))
+        o.w_balance = NumberIn(*w, fb + ".w_balance", 0, 1, false, "[0, 1]");
+      if (const Tree* l = t->Find("lambda"))
+        o.lambda = NumberIn(*l, fb + ".lambda", 0, 1, true, "(0, 1]");
       if (const Tree* s = t->Find("size_function")) {
         const std::string v = s->kind() == Tree::Kind::kString ? s->AsString() : "";
         if (v == "increasing") {
@@ -252,23 +256,31 @@ VigAdamsOptions VigAdamsOptions::FromParams(const Tree& params) {
         } else if (v == "decreasing") {
           o.size_function = SizeFunctionKind::kDecreasing;
         } else {
-          throw InputError(PathOr(*s, fb + ".size_function"), "increasing or decreasing", s->Describe());
+          throw InputError(PathOr(*s, fb + ".size_function"), "increasing or decreasing",
+                           s->Describe());
         }
       }
     } else {
-      throw InputError(PathOr(*t, base + ".ftc"), "true, false or a map {enabled, w_balance, lambda, size_function}", t->Describe());
+      throw InputError(PathOr(*t, base + ".ftc"),
+                       "true, false or a map {enabled, w_balance, lambda, size_function}",
+                       t->Describe());
     }
   }
-  if (const Tree* t = params.Find("cost_unused")) o.cost_unused = ParseUnusedCost(*t, PathOr(*t, base + ".cost_unused"));
+  if (const Tree* t = params.Find("cost_unused"))
+    o.cost_unused = ParseUnusedCost(*t, PathOr(*t, base + ".cost_unused"));
   if (const Tree* t = params.Find("class_reduction")) {
-    if (t->kind() != Tree::Kind::kBool) throw InputError(PathOr(*t, base + ".class_reduction"), "true or false", t->Describe());
+    if (t->kind() != Tree::Kind::kBool)
+      throw InputError(PathOr(*t, base + ".class_reduction"), "true or false", t->Describe());
     o.class_reduction = t->AsBool();
   }
   if (const Tree* t = params.Find("max_candidates")) {
-    if (t->kind() != Tree::Kind::kNumber) throw InputError(PathOr(*t, base + ".max_candidates"), "a whole number in [1, 1e12]", t->Describe());
+    if (t->kind() != Tree::Kind::kNumber)
+      throw InputError(PathOr(*t, base + ".max_candidates"), "a whole number in [1, 1e12]",
+                       t->Describe());
     const double v = t->AsNumber();
     if (v != std::floor(v) || v < 1 || v > 1e12) {
-      throw InputError(PathOr(*t, base + ".max_candidates"), "a whole number in [1, 1e12]", t->Describe());
+      throw InputError(PathOr(*t, base + ".max_candidates"), "a whole number in [1, 1e12]",
+                       t->Describe());
     }
     o.max_candidates = static_cast<long long>(v);
   }
@@ -322,7 +334,8 @@ std::vector<double> VigAdams::CapabilityVector(const ResourceSpace& space,
                                                const Robot& robot) {
   std::vector<double> caps(dims.size(), 0.0);
   if (space.kinds.empty()) {
-    for (size_t u = 0; u < dims.size() && u < robot.resources.size(); ++u) caps[u] = robot.resources[u];
+    for (size_t u = 0; u < dims.size() && u < robot.resources.size(); ++u)
+      caps[u] = robot.resources[u];
     return caps;
   }
   for (size_t u = 0; u < dims.size(); ++u) {
@@ -339,9 +352,15 @@ std::vector<double> VigAdams::CapabilityVector(const ResourceSpace& space,
       }
       const double a = d.Attr(name.substr(dot + 1), 0.0);
       switch (dims[u].combine) {
-        case Combine::kSum: value += a; break;
-        case Combine::kMax: value = first ? a : std::max(value, a); break;
-        case Combine::kMin: value = first ? a : std::min(value, a); break;
+        case Combine::kSum:
+          value += a;
+          break;
+        case Combine::kMax:
+          value = first ? a : std::max(value, a);
+          break;
+        case Combine::kMin:
+          value = first ? a : std::min(value, a);
+          break;
       }
       first = false;
     }
@@ -358,9 +377,15 @@ std::vector<double> VigAdams::CoalitionCapabilities(
     for (size_t i = 0; i < members.size(); ++i) {
       const double v = members[i][u];
       switch (dims[u].combine) {
-        case Combine::kSum: caps[u] += v; break;
-        case Combine::kMax: caps[u] = i == 0 ? v : std::max(caps[u], v); break;
-        case Combine::kMin: caps[u] = i == 0 ? v : std::min(caps[u], v); break;
+        case Combine::kSum:
+          caps[u] += v;
+          break;
+        case Combine::kMax:
+          caps[u] = i == 0 ? v : std::max(caps[u], v);
+          break;
+        case Combine::kMin:
+          caps[u] = i == 0 ? v : std::min(caps[u], v);
+          break;
       }
     }
   }
@@ -374,7 +399,8 @@ std::vector<double> VigAdams::RequirementVector(const std::vector<ResourceSpace:
     req[u] = task.coalition_requires[u];
   }
   std::map<std::string, int> slots_per_kind;
-  for (const Need& need : task.needs) slots_per_kind[need.kind] += need.slot.empty() ? need.count : 1;
+  for (const Need& need : task.needs)
+    slots_per_kind[need.kind] += need.slot.empty() ? need.count : 1;
   for (size_t u = 0; u < dims.size(); ++u) {
     auto it = slots_per_kind.find(dims[u].name);
     if (it != slots_per_kind.end()) req[u] = std::max(req[u], static_cast<double>(it->second));
@@ -446,7 +472,8 @@ Result VigAdams::Allocate(const Problem& problem, const VigAdamsOptions& opt) co
   const int n_tasks = static_cast<int>(problem.tasks.size());
 
   std::vector<std::vector<double>> robot_caps(n_robots);
-  for (int r = 0; r < n_robots; ++r) robot_caps[r] = CapabilityVector(problem.space, dims, problem.robots[r]);
+  for (int r = 0; r < n_robots; ++r)
+    robot_caps[r] = CapabilityVector(problem.space, dims, problem.robots[r]);
 
   // Robot classes (section IV-D), in order of their lowest member.
   std::vector<RobotClass> classes;
@@ -454,8 +481,8 @@ Result VigAdams::Allocate(const Problem& problem, const VigAdamsOptions& opt) co
     std::vector<std::string> keys;
     for (int r = 0; r < n_robots; ++r) {
       if (problem.robots[r].busy) continue;
-      const std::string key = opt.class_reduction ? ClassKey(problem.robots[r], robot_caps[r])
-                                                  : std::to_string(r);
+      const std::string key =
+          opt.class_reduction ? ClassKey(problem.robots[r], robot_caps[r]) : std::to_string(r);
       size_t c = 0;
       while (c < keys.size() && keys[c] != key) ++c;
       if (c == keys.size()) {
@@ -493,7 +520,8 @@ Result VigAdams::Allocate(const Problem& problem, const VigAdamsOptions& opt) co
     }
     cost[t] = CostVector(dims, requirement[t], task_cost, cost_path);
     robot_req[t].assign(dims.size(), 0.0);
-    for (size_t u = 0; u < dims.size() && u < task.robot_requires.size(); ++u) robot_req[t][u] = task.robot_requires[u];
+    for (size_t u = 0; u < dims.size() && u < task.robot_requires.size(); ++u)
+      robot_req[t][u] = task.robot_requires[u];
   }
 
   // The coalition-independent part of each task's CSP, built once (and
@@ -528,9 +556,15 @@ Result VigAdams::Allocate(const Problem& problem, const VigAdamsOptions& opt) co
       for (const auto& [cls, cnt] : parts) {
         const double v = classes[cls].caps[u];
         switch (dims[u].combine) {
-          case Combine::kSum: caps[u] += cnt * v; break;
-          case Combine::kMax: caps[u] = first ? v : std::max(caps[u], v); break;
-          case Combine::kMin: caps[u] = first ? v : std::min(caps[u], v); break;
+          case Combine::kSum:
+            caps[u] += cnt * v;
+            break;
+          case Combine::kMax:
+            caps[u] = first ? v : std::max(caps[u], v);
+            break;
+          case Combine::kMin:
+            caps[u] = first ? v : std::min(caps[u], v);
+            break;
         }
         first = false;
       }
@@ -538,11 +572,11 @@ Result VigAdams::Allocate(const Problem& problem, const VigAdamsOptions& opt) co
     const Parts view(parts.data(), parts.size());
     pairs_buf.clear();
     std::vector<int> concrete;
-    for (int t = 0; t < n_tasks; ++t) {                // step 2
+    for (int t = 0; t < n_tasks; ++t) {  // step 2
       const Task& task = problem.tasks[t];
       ++result.stats.evaluated;
       if (task.max_size > 0 && size > task.max_size) continue;
-      bool covers = true;                              // steps a-b
+      bool covers = true;  // steps a-b
       for (size_t u = 0; u < dims.size() && covers; ++u) {
         if (requirement[t][u] > 0 && Greater(requirement[t][u], caps[u])) covers = false;
       }
@@ -552,7 +586,7 @@ Result VigAdams::Allocate(const Problem& problem, const VigAdamsOptions& opt) co
         }
       }
       if (!covers) continue;
-      if (!task.needs.empty()) {                       // step c: arc consistency
+      if (!task.needs.empty()) {  // step c: arc consistency
         if (concrete.empty()) concrete = Concretize(view, classes);
         LocationalCsp& csp = csp_work[t];
         FillCspDomains(problem, t, concrete, csp);
@@ -564,7 +598,7 @@ Result VigAdams::Allocate(const Problem& problem, const VigAdamsOptions& opt) co
       }
       ++result.stats.feasible;
       ++feasible_per_task[t];
-      PairEval pair;                                   // step d
+      PairEval pair;  // step d
       pair.task = t;
       pair.e = task.value - UnusedCostOf(caps, requirement[t], cost[t]);
       if (pair.e <= 0) continue;  // never beneficial: stage 2 would skip it
@@ -620,28 +654,32 @@ Result VigAdams::Allocate(const Problem& problem, const VigAdamsOptions& opt) co
     TraceEntry entry{"stage 1", t, {}, "kept", "", 0};
     if (best_per_task[t] < 0) {
       entry.verdict = "dropped";
-      entry.why = feasible_per_task[t] == 0
-                      ? "no coalition of at most k robots covers the task and passes arc consistency"
-                      : std::to_string(feasible_per_task[t]) +
-                            " feasible coalitions, none beneficial (e <= 0)";
+      entry.why =
+          feasible_per_task[t] == 0
+              ? "no coalition of at most k robots covers the task and passes arc consistency"
+              : std::to_string(feasible_per_task[t]) +
+                    " feasible coalitions, none beneficial (e <= 0)";
     } else {
       const Candidate& b = candidates[best_per_task[t]];
       entry.robots = Concretize(parts_of(b), classes);
       for (int i = 0; i < b.pairs_len; ++i) {
         if (pair_of(b, i).task == t) entry.score = pair_of(b, i).e;
       }
-      entry.why = std::to_string(feasible_per_task[t]) + " feasible coalitions; best e = " + Fmt(entry.score);
+      entry.why = std::to_string(feasible_per_task[t]) +
+                  " feasible coalitions; best e = " + Fmt(entry.score);
     }
     result.trace.push_back(entry);
   }
-  result.stats.extra["stage1.coalitions_with_a_feasible_task"] = static_cast<double>(candidates.size());
+  result.stats.extra["stage1.coalitions_with_a_feasible_task"] =
+      static_cast<double>(candidates.size());
   result.stats.extra["csp.arc_consistency_runs"] = static_cast<double>(ac_runs);
   result.stats.extra["csp.arc_consistency_rejects"] = static_cast<double>(ac_rejects);
   result.stats.extra["csp.arc_revisions"] = static_cast<double>(ac_revisions);
   result.stats.extra["stage1.member_evaluations"] = static_cast<double>(member_evaluations);
   result.stats.extra["stage1.max_coalitions_per_agent"] =
-      per_class_load.empty() ? 0.0
-                             : static_cast<double>(*std::max_element(per_class_load.begin(), per_class_load.end()));
+      per_class_load.empty()
+          ? 0.0
+          : static_cast<double>(*std::max_element(per_class_load.begin(), per_class_load.end()));
   {
     // Eq. 1 and eq. 2 for n identical robots: coalitions per agent with the
     // Shehory-Kraus split (perfect distribution) and with Vig and Adams's
@@ -675,7 +713,10 @@ Result VigAdams::Allocate(const Problem& problem, const VigAdamsOptions& opt) co
     const std::string it_key = "stage2.iteration" + std::to_string(iteration);
     // Step 1 (round 1: every agent broadcasts its best value): H_CT holds each
     // live coalition's best live task.
-    struct Live { int cand; int pair; };
+    struct Live {
+      int cand;
+      int pair;
+    };
     std::vector<Live> h_ct;
     for (int ci = 0; ci < static_cast<int>(candidates.size()); ++ci) {
       const Candidate& c = candidates[ci];
@@ -704,12 +745,19 @@ Result VigAdams::Allocate(const Problem& problem, const VigAdamsOptions& opt) co
     }
     // Step 2: the window around e_max.
     const double threshold = e_max * (1.0 - opt.window);
-    struct Ranked { int cand; int pair; double key; double bc; double ftc; std::vector<int> robots; };
+    struct Ranked {
+      int cand;
+      int pair;
+      double key;
+      double bc;
+      double ftc;
+      std::vector<int> robots;
+    };
     std::vector<Ranked> window;
     for (const Live& l : h_ct) {
       const PairEval& p = pair_of(candidates[l.cand], l.pair);
       if (Greater(threshold, p.e)) continue;
-      double key = p.e;                                       // plain Shehory-Kraus
+      double key = p.e;  // plain Shehory-Kraus
       const Candidate& c = candidates[l.cand];
       const double bc = ClassBalance(parts_of(c), classes, requirement[p.task],
                                      problem.tasks[p.task].value, c.size);  // eq. 3
@@ -717,7 +765,7 @@ Result VigAdams::Allocate(const Problem& problem, const VigAdamsOptions& opt) co
                                                              opt.size_function)
                                  : 0.0;
       if (opt.ftc) {
-        key = ftc;                                            // eq. 18
+        key = ftc;  // eq. 18
       } else if (opt.balance > 0) {
         key = opt.balance * bc + (1.0 - opt.balance) * p.e / e_max;  // step 3
       }
@@ -746,8 +794,8 @@ Result VigAdams::Allocate(const Problem& problem, const VigAdamsOptions& opt) co
       const Live& m = h_ct[max_at];
       result.trace.push_back({"stage 2", pair_of(candidates[m.cand], m.pair).task,
                               Concretize(parts_of(candidates[m.cand]), classes), "e_max",
-                              "iteration " + std::to_string(iteration) + ": best value " + Fmt(e_max) +
-                                  ", window keeps e >= " + Fmt(threshold) + " (" +
+                              "iteration " + std::to_string(iteration) + ": best value " +
+                                  Fmt(e_max) + ", window keeps e >= " + Fmt(threshold) + " (" +
                                   std::to_string(window.size()) + " pairs)",
                               e_max});
     }
@@ -760,8 +808,13 @@ Result VigAdams::Allocate(const Problem& problem, const VigAdamsOptions& opt) co
                               window[i].key});
     }
     if (window.size() > kMaxWindowTrace) {
-      result.trace.push_back({"window", -1, {}, "kept",
-                              std::to_string(window.size() - kMaxWindowTrace) + " more pairs not listed", 0});
+      result.trace.push_back(
+          {"window",
+           -1,
+           {},
+           "kept",
+           std::to_string(window.size() - kMaxWindowTrace) + " more pairs not listed",
+           0});
     }
     const Ranked& chosen = window.front();
     PairEval& pick = pair_of(candidates[chosen.cand], chosen.pair);
@@ -826,9 +879,10 @@ Result VigAdams::Allocate(const Problem& problem, const VigAdamsOptions& opt) co
   for (int t = 0; t < n_tasks; ++t) {
     if (!task_alive[t]) continue;
     result.unassigned.push_back(
-        {t, feasible_per_task[t] == 0
-                ? "no coalition of at most k robots meets the requirements and locational constraints"
-                : "no beneficial coalition left among the remaining robots"});
+        {t,
+         feasible_per_task[t] == 0
+             ? "no coalition of at most k robots meets the requirements and locational constraints"
+             : "no beneficial coalition left among the remaining robots"});
   }
   std::vector<bool> used(n_robots, false);
   for (const Assignment& a : result.assignments) {

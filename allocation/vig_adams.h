@@ -64,18 +64,18 @@ struct UnusedCost {
 };
 
 struct VigAdamsOptions {
-  int k = 3;                    // maximum coalition size
-  double window = 0.05;         // fraction of e_max kept in stage 2 step 2
+  int k = 3;             // maximum coalition size
+  double window = 0.05;  // fraction of e_max kept in stage 2 step 2
   // Stage 2 ranking without the FTC: 0 ranks by value (Shehory-Kraus);
   // 1 ranks by the BC (stage 2 step 3-4); in between (an extension, not in
   // the paper) ranks by balance * BC + (1 - balance) * e / e_max.
   double balance = 1;
-  bool ftc = false;             // rank by the FTC (eq. 18) instead
-  double w_balance = 0.5;       // w1 of eq. 18; w2 = 1 - w1
-  double lambda = 0.5;          // eq. 19, 0 < lambda <= 1
+  bool ftc = false;        // rank by the FTC (eq. 18) instead
+  double w_balance = 0.5;  // w1 of eq. 18; w2 = 1 - w1
+  double lambda = 0.5;     // eq. 19, 0 < lambda <= 1
   SizeFunctionKind size_function = SizeFunctionKind::kIncreasing;
   UnusedCost cost_unused;
-  bool class_reduction = true;  // section IV-D
+  bool class_reduction = true;          // section IV-D
   long long max_candidates = 20000000;  // guard on the stage-1 enumeration
 
   // Parses allocation.params. Bad values throw InputError with the param's
@@ -122,8 +122,7 @@ class VigAdams : public Method {
   static double ExpectedNetOutcome(double task_value,
                                    const std::vector<ResourceSpace::Dimension>& dims,
                                    const std::vector<double>& coalition,
-                                   const std::vector<double>& requirement,
-                                   const UnusedCost& cost);
+                                   const std::vector<double>& requirement, const UnusedCost& cost);
   // Net contributions r_i of eq. 3: r_i = taskvalue * s_i, where s_i is
   // member i's share of the coalition's capability averaged over the task's
   // required dimensions (so the r_i sum to taskvalue and BC <= 1; with one

@@ -73,7 +73,8 @@ VigAdamsOptions TableOneOptions(bool with_bc) {
 Problem FtcForty() {
   Problem p;
   p.name = "vig_adams_ftc40";
-  p.space.kinds = {{"laser", 1, {}}, {"bumper", 2, {{"force", 25, Combine::kSum}}}, {"comm", 3, {}}};
+  p.space.kinds = {
+      {"laser", 1, {}}, {"bumper", 2, {{"force", 25, Combine::kSum}}}, {"comm", 3, {}}};
   p.space.dimensions = VigAdams::Dimensions(p.space);
   for (int i = 1; i <= 40; ++i) {
     const double force = i <= 20 ? 5 : (i <= 33 ? 15 : 25);
@@ -105,7 +106,8 @@ VigAdamsOptions FtcOptions(char variant) {
     o.ftc = true;
     o.w_balance = 0.5;
     o.lambda = 0.5;
-    o.size_function = variant == 'b' ? SizeFunctionKind::kDecreasing : SizeFunctionKind::kIncreasing;
+    o.size_function =
+        variant == 'b' ? SizeFunctionKind::kDecreasing : SizeFunctionKind::kIncreasing;
   }
   return o;
 }
@@ -131,18 +133,23 @@ Problem PusherWatcher() {
   Task t;
   t.id = "push";
   t.value = 100;
-  for (const auto& [slot, kind] : std::vector<std::pair<std::string, std::string>>{
-           {"bumper_1", "bumper"}, {"bumper_2", "bumper"}, {"laser", "laser"},
-           {"camera_1", "camera"}, {"camera_2", "camera"}, {"camera_3", "camera"}}) {
+  for (const auto& [slot, kind] :
+       std::vector<std::pair<std::string, std::string>>{{"bumper_1", "bumper"},
+                                                        {"bumper_2", "bumper"},
+                                                        {"laser", "laser"},
+                                                        {"camera_1", "camera"},
+                                                        {"camera_2", "camera"},
+                                                        {"camera_3", "camera"}}) {
     Need n;
     n.slot = slot;
     n.kind = kind;
     t.needs.push_back(n);
   }
   using K = Constraint::Kind;
-  t.constraints = {{K::kSame, {"laser", "camera_3"}},     {K::kSame, {"bumper_1", "camera_1"}},
-                   {K::kSame, {"bumper_2", "camera_2"}},  {K::kDifferent, {"bumper_1", "bumper_2"}},
-                   {K::kDifferent, {"bumper_1", "laser"}}, {K::kDifferent, {"bumper_2", "laser"}}};
+  t.constraints = {
+      {K::kSame, {"laser", "camera_3"}},      {K::kSame, {"bumper_1", "camera_1"}},
+      {K::kSame, {"bumper_2", "camera_2"}},   {K::kDifferent, {"bumper_1", "bumper_2"}},
+      {K::kDifferent, {"bumper_1", "laser"}}, {K::kDifferent, {"bumper_2", "laser"}}};
   p.tasks.push_back(t);
   return p;
 }
@@ -183,7 +190,8 @@ TEST(VigAdamsCsp, FullSolveAssignsPushersAndWatcher) {
   const auto solution = SolveLocationalCsp(csp);
   ASSERT_TRUE(solution.has_value());
   std::map<std::string, int> by_slot;
-  for (size_t v = 0; v < csp.variables.size(); ++v) by_slot[csp.variables[v].name] = (*solution)[v].robot;
+  for (size_t v = 0; v < csp.variables.size(); ++v)
+    by_slot[csp.variables[v].name] = (*solution)[v].robot;
   EXPECT_EQ(by_slot["laser"], 2);
   EXPECT_EQ(by_slot["camera_3"], 2);
   EXPECT_NE(by_slot["bumper_1"], by_slot["bumper_2"]);
@@ -305,11 +313,13 @@ TEST(VigAdamsValues, FaultToleranceCoefficientByHand) {
   EXPECT_NEAR(VigAdams::SizeFunction(11, 0.5, SizeFunctionKind::kIncreasing), 0.995913, 1e-6);
   EXPECT_NEAR(VigAdams::SizeFunction(3, 0.5, SizeFunctionKind::kDecreasing), -0.776870, 1e-6);
   // Eq. 20: 0.5 * 0.5071375 + 0.5 * 0.776870 = 0.6420036.
-  EXPECT_NEAR(VigAdams::FaultToleranceCoefficient(0.5071375, 3, 0.5, 0.5, SizeFunctionKind::kIncreasing),
-              0.6420036, 1e-6);
+  EXPECT_NEAR(
+      VigAdams::FaultToleranceCoefficient(0.5071375, 3, 0.5, 0.5, SizeFunctionKind::kIncreasing),
+      0.6420036, 1e-6);
   // Decreasing: 0.5 * 0.9128475 - 0.5 * 0.776870 = 0.0679888.
-  EXPECT_NEAR(VigAdams::FaultToleranceCoefficient(0.9128475, 3, 0.5, 0.5, SizeFunctionKind::kDecreasing),
-              0.0679888, 1e-6);
+  EXPECT_NEAR(
+      VigAdams::FaultToleranceCoefficient(0.9128475, 3, 0.5, 0.5, SizeFunctionKind::kDecreasing),
+      0.0679888, 1e-6);
   // Fig. 4(c): 0.5 * 1 + 0.5 * 0.995913 = 0.997957.
   EXPECT_NEAR(VigAdams::FaultToleranceCoefficient(1.0, 11, 0.5, 0.5, SizeFunctionKind::kIncreasing),
               0.997957, 1e-6);
@@ -317,12 +327,14 @@ TEST(VigAdamsValues, FaultToleranceCoefficientByHand) {
 
 TEST(VigAdamsValues, CapabilityVectorFromDevices) {
   ResourceSpace space;
-  space.kinds = {{"bumper", 1, {{"force", 25, Combine::kSum}}}, {"camera", 2, {{"range", 6, Combine::kMax}}}};
+  space.kinds = {{"bumper", 1, {{"force", 25, Combine::kSum}}},
+                 {"camera", 2, {{"range", 6, Combine::kMax}}}};
   const auto dims = VigAdams::Dimensions(space);
   ASSERT_EQ(dims.size(), 4u);
   EXPECT_EQ(dims[1].name, "bumper.force");
-  const Robot r = MakeRobot("r", "t", {Dev("bumper", {{"force", 5}}), Dev("bumper", {{"force", 7}}),
-                                       Dev("camera", {{"range", 3}}), Dev("camera", {{"range", 4}})});
+  const Robot r = MakeRobot("r", "t",
+                            {Dev("bumper", {{"force", 5}}), Dev("bumper", {{"force", 7}}),
+                             Dev("camera", {{"range", 3}}), Dev("camera", {{"range", 4}})});
   EXPECT_EQ(VigAdams::CapabilityVector(space, dims, r), (std::vector<double>{2, 12, 2, 4}));
 }
 
@@ -343,7 +355,8 @@ TEST(VigAdamsStage2, WindowDecidesWhetherTheBcCanActOnTableOneReadingOne) {
 
 Problem MixedTeam() {
   Problem p;
-  p.space.kinds = {{"laser", 1, {}}, {"bumper", 2, {{"force", 25, Combine::kSum}}}, {"camera", 3, {}}};
+  p.space.kinds = {
+      {"laser", 1, {}}, {"bumper", 2, {{"force", 25, Combine::kSum}}}, {"camera", 3, {}}};
   p.space.dimensions = VigAdams::Dimensions(p.space);
   for (int i = 0; i < 12; ++i) {
     const int kind = i % 3;
@@ -445,7 +458,8 @@ TEST(VigAdamsStage1, PerAgentLoadMatchesEquationTwo) {
   // Of the exact three-robot coalitions (25+25+5 and 15+15+25), the BC (on
   // by default) prefers the balanced one, as Fig. 4(b) does with k = 15.
   ASSERT_EQ(r.assignments.size(), 1u);
-  EXPECT_EQ(Ids(FtcForty(), r.assignments[0].robots), (std::vector<std::string>{"r21", "r22", "r34"}));
+  EXPECT_EQ(Ids(FtcForty(), r.assignments[0].robots),
+            (std::vector<std::string>{"r21", "r22", "r34"}));
 }
 
 // ------------------------------------------------ params
@@ -508,7 +522,8 @@ TEST(VigAdamsRegistry, RegisteredWithParamSpecs) {
   const MethodInfo* info = Registry::Global().Find("vig-adams");
   ASSERT_NE(info, nullptr);
   bool has_lambda = false;
-  for (const ParamSpec& s : info->params) has_lambda |= s.name == "ftc.lambda" && s.range == "(0, 1]";
+  for (const ParamSpec& s : info->params)
+    has_lambda |= s.name == "ftc.lambda" && s.range == "(0, 1]";
   EXPECT_TRUE(has_lambda);
   const Result r = RunMethod("vig-adams", FtcForty(), Tree());
   EXPECT_EQ(r.method, "vig-adams");
@@ -549,9 +564,9 @@ TEST(VigAdamsMessages, CountedPerRound) {
 struct Reading {
   int number;
   double r1, r2, r3, t1, t2;
-  std::vector<std::string> with_bc;     // members, empty: no coalition
+  std::vector<std::string> with_bc;  // members, empty: no coalition
   std::vector<std::string> without_bc;
-  double bc_with, bc_without;           // the BC our formulas give
+  double bc_with, bc_without;  // the BC our formulas give
 };
 
 TEST(VigAdamsReproduction, TableOneRealBoxPushing) {
@@ -589,7 +604,8 @@ TEST(VigAdamsReproduction, TableOneRealBoxPushing) {
 TEST(VigAdamsReproduction, TableOneNeedsTheWiderWindow) {
   // With the 5% window of section IV-C, readings 1-3 "with BC" give the
   // "without BC" coalitions: the paper's real-robot runs cannot have used it.
-  for (const auto& [r, expected] : std::vector<std::pair<std::vector<double>, std::vector<std::string>>>{
+  for (const auto& [r, expected] :
+       std::vector<std::pair<std::vector<double>, std::vector<std::string>>>{
            {{40, 40, 60, 80, 100}, {"robot1", "robot3"}},
            {{20, 20, 30, 40, 50}, {"robot1", "robot3"}},
            {{45, 25, 25, 50, 70}, {"robot1", "robot2"}}}) {
@@ -626,8 +642,8 @@ TEST(VigAdamsReproduction, Fig4aWithoutFtc) {
   // multisets of size 1-15.
   EXPECT_EQ(r.stats.generated, 691);
   // Paper's FTC for this coalition: 0.60; eq. 20-21 give 0.6420036.
-  EXPECT_NEAR(VigAdams::FaultToleranceCoefficient(r.assignments[0].details.at("balance"), 3, 0.5, 0.5,
-                                                  SizeFunctionKind::kIncreasing),
+  EXPECT_NEAR(VigAdams::FaultToleranceCoefficient(r.assignments[0].details.at("balance"), 3, 0.5,
+                                                  0.5, SizeFunctionKind::kIncreasing),
               0.6420036, 1e-6);
 }
 
@@ -710,10 +726,12 @@ Problem TableFour(int boxes, int cleanups, int sentries) {
   p.space.kinds = {{"laser", 1, {}}, {"camera", 2, {}}, {"sonar", 3, {}}, {"comm", 4, {}}};
   p.space.dimensions = VigAdams::Dimensions(p.space);
   for (int i = 1; i <= 8; ++i) {
-    p.robots.push_back(MakeRobot("l" + std::to_string(i), "laser_pioneer", {Dev("laser"), Dev("sonar"), Dev("comm")}));
+    p.robots.push_back(MakeRobot("l" + std::to_string(i), "laser_pioneer",
+                                 {Dev("laser"), Dev("sonar"), Dev("comm")}));
   }
   for (int i = 1; i <= 5; ++i) {
-    p.robots.push_back(MakeRobot("c" + std::to_string(i), "camera_pioneer", {Dev("camera"), Dev("sonar"), Dev("comm")}));
+    p.robots.push_back(MakeRobot("c" + std::to_string(i), "camera_pioneer",
+                                 {Dev("camera"), Dev("sonar"), Dev("comm")}));
   }
   AddMultipleTasks(p, boxes, "cleanup", cleanups, sentries);
   return p;
@@ -722,14 +740,16 @@ Problem TableFour(int boxes, int cleanups, int sentries) {
 // Table III: 40 simulated robots of four types (reconstructed).
 Problem TableThree(int boxes, int foraging, int sentries) {
   Problem p;
-  p.space.kinds = {{"laser", 1, {}}, {"camera", 2, {}}, {"bumper", 3, {}}, {"sonar", 4, {}}, {"comm", 5, {}}};
+  p.space.kinds = {
+      {"laser", 1, {}}, {"camera", 2, {}}, {"bumper", 3, {}}, {"sonar", 4, {}}, {"comm", 5, {}}};
   p.space.dimensions = VigAdams::Dimensions(p.space);
   for (int i = 1; i <= 40; ++i) {
     const std::string id = "r" + std::to_string(i);
     if (i <= 14) {
       p.robots.push_back(MakeRobot(id, "laser_bot", {Dev("laser"), Dev("sonar"), Dev("comm")}));
     } else if (i <= 20) {
-      p.robots.push_back(MakeRobot(id, "laser_camera_bot", {Dev("laser"), Dev("camera"), Dev("sonar"), Dev("comm")}));
+      p.robots.push_back(MakeRobot(id, "laser_camera_bot",
+                                   {Dev("laser"), Dev("camera"), Dev("sonar"), Dev("comm")}));
     } else if (i <= 32) {
       p.robots.push_back(MakeRobot(id, "camera_bot", {Dev("camera"), Dev("sonar"), Dev("comm")}));
     } else {
@@ -757,7 +777,8 @@ TEST(VigAdamsReproduction, TableFourRealRobotsMultipleTasks) {
   {
     const Problem p = TableFour(2, 1, 2);
     const Result r = VigAdams().Allocate(p, o);
-    EXPECT_EQ(AllocatedByKind(p, r), (std::map<std::string, int>{{"box", 2}, {"cleanup", 1}, {"sentry", 2}}));
+    EXPECT_EQ(AllocatedByKind(p, r),
+              (std::map<std::string, int>{{"box", 2}, {"cleanup", 1}, {"sentry", 2}}));
     EXPECT_TRUE(r.unassigned.empty());
   }
   // Table IV reading 2: the paper allocates 2 box, 1 cleanup, 4 sentry; with
@@ -765,13 +786,15 @@ TEST(VigAdamsReproduction, TableFourRealRobotsMultipleTasks) {
   {
     const Problem p = TableFour(2, 4, 10);
     const Result r = VigAdams().Allocate(p, o);
-    EXPECT_EQ(AllocatedByKind(p, r), (std::map<std::string, int>{{"box", 2}, {"cleanup", 1}, {"sentry", 2}}));
+    EXPECT_EQ(AllocatedByKind(p, r),
+              (std::map<std::string, int>{{"box", 2}, {"cleanup", 1}, {"sentry", 2}}));
   }
   // Table IV reading 3: 1/1, 1/1, 2/2.
   {
     const Problem p = TableFour(1, 1, 2);
     const Result r = VigAdams().Allocate(p, o);
-    EXPECT_EQ(AllocatedByKind(p, r), (std::map<std::string, int>{{"box", 1}, {"cleanup", 1}, {"sentry", 2}}));
+    EXPECT_EQ(AllocatedByKind(p, r),
+              (std::map<std::string, int>{{"box", 1}, {"cleanup", 1}, {"sentry", 2}}));
     EXPECT_TRUE(r.unassigned.empty());
     for (const Assignment& a : r.assignments) {
       // Every slot is filled by a coalition member, each on its own robot.
@@ -793,7 +816,8 @@ TEST(VigAdamsReproduction, TableThreeSimulatedMultipleTasks) {
     const auto [b, f, s] = readings[i];
     const Problem p = TableThree(b, f, s);
     const Result r = VigAdams().Allocate(p, o);
-    EXPECT_EQ(AllocatedByKind(p, r), (std::map<std::string, int>{{"box", b}, {"forage", f}, {"sentry", s}}));
+    EXPECT_EQ(AllocatedByKind(p, r),
+              (std::map<std::string, int>{{"box", b}, {"forage", f}, {"sentry", s}}));
     EXPECT_TRUE(r.unassigned.empty());
     if (i == 0) {
       const int forage = p.TaskIndex("forage1");
@@ -848,8 +872,10 @@ TEST(VigAdamsStage2, BalanceWeightBlendsBcWithValue) {
 // Quoted in the report: vig-adams, k = 3, 40 robots, 7 tasks.
 TEST(VigAdamsBenchmark, DISABLED_FortyRobotsSevenTasks) {
   Problem p;
-  p.space.kinds = {{"laser", 1, {}}, {"bumper", 2, {{"force", 25, Combine::kSum}}},
-                   {"camera", 3, {}}, {"sonar", 4, {}}};
+  p.space.kinds = {{"laser", 1, {}},
+                   {"bumper", 2, {{"force", 25, Combine::kSum}}},
+                   {"camera", 3, {}},
+                   {"sonar", 4, {}}};
   p.space.dimensions = VigAdams::Dimensions(p.space);
   for (int i = 0; i < 40; ++i) {
     std::vector<Device> d = {Dev("bumper", {{"force", 5.0 + 5 * (i % 5)}})};
@@ -890,11 +916,16 @@ TEST(VigAdamsBenchmark, DISABLED_FortyRobotsSevenTasks) {
     const auto start = std::chrono::steady_clock::now();
     const std::clock_t cpu_start = std::clock();
     r = VigAdams().Allocate(p, o);
-    cpu_ms = std::min(cpu_ms, 1000.0 * static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC);
-    ms = std::min(ms, std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+    cpu_ms =
+        std::min(cpu_ms, 1000.0 * static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC);
+    ms = std::min(
+        ms, std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+                .count());
   }
-  std::printf("vig-adams k=3, 40 robots, 7 tasks: %.2f ms wall, %.2f ms CPU, %zu assignments, %lld coalitions\n",
-              ms, cpu_ms, r.assignments.size(), r.stats.generated);
+  std::printf(
+      "vig-adams k=3, 40 robots, 7 tasks: %.2f ms wall, %.2f ms CPU, %zu assignments, %lld "
+      "coalitions\n",
+      ms, cpu_ms, r.assignments.size(), r.stats.generated);
   EXPECT_LT(ms, 100);
 }
 
