@@ -720,19 +720,27 @@ void AddMultipleTasks(Problem& p, int boxes, const std::string& cleanup_name, in
   }
 }
 
-// Table IV: 13 Pioneers, 8 with lasers and 5 with cameras.
-Problem TableFour(int boxes, int cleanups, int sentries) {
+// Laser robots l1.. and camera robots c1.., all with sonar and a radio
+// (Table II's reconstructed teams; Table IV's 8 + 5 Pioneers).
+Problem LaserCameraTeam(int lasers, int cameras, const std::string& laser_type = "laser_bot",
+                        const std::string& camera_type = "camera_bot") {
   Problem p;
   p.space.kinds = {{"laser", 1, {}}, {"camera", 2, {}}, {"sonar", 3, {}}, {"comm", 4, {}}};
   p.space.dimensions = VigAdams::Dimensions(p.space);
-  for (int i = 1; i <= 8; ++i) {
-    p.robots.push_back(MakeRobot("l" + std::to_string(i), "laser_pioneer",
-                                 {Dev("laser"), Dev("sonar"), Dev("comm")}));
+  for (int i = 1; i <= lasers; ++i) {
+    p.robots.push_back(
+        MakeRobot("l" + std::to_string(i), laser_type, {Dev("laser"), Dev("sonar"), Dev("comm")}));
   }
-  for (int i = 1; i <= 5; ++i) {
-    p.robots.push_back(MakeRobot("c" + std::to_string(i), "camera_pioneer",
+  for (int i = 1; i <= cameras; ++i) {
+    p.robots.push_back(MakeRobot("c" + std::to_string(i), camera_type,
                                  {Dev("camera"), Dev("sonar"), Dev("comm")}));
   }
+  return p;
+}
+
+// Table IV: 13 Pioneers, 8 with lasers and 5 with cameras.
+Problem TableFour(int boxes, int cleanups, int sentries) {
+  Problem p = LaserCameraTeam(8, 5, "laser_pioneer", "camera_pioneer");
   AddMultipleTasks(p, boxes, "cleanup", cleanups, sentries);
   return p;
 }
@@ -767,6 +775,38 @@ std::map<std::string, int> AllocatedByKind(const Problem& p, const Result& r) {
     out[id.substr(0, id.find_first_of("0123456789"))] += 1;
   }
   return out;
+}
+
+TEST(VigAdamsReproduction, TableTwoSingleTaskTypes) {
+  VigAdamsOptions o;
+  o.k = 4;
+  o.ftc = true;
+  struct Row {
+    std::string what;
+    int lasers, cameras, boxes, foraging, sentries;
+    std::string forage_name;
+  };
+  // Table II: N_Robots and N_Tasks per reading, simulation and real robots;
+  // every task allocated (teams reconstructed, see the YAML files).
+  const std::vector<Row> rows = {
+      {"reading 1 simulation", 8, 2, 4, 0, 0, "forage"},
+      {"reading 1 real", 8, 4, 2, 0, 0, "cleanup"},
+      {"reading 2 simulation", 6, 6, 0, 1, 0, "forage"},
+      {"reading 2 real", 8, 4, 0, 1, 0, "cleanup"},
+      {"reading 3 simulation", 5, 4, 0, 0, 2, "forage"},
+      {"reading 3 real", 8, 4, 0, 0, 2, "cleanup"},
+  };
+  for (const Row& row : rows) {
+    SCOPED_TRACE("Table II " + row.what);
+    Problem p = LaserCameraTeam(row.lasers, row.cameras);
+    AddMultipleTasks(p, row.boxes, row.forage_name, row.foraging, row.sentries);
+    const Result r = VigAdams().Allocate(p, o);
+    EXPECT_EQ(r.assignments.size(), p.tasks.size());
+    EXPECT_TRUE(r.unassigned.empty());
+    for (const Assignment& a : r.assignments) {
+      EXPECT_EQ(a.robots.size(), p.tasks[a.task].needs.size());
+    }
+  }
 }
 
 TEST(VigAdamsReproduction, TableFourRealRobotsMultipleTasks) {
