@@ -24,18 +24,24 @@
 // per-agent e_max and step 5 choosing by value, cannot give Table I readings
 // 1-3 "with BC": robot 3 would broadcast {1,3} for task 2 at value 100 and win.
 //
+// Ties in stage 2 (equal key and value) go to the smaller coalition, then to
+// the lower robot indices, then to the lower task index; a robot class
+// contributes its lowest-index robots (section IV-D). Fig. 4(a)'s {R1, R34,
+// R35} and Table I's {1,3} follow from this rule.
+//
 // Distributed cost model (section IV-A, Fig. 13), simulated centrally but
-// counted: stage 1 needs no messages, since each agent evaluates the
-// coalitions it is a member of (eq. 2; stats.extra "stage1.member_evaluations"
-// sums the members of every enumerated coalition, i.e. the evaluations the
-// team makes in all, and "stage1.max_coalitions_per_agent" is the busiest
-// agent's list; eq. 1 and eq. 2 are also reported for n identical robots, the
-// per-agent loads with and without the Shehory-Kraus split); stage 2 sends, per selection round,
-// one message from every active agent to every other active agent. A message
-// is a 12-byte header (sender, iteration, round; 4 bytes each) plus its
-// payload: round 1 carries the agent's best value (8 bytes); round 2 carries
-// the task id (4), the coalition size (4), 4 bytes per member, the value (8)
-// and the ranking key (8).
+// counted. Stage 1 needs no messages: each agent evaluates the coalitions it
+// is a member of (eq. 2). stats.extra "stage1.member_evaluations" sums the
+// members of every enumerated coalition (the evaluations the team makes in
+// all), "stage1.max_coalitions_per_agent" is the busiest agent's list, and
+// "eq1.coalitions_per_agent_split" / "eq2.coalitions_per_agent_member" give
+// eq. 1 and eq. 2 for n identical robots. Stage 2 sends, per selection round,
+// one message from every active agent to every other active agent. A
+// message is a 12-byte header (sender, iteration, round; 4 bytes each) plus
+// its payload: round 1 carries the agent's best value (8 bytes); round 2 the
+// task id (4), the coalition as a bitmask over the team (ceil(n / 8) bytes),
+// the value (8) and the ranking key (8). A false positive of the CSP repeats
+// both rounds.
 #ifndef COALESCE_ALLOCATION_VIG_ADAMS_H_
 #define COALESCE_ALLOCATION_VIG_ADAMS_H_
 
@@ -72,7 +78,7 @@ struct VigAdamsOptions {
   double balance = 1;
   bool ftc = false;        // rank by the FTC (eq. 18) instead
   double w_balance = 0.5;  // w1 of eq. 18; w2 = 1 - w1
-  double lambda = 0.5;     // eq. 19, 0 < lambda <= 1
+  double lambda = 0.5;     // eq. 19 says 0 < lambda < 1; Fig. 3 plots 1.0 too
   SizeFunctionKind size_function = SizeFunctionKind::kIncreasing;
   UnusedCost cost_unused;
   bool class_reduction = true;          // section IV-D
@@ -124,9 +130,11 @@ class VigAdams : public Method {
                                    const std::vector<double>& coalition,
                                    const std::vector<double>& requirement, const UnusedCost& cost);
   // Net contributions r_i of eq. 3: r_i = taskvalue * s_i, where s_i is
-  // member i's share of the coalition's capability averaged over the task's
-  // required dimensions (so the r_i sum to taskvalue and BC <= 1; with one
-  // dimension and an exact coalition, r_i is the member's own capability).
+  // member i's share b_i,u / sum_j b_j,u averaged over the task's required
+  // dimensions u, so the r_i sum to taskvalue and BC <= 1 (the corollary of
+  // eq. 17). In Fig. 4 and Table I (one dimension, taskvalue = requirement,
+  // exact coalitions) r_i is the member's own capability b_i. `members` are
+  // the members' capability vectors, `coalition` is B_C.
   static std::vector<double> NetContributions(double task_value,
                                               const std::vector<std::vector<double>>& members,
                                               const std::vector<double>& coalition,
