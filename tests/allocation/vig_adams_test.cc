@@ -284,6 +284,39 @@ TEST(VigAdamsValues, ExpectedNetOutcomeSubtractsUnutilisedCost) {
   EXPECT_THROW(VigAdams::ExpectedNetOutcome(55, dims, {65, 3}, {55, 0}, map), InputError);
 }
 
+TEST(VigAdamsValues, TaskParamsOverrideTheUnusedCost) {
+  // Fig. 4's instance with tasks[0].params.cost_unused = {bumper.force: 0.1}.
+  Problem p = FtcForty();
+  Tree cost = Tree::Map("tasks[0].params.cost_unused");
+  cost.Set("bumper.force", Tree::Number(0.1, "tasks[0].params.cost_unused.bumper.force"));
+  p.tasks[0].params = Tree::Map("tasks[0].params");
+  p.tasks[0].params.Set("cost_unused", cost);
+  VigAdamsOptions o = FtcOptions('a');
+  // By value alone the exact coalitions (e = 55) still win.
+  Result r = VigAdams().Allocate(p, o);
+  ASSERT_EQ(r.assignments.size(), 1u);
+  EXPECT_DOUBLE_EQ(r.assignments[0].score, 55);
+  // With the FTC (increasing) the 5% window (e >= 52.25) now admits up to
+  // 27.5 unused units: 15 small robots (75 units, e = 55 - 0.1 * 20 = 53,
+  // BC 1, f(15) the largest size) beat the 11 of Fig. 4(c).
+  o = FtcOptions('c');
+  r = VigAdams().Allocate(p, o);
+  ASSERT_EQ(r.assignments.size(), 1u);
+  EXPECT_DOUBLE_EQ(r.assignments[0].score, 53);
+  std::vector<std::string> fifteen;
+  for (int i = 1; i <= 15; ++i) fifteen.push_back("r" + std::to_string(i));
+  EXPECT_EQ(Ids(p, r.assignments[0].robots), fifteen);
+  // A dimension the space does not declare is bad input, with the task's path.
+  cost.Set("wheels", Tree::Number(1, "tasks[0].params.cost_unused.wheels"));
+  p.tasks[0].params.Set("cost_unused", cost);
+  try {
+    VigAdams().Allocate(p, o);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.path(), "tasks[0].params.cost_unused.wheels");
+  }
+}
+
 TEST(VigAdamsValues, BalanceCoefficientByHand) {
   // Eq. 3 with taskvalue 55: 25*25*5 / (55/3)^3 = 84375 / 166375 = 0.5071375.
   EXPECT_NEAR(VigAdams::BalanceCoefficient({25, 25, 5}, 55), 0.5071375, 1e-6);
