@@ -92,6 +92,8 @@ Problem FtcForty() {
   t.robot_requires[p.space.DimensionIndex("laser")] = 1;
   t.robot_requires[p.space.DimensionIndex("comm")] = 1;
   p.tasks.push_back(t);
+  // As the loader does (ValidateProblem checks every robot's vector).
+  for (Robot& r : p.robots) DeriveRobotResources(p.space, r);
   return p;
 }
 
@@ -369,6 +371,29 @@ TEST(VigAdamsValues, CapabilityVectorFromDevices) {
                             {Dev("bumper", {{"force", 5}}), Dev("bumper", {{"force", 7}}),
                              Dev("camera", {{"range", 3}}), Dev("camera", {{"range", 4}})});
   EXPECT_EQ(VigAdams::CapabilityVector(space, dims, r), (std::vector<double>{2, 12, 2, 4}));
+}
+
+Problem TableThree(int boxes, int foraging, int sentries);
+
+TEST(VigAdamsValues, CapabilityVectorMirrorsDeriveRobotResources) {
+  // The method's own dimensions and capability vectors equal the model's
+  // FinishResourceSpace and DeriveRobotResources (device form).
+  for (const Problem& base : {FtcForty(), PusherWatcher(), TableThree(1, 1, 1)}) {
+    Problem p = base;
+    ResourceSpace bare = p.space;
+    bare.dimensions.clear();
+    const auto mine = VigAdams::Dimensions(bare);
+    FinishResourceSpace(p.space);
+    ASSERT_EQ(mine.size(), p.space.dimensions.size());
+    for (size_t u = 0; u < mine.size(); ++u) {
+      EXPECT_EQ(mine[u].name, p.space.dimensions[u].name);
+      EXPECT_EQ(mine[u].combine, p.space.dimensions[u].combine);
+    }
+    for (Robot& r : p.robots) {
+      DeriveRobotResources(p.space, r);
+      EXPECT_EQ(VigAdams::CapabilityVector(p.space, p.space.dimensions, r), r.resources) << r.id;
+    }
+  }
 }
 
 // ------------------------------------------------ window and class reduction
