@@ -51,3 +51,5 @@ coalesce_test(behaviors_task_tests
   LIBS coalesce_behaviors)
 coalesce_test(leader_follower_tests SOURCES allocation/leader_follower_test.cc LIBS coalesce_allocation yaml-cpp)
 coalesce_test(leader_follower_file_tests SOURCES allocation/leader_follower_file_test.cc LIBS coalesce_cli)
+coalesce_test(vig_adams_tests SOURCES allocation/vig_adams_test.cc LIBS coalesce_allocation)
+coalesce_test(vig_adams_scenario_tests SOURCES allocation/vig_adams_scenarios_test.cc LIBS coalesce_cli)
