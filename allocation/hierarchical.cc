@@ -1,8 +1,672 @@
-// Placeholder until the method lands: registers nothing.
-#include "allocation/method.h"
+// Ren et al.'s hierarchical coalition method; see hierarchical.h for the
+// steps and the paper. Choices where the paper is silent or ambiguous are
+// written next to the code that makes them.
+#include "allocation/hierarchical.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <memory>
+#include <numeric>
+#include <sstream>
+#include <utility>
 
 namespace coalesce::allocation {
+namespace {
 
-void RegisterHierarchical(Registry& registry) { (void)registry; }
+constexpr double kRelativeSlack = 1e-9;
+
+std::string Num(double v) {
+  std::ostringstream os;
+  os.precision(7);
+  os << v;
+  return os.str();
+}
+
+// The requirement in the space's dimensions: missing components are 0 (the
+// paper's "f_k = 0 means ... no need of this resource").
+std::vector<double> Padded(const std::vector<double>& v, size_t dims) {
+  std::vector<double> out(dims, 0.0);
+  for (size_t k = 0; k < dims && k < v.size(); ++k) out[k] = v[k];
+  return out;
+}
+
+bool AtLeast(double have, double need) {
+  return have >= need - kRelativeSlack * std::max(1.0, std::fabs(need));
+}
+
+// "s6 9 < 10": the first dimension in which `have` falls short, for traces.
+std::string Shortfall(const ResourceSpace& space, const std::vector<double>& have,
+                      const std::vector<double>& need) {
+  for (size_t k = 0; k < need.size() && k < have.size(); ++k) {
+    if (!AtLeast(have[k], need[k])) {
+      return space.dimensions[k].name + " " + Num(have[k]) + " < " + Num(need[k]);
+    }
+  }
+  return "no qualified robot";
+}
+
+std::string ManagerLabel(const HierarchicalCoalition::Manager& m) {
+  return m.name + " (layer " + std::to_string(m.layer) + ")";
+}
+
+std::string ParamPath(const Tree& node, const std::string& key) {
+  return node.path().empty() ? "allocation.params." + key : node.path();
+}
+
+// The state of one Algorithm 1 run.
+class Searcher {
+ public:
+  Searcher(const Problem& problem, const HierarchicalCoalition::ManagerTree& tree,
+           const std::vector<double>& requirement,
+           const HierarchicalCoalition::SearchOptions& options, int task_index,
+           const HierarchicalCoalition::CandidateSink& sink)
+      : problem_(problem), tree_(tree), requirement_(requirement), options_(options),
+        task_index_(task_index), sink_(sink) {}
+
+  HierarchicalCoalition::SearchOutcome Run() {
+    // Line 1-2: n = 1, Omega_rc empty, search(M_1). A framework of one
+    // manager (no layer between the top and the robots) is its own bottom
+    // manager: Com over its robots when it meets the task.
+    if (tree_.IsBottom(0)) {
+      if (Meets(0)) {
+        Trace(0, "combined", "Algorithm 1 lines 5-8: bottom manager meets F(T)");
+        Com(0);
+      } else {
+        Trace(0, "pruned", "F(T) not <= F(M): " + ShortfallOf(0));
+      }
+    } else {
+      Search(0);
+    }
+    return std::move(out_);
+  }
+
+ private:
+  bool Meets(int m) const {
+    return HierarchicalCoalition::Dominates(tree_.managers[m].vector, requirement_);
+  }
+  std::string ShortfallOf(int m) const {
+    const auto& v = tree_.managers[m].vector;
+    if (v.members == 0) return "no qualified robot";
+    return Shortfall(problem_.space, v.values, requirement_);
+  }
+  void Trace(int m, const std::string& verdict, const std::string& why) {
+    TraceEntry e;
+    e.step = "Algorithm 1";
+    e.task = task_index_;
+    e.robots = tree_.managers[m].qualified;
+    e.verdict = verdict;
+    e.why = ManagerLabel(tree_.managers[m]) + ": " + why;
+    out_.trace.push_back(std::move(e));
+  }
+
+  // search(M_{n,g,i}), lines 2-18.
+  void Search(int m) {
+    Trace(m, "searched", "Algorithm 1 line 2: search its subordinates");
+    for (int s : tree_.managers[m].subordinates) {
+      // Lines 4-5: a subordinate that cannot meet F(T) is not considered.
+      // The test is exact: sum and max only grow with more robots, and
+      // screening made every qualified robot meet each min-type requirement,
+      // so no subset of a pruned subtree meets F(T) either.
+      if (options_.prune && !Meets(s)) {
+        ++out_.managers_pruned;
+        Trace(s, "pruned", "Algorithm 1 line 4: F(T) not <= F(M): " + ShortfallOf(s));
+        continue;
+      }
+      if (tree_.IsBottom(s)) {
+        Trace(s, "combined", "Algorithm 1 lines 5-8: layer N-1 manager meets F(T)");
+        Com(s);
+      } else {
+        Search(s);
+      }
+    }
+    // Lines 12-15. Omega_rc is the one set of line 1, shared by the whole
+    // recursion: a manager combines its subordinates only when nothing was
+    // found before it in depth-first order (so in section IV-A the
+    // combination of groups 1 and 2 for T2 happens, being searched first,
+    // and the later group 3 still adds its own coalitions). Section III-B
+    // makes the combination conditional on the manager having sufficient
+    // resources; that test (not in the listing) keeps the top manager from
+    // enumerating the whole team for a task nobody can do.
+    if (out_.found == 0) {
+      if (Meets(m)) {
+        Trace(m, "combined",
+              "Algorithm 1 lines 12-15: Omega_rc empty, no subordinate found a coalition; "
+              "combining its subordinates' robots");
+        Com(m);
+      } else if (m == 0) {
+        Trace(m, "pruned", "F(T) not <= F(M_1): " + ShortfallOf(m));
+      }
+    }
+  }
+
+  // Com(Omega_rl, M): every combination of the manager's qualified robots, in
+  // lexicographic order of robot index (the order that numbers Fig. 1's
+  // coalitions: {R_{4,2,8}, R_{4,2,9}, R_{4,2,10}} is no. 26), keeping those
+  // with F(T) <= F(C_r) (lines 7-8, 14-15).
+  void Com(int m) {
+    ++out_.managers_combined;
+    pool_ = &tree_.managers[m].qualified;
+    manager_ = m;
+    budget_ = options_.max_combinations;
+    stopped_ = false;
+    const size_t dims = problem_.space.dimensions.size();
+    stack_vectors_.assign(pool_->size(), std::vector<double>(dims, 0.0));
+    chosen_.clear();
+    Enumerate(0);
+    if (stopped_) {
+      ++out_.truncated;
+      Trace(m, "truncated",
+            "Com stopped after max_combinations = " + std::to_string(options_.max_combinations) +
+                " combinations");
+    }
+  }
+
+  void Enumerate(size_t start) {
+    const size_t depth = chosen_.size();
+    const auto& rules = problem_.space.dimensions;
+    for (size_t j = start; j < pool_->size(); ++j) {
+      if (budget_ == 0) {
+        stopped_ = true;
+        return;
+      }
+      --budget_;
+      ++out_.generated;
+      const int r = (*pool_)[j];
+      const std::vector<double>& f = problem_.robots[r].resources;
+      std::vector<double>& v = stack_vectors_[depth];
+      if (depth == 0) {
+        v = f;
+      } else {
+        const std::vector<double>& prev = stack_vectors_[depth - 1];
+        for (size_t k = 0; k < v.size(); ++k) {
+          v[k] = HierarchicalCoalition::CombineValue(rules[k].combine, prev[k], f[k]);
+        }
+      }
+      chosen_.push_back(r);
+      bool meets = true;
+      for (size_t k = 0; k < requirement_.size(); ++k) {
+        if (!AtLeast(v[k], requirement_[k])) {
+          meets = false;
+          break;
+        }
+      }
+      if (meets) {
+        // One scratch candidate, reused: no allocation per coalition unless
+        // Omega_rc is kept.
+        ++out_.found;
+        scratch_.robots.assign(chosen_.begin(), chosen_.end());
+        scratch_.vector.assign(v.begin(), v.end());
+        scratch_.manager = manager_;
+        scratch_.number = static_cast<int>(out_.found);
+        scratch_.matching_degree = 0;
+        if (sink_) sink_(scratch_);
+        if (options_.keep) out_.effective.push_back(scratch_);
+      }
+      if (options_.max_size <= 0 || static_cast<int>(chosen_.size()) < options_.max_size) {
+        Enumerate(j + 1);
+      }
+      chosen_.pop_back();
+      if (stopped_) return;
+    }
+  }
+
+  const Problem& problem_;
+  const HierarchicalCoalition::ManagerTree& tree_;
+  const std::vector<double>& requirement_;
+  const HierarchicalCoalition::SearchOptions& options_;
+  const int task_index_;
+  const HierarchicalCoalition::CandidateSink& sink_;
+  HierarchicalCoalition::SearchOutcome out_;
+  HierarchicalCoalition::CoalitionCandidate scratch_;
+  // Com() state.
+  const std::vector<int>* pool_ = nullptr;
+  int manager_ = -1;
+  long long budget_ = 0;
+  bool stopped_ = false;
+  std::vector<std::vector<double>> stack_vectors_;
+  std::vector<int> chosen_;
+};
+
+}  // namespace
+
+// ---------------------------------------------------------------- params
+
+HierarchicalParams HierarchicalParams::FromTree(const Tree& params) {
+  HierarchicalParams p;
+  if (params.is_null()) return p;
+  params.CheckKeys({"sigma1", "sigma2", "max_combinations", "trace_candidates"});
+  if (const Tree* t = params.Find("sigma1")) {
+    p.sigma1 = t->AsNumber();
+    if (p.sigma1 < 0) throw InputError(ParamPath(*t, "sigma1"), "a number >= 0", t->Describe());
+  }
+  if (const Tree* t = params.Find("sigma2")) {
+    p.sigma2 = t->AsNumber();
+    if (p.sigma2 < p.sigma1) {
+      throw InputError(ParamPath(*t, "sigma2"), "a number >= sigma1 (" + Num(p.sigma1) + ")",
+                       t->Describe());
+    }
+  } else if (p.sigma2 < p.sigma1) {
+    throw InputError(ParamPath(*params.Find("sigma1"), "sigma1"),
+                     "a number <= sigma2 (" + Num(p.sigma2) + ")",
+                     params.Find("sigma1")->Describe());
+  }
+  if (const Tree* t = params.Find("max_combinations")) {
+    p.max_combinations = t->AsInt(1, std::numeric_limits<long long>::max() / 2);
+  }
+  if (const Tree* t = params.Find("trace_candidates")) {
+    p.trace_candidates = t->AsInt(0, 1LL << 40);
+  }
+  return p;
+}
+
+std::vector<ParamSpec> HierarchicalParamSpecs() {
+  return {
+      {"sigma1", "number", "0.5", ">= 0",
+       "eq. 5: lowest matching degree a winning coalition may have (section IV: 0.5)"},
+      {"sigma2", "number", "1.5", ">= sigma1",
+       "eq. 5: highest matching degree a winning coalition may have; coalitions with much "
+       "more than the task needs are excluded (section IV: 1.5)"},
+      {"max_combinations", "integer", "4194304", ">= 1",
+       "most combinations one Com() of Algorithm 1 enumerates; past it the rest of that "
+       "manager's combinations are never candidates (counted in stats.extra.com_truncated)"},
+      {"trace_candidates", "integer", "200", ">= 0",
+       "per task, how many candidates get their own eq. 5 trace entry"},
+  };
+}
+
+// ---------------------------------------------------------------- vectors
+
+double HierarchicalCoalition::CombineValue(Combine rule, double a, double b) {
+  switch (rule) {
+    case Combine::kSum:
+      return a + b;
+    case Combine::kMax:
+      return std::max(a, b);
+    case Combine::kMin:
+      return std::min(a, b);
+  }
+  return a + b;
+}
+
+HierarchicalCoalition::ResourceVector HierarchicalCoalition::CombineVectors(
+    const ResourceSpace& space, const ResourceVector& a, const ResourceVector& b) {
+  if (a.members == 0) return b;
+  if (b.members == 0) return a;
+  ResourceVector out;
+  out.members = a.members + b.members;
+  out.values.resize(space.dimensions.size(), 0.0);
+  for (size_t k = 0; k < out.values.size(); ++k) {
+    const double x = k < a.values.size() ? a.values[k] : 0.0;
+    const double y = k < b.values.size() ? b.values[k] : 0.0;
+    out.values[k] = CombineValue(space.dimensions[k].combine, x, y);
+  }
+  return out;
+}
+
+HierarchicalCoalition::ResourceVector HierarchicalCoalition::CoalitionVector(
+    const Problem& problem, const std::vector<int>& robots) {
+  ResourceVector out;
+  for (int r : robots) {
+    ResourceVector one{Padded(problem.robots[r].resources, problem.space.dimensions.size()), 1};
+    out = CombineVectors(problem.space, out, one);
+  }
+  return out;
+}
+
+bool HierarchicalCoalition::Dominates(const ResourceVector& have,
+                                      const std::vector<double>& requirement) {
+  if (have.members == 0) return false;
+  for (size_t k = 0; k < requirement.size(); ++k) {
+    const double h = k < have.values.size() ? have.values[k] : 0.0;
+    if (!AtLeast(h, requirement[k])) return false;
+  }
+  return true;
+}
+
+// ---------------------------------------------------------------- steps
+
+std::vector<bool> HierarchicalCoalition::ScreenRobots(const Problem& problem, const Task& task,
+                                                      const std::vector<bool>& busy,
+                                                      int task_index,
+                                                      std::vector<TraceEntry>* trace) {
+  const size_t dims = problem.space.dimensions.size();
+  const std::vector<double> robot_level = Padded(task.robot_requires, dims);
+  const std::vector<double> coalition_level = Padded(task.coalition_requires, dims);
+  std::vector<bool> qualified(problem.robots.size(), false);
+  std::vector<int> kept;
+  for (size_t r = 0; r < problem.robots.size(); ++r) {
+    const std::vector<double> f = Padded(problem.robots[r].resources, dims);
+    std::string why;
+    if (busy[r]) {
+      why = "busy (B(R) = 1)";
+    } else {
+      for (size_t k = 0; k < dims && why.empty(); ++k) {
+        if (!AtLeast(f[k], robot_level[k])) {
+          why = problem.space.dimensions[k].name + " " + Num(f[k]) + " < " + Num(robot_level[k]) +
+                " (robot-level F~_T)";
+        } else if (problem.space.dimensions[k].combine == Combine::kMin &&
+                   !AtLeast(f[k], coalition_level[k])) {
+          why = problem.space.dimensions[k].name + " " + Num(f[k]) + " < " +
+                Num(coalition_level[k]) + " (min-type: no coalition with this robot meets F(T))";
+        }
+      }
+    }
+    if (why.empty()) {
+      qualified[r] = true;
+      kept.push_back(static_cast<int>(r));
+    } else if (trace != nullptr) {
+      trace->push_back({"screening", task_index, {static_cast<int>(r)}, "dropped", why, 0});
+    }
+  }
+  if (trace != nullptr) {
+    trace->push_back({"screening", task_index, kept, "kept",
+                      std::to_string(kept.size()) + " qualified robots (Omega_rl)", 0});
+  }
+  return qualified;
+}
+
+HierarchicalCoalition::ManagerTree HierarchicalCoalition::BuildManagerTree(
+    const Problem& problem) {
+  ManagerTree tree;
+  const size_t n = problem.robots.size();
+  size_t depth = n == 0 ? 0 : problem.robots[0].group.size();
+  for (size_t r = 0; r < n; ++r) {
+    const auto& g = problem.robots[r].group;
+    if (g.size() != depth) {
+      throw InputError("robots[" + std::to_string(r) + "].group",
+                       "a manager path of " + std::to_string(depth) + " names (as robots[0]'s)",
+                       "a list of " + std::to_string(g.size()));
+    }
+  }
+  bool shared_top = depth > 0;
+  for (size_t r = 1; r < n && shared_top; ++r) {
+    shared_top = problem.robots[r].group[0] == problem.robots[0].group[0];
+  }
+  Manager top;
+  top.name = shared_top ? problem.robots[0].group[0] : "(top)";
+  top.layer = 1;
+  tree.managers.push_back(top);
+  // A manager is the path prefix that leads to it; std::map only looks nodes
+  // up, the tree's order is the order of first appearance among the robots.
+  std::map<std::vector<std::string>, int> index;
+  const size_t first = shared_top ? 1 : 0;
+  for (size_t r = 0; r < n; ++r) {
+    const auto& g = problem.robots[r].group;
+    int parent = 0;
+    std::vector<std::string> prefix;
+    for (size_t d = first; d < depth; ++d) {
+      prefix.push_back(g[d]);
+      auto it = index.find(prefix);
+      if (it == index.end()) {
+        Manager m;
+        m.name = g[d];
+        m.layer = tree.managers[parent].layer + 1;
+        m.parent = parent;
+        const int id = static_cast<int>(tree.managers.size());
+        tree.managers.push_back(m);
+        tree.managers[parent].subordinates.push_back(id);
+        it = index.emplace(prefix, id).first;
+      }
+      parent = it->second;
+    }
+    tree.managers[parent].robots.push_back(static_cast<int>(r));
+  }
+  tree.layers = 1;
+  for (const Manager& m : tree.managers) tree.layers = std::max(tree.layers, m.layer + 1);
+  return tree;
+}
+
+void HierarchicalCoalition::UpdateManagerVectors(const Problem& problem,
+                                                 const std::vector<bool>& qualified,
+                                                 ManagerTree& tree) {
+  // Subordinates always come after their manager, so a reverse sweep is
+  // bottom-up.
+  const size_t dims = problem.space.dimensions.size();
+  for (int m = static_cast<int>(tree.managers.size()) - 1; m >= 0; --m) {
+    Manager& man = tree.managers[m];
+    man.vector = ResourceVector{};
+    man.qualified.clear();
+    if (tree.IsBottom(m)) {
+      // Eq. 4: the spare qualified robots of the group only.
+      for (int r : man.robots) {
+        if (!qualified[r]) continue;
+        man.qualified.push_back(r);
+        man.vector = CombineVectors(problem.space, man.vector,
+                                    ResourceVector{Padded(problem.robots[r].resources, dims), 1});
+      }
+    } else {
+      // Eq. 3: integrate the subordinate managers.
+      for (int s : man.subordinates) {
+        const Manager& sub = tree.managers[s];
+        man.qualified.insert(man.qualified.end(), sub.qualified.begin(), sub.qualified.end());
+        man.vector = CombineVectors(problem.space, man.vector, sub.vector);
+      }
+      std::sort(man.qualified.begin(), man.qualified.end());
+    }
+  }
+}
+
+HierarchicalCoalition::SearchOutcome HierarchicalCoalition::SearchCoalitions(
+    const Problem& problem, const Task& task, const ManagerTree& tree,
+    const SearchOptions& options, int task_index, const CandidateSink& sink) {
+  const std::vector<double> requirement =
+      Padded(task.coalition_requires, problem.space.dimensions.size());
+  Searcher searcher(problem, tree, requirement, options, task_index, sink);
+  return searcher.Run();
+}
+
+double HierarchicalCoalition::MatchingDegree(const std::vector<double>& task,
+                                             const std::vector<double>& coalition,
+                                             const std::vector<double>& f_max,
+                                             const std::vector<double>& f_min) {
+  // Only the dimensions the task requires count: section IV-A says T1 needs
+  // "only the first five resources", and Fig. 1's 1.496297 for
+  // {R_{4,2,8}, R_{4,2,9}, R_{4,2,10}} comes out exactly over s1-s5 (over all
+  // seven dimensions the coalition's manipulators would add 1.9 more).
+  double sum = 0;
+  for (size_t k = 0; k < task.size(); ++k) {
+    if (task[k] <= 0) continue;
+    const double range = (k < f_max.size() ? f_max[k] : 0.0) + (k < f_min.size() ? f_min[k] : 0.0);
+    if (range <= 0) continue;
+    const double a = k < coalition.size() ? coalition[k] : 0.0;
+    const double term = (2.0 / range) * (task[k] - a);
+    sum += term * term;
+  }
+  return std::sqrt(sum);
+}
+
+void HierarchicalCoalition::ResourceRange(const Problem& problem, std::vector<double>& f_max,
+                                          std::vector<double>& f_min) {
+  // Over every robot of the problem, busy and unqualified ones included: the
+  // printed degrees need it (T1's 1.496297 uses f_2^min = 30 of R_{4,4,18}
+  // and f_5^min = 6 of R_{4,2,7}, both screened out for T1), and it keeps one
+  // task's degrees independent of which robots earlier tasks made busy.
+  const size_t dims = problem.space.dimensions.size();
+  f_max.assign(dims, 0.0);
+  f_min.assign(dims, 0.0);
+  for (size_t r = 0; r < problem.robots.size(); ++r) {
+    const std::vector<double> f = Padded(problem.robots[r].resources, dims);
+    for (size_t k = 0; k < dims; ++k) {
+      f_max[k] = r == 0 ? f[k] : std::max(f_max[k], f[k]);
+      f_min[k] = r == 0 ? f[k] : std::min(f_min[k], f[k]);
+    }
+  }
+}
+
+HierarchicalCoalition::OptimalSelector::OptimalSelector(double sigma1, double sigma2,
+                                                        int task_index, long long trace_limit,
+                                                        std::vector<TraceEntry>* trace)
+    : sigma1_(sigma1), sigma2_(sigma2), task_index_(task_index), trace_limit_(trace_limit),
+      trace_(trace) {}
+
+void HierarchicalCoalition::OptimalSelector::Offer(const CoalitionCandidate& c) {
+  // Eq. 5 as printed: the argmax of |F(T), F(A_T)| subject to the window.
+  // The distance grows with surplus resources, so the largest one inside
+  // [sigma1, sigma2] is the coalition with the most spare capacity that is
+  // still "reasonable"; sigma2 excludes the wasteful ones, sigma1 the ones
+  // too close to the bare requirement. Section IV's winners (1.496297 and
+  // 1.462313 against sigma2 = 1.5, with smaller distances available) confirm
+  // the argmax reading.
+  const double d = c.matching_degree;
+  const bool inside = d >= sigma1_ && d <= sigma2_;
+  if (inside) {
+    ++in_window_;
+    if (best_index_ < 0 || d > best_.matching_degree) {
+      best_index_ = offered_;
+      best_ = c;
+    }
+  }
+  if (trace_ != nullptr && offered_ < trace_limit_) {
+    trace_->push_back({"eq. 5", task_index_, c.robots, inside ? "kept" : "dropped",
+                       "no. " + std::to_string(c.number) + ": matching degree " + Num(d) +
+                           (inside ? " in " : " outside ") + "[" + Num(sigma1_) + ", " +
+                           Num(sigma2_) + "]",
+                       d});
+  }
+  ++offered_;
+}
+
+void HierarchicalCoalition::OptimalSelector::Finish() {
+  if (trace_ == nullptr) return;
+  if (offered_ > trace_limit_) {
+    trace_->push_back({"eq. 5", task_index_, {}, "summary",
+                       std::to_string(offered_ - trace_limit_) + " more candidates not traced; " +
+                           std::to_string(offered_ - in_window_) + " of all " +
+                           std::to_string(offered_) + " outside the window",
+                       0});
+  }
+  if (found()) {
+    trace_->push_back({"eq. 5", task_index_, best_.robots, "selected",
+                       "no. " + std::to_string(best_.number) +
+                           ": largest matching degree within [sigma1, sigma2]",
+                       best_.matching_degree});
+  }
+}
+
+int HierarchicalCoalition::SelectOptimalCoalition(
+    const std::vector<CoalitionCandidate>& candidates, double sigma1, double sigma2,
+    int task_index, long long trace_limit, std::vector<TraceEntry>* trace) {
+  OptimalSelector selector(sigma1, sigma2, task_index, trace_limit, trace);
+  for (const CoalitionCandidate& c : candidates) selector.Offer(c);
+  selector.Finish();
+  return static_cast<int>(selector.best_index());
+}
+
+// ---------------------------------------------------------------- allocate
+
+Result HierarchicalCoalition::Allocate(const Problem& problem, const Tree& params) const {
+  return Allocate(problem, HierarchicalParams::FromTree(params));
+}
+
+Result HierarchicalCoalition::Allocate(const Problem& problem,
+                                       const HierarchicalParams& params) const {
+  const size_t dims = problem.space.dimensions.size();
+  for (size_t r = 0; r < problem.robots.size(); ++r) {
+    if (problem.robots[r].resources.size() != dims) {
+      throw InputError("robots[" + std::to_string(r) + "].resources",
+                       std::to_string(dims) + " values (one per resource dimension)",
+                       std::to_string(problem.robots[r].resources.size()) + " values");
+    }
+  }
+  Result result;
+  result.method = "hierarchical";
+  ManagerTree tree = BuildManagerTree(problem);
+  std::vector<double> f_max, f_min;
+  ResourceRange(problem, f_max, f_min);
+  std::vector<bool> busy(problem.robots.size());
+  for (size_t r = 0; r < problem.robots.size(); ++r) busy[r] = problem.robots[r].busy;
+
+  // Tasks in turn, as they arrive (section IV-A: T2 arrives while T1 runs);
+  // at the same instant the higher priority first, then file order.
+  std::vector<int> order(problem.tasks.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+    const Task& x = problem.tasks[a];
+    const Task& y = problem.tasks[b];
+    if (x.arrival != y.arrival) return x.arrival < y.arrival;
+    return x.priority > y.priority;
+  });
+
+  long long pruned = 0, com_calls = 0, truncated = 0, in_window_total = 0;
+  for (int t : order) {
+    const Task& task = problem.tasks[t];
+    const std::vector<bool> qualified = ScreenRobots(problem, task, busy, t, &result.trace);
+    UpdateManagerVectors(problem, qualified, tree);
+    SearchOptions options;
+    options.max_combinations = params.max_combinations;
+    options.max_size = task.max_size;
+    options.keep = false;
+    const std::vector<double> requirement = Padded(task.coalition_requires, dims);
+    // Algorithm 1's trace comes before eq. 5's, so eq. 5 entries wait here.
+    std::vector<TraceEntry> eq5_trace;
+    OptimalSelector selector(params.sigma1, params.sigma2, t, params.trace_candidates, &eq5_trace);
+    SearchOutcome found = SearchCoalitions(
+        problem, task, tree, options, t, [&](CoalitionCandidate& c) {
+          c.matching_degree = MatchingDegree(requirement, c.vector, f_max, f_min);
+          selector.Offer(c);
+        });
+    selector.Finish();
+    result.trace.insert(result.trace.end(), std::make_move_iterator(found.trace.begin()),
+                        std::make_move_iterator(found.trace.end()));
+    result.trace.insert(result.trace.end(), std::make_move_iterator(eq5_trace.begin()),
+                        std::make_move_iterator(eq5_trace.end()));
+    result.stats.generated += found.generated;
+    result.stats.feasible += found.found;
+    result.stats.evaluated += found.found;
+    pruned += found.managers_pruned;
+    com_calls += found.managers_combined;
+    truncated += found.truncated;
+    in_window_total += selector.in_window();
+    if (!selector.found()) {
+      Unassigned u{t, ""};
+      if (found.found == 0) {
+        u.reason = "no effective coalition: Algorithm 1 found no robot combination meeting F(T)";
+      } else {
+        u.reason = std::to_string(found.found) +
+                   " effective coalitions, none with matching degree in [" + Num(params.sigma1) +
+                   ", " + Num(params.sigma2) + "] (eq. 5)";
+      }
+      result.unassigned.push_back(u);
+      continue;
+    }
+    const CoalitionCandidate& win = selector.best();
+    Assignment a;
+    a.task = t;
+    a.robots = win.robots;
+    a.score = win.matching_degree;
+    a.score_name = "matching_degree";
+    a.details["candidates"] = static_cast<double>(found.found);
+    a.details["in_window"] = static_cast<double>(selector.in_window());
+    a.details["candidate_no"] = win.number;
+    a.details["qualified"] =
+        static_cast<double>(std::count(qualified.begin(), qualified.end(), true));
+    for (int r : a.robots) busy[r] = true;
+    result.assignments.push_back(std::move(a));
+  }
+  result.stats.extra["layers"] = tree.layers;
+  result.stats.extra["managers"] = static_cast<double>(tree.managers.size());
+  result.stats.extra["managers_pruned"] = static_cast<double>(pruned);
+  result.stats.extra["com_calls"] = static_cast<double>(com_calls);
+  result.stats.extra["com_truncated"] = static_cast<double>(truncated);
+  result.stats.extra["in_window"] = static_cast<double>(in_window_total);
+  std::vector<bool> used(problem.robots.size(), false);
+  for (const Assignment& a : result.assignments) {
+    for (int r : a.robots) used[r] = true;
+  }
+  for (size_t r = 0; r < problem.robots.size(); ++r) {
+    if (!used[r]) result.idle.push_back(static_cast<int>(r));
+  }
+  return result;
+}
+
+void RegisterHierarchical(Registry& registry) {
+  registry.Register({"hierarchical",
+                     "Ren et al.: managers in layers, bottom-up resource vectors, top-down "
+                     "Algorithm 1, matching degree (eq. 2) within [sigma1, sigma2] (eq. 5)",
+                     HierarchicalParamSpecs(),
+                     [] { return std::make_unique<HierarchicalCoalition>(); }});
+}
 
 }  // namespace coalesce::allocation

@@ -1,0 +1,212 @@
+// The hierarchical coalition method of Ren, Yu, Cao, Wu, Yu, Zhou and Tan,
+// "An Optimal Task Allocation Approach for Large-Scale Multiple Robotic
+// Systems With Hierarchical Framework and Resource Constraints" (IEEE Systems
+// Journal, 2018): robot-level screening, managers in layers built from the
+// robots' group paths, a bottom-up update of the managers' resource vectors
+// (eq. 3-4), a top-down depth-first search for effective coalitions
+// (Algorithm 1), the matching degree (eq. 2) and the optimum within the
+// thresholds sigma1 and sigma2 (eq. 5). Tasks are allocated in turn; the robots
+// of an allocated coalition are busy for the tasks after it.
+//
+// Every step is a static function of HierarchicalCoalition so that tests can
+// drive them one by one; Allocate chains them. Resource vectors are in the
+// problem's ResourceSpace dimensions (Robot::resources, Task::coalition_requires,
+// Task::robot_requires), robots and managers are indices, nothing is owned
+// across calls.
+#ifndef COALESCE_ALLOCATION_HIERARCHICAL_H_
+#define COALESCE_ALLOCATION_HIERARCHICAL_H_
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "allocation/method.h"
+#include "allocation/model.h"
+#include "allocation/tree.h"
+
+namespace coalesce::allocation {
+
+// The method's parameters (allocation.params), with the paper's defaults.
+struct HierarchicalParams {
+  // Eq. 5: only coalitions with sigma1 <= |F(T), F(A_T)| <= sigma2 may win.
+  // Section IV uses sigma1 = 0.5 and sigma2 = 1.5.
+  double sigma1 = 0.5;
+  double sigma2 = 1.5;
+  // The most robot combinations one Com(Omega_rl, M) call of Algorithm 1 may
+  // enumerate (the paper enumerates all 2^n - 1). When a manager has more,
+  // enumeration stops after this many in lexicographic order: coalitions past
+  // the limit are never candidates, so the winner can be worse than the
+  // paper's; the truncation is counted in stats.extra["com_truncated"] and
+  // traced. The default (2^22) never truncates a group of up to 22 robots.
+  long long max_combinations = 1LL << 22;
+  // How many per-candidate "eq. 5" trace entries one task may write; the
+  // selected coalition and a summary are always traced.
+  long long trace_candidates = 200;
+
+  // Reads allocation.params (null: the defaults). Unknown keys, a negative
+  // sigma1, sigma2 < sigma1 or a limit below 1 throw InputError with the
+  // parameter's path.
+  static HierarchicalParams FromTree(const Tree& params);
+};
+
+// The parameter specs shown by `coalesce methods` / --help.
+std::vector<ParamSpec> HierarchicalParamSpecs();
+
+// The method. Stateless; every function is deterministic.
+class HierarchicalCoalition : public Method {
+ public:
+  // A resource vector F in the problem's resource space, with the number of
+  // robots it integrates: an empty set (members == 0) has no resources and
+  // meets no requirement.
+  struct ResourceVector {
+    std::vector<double> values;  // one per ResourceSpace dimension
+    int members = 0;
+  };
+
+  // One manager M_{n,g,i} of the hierarchical framework.
+  struct Manager {
+    std::string name;               // from Robot::group; "(top)" for a virtual top manager
+    int layer = 1;                  // n: 1 is the top layer
+    int parent = -1;                // manager index, -1 for the top manager
+    std::vector<int> subordinates;  // manager indices (layer n + 1), in order of first appearance
+    std::vector<int> robots;        // robot indices directly below (bottom managers only), ascending
+    // Filled by UpdateManagerVectors for the current task:
+    std::vector<int> qualified;     // qualified robots of the whole subtree (Omega_rl), ascending
+    ResourceVector vector;          // F(M), eq. 3-4
+  };
+
+  // The framework: managers[0] is the top manager M_{1,1,1}; robots form layer
+  // `layers` (the paper's N).
+  struct ManagerTree {
+    std::vector<Manager> managers;
+    int layers = 0;
+    bool IsBottom(int m) const { return managers[m].subordinates.empty(); }
+  };
+
+  // One robot coalition C_r found by Algorithm 1 (a member of Omega_rc).
+  struct CoalitionCandidate {
+    std::vector<int> robots;        // ascending robot indices
+    std::vector<double> vector;     // F(C_r)
+    int manager = -1;               // the manager whose Com() produced it
+    int number = 0;                 // 1-based position in Omega_rc (the paper's "no. 26")
+    double matching_degree = 0;     // eq. 2, filled by the caller
+  };
+
+  struct SearchOptions {
+    bool prune = true;              // false: visit every subtree (a test reference)
+    long long max_combinations = 1LL << 22;
+    int max_size = 0;               // Task::max_size, 0: unbounded
+    bool keep = true;               // false: Omega_rc only streams through the sink
+  };
+
+  // Receives each member of Omega_rc as Algorithm 1 finds it (number set,
+  // matching_degree 0). The reference is valid during the call only.
+  using CandidateSink = std::function<void(CoalitionCandidate&)>;
+
+  // What Algorithm 1 returns for one task.
+  struct SearchOutcome {
+    std::vector<CoalitionCandidate> effective;  // Omega_rc, in the order found
+    long long found = 0;            // |Omega_rc| (also when not kept)
+    long long generated = 0;        // combinations C_r enumerated by Com()
+    long long managers_pruned = 0;  // subordinates skipped because F(T) is not <= F(M)
+    long long managers_combined = 0;  // Com() calls
+    long long truncated = 0;        // Com() calls stopped by max_combinations
+    std::vector<TraceEntry> trace;  // step "Algorithm 1"
+  };
+
+  Result Allocate(const Problem& problem, const Tree& params) const override;
+  Result Allocate(const Problem& problem, const HierarchicalParams& params) const;
+
+  // The integration rule of section II applied to one dimension:
+  // F(a) + F(b) takes the sum, the maximum or the minimum.
+  static double CombineValue(Combine rule, double a, double b);
+  // F(a) + F(b) for two vectors (either may be empty: members == 0).
+  static ResourceVector CombineVectors(const ResourceSpace& space, const ResourceVector& a,
+                                       const ResourceVector& b);
+  // F(C) of a set of robots (indices into problem.robots).
+  static ResourceVector CoalitionVector(const Problem& problem, const std::vector<int>& robots);
+  // Eq. 1: F(a) >= F(b) component by component. `requirement` may be shorter
+  // than `have` (missing components need nothing). An empty `have` meets
+  // nothing. Comparisons allow a relative 1e-9 so that sums such as
+  // 0.1 + 0.2 meet 0.3.
+  static bool Dominates(const ResourceVector& have, const std::vector<double>& requirement);
+
+  // Section III-A: robot r is qualified for `task` (a member of Omega_rl)
+  // when it is spare (busy[r] false) and F(R) >= F~_T(R). Chosen beyond the
+  // paper: a coalition-level requirement on a min-type dimension is also
+  // applied to each robot, since the minimum over a coalition can meet it
+  // only if every member does; this keeps the manager-vector pruning of
+  // Algorithm 1 exact. Dropped robots are traced (step "screening").
+  static std::vector<bool> ScreenRobots(const Problem& problem, const Task& task,
+                                        const std::vector<bool>& busy, int task_index,
+                                        std::vector<TraceEntry>* trace);
+
+  // Section II: the managers in layers from Robot::group (the manager path,
+  // top manager first). A manager is identified by its whole path prefix.
+  // When the paths do not share one first name, a virtual top manager
+  // "(top)" is added above them; when every path is empty, the top manager
+  // holds all robots (N = 2). Paths of different lengths throw InputError
+  // ("robots[i].group").
+  static ManagerTree BuildManagerTree(const Problem& problem);
+
+  // Eq. 4 for the bottom managers (their qualified robots only) and eq. 3
+  // bottom-up for the others, each dimension with its combine rule.
+  static void UpdateManagerVectors(const Problem& problem, const std::vector<bool>& qualified,
+                                   ManagerTree& tree);
+
+  // Algorithm 1: depth-first from the top manager. A subordinate whose F(M)
+  // does not meet F(T) is pruned; a bottom manager that meets it enumerates
+  // its qualified robots (Com, lines 6-8); after the loop, when Omega_rc is
+  // still empty and the manager itself meets F(T), it combines all qualified
+  // robots of its subordinates (lines 12-15).
+  // Each member of Omega_rc also goes to `sink` when one is given; with
+  // options.keep false it is not stored (the allocation streams it into eq. 5
+  // instead of holding tens of thousands of coalitions).
+  static SearchOutcome SearchCoalitions(const Problem& problem, const Task& task,
+                                        const ManagerTree& tree, const SearchOptions& options,
+                                        int task_index, const CandidateSink& sink = nullptr);
+
+  // Eq. 2: sqrt(sum_k [2 / (f_k^max + f_k^min) * (f_k(T) - f_k(A))]^2) over
+  // the dimensions the task requires (f_k(T) > 0). `f_max` and `f_min` are
+  // per dimension; a dimension with f_max + f_min <= 0 is left out.
+  static double MatchingDegree(const std::vector<double>& task, const std::vector<double>& coalition,
+                               const std::vector<double>& f_max, const std::vector<double>& f_min);
+  // f_k^max and f_k^min of eq. 2: over every robot of the problem.
+  static void ResourceRange(const Problem& problem, std::vector<double>& f_max,
+                            std::vector<double>& f_min);
+
+  // Eq. 5 one candidate at a time: the largest matching degree among those
+  // with sigma1 <= degree <= sigma2; ties go to the first offered. Traces
+  // (step "eq. 5") the first `trace_limit` candidates, then a summary and the
+  // selected one on Finish(). `trace` may be null; it must outlive the selector.
+  class OptimalSelector {
+   public:
+    OptimalSelector(double sigma1, double sigma2, int task_index, long long trace_limit,
+                    std::vector<TraceEntry>* trace);
+    void Offer(const CoalitionCandidate& candidate);
+    void Finish();
+    bool found() const { return best_index_ >= 0; }
+    long long best_index() const { return best_index_; }  // 0-based, in offer order; -1: none
+    const CoalitionCandidate& best() const { return best_; }
+    long long offered() const { return offered_; }
+    long long in_window() const { return in_window_; }
+
+   private:
+    double sigma1_, sigma2_;
+    int task_index_;
+    long long trace_limit_;
+    std::vector<TraceEntry>* trace_;
+    long long offered_ = 0, in_window_ = 0, best_index_ = -1;
+    CoalitionCandidate best_;
+  };
+
+  // Eq. 5 over a whole Omega_rc (OptimalSelector on each in turn): the index
+  // of the winner, -1 when none lies within [sigma1, sigma2].
+  static int SelectOptimalCoalition(const std::vector<CoalitionCandidate>& candidates,
+                                    double sigma1, double sigma2, int task_index,
+                                    long long trace_limit, std::vector<TraceEntry>* trace);
+};
+
+}  // namespace coalesce::allocation
+
+#endif  // COALESCE_ALLOCATION_HIERARCHICAL_H_
