@@ -616,6 +616,24 @@ TEST(HierarchicalBench, DISABLED_Bench180GroupsOf12) {
               ms, cpu_ms, r.stats.generated, r.stats.feasible);
   EXPECT_EQ(r.assignments.size(), 2u);
   EXPECT_LT(ms, 20.0);
+  // Section IV-B, Fig. 3: group sizes 3-12 (the paper plots time only), and
+  // the worst case where every robot qualifies (all rows R_{4,4,16}).
+  for (bool worst : {false, true}) {
+    for (int size = 3; size <= 12; ++size) {
+      Problem q = p;
+      for (int i = 0; i < 180; ++i) {
+        const int g = i / size;
+        q.robots[i].group = {"M1", "M2_" + std::to_string(g / 3), "M3_" + std::to_string(g)};
+        const TableRow& t = kTableI[15];
+        if (worst) q.robots[i].resources = {t.s1, t.s2, t.s3, t.s4, t.s5, t.s6, t.s7};
+      }
+      const std::clock_t c0 = std::clock();
+      const Result rq = RunMethod("hierarchical", q, Tree());
+      std::printf("  %s n_j = %2d: %.2f ms cpu, generated %lld\n", worst ? "all qualified" : "Table I mix",
+                  size, 1000.0 * static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC,
+                  rq.stats.generated);
+    }
+  }
 }
 
 }  // namespace
