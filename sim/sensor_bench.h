@@ -1,0 +1,62 @@
+// Micro-benchmark of the sensor models, called by `coalesce bench sim`: N
+// robots with bumper, fiducial, camera and a 16-beam laser, all at 10 Hz, in
+// a random non-overlapping layout, moved kinematically (no physics) at 60 Hz
+// ticks. Wall-clock and CPU time are measured here and nowhere else in sim/.
+#ifndef COALESCE_SIM_SENSOR_BENCH_H_
+#define COALESCE_SIM_SENSOR_BENCH_H_
+
+#include <cstdint>
+
+#include "sim/world_def.h"
+
+namespace coalesce::sim {
+
+struct SensorBenchOptions {
+  int robots = 100;
+  double seconds = 1.0;      // simulated time to run
+  double tick_hz = 60;       // Update calls per simulated second
+  double sensor_hz = 10;     // rate of the fiducial, camera and laser
+  std::uint64_t seed = 1;
+  bool brute_force = false;  // test every body on every ray instead of the grid
+  double cell_size = 2.0;    // m, grid pitch
+  // Which sensors the robots carry (the bumper always); to see what each costs.
+  bool fiducial = true;
+  bool camera = true;
+  bool laser = true;
+};
+
+struct SensorBenchResult {
+  int robots = 0;
+  int bodies = 0;                 // walls + obstacles + pucks + robots
+  int ticks = 0;
+  std::int64_t device_updates = 0;
+  std::int64_t detections = 0;    // fiducial + camera detections, summed over the run
+  double wall_seconds = 0;        // total wall time of the Update calls
+  double seconds_per_tick = 0;    // wall_seconds / ticks
+  double cpu_seconds = 0;         // process CPU time of the Update calls (steadier on a
+  double cpu_seconds_per_tick = 0;  // loaded machine than wall time)
+  std::uint64_t checksum = 0;     // hash of every reading: equal for grid and brute force
+};
+
+// The benchmark world: a square arena of about 4 m^2 per robot, robots on a
+// jittered 2 m lattice with random headings, robots / 10 box obstacles and
+// robots / 10 coloured pucks on free lattice cells.
+// `options` selects sensor_hz and the sensors carried; robots and seed are
+// taken from it too.
+WorldDef MakeSensorBenchWorld(const SensorBenchOptions& options);
+
+SensorBenchResult RunSensorBench(const SensorBenchOptions& options);
+
+// The same scene run with the grid and with brute force (options.brute_force
+// is ignored), for `coalesce bench sim` to print the gain.
+struct SensorBenchComparison {
+  SensorBenchResult grid;
+  SensorBenchResult brute_force;
+  double speedup = 0;           // brute_force.cpu_seconds / grid.cpu_seconds
+  bool same_readings = false;   // checksums equal: the grid changes nothing but time
+};
+SensorBenchComparison CompareSensorBench(const SensorBenchOptions& options);
+
+}  // namespace coalesce::sim
+
+#endif  // COALESCE_SIM_SENSOR_BENCH_H_

@@ -1,0 +1,423 @@
+#include "sim/spatial_index.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace coalesce::sim {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// Ray against a box centred on the origin (body frame): the slab method.
+double RayBoxLocal(Vec2 half, Vec2 o, Vec2 d, double max_t) {
+  double t_lo = 0, t_hi = max_t;
+  const double oo[2] = {o.x, o.y}, dd[2] = {d.x, d.y}, hh[2] = {half.x, half.y};
+  for (int i = 0; i < 2; ++i) {
+    if (dd[i] == 0) {
+      if (oo[i] < -hh[i] || oo[i] > hh[i]) return -1;
+      continue;
+    }
+    // One division per axis: this is the innermost test of every ray.
+    const double inv = 1.0 / dd[i];
+    double t1 = (-hh[i] - oo[i]) * inv;
+    double t2 = (hh[i] - oo[i]) * inv;
+    if (t1 > t2) std::swap(t1, t2);
+    t_lo = std::max(t_lo, t1);
+    t_hi = std::min(t_hi, t2);
+    if (t_lo > t_hi) return -1;
+  }
+  return t_lo;
+}
+
+// Ray against a convex counter-clockwise polygon (body frame): Cyrus-Beck
+// clipping of the parameter interval by each edge's half plane.
+double RayPolygonLocal(const Vec2* v, int n, Vec2 o, Vec2 d, double max_t) {
+  if (n < 3) return -1;
+  double t_lo = 0, t_hi = max_t;
+  for (int i = 0; i < n; ++i) {
+    const Vec2 a = v[i], b = v[(i + 1) % n];
+    const Vec2 normal{b.y - a.y, a.x - b.x};  // outward for CCW order
+    const double num = Dot(normal, a - o);    // inside: t * den <= num
+    const double den = Dot(normal, d);
+    if (den == 0) {
+      if (num < 0) return -1;
+      continue;
+    }
+    const double t = num / den;
+    if (den < 0) {
+      t_lo = std::max(t_lo, t);
+    } else {
+      t_hi = std::min(t_hi, t);
+    }
+    if (t_lo > t_hi) return -1;
+  }
+  return t_lo;
+}
+
+double RayCircle(Vec2 centre, double r, Vec2 o, Vec2 d, double max_t) {
+  const Vec2 m = o - centre;
+  const double c = Dot(m, m) - r * r;
+  if (c <= 0) return 0;  // origin inside
+  const double b = Dot(m, d);
+  if (b > 0) return -1;  // outside and pointing away
+  const double disc = b * b - c;
+  if (disc < 0) return -1;
+  const double t = -b - std::sqrt(disc);
+  return t <= max_t ? std::max(t, 0.0) : -1;
+}
+
+inline Vec2 ToLocal(Vec2 p, Vec2 pos, double c, double s) {
+  const Vec2 q = p - pos;
+  return {c * q.x + s * q.y, -s * q.x + c * q.y};
+}
+inline Vec2 RotateToLocal(Vec2 d, double c, double s) {
+  return {c * d.x + s * d.y, -s * d.x + c * d.y};
+}
+
+bool AabbMeetsDisc(const Aabb& b, Vec2 centre, double r) {
+  const double dx = std::max({b.lo.x - centre.x, 0.0, centre.x - b.hi.x});
+  const double dy = std::max({b.lo.y - centre.y, 0.0, centre.y - b.hi.y});
+  return dx * dx + dy * dy <= r * r;
+}
+
+}  // namespace
+
+Aabb ShapeAabb(const Shape& shape, const Pose2& pose) {
+  const Vec2 p{pose.x, pose.y};
+  switch (shape.kind) {
+    case ShapeKind::kCircle:
+      return {{p.x - shape.radius, p.y - shape.radius}, {p.x + shape.radius, p.y + shape.radius}};
+    case ShapeKind::kBox: {
+      const double c = std::fabs(std::cos(pose.theta)), s = std::fabs(std::sin(pose.theta));
+      const double ex = c * shape.half_extents.x + s * shape.half_extents.y;
+      const double ey = s * shape.half_extents.x + c * shape.half_extents.y;
+      return {{p.x - ex, p.y - ey}, {p.x + ex, p.y + ey}};
+    }
+    case ShapeKind::kPolygon: {
+      if (shape.vertices.empty()) return {p, p};
+      Aabb box{{kInf, kInf}, {-kInf, -kInf}};
+      for (const Vec2& v : shape.vertices) {
+        const Vec2 w = ToWorld(pose, v);
+        box.lo.x = std::min(box.lo.x, w.x);
+        box.lo.y = std::min(box.lo.y, w.y);
+        box.hi.x = std::max(box.hi.x, w.x);
+        box.hi.y = std::max(box.hi.y, w.y);
+      }
+      return box;
+    }
+  }
+  return {p, p};
+}
+
+double RayCastShape(const Shape& shape, const Pose2& pose, Vec2 origin, Vec2 dir,
+                    double max_range) {
+  const Vec2 pos{pose.x, pose.y};
+  if (shape.kind == ShapeKind::kCircle) return RayCircle(pos, shape.radius, origin, dir, max_range);
+  const double c = std::cos(pose.theta), s = std::sin(pose.theta);
+  const Vec2 o = ToLocal(origin, pos, c, s), d = RotateToLocal(dir, c, s);
+  if (shape.kind == ShapeKind::kBox) return RayBoxLocal(shape.half_extents, o, d, max_range);
+  return RayPolygonLocal(shape.vertices.data(), static_cast<int>(shape.vertices.size()), o, d,
+                         max_range);
+}
+
+SpatialIndex::SpatialIndex(double cell_size, bool brute_force)
+    : requested_cell_(cell_size > 0 ? cell_size : 1.0), brute_force_(brute_force) {}
+
+void SpatialIndex::Build(const std::vector<BodyState>& bodies) {
+  const int n = static_cast<int>(bodies.size());
+  entries_.assign(n, Entry{});
+  poly_.clear();
+  all_items_.resize(n);
+  Aabb world{{kInf, kInf}, {-kInf, -kInf}};
+  for (int i = 0; i < n; ++i) {
+    const BodyState& b = bodies[i];
+    Entry& e = entries_[i];
+    e.kind = b.shape.kind;
+    e.pos = {b.pose.x, b.pose.y};
+    e.c = std::cos(b.pose.theta);
+    e.s = std::sin(b.pose.theta);
+    switch (b.shape.kind) {
+      case ShapeKind::kCircle:
+        e.radius = b.shape.radius;
+        e.bound = b.shape.radius;
+        break;
+      case ShapeKind::kBox:
+        e.half = b.shape.half_extents;
+        e.bound = Norm(b.shape.half_extents);
+        break;
+      case ShapeKind::kPolygon:
+        e.poly_begin = static_cast<int>(poly_.size());
+        e.poly_count = static_cast<int>(b.shape.vertices.size());
+        for (const Vec2& v : b.shape.vertices) {
+          poly_.push_back(v);
+          e.bound = std::max(e.bound, Norm(v));
+        }
+        break;
+    }
+    e.box = ShapeAabb(b.shape, b.pose);
+    all_items_[i] = {e.pos.x, e.pos.y, e.bound * (1 + 1e-9) + 1e-12, i};
+    world.lo.x = std::min(world.lo.x, e.box.lo.x);
+    world.lo.y = std::min(world.lo.y, e.box.lo.y);
+    world.hi.x = std::max(world.hi.x, e.box.hi.x);
+    world.hi.y = std::max(world.hi.y, e.box.hi.y);
+  }
+  cell_start_.clear();
+  cell_items_.clear();
+  centre_start_.clear();
+  centre_bodies_.clear();
+  nx_ = ny_ = 0;
+  if (brute_force_ || n == 0) return;
+
+  grid_lo_ = world.lo;
+  const double w = std::max(world.hi.x - world.lo.x, 1e-9);
+  const double h = std::max(world.hi.y - world.lo.y, 1e-9);
+  cell_ = requested_cell_;
+  const double cap = 4.0 * n + 1024.0;
+  const double cells = std::ceil(w / cell_) * std::ceil(h / cell_);
+  if (cells > cap) cell_ *= std::sqrt(cells / cap) * 1.0001;
+  nx_ = std::max(1, static_cast<int>(std::ceil(w / cell_)));
+  ny_ = std::max(1, static_cast<int>(std::ceil(h / cell_)));
+
+  auto cell_x = [&](double x) {
+    return std::clamp(static_cast<int>(std::floor((x - grid_lo_.x) / cell_)), 0, nx_ - 1);
+  };
+  auto cell_y = [&](double y) {
+    return std::clamp(static_cast<int>(std::floor((y - grid_lo_.y) / cell_)), 0, ny_ - 1);
+  };
+  // Two passes (count, then fill) give a compact cell -> bodies table with
+  // bodies in ascending order within each cell.
+  cell_start_.assign(static_cast<std::size_t>(nx_) * ny_ + 1, 0);
+  for (const Entry& e : entries_) {
+    const int ix0 = cell_x(e.box.lo.x), ix1 = cell_x(e.box.hi.x);
+    const int iy0 = cell_y(e.box.lo.y), iy1 = cell_y(e.box.hi.y);
+    for (int iy = iy0; iy <= iy1; ++iy)
+      for (int ix = ix0; ix <= ix1; ++ix) ++cell_start_[static_cast<std::size_t>(iy) * nx_ + ix + 1];
+  }
+  for (std::size_t k = 1; k < cell_start_.size(); ++k) cell_start_[k] += cell_start_[k - 1];
+  cell_items_.resize(cell_start_.back());
+  std::vector<int> fill(cell_start_.begin(), cell_start_.end() - 1);
+  for (int i = 0; i < n; ++i) {
+    const Entry& e = entries_[i];
+    const int ix0 = cell_x(e.box.lo.x), ix1 = cell_x(e.box.hi.x);
+    const int iy0 = cell_y(e.box.lo.y), iy1 = cell_y(e.box.hi.y);
+    for (int iy = iy0; iy <= iy1; ++iy)
+      for (int ix = ix0; ix <= ix1; ++ix)
+        cell_items_[fill[static_cast<std::size_t>(iy) * nx_ + ix]++] = all_items_[i];
+  }
+  centre_start_.assign(cell_start_.size(), 0);
+  for (const Entry& e : entries_)
+    ++centre_start_[static_cast<std::size_t>(cell_y(e.pos.y)) * nx_ + cell_x(e.pos.x) + 1];
+  for (std::size_t k = 1; k < centre_start_.size(); ++k) centre_start_[k] += centre_start_[k - 1];
+  centre_bodies_.resize(n);
+  fill.assign(centre_start_.begin(), centre_start_.end() - 1);
+  for (int i = 0; i < n; ++i) {
+    const Entry& e = entries_[i];
+    centre_bodies_[fill[static_cast<std::size_t>(cell_y(e.pos.y)) * nx_ + cell_x(e.pos.x)]++] = i;
+  }
+}
+
+double SpatialIndex::CastExact(const Entry& e, Vec2 origin, Vec2 dir, double max_t) const {
+  if (e.kind == ShapeKind::kCircle) return RayCircle(e.pos, e.radius, origin, dir, max_t);
+  const Vec2 o = ToLocal(origin, e.pos, e.c, e.s), d = RotateToLocal(dir, e.c, e.s);
+  if (e.kind == ShapeKind::kBox) return RayBoxLocal(e.half, o, d, max_t);
+  return RayPolygonLocal(poly_.data() + e.poly_begin, e.poly_count, o, d, max_t);
+}
+
+void SpatialIndex::TestList(const Item* items, int count, Vec2 origin, Vec2 dir, double max_t,
+                            int ignore_a, int ignore_b, bool any_hit, int* best_body,
+                            double* best_t) const {
+  for (int k = 0; k < count; ++k) {
+    const Item& item = items[k];
+    if (item.id == ignore_a || item.id == ignore_b) continue;
+    const double limit = *best_body >= 0 ? *best_t : max_t;
+    // Cheap rejection by the bounding circle before the exact test.
+    const double mx = item.x - origin.x, my = item.y - origin.y;
+    const double tc = mx * dir.x + my * dir.y;
+    if (tc + item.bound < 0 || tc - item.bound > limit) continue;
+    if (mx * mx + my * my - tc * tc > item.bound * item.bound) continue;
+    const double t = CastExact(entries_[item.id], origin, dir, limit);
+    if (t < 0) continue;
+    if (*best_body < 0 || t < *best_t || (t == *best_t && item.id < *best_body)) {
+      *best_body = item.id;
+      *best_t = t;
+      if (any_hit) return;
+    }
+  }
+}
+
+void SpatialIndex::Cast(Vec2 origin, Vec2 dir, double max_t, int ignore_a, int ignore_b,
+                        bool any_hit, int* best_body, double* best_t) const {
+  *best_body = -1;
+  *best_t = max_t;
+  if (entries_.empty() || !(max_t >= 0)) return;
+  if (brute_force_) {
+    TestList(all_items_.data(), static_cast<int>(all_items_.size()), origin, dir, max_t, ignore_a,
+             ignore_b, any_hit, best_body, best_t);
+    return;
+  }
+  // Clip the ray to the grid rectangle, then walk the cells it crosses in
+  // order (Amanatides and Woo); a hit inside the current cell ends the walk,
+  // since every body reaching a later cell's part of the ray is farther.
+  const Vec2 hi{grid_lo_.x + nx_ * cell_, grid_lo_.y + ny_ * cell_};
+  const double inv_x = dir.x != 0 ? 1.0 / dir.x : 0.0, inv_y = dir.y != 0 ? 1.0 / dir.y : 0.0;
+  double t0 = 0, t1 = max_t;
+  const double oo[2] = {origin.x, origin.y}, dd[2] = {dir.x, dir.y}, inv[2] = {inv_x, inv_y};
+  const double lo_b[2] = {grid_lo_.x, grid_lo_.y}, hi_b[2] = {hi.x, hi.y};
+  for (int i = 0; i < 2; ++i) {
+    if (dd[i] == 0) {
+      if (oo[i] < lo_b[i] || oo[i] > hi_b[i]) return;
+      continue;
+    }
+    double a = (lo_b[i] - oo[i]) * inv[i], b = (hi_b[i] - oo[i]) * inv[i];
+    if (a > b) std::swap(a, b);
+    t0 = std::max(t0, a);
+    t1 = std::min(t1, b);
+  }
+  if (t0 > t1) return;
+  const Vec2 p = origin + t0 * dir;
+  int ix = std::clamp(static_cast<int>(std::floor((p.x - grid_lo_.x) / cell_)), 0, nx_ - 1);
+  int iy = std::clamp(static_cast<int>(std::floor((p.y - grid_lo_.y) / cell_)), 0, ny_ - 1);
+  const int step_x = dir.x > 0 ? 1 : (dir.x < 0 ? -1 : 0);
+  const int step_y = dir.y > 0 ? 1 : (dir.y < 0 ? -1 : 0);
+  double t_max_x = kInf, t_max_y = kInf, t_delta_x = kInf, t_delta_y = kInf;
+  if (step_x != 0) {
+    const double edge = grid_lo_.x + (ix + (step_x > 0 ? 1 : 0)) * cell_;
+    t_max_x = (edge - origin.x) * inv_x;
+    t_delta_x = cell_ * std::fabs(inv_x);
+  }
+  if (step_y != 0) {
+    const double edge = grid_lo_.y + (iy + (step_y > 0 ? 1 : 0)) * cell_;
+    t_max_y = (edge - origin.y) * inv_y;
+    t_delta_y = cell_ * std::fabs(inv_y);
+  }
+  for (;;) {
+    const std::size_t k = static_cast<std::size_t>(iy) * nx_ + ix;
+    TestList(cell_items_.data() + cell_start_[k], cell_start_[k + 1] - cell_start_[k], origin,
+             dir, max_t, ignore_a, ignore_b, any_hit, best_body, best_t);
+    if (any_hit && *best_body >= 0) return;
+    const double t_exit = std::min(t_max_x, t_max_y);
+    // Strictly less: a tie on the cell boundary may belong to a lower index
+    // listed only in the next cell.
+    if (*best_body >= 0 && *best_t < t_exit) return;
+    if (t_exit > t1) return;
+    if (t_max_x < t_max_y) {
+      ix += step_x;
+      t_max_x += t_delta_x;
+    } else {
+      iy += step_y;
+      t_max_y += t_delta_y;
+    }
+    if (ix < 0 || ix >= nx_ || iy < 0 || iy >= ny_) return;
+  }
+}
+
+RayHit SpatialIndex::FirstHit(Vec2 origin, Vec2 dir, double max_range, int ignore_a,
+                              int ignore_b) const {
+  RayHit hit;
+  Cast(origin, dir, max_range, ignore_a, ignore_b, false, &hit.body, &hit.distance);
+  hit.point = origin + hit.distance * dir;
+  return hit;
+}
+
+bool SpatialIndex::Occluded(Vec2 from, Vec2 to, int ignore_a, int ignore_b) const {
+  const Vec2 delta = to - from;
+  const double dist = Norm(delta);
+  const double max_t = dist - 1e-9;
+  if (max_t <= 0) return false;
+  int body;
+  double t;
+  Cast(from, (1.0 / dist) * delta, max_t, ignore_a, ignore_b, true, &body, &t);
+  return body >= 0;
+}
+
+void SpatialIndex::QueryCircle(Vec2 centre, double radius, std::vector<int>* out) const {
+  out->clear();
+  if (entries_.empty()) return;
+  if (brute_force_) {
+    for (int i = 0; i < static_cast<int>(entries_.size()); ++i)
+      if (AabbMeetsDisc(entries_[i].box, centre, radius)) out->push_back(i);
+    return;
+  }
+  auto cx = [&](double x) {
+    return std::clamp(static_cast<int>(std::floor((x - grid_lo_.x) / cell_)), 0, nx_ - 1);
+  };
+  auto cy = [&](double y) {
+    return std::clamp(static_cast<int>(std::floor((y - grid_lo_.y) / cell_)), 0, ny_ - 1);
+  };
+  const int ix0 = cx(centre.x - radius), ix1 = cx(centre.x + radius);
+  const int iy0 = cy(centre.y - radius), iy1 = cy(centre.y + radius);
+  for (int iy = iy0; iy <= iy1; ++iy)
+    for (int ix = ix0; ix <= ix1; ++ix) {
+      const std::size_t k = static_cast<std::size_t>(iy) * nx_ + ix;
+      for (int j = cell_start_[k]; j < cell_start_[k + 1]; ++j) {
+        const int id = cell_items_[j].id;
+        if (AabbMeetsDisc(entries_[id].box, centre, radius)) out->push_back(id);
+      }
+    }
+  std::sort(out->begin(), out->end());
+  out->erase(std::unique(out->begin(), out->end()), out->end());
+}
+
+void SpatialIndex::QueryCentres(Vec2 centre, double radius, std::vector<int>* out) const {
+  CentresIn(centre, radius, nullptr, out);
+}
+
+void SpatialIndex::QueryCentresAhead(Vec2 centre, double radius, Vec2 forward,
+                                     std::vector<int>* out) const {
+  CentresIn(centre, radius, &forward, out);
+}
+
+void SpatialIndex::CentresIn(Vec2 centre, double radius, const Vec2* forward,
+                             std::vector<int>* out) const {
+  out->clear();
+  if (entries_.empty()) return;
+  const double r2 = radius * radius;
+  auto inside = [&](int id) {
+    const Vec2 d = entries_[id].pos - centre;
+    return Dot(d, d) <= r2 && (forward == nullptr || Dot(*forward, d) >= 0);
+  };
+  if (brute_force_) {
+    for (int i = 0; i < static_cast<int>(entries_.size()); ++i)
+      if (inside(i)) out->push_back(i);
+    return;
+  }
+  auto cx = [&](double x) {
+    return std::clamp(static_cast<int>(std::floor((x - grid_lo_.x) / cell_)), 0, nx_ - 1);
+  };
+  auto cy = [&](double y) {
+    return std::clamp(static_cast<int>(std::floor((y - grid_lo_.y) / cell_)), 0, ny_ - 1);
+  };
+  // Cell rectangles are widened by a hair so that rounding in floor() never
+  // skips a cell whose centre lies on its edge.
+  const double eps = 1e-9 * (1 + cell_);
+  const int ix0 = cx(centre.x - radius), ix1 = cx(centre.x + radius);
+  const int iy0 = cy(centre.y - radius), iy1 = cy(centre.y + radius);
+  for (int iy = iy0; iy <= iy1; ++iy) {
+    const double y0 = grid_lo_.y + iy * cell_ - eps, y1 = y0 + cell_ + 2 * eps;
+    for (int ix = ix0; ix <= ix1; ++ix) {
+      const double x0 = grid_lo_.x + ix * cell_ - eps, x1 = x0 + cell_ + 2 * eps;
+      // Skip cells that miss the disc or lie wholly behind the half plane.
+      // Border cells may hold centres clamped in from the rectangle's edge,
+      // so they are always scanned.
+      const bool border = ix == 0 || iy == 0 || ix == nx_ - 1 || iy == ny_ - 1;
+      if (!border) {
+        const double dx = std::max({x0 - centre.x, 0.0, centre.x - x1});
+        const double dy = std::max({y0 - centre.y, 0.0, centre.y - y1});
+        if (dx * dx + dy * dy > r2) continue;
+        if (forward != nullptr) {
+          const double ahead = std::max(forward->x * (x0 - centre.x), forward->x * (x1 - centre.x)) +
+                               std::max(forward->y * (y0 - centre.y), forward->y * (y1 - centre.y));
+          if (ahead < 0) continue;
+        }
+      }
+      const std::size_t k = static_cast<std::size_t>(iy) * nx_ + ix;
+      for (int j = centre_start_[k]; j < centre_start_[k + 1]; ++j)
+        if (inside(centre_bodies_[j])) out->push_back(centre_bodies_[j]);
+    }
+  }
+  std::sort(out->begin(), out->end());
+}
+
+}  // namespace coalesce::sim
