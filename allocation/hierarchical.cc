@@ -3,6 +3,8 @@
 // written next to the code that makes them.
 #include "allocation/hierarchical.h"
 
+#include "allocation/requirements.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -30,6 +32,23 @@ std::vector<double> Padded(const std::vector<double>& v, size_t dims) {
   std::vector<double> out(dims, 0.0);
   for (size_t k = 0; k < dims && k < v.size(); ++k) out[k] = v[k];
   return out;
+}
+
+// F(T) of the task in the space's dimensions. The paper's tasks are vectors
+// only; a task of the device form may also state needs (device counts with
+// minimum attributes, locational constraints). Chosen: n devices of kind K
+// need at least n in K's count dimension, so that count joins F(T) (for the
+// pruning of Algorithm 1 and for eq. 2), and an effective coalition must
+// also pass the common MeetsTask check of the needs.
+std::vector<double> TaskRequirement(const Problem& problem, const Task& task) {
+  std::vector<double> f = Padded(task.coalition_requires, problem.space.dimensions.size());
+  std::map<std::string, double> counts;
+  for (const Need& n : task.needs) counts[n.kind] += n.count;
+  for (const auto& [kind, count] : counts) {
+    const int k = problem.space.DimensionIndex(kind);
+    if (k >= 0) f[k] = std::max(f[k], count);
+  }
+  return f;
 }
 
 bool AtLeast(double have, double need) {
@@ -61,9 +80,9 @@ class Searcher {
   Searcher(const Problem& problem, const HierarchicalCoalition::ManagerTree& tree,
            const std::vector<double>& requirement,
            const HierarchicalCoalition::SearchOptions& options, int task_index,
-           const HierarchicalCoalition::CandidateSink& sink)
+           const HierarchicalCoalition::CandidateSink& sink, bool check_needs)
       : problem_(problem), tree_(tree), requirement_(requirement), options_(options),
-        task_index_(task_index), sink_(sink) {}
+        task_index_(task_index), sink_(sink), check_needs_(check_needs) {}
 
   HierarchicalCoalition::SearchOutcome Run() {
     // Line 1-2: n = 1, Omega_rc empty, search(M_1). A framework of one
@@ -192,6 +211,7 @@ class Searcher {
           break;
         }
       }
+      if (meets && check_needs_) meets = MeetsTask(problem_, task_index_, chosen_);
       if (meets) {
         // One scratch candidate, reused: no allocation per coalition unless
         // Omega_rc is kept.
@@ -218,6 +238,7 @@ class Searcher {
   const HierarchicalCoalition::SearchOptions& options_;
   const int task_index_;
   const HierarchicalCoalition::CandidateSink& sink_;
+  const bool check_needs_;
   HierarchicalCoalition::SearchOutcome out_;
   HierarchicalCoalition::CoalitionCandidate scratch_;
   // Com() state.
@@ -451,9 +472,14 @@ void HierarchicalCoalition::UpdateManagerVectors(const Problem& problem,
 HierarchicalCoalition::SearchOutcome HierarchicalCoalition::SearchCoalitions(
     const Problem& problem, const Task& task, const ManagerTree& tree,
     const SearchOptions& options, int task_index, const CandidateSink& sink) {
-  const std::vector<double> requirement =
-      Padded(task.coalition_requires, problem.space.dimensions.size());
-  Searcher searcher(problem, tree, requirement, options, task_index, sink);
+  const std::vector<double> requirement = TaskRequirement(problem, task);
+  // The needs are checked only for a task of the problem (MeetsTask takes
+  // its index); the step tests pass free-standing vector tasks.
+  const bool check_needs = (!task.needs.empty() || !task.constraints.empty()) &&
+                           task_index >= 0 &&
+                           task_index < static_cast<int>(problem.tasks.size()) &&
+                           &problem.tasks[task_index] == &task;
+  Searcher searcher(problem, tree, requirement, options, task_index, sink, check_needs);
   return searcher.Run();
 }
 
@@ -598,7 +624,7 @@ Result HierarchicalCoalition::Allocate(const Problem& problem,
     options.max_combinations = params.max_combinations;
     options.max_size = task.max_size;
     options.keep = false;
-    const std::vector<double> requirement = Padded(task.coalition_requires, dims);
+    const std::vector<double> requirement = TaskRequirement(problem, task);
     // Algorithm 1's trace comes before eq. 5's, so eq. 5 entries wait here.
     std::vector<TraceEntry> eq5_trace;
     OptimalSelector selector(params.sigma1, params.sigma2, t, params.trace_candidates, &eq5_trace);

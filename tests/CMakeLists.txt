@@ -47,3 +47,4 @@ coalesce_test(allocation_tests
   LIBS coalesce_allocation)
 coalesce_test(allocation_cli_tests SOURCES allocation/registry_test.cc LIBS coalesce_cli)
 coalesce_test(hierarchical_tests SOURCES allocation/hierarchical_test.cc LIBS coalesce_allocation)
+coalesce_test(hierarchical_file_tests SOURCES allocation/hierarchical_file_test.cc LIBS coalesce_cli)
