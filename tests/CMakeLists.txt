@@ -53,3 +53,5 @@ coalesce_test(leader_follower_tests SOURCES allocation/leader_follower_test.cc L
 coalesce_test(leader_follower_file_tests SOURCES allocation/leader_follower_file_test.cc LIBS coalesce_cli)
 coalesce_test(vig_adams_tests SOURCES allocation/vig_adams_test.cc LIBS coalesce_allocation)
 coalesce_test(vig_adams_scenario_tests SOURCES allocation/vig_adams_scenarios_test.cc LIBS coalesce_cli)
+coalesce_test(hierarchical_tests SOURCES allocation/hierarchical_test.cc LIBS coalesce_allocation)
+coalesce_test(hierarchical_file_tests SOURCES allocation/hierarchical_file_test.cc LIBS coalesce_cli)
