@@ -8,6 +8,7 @@ add_library(coalesce_allocation STATIC
   vig_adams.cc
   hierarchical.cc
   iq_asymtre.cc
+  iq_schemas.cc
   optimal.cc
 )
 target_link_libraries(coalesce_allocation PUBLIC Eigen3::Eigen)

@@ -1,8 +1,653 @@
-// Placeholder until the method lands: registers nothing.
-#include "allocation/method.h"
+#include "allocation/iq_asymtre.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <numbers>
+#include <set>
+#include <sstream>
 
 namespace coalesce::allocation {
 
-void RegisterIqAsymtre(Registry& registry) { (void)registry; }
+namespace {
+
+std::string PathOf(const Tree& node, const std::string& fallback) {
+  return node.path().empty() ? fallback : node.path();
+}
+
+double Number(const Tree& node, const std::string& path, double lo, double hi, bool lo_open,
+              const std::string& range) {
+  if (node.kind() != Tree::Kind::kNumber) throw InputError(path, "a number " + range, node.Describe());
+  const double v = node.AsNumber();
+  if (v < lo || v > hi || (lo_open && v == lo)) {
+    throw InputError(path, "a number " + range, node.Describe());
+  }
+  return v;
+}
+
+// Tree::CheckKeys, with `base` for nodes built without a path (tests, the
+// live loop).
+void CheckKeysAt(const Tree& t, const std::string& base, const std::vector<std::string>& allowed) {
+  for (const auto& [k, v] : t.AsMap()) {
+    if (std::find(allowed.begin(), allowed.end(), k) != allowed.end()) continue;
+    std::string list;
+    for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+    throw InputError(PathOf(v, base + "." + k), "one of the keys {" + list + "}",
+                     "unknown key '" + k + "'");
+  }
+}
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+std::string Fmt(double v) {
+  std::ostringstream s;
+  s.precision(6);
+  s << v;
+  return s.str();
+}
+
+}  // namespace
+
+double IqAsymtreConfig::Gamma(const std::string& task_type) const {
+  auto it = success.find(task_type);
+  return it == success.end() ? success_default : it->second;
+}
+
+IqAsymtreConfig ParseIqAsymtreParams(const Tree& params) {
+  IqAsymtreConfig c;
+  if (params.is_null()) return c;
+  const std::string base = params.path().empty() ? "allocation.params" : params.path();
+  if (!params.is_map()) throw InputError(base, "a map", params.Describe());
+  CheckKeysAt(params, base, {"k", "reliability", "gps_quality", "min_quality", "require_comm", "costs",
+                    "find_entity_quality", "success", "quality", "ims", "auction", "max_states"});
+  for (const auto& [key, node] : params.AsMap()) {
+    const std::string path = PathOf(node, base + "." + key);
+    if (key == "k") {
+      if (node.kind() != Tree::Kind::kNumber) throw InputError(path, "a whole number >= 0", node.Describe());
+      c.k = static_cast<int>(node.AsInt(0, 64));
+    } else if (key == "reliability") {
+      c.model.reliability = Number(node, path, 0, 1, true, "in (0, 1]");
+    } else if (key == "gps_quality") {
+      c.model.gps_quality = Number(node, path, 0, 1, true, "in (0, 1]");
+    } else if (key == "min_quality") {
+      c.model.min_quality = Number(node, path, 0, 1, false, "in [0, 1)");
+      if (c.model.min_quality >= 1) throw InputError(path, "a number in [0, 1)", node.Describe());
+    } else if (key == "require_comm") {
+      c.model.require_comm = node.AsBool();
+    } else if (key == "find_entity_quality") {
+      c.find_entity_quality = Number(node, path, 0, 1, true, "in (0, 1]");
+    } else if (key == "ims") {
+      c.ims = node.AsBool();
+    } else if (key == "max_states") {
+      if (node.kind() != Tree::Kind::kNumber) throw InputError(path, "a whole number >= 1", node.Describe());
+      c.max_states = node.AsInt(1, 1000000000);
+    } else if (key == "costs") {
+      if (!node.is_map()) throw InputError(path, "a map", node.Describe());
+      CheckKeysAt(node, path, {"motor", "sensor", "perceptual", "reduction", "communication", "find_entity",
+                      "find_entity_per_m"});
+      for (const auto& [ck, cn] : node.AsMap()) {
+        const double v = Number(cn, PathOf(cn, path + "." + ck), 0, 1e12, false, ">= 0");
+        if (ck == "motor") c.costs.motor = v;
+        if (ck == "sensor") c.costs.sensor = v;
+        if (ck == "perceptual") c.costs.perceptual = v;
+        if (ck == "reduction") c.costs.reduction = v;
+        if (ck == "communication") c.costs.communication = v;
+        if (ck == "find_entity") c.find_entity_cost = v;
+        if (ck == "find_entity_per_m") c.find_entity_cost_per_m = v;
+      }
+    } else if (key == "success") {
+      if (!node.is_map()) throw InputError(path, "a map of task type -> exponent", node.Describe());
+      for (const auto& [type, gn] : node.AsMap()) {
+        const double g = Number(gn, PathOf(gn, path + "." + type), 0, 100, false, "in [0, 100]");
+        if (type == "default") {
+          c.success_default = g;
+        } else {
+          c.success[type] = g;
+        }
+      }
+    } else if (key == "quality") {
+      if (!node.is_map()) throw InputError(path, "a map", node.Describe());
+      CheckKeysAt(node, path, {"a", "b"});
+      for (const auto& [qk, qn] : node.AsMap()) {
+        const double v = Number(qn, PathOf(qn, path + "." + qk), 0, 100, true, "in (0, 100]");
+        (qk == "a" ? c.quality_a : c.quality_b) = v;
+      }
+    } else if (key == "auction") {
+      if (!node.is_map()) throw InputError(path, "a map", node.Describe());
+      CheckKeysAt(node, path, {"bid_wait"});
+      if (const Tree* w = node.Find("bid_wait")) {
+        c.bid_wait = Number(*w, PathOf(*w, path + ".bid_wait"), 0, 1e9, false, ">= 0");
+      }
+    }
+  }
+  return c;
+}
+
+std::vector<ParamSpec> IqAsymtreParamSpecs() {
+  return {
+      {"k", "integer", "0", "k >= 0", "maximum coalition size (non-super-additive bound); 0: any size"},
+      {"reliability", "number", "0.8", "(0, 1]", "CS reliability factor multiplying each communicated instance's quality (Fig. 2)"},
+      {"gps_quality", "number", "1", "(0, 1]", "information quality of F_G from a gps PS (section IV-A: 1)"},
+      {"min_quality", "number", "0", "[0, 1)", "a sighting is usable only with quality above this"},
+      {"require_comm", "bool", "true", "true|false", "a CS needs a comm device on both robots, within range"},
+      {"costs.motor", "number", "1", ">= 0", "cost of each motor schema"},
+      {"costs.sensor", "number", "1", ">= 0", "cost of an environmental sensor, per PS/EPS reading it"},
+      {"costs.perceptual", "number", "1", ">= 0", "cost of a perceptual schema"},
+      {"costs.reduction", "number", "0.5", ">= 0", "cost of a reduction schema (Table I)"},
+      {"costs.communication", "number", "1", ">= 0", "cost of a communication schema"},
+      {"costs.find_entity", "number", "2", ">= 0", "cost of the find-entity IMS"},
+      {"costs.find_entity_per_m", "number", "0.5", ">= 0", "find-entity cost per metre to its target"},
+      {"find_entity_quality", "number", "0.75", "(0, 1]", "sighting quality assumed once find-entity succeeds"},
+      {"success.<type>", "number", "navigate 0.5, localize 1, track 2", "[0, 100]", "gamma of F(Q, type) = Q^gamma"},
+      {"success.default", "number", "1", "[0, 100]", "gamma for task types not listed"},
+      {"quality.a", "number", "2", "(0, 100]", "pose sensor model: distance exponent (when a device has no quality_a)"},
+      {"quality.b", "number", "2", "(0, 100]", "pose sensor model: bearing exponent (when a device has no quality_b)"},
+      {"ims", "bool", "true", "true|false", "run the IMS auction for tasks without beneficial bids"},
+      {"auction.bid_wait", "number", "1", ">= 0", "s the auctioneer waits for bids in each phase"},
+      {"max_states", "integer", "200000", ">= 1", "search budget per executor (coalition, chain end) states"},
+  };
+}
+
+IqTaskSpec ParseIqTask(const Problem& problem, int t, const IqAsymtreConfig& config) {
+  const Task& task = problem.tasks[t];
+  IqTaskSpec spec;
+  spec.gamma = config.Gamma(task.type);
+  const std::string base =
+      task.params.path().empty() ? "tasks[" + std::to_string(t) + "].params" : task.params.path();
+  std::vector<std::string> ms;
+  if (task.type == "navigate") ms = {"go_to_goal"};
+  if (task.type == "localize") ms = {"localize"};
+  int robot = -1;
+  if (!task.params.is_null()) {
+    if (!task.params.is_map()) throw InputError(base, "a map", task.params.Describe());
+    CheckKeysAt(task.params, base, {"robot", "goal", "motor_schemas"});
+    if (const Tree* r = task.params.Find("robot")) {
+      const std::string& id = r->AsString();
+      robot = problem.RobotIndex(id);
+      if (robot < 0) throw InputError(PathOf(*r, base + ".robot"), "a robot id", r->Describe());
+    }
+    if (const Tree* g = task.params.Find("goal")) {
+      const std::string path = PathOf(*g, base + ".goal");
+      if (!g->is_list() || g->AsList().size() != 2) throw InputError(path, "[x, y]", g->Describe());
+      for (const Tree& x : g->AsList()) x.AsNumber();
+    }
+    if (const Tree* m = task.params.Find("motor_schemas")) {
+      const std::string path = PathOf(*m, base + ".motor_schemas");
+      if (!m->is_list() || m->AsList().empty()) {
+        throw InputError(path, "a non-empty list of go_to_goal | localize", m->Describe());
+      }
+      ms.clear();
+      for (const Tree& x : m->AsList()) {
+        const std::string& name = x.AsString();
+        if (name != "go_to_goal" && name != "localize") {
+          throw InputError(PathOf(x, path), "go_to_goal | localize", x.Describe());
+        }
+        if (std::find(ms.begin(), ms.end(), name) == ms.end()) ms.push_back(name);
+      }
+    }
+  }
+  spec.motor_schemas = ms;
+  if (robot >= 0) {
+    spec.executors = {robot};
+  } else {
+    for (int r = 0; r < static_cast<int>(problem.robots.size()); ++r) spec.executors.push_back(r);
+  }
+  return spec;
+}
+
+IqPoseVisibility::IqPoseVisibility(const std::vector<Robot>& robots, double a, double b)
+    : robots_(robots), a_(a), b_(b) {}
+
+std::optional<Sighting> IqPoseVisibility::Sees(int observer, int device, int target) const {
+  if (observer == target) return std::nullopt;
+  const Robot& o = robots_.at(observer);
+  const Robot& t = robots_.at(target);
+  if (!o.pose || !t.pose || device < 0 || device >= static_cast<int>(o.devices.size())) {
+    return std::nullopt;
+  }
+  const Device& d = o.devices[device];
+  const double fov = d.Attr("fov", -1);
+  const double range = d.Attr("range", -1);
+  if (fov <= 0 || range <= 0) return std::nullopt;
+  const double dx = t.pose->x - o.pose->x;
+  const double dy = t.pose->y - o.pose->y;
+  const double dist = std::hypot(dx, dy);
+  auto wrap = [](double a) {
+    a = std::remainder(a, 2 * std::numbers::pi);
+    return a <= -std::numbers::pi ? a + 2 * std::numbers::pi : a;
+  };
+  const double bearing = wrap(std::atan2(dy, dx) - o.pose->theta);
+  const double half = fov * std::numbers::pi / 360.0;
+  if (dist > range || std::abs(bearing) > half) return std::nullopt;
+  Sighting s;
+  s.range = dist;
+  s.bearing = bearing;
+  s.relative_heading = wrap(t.pose->theta - o.pose->theta);
+  const double qa = d.Attr("quality_a", a_);
+  const double qb = d.Attr("quality_b", b_);
+  s.quality = std::clamp((1 - std::pow(dist / range, qa)) * (1 - std::pow(std::abs(bearing) / half, qb)),
+                         0.0, 1.0);
+  return s;
+}
+
+namespace {
+
+// Everything one allocation call derives once from the problem and params.
+struct Context {
+  const Problem& problem;
+  IqAsymtreConfig config;
+  std::shared_ptr<const Visibility> owned;
+  const Visibility* visibility = nullptr;
+  SchemaLibrary library;
+  std::vector<IqTaskSpec> specs;
+  std::vector<int> solution_of;                 // task -> index into solutions (-1: none)
+  std::vector<PotentialSolutions> solutions;
+  std::vector<std::string> unsupported;         // task -> reason when no solution space
+
+  Context(const Problem& p, const IqAsymtreConfig& c, const Visibility* given) : problem(p), config(c) {
+    if (given != nullptr) {
+      visibility = given;
+    } else if (p.visibility) {
+      visibility = p.visibility.get();
+    } else {
+      owned = std::make_shared<IqPoseVisibility>(p.robots, c.quality_a, c.quality_b);
+      visibility = owned.get();
+    }
+    library = SchemaLibrary::Navigation(c.costs);
+    std::map<std::vector<std::string>, int> cache;
+    for (int t = 0; t < static_cast<int>(p.tasks.size()); ++t) {
+      specs.push_back(ParseIqTask(p, t, c));
+      unsupported.push_back("");
+      solution_of.push_back(-1);
+      const std::vector<std::string>& ms = specs.back().motor_schemas;
+      if (ms.empty()) {
+        unsupported.back() = "task type '" + p.tasks[t].type + "' names no motor schemas";
+        continue;
+      }
+      auto it = cache.find(ms);
+      if (it == cache.end()) {
+        const SolutionSpace space = BuildSolutionSpace(library, ms);
+        solutions.push_back(ExtractPotentialSolutions(library, space));
+        it = cache.emplace(ms, static_cast<int>(solutions.size()) - 1).first;
+      }
+      solution_of.back() = it->second;
+    }
+  }
+};
+
+CoalitionCounts Count(const Context& ctx, int k) {
+  CoalitionCounts counts;
+  const Problem& p = ctx.problem;
+  std::vector<bool> excluded(p.robots.size());
+  for (size_t r = 0; r < p.robots.size(); ++r) excluded[r] = p.robots[r].busy;
+  InstantiationLimits limits{k, ctx.config.max_states};
+  std::vector<std::vector<int>> feasible, executable;
+  InstantiationModel feasibility = ctx.config.model;
+  feasibility.ignore_configuration = true;
+  for (int t = 0; t < static_cast<int>(p.tasks.size()); ++t) {
+    if (ctx.solution_of[t] < 0) continue;
+    const PotentialSolutions& sol = ctx.solutions[ctx.solution_of[t]];
+    const size_t before = executable.size();
+    for (int e : ctx.specs[t].executors) {
+      counts.complete &= CollectCoalitions(ctx.library, sol, p, *ctx.visibility, feasibility, e,
+                                           excluded, limits, feasible);
+      counts.complete &= CollectCoalitions(ctx.library, sol, p, *ctx.visibility, ctx.config.model,
+                                           e, excluded, limits, executable);
+    }
+    if (executable.size() > before) ++counts.tasks_enabled;
+  }
+  for (auto* list : {&feasible, &executable}) {
+    std::sort(list->begin(), list->end());
+    list->erase(std::unique(list->begin(), list->end()), list->end());
+  }
+  counts.feasible = static_cast<long long>(feasible.size());
+  counts.executable = static_cast<long long>(executable.size());
+  return counts;
+}
+
+// A hypothesis for the IMS phase: `observer` has found `target`, and sees it
+// with the given quality through every device of the kinds that sense.
+class FoundEntity : public Visibility {
+ public:
+  FoundEntity(const Visibility& base, int observer, int target, double quality)
+      : base_(base), observer_(observer), target_(target), quality_(quality) {}
+  std::optional<Sighting> Sees(int observer, int device, int target) const override {
+    if (observer == observer_ && target == target_) {
+      Sighting s;
+      s.quality = quality_;
+      return s;
+    }
+    return base_.Sees(observer, device, target);
+  }
+
+ private:
+  const Visibility& base_;
+  int observer_, target_;
+  double quality_;
+};
+
+std::vector<int> Sorted(std::vector<int> v) {
+  std::sort(v.begin(), v.end());
+  return v;
+}
+
+}  // namespace
+
+CoalitionCounts CountCoalitions(const Problem& problem, const Visibility& visibility,
+                                const IqAsymtreConfig& config) {
+  const Context ctx(problem, config, &visibility);
+  return Count(ctx, config.k);
+}
+
+Result IqAsymtre::Allocate(const Problem& problem, const Tree& params) const {
+  const Context ctx(problem, ParseIqAsymtreParams(params), nullptr);
+  const IqAsymtreConfig& cfg = ctx.config;
+  const Problem& p = problem;
+  const int n_robots = static_cast<int>(p.robots.size());
+  const int n_tasks = static_cast<int>(p.tasks.size());
+  Result result;
+  result.method = "iq-asymtre";
+
+  // Table II figures for this snapshot.
+  const CoalitionCounts counts = Count(ctx, cfg.k);
+  result.stats.feasible = counts.feasible;
+  result.stats.executable = counts.executable;
+  result.stats.extra["tasks_enabled"] = counts.tasks_enabled;
+  result.stats.extra["counts_complete"] = counts.complete ? 1 : 0;
+
+  // A robot is taken once it is busy, wins a coalition, or carries an
+  // information task: a robot wins one bid at a time (section III-B).
+  std::vector<bool> taken(n_robots);
+  for (int r = 0; r < n_robots; ++r) taken[r] = p.robots[r].busy;
+  auto free_count = [&] {
+    return static_cast<long long>(std::count(taken.begin(), taken.end(), false));
+  };
+
+  // Tasks in announcement order: higher priority first, then file order.
+  std::vector<int> order;
+  for (int t = 0; t < n_tasks; ++t) order.push_back(t);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](int a, int b) { return p.tasks[a].priority > p.tasks[b].priority; });
+
+  std::vector<std::string> reason(n_tasks);
+  std::vector<bool> assigned(n_tasks, false), announced(n_tasks, false);
+  for (int t = 0; t < n_tasks; ++t) {
+    if (!ctx.unsupported[t].empty()) {
+      reason[t] = ctx.unsupported[t];
+      assigned[t] = true;  // never announced; reported unassigned below
+    }
+  }
+
+  struct Bid {
+    int task;
+    int executor;
+    InstantiatedSolution solution;
+    double expected;
+  };
+  bool truncated = false;
+  int round = 0;
+  // Algorithm 1, Easy Auction: announce the tasks whose preconditions hold;
+  // robots (Algorithm 2) search executable coalitions and bid; the auctioneer
+  // assigns; tasks that lost only to conflicts are announced again.
+  for (bool progress = true; progress;) {
+    progress = false;
+    std::vector<int> announce;
+    for (int t : order) {
+      if (!assigned[t] && !announced[t]) announce.push_back(t);
+    }
+    if (announce.empty()) break;
+    ++round;
+    const double at = p.time + round * cfg.bid_wait;
+    std::vector<Bid> bids;
+    std::vector<double> lowest(n_tasks, kInf);
+    std::vector<int> executable_count(n_tasks, 0);
+    for (int t : announce) {
+      result.stats.messages += free_count();
+      const PotentialSolutions& sol = ctx.solutions[ctx.solution_of[t]];
+      int traced = 0;
+      for (int e : ctx.specs[t].executors) {
+        if (taken[e]) continue;
+        const Instantiation inst =
+            InstantiateOnRobots(ctx.library, sol, p, *ctx.visibility, cfg.model, e, taken,
+                                ctx.specs[t].gamma, {cfg.k, cfg.max_states});
+        truncated |= inst.truncated;
+        result.stats.generated += inst.states;
+        for (const InstantiatedSolution& s : inst.solutions) {
+          ++result.stats.evaluated;
+          ++executable_count[t];
+          const double expected = ExpectedCost(s.cost, s.quality, ctx.specs[t].gamma);
+          lowest[t] = std::min(lowest[t], expected);
+          const bool beneficial = expected <= p.tasks[t].value;
+          if (traced < 50) {
+            ++traced;
+            result.trace.push_back({"Algorithm 2: Easy Auction bid", t, s.robots,
+                                    beneficial ? "submitted" : "dropped",
+                                    "quality " + Fmt(s.quality) + ", cost " + Fmt(s.cost) +
+                                        ", expected cost " + Fmt(expected) +
+                                        (beneficial ? " <= reward " : " > reward ") +
+                                        Fmt(p.tasks[t].value),
+                                    expected});
+          }
+          if (!beneficial) continue;
+          ++result.stats.messages;
+          bids.push_back({t, e, s, expected});
+        }
+      }
+    }
+    std::stable_sort(bids.begin(), bids.end(), [&](const Bid& a, const Bid& b) {
+      const Task& ta = p.tasks[a.task];
+      const Task& tb = p.tasks[b.task];
+      if (ta.priority != tb.priority) return ta.priority > tb.priority;
+      const double na = ta.value - a.expected, nb = tb.value - b.expected;
+      if (na != nb) return na > nb;
+      if (a.expected != b.expected) return a.expected < b.expected;
+      if (a.solution.robots.size() != b.solution.robots.size()) {
+        return a.solution.robots.size() < b.solution.robots.size();
+      }
+      if (a.task != b.task) return a.task < b.task;
+      return a.solution.robots < b.solution.robots;
+    });
+    std::vector<bool> had_bid(n_tasks, false);
+    for (const Bid& b : bids) {
+      had_bid[b.task] = true;
+      if (assigned[b.task]) continue;
+      bool free = true;
+      for (int r : b.solution.robots) free &= !taken[r];
+      if (!free) continue;
+      for (int r : b.solution.robots) taken[r] = true;
+      assigned[b.task] = true;
+      progress = true;
+      ++result.stats.messages;
+      Assignment a;
+      a.task = b.task;
+      a.robots = b.solution.robots;
+      a.score = b.solution.quality;
+      a.score_name = "coalition_quality";
+      a.leader = b.solution.chain.back();
+      a.details["expected_cost"] = b.expected;
+      a.details["cost"] = b.solution.cost;
+      a.details["reward"] = p.tasks[b.task].value;
+      a.details["success_ratio"] = SuccessRatio(b.solution.quality, ctx.specs[b.task].gamma);
+      a.details["executor"] = b.executor;
+      a.details["awarded_at"] = at;
+      std::string chain;
+      for (int r : b.solution.chain) chain += (chain.empty() ? "" : " <- ") + p.robots[r].id;
+      result.trace.push_back({"Algorithm 1: Easy Auction award", b.task, a.robots, "selected",
+                              "chain " + chain + ", expected cost " + Fmt(b.expected) +
+                                  ", quality " + Fmt(b.solution.quality),
+                              b.expected});
+      result.assignments.push_back(std::move(a));
+    }
+    for (int t : announce) {
+      if (assigned[t] || had_bid[t]) continue;
+      // No bid, or none beneficial: the task moves to the announced list.
+      announced[t] = true;
+      if (executable_count[t] == 0) {
+        reason[t] = "no executable coalition";
+      } else {
+        reason[t] = "no beneficial bid: lowest expected cost " + Fmt(lowest[t]) + " > reward " +
+                    Fmt(p.tasks[t].value);
+      }
+      result.trace.push_back({"Algorithm 1: to announced list", t, {}, "announced", reason[t], 0});
+    }
+    for (int t : announce) {
+      if (!assigned[t] && had_bid[t] && !progress) {
+        reason[t] = "every bid lost: its robots serve other coalitions";
+        announced[t] = true;
+      }
+    }
+  }
+
+  // Algorithm 1, IMS Auction: robots reason about alternative ways to
+  // retrieve the missing input information (Fig. 3) and submit information
+  // task requests; the auctioneer auctions them (Easy Auction) and makes them
+  // preconditions of the initiating task in the partial-order plan.
+  int information_tasks = 0;
+  if (cfg.ims) {
+    struct Request {
+      int task;
+      int executor;
+      int provider;
+      int observer;
+      int target;
+      double info_cost;
+      double enabled_cost;
+      double enabled_quality;
+      double enabled_expected;
+      double total;
+      double distance;
+    };
+    std::vector<Request> requests;
+    const double at = p.time + (round + 1) * cfg.bid_wait;
+    for (int t : order) {
+      if (assigned[t] || !announced[t]) continue;
+      result.stats.messages += free_count();
+      const PotentialSolutions& sol = ctx.solutions[ctx.solution_of[t]];
+      double motor = 0;
+      for (int ms : sol.motor_schemas) motor += ctx.library.schemas[ms].cost;
+      for (int e : ctx.specs[t].executors) {
+        if (taken[e]) continue;
+        for (int provider = 0; provider < n_robots; ++provider) {
+          if (provider == e || taken[provider]) continue;
+          const std::vector<Label> terminal =
+              InstantiateTerminal(ctx.library, sol, p, cfg.model, provider);
+          if (terminal.empty()) continue;
+          // Only a link that is missing now is worth an information task.
+          if (!InstantiateStep(ctx.library, sol, p, *ctx.visibility, cfg.model, e, provider).empty()) {
+            continue;
+          }
+          for (const auto& [observer, target] : {std::pair{e, provider}, std::pair{provider, e}}) {
+            const FoundEntity found(*ctx.visibility, observer, target, cfg.find_entity_quality);
+            const std::vector<Label> link =
+                InstantiateStep(ctx.library, sol, p, found, cfg.model, e, provider);
+            double best = kInf, best_cost = 0, best_quality = 0;
+            for (const Label& l : link) {
+              for (const Label& term : terminal) {
+                const double cost = motor + l.cost + term.cost;
+                const double q = l.quality * term.quality;
+                const double ex = ExpectedCost(cost, q, ctx.specs[t].gamma);
+                if (ex < best) {
+                  best = ex;
+                  best_cost = cost;
+                  best_quality = q;
+                }
+              }
+            }
+            if (best == kInf) continue;
+            double distance = 0;
+            if (p.robots[observer].pose && p.robots[target].pose) {
+              distance = std::hypot(p.robots[observer].pose->x - p.robots[target].pose->x,
+                                    p.robots[observer].pose->y - p.robots[target].pose->y);
+            }
+            const double info_cost = cfg.find_entity_cost + cfg.find_entity_cost_per_m * distance;
+            const double total = info_cost + best;
+            const bool beneficial = total <= p.tasks[t].value;
+            result.trace.push_back(
+                {"Algorithm 2: IMS Auction information task request", t, Sorted({observer, target}),
+                 beneficial ? "submitted" : "dropped",
+                 "find-entity by " + p.robots[observer].id + " for " + p.robots[target].id +
+                     " (provider " + p.robots[provider].id + "): task cost " + Fmt(info_cost) +
+                     " + enabled expected cost " + Fmt(best) +
+                     (beneficial ? " <= reward " : " > reward ") + Fmt(p.tasks[t].value),
+                 total});
+            if (!beneficial) continue;
+            ++result.stats.messages;
+            requests.push_back({t, e, provider, observer, target, info_cost, best_cost,
+                                best_quality, best, total, distance});
+          }
+        }
+      }
+    }
+    // The information tasks are auctioned in an Easy Auction: every request
+    // is a bid by its observer; per initiating task the cheapest with free
+    // robots wins.
+    std::stable_sort(requests.begin(), requests.end(), [&](const Request& a, const Request& b) {
+      const Task& ta = p.tasks[a.task];
+      const Task& tb = p.tasks[b.task];
+      if (ta.priority != tb.priority) return ta.priority > tb.priority;
+      if (a.total != b.total) return a.total < b.total;
+      if (a.task != b.task) return a.task < b.task;
+      if (a.observer != b.observer) return a.observer < b.observer;
+      return a.target < b.target;
+    });
+    std::vector<bool> planned(n_tasks, false);
+    std::vector<bool> searching(n_robots, false);
+    for (const Request& r : requests) {
+      if (planned[r.task] || taken[r.observer] || searching[r.observer]) continue;
+      planned[r.task] = true;
+      searching[r.observer] = true;
+      ++information_tasks;
+      result.stats.messages += free_count() + 1;  // announcement of the new task, the award
+      PlanStep step;
+      step.id = "find-entity:" + p.robots[r.observer].id + "->" + p.robots[r.target].id;
+      step.type = "find-entity";
+      step.robots = {r.observer};
+      step.target = r.target;
+      step.enables = r.task;
+      step.score = r.info_cost;
+      step.details["provider"] = r.provider;
+      step.details["executor"] = r.executor;
+      step.details["distance"] = r.distance;
+      step.details["enabled_cost"] = r.enabled_cost;
+      step.details["enabled_quality"] = r.enabled_quality;
+      step.details["enabled_expected_cost"] = r.enabled_expected;
+      step.details["total_cost"] = r.total;
+      step.details["awarded_at"] = at + cfg.bid_wait;
+      reason[r.task] = "no executable coalition now: waits on " + step.id +
+                       " (a precondition in the partial-order plan)";
+      result.trace.push_back({"Algorithm 1: Easy Auction award (information task)", r.task,
+                              step.robots, "selected",
+                              step.id + " enables " + p.tasks[r.task].id + "; expected cost " +
+                                  Fmt(r.total),
+                              r.total});
+      result.plan.push_back(std::move(step));
+    }
+  }
+  result.stats.extra["information_tasks"] = information_tasks;
+  result.stats.extra["easy_rounds"] = round;
+  result.stats.extra["search_truncated"] = truncated ? 1 : 0;
+
+  for (int t = 0; t < n_tasks; ++t) {
+    bool done = false;
+    for (const Assignment& a : result.assignments) done |= a.task == t;
+    if (!done) result.unassigned.push_back({t, reason[t].empty() ? "no coalition formed" : reason[t]});
+  }
+  for (int r = 0; r < n_robots; ++r) {
+    bool used = false;
+    for (const Assignment& a : result.assignments) {
+      used |= std::find(a.robots.begin(), a.robots.end(), r) != a.robots.end();
+    }
+    if (!used) result.idle.push_back(r);
+  }
+  return result;
+}
+
+void RegisterIqAsymtre(Registry& registry) {
+  registry.Register({"iq-asymtre",
+                     "IQ-ASyMTRe (Zhang and Parker): executable coalitions from schemas and live "
+                     "sensing, expected cost vs reward, Easy and IMS auctions with find-entity plans",
+                     IqAsymtreParamSpecs(), [] { return std::make_unique<IqAsymtre>(); }});
+}
 
 }  // namespace coalesce::allocation

@@ -187,9 +187,24 @@ struct TraceEntry {
   double score = 0;
 };
 
+// One step of a partial-order plan a method made for a task it cannot assign
+// yet (Zhang and Parker's information tasks, section III-C): `robots` carry
+// out a task of type `type` (about robot `target`, -1: none), and task
+// `enables` (index into the problem) waits on it as a precondition.
+struct PlanStep {
+  std::string id;                   // "find-entity:F3->L3"
+  std::string type;                 // "find-entity"
+  std::vector<int> robots;          // robot indices, sorted ascending
+  int target = -1;
+  int enables = -1;
+  double score = 0;                 // the method's measure for the step (e.g. its bid cost)
+  std::map<std::string, double> details;
+};
+
 struct Result {
   std::string method;
   std::vector<Assignment> assignments;  // in the order the method made them
+  std::vector<PlanStep> plan;           // preconditions planned for unassigned tasks
   std::vector<Unassigned> unassigned;   // every task not in assignments, with a reason
   std::vector<int> idle;                // robots in no coalition (busy ones included)
   Stats stats;

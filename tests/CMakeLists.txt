@@ -12,3 +12,4 @@ endfunction()
 
 coalesce_test(cli_tests SOURCES cli/yaml_reader_test.cc LIBS coalesce_cli)
 coalesce_test(sim_json_tests SOURCES sim/json_test.cc LIBS coalesce_sim)
+coalesce_test(iq_asymtre_tests SOURCES allocation/iq_asymtre_test.cc LIBS coalesce_allocation)
