@@ -279,30 +279,56 @@ struct Context {
 CoalitionCounts Count(const Context& ctx, int k) {
   CoalitionCounts counts;
   const Problem& p = ctx.problem;
-  std::vector<bool> excluded(p.robots.size());
-  for (size_t r = 0; r < p.robots.size(); ++r) excluded[r] = p.robots[r].busy;
+  const int n = static_cast<int>(p.robots.size());
+  std::vector<bool> excluded(n);
+  for (int r = 0; r < n; ++r) excluded[r] = p.robots[r].busy;
   InstantiationLimits limits{k, ctx.config.max_states};
-  std::vector<std::vector<int>> feasible, executable;
   InstantiationModel feasibility = ctx.config.model;
   feasibility.ignore_configuration = true;
+  // Coalitions are told apart by their robot sets: as 64-bit masks over the
+  // team when it is small enough, else as sorted lists.
+  std::vector<uint64_t> small[2];
+  std::vector<std::vector<int>> large[2];
   for (int t = 0; t < static_cast<int>(p.tasks.size()); ++t) {
     if (ctx.solution_of[t] < 0) continue;
     const PotentialSolutions& sol = ctx.solutions[ctx.solution_of[t]];
-    const size_t before = executable.size();
+    bool enabled = false;
     for (int e : ctx.specs[t].executors) {
-      counts.complete &= CollectCoalitions(ctx.library, sol, p, *ctx.visibility, feasibility, e,
-                                           excluded, limits, feasible);
-      counts.complete &= CollectCoalitions(ctx.library, sol, p, *ctx.visibility, ctx.config.model,
-                                           e, excluded, limits, executable);
+      for (int which = 0; which < 2; ++which) {
+        std::vector<int> robots;
+        std::vector<uint64_t> masks;
+        counts.complete &= CollectCoalitionMasks(ctx.library, sol, p, *ctx.visibility,
+                                                 which == 0 ? feasibility : ctx.config.model, e,
+                                                 excluded, limits, robots, masks);
+        if (which == 1 && !masks.empty()) enabled = true;
+        for (uint64_t mask : masks) {
+          if (n <= 64) {
+            uint64_t global = 0;
+            for (uint64_t bits = mask; bits; bits &= bits - 1) {
+              global |= uint64_t{1} << robots[__builtin_ctzll(bits)];
+            }
+            small[which].push_back(global);
+          } else {
+            std::vector<int> c;
+            for (uint64_t bits = mask; bits; bits &= bits - 1) c.push_back(robots[__builtin_ctzll(bits)]);
+            std::sort(c.begin(), c.end());
+            large[which].push_back(std::move(c));
+          }
+        }
+      }
     }
-    if (executable.size() > before) ++counts.tasks_enabled;
+    if (enabled) ++counts.tasks_enabled;
   }
-  for (auto* list : {&feasible, &executable}) {
-    std::sort(list->begin(), list->end());
-    list->erase(std::unique(list->begin(), list->end()), list->end());
+  long long total[2];
+  for (int which = 0; which < 2; ++which) {
+    std::sort(small[which].begin(), small[which].end());
+    std::sort(large[which].begin(), large[which].end());
+    total[which] =
+        static_cast<long long>(std::unique(small[which].begin(), small[which].end()) - small[which].begin()) +
+        static_cast<long long>(std::unique(large[which].begin(), large[which].end()) - large[which].begin());
   }
-  counts.feasible = static_cast<long long>(feasible.size());
-  counts.executable = static_cast<long long>(executable.size());
+  counts.feasible = total[0];
+  counts.executable = total[1];
   return counts;
 }
 

@@ -721,12 +721,28 @@ Instantiation InstantiateOnRobots(const SchemaLibrary& library, const PotentialS
   return out;
 }
 
-bool CollectCoalitions(const SchemaLibrary& library, const PotentialSolutions& solutions,
-                       const Problem& problem, const Visibility& visibility,
-                       const InstantiationModel& model, int executor,
-                       const std::vector<bool>& excluded, const InstantiationLimits& limits,
-                       std::vector<std::vector<int>>& out) {
+bool CollectCoalitionMasks(const SchemaLibrary& library, const PotentialSolutions& solutions,
+                           const Problem& problem, const Visibility& visibility,
+                           const InstantiationModel& model, int executor,
+                           const std::vector<bool>& excluded, const InstantiationLimits& limits,
+                           std::vector<int>& robots, std::vector<uint64_t>& out) {
   if (excluded[executor]) return true;
+  if (model.ignore_configuration) {
+    // Whatever the configuration, nearly every robot links to every other: a
+    // count over more than a table of 2^20 would only run into the budget.
+    // Bound the layered search's states first and give up early.
+    const long long candidates = std::count(excluded.begin(), excluded.end(), false);
+    if (candidates > 20) {
+      const int top = limits.max_size > 0 ? std::min<long long>(limits.max_size, candidates)
+                                          : static_cast<int>(candidates);
+      double states = 0, choose = 1;  // C(candidates - 1, size - 1)
+      for (int size = 1; size <= top; ++size) {
+        states += choose;
+        choose = choose * static_cast<double>(candidates - size) / size;
+      }
+      if (states > static_cast<double>(limits.max_states)) return false;
+    }
+  }
   const LinkGraph g = BuildLinkGraph(library, solutions, problem, visibility, model, executor,
                                      excluded, /*need_labels=*/false);
   const int m = static_cast<int>(g.robots.size());
@@ -739,23 +755,38 @@ bool CollectCoalitions(const SchemaLibrary& library, const PotentialSolutions& s
       if (!g.links[a][b].empty()) adjacency[a] |= uint64_t{1} << b;
     }
   }
-  // Reachability only: (coalition, the set of robots a chain over exactly it
-  // can end at). A coalition counts when a chain over it ends at a robot with
-  // a terminal solution.
+  robots = g.robots;
+  auto emit = [&](uint64_t mask) { out.push_back(mask); };
+  // Reachability only: for each coalition, the set of robots a chain over
+  // exactly it can end at. A coalition counts when a chain over it ends at a
+  // robot with a terminal solution.
+  if (m <= 20) {
+    // Dense table over every coalition that holds the executor (bit 0):
+    // masks only grow, so increasing order visits each after its sources.
+    std::vector<uint32_t> ends_of(size_t{1} << m, 0);
+    ends_of[1] = 1;
+    for (uint64_t mask = 1; mask < (uint64_t{1} << m); mask += 2) {
+      const uint32_t ends = ends_of[mask];
+      if (ends == 0) continue;
+      if (ends & terminal_bits) emit(mask);
+      if (__builtin_popcountll(mask) >= max_size) continue;
+      for (uint32_t e = ends; e; e &= e - 1) {
+        uint64_t options = adjacency[__builtin_ctz(e)] & ~mask;
+        for (; options; options &= options - 1) {
+          const int b = __builtin_ctzll(options);
+          ends_of[mask | (uint64_t{1} << b)] |= uint32_t{1} << b;
+        }
+      }
+    }
+    return !g.truncated;
+  }
   std::vector<std::pair<uint64_t, uint64_t>> layer{{1, 1}};
   long long states = 0;
   bool complete = !g.truncated;
   for (int size = 1; size <= max_size && !layer.empty(); ++size) {
     states += static_cast<long long>(layer.size());
     for (const auto& [mask, ends] : layer) {
-      if (ends & terminal_bits) {
-        std::vector<int> robots;
-        for (int j = 0; j < m; ++j) {
-          if (mask >> j & 1) robots.push_back(g.robots[j]);
-        }
-        std::sort(robots.begin(), robots.end());
-        out.push_back(std::move(robots));
-      }
+      if (ends & terminal_bits) emit(mask);
     }
     if (size == max_size) break;
     std::vector<std::pair<uint64_t, uint64_t>> next;
@@ -785,6 +816,26 @@ bool CollectCoalitions(const SchemaLibrary& library, const PotentialSolutions& s
     }
     layer = std::move(merged);
     if (!complete) break;
+  }
+  return complete;
+}
+
+bool CollectCoalitions(const SchemaLibrary& library, const PotentialSolutions& solutions,
+                       const Problem& problem, const Visibility& visibility,
+                       const InstantiationModel& model, int executor,
+                       const std::vector<bool>& excluded, const InstantiationLimits& limits,
+                       std::vector<std::vector<int>>& out) {
+  std::vector<int> robots;
+  std::vector<uint64_t> masks;
+  const bool complete = CollectCoalitionMasks(library, solutions, problem, visibility, model,
+                                              executor, excluded, limits, robots, masks);
+  for (uint64_t mask : masks) {
+    std::vector<int> c;
+    for (int j = 0; j < static_cast<int>(robots.size()); ++j) {
+      if (mask >> j & 1) c.push_back(robots[j]);
+    }
+    std::sort(c.begin(), c.end());
+    out.push_back(std::move(c));
   }
   return complete;
 }

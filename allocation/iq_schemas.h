@@ -230,6 +230,14 @@ bool CollectCoalitions(const SchemaLibrary& library, const PotentialSolutions& s
                        const std::vector<bool>& excluded, const InstantiationLimits& limits,
                        std::vector<std::vector<int>>& out);
 
+// The same as local masks: bit j of a mask is robot `robots[j]` (the robots a
+// chain from the executor reaches, executor first, at most 64).
+bool CollectCoalitionMasks(const SchemaLibrary& library, const PotentialSolutions& solutions,
+                           const Problem& problem, const Visibility& visibility,
+                           const InstantiationModel& model, int executor,
+                           const std::vector<bool>& excluded, const InstantiationLimits& limits,
+                           std::vector<int>& robots, std::vector<uint64_t>& out);
+
 // The device-level facts the schemas need.
 bool HasDeviceKind(const Robot& robot, const std::string& kind);
 // Whether robots a and b can run a CS now: both have a comm device and, with

@@ -423,13 +423,14 @@ TEST(IqReproduction, Fig6Table2ExecutableVersusFeasible) {
   Result k3 = RunMethod("iq-asymtre", p, Params({{"k", Tree::Number(3)}}));
   EXPECT_EQ(k3.stats.feasible, 192);                  // Table II, Fig. 6: Feas. n.s.a 192
   EXPECT_EQ(k3.stats.executable, 12);                 // Table II, Fig. 6: Exec. n.s.a 12
-  // Every follower localizes through a leader of its own group.
+  // Every follower localizes through a leader of its own group (both are
+  // equally good; the tie goes to the first listed).
   ASSERT_EQ(r.assignments.size(), 4u);
   for (int g = 1; g <= 4; ++g) {
-    const Assignment* a = Find(r, p, "loc_F" + std::to_string(g));
+    const std::string n = std::to_string(g);
+    const Assignment* a = Find(r, p, "loc_F" + n);
     ASSERT_NE(a, nullptr);
-    ASSERT_EQ(a->robots.size(), 2u);
-    EXPECT_EQ(p.robots[a->robots[1]].id.substr(0, 2), "L" + std::to_string(g));
+    EXPECT_EQ(Ids(p, a->robots), (std::vector<std::string>{"F" + n, "L" + n + "a"}));
   }
 }
 
@@ -535,6 +536,7 @@ TEST(IqReproduction, Fig8TaskWithNoExecutableCoalition) {
   EXPECT_EQ(Ids(p, Find(r, p, "nav_F2")->robots), (std::vector<std::string>{"F2", "L2"}));
   EXPECT_EQ(Find(r, p, "nav_F3"), nullptr);
   EXPECT_EQ(r.stats.extra.at("tasks_enabled"), 2);
+  EXPECT_EQ(r.stats.executable, 2);
   // Fig. 8(b)-(c): the IMS Auction yields a find-entity task for the bottom
   // follower, a precondition of nav_F3.
   ASSERT_EQ(r.plan.size(), 1u);
