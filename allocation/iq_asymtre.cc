@@ -436,7 +436,7 @@ Result IqAsymtre::Allocate(const Problem& problem, const Tree& params) const {
         if (taken[e]) continue;
         const Instantiation inst =
             InstantiateOnRobots(ctx.library, sol, p, *ctx.visibility, cfg.model, e, taken,
-                                ctx.specs[t].gamma, {cfg.k, cfg.max_states});
+                                ctx.specs[t].gamma, {cfg.k, cfg.max_states, p.tasks[t].value});
         truncated |= inst.truncated;
         result.stats.generated += inst.states;
         for (const InstantiatedSolution& s : inst.solutions) {

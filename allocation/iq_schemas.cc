@@ -9,6 +9,10 @@
 
 namespace coalesce::allocation {
 
+namespace {
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+}  // namespace
+
 std::string InformationInstance::ToString() const {
   std::string s = type + "(";
   for (size_t i = 0; i < referents.size(); ++i) s += (i ? "," : "") + referents[i];
@@ -595,11 +599,21 @@ Instantiation InstantiateOnRobots(const SchemaLibrary& library, const PotentialS
   for (int ms : solutions.motor_schemas) motor_cost += library.schemas[ms].cost;
   const int m = static_cast<int>(g.robots.size());
   const int max_size = limits.max_size > 0 ? std::min(limits.max_size, m) : m;
+  double cheapest_terminal = kInfinity;
+  for (const std::vector<Label>& t : g.terminals) {
+    for (const Label& l : t) cheapest_terminal = std::min(cheapest_terminal, l.cost);
+  }
+  // A lower bound on the expected cost of any completion of a chain label.
+  auto hopeless = [&](const Label& l) {
+    return ExpectedCost(motor_cost + l.cost + cheapest_terminal, l.quality, gamma) >
+           limits.max_expected_cost;
+  };
 
   // The search keeps every label it made, so a chain can be read back.
   struct Stored {
     Label label;
-    int robot = -1;  // local index of the chain robot this label reaches
+    int robot = -1;      // local index of the chain robot this label reaches
+    bool extend = true;  // false: kept only to report its own solutions
   };
   std::vector<Stored> store;
   struct State {
@@ -609,7 +623,7 @@ Instantiation InstantiateOnRobots(const SchemaLibrary& library, const PotentialS
   };
   std::vector<State> layer(1);
   layer[0].mask = 1;
-  store.push_back({Label{0, 1, -1, -1}, 0});
+  store.push_back({Label{0, 1, -1, -1}, 0, true});
   layer[0].labels = {0};
 
   struct Best {
@@ -678,9 +692,14 @@ Instantiation InstantiateOnRobots(const SchemaLibrary& library, const PotentialS
         const std::vector<Label>& link = g.links[st.end][b];
         for (const Label& l : link) {
           for (int li : st.labels) {
+            if (!store[li].extend) continue;
             Label combined{store[li].label.cost + l.cost, store[li].label.quality * l.quality,
                            l.fragment, li};
-            store.push_back({combined, b});
+            // A hopeless chain still reports the coalition it closes (so the
+            // auctioneer learns why there is no beneficial bid), but grows no further.
+            const bool grow = !hopeless(combined);
+            if (!grow && g.terminals[b].empty()) continue;
+            store.push_back({combined, b, grow});
             next.push_back({st.mask | (uint64_t{1} << b), b, static_cast<int>(store.size()) - 1});
           }
         }

@@ -25,6 +25,7 @@
 #define COALESCE_ALLOCATION_IQ_SCHEMAS_H_
 
 #include <cstdint>
+#include <limits>
 #include <map>
 #include <optional>
 #include <string>
@@ -204,6 +205,9 @@ struct InstantiatedSolution {
 struct InstantiationLimits {
   int max_size = 0;            // 0: any size (else the non-super-additive bound k)
   long long max_states = 1000000;  // search budget over (coalition, chain end) states
+  // Chains whose expected cost cannot end at or below this are not extended
+  // (cost only grows and quality only falls along a chain): the task's reward.
+  double max_expected_cost = std::numeric_limits<double>::infinity();
 };
 struct Instantiation {
   std::vector<InstantiatedSolution> solutions;  // one per coalition, the lowest expected cost
