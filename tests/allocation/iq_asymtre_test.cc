@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 
@@ -513,6 +515,58 @@ TEST(IqReproduction, Fig5LineWithOcclusion) {
   IqAsymtreConfig c;
   EXPECT_EQ(CountCoalitions(p, Occluding(p.robots, {}), c).executable, 1);
   EXPECT_GT(CountCoalitions(p, IqPoseVisibility(p.robots, 2, 2), c).executable, 1);
+}
+
+// scenarios/papers/zhang_parker_table2_conf<N>.yaml: configurations with the
+// counts of Table II's rows (random ones drawn until they matched, row 4
+// built by hand; rows 1 and 7 were not found, see the report). Robots
+// L1..L8 then F1..F4: {leader, x, y, theta}.
+struct PlacedRobot {
+  bool leader;
+  double x, y, theta;
+};
+struct TableRow {
+  int row, enabled, executable, executable_nsa;
+  PlacedRobot robots[12];
+};
+const TableRow kTable2[] = {
+    {2, 3, 13, 9, {{true, 6.0, 1.85, -0.15}, {true, 2.83, 8.27, 1.84}, {true, 10.48, 9.76, -2.6}, {true, 2.57, 6.53, 2.01}, {true, 11.7, 3.72, -0.73}, {true, 2.94, 6.01, -1.8}, {true, 8.68, 4.42, -2.76}, {true, 2.5, 10.01, -2.05}, {false, 8.05, 7.9, 3.1}, {false, 10.56, 0.32, 2.3}, {false, 10.15, 11.37, 0.6}, {false, 9.74, 1.13, -0.32}}},
+    {3, 2, 3, 3, {{true, 0.44, 10.2, -2.42}, {true, 4.29, 6.4, -0.0}, {true, 6.94, 6.21, 0.72}, {true, 8.97, 10.79, -0.07}, {true, 10.76, 8.2, -2.43}, {true, 5.96, 6.59, -0.56}, {true, 8.0, 8.19, -2.54}, {true, 11.9, 1.26, 0.45}, {false, 10.51, 2.38, 2.25}, {false, 0.25, 6.97, -0.03}, {false, 5.01, 0.43, 1.17}, {false, 1.63, 10.07, -2.68}}},
+    {4, 2, 5, 3, {{true, 2.2, 0.0, 0.0}, {true, 4.4, 0.0, 0.0}, {true, 6.6, 0.0, 0.0}, {true, 8.8, 0.0, 0.0}, {true, 2.2, 10.0, 0.0}, {true, 30.0, 0.0, 0.0}, {true, 30.0, 10.0, 0.0}, {true, 30.0, 20.0, 0.0}, {false, 0.0, 0.0, 0.0}, {false, 0.0, 10.0, 0.0}, {false, 20.0, 0.0, 0.0}, {false, 20.0, 10.0, 0.0}}},
+    {5, 2, 6, 5, {{true, 8.02, 9.48, -0.5}, {true, 2.72, 8.19, 3.11}, {true, 9.99, 1.3, -0.29}, {true, 2.4, 8.9, 1.87}, {true, 4.35, 0.93, 0.78}, {true, 1.01, 6.79, 2.54}, {true, 1.15, 8.86, -2.62}, {true, 8.5, 4.59, -1.68}, {false, 0.04, 0.57, -2.13}, {false, 10.4, 4.64, 1.73}, {false, 7.27, 6.43, -2.87}, {false, 1.54, 2.04, -2.24}}},
+    {6, 1, 3, 3, {{true, 7.83, 9.28, -2.7}, {true, 2.89, 6.26, 1.88}, {true, 4.9, 0.76, -1.12}, {true, 1.81, 10.81, -2.72}, {true, 3.19, 3.46, 1.73}, {true, 4.85, 1.69, 1.6}, {true, 0.08, 10.83, -2.54}, {true, 8.45, 1.33, -2.25}, {false, 11.03, 11.77, -0.69}, {false, 11.22, 11.24, 2.06}, {false, 0.35, 11.39, -2.86}, {false, 11.64, 7.09, -1.53}}},
+    {8, 4, 4, 4, {{true, 10.24, 4.65, 2.51}, {true, 2.08, 10.88, -0.49}, {true, 7.28, 6.36, -2.95}, {true, 8.22, 11.14, 1.2}, {true, 9.82, 2.89, 3.11}, {true, 10.52, 6.45, 2.07}, {true, 10.79, 8.47, 2.18}, {true, 5.0, 1.46, -3.06}, {false, 3.22, 4.16, -2.68}, {false, 5.78, 0.75, -2.48}, {false, 6.51, 1.21, -0.58}, {false, 0.58, 3.83, -2.67}}},
+    {9, 4, 11, 9, {{true, 2.69, 0.14, -3.03}, {true, 8.02, 4.18, 0.68}, {true, 3.78, 9.97, 1.01}, {true, 11.68, 9.95, -1.48}, {true, 11.26, 1.56, -1.1}, {true, 6.55, 6.86, 2.79}, {true, 10.06, 2.79, 0.23}, {true, 2.95, 4.22, -0.62}, {false, 8.49, 6.12, -0.61}, {false, 1.38, 9.38, -0.98}, {false, 5.07, 2.64, -2.34}, {false, 9.03, 8.35, 1.93}}},
+    {10, 4, 12, 11, {{true, 6.5, 9.83, -0.19}, {true, 1.43, 11.77, 1.37}, {true, 11.77, 3.16, 0.78}, {true, 10.21, 2.6, 0.44}, {true, 2.6, 5.61, -0.24}, {true, 10.2, 3.59, 0.61}, {true, 6.47, 1.57, -1.95}, {true, 10.08, 9.31, -0.24}, {false, 5.16, 10.07, -1.24}, {false, 6.4, 3.39, 0.76}, {false, 10.31, 8.15, 0.31}, {false, 3.82, 1.97, 2.13}}},
+};
+
+TEST(IqReproduction, Table2RowsFromReconstructedConfigurations) {
+  for (const TableRow& row : kTable2) {
+    Problem p;
+    int leaders = 0, followers = 0;
+    for (const auto& [leader, x, y, theta] : row.robots) {  // NOLINT
+      p.robots.push_back(leader ? Leader("L" + std::to_string(++leaders), x, y, theta)
+                                : Follower("F" + std::to_string(++followers), x, y, theta));
+    }
+    for (int f = 1; f <= 4; ++f) {
+      p.tasks.push_back(Nav("loc_F" + std::to_string(f), "F" + std::to_string(f), 100, "localize"));
+    }
+    const Result any = RunMethod("iq-asymtre", p, Tree());
+    EXPECT_EQ(any.stats.extra.at("tasks_enabled"), row.enabled) << row.row;  // Table II: Foll. Enab.
+    EXPECT_EQ(any.stats.executable, row.executable) << row.row;             // Table II: Exec.
+    EXPECT_EQ(any.stats.feasible, 3825) << row.row;                         // Table II: Feas. (3824)
+    const Result nsa = RunMethod("iq-asymtre", p, Params({{"k", Tree::Number(3)}}));
+    EXPECT_EQ(nsa.stats.executable, row.executable_nsa) << row.row;         // Table II: Exec. n.s.a
+    EXPECT_EQ(nsa.stats.feasible, 192) << row.row;                          // Table II: Feas. n.s.a
+    // Only enabled followers' tasks are assigned, each robot at most once
+    // (followers that share their only leader cannot all be served at once).
+    EXPECT_GE(static_cast<int>(any.assignments.size()), 1) << row.row;
+    EXPECT_LE(static_cast<int>(any.assignments.size()), row.enabled) << row.row;
+    std::vector<int> used;
+    for (const Assignment& a : any.assignments) used.insert(used.end(), a.robots.begin(), a.robots.end());
+    std::sort(used.begin(), used.end());
+    EXPECT_EQ(std::adjacent_find(used.begin(), used.end()), used.end()) << row.row;
+  }
 }
 
 // scenarios/papers/zhang_parker_fig8.yaml.
