@@ -5,7 +5,6 @@
 #include <limits>
 #include <memory>
 #include <numbers>
-#include <set>
 #include <sstream>
 
 namespace coalesce::allocation {
