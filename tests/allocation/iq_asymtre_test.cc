@@ -8,7 +8,9 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <memory>
 #include <numbers>
+#include <utility>
 
 #include "allocation/iq_schemas.h"
 #include "allocation/method.h"
@@ -519,7 +521,7 @@ TEST(IqReproduction, Fig5LineWithOcclusion) {
 
 // scenarios/papers/zhang_parker_table2_conf<N>.yaml: configurations with the
 // counts of Table II's rows (random ones drawn until they matched, row 4
-// built by hand; rows 1 and 7 were not found, see the report). Robots
+// built by hand; rows 1 and 7 below, as sighting graphs). Robots
 // L1..L8 then F1..F4: {leader, x, y, theta}.
 struct PlacedRobot {
   bool leader;
@@ -566,6 +568,41 @@ TEST(IqReproduction, Table2RowsFromReconstructedConfigurations) {
     for (const Assignment& a : any.assignments) used.insert(used.end(), a.robots.begin(), a.robots.end());
     std::sort(used.begin(), used.end());
     EXPECT_EQ(std::adjacent_find(used.begin(), used.end()), used.end()) << row.row;
+  }
+}
+
+// scenarios/papers/zhang_parker_table2_conf{1,7}.yaml: Table II rows 1 and 7
+// as explicit sighting graphs (random graphs drawn until they matched; no
+// random placement matched within our budget). {observer, target} indices,
+// L1..L8 = 0..7, F1..F4 = 8..11; every sighting by fiducial, quality 0.6.
+struct GraphRow {
+  int row, enabled, executable, executable_nsa;
+  std::vector<std::pair<int, int>> sightings;
+};
+
+TEST(IqReproduction, Table2Rows1And7FromSightingGraphs) {
+  const GraphRow rows[] = {
+    {1, 4, 33, 17, {{1, 3}, {2, 7}, {3, 5}, {3, 6}, {8, 3}, {9, 3}, {11, 3}, {4, 6}, {8, 4}, {11, 5}, {10, 7}}},
+    {7, 2, 15, 9, {{1, 3}, {3, 4}, {9, 3}, {6, 7}, {9, 7}, {10, 7}, {10, 9}}},
+  };
+  for (const GraphRow& row : rows) {
+    Problem p;
+    for (int i = 1; i <= 8; ++i) p.robots.push_back(Leader("L" + std::to_string(i), 0, 0, 0));
+    for (int i = 1; i <= 4; ++i) p.robots.push_back(Follower("F" + std::to_string(i), 0, 0, 0));
+    for (Robot& r : p.robots) r.pose.reset();
+    auto table = std::make_shared<Table>();
+    for (const auto& [o, t] : row.sightings) table->Add(o, o < 8 ? 1 : 0, t, 0.6);
+    p.visibility = table;
+    for (int f = 1; f <= 4; ++f) {
+      p.tasks.push_back(Nav("loc_F" + std::to_string(f), "F" + std::to_string(f), 100, "localize"));
+    }
+    const Result any = RunMethod("iq-asymtre", p, Tree());
+    EXPECT_EQ(any.stats.extra.at("tasks_enabled"), row.enabled) << row.row;  // Table II: Foll. Enab.
+    EXPECT_EQ(any.stats.executable, row.executable) << row.row;             // Table II: Exec.
+    EXPECT_EQ(any.stats.feasible, 3825) << row.row;                         // Table II: Feas. (3824)
+    const Result nsa = RunMethod("iq-asymtre", p, Params({{"k", Tree::Number(3)}}));
+    EXPECT_EQ(nsa.stats.executable, row.executable_nsa) << row.row;         // Table II: Exec. n.s.a
+    EXPECT_EQ(nsa.stats.feasible, 192) << row.row;                          // Table II: Feas. n.s.a
   }
 }
 
