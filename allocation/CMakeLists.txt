@@ -10,5 +10,9 @@ add_library(coalesce_allocation STATIC
   iq_asymtre.cc
   iq_schemas.cc
   optimal.cc
+  explicit_form.cc
+  requirements.cc
+  visibility.cc
+  instances.cc
 )
 target_link_libraries(coalesce_allocation PUBLIC Eigen3::Eigen)
