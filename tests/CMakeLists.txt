@@ -47,3 +47,5 @@ coalesce_test(allocation_tests
   LIBS coalesce_allocation)
 coalesce_test(allocation_cli_tests SOURCES allocation/registry_test.cc LIBS coalesce_cli)
 coalesce_test(iq_asymtre_tests SOURCES allocation/iq_asymtre_test.cc LIBS coalesce_allocation)
+coalesce_test(iq_asymtre_files_tests SOURCES allocation/iq_asymtre_files_test.cc LIBS coalesce_cli)
+target_compile_definitions(iq_asymtre_files_tests PRIVATE COALESCE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -42,3 +42,4 @@ expect:
   - {task: nav_F1, robots: [F1, L1]}   # Fig. 8(b)
   - {task: nav_F2, robots: [F2, L2]}   # Fig. 8(b)
   - {stats: {executable: 2}}           # only the top two followers have a coalition
+  - {task: nav_F3, unassigned: true}   # Fig. 8(b): no bids; waits on find-entity:F3->L3 (Result::plan)
