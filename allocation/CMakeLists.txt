@@ -9,6 +9,7 @@ add_library(coalesce_allocation STATIC
   csp.cc
   hierarchical.cc
   iq_asymtre.cc
+  iq_schemas.cc
   optimal.cc
   explicit_form.cc
   requirements.cc

@@ -55,3 +55,6 @@ coalesce_test(vig_adams_tests SOURCES allocation/vig_adams_test.cc LIBS coalesce
 coalesce_test(vig_adams_scenario_tests SOURCES allocation/vig_adams_scenarios_test.cc LIBS coalesce_cli)
 coalesce_test(hierarchical_tests SOURCES allocation/hierarchical_test.cc LIBS coalesce_allocation)
 coalesce_test(hierarchical_file_tests SOURCES allocation/hierarchical_file_test.cc LIBS coalesce_cli)
+coalesce_test(iq_asymtre_tests SOURCES allocation/iq_asymtre_test.cc LIBS coalesce_allocation)
+coalesce_test(iq_asymtre_files_tests SOURCES allocation/iq_asymtre_files_test.cc LIBS coalesce_cli)
+target_compile_definitions(iq_asymtre_files_tests PRIVATE COALESCE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
