@@ -3,5 +3,8 @@
 add_library(coalesce_behaviors STATIC
   wander.cc
   task_behavior.cc
+  local_planner.cc
+  navigate.cc
+  find_entity.cc
 )
 target_link_libraries(coalesce_behaviors PUBLIC coalesce_sim)

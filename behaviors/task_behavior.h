@@ -42,6 +42,7 @@ struct Member {
   std::string id;
   std::string role;                 // the slot it fills ("push_a", "leader", "follower", ...); may be empty
   const sim::RobotTypeDef* type = nullptr;  // body limits and devices (read-only)
+  int fiducial_id = -1;             // fiducial its body carries (RobotDef::fiducial_id); -1: robot + 1
 };
 
 // The coalition's messages. A message posted by a member is readable by every

@@ -1,0 +1,485 @@
+#include "behaviors/navigate.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+namespace coalesce::behaviors {
+namespace {
+
+// Blend weights of a new fix against the dead-reckoned prediction: a light
+// complementary filter that smooths gps and fiducial noise.
+constexpr double kGpsBlend = 0.4;
+constexpr double kFiducialBlend = 0.5;
+// A localizer's pose older than this [s] is not used for a fix.
+constexpr double kMaxPoseAge = 0.5;
+// A pose whose own last fix is older than this [s] is too stale to localize
+// through (unless the poster has arrived and stands still).
+constexpr double kMaxFixAge = 1.0;
+// Without a fix for this long [s] a follower turns to reacquire its localizer.
+constexpr double kReacquireAfter = 0.6;
+// A tracker's report older than this [s] means it has lost its localizer.
+constexpr double kTrackFresh = 0.6;
+// Angular margin [rad] inside the fiducial's half field of view that the
+// localizer must stay within; beyond kTurnMargin the follower turns first.
+constexpr double kViewMargin = 25.0 * M_PI / 180.0;
+constexpr double kTurnMargin = 12.0 * M_PI / 180.0;
+
+sim::Pose2 Blend(const sim::Pose2& prior, const sim::Pose2& fix, double alpha) {
+  return {prior.x + alpha * (fix.x - prior.x), prior.y + alpha * (fix.y - prior.y),
+          sim::WrapAngle(prior.theta + alpha * sim::WrapAngle(fix.theta - prior.theta))};
+}
+
+// Moves a pose forward by dt [s] at forward speed v and turn rate w, along
+// the midpoint-heading chord of the arc.
+sim::Pose2 Extrapolate(const sim::Pose2& p, double v, double w, double dt) {
+  const double mid = p.theta + 0.5 * w * dt;
+  return {p.x + v * dt * std::cos(mid), p.y + v * dt * std::sin(mid),
+          sim::WrapAngle(p.theta + w * dt)};
+}
+
+double Distance(const sim::Pose2& p, sim::Vec2 q) { return std::hypot(q.x - p.x, q.y - p.y); }
+
+std::string Format(const char* fmt, double value) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, fmt, value);
+  return buf;
+}
+
+}  // namespace
+
+sim::Pose2 PoseFromFiducial(const sim::Pose2& seen_pose, const sim::FiducialDetection& detection,
+                            const sim::Pose2& mount) {
+  const double sensor_theta = sim::WrapAngle(seen_pose.theta - detection.heading);
+  const double ray = sensor_theta + detection.bearing;
+  const sim::Vec2 sensor{seen_pose.x - detection.range * std::cos(ray),
+                         seen_pose.y - detection.range * std::sin(ray)};
+  const double theta = sim::WrapAngle(sensor_theta - mount.theta);
+  const double c = std::cos(theta), s = std::sin(theta);
+  return {sensor.x - (c * mount.x - s * mount.y), sensor.y - (s * mount.x + c * mount.y), theta};
+}
+
+void NavigateBehavior::Start(double time, const TaskSpec& task, const std::vector<Member>& members) {
+  task_ = task;
+  start_time_ = time;
+  auto number = [&](const char* key, double fallback) {
+    auto it = task.numbers.find(key);
+    return it == task.numbers.end() ? fallback : it->second;
+  };
+  lost_timeout_ = number("lost_timeout", 10);
+  spacing_ = number("spacing", 1.2);
+  speed_ = number("speed", 0.5);
+  members_.clear();
+  member_of_fiducial_.clear();
+  member_of_robot_.clear();
+  status_ = {};
+  status_.phase = "start";
+  for (size_t i = 0; i < members.size(); ++i) {
+    MemberState m;
+    m.member = members[i];
+    m.fiducial_id = members[i].fiducial_id >= 0 ? members[i].fiducial_id : members[i].robot + 1;
+    m.limits = LimitsOf(members[i].type, speed_);
+    if (members[i].type != nullptr) {
+      for (const sim::DeviceDef& d : members[i].type->devices) {
+        if (sim::ParseDeviceKind(d.kind) == sim::DeviceKind::kGps) m.gps = true;
+      }
+    }
+    member_of_fiducial_[m.fiducial_id] = static_cast<int>(i);
+    member_of_robot_[m.member.robot] = static_cast<int>(i);
+    members_.push_back(m);
+  }
+  if (members_.empty()) {
+    status_.state = BehaviorState::kFailed;
+    status_.reason = "navigate needs at least one member";
+  } else if (!task.goal.has_value() && task.posts.size() < members_.size()) {
+    status_.state = BehaviorState::kFailed;
+    status_.reason = "navigate needs a goal or one post per member";
+  }
+}
+
+bool NavigateBehavior::PoseEstimate(int member, sim::Pose2* pose) const {
+  if (member < 0 || member >= static_cast<int>(members_.size()) || !members_[member].has_pose)
+    return false;
+  *pose = members_[member].est;
+  return true;
+}
+
+int NavigateBehavior::Localizer(int member) const {
+  if (member < 0 || member >= static_cast<int>(members_.size())) return -1;
+  return members_[member].localizer;
+}
+
+void NavigateBehavior::UpdateOdometry(MemberState& m, const sim::RobotReadings& r) {
+  const sim::DeviceReading* od = r.FirstOf(sim::DeviceKind::kOdometry);
+  if (od == nullptr || !od->valid || od->stamp <= m.odom_stamp) return;
+  // Only the odometry's increments are used: its absolute value is a drifting
+  // integral the member could not know without a fix.
+  if (m.odom_started) {
+    const sim::Pose2 delta = Between(m.last_odom, od->pose.pose);
+    const double dt = od->stamp - m.odom_stamp;
+    if (dt > 0) {
+      m.v = (delta.x >= 0 ? 1 : -1) * std::hypot(delta.x, delta.y) / dt;
+      m.w = delta.theta / dt;
+    }
+    if (m.has_pose) {
+      m.est = Compose(m.est, delta);
+      m.estimate_time = od->stamp;
+      m.updated = true;
+    }
+  }
+  m.last_odom = od->pose.pose;
+  m.odom_stamp = od->stamp;
+  m.odom_started = true;
+}
+
+void NavigateBehavior::UpdateGps(MemberState& m, const sim::RobotReadings& r) {
+  const sim::DeviceReading* gps = r.FirstOf(sim::DeviceKind::kGps);
+  if (gps == nullptr || !gps->valid || gps->stamp <= m.gps_stamp) return;
+  m.gps_stamp = gps->stamp;
+  m.est = m.has_pose ? Blend(m.est, gps->pose.pose, kGpsBlend) : gps->pose.pose;
+  m.has_pose = true;
+  m.estimate_time = gps->stamp;
+  m.fix_time = gps->stamp;
+  m.depth = 0;
+  m.localizer = -1;
+  m.updated = true;
+}
+
+NavigateBehavior::PoseMessage NavigateBehavior::LatestPose(const std::vector<Message>& inbox,
+                                                           int from) const {
+  PoseMessage p;
+  for (auto it = inbox.rbegin(); it != inbox.rend(); ++it) {
+    if (it->from != from || it->topic != "pose" || it->values.size() < 9) continue;
+    p.ok = true;
+    p.time = it->time;
+    p.pose = {it->values[0], it->values[1], it->values[2]};
+    p.v = it->values[3];
+    p.w = it->values[4];
+    p.depth = static_cast<int>(it->values[5]);
+    p.fix_time = it->values[6];
+    p.arrived = it->values[7] != 0;
+    p.estimate_time = it->values[8];
+    break;
+  }
+  return p;
+}
+
+NavigateBehavior::FixResult NavigateBehavior::TryFiducialFix(double time, int i,
+                                                             const sim::RobotReadings& r,
+                                                             Channel& channel, bool final_pass) {
+  MemberState& m = members_[i];
+  const sim::DeviceReading* fid = r.FirstOf(sim::DeviceKind::kFiducial);
+  if (fid == nullptr || !fid->valid) return FixResult::kNone;
+  const std::vector<Message> inbox = channel.Received(m.member.robot);
+  if (m.localizer >= 0) {
+    const PoseMessage p = LatestPose(inbox, members_[m.localizer].member.robot);
+    if (p.ok) m.localizer_pose = p;
+  }
+  // Among the teammates seen whose pose is fresh, localize through the one
+  // nearest a gps member (fewest hops, least accumulated error), keeping the
+  // current localizer on a tie, then the best information quality.
+  int best = -1;
+  const sim::FiducialDetection* best_detection = nullptr;
+  PoseMessage best_pose;
+  const int n = static_cast<int>(members_.size());
+  for (const sim::FiducialDetection& det : fid->fiducial.detections) {
+    auto it = member_of_fiducial_.find(det.fiducial_id);
+    if (it == member_of_fiducial_.end() || it->second == i) continue;
+    const PoseMessage p = LatestPose(inbox, members_[it->second].member.robot);
+    if (!p.ok || time - p.time > kMaxPoseAge || p.depth + 1 >= n + 1) continue;
+    if (!p.arrived && p.time - p.fix_time > kMaxFixAge) continue;
+    bool better = best < 0;
+    if (!better) {
+      if (p.depth != best_pose.depth) {
+        better = p.depth < best_pose.depth;
+      } else if ((it->second == m.localizer) != (best == m.localizer)) {
+        better = it->second == m.localizer;
+      } else {
+        better = det.quality > best_detection->quality;
+      }
+    }
+    if (better) {
+      best = it->second;
+      best_detection = &det;
+      best_pose = p;
+    }
+  }
+  if (best < 0) return FixResult::kNone;
+  // A teammate that will post a fresher pose later in this step is waited
+  // for, so a chain resolves front to back within one step.
+  if (!final_pass && members_[best].fid_pending && best_pose.time < time) return FixResult::kDefer;
+  const sim::Pose2 seen = Extrapolate(best_pose.pose, best_pose.arrived ? 0 : best_pose.v,
+                                      best_pose.arrived ? 0 : best_pose.w,
+                                      fid->stamp - best_pose.estimate_time);
+  const sim::Pose2 mount = fid->def != nullptr ? fid->def->mount : sim::Pose2{};
+  const sim::Pose2 measured = PoseFromFiducial(seen, *best_detection, mount);
+  // The odometry prediction may lag the fiducial stamp slightly; the blend
+  // absorbs it.
+  m.est = m.has_pose && m.localizer == best ? Blend(m.est, measured, kFiducialBlend) : measured;
+  m.has_pose = true;
+  m.estimate_time = fid->stamp;
+  m.fix_time = fid->stamp;
+  m.depth = best_pose.depth + 1;
+  m.localizer = best;
+  m.localizer_pose = best_pose;
+  m.updated = true;
+  if (fid->def != nullptr) {
+    m.range_limit = fid->def->Attr("range", 4);
+    m.half_fov = 0.5 * fid->def->Attr("fov", 180) * M_PI / 180.0;
+  }
+  const double bearing_body = sim::WrapAngle(mount.theta + best_detection->bearing);
+  Message track;
+  track.from = m.member.robot;
+  track.time = time;
+  track.topic = "track";
+  track.values = {static_cast<double>(members_[best].member.robot), best_detection->range,
+                  bearing_body, m.range_limit, m.half_fov, m.arrived ? 1.0 : 0.0};
+  channel.Post(track);
+  return FixResult::kFixed;
+}
+
+void NavigateBehavior::PostPose(double time, MemberState& m, Channel& channel) {
+  if (!m.has_pose || m.posted) return;
+  Message msg;
+  msg.from = m.member.robot;
+  msg.time = time;
+  msg.topic = "pose";
+  msg.values = {m.est.x, m.est.y, m.est.theta, m.arrived ? 0.0 : m.v, m.arrived ? 0.0 : m.w,
+                static_cast<double>(m.depth), m.fix_time, m.arrived ? 1.0 : 0.0, m.estimate_time};
+  channel.Post(msg);
+  m.posted = true;
+}
+
+void NavigateBehavior::ReadTracks(double time, MemberState& m, Channel& channel) {
+  const std::vector<Message> inbox = channel.Received(m.member.robot);
+  for (auto it = inbox.rbegin(); it != inbox.rend(); ++it) {
+    if (time - it->time > lost_timeout_) break;
+    if (it->topic != "track" || it->values.size() < 6 ||
+        static_cast<int>(it->values[0]) != m.member.robot)
+      continue;
+    Tracker& t = m.trackers[it->from];
+    if (it->time <= t.time) continue;
+    t.time = it->time;
+    t.range = it->values[1];
+    t.bearing = it->values[2];
+    t.range_limit = it->values[3];
+    t.half_fov = it->values[4];
+    t.arrived = it->values[5] != 0;
+  }
+}
+
+void NavigateBehavior::AssignGoals() {
+  const size_t n = members_.size();
+  if (task_.posts.size() >= n) {
+    for (size_t i = 0; i < n; ++i) {
+      members_[i].goal = task_.posts[i];
+      members_[i].goal_set = true;
+    }
+    return;
+  }
+  if (members_[0].goal_set || !task_.goal.has_value()) return;
+  // The line's direction comes from the first member that knows where it is,
+  // preferring one with gps: slots run back from the goal toward it.
+  const MemberState* anchor = nullptr;
+  for (const MemberState& m : members_) {
+    if (m.has_pose && (anchor == nullptr || (m.gps && !anchor->gps))) anchor = &m;
+  }
+  if (anchor == nullptr) return;
+  const sim::Vec2 goal = *task_.goal;
+  sim::Vec2 back{anchor->est.x - goal.x, anchor->est.y - goal.y};
+  const double len = sim::Norm(back);
+  back = len > 1e-6 ? (1.0 / len) * back : sim::Vec2{-1, 0};
+  for (size_t i = 0; i < n; ++i) {
+    members_[i].goal = goal + (spacing_ * static_cast<double>(i)) * back;
+    members_[i].goal_set = true;
+  }
+}
+
+bool NavigateBehavior::MustWait(double time, const MemberState& m) const {
+  for (const auto& [robot, t] : m.trackers) {
+    if (t.arrived) continue;
+    const double age = time - t.time;
+    if (age > lost_timeout_) continue;
+    // A tracker that lost sight of this member: hold still so it can find it.
+    if (age > kTrackFresh) return true;
+    // A tracker falling behind, or turning to keep this member in view.
+    if (t.range > 0.65 * t.range_limit || std::abs(t.bearing) > t.half_fov - kViewMargin)
+      return true;
+  }
+  return false;
+}
+
+WheelCommand NavigateBehavior::Command(double time, MemberState& m, const sim::RobotReadings& r) {
+  const MotionLimits& lim = m.limits;
+  if (const sim::DeviceReading* bumper = r.FirstOf(sim::DeviceKind::kBumper);
+      bumper != nullptr && bumper->valid && bumper->bumper.contact && time >= m.backing_until &&
+      bumper->bumper.front) {
+    m.backing_until = time + 0.5;
+    m.turn_sign = bumper->bumper.left ? -1 : 1;
+  }
+  if (time < m.backing_until) {
+    m.phase = "back off";
+    return Wheels(-0.25, 0.8 * m.turn_sign, lim);
+  }
+  if (!m.has_pose) {
+    // Never localized: turn on the spot so the fiducial sweeps for a teammate.
+    m.phase = "search localizer";
+    return m.gps ? WheelCommand{} : Wheels(0, 0.6, lim);
+  }
+  if (!m.goal_set) {
+    m.phase = "wait for goal";
+    return {};
+  }
+  const double to_goal = Distance(m.est, m.goal);
+  const double arrive = 0.5 * task_.goal_radius;
+  if (m.arrived && to_goal > task_.goal_radius) m.arrived = false;
+  if (!m.arrived && to_goal < arrive) m.arrived = true;
+  if (m.arrived) {
+    m.phase = "arrived";
+    return {};
+  }
+  const ObstacleScan scan = CollectObstacles(r);
+  sim::Vec2 target = m.goal;
+  double allowed_min = -M_PI, allowed_max = M_PI;
+  double stop_short = 0;
+  m.phase = "drive";
+  if (!m.gps && m.localizer >= 0) {
+    const PoseMessage& lp = m.localizer_pose;
+    const sim::Pose2 loc = Extrapolate(lp.pose, lp.arrived ? 0 : lp.v, lp.arrived ? 0 : lp.w,
+                                       time - lp.estimate_time);
+    const sim::Vec2 rel = sim::ToBody(m.est, {loc.x, loc.y});
+    const double bearing = std::atan2(rel.y, rel.x);
+    const double range = sim::Norm(rel);
+    const double keep = m.half_fov - kViewMargin;
+    if (time - m.fix_time > kReacquireAfter) {
+      // Lost sight: face where the localizer should be, then follow its path
+      // toward it until it is seen again.
+      m.phase = "reacquire";
+      if (std::abs(bearing) > std::max(0.2, keep - kTurnMargin)) return Wheels(0, 2.0 * bearing, lim);
+      target = {loc.x, loc.y};
+      stop_short = 1.0;
+    } else {
+      if (std::abs(bearing) > m.half_fov - kTurnMargin) {
+        m.phase = "keep in view";
+        return Wheels(0, 2.0 * bearing, lim);
+      }
+      allowed_min = bearing - keep;
+      allowed_max = bearing + keep;
+      const sim::Vec2 to_goal_body = sim::ToBody(m.est, m.goal);
+      const double goal_bearing = std::atan2(to_goal_body.y, to_goal_body.x);
+      if (std::abs(sim::WrapAngle(goal_bearing - bearing)) > keep + kTurnMargin &&
+          range <= m.range_limit - 1.0) {
+        // The goal lies beyond the localizer's side of the view: going there
+        // would lose it (the fiducial looks ahead only). Face it and let it
+        // lead on instead of overtaking it.
+        m.phase = "wait for localizer";
+        return std::abs(bearing) > 0.15 ? Wheels(0, 2.0 * bearing, lim) : WheelCommand{};
+      }
+      if (range > m.range_limit - 1.0) {
+        m.phase = "close up";
+        target = {loc.x, loc.y};
+        stop_short = 1.0;
+      } else {
+        m.phase = "follow";
+      }
+    }
+  }
+  if (MustWait(time, m)) {
+    m.phase = "wait for follower";
+    return {};
+  }
+  const sim::Vec2 rel = sim::ToBody(m.est, target);
+  const double distance = std::max(0.0, sim::Norm(rel) - stop_short);
+  if (stop_short > 0 && distance <= 0) return {};
+  SteerChoice choice = ChooseSector(scan, std::atan2(rel.y, rel.x), lim, m.previous_direction,
+                                    allowed_min, allowed_max);
+  m.previous_direction = choice.direction;
+  return SteerCommand(choice, distance, lim);
+}
+
+std::vector<WheelCommand> NavigateBehavior::Step(double time,
+                                                 const std::vector<const sim::RobotReadings*>& readings,
+                                                 Channel& channel) {
+  const int n = static_cast<int>(members_.size());
+  std::vector<WheelCommand> commands(n);
+  if (status_.state != BehaviorState::kRunning || static_cast<int>(readings.size()) != n) {
+    if (status_.state == BehaviorState::kRunning) {
+      status_.state = BehaviorState::kFailed;
+      status_.reason = "navigate got readings for a different number of members";
+    }
+    return commands;
+  }
+  // Own sensors first: odometry increments, then gps fixes.
+  for (int i = 0; i < n; ++i) {
+    MemberState& m = members_[i];
+    m.updated = m.posted = m.fid_pending = false;
+    UpdateOdometry(m, *readings[i]);
+    if (m.gps) UpdateGps(m, *readings[i]);
+    if (m.updated && m.gps) PostPose(time, m, channel);
+    const sim::DeviceReading* fid = readings[i]->FirstOf(sim::DeviceKind::kFiducial);
+    if (!m.gps && fid != nullptr && fid->valid && fid->stamp > m.fid_stamp) {
+      m.fid_stamp = fid->stamp;
+      m.fid_pending = true;
+    }
+  }
+  // Fiducial fixes, in passes so each follower uses its localizer's pose of
+  // this very step; a final pass accepts older poses (a cycle of followers).
+  for (int pass = 0; pass <= n; ++pass) {
+    bool progress = false, pending = false;
+    const bool final_pass = pass == n;
+    for (int i = 0; i < n; ++i) {
+      MemberState& m = members_[i];
+      if (!m.fid_pending) continue;
+      const FixResult result = TryFiducialFix(time, i, *readings[i], channel, final_pass);
+      if (result == FixResult::kDefer) {
+        pending = true;
+        continue;
+      }
+      m.fid_pending = false;
+      progress = true;
+      if (result == FixResult::kFixed) PostPose(time, m, channel);
+    }
+    if (!pending) break;
+    if (!progress) pass = n - 1;  // only deferrals left: go straight to the final pass
+  }
+  for (int i = 0; i < n; ++i) {
+    MemberState& m = members_[i];
+    if (m.updated) {
+      PostPose(time, m, channel);  // dead-reckoned pose
+      ReadTracks(time, m, channel);
+    }
+  }
+  AssignGoals();
+  int arrived = 0;
+  for (int i = 0; i < n; ++i) {
+    commands[i] = Command(time, members_[i], *readings[i]);
+    if (members_[i].arrived) ++arrived;
+  }
+  std::string phase;
+  for (const MemberState& m : members_) phase += (phase.empty() ? "" : " ") + m.member.id + ":" + m.phase;
+  status_.phase = phase;
+  if (arrived == n) {
+    status_.state = BehaviorState::kDone;
+    status_.reason = "every member is within " + Format("%.2f", task_.goal_radius) + " m of its goal";
+    return std::vector<WheelCommand>(n);
+  }
+  for (const MemberState& m : members_) {
+    if (m.gps || m.arrived) continue;
+    const double since = std::max(m.fix_time, start_time_);
+    if (time - since > lost_timeout_) {
+      status_.state = BehaviorState::kFailed;
+      status_.reason = "lost localizer: " + m.member.id + " has not localized through a teammate for " +
+                       Format("%.1f", time - since) + " s";
+      return std::vector<WheelCommand>(n);
+    }
+  }
+  if (task_.time_limit > 0 && time - start_time_ >= task_.time_limit) {
+    status_.state = BehaviorState::kFailed;
+    status_.reason = "time limit " + Format("%.1f", task_.time_limit) + " s passed with " +
+                     std::to_string(arrived) + " of " + std::to_string(n) + " members at their goals";
+    return std::vector<WheelCommand>(n);
+  }
+  return commands;
+}
+
+}  // namespace coalesce::behaviors

@@ -1,0 +1,139 @@
+// The navigate task behavior with cooperative localization (Zhang and Parker,
+// IQ-ASyMTRe, section IV and Fig. 4-5): every member drives to its goal with
+// local obstacle avoidance (behaviors/local_planner.h). A member with gps
+// knows its global pose; a member without gps but with a laser fiducial
+// sensor computes its own global pose from a teammate it sees: the teammate's
+// global pose arrives over the channel (topic "pose"), the relative pose
+// comes from the fiducial detection of the teammate's body. The teammate may
+// itself be localized that way, so a line of followers localizes leader ->
+// follower 1 -> follower 2 -> ... Between fixes every member dead-reckons on
+// odometry. Followers keep their localizer in the fiducial's field of view
+// and within its range (turning toward it first, closing up on it); a
+// localizer waits while a follower tracking it falls behind or reacquires it.
+//
+// TaskSpec fields read:
+//   goal, goal_radius      all members go to `goal`, spaced in a line behind it
+//                          (member 0 at the goal, member k at k * spacing back
+//                          along the approach direction); or
+//   posts                  one goal per member, in member order (when it has at
+//                          least as many entries as there are members);
+//   time_limit             s; 0: none;
+//   numbers["lost_timeout"]  s a follower may go without a fix [10];
+//   numbers["spacing"]       m between line slots [1.2];
+//   numbers["speed"]         m/s cruise speed [0.5].
+// Member::role "leader" / "follower" is informative: a member with a valid gps
+// reading acts as a leader, one without as a follower. Member::fiducial_id
+// names the fiducial its body carries (-1: robot index + 1, the world's default).
+//
+// Messages posted (Message::values):
+//   "pose"   x, y, theta [m, rad, world], v [m/s], w [rad/s], depth (0 gps, k
+//            k-th in a chain), fix_time [s], arrived (0/1), estimate_time [s]
+//   "track"  localizer robot, range [m], bearing [rad, body frame], sensor range
+//            [m], half field of view [rad], arrived (0/1)
+#ifndef COALESCE_BEHAVIORS_NAVIGATE_H_
+#define COALESCE_BEHAVIORS_NAVIGATE_H_
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "behaviors/local_planner.h"
+#include "behaviors/task_behavior.h"
+
+namespace coalesce::behaviors {
+
+// The global pose of the observer's body from a fiducial detection of a body
+// whose global pose is `seen_pose`: the detection gives range, bearing and
+// relative heading in the sensor frame, and `mount` is the sensor's pose in
+// the observer's body frame. theta_s = theta_seen - heading, sensor origin =
+// seen position - range * (cos, sin)(theta_s + bearing), then the mount is
+// undone.
+sim::Pose2 PoseFromFiducial(const sim::Pose2& seen_pose, const sim::FiducialDetection& detection,
+                            const sim::Pose2& mount);
+
+class NavigateBehavior final : public TaskBehavior {
+ public:
+  void Start(double time, const TaskSpec& task, const std::vector<Member>& members) override;
+  std::vector<WheelCommand> Step(double time, const std::vector<const sim::RobotReadings*>& readings,
+                                 Channel& channel) override;
+  BehaviorStatus Status() const override { return status_; }
+
+  // The member's current pose estimate (world frame) and whether it has one;
+  // for tests and the recorder.
+  bool PoseEstimate(int member, sim::Pose2* pose) const;
+  // The member index a follower last localized through, -1 if none.
+  int Localizer(int member) const;
+
+ private:
+  struct PoseMessage {
+    bool ok = false;
+    double time = 0;        // s, when posted
+    sim::Pose2 pose;
+    double v = 0, w = 0;
+    int depth = 0;
+    double fix_time = 0;
+    bool arrived = false;
+    double estimate_time = 0;
+  };
+  struct Tracker {
+    double time = -1e18;
+    double range = 0, bearing = 0, range_limit = 4, half_fov = M_PI / 2;
+    bool arrived = false;
+  };
+  struct MemberState {
+    Member member;
+    int fiducial_id = -1;
+    MotionLimits limits;
+    bool gps = false;
+    // Pose estimate (world frame), valid once has_pose.
+    bool has_pose = false;
+    sim::Pose2 est;
+    double estimate_time = 0;
+    double fix_time = -1e18;   // s, last gps or fiducial fix
+    int depth = 0;
+    bool odom_started = false;
+    sim::Pose2 last_odom;
+    double odom_stamp = -1, gps_stamp = -1, fid_stamp = -1;
+    double v = 0, w = 0;
+    bool updated = false, fid_pending = false, posted = false;
+    // Localization through a teammate.
+    int localizer = -1;        // member index
+    PoseMessage localizer_pose;
+    double range_limit = 4, half_fov = M_PI / 2;
+    // Goal and motion.
+    bool goal_set = false;
+    sim::Vec2 goal;
+    bool arrived = false;
+    double previous_direction = 0;
+    double backing_until = -1;
+    double turn_sign = 1;
+    std::map<int, Tracker> trackers;  // by robot index
+    std::string phase;
+  };
+  enum class FixResult { kFixed, kNone, kDefer };
+
+  void UpdateOdometry(MemberState& m, const sim::RobotReadings& r);
+  void UpdateGps(MemberState& m, const sim::RobotReadings& r);
+  FixResult TryFiducialFix(double time, int i, const sim::RobotReadings& r, Channel& channel,
+                           bool final_pass);
+  void PostPose(double time, MemberState& m, Channel& channel);
+  void ReadTracks(double time, MemberState& m, Channel& channel);
+  void AssignGoals();
+  bool MustWait(double time, const MemberState& m) const;
+  WheelCommand Command(double time, MemberState& m, const sim::RobotReadings& r);
+  PoseMessage LatestPose(const std::vector<Message>& inbox, int from) const;
+
+  TaskSpec task_;
+  double start_time_ = 0;
+  double lost_timeout_ = 10;
+  double spacing_ = 1.2;
+  double speed_ = 0.5;
+  std::vector<MemberState> members_;
+  std::map<int, int> member_of_fiducial_;  // fiducial id -> member index
+  std::map<int, int> member_of_robot_;     // robot index -> member index
+  BehaviorStatus status_;
+};
+
+}  // namespace coalesce::behaviors
+
+#endif  // COALESCE_BEHAVIORS_NAVIGATE_H_

@@ -1,0 +1,204 @@
+// The navigate behavior in real physics: obstacle avoidance with gps, a
+// follower localizing through its leader's pose and its own fiducial sensor
+// (Zhang and Parker, section IV), lines of followers localizing through one
+// another, a follower that cannot see its leader, and determinism.
+#include "behaviors/navigate.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "tests/behaviors/task_harness.h"
+
+namespace coalesce::behaviors {
+namespace {
+
+using testing::Block;
+using testing::Dist;
+using testing::Robot;
+using testing::RoundRobot;
+using testing::RunTask;
+
+sim::WorldDef Arena(double width, double height) {
+  sim::WorldDef def;
+  def.arena.width = width;
+  def.arena.height = height;
+  def.robot_types["leader"] = RoundRobot("leader", true);
+  def.robot_types["follower"] = RoundRobot("follower", false);
+  return def;
+}
+
+TEST(PoseFromFiducialTest, InvertsTheDetectionGeometryWithAMount) {
+  const sim::Pose2 observer{2.0, -1.0, 0.7};
+  const sim::Pose2 mount{0.15, 0.05, 0.3};
+  const sim::Pose2 seen{4.5, 1.2, -2.0};
+  const sim::Pose2 sensor = Compose(observer, mount);
+  sim::FiducialDetection det;
+  det.range = std::hypot(seen.x - sensor.x, seen.y - sensor.y);
+  det.bearing = sim::WrapAngle(std::atan2(seen.y - sensor.y, seen.x - sensor.x) - sensor.theta);
+  det.heading = sim::WrapAngle(seen.theta - sensor.theta);
+  const sim::Pose2 p = PoseFromFiducial(seen, det, mount);
+  EXPECT_NEAR(p.x, observer.x, 1e-12);
+  EXPECT_NEAR(p.y, observer.y, 1e-12);
+  EXPECT_NEAR(sim::WrapAngle(p.theta - observer.theta), 0.0, 1e-12);
+}
+
+TEST(NavigateTest, GpsRobotReachesAGoalBehindAnObstacleWithoutTouchingIt) {
+  sim::WorldDef def = Arena(8, 6);
+  def.obstacles.push_back(Block("wall", {4.0, 3.0}, {0.3, 1.0}));
+  def.robots.push_back(Robot("r", "leader", {1.0, 3.0, 0.0}));
+  TaskSpec task;
+  task.type = "navigate";
+  task.goal = sim::Vec2{7.0, 3.0};
+  task.goal_radius = 0.3;
+  task.time_limit = 40;
+  NavigateBehavior nav;
+  double min_gap = 1e9;
+  const auto result = RunTask(def, 11, nav, task, {0}, 45, [&](const sim::World& w, const sim::SensorSystem&) {
+    const sim::Pose2 p = w.Bodies()[w.RobotBody(0)].pose;
+    // Gap between the robot's disc and the block (axis-aligned box).
+    const double dx = std::max(0.0, std::abs(p.x - 4.0) - 0.3);
+    const double dy = std::max(0.0, std::abs(p.y - 3.0) - 1.0);
+    min_gap = std::min(min_gap, std::hypot(dx, dy) - 0.2);
+  });
+  ASSERT_EQ(result.status.state, BehaviorState::kDone) << result.status.reason;
+  EXPECT_LT(Dist(result.final_poses[0], {7.0, 3.0}), 0.3);
+  EXPECT_EQ(result.obstacle_contacts, 0);
+  EXPECT_GT(min_gap, 0.05);
+  // 6 m straight would take 12 s at 0.5 m/s; the detour costs a few more.
+  EXPECT_LT(result.end_time, 30.0);
+}
+
+TEST(NavigateTest, LeaderAndFollowerWithoutGpsBothReachTheirGoals) {
+  sim::WorldDef def = Arena(10, 6);
+  def.robots.push_back(Robot("lead", "leader", {2.0, 2.0, 0.0}));
+  def.robots.push_back(Robot("foll", "follower", {1.0, 3.2, 0.0}));
+  TaskSpec task;
+  task.type = "navigate";
+  task.posts = {{8.0, 2.0}, {6.8, 3.2}};
+  task.goal_radius = 0.3;
+  task.time_limit = 40;
+  NavigateBehavior nav;
+  double worst_error = 0;
+  int fixes_checked = 0;
+  const auto result = RunTask(def, 3, nav, task, {0, 1}, 45, [&](const sim::World& w, const sim::SensorSystem&) {
+    sim::Pose2 est;
+    if (!nav.PoseEstimate(1, &est)) return;
+    const sim::Pose2 truth = w.Bodies()[w.RobotBody(1)].pose;
+    worst_error = std::max(worst_error, std::hypot(est.x - truth.x, est.y - truth.y));
+    ++fixes_checked;
+  });
+  ASSERT_EQ(result.status.state, BehaviorState::kDone) << result.status.reason << " / " << result.status.phase;
+  EXPECT_LT(Dist(result.final_poses[0], {8.0, 2.0}), 0.3);
+  EXPECT_LT(Dist(result.final_poses[1], {6.8, 3.2}), 0.3);
+  EXPECT_EQ(nav.Localizer(1), 0);
+  EXPECT_GT(fixes_checked, 100);
+  // The follower's own estimate, from the leader's gps pose and its fiducial
+  // detection (plus odometry between fixes), stays within a few centimetres.
+  EXPECT_LT(worst_error, 0.2);
+}
+
+class ChainTest : public ::testing::TestWithParam<int> {};
+
+TEST_P(ChainTest, ALineOfFollowersLocalizingThroughOneAnotherReachesTheGoals) {
+  const int followers = GetParam();
+  sim::WorldDef def = Arena(20, 6);
+  def.robots.push_back(Robot("lead", "leader", {8.0, 3.0, 0.0}));
+  for (int k = 1; k <= followers; ++k)
+    def.robots.push_back(Robot("f" + std::to_string(k), "follower", {8.0 - 1.2 * k, 3.0, 0.0}));
+  std::vector<int> robots;
+  for (int k = 0; k <= followers; ++k) robots.push_back(k);
+  TaskSpec task;
+  task.type = "navigate";
+  task.goal = sim::Vec2{14.0, 3.0};
+  task.goal_radius = 0.3;
+  task.time_limit = 60;
+  task.numbers["spacing"] = 1.2;
+  NavigateBehavior nav;
+  // How often the last follower localized through another follower (the
+  // robots ahead of it hide the leader, Fig. 4).
+  int through_follower = 0, samples = 0;
+  const auto result = RunTask(def, 5, nav, task, robots, 60, [&](const sim::World&, const sim::SensorSystem&) {
+    const int loc = nav.Localizer(followers);
+    if (loc < 0) return;
+    ++samples;
+    if (loc != 0) ++through_follower;
+  });
+  ASSERT_EQ(result.status.state, BehaviorState::kDone) << result.status.reason << " / " << result.status.phase;
+  for (int k = 0; k <= followers; ++k) {
+    EXPECT_LT(Dist(result.final_poses[k], {14.0 - 1.2 * k, 3.0}), 0.3) << "member " << k;
+  }
+  if (followers >= 2) {
+    EXPECT_GT(through_follower, samples / 2);
+  }
+  EXPECT_LT(result.end_time, 40.0);
+}
+
+INSTANTIATE_TEST_SUITE_P(Followers, ChainTest, ::testing::Values(1, 3, 5));
+
+TEST(NavigateTest, FollowerWithItsLeaderBehindAWallFailsWithLostLocalizer) {
+  sim::WorldDef def = Arena(10, 6);
+  def.obstacles.push_back(Block("wall", {5.0, 3.0}, {0.1, 3.0}));
+  def.robots.push_back(Robot("lead", "leader", {7.0, 3.0, 0.0}));
+  def.robots.push_back(Robot("foll", "follower", {3.0, 3.0, 0.0}));
+  TaskSpec task;
+  task.type = "navigate";
+  task.posts = {{8.5, 3.0}, {8.5, 4.5}};
+  task.numbers["lost_timeout"] = 3;
+  NavigateBehavior nav;
+  const auto result = RunTask(def, 1, nav, task, {0, 1}, 10);
+  ASSERT_EQ(result.status.state, BehaviorState::kFailed);
+  EXPECT_NE(result.status.reason.find("lost localizer"), std::string::npos) << result.status.reason;
+  EXPECT_NE(result.status.reason.find("foll"), std::string::npos);
+  EXPECT_NEAR(result.end_time, 3.0, 0.1);
+  // It never knew where it was, so it only turned on the spot.
+  EXPECT_LT(Dist(result.final_poses[1], {3.0, 3.0}), 0.05);
+}
+
+TEST(NavigateTest, TimeLimitFailsWithTheCountOfArrivedMembers) {
+  sim::WorldDef def = Arena(10, 6);
+  def.robots.push_back(Robot("lead", "leader", {1.0, 3.0, 0.0}));
+  TaskSpec task;
+  task.type = "navigate";
+  task.goal = sim::Vec2{9.0, 3.0};
+  task.time_limit = 4;
+  NavigateBehavior nav;
+  const auto result = RunTask(def, 1, nav, task, {0}, 10);
+  ASSERT_EQ(result.status.state, BehaviorState::kFailed);
+  EXPECT_NE(result.status.reason.find("time limit"), std::string::npos) << result.status.reason;
+  EXPECT_NE(result.status.reason.find("0 of 1"), std::string::npos) << result.status.reason;
+  EXPECT_NEAR(result.end_time, 4.0, 0.05);
+}
+
+TEST(NavigateTest, SameSeedSameTrajectoryOtherSeedAnother) {
+  sim::WorldDef def = Arena(10, 6);
+  def.obstacles.push_back(Block("box", {5.0, 2.0}, {0.3, 0.3}));
+  def.robots.push_back(Robot("lead", "leader", {2.0, 2.0, 0.0}));
+  def.robots.push_back(Robot("foll", "follower", {1.0, 3.2, 0.0}));
+  TaskSpec task;
+  task.type = "navigate";
+  task.posts = {{8.0, 2.0}, {6.8, 3.2}};
+  task.time_limit = 40;
+  NavigateBehavior a, b, c;
+  const auto ra = RunTask(def, 9, a, task, {0, 1}, 40);
+  const auto rb = RunTask(def, 9, b, task, {0, 1}, 40);
+  const auto rc = RunTask(def, 10, c, task, {0, 1}, 40);
+  ASSERT_EQ(ra.status.state, BehaviorState::kDone) << ra.status.reason;
+  EXPECT_EQ(ra.hash, rb.hash);
+  EXPECT_EQ(ra.end_time, rb.end_time);
+  ASSERT_EQ(ra.trail.size(), rb.trail.size());
+  for (size_t i = 0; i < ra.trail.size(); ++i) {
+    EXPECT_EQ(ra.trail[i][1].x, rb.trail[i][1].x);
+    EXPECT_EQ(ra.trail[i][1].y, rb.trail[i][1].y);
+  }
+  EXPECT_NE(ra.hash, rc.hash);
+}
+
+TEST(NavigateTest, FactoryMakesNavigateAndFindEntity) {
+  EXPECT_NE(dynamic_cast<NavigateBehavior*>(MakeTaskBehavior("navigate").get()), nullptr);
+  EXPECT_NE(MakeTaskBehavior("find_entity"), nullptr);
+}
+
+}  // namespace
+}  // namespace coalesce::behaviors
