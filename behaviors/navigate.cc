@@ -24,6 +24,13 @@ constexpr double kTrackFresh = 0.6;
 // localizer must stay within; beyond kTurnMargin the follower turns first.
 constexpr double kViewMargin = 25.0 * M_PI / 180.0;
 constexpr double kTurnMargin = 12.0 * M_PI / 180.0;
+// Spacing [m] of the points kept of a localizer's path, how many are kept,
+// and how near [m] a follower must come to one to drop it.
+constexpr double kTrailStep = 0.3;
+constexpr size_t kTrailLength = 60;
+constexpr double kTrailReached = 0.45;
+// Seconds of pursuit without closing in by 0.2 m before following the path.
+constexpr double kReacquireHeadway = 3.0;
 
 sim::Pose2 Blend(const sim::Pose2& prior, const sim::Pose2& fix, double alpha) {
   return {prior.x + alpha * (fix.x - prior.x), prior.y + alpha * (fix.y - prior.y),
@@ -173,7 +180,12 @@ NavigateBehavior::FixResult NavigateBehavior::TryFiducialFix(double time, int i,
   const std::vector<Message> inbox = channel.Received(m.member.robot);
   if (m.localizer >= 0) {
     const PoseMessage p = LatestPose(inbox, members_[m.localizer].member.robot);
-    if (p.ok) m.localizer_pose = p;
+    if (p.ok) {
+      m.localizer_pose = p;
+      const sim::Vec2 at{p.pose.x, p.pose.y};
+      if (m.trail.empty() || sim::Norm(at - m.trail.back()) >= kTrailStep) m.trail.push_back(at);
+      if (m.trail.size() > kTrailLength) m.trail.pop_front();
+    }
   }
   // Among the teammates seen whose pose is fresh, localize through the one
   // nearest a gps member (fewest hops, least accumulated error), keeping the
@@ -216,6 +228,7 @@ NavigateBehavior::FixResult NavigateBehavior::TryFiducialFix(double time, int i,
   // The odometry prediction may lag the fiducial stamp slightly; the blend
   // absorbs it.
   m.est = m.has_pose && m.localizer == best ? Blend(m.est, measured, kFiducialBlend) : measured;
+  if (m.localizer != best) m.trail.clear();
   m.has_pose = true;
   m.estimate_time = fid->stamp;
   m.fix_time = fid->stamp;
@@ -311,6 +324,7 @@ bool NavigateBehavior::MustWait(double time, const MemberState& m) const {
 
 WheelCommand NavigateBehavior::Command(double time, MemberState& m, const sim::RobotReadings& r) {
   const MotionLimits& lim = m.limits;
+  const std::string previous_phase = m.phase;
   if (const sim::DeviceReading* bumper = r.FirstOf(sim::DeviceKind::kBumper);
       bumper != nullptr && bumper->valid && bumper->bumper.contact && time >= m.backing_until &&
       bumper->bumper.front) {
@@ -344,6 +358,7 @@ WheelCommand NavigateBehavior::Command(double time, MemberState& m, const sim::R
   double stop_short = 0;
   m.phase = "drive";
   if (!m.gps && m.localizer >= 0) {
+    while (!m.trail.empty() && Distance(m.est, m.trail.front()) < kTrailReached) m.trail.pop_front();
     const PoseMessage& lp = m.localizer_pose;
     const sim::Pose2 loc = Extrapolate(lp.pose, lp.arrived ? 0 : lp.v, lp.arrived ? 0 : lp.w,
                                        time - lp.estimate_time);
@@ -352,12 +367,38 @@ WheelCommand NavigateBehavior::Command(double time, MemberState& m, const sim::R
     const double range = sim::Norm(rel);
     const double keep = m.half_fov - kViewMargin;
     if (time - m.fix_time > kReacquireAfter) {
-      // Lost sight: face where the localizer should be, then follow its path
-      // toward it until it is seen again.
-      m.phase = "reacquire";
-      if (std::abs(bearing) > std::max(0.2, keep - kTurnMargin)) return Wheels(0, 2.0 * bearing, lim);
-      target = {loc.x, loc.y};
-      stop_short = 1.0;
+      // Lost sight: face where the localizer should be, then go toward it
+      // until it is seen again. When that makes no headway (a wall between
+      // them), follow the localizer's own path from the point of it nearest
+      // this member instead: the localizer went around whatever hides it.
+      if (previous_phase != "reacquire" && previous_phase != "follow path") {
+        m.reacquire_best = range;
+        m.reacquire_progress_time = time;
+      }
+      if (range < m.reacquire_best - 0.2) {
+        m.reacquire_best = range;
+        m.reacquire_progress_time = time;
+      }
+      const bool follow_path = previous_phase == "follow path" ||
+                               time - m.reacquire_progress_time > kReacquireHeadway;
+      if (follow_path) {
+        size_t nearest = 0;
+        for (size_t k = 1; k < m.trail.size(); ++k) {
+          if (Distance(m.est, m.trail[k]) < Distance(m.est, m.trail[nearest])) nearest = k;
+        }
+        if (previous_phase != "follow path" && !m.trail.empty())
+          m.trail.erase(m.trail.begin(), m.trail.begin() + static_cast<std::ptrdiff_t>(nearest));
+        while (!m.trail.empty() && Distance(m.est, m.trail.front()) < kTrailReached) m.trail.pop_front();
+      }
+      if (follow_path && !m.trail.empty()) {
+        m.phase = "follow path";
+        target = m.trail.front();
+      } else {
+        m.phase = "reacquire";
+        if (std::abs(bearing) > std::max(0.2, keep - kTurnMargin)) return Wheels(0, 2.0 * bearing, lim);
+        target = {loc.x, loc.y};
+        stop_short = 1.0;
+      }
     } else {
       if (std::abs(bearing) > m.half_fov - kTurnMargin) {
         m.phase = "keep in view";

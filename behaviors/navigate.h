@@ -33,6 +33,7 @@
 #ifndef COALESCE_BEHAVIORS_NAVIGATE_H_
 #define COALESCE_BEHAVIORS_NAVIGATE_H_
 
+#include <deque>
 #include <map>
 #include <string>
 #include <vector>
@@ -99,6 +100,10 @@ class NavigateBehavior final : public TaskBehavior {
     // Localization through a teammate.
     int localizer = -1;        // member index
     PoseMessage localizer_pose;
+    // The localizer's path (world frame), a point every kTrailStep metres it
+    // travelled, oldest first; followed when it is out of sight.
+    std::deque<sim::Vec2> trail;
+    double reacquire_best = 0, reacquire_progress_time = 0;  // m, s
     double range_limit = 4, half_fov = M_PI / 2;
     // Goal and motion.
     bool goal_set = false;

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 #include "tests/behaviors/task_harness.h"
 
@@ -97,6 +98,47 @@ TEST(NavigateTest, LeaderAndFollowerWithoutGpsBothReachTheirGoals) {
   // The follower's own estimate, from the leader's gps pose and its fiducial
   // detection (plus odometry between fixes), stays within a few centimetres.
   EXPECT_LT(worst_error, 0.2);
+}
+
+TEST(NavigateTest, FollowerDeadReckonsThroughAnOcclusionAndReacquiresItsLeader) {
+  sim::WorldDef def = Arena(10, 6);
+  // A pillar between the two lanes: it hides the leader from the follower
+  // for a stretch of the way.
+  sim::ObstacleDef pillar;
+  pillar.id = "pillar";
+  pillar.shape.kind = sim::ShapeKind::kCircle;
+  pillar.shape.radius = 0.25;
+  pillar.pose = {4.6, 2.6, 0};
+  def.obstacles.push_back(pillar);
+  def.robots.push_back(Robot("lead", "leader", {2.0, 2.0, 0.0}));
+  def.robots.push_back(Robot("foll", "follower", {1.0, 3.2, 0.0}));
+  TaskSpec task;
+  task.type = "navigate";
+  task.posts = {{8.0, 2.0}, {6.8, 3.2}};
+  task.goal_radius = 0.3;
+  task.time_limit = 40;
+  NavigateBehavior nav;
+  int hidden_steps = 0;
+  double worst_error = 0;
+  const auto result = RunTask(def, 2, nav, task, {0, 1}, 45, [&](const sim::World& w, const sim::SensorSystem& s) {
+    const sim::DeviceReading* fid = s.Readings(1).FirstOf(sim::DeviceKind::kFiducial);
+    bool sees = false;
+    for (const sim::FiducialDetection& d : fid->fiducial.detections) sees = sees || d.fiducial_id == 1;
+    if (!sees) ++hidden_steps;
+    sim::Pose2 est;
+    if (nav.PoseEstimate(1, &est)) {
+      const sim::Pose2 truth = w.Bodies()[w.RobotBody(1)].pose;
+      worst_error = std::max(worst_error, std::hypot(est.x - truth.x, est.y - truth.y));
+    }
+  });
+  ASSERT_EQ(result.status.state, BehaviorState::kDone) << result.status.reason << " / " << result.status.phase;
+  // The pillar really hid the leader for a while (over half a second).
+  EXPECT_GT(hidden_steps, 30);
+  EXPECT_LT(Dist(result.final_poses[0], {8.0, 2.0}), 0.3);
+  EXPECT_LT(Dist(result.final_poses[1], {6.8, 3.2}), 0.3);
+  EXPECT_EQ(result.obstacle_contacts, 0);
+  // Odometry carried the estimate across the gap.
+  EXPECT_LT(worst_error, 0.25);
 }
 
 class ChainTest : public ::testing::TestWithParam<int> {};
