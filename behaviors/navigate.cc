@@ -29,6 +29,8 @@ constexpr double kTurnMargin = 12.0 * M_PI / 180.0;
 constexpr double kTrailStep = 0.3;
 constexpr size_t kTrailLength = 60;
 constexpr double kTrailReached = 0.45;
+// Distance [m] to the goal within which a follower drives straight there.
+constexpr double kFinalApproach = 0.8;
 // Seconds of pursuit without closing in by 0.2 m before following the path.
 constexpr double kReacquireHeadway = 3.0;
 
@@ -357,7 +359,11 @@ WheelCommand NavigateBehavior::Command(double time, MemberState& m, const sim::R
   double allowed_min = -M_PI, allowed_max = M_PI;
   double stop_short = 0;
   m.phase = "drive";
-  if (!m.gps && m.localizer >= 0) {
+  // The last stretch to the goal may take the localizer out of view for a
+  // moment: odometry alone carries the estimate that far.
+  const bool final_approach = to_goal < kFinalApproach;
+  if (final_approach && !m.gps) m.phase = "final approach";
+  if (!m.gps && m.localizer >= 0 && !final_approach) {
     while (!m.trail.empty() && Distance(m.est, m.trail.front()) < kTrailReached) m.trail.pop_front();
     const PoseMessage& lp = m.localizer_pose;
     const sim::Pose2 loc = Extrapolate(lp.pose, lp.arrived ? 0 : lp.v, lp.arrived ? 0 : lp.w,
@@ -493,8 +499,20 @@ std::vector<WheelCommand> NavigateBehavior::Step(double time,
   AssignGoals();
   int arrived = 0;
   for (int i = 0; i < n; ++i) {
-    commands[i] = Command(time, members_[i], *readings[i]);
-    if (members_[i].arrived) ++arrived;
+    MemberState& m = members_[i];
+    commands[i] = Command(time, m, *readings[i]);
+    if (m.arrived) ++arrived;
+    // An arrived follower tells its localizer not to wait for it, seen or not.
+    if (m.arrived && !m.gps && m.localizer >= 0 && m.updated) {
+      const sim::Vec2 rel = sim::ToBody(m.est, {m.localizer_pose.pose.x, m.localizer_pose.pose.y});
+      Message track;
+      track.from = m.member.robot;
+      track.time = time;
+      track.topic = "track";
+      track.values = {static_cast<double>(members_[m.localizer].member.robot), sim::Norm(rel),
+                      std::atan2(rel.y, rel.x), m.range_limit, m.half_fov, 1.0};
+      channel.Post(track);
+    }
   }
   std::string phase;
   for (const MemberState& m : members_) phase += (phase.empty() ? "" : " ") + m.member.id + ":" + m.phase;
