@@ -90,7 +90,7 @@ void NavigateBehavior::Start(double time, const TaskSpec& task, const std::vecto
     m.limits = LimitsOf(members[i].type, speed_);
     if (members[i].type != nullptr) {
       for (const sim::DeviceDef& d : members[i].type->devices) {
-        if (sim::ParseDeviceKind(d.kind) == sim::DeviceKind::kGps) m.gps = true;
+        if (sim::ParseDeviceKind(d.kind) == sim::DeviceKind::kGps) m.gps = members[i].role != "follower";
       }
     }
     member_of_fiducial_[m.fiducial_id] = static_cast<int>(i);
@@ -340,7 +340,7 @@ WheelCommand NavigateBehavior::Command(double time, MemberState& m, const sim::R
   if (!m.has_pose) {
     // Never localized: turn on the spot so the fiducial sweeps for a teammate.
     m.phase = "search localizer";
-    return m.gps ? WheelCommand{} : Wheels(0, 0.6, lim);
+    return m.leader_now ? WheelCommand{} : Wheels(0, 0.6, lim);
   }
   if (!m.goal_set) {
     m.phase = "wait for goal";
@@ -362,8 +362,8 @@ WheelCommand NavigateBehavior::Command(double time, MemberState& m, const sim::R
   // The last stretch to the goal may take the localizer out of view for a
   // moment: odometry alone carries the estimate that far.
   const bool final_approach = to_goal < kFinalApproach;
-  if (final_approach && !m.gps) m.phase = "final approach";
-  if (!m.gps && m.localizer >= 0 && !final_approach) {
+  if (final_approach && !m.leader_now) m.phase = "final approach";
+  if (!m.leader_now && m.localizer >= 0 && !final_approach) {
     while (!m.trail.empty() && Distance(m.est, m.trail.front()) < kTrailReached) m.trail.pop_front();
     const PoseMessage& lp = m.localizer_pose;
     const sim::Pose2 loc = Extrapolate(lp.pose, lp.arrived ? 0 : lp.v, lp.arrived ? 0 : lp.w,
@@ -461,10 +461,14 @@ std::vector<WheelCommand> NavigateBehavior::Step(double time,
     MemberState& m = members_[i];
     m.updated = m.posted = m.fid_pending = false;
     UpdateOdometry(m, *readings[i]);
-    if (m.gps) UpdateGps(m, *readings[i]);
-    if (m.updated && m.gps) PostPose(time, m, channel);
+    // A member leads while its gps reports; with the gps dead it falls back
+    // to localizing through a teammate like any follower.
+    const sim::DeviceReading* gps = m.gps ? readings[i]->FirstOf(sim::DeviceKind::kGps) : nullptr;
+    m.leader_now = gps != nullptr && gps->enabled && gps->valid;
+    if (m.leader_now) UpdateGps(m, *readings[i]);
+    if (m.updated && m.leader_now) PostPose(time, m, channel);
     const sim::DeviceReading* fid = readings[i]->FirstOf(sim::DeviceKind::kFiducial);
-    if (!m.gps && fid != nullptr && fid->valid && fid->stamp > m.fid_stamp) {
+    if (!m.leader_now && fid != nullptr && fid->valid && fid->stamp > m.fid_stamp) {
       m.fid_stamp = fid->stamp;
       m.fid_pending = true;
     }
@@ -503,7 +507,7 @@ std::vector<WheelCommand> NavigateBehavior::Step(double time,
     commands[i] = Command(time, m, *readings[i]);
     if (m.arrived) ++arrived;
     // An arrived follower tells its localizer not to wait for it, seen or not.
-    if (m.arrived && !m.gps && m.localizer >= 0 && m.updated) {
+    if (m.arrived && !m.leader_now && m.localizer >= 0 && m.updated) {
       const sim::Vec2 rel = sim::ToBody(m.est, {m.localizer_pose.pose.x, m.localizer_pose.pose.y});
       Message track;
       track.from = m.member.robot;
@@ -523,7 +527,7 @@ std::vector<WheelCommand> NavigateBehavior::Step(double time,
     return std::vector<WheelCommand>(n);
   }
   for (const MemberState& m : members_) {
-    if (m.gps || m.arrived) continue;
+    if (m.leader_now || m.arrived) continue;
     const double since = std::max(m.fix_time, start_time_);
     if (time - since > lost_timeout_) {
       status_.state = BehaviorState::kFailed;

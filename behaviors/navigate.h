@@ -21,8 +21,10 @@
 //   numbers["lost_timeout"]  s a follower may go without a fix [10];
 //   numbers["spacing"]       m between line slots [1.2];
 //   numbers["speed"]         m/s cruise speed [0.5].
-// Member::role "leader" / "follower" is informative: a member with a valid gps
-// reading acts as a leader, one without as a follower. Member::fiducial_id
+// Roles: a member with a gps device leads (localizes by gps) while that gps
+// reports; one without gps, whose gps is dead, or whose Member::role is
+// "follower" (a gps robot cast as a follower) localizes through a teammate.
+// Any other role string is ignored. Member::fiducial_id
 // names the fiducial its body carries (-1: robot index + 1, the world's default).
 //
 // Messages posted (Message::values):
@@ -85,7 +87,8 @@ class NavigateBehavior final : public TaskBehavior {
     Member member;
     int fiducial_id = -1;
     MotionLimits limits;
-    bool gps = false;
+    bool gps = false;          // has a gps device and is not cast as a follower
+    bool leader_now = false;   // gps reporting this step
     // Pose estimate (world frame), valid once has_pose.
     bool has_pose = false;
     sim::Pose2 est;

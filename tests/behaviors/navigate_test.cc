@@ -141,6 +141,41 @@ TEST(NavigateTest, FollowerDeadReckonsThroughAnOcclusionAndReacquiresItsLeader) 
   EXPECT_LT(worst_error, 0.25);
 }
 
+TEST(NavigateTest, GpsRobotCastAsFollowerOrWithADeadGpsLocalizesThroughTheLeader) {
+  sim::WorldDef def = Arena(10, 6);
+  def.robots.push_back(Robot("lead", "leader", {2.0, 2.0, 0.0}));
+  def.robots.push_back(Robot("other", "leader", {1.0, 3.2, 0.0}));  // has gps too
+  TaskSpec task;
+  task.type = "navigate";
+  task.posts = {{8.0, 2.0}, {6.8, 3.2}};
+  task.goal_radius = 0.3;
+  task.time_limit = 40;
+  {
+    NavigateBehavior nav;
+    int through_leader = 0;
+    const auto result = RunTask(def, 3, nav, task, {0, 1}, 45,
+                                [&](const sim::World&, const sim::SensorSystem&) {
+                                  if (nav.Localizer(1) == 0) ++through_leader;
+                                },
+                                {"leader", "follower"});
+    ASSERT_EQ(result.status.state, BehaviorState::kDone) << result.status.reason;
+    EXPECT_LT(Dist(result.final_poses[1], {6.8, 3.2}), 0.3);
+    EXPECT_GT(through_leader, 100);
+  }
+  {
+    NavigateBehavior nav;
+    int through_leader = 0;
+    const auto result = RunTask(def, 3, nav, task, {0, 1}, 45,
+                                [&](const sim::World&, const sim::SensorSystem&) {
+                                  if (nav.Localizer(1) == 0) ++through_leader;
+                                },
+                                {}, [](sim::SensorSystem& s) { s.SetDeviceEnabled(1, "gps", false); });
+    ASSERT_EQ(result.status.state, BehaviorState::kDone) << result.status.reason;
+    EXPECT_LT(Dist(result.final_poses[1], {6.8, 3.2}), 0.3);
+    EXPECT_GT(through_leader, 100);
+  }
+}
+
 class ChainTest : public ::testing::TestWithParam<int> {};
 
 TEST_P(ChainTest, ALineOfFollowersLocalizingThroughOneAnotherReachesTheGoals) {

@@ -98,17 +98,23 @@ struct RunResult {
 };
 
 // Steps world, sensors and behavior until the behavior stops or `max_time`
-// [s] passes; `after_step` sees the world after every physics step.
+// [s] passes; `after_step` sees the world after every physics step, `roles`
+// override the members' roles, `setup` may kill devices before the start.
 inline RunResult RunTask(const sim::WorldDef& def, std::uint64_t seed, TaskBehavior& behavior,
                          const TaskSpec& task, const std::vector<int>& robots, double max_time,
                          const std::function<void(const sim::World&, const sim::SensorSystem&)>&
-                             after_step = nullptr) {
+                             after_step = nullptr,
+                         const std::vector<std::string>& roles = {},
+                         const std::function<void(sim::SensorSystem&)>& setup = nullptr) {
   std::unique_ptr<sim::World> world = sim::MakeBox2dWorld(def);
   sim::SensorSystem sensors(def, seed);
+  if (setup) setup(sensors);
   AllChannel channel;
   RunResult result;
   sensors.Update(world->Time(), world->Bodies(), world->Contacts());
-  behavior.Start(world->Time(), task, MembersOf(def, robots));
+  std::vector<Member> members = MembersOf(def, robots);
+  for (size_t i = 0; i < roles.size() && i < members.size(); ++i) members[i].role = roles[i];
+  behavior.Start(world->Time(), task, members);
   const int steps = static_cast<int>(std::lround(max_time / def.physics.time_step));
   std::vector<int> member_body;
   for (int r : robots) member_body.push_back(world->RobotBody(r));
