@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <cstdio>
 
 namespace coalesce::behaviors {
@@ -200,7 +201,8 @@ NavigateBehavior::FixResult NavigateBehavior::TryFiducialFix(double time, int i,
     auto it = member_of_fiducial_.find(det.fiducial_id);
     if (it == member_of_fiducial_.end() || it->second == i) continue;
     const PoseMessage p = LatestPose(inbox, members_[it->second].member.robot);
-    if (!p.ok || time - p.time > kMaxPoseAge || p.depth + 1 >= n + 1) continue;
+    // A depth of n or more can only come from a cycle of followers.
+    if (!p.ok || time - p.time > kMaxPoseAge || p.depth >= n) continue;
     if (!p.arrived && p.time - p.fix_time > kMaxFixAge) continue;
     bool better = best < 0;
     if (!better) {
