@@ -107,10 +107,11 @@ void NavigateBehavior::Start(double time, const TaskSpec& task, const std::vecto
   }
 }
 
-bool NavigateBehavior::PoseEstimate(int member, sim::Pose2* pose) const {
+bool NavigateBehavior::PoseEstimate(int member, sim::Pose2* pose, double* stamp) const {
   if (member < 0 || member >= static_cast<int>(members_.size()) || !members_[member].has_pose)
     return false;
   *pose = members_[member].est;
+  if (stamp != nullptr) *stamp = members_[member].estimate_time;
   return true;
 }
 
@@ -231,7 +232,7 @@ NavigateBehavior::FixResult NavigateBehavior::TryFiducialFix(double time, int i,
   const sim::Pose2 measured = PoseFromFiducial(seen, *best_detection, mount);
   // The odometry prediction may lag the fiducial stamp slightly; the blend
   // absorbs it.
-  m.est = m.has_pose && m.localizer == best ? Blend(m.est, measured, kFiducialBlend) : measured;
+  m.est = m.has_pose ? Blend(m.est, measured, kFiducialBlend) : measured;
   if (m.localizer != best) m.trail.clear();
   m.has_pose = true;
   m.estimate_time = fid->stamp;

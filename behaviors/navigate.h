@@ -62,8 +62,9 @@ class NavigateBehavior final : public TaskBehavior {
   BehaviorStatus Status() const override { return status_; }
 
   // The member's current pose estimate (world frame) and whether it has one;
-  // for tests and the recorder.
-  bool PoseEstimate(int member, sim::Pose2* pose) const;
+  // `stamp` [s], if given, gets the simulated time the estimate is for (its
+  // last odometry, gps or fiducial update). For tests and the recorder.
+  bool PoseEstimate(int member, sim::Pose2* pose, double* stamp = nullptr) const;
   // The member index a follower last localized through, -1 if none.
   int Localizer(int member) const;
 

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "tests/behaviors/task_harness.h"
@@ -196,16 +197,41 @@ TEST_P(ChainTest, ALineOfFollowersLocalizingThroughOneAnotherReachesTheGoals) {
   // How often the last follower localized through another follower (the
   // robots ahead of it hide the leader, Fig. 4).
   int through_follower = 0, samples = 0;
-  const auto result = RunTask(def, 5, nav, task, robots, 60, [&](const sim::World&, const sim::SensorSystem&) {
+  double last_error = 0;  // worst estimate error of the last follower [m]
+  double error_sum = 0;
+  int error_samples = 0;
+  const auto result = RunTask(def, 5, nav, task, robots, 60, [&](const sim::World& w, const sim::SensorSystem&) {
+    // Compared on the step right after an update, when the estimate is for
+    // (almost) the world's time: a 10 Hz estimate lags by up to 0.1 s otherwise.
+    sim::Pose2 est;
+    double stamp = 0;
+    // The first fixes are single raw measurements compounded along the
+    // chain; the filter has settled after 2 s.
+    if (nav.PoseEstimate(followers, &est, &stamp) && w.Time() - stamp < 1.5 * def.physics.time_step &&
+        w.Time() > 2.0) {
+      const sim::Pose2 truth = w.Bodies()[w.RobotBody(followers)].pose;
+      const double e = std::hypot(est.x - truth.x, est.y - truth.y);
+      last_error = std::max(last_error, e);
+      error_sum += e;
+      ++error_samples;
+    }
     const int loc = nav.Localizer(followers);
     if (loc < 0) return;
     ++samples;
     if (loc != 0) ++through_follower;
   });
+  const double mean_error = error_sum / std::max(1, error_samples);
+  std::printf("followers %d: last follower's estimate error mean %.3f m, worst %.3f m; done in %.1f s\n",
+              followers, mean_error, last_error, result.end_time);
   ASSERT_EQ(result.status.state, BehaviorState::kDone) << result.status.reason << " / " << result.status.phase;
   for (int k = 0; k <= followers; ++k) {
     EXPECT_LT(Dist(result.final_poses[k], {14.0 - 1.2 * k, 3.0}), 0.3) << "member " << k;
   }
+  // Errors add up along the chain (each link adds the fiducial's noise and
+  // the localizer's heading error times the range) but stay bounded.
+  EXPECT_GT(error_samples, 50);
+  EXPECT_LT(mean_error, 0.03 + 0.02 * followers);
+  EXPECT_LT(last_error, 0.1 + 0.06 * followers);
   if (followers >= 2) {
     EXPECT_GT(through_follower, samples / 2);
   }
