@@ -83,8 +83,11 @@ TEST(NavigateTest, LeaderAndFollowerWithoutGpsBothReachTheirGoals) {
   task.time_limit = 40;
   NavigateBehavior nav;
   double worst_error = 0;
-  int fixes_checked = 0;
-  const auto result = RunTask(def, 3, nav, task, {0, 1}, 45, [&](const sim::World& w, const sim::SensorSystem&) {
+  int fixes_checked = 0, steps = 0, leader_in_view = 0;
+  const auto result = RunTask(def, 3, nav, task, {0, 1}, 45, [&](const sim::World& w, const sim::SensorSystem& s) {
+    ++steps;
+    for (const sim::FiducialDetection& d : s.Readings(1).FirstOf(sim::DeviceKind::kFiducial)->fiducial.detections)
+      if (d.fiducial_id == 1) ++leader_in_view;
     sim::Pose2 est;
     if (!nav.PoseEstimate(1, &est)) return;
     const sim::Pose2 truth = w.Bodies()[w.RobotBody(1)].pose;
@@ -96,6 +99,8 @@ TEST(NavigateTest, LeaderAndFollowerWithoutGpsBothReachTheirGoals) {
   EXPECT_LT(Dist(result.final_poses[1], {6.8, 3.2}), 0.3);
   EXPECT_EQ(nav.Localizer(1), 0);
   EXPECT_GT(fixes_checked, 100);
+  // The follower kept its leader in the fiducial's field of view throughout.
+  EXPECT_GT(leader_in_view, 0.97 * steps) << leader_in_view << " of " << steps;
   // The follower's own estimate, from the leader's gps pose and its fiducial
   // detection (plus odometry between fixes), stays within a few centimetres.
   EXPECT_LT(worst_error, 0.2);
