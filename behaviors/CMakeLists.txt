@@ -7,5 +7,8 @@ add_library(coalesce_behaviors STATIC
   box_push.cc
   forage.cc
   sentry.cc
+  local_planner.cc
+  navigate.cc
+  find_entity.cc
 )
 target_link_libraries(coalesce_behaviors PUBLIC coalesce_sim)

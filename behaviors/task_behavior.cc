@@ -3,6 +3,8 @@
 #include "behaviors/box_push.h"
 #include "behaviors/forage.h"
 #include "behaviors/sentry.h"
+#include "behaviors/find_entity.h"
+#include "behaviors/navigate.h"
 
 namespace coalesce::behaviors {
 
@@ -13,6 +15,8 @@ std::unique_ptr<TaskBehavior> MakeTaskBehavior(const std::string& type) {
   if (type == "forage") return std::make_unique<ForageBehavior>(false);
   if (type == "cleanup") return std::make_unique<ForageBehavior>(true);
   if (type == "sentry") return std::make_unique<SentryBehavior>();
+  if (type == "navigate") return std::make_unique<NavigateBehavior>();
+  if (type == "find_entity") return std::make_unique<FindEntityBehavior>();
   return nullptr;
 }
 
