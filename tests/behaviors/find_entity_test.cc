@@ -7,7 +7,7 @@
 
 #include <cmath>
 
-#include "tests/behaviors/task_harness.h"
+#include "tests/behaviors/nav_harness.h"
 
 namespace coalesce::behaviors {
 namespace {

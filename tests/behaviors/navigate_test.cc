@@ -11,7 +11,7 @@
 #include <cstdio>
 #include <string>
 
-#include "tests/behaviors/task_harness.h"
+#include "tests/behaviors/nav_harness.h"
 
 namespace coalesce::behaviors {
 namespace {

@@ -1,0 +1,166 @@
+// Runs one task behavior in real physics (Box2D) with real sensors and an
+// all-connected message channel, for the behavior tests.
+#ifndef COALESCE_TESTS_BEHAVIORS_NAV_HARNESS_H_
+#define COALESCE_TESTS_BEHAVIORS_NAV_HARNESS_H_
+
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "behaviors/task_behavior.h"
+#include "sim/sensors.h"
+#include "sim/world.h"
+
+namespace coalesce::behaviors::testing {
+
+// Every message reaches every member (the tests do not model comm range).
+class AllChannel final : public Channel {
+ public:
+  void Post(const Message& message) override { messages_.push_back(message); }
+  std::vector<Message> Received(int) const override { return messages_; }
+  size_t size() const { return messages_.size(); }
+
+ private:
+  std::vector<Message> messages_;
+};
+
+inline sim::DeviceDef Device(const std::string& kind, std::map<std::string, double> attributes = {}) {
+  sim::DeviceDef d;
+  d.kind = kind;
+  d.name = kind;
+  d.attributes = std::move(attributes);
+  return d;
+}
+
+// A round robot (radius 0.2 m); `gps` adds localization.
+inline sim::RobotTypeDef RoundRobot(const std::string& name, bool gps) {
+  sim::RobotTypeDef t;
+  t.name = name;
+  t.shape.kind = sim::ShapeKind::kCircle;
+  t.shape.radius = 0.2;
+  t.mass = 6;
+  t.wheel_base = 0.3;
+  t.max_wheel_speed = 0.7;
+  t.max_force = 20;
+  t.devices = {Device("laser", {{"fov", 180}, {"range", 4}, {"beams", 31}, {"rate", 10}}),
+               Device("fiducial", {{"fov", 180}, {"range", 4}, {"rate", 10}}),
+               Device("odometry", {{"rate", 10}}), Device("bumper")};
+  if (gps) t.devices.push_back(Device("gps", {{"rate", 10}}));
+  return t;
+}
+
+inline sim::RobotDef Robot(const std::string& id, const std::string& type, sim::Pose2 pose) {
+  sim::RobotDef r;
+  r.id = id;
+  r.type = type;
+  r.pose = pose;
+  return r;
+}
+
+inline sim::ObstacleDef Block(const std::string& id, sim::Vec2 centre, sim::Vec2 half) {
+  sim::ObstacleDef o;
+  o.id = id;
+  o.shape.kind = sim::ShapeKind::kBox;
+  o.shape.half_extents = half;
+  o.pose = {centre.x, centre.y, 0};
+  return o;
+}
+
+// The coalition of robots `robots` (indices into def.robots), roles from gps.
+inline std::vector<Member> MembersOf(const sim::WorldDef& def, const std::vector<int>& robots) {
+  std::vector<Member> members;
+  for (int r : robots) {
+    Member m;
+    m.robot = r;
+    m.id = def.robots[r].id;
+    m.type = &def.robot_types.at(def.robots[r].type);
+    bool gps = false;
+    for (const sim::DeviceDef& d : m.type->devices) gps = gps || d.kind == "gps";
+    m.role = gps ? "leader" : "follower";
+    m.fiducial_id = def.robots[r].fiducial_id >= 0 ? def.robots[r].fiducial_id : r + 1;
+    members.push_back(m);
+  }
+  return members;
+}
+
+struct RunResult {
+  BehaviorStatus status;
+  double end_time = 0;                 // s, when the behavior stopped running (or max_time)
+  std::vector<sim::Pose2> final_poses; // true poses of every robot, by robot index
+  std::uint64_t hash = 0;              // world state hash at the end
+  int obstacle_contacts = 0;           // steps with a member touching an obstacle or wall
+  std::vector<std::vector<sim::Pose2>> trail;  // true member poses every 0.5 s
+};
+
+// Steps world, sensors and behavior until the behavior stops or `max_time`
+// [s] passes; `after_step` sees the world after every physics step, `roles`
+// override the members' roles, `setup` may kill devices before the start.
+inline RunResult RunTask(const sim::WorldDef& def, std::uint64_t seed, TaskBehavior& behavior,
+                         const TaskSpec& task, const std::vector<int>& robots, double max_time,
+                         const std::function<void(const sim::World&, const sim::SensorSystem&)>&
+                             after_step = nullptr,
+                         const std::vector<std::string>& roles = {},
+                         const std::function<void(sim::SensorSystem&)>& setup = nullptr) {
+  std::unique_ptr<sim::World> world = sim::MakeBox2dWorld(def);
+  sim::SensorSystem sensors(def, seed);
+  if (setup) setup(sensors);
+  AllChannel channel;
+  RunResult result;
+  sensors.Update(world->Time(), world->Bodies(), world->Contacts());
+  std::vector<Member> members = MembersOf(def, robots);
+  for (size_t i = 0; i < roles.size() && i < members.size(); ++i) members[i].role = roles[i];
+  behavior.Start(world->Time(), task, members);
+  const int steps = static_cast<int>(std::lround(max_time / def.physics.time_step));
+  std::vector<int> member_body;
+  for (int r : robots) member_body.push_back(world->RobotBody(r));
+  for (int s = 0; s < steps; ++s) {
+    std::vector<const sim::RobotReadings*> readings;
+    for (int r : robots) readings.push_back(&sensors.Readings(r));
+    const std::vector<WheelCommand> commands = behavior.Step(world->Time(), readings, channel);
+    if (behavior.Status().state != BehaviorState::kRunning) break;
+    for (size_t i = 0; i < robots.size(); ++i)
+      world->SetWheelSpeeds(robots[i], commands[i].left, commands[i].right);
+    world->Step();
+    sensors.Update(world->Time(), world->Bodies(), world->Contacts());
+    bool touching = false;
+    for (const sim::Contact& c : world->Contacts()) {
+      for (int b : member_body) {
+        const int other = c.body_a == b ? c.body_b : (c.body_b == b ? c.body_a : -1);
+        if (other < 0) continue;
+        const sim::BodyKind k = world->Bodies()[other].kind;
+        touching = touching || k == sim::BodyKind::kObstacle || k == sim::BodyKind::kWall;
+      }
+    }
+    if (touching) ++result.obstacle_contacts;
+    if (s % 30 == 0) {
+      std::vector<sim::Pose2> poses;
+      for (int b : member_body) poses.push_back(world->Bodies()[b].pose);
+      result.trail.push_back(poses);
+    }
+    if (after_step) after_step(*world, sensors);
+    if (std::getenv("NAVDBG") != nullptr && s % 60 == 0) {
+      std::printf("%5.1f", world->Time());
+      for (int b : member_body)
+        std::printf(" (%.2f %.2f %.2f)", world->Bodies()[b].pose.x, world->Bodies()[b].pose.y,
+                    world->Bodies()[b].pose.theta);
+      std::printf(" %s\n", behavior.Status().phase.c_str());
+    }
+  }
+  result.status = behavior.Status();
+  result.end_time = world->Time();
+  for (size_t r = 0; r < def.robots.size(); ++r)
+    result.final_poses.push_back(world->Bodies()[world->RobotBody(static_cast<int>(r))].pose);
+  result.hash = world->StateHash();
+  return result;
+}
+
+inline double Dist(const sim::Pose2& p, sim::Vec2 q) { return std::hypot(p.x - q.x, p.y - q.y); }
+
+}  // namespace coalesce::behaviors::testing
+
+#endif  // COALESCE_TESTS_BEHAVIORS_NAV_HARNESS_H_
