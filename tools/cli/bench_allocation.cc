@@ -27,6 +27,7 @@
 #include "allocation/instances.h"
 #include "allocation/method.h"
 #include "tools/cli/app.h"
+#include "tools/cli/problem_loader.h"
 
 namespace coalesce::cli {
 namespace {
@@ -152,6 +153,66 @@ void TimingSection(std::ostream& out, bool quick) {
   for (const std::string& n : notes) out << "  note: " << n << "\n";
 }
 
+
+// The settings the targets are stated for (issue 3): each method on the team
+// size its paper uses, against its target, CPU time, median of 5.
+void TargetSection(std::ostream& out) {
+  out << "\n== paper settings against their targets (CPU time, median of 5) ==\n";
+  struct Target {
+    std::string method;
+    std::string setting;
+    allocation::Problem problem;
+    allocation::Tree params;
+    double target;  // s
+  };
+  std::vector<Target> targets;
+  {
+    allocation::InstanceOptions o = TeamOptions(1000);
+    o.tasks = 20;
+    targets.push_back({"leader-follower", "1000 robots, 20 tasks", allocation::RandomInstance(o, 1),
+                       allocation::Tree(), 0.050});
+  }
+  {
+    allocation::InstanceOptions o = TeamOptions(40);
+    o.tasks = 7;
+    allocation::Tree params = allocation::Tree::Map("allocation.params");
+    params.Set("k", allocation::Tree::Number(3, "allocation.params.k"));
+    targets.push_back({"vig-adams", "k = 3, 40 robots, 7 tasks", allocation::RandomInstance(o, 1),
+                       params, 0.100});
+  }
+  {
+    allocation::InstanceOptions o = TeamOptions(180);
+    o.group_min = o.group_max = 12;
+    o.device_form = false;  // Ren et al.'s resource vectors
+    targets.push_back({"hierarchical", "180 robots, groups of 12", allocation::RandomInstance(o, 1),
+                       allocation::Tree(), 0.020});
+  }
+  // IQ-ASyMTRe's tasks need schemas the random generator does not make: its
+  // paper's 12-robot team (8 leaders, 4 followers) from the scenario file.
+  const std::string iq_file = "scenarios/papers/zhang_parker_fig6_table2.yaml";
+  try {
+    ProblemFile f = LoadProblemFile(iq_file);
+    targets.push_back({"iq-asymtre", "12 robots (" + iq_file + ")", std::move(f.problem), f.params,
+                       0.010});
+  } catch (const std::exception& e) {
+    out << "  iq-asymtre: skipped, " << e.what() << " (run from the repository root)\n";
+  }
+  out << std::left << std::setw(18) << "method" << std::setw(44) << "setting" << std::setw(12)
+      << "time" << std::setw(12) << "target" << "\n";
+  for (const Target& t : targets) {
+    std::vector<double> times;
+    for (int r = 0; r < 5; ++r) {
+      const auto t0 = Clock::now();
+      allocation::RunMethod(t.method, t.problem, t.params);
+      times.push_back(Seconds(t0, Clock::now()));
+    }
+    const double med = Median(times);
+    out << std::left << std::setw(18) << t.method << std::setw(44) << t.setting << std::setw(12)
+        << FormatTime(med) << std::setw(12) << ("< " + FormatTime(t.target))
+        << (med < t.target ? "met" : "NOT met") << "\n";
+  }
+}
+
 void RatioSection(std::ostream& out, int seeds) {
   out << "\n== TotalValue(method) / TotalValue(optimal), " << seeds
       << " random instances (8 robots, 3 tasks, device and plain forms alternating) ==\n";
@@ -263,6 +324,7 @@ int BenchAllocationCommand(const std::vector<std::string>& args, Io& io) {
   io.out << "methods:";
   for (const auto* m : allocation::Registry::Global().List()) io.out << " " << m->name;
   io.out << "\n";
+  TargetSection(io.out);
   TimingSection(io.out, quick);
   RatioSection(io.out, seeds);
   ExplicitSection(io.out, quick);
