@@ -212,6 +212,13 @@ void PrintText(std::ostream& os, const allocation::Problem& p, const Run& run, b
   for (const auto& u : r.unassigned) {
     os << "  " << p.tasks[u.task].id << " unassigned: " << u.reason << "\n";
   }
+  // A plan step is a precondition (IQ-ASyMTRe's information task) that a
+  // waiting task needs before it can be assigned.
+  for (const auto& step : r.plan) {
+    os << "  plan " << step.id << " (" << step.type << ") by [" << RobotIds(p, step.robots) << "]";
+    if (step.enables >= 0) os << " enables " << p.tasks[step.enables].id;
+    os << "  score " << step.score << "\n";
+  }
   if (!r.idle.empty()) os << "  idle: " << RobotIds(p, r.idle) << "\n";
   os << "  total value " << run.total_value << "\n";
   PrintStats(os, r.stats);
@@ -282,6 +289,25 @@ std::string RunJson(const allocation::Problem& p, const Run& run, bool by_index,
     w.Key("task");
     WriteTaskRef(w, p, u.task, by_index);
     w.Key("reason").String(u.reason);
+    w.EndObject();
+  }
+  w.EndArray();
+  w.Key("plan").BeginArray();
+  for (const auto& step : r.plan) {
+    w.BeginObject();
+    w.Key("id").String(step.id);
+    w.Key("type").String(step.type);
+    w.Key("robots").BeginArray();
+    for (int x : step.robots) WriteRobotRef(w, p, x, by_index);
+    w.EndArray();
+    w.Key("target");
+    WriteRobotRef(w, p, step.target, by_index);
+    w.Key("enables");
+    WriteTaskRef(w, p, step.enables, by_index);
+    w.Key("score").Number(step.score);
+    w.Key("details").BeginObject();
+    for (const auto& [k, v] : step.details) w.Key(k).Number(v);
+    w.EndObject();
     w.EndObject();
   }
   w.EndArray();
