@@ -12,6 +12,7 @@
 
 #include "sim/image.h"
 #include "sim/render.h"
+#include "tests/cli/bad_files.h"
 #include "tools/cli/app.h"
 #include "tools/cli/scenario_loader.h"
 
@@ -19,18 +20,6 @@ namespace coalesce::cli {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string ReadText(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-std::string Trim(std::string s) {
-  while (!s.empty() && (s.back() == '\n' || s.back() == '\r' || s.back() == ' ')) s.pop_back();
-  return s;
-}
 
 class RunTest : public ::testing::Test {
  protected:
@@ -193,31 +182,11 @@ TEST_F(RunTest, DurationOverrideAndRealtimePacing) {
 }
 
 TEST(ScenarioLoaderTest, EveryBadScenarioFailsWithItsExpectedMessage) {
-  const fs::path dir = fs::path(COALESCE_SOURCE_DIR) / "tests/cli/bad_scenarios";
-  std::vector<fs::path> files;
-  for (const auto& entry : fs::directory_iterator(dir)) {
-    if (entry.path().extension() == ".yaml") files.push_back(entry.path());
-  }
-  std::sort(files.begin(), files.end());
-  EXPECT_GE(files.size(), 15u);
-  for (const fs::path& file : files) {
-    SCOPED_TRACE(file.filename().string());
-    fs::path expected_file = file;
-    expected_file.replace_extension(".expected");
-    ASSERT_TRUE(fs::exists(expected_file)) << "no expectation for " << file;
-    const std::string expected = Trim(ReadText(expected_file));
-    // Paths in messages are relative to the source tree so the files are portable.
-    const std::string name = "bad_scenarios/" + file.filename().string();
-    try {
-      ParseScenario(ReadText(file), (dir / file.filename()).string());
-      ADD_FAILURE() << name << " loaded without error";
-    } catch (const LoadError& e) {
-      std::string what = e.what();
-      const std::string prefix = dir.string() + "/";
-      if (what.rfind(prefix, 0) == 0) what = "bad_scenarios/" + what.substr(prefix.size());
-      EXPECT_EQ(what, expected);
-    }
-  }
+  // Parsed with their real paths, so `world:` includes resolve as for a user.
+  ExpectEveryBadFileFails(fs::path(COALESCE_SOURCE_DIR) / "tests/cli/bad_scenarios", 15,
+                          [](const std::string& text, const std::string& path) {
+                            ParseScenario(text, path);
+                          });
 }
 
 TEST(ScenarioLoaderTest, DemoScenarioLoads) {

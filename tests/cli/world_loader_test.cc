@@ -11,46 +11,18 @@
 #include <sstream>
 
 #include "sim/world.h"
+#include "tests/cli/bad_files.h"
 
 namespace coalesce::cli {
 namespace {
 
 namespace fs = std::filesystem;
 
-std::string ReadText(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-std::string Trim(std::string s) {
-  while (!s.empty() && (s.back() == '\n' || s.back() == '\r' || s.back() == ' ')) s.pop_back();
-  return s;
-}
-
 TEST(WorldLoaderTest, EveryBadWorldFailsWithItsExpectedMessage) {
-  const fs::path dir = fs::path(COALESCE_SOURCE_DIR) / "tests/cli/bad_worlds";
-  std::vector<fs::path> files;
-  for (const auto& entry : fs::directory_iterator(dir)) {
-    if (entry.path().extension() == ".yaml") files.push_back(entry.path());
-  }
-  std::sort(files.begin(), files.end());
-  EXPECT_GE(files.size(), 25u);
-  for (const fs::path& file : files) {
-    SCOPED_TRACE(file.filename().string());
-    fs::path expected_file = file;
-    expected_file.replace_extension(".expected");
-    ASSERT_TRUE(fs::exists(expected_file)) << "no expectation for " << file;
-    const std::string expected = Trim(ReadText(expected_file));
-    const std::string name = "bad_worlds/" + file.filename().string();
-    try {
-      ParseWorld(ReadText(file), name);
-      ADD_FAILURE() << name << " loaded without error";
-    } catch (const LoadError& e) {
-      EXPECT_EQ(e.what(), expected);
-    }
-  }
+  ExpectEveryBadFileFails(fs::path(COALESCE_SOURCE_DIR) / "tests/cli/bad_worlds", 25,
+                          [](const std::string& text, const std::string& path) {
+                            ParseWorld(text, path);
+                          });
 }
 
 TEST(WorldLoaderTest, ExampleArenaLoadsAndBuilds) {

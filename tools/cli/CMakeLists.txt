@@ -10,6 +10,7 @@ add_library(coalesce_cli STATIC
   app.cc
   cmd_run.cc
   cmd_allocate.cc
+  bench_util.cc
   bench_sim.cc
   bench_allocation.cc
 )

@@ -12,7 +12,6 @@
 // 3. The explicit-form optimum (SolveExplicit) for n = 16, m = 8 (random and
 //    superadditive values) and for an 18-agent partition.
 // Timing figures (thread CPU time) appear here only; no result depends on them.
-#include <sys/utsname.h>
 #include <time.h>
 
 #include <algorithm>
@@ -27,46 +26,17 @@
 #include "allocation/instances.h"
 #include "allocation/method.h"
 #include "tools/cli/app.h"
+#include "tools/cli/bench_util.h"
 #include "tools/cli/problem_loader.h"
 
 namespace coalesce::cli {
 namespace {
 
-// The machine is shared, so the figures are this thread's CPU time, not wall
-// time: other processes' load does not inflate them.
 struct Clock {
-  using time_point = double;
-  static double now() {
-    timespec ts{};
-    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-    return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-  }
+  static double now() { return ThreadCpuSeconds(); }
 };
 
 double Seconds(double a, double b) { return b - a; }
-
-std::string CpuModel() {
-  std::ifstream in("/proc/cpuinfo");
-  for (std::string line; std::getline(in, line);) {
-    if (line.rfind("model name", 0) == 0) {
-      const size_t colon = line.find(':');
-      if (colon != std::string::npos) return line.substr(colon + 2);
-    }
-  }
-  return "unknown";
-}
-
-std::string Machine() {
-  utsname u{};
-  if (uname(&u) != 0) return "unknown";
-  return u.machine;
-}
-
-double Median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  if (v.empty()) return 0;
-  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
-}
 
 std::string FormatTime(double s) {
   std::ostringstream os;
@@ -320,7 +290,7 @@ int BenchAllocationCommand(const std::vector<std::string>& args, Io& io) {
     }
   }
   if (quick && seeds == 100) seeds = 20;
-  io.out << "coalesce bench allocation  machine " << Machine() << "  cpu " << CpuModel() << "\n";
+  io.out << "coalesce bench allocation on " << MachineDescription() << ", one thread, CPU time\n";
   io.out << "methods:";
   for (const auto* m : allocation::Registry::Global().List()) io.out << " " << m->name;
   io.out << "\n";

@@ -2,7 +2,6 @@
 // against bare Box2D stepping the same bodies in the same run, the sensor
 // system alone (grid versus brute force), and the cost of a rendered frame.
 #include <box2d/box2d.h>
-#include <sys/utsname.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -23,36 +22,17 @@
 #include "sim/sensors.h"
 #include "sim/world.h"
 #include "tools/cli/app.h"
+#include "tools/cli/bench_util.h"
 
 namespace coalesce::cli {
 namespace {
 
-// This thread's CPU time: on a shared two-core machine it is steadier than
-// wall time, and the loop is single-threaded, so it is the cost that matters.
 struct Clock {
   using time_point = double;
-  static double now() {
-    timespec ts{};
-    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-    return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-  }
+  static double now() { return ThreadCpuSeconds(); }
 };
 
 double Seconds(double a, double b) { return b - a; }
-
-double Median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? 0 : v[v.size() / 2];
-}
-
-std::string CpuModel() {
-  std::ifstream in("/proc/cpuinfo");
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
-  }
-  return "unknown CPU";
-}
 
 b2PolygonShape BoxOf(const sim::Shape& s) {
   b2PolygonShape p;
@@ -199,10 +179,8 @@ int BenchSimCommand(const std::vector<std::string>& args, Io& io) {
       return kExitBadInput;
     }
   }
-  utsname u{};
-  uname(&u);
-  io.out << "coalesce bench sim on " << CpuModel() << " (" << u.machine << ", "
-         << sysconf(_SC_NPROCESSORS_ONLN) << " cores), one thread; medians of " << reps << " runs\n\n";
+  io.out << "coalesce bench sim on " << MachineDescription() << ", one thread, CPU time; medians of "
+         << reps << " runs\n\n";
   char line[256];
   std::snprintf(line, sizeof line, "%6s %8s | %10s %7s | %10s %7s %6s | %10s %7s | %9s\n", "robots",
                 "sim s", "bare st/s", "bare RT", "no-sens", "RT", "ratio", "sensors", "RT",
