@@ -13,29 +13,16 @@
 #include <vector>
 
 #include "behaviors/task_behavior.h"
+#include "tests/behaviors/task_harness.h"
 #include "sim/sensors.h"
 #include "sim/world.h"
 
 namespace coalesce::behaviors::testing {
 
-// Every message reaches every member (the tests do not model comm range).
-class AllChannel final : public Channel {
- public:
-  void Post(const Message& message) override { messages_.push_back(message); }
-  std::vector<Message> Received(int) const override { return messages_; }
-  size_t size() const { return messages_.size(); }
-
- private:
-  std::vector<Message> messages_;
-};
-
-inline sim::DeviceDef Device(const std::string& kind, std::map<std::string, double> attributes = {}) {
-  sim::DeviceDef d;
-  d.kind = kind;
-  d.name = kind;
-  d.attributes = std::move(attributes);
-  return d;
-}
+// The channel and definition builders are box-push's harness's.
+using harness::AllChannel;
+using harness::Device;
+using harness::Robot;
 
 // A round robot (radius 0.2 m); `gps` adds localization.
 inline sim::RobotTypeDef RoundRobot(const std::string& name, bool gps) {
@@ -52,14 +39,6 @@ inline sim::RobotTypeDef RoundRobot(const std::string& name, bool gps) {
                Device("odometry", {{"rate", 10}}), Device("bumper")};
   if (gps) t.devices.push_back(Device("gps", {{"rate", 10}}));
   return t;
-}
-
-inline sim::RobotDef Robot(const std::string& id, const std::string& type, sim::Pose2 pose) {
-  sim::RobotDef r;
-  r.id = id;
-  r.type = type;
-  r.pose = pose;
-  return r;
 }
 
 inline sim::ObstacleDef Block(const std::string& id, sim::Vec2 centre, sim::Vec2 half) {

@@ -25,6 +25,7 @@ class AllChannel final : public Channel {
   void Post(const Message& message) override { messages_.push_back(message); }
   std::vector<Message> Received(int) const override { return messages_; }
   const std::vector<Message>& All() const { return messages_; }
+  size_t size() const { return messages_.size(); }
   int Count(const std::string& topic) const {
     int n = 0;
     for (const Message& m : messages_) n += m.topic == topic ? 1 : 0;
