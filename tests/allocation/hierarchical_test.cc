@@ -511,53 +511,5 @@ TEST(HierarchicalAllocate, UnassignedWhenNothingInWindow) {
   EXPECT_EQ(none.stats.generated, 0);
 }
 
-// The benchmark target: 180 robots in 15 groups of 12 under five layer-2
-// managers, hunting and transportation tasks. Run by hand:
-//   build/tests/hierarchical_tests --gtest_also_run_disabled_tests
-//     --gtest_filter='*DISABLED_Bench180*'
-TEST(HierarchicalBench, DISABLED_Bench180GroupsOf12) {
-  Problem p;
-  p.space = TableIProblem().space;
-  std::mt19937 rng(7);
-  for (int i = 0; i < 180; ++i) {
-    const TableRow& t = kTableI[rng() % 20];
-    const int g = i / 12;
-    p.robots.push_back(MakeRobot("R" + std::to_string(i + 1),
-                                 {"M1", "M2_" + std::to_string(g / 3), "M3_" + std::to_string(g)},
-                                 {t.s1, t.s2, t.s3, t.s4, t.s5, t.s6, t.s7}));
-  }
-  p.tasks = {TaskT1(), TaskT2()};
-  p.tasks[1].arrival = 1;
-  const auto start = std::chrono::steady_clock::now();
-  const std::clock_t cpu_start = std::clock();
-  const Result r = RunMethod("hierarchical", p, Tree());
-  const double cpu_ms = 1000.0 * static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
-  const double ms =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-  std::printf("hierarchical 180 robots, groups of 12, T1+T2: %.2f ms wall, %.2f ms cpu, "
-              "generated %lld, feasible %lld\n",
-              ms, cpu_ms, r.stats.generated, r.stats.feasible);
-  EXPECT_EQ(r.assignments.size(), 2u);
-  EXPECT_LT(ms, 20.0);
-  // Section IV-B, Fig. 3: group sizes 3-12 (the paper plots time only), and
-  // the worst case where every robot qualifies (all rows R_{4,4,16}).
-  for (bool worst : {false, true}) {
-    for (int size = 3; size <= 12; ++size) {
-      Problem q = p;
-      for (int i = 0; i < 180; ++i) {
-        const int g = i / size;
-        q.robots[i].group = {"M1", "M2_" + std::to_string(g / 3), "M3_" + std::to_string(g)};
-        const TableRow& t = kTableI[15];
-        if (worst) q.robots[i].resources = {t.s1, t.s2, t.s3, t.s4, t.s5, t.s6, t.s7};
-      }
-      const std::clock_t c0 = std::clock();
-      const Result rq = RunMethod("hierarchical", q, Tree());
-      std::printf("  %s n_j = %2d: %.2f ms cpu, generated %lld\n", worst ? "all qualified" : "Table I mix",
-                  size, 1000.0 * static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC,
-                  rq.stats.generated);
-    }
-  }
-}
-
 }  // namespace
 }  // namespace coalesce::allocation

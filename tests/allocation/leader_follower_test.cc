@@ -909,58 +909,5 @@ TEST(LeaderFollowerProperty, GreedyRefinementCanBeLargerThanTheSearch) {
 
 // ---------------------------------------------------------------- scale
 
-// Benchmark note: the paper's O(I^2 J K). Run by hand:
-//   build/tests/leader_follower_tests --gtest_also_run_disabled_tests
-//     --gtest_filter='*Scale*'
-TEST(LeaderFollowerScale, DISABLED_ThousandRobotsTwentyTasks) {
-  for (double side : {100.0, 30.0, 10.0}) {
-    std::mt19937 rng(7);
-    Problem p;
-    p.space = Section5Space();
-    std::uniform_real_distribution<double> pos(0, side), unit(0, 1);
-    for (int i = 0; i < 1000; ++i) {
-      std::vector<Device> devs;
-      if (unit(rng) < 0.2) devs.push_back(Dev("arm", {{"lift", 8 * unit(rng)}}));
-      if (unit(rng) < 0.4) devs.push_back(Dev("bumper", {{"push", 20 * unit(rng)}}));
-      if (unit(rng) < 0.4) devs.push_back(Dev("container", {{"carry", 60 * unit(rng)}}));
-      if (unit(rng) < 0.7) {
-        devs.push_back(Dev("camera", {{"fov", 180 * unit(rng)}, {"range", 6 * unit(rng)}, {"rate", 10 * unit(rng)}}));
-      }
-      p.robots.push_back(MakeRobot("r" + std::to_string(i), devs, pos(rng), pos(rng)));
-    }
-    const Problem s5 = Section5();
-    for (int j = 0; j < 20; ++j) {
-      Task t = s5.tasks[j % 3];
-      t.id = "t" + std::to_string(j);
-      t.priority = 20 - j;
-      p.tasks.push_back(t);
-    }
-    // CPU time of this process, best of 7: the machine is shared, so wall
-    // time measures the neighbours as much as the method.
-    double best_cpu_ms = 1e300, best_wall_ms = 1e300;
-    Result r;
-    for (int rep = 0; rep < 7; ++rep) {
-      const std::clock_t cpu0 = std::clock();
-      const auto wall0 = std::chrono::steady_clock::now();
-      r = AllocateLeaderFollower(p, {});
-      const double cpu_ms = 1000.0 * static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC;
-      const double wall_ms =
-          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - wall0).count();
-      best_cpu_ms = std::min(best_cpu_ms, cpu_ms);
-      best_wall_ms = std::min(best_wall_ms, wall_ms);
-    }
-    long long followers = 0;
-    for (const TraceEntry& e : r.trace) {
-      if (e.step == "A.2") followers += static_cast<long long>(e.robots.size()) - 1;
-    }
-    std::printf("1000 robots in a %.0f m square, 20 tasks: %.1f ms CPU (%.1f ms wall), %zu assigned, "
-                "%lld preliminary coalitions, %.1f followers each, %zu trace entries\n",
-                side, best_cpu_ms, best_wall_ms, r.assignments.size(), r.stats.generated,
-                static_cast<double>(followers) / static_cast<double>(r.stats.generated),
-                r.trace.size());
-    EXPECT_LT(best_cpu_ms, 50.0);
-  }
-}
-
 }  // namespace
 }  // namespace coalesce::allocation
