@@ -3,6 +3,7 @@
 add_library(coalesce_behaviors STATIC
   wander.cc
   task_behavior.cc
+  task_manager.cc
   task_motion.cc
   box_push.cc
   forage.cc
@@ -11,4 +12,4 @@ add_library(coalesce_behaviors STATIC
   navigate.cc
   find_entity.cc
 )
-target_link_libraries(coalesce_behaviors PUBLIC coalesce_sim)
+target_link_libraries(coalesce_behaviors PUBLIC coalesce_sim coalesce_allocation)

@@ -100,7 +100,8 @@ TEST(RegistryTest, UserMethodRunsThroughTheCommandLine) {
             "{\"method\":\"greedy-test\",\"assignments\":[{\"task\":\"big\",\"robots\":[\"a\","
             "\"b\"],\"score\":60,\"score_name\":\"value\",\"leader\":null,\"slots\":{},"
             "\"details\":{}}],\"unassigned\":[{\"task\":\"mid\",\"reason\":\"no coalition "
-            "formed\"},{\"task\":\"small\",\"reason\":\"no coalition formed\"}],\"idle\":[\"c\"],"
+            "formed\"},{\"task\":\"small\",\"reason\":\"no coalition formed\"}],\"plan\":[],"
+            "\"idle\":[\"c\"],"
             "\"total_value\":60,\"stats\":{\"generated\":0,\"evaluated\":3,\"feasible\":0,"
             "\"executable\":0,\"messages\":0,\"message_bytes\":0,\"extra\":{}},\"trace\":[]}\n");
   // Only greedy-test's two expectations were checked; the second fails.

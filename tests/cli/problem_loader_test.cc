@@ -235,7 +235,8 @@ TEST(ProblemLoaderTest, ExplicitFormRunsByIndex) {
   EXPECT_EQ(out,
             "{\"method\":\"optimal\",\"assignments\":[{\"task\":0,\"robots\":[0,1],\"score\":10,"
             "\"score_name\":\"value\",\"leader\":null,\"slots\":{},\"details\":{}}],"
-            "\"unassigned\":[{\"task\":1,\"reason\":\"no coalition adds value\"}],\"idle\":[],"
+            "\"unassigned\":[{\"task\":1,\"reason\":\"no coalition adds value\"}],\"plan\":[],"
+            "\"idle\":[],"
             "\"total_value\":10,\"stats\":{\"generated\":0,\"evaluated\":6,\"feasible\":0,"
             "\"executable\":0,\"messages\":0,\"message_bytes\":0,\"extra\":{\"dp_states\":6,"
             "\"proven_optimal\":1}},\"trace\":[]}\n");

@@ -14,6 +14,7 @@
 #include <set>
 #include <thread>
 
+#include "behaviors/task_manager.h"
 #include "behaviors/wander.h"
 #include "sim/recorder.h"
 #include "sim/render.h"
@@ -156,9 +157,28 @@ std::unique_ptr<behaviors::Controller> MakeController(const Scenario& s, int rob
 // The overlay of a plain run: every robot's sensing devices as wedges and
 // what its fiducial sensors see as sight lines.
 sim::RenderOverlay MakeOverlay(const Scenario& s, const sim::SensorSystem& sensors,
-                               const sim::World& world, double time) {
+                               const sim::World& world, double time,
+                               const behaviors::TaskManager* tasks) {
   sim::RenderOverlay o;
   o.time = time;
+  // Robots serving a task take their coalition's color and a line to the
+  // task's place, labelled with the task and its state.
+  static const sim::Color kCoalition[] = {{230, 90, 20},  {20, 160, 80},  {200, 30, 140},
+                                          {240, 190, 0},  {0, 150, 200},  {120, 60, 200}};
+  if (tasks != nullptr) {
+    for (int r = 0; r < static_cast<int>(s.world.robots.size()); ++r) {
+      const int t = tasks->DrivingTask(r);
+      if (t < 0) continue;
+      const sim::Color c = kCoalition[t % 6];
+      o.robot_colors[r] = c;
+      const behaviors::TaskSpec& spec = s.tasks[t].spec;
+      if (spec.goal) {
+        o.point_lines.push_back({r, *spec.goal,
+                                 spec.id + " " + behaviors::TaskStateName(tasks->Records()[t].state),
+                                 sim::ColorA{c.r, c.g, c.b, 200}});
+      }
+    }
+  }
   for (int r = 0; r < static_cast<int>(s.world.robots.size()); ++r) {
     const sim::RobotReadings& readings = sensors.Readings(r);
     for (const sim::DeviceReading& d : readings.devices) {
@@ -221,6 +241,26 @@ int RunCommand(const std::vector<std::string>& args, Io& io) {
   try {
     std::unique_ptr<sim::World> world = sim::MakeBox2dWorld(s.world);
     sim::SensorSystem sensors(s.world, s.seed);
+    // The live loop: tasks arrive, the method forms coalitions from the live
+    // world, task behaviors drive their members until each task is judged.
+    std::unique_ptr<behaviors::TaskManager> tasks;
+    if (problem && !problem->problem.tasks.empty()) {
+      if (problem->problem.robots.size() != s.world.robots.size()) {
+        throw LoadError(problem->doc->MarkOf("tasks"), "robots",
+                        "the team listed under robots: in the scenario itself",
+                        "tasks for a team defined elsewhere");
+      }
+      std::vector<behaviors::TaskSpec> specs;
+      for (const TaskExecution& t : s.tasks) specs.push_back(t.spec);
+      behaviors::TaskManagerOptions topts;
+      topts.method = problem->method.empty() ? "optimal" : problem->method;
+      topts.params = problem->params;
+      topts.reannounce_every = s.reannounce_every;
+      tasks = std::make_unique<behaviors::TaskManager>(s.world, problem->problem, std::move(specs), topts);
+    }
+    std::vector<int> robot_body, object_body;
+    for (int r = 0; r < static_cast<int>(s.world.robots.size()); ++r) robot_body.push_back(world->RobotBody(r));
+    for (int o = 0; o < static_cast<int>(s.world.objects.size()); ++o) object_body.push_back(world->ObjectBody(o));
     std::vector<std::unique_ptr<behaviors::Controller>> controllers;
     for (int r = 0; r < static_cast<int>(s.world.robots.size()); ++r) {
       controllers.push_back(MakeController(s, r));
@@ -253,7 +293,7 @@ int RunCommand(const std::vector<std::string>& args, Io& io) {
                             snapshot_times[next_snapshot] <= t + 1e-9;
       const bool frame = s.render.video && t + 1e-9 >= static_cast<double>(next_frame) / s.render.video_fps;
       if (!snapshot && !frame && !last) return;
-      sim::Image image = renderer.Render(s.world, world->Bodies(), MakeOverlay(s, sensors, *world, t));
+      sim::Image image = renderer.Render(s.world, world->Bodies(), MakeOverlay(s, sensors, *world, t, tasks.get()));
       if (snapshot || last) {
         recorder.WriteSnapshot(t, image);
         while (next_snapshot < snapshot_times.size() && snapshot_times[next_snapshot] <= t + 1e-9) {
@@ -317,10 +357,32 @@ int RunCommand(const std::vector<std::string>& args, Io& io) {
     recorder.Record(world->Time(), world->Bodies());
     record_events(world->Time());
     render_due(world->Time(), false);
+    auto task_events = [&] {
+      if (!tasks) return;
+      for (const behaviors::TaskEvent& e : tasks->TakeEvents()) {
+        sim::JsonValue fields = sim::JsonValue::Object({{"task", e.task}});
+        if (!e.robots.empty()) {
+          sim::JsonValue robots = sim::JsonValue::Array();
+          for (const std::string& r : e.robots) robots.Push(r);
+          fields.Set("robots", std::move(robots));
+        }
+        for (const auto& [k, v] : e.numbers) fields.Set(k, v);
+        for (const auto& [k, v] : e.texts) fields.Set(k, v);
+        recorder.Event(e.time, e.type, fields);
+      }
+    };
     for (std::int64_t i = 0; i < steps; ++i) {
       const double t = world->Time();
+      if (tasks) {
+        tasks->Step(t, world->Bodies(), robot_body, object_body, sensors);
+        task_events();
+      }
       for (int r = 0; r < static_cast<int>(controllers.size()); ++r) {
-        const behaviors::WheelCommand c = controllers[r]->Update(t, sensors.Readings(r));
+        // A robot serving a task follows its task behavior; the others their
+        // own controller.
+        const behaviors::WheelCommand c = tasks && tasks->Drives(r)
+                                              ? tasks->Command(r)
+                                              : controllers[r]->Update(t, sensors.Readings(r));
         world->SetWheelSpeeds(r, c.left, c.right);
       }
       world->Step();
@@ -344,7 +406,32 @@ int RunCommand(const std::vector<std::string>& args, Io& io) {
       io.err << "\n";
     }
 
-    std::vector<CriterionResult> results = EvaluateRunExpectations(s, recorder.motions());
+    std::vector<behaviors::TaskRecord> records;
+    if (tasks) records = tasks->Records();
+    std::vector<CriterionResult> results = EvaluateRunExpectations(s, recorder.motions(), records);
+    if (tasks) {
+      sim::JsonValue list = sim::JsonValue::Array();
+      for (const behaviors::TaskRecord& t : records) {
+        sim::JsonValue coalition = sim::JsonValue::Array();
+        for (const std::string& r : t.coalition) coalition.Push(r);
+        sim::JsonValue measured = sim::JsonValue::Object();
+        for (const auto& [k, v] : t.measured) measured.Set(k, v);
+        list.Push(sim::JsonValue::Object({{"id", t.id},
+                                          {"type", t.type},
+                                          {"outcome", behaviors::TaskStateName(t.state)},
+                                          {"coalition", std::move(coalition)},
+                                          {"score", t.score},
+                                          {"score_name", t.score_name},
+                                          {"announced_at", t.announced_at},
+                                          {"allocated_at", t.allocated_at},
+                                          {"finished_at", t.finished_at},
+                                          {"rounds", t.rounds},
+                                          {"reason", t.reason},
+                                          {"measured", std::move(measured)}}));
+      }
+      recorder.SetSection("tasks", std::move(list));
+      recorder.SetSection("method", problem->method.empty() ? "optimal" : problem->method);
+    }
     bool all_passed = true;
     for (const CriterionResult& r : results) all_passed = all_passed && r.passed;
     recorder.SetSection("expectations", CriteriaJson(results));

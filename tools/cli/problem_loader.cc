@@ -24,8 +24,10 @@ const std::vector<std::string> kScenarioKeys = {
     "world", "engine", "seed", "duration", "run", "objects", "obstacles", "arena",
     "physics", "faults", "controllers", "render", "description", "script", "record"};
 // Task keys that belong to the task's behavior in a scenario (ignored here).
-const std::vector<std::string> kBehaviorTaskKeys = {"target", "distance", "area", "radius",
-                                                    "deadline", "goal", "route", "objects"};
+const std::vector<std::string> kBehaviorTaskKeys = {"target", "distance", "area",   "radius",
+                                                    "deadline", "goal",   "route",  "objects",
+                                                    "direction", "posts", "count", "color",
+                                                    "numbers"};
 
 Combine ParseCombine(const Node& n) {
   const std::string s = n.OneOf({"sum", "max", "min"});
@@ -317,8 +319,9 @@ struct Loader {
 
   void Allocation(const Node& root) {
     if (auto alloc = root.Find("allocation")) {
-      alloc->CheckKeys({"method", "params"});
+      alloc->CheckKeys({"method", "params", "reannounce"});
       if (auto m = alloc->Find("method")) out.method = MethodName(*m);
+      if (auto r = alloc->Find("reannounce")) r->PositiveNumber();  // the live loop's timer [s]
       if (auto p = alloc->Find("params")) {
         if (!p->IsMap() && !p->IsNull()) p->Fail("a map");
         out.params = p->ToTree();

@@ -30,11 +30,24 @@ void CheckBound(const allocation::Tree& check, const std::string& key, const std
 
 }  // namespace
 
-std::vector<CriterionResult> EvaluateRunExpectations(const Scenario& scenario,
-                                                     const std::vector<sim::BodyMotion>& motions) {
+std::vector<CriterionResult> EvaluateRunExpectations(
+    const Scenario& scenario, const std::vector<sim::BodyMotion>& motions,
+    const std::vector<behaviors::TaskRecord>& tasks) {
   std::vector<CriterionResult> out;
   for (const RunExpectation& e : scenario.expect) {
     const allocation::Tree& c = e.check;
+    if (const allocation::Tree* outcome = c.Find("outcome")) {
+      const std::string id = c.At("task").AsString();
+      std::string measured = "never announced";
+      for (const behaviors::TaskRecord& t : tasks) {
+        if (t.id != id) continue;
+        measured = behaviors::TaskStateName(t.state);
+        if (!t.reason.empty()) measured += ": " + t.reason;
+      }
+      const std::string want = outcome->AsString();
+      out.push_back({"task " + id + " " + want, measured, measured.rfind(want, 0) == 0, e.mark});
+      continue;
+    }
     const bool is_object = c.Find("object") != nullptr;
     const std::string id = is_object ? c.At("object").AsString() : c.At("robot").AsString();
     const sim::BodyMotion* motion = nullptr;

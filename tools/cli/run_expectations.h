@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "behaviors/task_manager.h"
 #include "sim/json_value.h"
 #include "sim/recorder.h"
 #include "tools/cli/scenario_loader.h"
@@ -21,8 +22,9 @@ struct CriterionResult {
 
 // One result per bound: an entry {object: crate1, displacement: {min: 1},
 // rotation_deg: {max: 10}} gives two.
-std::vector<CriterionResult> EvaluateRunExpectations(const Scenario& scenario,
-                                                     const std::vector<sim::BodyMotion>& motions);
+std::vector<CriterionResult> EvaluateRunExpectations(
+    const Scenario& scenario, const std::vector<sim::BodyMotion>& motions,
+    const std::vector<behaviors::TaskRecord>& tasks = {});
 
 sim::JsonValue CriteriaJson(const std::vector<CriterionResult>& results);
 

@@ -1,6 +1,7 @@
 #include "tools/cli/scenario_loader.h"
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <map>
 
@@ -95,11 +96,83 @@ void ReadRender(const Node& n, RenderSpec& r) {
   if (auto v = n.Find("sight_lines")) r.sight_lines = v->Bool();
 }
 
+sim::Vec2 ReadPoint(const Node& n) {
+  const std::vector<double> v = n.Numbers(0);
+  if (v.size() < 2 || v.size() > 3) n.Fail("a point [x, y]");
+  return {v[0], v[1]};
+}
+
+// The task keys that say how a task is carried out; the problem loader reads
+// the rest (and checks the key set).
+void ReadTaskExecutions(const Node& list, Scenario& s) {
+  for (const Node& item : list.Items()) {
+    TaskExecution t;
+    behaviors::TaskSpec& spec = t.spec;
+    spec.id = item.Get("id").String();
+    if (auto v = item.Find("type")) spec.type = v->String();
+    if (auto v = item.Find("goal")) spec.goal = ReadPoint(*v);
+    if (!spec.goal) {
+      if (auto v = item.Find("place")) spec.goal = ReadPoint(*v);
+    }
+    if (auto v = item.Find("radius")) spec.goal_radius = v->PositiveNumber();
+    if (auto v = item.Find("target")) {
+      spec.target = v->String();
+      const bool object = std::any_of(s.world.objects.begin(), s.world.objects.end(),
+                                      [&](const sim::ObjectDef& o) { return o.id == spec.target; });
+      const bool robot = std::any_of(s.world.robots.begin(), s.world.robots.end(),
+                                     [&](const sim::RobotDef& r) { return r.id == spec.target; });
+      if (!object && !robot) v->Fail("an object or robot id of the world");
+      for (const sim::ObjectDef& o : s.world.objects) {
+        if (o.id != spec.target) continue;
+        // What a pusher needs to recognise and square up to the box.
+        if (!o.color_name.empty()) spec.color = o.color_name;
+        if (o.fiducial_id >= 0) spec.numbers["fiducial"] = o.fiducial_id;
+        if (o.shape.kind == sim::ShapeKind::kBox) {
+          spec.numbers["box_length"] = 2 * o.shape.half_extents.x;
+          spec.numbers["box_width"] = 2 * o.shape.half_extents.y;
+        }
+        if (!spec.goal) spec.goal = sim::Vec2{o.pose.x, o.pose.y};
+      }
+    }
+    if (auto v = item.Find("distance")) spec.distance = v->PositiveNumber();
+    if (auto v = item.Find("direction")) {
+      const sim::Vec2 d = ReadPoint(*v);
+      const double n = std::hypot(d.x, d.y);
+      if (!(n > 0)) v->Fail("a non-zero direction [dx, dy]");
+      spec.direction = {d.x / n, d.y / n};
+    }
+    if (auto v = item.Find("deadline")) spec.time_limit = v->PositiveNumber();
+    if (auto v = item.Find("posts")) {
+      for (const Node& p : v->Items()) spec.posts.push_back(ReadPoint(p));
+    }
+    if (auto v = item.Find("count")) spec.count = static_cast<int>(v->Int(1, 1000000));
+    if (auto v = item.Find("color")) spec.color = v->String();
+    if (auto v = item.Find("numbers")) {
+      for (const auto& [k, n] : v->Entries()) spec.numbers[k] = n.Number();
+    }
+    spec.numbers["arena_width"] = s.world.arena.width;
+    spec.numbers["arena_height"] = s.world.arena.height;
+    spec.numbers["seed"] = static_cast<double>(s.seed % (1ULL << 52));
+    s.tasks.push_back(std::move(t));
+  }
+}
+
 void ReadExpectations(const Node& n, Scenario& s) {
   for (const Node& item : n.Items()) {
     if (!item.IsMap()) item.Fail("a map");
     // Allocation criteria (task, method, stats, total_value) are the problem
-    // loader's; run criteria name an object or a robot.
+    // loader's; run criteria name an object, a robot, or a task's outcome.
+    if (item.Find("outcome")) {
+      item.CheckKeys({"task", "outcome"});
+      const std::string id = item.Get("task").String();
+      if (std::none_of(s.tasks.begin(), s.tasks.end(),
+                       [&](const TaskExecution& t) { return t.spec.id == id; })) {
+        item.Get("task").Fail("a task id of the scenario");
+      }
+      item.Get("outcome").OneOf({"succeeded", "failed"});
+      s.expect.push_back({item.ToTree(), item.mark()});
+      continue;
+    }
     if (!item.Find("object") && !item.Find("robot")) continue;
     item.CheckKeys({"object", "robot", "displacement", "rotation_deg", "distance", "position",
                     "within"});
@@ -192,6 +265,10 @@ Scenario ReadScenario(std::unique_ptr<Document> doc) {
   if (auto r = root.Find("record")) {
     r->CheckKeys({"trajectory_rate"});
     if (auto v = r->Find("trajectory_rate")) s.trajectory_rate = v->PositiveNumber();
+  }
+  if (auto t = root.Find("tasks")) ReadTaskExecutions(*t, s);
+  if (auto a = root.Find("allocation")) {
+    if (auto r = a->Find("reannounce")) s.reannounce_every = r->PositiveNumber();
   }
   if (auto e = root.Find("expect")) ReadExpectations(*e, s);
   s.doc = std::move(doc);

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "allocation/tree.h"
+#include "behaviors/task_behavior.h"
 #include "sim/world_def.h"
 #include "tools/cli/yaml_reader.h"
 
@@ -51,6 +52,12 @@ struct RunExpectation {
   Mark mark;
 };
 
+// How one task is carried out in the world (the task keys the allocation
+// methods do not read), in the order of the file's tasks.
+struct TaskExecution {
+  behaviors::TaskSpec spec;
+};
+
 struct Scenario {
   std::string path;
   std::string name;
@@ -65,6 +72,8 @@ struct Scenario {
   std::vector<ScriptCommand> script;        // sorted by time, then robot
   RenderSpec render;
   std::vector<RunExpectation> expect;
+  std::vector<TaskExecution> tasks;  // empty when the scenario has no tasks
+  double reannounce_every = 5;       // s, allocation.reannounce
 };
 
 // The top-level keys a scenario may hold.

@@ -1,0 +1,245 @@
+#include "behaviors/task_manager.h"
+
+#include <algorithm>
+#include <cmath>
+#include <utility>
+
+#include "allocation/method.h"
+
+namespace coalesce::behaviors {
+namespace {
+
+// Every member hears every other: the coalition's members stay within the
+// comm range of the scenarios we run. A range-limited channel follows the
+// comm device model when faults arrive.
+class CoalitionChannel final : public Channel {
+ public:
+  void Post(const Message& message) override { messages_.push_back(message); }
+  std::vector<Message> Received(int) const override { return messages_; }
+
+ private:
+  std::vector<Message> messages_;
+};
+
+}  // namespace
+
+const char* TaskStateName(TaskState state) {
+  switch (state) {
+    case TaskState::kPending: return "pending";
+    case TaskState::kAnnounced: return "announced";
+    case TaskState::kRunning: return "running";
+    case TaskState::kSucceeded: return "succeeded";
+    case TaskState::kFailed: return "failed";
+  }
+  return "?";
+}
+
+TaskManager::TaskManager(const sim::WorldDef& def, allocation::Problem problem,
+                         std::vector<TaskSpec> specs, TaskManagerOptions options)
+    : def_(def), problem_(std::move(problem)), specs_(std::move(specs)), options_(std::move(options)),
+      driver_(def.robots.size(), -1), commands_(def.robots.size()) {
+  if (allocation::Registry::Global().Find(options_.method) == nullptr) {
+    throw allocation::InputError("allocation.method", "a registered method",
+                                 "\"" + options_.method + "\"");
+  }
+  for (const allocation::Task& t : problem_.tasks) {
+    TaskRecord r;
+    r.id = t.id;
+    r.type = t.type;
+    records_.push_back(r);
+  }
+}
+
+int TaskManager::ObjectIndex(const std::string& id) const {
+  for (int i = 0; i < static_cast<int>(def_.objects.size()); ++i) {
+    if (def_.objects[i].id == id) return i;
+  }
+  return -1;
+}
+
+void TaskManager::Emit(double time, const std::string& type, int task, const std::vector<int>& robots,
+                       std::map<std::string, double> numbers,
+                       std::map<std::string, std::string> texts) {
+  TaskEvent e;
+  e.time = time;
+  e.type = type;
+  e.task = problem_.tasks[task].id;
+  for (int r : robots) e.robots.push_back(def_.robots[r].id);
+  e.numbers = std::move(numbers);
+  e.texts = std::move(texts);
+  events_.push_back(std::move(e));
+}
+
+std::vector<TaskEvent> TaskManager::TakeEvents() {
+  std::vector<TaskEvent> out;
+  out.swap(events_);
+  return out;
+}
+
+void TaskManager::AllocationRound(double time, const std::vector<sim::BodyState>& bodies,
+                                  const std::vector<int>& robot_body,
+                                  const std::vector<int>& object_body) {
+  // The snapshot: live poses, robots serving a task are busy, and only the
+  // announced tasks are on offer (the others are either done or not here yet).
+  allocation::Problem snapshot = problem_;
+  snapshot.time = time;
+  for (size_t r = 0; r < snapshot.robots.size(); ++r) {
+    const sim::Pose2& p = bodies[robot_body[r]].pose;
+    snapshot.robots[r].pose = allocation::Position{p.x, p.y, p.theta};
+    snapshot.robots[r].busy = snapshot.robots[r].busy || driver_[r] >= 0;
+  }
+  std::vector<int> offered;
+  snapshot.tasks.clear();
+  for (size_t t = 0; t < problem_.tasks.size(); ++t) {
+    if (records_[t].state != TaskState::kAnnounced) continue;
+    offered.push_back(static_cast<int>(t));
+    snapshot.tasks.push_back(problem_.tasks[t]);
+  }
+  if (offered.empty()) return;
+  const allocation::Result result = allocation::RunMethod(options_.method, snapshot, options_.params);
+  for (int t : offered) ++records_[t].rounds;
+  for (const allocation::Assignment& a : result.assignments) {
+    const int task = offered[a.task];
+    TaskRecord& rec = records_[task];
+    std::vector<std::string> ids;
+    for (int r : a.robots) ids.push_back(def_.robots[r].id);
+    rec.coalition = ids;
+    rec.score = a.score;
+    rec.score_name = a.score_name;
+    rec.allocated_at = time;
+    Emit(time, "task_allocated", task, a.robots, {{"score", a.score}},
+         {{"method", options_.method}, {"score_name", a.score_name}});
+
+    Running run;
+    run.task = task;
+    run.behavior = MakeTaskBehavior(problem_.tasks[task].type);
+    if (!run.behavior) {
+      rec.state = TaskState::kFailed;
+      rec.finished_at = time;
+      rec.reason = "no behavior carries out tasks of type '" + problem_.tasks[task].type + "'";
+      Emit(time, "task_failed", task, a.robots, {}, {{"reason", rec.reason}});
+      continue;
+    }
+    // Roles are the slots the method filled; the leader of a leader-follower
+    // coalition is "leader".
+    std::map<int, std::string> role;
+    for (const auto& [slot, robot] : a.slots) role[robot] = slot;
+    if (a.leader >= 0 && !role.count(a.leader)) role[a.leader] = "leader";
+    for (int r : a.robots) {
+      Member m;
+      m.robot = r;
+      m.id = def_.robots[r].id;
+      m.role = role.count(r) ? role[r] : "";
+      m.type = &def_.robot_types.at(def_.robots[r].type);
+      m.fiducial_id = def_.robots[r].fiducial_id;
+      run.members.push_back(m);
+      driver_[r] = task;
+    }
+    run.channel = std::make_unique<CoalitionChannel>();
+    const int object = ObjectIndex(specs_[task].target);
+    if (object >= 0) run.target_start = bodies[object_body[object]].pose;
+    run.behavior->Start(time, specs_[task], run.members);
+    rec.state = TaskState::kRunning;
+    Emit(time, "task_started", task, a.robots);
+    running_.push_back(std::move(run));
+  }
+  for (const allocation::Unassigned& u : result.unassigned) {
+    Emit(time, "task_unassigned", offered[u.task], {}, {}, {{"reason", u.reason}});
+  }
+}
+
+void TaskManager::Judge(double time, Running& run, const BehaviorStatus& status,
+                        const std::vector<sim::BodyState>& bodies,
+                        const std::vector<int>& robot_body, const std::vector<int>& object_body) {
+  TaskRecord& rec = records_[run.task];
+  const TaskSpec& spec = specs_[run.task];
+  bool success = status.state == BehaviorState::kDone;
+  std::string why = status.reason;
+  // What the world says, where the world can say it.
+  const int object = ObjectIndex(spec.target);
+  if (spec.type == "box_push" && object >= 0) {
+    const sim::Pose2& now = bodies[object_body[object]].pose;
+    const double moved = std::hypot(now.x - run.target_start.x, now.y - run.target_start.y);
+    const double rotation = std::abs(sim::WrapAngle(now.theta - run.target_start.theta)) * 180 / M_PI;
+    rec.measured["displacement"] = moved;
+    rec.measured["rotation_deg"] = rotation;
+    if (success && moved + 1e-9 < spec.distance) {
+      success = false;
+      why = "the behavior reported done but " + spec.target + " moved " + std::to_string(moved) +
+            " m of " + std::to_string(spec.distance);
+    }
+  } else if (spec.type == "navigate" && spec.goal) {
+    double worst = 0;
+    for (size_t i = 0; i < run.members.size(); ++i) {
+      const sim::Vec2 goal = i < spec.posts.size() ? spec.posts[i] : *spec.goal;
+      const sim::Pose2& p = bodies[robot_body[run.members[i].robot]].pose;
+      worst = std::max(worst, std::hypot(p.x - goal.x, p.y - goal.y));
+    }
+    rec.measured["farthest_from_goal"] = worst;
+  }
+  rec.state = success ? TaskState::kSucceeded : TaskState::kFailed;
+  rec.finished_at = time;
+  rec.reason = why;
+  std::vector<int> robots;
+  for (const Member& m : run.members) {
+    robots.push_back(m.robot);
+    driver_[m.robot] = -1;
+    commands_[m.robot] = {};
+  }
+  Emit(time, success ? "task_succeeded" : "task_failed", run.task, robots, rec.measured,
+       {{"reason", why}});
+}
+
+void TaskManager::Step(double time, const std::vector<sim::BodyState>& bodies,
+                       const std::vector<int>& robot_body, const std::vector<int>& object_body,
+                       const sim::RobotSensors& sensors) {
+  bool round = false;
+  for (size_t t = 0; t < problem_.tasks.size(); ++t) {
+    if (records_[t].state == TaskState::kPending && problem_.tasks[t].arrival <= time + 1e-9) {
+      records_[t].state = TaskState::kAnnounced;
+      records_[t].announced_at = time;
+      Emit(time, "task_announced", static_cast<int>(t), {}, {{"priority", problem_.tasks[t].priority}});
+      round = true;
+    }
+  }
+  // Timers: a task nobody could take is announced again.
+  if (!round && next_round_ >= 0 && time + 1e-9 >= next_round_) {
+    for (size_t t = 0; t < problem_.tasks.size(); ++t) {
+      if (records_[t].state == TaskState::kAnnounced) {
+        Emit(time, "task_reannounced", static_cast<int>(t));
+        round = true;
+      }
+    }
+    next_round_ = -1;
+  }
+  if (round) {
+    AllocationRound(time, bodies, robot_body, object_body);
+    const bool waiting = std::any_of(records_.begin(), records_.end(), [](const TaskRecord& r) {
+      return r.state == TaskState::kAnnounced;
+    });
+    next_round_ = waiting ? time + options_.reannounce_every : -1;
+  }
+  for (auto it = running_.begin(); it != running_.end();) {
+    std::vector<const sim::RobotReadings*> readings;
+    for (const Member& m : it->members) readings.push_back(&sensors.Readings(m.robot));
+    const std::vector<WheelCommand> cmds = it->behavior->Step(time, readings, *it->channel);
+    for (size_t i = 0; i < it->members.size() && i < cmds.size(); ++i) {
+      commands_[it->members[i].robot] = cmds[i];
+    }
+    const BehaviorStatus status = it->behavior->Status();
+    if (status.state != BehaviorState::kRunning) {
+      Judge(time, *it, status, bodies, robot_body, object_body);
+      it = running_.erase(it);
+      // Freed robots may serve a task that is still waiting.
+      if (next_round_ < 0 && std::any_of(records_.begin(), records_.end(), [](const TaskRecord& r) {
+            return r.state == TaskState::kAnnounced;
+          })) {
+        next_round_ = time;
+      }
+    } else {
+      ++it;
+    }
+  }
+}
+
+}  // namespace coalesce::behaviors

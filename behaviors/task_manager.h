@@ -1,0 +1,118 @@
+// The task manager of the live loop: the papers' central server or
+// auctioneer. Tasks are announced at their arrival times; at each allocation
+// round it builds an allocation::Problem from the live world (poses, busy
+// robots), calls the scenario's method, and hands every coalition to the
+// behavior of its task's type. Outcomes are judged from the world itself (a
+// box's measured displacement, robots' distances to their goals), not from
+// what the behaviors believe. It sees the engine-neutral body states and the
+// sensor readings only.
+#ifndef COALESCE_BEHAVIORS_TASK_MANAGER_H_
+#define COALESCE_BEHAVIORS_TASK_MANAGER_H_
+
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "allocation/model.h"
+#include "allocation/tree.h"
+#include "behaviors/task_behavior.h"
+#include "sim/sensors.h"
+#include "sim/world.h"
+
+namespace coalesce::behaviors {
+
+enum class TaskState { kPending, kAnnounced, kRunning, kSucceeded, kFailed };
+const char* TaskStateName(TaskState state);
+
+// A lifecycle event for events.jsonl: announced, allocated, started,
+// succeeded, failed, re-announced.
+struct TaskEvent {
+  double time = 0;
+  std::string type;                          // "task_announced", "task_allocated", ...
+  std::string task;
+  std::vector<std::string> robots;
+  std::map<std::string, double> numbers;     // score, displacement, ...
+  std::map<std::string, std::string> texts;  // method, reason, ...
+};
+
+// What happened to one task, for summary.json and expectations.
+struct TaskRecord {
+  std::string id;
+  std::string type;
+  TaskState state = TaskState::kPending;
+  std::vector<std::string> coalition;
+  double score = 0;
+  std::string score_name;
+  double announced_at = -1;
+  double allocated_at = -1;
+  double finished_at = -1;
+  int rounds = 0;                            // allocation rounds it took part in
+  std::string reason;                        // why it failed, or what was measured
+  std::map<std::string, double> measured;    // displacement [m], rotation_deg, ...
+};
+
+struct TaskManagerOptions {
+  std::string method;
+  allocation::Tree params;
+  double reannounce_every = 5;  // s: a task nobody could take is announced again
+};
+
+class TaskManager {
+ public:
+  // `problem` is the scenario's allocation problem (robots in WorldDef order,
+  // tasks in file order); `specs` holds each task's execution parameters in
+  // the same order. Throws allocation::InputError for an unknown method.
+  TaskManager(const sim::WorldDef& def, allocation::Problem problem, std::vector<TaskSpec> specs,
+              TaskManagerOptions options);
+
+  // Runs announcements and allocation rounds due at `time`, steps every
+  // running behavior with its members' readings and judges finished tasks.
+  // `bodies` is World::Bodies(); `robot_body[r]` is robot r's index in it.
+  void Step(double time, const std::vector<sim::BodyState>& bodies,
+            const std::vector<int>& robot_body, const std::vector<int>& object_body,
+            const sim::RobotSensors& sensors);
+
+  // Whether a task behavior drives robot `robot` now, and its command.
+  bool Drives(int robot) const { return driver_[robot] >= 0; }
+  WheelCommand Command(int robot) const { return commands_[robot]; }
+  // The task (index) whose behavior drives robot `robot`, or -1.
+  int DrivingTask(int robot) const { return driver_[robot]; }
+
+  std::vector<TaskEvent> TakeEvents();
+  const std::vector<TaskRecord>& Records() const { return records_; }
+
+ private:
+  struct Running {
+    int task = -1;
+    std::unique_ptr<TaskBehavior> behavior;
+    std::vector<Member> members;
+    std::unique_ptr<Channel> channel;  // the coalition's messages
+    sim::Pose2 target_start;  // the pushed object's pose at the start
+  };
+
+  void AllocationRound(double time, const std::vector<sim::BodyState>& bodies,
+                       const std::vector<int>& robot_body, const std::vector<int>& object_body);
+  void Judge(double time, Running& run, const BehaviorStatus& status,
+             const std::vector<sim::BodyState>& bodies, const std::vector<int>& robot_body,
+             const std::vector<int>& object_body);
+  void Emit(double time, const std::string& type, int task, const std::vector<int>& robots = {},
+            std::map<std::string, double> numbers = {}, std::map<std::string, std::string> texts = {});
+  int ObjectIndex(const std::string& id) const;
+
+  const sim::WorldDef& def_;
+  allocation::Problem problem_;
+  std::vector<TaskSpec> specs_;
+  TaskManagerOptions options_;
+  std::vector<TaskRecord> records_;
+  std::vector<Running> running_;
+  std::vector<int> driver_;                 // per robot: task index driving it, -1 none
+  std::vector<WheelCommand> commands_;
+  std::vector<TaskEvent> events_;
+  double next_round_ = -1;                  // time of the next re-announcement round
+};
+
+}  // namespace coalesce::behaviors
+
+#endif  // COALESCE_BEHAVIORS_TASK_MANAGER_H_

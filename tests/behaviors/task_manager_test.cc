@@ -1,0 +1,150 @@
+// The live loop's task manager in real physics: tasks are announced at their
+// arrival, allocated from the live state, carried out by their behaviors and
+// judged from the world; tasks nobody can take are announced again.
+#include "behaviors/task_manager.h"
+
+#include <gtest/gtest.h>
+
+#include <memory>
+
+#include "tests/behaviors/nav_harness.h"
+
+namespace coalesce::behaviors {
+namespace {
+
+using testing::RoundRobot;
+
+struct Live {
+  sim::WorldDef def;
+  allocation::Problem problem;
+  std::vector<TaskSpec> specs;
+};
+
+// Two round robots with gps in an empty 6 x 6 arena; one task of `type`
+// needing one gps robot, arriving at `arrives`.
+Live MakeLive(const std::string& type, double arrives, const std::string& need_kind = "gps") {
+  Live l;
+  l.def.arena.width = 6;
+  l.def.arena.height = 6;
+  l.def.robot_types["bot"] = RoundRobot("bot", true);
+  l.def.robots = {testing::Robot("a", "bot", {1, 1, 0}), testing::Robot("b", "bot", {1, 5, 0})};
+  allocation::ResourceKind gps;
+  gps.name = "gps";
+  l.problem.space.kinds = {gps};
+  allocation::FinishResourceSpace(l.problem.space);
+  for (const sim::RobotDef& r : l.def.robots) {
+    allocation::Robot robot;
+    robot.id = r.id;
+    robot.type = r.type;
+    for (const sim::DeviceDef& d : l.def.robot_types.at(r.type).devices) {
+      robot.devices.push_back({d.kind, d.name, d.attributes});
+    }
+    allocation::DeriveRobotResources(l.problem.space, robot);
+    l.problem.robots.push_back(robot);
+  }
+  allocation::Task task;
+  task.id = "go";
+  task.type = type;
+  task.value = 10;
+  task.arrival = arrives;
+  allocation::Need need;
+  need.kind = need_kind;
+  task.needs = {need};
+  l.problem.tasks = {task};
+  TaskSpec spec;
+  spec.id = "go";
+  spec.type = type;
+  spec.goal = sim::Vec2{4, 1};
+  spec.goal_radius = 0.3;
+  spec.time_limit = 30;
+  l.specs = {spec};
+  return l;
+}
+
+struct Outcome {
+  std::vector<TaskEvent> events;
+  std::vector<TaskRecord> records;
+  sim::Pose2 a;
+};
+
+Outcome RunLive(Live& l, double seconds, double reannounce = 5) {
+  std::unique_ptr<sim::World> world = sim::MakeBox2dWorld(l.def);
+  sim::SensorSystem sensors(l.def, 1);
+  TaskManagerOptions options;
+  options.method = "optimal";
+  options.reannounce_every = reannounce;
+  TaskManager manager(l.def, l.problem, l.specs, options);
+  std::vector<int> robot_body = {world->RobotBody(0), world->RobotBody(1)};
+  Outcome out;
+  sensors.Update(0, world->Bodies(), world->Contacts());
+  for (int i = 0; i < static_cast<int>(seconds / l.def.physics.time_step); ++i) {
+    manager.Step(world->Time(), world->Bodies(), robot_body, {}, sensors);
+    for (int r = 0; r < 2; ++r) {
+      const WheelCommand c = manager.Drives(r) ? manager.Command(r) : WheelCommand{};
+      world->SetWheelSpeeds(r, c.left, c.right);
+    }
+    world->Step();
+    sensors.Update(world->Time(), world->Bodies(), world->Contacts());
+    for (TaskEvent& e : manager.TakeEvents()) out.events.push_back(std::move(e));
+  }
+  out.records = manager.Records();
+  out.a = world->Bodies()[robot_body[0]].pose;
+  return out;
+}
+
+std::vector<std::string> Types(const Outcome& o) {
+  std::vector<std::string> t;
+  for (const TaskEvent& e : o.events) t.push_back(e.type);
+  return t;
+}
+
+TEST(TaskManagerTest, AnnouncesAtArrivalAllocatesFromLivePosesAndJudgesInTheWorld) {
+  Live l = MakeLive("navigate", 2.0);
+  const Outcome o = RunLive(l, 20);
+  ASSERT_GE(o.events.size(), 4u);
+  EXPECT_EQ(Types(o)[0], "task_announced");
+  EXPECT_NEAR(o.events[0].time, 2.0, 0.02);
+  EXPECT_EQ(Types(o)[1], "task_allocated");
+  EXPECT_EQ(Types(o)[2], "task_started");
+  EXPECT_EQ(Types(o)[3], "task_succeeded");
+  ASSERT_EQ(o.records.size(), 1u);
+  EXPECT_EQ(o.records[0].state, TaskState::kSucceeded);
+  ASSERT_EQ(o.records[0].coalition.size(), 1u);
+  // Whichever robot the method chose, the world shows it at the goal.
+  EXPECT_LE(o.records[0].measured.at("farthest_from_goal"), 0.3);
+  EXPECT_GT(o.records[0].finished_at, o.records[0].allocated_at);
+}
+
+TEST(TaskManagerTest, ATaskNobodyCanTakeIsAnnouncedAgainOnItsTimer) {
+  Live l = MakeLive("navigate", 0.0, "gps");
+  l.problem.space.kinds.push_back({"arm", 2, {}});
+  allocation::FinishResourceSpace(l.problem.space);
+  for (allocation::Robot& r : l.problem.robots) allocation::DeriveRobotResources(l.problem.space, r);
+  l.problem.tasks[0].needs[0].kind = "arm";  // nobody has an arm
+  const Outcome o = RunLive(l, 3.5, 1.0);
+  int reannounced = 0;
+  for (const TaskEvent& e : o.events) reannounced += e.type == "task_reannounced";
+  EXPECT_EQ(reannounced, 3);  // at 1, 2 and 3 s
+  EXPECT_EQ(o.records[0].state, TaskState::kAnnounced);
+  EXPECT_EQ(o.records[0].rounds, 4);
+  // Nobody was driven.
+  EXPECT_NEAR(o.a.x, 1.0, 1e-3);
+}
+
+TEST(TaskManagerTest, ATaskTypeWithoutABehaviorFailsWithTheReason) {
+  Live l = MakeLive("dance", 0.5);
+  const Outcome o = RunLive(l, 1.0);
+  EXPECT_EQ(o.records[0].state, TaskState::kFailed);
+  EXPECT_NE(o.records[0].reason.find("no behavior carries out tasks of type 'dance'"),
+            std::string::npos);
+}
+
+TEST(TaskManagerTest, UnknownMethodIsBadInput) {
+  Live l = MakeLive("navigate", 0);
+  TaskManagerOptions options;
+  options.method = "no-such-method";
+  EXPECT_THROW(TaskManager(l.def, l.problem, l.specs, options), allocation::InputError);
+}
+
+}  // namespace
+}  // namespace coalesce::behaviors
