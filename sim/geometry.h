@@ -4,6 +4,7 @@
 #ifndef COALESCE_SIM_GEOMETRY_H_
 #define COALESCE_SIM_GEOMETRY_H_
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <vector>
@@ -55,6 +56,24 @@ struct Shape {
   Vec2 half_extents;            // kBox: half width along x, half height along y
   std::vector<Vec2> vertices;   // kPolygon: counter-clockwise, convex
 };
+
+// Half the extent of `shape`'s bounding box along its body x and y axes [m].
+inline Vec2 HalfExtents(const Shape& shape) {
+  switch (shape.kind) {
+    case ShapeKind::kCircle:
+      return {shape.radius, shape.radius};
+    case ShapeKind::kBox:
+      return shape.half_extents;
+    case ShapeKind::kPolygon:
+      break;
+  }
+  Vec2 h;
+  for (const Vec2& v : shape.vertices) {
+    h.x = std::max(h.x, std::fabs(v.x));
+    h.y = std::max(h.y, std::fabs(v.y));
+  }
+  return h;
+}
 
 struct Color {
   std::uint8_t r = 128;

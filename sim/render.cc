@@ -224,23 +224,6 @@ std::vector<Vec2> ShapeOutlineWorld(const Shape& shape, const Pose2& pose, doubl
   return out;
 }
 
-// Half the extent of `shape` along its body x axis and y axis [m].
-Vec2 ShapeHalfExtents(const Shape& shape) {
-  switch (shape.kind) {
-    case ShapeKind::kCircle: return {shape.radius, shape.radius};
-    case ShapeKind::kBox: return shape.half_extents;
-    case ShapeKind::kPolygon: {
-      Vec2 h;
-      for (const Vec2& v : shape.vertices) {
-        h.x = std::max(h.x, std::fabs(v.x));
-        h.y = std::max(h.y, std::fabs(v.y));
-      }
-      return h;
-    }
-  }
-  return {};
-}
-
 }  // namespace
 
 int TextWidth(const std::string& text, int scale) {
@@ -418,7 +401,7 @@ Image Renderer::Render(const WorldDef& def, const std::vector<BodyState>& bodies
     if (b.kind == BodyKind::kRobot) {
       // The heading mark: a wedge from just ahead of the centre to near the
       // front edge, so the centre pixel keeps the robot's color.
-      const Vec2 half = ShapeHalfExtents(b.shape);
+      const Vec2 half = HalfExtents(b.shape);
       SetColor(Contrasting(fill));
       FillConvex({px(ToWorld(b.pose, {0.15 * half.x, -0.55 * half.y})),
                   px(ToWorld(b.pose, {0.85 * half.x, 0})),
@@ -464,7 +447,7 @@ Image Renderer::Render(const WorldDef& def, const std::vector<BodyState>& bodies
     SetColor(Color{20, 20, 20});
     for (const BodyState& b : bodies) {
       if (b.kind != BodyKind::kRobot || b.id.empty()) continue;
-      const Vec2 half = ShapeHalfExtents(b.shape);
+      const Vec2 half = HalfExtents(b.shape);
       const double r_px = std::max(half.x, half.y) * view.scale;
       const Vec2 c = px({b.pose.x, b.pose.y});
       DrawText(b.id, static_cast<int>(std::lround(c.x + r_px)) + 1,

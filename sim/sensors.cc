@@ -97,23 +97,6 @@ bool HasReading(DeviceKind k) {
          k != DeviceKind::kOther;
 }
 
-// Half extents of the shape's bounding box in its own body frame.
-Vec2 BodyHalfExtents(const Shape& shape) {
-  switch (shape.kind) {
-    case ShapeKind::kCircle: return {shape.radius, shape.radius};
-    case ShapeKind::kBox: return shape.half_extents;
-    case ShapeKind::kPolygon: {
-      Vec2 h;
-      for (const Vec2& v : shape.vertices) {
-        h.x = std::max(h.x, std::fabs(v.x));
-        h.y = std::max(h.y, std::fabs(v.y));
-      }
-      return h;
-    }
-  }
-  return {1, 1};
-}
-
 BumpSide SideOf(Vec2 p, Vec2 half) {
   const double nx = std::fabs(p.x) / std::max(half.x, 1e-12);
   const double ny = std::fabs(p.y) / std::max(half.y, 1e-12);
@@ -432,7 +415,7 @@ void SensorSystem::RunBumper(int robot, DeviceState&, DeviceReading& out,
                              const std::vector<Contact>& contacts) {
   const int self = robot_body_[robot];
   const BodyState& me = bodies[self];
-  const Vec2 half = BodyHalfExtents(me.shape);
+  const Vec2 half = HalfExtents(me.shape);
   BumperReading& b = out.bumper;
   b.contact = b.front = b.back = b.left = b.right = false;
   b.contacts.clear();
@@ -453,17 +436,23 @@ void SensorSystem::RunBumper(int robot, DeviceState&, DeviceReading& out,
   }
 }
 
+void SensorSystem::QueryFieldOfView(const DeviceState& dev, Vec2 origin, Vec2 axis) {
+  // A field of view of at most 180 degrees lies in the half-plane ahead, so
+  // bodies behind the sensor are not even candidates.
+  if (dev.fov <= M_PI) {
+    index_.QueryCentresAhead(origin, dev.range, axis, &candidates_);
+  } else {
+    index_.QueryCentres(origin, dev.range, &candidates_);
+  }
+}
+
 void SensorSystem::RunFiducial(int robot, DeviceState& dev, DeviceReading& out,
                                const std::vector<BodyState>& bodies) {
   const int self = robot_body_[robot];
   const Pose2 sp = SensorPose(bodies[self], dev.def);
   const Vec2 o{sp.x, sp.y}, axis{std::cos(sp.theta), std::sin(sp.theta)};
   out.fiducial.detections.clear();
-  if (dev.fov <= M_PI) {
-    index_.QueryCentresAhead(o, dev.range, axis, &candidates_);
-  } else {
-    index_.QueryCentres(o, dev.range, &candidates_);
-  }
+  QueryFieldOfView(dev, o, axis);
   for (int id : candidates_) {
     if (id == self) continue;
     const BodyState& t = bodies[id];
@@ -494,11 +483,7 @@ void SensorSystem::RunCamera(int robot, DeviceState& dev, DeviceReading& out,
   const Pose2 sp = SensorPose(bodies[self], dev.def);
   const Vec2 o{sp.x, sp.y}, axis{std::cos(sp.theta), std::sin(sp.theta)};
   out.camera.blobs.clear();
-  if (dev.fov <= M_PI) {
-    index_.QueryCentresAhead(o, dev.range, axis, &candidates_);
-  } else {
-    index_.QueryCentres(o, dev.range, &candidates_);
-  }
+  QueryFieldOfView(dev, o, axis);
   for (int id : candidates_) {
     if (id == self) continue;
     const BodyState& t = bodies[id];

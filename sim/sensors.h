@@ -170,6 +170,9 @@ class SensorSystem final : public RobotSensors {
   bool Sees(Vec2 origin, int self, const BodyState& target, int target_index);
   void RunBumper(int robot, DeviceState& dev, DeviceReading& out,
                  const std::vector<BodyState>& bodies, const std::vector<Contact>& contacts);
+  // Fills candidates_ with the bodies whose centres may lie in the device's
+  // field of view.
+  void QueryFieldOfView(const DeviceState& dev, Vec2 origin, Vec2 axis);
   void RunFiducial(int robot, DeviceState& dev, DeviceReading& out,
                    const std::vector<BodyState>& bodies);
   void RunCamera(int robot, DeviceState& dev, DeviceReading& out,
