@@ -181,25 +181,25 @@ int UsefulDeviceCount(const ResourceSpace& space, const Robot& robot,
   return n;
 }
 
+// One useful device's share of eq. 10: (1 / L_k) * sum_l f((p_l)_{i,k}),
+// each element normalised by its maximum (p_l)_k of eq. 1 (values above the
+// declared maximum are not clipped: the paper assumes they do not occur, and
+// f stays monotone either way). A kind without elements counts 1 a device.
+static double DeviceUtility(const ResourceKind& kind, const Device& device) {
+  if (kind.attributes.empty()) return 1.0;
+  double sum = 0;
+  for (const AttributeSpec& a : kind.attributes) {
+    sum += FunctionalElementUtility(device.Attr(a.name, 0.0) / a.max);
+  }
+  return sum / static_cast<double>(kind.attributes.size());
+}
+
 double ResourceUtility(const ResourceSpace& space, const Robot& robot,
                        const ResourceConstraint& constraint) {
   const ResourceKind& kind = space.kinds[constraint.kind];
-  const int elements = static_cast<int>(kind.attributes.size());  // L_k
   double u = 0;
   for (const Device& d : robot.devices) {
-    if (!DeviceIsUseful(space, d, constraint)) continue;
-    if (elements == 0) {
-      u += 1.0;
-      continue;
-    }
-    double sum = 0;
-    for (const AttributeSpec& a : kind.attributes) {
-      // (p_l)_{i,k} normalised by the maximum (p_l)_k of eq. 1. Values above
-      // the declared maximum are not clipped: the paper assumes they do not
-      // occur, and f stays monotone either way.
-      sum += FunctionalElementUtility(d.Attr(a.name, 0.0) / a.max);
-    }
-    u += sum / elements;
+    if (DeviceIsUseful(space, d, constraint)) u += DeviceUtility(kind, d);
   }
   return u;
 }
@@ -227,22 +227,13 @@ RobotProfile ProfileRobot(const ResourceSpace& space, const Robot& robot,
   for (int q = 0; q < q_count; ++q) {
     const ResourceConstraint& c = constraints.needs[q];
     const ResourceKind& kind = space.kinds[c.kind];
-    const int elements = static_cast<int>(kind.attributes.size());
     double u = 0;
     for (const Device& d : robot.devices) {
       if (d.kind != kind.name) continue;
       p.held[q] += 1;
       if (!DeviceIsUseful(space, d, c)) continue;
       p.useful[q] += 1;
-      if (elements == 0) {
-        u += 1.0;
-        continue;
-      }
-      double sum = 0;
-      for (const AttributeSpec& a : kind.attributes) {
-        sum += FunctionalElementUtility(d.Attr(a.name, 0.0) / a.max);
-      }
-      u += sum / elements;
+      u += DeviceUtility(kind, d);
     }
     p.utility[q] = c.weight * u;
   }

@@ -171,7 +171,7 @@ sim::RenderOverlay MakeOverlay(const Scenario& s, const sim::SensorSystem& senso
       if (t < 0) continue;
       const sim::Color c = kCoalition[t % 6];
       o.robot_colors[r] = c;
-      const behaviors::TaskSpec& spec = s.tasks[t].spec;
+      const behaviors::TaskSpec& spec = s.tasks[t];
       if (spec.goal) {
         o.point_lines.push_back({r, *spec.goal,
                                  spec.id + " " + behaviors::TaskStateName(tasks->Records()[t].state),
@@ -251,7 +251,11 @@ int RunCommand(const std::vector<std::string>& args, Io& io) {
                         "tasks for a team defined elsewhere");
       }
       std::vector<behaviors::TaskSpec> specs;
-      for (const TaskExecution& t : s.tasks) specs.push_back(t.spec);
+      for (behaviors::TaskSpec spec : s.tasks) {
+        // After --seed: a behavior's random walk follows the run's seed.
+        spec.numbers["seed"] = static_cast<double>(s.seed % (1ULL << 52));
+        specs.push_back(std::move(spec));
+      }
       behaviors::TaskManagerOptions topts;
       topts.method = problem->method.empty() ? "optimal" : problem->method;
       topts.params = problem->params;
@@ -308,9 +312,9 @@ int RunCommand(const std::vector<std::string>& args, Io& io) {
 
     std::set<std::pair<int, int>> touching;
     std::vector<std::set<int>> seen(s.world.robots.size());
-    auto record_events = [&](double t) {
+    auto record_events = [&](double t, const std::vector<sim::Contact>& contacts) {
       const std::vector<sim::BodyState>& bodies = world->Bodies();
-      std::set<std::pair<int, int>> now = ContactPairs(world->Contacts());
+      std::set<std::pair<int, int>> now = ContactPairs(contacts);
       for (const auto& p : now) {
         if (!touching.count(p)) {
           recorder.Event(t, "contact_began",
@@ -353,9 +357,12 @@ int RunCommand(const std::vector<std::string>& args, Io& io) {
     double last_progress = -1;
     const bool progress = io.interactive && !flags.quiet;
 
-    sensors.Update(world->Time(), world->Bodies(), world->Contacts());
+    // Contacts are gathered once per step and shared by the sensors and the
+    // event log.
+    std::vector<sim::Contact> contacts = world->Contacts();
+    sensors.Update(world->Time(), world->Bodies(), contacts);
     recorder.Record(world->Time(), world->Bodies());
-    record_events(world->Time());
+    record_events(world->Time(), contacts);
     render_due(world->Time(), false);
     auto task_events = [&] {
       if (!tasks) return;
@@ -387,9 +394,10 @@ int RunCommand(const std::vector<std::string>& args, Io& io) {
       }
       world->Step();
       const double now = world->Time();
-      sensors.Update(now, world->Bodies(), world->Contacts());
+      contacts = world->Contacts();
+      sensors.Update(now, world->Bodies(), contacts);
       recorder.Record(now, world->Bodies());
-      record_events(now);
+      record_events(now, contacts);
       render_due(now, i + 1 == steps);
       if (flags.realtime_factor > 0) {
         const double ahead = now / flags.realtime_factor - wall_seconds();

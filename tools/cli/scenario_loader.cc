@@ -104,10 +104,9 @@ sim::Vec2 ReadPoint(const Node& n) {
 
 // The task keys that say how a task is carried out; the problem loader reads
 // the rest (and checks the key set).
-void ReadTaskExecutions(const Node& list, Scenario& s) {
+void ReadTaskSpecs(const Node& list, Scenario& s) {
   for (const Node& item : list.Items()) {
-    TaskExecution t;
-    behaviors::TaskSpec& spec = t.spec;
+    behaviors::TaskSpec spec;
     spec.id = item.Get("id").String();
     if (auto v = item.Find("type")) spec.type = v->String();
     if (auto v = item.Find("goal")) spec.goal = ReadPoint(*v);
@@ -152,8 +151,7 @@ void ReadTaskExecutions(const Node& list, Scenario& s) {
     }
     spec.numbers["arena_width"] = s.world.arena.width;
     spec.numbers["arena_height"] = s.world.arena.height;
-    spec.numbers["seed"] = static_cast<double>(s.seed % (1ULL << 52));
-    s.tasks.push_back(std::move(t));
+    s.tasks.push_back(std::move(spec));
   }
 }
 
@@ -166,7 +164,7 @@ void ReadExpectations(const Node& n, Scenario& s) {
       item.CheckKeys({"task", "outcome"});
       const std::string id = item.Get("task").String();
       if (std::none_of(s.tasks.begin(), s.tasks.end(),
-                       [&](const TaskExecution& t) { return t.spec.id == id; })) {
+                       [&](const behaviors::TaskSpec& t) { return t.id == id; })) {
         item.Get("task").Fail("a task id of the scenario");
       }
       item.Get("outcome").OneOf({"succeeded", "failed"});
@@ -266,7 +264,7 @@ Scenario ReadScenario(std::unique_ptr<Document> doc) {
     r->CheckKeys({"trajectory_rate"});
     if (auto v = r->Find("trajectory_rate")) s.trajectory_rate = v->PositiveNumber();
   }
-  if (auto t = root.Find("tasks")) ReadTaskExecutions(*t, s);
+  if (auto t = root.Find("tasks")) ReadTaskSpecs(*t, s);
   if (auto a = root.Find("allocation")) {
     if (auto r = a->Find("reannounce")) s.reannounce_every = r->PositiveNumber();
   }

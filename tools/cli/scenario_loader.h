@@ -52,12 +52,6 @@ struct RunExpectation {
   Mark mark;
 };
 
-// How one task is carried out in the world (the task keys the allocation
-// methods do not read), in the order of the file's tasks.
-struct TaskExecution {
-  behaviors::TaskSpec spec;
-};
-
 struct Scenario {
   std::string path;
   std::string name;
@@ -72,7 +66,9 @@ struct Scenario {
   std::vector<ScriptCommand> script;        // sorted by time, then robot
   RenderSpec render;
   std::vector<RunExpectation> expect;
-  std::vector<TaskExecution> tasks;  // empty when the scenario has no tasks
+  // How each task is carried out in the world (the task keys the allocation
+  // methods do not read), in the order of the file's tasks; empty without tasks.
+  std::vector<behaviors::TaskSpec> tasks;
   double reannounce_every = 5;       // s, allocation.reannounce
 };
 
