@@ -20,12 +20,6 @@ robot_types:
       - {kind: camera, fov: 60, range: 6, rate: 10}
       - {kind: fiducial, fov: 180, range: 4, rate: 10, mount: [0.2, 0, 0]}
       - {kind: gps, rate: 10}
-  watcher:  # as in the arena file (coalesce allocate reads robot types from this file only)
-    body: {shape: circle, radius: 0.2, mass: 6, wheel_base: 0.3, max_wheel_speed: 0.7, max_force: 20}
-    color: purple
-    devices:
-      - {kind: laser, fov: 270, range: 8, beams: 16, rate: 10}
-      - {kind: camera, fov: 60, range: 6, rate: 10}
 robots:
   - {id: p1, type: pusher, pose: [3.2, 4.4, 0.0]}
   - {id: p2, type: pusher, pose: [3.2, 5.6, 0.0]}

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 
@@ -178,6 +179,35 @@ expect:
   auto s = p.visibility->Sees(0, 2, 1);
   ASSERT_TRUE(s.has_value());
   EXPECT_NEAR(s->range, std::sqrt(8.0), 1e-12);
+}
+
+TEST(ProblemLoaderTest, ScenarioTeamComesFromItsWorldFile) {
+  // No robots and no robot_types here: the team is the world file's, as
+  // `coalesce run` builds it; a type given here replaces the world's.
+  const char* kText = R"(
+world: worlds/arena_10x10.yaml
+resource_space:
+  laser: {rarity: 1, attributes: {range: {max: 10, combine: max}}}
+  bumper: {rarity: 1, attributes: {push: {max: 20, combine: sum}}}
+%s
+tasks:
+  - {id: t1, value: 1, needs: [{kind: laser}]}
+)";
+  char text[1024];
+  std::snprintf(text, sizeof text, kText, "");
+  const ProblemFile f = ParseProblemText(text, "scenario.yaml");
+  ASSERT_GE(f.problem.robots.size(), 3u);
+  EXPECT_EQ(f.problem.robots[0].id, "r1");
+  EXPECT_EQ(f.problem.robots[2].id, "w1");
+  ASSERT_EQ(f.problem.robots[2].devices.size(), 2u);
+  EXPECT_EQ(f.problem.robots[2].devices[0].kind, "laser");
+  EXPECT_EQ(f.problem.robots[2].devices[0].attributes.at("range"), 8);
+  EXPECT_EQ(f.problem.robots[0].devices[0].kind, "bumper");
+  std::snprintf(text, sizeof text, kText,
+                "robot_types: {watcher: {devices: [{kind: laser, range: 3}]}}");
+  const ProblemFile g = ParseProblemText(text, "scenario.yaml");
+  EXPECT_EQ(g.problem.robots[2].devices[0].attributes.at("range"), 3);
+  EXPECT_EQ(g.problem.robots[0].devices[0].kind, "bumper");  // pusher: still the world's
 }
 
 TEST(ProblemLoaderTest, VisibilityTableAndPlainForm) {

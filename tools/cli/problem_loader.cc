@@ -5,6 +5,7 @@
 
 #include "allocation/method.h"
 #include "allocation/visibility.h"
+#include "tools/cli/scenario_loader.h"
 
 namespace coalesce::cli {
 namespace {
@@ -115,6 +116,7 @@ std::vector<double> ParseRequirementVector(const Node& n, const allocation::Reso
 struct Loader {
   const Document& doc;
   ProblemFile& out;
+  std::optional<Node> world_root;  // the world file's, when the team comes from it
 
   void ResourceSpace(const Node& root) {
     auto rs = root.Find("resource_space");
@@ -151,8 +153,7 @@ struct Loader {
     allocation::FinishResourceSpace(out.problem.space);
   }
 
-  void Robots(const Node& root) {
-    std::map<std::string, std::vector<Device>> types;
+  void RobotTypes(const Node& root, std::map<std::string, std::vector<Device>>& types) {
     if (auto rt = root.Find("robot_types")) {
       for (const auto& [name, t] : rt->Entries()) {
         t.CheckKeys({"body", "color", "devices"});
@@ -164,8 +165,30 @@ struct Loader {
         if (auto devs = t.Find("devices")) types[name] = ParseDevices(*devs);
       }
     }
+  }
+
+  // A scenario's team is the world file's, as `coalesce run` builds it: the
+  // world's robot types with the scenario's added or replacing them by name,
+  // and the world's robots unless the scenario lists its own. Only the device
+  // form reads them: the devices are what the resource space classifies.
+  const Node* WorldFile(const Node& root) {
+    auto w = root.Find("world");
+    if (!w || !w->IsScalar() || out.problem.space.kinds.empty()) return nullptr;
+    const std::string file = ResolveInclude(out.path, w->String());
+    if (file.empty()) return nullptr;  // scenario_loader reports it with its mark
+    out.world_doc = Document::Load(file);
+    world_root = out.world_doc->Root();
+    return world_root->IsMap() ? &*world_root : nullptr;
+  }
+
+  void Robots(const Node& root) {
+    std::map<std::string, std::vector<Device>> types;
+    const Node* world = WorldFile(root);
+    if (world) RobotTypes(*world, types);
+    RobotTypes(root, types);
     const bool plain = out.problem.space.kinds.empty() && !out.problem.space.dimensions.empty();
-    auto robots = root.Find("robots");
+    std::optional<Node> robots = root.Find("robots");
+    if (!robots && world) robots = world->Find("robots");
     if (!robots) return;
     for (const Node& rn : robots->Items()) {
       rn.CheckKeys({"id", "type", "devices", "resources", "pose", "group", "busy", "fiducial",
@@ -494,7 +517,7 @@ ProblemFile LoadProblemFile(const std::string& path) {
   ProblemFile out;
   out.path = path;
   out.doc = Document::Load(path);
-  Loader{*out.doc, out}.Load();
+  Loader{*out.doc, out, {}}.Load();
   return out;
 }
 
@@ -502,7 +525,7 @@ ProblemFile ParseProblemText(const std::string& text, const std::string& file) {
   ProblemFile out;
   out.path = file;
   out.doc = Document::Parse(text, file);
-  Loader{*out.doc, out}.Load();
+  Loader{*out.doc, out, {}}.Load();
   return out;
 }
 

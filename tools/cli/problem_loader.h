@@ -29,6 +29,7 @@ struct AllocationExpectation {
 struct ProblemFile {
   std::string path;
   std::unique_ptr<Document> doc;   // kept so later errors still get file:line:col
+  std::unique_ptr<Document> world_doc;  // the scenario's world file, when the team comes from it
   bool is_explicit = false;
   allocation::Problem problem;     // device or plain form
   allocation::ExplicitProblem explicit_problem;  // explicit form
