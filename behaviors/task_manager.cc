@@ -1,6 +1,7 @@
 #include "behaviors/task_manager.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <utility>
 
@@ -213,7 +214,11 @@ void TaskManager::Step(double time, const std::vector<sim::BodyState>& bodies,
     next_round_ = -1;
   }
   if (round) {
+    // Timed for the run's timing section only; nothing depends on it.
+    const auto round_start = std::chrono::steady_clock::now();
     AllocationRound(time, bodies, robot_body, object_body);
+    allocation_wall_seconds_ +=
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - round_start).count();
     const bool waiting = std::any_of(records_.begin(), records_.end(), [](const TaskRecord& r) {
       return r.state == TaskState::kAnnounced;
     });

@@ -83,6 +83,11 @@ class TaskManager {
   std::vector<TaskEvent> TakeEvents();
   const std::vector<TaskRecord>& Records() const { return records_; }
 
+  // Wall-clock seconds spent in allocation rounds so far (building the
+  // snapshot and running the method), for the run's timing section only;
+  // never part of a result.
+  double AllocationWallSeconds() const { return allocation_wall_seconds_; }
+
  private:
   struct Running {
     int task = -1;
@@ -111,6 +116,7 @@ class TaskManager {
   std::vector<WheelCommand> commands_;
   std::vector<TaskEvent> events_;
   double next_round_ = -1;                  // time of the next re-announcement round
+  double allocation_wall_seconds_ = 0;      // see AllocationWallSeconds()
 };
 
 }  // namespace coalesce::behaviors

@@ -13,5 +13,6 @@ add_library(coalesce_cli STATIC
   bench_util.cc
   bench_sim.cc
   bench_allocation.cc
+  bench_scenarios.cc
 )
 target_link_libraries(coalesce_cli PUBLIC coalesce_allocation coalesce_behaviors coalesce_sim yaml-cpp)

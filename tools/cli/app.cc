@@ -18,6 +18,7 @@ commands:
   allocate PROBLEM    form coalitions for a problem file with one method
   bench sim           simulation throughput and rendering figures
   bench allocation    time and optimality ratio of every allocation method
+  bench scenarios     wall time per phase of every physics paper scenario
 
 Run 'coalesce COMMAND --help' for the flags of one command.
 exit codes: 0 success, 1 an expectation failed, 2 bad input
@@ -25,13 +26,14 @@ exit codes: 0 success, 1 an expectation failed, 2 bad input
 
 int Bench(const std::vector<std::string>& args, Io& io) {
   if (args.empty() || args[0] == "--help" || args[0] == "-h") {
-    io.out << "usage: coalesce bench sim|allocation [--help]\n";
+    io.out << "usage: coalesce bench sim|allocation|scenarios [--help]\n";
     return args.empty() ? kExitBadInput : kExitOk;
   }
   const std::vector<std::string> rest(args.begin() + 1, args.end());
   if (args[0] == "sim") return BenchSimCommand(rest, io);
   if (args[0] == "allocation") return BenchAllocationCommand(rest, io);
-  io.err << "coalesce bench: unknown benchmark '" << args[0] << "' (sim, allocation)\n";
+  if (args[0] == "scenarios") return BenchScenariosCommand(rest, io);
+  io.err << "coalesce bench: unknown benchmark '" << args[0] << "' (sim, allocation, scenarios)\n";
   return kExitBadInput;
 }
 

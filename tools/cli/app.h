@@ -29,6 +29,7 @@ int RunCommand(const std::vector<std::string>& args, Io& io);       // cmd_run.c
 int AllocateCommand(const std::vector<std::string>& args, Io& io);  // cmd_allocate.cc
 int BenchSimCommand(const std::vector<std::string>& args, Io& io);         // bench_sim.cc
 int BenchAllocationCommand(const std::vector<std::string>& args, Io& io);  // bench_allocation.cc
+int BenchScenariosCommand(const std::vector<std::string>& args, Io& io);   // bench_scenarios.cc
 
 }  // namespace coalesce::cli
 

@@ -212,6 +212,41 @@ std::set<std::pair<int, int>> ContactPairs(const std::vector<sim::Contact>& cont
   return pairs;
 }
 
+// --- Phase timers (summary.json `timing.phases`, `coalesce bench scenarios`) ---
+// Wall-clock seconds per phase of the loop, accumulated lap by lap: each Lap
+// charges the time since the previous one to a phase. Never part of a result.
+struct PhaseTimes {
+  double allocation = 0;  // allocation rounds (TaskManager::AllocationWallSeconds)
+  double sensing = 0;     // SensorSystem::Update
+  double physics = 0;     // World::Step and the step's contact query
+  double behaviors = 0;   // task behaviors and controllers (allocation taken out)
+  double recording = 0;   // trajectories, events, rendering snapshots and video frames
+  double other = 0;       // pacing (--realtime-factor) and the progress bar
+};
+
+class PhaseTimer {
+ public:
+  PhaseTimer() : last_(std::chrono::steady_clock::now()) {}
+  void Lap(double& phase) {
+    const auto now = std::chrono::steady_clock::now();
+    phase += std::chrono::duration<double>(now - last_).count();
+    last_ = now;
+  }
+
+ private:
+  std::chrono::steady_clock::time_point last_;
+};
+
+sim::JsonValue PhaseJson(const PhaseTimes& p) {
+  return sim::JsonValue::Object({{"allocation", p.allocation},
+                                 {"sensing", p.sensing},
+                                 {"physics", p.physics},
+                                 {"behaviors", p.behaviors},
+                                 {"recording", p.recording},
+                                 {"other", p.other}});
+}
+// --- end of phase timers ---
+
 void ShowProgress(Io& io, double t, double duration, double wall) {
   const int width = 30;
   const int filled = static_cast<int>(width * std::min(1.0, t / duration));
@@ -356,14 +391,19 @@ int RunCommand(const std::vector<std::string>& args, Io& io) {
     };
     double last_progress = -1;
     const bool progress = io.interactive && !flags.quiet;
+    PhaseTimes phases;  // phase timers
+    PhaseTimer lap;     // phase timers
 
     // Contacts are gathered once per step and shared by the sensors and the
     // event log.
     std::vector<sim::Contact> contacts = world->Contacts();
+    lap.Lap(phases.physics);
     sensors.Update(world->Time(), world->Bodies(), contacts);
+    lap.Lap(phases.sensing);
     recorder.Record(world->Time(), world->Bodies());
     record_events(world->Time(), contacts);
     render_due(world->Time(), false);
+    lap.Lap(phases.recording);
     auto task_events = [&] {
       if (!tasks) return;
       for (const behaviors::TaskEvent& e : tasks->TakeEvents()) {
@@ -382,7 +422,9 @@ int RunCommand(const std::vector<std::string>& args, Io& io) {
       const double t = world->Time();
       if (tasks) {
         tasks->Step(t, world->Bodies(), robot_body, object_body, sensors);
+        lap.Lap(phases.behaviors);
         task_events();
+        lap.Lap(phases.recording);
       }
       for (int r = 0; r < static_cast<int>(controllers.size()); ++r) {
         // A robot serving a task follows its task behavior; the others their
@@ -392,13 +434,17 @@ int RunCommand(const std::vector<std::string>& args, Io& io) {
                                               : controllers[r]->Update(t, sensors.Readings(r));
         world->SetWheelSpeeds(r, c.left, c.right);
       }
+      lap.Lap(phases.behaviors);
       world->Step();
       const double now = world->Time();
       contacts = world->Contacts();
+      lap.Lap(phases.physics);
       sensors.Update(now, world->Bodies(), contacts);
+      lap.Lap(phases.sensing);
       recorder.Record(now, world->Bodies());
       record_events(now, contacts);
       render_due(now, i + 1 == steps);
+      lap.Lap(phases.recording);
       if (flags.realtime_factor > 0) {
         const double ahead = now / flags.realtime_factor - wall_seconds();
         if (ahead > 0) std::this_thread::sleep_for(std::chrono::duration<double>(ahead));
@@ -407,8 +453,14 @@ int RunCommand(const std::vector<std::string>& args, Io& io) {
         last_progress = wall_seconds();
         ShowProgress(io, now, end_time, last_progress);
       }
+      lap.Lap(phases.other);
     }
     const double wall = wall_seconds();
+    // Allocation rounds run inside TaskManager::Step, timed there.
+    if (tasks) {
+      phases.allocation = tasks->AllocationWallSeconds();
+      phases.behaviors -= phases.allocation;
+    }
     if (progress) {
       ShowProgress(io, world->Time(), end_time, wall);
       io.err << "\n";
@@ -446,6 +498,7 @@ int RunCommand(const std::vector<std::string>& args, Io& io) {
     recorder.SetSection("passed", all_passed);
     recorder.SetSection("timing", sim::JsonValue::Object({{"wall_seconds", wall},
                                                           {"real_time_factor", wall > 0 ? world->Time() / wall : 0.0},
+                                                          {"phases", PhaseJson(phases)},
                                                           {"note", "wall-clock figures: not part of the deterministic result"}}));
     recorder.Commit();
 

@@ -1,5 +1,6 @@
 #include "tools/cli/run_expectations.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -46,6 +47,22 @@ std::vector<CriterionResult> EvaluateRunExpectations(
       }
       const std::string want = outcome->AsString();
       out.push_back({"task " + id + " " + want, measured, measured.rfind(want, 0) == 0, e.mark});
+      if (const allocation::Tree* coalition = c.Find("coalition")) {
+        std::vector<std::string> want_ids, got_ids;
+        for (const allocation::Tree& r : coalition->AsList()) want_ids.push_back(r.AsString());
+        for (const behaviors::TaskRecord& t : tasks) {
+          if (t.id == id) got_ids = t.coalition;
+        }
+        std::sort(want_ids.begin(), want_ids.end());
+        std::sort(got_ids.begin(), got_ids.end());
+        auto join = [](const std::vector<std::string>& ids) {
+          std::string text = "[";
+          for (const std::string& r : ids) text += (text.size() > 1 ? ", " : "") + r;
+          return text + "]";
+        };
+        out.push_back({"task " + id + " allocated to " + join(want_ids),
+                       got_ids.empty() ? "never allocated" : join(got_ids), want_ids == got_ids, e.mark});
+      }
       continue;
     }
     const bool is_object = c.Find("object") != nullptr;

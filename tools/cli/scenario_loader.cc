@@ -161,13 +161,22 @@ void ReadExpectations(const Node& n, Scenario& s) {
     // Allocation criteria (task, method, stats, total_value) are the problem
     // loader's; run criteria name an object, a robot, or a task's outcome.
     if (item.Find("outcome")) {
-      item.CheckKeys({"task", "outcome"});
+      item.CheckKeys({"task", "outcome", "coalition"});
       const std::string id = item.Get("task").String();
       if (std::none_of(s.tasks.begin(), s.tasks.end(),
                        [&](const behaviors::TaskSpec& t) { return t.id == id; })) {
         item.Get("task").Fail("a task id of the scenario");
       }
       item.Get("outcome").OneOf({"succeeded", "failed"});
+      // The coalition the live allocation round formed (any order).
+      if (auto c = item.Find("coalition")) {
+        for (const std::string& r : c->Strings()) {
+          if (std::none_of(s.world.robots.begin(), s.world.robots.end(),
+                           [&](const sim::RobotDef& d) { return d.id == r; })) {
+            c->Fail("robot ids of the scenario", "\"" + r + "\"");
+          }
+        }
+      }
       s.expect.push_back({item.ToTree(), item.mark()});
       continue;
     }
@@ -239,7 +248,9 @@ Scenario ReadScenario(std::unique_ptr<Document> doc) {
   if (types) ReadRobotTypes(*types, s.world, kinds);
   if (robots) {
     s.world.robots.clear();
-    ReadRobots(*robots, s.world);
+    // resources (the plain form's vectors) and busy are allocation keys,
+    // read by problem_loader.
+    ReadRobots(*robots, s.world, {"resources", "busy"});
   }
   if (s.world.robots.empty() && s.world.objects.empty()) {
     root.Fail("a world with robots or objects (keys world, robots)", "an empty world");
