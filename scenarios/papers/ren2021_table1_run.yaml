@@ -123,7 +123,7 @@ tasks:
     requires:       {speed: 0.5, camera_angle: 40, camera_pixels: 1310720, laser_angle: 270, laser_range: 10, payload: 10, arm_length: 70}
     robot_requires: {speed: 0.5, camera_angle: 40, camera_pixels: 1310720, laser_angle: 270, laser_range: 10, payload: 2, arm_length: 70}
 allocation: {method: hierarchical, params: {sigma1: 0.5, sigma2: 1.5}}
-render: {snapshot_every: 5, fov: false}   # 20 fields of view hide the tasks
+render: {snapshot_every: 5, fov: false, sight_lines: false}   # 20 robots' wedges and sight lines hide the tasks
 expect:
   # Measured in the world.
   - {task: T1, outcome: succeeded, coalition: [R8, R9, R10]}   # the live round at t = 1 s

@@ -73,7 +73,7 @@ void ReadSummary(const fs::path& summary, Row& row) {
   const Node root = doc->Root();
   const Node timing = root.Get("timing");
   row.wall = NumberAt(timing, "wall_seconds");
-  row.simulated = row.wall * NumberAt(timing, "real_time_factor");
+  row.simulated = NumberAt(root, "duration");
   if (const auto phases = timing.Find("phases")) {
     row.allocation = NumberAt(*phases, "allocation");
     row.sensing = NumberAt(*phases, "sensing");

@@ -1,0 +1,146 @@
+// The run loop's phase timers (summary.json `timing.phases`), the live
+// coalition criterion of `coalesce run`, and `coalesce bench scenarios`:
+// which files it runs, what it prints, and that it leaves no output behind.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <sstream>
+#include <string>
+
+#include "tools/cli/app.h"
+#include "tools/cli/yaml_reader.h"
+
+namespace coalesce::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+// A navigate task arrives at 0.5 s; `optimal` gives it to robot a (ties go
+// to the first choice), which drives 2 m east to the goal.
+constexpr const char* kLiveNav = R"(name: live_nav
+seed: 3
+duration: 6
+world: {arena: {width: 4, height: 3}}
+resource_space:
+  gps: {rarity: 1}
+robot_types:
+  bot: {devices: [{kind: gps, rate: 10}]}
+robots:
+  - {id: a, type: bot, pose: [1.0, 1.0, 0.0]}
+  - {id: b, type: bot, pose: [1.0, 2.0, 0.0]}
+tasks:
+  - {id: go, type: navigate, arrives: 0.5, value: 1, goal: [3.0, 1.0], radius: 0.3, needs: [{kind: gps}]}
+allocation: {method: optimal}
+render: {width: 160, height: 120}
+expect:
+  - {task: go, outcome: succeeded, coalition: COALITION}
+)";
+
+class BenchScenariosTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("coalesce-bench-scenarios-test-" + std::to_string(getpid()) + "-" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  fs::path Write(const fs::path& name, const std::string& coalition) {
+    std::string text = kLiveNav;
+    text.replace(text.find("COALITION"), 9, coalition);
+    const fs::path p = dir_ / name;
+    fs::create_directories(p.parent_path());
+    std::ofstream(p) << text;
+    return p;
+  }
+  int Main(std::vector<std::string> args) {
+    out_.str("");
+    err_.str("");
+    Io io{out_, err_, false};
+    return cli::Main(args, io);
+  }
+
+  fs::path dir_;
+  std::ostringstream out_, err_;
+};
+
+TEST_F(BenchScenariosTest, SummaryTimingHasEveryPhaseWithinTheLoopsWallTime) {
+  const fs::path file = Write("live_nav.yaml", "[a]");
+  ASSERT_EQ(Main({"run", file.string(), "--out", (dir_ / "out").string(), "--quiet"}), kExitOk) << err_.str();
+  const std::unique_ptr<Document> doc = Document::Load((dir_ / "out" / "summary.json").string());
+  const Node timing = doc->Root().Get("timing");
+  const double wall = timing.Get("wall_seconds").Number();
+  const Node phases = timing.Get("phases");
+  double sum = 0;
+  for (const char* phase : {"allocation", "sensing", "physics", "behaviors", "recording", "other"}) {
+    const double v = phases.Get(phase).Number();
+    EXPECT_GE(v, 0.0) << phase;
+    sum += v;
+  }
+  // The laps cover the loop from its first contact query to its last step,
+  // a part of what wall_seconds spans (it starts a little earlier).
+  EXPECT_GT(phases.Get("physics").Number(), 0.0);
+  EXPECT_GT(phases.Get("allocation").Number(), 0.0);
+  EXPECT_LE(sum, wall * 1.0001 + 1e-6);
+  EXPECT_GE(sum, 0.5 * wall);
+}
+
+TEST_F(BenchScenariosTest, LiveCoalitionCriterionComparesTheRoundsCoalition) {
+  const fs::path good = Write("good.yaml", "[a]");
+  EXPECT_EQ(Main({"run", good.string(), "--out", (dir_ / "good").string()}), kExitOk) << err_.str();
+  EXPECT_NE(out_.str().find("PASS task go allocated to [a] (measured [a])"), std::string::npos) << out_.str();
+
+  const fs::path wrong = Write("wrong.yaml", "[b]");
+  EXPECT_EQ(Main({"run", wrong.string(), "--out", (dir_ / "wrong").string()}), kExitExpectFailed);
+  EXPECT_NE(out_.str().find("FAIL task go allocated to [b] (measured [a])"), std::string::npos) << out_.str();
+
+  const fs::path unknown = Write("unknown.yaml", "[a, zz]");
+  EXPECT_EQ(Main({"run", unknown.string(), "--out", (dir_ / "unknown").string()}), kExitBadInput);
+  EXPECT_NE(err_.str().find("expect[0].coalition: expected robot ids of the scenario, got \"zz\""),
+            std::string::npos)
+      << err_.str();
+}
+
+TEST_F(BenchScenariosTest, RunsThePhysicsFilesOfTheFolderAndLeavesNothingBehind) {
+  Write("papers/b_live.yaml", "[a]");
+  Write("papers/a_wrong.yaml", "[b]");
+  // An allocation-only problem file: no world, so not a physics scenario.
+  std::ofstream(dir_ / "papers" / "c_problem.yaml")
+      << "resource_space: {gps: {rarity: 1}}\nrobots: [{id: a, devices: [{kind: gps}]}]\n"
+         "tasks: [{id: go, needs: [{kind: gps}]}]\n";
+  const fs::path scratch = fs::temp_directory_path() / ("coalesce-bench-scenarios-" + std::to_string(getpid()));
+  EXPECT_EQ(Main({"bench", "scenarios", "--dir", (dir_ / "papers").string()}), kExitExpectFailed) << err_.str();
+  const std::string table = out_.str();
+  const size_t a = table.find("a_wrong"), b = table.find("b_live");
+  ASSERT_NE(a, std::string::npos) << table;
+  ASSERT_NE(b, std::string::npos) << table;
+  EXPECT_LT(a, b);  // sorted by name
+  EXPECT_EQ(table.find("c_problem"), std::string::npos) << table;
+  EXPECT_NE(table.find("FAIL"), std::string::npos) << table;
+  EXPECT_NE(table.find("all (2)"), std::string::npos) << table;
+  // The row of b_live: simulated 6.00 s, and it passed.
+  const std::string row = table.substr(b, table.find('\n', b) - b);
+  EXPECT_NE(row.find(" 6.00 "), std::string::npos) << row;
+  EXPECT_NE(row.find("pass"), std::string::npos) << row;
+  EXPECT_FALSE(fs::exists(scratch));
+  // Nothing was written beside the scenarios either.
+  int entries = 0;
+  for (const auto& e : fs::directory_iterator(dir_ / "papers")) entries += e.is_directory() ? 100 : 1;
+  EXPECT_EQ(entries, 3);
+
+  // Explicit files, bad files and flags.
+  EXPECT_EQ(Main({"bench", "scenarios", (dir_ / "papers" / "b_live.yaml").string()}), kExitOk) << err_.str();
+  EXPECT_EQ(out_.str().find("a_wrong"), std::string::npos);
+  EXPECT_EQ(Main({"bench", "scenarios", (dir_ / "missing.yaml").string()}), kExitBadInput);
+  EXPECT_EQ(Main({"bench", "scenarios", "--frobnicate"}), kExitBadInput);
+  EXPECT_EQ(Main({"bench", "scenarios", "--help"}), kExitOk);
+  EXPECT_NE(out_.str().find("usage: coalesce bench scenarios"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace coalesce::cli
