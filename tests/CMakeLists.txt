@@ -30,6 +30,12 @@ foreach(file ${coalesce_scenarios})
   endif()
   set_tests_properties(scenario.${name} PROPERTIES WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 endforeach()
+# Physics paper scenarios whose expect: also holds the papers' allocations
+# (coalitions, leaders, scores at the start poses): `coalesce allocate` checks those.
+foreach(name chen2011_section5_run ren2021_table1_run)
+  add_test(NAME scenario.${name}.allocation
+           COMMAND coalesce allocate ${PROJECT_SOURCE_DIR}/scenarios/papers/${name}.yaml)
+endforeach()
 coalesce_test(sim_world_tests
   SOURCES sim/box2d_world_test.cc sim/determinism_test.cc sim/validate_test.cc
   LIBS coalesce_sim)
