@@ -46,7 +46,7 @@ world:
     - {id: load_t2, kind: box, shape: box, size: [1.6, 1.0], pose: [10.0, 6.6, 0], mass: 20, friction: 0.3,
        color: [200, 140, 60], color_name: orange, fiducial: 101}
 seed: 11
-duration: 22
+duration: 26
 resources:
   speed:         {combine: max}   # s1, m/s
   camera_angle:  {combine: max}   # s2, deg
@@ -108,7 +108,7 @@ tasks:
     goal: [4.0, 5.0]
     posts: [[3.0, 5.0], [4.0, 4.0], [5.0, 5.0]]   # R8, R9, R10 in coalition order
     radius: 0.3
-    deadline: 21
+    deadline: 25
     requires:       {speed: 0.5, camera_angle: 40, camera_pixels: 1310720, laser_angle: 270, laser_range: 10}
     robot_requires: {speed: 0.5, camera_angle: 40, camera_pixels: 1310720, laser_angle: 270, laser_range: 10}
   - id: T2                       # transportation: F(T2) = [... 10 70], F~_T2 = [... 2 70]
@@ -118,8 +118,8 @@ tasks:
     target: load_t2
     distance: 1.0
     direction: [0, -1]
-    numbers: {box_length: 1.0, box_width: 1.6}   # along and across the push (south)
-    deadline: 21
+    numbers: {box_length: 1.0, box_width: 1.6, margin: 0.1}   # along and across the push (south); margin: gps noise in the pushers' own progress
+    deadline: 25
     requires:       {speed: 0.5, camera_angle: 40, camera_pixels: 1310720, laser_angle: 270, laser_range: 10, payload: 10, arm_length: 70}
     robot_requires: {speed: 0.5, camera_angle: 40, camera_pixels: 1310720, laser_angle: 270, laser_range: 10, payload: 2, arm_length: 70}
 allocation: {method: hierarchical, params: {sigma1: 0.5, sigma2: 1.5}}
