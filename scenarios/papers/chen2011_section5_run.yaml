@@ -20,7 +20,8 @@
 #    survey post (posts), judged by their final distance to the posts.
 #  - t3 "cargo transportation" (key resource: bumper; {r2; r3, r4, r6}) ->
 #    box_push of cargo_t3, a load that needs three pushers (0.3 * 20 kg * 9.81
-#    = 58.9 N against 50 N for two, 75 N for three): r2 and r6 (the bumpers)
+#    = 58.9 N against 50 N for two, 75 N for three; measured with scripted
+#    pushers at 0.3 m/s for 8 s: two move it 1.6 cm, three 2.06 m): r2 and r6 (the bumpers)
 #    and r3 (a container) push, r4 (the camera) watches.
 #
 # What the world adds that the allocation does not see (the resource devices

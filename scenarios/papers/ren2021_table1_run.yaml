@@ -18,7 +18,8 @@
 #  - T2 "transportation" (payload 10 kg in sum, arm 70 cm) -> box_push of
 #    load_t2, a load that needs the coalition's combined push: 0.3 * 20 kg *
 #    9.81 = 58.9 N of ground friction against 25 N of traction per robot, so
-#    two robots (50 N) cannot move it and three (75 N) can. The paper's summed
+#    two robots (50 N) cannot move it and three (75 N) can (measured with
+#    scripted pushers at 0.3 m/s for 8 s: two 1.6 cm, three 2.06 m). The paper's summed
 #    payload (a sum resource) becomes summed push. The load is pushed 1 m
 #    south, away from group 3's row.
 #
