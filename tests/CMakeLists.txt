@@ -30,6 +30,12 @@ foreach(file ${coalesce_scenarios})
   endif()
   set_tests_properties(scenario.${name} PROPERTIES WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 endforeach()
+# Physics paper scenarios whose expect: also holds the papers' allocations
+# (coalitions, leaders, scores at the start poses): `coalesce allocate` checks those.
+foreach(name chen2011_section5_run ren2021_table1_run)
+  add_test(NAME scenario.${name}.allocation
+           COMMAND coalesce allocate ${PROJECT_SOURCE_DIR}/scenarios/papers/${name}.yaml)
+endforeach()
 coalesce_test(sim_world_tests
   SOURCES sim/box2d_world_test.cc sim/determinism_test.cc sim/validate_test.cc
   LIBS coalesce_sim)
@@ -38,6 +44,7 @@ target_compile_definitions(cli_world_tests PRIVATE COALESCE_SOURCE_DIR="${PROJEC
 coalesce_test(sim_render_tests SOURCES sim/render_test.cc LIBS coalesce_sim)
 coalesce_test(sim_recorder_tests SOURCES sim/recorder_test.cc LIBS coalesce_sim)
 coalesce_test(cli_run_tests SOURCES cli/run_test.cc LIBS coalesce_cli)
+coalesce_test(cli_bench_scenarios_tests SOURCES cli/bench_scenarios_test.cc LIBS coalesce_cli)
 target_compile_definitions(cli_run_tests PRIVATE COALESCE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 coalesce_test(sim_sensor_tests SOURCES sim/sensors_test.cc sim/spatial_index_test.cc sim/rng_test.cc LIBS coalesce_sim)
 coalesce_test(behaviors_tests SOURCES behaviors/wander_test.cc behaviors/task_manager_test.cc LIBS coalesce_behaviors)
