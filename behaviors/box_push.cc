@@ -7,7 +7,6 @@
 namespace coalesce::behaviors {
 namespace {
 
-constexpr double kApproachSpeed = 0.4;  // m/s
 constexpr double kArrive = 0.06;        // m, staging point tolerance
 constexpr double kAlignTolerance = 0.03;  // rad
 constexpr double kStallAdvance = 0.1;   // m per stall_time
@@ -59,6 +58,9 @@ void BoxPushBehavior::Start(double time, const TaskSpec& task, const std::vector
   half_width_ = 0.5 * Number(task, "box_width", 1.0);
   fiducial_ = static_cast<int>(Number(task, "fiducial", -1));
   push_speed_ = Number(task, "push_speed", 0.2);
+  approach_speed_ = Number(task, "approach_speed", 0.4);
+  depart_ = Number(task, "depart", 0.0);
+  stagger_ = Number(task, "stagger", 0.0);
   standoff_ = Number(task, "standoff", 0.3);
   stall_time_ = Number(task, "stall_time", 3.0);
   watch_distance_ = Number(task, "watch_distance", 2.5);
@@ -113,6 +115,27 @@ void BoxPushBehavior::Start(double time, const TaskSpec& task, const std::vector
     }
     status_.phase = "approach";
   }
+}
+
+int BoxPushBehavior::QueueDepth(const Agent& a, int robot, int limit) const {
+  if (limit <= 0) return 0;
+  const std::vector<double>* mine = nullptr;
+  for (const auto& [from, v] : a.starts) {
+    if (from == robot) mine = &v;
+  }
+  if (mine == nullptr) return 0;
+  const sim::Vec2 p{(*mine)[0], (*mine)[1]}, way = sim::Vec2{(*mine)[2], (*mine)[3]} - p;
+  int depth = 0;
+  for (const auto& [from, v] : a.starts) {
+    if (from == robot) continue;
+    const sim::Vec2 q{v[0], v[1]};
+    if (sim::Norm(q - p) >= 1.0 || sim::Dot(q - p, way) <= 0) continue;
+    // Two pushers each ahead of the other (head-on): the lower robot index goes first.
+    const sim::Vec2 their_way = sim::Vec2{v[2], v[3]} - q;
+    if (sim::Dot(p - q, their_way) > 0 && from > robot) continue;
+    depth = std::max(depth, 1 + QueueDepth(a, from, limit - 1));
+  }
+  return depth;
 }
 
 sim::Vec2 BoxPushBehavior::StagingPoint(const Agent& a) const {
@@ -196,6 +219,8 @@ void BoxPushBehavior::ReadMessages(double time, Agent& a, const Channel& channel
       if (std::find(a.ready_from.begin(), a.ready_from.end(), m.from) == a.ready_from.end()) {
         a.ready_from.push_back(m.from);
       }
+    } else if (m.topic == "start" && m.values.size() >= 4) {
+      a.starts.push_back({m.from, m.values});
     } else if (m.topic == "push") {
       a.push_go = true;
     } else if (m.topic == "box_progress" && !m.values.empty()) {
@@ -234,6 +259,31 @@ WheelCommand BoxPushBehavior::StepPusher(double time, Agent& a, const sim::Robot
       if (!a.started) {
         a.started = true;
         a.detour = sim::Dot(p - a.box, n) > -(half_length_ + 0.2);
+        a.departing = depart_ > 0;
+        a.depart_point = p + depart_ * sim::Vec2{std::cos(pose.theta), std::sin(pose.theta)};
+      }
+      if (stagger_ > 0) {
+        // Queue up: announce where it starts and where it goes, then wait
+        // its turn once every pusher's start is known.
+        if (!a.start_posted) {
+          a.start_posted = true;
+          a.start_at = p;
+          const sim::Vec2 goal = StagingPoint(a);
+          channel.Post({a.member.robot, time, "start", {p.x, p.y, goal.x, goal.y}});
+        }
+        if (a.go_at < 0) {
+          if (static_cast<int>(a.starts.size()) < pushers_) return {};
+          a.go_at = time + stagger_ * QueueDepth(a, a.member.robot, pushers_);
+        }
+        if (time < a.go_at) return {};
+      }
+      if (a.departing) {
+        // Straight ahead, steering only to hold the start heading.
+        if (sim::Dot(a.depart_point - p, {std::cos(pose.theta), std::sin(pose.theta)}) < 0.05) {
+          a.departing = false;
+        } else {
+          return DriveTo(pose, a.depart_point, approach_speed_, wheel_base);
+        }
       }
       if (a.detour) {
         const double s = sim::Cross(n, p - a.box) >= 0 ? 1.0 : -1.0;
@@ -241,14 +291,14 @@ WheelCommand BoxPushBehavior::StepPusher(double time, Agent& a, const sim::Robot
             a.box + s * (half_width_ + FrontReach(a.member.type) + 0.6) * sim::Vec2{-n.y, n.x} -
             (half_length_ + 0.3) * n;
         if (sim::Norm(side_point - p) < 0.2) a.detour = false;
-        return DriveTo(pose, side_point, kApproachSpeed, wheel_base);
+        return DriveTo(pose, side_point, approach_speed_, wheel_base);
       }
       const sim::Vec2 target = StagingPoint(a);
       if (sim::Norm(target - p) < kArrive) {
         set_phase(Phase::kAlign);
         return {};
       }
-      return DriveTo(pose, target, kApproachSpeed, wheel_base);
+      return DriveTo(pose, target, approach_speed_, wheel_base);
     }
     case Phase::kAlign: {
       if (!a.box_frozen) SenseBox(a, r, pose);
@@ -376,7 +426,7 @@ WheelCommand BoxPushBehavior::StepWatcher(double time, Agent& a, const sim::Robo
           set_phase(Phase::kAlign);
           return {};
         }
-        return DriveTo(*pose, target, kApproachSpeed, wheel_base);
+        return DriveTo(*pose, target, approach_speed_, wheel_base);
       }
       // No pose: find the box by turning, then close in on its bearing.
       if (blob == nullptr) return {-0.15, 0.15};

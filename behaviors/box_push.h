@@ -27,6 +27,16 @@
 //   stall_time    s, a pusher that advances less than 0.1 m in this long while
 //                 pushing is stuck [3]
 //   watch_distance m, the watcher's distance from the box [2.5]
+//   approach_speed m/s, driving to the staging point [0.4]
+//   depart        m, driven straight ahead before turning toward the staging
+//                 point, so a pusher that starts in a row of robots (the
+//                 40-robot line of the FTC experiment) leaves it without
+//                 sweeping its neighbours [0: turn at once]
+//   stagger       s, the start of a pusher's approach is delayed by this
+//                 much per pusher queued ahead of it: one that starts within
+//                 1 m of it, ahead along its way to its staging point (and so
+//                 on down the queue), so pushers leaving a packed row one
+//                 after another do not run into each other [0: all at once]
 //   margin        m, pushed beyond `distance` so that the belief's error (gps
 //                 noise, about 2 cm after filtering) still leaves the box at
 //                 least `distance` from its start [0.05]
@@ -85,6 +95,13 @@ class BoxPushBehavior final : public TaskBehavior {
     double face_heading = 0;       // rad, world: push heading perpendicular to the face
     bool started = false;          // first approach step taken
     bool detour = false;           // still going to the side waypoint
+    bool departing = false;        // still driving straight out of its start row
+    double go_at = -1;             // s: when its approach may begin (stagger), -1 not yet known
+    bool start_posted = false;
+    sim::Vec2 start_at;            // where it started, world frame
+    // Every pusher's "start" {x, y, staging x, staging y}, by robot.
+    std::vector<std::pair<int, std::vector<double>>> starts;
+    sim::Vec2 depart_point;        // where that straight leg ends, world frame
     double phase_since = 0;
     bool ready_posted = false;
     PositionFilter filter;
@@ -116,6 +133,9 @@ class BoxPushBehavior final : public TaskBehavior {
   bool SenseBox(Agent& a, const sim::RobotReadings& r, const sim::Pose2& pose);
   sim::Vec2 StagingPoint(const Agent& a) const;
   bool MatchesBox(int fiducial_id, const std::string& color_name) const;
+  // How many pushers are queued ahead of `robot` (stagger), from the
+  // "start" messages `a` heard.
+  int QueueDepth(const Agent& a, int robot, int limit) const;
 
   TaskSpec task_;
   double start_ = 0;
@@ -123,6 +143,7 @@ class BoxPushBehavior final : public TaskBehavior {
   sim::Vec2 perp_{0, 1};
   double half_length_ = 0.5, half_width_ = 0.5;
   int fiducial_ = -1;
+  double approach_speed_ = 0.4, depart_ = 0, stagger_ = 0;
   double push_speed_ = 0.2, standoff_ = 0.3, stall_time_ = 3, watch_distance_ = 2.5, margin_ = 0.05;
   int pushers_ = 0;
   bool has_watcher_ = false;

@@ -30,8 +30,12 @@ void SentryBehavior::Start(double time, const TaskSpec& task, const std::vector<
   settle_ = Number(task, "settle", 0.5);
   heading_.reset();
   centre_.reset();
+  area_ = task.goal;
+  area_radius_ = task.goal_radius;
   if (task.numbers.count("heading") != 0) {
     heading_ = task.numbers.at("heading");
+  } else if (area_) {
+    centre_ = area_;
   } else if (task.numbers.count("centre_x") != 0 && task.numbers.count("centre_y") != 0) {
     centre_ = sim::Vec2{task.numbers.at("centre_x"), task.numbers.at("centre_y")};
   } else if (task.numbers.count("arena_width") != 0 && task.numbers.count("arena_height") != 0) {
@@ -150,6 +154,8 @@ WheelCommand SentryBehavior::StepAgent(double time, Agent& a, const sim::RobotRe
         bool mate = false;
         for (const Teammate& t : a.mates) mate = mate || sim::Norm(t.at - p) < kMateRadius;
         if (mate) continue;
+        // Outside the watched area: another task's robots, not an intruder.
+        if (area_ && sim::Norm(p - *area_) > area_radius_) continue;
         sum = sum + p;
         ++n;
       }

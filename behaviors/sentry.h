@@ -13,8 +13,14 @@
 // time} with the mean of the changed beams' nearer endpoints (where the
 // moving thing is) and the task is done.
 //
+// The watched area (the paper's "monitor a particular area for motion"):
+// TaskSpec::goal (the scenario's `place`) with radius goal_radius [m]. With
+// one, only changes inside that circle count, so robots busy with other tasks
+// elsewhere in the arena are not intruders; without one, any change that is
+// not a teammate counts.
+//
 // Watch heading, in order of preference: numbers "heading" (rad, world), the
-// point (numbers "centre_x", "centre_y"), the arena centre (numbers
+// watched area's centre, the point (numbers "centre_x", "centre_y"), the arena centre (numbers
 // "arena_width"/2, "arena_height"/2), the posts' centroid (two or more
 // posts), else the member's heading on arrival.
 // Further numbers: motion_threshold (m, range change that counts [0.2]),
@@ -76,6 +82,8 @@ class SentryBehavior final : public TaskBehavior {
   double threshold_ = 0.2, settle_ = 0.5;
   std::optional<double> heading_;
   std::optional<sim::Vec2> centre_;
+  std::optional<sim::Vec2> area_;   // watched area centre, world frame [m]
+  double area_radius_ = 0;          // m
   std::vector<Agent> agents_;
   std::optional<sim::Vec2> estimate_;
   double detection_time_ = -1;

@@ -2,9 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <utility>
 
 #include "allocation/method.h"
+#include "behaviors/forage.h"
+#include "behaviors/sentry.h"
 
 namespace coalesce::behaviors {
 namespace {
@@ -20,6 +23,104 @@ class CoalitionChannel final : public Channel {
  private:
   std::vector<Message> messages_;
 };
+
+// The body index of `id` (an object or a robot of `def`), or -1.
+int TargetBody(const sim::WorldDef& def, const std::string& id, const std::vector<int>& robot_body,
+               const std::vector<int>& object_body) {
+  if (id.empty()) return -1;
+  for (size_t i = 0; i < def.objects.size(); ++i) {
+    if (def.objects[i].id == id) return object_body[i];
+  }
+  for (size_t i = 0; i < def.robots.size(); ++i) {
+    if (def.robots[i].id == id) return robot_body[i];
+  }
+  return -1;
+}
+
+// Where a puck of a forage (goal area) or cleanup (arena wall) task belongs,
+// judged on its true position [world frame, m]: the behavior's own test, on
+// ground truth instead of camera estimates.
+bool PuckInPlace(const TaskSpec& spec, const sim::WorldDef& def, sim::Vec2 p) {
+  if (spec.type == "cleanup") {
+    const double w = def.arena.width, h = def.arena.height;
+    return std::min({p.x, w - p.x, p.y, h - p.y}) < spec.goal_radius;
+  }
+  return spec.goal && std::hypot(p.x - spec.goal->x, p.y - spec.goal->y) < spec.goal_radius;
+}
+
+std::string Format(const char* format, double a, double b = 0, double c = 0) {
+  char buf[200];
+  std::snprintf(buf, sizeof buf, format, a, b, c);
+  return buf;
+}
+
+// Records when a task's target (a sentry task's intruder, a robot or an
+// object) first moves while the task runs: faster than 5 cm/s.
+void ObserveTaskTarget(double time, const TaskSpec& spec, const sim::WorldDef& def,
+                       const std::vector<sim::BodyState>& bodies, const std::vector<int>& robot_body,
+                       const std::vector<int>& object_body, double* moved_at) {
+  if (spec.type != "sentry" || *moved_at >= 0) return;
+  const int body = TargetBody(def, spec.target, robot_body, object_body);
+  if (body >= 0 && sim::Norm(bodies[body].velocity) > 0.05) *moved_at = time;
+}
+
+// Forage/cleanup: the pucks of the task's colour in place now that were not
+// at the start of the run, counted from the objects' true poses. Sentry: the
+// detection against the intruder's real motion (when it started moving,
+// where it was when reported). Adds to `measured`; clears `success` when the
+// world disagrees with the behavior.
+void JudgeForageAndSentry(double time, const TaskSpec& spec, const sim::WorldDef& def,
+                          const TaskBehavior* behavior, double started_at, double target_moved_at,
+                          const std::vector<sim::BodyState>& bodies,
+                          const std::vector<int>& robot_body, const std::vector<int>& object_body,
+                          std::map<std::string, double>& measured, bool* success, std::string* why) {
+  if (spec.type == "forage" || spec.type == "cleanup") {
+    int delivered = 0;
+    for (size_t i = 0; i < def.objects.size(); ++i) {
+      const sim::ObjectDef& o = def.objects[i];
+      if (o.kind != "puck" || (!spec.color.empty() && o.color_name != spec.color)) continue;
+      const sim::Pose2& now = bodies[object_body[i]].pose;
+      if (PuckInPlace(spec, def, {now.x, now.y}) && !PuckInPlace(spec, def, {o.pose.x, o.pose.y})) {
+        ++delivered;
+      }
+    }
+    measured["delivered"] = delivered;
+    measured["elapsed"] = time - started_at;
+    if (const auto* forage = dynamic_cast<const ForageBehavior*>(behavior)) {
+      measured["delivered_believed"] = forage->Delivered();
+    }
+    if (*success && delivered < spec.count) {
+      *success = false;
+      *why = "the behavior reported done but " + std::to_string(delivered) + " of " +
+             std::to_string(spec.count) + " pucks are in place";
+    }
+  } else if (spec.type == "sentry") {
+    const auto* sentry = dynamic_cast<const SentryBehavior*>(behavior);
+    const int body = TargetBody(def, spec.target, robot_body, object_body);
+    if (sentry == nullptr || body < 0 || !sentry->Estimate()) return;
+    const sim::Vec2 estimate = *sentry->Estimate();
+    const sim::Pose2& truth = bodies[body].pose;
+    const double error = std::hypot(estimate.x - truth.x, estimate.y - truth.y);
+    measured["detected_at"] = sentry->DetectionTime();
+    measured["detection_error"] = error;
+    if (target_moved_at >= 0) {
+      measured["intruder_moved_at"] = target_moved_at;
+      measured["detection_time"] = sentry->DetectionTime() - target_moved_at;
+    }
+    auto within = spec.numbers.find("detect_within");
+    const double tolerance = within == spec.numbers.end() ? 1.0 : within->second;
+    if (!*success) return;
+    if (target_moved_at < 0) {
+      *success = false;
+      *why = "a detection at t=" + Format("%.2f s", sentry->DetectionTime()) + " before " +
+             spec.target + " moved";
+    } else if (error > tolerance) {
+      *success = false;
+      *why = "the detection lies " + Format("%.2f m", error) + " from " + spec.target +
+             Format(" (tolerance %.2f m)", tolerance);
+    }
+  }
+}
 
 }  // namespace
 
@@ -177,6 +278,8 @@ void TaskManager::Judge(double time, Running& run, const BehaviorStatus& status,
     }
     rec.measured["farthest_from_goal"] = worst;
   }
+  JudgeForageAndSentry(time, spec, def_, run.behavior.get(), rec.allocated_at, run.target_moved_at,
+                       bodies, robot_body, object_body, rec.measured, &success, &why);
   rec.state = success ? TaskState::kSucceeded : TaskState::kFailed;
   rec.finished_at = time;
   rec.reason = why;
@@ -220,6 +323,7 @@ void TaskManager::Step(double time, const std::vector<sim::BodyState>& bodies,
     next_round_ = waiting ? time + options_.reannounce_every : -1;
   }
   for (auto it = running_.begin(); it != running_.end();) {
+    ObserveTaskTarget(time, specs_[it->task], def_, bodies, robot_body, object_body, &it->target_moved_at);
     std::vector<const sim::RobotReadings*> readings;
     for (const Member& m : it->members) readings.push_back(&sensors.Readings(m.robot));
     const std::vector<WheelCommand> cmds = it->behavior->Step(time, readings, *it->channel);

@@ -90,6 +90,7 @@ class TaskManager {
     std::vector<Member> members;
     std::unique_ptr<Channel> channel;  // the coalition's messages
     sim::Pose2 target_start;  // the pushed object's pose at the start
+    double target_moved_at = -1;  // s: when the target (a sentry's intruder) was first seen moving
   };
 
   void AllocationRound(double time, const std::vector<sim::BodyState>& bodies,

@@ -418,6 +418,9 @@ int RunCommand(const std::vector<std::string>& args, Io& io) {
     if (tasks) records = tasks->Records();
     std::vector<CriterionResult> results = EvaluateRunExpectations(s, recorder.motions(), records);
     if (tasks) {
+      for (CriterionResult& r : EvaluateLiveAllocation(*problem, problem->method.empty() ? "optimal" : problem->method, records)) results.push_back(r);
+    }
+    if (tasks) {
       sim::JsonValue list = sim::JsonValue::Array();
       for (const behaviors::TaskRecord& t : records) {
         sim::JsonValue coalition = sim::JsonValue::Array();

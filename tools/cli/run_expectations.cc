@@ -1,7 +1,12 @@
 #include "tools/cli/run_expectations.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <map>
+
+#include "allocation/model.h"
+#include "tools/cli/expectations.h"
 
 namespace coalesce::cli {
 namespace {
@@ -36,6 +41,29 @@ std::vector<CriterionResult> EvaluateRunExpectations(
   std::vector<CriterionResult> out;
   for (const RunExpectation& e : scenario.expect) {
     const allocation::Tree& c = e.check;
+    if (const allocation::Tree* measured = c.Find("measured")) {
+      const std::string id = c.At("task").AsString();
+      const behaviors::TaskRecord* rec = nullptr;
+      for (const behaviors::TaskRecord& t : tasks) {
+        if (t.id == id) rec = &t;
+      }
+      for (const auto& [name, bound] : measured->AsMap()) {
+        auto it = rec != nullptr ? rec->measured.find(name) : std::map<std::string, double>::const_iterator{};
+        if (rec == nullptr || it == rec->measured.end()) {
+          std::string text;
+          MatchNumber(bound, 0, &text);
+          out.push_back({"task " + id + " " + name + " " + text,
+                         rec == nullptr ? "never announced"
+                                        : "not measured (" + std::string(behaviors::TaskStateName(rec->state)) + ")",
+                         false, e.mark});
+          continue;
+        }
+        std::string text;
+        const bool ok = MatchNumber(bound, it->second, &text);
+        out.push_back({"task " + id + " " + name + " " + text, Fmt(it->second, ""), ok, e.mark});
+      }
+      continue;
+    }
     if (const allocation::Tree* outcome = c.Find("outcome")) {
       const std::string id = c.At("task").AsString();
       std::string measured = "never announced";
@@ -69,6 +97,39 @@ std::vector<CriterionResult> EvaluateRunExpectations(
                          Fmt(y, "") + ")",
                      Fmt(d, "m") + " away", d <= within, e.mark});
     }
+  }
+  return out;
+}
+
+std::vector<CriterionResult> EvaluateLiveAllocation(
+    const ProblemFile& problem, const std::string& method,
+    const std::vector<behaviors::TaskRecord>& tasks) {
+  // The live coalitions as one allocation result, in the problem's indices.
+  allocation::Result live;
+  for (size_t t = 0; t < tasks.size(); ++t) {
+    if (tasks[t].coalition.empty()) continue;
+    allocation::Assignment a;
+    a.task = static_cast<int>(t);
+    for (const std::string& id : tasks[t].coalition) a.robots.push_back(problem.problem.RobotIndex(id));
+    std::sort(a.robots.begin(), a.robots.end());
+    a.score = tasks[t].score;
+    a.score_name = tasks[t].score_name;
+    live.assignments.push_back(std::move(a));
+  }
+  MeasuredAllocation measured;
+  measured.problem = &problem.problem;
+  measured.result = &live;
+  measured.total_value = allocation::TotalValue(problem.problem, live);
+  std::vector<CriterionResult> out;
+  for (const AllocationExpectation& e : problem.expectations) {
+    // Another method's or parameters' expectation, or one on the method's
+    // statistics, is about a one-shot allocation: `coalesce allocate` checks it.
+    if ((!e.method.empty() && e.method != method) || !e.params.is_null() || e.check.Find("stats") ||
+        e.check.Find("slots")) {
+      continue;
+    }
+    const ExpectationOutcome o = EvaluateExpectation(e.check, measured);
+    out.push_back({"live allocation: " + o.expected, o.measured, o.pass, e.mark});
   }
   return out;
 }

@@ -9,6 +9,7 @@
 #include "behaviors/task_manager.h"
 #include "sim/json_value.h"
 #include "sim/recorder.h"
+#include "tools/cli/problem_loader.h"
 #include "tools/cli/scenario_loader.h"
 
 namespace coalesce::cli {
@@ -25,6 +26,15 @@ struct CriterionResult {
 std::vector<CriterionResult> EvaluateRunExpectations(
     const Scenario& scenario, const std::vector<sim::BodyMotion>& motions,
     const std::vector<behaviors::TaskRecord>& tasks = {});
+
+// The scenario's allocation criteria (task robots / size / score /
+// unassigned, total_value) checked against the coalitions the live loop
+// formed (`tasks`' coalitions), so a paper's expected coalition is asserted
+// on the run itself. Entries for another method or other params, and stats
+// or slots entries, are left to `coalesce allocate`.
+std::vector<CriterionResult> EvaluateLiveAllocation(
+    const ProblemFile& problem, const std::string& method,
+    const std::vector<behaviors::TaskRecord>& tasks);
 
 sim::JsonValue CriteriaJson(const std::vector<CriterionResult>& results);
 

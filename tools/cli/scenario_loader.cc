@@ -126,10 +126,6 @@ void ReadTaskSpecs(const Node& list, Scenario& s) {
         // What a pusher needs to recognise and square up to the box.
         if (!o.color_name.empty()) spec.color = o.color_name;
         if (o.fiducial_id >= 0) spec.numbers["fiducial"] = o.fiducial_id;
-        if (o.shape.kind == sim::ShapeKind::kBox) {
-          spec.numbers["box_length"] = 2 * o.shape.half_extents.x;
-          spec.numbers["box_width"] = 2 * o.shape.half_extents.y;
-        }
         if (!spec.goal) spec.goal = sim::Vec2{o.pose.x, o.pose.y};
       }
     }
@@ -139,6 +135,15 @@ void ReadTaskSpecs(const Node& list, Scenario& s) {
       const double n = std::hypot(d.x, d.y);
       if (!(n > 0)) v->Fail("a non-zero direction [dx, dy]");
       spec.direction = {d.x / n, d.y / n};
+    }
+    // A box's extents along the push and along its face, whatever its heading.
+    for (const sim::ObjectDef& o : s.world.objects) {
+      if (o.id != spec.target || o.shape.kind != sim::ShapeKind::kBox) continue;
+      const sim::Vec2 ux{std::cos(o.pose.theta), std::sin(o.pose.theta)}, uy{-ux.y, ux.x};
+      const sim::Vec2 d = spec.direction, p{-d.y, d.x};
+      const sim::Vec2 h = o.shape.half_extents;
+      spec.numbers["box_length"] = 2 * (std::abs(sim::Dot(d, ux)) * h.x + std::abs(sim::Dot(d, uy)) * h.y);
+      spec.numbers["box_width"] = 2 * (std::abs(sim::Dot(p, ux)) * h.x + std::abs(sim::Dot(p, uy)) * h.y);
     }
     if (auto v = item.Find("deadline")) spec.time_limit = v->PositiveNumber();
     if (auto v = item.Find("posts")) {
@@ -155,6 +160,28 @@ void ReadTaskSpecs(const Node& list, Scenario& s) {
   }
 }
 
+// {task: T, measured: {name: {min: a, max: b}, ...}}: bounds on the values
+// the live loop measured in the world when it judged task T.
+void ReadMeasuredExpectation(const Node& item, Scenario& s) {
+  item.CheckKeys({"task", "measured"});
+  const std::string id = item.Get("task").String();
+  if (std::none_of(s.tasks.begin(), s.tasks.end(),
+                   [&](const behaviors::TaskSpec& t) { return t.id == id; })) {
+    item.Get("task").Fail("a task id of the scenario");
+  }
+  const Node measured = item.Get("measured");
+  if (!measured.IsMap() || measured.Entries().empty()) {
+    measured.Fail("a map of measured value to {min: X, max: Y}");
+  }
+  for (const auto& [name, b] : measured.Entries()) {
+    b.CheckKeys({"min", "max"});
+    if (!b.IsMap() || (!b.Find("min") && !b.Find("max"))) b.Fail("a map {min: X, max: Y}");
+    if (auto v = b.Find("min")) v->Number();
+    if (auto v = b.Find("max")) v->Number();
+  }
+  s.expect.push_back({item.ToTree(), item.mark()});
+}
+
 void ReadExpectations(const Node& n, Scenario& s) {
   for (const Node& item : n.Items()) {
     if (!item.IsMap()) item.Fail("a map");
@@ -169,6 +196,10 @@ void ReadExpectations(const Node& n, Scenario& s) {
       }
       item.Get("outcome").OneOf({"succeeded", "failed"});
       s.expect.push_back({item.ToTree(), item.mark()});
+      continue;
+    }
+    if (item.Find("measured")) {
+      ReadMeasuredExpectation(item, s);
       continue;
     }
     if (!item.Find("object") && !item.Find("robot")) continue;
