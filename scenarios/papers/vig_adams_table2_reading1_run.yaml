@@ -71,6 +71,7 @@ tasks:
     target: crate1
     distance: 1.0
     direction: [0, 1]
+    numbers: {margin: 0.15}
     deadline: 15
   - id: box2
     type: box_push
@@ -83,6 +84,7 @@ tasks:
     target: crate2
     distance: 1.0
     direction: [0, 1]
+    numbers: {margin: 0.15}
     deadline: 15
   - id: box3
     type: box_push
@@ -95,6 +97,7 @@ tasks:
     target: crate3
     distance: 1.0
     direction: [0, 1]
+    numbers: {margin: 0.15}
     deadline: 15
   - id: box4
     type: box_push
@@ -107,6 +110,7 @@ tasks:
     target: crate4
     distance: 1.0
     direction: [0, 1]
+    numbers: {margin: 0.15}
     deadline: 15
 allocation: {method: vig-adams, params: {k: 4, window: 0.05, cost_unused: 1, ftc: {enabled: true, w_balance: 0.5, lambda: 0.5}}}
 render: {width: 640, height: 640, snapshots_at: [8], fov: false, sight_lines: false}
