@@ -278,11 +278,12 @@ WheelCommand BoxPushBehavior::StepPusher(double time, Agent& a, const sim::Robot
         if (time < a.go_at) return {};
       }
       if (a.departing) {
-        // Straight ahead, steering only to hold the start heading.
+        // Straight ahead on equal wheels: steering on a noisy heading would
+        // swing its corners into the neighbours a few centimetres away.
         if (sim::Dot(a.depart_point - p, {std::cos(pose.theta), std::sin(pose.theta)}) < 0.05) {
           a.departing = false;
         } else {
-          return DriveTo(pose, a.depart_point, approach_speed_, wheel_base);
+          return {approach_speed_, approach_speed_};
         }
       }
       if (a.detour) {

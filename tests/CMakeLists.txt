@@ -48,6 +48,7 @@ coalesce_test(allocation_tests
 coalesce_test(allocation_cli_tests SOURCES allocation/registry_test.cc LIBS coalesce_cli)
 coalesce_test(behaviors_task_tests
   SOURCES behaviors/box_push_test.cc behaviors/forage_test.cc behaviors/sentry_test.cc
+          behaviors/task_judge_test.cc
   LIBS coalesce_behaviors)
 coalesce_test(leader_follower_tests SOURCES allocation/leader_follower_test.cc LIBS coalesce_allocation yaml-cpp)
 coalesce_test(leader_follower_file_tests SOURCES allocation/leader_follower_file_test.cc LIBS coalesce_cli)

@@ -180,6 +180,57 @@ TEST(BoxPushTest, MakeTaskBehaviorKnowsTheseTypes) {
   EXPECT_EQ(MakeTaskBehavior("juggle"), nullptr);
 }
 
+// The 40-robot line of the FTC experiment in small: three pushers side by
+// side 0.45 m apart (7 cm between them), all heading for places to their east along a wide box.
+// They leave the row straight ahead (depart) and one after another (stagger:
+// the one nearest its way goes first), so none touches another.
+TEST(BoxPushTest, PushersLeavingAPackedRowQueueUpAndNeverTouch) {
+  sim::WorldDef def;
+  def.robot_types["pusher"] = harness::PusherType();
+  sim::ObjectDef wide = harness::BoxObject("wide", 1.0, {5, 4, 0}, 20, 0.25, "orange", 101);
+  wide.shape.half_extents = {1.5, 0.3};
+  def.objects.push_back(wide);
+  def.robots.push_back(harness::Robot("w", "pusher", {1.0, 1.0, M_PI / 2}));
+  def.robots.push_back(harness::Robot("m", "pusher", {1.45, 1.0, M_PI / 2}));
+  def.robots.push_back(harness::Robot("e", "pusher", {1.9, 1.0, M_PI / 2}));
+  TaskRun run(def, 3);
+  TaskSpec t;
+  t.id = "push_wide";
+  t.type = "box_push";
+  t.goal = sim::Vec2{5, 4};
+  t.distance = 1.0;
+  t.direction = {0, 1};
+  t.time_limit = 60;
+  t.numbers = {{"fiducial", 101}, {"box_length", 0.6}, {"box_width", 3.0},
+               {"depart", 0.6}, {"stagger", 2.0}, {"margin", 0.15}};
+  BoxPushBehavior push;
+  std::vector<double> left_row(3, -1);  // s: when each first moved 0.1 m
+  int robot_contacts = 0;
+  run.Run(push, t, {run.MemberFor("e", "push_a"), run.MemberFor("m", "push_b"), run.MemberFor("w", "push_c")},
+          60, [&] {
+            for (int r = 0; r < 3; ++r) {
+              const sim::Pose2 p = run.Robot(r).pose;
+              const double start_x = 1.0 + 0.45 * r;
+              if (left_row[r] < 0 && std::hypot(p.x - start_x, p.y - 1.0) > 0.1) left_row[r] = run.World().Time();
+            }
+            const auto& bodies = run.World().Bodies();
+            for (const sim::Contact& c : run.World().Contacts()) {
+              robot_contacts += bodies[c.body_a].kind == sim::BodyKind::kRobot &&
+                                bodies[c.body_b].kind == sim::BodyKind::kRobot;
+            }
+          });
+  const BehaviorStatus& s = push.Status();
+  ASSERT_EQ(s.state, BehaviorState::kDone) << s.phase << ": " << s.reason;
+  EXPECT_EQ(run.Messages().Count("start"), 3);
+  // East first, then the middle one, then the west one, two seconds apart.
+  EXPECT_GT(left_row[1] - left_row[2], 1.8);
+  EXPECT_GT(left_row[0] - left_row[1], 1.8);
+  EXPECT_LT(left_row[0] - left_row[2], 4.5);
+  EXPECT_EQ(robot_contacts, 0);
+  EXPECT_GE(run.Object(0).pose.y - 4.0, 1.0);
+  EXPECT_LT(std::abs(sim::WrapAngle(run.Object(0).pose.theta)), 10 * kDeg);
+}
+
 TEST(BoxPushTest, SameSeedSameTrajectory) {
   auto trace = [](std::uint64_t seed) {
     TaskRun run(PushArena(false), seed);
