@@ -181,6 +181,50 @@ TEST_F(RunTest, DurationOverrideAndRealtimePacing) {
   EXPECT_NE(ReadText(dir_ / "o/summary.json").find("\"duration\": 0.5"), std::string::npos);
 }
 
+// A navigate task in the live loop: criteria on what the task manager
+// measured (`measured:`) and on the coalition it formed (`robots:`).
+constexpr const char* kLiveScenario = R"(name: live_go
+seed: 2
+duration: 12
+world:
+  arena: {width: 6, height: 4}
+resource_space: {gps: {rarity: 1}}
+robot_types:
+  bot:
+    body: {shape: circle, radius: 0.2, mass: 5, wheel_base: 0.3, max_wheel_speed: 0.5, max_force: 10}
+    devices: [{kind: gps, rate: 10}, {kind: laser, fov: 270, range: 3, beams: 16, rate: 10}]
+robots:
+  - {id: a, type: bot, pose: [1, 1, 0]}
+  - {id: b, type: bot, pose: [1, 3, 0]}
+tasks:
+  - {id: go, type: navigate, arrives: 0.5, value: 5, needs: [{kind: gps}], goal: [4, 1], deadline: 10}
+allocation: {method: optimal}
+expect:
+  - {task: go, robots: [a]}
+  - {task: go, outcome: succeeded}
+  - {task: go, measured: {farthest_from_goal: {max: 0.3}}}
+)";
+
+TEST_F(RunTest, MeasuredAndLiveAllocationCriteria) {
+  const fs::path scenario = Write("live.yaml", kLiveScenario);
+  ASSERT_EQ(Run({scenario.string(), "--out", (dir_ / "ok").string()}), kExitOk) << out_.str() << err_.str();
+  EXPECT_NE(out_.str().find("PASS live allocation: task go robots [a]"), std::string::npos) << out_.str();
+  EXPECT_NE(out_.str().find("PASS task go farthest_from_goal <= 0.3"), std::string::npos) << out_.str();
+
+  // A value the task manager did not measure, and a coalition it did not form.
+  std::string text = kLiveScenario;
+  text.replace(text.find("robots: [a]}"), 12, "robots: [b]}");
+  text += "  - {task: go, measured: {delivered: {min: 1}}}\n";
+  const fs::path bad = Write("bad.yaml", text);
+  EXPECT_EQ(Run({bad.string(), "--out", (dir_ / "bad").string()}), kExitExpectFailed);
+  EXPECT_NE(out_.str().find("FAIL live allocation: task go robots [b] (measured task go robots [a])"),
+            std::string::npos)
+      << out_.str();
+  EXPECT_NE(out_.str().find("FAIL task go delivered >= 1 (measured not measured (succeeded))"),
+            std::string::npos)
+      << out_.str();
+}
+
 TEST(ScenarioLoaderTest, EveryBadScenarioFailsWithItsExpectedMessage) {
   // Parsed with their real paths, so `world:` includes resolve as for a user.
   ExpectEveryBadFileFails(fs::path(COALESCE_SOURCE_DIR) / "tests/cli/bad_scenarios", 15,
