@@ -46,8 +46,8 @@
 // (turn perpendicular to the face: the laser's fit of the face when it has a
 // laser, else the fiducial's relative heading, else the push direction; a
 // camera gives no face orientation, but its fixes of the box centre place the
-// staging point, and a pusher is ready only once it has seen the box), wait (posts "ready"; the first pusher
-// posts "push" once every pusher and the watcher are ready: the synchronizing
+// staging point, and a pusher is ready only once it has seen the box), wait (posts "ready"; the
+// first pusher posts "push" once every pusher and the watcher are ready: the synchronizing
 // message), push (common speed, heading held; progress counted from the
 // first front bump), done or stalled. Messages: "ready" {slot}, "push"
 // {time}, "box_progress" {metres} (watcher), "done" {metres}, "stall"
@@ -98,10 +98,10 @@ class BoxPushBehavior final : public TaskBehavior {
     bool departing = false;        // still driving straight out of its start row
     double go_at = -1;             // s: when its approach may begin (stagger), -1 not yet known
     bool start_posted = false;
-    sim::Vec2 start_at;            // where it started, world frame
+    sim::Vec2 start_at;  // where it started, world frame
     // Every pusher's "start" {x, y, staging x, staging y}, by robot.
     std::vector<std::pair<int, std::vector<double>>> starts;
-    sim::Vec2 depart_point;        // where that straight leg ends, world frame
+    sim::Vec2 depart_point;  // where that straight leg ends, world frame
     double phase_since = 0;
     bool ready_posted = false;
     PositionFilter filter;

@@ -82,8 +82,8 @@ class SentryBehavior final : public TaskBehavior {
   double threshold_ = 0.2, settle_ = 0.5;
   std::optional<double> heading_;
   std::optional<sim::Vec2> centre_;
-  std::optional<sim::Vec2> area_;   // watched area centre, world frame [m]
-  double area_radius_ = 0;          // m
+  std::optional<sim::Vec2> area_;  // watched area centre, world frame [m]
+  double area_radius_ = 0;         // m
   std::vector<Agent> agents_;
   std::optional<sim::Vec2> estimate_;
   double detection_time_ = -1;

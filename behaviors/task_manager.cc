@@ -57,8 +57,9 @@ std::string Format(const char* format, double a, double b = 0, double c = 0) {
 // Records when a task's target (a sentry task's intruder, a robot or an
 // object) first moves while the task runs: faster than 5 cm/s.
 void ObserveTaskTarget(double time, const TaskSpec& spec, const sim::WorldDef& def,
-                       const std::vector<sim::BodyState>& bodies, const std::vector<int>& robot_body,
-                       const std::vector<int>& object_body, double* moved_at) {
+                       const std::vector<sim::BodyState>& bodies,
+                       const std::vector<int>& robot_body, const std::vector<int>& object_body,
+                       double* moved_at) {
   if (spec.type != "sentry" || *moved_at >= 0) return;
   const int body = TargetBody(def, spec.target, robot_body, object_body);
   if (body >= 0 && sim::Norm(bodies[body].velocity) > 0.05) *moved_at = time;
@@ -73,7 +74,8 @@ void JudgeForageAndSentry(double time, const TaskSpec& spec, const sim::WorldDef
                           const TaskBehavior* behavior, double started_at, double target_moved_at,
                           const std::vector<sim::BodyState>& bodies,
                           const std::vector<int>& robot_body, const std::vector<int>& object_body,
-                          std::map<std::string, double>& measured, bool* success, std::string* why) {
+                          std::map<std::string, double>& measured, bool* success,
+                          std::string* why) {
   if (spec.type == "forage" || spec.type == "cleanup") {
     int delivered = 0;
     for (size_t i = 0; i < def.objects.size(); ++i) {
@@ -323,7 +325,8 @@ void TaskManager::Step(double time, const std::vector<sim::BodyState>& bodies,
     next_round_ = waiting ? time + options_.reannounce_every : -1;
   }
   for (auto it = running_.begin(); it != running_.end();) {
-    ObserveTaskTarget(time, specs_[it->task], def_, bodies, robot_body, object_body, &it->target_moved_at);
+    ObserveTaskTarget(time, specs_[it->task], def_, bodies, robot_body, object_body,
+                      &it->target_moved_at);
     std::vector<const sim::RobotReadings*> readings;
     for (const Member& m : it->members) readings.push_back(&sensors.Readings(m.robot));
     const std::vector<WheelCommand> cmds = it->behavior->Step(time, readings, *it->channel);

@@ -202,23 +202,26 @@ TEST(BoxPushTest, PushersLeavingAPackedRowQueueUpAndNeverTouch) {
   t.direction = {0, 1};
   t.time_limit = 60;
   t.numbers = {{"fiducial", 101}, {"box_length", 0.6}, {"box_width", 3.0},
-               {"depart", 0.6}, {"stagger", 2.0}, {"margin", 0.15}};
+               {"depart", 0.6},   {"stagger", 2.0},    {"margin", 0.15}};
   BoxPushBehavior push;
   std::vector<double> left_row(3, -1);  // s: when each first moved 0.1 m
   int robot_contacts = 0;
-  run.Run(push, t, {run.MemberFor("e", "push_a"), run.MemberFor("m", "push_b"), run.MemberFor("w", "push_c")},
-          60, [&] {
-            for (int r = 0; r < 3; ++r) {
-              const sim::Pose2 p = run.Robot(r).pose;
-              const double start_x = 1.0 + 0.45 * r;
-              if (left_row[r] < 0 && std::hypot(p.x - start_x, p.y - 1.0) > 0.1) left_row[r] = run.World().Time();
-            }
-            const auto& bodies = run.World().Bodies();
-            for (const sim::Contact& c : run.World().Contacts()) {
-              robot_contacts += bodies[c.body_a].kind == sim::BodyKind::kRobot &&
-                                bodies[c.body_b].kind == sim::BodyKind::kRobot;
-            }
-          });
+  run.Run(
+      push, t,
+      {run.MemberFor("e", "push_a"), run.MemberFor("m", "push_b"), run.MemberFor("w", "push_c")},
+      60, [&] {
+        for (int r = 0; r < 3; ++r) {
+          const sim::Pose2 p = run.Robot(r).pose;
+          const double start_x = 1.0 + 0.45 * r;
+          if (left_row[r] < 0 && std::hypot(p.x - start_x, p.y - 1.0) > 0.1)
+            left_row[r] = run.World().Time();
+        }
+        const auto& bodies = run.World().Bodies();
+        for (const sim::Contact& c : run.World().Contacts()) {
+          robot_contacts += bodies[c.body_a].kind == sim::BodyKind::kRobot &&
+                            bodies[c.body_b].kind == sim::BodyKind::kRobot;
+        }
+      });
   const BehaviorStatus& s = push.Status();
   ASSERT_EQ(s.state, BehaviorState::kDone) << s.phase << ": " << s.reason;
   EXPECT_EQ(run.Messages().Count("start"), 3);

@@ -207,9 +207,12 @@ expect:
 
 TEST_F(RunTest, MeasuredAndLiveAllocationCriteria) {
   const fs::path scenario = Write("live.yaml", kLiveScenario);
-  ASSERT_EQ(Run({scenario.string(), "--out", (dir_ / "ok").string()}), kExitOk) << out_.str() << err_.str();
-  EXPECT_NE(out_.str().find("PASS live allocation: task go robots [a]"), std::string::npos) << out_.str();
-  EXPECT_NE(out_.str().find("PASS task go farthest_from_goal <= 0.3"), std::string::npos) << out_.str();
+  ASSERT_EQ(Run({scenario.string(), "--out", (dir_ / "ok").string()}), kExitOk)
+      << out_.str() << err_.str();
+  EXPECT_NE(out_.str().find("PASS live allocation: task go robots [a]"), std::string::npos)
+      << out_.str();
+  EXPECT_NE(out_.str().find("PASS task go farthest_from_goal <= 0.3"), std::string::npos)
+      << out_.str();
 
   // A value the task manager did not measure, and a coalition it did not form.
   std::string text = kLiveScenario;
@@ -217,8 +220,9 @@ TEST_F(RunTest, MeasuredAndLiveAllocationCriteria) {
   text += "  - {task: go, measured: {delivered: {min: 1}}}\n";
   const fs::path bad = Write("bad.yaml", text);
   EXPECT_EQ(Run({bad.string(), "--out", (dir_ / "bad").string()}), kExitExpectFailed);
-  EXPECT_NE(out_.str().find("FAIL live allocation: task go robots [b] (measured task go robots [a])"),
-            std::string::npos)
+  EXPECT_NE(
+      out_.str().find("FAIL live allocation: task go robots [b] (measured task go robots [a])"),
+      std::string::npos)
       << out_.str();
   EXPECT_NE(out_.str().find("FAIL task go delivered >= 1 (measured not measured (succeeded))"),
             std::string::npos)

@@ -418,7 +418,11 @@ int RunCommand(const std::vector<std::string>& args, Io& io) {
     if (tasks) records = tasks->Records();
     std::vector<CriterionResult> results = EvaluateRunExpectations(s, recorder.motions(), records);
     if (tasks) {
-      for (CriterionResult& r : EvaluateLiveAllocation(*problem, problem->method.empty() ? "optimal" : problem->method, records)) results.push_back(r);
+      // The paper's expected coalitions, checked on the ones the live loop formed.
+      const std::string method = problem->method.empty() ? "optimal" : problem->method;
+      for (CriterionResult& r : EvaluateLiveAllocation(*problem, method, records)) {
+        results.push_back(r);
+      }
     }
     if (tasks) {
       sim::JsonValue list = sim::JsonValue::Array();

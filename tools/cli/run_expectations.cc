@@ -48,19 +48,22 @@ std::vector<CriterionResult> EvaluateRunExpectations(
         if (t.id == id) rec = &t;
       }
       for (const auto& [name, bound] : measured->AsMap()) {
-        auto it = rec != nullptr ? rec->measured.find(name) : std::map<std::string, double>::const_iterator{};
-        if (rec == nullptr || it == rec->measured.end()) {
-          std::string text;
+        std::string text;
+        const double* value = nullptr;
+        if (rec != nullptr) {
+          const auto it = rec->measured.find(name);
+          if (it != rec->measured.end()) value = &it->second;
+        }
+        if (value == nullptr) {
           MatchNumber(bound, 0, &text);
-          out.push_back({"task " + id + " " + name + " " + text,
-                         rec == nullptr ? "never announced"
-                                        : "not measured (" + std::string(behaviors::TaskStateName(rec->state)) + ")",
-                         false, e.mark});
+          const std::string why = rec == nullptr ? "never announced"
+                                                 : std::string("not measured (") +
+                                                       behaviors::TaskStateName(rec->state) + ")";
+          out.push_back({"task " + id + " " + name + " " + text, why, false, e.mark});
           continue;
         }
-        std::string text;
-        const bool ok = MatchNumber(bound, it->second, &text);
-        out.push_back({"task " + id + " " + name + " " + text, Fmt(it->second, ""), ok, e.mark});
+        const bool ok = MatchNumber(bound, *value, &text);
+        out.push_back({"task " + id + " " + name + " " + text, Fmt(*value, ""), ok, e.mark});
       }
       continue;
     }
@@ -110,7 +113,9 @@ std::vector<CriterionResult> EvaluateLiveAllocation(
     if (tasks[t].coalition.empty()) continue;
     allocation::Assignment a;
     a.task = static_cast<int>(t);
-    for (const std::string& id : tasks[t].coalition) a.robots.push_back(problem.problem.RobotIndex(id));
+    for (const std::string& id : tasks[t].coalition) {
+      a.robots.push_back(problem.problem.RobotIndex(id));
+    }
     std::sort(a.robots.begin(), a.robots.end());
     a.score = tasks[t].score;
     a.score_name = tasks[t].score_name;

@@ -142,8 +142,10 @@ void ReadTaskSpecs(const Node& list, Scenario& s) {
       const sim::Vec2 ux{std::cos(o.pose.theta), std::sin(o.pose.theta)}, uy{-ux.y, ux.x};
       const sim::Vec2 d = spec.direction, p{-d.y, d.x};
       const sim::Vec2 h = o.shape.half_extents;
-      spec.numbers["box_length"] = 2 * (std::abs(sim::Dot(d, ux)) * h.x + std::abs(sim::Dot(d, uy)) * h.y);
-      spec.numbers["box_width"] = 2 * (std::abs(sim::Dot(p, ux)) * h.x + std::abs(sim::Dot(p, uy)) * h.y);
+      spec.numbers["box_length"] =
+          2 * (std::abs(sim::Dot(d, ux)) * h.x + std::abs(sim::Dot(d, uy)) * h.y);
+      spec.numbers["box_width"] =
+          2 * (std::abs(sim::Dot(p, ux)) * h.x + std::abs(sim::Dot(p, uy)) * h.y);
     }
     if (auto v = item.Find("deadline")) spec.time_limit = v->PositiveNumber();
     if (auto v = item.Find("posts")) {
