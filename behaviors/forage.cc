@@ -65,10 +65,12 @@ sim::Vec2 ForageBehavior::Destination(sim::Vec2 p) const {
 }
 
 bool ForageBehavior::InPlace(sim::Vec2 p) const {
-  // Forage aims at the centre: within half the radius, the puck itself lies
-  // well inside the area despite the estimate's error.
-  if (cleanup_) return sim::Norm(Destination(p) - p) < task_.goal_radius;
-  return sim::Norm(*task_.goal - p) < 0.5 * task_.goal_radius;
+  // Within half the radius of the goal centre (forage) or of the wall
+  // (cleanup), the puck itself lies well inside the area despite the camera
+  // estimate's error; the live loop judges the true position against the
+  // whole radius.
+  const double gap = cleanup_ ? sim::Norm(Destination(p) - p) : sim::Norm(*task_.goal - p);
+  return gap < 0.5 * task_.goal_radius;
 }
 
 bool ForageBehavior::FindPuck(double time, Agent& a, const sim::RobotReadings& r,

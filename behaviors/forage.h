@@ -14,7 +14,8 @@
 //   cleanup  pushes pucks to the nearest wall of the arena, whose extent
 //            comes from numbers "arena_width" and "arena_height" (m, arena
 //            [0, w] x [0, h]; required); delivered when the puck's estimate
-//            is within goal_radius of that wall.
+//            is within half of goal_radius of that wall (so the puck itself
+//            is surely within goal_radius).
 //
 // Task fields read: count (pucks to deliver; done when the members believe
 // that many were delivered), time_limit [s] (failed when reached), color

@@ -32,6 +32,71 @@ struct Live {
   std::vector<TaskSpec> specs;
 };
 
+// The allocation problem of `def`'s robots (their devices of `kind` are the
+// one resource) and one task `id` of `type` needing `slots` such devices on
+// different robots.
+allocation::Problem OneTaskProblem(const sim::WorldDef& def, const std::string& kind,
+                                   const std::string& id, const std::string& type, int slots) {
+  allocation::Problem problem;
+  allocation::ResourceKind resource;
+  resource.name = kind;
+  problem.space.kinds = {resource};
+  allocation::FinishResourceSpace(problem.space);
+  for (const sim::RobotDef& r : def.robots) {
+    allocation::Robot robot;
+    robot.id = r.id;
+    robot.type = r.type;
+    for (const sim::DeviceDef& d : def.robot_types.at(r.type).devices) {
+      robot.devices.push_back({d.kind, d.name, d.attributes});
+    }
+    allocation::DeriveRobotResources(problem.space, robot);
+    problem.robots.push_back(robot);
+  }
+  allocation::Task task;
+  task.id = id;
+  task.type = type;
+  task.value = 10;
+  allocation::Constraint apart;
+  for (int i = 0; i < slots; ++i) {
+    allocation::Need need;
+    need.kind = kind;
+    need.slot = "slot" + std::to_string(i);
+    task.needs.push_back(need);
+    apart.slots.push_back(need.slot);
+  }
+  if (slots > 1) task.constraints.push_back(apart);
+  problem.tasks = {task};
+  return problem;
+}
+
+// Steps the live loop for `seconds`; robot `walker` (if >= 0) drives east at
+// 0.4 m/s from `walk_at`. Returns the task's record.
+TaskRecord RunLive(Live& l, double seconds, int walker = -1, double walk_at = 0) {
+  std::unique_ptr<sim::World> world = sim::MakeBox2dWorld(l.def);
+  sim::SensorSystem sensors(l.def, 3);
+  TaskManagerOptions options;
+  options.method = "optimal";
+  TaskManager manager(l.def, l.problem, l.specs, options);
+  const int robots = static_cast<int>(l.def.robots.size());
+  std::vector<int> robot_body, object_body;
+  for (int r = 0; r < robots; ++r) robot_body.push_back(world->RobotBody(r));
+  for (int o = 0; o < static_cast<int>(l.def.objects.size()); ++o) {
+    object_body.push_back(world->ObjectBody(o));
+  }
+  sensors.Update(0, world->Bodies(), world->Contacts());
+  for (int i = 0; i < static_cast<int>(seconds * 60); ++i) {
+    manager.Step(world->Time(), world->Bodies(), robot_body, object_body, sensors);
+    for (int r = 0; r < robots; ++r) {
+      WheelCommand c = manager.Drives(r) ? manager.Command(r) : WheelCommand{};
+      if (r == walker && world->Time() >= walk_at) c = {0.4, 0.4};
+      world->SetWheelSpeeds(r, c.left, c.right);
+    }
+    world->Step();
+    sensors.Update(world->Time(), world->Bodies(), world->Contacts());
+  }
+  return manager.Records()[0];
+}
+
 // An 8 x 8 m arena: two sentries, an intruder (starting just west of the
 // watched area, radius 1.2 m around (4, 6)) and a second walker; one sentry
 // task for two laser robots.
@@ -45,34 +110,7 @@ Live SentryLive(const std::string& target) {
                   harness::Robot("s2", "sentry", {5.5, 2.5, 1.57}),
                   harness::Robot("intruder", "walker", {2.2, 6.0, 0.0}),
                   harness::Robot("other", "walker", {0.6, 4.6, 0.0})};
-  allocation::ResourceKind laser;
-  laser.name = "laser";
-  l.problem.space.kinds = {laser};
-  allocation::FinishResourceSpace(l.problem.space);
-  for (const sim::RobotDef& r : l.def.robots) {
-    allocation::Robot robot;
-    robot.id = r.id;
-    robot.type = r.type;
-    for (const sim::DeviceDef& d : l.def.robot_types.at(r.type).devices) {
-      robot.devices.push_back({d.kind, d.name, d.attributes});
-    }
-    allocation::DeriveRobotResources(l.problem.space, robot);
-    l.problem.robots.push_back(robot);
-  }
-  allocation::Task task;
-  task.id = "watch";
-  task.type = "sentry";
-  task.value = 10;
-  allocation::Need need;
-  need.kind = "laser";
-  need.slot = "post_a";
-  task.needs = {need};
-  need.slot = "post_b";
-  task.needs.push_back(need);
-  allocation::Constraint apart;
-  apart.slots = {"post_a", "post_b"};
-  task.constraints.push_back(apart);
-  l.problem.tasks = {task};
+  l.problem = OneTaskProblem(l.def, "laser", "watch", "sentry", 2);
   TaskSpec spec;
   spec.id = "watch";
   spec.type = "sentry";
@@ -85,32 +123,9 @@ Live SentryLive(const std::string& target) {
   return l;
 }
 
-// Steps the live loop; robot `walker` drives east at 0.4 m/s from `walk_at`.
-TaskRecord RunSentry(Live& l, int walker, double walk_at) {
-  std::unique_ptr<sim::World> world = sim::MakeBox2dWorld(l.def);
-  sim::SensorSystem sensors(l.def, 3);
-  TaskManagerOptions options;
-  options.method = "optimal";
-  TaskManager manager(l.def, l.problem, l.specs, options);
-  std::vector<int> robot_body;
-  for (int r = 0; r < 4; ++r) robot_body.push_back(world->RobotBody(r));
-  sensors.Update(0, world->Bodies(), world->Contacts());
-  for (int i = 0; i < 26 * 60; ++i) {
-    manager.Step(world->Time(), world->Bodies(), robot_body, {}, sensors);
-    for (int r = 0; r < 4; ++r) {
-      WheelCommand c = manager.Drives(r) ? manager.Command(r) : WheelCommand{};
-      if (r == walker && world->Time() >= walk_at) c = {0.4, 0.4};
-      world->SetWheelSpeeds(r, c.left, c.right);
-    }
-    world->Step();
-    sensors.Update(world->Time(), world->Bodies(), world->Contacts());
-  }
-  return manager.Records()[0];
-}
-
 TEST(TaskJudgeTest, SentryDetectionIsTimedFromTheIntrudersFirstMove) {
   Live l = SentryLive("intruder");
-  const TaskRecord rec = RunSentry(l, 2, 10.0);
+  const TaskRecord rec = RunLive(l, 26, 2, 10.0);
   ASSERT_EQ(rec.state, TaskState::kSucceeded) << rec.reason;
   ASSERT_TRUE(rec.measured.count("detection_time"));
   // It started moving on the first step after 10 s and was reported soon after.
@@ -127,7 +142,7 @@ TEST(TaskJudgeTest, MotionOutsideTheWatchedAreaIsNoIntruder) {
   // view but outside the watched area (radius 1.2 m around (4, 6)): not
   // reported.
   Live l = SentryLive("intruder");
-  const TaskRecord rec = RunSentry(l, 3, 8.0);
+  const TaskRecord rec = RunLive(l, 26, 3, 8.0);
   EXPECT_EQ(rec.state, TaskState::kFailed);
   EXPECT_NE(rec.reason.find("no intruder"), std::string::npos) << rec.reason;
   EXPECT_FALSE(rec.measured.count("detection_time"));
@@ -137,11 +152,47 @@ TEST(TaskJudgeTest, AReportBeforeTheTargetMovedFails) {
   // The robot that walks into the area is not the task's target: the
   // sentries see motion, but the world says the intruder never moved.
   Live l = SentryLive("other");
-  const TaskRecord rec = RunSentry(l, 2, 10.0);
+  const TaskRecord rec = RunLive(l, 26, 2, 10.0);
   EXPECT_EQ(rec.state, TaskState::kFailed);
   EXPECT_NE(rec.reason.find("before other moved"), std::string::npos) << rec.reason;
   EXPECT_FALSE(rec.measured.count("detection_time"));
   EXPECT_GT(rec.measured.at("detection_error"), 1.0);
+}
+
+TEST(TaskJudgeTest, CleanupCountsThePucksPutAtAWallNotThoseAlreadyThere) {
+  // Two red pucks to push to their nearest walls; a third red one lies at
+  // the east wall from the start and is no delivery.
+  Live l;
+  l.def.arena.width = 6;
+  l.def.arena.height = 6;
+  sim::RobotTypeDef forager = harness::PusherType();
+  forager.name = "forager";
+  forager.devices = {harness::Device("bumper"),
+                     harness::Device("camera", {{"fov", 60}, {"range", 6}, {"rate", 10}}),
+                     harness::Device("sonar", {{"count", 8}, {"range", 5}, {"rate", 10}}),
+                     harness::Device("gps", {{"rate", 10}})};
+  l.def.robot_types["forager"] = forager;
+  l.def.objects.push_back(harness::Puck("red1", {1.3, 3.0}, "red"));
+  l.def.objects.push_back(harness::Puck("red2", {3.2, 4.7}, "red"));
+  l.def.objects.push_back(harness::Puck("red3", {5.92, 1.0}, "red"));
+  l.def.robots.push_back(harness::Robot("f1", "forager", {3.0, 2.0, 2.4}));
+  l.def.robots.push_back(harness::Robot("f2", "forager", {4.5, 3.0, 1.8}));
+  l.problem = OneTaskProblem(l.def, "camera", "clean", "cleanup", 2);
+  TaskSpec spec;
+  spec.id = "clean";
+  spec.type = "cleanup";
+  spec.goal_radius = 0.3;
+  spec.count = 2;
+  spec.color = "red";
+  spec.time_limit = 60;
+  spec.numbers = {{"arena_width", 6}, {"arena_height", 6}};
+  l.specs = {spec};
+  const TaskRecord rec = RunLive(l, 61);
+  ASSERT_EQ(rec.state, TaskState::kSucceeded) << rec.reason;
+  EXPECT_EQ(rec.measured.at("delivered"), 2);
+  EXPECT_EQ(rec.measured.at("delivered_believed"), 2);
+  EXPECT_GT(rec.measured.at("elapsed"), 1.0);
+  EXPECT_LT(rec.measured.at("elapsed"), 60.0);
 }
 
 }  // namespace
