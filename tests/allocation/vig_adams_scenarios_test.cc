@@ -31,8 +31,10 @@ std::vector<std::string> ScenarioFiles() {
 TEST(VigAdamsScenarios, EveryExpectationOfEveryPaperFilePasses) {
   const std::vector<std::string> files = ScenarioFiles();
   // Table I readings 1-9, Fig. 4(a)-(c), Table II (3 readings x 2 settings),
-  // Table III readings 1-3, Table IV readings 1-3.
-  ASSERT_EQ(files.size(), 24u);
+  // Table III readings 1-3, Table IV readings 1-3; and the physics runs
+  // (*_run.yaml: Fig. 4(a)-(c), Table II and Table III readings 1-3), whose
+  // expected coalitions the one-shot allocation must form too.
+  ASSERT_EQ(files.size(), 33u);
   int checked = 0;
   for (const std::string& path : files) {
     SCOPED_TRACE(path);
