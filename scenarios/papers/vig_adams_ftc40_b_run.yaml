@@ -21,11 +21,17 @@
 # - The box is pushed 1 m north (the distance of sections V-B and V-C; the
 #   paper's FTC boxes "did not actually move": here they must). Rotation is
 #   bounded by 10 degrees (the real-robot experiment's "acceptable limits").
-# - Every robot has gps (Player/Stage's localization; a sensor only, not a
-#   resource of the task). Pushers leave the start row straight ahead (0.7 m)
-#   before turning toward the box: the row is packed (0.37 m apart).
+#   A coalition with less than 47.1 N (nine small robots, or one large and
+#   one medium) could not move it; two large robots (50 N) could, barely.
+# - Every robot has gps (Player/Stage's localization) and a fiducial sensor
+#   that reads the box's marker (Stage's laser beacons): sensors only, not
+#   resources of the task.
 # - Pushers take places along the face in coalition order, the first on the
-#   east, so paths from the row (numbered east to west) do not cross.
+#   east, so paths from the row (numbered east to west) do not cross. They
+#   leave the packed row (0.37 m apart) straight ahead (0.7 m) and one after
+#   another (1.5 s apart, the one nearest its way first: box_push's depart
+#   and stagger), and aim 0.15 m past the metre (margin: their own progress
+#   counts from the first bump, before the box yields).
 # Differs: the paper ran Player/Stage with VFH navigation; here the pushers
 # drive straight to their places (nothing lies between the row and the box).
 name: vig_adams_ftc40_b_run

@@ -20,7 +20,9 @@
 #   allocation file). Vig-Adams does not weigh distance, so the coalitions
 #   are the lowest-numbered pairs (box1: l1, l2; ...); each pair starts
 #   south of its crate so that the coalitions need not cross the arena.
-# - An 8 m x 8 m arena, the tasks arriving at t = 0.5 s.
+# - An 8 m x 8 m arena, the tasks arriving at t = 0.5 s. The pushers aim
+#   0.15 m past the metre (margin: their own progress counts from the first
+#   bump, before the crate yields); the crate's real displacement is judged.
 # Differs: no VFH navigation (the pushers drive straight to their places:
 # nothing lies between), and no SLAM (gps).
 name: vig_adams_table2_reading1_run

@@ -1,8 +1,8 @@
 # Vig and Adams, "Multi-Robot Coalition Formation", IEEE T-RO 2006,
 # section V-C.2, Table III reading 3, carried out in physics: 4 box-pushing,
 # 2 foraging and 2 sentry-duty tasks in one arena at once, the coalitions
-# chosen from 40 heterogeneous robots (Fig. 11); every task allocated and
-# performed, as in the paper.
+# chosen from 40 heterogeneous robots (Fig. 11 shows reading 1's mix); every
+# task allocated and performed, as in the paper.
 #
 # The team, tasks and method are those of vig_adams_table3_reading3.yaml
 # (whose one-shot allocation this run repeats live): r1-r14 laser, r15-r20
@@ -15,7 +15,8 @@
 # Reconstructed for physics (the paper gives no geometry):
 # - worlds/vig_adams_multitask.yaml: a 16 m x 12 m hall; the crates (36.8 N
 #   of friction: each needs its two pushers) along the south, pushed 1 m
-#   north; two walled foraging rooms in the north-west and north-centre,
+#   north (the pushers aim 0.15 m past the metre: their own progress counts
+#   from the first bump); two walled foraging rooms in the north-west and north-centre,
 #   five red pucks each, a goal area (radius 0.7 m) in each room's corner,
 #   three pucks to deliver per task; the sentry duty in the open north-east,
 #   two watched areas (radius 1 m) by the north wall, two posts each.
