@@ -3,6 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <map>
+
+#include "allocation/model.h"
+#include "tools/cli/expectations.h"
 
 namespace coalesce::cli {
 namespace {
@@ -37,6 +41,32 @@ std::vector<CriterionResult> EvaluateRunExpectations(
   std::vector<CriterionResult> out;
   for (const RunExpectation& e : scenario.expect) {
     const allocation::Tree& c = e.check;
+    if (const allocation::Tree* measured = c.Find("measured")) {
+      const std::string id = c.At("task").AsString();
+      const behaviors::TaskRecord* rec = nullptr;
+      for (const behaviors::TaskRecord& t : tasks) {
+        if (t.id == id) rec = &t;
+      }
+      for (const auto& [name, bound] : measured->AsMap()) {
+        std::string text;
+        const double* value = nullptr;
+        if (rec != nullptr) {
+          const auto it = rec->measured.find(name);
+          if (it != rec->measured.end()) value = &it->second;
+        }
+        if (value == nullptr) {
+          MatchNumber(bound, 0, &text);
+          const std::string why = rec == nullptr ? "never announced"
+                                                 : std::string("not measured (") +
+                                                       behaviors::TaskStateName(rec->state) + ")";
+          out.push_back({"task " + id + " " + name + " " + text, why, false, e.mark});
+          continue;
+        }
+        const bool ok = MatchNumber(bound, *value, &text);
+        out.push_back({"task " + id + " " + name + " " + text, Fmt(*value, ""), ok, e.mark});
+      }
+      continue;
+    }
     if (const allocation::Tree* outcome = c.Find("outcome")) {
       const std::string id = c.At("task").AsString();
       std::string measured = "never announced";
@@ -86,6 +116,41 @@ std::vector<CriterionResult> EvaluateRunExpectations(
                          Fmt(y, "") + ")",
                      Fmt(d, "m") + " away", d <= within, e.mark});
     }
+  }
+  return out;
+}
+
+std::vector<CriterionResult> EvaluateLiveAllocation(
+    const ProblemFile& problem, const std::string& method,
+    const std::vector<behaviors::TaskRecord>& tasks) {
+  // The live coalitions as one allocation result, in the problem's indices.
+  allocation::Result live;
+  for (size_t t = 0; t < tasks.size(); ++t) {
+    if (tasks[t].coalition.empty()) continue;
+    allocation::Assignment a;
+    a.task = static_cast<int>(t);
+    for (const std::string& id : tasks[t].coalition) {
+      a.robots.push_back(problem.problem.RobotIndex(id));
+    }
+    std::sort(a.robots.begin(), a.robots.end());
+    a.score = tasks[t].score;
+    a.score_name = tasks[t].score_name;
+    live.assignments.push_back(std::move(a));
+  }
+  MeasuredAllocation measured;
+  measured.problem = &problem.problem;
+  measured.result = &live;
+  measured.total_value = allocation::TotalValue(problem.problem, live);
+  std::vector<CriterionResult> out;
+  for (const AllocationExpectation& e : problem.expectations) {
+    // Another method's or parameters' expectation, or one on the method's
+    // statistics, is about a one-shot allocation: `coalesce allocate` checks it.
+    if ((!e.method.empty() && e.method != method) || !e.params.is_null() || e.check.Find("stats") ||
+        e.check.Find("slots")) {
+      continue;
+    }
+    const ExpectationOutcome o = EvaluateExpectation(e.check, measured);
+    out.push_back({"live allocation: " + o.expected, o.measured, o.pass, e.mark});
   }
   return out;
 }
