@@ -208,6 +208,9 @@ void TaskManager::AllocationRound(double time, const std::vector<sim::BodyState>
     std::vector<std::string> ids;
     for (int r : a.robots) ids.push_back(def_.robots[r].id);
     rec.coalition = ids;
+    rec.leader = a.leader >= 0 ? def_.robots[a.leader].id : "";
+    rec.slots.clear();
+    for (const auto& [slot, robot] : a.slots) rec.slots[slot] = def_.robots[robot].id;
     rec.score = a.score;
     rec.score_name = a.score_name;
     rec.allocated_at = time;

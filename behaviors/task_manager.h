@@ -43,6 +43,8 @@ struct TaskRecord {
   std::string type;
   TaskState state = TaskState::kPending;
   std::vector<std::string> coalition;
+  std::string leader;                        // leader-follower coalitions: the leader's id
+  std::map<std::string, std::string> slots;  // slot filled -> robot id
   double score = 0;
   std::string score_name;
   double announced_at = -1;

@@ -135,6 +135,8 @@ std::vector<CriterionResult> EvaluateLiveAllocation(
     std::sort(a.robots.begin(), a.robots.end());
     a.score = tasks[t].score;
     a.score_name = tasks[t].score_name;
+    a.leader = tasks[t].leader.empty() ? -1 : problem.problem.RobotIndex(tasks[t].leader);
+    for (const auto& [slot, id] : tasks[t].slots) a.slots[slot] = problem.problem.RobotIndex(id);
     live.assignments.push_back(std::move(a));
   }
   MeasuredAllocation measured;
@@ -145,8 +147,7 @@ std::vector<CriterionResult> EvaluateLiveAllocation(
   for (const AllocationExpectation& e : problem.expectations) {
     // Another method's or parameters' expectation, or one on the method's
     // statistics, is about a one-shot allocation: `coalesce allocate` checks it.
-    if ((!e.method.empty() && e.method != method) || !e.params.is_null() || e.check.Find("stats") ||
-        e.check.Find("slots")) {
+    if ((!e.method.empty() && e.method != method) || !e.params.is_null() || e.check.Find("stats")) {
       continue;
     }
     const ExpectationOutcome o = EvaluateExpectation(e.check, measured);
