@@ -4,6 +4,8 @@ add_library(coalesce_behaviors STATIC
   wander.cc
   task_behavior.cc
   task_manager.cc
+  task_repair.cc
+  fault_monitor.cc
   task_motion.cc
   box_push.cc
   forage.cc

@@ -88,6 +88,7 @@ void TaskManager::AllocationRound(double time, const std::vector<sim::BodyState>
     snapshot.robots[r].pose = allocation::Position{p.x, p.y, p.theta};
     snapshot.robots[r].busy = snapshot.robots[r].busy || driver_[r] >= 0;
   }
+  ApplyFaults(snapshot);  // faults: failed robots are busy, lost devices gone
   std::vector<int> offered;
   snapshot.tasks.clear();
   for (size_t t = 0; t < problem_.tasks.size(); ++t) {
@@ -138,7 +139,8 @@ void TaskManager::AllocationRound(double time, const std::vector<sim::BodyState>
     run.channel = std::make_unique<CoalitionChannel>();
     const int object = ObjectIndex(specs_[task].target);
     if (object >= 0) run.target_start = bodies[object_body[object]].pose;
-    run.behavior->Start(time, specs_[task], run.members);
+    // Faults: a repaired task restarts from where it stands (task_repair.cc).
+    run.behavior->Start(time, StartSpec(time, run, bodies, object_body), run.members);
     rec.state = TaskState::kRunning;
     Emit(time, "task_started", task, a.robots);
     running_.push_back(std::move(run));
@@ -193,6 +195,7 @@ void TaskManager::Judge(double time, Running& run, const BehaviorStatus& status,
 void TaskManager::Step(double time, const std::vector<sim::BodyState>& bodies,
                        const std::vector<int>& robot_body, const std::vector<int>& object_body,
                        const sim::RobotSensors& sensors) {
+  MonitorFaults(time, bodies, robot_body, object_body, sensors);  // faults: detect and repair
   bool round = false;
   for (size_t t = 0; t < problem_.tasks.size(); ++t) {
     if (records_[t].state == TaskState::kPending && problem_.tasks[t].arrival <= time + 1e-9) {
@@ -240,6 +243,7 @@ void TaskManager::Step(double time, const std::vector<sim::BodyState>& bodies,
       ++it;
     }
   }
+  ApplyProbes();  // faults: a suspect's wheels follow the drive probe
 }
 
 }  // namespace coalesce::behaviors

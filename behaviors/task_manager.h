@@ -17,6 +17,7 @@
 
 #include "allocation/model.h"
 #include "allocation/tree.h"
+#include "behaviors/fault_monitor.h"
 #include "behaviors/task_behavior.h"
 #include "sim/sensors.h"
 #include "sim/world.h"
@@ -51,12 +52,28 @@ struct TaskRecord {
   int rounds = 0;                            // allocation rounds it took part in
   std::string reason;                        // why it failed, or what was measured
   std::map<std::string, double> measured;    // displacement [m], rotation_deg, ...
+  // Faults (behaviors/task_repair.cc): faults detected in its coalition while
+  // it ran, and how often a new coalition took it over.
+  int faults = 0;
+  int repairs = 0;
+  std::vector<std::string> failed_members;   // robots dropped as faulty
+};
+
+// The run's task and fault tally for summary.json and run criteria.
+struct TaskCounts {
+  int completed = 0;                 // tasks succeeded
+  int failed = 0;                    // tasks failed
+  int completed_despite_faults = 0;  // succeeded with a fault detected in the coalition
+  int faults_injected = 0;           // faults the run injected (NoteInjectedFault)
+  int faults_detected = 0;           // faults the monitor noticed
+  int repairs = 0;                   // times a new coalition took over a task
 };
 
 struct TaskManagerOptions {
   std::string method;
   allocation::Tree params;
   double reannounce_every = 5;  // s: a task nobody could take is announced again
+  FaultMonitorOptions faults;   // off unless faults.enabled
 };
 
 class TaskManager {
@@ -83,6 +100,16 @@ class TaskManager {
   std::vector<TaskEvent> TakeEvents();
   const std::vector<TaskRecord>& Records() const { return records_; }
 
+  // Faults (behaviors/task_repair.cc). The run reports each fault it
+  // injects, at simulated time `time` [s] on robot `robot` (`what`: "stop" or
+  // the killed device's name), for bookkeeping only: the delay in
+  // fault_detected events and the counts. Detection never reads it; the
+  // monitor notices faults from commands and readings alone.
+  void NoteInjectedFault(double time, int robot, const std::string& what);
+  // Whether robot `robot` was found faulty (it is never allocated again).
+  bool Failed(int robot) const;
+  TaskCounts Counts() const;
+
  private:
   struct Running {
     int task = -1;
@@ -101,6 +128,26 @@ class TaskManager {
             std::map<std::string, double> numbers = {}, std::map<std::string, std::string> texts = {});
   int ObjectIndex(const std::string& id) const;
 
+  // Faults (behaviors/task_repair.cc): observe every robot, drop faulty
+  // members and repair their tasks by a new allocation round.
+  void MonitorFaults(double time, const std::vector<sim::BodyState>& bodies,
+                     const std::vector<int>& robot_body, const std::vector<int>& object_body,
+                     const sim::RobotSensors& sensors);
+  void RepairTask(double time, int task, const std::vector<int>& faulty, const std::string& cause,
+                  const std::vector<sim::BodyState>& bodies, const std::vector<int>& robot_body,
+                  const std::vector<int>& object_body);
+  // Failed robots are busy, lost devices are gone from the snapshot.
+  void ApplyFaults(allocation::Problem& snapshot) const;
+  // The spec a coalition starts `run.task` with: as given at the first start
+  // (which it remembers, with the target's pose in run.target_start); after a
+  // repair the remaining time and distance, the box where it stands now,
+  // posts kept by the members that stay, and run.target_start from the first
+  // start so progress is measured from there.
+  TaskSpec StartSpec(double time, Running& run, const std::vector<sim::BodyState>& bodies,
+                     const std::vector<int>& object_body);
+  // Robots under a drive probe follow the probe, not their behavior.
+  void ApplyProbes();
+
   const sim::WorldDef& def_;
   allocation::Problem problem_;
   std::vector<TaskSpec> specs_;
@@ -111,6 +158,22 @@ class TaskManager {
   std::vector<WheelCommand> commands_;
   std::vector<TaskEvent> events_;
   double next_round_ = -1;                  // time of the next re-announcement round
+  // Faults.
+  struct Origin {
+    double time = 0;           // s, the task's first start
+    sim::Pose2 target_start;   // the target's pose then
+  };
+  struct Injected {
+    double time = 0;
+    int robot = -1;
+    std::string what;
+  };
+  std::unique_ptr<FaultMonitor> monitor_;   // null unless options_.faults.enabled
+  std::vector<bool> failed_;                // per robot
+  std::map<int, Origin> origins_;           // by task index
+  std::map<int, std::map<int, sim::Vec2>> previous_posts_;  // task -> robot -> post
+  std::vector<Injected> injected_;
+  int faults_detected_ = 0;
 };
 
 }  // namespace coalesce::behaviors

@@ -260,6 +260,7 @@ int RunCommand(const std::vector<std::string>& args, Io& io) {
       topts.method = problem->method.empty() ? "optimal" : problem->method;
       topts.params = problem->params;
       topts.reannounce_every = s.reannounce_every;
+      topts.faults.enabled = s.has_faults;  // faults: the coalition watches for them
       tasks = std::make_unique<behaviors::TaskManager>(s.world, problem->problem, std::move(specs), topts);
     }
     std::vector<int> robot_body, object_body;
@@ -367,7 +368,8 @@ int RunCommand(const std::vector<std::string>& args, Io& io) {
     auto task_events = [&] {
       if (!tasks) return;
       for (const behaviors::TaskEvent& e : tasks->TakeEvents()) {
-        sim::JsonValue fields = sim::JsonValue::Object({{"task", e.task}});
+        sim::JsonValue fields = sim::JsonValue::Object();
+        if (!e.task.empty()) fields.Set("task", e.task);  // a fault on an idle robot has none
         if (!e.robots.empty()) {
           sim::JsonValue robots = sim::JsonValue::Array();
           for (const std::string& r : e.robots) robots.Push(r);
@@ -378,8 +380,27 @@ int RunCommand(const std::vector<std::string>& args, Io& io) {
         recorder.Event(e.time, e.type, fields);
       }
     };
+    // Faults: each is injected at its instant, physically (the drive, the
+    // device); the task manager is told only for its bookkeeping.
+    size_t next_fault = 0;
+    auto inject_faults = [&](double t) {
+      for (; next_fault < s.faults.size() && s.faults[next_fault].at <= t + 1e-9; ++next_fault) {
+        const FaultSpec& f = s.faults[next_fault];
+        sim::JsonValue fields = sim::JsonValue::Object(
+            {{"robot", s.world.robots[f.robot].id}, {"fault", f.stop ? "stop" : "kill"}});
+        if (f.stop) {
+          world->SetRobotEnabled(f.robot, false);
+        } else {
+          sensors.SetDeviceEnabled(f.robot, f.device, false);
+          fields.Set("device", f.device);
+        }
+        recorder.Event(t, "fault_injected", fields);
+        if (tasks) tasks->NoteInjectedFault(t, f.robot, f.stop ? "stop" : f.device);
+      }
+    };
     for (std::int64_t i = 0; i < steps; ++i) {
       const double t = world->Time();
+      inject_faults(t);
       if (tasks) {
         tasks->Step(t, world->Bodies(), robot_body, object_body, sensors);
         task_events();
@@ -416,7 +437,10 @@ int RunCommand(const std::vector<std::string>& args, Io& io) {
 
     std::vector<behaviors::TaskRecord> records;
     if (tasks) records = tasks->Records();
-    std::vector<CriterionResult> results = EvaluateRunExpectations(s, recorder.motions(), records);
+    std::optional<behaviors::TaskCounts> counts;
+    if (tasks) counts = tasks->Counts();
+    std::vector<CriterionResult> results =
+        EvaluateRunExpectations(s, recorder.motions(), records, counts ? &*counts : nullptr);
     if (tasks) {
       sim::JsonValue list = sim::JsonValue::Array();
       for (const behaviors::TaskRecord& t : records) {
@@ -438,6 +462,14 @@ int RunCommand(const std::vector<std::string>& args, Io& io) {
                                           {"measured", std::move(measured)}}));
       }
       recorder.SetSection("tasks", std::move(list));
+      // `tasks` stays a list (readers index it); its tally sits beside it.
+      recorder.SetSection("task_counts",
+                          sim::JsonValue::Object({{"completed", counts->completed},
+                                                  {"failed", counts->failed},
+                                                  {"completed_despite_faults", counts->completed_despite_faults},
+                                                  {"faults_injected", counts->faults_injected},
+                                                  {"faults_detected", counts->faults_detected},
+                                                  {"repairs", counts->repairs}}));
       recorder.SetSection("method", problem->method.empty() ? "optimal" : problem->method);
     }
     bool all_passed = true;

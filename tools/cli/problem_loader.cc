@@ -336,7 +336,7 @@ struct Loader {
       if (!en.IsMap()) en.Fail("a map");
       // Run criteria (an object's or robot's motion, a task's outcome in the
       // world) belong to `coalesce run`.
-      if (en.Find("object") || en.Find("robot") || en.Find("outcome")) continue;
+      if (en.Find("object") || en.Find("robot") || en.Find("outcome") || en.Find("faults")) continue;
       en.CheckKeys({"method", "params", "task", "robots", "leader", "score", "unassigned",
                     "stats", "total_value", "size", "slots"});
       AllocationExpectation e;

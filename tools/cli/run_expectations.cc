@@ -30,12 +30,33 @@ void CheckBound(const allocation::Tree& check, const std::string& key, const std
 
 }  // namespace
 
+int FaultCount(const behaviors::TaskCounts& counts, const std::string& name) {
+  if (name == "completed") return counts.completed;
+  if (name == "failed") return counts.failed;
+  if (name == "completed_despite_faults") return counts.completed_despite_faults;
+  if (name == "faults_injected") return counts.faults_injected;
+  if (name == "faults_detected") return counts.faults_detected;
+  if (name == "repairs") return counts.repairs;
+  return -1;
+}
+
 std::vector<CriterionResult> EvaluateRunExpectations(
     const Scenario& scenario, const std::vector<sim::BodyMotion>& motions,
-    const std::vector<behaviors::TaskRecord>& tasks) {
+    const std::vector<behaviors::TaskRecord>& tasks, const behaviors::TaskCounts* counts) {
   std::vector<CriterionResult> out;
   for (const RunExpectation& e : scenario.expect) {
     const allocation::Tree& c = e.check;
+    if (const allocation::Tree* faults = c.Find("faults")) {
+      for (const auto& entry : faults->AsMap()) {
+        const std::string& name = entry.first;
+        if (counts == nullptr) {
+          out.push_back({"tasks " + name, "no live loop (no tasks)", false, e.mark});
+          continue;
+        }
+        CheckBound(*faults, name, "tasks", "", FaultCount(*counts, name), e.mark, out);
+      }
+      continue;
+    }
     if (const allocation::Tree* outcome = c.Find("outcome")) {
       const std::string id = c.At("task").AsString();
       std::string measured = "never announced";
@@ -45,7 +66,14 @@ std::vector<CriterionResult> EvaluateRunExpectations(
         if (!t.reason.empty()) measured += ": " + t.reason;
       }
       const std::string want = outcome->AsString();
-      out.push_back({"task " + id + " " + want, measured, measured.rfind(want, 0) == 0, e.mark});
+      bool passed = measured.rfind(want, 0) == 0;
+      std::string text = "task " + id + " " + want;
+      if (const allocation::Tree* reason = c.Find("reason")) {
+        // The reason is a phrase the measured reason must contain.
+        text += " (reason contains \"" + reason->AsString() + "\")";
+        passed = passed && measured.find(reason->AsString()) != std::string::npos;
+      }
+      out.push_back({text, measured, passed, e.mark});
       continue;
     }
     const bool is_object = c.Find("object") != nullptr;

@@ -21,10 +21,15 @@ struct CriterionResult {
 };
 
 // One result per bound: an entry {object: crate1, displacement: {min: 1},
-// rotation_deg: {max: 10}} gives two.
+// rotation_deg: {max: 10}} gives two. `counts` is the live loop's tally
+// (null without tasks: a `faults:` criterion then fails).
 std::vector<CriterionResult> EvaluateRunExpectations(
     const Scenario& scenario, const std::vector<sim::BodyMotion>& motions,
-    const std::vector<behaviors::TaskRecord>& tasks = {});
+    const std::vector<behaviors::TaskRecord>& tasks = {},
+    const behaviors::TaskCounts* counts = nullptr);
+
+// The counts by the names of FaultCountNames().
+int FaultCount(const behaviors::TaskCounts& counts, const std::string& name);
 
 sim::JsonValue CriteriaJson(const std::vector<CriterionResult>& results);
 

@@ -80,6 +80,80 @@ void ReadScript(const Node& n, Scenario& s, const std::vector<bool>& explicit_co
   });
 }
 
+// `device:` is a device name of the robot (its `name:`, or kind, kind_2, ...
+// as the world loader names unnamed devices) or KIND#N, the N-th device of
+// that kind on the robot (1-based).
+std::string ResolveDevice(const Node& n, const sim::RobotDef& robot, const sim::RobotTypeDef& type) {
+  const std::string text = n.String();
+  std::string names;
+  for (const sim::DeviceDef& d : type.devices) names += (names.empty() ? "" : ", ") + d.name;
+  const std::string expected = "a device of robot " + robot.id + " (" +
+                               (names.empty() ? "it has none" : names) + "; or KIND#N)";
+  const size_t hash = text.find('#');
+  if (hash == std::string::npos) {
+    for (const sim::DeviceDef& d : type.devices) {
+      if (d.name == text) return d.name;
+    }
+    n.Fail(expected);
+  }
+  const std::string kind = text.substr(0, hash), number = text.substr(hash + 1);
+  int index = 0;
+  if (number.empty() || number.size() > 6 ||
+      !std::all_of(number.begin(), number.end(), [](char c) { return c >= '0' && c <= '9'; }) ||
+      (index = std::stoi(number)) < 1) {
+    n.Fail("KIND#N with N a whole number >= 1");
+  }
+  int seen = 0;
+  for (const sim::DeviceDef& d : type.devices) {
+    if (d.kind == kind && ++seen == index) return d.name;
+  }
+  n.Fail(expected);
+}
+
+void ReadFaults(const Node& n, Scenario& s) {
+  if (!n.IsList()) n.Fail("a list of {at, robot, stop: true} or {at, robot, device, kill: true}");
+  std::vector<std::string> seen;  // "robot/stop" and "robot/device": each fault once
+  for (const Node& item : n.Items()) {
+    if (!item.IsMap()) item.Fail("a map {at, robot, stop: true} or {at, robot, device, kill: true}");
+    item.CheckKeys({"at", "robot", "stop", "device", "kill"});
+    FaultSpec f;
+    f.mark = item.mark();
+    f.at = item.Get("at").NonNegativeNumber();
+    if (f.at >= s.duration) item.Get("at").Fail("a time before the end of the run (duration " +
+                                                 std::to_string(s.duration) + " s)");
+    const Node robot = item.Get("robot");
+    const std::string id = robot.String();
+    auto it = std::find_if(s.world.robots.begin(), s.world.robots.end(),
+                           [&](const sim::RobotDef& r) { return r.id == id; });
+    if (it == s.world.robots.end()) robot.Fail("a robot id of the scenario");
+    f.robot = static_cast<int>(it - s.world.robots.begin());
+    const auto stop = item.Find("stop");
+    const auto kill = item.Find("kill");
+    if (stop && kill) kill->Fail("either stop: true or device + kill: true, not both");
+    if (!stop && !kill) item.Fail("a fault: stop: true, or device + kill: true", "neither");
+    std::string key;
+    if (stop) {
+      if (!stop->Bool()) stop->Fail("true (a fault stops the drive; leave out what does not happen)");
+      if (auto d = item.Find("device")) d->Fail("no device with stop: true (device goes with kill: true)");
+      f.stop = true;
+      key = id + "/stop";
+    } else {
+      if (!kill->Bool()) kill->Fail("true (a fault kills the device; leave out what does not happen)");
+      const Node device = item.Get("device");
+      f.device = ResolveDevice(device, *it, s.world.robot_types.at(it->type));
+      key = id + "/" + f.device;
+    }
+    if (std::find(seen.begin(), seen.end(), key) != seen.end()) {
+      item.Fail("each fault once", "a second " + (f.stop ? "stop of " + id : f.device + " kill on " + id));
+    }
+    seen.push_back(key);
+    s.faults.push_back(f);
+  }
+  std::stable_sort(s.faults.begin(), s.faults.end(),
+                   [](const FaultSpec& a, const FaultSpec& b) { return a.at < b.at; });
+  s.has_faults = true;
+}
+
 void ReadRender(const Node& n, RenderSpec& r) {
   n.CheckKeys({"width", "height", "snapshot_every", "snapshots_at", "video", "video_fps", "fov",
                "sight_lines"});
@@ -160,8 +234,23 @@ void ReadExpectations(const Node& n, Scenario& s) {
     if (!item.IsMap()) item.Fail("a map");
     // Allocation criteria (task, method, stats, total_value) are the problem
     // loader's; run criteria name an object, a robot, or a task's outcome.
+    if (auto f = item.Find("faults")) {
+      // The run's task and fault tally (TaskCounts), each a {min, max} bound.
+      item.CheckKeys({"faults"});
+      if (!f->IsMap() || f->Entries().empty()) f->Fail("a map of count name to {min: X, max: Y}");
+      f->CheckKeys(FaultCountNames());
+      for (const auto& [name, b] : f->Entries()) {
+        b.CheckKeys({"min", "max"});
+        if (!b.IsMap() || (!b.Find("min") && !b.Find("max"))) b.Fail("a map {min: X, max: Y}");
+        if (auto v = b.Find("min")) v->Int(0, 1000000);
+        if (auto v = b.Find("max")) v->Int(0, 1000000);
+      }
+      s.expect.push_back({item.ToTree(), item.mark()});
+      continue;
+    }
     if (item.Find("outcome")) {
-      item.CheckKeys({"task", "outcome"});
+      item.CheckKeys({"task", "outcome", "reason"});
+      if (auto r = item.Find("reason")) r->String();
       const std::string id = item.Get("task").String();
       if (std::none_of(s.tasks.begin(), s.tasks.end(),
                        [&](const behaviors::TaskSpec& t) { return t.id == id; })) {
@@ -268,6 +357,7 @@ Scenario ReadScenario(std::unique_ptr<Document> doc) {
   if (auto a = root.Find("allocation")) {
     if (auto r = a->Find("reannounce")) s.reannounce_every = r->PositiveNumber();
   }
+  if (auto f = root.Find("faults")) ReadFaults(*f, s);
   if (auto e = root.Find("expect")) ReadExpectations(*e, s);
   s.doc = std::move(doc);
   return s;
@@ -275,11 +365,19 @@ Scenario ReadScenario(std::unique_ptr<Document> doc) {
 
 }  // namespace
 
+const std::vector<std::string>& FaultCountNames() {
+  static const std::vector<std::string> names = {"completed",       "failed",
+                                                 "completed_despite_faults", "faults_injected",
+                                                 "faults_detected", "repairs"};
+  return names;
+}
+
 const std::vector<std::string>& ScenarioKeys() {
   static const std::vector<std::string> keys = [] {
     std::vector<std::string> k = {"name",       "description", "world",  "engine", "seed",
                                   "duration",   "robot_types", "robots", "controllers",
-                                  "script",     "render",      "record", "expect"};
+                                  "script",     "render",      "record", "expect",
+                                  "faults"};
     for (const std::string& w : WorldKeys()) k.push_back(w);
     for (const std::string& a : AllocationKeys()) k.push_back(a);
     std::vector<std::string> unique;

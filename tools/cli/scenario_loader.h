@@ -46,6 +46,18 @@ struct RenderSpec {
   bool sight_lines = true;          // draw fiducial sight lines
 };
 
+// A fault the run injects at simulated time `at` [s] into robot `robot`:
+// its drive dies (stop: the wheels give no force from then on, whatever they
+// are commanded; the body stays as an obstacle), or one of its devices
+// stops producing readings (kill; as a resource it is gone too).
+struct FaultSpec {
+  double at = 0;
+  int robot = 0;        // index into WorldDef::robots
+  bool stop = false;    // true: the drive; false: the device below
+  std::string device;   // the killed device's name on the robot (DeviceDef::name)
+  Mark mark;
+};
+
 // One pass criterion on what happened in the world.
 struct RunExpectation {
   allocation::Tree check;  // {object|robot, displacement|rotation_deg|distance|position...}
@@ -70,7 +82,15 @@ struct Scenario {
   // methods do not read), in the order of the file's tasks; empty without tasks.
   std::vector<behaviors::TaskSpec> tasks;
   double reannounce_every = 5;       // s, allocation.reannounce
+  // Faults to inject, sorted by time then file order; `has_faults` (the key
+  // is present, even as an empty list) turns the live loop's fault monitor on.
+  std::vector<FaultSpec> faults;
+  bool has_faults = false;
 };
+
+// The counts a `{faults: {NAME: {min, max}}}` criterion may bound, in the
+// order of behaviors::TaskCounts.
+const std::vector<std::string>& FaultCountNames();
 
 // The top-level keys a scenario may hold.
 const std::vector<std::string>& ScenarioKeys();

@@ -1,0 +1,243 @@
+#include "behaviors/fault_monitor.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+#include "sim/geometry.h"
+
+namespace coalesce::behaviors {
+namespace {
+
+constexpr double kSlack = 1e-9;
+
+std::string Fmt(const char* format, double a, double b) {
+  char buf[96];
+  std::snprintf(buf, sizeof buf, format, a, b);
+  return buf;
+}
+
+// The pose device the monitor trusts now: odometry while it reports (it
+// reads zero motion exactly when the body does not move), else gps.
+const sim::DeviceReading* PoseSource(double time, const sim::RobotReadings& r,
+                                     double silent_periods) {
+  for (sim::DeviceKind kind : {sim::DeviceKind::kOdometry, sim::DeviceKind::kGps}) {
+    for (const sim::DeviceReading* d : r.AllOf(kind)) {
+      const double rate = d->def != nullptr ? d->def->Attr("rate", 10) : 10;
+      if (d->valid && time - d->stamp <= silent_periods / rate + kSlack) return d;
+    }
+  }
+  return nullptr;
+}
+
+}  // namespace
+
+FaultMonitor::FaultMonitor(const sim::WorldDef& def, FaultMonitorOptions options)
+    : options_(options), robots_(def.robots.size()) {
+  for (size_t r = 0; r < def.robots.size(); ++r) {
+    auto it = def.robot_types.find(def.robots[r].type);
+    if (it != def.robot_types.end()) robots_[r].wheel_base = it->second.wheel_base;
+  }
+}
+
+bool FaultMonitor::Probing(int robot) const { return robots_.at(robot).probing; }
+WheelCommand FaultMonitor::ProbeCommand(int robot) const { return robots_.at(robot).probe; }
+const std::vector<std::string>& FaultMonitor::LostDevices(int robot) const {
+  return robots_.at(robot).lost;
+}
+bool FaultMonitor::Stalled(int robot) const { return robots_.at(robot).stalled; }
+
+void FaultMonitor::ResetMotion(int robot) {
+  RobotState& s = robots_.at(robot);
+  s.poses.clear();
+  s.commands.clear();
+  s.probing = false;
+  s.probe = {};
+}
+
+bool FaultMonitor::Measured(const RobotState& s, double from, double to, double* translation,
+                            double* rotation) const {
+  // Means of the first and the last `average` seconds; headings unwrapped
+  // sample to sample so that the difference telescopes to the net turn.
+  double sx0 = 0, sy0 = 0, st0 = 0, sx1 = 0, sy1 = 0, st1 = 0;
+  int n0 = 0, n1 = 0;
+  double unwrapped = 0;
+  const Sample* previous = nullptr;
+  for (const Sample& p : s.poses) {
+    if (p.time < from - kSlack || p.time > to + kSlack) continue;
+    if (previous != nullptr) unwrapped += sim::WrapAngle(p.pose.theta - previous->pose.theta);
+    previous = &p;
+    if (p.time <= from + options_.average + kSlack) {
+      sx0 += p.pose.x;
+      sy0 += p.pose.y;
+      st0 += unwrapped;
+      ++n0;
+    }
+    if (p.time >= to - options_.average - kSlack) {
+      sx1 += p.pose.x;
+      sy1 += p.pose.y;
+      st1 += unwrapped;
+      ++n1;
+    }
+  }
+  if (n0 == 0 || n1 == 0) return false;
+  *translation = std::hypot(sx1 / n1 - sx0 / n0, sy1 / n1 - sy0 / n0);
+  *rotation = std::abs(st1 / n1 - st0 / n0);
+  return true;
+}
+
+void FaultMonitor::CheckDevices(double time, int robot, const sim::RobotReadings& readings,
+                                std::vector<FaultDetection>* out) {
+  RobotState& s = robots_[robot];
+  for (const sim::DeviceReading& d : readings.devices) {
+    if (s.lost_set.count(d.name)) continue;
+    const double rate = d.def != nullptr ? d.def->Attr("rate", 10) : 10;
+    const double silence = time - d.stamp;
+    if (silence <= options_.silent_periods / rate + kSlack) continue;
+    s.lost_set.insert(d.name);
+    s.lost.push_back(d.name);
+    FaultDetection f;
+    f.robot = robot;
+    f.how = "silent_device";
+    f.device = d.name;
+    f.kind = d.def != nullptr ? d.def->kind : sim::DeviceKindName(d.kind);
+    f.detail = d.name + " produced no reading for " +
+               Fmt("%.2f s (%.0f periods)", silence, silence * rate);
+    out->push_back(std::move(f));
+  }
+}
+
+void FaultMonitor::CheckStall(double time, int robot, const WheelCommand& commanded,
+                              const sim::RobotReadings& readings,
+                              std::vector<FaultDetection>* out) {
+  RobotState& s = robots_[robot];
+  if (s.stalled) return;
+  const sim::DeviceReading* source = PoseSource(time, readings, options_.silent_periods);
+  if (source == nullptr) {
+    ResetMotion(robot);
+    return;
+  }
+  if (source->name != s.source) {
+    // Another pose device: its frame (odometry drifts) is not comparable.
+    s.poses.clear();
+    s.source = source->name;
+    s.last_stamp = -1;
+  }
+  if (source->stamp > s.last_stamp) {
+    s.poses.push_back({source->stamp, source->pose.pose});
+    s.last_stamp = source->stamp;
+  }
+
+  if (s.probing) {
+    if (time - s.probe_start < options_.probe_time - kSlack) return;
+    double moved = 0, turned = 0;
+    const bool ok = Measured(s, s.probe_start, time, &moved, &turned);
+    const bool healthy = ok && ((s.probe_expected_t > 0 && moved >= 0.5 * s.probe_expected_t) ||
+                                (s.probe_expected_r > 0 && turned >= 0.5 * s.probe_expected_r));
+    if (!healthy && ok) {
+      s.stalled = true;
+      FaultDetection f;
+      f.robot = robot;
+      f.how = "stalled";
+      f.detail = s.suspicion + "; a reverse probe moved it " +
+                 Fmt("%.3f m, %.3f rad", moved, turned) + " of " +
+                 Fmt("%.3f m, %.3f rad", s.probe_expected_t, s.probe_expected_r) + " (" +
+                 s.source + ")";
+      out->push_back(std::move(f));
+    }
+    if (healthy || !ok) {
+      FaultDetection f;
+      f.robot = robot;
+      f.how = "probe_cleared";
+      f.detail = "a reverse probe moved it " + Fmt("%.3f m, %.3f rad", moved, turned);
+      out->push_back(std::move(f));
+    }
+    // Blocked, not broken (or too few samples to tell): watch afresh.
+    ResetMotion(robot);
+    return;
+  }
+
+  const double b = std::max(s.wheel_base, 1e-6);
+  s.commands.push_back({time, 0.5 * (commanded.left + commanded.right),
+                        (commanded.right - commanded.left) / b});
+  while (!s.commands.empty() && s.commands.front().time < time - options_.stall_window - kSlack) {
+    s.commands.pop_front();
+  }
+  while (!s.poses.empty() && s.poses.front().time < time - options_.stall_window - kSlack) {
+    s.poses.pop_front();
+  }
+  if (s.commands.size() < 2 ||
+      time - s.commands.front().time < options_.stall_window - 0.05 - kSlack) {
+    return;
+  }
+  // Commanded motion over the window: each command held until the next.
+  double v_int = 0, w_int = 0;
+  for (size_t i = 1; i < s.commands.size(); ++i) {
+    const double h = s.commands[i].time - s.commands[i - 1].time;
+    v_int += s.commands[i].v * h;
+    w_int += s.commands[i].w * h;
+  }
+  const double want_t = std::abs(v_int), want_r = std::abs(w_int);
+  const bool told_t = want_t >= kMinCommandedTranslation;
+  const bool told_r = want_r >= kMinCommandedRotation;
+  if (!told_t && !told_r) return;
+  double moved = 0, turned = 0;
+  if (!Measured(s, s.commands.front().time, time, &moved, &turned)) return;
+  const bool short_t =
+      !told_t || moved < std::max(kMinTranslationThreshold, kStallFraction * want_t);
+  const bool short_r =
+      !told_r || turned < std::max(kMinRotationThreshold, kStallFraction * want_r);
+  if (!short_t || !short_r) return;
+  // A robot whose bumper touches something on the side it is driving toward
+  // is blocked (pushing a box that does not give yet, against a wall), and a
+  // probe would pull it off its work.
+  if (told_t) {
+    for (const sim::DeviceReading* d : readings.AllOf(sim::DeviceKind::kBumper)) {
+      if (d->valid && (v_int > 0 ? d->bumper.front : d->bumper.back)) return;
+    }
+  }
+
+  // Suspect: probe with the opposite motion.
+  s.suspicion = "commanded " + Fmt("%.3f m, %.3f rad", want_t, want_r) + " in " +
+                Fmt("%.2f s, moved %.3f m", options_.stall_window, moved) +
+                Fmt(", turned %.3f rad", turned, 0.0);
+  s.probing = true;
+  s.probe_start = time;
+  const double speed = options_.probe_speed;
+  if (told_t) {
+    const double sign = v_int > 0 ? -1 : 1;
+    s.probe = {sign * speed, sign * speed};
+    s.probe_expected_t = speed * options_.probe_time;
+    s.probe_expected_r = 0;
+  } else {
+    // Turning left (w > 0) is probed by turning right.
+    const double sign = w_int > 0 ? 1 : -1;
+    s.probe = {sign * speed, -sign * speed};
+    s.probe_expected_t = 0;
+    s.probe_expected_r = 2 * speed / b * options_.probe_time;
+  }
+  s.poses.clear();
+  s.poses.push_back({source->stamp, source->pose.pose});
+  s.commands.clear();
+  FaultDetection f;
+  f.robot = robot;
+  f.how = "probe_started";
+  f.detail = s.suspicion;
+  out->push_back(std::move(f));
+}
+
+void FaultMonitor::Observe(double time, int robot, const WheelCommand& commanded, bool driven,
+                           const sim::RobotReadings& readings, std::vector<FaultDetection>* out) {
+  if (robot < 0 || robot >= static_cast<int>(robots_.size())) {
+    throw std::out_of_range("FaultMonitor::Observe: no robot " + std::to_string(robot));
+  }
+  CheckDevices(time, robot, readings, out);
+  if (driven) {
+    CheckStall(time, robot, commanded, readings, out);
+  } else {
+    ResetMotion(robot);
+  }
+}
+
+}  // namespace coalesce::behaviors

@@ -1,0 +1,140 @@
+// The live loop's fault monitor: how a coalition notices that one of its
+// members broke, from what the members themselves observe. It is never told
+// which fault was injected; it sees the wheel commands the task manager gave
+// and each robot's own sensor readings.
+//
+// Two symptoms:
+// - A stalled drive. Over a sliding window of `stall_window` seconds, the
+//   commanded motion (the integral of the commanded forward speed
+//   (l + r) / 2 and yaw rate (r - l) / wheel_base) is compared with the
+//   motion measured from the robot's own pose source (odometry when it
+//   works, else gps; the mean of the first and of the last `average`
+//   seconds of samples, so gps noise averages out). A robot that was told
+//   to move at least kMinCommandedTranslation m or kMinCommandedRotation
+//   rad and moved less than kStallFraction of it (at least
+//   kMinTranslationThreshold m / kMinRotationThreshold rad) is suspect. A
+//   healthy robot pushing against something it cannot move looks the same,
+//   so a suspect is probed: for `probe_time` seconds it is commanded the
+//   opposite motion (back off at `probe_speed`, or turn the other way). A
+//   robot that moves at least half of the probe's motion is healthy (it was
+//   blocked, not broken); one that does not is stalled.
+// - A silent device. A device whose last reading is older than
+//   `silent_periods` periods (1 / rate, rate from DeviceDef "rate" [10 Hz])
+//   has stopped producing readings (a pure resource such as an arm or comm
+//   reports its presence on every update). Once silent, it stays lost.
+//
+// Robots without a working pose source are not checked for stalls (their
+// silent gps or odometry is itself a detected fault).
+#ifndef COALESCE_BEHAVIORS_FAULT_MONITOR_H_
+#define COALESCE_BEHAVIORS_FAULT_MONITOR_H_
+
+#include <deque>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "behaviors/controller.h"
+#include "sim/sensor_readings.h"
+#include "sim/world_def.h"
+
+namespace coalesce::behaviors {
+
+struct FaultMonitorOptions {
+  bool enabled = false;       // the live loop runs it when the scenario has `faults:`
+  double stall_window = 1.5;  // s of commanded motion before a robot is suspect
+  double average = 0.5;       // s of pose samples averaged at each end of a window
+  double probe_time = 1.5;    // s
+  double probe_speed = 0.2;   // m/s wheel speed of the probe
+  double silent_periods = 5;  // device periods without a reading before it is lost
+};
+
+// A fault the monitor noticed on one robot.
+struct FaultDetection {
+  int robot = -1;
+  // "stalled" | "silent_device" (faults), or "probe_started" | "probe_cleared"
+  // (a suspect's drive probe began, or showed a healthy drive: no fault).
+  std::string how;
+  std::string device;  // the silent device's name ("" for a stall)
+  std::string kind;    // the silent device's kind
+  std::string detail;  // what was measured, in words
+};
+
+class FaultMonitor {
+ public:
+  // Minimum commanded motion over a window that counts as "told to move".
+  static constexpr double kMinCommandedTranslation = 0.25;  // m
+  static constexpr double kMinCommandedRotation = 0.5;      // rad
+  // A suspect moved less than this fraction of what it was commanded...
+  static constexpr double kStallFraction = 0.35;
+  // ...and less than these absolute amounts (gps noise is ~5 cm).
+  static constexpr double kMinTranslationThreshold = 0.12;  // m
+  static constexpr double kMinRotationThreshold = 0.15;     // rad
+
+  // `def` must outlive the monitor (robot types give wheel bases and device
+  // rates).
+  FaultMonitor(const sim::WorldDef& def, FaultMonitorOptions options);
+
+  const FaultMonitorOptions& options() const { return options_; }
+
+  // One observation of robot `robot` at simulated time `time` [s]:
+  // `commanded` is what its wheels were told over the step that just ended,
+  // `driven` whether a task drives it (only driven robots are checked for
+  // stalls; an undriven robot's history is dropped), `readings` its own
+  // sensors now. Appends what it noticed to `out`; a robot is reported once
+  // per symptom and device.
+  void Observe(double time, int robot, const WheelCommand& commanded, bool driven,
+               const sim::RobotReadings& readings, std::vector<FaultDetection>* out);
+
+  // Whether robot `robot` is being probed now, and the probe's command.
+  bool Probing(int robot) const;
+  WheelCommand ProbeCommand(int robot) const;
+
+  // Devices found silent on robot `robot` (names, in detection order).
+  const std::vector<std::string>& LostDevices(int robot) const;
+  // Whether robot `robot`'s drive was found stalled.
+  bool Stalled(int robot) const;
+  // Forgets the stall history of `robot` (a new behavior starts with it).
+  void ResetMotion(int robot);
+
+ private:
+  struct Sample {
+    double time = 0;
+    sim::Pose2 pose;
+  };
+  struct CommandSample {
+    double time = 0;
+    double v = 0;  // m/s
+    double w = 0;  // rad/s
+  };
+  struct RobotState {
+    double wheel_base = 0.3;
+    std::deque<Sample> poses;
+    std::deque<CommandSample> commands;
+    double last_stamp = -1;
+    std::string source;  // device the samples came from
+    bool probing = false;
+    double probe_start = 0;
+    WheelCommand probe;
+    double probe_expected_t = 0, probe_expected_r = 0;
+    std::string suspicion;  // what the window measured
+    bool stalled = false;
+    std::vector<std::string> lost;
+    std::set<std::string> lost_set;
+  };
+
+  // The measured net translation [m] and |rotation| [rad] of the samples in
+  // [from, to], from averaged ends; false with too few samples.
+  bool Measured(const RobotState& s, double from, double to, double* translation,
+                double* rotation) const;
+  void CheckDevices(double time, int robot, const sim::RobotReadings& readings,
+                    std::vector<FaultDetection>* out);
+  void CheckStall(double time, int robot, const WheelCommand& commanded,
+                  const sim::RobotReadings& readings, std::vector<FaultDetection>* out);
+
+  FaultMonitorOptions options_;
+  std::vector<RobotState> robots_;
+};
+
+}  // namespace coalesce::behaviors
+
+#endif  // COALESCE_BEHAVIORS_FAULT_MONITOR_H_

@@ -1,0 +1,53 @@
+# Fault injection in the live loop, box pushing: vig-adams forms the
+# two-pusher coalition {p1, p2}; at t = 3 s p1's drive dies on its way to the
+# crate (its wheels give no force; it stays where it stopped as an obstacle).
+# The coalition notices from p1's own gps: it was commanded to move and did
+# not, nor when probed with a reverse motion. p1 is dropped, the task is
+# announced again, and the method forms {p2, p3} from the robots left; they
+# push the crate the whole metre. One pusher alone cannot move the crate
+# (36.8 N of friction against 25 N of traction), so the third robot is needed.
+name: fault_box_push
+world: worlds/arena_10x10.yaml
+seed: 3
+duration: 40
+resource_space:
+  bumper: {rarity: 1, attributes: {push: {max: 20, combine: sum}}}
+  camera: {rarity: 2, attributes: {fov: {max: 180, combine: max}, range: {max: 10, combine: max}}}
+robot_types:
+  pusher:   # the arena's pusher with localization added
+    body: {shape: box, size: [0.45, 0.38], mass: 9, wheel_base: 0.33, max_wheel_speed: 0.7, max_force: 25, friction: 0.6}
+    color: [40, 120, 220]
+    devices:
+      - {kind: bumper, push: 12}
+      - {kind: camera, fov: 60, range: 6, rate: 10}
+      - {kind: fiducial, fov: 180, range: 4, rate: 10, mount: [0.2, 0, 0]}
+      - {kind: gps, rate: 10}
+robots:
+  - {id: p1, type: pusher, pose: [2.2, 4.4, 0.0]}
+  - {id: p2, type: pusher, pose: [2.2, 5.6, 0.0]}
+  - {id: p3, type: pusher, pose: [1.0, 7.2, -1.0]}
+controllers:
+  default: {behavior: idle}
+tasks:
+  - id: push_crate
+    type: box_push
+    arrives: 1
+    value: 100
+    target: crate1
+    distance: 1.0
+    direction: [1, 0]
+    deadline: 35
+    numbers: {stall_time: 8}
+    needs:
+      - {slot: push_a, kind: bumper, min: {push: 10}}
+      - {slot: push_b, kind: bumper, min: {push: 10}}
+    constraints: [{different: [push_a, push_b]}]
+allocation: {method: vig-adams, params: {k: 2}}
+faults:
+  - {at: 3, robot: p1, stop: true}
+render: {snapshot_every: 10}
+expect:
+  - {task: push_crate, outcome: succeeded}
+  - {object: crate1, displacement: {min: 1.0}, rotation_deg: {max: 10}}
+  - {robot: p1, distance: {max: 1.5}}
+  - {faults: {faults_injected: {min: 1}, faults_detected: {min: 1}, repairs: {min: 1}, completed_despite_faults: {min: 1}}}
