@@ -57,10 +57,10 @@ void FaultMonitor::ResetMotion(int robot) {
 }
 
 bool FaultMonitor::Measured(const RobotState& s, double from, double to, double* translation,
-                            double* rotation) const {
+                            double* rotation, double* t0, double* t1) const {
   // Means of the first and the last `average` seconds; headings unwrapped
   // sample to sample so that the difference telescopes to the net turn.
-  double sx0 = 0, sy0 = 0, st0 = 0, sx1 = 0, sy1 = 0, st1 = 0;
+  double sx0 = 0, sy0 = 0, st0 = 0, sx1 = 0, sy1 = 0, st1 = 0, tt0 = 0, tt1 = 0;
   int n0 = 0, n1 = 0;
   double unwrapped = 0;
   const Sample* previous = nullptr;
@@ -72,18 +72,22 @@ bool FaultMonitor::Measured(const RobotState& s, double from, double to, double*
       sx0 += p.pose.x;
       sy0 += p.pose.y;
       st0 += unwrapped;
+      tt0 += p.time;
       ++n0;
     }
     if (p.time >= to - options_.average - kSlack) {
       sx1 += p.pose.x;
       sy1 += p.pose.y;
       st1 += unwrapped;
+      tt1 += p.time;
       ++n1;
     }
   }
   if (n0 == 0 || n1 == 0) return false;
   *translation = std::hypot(sx1 / n1 - sx0 / n0, sy1 / n1 - sy0 / n0);
   *rotation = std::abs(st1 / n1 - st0 / n0);
+  if (t0 != nullptr) *t0 = tt0 / n0;
+  if (t1 != nullptr) *t1 = tt1 / n1;
   return true;
 }
 
@@ -132,7 +136,7 @@ void FaultMonitor::CheckStall(double time, int robot, const WheelCommand& comman
   if (s.probing) {
     if (time - s.probe_start < options_.probe_time - kSlack) return;
     double moved = 0, turned = 0;
-    const bool ok = Measured(s, s.probe_start, time, &moved, &turned);
+    const bool ok = Measured(s, s.probe_start, time, &moved, &turned, nullptr, nullptr);
     const bool healthy = ok && ((s.probe_expected_t > 0 && moved >= 0.5 * s.probe_expected_t) ||
                                 (s.probe_expected_r > 0 && turned >= 0.5 * s.probe_expected_r));
     if (!healthy && ok) {
@@ -171,23 +175,37 @@ void FaultMonitor::CheckStall(double time, int robot, const WheelCommand& comman
       time - s.commands.front().time < options_.stall_window - 0.05 - kSlack) {
     return;
   }
-  // Commanded motion over the window: each command held until the next.
+  // A dead drive is commanded on and on (its behavior keeps trying); a robot
+  // that was told to move only for part of the window and then stood still
+  // is not suspect.
+  int commanding = 0;
+  for (const CommandSample& c : s.commands) {
+    commanding += std::abs(c.v) > 0.02 || std::abs(c.w) > 0.1 ? 1 : 0;
+  }
+  if (commanding < 0.8 * static_cast<double>(s.commands.size())) return;
+  double moved = 0, turned = 0, t0 = 0, t1 = 0;
+  if (!Measured(s, s.commands.front().time, time, &moved, &turned, &t0, &t1)) return;
+  // Commanded motion between the times the averaged ends stand for, each
+  // command held over the step it ended.
   double v_int = 0, w_int = 0;
   for (size_t i = 1; i < s.commands.size(); ++i) {
-    const double h = s.commands[i].time - s.commands[i - 1].time;
-    v_int += s.commands[i].v * h;
-    w_int += s.commands[i].w * h;
+    const double lo = std::max(s.commands[i - 1].time, t0), hi = std::min(s.commands[i].time, t1);
+    if (hi <= lo) continue;
+    v_int += s.commands[i].v * (hi - lo);
+    w_int += s.commands[i].w * (hi - lo);
   }
   const double want_t = std::abs(v_int), want_r = std::abs(w_int);
   const bool told_t = want_t >= kMinCommandedTranslation;
   const bool told_r = want_r >= kMinCommandedRotation;
   if (!told_t && !told_r) return;
-  double moved = 0, turned = 0;
-  if (!Measured(s, s.commands.front().time, time, &moved, &turned)) return;
+  // A dead drive moves (almost) not at all, in either sense: a robot that
+  // translated or turned clearly, even if not as commanded, is not suspect.
   const bool short_t =
-      !told_t || moved < std::max(kMinTranslationThreshold, kStallFraction * want_t);
+      moved < (told_t ? std::max(kMinTranslationThreshold, kStallFraction * want_t)
+                      : kMinTranslationThreshold);
   const bool short_r =
-      !told_r || turned < std::max(kMinRotationThreshold, kStallFraction * want_r);
+      turned < (told_r ? std::max(kMinRotationThreshold, kStallFraction * want_r)
+                       : kMinRotationThreshold);
   if (!short_t || !short_r) return;
   // A robot whose bumper touches something on the side it is driving toward
   // is blocked (pushing a box that does not give yet, against a wall), and a

@@ -12,7 +12,9 @@
 //   seconds of samples, so gps noise averages out). A robot that was told
 //   to move at least kMinCommandedTranslation m or kMinCommandedRotation
 //   rad and moved less than kStallFraction of it (at least
-//   kMinTranslationThreshold m / kMinRotationThreshold rad) is suspect. A
+//   kMinTranslationThreshold m / kMinRotationThreshold rad), and did not
+//   clearly translate or turn otherwise, is suspect; so is none whose
+//   bumper touches something on the side it drives toward (blocked). A
 //   healthy robot pushing against something it cannot move looks the same,
 //   so a suspect is probed: for `probe_time` seconds it is commanded the
 //   opposite motion (back off at `probe_speed`, or turn the other way). A
@@ -41,7 +43,7 @@ namespace coalesce::behaviors {
 
 struct FaultMonitorOptions {
   bool enabled = false;       // the live loop runs it when the scenario has `faults:`
-  double stall_window = 1.5;  // s of commanded motion before a robot is suspect
+  double stall_window = 2.0;  // s of commanded motion before a robot is suspect
   double average = 0.5;       // s of pose samples averaged at each end of a window
   double probe_time = 1.5;    // s
   double probe_speed = 0.2;   // m/s wheel speed of the probe
@@ -62,8 +64,8 @@ struct FaultDetection {
 class FaultMonitor {
  public:
   // Minimum commanded motion over a window that counts as "told to move".
-  static constexpr double kMinCommandedTranslation = 0.25;  // m
-  static constexpr double kMinCommandedRotation = 0.5;      // rad
+  static constexpr double kMinCommandedTranslation = 0.18;  // m
+  static constexpr double kMinCommandedRotation = 0.4;      // rad
   // A suspect moved less than this fraction of what it was commanded...
   static constexpr double kStallFraction = 0.35;
   // ...and less than these absolute amounts (gps noise is ~5 cm).
@@ -123,9 +125,10 @@ class FaultMonitor {
   };
 
   // The measured net translation [m] and |rotation| [rad] of the samples in
-  // [from, to], from averaged ends; false with too few samples.
+  // [from, to], from averaged ends, and the mean times of the two ends
+  // (t0, t1 may be null); false with too few samples.
   bool Measured(const RobotState& s, double from, double to, double* translation,
-                double* rotation) const;
+                double* rotation, double* t0, double* t1) const;
   void CheckDevices(double time, int robot, const sim::RobotReadings& readings,
                     std::vector<FaultDetection>* out);
   void CheckStall(double time, int robot, const WheelCommand& commanded,
