@@ -206,8 +206,9 @@ void TaskManager::MonitorFaults(double time, const std::vector<sim::BodyState>& 
     if (!e.numbers.count("delay")) e.texts["injected"] = "none (a fault nobody injected)";
     events_.push_back(std::move(e));
     if (!fatal) continue;
+    const bool already = failed_[f.robot];
     failed_[f.robot] = true;
-    if (task < 0) continue;
+    if (task < 0 || already) continue;  // one repair per robot
     TaskRecord& rec = records_[task];
     ++rec.faults;
     rec.failed_members.push_back(def_.robots[f.robot].id);

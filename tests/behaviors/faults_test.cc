@@ -1,0 +1,387 @@
+// Faults in the live loop: the fault monitor notices a dead drive and a
+// silent device from commands and readings alone (synthetic readings), and
+// the task manager, in real physics, drops the faulty member and repairs
+// the task by reallocation, or fails it with the measured reason.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+#include <memory>
+
+#include "behaviors/fault_monitor.h"
+#include "behaviors/task_manager.h"
+#include "tests/behaviors/nav_harness.h"
+
+namespace coalesce::behaviors {
+namespace {
+
+// One robot, wheel base 0.3 m, with a gps and a laser at 10 Hz and a bumper.
+struct Synthetic {
+  sim::WorldDef def;
+  sim::DeviceDef gps, laser, bumper;
+  sim::RobotReadings readings;
+
+  Synthetic() {
+    sim::RobotTypeDef t = testing::RoundRobot("bot", true);
+    def.robot_types["bot"] = t;
+    def.robots = {testing::Robot("a", "bot", {1, 1, 0})};
+    gps.kind = "gps";
+    gps.name = "gps";
+    gps.attributes["rate"] = 10;
+    laser.kind = "laser";
+    laser.name = "laser";
+    laser.attributes["rate"] = 10;
+    bumper.kind = "bumper";
+    bumper.name = "bumper";
+    readings.robot = 0;
+    readings.robot_id = "a";
+    readings.devices.resize(3);
+    readings.devices[0].name = "gps";
+    readings.devices[0].kind = sim::DeviceKind::kGps;
+    readings.devices[0].def = &gps;
+    readings.devices[1].name = "laser";
+    readings.devices[1].kind = sim::DeviceKind::kLaser;
+    readings.devices[1].def = &laser;
+    readings.devices[2].name = "bumper";
+    readings.devices[2].kind = sim::DeviceKind::kBumper;
+    readings.devices[2].def = &bumper;
+  }
+  // Readings at `time`: every device reports (the laser only when
+  // `laser_alive`); the gps reads `pose` every 0.1 s.
+  void Report(double time, sim::Pose2 pose, bool laser_alive = true, bool front_bump = false) {
+    for (size_t i = 0; i < readings.devices.size(); ++i) {
+      sim::DeviceReading& d = readings.devices[i];
+      if (i == 1 && !laser_alive) {
+        d.valid = false;
+        continue;
+      }
+      const bool due = i == 2 || std::floor(time * 10 + 1e-9) > std::floor(d.stamp * 10 + 1e-9) ||
+                       d.updates == 0;
+      if (!due) continue;
+      d.valid = true;
+      d.stamp = time;
+      ++d.updates;
+      if (i == 0) d.pose.pose = pose;
+      if (i == 2) d.bumper.contact = d.bumper.front = front_bump;
+    }
+  }
+};
+
+constexpr double kDt = 1.0 / 60;
+
+// Drives the monitor for `seconds` from `start`: the robot is commanded
+// `cmd`; `pose_at(t)` is where its gps says it is.
+std::vector<FaultDetection> Drive(FaultMonitor& m, Synthetic& s, double start, double seconds,
+                                  WheelCommand cmd, const std::function<sim::Pose2(double)>& pose_at,
+                                  bool front_bump = false) {
+  std::vector<FaultDetection> out;
+  for (double t = start; t < start + seconds - 1e-9; t += kDt) {
+    s.Report(t, pose_at(t), true, front_bump);
+    const WheelCommand c = m.Probing(0) ? m.ProbeCommand(0) : cmd;
+    m.Observe(t, 0, c, true, s.readings, &out);
+  }
+  return out;
+}
+
+std::vector<std::string> Hows(const std::vector<FaultDetection>& d) {
+  std::vector<std::string> h;
+  for (const FaultDetection& f : d) h.push_back(f.how);
+  return h;
+}
+
+FaultMonitorOptions On() {
+  FaultMonitorOptions o;
+  o.enabled = true;
+  return o;
+}
+
+TEST(FaultMonitorTest, ARobotThatIsCommandedButDoesNotMoveIsProbedThenStalled) {
+  Synthetic s;
+  FaultMonitor m(s.def, On());
+  // Commanded 0.3 m/s forward; the gps reads the same pose throughout.
+  const auto found = Drive(m, s, 0, 4.0, {0.3, 0.3}, [](double) { return sim::Pose2{1, 1, 0}; });
+  ASSERT_EQ(Hows(found), (std::vector<std::string>{"probe_started", "stalled"}));
+  EXPECT_TRUE(m.Stalled(0));
+  EXPECT_NE(found[1].detail.find("reverse probe moved it 0.000 m"), std::string::npos)
+      << found[1].detail;
+}
+
+TEST(FaultMonitorTest, TheProbeCommandsTheOppositeMotion) {
+  Synthetic s;
+  FaultMonitor m(s.def, On());
+  Drive(m, s, 0, 2.2, {0.3, 0.3}, [](double) { return sim::Pose2{1, 1, 0}; });
+  ASSERT_TRUE(m.Probing(0));
+  EXPECT_LT(m.ProbeCommand(0).left, 0);
+  EXPECT_LT(m.ProbeCommand(0).right, 0);
+  // A pure turn to the left is probed by a turn to the right.
+  Synthetic s2;
+  FaultMonitor m2(s2.def, On());
+  Drive(m2, s2, 0, 2.2, {-0.2, 0.2}, [](double) { return sim::Pose2{1, 1, 0}; });
+  ASSERT_TRUE(m2.Probing(0));
+  EXPECT_GT(m2.ProbeCommand(0).left, 0);
+  EXPECT_LT(m2.ProbeCommand(0).right, 0);
+}
+
+TEST(FaultMonitorTest, ABlockedRobotThatBacksOffInTheProbeIsHealthy) {
+  Synthetic s;
+  FaultMonitor m(s.def, On());
+  // Against an obstacle for 2 s (no bumper on that side reports it), then it
+  // follows the probe backwards at 0.2 m/s.
+  double probe_start = -1;
+  std::vector<FaultDetection> out;
+  for (double t = 0; t < 4.0; t += kDt) {
+    if (m.Probing(0) && probe_start < 0) probe_start = t;
+    const double x = probe_start < 0 ? 1.0 : 1.0 - 0.2 * (t - probe_start);
+    s.Report(t, {x, 1, 0});
+    m.Observe(t, 0, m.Probing(0) ? m.ProbeCommand(0) : WheelCommand{0.3, 0.3}, true, s.readings,
+              &out);
+  }
+  EXPECT_GE(probe_start, 0);
+  EXPECT_EQ(Hows(out), (std::vector<std::string>{"probe_started", "probe_cleared"}));
+  EXPECT_FALSE(m.Stalled(0));
+}
+
+TEST(FaultMonitorTest, AFrontBumpWhileDrivingForwardIsBlockedNotSuspect) {
+  Synthetic s;
+  FaultMonitor m(s.def, On());
+  const auto found =
+      Drive(m, s, 0, 4.0, {0.3, 0.3}, [](double) { return sim::Pose2{1, 1, 0}; }, true);
+  EXPECT_TRUE(found.empty());
+}
+
+TEST(FaultMonitorTest, ARobotThatMovesAsCommandedOrIsNotCommandedIsNeverSuspect) {
+  Synthetic s;
+  FaultMonitor m(s.def, On());
+  auto found = Drive(m, s, 0, 5.0, {0.3, 0.3}, [](double t) { return sim::Pose2{1 + 0.3 * t, 1, 0}; });
+  EXPECT_TRUE(found.empty());
+  // Standing still when told to stand still.
+  found = Drive(m, s, 5.0, 5.0, {0, 0}, [](double) { return sim::Pose2{2.5, 1, 0}; });
+  EXPECT_TRUE(found.empty());
+  // Told to move for half a second only, then to stop: not a stall.
+  found = Drive(m, s, 10.0, 0.5, {0.5, 0.5}, [](double) { return sim::Pose2{2.5, 1, 0}; });
+  const auto more = Drive(m, s, 10.5, 3.0, {0, 0}, [](double) { return sim::Pose2{2.5, 1, 0}; });
+  EXPECT_TRUE(found.empty());
+  EXPECT_TRUE(more.empty());
+}
+
+TEST(FaultMonitorTest, ADeviceSilentForMoreThanFivePeriodsIsLostOnce) {
+  Synthetic s;
+  FaultMonitor m(s.def, On());
+  std::vector<FaultDetection> out;
+  double detected = -1;
+  for (double t = 0; t < 3.0; t += kDt) {
+    s.Report(t, {1, 1, 0}, /*laser_alive=*/t < 1.0);
+    const size_t before = out.size();
+    m.Observe(t, 0, {}, false, s.readings, &out);
+    if (out.size() > before && detected < 0) detected = t;
+  }
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_EQ(out[0].how, "silent_device");
+  EXPECT_EQ(out[0].device, "laser");
+  EXPECT_EQ(out[0].kind, "laser");
+  // The last scan was at t = 0.9 s: lost just after 0.9 + 5 / 10 s.
+  EXPECT_GT(detected, 1.4);
+  EXPECT_LT(detected, 1.4 + 2 * kDt);
+  EXPECT_EQ(m.LostDevices(0), (std::vector<std::string>{"laser"}));
+}
+
+// The live loop in physics: robots a and b (gps, odometry, laser, fiducial,
+// bumper) in an empty 8 x 6 arena, one navigate task to (7, 3) needing gps.
+struct Live {
+  sim::WorldDef def;
+  allocation::Problem problem;
+  std::vector<TaskSpec> specs;
+};
+
+Live MakeLive(bool b_has_gps) {
+  Live l;
+  l.def.arena.width = 8;
+  l.def.arena.height = 6;
+  l.def.robot_types["gps_bot"] = testing::RoundRobot("gps_bot", true);
+  l.def.robot_types["plain_bot"] = testing::RoundRobot("plain_bot", false);
+  l.def.robots = {testing::Robot("a", "gps_bot", {1, 3, 0}),
+                  testing::Robot("b", b_has_gps ? "gps_bot" : "plain_bot", {1, 1, 0})};
+  allocation::ResourceKind gps;
+  gps.name = "gps";
+  l.problem.space.kinds = {gps};
+  allocation::FinishResourceSpace(l.problem.space);
+  for (const sim::RobotDef& r : l.def.robots) {
+    allocation::Robot robot;
+    robot.id = r.id;
+    robot.type = r.type;
+    for (const sim::DeviceDef& d : l.def.robot_types.at(r.type).devices) {
+      robot.devices.push_back({d.kind, d.name, d.attributes});
+    }
+    allocation::DeriveRobotResources(l.problem.space, robot);
+    l.problem.robots.push_back(robot);
+  }
+  allocation::Task task;
+  task.id = "go";
+  task.type = "navigate";
+  task.value = 10;
+  task.arrival = 0.5;
+  allocation::Need need;
+  need.kind = "gps";
+  task.needs = {need};
+  l.problem.tasks = {task};
+  TaskSpec spec;
+  spec.id = "go";
+  spec.type = "navigate";
+  spec.goal = sim::Vec2{7, 3};
+  spec.goal_radius = 0.3;
+  spec.time_limit = 28;
+  l.specs = {spec};
+  return l;
+}
+
+struct Outcome {
+  std::vector<TaskEvent> events;
+  std::vector<TaskRecord> records;
+  TaskCounts counts;
+  sim::Pose2 a, b;
+};
+
+// Runs `seconds`; at `stop_at` (< 0: never) the robot the task drives has
+// its drive stopped, at `kill_at` its gps (the kind the task needs) is killed.
+// `kill_robot` >= 0 names the robot whose gps dies instead.
+Outcome RunLive(Live& l, double seconds, double stop_at, double kill_at = -1, int kill_robot = -1) {
+  std::unique_ptr<sim::World> world = sim::MakeBox2dWorld(l.def);
+  sim::SensorSystem sensors(l.def, 1);
+  TaskManagerOptions options;
+  options.method = "optimal";
+  options.faults.enabled = true;
+  TaskManager manager(l.def, l.problem, l.specs, options);
+  std::vector<int> robot_body = {world->RobotBody(0), world->RobotBody(1)};
+  Outcome out;
+  sensors.Update(0, world->Bodies(), world->Contacts());
+  bool stopped = false, killed = false;
+  for (int i = 0; i < static_cast<int>(seconds / l.def.physics.time_step); ++i) {
+    const double t = world->Time();
+    if (!stopped && stop_at >= 0 && t >= stop_at) {
+      const int victim = manager.DrivingTask(0) >= 0 ? 0 : 1;
+      world->SetRobotEnabled(victim, false);
+      manager.NoteInjectedFault(t, victim, "stop");
+      stopped = true;
+    }
+    if (!killed && kill_at >= 0 && t >= kill_at) {
+      const int victim = kill_robot >= 0 ? kill_robot : manager.DrivingTask(0) >= 0 ? 0 : 1;
+      sensors.SetDeviceEnabled(victim, "gps", false);
+      manager.NoteInjectedFault(t, victim, "gps");
+      killed = true;
+    }
+    manager.Step(t, world->Bodies(), robot_body, {}, sensors);
+    for (int r = 0; r < 2; ++r) {
+      const WheelCommand c = manager.Drives(r) ? manager.Command(r) : WheelCommand{};
+      world->SetWheelSpeeds(r, c.left, c.right);
+    }
+    world->Step();
+    sensors.Update(world->Time(), world->Bodies(), world->Contacts());
+    for (TaskEvent& e : manager.TakeEvents()) out.events.push_back(std::move(e));
+  }
+  out.records = manager.Records();
+  out.counts = manager.Counts();
+  out.a = world->Bodies()[robot_body[0]].pose;
+  out.b = world->Bodies()[robot_body[1]].pose;
+  return out;
+}
+
+const TaskEvent* FindEvent(const Outcome& o, const std::string& type) {
+  for (const TaskEvent& e : o.events) {
+    if (e.type == type) return &e;
+  }
+  return nullptr;
+}
+
+TEST(TaskRepairTest, AStoppedMemberIsNoticedDroppedAndReplacedAndTheTaskStillSucceeds) {
+  Live l = MakeLive(true);
+  const Outcome o = RunLive(l, 25, 3.0);
+  const TaskEvent* detected = FindEvent(o, "fault_detected");
+  ASSERT_NE(detected, nullptr);
+  EXPECT_EQ(detected->texts.at("how"), "stalled");
+  ASSERT_EQ(detected->robots.size(), 1u);
+  const std::string victim = detected->robots[0];
+  // Noticed within a window, a probe and a little coasting.
+  ASSERT_TRUE(detected->numbers.count("delay"));
+  EXPECT_GT(detected->numbers.at("delay"), 1.5);
+  EXPECT_LT(detected->numbers.at("delay"), 4.5);
+  const TaskEvent* repaired = FindEvent(o, "task_repaired");
+  ASSERT_NE(repaired, nullptr);
+  ASSERT_EQ(repaired->robots.size(), 1u);
+  EXPECT_NE(repaired->robots[0], victim);
+  ASSERT_EQ(o.records.size(), 1u);
+  EXPECT_EQ(o.records[0].state, TaskState::kSucceeded) << o.records[0].reason;
+  EXPECT_EQ(o.records[0].failed_members, std::vector<std::string>{victim});
+  EXPECT_EQ(o.records[0].repairs, 1);
+  // The replacement is at the goal in the world; the victim stayed behind.
+  const sim::Pose2 spare = victim == "a" ? o.b : o.a;
+  const sim::Pose2 dead = victim == "a" ? o.a : o.b;
+  EXPECT_LT(std::hypot(spare.x - 7, spare.y - 3), 0.35);
+  EXPECT_GT(std::hypot(dead.x - 7, dead.y - 3), 3.0);
+  EXPECT_EQ(o.counts.completed, 1);
+  EXPECT_EQ(o.counts.completed_despite_faults, 1);
+  EXPECT_EQ(o.counts.faults_injected, 1);
+  EXPECT_EQ(o.counts.faults_detected, 1);
+  EXPECT_EQ(o.counts.repairs, 1);
+}
+
+TEST(TaskRepairTest, WithoutASpareTheTaskFailsWithTheReason) {
+  Live l = MakeLive(false);  // b has no gps: it cannot take the task
+  const Outcome o = RunLive(l, 10, 3.0);
+  ASSERT_NE(FindEvent(o, "fault_detected"), nullptr);
+  EXPECT_EQ(FindEvent(o, "task_repaired"), nullptr);
+  ASSERT_EQ(o.records.size(), 1u);
+  EXPECT_EQ(o.records[0].state, TaskState::kFailed);
+  EXPECT_NE(o.records[0].reason.find("no coalition could be formed without a stalled"),
+            std::string::npos)
+      << o.records[0].reason;
+  // Judged in the world as it stood: a is far from the goal.
+  EXPECT_GT(o.records[0].measured.at("farthest_from_goal"), 3.0);
+  EXPECT_EQ(o.counts.failed, 1);
+  EXPECT_EQ(o.counts.completed_despite_faults, 0);
+}
+
+TEST(TaskRepairTest, ASilentNeededDeviceDropsTheMember) {
+  Live l = MakeLive(true);
+  const Outcome o = RunLive(l, 25, -1, 2.0);
+  const TaskEvent* detected = FindEvent(o, "fault_detected");
+  ASSERT_NE(detected, nullptr);
+  EXPECT_EQ(detected->texts.at("how"), "silent_device");
+  EXPECT_NEAR(detected->numbers.at("delay"), 0.5, 0.05);
+  EXPECT_EQ(o.records[0].state, TaskState::kSucceeded) << o.records[0].reason;
+  EXPECT_EQ(o.records[0].repairs, 1);
+}
+
+TEST(TaskRepairTest, ADeviceLostOnAnIdleRobotIsNoResourceAnyMore) {
+  // a (which the method takes when both qualify) loses its gps at 0.2 s,
+  // before the task arrives at 2 s: the round sees only b with a gps.
+  Live l = MakeLive(true);
+  l.problem.tasks[0].arrival = 2.0;
+  const Outcome o = RunLive(l, 3, -1, 0.2, 0);
+  const TaskEvent* detected = FindEvent(o, "fault_detected");
+  ASSERT_NE(detected, nullptr);
+  EXPECT_EQ(detected->task, "");
+  EXPECT_EQ(detected->texts.at("consequence"), "resource lost");
+  const TaskEvent* allocated = FindEvent(o, "task_allocated");
+  ASSERT_NE(allocated, nullptr);
+  EXPECT_EQ(allocated->robots, std::vector<std::string>{"b"});
+  // With both gps working the method takes a: the loss made the difference.
+  Live healthy = MakeLive(true);
+  healthy.problem.tasks[0].arrival = 2.0;
+  const Outcome h = RunLive(healthy, 3, -1);
+  ASSERT_NE(FindEvent(h, "task_allocated"), nullptr);
+  EXPECT_EQ(FindEvent(h, "task_allocated")->robots, std::vector<std::string>{"a"});
+}
+
+TEST(TaskRepairTest, AHealthyRunWithTheMonitorOnReportsNoFault) {
+  Live l = MakeLive(true);
+  const Outcome o = RunLive(l, 20, -1);
+  for (const TaskEvent& e : o.events) {
+    EXPECT_NE(e.type, "fault_detected") << e.texts.at("detail");
+    EXPECT_NE(e.type, "drive_probe_started") << e.texts.at("detail");
+  }
+  EXPECT_EQ(o.records[0].state, TaskState::kSucceeded);
+  EXPECT_EQ(o.counts.faults_detected, 0);
+}
+
+}  // namespace
+}  // namespace coalesce::behaviors
