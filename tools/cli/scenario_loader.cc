@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <map>
 
@@ -119,8 +120,11 @@ void ReadFaults(const Node& n, Scenario& s) {
     FaultSpec f;
     f.mark = item.mark();
     f.at = item.Get("at").NonNegativeNumber();
-    if (f.at >= s.duration) item.Get("at").Fail("a time before the end of the run (duration " +
-                                                 std::to_string(s.duration) + " s)");
+    if (f.at >= s.duration) {
+      char buf[64];
+      std::snprintf(buf, sizeof buf, "%g", s.duration);
+      item.Get("at").Fail(std::string("a time before the end of the run (duration ") + buf + " s)");
+    }
     const Node robot = item.Get("robot");
     const std::string id = robot.String();
     auto it = std::find_if(s.world.robots.begin(), s.world.robots.end(),
@@ -245,6 +249,7 @@ void ReadExpectations(const Node& n, Scenario& s) {
         if (auto v = b.Find("min")) v->Int(0, 1000000);
         if (auto v = b.Find("max")) v->Int(0, 1000000);
       }
+      if (s.tasks.empty()) item.Fail("a scenario with tasks (the tally counts the live loop's tasks)", "none");
       s.expect.push_back({item.ToTree(), item.mark()});
       continue;
     }

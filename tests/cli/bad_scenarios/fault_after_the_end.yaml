@@ -1,0 +1,6 @@
+world: {arena: {width: 6, height: 6}}
+robot_types: {bot: {body: {shape: circle, radius: 0.2, mass: 5, wheel_base: 0.3, max_wheel_speed: 0.5, max_force: 10}, devices: [{kind: laser, fov: 180, range: 3, beams: 8}, {kind: laser, fov: 90, range: 2, beams: 4}]}}
+robots: [{id: a, type: bot, pose: [1, 1]}]
+duration: 10
+faults:
+  - {at: 12, robot: a, stop: true}
