@@ -4,12 +4,14 @@
 // and each robot's own sensor readings.
 //
 // Two symptoms:
-// - A stalled drive. Over a sliding window of `stall_window` seconds, the
-//   commanded motion (the integral of the commanded forward speed
-//   (l + r) / 2 and yaw rate (r - l) / wheel_base) is compared with the
-//   motion measured from the robot's own pose source (odometry when it
-//   works, else gps; the mean of the first and of the last `average`
-//   seconds of samples, so gps noise averages out). A robot that was told
+// - A stalled drive. Over a sliding window of `stall_window` seconds in
+//   which the robot was commanded to move on at least 80 % of the steps (a
+//   dead drive's behavior keeps trying), the motion measured from the
+//   robot's own pose source (odometry when it works, else gps; the means of
+//   the first and of the last `average` seconds of samples, so gps noise
+//   averages out) is compared with the commanded motion between the mean
+//   times of those two ends (the integral of the commanded forward speed
+//   (l + r) / 2 and yaw rate (r - l) / wheel_base). A robot that was told
 //   to move at least kMinCommandedTranslation m or kMinCommandedRotation
 //   rad and moved less than kStallFraction of it (at least
 //   kMinTranslationThreshold m / kMinRotationThreshold rad), and did not

@@ -28,7 +28,9 @@ enum class TaskState { kPending, kAnnounced, kRunning, kSucceeded, kFailed };
 const char* TaskStateName(TaskState state);
 
 // A lifecycle event for events.jsonl: announced, allocated, started,
-// succeeded, failed, re-announced.
+// succeeded, failed, re-announced; with the fault monitor on also
+// fault_detected, drive_probe_started / drive_probe_cleared and
+// task_repaired (`task` is empty for a fault on an idle robot).
 struct TaskEvent {
   double time = 0;
   std::string type;                          // "task_announced", "task_allocated", ...

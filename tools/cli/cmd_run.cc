@@ -167,6 +167,7 @@ sim::RenderOverlay MakeOverlay(const Scenario& s, const sim::SensorSystem& senso
                                           {240, 190, 0},  {0, 150, 200},  {120, 60, 200}};
   if (tasks != nullptr) {
     for (int r = 0; r < static_cast<int>(s.world.robots.size()); ++r) {
+      if (tasks->Failed(r)) o.robot_colors[r] = sim::Color{90, 90, 90};  // faults: dropped as faulty
       const int t = tasks->DrivingTask(r);
       if (t < 0) continue;
       const sim::Color c = kCoalition[t % 6];
