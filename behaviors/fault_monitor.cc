@@ -245,6 +245,24 @@ void FaultMonitor::CheckStall(double time, int robot, const WheelCommand& comman
   out->push_back(std::move(f));
 }
 
+bool FaultMonitor::StartProbe(double time, int robot, const sim::RobotReadings& readings) {
+  RobotState& s = robots_.at(robot);
+  if (s.stalled || s.probing) return false;
+  const sim::DeviceReading* source = PoseSource(time, readings, options_.silent_periods);
+  if (source == nullptr) return false;
+  ResetMotion(robot);
+  s.source = source->name;
+  s.last_stamp = source->stamp;
+  s.poses.push_back({source->stamp, source->pose.pose});
+  s.probing = true;
+  s.probe_start = time;
+  s.probe = {-options_.probe_speed, -options_.probe_speed};
+  s.probe_expected_t = options_.probe_speed * options_.probe_time;
+  s.probe_expected_r = 0;
+  s.suspicion = "its task's behavior gave up";
+  return true;
+}
+
 void FaultMonitor::Observe(double time, int robot, const WheelCommand& commanded, bool driven,
                            const sim::RobotReadings& readings, std::vector<FaultDetection>* out) {
   if (robot < 0 || robot >= static_cast<int>(robots_.size())) {

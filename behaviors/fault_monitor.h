@@ -99,6 +99,11 @@ class FaultMonitor {
   bool Stalled(int robot) const;
   // Forgets the stall history of `robot` (a new behavior starts with it).
   void ResetMotion(int robot);
+  // Probes robot `robot` now, whatever its history: it is commanded to back
+  // off at probe_speed for probe_time (the coalition-level watchdog, when a
+  // behavior gives up: was it a member's drive?). False when the robot has
+  // no working pose source, is already found stalled, or is being probed.
+  bool StartProbe(double time, int robot, const sim::RobotReadings& readings);
 
  private:
   struct Sample {

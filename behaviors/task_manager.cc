@@ -230,6 +230,11 @@ void TaskManager::Step(double time, const std::vector<sim::BodyState>& bodies,
       commands_[it->members[i].robot] = cmds[i];
     }
     const BehaviorStatus status = it->behavior->Status();
+    // Faults: before a failed task is judged, its members' drives are probed.
+    if (status.state == BehaviorState::kFailed && DiagnoseFailure(time, *it, sensors)) {
+      ++it;
+      continue;
+    }
     if (status.state != BehaviorState::kRunning) {
       Judge(time, *it, status, bodies, robot_body, object_body);
       it = running_.erase(it);

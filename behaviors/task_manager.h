@@ -149,6 +149,11 @@ class TaskManager {
                      const std::vector<int>& object_body);
   // Robots under a drive probe follow the probe, not their behavior.
   void ApplyProbes();
+  // The coalition-level watchdog: when a behavior gives up (status failed)
+  // with the monitor on, every member's drive is probed once before the
+  // task is judged; true while the probes run (the task is not judged yet).
+  // A member found stalled is repaired like any fault (MonitorFaults).
+  bool DiagnoseFailure(double time, const Running& run, const sim::RobotSensors& sensors);
 
   const sim::WorldDef& def_;
   allocation::Problem problem_;
@@ -175,6 +180,7 @@ class TaskManager {
   std::map<int, Origin> origins_;           // by task index
   std::map<int, std::map<int, sim::Vec2>> previous_posts_;  // task -> robot -> post
   std::vector<Injected> injected_;
+  std::map<int, double> diagnosing_;        // task -> when its members' probes began
   int faults_detected_ = 0;
 };
 

@@ -222,6 +222,34 @@ void TaskManager::MonitorFaults(double time, const std::vector<sim::BodyState>& 
   }
 }
 
+bool TaskManager::DiagnoseFailure(double time, const Running& run,
+                                  const sim::RobotSensors& sensors) {
+  if (monitor_ == nullptr) return false;
+  auto it = diagnosing_.find(run.task);
+  if (it == diagnosing_.end()) {
+    bool any = false;
+    for (const Member& m : run.members) {
+      if (!monitor_->StartProbe(time, m.robot, sensors.Readings(m.robot))) continue;
+      any = true;
+      TaskEvent e;
+      e.time = time;
+      e.type = "drive_probe_started";
+      e.task = problem_.tasks[run.task].id;
+      e.robots = {m.id};
+      e.texts["detail"] = "its task's behavior gave up: " + run.behavior->Status().reason;
+      events_.push_back(std::move(e));
+    }
+    if (!any) return false;
+    diagnosing_[run.task] = time;
+    return true;
+  }
+  // Probes end after probe_time; a stalled member is repaired by
+  // MonitorFaults at the start of a step, which ends this run.
+  if (time - it->second < options_.faults.probe_time + 0.1) return true;
+  diagnosing_.erase(it);
+  return false;
+}
+
 void TaskManager::RepairTask(double time, int task, const std::vector<int>& faulty,
                              const std::string& cause, const std::vector<sim::BodyState>& bodies,
                              const std::vector<int>& robot_body,
@@ -231,6 +259,7 @@ void TaskManager::RepairTask(double time, int task, const std::vector<int>& faul
   if (it == running_.end()) return;
   Running old = std::move(*it);
   running_.erase(it);
+  diagnosing_.erase(task);
   std::vector<int> old_robots;
   for (const Member& m : old.members) {
     old_robots.push_back(m.robot);

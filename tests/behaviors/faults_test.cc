@@ -164,6 +164,26 @@ TEST(FaultMonitorTest, ARobotThatMovesAsCommandedOrIsNotCommandedIsNeverSuspect)
   EXPECT_TRUE(more.empty());
 }
 
+TEST(FaultMonitorTest, AWatchdogProbeTellsADeadDriveFromAHealthyOne) {
+  // When a behavior gives up, its members are probed whatever their history:
+  // one that backs off is healthy, one that does not is stalled.
+  for (const bool healthy : {true, false}) {
+    SCOPED_TRACE(healthy ? "healthy" : "dead");
+    Synthetic s;
+    FaultMonitor m(s.def, On());
+    s.Report(0, {2, 1, 0});
+    ASSERT_TRUE(m.StartProbe(0, 0, s.readings));
+    EXPECT_FALSE(m.StartProbe(0, 0, s.readings));  // already probing
+    EXPECT_LT(m.ProbeCommand(0).left, 0);
+    const auto found = Drive(m, s, kDt, 2.0, {}, [&](double t) {
+      return sim::Pose2{healthy ? 2 - 0.2 * t : 2.0, 1, 0};
+    });
+    ASSERT_EQ(found.size(), 1u);
+    EXPECT_EQ(found[0].how, healthy ? "probe_cleared" : "stalled");
+    EXPECT_EQ(m.Stalled(0), !healthy);
+  }
+}
+
 TEST(FaultMonitorTest, ADeviceSilentForMoreThanFivePeriodsIsLostOnce) {
   Synthetic s;
   FaultMonitor m(s.def, On());
