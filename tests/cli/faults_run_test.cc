@@ -111,6 +111,20 @@ TEST_F(FaultsRunTest, AFaultScenarioWritesDetectionRepairAndTheTally) {
   EXPECT_NE(summary.find("\"repairs\": 1"), std::string::npos) << summary;
 }
 
+TEST_F(FaultsRunTest, AFaultScenarioIsReproducibleBitForBit) {
+  const std::string file = std::string(COALESCE_SOURCE_DIR) + "/scenarios/fault_box_push.yaml";
+  ASSERT_EQ(Run({file, "--quiet", "--out", (dir_ / "a").string()}), 0) << out_.str();
+  ASSERT_EQ(Run({file, "--quiet", "--out", (dir_ / "b").string()}), 0) << out_.str();
+  EXPECT_EQ(ReadText(dir_ / "a/trajectories.csv"), ReadText(dir_ / "b/trajectories.csv"));
+  EXPECT_EQ(ReadText(dir_ / "a/events.jsonl"), ReadText(dir_ / "b/events.jsonl"));
+  const std::string summary = ReadText(dir_ / "a/summary.json");
+  const size_t dropped = summary.find("\"failed_members\": [");
+  ASSERT_NE(dropped, std::string::npos) << summary;
+  const std::string list = summary.substr(dropped, summary.find(']', dropped) - dropped);
+  EXPECT_NE(list.find("\"p1\""), std::string::npos) << list;
+  EXPECT_EQ(list.find("\"p2\""), std::string::npos) << list;
+}
+
 TEST_F(FaultsRunTest, FaultScenariosLoadWithTheirFaultsResolved) {
   const Scenario s =
       LoadScenario(std::string(COALESCE_SOURCE_DIR) + "/scenarios/fault_sentry.yaml");

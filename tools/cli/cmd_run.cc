@@ -449,6 +449,8 @@ int RunCommand(const std::vector<std::string>& args, Io& io) {
         for (const std::string& r : t.coalition) coalition.Push(r);
         sim::JsonValue measured = sim::JsonValue::Object();
         for (const auto& [k, v] : t.measured) measured.Set(k, v);
+        sim::JsonValue dropped = sim::JsonValue::Array();  // faults: members found faulty
+        for (const std::string& r : t.failed_members) dropped.Push(r);
         list.Push(sim::JsonValue::Object({{"id", t.id},
                                           {"type", t.type},
                                           {"outcome", behaviors::TaskStateName(t.state)},
@@ -460,7 +462,10 @@ int RunCommand(const std::vector<std::string>& args, Io& io) {
                                           {"finished_at", t.finished_at},
                                           {"rounds", t.rounds},
                                           {"reason", t.reason},
-                                          {"measured", std::move(measured)}}));
+                                          {"measured", std::move(measured)},
+                                          {"faults", t.faults},
+                                          {"repairs", t.repairs},
+                                          {"failed_members", std::move(dropped)}}));
       }
       recorder.SetSection("tasks", std::move(list));
       // `tasks` stays a list (readers index it); its tally sits beside it.
