@@ -127,15 +127,16 @@ allocation: {method: leader-follower, params: {monitoring_distance: 3}}
 render: {snapshot_every: 8}
 expect:
   # Measured in the world.
-  - {task: t1, outcome: succeeded, coalition: [r1, r7, r8]}   # the live round's coalition
+  - {task: t1, outcome: succeeded}
   - {object: crate_t1, displacement: {min: 1.0}, rotation_deg: {max: 10}}
-  - {task: t2, outcome: succeeded, coalition: [r5, r9]}
+  - {task: t2, outcome: succeeded}
   - {robot: r5, position: [11.5, 2.8], within: 0.3}
   - {robot: r9, position: [11.5, 1.2], within: 0.3}
-  - {task: t3, outcome: succeeded, coalition: [r2, r3, r4, r6]}
+  - {task: t3, outcome: succeeded}
   - {object: cargo_t3, displacement: {min: 1.0}, rotation_deg: {max: 10}}
-  # The paper's allocation (section V), checked by `coalesce allocate` on this
-  # file (the start poses: nothing moves before the round at t = 1 s).
+  # The paper's allocation (section V): `coalesce run` checks it on the live
+  # round's coalitions, `coalesce allocate` on the start poses (nothing moves
+  # before the round at t = 1 s).
   - {task: t1, robots: [r1, r7, r8]}
   - {task: t1, leader: r8}
   - {task: t1, score: {approx: 1.4785, tol: 0.001}}

@@ -127,14 +127,15 @@ allocation: {method: hierarchical, params: {sigma1: 0.5, sigma2: 1.5}}
 render: {snapshot_every: 5, fov: false, sight_lines: false}   # 20 robots' wedges and sight lines hide the tasks
 expect:
   # Measured in the world.
-  - {task: T1, outcome: succeeded, coalition: [R8, R9, R10]}   # the live round at t = 1 s
+  - {task: T1, outcome: succeeded}
   - {robot: R8, position: [3.0, 5.0], within: 0.3}
   - {robot: R9, position: [4.0, 4.0], within: 0.3}
   - {robot: R10, position: [5.0, 5.0], within: 0.3}
-  - {task: T2, outcome: succeeded, coalition: [R11, R12, R15]} # the live round at t = 3 s, R8-R10 busy
+  - {task: T2, outcome: succeeded}
   - {object: load_t2, displacement: {min: 1.0}, rotation_deg: {max: 10}}
-  # The paper's allocations (section IV-A), checked by `coalesce allocate` on
-  # this file (one round with both tasks; T1 is assigned first).
+  # The paper's allocations (section IV-A): `coalesce run` checks them on the
+  # live rounds (T1 at 1 s, T2 at 3 s with R8-R10 busy), `coalesce allocate` on
+  # one round with both tasks at the start poses (T1 is assigned first).
   - {task: T1, robots: [R8, R9, R10]}
   - {task: T1, score: {approx: 1.496297, tol: 0.0000005}}
   - {task: T2, robots: [R11, R12, R15]}

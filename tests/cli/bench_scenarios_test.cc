@@ -36,7 +36,8 @@ tasks:
 allocation: {method: optimal}
 render: {width: 160, height: 120}
 expect:
-  - {task: go, outcome: succeeded, coalition: COALITION}
+  - {task: go, outcome: succeeded}
+  - {task: go, robots: COALITION}
 )";
 
 class BenchScenariosTest : public ::testing::Test {

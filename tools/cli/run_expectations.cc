@@ -35,9 +35,19 @@ void CheckBound(const allocation::Tree& check, const std::string& key, const std
 
 }  // namespace
 
+int FaultCount(const behaviors::TaskCounts& counts, const std::string& name) {
+  if (name == "completed") return counts.completed;
+  if (name == "failed") return counts.failed;
+  if (name == "completed_despite_faults") return counts.completed_despite_faults;
+  if (name == "faults_injected") return counts.faults_injected;
+  if (name == "faults_detected") return counts.faults_detected;
+  if (name == "repairs") return counts.repairs;
+  return -1;
+}
+
 std::vector<CriterionResult> EvaluateRunExpectations(
     const Scenario& scenario, const std::vector<sim::BodyMotion>& motions,
-    const std::vector<behaviors::TaskRecord>& tasks) {
+    const std::vector<behaviors::TaskRecord>& tasks, const behaviors::TaskCounts* counts) {
   std::vector<CriterionResult> out;
   for (const RunExpectation& e : scenario.expect) {
     const allocation::Tree& c = e.check;
@@ -67,6 +77,17 @@ std::vector<CriterionResult> EvaluateRunExpectations(
       }
       continue;
     }
+    if (const allocation::Tree* faults = c.Find("faults")) {
+      for (const auto& entry : faults->AsMap()) {
+        const std::string& name = entry.first;
+        if (counts == nullptr) {
+          out.push_back({"tasks " + name, "no live loop (no tasks)", false, e.mark});
+          continue;
+        }
+        CheckBound(*faults, name, "tasks", "", FaultCount(*counts, name), e.mark, out);
+      }
+      continue;
+    }
     if (const allocation::Tree* outcome = c.Find("outcome")) {
       const std::string id = c.At("task").AsString();
       std::string measured = "never announced";
@@ -76,23 +97,14 @@ std::vector<CriterionResult> EvaluateRunExpectations(
         if (!t.reason.empty()) measured += ": " + t.reason;
       }
       const std::string want = outcome->AsString();
-      out.push_back({"task " + id + " " + want, measured, measured.rfind(want, 0) == 0, e.mark});
-      if (const allocation::Tree* coalition = c.Find("coalition")) {
-        std::vector<std::string> want_ids, got_ids;
-        for (const allocation::Tree& r : coalition->AsList()) want_ids.push_back(r.AsString());
-        for (const behaviors::TaskRecord& t : tasks) {
-          if (t.id == id) got_ids = t.coalition;
-        }
-        std::sort(want_ids.begin(), want_ids.end());
-        std::sort(got_ids.begin(), got_ids.end());
-        auto join = [](const std::vector<std::string>& ids) {
-          std::string text = "[";
-          for (const std::string& r : ids) text += (text.size() > 1 ? ", " : "") + r;
-          return text + "]";
-        };
-        out.push_back({"task " + id + " allocated to " + join(want_ids),
-                       got_ids.empty() ? "never allocated" : join(got_ids), want_ids == got_ids, e.mark});
+      bool passed = measured.rfind(want, 0) == 0;
+      std::string text = "task " + id + " " + want;
+      if (const allocation::Tree* reason = c.Find("reason")) {
+        // The reason is a phrase the measured reason must contain.
+        text += " (reason contains \"" + reason->AsString() + "\")";
+        passed = passed && measured.find(reason->AsString()) != std::string::npos;
       }
+      out.push_back({text, measured, passed, e.mark});
       continue;
     }
     const bool is_object = c.Find("object") != nullptr;
