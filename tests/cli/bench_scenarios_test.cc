@@ -94,15 +94,15 @@ TEST_F(BenchScenariosTest, SummaryTimingHasEveryPhaseWithinTheLoopsWallTime) {
 TEST_F(BenchScenariosTest, LiveCoalitionCriterionComparesTheRoundsCoalition) {
   const fs::path good = Write("good.yaml", "[a]");
   EXPECT_EQ(Main({"run", good.string(), "--out", (dir_ / "good").string()}), kExitOk) << err_.str();
-  EXPECT_NE(out_.str().find("PASS task go allocated to [a] (measured [a])"), std::string::npos) << out_.str();
+  EXPECT_NE(out_.str().find("PASS live allocation: task go robots [a] (measured task go robots [a])"), std::string::npos) << out_.str();
 
   const fs::path wrong = Write("wrong.yaml", "[b]");
   EXPECT_EQ(Main({"run", wrong.string(), "--out", (dir_ / "wrong").string()}), kExitExpectFailed);
-  EXPECT_NE(out_.str().find("FAIL task go allocated to [b] (measured [a])"), std::string::npos) << out_.str();
+  EXPECT_NE(out_.str().find("FAIL live allocation: task go robots [b] (measured task go robots [a])"), std::string::npos) << out_.str();
 
   const fs::path unknown = Write("unknown.yaml", "[a, zz]");
   EXPECT_EQ(Main({"run", unknown.string(), "--out", (dir_ / "unknown").string()}), kExitBadInput);
-  EXPECT_NE(err_.str().find("expect[0].coalition: expected robot ids of the scenario, got \"zz\""),
+  EXPECT_NE(err_.str().find("expect[1].robots[1]: expected the id of a robot in robots, got the string \"zz\""),
             std::string::npos)
       << err_.str();
 }
