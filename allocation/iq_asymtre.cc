@@ -490,6 +490,7 @@ Result IqAsymtre::Allocate(const Problem& problem, const Tree& params) const {
       a.score = b.solution.quality;
       a.score_name = "coalition_quality";
       a.leader = b.solution.chain.back();
+      a.chain = b.solution.chain;
       a.details["expected_cost"] = b.expected;
       a.details["cost"] = b.solution.cost;
       a.details["reward"] = p.tasks[b.task].value;

@@ -160,6 +160,10 @@ struct Assignment {
   int leader = -1;                  // robot index, where the method has leaders
   std::map<std::string, int> slots;  // slot name -> robot index, where slots were filled
   std::map<std::string, double> details;  // further named figures (balance, ftc, cost, ...)
+  // Where the method chains information through its members (IQ-ASyMTRe):
+  // robot indices from the executor to the robot that terminates the chain
+  // (the one with its own localization); empty otherwise.
+  std::vector<int> chain;
 };
 
 struct Unassigned {

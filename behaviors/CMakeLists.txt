@@ -11,5 +11,8 @@ add_library(coalesce_behaviors STATIC
   local_planner.cc
   navigate.cc
   find_entity.cc
+  live_visibility.cc
+  comm_channel.cc
+  task_manager_plan.cc
 )
 target_link_libraries(coalesce_behaviors PUBLIC coalesce_sim coalesce_allocation)

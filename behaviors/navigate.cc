@@ -156,11 +156,11 @@ void NavigateBehavior::UpdateGps(MemberState& m, const sim::RobotReadings& r) {
   m.updated = true;
 }
 
-NavigateBehavior::PoseMessage NavigateBehavior::LatestPose(const std::vector<Message>& inbox,
+NavigateBehavior::PoseMessage NavigateBehavior::LatestPose(const Channel& channel, int robot,
                                                            int from) const {
   PoseMessage p;
-  for (auto it = inbox.rbegin(); it != inbox.rend(); ++it) {
-    if (it->from != from || it->topic != "pose" || it->values.size() < 9) continue;
+  // The newest pose of `from` that reached `robot` (a malformed one is none).
+  if (const Message* it = channel.Latest(robot, "pose", from); it != nullptr && it->values.size() >= 9) {
     p.ok = true;
     p.time = it->time;
     p.pose = {it->values[0], it->values[1], it->values[2]};
@@ -170,7 +170,6 @@ NavigateBehavior::PoseMessage NavigateBehavior::LatestPose(const std::vector<Mes
     p.fix_time = it->values[6];
     p.arrived = it->values[7] != 0;
     p.estimate_time = it->values[8];
-    break;
   }
   return p;
 }
@@ -181,9 +180,8 @@ NavigateBehavior::FixResult NavigateBehavior::TryFiducialFix(double time, int i,
   MemberState& m = members_[i];
   const sim::DeviceReading* fid = r.FirstOf(sim::DeviceKind::kFiducial);
   if (fid == nullptr || !fid->valid) return FixResult::kNone;
-  const std::vector<Message> inbox = channel.Received(m.member.robot);
   if (m.localizer >= 0) {
-    const PoseMessage p = LatestPose(inbox, members_[m.localizer].member.robot);
+    const PoseMessage p = LatestPose(channel, m.member.robot, members_[m.localizer].member.robot);
     if (p.ok) {
       m.localizer_pose = p;
       const sim::Vec2 at{p.pose.x, p.pose.y};
@@ -201,7 +199,7 @@ NavigateBehavior::FixResult NavigateBehavior::TryFiducialFix(double time, int i,
   for (const sim::FiducialDetection& det : fid->fiducial.detections) {
     auto it = member_of_fiducial_.find(det.fiducial_id);
     if (it == member_of_fiducial_.end() || it->second == i) continue;
-    const PoseMessage p = LatestPose(inbox, members_[it->second].member.robot);
+    const PoseMessage p = LatestPose(channel, m.member.robot, members_[it->second].member.robot);
     // A depth of n or more can only come from a cycle of followers.
     if (!p.ok || time - p.time > kMaxPoseAge || p.depth >= n) continue;
     if (!p.arrived && p.time - p.fix_time > kMaxFixAge) continue;
@@ -269,14 +267,16 @@ void NavigateBehavior::PostPose(double time, MemberState& m, Channel& channel) {
 }
 
 void NavigateBehavior::ReadTracks(double time, MemberState& m, Channel& channel) {
-  const std::vector<Message> inbox = channel.Received(m.member.robot);
-  for (auto it = inbox.rbegin(); it != inbox.rend(); ++it) {
-    if (time - it->time > lost_timeout_) break;
+  // Only what arrived since the last read, oldest first: of several reports
+  // from one tracker the last posted wins.
+  for (const Message& msg : channel.ReceivedSince(m.member.robot, &m.inbox_cursor)) {
+    const Message* it = &msg;
+    if (time - it->time > lost_timeout_) continue;
     if (it->topic != "track" || it->values.size() < 6 ||
         static_cast<int>(it->values[0]) != m.member.robot)
       continue;
     Tracker& t = m.trackers[it->from];
-    if (it->time <= t.time) continue;
+    if (it->time < t.time) continue;
     t.time = it->time;
     t.range = it->values[1];
     t.bearing = it->values[2];

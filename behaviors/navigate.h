@@ -117,6 +117,7 @@ class NavigateBehavior final : public TaskBehavior {
     double backing_until = -1;
     double turn_sign = 1;
     std::map<int, Tracker> trackers;  // by robot index
+    std::size_t inbox_cursor = 0;     // Channel::ReceivedSince position
     std::string phase;
   };
   enum class FixResult { kFixed, kNone, kDefer };
@@ -130,7 +131,7 @@ class NavigateBehavior final : public TaskBehavior {
   void AssignGoals();
   bool MustWait(double time, const MemberState& m) const;
   WheelCommand Command(double time, MemberState& m, const sim::RobotReadings& r);
-  PoseMessage LatestPose(const std::vector<Message>& inbox, int from) const;
+  PoseMessage LatestPose(const Channel& channel, int robot, int from) const;
 
   TaskSpec task_;
   double start_time_ = 0;

@@ -8,6 +8,7 @@
 #ifndef COALESCE_BEHAVIORS_TASK_BEHAVIOR_H_
 #define COALESCE_BEHAVIORS_TASK_BEHAVIOR_H_
 
+#include <cstddef>
 #include <map>
 #include <memory>
 #include <optional>
@@ -48,7 +49,8 @@ struct Member {
 
 // The coalition's messages. A message posted by a member is readable by every
 // member within comm range of the sender at the step it was posted (the live
-// loop decides range with the sensors' comm model; tests may connect all).
+// loop decides range with the comm device model, behaviors/comm_channel.h;
+// tests may connect all).
 struct Message {
   int from = -1;                    // robot index
   double time = 0;                  // s
@@ -60,9 +62,14 @@ class Channel {
  public:
   virtual ~Channel() = default;
   virtual void Post(const Message& message) = 0;
-  // Messages receivable by `robot`, oldest first, posted since the behavior
-  // started; the latest of a topic is usually what matters.
-  virtual std::vector<Message> Received(int robot) const = 0;
+  // The newest message on `topic` from robot `from` (-1: from anyone) that
+  // `robot` received, or nullptr. The pointer stays valid while the channel
+  // lives. Costs O(log messages), not a copy of the history.
+  virtual const Message* Latest(int robot, const std::string& topic, int from = -1) const = 0;
+  // The messages `robot` received after the first `*cursor` of its inbox
+  // (start with 0: everything since the behavior started), oldest first;
+  // `*cursor` is advanced past them, so each call returns only new ones.
+  virtual std::vector<Message> ReceivedSince(int robot, std::size_t* cursor) const = 0;
 };
 
 enum class BehaviorState { kRunning, kDone, kFailed };

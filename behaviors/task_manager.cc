@@ -7,21 +7,6 @@
 #include "allocation/method.h"
 
 namespace coalesce::behaviors {
-namespace {
-
-// Every member hears every other: the coalition's members stay within the
-// comm range of the scenarios we run. A range-limited channel follows the
-// comm device model when faults arrive.
-class CoalitionChannel final : public Channel {
- public:
-  void Post(const Message& message) override { messages_.push_back(message); }
-  std::vector<Message> Received(int) const override { return messages_; }
-
- private:
-  std::vector<Message> messages_;
-};
-
-}  // namespace
 
 const char* TaskStateName(TaskState state) {
   switch (state) {
@@ -30,6 +15,7 @@ const char* TaskStateName(TaskState state) {
     case TaskState::kRunning: return "running";
     case TaskState::kSucceeded: return "succeeded";
     case TaskState::kFailed: return "failed";
+    case TaskState::kWaiting: return "waiting";
   }
   return "?";
 }
@@ -37,7 +23,8 @@ const char* TaskStateName(TaskState state) {
 TaskManager::TaskManager(const sim::WorldDef& def, allocation::Problem problem,
                          std::vector<TaskSpec> specs, TaskManagerOptions options)
     : def_(def), problem_(std::move(problem)), specs_(std::move(specs)), options_(std::move(options)),
-      driver_(def.robots.size(), -1), commands_(def.robots.size()) {
+      driver_(def.robots.size(), -1), commands_(def.robots.size()),
+      comm_(std::make_shared<CommModel>(def)) {
   if (allocation::Registry::Global().Find(options_.method) == nullptr) {
     throw allocation::InputError("allocation.method", "a registered method",
                                  "\"" + options_.method + "\"");
@@ -47,6 +34,8 @@ TaskManager::TaskManager(const sim::WorldDef& def, allocation::Problem problem,
     r.id = t.id;
     r.type = t.type;
     records_.push_back(r);
+    enables_.push_back(-1);
+    waits_on_.push_back(-1);
   }
 }
 
@@ -88,6 +77,8 @@ void TaskManager::AllocationRound(double time, const std::vector<sim::BodyState>
     snapshot.robots[r].pose = allocation::Position{p.x, p.y, p.theta};
     snapshot.robots[r].busy = snapshot.robots[r].busy || driver_[r] >= 0;
   }
+  // Who sees whom comes from the sensor models in the world as it is now.
+  snapshot.visibility = LiveVisibilityNow(bodies, robot_body);
   std::vector<int> offered;
   snapshot.tasks.clear();
   for (size_t t = 0; t < problem_.tasks.size(); ++t) {
@@ -125,7 +116,7 @@ void TaskManager::AllocationRound(double time, const std::vector<sim::BodyState>
     std::map<int, std::string> role;
     for (const auto& [slot, robot] : a.slots) role[robot] = slot;
     if (a.leader >= 0 && !role.count(a.leader)) role[a.leader] = "leader";
-    for (int r : a.robots) {
+    for (int r : MemberOrder(a)) {
       Member m;
       m.robot = r;
       m.id = def_.robots[r].id;
@@ -135,7 +126,7 @@ void TaskManager::AllocationRound(double time, const std::vector<sim::BodyState>
       run.members.push_back(m);
       driver_[r] = task;
     }
-    run.channel = std::make_unique<CoalitionChannel>();
+    run.channel = MakeChannel(run.members);
     const int object = ObjectIndex(specs_[task].target);
     if (object >= 0) run.target_start = bodies[object_body[object]].pose;
     run.behavior->Start(time, specs_[task], run.members);
@@ -146,6 +137,8 @@ void TaskManager::AllocationRound(double time, const std::vector<sim::BodyState>
   for (const allocation::Unassigned& u : result.unassigned) {
     Emit(time, "task_unassigned", offered[u.task], {}, {}, {{"reason", u.reason}});
   }
+  // Preconditions the method planned (IQ-ASyMTRe's find-entity) start now.
+  StartPlanSteps(time, result, offered);
 }
 
 void TaskManager::Judge(double time, Running& run, const BehaviorStatus& status,
@@ -176,6 +169,8 @@ void TaskManager::Judge(double time, Running& run, const BehaviorStatus& status,
       worst = std::max(worst, std::hypot(p.x - goal.x, p.y - goal.y));
     }
     rec.measured["farthest_from_goal"] = worst;
+  } else if (spec.type == "find_entity") {
+    JudgeFindEntity(run, bodies, robot_body, &success, &why);
   }
   rec.state = success ? TaskState::kSucceeded : TaskState::kFailed;
   rec.finished_at = time;
@@ -188,11 +183,14 @@ void TaskManager::Judge(double time, Running& run, const BehaviorStatus& status,
   }
   Emit(time, success ? "task_succeeded" : "task_failed", run.task, robots, rec.measured,
        {{"reason", why}});
+  if (enables_[run.task] >= 0) PlanStepFinished(time, run.task, success);
 }
 
 void TaskManager::Step(double time, const std::vector<sim::BodyState>& bodies,
                        const std::vector<int>& robot_body, const std::vector<int>& object_body,
                        const sim::RobotSensors& sensors) {
+  sensors_ = &sensors;
+  comm_->Update(bodies, robot_body, &sensors);  // positions at the instant messages are posted
   bool round = false;
   for (size_t t = 0; t < problem_.tasks.size(); ++t) {
     if (records_[t].state == TaskState::kPending && problem_.tasks[t].arrival <= time + 1e-9) {
@@ -201,6 +199,11 @@ void TaskManager::Step(double time, const std::vector<sim::BodyState>& bodies,
       Emit(time, "task_announced", static_cast<int>(t), {}, {{"priority", problem_.tasks[t].priority}});
       round = true;
     }
+  }
+  // A plan step finished: its initiating task was announced again.
+  if (plan_round_due_) {
+    plan_round_due_ = false;
+    round = true;
   }
   // Timers: a task nobody could take is announced again.
   if (!round && next_round_ >= 0 && time + 1e-9 >= next_round_) {

@@ -17,13 +17,17 @@
 
 #include "allocation/model.h"
 #include "allocation/tree.h"
+#include "behaviors/comm_channel.h"
 #include "behaviors/task_behavior.h"
 #include "sim/sensors.h"
 #include "sim/world.h"
 
 namespace coalesce::behaviors {
 
-enum class TaskState { kPending, kAnnounced, kRunning, kSucceeded, kFailed };
+// kWaiting: the task waits on a precondition of a partial-order plan (an
+// information task such as find-entity, behaviors/task_manager_plan.cc) and
+// is not offered to allocation rounds until it finished.
+enum class TaskState { kPending, kAnnounced, kRunning, kSucceeded, kFailed, kWaiting };
 const char* TaskStateName(TaskState state);
 
 // A lifecycle event for events.jsonl: announced, allocated, started,
@@ -51,12 +55,16 @@ struct TaskRecord {
   int rounds = 0;                            // allocation rounds it took part in
   std::string reason;                        // why it failed, or what was measured
   std::map<std::string, double> measured;    // displacement [m], rotation_deg, ...
+  std::string enables;                       // a plan step: the task it is a precondition of
 };
 
 struct TaskManagerOptions {
   std::string method;
   allocation::Tree params;
   double reannounce_every = 5;  // s: a task nobody could take is announced again
+  // Who hears a coalition's messages (behaviors/comm_channel.h): members
+  // within comm device range of the sender, or every member.
+  MessageReach messages = MessageReach::kCommRange;
 };
 
 class TaskManager {
@@ -81,7 +89,16 @@ class TaskManager {
   int DrivingTask(int robot) const { return driver_[robot]; }
 
   std::vector<TaskEvent> TakeEvents();
+  // One record per task: the scenario's tasks in file order, then the tasks
+  // a plan added (find-entity information tasks), in the order they arose.
   const std::vector<TaskRecord>& Records() const { return records_; }
+  // The execution parameters of task `task` (an index into Records()).
+  const TaskSpec& Spec(int task) const { return specs_.at(task); }
+
+  // Cooperative localization now (task_manager_plan.cc): per running
+  // navigate coalition, (robot, robot it localizes through) for every member
+  // localizing through a teammate's fiducial sighting. Robot indices.
+  std::vector<std::pair<int, int>> LocalizationLinks() const;
 
  private:
   struct Running {
@@ -101,6 +118,29 @@ class TaskManager {
             std::map<std::string, double> numbers = {}, std::map<std::string, std::string> texts = {});
   int ObjectIndex(const std::string& id) const;
 
+  // task_manager_plan.cc: the live pieces IQ-ASyMTRe needs.
+  // The round's visibility query, from the sensors' models and the world now.
+  std::shared_ptr<const allocation::Visibility> LiveVisibilityNow(
+      const std::vector<sim::BodyState>& bodies, const std::vector<int>& robot_body) const;
+  // A coalition's channel under options_.messages.
+  std::unique_ptr<Channel> MakeChannel(const std::vector<Member>& members) const;
+  // The coalition's robots in the order its behavior gets them: along the
+  // information chain from the robot that terminates it (the leader) back to
+  // the executor, where the method reports one; else as allocated.
+  std::vector<int> MemberOrder(const allocation::Assignment& a) const;
+  // Section III-C and Fig. 8: every plan step of the round's result whose
+  // initiating task is still unassigned becomes a task of its own (announced,
+  // allocated to the step's robots, started), and the initiating task waits
+  // on it (task_waiting).
+  void StartPlanSteps(double time, const allocation::Result& result, const std::vector<int>& offered);
+  // A find-entity task is judged in the world: does a member's fiducial see
+  // the target robot now? Sets `success`/`why` and the measurements.
+  void JudgeFindEntity(Running& run, const std::vector<sim::BodyState>& bodies,
+                       const std::vector<int>& robot_body, bool* success, std::string* why);
+  // A plan step finished: its initiating task is announced again (Easy
+  // Auction) and a round runs for it at the next Step.
+  void PlanStepFinished(double time, int step_task, bool success);
+
   const sim::WorldDef& def_;
   allocation::Problem problem_;
   std::vector<TaskSpec> specs_;
@@ -111,6 +151,11 @@ class TaskManager {
   std::vector<WheelCommand> commands_;
   std::vector<TaskEvent> events_;
   double next_round_ = -1;                  // time of the next re-announcement round
+  const sim::RobotSensors* sensors_ = nullptr;  // the last Step's, for rounds and judging
+  std::shared_ptr<CommModel> comm_;         // who hears whom, updated every Step
+  std::vector<int> enables_;                // per task: the task it is a precondition of, -1
+  std::vector<int> waits_on_;               // per task: the plan step task it waits on, -1
+  bool plan_round_due_ = false;             // a precondition finished: run a round now
 };
 
 }  // namespace coalesce::behaviors

@@ -73,11 +73,7 @@ WheelCommand DriveTo(const sim::Pose2& pose, sim::Vec2 target, double speed, dou
 }
 
 std::vector<Message> NewMessages(const Channel& channel, int robot, std::size_t* cursor) {
-  std::vector<Message> all = channel.Received(robot);
-  if (all.size() < *cursor) *cursor = 0;
-  std::vector<Message> fresh(all.begin() + static_cast<std::ptrdiff_t>(*cursor), all.end());
-  *cursor = all.size();
-  return fresh;
+  return channel.ReceivedSince(robot, cursor);
 }
 
 void PositionFilter::Add(double stamp, sim::Vec2 p) {

@@ -46,8 +46,7 @@ WheelCommand TurnTo(const sim::Pose2& pose, double heading, double speed);
 WheelCommand DriveTo(const sim::Pose2& pose, sim::Vec2 target, double speed, double wheel_base);
 
 // The messages of `channel` for `robot` that arrived since `*cursor` (an
-// index into Received(robot), advanced past them). A list that shrank (a
-// reset channel) is read again from the start.
+// index into its inbox, advanced past them): Channel::ReceivedSince.
 std::vector<Message> NewMessages(const Channel& channel, int robot, std::size_t* cursor);
 
 // A low-pass filter of a pose's position (first order, time constant `tau`

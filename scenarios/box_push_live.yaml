@@ -12,7 +12,7 @@ resource_space:
   bumper: {rarity: 1, attributes: {push: {max: 20, combine: sum}}}
   camera: {rarity: 2, attributes: {fov: {max: 180, combine: max}, range: {max: 10, combine: max}}}
 robot_types:
-  pusher:   # the arena's pusher with localization added
+  pusher:   # the arena's pusher with localization and comm added
     body: {shape: box, size: [0.45, 0.38], mass: 9, wheel_base: 0.33, max_wheel_speed: 0.7, max_force: 25, friction: 0.6}
     color: [40, 120, 220]
     devices:
@@ -20,6 +20,7 @@ robot_types:
       - {kind: camera, fov: 60, range: 6, rate: 10}
       - {kind: fiducial, fov: 180, range: 4, rate: 10, mount: [0.2, 0, 0]}
       - {kind: gps, rate: 10}
+      - {kind: comm, range: 10}   # the pushers synchronize by message (within comm range)
   watcher:  # as in the arena file (coalesce allocate reads robot types from this file only)
     body: {shape: circle, radius: 0.2, mass: 6, wheel_base: 0.3, max_wheel_speed: 0.7, max_force: 20}
     color: purple

@@ -13,6 +13,7 @@ add_library(coalesce_sim STATIC
   render_bench.cc
   rng.cc
   spatial_index.cc
+  line_of_sight.cc
   sensor_readings.cc
   sensors.cc
   sensor_scene.cc

@@ -12,6 +12,7 @@
 #include <utility>
 #include <vector>
 
+#include "behaviors/comm_channel.h"
 #include "behaviors/task_behavior.h"
 #include "behaviors/wander.h"
 #include "sim/sensors.h"
@@ -19,11 +20,20 @@
 
 namespace coalesce::behaviors::harness {
 
-// Every message reaches every member.
+// Every message reaches every member (behaviors::CoalitionChannel without a
+// comm model), with the whole log kept for the tests to inspect.
 class AllChannel final : public Channel {
  public:
-  void Post(const Message& message) override { messages_.push_back(message); }
-  std::vector<Message> Received(int) const override { return messages_; }
+  void Post(const Message& message) override {
+    messages_.push_back(message);
+    channel_.Post(message);
+  }
+  const Message* Latest(int robot, const std::string& topic, int from = -1) const override {
+    return channel_.Latest(robot, topic, from);
+  }
+  std::vector<Message> ReceivedSince(int robot, std::size_t* cursor) const override {
+    return channel_.ReceivedSince(robot, cursor);
+  }
   const std::vector<Message>& All() const { return messages_; }
   size_t size() const { return messages_.size(); }
   int Count(const std::string& topic) const {
@@ -34,6 +44,7 @@ class AllChannel final : public Channel {
 
  private:
   std::vector<Message> messages_;
+  CoalitionChannel channel_{{}, nullptr};
 };
 
 class TaskRun {

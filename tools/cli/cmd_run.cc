@@ -171,7 +171,7 @@ sim::RenderOverlay MakeOverlay(const Scenario& s, const sim::SensorSystem& senso
       if (t < 0) continue;
       const sim::Color c = kCoalition[t % 6];
       o.robot_colors[r] = c;
-      const behaviors::TaskSpec& spec = s.tasks[t];
+      const behaviors::TaskSpec& spec = tasks->Spec(t);  // plan steps are tasks beyond the file's
       if (spec.goal) {
         o.point_lines.push_back({r, *spec.goal,
                                  spec.id + " " + behaviors::TaskStateName(tasks->Records()[t].state),
@@ -198,6 +198,13 @@ sim::RenderOverlay MakeOverlay(const Scenario& s, const sim::SensorSystem& senso
           o.sight_lines.push_back({world.RobotBody(r), det.body, sim::ColorA{0, 150, 0, 200}});
         }
       }
+    }
+  }
+  // The chains a follower localizes through, drawn over the plain sight
+  // lines: follower -> the teammate its fiducial fix comes from.
+  if (tasks != nullptr && s.render.sight_lines) {
+    for (const auto& [robot, via] : tasks->LocalizationLinks()) {
+      o.sight_lines.push_back({world.RobotBody(robot), world.RobotBody(via), sim::ColorA{0, 40, 230, 255}});
     }
   }
   return o;
@@ -260,6 +267,8 @@ int RunCommand(const std::vector<std::string>& args, Io& io) {
       topts.method = problem->method.empty() ? "optimal" : problem->method;
       topts.params = problem->params;
       topts.reannounce_every = s.reannounce_every;
+      topts.messages = s.messages_everyone ? behaviors::MessageReach::kEveryone
+                                           : behaviors::MessageReach::kCommRange;
       tasks = std::make_unique<behaviors::TaskManager>(s.world, problem->problem, std::move(specs), topts);
     }
     std::vector<int> robot_body, object_body;

@@ -319,9 +319,10 @@ struct Loader {
 
   void Allocation(const Node& root) {
     if (auto alloc = root.Find("allocation")) {
-      alloc->CheckKeys({"method", "params", "reannounce"});
+      alloc->CheckKeys({"method", "params", "reannounce", "messages"});
       if (auto m = alloc->Find("method")) out.method = MethodName(*m);
       if (auto r = alloc->Find("reannounce")) r->PositiveNumber();  // the live loop's timer [s]
+      if (auto r = alloc->Find("messages")) r->OneOf({"comm", "everyone"});  // the live loop's channels
       if (auto p = alloc->Find("params")) {
         if (!p->IsMap() && !p->IsNull()) p->Fail("a map");
         out.params = p->ToTree();

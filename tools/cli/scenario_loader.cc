@@ -267,6 +267,7 @@ Scenario ReadScenario(std::unique_ptr<Document> doc) {
   if (auto t = root.Find("tasks")) ReadTaskSpecs(*t, s);
   if (auto a = root.Find("allocation")) {
     if (auto r = a->Find("reannounce")) s.reannounce_every = r->PositiveNumber();
+    if (auto m = a->Find("messages")) s.messages_everyone = m->OneOf({"comm", "everyone"}) == "everyone";
   }
   if (auto e = root.Find("expect")) ReadExpectations(*e, s);
   s.doc = std::move(doc);

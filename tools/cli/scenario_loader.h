@@ -70,6 +70,7 @@ struct Scenario {
   // methods do not read), in the order of the file's tasks; empty without tasks.
   std::vector<behaviors::TaskSpec> tasks;
   double reannounce_every = 5;       // s, allocation.reannounce
+  bool messages_everyone = false;    // allocation.messages: everyone (else comm device range)
 };
 
 // The top-level keys a scenario may hold.

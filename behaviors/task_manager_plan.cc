@@ -1,0 +1,181 @@
+// The parts of the task manager that IQ-ASyMTRe's live loop needs (Zhang and
+// Parker, section III-C and IV-C, Algorithm 1): the live visibility of a
+// round, range-limited coalition channels, chain-ordered members, and the
+// partial-order plans of the IMS phase. When a round leaves a task without
+// an executable coalition and the method planned an information task for it
+// (Result::plan, a find-entity PlanStep), that step becomes a task of its own:
+// announced, allocated to the step's robots (the IMS Auction's award), carried
+// out by behaviors/find_entity and judged in the world (does the searcher's
+// fiducial see the potential leader now?). Meanwhile the initiating task waits
+// (kWaiting: not re-offered, no re-announcement timer); when the step
+// finishes the initiating task is announced again and a round runs for it
+// (the Easy Auction of Fig. 8(d)).
+#include <algorithm>
+#include <cmath>
+
+#include "behaviors/live_visibility.h"
+#include "behaviors/navigate.h"
+#include "behaviors/task_manager.h"
+
+namespace coalesce::behaviors {
+
+std::shared_ptr<const allocation::Visibility> TaskManager::LiveVisibilityNow(
+    const std::vector<sim::BodyState>& bodies, const std::vector<int>& robot_body) const {
+  return std::make_shared<LiveVisibility>(def_, problem_.robots, bodies, robot_body, sensors_);
+}
+
+std::unique_ptr<Channel> TaskManager::MakeChannel(const std::vector<Member>& members) const {
+  std::vector<int> robots;
+  for (const Member& m : members) robots.push_back(m.robot);
+  return std::make_unique<CoalitionChannel>(
+      std::move(robots), options_.messages == MessageReach::kCommRange ? comm_ : nullptr);
+}
+
+std::vector<int> TaskManager::MemberOrder(const allocation::Assignment& a) const {
+  if (a.chain.empty()) return a.robots;
+  // The chain runs executor -> ... -> terminal; the behavior puts member 0
+  // at the front (navigate: at the goal, the others in line behind it), so
+  // the terminal (the leader) comes first and each follower behind the robot
+  // it localizes through.
+  std::vector<int> order(a.chain.rbegin(), a.chain.rend());
+  for (int r : a.robots) {
+    if (std::find(order.begin(), order.end(), r) == order.end()) order.push_back(r);
+  }
+  return order;
+}
+
+void TaskManager::StartPlanSteps(double time, const allocation::Result& result,
+                                 const std::vector<int>& offered) {
+  for (const allocation::PlanStep& step : result.plan) {
+    if (step.type != "find-entity" || step.enables < 0 ||
+        step.enables >= static_cast<int>(offered.size()) || step.robots.empty()) {
+      continue;
+    }
+    const int initiating = offered[step.enables];
+    if (records_[initiating].state != TaskState::kAnnounced) continue;
+    bool robots_free = true;
+    for (int r : step.robots) robots_free &= driver_[r] < 0;
+    if (!robots_free) continue;
+
+    // The information task, as a task of its own.
+    const int sub = static_cast<int>(problem_.tasks.size());
+    allocation::Task task;
+    task.id = step.id;
+    int same_id = 0;
+    for (const allocation::Task& t : problem_.tasks) same_id += t.id.rfind(step.id, 0) == 0;
+    if (same_id > 0) task.id += "#" + std::to_string(same_id + 1);  // a second try after a failure
+    task.type = "find_entity";
+    task.arrival = time;
+    task.priority = problem_.tasks[initiating].priority;
+    problem_.tasks.push_back(task);
+    TaskSpec spec;
+    spec.id = task.id;
+    spec.type = "find_entity";
+    const bool has_target = step.target >= 0 && step.target < static_cast<int>(def_.robots.size());
+    if (has_target) {
+      spec.target = def_.robots[step.target].id;
+      const int fid = def_.robots[step.target].fiducial_id;
+      spec.numbers["target_fiducial"] = fid >= 0 ? fid : step.target + 1;
+    }
+    spec.numbers["arena_width"] = def_.arena.width;
+    spec.numbers["arena_height"] = def_.arena.height;
+    // The initiating task's deadline bounds the search too.
+    spec.time_limit = specs_[initiating].time_limit;
+    specs_.push_back(spec);
+    TaskRecord rec;
+    rec.id = task.id;
+    rec.type = task.type;
+    rec.enables = problem_.tasks[initiating].id;
+    records_.push_back(rec);
+    enables_.push_back(initiating);
+    waits_on_.push_back(-1);
+    waits_on_[initiating] = sub;
+
+    // Algorithm 1: the initiating task is put on hold, the information task
+    // is announced and awarded to the step's robots (the IMS Auction's bid).
+    records_[initiating].state = TaskState::kWaiting;
+    Emit(time, "task_waiting", initiating, {}, {}, {{"on", task.id}});
+    TaskRecord& r = records_[sub];
+    r.state = TaskState::kAnnounced;
+    r.announced_at = time;
+    r.rounds = 1;
+    Emit(time, "task_announced", sub, {}, {{"priority", task.priority}},
+         {{"enables", problem_.tasks[initiating].id}, {"plan_step", step.id}});
+    for (int robot : step.robots) r.coalition.push_back(def_.robots[robot].id);
+    r.score = step.score;
+    r.score_name = "information_task_cost";
+    r.allocated_at = time;
+    Emit(time, "task_allocated", sub, step.robots, {{"score", step.score}},
+         {{"method", options_.method}, {"score_name", r.score_name}});
+
+    Running run;
+    run.task = sub;
+    run.behavior = MakeTaskBehavior(task.type);
+    for (int robot : step.robots) {
+      Member m;
+      m.robot = robot;
+      m.id = def_.robots[robot].id;
+      m.role = "searcher";
+      m.type = &def_.robot_types.at(def_.robots[robot].type);
+      m.fiducial_id = def_.robots[robot].fiducial_id;
+      run.members.push_back(m);
+      driver_[robot] = sub;
+    }
+    run.channel = MakeChannel(run.members);
+    run.behavior->Start(time, specs_[sub], run.members);
+    r.state = TaskState::kRunning;
+    Emit(time, "task_started", sub, step.robots);
+    running_.push_back(std::move(run));
+  }
+}
+
+void TaskManager::JudgeFindEntity(Running& run, const std::vector<sim::BodyState>& bodies,
+                                  const std::vector<int>& robot_body, bool* success,
+                                  std::string* why) {
+  TaskRecord& rec = records_[run.task];
+  const std::string& target_id = specs_[run.task].target;
+  int target = -1;
+  for (int r = 0; r < static_cast<int>(def_.robots.size()); ++r) {
+    if (def_.robots[r].id == target_id) target = r;
+  }
+  if (target < 0) return;  // no robot to look for: the behavior's word stands
+  const LiveVisibility now(def_, problem_.robots, bodies, robot_body, sensors_);
+  bool seen = false;
+  for (const Member& m : run.members) seen = seen || now.FiducialSees(m.robot, target);
+  rec.measured["target_in_view"] = seen ? 1 : 0;
+  if (*success && !seen) {
+    *success = false;
+    *why = "the behavior reported done but no searcher's fiducial sees " + target_id;
+  }
+}
+
+void TaskManager::PlanStepFinished(double time, int step_task, bool success) {
+  const int initiating = enables_[step_task];
+  if (initiating < 0 || records_[initiating].state != TaskState::kWaiting ||
+      waits_on_[initiating] != step_task) {
+    return;
+  }
+  waits_on_[initiating] = -1;
+  records_[initiating].state = TaskState::kAnnounced;
+  Emit(time, "task_reannounced", initiating, {}, {},
+       {{"reason", "precondition " + problem_.tasks[step_task].id +
+                       (success ? " succeeded" : " failed")}});
+  plan_round_due_ = true;
+}
+
+std::vector<std::pair<int, int>> TaskManager::LocalizationLinks() const {
+  std::vector<std::pair<int, int>> links;
+  for (const Running& run : running_) {
+    const auto* nav = dynamic_cast<const NavigateBehavior*>(run.behavior.get());
+    if (nav == nullptr) continue;
+    for (int i = 0; i < static_cast<int>(run.members.size()); ++i) {
+      const int via = nav->Localizer(i);
+      if (via >= 0 && via < static_cast<int>(run.members.size())) {
+        links.push_back({run.members[i].robot, run.members[via].robot});
+      }
+    }
+  }
+  return links;
+}
+
+}  // namespace coalesce::behaviors

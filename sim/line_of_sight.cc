@@ -1,0 +1,119 @@
+#include "sim/line_of_sight.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "sim/sensor_readings.h"
+
+namespace coalesce::sim {
+
+bool SilhouetteExtremes(Vec2 origin, const BodyState& target, Vec2* left, Vec2* right,
+                        double* angular_width) {
+  const Vec2 centre{target.pose.x, target.pose.y};
+  const Vec2 delta = centre - origin;
+  const double d = Norm(delta);
+  *angular_width = 2 * M_PI;
+  if (d < 1e-12) return false;
+  const Vec2 u = (1.0 / d) * delta, n{-u.y, u.x};
+  if (target.shape.kind == ShapeKind::kCircle) {
+    const double r = target.shape.radius;
+    if (d <= r) return false;
+    const double alpha = std::asin(r / d);
+    const double l = std::sqrt(d * d - r * r);
+    const double ca = std::cos(alpha), sa = std::sin(alpha);
+    *left = origin + l * (ca * u + sa * n);
+    *right = origin + l * (ca * u - (sa * n));
+    *angular_width = 2 * alpha;
+    return true;
+  }
+  std::vector<Vec2> corners = target.shape.vertices;
+  if (target.shape.kind == ShapeKind::kBox) {
+    const Vec2 h = target.shape.half_extents;
+    corners = {{h.x, h.y}, {-h.x, h.y}, {-h.x, -h.y}, {h.x, -h.y}};
+  }
+  if (corners.empty()) return false;
+  // Outside the corners' bounding circle every corner lies ahead of the
+  // origin and the cross product orders them by angle; closer in, their
+  // angles from the centre direction do (the two cases of sensors.cc, kept
+  // apart so the same corner wins a tie).
+  double bound2 = 0;
+  for (const Vec2& c : corners) bound2 = std::max(bound2, Dot(c, c));
+  Vec2 lv = ToWorld(target.pose, corners[0]) - origin, rv = lv;
+  if (d * d > bound2) {
+    for (std::size_t k = 1; k < corners.size(); ++k) {
+      const Vec2 v = ToWorld(target.pose, corners[k]) - origin;
+      if (Cross(lv, v) > 0) lv = v;
+      if (Cross(rv, v) < 0) rv = v;
+    }
+    *left = origin + lv;
+    *right = origin + rv;
+    *angular_width = std::atan2(Cross(u, lv), Dot(u, lv)) - std::atan2(Cross(u, rv), Dot(u, rv));
+    return true;
+  }
+  double lo = std::atan2(Cross(u, lv), Dot(u, lv)), hi = lo;
+  for (std::size_t k = 1; k < corners.size(); ++k) {
+    const Vec2 v = ToWorld(target.pose, corners[k]) - origin;
+    const double ang = std::atan2(Cross(u, v), Dot(u, v));
+    if (ang > hi) {
+      hi = ang;
+      lv = v;
+    }
+    if (ang < lo) {
+      lo = ang;
+      rv = v;
+    }
+  }
+  *left = origin + lv;
+  *right = origin + rv;
+  *angular_width = std::min(hi - lo, 2 * M_PI);
+  return true;
+}
+
+bool InLineOfSight(const SpatialIndex& index, Vec2 origin, int self, const BodyState& target,
+                   int target_index) {
+  const Vec2 centre{target.pose.x, target.pose.y};
+  if (!index.Occluded(origin, centre, self, target_index)) return true;
+  Vec2 left, right;
+  double width;
+  if (!SilhouetteExtremes(origin, target, &left, &right, &width)) return false;
+  return !index.Occluded(origin, left, self, target_index) ||
+         !index.Occluded(origin, right, self, target_index);
+}
+
+std::optional<DeviceSight> DeviceSees(const SpatialIndex& index,
+                                      const std::vector<BodyState>& bodies, int observer,
+                                      const DeviceDef& device, int target) {
+  const int n = static_cast<int>(bodies.size());
+  if (observer < 0 || observer >= n || target < 0 || target >= n || observer == target) {
+    return std::nullopt;
+  }
+  const DeviceKind kind = ParseDeviceKind(device.kind);
+  if (kind != DeviceKind::kFiducial && kind != DeviceKind::kCamera) return std::nullopt;
+  const BodyState& t = bodies[target];
+  const bool readable = kind == DeviceKind::kFiducial
+                            ? t.fiducial_id >= 0
+                            : t.fiducial_id >= 0 || t.kind == BodyKind::kObject;
+  if (!readable) return std::nullopt;
+  const bool camera = kind == DeviceKind::kCamera;
+  const double fov = std::min(device.Attr("fov", camera ? 60 : 180), 360.0) * M_PI / 180.0;
+  const double range = device.Attr("range", camera ? 6 : 4);
+  const BodyState& o = bodies[observer];
+  const Vec2 mount = ToWorld(o.pose, {device.mount.x, device.mount.y});
+  const double theta = o.pose.theta + device.mount.theta;
+  const Vec2 axis{std::cos(theta), std::sin(theta)};
+  const Vec2 delta = Vec2{t.pose.x, t.pose.y} - mount;
+  const double d = Norm(delta);
+  if (d > range) return std::nullopt;
+  const double bearing = std::atan2(Cross(axis, delta), Dot(axis, delta));
+  if (std::fabs(bearing) > 0.5 * fov) return std::nullopt;
+  if (!InLineOfSight(index, mount, observer, t, target)) return std::nullopt;
+  DeviceSight s;
+  s.range = d;
+  s.bearing = bearing;
+  s.relative_heading = WrapAngle(t.pose.theta - theta);
+  s.quality = FiducialQuality(d, bearing, range, fov, device.Attr("quality_a", 2),
+                              device.Attr("quality_b", 2));
+  return s;
+}
+
+}  // namespace coalesce::sim

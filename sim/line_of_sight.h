@@ -1,0 +1,62 @@
+// Line-of-sight queries with the fiducial and camera models of sensors.h,
+// asked on demand instead of at a device's rate and without noise: the live
+// allocation rounds ask "does this robot's device see that robot now?" of the
+// same rule the sensors use, so an allocation never counts on a sighting the
+// robot's sensor would not deliver. Engine-neutral: bodies and a SpatialIndex
+// built from them only.
+//
+// Frames and units: world frame, metres, radians (device `fov` attributes are
+// degrees, as in world files).
+#ifndef COALESCE_SIM_LINE_OF_SIGHT_H_
+#define COALESCE_SIM_LINE_OF_SIGHT_H_
+
+#include <optional>
+#include <vector>
+
+#include "sim/geometry.h"
+#include "sim/spatial_index.h"
+#include "sim/world.h"
+#include "sim/world_def.h"
+
+namespace coalesce::sim {
+
+// The two extreme points of `target`'s silhouette seen from `origin` (world
+// frame), as the sensors define them (sensors.h: tangent points of a circle,
+// the extreme vertices of a box or polygon by angle from the centre
+// direction), and its angular width [rad]. False when the origin is at the
+// centre or inside a circle target (no silhouette: the centre ray decides).
+bool SilhouetteExtremes(Vec2 origin, const BodyState& target, Vec2* left, Vec2* right,
+                        double* angular_width);
+
+// The sensors' occlusion rule: body `target_index` (index into the bodies
+// `index` was built from) is in sight from `origin` when the segment to its
+// centre, or to one of its two silhouette extremes, meets no body other than
+// `self` and the target (walls, obstacles, objects and robots all block).
+bool InLineOfSight(const SpatialIndex& index, Vec2 origin, int self, const BodyState& target,
+                   int target_index);
+
+// What a device perceives of a body, noise-free.
+struct DeviceSight {
+  double range = 0;             // m, sensor origin to the target's centre
+  double bearing = 0;           // rad, in the sensor frame (mount included), (-pi, pi]
+  double relative_heading = 0;  // rad, target heading minus sensor heading
+  double quality = 0;           // FiducialQuality of the true range and bearing, [0, 1]
+};
+
+// Whether device `device` (kind fiducial or camera) on body `observer` sees
+// body `target` now, by the model of sensors.h: the sensor pose is the body
+// pose composed with the device's mount; the target's centre must be within
+// `range` and within half the field of view `fov` (defaults: fiducial 4 m and
+// 180 deg, camera 6 m and 60 deg); a fiducial reads only bodies carrying a
+// fiducial (BodyState::fiducial_id >= 0), a camera those with a fiducial or
+// that are objects; and InLineOfSight must hold. Quality uses the device's
+// quality_a / quality_b [2, 2] for both kinds. Any other kind, a body looking
+// at itself or an index out of range sees nothing. `index` must have been
+// built from `bodies`.
+std::optional<DeviceSight> DeviceSees(const SpatialIndex& index,
+                                      const std::vector<BodyState>& bodies, int observer,
+                                      const DeviceDef& device, int target);
+
+}  // namespace coalesce::sim
+
+#endif  // COALESCE_SIM_LINE_OF_SIGHT_H_
