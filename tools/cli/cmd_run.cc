@@ -165,12 +165,18 @@ sim::RenderOverlay MakeOverlay(const Scenario& s, const sim::SensorSystem& senso
   // task's place, labelled with the task and its state.
   static const sim::Color kCoalition[] = {{230, 90, 20},  {20, 160, 80},  {200, 30, 140},
                                           {240, 190, 0},  {0, 150, 200},  {120, 60, 200}};
+  // A robot localizing through a teammate shows that link (below) instead.
+  std::set<int> linked;
+  if (tasks != nullptr) {
+    for (const auto& link : tasks->LocalizationLinks()) linked.insert(link.first);
+  }
   if (tasks != nullptr) {
     for (int r = 0; r < static_cast<int>(s.world.robots.size()); ++r) {
       const int t = tasks->DrivingTask(r);
       if (t < 0) continue;
       const sim::Color c = kCoalition[t % 6];
       o.robot_colors[r] = c;
+      if (linked.count(r) && s.render.sight_lines) continue;
       const behaviors::TaskSpec& spec = tasks->Spec(t);  // plan steps are tasks beyond the file's
       if (spec.goal) {
         o.point_lines.push_back({r, *spec.goal,

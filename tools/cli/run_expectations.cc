@@ -1,5 +1,6 @@
 #include "tools/cli/run_expectations.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -46,6 +47,27 @@ std::vector<CriterionResult> EvaluateRunExpectations(
       }
       const std::string want = outcome->AsString();
       out.push_back({"task " + id + " " + want, measured, measured.rfind(want, 0) == 0, e.mark});
+      if (const allocation::Tree* coalition = c.Find("coalition")) {
+        // The coalition the live round formed, as a set of robot ids.
+        std::vector<std::string> expected, got;
+        for (const allocation::Tree& r : coalition->AsList()) expected.push_back(r.AsString());
+        bool found = false;
+        for (const behaviors::TaskRecord& t : tasks) {
+          if (t.id == id) {
+            got = t.coalition;
+            found = true;
+          }
+        }
+        std::sort(expected.begin(), expected.end());
+        std::sort(got.begin(), got.end());
+        auto list = [](const std::vector<std::string>& v) {
+          std::string text;
+          for (const std::string& r : v) text += (text.empty() ? "" : ", ") + r;
+          return "[" + text + "]";
+        };
+        out.push_back({"task " + id + " coalition " + list(expected),
+                       found ? list(got) : "never announced", found && got == expected, e.mark});
+      }
       continue;
     }
     const bool is_object = c.Find("object") != nullptr;

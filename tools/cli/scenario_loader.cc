@@ -155,19 +155,43 @@ void ReadTaskSpecs(const Node& list, Scenario& s) {
   }
 }
 
+// A task the live loop adds from an IQ-ASyMTRe plan (find-entity:F3->L3,
+// behaviors/task_manager_plan.cc), between two robots of the scenario.
+bool IsPlanStepId(const std::string& id, const sim::WorldDef& world) {
+  const std::string prefix = "find-entity:";
+  const size_t arrow = id.find("->");
+  if (id.rfind(prefix, 0) != 0 || arrow == std::string::npos) return false;
+  const std::string a = id.substr(prefix.size(), arrow - prefix.size()), b = id.substr(arrow + 2);
+  auto known = [&](const std::string& r) {
+    return std::any_of(world.robots.begin(), world.robots.end(),
+                       [&](const sim::RobotDef& d) { return d.id == r; });
+  };
+  return known(a) && known(b);
+}
+
 void ReadExpectations(const Node& n, Scenario& s) {
   for (const Node& item : n.Items()) {
     if (!item.IsMap()) item.Fail("a map");
     // Allocation criteria (task, method, stats, total_value) are the problem
     // loader's; run criteria name an object, a robot, or a task's outcome.
     if (item.Find("outcome")) {
-      item.CheckKeys({"task", "outcome"});
+      item.CheckKeys({"task", "outcome", "coalition"});
       const std::string id = item.Get("task").String();
       if (std::none_of(s.tasks.begin(), s.tasks.end(),
-                       [&](const behaviors::TaskSpec& t) { return t.id == id; })) {
-        item.Get("task").Fail("a task id of the scenario");
+                       [&](const behaviors::TaskSpec& t) { return t.id == id; }) &&
+          !IsPlanStepId(id, s.world)) {
+        item.Get("task").Fail("a task id of the scenario or a plan step find-entity:ROBOT->ROBOT");
       }
       item.Get("outcome").OneOf({"succeeded", "failed"});
+      if (auto c = item.Find("coalition")) {
+        for (const Node& r : c->Items()) {
+          const std::string rid = r.String();
+          if (std::none_of(s.world.robots.begin(), s.world.robots.end(),
+                           [&](const sim::RobotDef& d) { return d.id == rid; })) {
+            r.Fail("a robot id of the scenario");
+          }
+        }
+      }
       s.expect.push_back({item.ToTree(), item.mark()});
       continue;
     }
