@@ -68,6 +68,24 @@ std::vector<CriterionResult> EvaluateRunExpectations(
         out.push_back({"task " + id + " coalition " + list(expected),
                        found ? list(got) : "never announced", found && got == expected, e.mark});
       }
+      if (const allocation::Tree* score = c.Find("score")) {
+        // The method's score of the live allocation (coalition quality, ...).
+        const double want_score = score->At("approx").AsNumber();
+        const allocation::Tree* tol_node = score->Find("tol");
+        const double tol = tol_node != nullptr ? tol_node->AsNumber() : 1e-9;
+        double got = 0;
+        bool found = false;
+        for (const behaviors::TaskRecord& t : tasks) {
+          if (t.id == id && t.allocated_at >= 0) {
+            got = t.score;
+            found = true;
+          }
+        }
+        char buf[96];
+        std::snprintf(buf, sizeof buf, "task %s score %.10g +- %.3g", id.c_str(), want_score, tol);
+        out.push_back({buf, found ? Fmt(got, "") : "never allocated",
+                       found && std::abs(got - want_score) <= tol, e.mark});
+      }
       continue;
     }
     const bool is_object = c.Find("object") != nullptr;

@@ -175,7 +175,7 @@ void ReadExpectations(const Node& n, Scenario& s) {
     // Allocation criteria (task, method, stats, total_value) are the problem
     // loader's; run criteria name an object, a robot, or a task's outcome.
     if (item.Find("outcome")) {
-      item.CheckKeys({"task", "outcome", "coalition"});
+      item.CheckKeys({"task", "outcome", "coalition", "score"});
       const std::string id = item.Get("task").String();
       if (std::none_of(s.tasks.begin(), s.tasks.end(),
                        [&](const behaviors::TaskSpec& t) { return t.id == id; }) &&
@@ -183,6 +183,11 @@ void ReadExpectations(const Node& n, Scenario& s) {
         item.Get("task").Fail("a task id of the scenario or a plan step find-entity:ROBOT->ROBOT");
       }
       item.Get("outcome").OneOf({"succeeded", "failed"});
+      if (auto sc = item.Find("score")) {
+        sc->CheckKeys({"approx", "tol"});
+        sc->Get("approx").Number();
+        if (auto t = sc->Find("tol")) t->Number();
+      }
       if (auto c = item.Find("coalition")) {
         for (const Node& r : c->Items()) {
           const std::string rid = r.String();
