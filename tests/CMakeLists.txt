@@ -59,3 +59,6 @@ coalesce_test(iq_asymtre_tests SOURCES allocation/iq_asymtre_test.cc LIBS coales
 coalesce_test(iq_asymtre_files_tests SOURCES allocation/iq_asymtre_files_test.cc LIBS coalesce_cli)
 target_compile_definitions(iq_asymtre_files_tests PRIVATE COALESCE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 coalesce_test(behaviors_nav_tests SOURCES behaviors/navigate_test.cc behaviors/find_entity_test.cc LIBS coalesce_behaviors)
+# The live loop's visibility, channels and plans (IQ-ASyMTRe in physics).
+coalesce_test(sim_line_of_sight_tests SOURCES sim/line_of_sight_test.cc LIBS coalesce_sim)
+coalesce_test(behaviors_live_tests SOURCES behaviors/live_loop_test.cc LIBS coalesce_behaviors)
