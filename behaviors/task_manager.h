@@ -1,8 +1,13 @@
 // The task manager of the live loop: the papers' central server or
 // auctioneer. Tasks are announced at their arrival times; at each allocation
 // round it builds an allocation::Problem from the live world (poses, busy
-// robots), calls the scenario's method, and hands every coalition to the
-// behavior of its task's type. Outcomes are judged from the world itself (a
+// robots, and who sees whom through the sensors' fiducial and camera models,
+// behaviors/live_visibility.h), calls the scenario's method, and hands every
+// coalition to the behavior of its task's type, with a channel that carries
+// messages within comm range (behaviors/comm_channel.h). Plan steps the
+// method makes for tasks it cannot assign yet (IQ-ASyMTRe's find-entity) run
+// as tasks of their own that the initiating task waits on
+// (task_manager_plan.cc). Outcomes are judged from the world itself (a
 // box's measured displacement, robots' distances to their goals), not from
 // what the behaviors believe. It sees the engine-neutral body states and the
 // sensor readings only.

@@ -351,6 +351,30 @@ TEST(LivePlan, FindEntityRunsAsATaskAndTheInitiatingTaskWaitsOnIt) {
   EXPECT_NEAR(std::hypot(o.poses[0].x - 6.8, o.poses[0].y - 2), 0, 0.5);
 }
 
+TEST(LivePlan, AFailedPreconditionReleasesItsTaskAndThePlanIsMadeAgain) {
+  // The search inherits the navigate task's deadline: 0.8 s is too short to
+  // turn and face L, so the first find-entity fails in the world, nav_F is
+  // announced again at once and the next round plans a second search, which
+  // starts where the first one stopped turning.
+  sim::WorldDef def = Arena(10, 4);
+  def.robots = {testing::Robot("F", "follower", {1.5, 2, M_PI}), testing::Robot("L", "leader", {3.5, 2, 0})};
+  Live l = MakeLive(def, {{"F", {8, 2}}});
+  l.specs[0].time_limit = 0.8;
+  const Outcome o = RunLive(l, 1.5, {}, 5);
+  ASSERT_GE(o.records.size(), 3u);
+  EXPECT_EQ(o.records[1].id, "find-entity:F->L");
+  EXPECT_EQ(o.records[1].state, TaskState::kFailed);
+  EXPECT_EQ(o.records[2].id, "find-entity:F->L#2");
+  const TaskEvent* again = Find(o, "task_reannounced", "nav_F");
+  ASSERT_NE(again, nullptr);
+  EXPECT_EQ(again->texts.at("reason"), "precondition find-entity:F->L failed");
+  EXPECT_NEAR(again->time, 0.8, 0.02);
+  const TaskEvent* second = Find(o, "task_started", "find-entity:F->L#2");
+  ASSERT_NE(second, nullptr);
+  EXPECT_NEAR(second->time, 0.8, 0.04);
+  EXPECT_EQ(o.records[0].state, TaskState::kWaiting);
+}
+
 TEST(LivePlan, ATaskNobodyBidsForStillHasItsTimer) {
   // Without the IMS phase there is no plan: the occluded task is announced
   // again on its timer.
