@@ -182,6 +182,19 @@ sim::RenderOverlay MakeOverlay(const Scenario& s, const sim::SensorSystem& senso
         o.point_lines.push_back({r, *spec.goal,
                                  spec.id + " " + behaviors::TaskStateName(tasks->Records()[t].state),
                                  sim::ColorA{c.r, c.g, c.b, 200}});
+      } else if (spec.type == "find_entity") {
+        // An information task of a plan: a line to the robot searched for.
+        for (int k = 0; k < static_cast<int>(s.world.robots.size()); ++k) {
+          if (s.world.robots[k].id != spec.target) continue;
+          const sim::Pose2& p = world.Bodies()[world.RobotBody(k)].pose;
+          // The snapshot font has no '>': "find-entity:F3->L3" reads "find-entity F3 for L3".
+          std::string label = spec.id;
+          if (const size_t arrow = label.find("->"); arrow != std::string::npos) label.replace(arrow, 2, " for ");
+          if (const size_t colon = label.find(':'); colon != std::string::npos) label[colon] = ' ';
+          o.point_lines.push_back({r, {p.x, p.y},
+                                   label + " " + behaviors::TaskStateName(tasks->Records()[t].state),
+                                   sim::ColorA{c.r, c.g, c.b, 200}});
+        }
       }
     }
   }
