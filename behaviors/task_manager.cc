@@ -13,18 +13,6 @@
 namespace coalesce::behaviors {
 namespace {
 
-// Every member hears every other: the coalition's members stay within the
-// comm range of the scenarios we run. A range-limited channel follows the
-// comm device model when faults arrive.
-class CoalitionChannel final : public Channel {
- public:
-  void Post(const Message& message) override { messages_.push_back(message); }
-  std::vector<Message> Received(int) const override { return messages_; }
-
- private:
-  std::vector<Message> messages_;
-};
-
 // The body index of `id` (an object or a robot of `def`), or -1.
 int TargetBody(const sim::WorldDef& def, const std::string& id, const std::vector<int>& robot_body,
                const std::vector<int>& object_body) {
@@ -134,6 +122,7 @@ const char* TaskStateName(TaskState state) {
     case TaskState::kRunning: return "running";
     case TaskState::kSucceeded: return "succeeded";
     case TaskState::kFailed: return "failed";
+    case TaskState::kWaiting: return "waiting";
   }
   return "?";
 }
@@ -141,7 +130,8 @@ const char* TaskStateName(TaskState state) {
 TaskManager::TaskManager(const sim::WorldDef& def, allocation::Problem problem,
                          std::vector<TaskSpec> specs, TaskManagerOptions options)
     : def_(def), problem_(std::move(problem)), specs_(std::move(specs)), options_(std::move(options)),
-      driver_(def.robots.size(), -1), commands_(def.robots.size()) {
+      driver_(def.robots.size(), -1), commands_(def.robots.size()),
+      comm_(std::make_shared<CommModel>(def)) {
   if (allocation::Registry::Global().Find(options_.method) == nullptr) {
     throw allocation::InputError("allocation.method", "a registered method",
                                  "\"" + options_.method + "\"");
@@ -151,6 +141,8 @@ TaskManager::TaskManager(const sim::WorldDef& def, allocation::Problem problem,
     r.id = t.id;
     r.type = t.type;
     records_.push_back(r);
+    enables_.push_back(-1);
+    waits_on_.push_back(-1);
   }
 }
 
@@ -193,6 +185,8 @@ void TaskManager::AllocationRound(double time, const std::vector<sim::BodyState>
     snapshot.robots[r].busy = snapshot.robots[r].busy || driver_[r] >= 0;
   }
   ApplyFaults(snapshot);  // faults: failed robots are busy, lost devices gone
+  // Who sees whom comes from the sensor models in the world as it is now.
+  snapshot.visibility = LiveVisibilityNow(snapshot, bodies, robot_body);
   std::vector<int> offered;
   snapshot.tasks.clear();
   for (size_t t = 0; t < problem_.tasks.size(); ++t) {
@@ -233,7 +227,7 @@ void TaskManager::AllocationRound(double time, const std::vector<sim::BodyState>
     std::map<int, std::string> role;
     for (const auto& [slot, robot] : a.slots) role[robot] = slot;
     if (a.leader >= 0 && !role.count(a.leader)) role[a.leader] = "leader";
-    for (int r : a.robots) {
+    for (int r : MemberOrder(a)) {
       Member m;
       m.robot = r;
       m.id = def_.robots[r].id;
@@ -243,7 +237,7 @@ void TaskManager::AllocationRound(double time, const std::vector<sim::BodyState>
       run.members.push_back(m);
       driver_[r] = task;
     }
-    run.channel = std::make_unique<CoalitionChannel>();
+    run.channel = MakeChannel(run.members);
     const int object = ObjectIndex(specs_[task].target);
     if (object >= 0) run.target_start = bodies[object_body[object]].pose;
     // Faults: a repaired task restarts from where it stands (task_repair.cc).
@@ -255,6 +249,8 @@ void TaskManager::AllocationRound(double time, const std::vector<sim::BodyState>
   for (const allocation::Unassigned& u : result.unassigned) {
     Emit(time, "task_unassigned", offered[u.task], {}, {}, {{"reason", u.reason}});
   }
+  // Preconditions the method planned (IQ-ASyMTRe's find-entity) start now.
+  StartPlanSteps(time, result, offered);
 }
 
 void TaskManager::Judge(double time, Running& run, const BehaviorStatus& status,
@@ -285,6 +281,8 @@ void TaskManager::Judge(double time, Running& run, const BehaviorStatus& status,
       worst = std::max(worst, std::hypot(p.x - goal.x, p.y - goal.y));
     }
     rec.measured["farthest_from_goal"] = worst;
+  } else if (spec.type == "find_entity") {
+    JudgeFindEntity(run, bodies, robot_body, &success, &why);
   }
   JudgeForageAndSentry(time, spec, def_, run.behavior.get(), rec.allocated_at, run.target_moved_at,
                        bodies, robot_body, object_body, rec.measured, &success, &why);
@@ -299,12 +297,15 @@ void TaskManager::Judge(double time, Running& run, const BehaviorStatus& status,
   }
   Emit(time, success ? "task_succeeded" : "task_failed", run.task, robots, rec.measured,
        {{"reason", why}});
+  if (enables_[run.task] >= 0) PlanStepFinished(time, run.task, success);
 }
 
 void TaskManager::Step(double time, const std::vector<sim::BodyState>& bodies,
                        const std::vector<int>& robot_body, const std::vector<int>& object_body,
                        const sim::RobotSensors& sensors) {
   MonitorFaults(time, bodies, robot_body, object_body, sensors);  // faults: detect and repair
+  sensors_ = &sensors;
+  comm_->Update(bodies, robot_body, &sensors);  // positions at the instant messages are posted
   bool round = false;
   for (size_t t = 0; t < problem_.tasks.size(); ++t) {
     if (records_[t].state == TaskState::kPending && problem_.tasks[t].arrival <= time + 1e-9) {
@@ -313,6 +314,11 @@ void TaskManager::Step(double time, const std::vector<sim::BodyState>& bodies,
       Emit(time, "task_announced", static_cast<int>(t), {}, {{"priority", problem_.tasks[t].priority}});
       round = true;
     }
+  }
+  // A plan step finished: its initiating task was announced again.
+  if (plan_round_due_) {
+    plan_round_due_ = false;
+    round = true;
   }
   // Timers: a task nobody could take is announced again.
   if (!round && next_round_ >= 0 && time + 1e-9 >= next_round_) {

@@ -1,8 +1,13 @@
 // The task manager of the live loop: the papers' central server or
 // auctioneer. Tasks are announced at their arrival times; at each allocation
 // round it builds an allocation::Problem from the live world (poses, busy
-// robots), calls the scenario's method, and hands every coalition to the
-// behavior of its task's type. Outcomes are judged from the world itself (a
+// robots, and who sees whom through the sensors' fiducial and camera models,
+// behaviors/live_visibility.h), calls the scenario's method, and hands every
+// coalition to the behavior of its task's type, with a channel that carries
+// messages within comm range (behaviors/comm_channel.h). Plan steps the
+// method makes for tasks it cannot assign yet (IQ-ASyMTRe's find-entity) run
+// as tasks of their own that the initiating task waits on
+// (task_manager_plan.cc). Outcomes are judged from the world itself (a
 // box's measured displacement, robots' distances to their goals), not from
 // what the behaviors believe. It sees the engine-neutral body states and the
 // sensor readings only.
@@ -17,6 +22,7 @@
 
 #include "allocation/model.h"
 #include "allocation/tree.h"
+#include "behaviors/comm_channel.h"
 #include "behaviors/fault_monitor.h"
 #include "behaviors/task_behavior.h"
 #include "sim/sensors.h"
@@ -24,7 +30,10 @@
 
 namespace coalesce::behaviors {
 
-enum class TaskState { kPending, kAnnounced, kRunning, kSucceeded, kFailed };
+// kWaiting: the task waits on a precondition of a partial-order plan (an
+// information task such as find-entity, behaviors/task_manager_plan.cc) and
+// is not offered to allocation rounds until it finished.
+enum class TaskState { kPending, kAnnounced, kRunning, kSucceeded, kFailed, kWaiting };
 const char* TaskStateName(TaskState state);
 
 // A lifecycle event for events.jsonl: announced, allocated, started,
@@ -61,6 +70,7 @@ struct TaskRecord {
   int faults = 0;
   int repairs = 0;
   std::vector<std::string> failed_members;   // robots dropped as faulty
+  std::string enables;                       // a plan step: the task it is a precondition of
 };
 
 // The run's task and fault tally for summary.json and run criteria.
@@ -78,6 +88,9 @@ struct TaskManagerOptions {
   allocation::Tree params;
   double reannounce_every = 5;  // s: a task nobody could take is announced again
   FaultMonitorOptions faults;   // off unless faults.enabled
+  // Who hears a coalition's messages (behaviors/comm_channel.h): members
+  // within comm device range of the sender, or every member.
+  MessageReach messages = MessageReach::kCommRange;
 };
 
 class TaskManager {
@@ -102,7 +115,16 @@ class TaskManager {
   int DrivingTask(int robot) const { return driver_[robot]; }
 
   std::vector<TaskEvent> TakeEvents();
+  // One record per task: the scenario's tasks in file order, then the tasks
+  // a plan added (find-entity information tasks), in the order they arose.
   const std::vector<TaskRecord>& Records() const { return records_; }
+  // The execution parameters of task `task` (an index into Records()).
+  const TaskSpec& Spec(int task) const { return specs_.at(task); }
+
+  // Cooperative localization now (task_manager_plan.cc): per running
+  // navigate coalition, (robot, robot it localizes through) for every member
+  // localizing through a teammate's fiducial sighting. Robot indices.
+  std::vector<std::pair<int, int>> LocalizationLinks() const;
 
   // Wall-clock seconds spent in allocation rounds so far (building the
   // snapshot and running the method), for the run's timing section only;
@@ -161,6 +183,30 @@ class TaskManager {
   // task is judged; true while the probes run (the task is not judged yet).
   // A member found stalled is repaired like any fault (MonitorFaults).
   bool DiagnoseFailure(double time, const Running& run, const sim::RobotSensors& sensors);
+  // task_manager_plan.cc: the live pieces IQ-ASyMTRe needs.
+  // The round's visibility query, from the sensors' models and the world now.
+  // `snapshot` is the round's problem (its robots' devices after faults).
+  std::shared_ptr<const allocation::Visibility> LiveVisibilityNow(
+      const allocation::Problem& snapshot, const std::vector<sim::BodyState>& bodies,
+      const std::vector<int>& robot_body) const;
+  // A coalition's channel under options_.messages.
+  std::unique_ptr<Channel> MakeChannel(const std::vector<Member>& members) const;
+  // The coalition's robots in the order its behavior gets them: along the
+  // information chain from the robot that terminates it (the leader) back to
+  // the executor, where the method reports one; else as allocated.
+  std::vector<int> MemberOrder(const allocation::Assignment& a) const;
+  // Section III-C and Fig. 8: every plan step of the round's result whose
+  // initiating task is still unassigned becomes a task of its own (announced,
+  // allocated to the step's robots, started), and the initiating task waits
+  // on it (task_waiting).
+  void StartPlanSteps(double time, const allocation::Result& result, const std::vector<int>& offered);
+  // A find-entity task is judged in the world: does a member's fiducial see
+  // the target robot now? Sets `success`/`why` and the measurements.
+  void JudgeFindEntity(Running& run, const std::vector<sim::BodyState>& bodies,
+                       const std::vector<int>& robot_body, bool* success, std::string* why);
+  // A plan step finished: its initiating task is announced again (Easy
+  // Auction) and a round runs for it at the next Step.
+  void PlanStepFinished(double time, int step_task, bool success);
 
   const sim::WorldDef& def_;
   allocation::Problem problem_;
@@ -190,6 +236,11 @@ class TaskManager {
   std::vector<Injected> injected_;
   std::map<int, double> diagnosing_;        // task -> when its members' probes began
   int faults_detected_ = 0;
+  const sim::RobotSensors* sensors_ = nullptr;  // the last Step's, for rounds and judging
+  std::shared_ptr<CommModel> comm_;         // who hears whom, updated every Step
+  std::vector<int> enables_;                // per task: the task it is a precondition of, -1
+  std::vector<int> waits_on_;               // per task: the plan step task it waits on, -1
+  bool plan_round_due_ = false;             // a precondition finished: run a round now
 };
 
 }  // namespace coalesce::behaviors

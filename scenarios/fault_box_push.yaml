@@ -22,6 +22,7 @@ robot_types:
       - {kind: camera, fov: 60, range: 6, rate: 10}
       - {kind: fiducial, fov: 180, range: 4, rate: 10, mount: [0.2, 0, 0]}
       - {kind: gps, rate: 10}
+      - {kind: comm, range: 10}   # the pushers synchronize by message
 robots:
   - {id: p1, type: pusher, pose: [2.2, 4.4, 0.0]}
   - {id: p2, type: pusher, pose: [2.2, 5.6, 0.0]}

@@ -59,16 +59,16 @@ resource_space:
   camera:    {rarity: 4, attributes: {fov: {max: 180, combine: max}, range: {max: 6, combine: max}, rate: {max: 10, combine: max}}}
 robot_types:
   # Table II's devices (chen2011_section5.yaml), plus gps and touch bumpers (above).
-  r1:  {color: [120, 120, 120], devices: [{kind: fiducial, fov: 180, range: 4, rate: 10, mount: [0.2, 0, 0]}, {kind: arm, lift: 3}, {kind: container, carry: 30}, {kind: bumper, push: 0}, {kind: gps, rate: 10}]}
-  r2:  {color: [120, 120, 120], devices: [{kind: fiducial, fov: 180, range: 4, rate: 10, mount: [0.2, 0, 0]}, {kind: bumper, push: 20}, {kind: camera, fov: 45, range: 1.5, rate: 10}, {kind: gps, rate: 10}]}
-  r3:  {color: [120, 120, 120], devices: [{kind: fiducial, fov: 180, range: 4, rate: 10, mount: [0.2, 0, 0]}, {kind: container, carry: 60}, {kind: bumper, push: 0}, {kind: gps, rate: 10}]}
-  r4:  {color: [120, 120, 120], devices: [{kind: camera, fov: 135, range: 6, rate: 3.3}, {kind: gps, rate: 10}]}
-  r5:  {color: [120, 120, 120], devices: [{kind: container, carry: 20}, {kind: camera, fov: 72, range: 2.4, rate: 5}, {kind: gps, rate: 10}]}
-  r6:  {color: [120, 120, 120], devices: [{kind: fiducial, fov: 180, range: 4, rate: 10, mount: [0.2, 0, 0]}, {kind: bumper, push: 12}, {kind: container, carry: 60}, {kind: gps, rate: 10}]}
-  r7:  {color: [120, 120, 120], devices: [{kind: camera, fov: 108, range: 3.6, rate: 7}, {kind: gps, rate: 10}]}
-  r8:  {color: [120, 120, 120], devices: [{kind: fiducial, fov: 180, range: 4, rate: 10, mount: [0.2, 0, 0]}, {kind: arm, lift: 5}, {kind: camera, fov: 90, range: 3, rate: 3.3}, {kind: bumper, push: 0}, {kind: gps, rate: 10}]}
-  r9:  {color: [120, 120, 120], devices: [{kind: bumper, push: 6}, {kind: camera, fov: 81, range: 2.4, rate: 4}, {kind: gps, rate: 10}]}
-  r10: {color: [120, 120, 120], devices: [{kind: arm, lift: 8}, {kind: gps, rate: 10}]}
+  r1:  {color: [120, 120, 120], devices: [{kind: fiducial, fov: 180, range: 4, rate: 10, mount: [0.2, 0, 0]}, {kind: arm, lift: 3}, {kind: container, carry: 30}, {kind: bumper, push: 0}, {kind: gps, rate: 10}, {kind: comm, range: 10}]}
+  r2:  {color: [120, 120, 120], devices: [{kind: fiducial, fov: 180, range: 4, rate: 10, mount: [0.2, 0, 0]}, {kind: bumper, push: 20}, {kind: camera, fov: 45, range: 1.5, rate: 10}, {kind: gps, rate: 10}, {kind: comm, range: 10}]}
+  r3:  {color: [120, 120, 120], devices: [{kind: fiducial, fov: 180, range: 4, rate: 10, mount: [0.2, 0, 0]}, {kind: container, carry: 60}, {kind: bumper, push: 0}, {kind: gps, rate: 10}, {kind: comm, range: 10}]}
+  r4:  {color: [120, 120, 120], devices: [{kind: camera, fov: 135, range: 6, rate: 3.3}, {kind: gps, rate: 10}, {kind: comm, range: 10}]}
+  r5:  {color: [120, 120, 120], devices: [{kind: container, carry: 20}, {kind: camera, fov: 72, range: 2.4, rate: 5}, {kind: gps, rate: 10}, {kind: comm, range: 10}]}
+  r6:  {color: [120, 120, 120], devices: [{kind: fiducial, fov: 180, range: 4, rate: 10, mount: [0.2, 0, 0]}, {kind: bumper, push: 12}, {kind: container, carry: 60}, {kind: gps, rate: 10}, {kind: comm, range: 10}]}
+  r7:  {color: [120, 120, 120], devices: [{kind: camera, fov: 108, range: 3.6, rate: 7}, {kind: gps, rate: 10}, {kind: comm, range: 10}]}
+  r8:  {color: [120, 120, 120], devices: [{kind: fiducial, fov: 180, range: 4, rate: 10, mount: [0.2, 0, 0]}, {kind: arm, lift: 5}, {kind: camera, fov: 90, range: 3, rate: 3.3}, {kind: bumper, push: 0}, {kind: gps, rate: 10}, {kind: comm, range: 10}]}
+  r9:  {color: [120, 120, 120], devices: [{kind: bumper, push: 6}, {kind: camera, fov: 81, range: 2.4, rate: 4}, {kind: gps, rate: 10}, {kind: comm, range: 10}]}
+  r10: {color: [120, 120, 120], devices: [{kind: arm, lift: 8}, {kind: gps, rate: 10}, {kind: comm, range: 10}]}
 robots:
   - {id: r1,  type: r1,  pose: [6.0, 5.7, 0.0]}
   - {id: r2,  type: r2,  pose: [1.5, 4.8, 0.0]}

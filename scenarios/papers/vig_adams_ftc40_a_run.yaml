@@ -50,15 +50,15 @@ robot_types:
   small:
     body: {shape: box, size: [0.3, 0.24], mass: 4, wheel_base: 0.2, max_wheel_speed: 0.7, max_force: 5}
     color: [120, 180, 240]
-    devices: [{kind: bumper, force: 5}, {kind: laser, fov: 180, range: 4, beams: 16, rate: 10}, {kind: comm}, {kind: gps, rate: 10}, {kind: fiducial, fov: 180, range: 5, rate: 10}]
+    devices: [{kind: bumper, force: 5}, {kind: laser, fov: 180, range: 4, beams: 16, rate: 10}, {kind: comm, range: 16}, {kind: gps, rate: 10}, {kind: fiducial, fov: 180, range: 5, rate: 10}]
   medium:
     body: {shape: box, size: [0.4, 0.3], mass: 7, wheel_base: 0.26, max_wheel_speed: 0.7, max_force: 15}
     color: [40, 120, 220]
-    devices: [{kind: bumper, force: 15}, {kind: laser, fov: 180, range: 4, beams: 16, rate: 10}, {kind: comm}, {kind: gps, rate: 10}, {kind: fiducial, fov: 180, range: 5, rate: 10}]
+    devices: [{kind: bumper, force: 15}, {kind: laser, fov: 180, range: 4, beams: 16, rate: 10}, {kind: comm, range: 16}, {kind: gps, rate: 10}, {kind: fiducial, fov: 180, range: 5, rate: 10}]
   large:
     body: {shape: box, size: [0.5, 0.36], mass: 10, wheel_base: 0.3, max_wheel_speed: 0.7, max_force: 25}
     color: [20, 50, 150]
-    devices: [{kind: bumper, force: 25}, {kind: laser, fov: 180, range: 4, beams: 16, rate: 10}, {kind: comm}, {kind: gps, rate: 10}, {kind: fiducial, fov: 180, range: 5, rate: 10}]
+    devices: [{kind: bumper, force: 25}, {kind: laser, fov: 180, range: 4, beams: 16, rate: 10}, {kind: comm, range: 16}, {kind: gps, rate: 10}, {kind: fiducial, fov: 180, range: 5, rate: 10}]
 robots:
   - {id: r1, type: small, pose: [15.00, 0.5, 1.5708]}
   - {id: r2, type: small, pose: [14.63, 0.5, 1.5708]}

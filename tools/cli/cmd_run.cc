@@ -165,6 +165,11 @@ sim::RenderOverlay MakeOverlay(const Scenario& s, const sim::SensorSystem& senso
   // task's place, labelled with the task and its state.
   static const sim::Color kCoalition[] = {{230, 90, 20},  {20, 160, 80},  {200, 30, 140},
                                           {240, 190, 0},  {0, 150, 200},  {120, 60, 200}};
+  // A robot localizing through a teammate shows that link (below) instead.
+  std::set<int> linked;
+  if (tasks != nullptr) {
+    for (const auto& link : tasks->LocalizationLinks()) linked.insert(link.first);
+  }
   if (tasks != nullptr) {
     for (int r = 0; r < static_cast<int>(s.world.robots.size()); ++r) {
       if (tasks->Failed(r)) o.robot_colors[r] = sim::Color{90, 90, 90};  // faults: dropped as faulty
@@ -172,11 +177,25 @@ sim::RenderOverlay MakeOverlay(const Scenario& s, const sim::SensorSystem& senso
       if (t < 0) continue;
       const sim::Color c = kCoalition[t % 6];
       o.robot_colors[r] = c;
-      const behaviors::TaskSpec& spec = s.tasks[t];
+      if (linked.count(r) && s.render.sight_lines) continue;
+      const behaviors::TaskSpec& spec = tasks->Spec(t);  // plan steps are tasks beyond the file's
       if (spec.goal) {
         o.point_lines.push_back({r, *spec.goal,
                                  spec.id + " " + behaviors::TaskStateName(tasks->Records()[t].state),
                                  sim::ColorA{c.r, c.g, c.b, 200}});
+      } else if (spec.type == "find_entity") {
+        // An information task of a plan: a line to the robot searched for.
+        for (int k = 0; k < static_cast<int>(s.world.robots.size()); ++k) {
+          if (s.world.robots[k].id != spec.target) continue;
+          const sim::Pose2& p = world.Bodies()[world.RobotBody(k)].pose;
+          // The snapshot font has no '>': "find-entity:F3->L3" reads "find-entity F3 for L3".
+          std::string label = spec.id;
+          if (const size_t arrow = label.find("->"); arrow != std::string::npos) label.replace(arrow, 2, " for ");
+          if (const size_t colon = label.find(':'); colon != std::string::npos) label[colon] = ' ';
+          o.point_lines.push_back({r, {p.x, p.y},
+                                   label + " " + behaviors::TaskStateName(tasks->Records()[t].state),
+                                   sim::ColorA{c.r, c.g, c.b, 200}});
+        }
       }
     }
   }
@@ -199,6 +218,13 @@ sim::RenderOverlay MakeOverlay(const Scenario& s, const sim::SensorSystem& senso
           o.sight_lines.push_back({world.RobotBody(r), det.body, sim::ColorA{0, 150, 0, 200}});
         }
       }
+    }
+  }
+  // The chains a follower localizes through, drawn over the plain sight
+  // lines: follower -> the teammate its fiducial fix comes from.
+  if (tasks != nullptr && s.render.sight_lines) {
+    for (const auto& [robot, via] : tasks->LocalizationLinks()) {
+      o.sight_lines.push_back({world.RobotBody(robot), world.RobotBody(via), sim::ColorA{0, 40, 230, 255}});
     }
   }
   return o;
@@ -297,6 +323,8 @@ int RunCommand(const std::vector<std::string>& args, Io& io) {
       topts.params = problem->params;
       topts.reannounce_every = s.reannounce_every;
       topts.faults.enabled = s.has_faults;  // faults: the coalition watches for them
+      topts.messages = s.messages_everyone ? behaviors::MessageReach::kEveryone
+                                           : behaviors::MessageReach::kCommRange;
       tasks = std::make_unique<behaviors::TaskManager>(s.world, problem->problem, std::move(specs), topts);
     }
     std::vector<int> robot_body, object_body;

@@ -137,7 +137,9 @@ std::vector<CriterionResult> EvaluateLiveAllocation(
     const std::vector<behaviors::TaskRecord>& tasks) {
   // The live coalitions as one allocation result, in the problem's indices.
   allocation::Result live;
-  for (size_t t = 0; t < tasks.size(); ++t) {
+  // Plan steps the live loop added (find-entity:...) follow the problem's
+  // tasks; no allocation criterion names them.
+  for (size_t t = 0; t < tasks.size() && t < problem.problem.tasks.size(); ++t) {
     if (tasks[t].coalition.empty()) continue;
     allocation::Assignment a;
     a.task = static_cast<int>(t);

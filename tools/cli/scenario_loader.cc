@@ -262,6 +262,20 @@ void ReadMeasuredExpectation(const Node& item, Scenario& s) {
   s.expect.push_back({item.ToTree(), item.mark()});
 }
 
+// A task the live loop adds from an IQ-ASyMTRe plan (find-entity:F3->L3,
+// behaviors/task_manager_plan.cc), between two robots of the scenario.
+bool IsPlanStepId(const std::string& id, const sim::WorldDef& world) {
+  const std::string prefix = "find-entity:";
+  const size_t arrow = id.find("->");
+  if (id.rfind(prefix, 0) != 0 || arrow == std::string::npos) return false;
+  const std::string a = id.substr(prefix.size(), arrow - prefix.size()), b = id.substr(arrow + 2);
+  auto known = [&](const std::string& r) {
+    return std::any_of(world.robots.begin(), world.robots.end(),
+                       [&](const sim::RobotDef& d) { return d.id == r; });
+  };
+  return known(a) && known(b);
+}
+
 void ReadExpectations(const Node& n, Scenario& s) {
   for (const Node& item : n.Items()) {
     if (!item.IsMap()) item.Fail("a map");
@@ -287,8 +301,9 @@ void ReadExpectations(const Node& n, Scenario& s) {
       if (auto r = item.Find("reason")) r->String();
       const std::string id = item.Get("task").String();
       if (std::none_of(s.tasks.begin(), s.tasks.end(),
-                       [&](const behaviors::TaskSpec& t) { return t.id == id; })) {
-        item.Get("task").Fail("a task id of the scenario");
+                       [&](const behaviors::TaskSpec& t) { return t.id == id; }) &&
+          !IsPlanStepId(id, s.world)) {
+        item.Get("task").Fail("a task id of the scenario or a plan step find-entity:ROBOT->ROBOT");
       }
       item.Get("outcome").OneOf({"succeeded", "failed"});
       s.expect.push_back({item.ToTree(), item.mark()});
@@ -396,6 +411,7 @@ Scenario ReadScenario(std::unique_ptr<Document> doc) {
   if (auto t = root.Find("tasks")) ReadTaskSpecs(*t, s);
   if (auto a = root.Find("allocation")) {
     if (auto r = a->Find("reannounce")) s.reannounce_every = r->PositiveNumber();
+    if (auto m = a->Find("messages")) s.messages_everyone = m->OneOf({"comm", "everyone"}) == "everyone";
   }
   if (auto f = root.Find("faults")) ReadFaults(*f, s);
   if (auto e = root.Find("expect")) ReadExpectations(*e, s);

@@ -86,6 +86,7 @@ struct Scenario {
   // is present, even as an empty list) turns the live loop's fault monitor on.
   std::vector<FaultSpec> faults;
   bool has_faults = false;
+  bool messages_everyone = false;    // allocation.messages: everyone (else comm device range)
 };
 
 // The counts a `{faults: {NAME: {min, max}}}` criterion may bound, in the
