@@ -43,6 +43,46 @@ std::string Format(const char* format, double a, double b = 0, double c = 0) {
   return buf;
 }
 
+// Navigate, judged on true poses: with one post per member, each member's
+// distance to its post; in a line (navigate.h: member k at k * spacing
+// behind the goal), the first member's distance to the goal and each
+// follower's error in distance from the goal against its slot's. A behavior
+// that believes it arrived while the world puts a member more than twice
+// the goal radius from its place has not arrived.
+void JudgeNavigate(const TaskSpec& spec, const std::vector<Member>& members,
+                   const std::vector<sim::BodyState>& bodies, const std::vector<int>& robot_body,
+                   std::map<std::string, double>& measured, bool* success, std::string* why) {
+  auto at = [&](size_t i) {
+    const sim::Pose2& p = bodies[robot_body[members[i].robot]].pose;
+    return sim::Vec2{p.x, p.y};
+  };
+  double worst = 0;
+  std::string worst_id;
+  if (spec.posts.size() >= members.size()) {
+    for (size_t i = 0; i < members.size(); ++i) {
+      const double d = sim::Norm(at(i) - spec.posts[i]);
+      if (d > worst) worst = d, worst_id = members[i].id;
+    }
+  } else if (!members.empty()) {
+    const auto it = spec.numbers.find("spacing");
+    const double spacing = it == spec.numbers.end() ? 1.2 : it->second;
+    worst = sim::Norm(at(0) - *spec.goal);
+    worst_id = members[0].id;
+    double slot_error = 0;
+    for (size_t i = 1; i < members.size(); ++i) {
+      slot_error = std::max(slot_error, std::abs(sim::Norm(at(i) - *spec.goal) -
+                                                 spacing * static_cast<double>(i)));
+    }
+    if (members.size() > 1) measured["line_slot_error"] = slot_error;
+  }
+  measured["farthest_from_goal"] = worst;
+  if (*success && worst > 2 * spec.goal_radius) {
+    *success = false;
+    *why = "the behavior reported arrival but " + worst_id + " is " + Format("%.2f m", worst) +
+           " from its place";
+  }
+}
+
 // Records when a task's target (a sentry task's intruder, a robot or an
 // object) first moves while the task runs: faster than 5 cm/s.
 void ObserveTaskTarget(double time, const TaskSpec& spec, const sim::WorldDef& def,
@@ -273,14 +313,8 @@ void TaskManager::Judge(double time, Running& run, const BehaviorStatus& status,
       why = "the behavior reported done but " + spec.target + " moved " + std::to_string(moved) +
             " m of " + std::to_string(spec.distance);
     }
-  } else if (spec.type == "navigate" && spec.goal) {
-    double worst = 0;
-    for (size_t i = 0; i < run.members.size(); ++i) {
-      const sim::Vec2 goal = i < spec.posts.size() ? spec.posts[i] : *spec.goal;
-      const sim::Pose2& p = bodies[robot_body[run.members[i].robot]].pose;
-      worst = std::max(worst, std::hypot(p.x - goal.x, p.y - goal.y));
-    }
-    rec.measured["farthest_from_goal"] = worst;
+  } else if (spec.type == "navigate" && (spec.goal || !spec.posts.empty())) {
+    JudgeNavigate(spec, run.members, bodies, robot_body, rec.measured, &success, &why);
   } else if (spec.type == "find_entity") {
     JudgeFindEntity(run, bodies, robot_body, &success, &why);
   }

@@ -54,6 +54,7 @@ render: {width: 640, height: 240, snapshots_at: [1]}
 expect:
   # Fig. 4: the grand coalition; Fig. 5: its quality 0.75^1.
   - {task: nav_line, outcome: succeeded}
+  - {task: nav_line, measured: {farthest_from_goal: {max: 0.4}, line_slot_error: {max: 0.5}}}  # true poses: the leader at the goal, each follower in its slot
   - {task: nav_line, robots: [F1, L]}
   - {task: nav_line, score: {approx: 0.7500000000, tol: 1.0e-6}}
   - {robot: L, position: [7.5, 2.0], within: 0.4}

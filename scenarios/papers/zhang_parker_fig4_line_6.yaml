@@ -59,6 +59,7 @@ render: {width: 800, height: 240, snapshots_at: [1]}
 expect:
   # Fig. 4: the grand coalition; Fig. 5: its quality 0.75^6.
   - {task: nav_line, outcome: succeeded}
+  - {task: nav_line, measured: {farthest_from_goal: {max: 0.4}, line_slot_error: {max: 0.5}}}  # true poses: the leader at the goal, each follower in its slot
   - {task: nav_line, robots: [F1, F2, F3, F4, F5, F6, L]}
   - {task: nav_line, score: {approx: 0.1779785156, tol: 1.0e-6}}
   - {robot: L, position: [17.5, 2.0], within: 0.4}

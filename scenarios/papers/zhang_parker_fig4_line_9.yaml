@@ -62,6 +62,7 @@ render: {width: 1040, height: 240, snapshots_at: [1]}
 expect:
   # Fig. 4: the grand coalition; Fig. 5: its quality 0.75^9.
   - {task: nav_line, outcome: succeeded}
+  - {task: nav_line, measured: {farthest_from_goal: {max: 0.4}, line_slot_error: {max: 0.5}}}  # true poses: the leader at the goal, each follower in its slot
   - {task: nav_line, robots: [F1, F2, F3, F4, F5, F6, F7, F8, F9, L]}
   - {task: nav_line, score: {approx: 0.0750846863, tol: 1.0e-6}}
   - {robot: L, position: [23.5, 2.0], within: 0.4}
