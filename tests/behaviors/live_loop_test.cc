@@ -61,17 +61,7 @@ Live MakeLive(sim::WorldDef def, const std::vector<std::pair<std::string, sim::V
     l.problem.space.kinds.push_back(k);
   }
   allocation::FinishResourceSpace(l.problem.space);
-  for (const sim::RobotDef& r : l.def.robots) {
-    allocation::Robot robot;
-    robot.id = r.id;
-    robot.type = r.type;
-    for (const sim::DeviceDef& d : l.def.robot_types.at(r.type).devices) {
-      robot.devices.push_back({d.kind, d.name, d.attributes});
-    }
-    allocation::DeriveRobotResources(l.problem.space, robot);
-    robot.pose = allocation::Position{r.pose.x, r.pose.y, r.pose.theta};
-    l.problem.robots.push_back(robot);
-  }
+  l.problem.robots = testing::AllocationRobots(l.def, l.problem.space, true);
   for (const auto& [robot, goal] : tasks) {
     allocation::Task task;
     task.id = "nav_" + robot;

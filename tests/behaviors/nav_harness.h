@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "allocation/model.h"
 #include "behaviors/task_behavior.h"
 #include "tests/behaviors/task_harness.h"
 #include "sim/sensors.h"
@@ -136,6 +137,26 @@ inline RunResult RunTask(const sim::WorldDef& def, std::uint64_t seed, TaskBehav
     result.final_poses.push_back(world->Bodies()[world->RobotBody(static_cast<int>(r))].pose);
   result.hash = world->StateHash();
   return result;
+}
+
+// The allocation side of `def`'s team: each robot's devices as resources of
+// `space` (already finished), with its start pose when `with_poses`.
+inline std::vector<allocation::Robot> AllocationRobots(const sim::WorldDef& def,
+                                                      const allocation::ResourceSpace& space,
+                                                      bool with_poses = false) {
+  std::vector<allocation::Robot> out;
+  for (const sim::RobotDef& r : def.robots) {
+    allocation::Robot robot;
+    robot.id = r.id;
+    robot.type = r.type;
+    for (const sim::DeviceDef& d : def.robot_types.at(r.type).devices) {
+      robot.devices.push_back({d.kind, d.name, d.attributes});
+    }
+    allocation::DeriveRobotResources(space, robot);
+    if (with_poses) robot.pose = allocation::Position{r.pose.x, r.pose.y, r.pose.theta};
+    out.push_back(robot);
+  }
+  return out;
 }
 
 inline double Dist(const sim::Pose2& p, sim::Vec2 q) { return std::hypot(p.x - q.x, p.y - q.y); }

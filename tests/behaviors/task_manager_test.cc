@@ -32,16 +32,7 @@ Live MakeLive(const std::string& type, double arrives, const std::string& need_k
   gps.name = "gps";
   l.problem.space.kinds = {gps};
   allocation::FinishResourceSpace(l.problem.space);
-  for (const sim::RobotDef& r : l.def.robots) {
-    allocation::Robot robot;
-    robot.id = r.id;
-    robot.type = r.type;
-    for (const sim::DeviceDef& d : l.def.robot_types.at(r.type).devices) {
-      robot.devices.push_back({d.kind, d.name, d.attributes});
-    }
-    allocation::DeriveRobotResources(l.problem.space, robot);
-    l.problem.robots.push_back(robot);
-  }
+  l.problem.robots = testing::AllocationRobots(l.def, l.problem.space);
   allocation::Task task;
   task.id = "go";
   task.type = type;
