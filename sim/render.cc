@@ -431,8 +431,13 @@ Image Renderer::Render(const WorldDef& def, const std::vector<BodyState>& bodies
     FillSegment({p.x - 5, p.y - 5}, {p.x + 5, p.y + 5}, 2.0);
     FillSegment({p.x - 5, p.y + 5}, {p.x + 5, p.y - 5}, 2.0);
     if (!l.label.empty()) {
-      DrawText(l.label, static_cast<int>(std::lround(p.x)) + 7,
-               static_cast<int>(std::lround(p.y)) - kGlyphHeight * label_scale - 3, label_scale);
+      // A label that would run off the right edge is moved left just enough
+      // to stay in the picture.
+      int x = static_cast<int>(std::lround(p.x)) + 7;
+      const int width = TextWidth(l.label, label_scale);
+      if (x + width > options_.width - 2) x = std::max(0, options_.width - 2 - width);
+      DrawText(l.label, x, static_cast<int>(std::lround(p.y)) - kGlyphHeight * label_scale - 3,
+               label_scale);
     }
   }
   for (const TextLabel& l : overlay.labels) {
