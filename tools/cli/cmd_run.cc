@@ -542,6 +542,8 @@ int RunCommand(const std::vector<std::string>& args, Io& io) {
                                           {"type", t.type},
                                           {"outcome", behaviors::TaskStateName(t.state)},
                                           {"coalition", std::move(coalition)},
+                                          {"leader", t.leader},
+                                          {"enables", t.enables},  // a plan step's initiating task
                                           {"score", t.score},
                                           {"score_name", t.score_name},
                                           {"announced_at", t.announced_at},
