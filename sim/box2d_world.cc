@@ -61,6 +61,26 @@ Shape BoxShape(double width, double height) {
   return s;
 }
 
+// Box2D 2.4.1 has no setter for a wheel joint's line (anchor and axis on
+// body A). Replacing the joint every step costs about 400 instructions per
+// robot and drops its warm-started impulse; instead the line is moved in
+// place through pointers to the protected members, which a derived class may
+// form (well-defined C++, no object of this type is ever made). The names are
+// Box2D 2.4.1's (b2_wheel_joint.h); a Box2D without them fails to compile
+// here rather than misbehave. InitVelocityConstraints reads the line afresh
+// at each step, so the new line takes effect at the next b2World::Step.
+struct WheelJointLine : b2WheelJoint {
+  static void Set(b2WheelJoint* joint, const b2Vec2& anchor, const b2Vec2& axis) {
+    joint->*&WheelJointLine::m_localAnchorA = anchor;
+    joint->*&WheelJointLine::m_localXAxisA = axis;
+    joint->*&WheelJointLine::m_localYAxisA = b2Cross(1.0f, axis);
+  }
+};
+
+// WrapAngle, with the common case (already in range) spared the remainder;
+// the result is the same bit for bit.
+double WrapBodyAngle(double a) { return a > -M_PI && a <= M_PI ? a : WrapAngle(a); }
+
 }  // namespace
 
 Box2dWorld::Box2dWorld(const WorldDef& def) : def_(def) {
@@ -202,37 +222,36 @@ void Box2dWorld::Build() {
     const int fiducial = r.fiducial_id >= 0 ? r.fiducial_id : static_cast<int>(i) + 1;
     push_state(BodyKind::kRobot, static_cast<int>(i), r.id, type.shape, r.pose, type.color, fiducial);
 
-    b2BodyDef track_def;
-    track_def.type = b2_kinematicBody;
-    track_def.position = rt.body->GetPosition();
-    track_def.angle = rt.body->GetAngle();
-    track_def.userData.pointer = static_cast<uintptr_t>(-1);
-    rt.track = world_->CreateBody(&track_def);
-
     const b2Vec2 c = rt.body->GetLocalCenter();
     rt.max_friction_force = type.ground_friction * type.mass * g;
     rt.max_friction_torque = rt.max_friction_force * MeanDistanceFrom(type.shape, Vec2{c.x, c.y});
-    b2FrictionJointDef fj;
-    fj.Initialize(ground_, rt.body, rt.body->GetWorldCenter());
-    fj.maxForce = 0;  // enabled: the drive holds the robot
-    fj.maxTorque = 0;
-    rt.friction = static_cast<b2FrictionJoint*>(world_->CreateJoint(&fj));
     AttachNoSlip(rt);
     robots_.push_back(rt);
   }
-  RefreshStates();
+  RefreshStates(true);
 }
 
 void Box2dWorld::AttachNoSlip(RobotRuntime& r) {
-  r.track->SetTransform(r.body->GetPosition(), r.body->GetAngle());
   b2WheelJointDef wj;
-  // The line through the axle midpoint (body origin) along the heading.
-  wj.Initialize(r.track, r.body, r.body->GetPosition(), r.body->GetWorldVector(b2Vec2(1, 0)));
+  // The line through the axle midpoint (body origin) along the heading, on
+  // the ground; ApplyDrive moves it to the robot before every step.
+  wj.Initialize(ground_, r.body, r.body->GetPosition(), r.body->GetWorldVector(b2Vec2(1, 0)));
   wj.stiffness = 0;
   wj.damping = 0;
   wj.enableMotor = false;
   wj.enableLimit = false;
+  // The ground has no fixtures: nothing to filter, and saying so spares
+  // Box2D a walk over the robot's contacts on every create and destroy.
+  wj.collideConnected = true;
   r.no_slip = static_cast<b2WheelJoint*>(world_->CreateJoint(&wj));
+}
+
+void Box2dWorld::AttachGroundFriction(RobotRuntime& r) {
+  b2FrictionJointDef fj;
+  fj.Initialize(ground_, r.body, r.body->GetWorldCenter());
+  fj.maxForce = static_cast<float>(r.max_friction_force);
+  fj.maxTorque = static_cast<float>(r.max_friction_torque);
+  r.friction = static_cast<b2FrictionJoint*>(world_->CreateJoint(&fj));
 }
 
 void Box2dWorld::Reset() { Build(); }
@@ -253,15 +272,16 @@ void Box2dWorld::SetRobotEnabled(int robot, bool enabled) {
   if (r.enabled == enabled) return;
   r.enabled = enabled;
   r.left = r.right = 0;
+  // A driving robot is held by its no-slip joint and its wheels, a passive
+  // one by Coulomb friction only.
   if (enabled) {
-    r.friction->SetMaxForce(0);
-    r.friction->SetMaxTorque(0);
+    world_->DestroyJoint(r.friction);
+    r.friction = nullptr;
     AttachNoSlip(r);
   } else {
-    world_->DestroyJoint(r.no_slip);
+    if (r.no_slip != nullptr) world_->DestroyJoint(r.no_slip);
     r.no_slip = nullptr;
-    r.friction->SetMaxForce(static_cast<float>(r.max_friction_force));
-    r.friction->SetMaxTorque(static_cast<float>(r.max_friction_torque));
+    AttachGroundFriction(r);
   }
 }
 
@@ -270,12 +290,13 @@ bool Box2dWorld::RobotEnabled(int robot) const { return robots_.at(static_cast<s
 void Box2dWorld::ApplyDrive(RobotRuntime& r) {
   const RobotTypeDef& type = *r.type;
   b2Body* body = r.body;
+  const b2Vec2 heading = body->GetWorldVector(b2Vec2(1, 0));
   // The no-slip line follows the robot: it passes through the axle midpoint
-  // along the heading at the start of the step.
-  r.track->SetTransform(body->GetPosition(), body->GetAngle());
+  // (the body origin, in the ground frame) along the heading at the start of
+  // the step, as the track body of old did.
+  WheelJointLine::Set(r.no_slip, body->GetPosition(), heading);
 
   const double dt = def_.physics.time_step;
-  const b2Vec2 heading = body->GetWorldVector(b2Vec2(1, 0));
   const b2Vec2 v_origin = body->GetLinearVelocityFromWorldPoint(body->GetPosition());
   const double v = b2Dot(v_origin, heading);
   const double w = body->GetAngularVelocity();
@@ -308,16 +329,17 @@ void Box2dWorld::Step() {
   world_->Step(static_cast<float>(def_.physics.time_step), def_.physics.velocity_iterations,
                def_.physics.position_iterations);
   ++steps_;
-  RefreshStates();
+  RefreshStates(false);
 }
 
-void Box2dWorld::RefreshStates() {
-  for (size_t i = 0; i < bodies_.size(); ++i) {
+void Box2dWorld::RefreshStates(bool all) {
+  // Walls and obstacles are static: their states never change after Build.
+  for (size_t i = all ? 0 : static_cast<size_t>(first_object_); i < bodies_.size(); ++i) {
     const b2Body* body = body_ptrs_[i];
     BodyState& s = bodies_[i];
     const b2Vec2 p = body->GetPosition();
     const b2Vec2 v = body->GetLinearVelocityFromWorldPoint(p);
-    s.pose = {p.x, p.y, WrapAngle(body->GetAngle())};
+    s.pose = {p.x, p.y, WrapBodyAngle(body->GetAngle())};
     s.velocity = {v.x, v.y};
     s.angular_velocity = body->GetAngularVelocity();
   }

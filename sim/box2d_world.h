@@ -16,18 +16,20 @@
 //   to (r - l) / wheel_base within the step, clamps each wheel separately,
 //   and applies their sum along the heading and their torque
 //   (f_r - f_l) wheel_base / 2. The no-slip constraint (no sideways velocity
-//   of the axle midpoint, which is the body origin) is a b2WheelJoint from a
-//   fixture-less kinematic "track" body, moved to the robot's pose before
-//   each step, to the robot: the point-on-line constraint along the heading
-//   is solved by the constraint solver together with the contacts, so a box
-//   pushing a robot sideways cannot make it drift (an impulse that cancels the
-//   lateral velocity after the step would let contacts move it within the
-//   step). The wheel joint's spring is off (stiffness 0) and its motor unused,
-//   so it constrains nothing else. An enabled robot has no separate chassis
-//   friction: its wheels roll, and the servo brakes it to the commanded speed
-//   (zero when not commanded). A disabled robot (a fault) loses the drive and
-//   the no-slip joint and becomes a passive body with Coulomb ground friction
-//   like an object (mu = RobotTypeDef::ground_friction).
+//   of the axle midpoint, which is the body origin) is a b2WheelJoint from
+//   the static ground body to the robot whose line is moved, before each
+//   step, to pass through the robot's origin along its heading: the
+//   point-on-line constraint is solved by the constraint solver together
+//   with the contacts, so a box pushing a robot sideways cannot make it drift
+//   (an impulse that cancels the lateral velocity after the step would let
+//   contacts move it within the step). The wheel joint's spring is off
+//   (stiffness 0) and its motor unused, so it constrains nothing else; no
+//   extra body carries the line, so a robot costs one body and one joint.
+//   An enabled robot has no chassis friction joint: its wheels
+//   roll, and the servo brakes it to the commanded speed (zero when not
+//   commanded). A disabled robot (a fault) loses the drive and the no-slip
+//   joint and becomes a passive body held by a b2FrictionJoint with Coulomb
+//   ground friction like an object (mu = RobotTypeDef::ground_friction).
 //
 // Body-to-body contacts use friction kContactFriction and no restitution.
 // Sleeping is off, so every body is stepped every step; with the same
@@ -82,9 +84,8 @@ class Box2dWorld : public World {
   struct RobotRuntime {
     const RobotTypeDef* type = nullptr;  // into def_, which never changes
     b2Body* body = nullptr;
-    b2Body* track = nullptr;            // kinematic, carries the no-slip line
-    b2WheelJoint* no_slip = nullptr;    // null while disabled
-    b2FrictionJoint* friction = nullptr;
+    b2WheelJoint* no_slip = nullptr;    // ground to robot, line moved every step; null while disabled
+    b2FrictionJoint* friction = nullptr;  // ground friction, only while disabled
     double left = 0, right = 0;         // commanded wheel speeds [m/s]
     bool enabled = true;
     double max_friction_force = 0;      // N, used while disabled
@@ -95,7 +96,9 @@ class Box2dWorld : public World {
   b2Body* AddBody(bool dynamic, const Shape& shape, const Pose2& pose, double mass, int body_index);
   void ApplyDrive(RobotRuntime& r);
   void AttachNoSlip(RobotRuntime& r);
-  void RefreshStates();
+  void AttachGroundFriction(RobotRuntime& r);
+  // Copies poses and velocities from Box2D; all = false skips the static bodies.
+  void RefreshStates(bool all);
 
   WorldDef def_;
   std::unique_ptr<b2World> world_;

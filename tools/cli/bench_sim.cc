@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "behaviors/wander.h"
+#include "sim/box2d_world.h"
 #include "sim/render_bench.h"
 #include "sim/rng.h"
 #include "sim/sensor_bench.h"
@@ -49,7 +50,7 @@ b2PolygonShape BoxOf(const sim::Shape& s) {
 void AddShape(b2Body* body, const sim::Shape& s, float density) {
   b2FixtureDef fd;
   fd.density = density;
-  fd.friction = 0.3f;
+  fd.friction = static_cast<float>(sim::Box2dWorld::kContactFriction);
   b2CircleShape circle;
   b2PolygonShape poly;
   if (s.kind == sim::ShapeKind::kCircle) {
@@ -62,9 +63,14 @@ void AddShape(b2Body* body, const sim::Shape& s, float density) {
   body->CreateFixture(&fd);
 }
 
-// Bare Box2D: the same walls, obstacles, pucks and robot bodies, each movable
-// body held by a friction joint to the ground, robots driven by setting their
-// velocity along their heading: what any Box2D program pays at least.
+// Bare Box2D: the same walls, obstacles, pucks and robot bodies with the same
+// contact friction, each movable body held by a friction joint to the ground,
+// the same time step and iterations, robots driven by setting their velocity
+// along their heading: what any Box2D program pays at least. Coalesce holds
+// each driving robot by its no-slip joint instead of a friction joint, so
+// both worlds solve one joint per movable body. The baseline keeps Box2D's
+// default of letting resting bodies sleep (Coalesce steps every body), which
+// if anything makes it faster than Coalesce could be.
 double BareBox2dSeconds(const sim::WorldDef& def, std::int64_t steps) {
   b2World world(b2Vec2(0, 0));
   b2BodyDef ground_def;
@@ -149,7 +155,7 @@ double CoalesceSeconds(const sim::WorldDef& def, std::int64_t steps, bool sensor
   return Seconds(start, Clock::now());
 }
 
-constexpr const char* kHelp = R"(usage: coalesce bench sim [--quick] [--reps N]
+constexpr const char* kHelp = R"(usage: coalesce bench sim [--quick] [--reps N] [--robots N]
 
 Prints, for 10, 100 and 1000 wandering robots at 60 Hz physics, steps per
 second and the real-time factor of bare Box2D stepping the same bodies, of
@@ -159,12 +165,15 @@ and brute force; and the time to draw and encode a 640x480 frame of 100
 robots. Medians over --reps runs (default 3) of this thread's CPU time (the
 loop is single-threaded; CPU time is steadier than wall time on a shared
 machine); rendering in wall time. Figures for reports; never used by tests.
+--robots N runs the throughput table for N robots only and skips the other
+sections (for profiling one size).
 )";
 
 }  // namespace
 
 int BenchSimCommand(const std::vector<std::string>& args, Io& io) {
   int reps = 3;
+  int only_robots = 0;
   bool quick = false;
   for (size_t i = 0; i < args.size(); ++i) {
     if (args[i] == "--help" || args[i] == "-h") {
@@ -174,6 +183,8 @@ int BenchSimCommand(const std::vector<std::string>& args, Io& io) {
       quick = true;
     } else if (args[i] == "--reps" && i + 1 < args.size()) {
       reps = std::max(1, std::atoi(args[++i].c_str()));
+    } else if (args[i] == "--robots" && i + 1 < args.size()) {
+      only_robots = std::max(1, std::atoi(args[++i].c_str()));
     } else {
       io.err << "coalesce bench sim: unknown argument '" << args[i] << "'\n";
       return kExitBadInput;
@@ -186,7 +197,9 @@ int BenchSimCommand(const std::vector<std::string>& args, Io& io) {
                 "sim s", "bare st/s", "bare RT", "no-sens", "RT", "ratio", "sensors", "RT",
                 "sens ms/st");
   io.out << line;
-  for (int n : {10, 100, 1000}) {
+  const std::vector<int> sizes = only_robots > 0 ? std::vector<int>{only_robots}
+                                                 : std::vector<int>{10, 100, 1000};
+  for (int n : sizes) {
     const double sim_seconds = quick ? 2 : (n <= 100 ? 20 : 10);
     sim::SensorBenchOptions world_options;
     world_options.robots = n;
@@ -207,7 +220,8 @@ int BenchSimCommand(const std::vector<std::string>& args, Io& io) {
                   steps / f, sim_seconds / f, 1000 * s / steps);
     io.out << line;
   }
-  io.out << "\n(ratio: wall time of Coalesce without sensors over bare Box2D; RT: simulated over wall time)\n\n";
+  io.out << "\n(ratio: CPU time of Coalesce without sensors over bare Box2D; RT: simulated over CPU time)\n\n";
+  if (only_robots > 0) return kExitOk;
 
   io.out << "sensor system alone (1 s simulated, 60 Hz ticks, sensors at 10 Hz):\n";
   for (int n : {100, 1000}) {
