@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <sstream>
 #include <stdexcept>
@@ -95,6 +96,61 @@ bool UsesIndex(DeviceKind k) {
 bool HasReading(DeviceKind k) {
   return k != DeviceKind::kArm && k != DeviceKind::kContainer && k != DeviceKind::kComm &&
          k != DeviceKind::kOther;
+}
+
+// How to gather the bodies around a robot's sensor origin so that they cover
+// every ray its index devices cast: the radius is a laser's or sonar's
+// range, and for fiducial and camera the range plus the largest small body's
+// bound (occlusion rays end on a target's silhouette, within its bound of its
+// centre). When every such device looks at most 90 degrees to either side of
+// one mount heading, bodies wholly behind the sensor by more than that bound
+// are left out. Rays beyond either limit (to a large target) use the grid.
+struct GatherPlan {
+  double radius = 0;
+  bool half_plane = true;
+  double slack = 0;  // m
+};
+
+template <typename Devices>
+GatherPlan PlanGather(const Devices& devices, double small_bound) {
+  GatherPlan plan;
+  plan.slack = small_bound + 1e-6;
+  bool first = true;
+  double theta = 0;
+  for (const auto& d : devices) {
+    if (d.kind == DeviceKind::kLaser || d.kind == DeviceKind::kSonar) {
+      plan.radius = std::max(plan.radius, d.range);
+    } else if (d.kind == DeviceKind::kFiducial || d.kind == DeviceKind::kCamera) {
+      plan.radius = std::max(plan.radius, d.range + small_bound);
+    } else {
+      continue;
+    }
+    if (d.fov > M_PI || (!first && d.def.mount.theta != theta)) plan.half_plane = false;
+    theta = d.def.mount.theta;
+    first = false;
+  }
+  return plan;
+}
+
+// Gathers the bodies around `origin` for the robot body `self` unless `near`
+// holds them already (the fiducial sensor, camera and laser of a robot
+// usually share one origin and so one gathering per tick). `axis`: the
+// sensor's heading.
+void EnsureNear(const SpatialIndex& index, Vec2 origin, Vec2 axis, int self, const GatherPlan& plan,
+                NearBodies* near) {
+  const bool same_plane = plan.half_plane
+                              ? near->slack == plan.slack && near->axis.x == axis.x &&
+                                    near->axis.y == axis.y
+                              : near->slack == std::numeric_limits<double>::infinity();
+  if (near->radius >= plan.radius && near->ignore == self && near->origin.x == origin.x &&
+      near->origin.y == origin.y && same_plane)
+    return;
+  index.GatherNear(origin, plan.radius, self, near, plan.half_plane ? &axis : nullptr, plan.slack);
+}
+
+bool NearIsFor(const NearBodies& near, Vec2 origin, int self) {
+  return near.radius >= 0 && near.ignore == self && near.origin.x == origin.x &&
+         near.origin.y == origin.y;
 }
 
 BumpSide SideOf(Vec2 p, Vec2 half) {
@@ -396,15 +452,19 @@ bool SensorSystem::Sees(Vec2 origin, int self, const BodyState& target, int targ
   for (const auto& [id, visible] : memo_.seen)
     if (id == target_index) return visible;
   const Vec2 centre{target.pose.x, target.pose.y};
-  bool visible = !index_.Occluded(origin, centre, self, target_index);
+  const bool use_near = NearIsFor(near_, origin, self);
+  auto occluded = [&](Vec2 to) {
+    return use_near ? index_.OccludedNear(near_, to, target_index)
+                    : index_.Occluded(origin, to, self, target_index);
+  };
+  bool visible = !occluded(centre);
   if (!visible) {
     Vec2 left, right;
     double width;
     // Without a silhouette (the origin inside or among the corners) the
     // centre ray alone decides.
     if (Silhouette(origin, target, &left, &right, &width))
-      visible = !index_.Occluded(origin, left, self, target_index) ||
-                !index_.Occluded(origin, right, self, target_index);
+      visible = !occluded(left) || !occluded(right);
   }
   memo_.seen.emplace_back(target_index, visible);
   return visible;
@@ -439,6 +499,25 @@ void SensorSystem::RunBumper(int robot, DeviceState&, DeviceReading& out,
 void SensorSystem::QueryFieldOfView(const DeviceState& dev, Vec2 origin, Vec2 axis) {
   // A field of view of at most 180 degrees lies in the half-plane ahead, so
   // bodies behind the sensor are not even candidates.
+  // With a half plane the gathered bodies hold the candidates only of a
+  // sensor looking along its axis.
+  const bool plane_fits = near_.slack == std::numeric_limits<double>::infinity() ||
+                          (dev.fov <= M_PI && near_.axis.x == axis.x && near_.axis.y == axis.y);
+  if (near_.radius >= dev.range && near_.origin.x == origin.x && near_.origin.y == origin.y &&
+      plane_fits) {
+    // Every body whose centre is within range is among the gathered ones
+    // (its lower bound is at most its centre's distance); the sensing robot
+    // is left out there, as its callers skip it anyway. The same tests as
+    // the centre grid's, in ascending body order like its answer.
+    candidates_.clear();
+    const double r2 = dev.range * dev.range;
+    for (const NearBodies::Item& it : near_.items) {
+      const Vec2 d = Vec2{it.x, it.y} - origin;
+      if (Dot(d, d) <= r2 && (dev.fov > M_PI || Dot(axis, d) >= 0)) candidates_.push_back(it.id);
+    }
+    std::sort(candidates_.begin(), candidates_.end());
+    return;
+  }
   if (dev.fov <= M_PI) {
     index_.QueryCentresAhead(origin, dev.range, axis, &candidates_);
   } else {
@@ -452,6 +531,8 @@ void SensorSystem::RunFiducial(int robot, DeviceState& dev, DeviceReading& out,
   const Pose2 sp = SensorPose(bodies[self], dev.def);
   const Vec2 o{sp.x, sp.y}, axis{std::cos(sp.theta), std::sin(sp.theta)};
   out.fiducial.detections.clear();
+  EnsureNear(index_, o, axis, self, PlanGather(robots_[robot].devices, index_.MaxSmallBound()),
+             &near_);
   QueryFieldOfView(dev, o, axis);
   for (int id : candidates_) {
     if (id == self) continue;
@@ -483,6 +564,8 @@ void SensorSystem::RunCamera(int robot, DeviceState& dev, DeviceReading& out,
   const Pose2 sp = SensorPose(bodies[self], dev.def);
   const Vec2 o{sp.x, sp.y}, axis{std::cos(sp.theta), std::sin(sp.theta)};
   out.camera.blobs.clear();
+  EnsureNear(index_, o, axis, self, PlanGather(robots_[robot].devices, index_.MaxSmallBound()),
+             &near_);
   QueryFieldOfView(dev, o, axis);
   for (int id : candidates_) {
     if (id == self) continue;
@@ -528,9 +611,11 @@ void SensorSystem::RunRanges(int robot, DeviceState& dev, DeviceReading& out,
   scan.ranges.clear();
   scan.hit_body.clear();
   const double ca = std::cos(sp.theta), sa = std::sin(sp.theta);
+  EnsureNear(index_, o, {ca, sa}, self,
+             PlanGather(robots_[robot].devices, index_.MaxSmallBound()), &near_);
   auto cast = [&](Vec2 local) {
-    return index_.FirstHit(o, {ca * local.x - sa * local.y, sa * local.x + ca * local.y},
-                           dev.range, self);
+    return index_.FirstHitNear(near_, {ca * local.x - sa * local.y, sa * local.x + ca * local.y},
+                               dev.range);
   };
   const int per_beam = dev.kind == DeviceKind::kLaser ? 1 : dev.rays;
   for (std::size_t i = 0; i < dev.beam_bearings.size(); ++i) {
@@ -602,6 +687,7 @@ void SensorSystem::Update(double time, const std::vector<BodyState>& bodies,
   }
   bool index_built = false;
   memo_.self = -1;  // bodies moved: no visibility carries over between updates
+  near_.radius = -1;
   for (int r = 0; r < RobotCount(); ++r) {
     RobotState& rs = robots_[r];
     robot_positions_[r] = {bodies[robot_body_[r]].pose.x, bodies[robot_body_[r]].pose.y};

@@ -199,6 +199,7 @@ class SensorSystem final : public RobotSensors {
     std::vector<std::pair<int, bool>> seen;  // (target body, visible)
   };
   VisibilityMemo memo_;
+  NearBodies near_;  // scratch: the bodies around the current sensor origin
   SpatialIndex index_;
   std::int64_t device_updates_ = 0;
   double last_time_ = 0;

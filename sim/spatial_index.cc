@@ -76,6 +76,22 @@ inline Vec2 RotateToLocal(Vec2 d, double c, double s) {
   return {c * d.x + s * d.y, -s * d.x + c * d.y};
 }
 
+// The bounding-circle rejection of TestList, for a ray origin + t dir with t
+// in [0, limit]: false when the body cannot be hit.
+inline bool MayHit(double x, double y, double bound, Vec2 origin, Vec2 dir, double limit) {
+  const double mx = x - origin.x, my = y - origin.y;
+  const double tc = mx * dir.x + my * dir.y;
+  if (tc + bound < 0 || tc - bound > limit) return false;
+  return mx * mx + my * my - tc * tc <= bound * bound;
+}
+
+// Distance from p to the box (0 inside).
+double AabbDistance(const Aabb& b, Vec2 p) {
+  const double dx = std::max({b.lo.x - p.x, 0.0, p.x - b.hi.x});
+  const double dy = std::max({b.lo.y - p.y, 0.0, p.y - b.hi.y});
+  return std::sqrt(dx * dx + dy * dy);
+}
+
 bool AabbMeetsDisc(const Aabb& b, Vec2 centre, double r) {
   const double dx = std::max({b.lo.x - centre.x, 0.0, centre.x - b.hi.x});
   const double dy = std::max({b.lo.y - centre.y, 0.0, centre.y - b.hi.y});
@@ -167,7 +183,22 @@ void SpatialIndex::Build(const std::vector<BodyState>& bodies) {
   cell_items_.clear();
   centre_start_.clear();
   centre_bodies_.clear();
+  large_.clear();
+  small_items_.clear();
+  small_start_.clear();
+  max_small_bound_ = 0;
   nx_ = ny_ = 0;
+  // Bodies much larger than a cell would make a gather by centres scan a
+  // wide square; they are few (walls, long obstacles) and listed apart.
+  for (int i = 0; i < n; ++i) {
+    Entry& e = entries_[i];
+    e.large = e.bound > requested_cell_;
+    if (e.large) {
+      large_.push_back(i);
+    } else {
+      max_small_bound_ = std::max(max_small_bound_, all_items_[i].bound);
+    }
+  }
   if (brute_force_ || n == 0) return;
 
   grid_lo_ = world.lo;
@@ -216,6 +247,13 @@ void SpatialIndex::Build(const std::vector<BodyState>& bodies) {
     const Entry& e = entries_[i];
     centre_bodies_[fill[static_cast<std::size_t>(cell_y(e.pos.y)) * nx_ + cell_x(e.pos.x)]++] = i;
   }
+  small_start_.assign(cell_start_.size(), 0);
+  small_items_.clear();
+  for (std::size_t k = 0; k + 1 < centre_start_.size(); ++k) {
+    for (int j = centre_start_[k]; j < centre_start_[k + 1]; ++j)
+      if (!entries_[centre_bodies_[j]].large) small_items_.push_back(all_items_[centre_bodies_[j]]);
+    small_start_[k + 1] = static_cast<int>(small_items_.size());
+  }
 }
 
 double SpatialIndex::CastExact(const Entry& e, Vec2 origin, Vec2 dir, double max_t) const {
@@ -233,10 +271,7 @@ void SpatialIndex::TestList(const Item* items, int count, Vec2 origin, Vec2 dir,
     if (item.id == ignore_a || item.id == ignore_b) continue;
     const double limit = *best_body >= 0 ? *best_t : max_t;
     // Cheap rejection by the bounding circle before the exact test.
-    const double mx = item.x - origin.x, my = item.y - origin.y;
-    const double tc = mx * dir.x + my * dir.y;
-    if (tc + item.bound < 0 || tc - item.bound > limit) continue;
-    if (mx * mx + my * my - tc * tc > item.bound * item.bound) continue;
+    if (!MayHit(item.x, item.y, item.bound, origin, dir, limit)) continue;
     const double t = CastExact(entries_[item.id], origin, dir, limit);
     if (t < 0) continue;
     if (*best_body < 0 || t < *best_t || (t == *best_t && item.id < *best_body)) {
@@ -330,6 +365,105 @@ bool SpatialIndex::Occluded(Vec2 from, Vec2 to, int ignore_a, int ignore_b) cons
   double t;
   Cast(from, (1.0 / dist) * delta, max_t, ignore_a, ignore_b, true, &body, &t);
   return body >= 0;
+}
+
+void SpatialIndex::GatherNear(Vec2 origin, double radius, int ignore, NearBodies* out,
+                             const Vec2* axis, double slack) const {
+  out->origin = origin;
+  out->radius = radius;
+  out->ignore = ignore;
+  out->axis = axis != nullptr ? *axis : Vec2{};
+  out->slack = axis != nullptr ? slack : kInf;
+  out->items.clear();
+  if (entries_.empty() || !(radius >= 0)) return;
+  // A lower bound on the distance of any point of the body: its bounding
+  // circle's for small bodies, its bounding box's for large ones (a long wall
+  // has a huge circle); 1e-9 m less so rounding never makes it exceed the
+  // distance an exact test finds.
+  auto consider = [&](const Item& it, bool large) {
+    const int id = it.id;
+    if (id == ignore) return;
+    const double mx = it.x - origin.x, my = it.y - origin.y;
+    double near;
+    if (large) {
+      near = AabbDistance(entries_[id].box, origin) - 1e-9;
+    } else {
+      // A point of the body that a ray reaches lies within bound of the
+      // centre; 1e-9 m spare for rounding.
+      if (axis != nullptr && axis->x * mx + axis->y * my < -(it.bound + slack + 1e-9)) return;
+      const double reach = radius + it.bound;
+      const double d2 = mx * mx + my * my;
+      if (d2 > reach * reach * (1 + 1e-12)) return;
+      near = std::sqrt(d2) - it.bound;
+    }
+    if (near <= radius) out->items.push_back({near, it.x, it.y, it.bound, id});
+  };
+  if (brute_force_) {
+    for (int i = 0; i < static_cast<int>(entries_.size()); ++i) consider(all_items_[i], entries_[i].large);
+  } else {
+    for (int id : large_) consider(all_items_[id], true);
+    // A small body within reach has its centre within radius + its bound,
+    // hence in a centre cell of this square (floor and clamp are monotonic).
+    const double reach = radius + max_small_bound_;
+    auto cx = [&](double x) {
+      return std::clamp(static_cast<int>(std::floor((x - grid_lo_.x) / cell_)), 0, nx_ - 1);
+    };
+    auto cy = [&](double y) {
+      return std::clamp(static_cast<int>(std::floor((y - grid_lo_.y) / cell_)), 0, ny_ - 1);
+    };
+    const int ix0 = cx(origin.x - reach), ix1 = cx(origin.x + reach);
+    const int iy0 = cy(origin.y - reach), iy1 = cy(origin.y + reach);
+    for (int iy = iy0; iy <= iy1; ++iy) {
+      const std::size_t row = static_cast<std::size_t>(iy) * nx_;
+      for (int j = small_start_[row + ix0]; j < small_start_[row + ix1 + 1]; ++j)
+        consider(small_items_[j], false);
+    }
+  }
+  std::sort(out->items.begin(), out->items.end(),
+            [](const NearBodies::Item& a, const NearBodies::Item& b) {
+              return a.near != b.near ? a.near < b.near : a.id < b.id;
+            });
+}
+
+RayHit SpatialIndex::FirstHitNear(const NearBodies& near, Vec2 dir, double max_range,
+                                  int ignore_b) const {
+  if (!(max_range >= 0 && max_range <= near.radius) ||
+      max_range * std::min(0.0, Dot(near.axis, dir)) < -near.slack)
+    return FirstHit(near.origin, dir, max_range, near.ignore, ignore_b);
+  const Vec2 origin = near.origin;
+  RayHit hit;
+  hit.distance = max_range;
+  for (const NearBodies::Item& it : near.items) {
+    // Sorted by near: nothing later can be hit before the best so far.
+    if (it.near > hit.distance) break;
+    if (it.id == ignore_b) continue;
+    if (!MayHit(it.x, it.y, it.bound, origin, dir, hit.distance)) continue;
+    const double t = CastExact(entries_[it.id], origin, dir, hit.distance);
+    if (t < 0) continue;
+    if (hit.body < 0 || t < hit.distance || (t == hit.distance && it.id < hit.body)) {
+      hit.body = it.id;
+      hit.distance = t;
+    }
+  }
+  hit.point = origin + hit.distance * dir;
+  return hit;
+}
+
+bool SpatialIndex::OccludedNear(const NearBodies& near, Vec2 to, int ignore_b) const {
+  const Vec2 delta = to - near.origin;
+  const double dist = Norm(delta);
+  const double max_t = dist - 1e-9;
+  if (max_t <= 0) return false;
+  if (!(max_t <= near.radius) || Dot(near.axis, delta) < -near.slack)
+    return Occluded(near.origin, to, near.ignore, ignore_b);
+  const Vec2 dir = (1.0 / dist) * delta;
+  for (const NearBodies::Item& it : near.items) {
+    if (it.near > max_t) break;
+    if (it.id == ignore_b) continue;
+    if (!MayHit(it.x, it.y, it.bound, near.origin, dir, max_t)) continue;
+    if (CastExact(entries_[it.id], near.origin, dir, max_t) >= 0) return true;
+  }
+  return false;
 }
 
 void SpatialIndex::QueryCircle(Vec2 centre, double radius, std::vector<int>* out) const {

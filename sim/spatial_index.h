@@ -9,6 +9,7 @@
 #define COALESCE_SIM_SPATIAL_INDEX_H_
 
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "sim/geometry.h"
@@ -38,6 +39,30 @@ struct RayHit {
   int body = -1;
   double distance = 0;  // m along the ray
   Vec2 point;           // world frame; origin + distance * dir
+};
+
+// The bodies that rays of length up to `radius` from one origin may meet
+// (every other body is farther than `radius` from it), each with a lower
+// bound `near` on its distance from the origin, in increasing order of it
+// (ties by index). Gathered once by SpatialIndex::GatherNear for the many
+// rays a sensor casts from one point; owned by the caller and reused, so a
+// sensing tick allocates nothing once the buffer has grown.
+struct NearBodies {
+  struct Item {
+    double near = 0;      // m, at most the distance from origin to any point of the body
+    double x = 0, y = 0;  // centre
+    double bound = 0;     // bounding radius about the centre, widened as in the grid
+    int id = 0;
+  };
+  Vec2 origin;
+  double radius = -1;     // m; < 0: nothing gathered
+  int ignore = -1;        // body left out (the sensing robot)
+  // With a half plane (slack finite), bodies wholly more than `slack` behind
+  // the line through origin normal to the unit `axis` are left out too, and
+  // only rays that stay within `slack` behind it use the gathered bodies.
+  Vec2 axis;
+  double slack = std::numeric_limits<double>::infinity();
+  std::vector<Item> items;
 };
 
 // A snapshot of the bodies' shapes and poses with a uniform grid over their
@@ -80,6 +105,23 @@ class SpatialIndex {
   // wholly behind are skipped, which halves the work of a narrow sensor.
   void QueryCentresAhead(Vec2 centre, double radius, Vec2 forward, std::vector<int>* out) const;
 
+  // Fills `out` with the bodies that a ray of length at most `radius` from
+  // `origin` may meet, skipping `ignore` (-1: none); with `axis` (unit),
+  // only those that reach within `slack` [m] behind the half plane ahead.
+  void GatherNear(Vec2 origin, double radius, int ignore, NearBodies* out,
+                  const Vec2* axis = nullptr, double slack = 0) const;
+  // FirstHit and Occluded from near.origin, ignoring near.ignore and
+  // `ignore_b`, tested against the gathered bodies only: the same answers bit
+  // for bit, since every body a ray within near.radius can meet is gathered
+  // and the order of the tests does not change the nearest hit (ties go to
+  // the lower index). A ray longer than near.radius falls back to the grid.
+  RayHit FirstHitNear(const NearBodies& near, Vec2 dir, double max_range, int ignore_b = -1) const;
+  bool OccludedNear(const NearBodies& near, Vec2 to, int ignore_b = -1) const;
+  // Largest bounding radius among the bodies found through the centre grid
+  // by GatherNear; bodies with a larger one (walls, long obstacles) are
+  // tested on their bounding boxes instead.
+  double MaxSmallBound() const { return max_small_bound_; }
+
   int BodyCount() const { return static_cast<int>(entries_.size()); }
   bool brute_force() const { return brute_force_; }
   // Grid geometry (for tests and the benchmark's report).
@@ -98,6 +140,7 @@ class SpatialIndex {
     int poly_begin = 0;      // into poly_
     int poly_count = 0;
     double bound = 0;        // radius of a bounding circle about pos
+    bool large = false;      // bound > the grid pitch: in large_, not gathered by centre
     Aabb box;
   };
 
@@ -131,6 +174,10 @@ class SpatialIndex {
   std::vector<Item> cell_items_;    //   cell_items_[cell_start_[k] .. cell_start_[k+1])
   std::vector<int> centre_start_;   // CSR of the centre grid (same cells)
   std::vector<int> centre_bodies_;
+  std::vector<int> large_;          // bodies with Entry::large, ascending
+  std::vector<Item> small_items_;   // the others by centre cell (CSR with centre_start_'s
+  std::vector<int> small_start_;    //   layout), read contiguously by GatherNear
+  double max_small_bound_ = 0;
 };
 
 }  // namespace coalesce::sim
