@@ -180,6 +180,70 @@ TEST(SpatialIndex, GridMatchesBruteForceOnRandomScenes) {
   }
 }
 
+// The sensors cast a robot's rays against the bodies gathered around its
+// sensor (GatherNear); the answers must be the grid's bit for bit, with and
+// without the half plane ahead, for rays within the gathered radius and for
+// those beyond it or behind the half plane (which fall back to the grid).
+TEST(SpatialIndex, GatheredBodiesGiveTheGridsAnswers) {
+  for (std::uint64_t seed = 1; seed <= 2; ++seed) {
+    Rng rng = DeriveStream(seed, "spatial_index_near_test");
+    std::vector<BodyState> bodies;
+    const int n = 200;
+    for (int i = 0; i < n; ++i) {
+      const Pose2 pose{rng.Uniform(0, 30), rng.Uniform(0, 30), rng.Uniform(-M_PI, M_PI)};
+      const double size = rng.Uniform(0.05, 0.5);
+      switch (i % 4) {
+        case 0: bodies.push_back(Body(Circle(size), pose)); break;
+        case 1: bodies.push_back(Body(Box(size, 0.5 * size), pose)); break;
+        case 2: bodies.push_back(Body(Hexagon(size), pose)); break;
+        default:  // long walls are gathered by their bounding boxes
+          bodies.push_back(Body(Box(rng.Uniform(1, 8), 0.05), pose, BodyKind::kWall));
+      }
+    }
+    for (bool brute_force : {false, true}) {
+      SpatialIndex index(2.0, brute_force);
+      index.Build(bodies);
+      NearBodies near;
+      int hits = 0, occluded = 0, gathered = 0;
+      for (int k = 0; k < 300; ++k) {
+        const Vec2 o{rng.Uniform(0, 30), rng.Uniform(0, 30)};
+        const int self = static_cast<int>(rng.NextU64() % n);
+        const double radius = rng.Uniform(1, 10);
+        const Vec2 axis = Dir(rng.Uniform(-M_PI, M_PI));
+        const bool half_plane = k % 2 == 0;
+        const double slack = index.MaxSmallBound() + 1e-6;
+        index.GatherNear(o, radius, self, &near, half_plane ? &axis : nullptr, slack);
+        gathered += static_cast<int>(near.items.size());
+        for (std::size_t j = 1; j < near.items.size(); ++j)
+          ASSERT_LE(near.items[j - 1].near, near.items[j].near);
+        for (int j = 0; j < 20; ++j) {
+          // Mostly rays in the half plane ahead within the radius; some
+          // longer or pointing backwards.
+          const double angle = j < 16 ? rng.Uniform(-M_PI / 2, M_PI / 2) : rng.Uniform(-M_PI, M_PI);
+          const Vec2 d{axis.x * std::cos(angle) - axis.y * std::sin(angle),
+                       axis.x * std::sin(angle) + axis.y * std::cos(angle)};
+          const double range = j % 5 == 4 ? radius * 1.5 : rng.Uniform(0.1, radius);
+          const RayHit a = index.FirstHitNear(near, d, range);
+          const RayHit b = index.FirstHit(o, d, range, self);
+          ASSERT_EQ(a.body, b.body) << "seed " << seed << " ray " << k << "/" << j;
+          ASSERT_EQ(a.distance, b.distance);
+          hits += a.body >= 0;
+          const int target = static_cast<int>(rng.NextU64() % n);
+          const Vec2 to = j % 2 == 0 ? Vec2{bodies[target].pose.x, bodies[target].pose.y}
+                                     : o + rng.Uniform(0, radius) * d;
+          const bool oa = index.OccludedNear(near, to, target);
+          ASSERT_EQ(oa, index.Occluded(o, to, self, target)) << "seed " << seed << " ray " << k;
+          occluded += oa;
+        }
+      }
+      // The scenes are not trivially empty.
+      EXPECT_GT(hits, 1000);
+      EXPECT_GT(occluded, 1000);
+      EXPECT_GT(gathered, 3000);
+    }
+  }
+}
+
 TEST(SpatialIndex, SparseWorldCapsTheCellCount) {
   std::vector<BodyState> bodies = {Body(Circle(0.1), {0, 0, 0}), Body(Circle(0.1), {1000, 1000, 0})};
   SpatialIndex index(0.1);
