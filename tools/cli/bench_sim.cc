@@ -63,15 +63,40 @@ void AddShape(b2Body* body, const sim::Shape& s, float density) {
   body->CreateFixture(&fd);
 }
 
+// The wheel commands [m/s] of every robot at every step, row by step, from
+// the wander controllers driving blind (no readings): a function of the seed
+// and the simulated time only, so the bare Box2D loop and Coalesce's loop
+// without sensors replay the same commands, and neither pays for the
+// controllers inside its timing.
+std::vector<behaviors::WheelCommand> BlindCommands(const sim::WorldDef& def, std::int64_t steps) {
+  std::vector<behaviors::WanderController> controllers;
+  for (const sim::RobotDef& r : def.robots) {
+    controllers.emplace_back(behaviors::WanderParams{}, sim::DeriveStream(7, r.id + "/wander"));
+  }
+  const sim::RobotReadings blind;
+  std::vector<behaviors::WheelCommand> table;
+  table.reserve(static_cast<std::size_t>(steps) * controllers.size());
+  for (std::int64_t i = 0; i < steps; ++i) {
+    const double t = static_cast<double>(i) * def.physics.time_step;  // as World::Time()
+    for (behaviors::WanderController& c : controllers) table.push_back(c.Update(t, blind));
+  }
+  return table;
+}
+
 // Bare Box2D: the same walls, obstacles, pucks and robot bodies with the same
 // contact friction, each movable body held by a friction joint to the ground,
-// the same time step and iterations, robots driven by setting their velocity
-// along their heading: what any Box2D program pays at least. Coalesce holds
-// each driving robot by its no-slip joint instead of a friction joint, so
-// both worlds solve one joint per movable body. The baseline keeps Box2D's
-// default of letting resting bodies sleep (Coalesce steps every body), which
-// if anything makes it faster than Coalesce could be.
-double BareBox2dSeconds(const sim::WorldDef& def, std::int64_t steps) {
+// the same time step and iterations, and the robots following the same
+// wheel commands (`commands`, from BlindCommands) by setting their velocity:
+// forward (l + r) / 2 along the heading and yaw rate (r - l) / wheel_base.
+// That is what any Box2D program driving these robots pays at least; since
+// the robots go where Coalesce's go, both worlds meet the walls, pucks and
+// each other alike. Coalesce holds each driving robot by its no-slip joint
+// instead of a friction joint, so both solve one joint per movable body. The
+// baseline keeps Box2D's default of letting resting bodies sleep (Coalesce
+// steps every body), which if anything makes it faster than Coalesce could
+// be.
+double BareBox2dSeconds(const sim::WorldDef& def, std::int64_t steps,
+                        const std::vector<behaviors::WheelCommand>& commands) {
   b2World world(b2Vec2(0, 0));
   b2BodyDef ground_def;
   b2Body* ground = world.CreateBody(&ground_def);
@@ -79,10 +104,18 @@ double BareBox2dSeconds(const sim::WorldDef& def, std::int64_t steps) {
   const float t = static_cast<float>(def.arena.wall_thickness);
   const float walls[4][4] = {{w / 2, -t / 2, w / 2 + t, t / 2}, {w / 2, h + t / 2, w / 2 + t, t / 2},
                              {-t / 2, h / 2, t / 2, h / 2 + t}, {w + t / 2, h / 2, t / 2, h / 2 + t}};
+  // Each wall its own static body, as in Coalesce: fixtures on the ground
+  // body would never touch a robot, since bodies joined by a joint (the
+  // friction joints) do not collide.
   for (const auto& wall : walls) {
+    b2BodyDef wall_def;
+    wall_def.position.Set(wall[0], wall[1]);
     b2PolygonShape box;
-    box.SetAsBox(wall[2], wall[3], b2Vec2(wall[0], wall[1]), 0);
-    ground->CreateFixture(&box, 0);
+    box.SetAsBox(wall[2], wall[3]);
+    b2FixtureDef fd;
+    fd.shape = &box;
+    fd.friction = static_cast<float>(sim::Box2dWorld::kContactFriction);
+    world.CreateBody(&wall_def)->CreateFixture(&fd);
   }
   auto make = [&](const sim::Shape& shape, const sim::Pose2& pose, b2BodyType type, double mass) {
     b2BodyDef bd;
@@ -107,26 +140,34 @@ double BareBox2dSeconds(const sim::WorldDef& def, std::int64_t steps) {
   for (const sim::ObstacleDef& o : def.obstacles) make(o.shape, o.pose, b2_staticBody, 0);
   for (const sim::ObjectDef& o : def.objects) make(o.shape, o.pose, b2_dynamicBody, o.mass);
   std::vector<b2Body*> robots;
+  std::vector<float> wheel_base;
   for (const sim::RobotDef& r : def.robots) {
     const sim::RobotTypeDef& type = def.robot_types.at(r.type);
     robots.push_back(make(type.shape, r.pose, b2_dynamicBody, type.mass));
+    wheel_base.push_back(static_cast<float>(type.wheel_base));
   }
   const float dt = static_cast<float>(def.physics.time_step);
+  const std::size_t n = robots.size();
   const auto start = Clock::now();
   for (std::int64_t i = 0; i < steps; ++i) {
-    for (b2Body* b : robots) {
-      const float a = b->GetAngle();
-      b->SetLinearVelocity(b2Vec2(0.4f * std::cos(a), 0.4f * std::sin(a)));
-      b->SetAngularVelocity(0.2f);
+    const behaviors::WheelCommand* row = commands.data() + static_cast<std::size_t>(i) * n;
+    for (std::size_t k = 0; k < n; ++k) {
+      b2Body* b = robots[k];
+      const float l = static_cast<float>(row[k].left), r = static_cast<float>(row[k].right);
+      b->SetLinearVelocity(0.5f * (l + r) * b->GetWorldVector(b2Vec2(1, 0)));
+      b->SetAngularVelocity((r - l) / wheel_base[k]);
     }
     world.Step(dt, def.physics.velocity_iterations, def.physics.position_iterations);
   }
   return Seconds(start, Clock::now());
 }
 
-// Our Box2D world with wandering robots; with sensors the wander controller
-// reads the laser and bumper, without it drives blind on the same streams.
+// Our Box2D world with wandering robots. With sensors the wander controllers
+// read the laser and bumper and run inside the timing, as in a live run;
+// without (`commands` non-null) the robots replay the blind commands the bare
+// loop replays.
 double CoalesceSeconds(const sim::WorldDef& def, std::int64_t steps, bool sensors_on,
+                       const std::vector<behaviors::WheelCommand>* commands,
                        double* sensor_seconds) {
   std::unique_ptr<sim::World> world = sim::MakeBox2dWorld(def);
   sim::SensorSystem sensors(def, 7);
@@ -141,7 +182,9 @@ double CoalesceSeconds(const sim::WorldDef& def, std::int64_t steps, bool sensor
     const double t = world->Time();
     for (size_t r = 0; r < controllers.size(); ++r) {
       const behaviors::WheelCommand c =
-          controllers[r].Update(t, sensors_on ? sensors.Readings(static_cast<int>(r)) : blind);
+          commands != nullptr
+              ? (*commands)[static_cast<std::size_t>(i) * controllers.size() + r]
+              : controllers[r].Update(t, sensors_on ? sensors.Readings(static_cast<int>(r)) : blind);
       world->SetWheelSpeeds(static_cast<int>(r), c.left, c.right);
     }
     world->Step();
@@ -158,9 +201,11 @@ double CoalesceSeconds(const sim::WorldDef& def, std::int64_t steps, bool sensor
 constexpr const char* kHelp = R"(usage: coalesce bench sim [--quick] [--reps N] [--robots N]
 
 Prints, for 10, 100 and 1000 wandering robots at 60 Hz physics, steps per
-second and the real-time factor of bare Box2D stepping the same bodies, of
-Coalesce's world without sensors, and with bumper, fiducial, camera and a
-16-beam laser on every robot at 10 Hz; the sensor system alone with its grid
+second and the real-time factor of bare Box2D stepping the same bodies with
+the same wheel commands (wander driving blind, computed before the timing),
+of Coalesce's world replaying those commands without sensors, and of
+Coalesce with bumper, fiducial, camera and a 16-beam laser on every robot at
+10 Hz read by live wander controllers; the sensor system alone with its grid
 and brute force; and the time to draw and encode a 640x480 frame of 100
 robots. Medians over --reps runs (default 3) of this thread's CPU time (the
 loop is single-threaded; CPU time is steadier than wall time on a shared
@@ -205,12 +250,13 @@ int BenchSimCommand(const std::vector<std::string>& args, Io& io) {
     world_options.robots = n;
     const sim::WorldDef def = sim::MakeSensorBenchWorld(world_options);
     const std::int64_t steps = static_cast<std::int64_t>(sim_seconds / def.physics.time_step);
+    const std::vector<behaviors::WheelCommand> commands = BlindCommands(def, steps);
     std::vector<double> bare, plain, full, sens;
     for (int r = 0; r < reps; ++r) {
-      bare.push_back(BareBox2dSeconds(def, steps));
-      plain.push_back(CoalesceSeconds(def, steps, false, nullptr));
+      bare.push_back(BareBox2dSeconds(def, steps, commands));
+      plain.push_back(CoalesceSeconds(def, steps, false, &commands, nullptr));
       double s = 0;
-      full.push_back(CoalesceSeconds(def, steps, true, &s));
+      full.push_back(CoalesceSeconds(def, steps, true, nullptr, &s));
       sens.push_back(s);
     }
     const double b = Median(bare), p = Median(plain), f = Median(full), s = Median(sens);
