@@ -189,6 +189,29 @@ TEST(Box2dWorldTest, NoSlipWhenAMovingBoxHitsTheSide) {
   EXPECT_GT(std::fabs(Robot(*w2, 0).pose.x - 5), std::fabs(Robot(*w, 0).pose.x - 5));
 }
 
+TEST(Box2dWorldTest, NoSlipWhileDrivingAndPushedFromTheSideAfterAFault) {
+  // r1 drives north at 0.3 m/s while r2 shoves a light box into its flank;
+  // r1 first goes through a fault and back, so the no-slip joint it drives
+  // with is the one re-attached on SetRobotEnabled(true).
+  WorldDef def = Arena();
+  AddRobot(def, "r1", {5, 4, M_PI / 2});
+  AddBox(def, "box", 0.4, {4.3, 5, 0}, kLightMass, kLightFriction);
+  AddRobot(def, "r2", {3.6, 5, 0});
+  auto w = MakeBox2dWorld(def);
+  w->SetRobotEnabled(0, false);
+  RunFor(*w, 0.5);
+  w->SetRobotEnabled(0, true);
+  w->SetWheelSpeeds(0, 0.3, 0.3);
+  w->SetWheelSpeeds(1, 0.7, 0.7);
+  // The shove may turn r1 a little (the wheels allow yaw) and the box's
+  // friction on its flank slows it (4.65 m measured against 4.9 m free), but
+  // it never slides sideways.
+  EXPECT_LT(LateralDrift(*w, 0, 3.0), 1e-3);
+  EXPECT_GT(Robot(*w, 0).pose.y, 4.5);
+  // The box did catch up with r1 while it passed.
+  EXPECT_GT(Object(*w, 0).pose.x, 4.5);
+}
+
 TEST(Box2dWorldTest, OneRobotCannotMoveTheHeavyCrate) {
   WorldDef def = Arena();
   AddBox(def, "crate", 1, {4, 5, 0}, kHeavyMass, kHeavyFriction);
