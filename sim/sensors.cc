@@ -613,17 +613,15 @@ void SensorSystem::RunRanges(int robot, DeviceState& dev, DeviceReading& out,
   const double ca = std::cos(sp.theta), sa = std::sin(sp.theta);
   EnsureNear(index_, o, {ca, sa}, self,
              PlanGather(robots_[robot].devices, index_.MaxSmallBound()), &near_);
-  auto cast = [&](Vec2 local) {
-    return index_.FirstHitNear(near_, {ca * local.x - sa * local.y, sa * local.x + ca * local.y},
-                               dev.range);
-  };
   const int per_beam = dev.kind == DeviceKind::kLaser ? 1 : dev.rays;
+  // All rays at once: each nearby body is tested against the rays it spans.
+  index_.FanFirstHits(near_, {ca, sa}, dev.ray_dirs, dev.range, &fan_);
   for (std::size_t i = 0; i < dev.beam_bearings.size(); ++i) {
     // Sonar: the nearest echo over the rays of the transducer's cone.
     RayHit best;
     best.distance = dev.range;
     for (int j = 0; j < per_beam; ++j) {
-      const RayHit hit = cast(dev.ray_dirs[i * per_beam + j]);
+      const RayHit hit = fan_.hits[i * per_beam + j];
       if (hit.body >= 0 && (best.body < 0 || hit.distance < best.distance)) best = hit;
     }
     scan.bearings.push_back(dev.beam_bearings[i]);

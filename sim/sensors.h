@@ -200,6 +200,7 @@ class SensorSystem final : public RobotSensors {
   };
   VisibilityMemo memo_;
   NearBodies near_;  // scratch: the bodies around the current sensor origin
+  RayFan fan_;       // scratch: a laser's or sonar's rays
   SpatialIndex index_;
   std::int64_t device_updates_ = 0;
   double last_time_ = 0;

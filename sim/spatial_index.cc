@@ -85,6 +85,16 @@ inline bool MayHit(double x, double y, double bound, Vec2 origin, Vec2 dir, doub
   return mx * mx + my * my - tc * tc <= bound * bound;
 }
 
+// A monotonic stand-in for the angle of v (not zero) measured
+// counterclockwise from the direction (-1, 0), in [0, 4): cheaper than
+// atan2 and enough to order directions.
+inline double PseudoAngle(double x, double y) {
+  // The diamond angle of -v, which starts at (-1, 0) for v.
+  const double px = -x, py = -y;
+  if (py >= 0) return px >= 0 ? py / (px + py) : 1 - px / (-px + py);
+  return px < 0 ? 2 - py / (-px - py) : 3 + px / (px - py);
+}
+
 // Distance from p to the box (0 inside).
 double AabbDistance(const Aabb& b, Vec2 p) {
   const double dx = std::max({b.lo.x - p.x, 0.0, p.x - b.hi.x});
@@ -447,6 +457,93 @@ RayHit SpatialIndex::FirstHitNear(const NearBodies& near, Vec2 dir, double max_r
   }
   hit.point = origin + hit.distance * dir;
   return hit;
+}
+
+void SpatialIndex::FanFirstHits(const NearBodies& near, Vec2 heading,
+                                const std::vector<Vec2>& local_dirs, double max_range,
+                                RayFan* fan) const {
+  const int count = static_cast<int>(local_dirs.size());
+  const Vec2 origin = near.origin;
+  // The expression a caller turning one direction uses, so the rays are the
+  // same bits as FirstHitNear's.
+  auto world_dir = [&](int k) {
+    const Vec2 l = local_dirs[static_cast<std::size_t>(k)];
+    return Vec2{heading.x * l.x - heading.y * l.y, heading.y * l.x + heading.x * l.y};
+  };
+  std::vector<RayHit>& hits = fan->hits;
+  hits.assign(static_cast<std::size_t>(count), RayHit{});
+  bool fits = count > 1 && max_range >= 0 && max_range <= near.radius;
+  for (int k = 0; fits && k < count; ++k)
+    fits = !(max_range * std::min(0.0, Dot(near.axis, world_dir(k))) < -near.slack);
+  if (!fits) {
+    for (int k = 0; k < count; ++k)
+      hits[static_cast<std::size_t>(k)] = FirstHitNear(near, world_dir(k), max_range);
+    return;
+  }
+  std::vector<std::pair<double, int>>& order = fan->order;
+  order.clear();
+  for (int k = 0; k < count; ++k) {
+    const Vec2 l = local_dirs[static_cast<std::size_t>(k)];
+    order.emplace_back(PseudoAngle(l.x, l.y), k);
+  }
+  std::sort(order.begin(), order.end());
+  for (RayHit& h : hits) h.distance = max_range;
+  // Pseudo-angles change by at least 0.5 per radian; 1e-6 of slack dwarfs
+  // the rounding of the tangents and of turning the rays.
+  constexpr double kSlack = 1e-6;
+  double worst = max_range;  // the largest best distance over the rays
+  auto test = [&](const NearBodies::Item& it, int k, bool* changed) {
+    RayHit& h = hits[static_cast<std::size_t>(k)];
+    if (it.near > h.distance) return;
+    const Vec2 dir = world_dir(k);
+    if (!MayHit(it.x, it.y, it.bound, origin, dir, h.distance)) return;
+    const double t = CastExact(entries_[it.id], origin, dir, h.distance);
+    if (t < 0) return;
+    if (h.body < 0 || t < h.distance || (t == h.distance && it.id < h.body)) {
+      h.body = it.id;
+      h.distance = t;
+      *changed = true;
+    }
+  };
+  auto lower = [&](double p) {
+    return std::lower_bound(order.begin(), order.end(), std::make_pair(p, -1)) - order.begin();
+  };
+  for (const NearBodies::Item& it : near.items) {
+    // Sorted by near: a body no nearer than every ray's best hit changes nothing.
+    if (it.near > worst) break;
+    const double mx = it.x - origin.x, my = it.y - origin.y;
+    // The centre in the sensor frame.
+    const double lx = heading.x * mx + heading.y * my, ly = heading.x * my - heading.y * mx;
+    const double d2 = lx * lx + ly * ly, b2 = it.bound * it.bound;
+    bool changed = false;
+    if (d2 <= b2 * (1 + 1e-9)) {
+      // The origin is inside (or on) the bounding circle: any ray may meet it.
+      for (int k = 0; k < count; ++k) test(it, k, &changed);
+    } else {
+      // The rays that meet the bounding circle lie between its tangents from
+      // the origin: (q lx -+ b ly, q ly +- b lx) with q = sqrt(d^2 - b^2).
+      const double q = std::sqrt(d2 - b2), b = it.bound;
+      double lo = PseudoAngle(q * lx + b * ly, q * ly - b * lx) - kSlack;
+      double hi = PseudoAngle(q * lx - b * ly, q * ly + b * lx) + kSlack;
+      if (lo < 0) lo += 4;
+      if (hi >= 4) hi -= 4;
+      const std::ptrdiff_t a = lower(lo), z = lower(std::nextafter(hi, 5.0));
+      if (lo <= hi) {
+        for (std::ptrdiff_t j = a; j < z; ++j) test(it, order[static_cast<std::size_t>(j)].second, &changed);
+      } else {
+        for (std::ptrdiff_t j = a; j < count; ++j) test(it, order[static_cast<std::size_t>(j)].second, &changed);
+        for (std::ptrdiff_t j = 0; j < z; ++j) test(it, order[static_cast<std::size_t>(j)].second, &changed);
+      }
+    }
+    if (changed) {
+      worst = 0;
+      for (const RayHit& h : hits) worst = std::max(worst, h.distance);
+    }
+  }
+  for (int k = 0; k < count; ++k) {
+    RayHit& h = hits[static_cast<std::size_t>(k)];
+    h.point = origin + h.distance * world_dir(k);
+  }
 }
 
 bool SpatialIndex::OccludedNear(const NearBodies& near, Vec2 to, int ignore_b) const {

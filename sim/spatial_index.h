@@ -10,6 +10,7 @@
 
 #include <cstdint>
 #include <limits>
+#include <utility>
 #include <vector>
 
 #include "sim/geometry.h"
@@ -65,6 +66,12 @@ struct NearBodies {
   std::vector<Item> items;
 };
 
+// Scratch for SpatialIndex::FanFirstHits, owned by the caller and reused.
+struct RayFan {
+  std::vector<std::pair<double, int>> order;  // (pseudo-angle, ray), ascending
+  std::vector<RayHit> hits;                   // by ray
+};
+
 // A snapshot of the bodies' shapes and poses with a uniform grid over their
 // bounding boxes. Rebuild it whenever the poses change (once per sensing
 // tick). Queries are const and allocate nothing except QueryCircle's output.
@@ -117,6 +124,15 @@ class SpatialIndex {
   // the lower index). A ray longer than near.radius falls back to the grid.
   RayHit FirstHitNear(const NearBodies& near, Vec2 dir, double max_range, int ignore_b = -1) const;
   bool OccludedNear(const NearBodies& near, Vec2 to, int ignore_b = -1) const;
+  // FirstHitNear for many rays from near.origin at once (a laser's beams, a
+  // sonar's rays): ray k has the direction local_dirs[k] (unit, sensor
+  // frame) turned by `heading` (cos, sin of the sensor's heading), and
+  // fan->hits[k] is FirstHitNear(near, that direction, max_range) bit for
+  // bit. Each gathered body is tested only against the rays within its
+  // angular extent (the tangents of its bounding circle, found on a
+  // pseudo-angle, widened for rounding), not against every ray.
+  void FanFirstHits(const NearBodies& near, Vec2 heading, const std::vector<Vec2>& local_dirs,
+                    double max_range, RayFan* fan) const;
   // Largest bounding radius among the bodies found through the centre grid
   // by GatherNear; bodies with a larger one (walls, long obstacles) are
   // tested on their bounding boxes instead.

@@ -181,9 +181,10 @@ TEST(SpatialIndex, GridMatchesBruteForceOnRandomScenes) {
 }
 
 // The sensors cast a robot's rays against the bodies gathered around its
-// sensor (GatherNear); the answers must be the grid's bit for bit, with and
-// without the half plane ahead, for rays within the gathered radius and for
-// those beyond it or behind the half plane (which fall back to the grid).
+// sensor (GatherNear), one at a time or as a fan; the answers must be the
+// grid's bit for bit, with and without the half plane ahead, for rays within
+// the gathered radius and for those beyond it or behind the half plane
+// (which fall back to the grid).
 TEST(SpatialIndex, GatheredBodiesGiveTheGridsAnswers) {
   for (std::uint64_t seed = 1; seed <= 2; ++seed) {
     Rng rng = DeriveStream(seed, "spatial_index_near_test");
@@ -204,7 +205,7 @@ TEST(SpatialIndex, GatheredBodiesGiveTheGridsAnswers) {
       SpatialIndex index(2.0, brute_force);
       index.Build(bodies);
       NearBodies near;
-      int hits = 0, occluded = 0, gathered = 0;
+      int hits = 0, occluded = 0, gathered = 0, fan_hits = 0;
       for (int k = 0; k < 300; ++k) {
         const Vec2 o{rng.Uniform(0, 30), rng.Uniform(0, 30)};
         const int self = static_cast<int>(rng.NextU64() % n);
@@ -235,11 +236,34 @@ TEST(SpatialIndex, GatheredBodiesGiveTheGridsAnswers) {
           ASSERT_EQ(oa, index.Occluded(o, to, self, target)) << "seed " << seed << " ray " << k;
           occluded += oa;
         }
+        // A fan of rays like a laser's (evenly spaced over half a turn or a
+        // full one) or a sonar's (random), all at once.
+        const int count = 2 + static_cast<int>(rng.NextU64() % 23);
+        std::vector<Vec2> local;
+        for (int j = 0; j < count; ++j) {
+          const double b = k % 3 == 0   ? -M_PI / 2 + j * M_PI / (count - 1)
+                           : k % 3 == 1 ? WrapAngle(-M_PI + j * 2 * M_PI / count)
+                                        : rng.Uniform(-M_PI, M_PI);
+          local.push_back(Dir(b));
+        }
+        const double fan_range = k % 7 == 6 ? radius * 1.2 : rng.Uniform(0.1, radius);
+        RayFan fan;
+        index.FanFirstHits(near, axis, local, fan_range, &fan);
+        ASSERT_EQ(fan.hits.size(), local.size());
+        for (int j = 0; j < count; ++j) {
+          const Vec2 d{axis.x * local[j].x - axis.y * local[j].y,
+                       axis.y * local[j].x + axis.x * local[j].y};
+          const RayHit b = index.FirstHit(o, d, fan_range, self);
+          ASSERT_EQ(fan.hits[j].body, b.body) << "seed " << seed << " fan " << k << " ray " << j;
+          ASSERT_EQ(fan.hits[j].distance, b.distance);
+          fan_hits += b.body >= 0;
+        }
       }
       // The scenes are not trivially empty.
       EXPECT_GT(hits, 1000);
       EXPECT_GT(occluded, 1000);
       EXPECT_GT(gathered, 3000);
+      EXPECT_GT(fan_hits, 500);
     }
   }
 }
