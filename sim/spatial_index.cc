@@ -487,6 +487,14 @@ void SpatialIndex::FanFirstHits(const NearBodies& near, Vec2 heading,
     order.emplace_back(PseudoAngle(l.x, l.y), k);
   }
   std::sort(order.begin(), order.end());
+  std::vector<double>& keys = fan->keys;
+  std::vector<int>& rays = fan->rays;
+  keys.clear();
+  rays.clear();
+  for (const auto& [key, ray] : order) {
+    keys.push_back(key);
+    rays.push_back(ray);
+  }
   for (RayHit& h : hits) h.distance = max_range;
   // Pseudo-angles change by at least 0.5 per radian; 1e-6 of slack dwarfs
   // the rounding of the tangents and of turning the rays.
@@ -505,8 +513,12 @@ void SpatialIndex::FanFirstHits(const NearBodies& near, Vec2 heading,
       *changed = true;
     }
   };
-  auto lower = [&](double p) {
-    return std::lower_bound(order.begin(), order.end(), std::make_pair(p, -1)) - order.begin();
+  // Rays with lo <= key (first index) and key <= hi (one past the last).
+  auto first_from = [&](double lo) {
+    return std::lower_bound(keys.begin(), keys.end(), lo) - keys.begin();
+  };
+  auto end_at = [&](double hi) {
+    return std::upper_bound(keys.begin(), keys.end(), hi) - keys.begin();
   };
   for (const NearBodies::Item& it : near.items) {
     // Sorted by near: a body no nearer than every ray's best hit changes nothing.
@@ -527,12 +539,13 @@ void SpatialIndex::FanFirstHits(const NearBodies& near, Vec2 heading,
       double hi = PseudoAngle(q * lx - b * ly, q * ly + b * lx) + kSlack;
       if (lo < 0) lo += 4;
       if (hi >= 4) hi -= 4;
-      const std::ptrdiff_t a = lower(lo), z = lower(std::nextafter(hi, 5.0));
+      const std::ptrdiff_t a = first_from(lo), z = end_at(hi);
       if (lo <= hi) {
-        for (std::ptrdiff_t j = a; j < z; ++j) test(it, order[static_cast<std::size_t>(j)].second, &changed);
+        for (std::ptrdiff_t j = a; j < z; ++j) test(it, rays[static_cast<std::size_t>(j)], &changed);
       } else {
-        for (std::ptrdiff_t j = a; j < count; ++j) test(it, order[static_cast<std::size_t>(j)].second, &changed);
-        for (std::ptrdiff_t j = 0; j < z; ++j) test(it, order[static_cast<std::size_t>(j)].second, &changed);
+        // The span wraps through the pseudo-angle 0 (straight behind).
+        for (std::ptrdiff_t j = a; j < count; ++j) test(it, rays[static_cast<std::size_t>(j)], &changed);
+        for (std::ptrdiff_t j = 0; j < z; ++j) test(it, rays[static_cast<std::size_t>(j)], &changed);
       }
     }
     if (changed) {

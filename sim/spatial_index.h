@@ -69,6 +69,8 @@ struct NearBodies {
 // Scratch for SpatialIndex::FanFirstHits, owned by the caller and reused.
 struct RayFan {
   std::vector<std::pair<double, int>> order;  // (pseudo-angle, ray), ascending
+  std::vector<double> keys;                   // the pseudo-angles of `order`
+  std::vector<int> rays;                      // the rays of `order`
   std::vector<RayHit> hits;                   // by ray
 };
 
