@@ -84,7 +84,7 @@ class Box2dWorld : public World {
   struct RobotRuntime {
     const RobotTypeDef* type = nullptr;  // into def_, which never changes
     b2Body* body = nullptr;
-    b2WheelJoint* no_slip = nullptr;    // ground to robot, line moved every step; null while disabled
+    b2WheelJoint* no_slip = nullptr;    // ground to robot, moved each step; null while disabled
     b2FrictionJoint* friction = nullptr;  // ground friction, only while disabled
     double left = 0, right = 0;         // commanded wheel speeds [m/s]
     bool enabled = true;

@@ -125,7 +125,9 @@ GatherPlan PlanGather(const Devices& devices, double small_bound) {
     } else {
       continue;
     }
-    if (d.fov > M_PI || (!first && d.def.mount.theta != theta)) plan.half_plane = false;
+    // A sonar's transducers ring the robot, whatever the width of each cone.
+    if (d.kind == DeviceKind::kSonar || d.fov > M_PI || (!first && d.def.mount.theta != theta))
+      plan.half_plane = false;
     theta = d.def.mount.theta;
     first = false;
   }
@@ -498,9 +500,9 @@ void SensorSystem::RunBumper(int robot, DeviceState&, DeviceReading& out,
 
 void SensorSystem::QueryFieldOfView(const DeviceState& dev, Vec2 origin, Vec2 axis) {
   // A field of view of at most 180 degrees lies in the half-plane ahead, so
-  // bodies behind the sensor are not even candidates.
-  // With a half plane the gathered bodies hold the candidates only of a
-  // sensor looking along its axis.
+  // bodies behind the sensor are not even candidates. Gathered with a half
+  // plane, the bodies around the origin hold the candidates only of a sensor
+  // looking along its axis.
   const bool plane_fits = near_.slack == std::numeric_limits<double>::infinity() ||
                           (dev.fov <= M_PI && near_.axis.x == axis.x && near_.axis.y == axis.y);
   if (near_.radius >= dev.range && near_.origin.x == origin.x && near_.origin.y == origin.y &&

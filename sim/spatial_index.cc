@@ -409,7 +409,8 @@ void SpatialIndex::GatherNear(Vec2 origin, double radius, int ignore, NearBodies
     if (near <= radius) out->items.push_back({near, it.x, it.y, it.bound, id});
   };
   if (brute_force_) {
-    for (int i = 0; i < static_cast<int>(entries_.size()); ++i) consider(all_items_[i], entries_[i].large);
+    for (int i = 0; i < static_cast<int>(entries_.size()); ++i)
+      consider(all_items_[i], entries_[i].large);
   } else {
     for (int id : large_) consider(all_items_[id], true);
     // A small body within reach has its centre within radius + its bound,
@@ -540,12 +541,16 @@ void SpatialIndex::FanFirstHits(const NearBodies& near, Vec2 heading,
       if (lo < 0) lo += 4;
       if (hi >= 4) hi -= 4;
       const std::ptrdiff_t a = first_from(lo), z = end_at(hi);
+      auto test_span = [&](std::ptrdiff_t from, std::ptrdiff_t to) {
+        for (std::ptrdiff_t j = from; j < to; ++j)
+          test(it, rays[static_cast<std::size_t>(j)], &changed);
+      };
       if (lo <= hi) {
-        for (std::ptrdiff_t j = a; j < z; ++j) test(it, rays[static_cast<std::size_t>(j)], &changed);
+        test_span(a, z);
       } else {
         // The span wraps through the pseudo-angle 0 (straight behind).
-        for (std::ptrdiff_t j = a; j < count; ++j) test(it, rays[static_cast<std::size_t>(j)], &changed);
-        for (std::ptrdiff_t j = 0; j < z; ++j) test(it, rays[static_cast<std::size_t>(j)], &changed);
+        test_span(a, count);
+        test_span(0, z);
       }
     }
     if (changed) {
