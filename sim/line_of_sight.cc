@@ -17,7 +17,7 @@ bool SilhouetteExtremes(Vec2 origin, const BodyState& target, Vec2* left, Vec2* 
   const Vec2 u = (1.0 / d) * delta, n{-u.y, u.x};
   if (target.shape.kind == ShapeKind::kCircle) {
     const double r = target.shape.radius;
-    if (d <= r) return false;
+    if (d <= r) return false;  // the sensor is inside the target
     const double alpha = std::asin(r / d);
     const double l = std::sqrt(d * d - r * r);
     const double ca = std::cos(alpha), sa = std::sin(alpha);
@@ -26,21 +26,28 @@ bool SilhouetteExtremes(Vec2 origin, const BodyState& target, Vec2* left, Vec2* 
     *angular_width = 2 * alpha;
     return true;
   }
-  std::vector<Vec2> corners = target.shape.vertices;
+  // A box's corners live on the stack: this runs for many candidates.
+  Vec2 box[4];
+  const Vec2* corners = target.shape.vertices.data();
+  std::size_t count = target.shape.vertices.size();
   if (target.shape.kind == ShapeKind::kBox) {
     const Vec2 h = target.shape.half_extents;
-    corners = {{h.x, h.y}, {-h.x, h.y}, {-h.x, -h.y}, {h.x, -h.y}};
+    box[0] = {h.x, h.y};
+    box[1] = {-h.x, h.y};
+    box[2] = {-h.x, -h.y};
+    box[3] = {h.x, -h.y};
+    corners = box;
+    count = 4;
   }
-  if (corners.empty()) return false;
-  // Outside the corners' bounding circle every corner lies ahead of the
-  // origin and the cross product orders them by angle; closer in, their
-  // angles from the centre direction do (the two cases of sensors.cc, kept
-  // apart so the same corner wins a tie).
+  if (count == 0) return false;
+  // Every corner lies ahead of the origin when it is outside the corners'
+  // bounding circle, and then the cross product orders them by angle; only
+  // the two extremes need an atan2.
   double bound2 = 0;
-  for (const Vec2& c : corners) bound2 = std::max(bound2, Dot(c, c));
+  for (std::size_t k = 0; k < count; ++k) bound2 = std::max(bound2, Dot(corners[k], corners[k]));
   Vec2 lv = ToWorld(target.pose, corners[0]) - origin, rv = lv;
   if (d * d > bound2) {
-    for (std::size_t k = 1; k < corners.size(); ++k) {
+    for (std::size_t k = 1; k < count; ++k) {
       const Vec2 v = ToWorld(target.pose, corners[k]) - origin;
       if (Cross(lv, v) > 0) lv = v;
       if (Cross(rv, v) < 0) rv = v;
@@ -50,18 +57,14 @@ bool SilhouetteExtremes(Vec2 origin, const BodyState& target, Vec2* left, Vec2* 
     *angular_width = std::atan2(Cross(u, lv), Dot(u, lv)) - std::atan2(Cross(u, rv), Dot(u, rv));
     return true;
   }
+  // Close up some corners may lie beside or behind the origin: order them by
+  // their angle from the centre direction instead.
   double lo = std::atan2(Cross(u, lv), Dot(u, lv)), hi = lo;
-  for (std::size_t k = 1; k < corners.size(); ++k) {
+  for (std::size_t k = 1; k < count; ++k) {
     const Vec2 v = ToWorld(target.pose, corners[k]) - origin;
     const double ang = std::atan2(Cross(u, v), Dot(u, v));
-    if (ang > hi) {
-      hi = ang;
-      lv = v;
-    }
-    if (ang < lo) {
-      lo = ang;
-      rv = v;
-    }
+    if (ang > hi) { hi = ang; lv = v; }
+    if (ang < lo) { lo = ang; rv = v; }
   }
   *left = origin + lv;
   *right = origin + rv;

@@ -8,6 +8,8 @@
 #include <stdexcept>
 #include <utility>
 
+#include "sim/line_of_sight.h"
+
 namespace coalesce::sim {
 
 namespace {
@@ -378,71 +380,6 @@ Pose2 SensorSystem::SensorPose(const BodyState& body, const DeviceDef& dev) cons
   return {p.x, p.y, body.pose.theta + dev.mount.theta};
 }
 
-bool SensorSystem::Silhouette(Vec2 origin, const BodyState& target, Vec2* left, Vec2* right,
-                              double* angular_width) {
-  const Vec2 centre{target.pose.x, target.pose.y};
-  const Vec2 delta = centre - origin;
-  const double d = Norm(delta);
-  *angular_width = 2 * M_PI;
-  if (d < 1e-12) return false;
-  const Vec2 u = (1.0 / d) * delta, n{-u.y, u.x};
-  if (target.shape.kind == ShapeKind::kCircle) {
-    const double r = target.shape.radius;
-    if (d <= r) return false;  // the sensor is inside the target
-    const double alpha = std::asin(r / d);
-    const double l = std::sqrt(d * d - r * r);
-    const double ca = std::cos(alpha), sa = std::sin(alpha);
-    *left = origin + l * (ca * u + sa * n);
-    *right = origin + l * (ca * u - (sa * n));
-    *angular_width = 2 * alpha;
-    return true;
-  }
-  // A box's corners live on the stack: this runs for many candidates.
-  Vec2 box[4];
-  const Vec2* corners = target.shape.vertices.data();
-  std::size_t count = target.shape.vertices.size();
-  if (target.shape.kind == ShapeKind::kBox) {
-    const Vec2 h = target.shape.half_extents;
-    box[0] = {h.x, h.y};
-    box[1] = {-h.x, h.y};
-    box[2] = {-h.x, -h.y};
-    box[3] = {h.x, -h.y};
-    corners = box;
-    count = 4;
-  }
-  if (count == 0) return false;
-  // Every corner lies ahead of the origin when it is outside the corners'
-  // bounding circle, and then the cross product orders them by angle; only
-  // the two extremes need an atan2.
-  double bound2 = 0;
-  for (std::size_t k = 0; k < count; ++k) bound2 = std::max(bound2, Dot(corners[k], corners[k]));
-  Vec2 lv = ToWorld(target.pose, corners[0]) - origin, rv = lv;
-  if (d * d > bound2) {
-    for (std::size_t k = 1; k < count; ++k) {
-      const Vec2 v = ToWorld(target.pose, corners[k]) - origin;
-      if (Cross(lv, v) > 0) lv = v;
-      if (Cross(rv, v) < 0) rv = v;
-    }
-    *left = origin + lv;
-    *right = origin + rv;
-    *angular_width = std::atan2(Cross(u, lv), Dot(u, lv)) - std::atan2(Cross(u, rv), Dot(u, rv));
-    return true;
-  }
-  // Close up some corners may lie beside or behind the origin: order them by
-  // their angle from the centre direction instead.
-  double lo = std::atan2(Cross(u, lv), Dot(u, lv)), hi = lo;
-  for (std::size_t k = 1; k < count; ++k) {
-    const Vec2 v = ToWorld(target.pose, corners[k]) - origin;
-    const double ang = std::atan2(Cross(u, v), Dot(u, v));
-    if (ang > hi) { hi = ang; lv = v; }
-    if (ang < lo) { lo = ang; rv = v; }
-  }
-  *left = origin + lv;
-  *right = origin + rv;
-  *angular_width = std::min(hi - lo, 2 * M_PI);
-  return true;
-}
-
 bool SensorSystem::Sees(Vec2 origin, int self, const BodyState& target, int target_index) {
   // The fiducial sensor and the camera of one robot often share the mount
   // point and many targets; within one Update the answer is the same.
@@ -465,7 +402,7 @@ bool SensorSystem::Sees(Vec2 origin, int self, const BodyState& target, int targ
     double width;
     // Without a silhouette (the origin inside or among the corners) the
     // centre ray alone decides.
-    if (Silhouette(origin, target, &left, &right, &width))
+    if (SilhouetteExtremes(origin, target, &left, &right, &width))
       visible = !occluded(left) || !occluded(right);
   }
   memo_.seen.emplace_back(target_index, visible);
@@ -588,7 +525,7 @@ void SensorSystem::RunCamera(int robot, DeviceState& dev, DeviceReading& out,
     if (!Sees(o, self, t, id)) continue;
     Vec2 left, right;
     double width;
-    Silhouette(o, t, &left, &right, &width);
+    SilhouetteExtremes(o, t, &left, &right, &width);
     CameraBlob blob;
     blob.body = id;
     if (color_name != nullptr) blob.color_name = *color_name;

@@ -160,11 +160,6 @@ class SensorSystem final : public RobotSensors {
   const DeviceState& FindDevice(int robot, const std::string& device) const;
   void MapBodies(const std::vector<BodyState>& bodies);
   Pose2 SensorPose(const BodyState& body, const DeviceDef& dev) const;
-  // The two extreme points of `target`'s silhouette seen from `origin`
-  // (world frame) and its angular width [rad]; false (width 2 pi) when the
-  // origin is inside a circle target or at its centre.
-  static bool Silhouette(Vec2 origin, const BodyState& target, Vec2* left, Vec2* right,
-                         double* angular_width);
   // The visibility rule above, for body `target_index` from `origin`,
   // ignoring body `self`; memoised per (self, origin) within one Update.
   bool Sees(Vec2 origin, int self, const BodyState& target, int target_index);
