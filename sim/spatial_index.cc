@@ -416,14 +416,8 @@ void SpatialIndex::GatherNear(Vec2 origin, double radius, int ignore, NearBodies
     // A small body within reach has its centre within radius + its bound,
     // hence in a centre cell of this square (floor and clamp are monotonic).
     const double reach = radius + max_small_bound_;
-    auto cx = [&](double x) {
-      return std::clamp(static_cast<int>(std::floor((x - grid_lo_.x) / cell_)), 0, nx_ - 1);
-    };
-    auto cy = [&](double y) {
-      return std::clamp(static_cast<int>(std::floor((y - grid_lo_.y) / cell_)), 0, ny_ - 1);
-    };
-    const int ix0 = cx(origin.x - reach), ix1 = cx(origin.x + reach);
-    const int iy0 = cy(origin.y - reach), iy1 = cy(origin.y + reach);
+    const int ix0 = CellX(origin.x - reach), ix1 = CellX(origin.x + reach);
+    const int iy0 = CellY(origin.y - reach), iy1 = CellY(origin.y + reach);
     for (int iy = iy0; iy <= iy1; ++iy) {
       const std::size_t row = static_cast<std::size_t>(iy) * nx_;
       for (int j = small_start_[row + ix0]; j < small_start_[row + ix1 + 1]; ++j)
@@ -589,14 +583,8 @@ void SpatialIndex::QueryCircle(Vec2 centre, double radius, std::vector<int>* out
       if (AabbMeetsDisc(entries_[i].box, centre, radius)) out->push_back(i);
     return;
   }
-  auto cx = [&](double x) {
-    return std::clamp(static_cast<int>(std::floor((x - grid_lo_.x) / cell_)), 0, nx_ - 1);
-  };
-  auto cy = [&](double y) {
-    return std::clamp(static_cast<int>(std::floor((y - grid_lo_.y) / cell_)), 0, ny_ - 1);
-  };
-  const int ix0 = cx(centre.x - radius), ix1 = cx(centre.x + radius);
-  const int iy0 = cy(centre.y - radius), iy1 = cy(centre.y + radius);
+  const int ix0 = CellX(centre.x - radius), ix1 = CellX(centre.x + radius);
+  const int iy0 = CellY(centre.y - radius), iy1 = CellY(centre.y + radius);
   for (int iy = iy0; iy <= iy1; ++iy)
     for (int ix = ix0; ix <= ix1; ++ix) {
       const std::size_t k = static_cast<std::size_t>(iy) * nx_ + ix;
@@ -632,17 +620,11 @@ void SpatialIndex::CentresIn(Vec2 centre, double radius, const Vec2* forward,
       if (inside(i)) out->push_back(i);
     return;
   }
-  auto cx = [&](double x) {
-    return std::clamp(static_cast<int>(std::floor((x - grid_lo_.x) / cell_)), 0, nx_ - 1);
-  };
-  auto cy = [&](double y) {
-    return std::clamp(static_cast<int>(std::floor((y - grid_lo_.y) / cell_)), 0, ny_ - 1);
-  };
   // Cell rectangles are widened by a hair so that rounding in floor() never
   // skips a cell whose centre lies on its edge.
   const double eps = 1e-9 * (1 + cell_);
-  const int ix0 = cx(centre.x - radius), ix1 = cx(centre.x + radius);
-  const int iy0 = cy(centre.y - radius), iy1 = cy(centre.y + radius);
+  const int ix0 = CellX(centre.x - radius), ix1 = CellX(centre.x + radius);
+  const int iy0 = CellY(centre.y - radius), iy1 = CellY(centre.y + radius);
   for (int iy = iy0; iy <= iy1; ++iy) {
     const double y0 = grid_lo_.y + iy * cell_ - eps, y1 = y0 + cell_ + 2 * eps;
     for (int ix = ix0; ix <= ix1; ++ix) {

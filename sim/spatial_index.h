@@ -8,6 +8,8 @@
 #ifndef COALESCE_SIM_SPATIAL_INDEX_H_
 #define COALESCE_SIM_SPATIAL_INDEX_H_
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <utility>
@@ -148,6 +150,13 @@ class SpatialIndex {
   double CellSize() const { return cell_; }
 
  private:
+  // The grid cell column / row holding coordinate x / y, clamped to the grid.
+  int CellX(double x) const {
+    return std::clamp(static_cast<int>(std::floor((x - grid_lo_.x) / cell_)), 0, nx_ - 1);
+  }
+  int CellY(double y) const {
+    return std::clamp(static_cast<int>(std::floor((y - grid_lo_.y) / cell_)), 0, ny_ - 1);
+  }
   // A body prepared for ray tests: pose trig and body-frame geometry cached.
   struct Entry {
     ShapeKind kind = ShapeKind::kBox;
