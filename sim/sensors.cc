@@ -491,7 +491,7 @@ void SensorSystem::RunFiducial(int robot, DeviceState& dev, DeviceReading& out,
     det.body = id;
     det.range = std::max(0.0, dev.rng.Normal(d, dev.noise_range));
     det.bearing = WrapNear(dev.rng.Normal(bearing, dev.noise_bearing));
-    det.heading = WrapAngle(dev.rng.Normal(WrapAngle(t.pose.theta - sp.theta), dev.noise_heading));
+    det.heading = WrapNear(dev.rng.Normal(WrapNear(t.pose.theta - sp.theta), dev.noise_heading));
     det.quality = FiducialQuality(d, bearing, dev.range, dev.fov, dev.quality_a, dev.quality_b);
     out.fiducial.detections.push_back(det);
   }

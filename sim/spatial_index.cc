@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 namespace coalesce::sim {
@@ -418,9 +419,39 @@ void SpatialIndex::GatherNear(Vec2 origin, double radius, int ignore, NearBodies
     const double reach = radius + max_small_bound_;
     const int ix0 = CellX(origin.x - reach), ix1 = CellX(origin.x + reach);
     const int iy0 = CellY(origin.y - reach), iy1 = CellY(origin.y + reach);
+    // With a half plane, a centre is kept only when Dot(axis, c) >= limit,
+    // limit below the bound every item is tested against; cells of a row
+    // wholly behind that line hold none and are not read. The test is linear
+    // in x along a row, so the cells kept are one run; one spare cell at the
+    // end of it and 1e-6 m on the limit cover the rounding of cell
+    // assignment and of this arithmetic, so no item the test would keep is
+    // skipped (the items gathered are the same, in the same order).
+    const double limit =
+        axis != nullptr ? Dot(*axis, origin) - (max_small_bound_ + slack + 1e-6) : 0;
     for (int iy = iy0; iy <= iy1; ++iy) {
       const std::size_t row = static_cast<std::size_t>(iy) * nx_;
-      for (int j = small_start_[row + ix0]; j < small_start_[row + ix1 + 1]; ++j)
+      int ia = ix0, ib = ix1;
+      if (axis != nullptr && std::isfinite(limit)) {
+        const double y_lo = grid_lo_.y + iy * cell_;
+        const double y_ext = axis->y > 0 ? y_lo + cell_ : y_lo;  // the row's best y
+        const double rest = limit - axis->y * y_ext;  // needed of axis->x * x
+        if (std::fabs(axis->x) >= 1e-3) {
+          const double x = rest / axis->x;  // the line's crossing of the row
+          const double k = std::clamp((x - grid_lo_.x) / cell_, ix0 - 2.0, ix1 + 2.0);
+          if (axis->x > 0) {
+            ia = std::max(ix0, static_cast<int>(std::floor(k)) - 1);
+          } else {
+            ib = std::min(ix1, static_cast<int>(std::floor(k)) + 1);
+          }
+        } else {
+          // Nearly parallel to the rows: the whole row or none of it.
+          const double x_ext = axis->x > 0 ? grid_lo_.x + (ix1 + 1) * cell_
+                                           : grid_lo_.x + ix0 * cell_;
+          if (axis->x * x_ext < rest - 1e-6) continue;
+        }
+      }
+      if (ia > ib) continue;
+      for (int j = small_start_[row + ia]; j < small_start_[row + ib + 1]; ++j)
         consider(small_items_[j], false);
     }
   }
@@ -475,20 +506,26 @@ void SpatialIndex::FanFirstHits(const NearBodies& near, Vec2 heading,
       hits[static_cast<std::size_t>(k)] = FirstHitNear(near, world_dir(k), max_range);
     return;
   }
-  std::vector<std::pair<double, int>>& order = fan->order;
-  order.clear();
-  for (int k = 0; k < count; ++k) {
-    const Vec2 l = local_dirs[static_cast<std::size_t>(k)];
-    order.emplace_back(PseudoAngle(l.x, l.y), k);
-  }
-  std::sort(order.begin(), order.end());
   std::vector<double>& keys = fan->keys;
   std::vector<int>& rays = fan->rays;
-  keys.clear();
-  rays.clear();
-  for (const auto& [key, ray] : order) {
-    keys.push_back(key);
-    rays.push_back(ray);
+  // Compared bit for bit, so a cached order is the one sorting would give.
+  if (fan->sorted_dirs.size() != local_dirs.size() ||
+      std::memcmp(fan->sorted_dirs.data(), local_dirs.data(), local_dirs.size() * sizeof(Vec2)) !=
+          0) {
+    std::vector<std::pair<double, int>>& order = fan->order;
+    order.clear();
+    for (int k = 0; k < count; ++k) {
+      const Vec2 l = local_dirs[static_cast<std::size_t>(k)];
+      order.emplace_back(PseudoAngle(l.x, l.y), k);
+    }
+    std::sort(order.begin(), order.end());
+    keys.clear();
+    rays.clear();
+    for (const auto& [key, ray] : order) {
+      keys.push_back(key);
+      rays.push_back(ray);
+    }
+    fan->sorted_dirs = local_dirs;
   }
   for (RayHit& h : hits) h.distance = max_range;
   // Pseudo-angles change by at least 0.5 per radian; 1e-6 of slack dwarfs

@@ -74,6 +74,9 @@ struct RayFan {
   std::vector<double> keys;                   // the pseudo-angles of `order`
   std::vector<int> rays;                      // the rays of `order`
   std::vector<RayHit> hits;                   // by ray
+  // The ray directions `order`, `keys` and `rays` were sorted for: a
+  // device casts the same fan every tick, so the sort is done once.
+  std::vector<Vec2> sorted_dirs;
 };
 
 // A snapshot of the bodies' shapes and poses with a uniform grid over their
