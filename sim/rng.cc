@@ -51,12 +51,7 @@ double Rng::Uniform() {
 
 double Rng::Uniform(double lo, double hi) { return lo + (hi - lo) * Uniform(); }
 
-double Rng::Normal(double mean, double sd) {
-  if (sd == 0) return mean;
-  if (has_spare_) {
-    has_spare_ = false;
-    return mean + sd * spare_;
-  }
+double Rng::NormalDraw(double mean, double sd) {
   double u, v, s;
   do {
     u = 2.0 * Uniform() - 1.0;

@@ -33,9 +33,21 @@ class Rng {
   // Gaussian with the given mean and standard deviation (sd >= 0; sd == 0
   // returns `mean` without consuming randomness, so a noiseless sensor does
   // not shift the stream of anything else).
-  double Normal(double mean, double sd);
+  double Normal(double mean, double sd) {
+    if (sd == 0) return mean;
+    // Every second deviate is the spare of the draw before: inline, so the
+    // many sensor readings that take one pay no call.
+    if (has_spare_) {
+      has_spare_ = false;
+      return mean + sd * spare_;
+    }
+    return NormalDraw(mean, sd);
+  }
 
  private:
+  // Normal's draw of a new pair (Marsaglia's polar method); keeps the spare.
+  double NormalDraw(double mean, double sd);
+
   std::uint64_t s_[4];
   bool has_spare_ = false;  // the polar method yields two deviates per draw
   double spare_ = 0;

@@ -1,6 +1,8 @@
 #include "sim/sensors.h"
 
 #include <algorithm>
+#include <bit>
+#include <cstdint>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -375,9 +377,23 @@ void SensorSystem::MapBodies(const std::vector<BodyState>& bodies) {
                                   " has no body in the body list");
 }
 
-Pose2 SensorSystem::SensorPose(const BodyState& body, const DeviceDef& dev) const {
-  const Vec2 p = ToWorld(body.pose, {dev.mount.x, dev.mount.y});
-  return {p.x, p.y, body.pose.theta + dev.mount.theta};
+Vec2 SensorSystem::CosSin(double theta) {
+  const auto bits = std::bit_cast<std::uint64_t>(theta);
+  for (int k = 0; k < 2; ++k)
+    if (std::bit_cast<std::uint64_t>(trig_theta_[k]) == bits) return trig_cs_[k];
+  const int k = trig_next_;
+  trig_next_ = 1 - k;
+  trig_theta_[k] = theta;
+  trig_cs_[k] = {std::cos(theta), std::sin(theta)};
+  return trig_cs_[k];
+}
+
+Pose2 SensorSystem::SensorPose(const BodyState& body, const DeviceDef& dev) {
+  // ToWorld's expression on a remembered cosine and sine: the same bits.
+  const Pose2& b = body.pose;
+  const Vec2 cs = CosSin(b.theta);
+  const double mx = dev.mount.x, my = dev.mount.y;
+  return {b.x + cs.x * mx - cs.y * my, b.y + cs.y * mx + cs.x * my, b.theta + dev.mount.theta};
 }
 
 bool SensorSystem::Sees(Vec2 origin, int self, const BodyState& target, int target_index) {
@@ -448,11 +464,17 @@ void SensorSystem::QueryFieldOfView(const DeviceState& dev, Vec2 origin, Vec2 ax
     // (its lower bound is at most its centre's distance); the sensing robot
     // is left out there, as its callers skip it anyway. The same tests as
     // the centre grid's, in ascending body order like its answer.
+    // The cosine test of InFieldOfView is made here too, on the same bits,
+    // so that a narrow camera sorts and visits only its few candidates.
     candidates_.clear();
     const double r2 = dev.range * dev.range;
+    const bool narrow = dev.fov < 2 * M_PI;
     for (const NearBodies::Item& it : near_.items) {
       const Vec2 d = Vec2{it.x, it.y} - origin;
-      if (Dot(d, d) <= r2 && (dev.fov > M_PI || Dot(axis, d) >= 0)) candidates_.push_back(it.id);
+      const double d2 = Dot(d, d);
+      if (!(d2 <= r2) || (dev.fov <= M_PI && !(Dot(axis, d) >= 0))) continue;
+      if (narrow && Dot(axis, d) < std::sqrt(d2) * dev.fov_cos_margin) continue;
+      candidates_.push_back(it.id);
     }
     std::sort(candidates_.begin(), candidates_.end());
     return;
@@ -468,7 +490,7 @@ void SensorSystem::RunFiducial(int robot, DeviceState& dev, DeviceReading& out,
                                const std::vector<BodyState>& bodies) {
   const int self = robot_body_[robot];
   const Pose2 sp = SensorPose(bodies[self], dev.def);
-  const Vec2 o{sp.x, sp.y}, axis{std::cos(sp.theta), std::sin(sp.theta)};
+  const Vec2 o{sp.x, sp.y}, axis = CosSin(sp.theta);
   out.fiducial.detections.clear();
   EnsureNear(index_, o, axis, self, PlanGather(robots_[robot].devices, index_.MaxSmallBound()),
              &near_);
@@ -501,7 +523,7 @@ void SensorSystem::RunCamera(int robot, DeviceState& dev, DeviceReading& out,
                              const std::vector<BodyState>& bodies) {
   const int self = robot_body_[robot];
   const Pose2 sp = SensorPose(bodies[self], dev.def);
-  const Vec2 o{sp.x, sp.y}, axis{std::cos(sp.theta), std::sin(sp.theta)};
+  const Vec2 o{sp.x, sp.y}, axis = CosSin(sp.theta);
   out.camera.blobs.clear();
   EnsureNear(index_, o, axis, self, PlanGather(robots_[robot].devices, index_.MaxSmallBound()),
              &near_);
@@ -549,7 +571,8 @@ void SensorSystem::RunRanges(int robot, DeviceState& dev, DeviceReading& out,
   scan.bearings.clear();
   scan.ranges.clear();
   scan.hit_body.clear();
-  const double ca = std::cos(sp.theta), sa = std::sin(sp.theta);
+  const Vec2 heading = CosSin(sp.theta);
+  const double ca = heading.x, sa = heading.y;
   EnsureNear(index_, o, {ca, sa}, self,
              PlanGather(robots_[robot].devices, index_.MaxSmallBound()), &near_);
   const int per_beam = dev.kind == DeviceKind::kLaser ? 1 : dev.rays;

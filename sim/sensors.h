@@ -159,7 +159,10 @@ class SensorSystem final : public RobotSensors {
   DeviceState& FindDevice(int robot, const std::string& device);
   const DeviceState& FindDevice(int robot, const std::string& device) const;
   void MapBodies(const std::vector<BodyState>& bodies);
-  Pose2 SensorPose(const BodyState& body, const DeviceDef& dev) const;
+  Pose2 SensorPose(const BodyState& body, const DeviceDef& dev);
+  // {cos, sin} of `theta`, remembered for the last two angles asked (the
+  // devices of one robot ask for its heading and their own in turn).
+  Vec2 CosSin(double theta);
   // The visibility rule above, for body `target_index` from `origin`,
   // ignoring body `self`; memoised per (self, origin) within one Update.
   bool Sees(Vec2 origin, int self, const BodyState& target, int target_index);
@@ -196,6 +199,10 @@ class SensorSystem final : public RobotSensors {
   VisibilityMemo memo_;
   NearBodies near_;  // scratch: the bodies around the current sensor origin
   RayFan fan_;       // scratch: a laser's or sonar's rays
+  // CosSin's memo: two angles and their {cos, sin}, compared bit for bit.
+  double trig_theta_[2] = {0, 0};
+  Vec2 trig_cs_[2] = {{1, 0}, {1, 0}};
+  int trig_next_ = 0;
   SpatialIndex index_;
   std::int64_t device_updates_ = 0;
   double last_time_ = 0;
