@@ -10,6 +10,9 @@ namespace coalesce::sim {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+// RayFan::bucket_first: 16 buckets per unit of pseudo-angle over [0, 4).
+constexpr double kFanBucketsPerUnit = 16;
+constexpr int kFanBuckets = 64;
 
 // Ray against a box centred on the origin (body frame): the slab method.
 double RayBoxLocal(Vec2 half, Vec2 o, Vec2 d, double max_t) {
@@ -498,12 +501,18 @@ void SpatialIndex::FanFirstHits(const NearBodies& near, Vec2 heading,
   };
   std::vector<RayHit>& hits = fan->hits;
   hits.assign(static_cast<std::size_t>(count), RayHit{});
+  // Turned once per fan, not per body tested.
+  std::vector<Vec2>& dirs = fan->dirs;
+  dirs.clear();
+  for (int k = 0; k < count; ++k) dirs.push_back(world_dir(k));
   bool fits = count > 1 && max_range >= 0 && max_range <= near.radius;
   for (int k = 0; fits && k < count; ++k)
-    fits = !(max_range * std::min(0.0, Dot(near.axis, world_dir(k))) < -near.slack);
+    fits = !(max_range * std::min(0.0, Dot(near.axis, dirs[static_cast<std::size_t>(k)])) <
+             -near.slack);
   if (!fits) {
     for (int k = 0; k < count; ++k)
-      hits[static_cast<std::size_t>(k)] = FirstHitNear(near, world_dir(k), max_range);
+      hits[static_cast<std::size_t>(k)] =
+          FirstHitNear(near, dirs[static_cast<std::size_t>(k)], max_range);
     return;
   }
   std::vector<double>& keys = fan->keys;
@@ -526,7 +535,21 @@ void SpatialIndex::FanFirstHits(const NearBodies& near, Vec2 heading,
       rays.push_back(ray);
     }
     fan->sorted_dirs = local_dirs;
+    fan->bucket_first.assign(kFanBuckets, 0);
+    for (int b = 0; b < kFanBuckets; ++b)
+      fan->bucket_first[static_cast<std::size_t>(b)] = static_cast<int>(
+          std::lower_bound(keys.begin(), keys.end(), b / kFanBucketsPerUnit) - keys.begin());
   }
+  const std::vector<int>& bucket_first = fan->bucket_first;
+  // The bucket of a pseudo-angle x in [0, 4): x * 16 is exact (a power of
+  // two), so the bucket's start b / 16 <= x and every key before
+  // bucket_first[b] is < x; a short scan from there gives std::lower_bound's
+  // and std::upper_bound's answers exactly.
+  auto bucket = [&](double x) {
+    const double f = std::floor(x * kFanBucketsPerUnit);
+    return bucket_first[static_cast<std::size_t>(f < kFanBuckets ? static_cast<int>(f)
+                                                                  : kFanBuckets - 1)];
+  };
   for (RayHit& h : hits) h.distance = max_range;
   // Pseudo-angles change by at least 0.5 per radian; 1e-6 of slack dwarfs
   // the rounding of the tangents and of turning the rays.
@@ -535,7 +558,7 @@ void SpatialIndex::FanFirstHits(const NearBodies& near, Vec2 heading,
   auto test = [&](const NearBodies::Item& it, int k, bool* changed) {
     RayHit& h = hits[static_cast<std::size_t>(k)];
     if (it.near > h.distance) return;
-    const Vec2 dir = world_dir(k);
+    const Vec2 dir = dirs[static_cast<std::size_t>(k)];
     if (!MayHit(it.x, it.y, it.bound, origin, dir, h.distance)) return;
     const double t = CastExact(entries_[it.id], origin, dir, h.distance);
     if (t < 0) return;
@@ -546,11 +569,17 @@ void SpatialIndex::FanFirstHits(const NearBodies& near, Vec2 heading,
     }
   };
   // Rays with lo <= key (first index) and key <= hi (one past the last).
-  auto first_from = [&](double lo) {
-    return std::lower_bound(keys.begin(), keys.end(), lo) - keys.begin();
+  auto first_from = [&](double lo) -> std::ptrdiff_t {
+    if (!(lo >= 0)) return std::lower_bound(keys.begin(), keys.end(), lo) - keys.begin();
+    std::ptrdiff_t j = bucket(lo);
+    while (j < count && keys[static_cast<std::size_t>(j)] < lo) ++j;
+    return j;
   };
-  auto end_at = [&](double hi) {
-    return std::upper_bound(keys.begin(), keys.end(), hi) - keys.begin();
+  auto end_at = [&](double hi) -> std::ptrdiff_t {
+    if (!(hi >= 0)) return std::upper_bound(keys.begin(), keys.end(), hi) - keys.begin();
+    std::ptrdiff_t j = bucket(hi);
+    while (j < count && keys[static_cast<std::size_t>(j)] <= hi) ++j;
+    return j;
   };
   for (const NearBodies::Item& it : near.items) {
     // Sorted by near: a body no nearer than every ray's best hit changes nothing.
@@ -591,7 +620,7 @@ void SpatialIndex::FanFirstHits(const NearBodies& near, Vec2 heading,
   }
   for (int k = 0; k < count; ++k) {
     RayHit& h = hits[static_cast<std::size_t>(k)];
-    h.point = origin + h.distance * world_dir(k);
+    h.point = origin + h.distance * dirs[static_cast<std::size_t>(k)];
   }
 }
 

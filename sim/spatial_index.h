@@ -74,9 +74,14 @@ struct RayFan {
   std::vector<double> keys;                   // the pseudo-angles of `order`
   std::vector<int> rays;                      // the rays of `order`
   std::vector<RayHit> hits;                   // by ray
+  std::vector<Vec2> dirs;                     // by ray, world frame
   // The ray directions `order`, `keys` and `rays` were sorted for: a
   // device casts the same fan every tick, so the sort is done once.
   std::vector<Vec2> sorted_dirs;
+  // bucket_first[b]: the first index into `keys` with key >= b / 16, for
+  // b in [0, 64): where a search for a pseudo-angle in [b / 16, (b + 1) / 16)
+  // starts.
+  std::vector<int> bucket_first;
 };
 
 // A snapshot of the bodies' shapes and poses with a uniform grid over their
