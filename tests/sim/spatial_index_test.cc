@@ -268,6 +268,48 @@ TEST(SpatialIndex, GatheredBodiesGiveTheGridsAnswers) {
   }
 }
 
+// GatherNear with a half plane skips grid cells wholly behind it; the grid
+// must gather exactly the bodies (and lower bounds, in order) that brute
+// force does, for headings along, across and nearly along the grid rows and
+// for origins on cell edges and outside the grid.
+TEST(SpatialIndex, HalfPlaneGatherSkipsOnlyCellsWithNothingAhead) {
+  Rng rng = DeriveStream(3, "spatial_index_half_plane_test");
+  std::vector<BodyState> bodies;
+  const int n = 300;
+  for (int i = 0; i < n; ++i) {
+    const Pose2 pose{rng.Uniform(0, 24), rng.Uniform(0, 24), rng.Uniform(-M_PI, M_PI)};
+    const double size = rng.Uniform(0.05, 0.4);
+    bodies.push_back(i % 2 == 0 ? Body(Circle(size), pose) : Body(Box(size, 0.5 * size), pose));
+  }
+  SpatialIndex grid(2.0, false), brute(2.0, true);
+  grid.Build(bodies);
+  brute.Build(bodies);
+  const double headings[] = {0, M_PI / 2, M_PI, -M_PI / 2, 1e-4, M_PI / 2 + 1e-4, -M_PI / 2 - 2e-4,
+                             M_PI / 2 - 1e-3, 0.3, -2.5};
+  NearBodies a, b;
+  int gathered = 0, compared = 0;
+  for (int k = 0; k < 400; ++k) {
+    Vec2 o{rng.Uniform(-3, 27), rng.Uniform(-3, 27)};
+    if (k % 4 == 0) o.x = std::round(o.x / 2) * 2;  // on a cell edge (the grid starts near 0)
+    const double theta = k < 40 ? headings[k % 10] : rng.Uniform(-M_PI, M_PI);
+    const Vec2 axis = Dir(theta);
+    const double radius = rng.Uniform(0.5, 9);
+    const double slack = k % 3 == 0 ? 0.0 : grid.MaxSmallBound() + 1e-6;
+    const int self = static_cast<int>(rng.NextU64() % n);
+    grid.GatherNear(o, radius, self, &a, &axis, slack);
+    brute.GatherNear(o, radius, self, &b, &axis, slack);
+    ASSERT_EQ(a.items.size(), b.items.size()) << "case " << k;
+    for (std::size_t j = 0; j < a.items.size(); ++j) {
+      ASSERT_EQ(a.items[j].id, b.items[j].id) << "case " << k;
+      ASSERT_EQ(a.items[j].near, b.items[j].near) << "case " << k;
+    }
+    gathered += static_cast<int>(a.items.size());
+    ++compared;
+  }
+  EXPECT_EQ(compared, 400);
+  EXPECT_GT(gathered, 400 * 5);  // the gathers are not trivially empty
+}
+
 TEST(SpatialIndex, SparseWorldCapsTheCellCount) {
   std::vector<BodyState> bodies = {Body(Circle(0.1), {0, 0, 0}), Body(Circle(0.1), {1000, 1000, 0})};
   SpatialIndex index(0.1);
