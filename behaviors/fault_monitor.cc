@@ -229,11 +229,14 @@ void FaultMonitor::CheckStall(double time, int robot, const WheelCommand& comman
     s.probe_expected_t = speed * options_.probe_time;
     s.probe_expected_r = 0;
   } else {
-    // Turning left (w > 0) is probed by turning right.
+    // Turning left (w > 0) is probed by turning right while backing off: a
+    // body that cannot turn is mostly wedged against something it touches
+    // (another robot's corner), and may free itself only by backing away.
+    // Either half of the motion clears it; a dead drive gives neither.
     const double sign = w_int > 0 ? 1 : -1;
-    s.probe = {sign * speed, -sign * speed};
-    s.probe_expected_t = 0;
-    s.probe_expected_r = 2 * speed / b * options_.probe_time;
+    s.probe = {-speed + sign * 0.5 * speed, -speed - sign * 0.5 * speed};
+    s.probe_expected_t = speed * options_.probe_time;
+    s.probe_expected_r = speed / b * options_.probe_time;
   }
   s.poses.clear();
   s.poses.push_back({source->stamp, source->pose.pose});

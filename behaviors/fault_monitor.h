@@ -19,8 +19,11 @@
 //   bumper touches something on the side it drives toward (blocked). A
 //   healthy robot pushing against something it cannot move looks the same,
 //   so a suspect is probed: for `probe_time` seconds it is commanded the
-//   opposite motion (back off at `probe_speed`, or turn the other way). A
-//   robot that moves at least half of the probe's motion is healthy (it was
+//   opposite motion (back off at `probe_speed`; or, for a stalled turn, back
+//   off at `probe_speed` while turning the other way at half that wheel
+//   speed: a body that cannot turn is mostly wedged against a corner). A
+//   robot that moves at least half of the probe's translation or of its
+//   turn is healthy (it was
 //   blocked, not broken); one that does not is stalled.
 // - A silent device. A device whose last reading is older than
 //   `silent_periods` periods (1 / rate, rate from DeviceDef "rate" [10 Hz])

@@ -47,6 +47,22 @@ double FrontReach(const sim::RobotTypeDef* type) {
   return 0.2;
 }
 
+double SideReach(const sim::RobotTypeDef* type) {
+  if (type == nullptr) return 0.2;
+  switch (type->shape.kind) {
+    case sim::ShapeKind::kCircle:
+      return type->shape.radius;
+    case sim::ShapeKind::kBox:
+      return type->shape.half_extents.y;
+    case sim::ShapeKind::kPolygon: {
+      double reach = 0;
+      for (const sim::Vec2& v : type->shape.vertices) reach = std::max(reach, std::abs(v.y));
+      return reach;
+    }
+  }
+  return 0.2;
+}
+
 WheelCommand TurnTo(const sim::Pose2& pose, double heading, double speed) {
   const double error = sim::WrapAngle(heading - pose.theta);
   // Proportional in the last 20 degrees so the turn settles without chatter.

@@ -33,6 +33,8 @@ sim::Vec2 SensedPoint(const sim::Pose2& body_pose, const sim::DeviceReading& dev
 // Distance [m] from a body's origin to its front edge along +x (half the
 // length of a box, the radius of a circle).
 double FrontReach(const sim::RobotTypeDef* type);
+// Half the body's extent across its heading [m] (0.2 without a type).
+double SideReach(const sim::RobotTypeDef* type);
 
 // Wheel commands that turn in place toward world heading `heading` [rad],
 // at most `speed` [m/s] per wheel.

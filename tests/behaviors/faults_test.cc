@@ -113,13 +113,13 @@ TEST(FaultMonitorTest, TheProbeCommandsTheOppositeMotion) {
   ASSERT_TRUE(m.Probing(0));
   EXPECT_LT(m.ProbeCommand(0).left, 0);
   EXPECT_LT(m.ProbeCommand(0).right, 0);
-  // A pure turn to the left is probed by a turn to the right.
+  // A pure turn to the left is probed by a turn to the right while backing off.
   Synthetic s2;
   FaultMonitor m2(s2.def, On());
   Drive(m2, s2, 0, 2.2, {-0.2, 0.2}, [](double) { return sim::Pose2{1, 1, 0}; });
   ASSERT_TRUE(m2.Probing(0));
-  EXPECT_GT(m2.ProbeCommand(0).left, 0);
-  EXPECT_LT(m2.ProbeCommand(0).right, 0);
+  EXPECT_GT(m2.ProbeCommand(0).left, m2.ProbeCommand(0).right);
+  EXPECT_LT(m2.ProbeCommand(0).left + m2.ProbeCommand(0).right, 0);
 }
 
 TEST(FaultMonitorTest, ABlockedRobotThatBacksOffInTheProbeIsHealthy) {
