@@ -15,6 +15,7 @@ constexpr double kLost = 1.5;         // s without seeing the pushed puck: give 
 constexpr double kLostApproach = 8.0; // s, the same while going round it (it faces away)
 constexpr double kGoalMargin = 0.25;  // m inside the goal area's rim: surely in despite camera lag
 constexpr double kSweep = 0.4;        // m ahead of the bumper a pusher's body sweeps on its way in
+constexpr double kTouch = 0.15;       // m ahead of the bumper: about to touch
 
 double Number(const TaskSpec& t, const char* key, double fallback) {
   auto it = t.numbers.find(key);
@@ -79,7 +80,7 @@ bool ForageBehavior::InGoalArea(sim::Vec2 p) const {
   return sim::Norm(*task_.goal - p) < task_.goal_radius - kGoalMargin;
 }
 
-bool ForageBehavior::DeliveredAhead(const Agent& a, const sim::Pose2& pose) const {
+bool ForageBehavior::DeliveredAhead(const Agent& a, const sim::Pose2& pose, double sweep) const {
   const double reach = FrontReach(a.member.type);
   const double half_width = SideReach(a.member.type);
   const sim::Vec2 fwd{std::cos(pose.theta), std::sin(pose.theta)};
@@ -87,7 +88,7 @@ bool ForageBehavior::DeliveredAhead(const Agent& a, const sim::Pose2& pose) cons
   for (const sim::Vec2& q : a.delivered_at) {
     const sim::Vec2 d = q - sim::Vec2{pose.x, pose.y};
     const double along = sim::Dot(d, fwd), across = sim::Dot(d, left);
-    if (along > 0 && along < reach + kSweep && std::abs(across) < half_width + 0.1) return true;
+    if (along > 0 && along < reach + sweep && std::abs(across) < half_width + 0.1) return true;
   }
   return false;
 }
@@ -179,15 +180,6 @@ WheelCommand ForageBehavior::StepAgent(double time, Agent& a, const sim::RobotRe
       return {};
     }
   }
-  if ((a.phase == Phase::kSearch || a.phase == Phase::kApproach) && !cleanup_ &&
-      DeliveredAhead(a, pose)) {
-    // Neither the random walk nor the way to a puck sees pucks in its path:
-    // back off and walk on rather than bulldoze the delivered ones out of
-    // the goal area.
-    set_phase(Phase::kBackOff);
-    a.turn_sign = a.turn_sign > 0 ? -1 : 1;
-    return {};
-  }
   switch (a.phase) {
     case Phase::kSearch: {
       if (FindPuck(time, a, r, pose, false)) {
@@ -233,7 +225,7 @@ WheelCommand ForageBehavior::StepAgent(double time, Agent& a, const sim::RobotRe
     }
     case Phase::kPush: {
       claim();
-      if (InPlace(a.puck) || (!cleanup_ && InGoalArea(a.puck) && DeliveredAhead(a, pose))) {
+      if (InPlace(a.puck) || (!cleanup_ && InGoalArea(a.puck) && DeliveredAhead(a, pose, kSweep))) {
         channel.Post({a.member.robot, time, "delivered", {a.puck.x, a.puck.y}});
         set_phase(Phase::kBackOff);
         a.turn_sign = a.turn_sign > 0 ? -1 : 1;
@@ -262,7 +254,7 @@ WheelCommand ForageBehavior::StepAgent(double time, Agent& a, const sim::RobotRe
       const double t = time - a.phase_since;
       if (t < 1.2) {
         // Not backwards into a delivered puck: turn at once instead.
-        if (!cleanup_ && DeliveredAhead(a, sim::Pose2{pose.x, pose.y, pose.theta + M_PI})) {
+        if (!cleanup_ && DeliveredAhead(a, sim::Pose2{pose.x, pose.y, pose.theta + M_PI}, kTouch)) {
           a.phase_since = time - 1.2;
           return {};
         }

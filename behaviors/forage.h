@@ -13,10 +13,9 @@
 //            Pucks within that or near a reported delivery are left alone.
 //            A member pushing a puck that is already inside the area by
 //            0.25 m stops there when a reported delivery lies in the path
-//            its body sweeps next, so it does not shove that puck back out;
-//            a member searching or on its way to a puck backs off and walks
-//            on instead of driving through one, and one backing off turns
-//            at once instead of reversing into one.
+//            its body sweeps next, so it does not shove that puck back out,
+//            and one backing off turns at once instead of reversing into a
+//            reported delivery. (The random walk itself does not avoid them.)
 //   cleanup  pushes pucks to the nearest wall of the arena, whose extent
 //            comes from numbers "arena_width" and "arena_height" (m, arena
 //            [0, w] x [0, h]; required); delivered when the puck's estimate
@@ -92,8 +91,8 @@ class ForageBehavior final : public TaskBehavior {
   // Whether `p` lies inside the goal area by a margin (forage only).
   bool InGoalArea(sim::Vec2 p) const;
   // Whether a reported delivery lies in the corridor its body sweeps next
-  // (body frame: ahead of it within a short distance, within its width).
-  bool DeliveredAhead(const Agent& a, const sim::Pose2& pose) const;
+  // (body frame: at most `sweep` m ahead of its front, within its width).
+  bool DeliveredAhead(const Agent& a, const sim::Pose2& pose, double sweep) const;
   // The nearest visible puck of the task's colour not in place, not claimed
   // by another member; false when none. Updates `a.puck` when tracking.
   bool FindPuck(double time, Agent& a, const sim::RobotReadings& r, const sim::Pose2& pose,
