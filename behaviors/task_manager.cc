@@ -85,13 +85,11 @@ void JudgeNavigate(const TaskSpec& spec, const std::vector<Member>& members,
 
 // Records when a task's target (a sentry task's intruder, a robot or an
 // object) first moves while the task runs: faster than 5 cm/s.
-void ObserveTaskTarget(double time, const TaskSpec& spec, const sim::WorldDef& def,
-                       const std::vector<sim::BodyState>& bodies,
-                       const std::vector<int>& robot_body, const std::vector<int>& object_body,
-                       double* moved_at) {
-  if (spec.type != "sentry" || *moved_at >= 0) return;
-  const int body = TargetBody(def, spec.target, robot_body, object_body);
-  if (body >= 0 && sim::Norm(bodies[body].velocity) > 0.05) *moved_at = time;
+// `body` is the target's body index (-1: none), resolved once at the start.
+void ObserveTaskTarget(double time, const TaskSpec& spec, int body,
+                       const std::vector<sim::BodyState>& bodies, double* moved_at) {
+  if (spec.type != "sentry" || *moved_at >= 0 || body < 0) return;
+  if (sim::Norm(bodies[body].velocity) > 0.05) *moved_at = time;
 }
 
 // Forage/cleanup: the pucks of the task's colour in place now that were not
@@ -280,6 +278,7 @@ void TaskManager::AllocationRound(double time, const std::vector<sim::BodyState>
     run.channel = MakeChannel(run.members);
     const int object = ObjectIndex(specs_[task].target);
     if (object >= 0) run.target_start = bodies[object_body[object]].pose;
+    run.target_body = TargetBody(def_, specs_[task].target, robot_body, object_body);
     // Faults: a repaired task restarts from where it stands (task_repair.cc).
     run.behavior->Start(time, StartSpec(time, run, bodies, object_body), run.members);
     rec.state = TaskState::kRunning;
@@ -376,8 +375,7 @@ void TaskManager::Step(double time, const std::vector<sim::BodyState>& bodies,
     next_round_ = waiting ? time + options_.reannounce_every : -1;
   }
   for (auto it = running_.begin(); it != running_.end();) {
-    ObserveTaskTarget(time, specs_[it->task], def_, bodies, robot_body, object_body,
-                      &it->target_moved_at);
+    ObserveTaskTarget(time, specs_[it->task], it->target_body, bodies, &it->target_moved_at);
     std::vector<const sim::RobotReadings*> readings;
     for (const Member& m : it->members) readings.push_back(&sensors.Readings(m.robot));
     const std::vector<WheelCommand> cmds = it->behavior->Step(time, readings, *it->channel);

@@ -147,6 +147,7 @@ class TaskManager {
     std::vector<Member> members;
     std::unique_ptr<Channel> channel;  // the coalition's messages
     sim::Pose2 target_start;  // the pushed object's pose at the start
+    int target_body = -1;         // the target's body index (an object or a robot), -1 none
     double target_moved_at = -1;  // s: when the target (a sentry's intruder) was first seen moving
   };
 
