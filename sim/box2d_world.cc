@@ -2,7 +2,10 @@
 
 #include <box2d/box2d.h>
 
+#include <sys/time.h>
+
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
@@ -402,4 +405,39 @@ std::uint64_t Box2dWorld::StateHash() const {
 
 std::unique_ptr<World> MakeBox2dWorld(const WorldDef& def) { return std::make_unique<Box2dWorld>(def); }
 
+namespace {
+std::atomic<bool> box2d_profiling{false};
+}  // namespace
+
+void SetBox2dProfiling(bool on) { box2d_profiling.store(on, std::memory_order_relaxed); }
+bool Box2dProfiling() { return box2d_profiling.load(std::memory_order_relaxed); }
+
 }  // namespace coalesce::sim
+
+// b2Timer, as declared in <box2d/b2_timer.h> (its Linux members: seconds and
+// microseconds of gettimeofday at the last reset). A start of zero marks a
+// timer reset while profiling was off, so switching profiling on never
+// reports a duration measured from the epoch.
+#if defined(__linux__)
+b2Timer::b2Timer() { Reset(); }
+
+void b2Timer::Reset() {
+  m_start_sec = 0;
+  m_start_usec = 0;
+  if (!coalesce::sim::Box2dProfiling()) return;
+  timeval t;
+  gettimeofday(&t, nullptr);
+  m_start_sec = static_cast<unsigned long long>(t.tv_sec);
+  m_start_usec = static_cast<unsigned long long>(t.tv_usec);
+}
+
+float b2Timer::GetMilliseconds() const {
+  if (m_start_sec == 0 || !coalesce::sim::Box2dProfiling()) return 0.0f;
+  timeval t;
+  gettimeofday(&t, nullptr);
+  const long long us = (static_cast<long long>(t.tv_sec) - static_cast<long long>(m_start_sec)) *
+                           1000000 +
+                       (static_cast<long long>(t.tv_usec) - static_cast<long long>(m_start_usec));
+  return 0.001f * static_cast<float>(us);
+}
+#endif

@@ -111,6 +111,19 @@ class Box2dWorld : public World {
   std::int64_t steps_ = 0;
 };
 
+// Box2D 2.4.1 times every step, every island of every step and each solver
+// phase with gettimeofday for b2World::GetProfile(), which Coalesce never
+// reads: at 1000 robots (1000 islands) that is about 6000 clock reads per
+// step, 8% of the step on this project's machine. This library defines
+// b2Timer's members itself; libbox2d calls them through its PLT, so in a
+// process linking this library Box2D's own timers are replaced (ELF symbol
+// interposition) by ones that read the clock only while profiling is on.
+// Off by default; on, GetProfile() reports as stock Box2D does. Process-wide,
+// safe to call from any thread. Where interposition does not happen (another
+// platform, a Box2D built with hidden visibility), this changes nothing.
+void SetBox2dProfiling(bool on);
+bool Box2dProfiling();
+
 }  // namespace coalesce::sim
 
 #endif  // COALESCE_SIM_BOX2D_WORLD_H_

@@ -4,14 +4,35 @@
 // can), contacts, walls and faults.
 #include "sim/box2d_world.h"
 
+#include <box2d/box2d.h>
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
+#include <thread>
 
 #include "sim/world.h"
 
 namespace coalesce::sim {
 namespace {
+
+// Box2D's own timers are the library's (symbol interposition): silent while
+// profiling is off, measuring as stock Box2D does while it is on. Were the
+// interposition lost, the first expectation would fail.
+TEST(Box2dProfiling, Box2dTimersReadTheClockOnlyWhileProfiling) {
+  ASSERT_FALSE(Box2dProfiling());
+  const b2Timer off;
+  std::this_thread::sleep_for(std::chrono::milliseconds(3));
+  EXPECT_EQ(off.GetMilliseconds(), 0.0f);
+  SetBox2dProfiling(true);
+  const b2Timer on;
+  std::this_thread::sleep_for(std::chrono::milliseconds(3));
+  EXPECT_GE(on.GetMilliseconds(), 2.5f);
+  // Reset while profiling was off: no duration from the epoch.
+  EXPECT_EQ(off.GetMilliseconds(), 0.0f);
+  SetBox2dProfiling(false);
+  EXPECT_EQ(on.GetMilliseconds(), 0.0f);
+}
 
 // Heavy crate: 1 m x 1 m, 15 kg, mu 0.25: ground friction 0.25 * 15 * 9.81 =
 // 36.8 N, above one default robot's 25 N traction and below two robots' 50 N.

@@ -189,9 +189,11 @@ double CoalesceSeconds(const sim::WorldDef& def, std::int64_t steps, bool sensor
     }
     world->Step();
     if (sensors_on) {
-      const auto s0 = Clock::now();
+      // The split is wall time: reading this thread's CPU clock is a system
+      // call (1.5 us here), twice per step it would weigh on the total.
+      const auto s0 = std::chrono::steady_clock::now();
       sensors.Update(world->Time(), world->Bodies(), world->Contacts());
-      in_sensors += Seconds(s0, Clock::now());
+      in_sensors += std::chrono::duration<double>(std::chrono::steady_clock::now() - s0).count();
     }
   }
   if (sensor_seconds != nullptr) *sensor_seconds = in_sensors;
@@ -203,6 +205,8 @@ constexpr const char* kHelp = R"(usage: coalesce bench sim [--quick] [--reps N] 
 Prints, for 10, 100 and 1000 wandering robots at 60 Hz physics, steps per
 second and the real-time factor of bare Box2D stepping the same bodies with
 the same wheel commands (wander driving blind, computed before the timing),
+once as Box2D ships (stock: its step profiler reading the clock per island)
+and once with that profiler off as Coalesce runs it,
 of Coalesce's world replaying those commands without sensors, and of
 Coalesce with bumper, fiducial, camera and a 16-beam laser on every robot at
 10 Hz read by live wander controllers; the sensor system alone with its grid
@@ -238,9 +242,9 @@ int BenchSimCommand(const std::vector<std::string>& args, Io& io) {
   io.out << "coalesce bench sim on " << MachineDescription() << ", one thread, CPU time; medians of "
          << reps << " runs\n\n";
   char line[256];
-  std::snprintf(line, sizeof line, "%6s %8s | %10s %7s | %10s %7s %6s | %10s %7s | %9s\n", "robots",
-                "sim s", "bare st/s", "bare RT", "no-sens", "RT", "ratio", "sensors", "RT",
-                "sens ms/st");
+  std::snprintf(line, sizeof line, "%6s %8s | %8s | %10s %7s | %10s %7s %6s | %10s %7s | %9s\n",
+                "robots", "sim s", "stock RT", "bare st/s", "bare RT", "no-sens", "RT", "ratio",
+                "sensors", "RT", "sens ms/st");
   io.out << line;
   const std::vector<int> sizes = only_robots > 0 ? std::vector<int>{only_robots}
                                                  : std::vector<int>{10, 100, 1000};
@@ -251,8 +255,11 @@ int BenchSimCommand(const std::vector<std::string>& args, Io& io) {
     const sim::WorldDef def = sim::MakeSensorBenchWorld(world_options);
     const std::int64_t steps = static_cast<std::int64_t>(sim_seconds / def.physics.time_step);
     const std::vector<behaviors::WheelCommand> commands = BlindCommands(def, steps);
-    std::vector<double> bare, plain, full, sens;
+    std::vector<double> stock, bare, plain, full, sens;
     for (int r = 0; r < reps; ++r) {
+      sim::SetBox2dProfiling(true);
+      stock.push_back(BareBox2dSeconds(def, steps, commands));
+      sim::SetBox2dProfiling(false);
       bare.push_back(BareBox2dSeconds(def, steps, commands));
       plain.push_back(CoalesceSeconds(def, steps, false, &commands, nullptr));
       double s = 0;
@@ -260,13 +267,16 @@ int BenchSimCommand(const std::vector<std::string>& args, Io& io) {
       sens.push_back(s);
     }
     const double b = Median(bare), p = Median(plain), f = Median(full), s = Median(sens);
+    const double st = Median(stock);
     std::snprintf(line, sizeof line,
-                  "%6d %8.0f | %10.0f %6.1fx | %10.0f %6.1fx %5.2fx | %10.0f %6.1fx | %9.3f\n", n,
-                  sim_seconds, steps / b, sim_seconds / b, steps / p, sim_seconds / p, p / b,
-                  steps / f, sim_seconds / f, 1000 * s / steps);
+                  "%6d %8.0f | %7.1fx | %10.0f %6.1fx | %10.0f %6.1fx %5.2fx | %10.0f %6.1fx | %9.3f\n",
+                  n, sim_seconds, sim_seconds / st, steps / b, sim_seconds / b, steps / p,
+                  sim_seconds / p, p / b, steps / f, sim_seconds / f, 1000 * s / steps);
     io.out << line;
   }
-  io.out << "\n(ratio: CPU time of Coalesce without sensors over bare Box2D; RT: simulated over CPU time)\n\n";
+  io.out << "\n(ratio: CPU time of Coalesce without sensors over bare Box2D; RT: simulated over CPU "
+            "time;\n stock: bare Box2D with its step profiler's timers on, as Box2D ships; every other "
+            "column\n runs with them off, see SetBox2dProfiling)\n\n";
   if (only_robots > 0) return kExitOk;
 
   io.out << "sensor system alone (1 s simulated, 60 Hz ticks, sensors at 10 Hz):\n";
