@@ -82,12 +82,16 @@ inline double WrapNear(double a) {
   return a;
 }
 
-// Whether a target at `local` (sensor frame) is within half the field of
-// view; its bearing goes to `bearing`. The cosine test rejects most targets
-// outside a narrow field before the atan2.
-inline bool InFieldOfView(Vec2 local, double dist, double fov, double cos_margin,
-                          double* bearing) {
-  if (fov < 2 * M_PI && local.x < dist * cos_margin) return false;
+// The field-of-view test in two parts. BeforeFieldOfView is the cheap
+// necessary condition (a cosine against the margin, `dist` = |local|) that
+// rejects most targets outside a narrow field; InFieldOfView decides, on
+// the bearing of `local` (sensor frame), which it writes to `bearing`. A
+// target is in view when both hold; callers run the costly line of sight
+// between the two.
+inline bool BeforeFieldOfView(Vec2 local, double dist, double fov, double cos_margin) {
+  return !(fov < 2 * M_PI && local.x < dist * cos_margin);
+}
+inline bool InFieldOfView(Vec2 local, double fov, double* bearing) {
   *bearing = std::atan2(local.y, local.x);
   return std::fabs(*bearing) <= 0.5 * fov;
 }
@@ -464,11 +468,14 @@ void SensorSystem::QueryFieldOfView(const DeviceState& dev, Vec2 origin, Vec2 ax
     // (its lower bound is at most its centre's distance); the sensing robot
     // is left out there, as its callers skip it anyway. The same tests as
     // the centre grid's, in ascending body order like its answer.
-    // The cosine test of InFieldOfView is made here too, on the same bits,
+    // The cosine test of BeforeFieldOfView is made here too, on the same bits,
     // so that a narrow camera sorts and visits only its few candidates.
     candidates_.clear();
     const double r2 = dev.range * dev.range;
-    const bool narrow = dev.fov < 2 * M_PI;
+    // Within the half plane ahead (fov <= 180 degrees) a margin of at most
+    // zero rejects nothing, and the square root is saved.
+    const bool narrow =
+        dev.fov < 2 * M_PI && !(dev.fov <= M_PI && dev.fov_cos_margin <= 0);
     for (const NearBodies::Item& it : near_.items) {
       const Vec2 d = Vec2{it.x, it.y} - origin;
       const double d2 = Dot(d, d);
@@ -502,12 +509,13 @@ void SensorSystem::RunFiducial(int robot, DeviceState& dev, DeviceReading& out,
     const Vec2 delta = Vec2{t.pose.x, t.pose.y} - o;
     const double d2 = Dot(delta, delta);
     if (d2 > dev.range * dev.range) continue;
-    double bearing;
-    if (!InFieldOfView({Dot(axis, delta), Cross(axis, delta)}, std::sqrt(d2), dev.fov,
-                       dev.fov_cos_margin, &bearing))
-      continue;
-    if (!Sees(o, self, t, id)) continue;
     const double d = std::sqrt(d2);
+    const Vec2 local{Dot(axis, delta), Cross(axis, delta)};
+    if (!BeforeFieldOfView(local, d, dev.fov, dev.fov_cos_margin)) continue;
+    // The line of sight before the bearing's atan2: many candidates are hidden.
+    if (!Sees(o, self, t, id)) continue;
+    double bearing;
+    if (!InFieldOfView(local, dev.fov, &bearing)) continue;
     FiducialDetection det;
     det.fiducial_id = t.fiducial_id;
     det.body = id;
@@ -540,11 +548,11 @@ void SensorSystem::RunCamera(int robot, DeviceState& dev, DeviceReading& out,
     const Vec2 delta = Vec2{t.pose.x, t.pose.y} - o;
     const double d2 = Dot(delta, delta);
     if (d2 > dev.range * dev.range) continue;
-    double bearing;
-    if (!InFieldOfView({Dot(axis, delta), Cross(axis, delta)}, std::sqrt(d2), dev.fov,
-                       dev.fov_cos_margin, &bearing))
-      continue;
+    const Vec2 local{Dot(axis, delta), Cross(axis, delta)};
+    if (!BeforeFieldOfView(local, std::sqrt(d2), dev.fov, dev.fov_cos_margin)) continue;
     if (!Sees(o, self, t, id)) continue;
+    double bearing;
+    if (!InFieldOfView(local, dev.fov, &bearing)) continue;
     Vec2 left, right;
     double width;
     SilhouetteExtremes(o, t, &left, &right, &width);

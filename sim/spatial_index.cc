@@ -530,9 +530,11 @@ void SpatialIndex::FanFirstHits(const NearBodies& near, Vec2 heading,
     std::sort(order.begin(), order.end());
     keys.clear();
     rays.clear();
+    fan->sorted_local.clear();
     for (const auto& [key, ray] : order) {
       keys.push_back(key);
       rays.push_back(ray);
+      fan->sorted_local.push_back(local_dirs[static_cast<std::size_t>(ray)]);
     }
     fan->sorted_dirs = local_dirs;
     fan->bucket_first.assign(kFanBuckets, 0);
@@ -544,16 +546,13 @@ void SpatialIndex::FanFirstHits(const NearBodies& near, Vec2 heading,
   // The bucket of a pseudo-angle x in [0, 4): x * 16 is exact (a power of
   // two), so the bucket's start b / 16 <= x and every key before
   // bucket_first[b] is < x; a short scan from there gives std::lower_bound's
-  // and std::upper_bound's answers exactly.
+  // answer exactly.
+  // Truncation is the floor here, x being >= 0.
   auto bucket = [&](double x) {
-    const double f = std::floor(x * kFanBucketsPerUnit);
-    return bucket_first[static_cast<std::size_t>(f < kFanBuckets ? static_cast<int>(f)
-                                                                  : kFanBuckets - 1)];
+    const int f = static_cast<int>(x * kFanBucketsPerUnit);
+    return bucket_first[static_cast<std::size_t>(std::min(f, kFanBuckets - 1))];
   };
   for (RayHit& h : hits) h.distance = max_range;
-  // Pseudo-angles change by at least 0.5 per radian; 1e-6 of slack dwarfs
-  // the rounding of the tangents and of turning the rays.
-  constexpr double kSlack = 1e-6;
   double worst = max_range;  // the largest best distance over the rays
   auto test = [&](const NearBodies::Item& it, int k, bool* changed) {
     RayHit& h = hits[static_cast<std::size_t>(k)];
@@ -563,24 +562,19 @@ void SpatialIndex::FanFirstHits(const NearBodies& near, Vec2 heading,
     const double t = CastExact(entries_[it.id], origin, dir, h.distance);
     if (t < 0) return;
     if (h.body < 0 || t < h.distance || (t == h.distance && it.id < h.body)) {
+      // Only a ray that held the largest distance can lower it.
+      if (h.distance == worst) *changed = true;
       h.body = it.id;
       h.distance = t;
-      *changed = true;
     }
   };
-  // Rays with lo <= key (first index) and key <= hi (one past the last).
-  auto first_from = [&](double lo) -> std::ptrdiff_t {
-    if (!(lo >= 0)) return std::lower_bound(keys.begin(), keys.end(), lo) - keys.begin();
-    std::ptrdiff_t j = bucket(lo);
+  // The first sorted ray with key >= lo.
+  auto first_from = [&](double lo) -> int {
+    int j = bucket(lo);
     while (j < count && keys[static_cast<std::size_t>(j)] < lo) ++j;
     return j;
   };
-  auto end_at = [&](double hi) -> std::ptrdiff_t {
-    if (!(hi >= 0)) return std::upper_bound(keys.begin(), keys.end(), hi) - keys.begin();
-    std::ptrdiff_t j = bucket(hi);
-    while (j < count && keys[static_cast<std::size_t>(j)] <= hi) ++j;
-    return j;
-  };
+  const std::vector<Vec2>& sorted_local = fan->sorted_local;
   for (const NearBodies::Item& it : near.items) {
     // Sorted by near: a body no nearer than every ray's best hit changes nothing.
     if (it.near > worst) break;
@@ -593,24 +587,30 @@ void SpatialIndex::FanFirstHits(const NearBodies& near, Vec2 heading,
       // The origin is inside (or on) the bounding circle: any ray may meet it.
       for (int k = 0; k < count; ++k) test(it, k, &changed);
     } else {
-      // The rays that meet the bounding circle lie between its tangents from
-      // the origin: (q lx -+ b ly, q ly +- b lx) with q = sqrt(d^2 - b^2).
-      const double q = std::sqrt(d2 - b2), b = it.bound;
-      double lo = PseudoAngle(q * lx + b * ly, q * ly - b * lx) - kSlack;
-      double hi = PseudoAngle(q * lx - b * ly, q * ly + b * lx) + kSlack;
-      if (lo < 0) lo += 4;
-      if (hi >= 4) hi -= 4;
-      const std::ptrdiff_t a = first_from(lo), z = end_at(hi);
-      auto test_span = [&](std::ptrdiff_t from, std::ptrdiff_t to) {
-        for (std::ptrdiff_t j = from; j < to; ++j)
-          test(it, rays[static_cast<std::size_t>(j)], &changed);
+      // With the origin outside the circle, a ray meets it only within the
+      // cone of its tangents (half-angle under 90 degrees): ahead of the
+      // origin (lx, ly dotted with the ray > 0) and passing within the bound
+      // of the centre. Widened by 1e-6 of b^2, far beyond the rounding of
+      // this frame against MayHit's world frame, so no ray MayHit accepts is
+      // left out. Going round the sorted rays from the centre's direction,
+      // the angle from it grows until the opposite direction, so each side's
+      // rays in the cone are a run that starts at the centre.
+      const double limit = b2 * (1 + 1e-6);
+      auto in_cone = [&](int j) {
+        const Vec2 l = sorted_local[static_cast<std::size_t>(j)];
+        const double along = l.x * lx + l.y * ly, across = l.x * ly - l.y * lx;
+        return along > 0 && across * across <= limit;
       };
-      if (lo <= hi) {
-        test_span(a, z);
-      } else {
-        // The span wraps through the pseudo-angle 0 (straight behind).
-        test_span(a, count);
-        test_span(0, z);
+      const int j0 = first_from(PseudoAngle(lx, ly));
+      int walked = 0;
+      for (int j = j0 == count ? 0 : j0; walked < count && in_cone(j); j = j + 1 == count ? 0 : j + 1) {
+        test(it, rays[static_cast<std::size_t>(j)], &changed);
+        ++walked;
+      }
+      for (int j = j0 == 0 ? count - 1 : j0 - 1; walked < count && in_cone(j);
+           j = j == 0 ? count - 1 : j - 1) {
+        test(it, rays[static_cast<std::size_t>(j)], &changed);
+        ++walked;
       }
     }
     if (changed) {

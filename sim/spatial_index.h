@@ -73,6 +73,7 @@ struct RayFan {
   std::vector<std::pair<double, int>> order;  // (pseudo-angle, ray), ascending
   std::vector<double> keys;                   // the pseudo-angles of `order`
   std::vector<int> rays;                      // the rays of `order`
+  std::vector<Vec2> sorted_local;             // local_dirs of `rays`, in that order
   std::vector<RayHit> hits;                   // by ray
   std::vector<Vec2> dirs;                     // by ray, world frame
   // The ray directions `order`, `keys` and `rays` were sorted for: a
@@ -141,8 +142,9 @@ class SpatialIndex {
   // frame) turned by `heading` (cos, sin of the sensor's heading), and
   // fan->hits[k] is FirstHitNear(near, that direction, max_range) bit for
   // bit. Each gathered body is tested only against the rays within its
-  // angular extent (the tangents of its bounding circle, found on a
-  // pseudo-angle, widened for rounding), not against every ray.
+  // angular extent (the cone of its bounding circle, widened for rounding),
+  // not against every ray: the rays are walked outwards from the body's
+  // direction, found on a pseudo-angle, while they stay in the cone.
   void FanFirstHits(const NearBodies& near, Vec2 heading, const std::vector<Vec2>& local_dirs,
                     double max_range, RayFan* fan) const;
   // Largest bounding radius among the bodies found through the centre grid
