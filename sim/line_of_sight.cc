@@ -45,10 +45,16 @@ bool SilhouetteExtremes(Vec2 origin, const BodyState& target, Vec2* left, Vec2* 
   // the two extremes need an atan2.
   double bound2 = 0;
   for (std::size_t k = 0; k < count; ++k) bound2 = std::max(bound2, Dot(corners[k], corners[k]));
-  Vec2 lv = ToWorld(target.pose, corners[0]) - origin, rv = lv;
+  // ToWorld's arithmetic with the heading's cosine and sine taken once, not
+  // per corner: the same bits.
+  const double c = std::cos(target.pose.theta), s = std::sin(target.pose.theta);
+  auto to_world = [&](Vec2 p) {
+    return Vec2{target.pose.x + c * p.x - s * p.y, target.pose.y + s * p.x + c * p.y};
+  };
+  Vec2 lv = to_world(corners[0]) - origin, rv = lv;
   if (d * d > bound2) {
     for (std::size_t k = 1; k < count; ++k) {
-      const Vec2 v = ToWorld(target.pose, corners[k]) - origin;
+      const Vec2 v = to_world(corners[k]) - origin;
       if (Cross(lv, v) > 0) lv = v;
       if (Cross(rv, v) < 0) rv = v;
     }
@@ -61,7 +67,7 @@ bool SilhouetteExtremes(Vec2 origin, const BodyState& target, Vec2* left, Vec2* 
   // their angle from the centre direction instead.
   double lo = std::atan2(Cross(u, lv), Dot(u, lv)), hi = lo;
   for (std::size_t k = 1; k < count; ++k) {
-    const Vec2 v = ToWorld(target.pose, corners[k]) - origin;
+    const Vec2 v = to_world(corners[k]) - origin;
     const double ang = std::atan2(Cross(u, v), Dot(u, v));
     if (ang > hi) { hi = ang; lv = v; }
     if (ang < lo) { lo = ang; rv = v; }

@@ -458,10 +458,44 @@ void SpatialIndex::GatherNear(Vec2 origin, double radius, int ignore, NearBodies
         consider(small_items_[j], false);
     }
   }
-  std::sort(out->items.begin(), out->items.end(),
-            [](const NearBodies::Item& a, const NearBodies::Item& b) {
-              return a.near != b.near ? a.near < b.near : a.id < b.id;
-            });
+  SortByNear(out);
+}
+
+void SpatialIndex::SortByNear(NearBodies* near) {
+  // std::sort's order, (near, id) ascending, in linear time: a counting sort
+  // into about one bin per item over [0, radius], then an insertion sort
+  // that only has to order the few items inside each bin. The bin is a
+  // monotonic function of near (clamp, scale, truncate), so bins never
+  // interleave and equal nears share a bin.
+  std::vector<NearBodies::Item>& items = near->items;
+  const int n = static_cast<int>(items.size());
+  auto before = [](const NearBodies::Item& a, const NearBodies::Item& b) {
+    return a.near != b.near ? a.near < b.near : a.id < b.id;
+  };
+  if (n > 16 && near->radius > 0) {
+    const int bins = std::min(n, 1024);
+    const double per_metre = bins / near->radius;
+    std::vector<int>& start = near->bin_start;
+    start.assign(static_cast<std::size_t>(bins) + 1, 0);
+    auto bin = [&](double v) {
+      return std::min(static_cast<int>(std::max(v, 0.0) * per_metre), bins - 1);
+    };
+    for (const NearBodies::Item& it : items) ++start[static_cast<std::size_t>(bin(it.near)) + 1];
+    for (int b = 0; b < bins; ++b)
+      start[static_cast<std::size_t>(b) + 1] += start[static_cast<std::size_t>(b)];
+    std::vector<NearBodies::Item>& sorted = near->scratch;
+    sorted.resize(items.size());
+    for (const NearBodies::Item& it : items)
+      sorted[static_cast<std::size_t>(start[static_cast<std::size_t>(bin(it.near))]++)] = it;
+    items.swap(sorted);
+  }
+  for (int i = 1; i < n; ++i) {
+    const NearBodies::Item it = items[static_cast<std::size_t>(i)];
+    int j = i;
+    for (; j > 0 && before(it, items[static_cast<std::size_t>(j) - 1]); --j)
+      items[static_cast<std::size_t>(j)] = items[static_cast<std::size_t>(j) - 1];
+    items[static_cast<std::size_t>(j)] = it;
+  }
 }
 
 RayHit SpatialIndex::FirstHitNear(const NearBodies& near, Vec2 dir, double max_range,
@@ -541,6 +575,8 @@ void SpatialIndex::FanFirstHits(const NearBodies& near, Vec2 heading,
     for (int b = 0; b < kFanBuckets; ++b)
       fan->bucket_first[static_cast<std::size_t>(b)] = static_cast<int>(
           std::lower_bound(keys.begin(), keys.end(), b / kFanBucketsPerUnit) - keys.begin());
+    // A sentinel above every pseudo-angle ends the bucket scans.
+    keys.push_back(kInf);
   }
   const std::vector<int>& bucket_first = fan->bucket_first;
   // The bucket of a pseudo-angle x in [0, 4): x * 16 is exact (a power of
@@ -570,8 +606,11 @@ void SpatialIndex::FanFirstHits(const NearBodies& near, Vec2 heading,
   };
   // The first sorted ray with key >= lo.
   auto first_from = [&](double lo) -> int {
+    // A bucket mostly holds at most one ray: its step is taken without a
+    // branch, the loop is for denser fans.
     int j = bucket(lo);
-    while (j < count && keys[static_cast<std::size_t>(j)] < lo) ++j;
+    j += keys[static_cast<std::size_t>(j)] < lo ? 1 : 0;
+    while (keys[static_cast<std::size_t>(j)] < lo) ++j;
     return j;
   };
   const std::vector<Vec2>& sorted_local = fan->sorted_local;

@@ -66,12 +66,15 @@ struct NearBodies {
   Vec2 axis;
   double slack = std::numeric_limits<double>::infinity();
   std::vector<Item> items;
+  // Scratch of the sort, kept to allocate nothing once grown.
+  std::vector<Item> scratch;
+  std::vector<int> bin_start;
 };
 
 // Scratch for SpatialIndex::FanFirstHits, owned by the caller and reused.
 struct RayFan {
   std::vector<std::pair<double, int>> order;  // (pseudo-angle, ray), ascending
-  std::vector<double> keys;                   // the pseudo-angles of `order`
+  std::vector<double> keys;                   // the pseudo-angles of `order`, then +inf
   std::vector<int> rays;                      // the rays of `order`
   std::vector<Vec2> sorted_local;             // local_dirs of `rays`, in that order
   std::vector<RayHit> hits;                   // by ray
@@ -195,6 +198,8 @@ class SpatialIndex {
                 int ignore_b, bool any_hit, int* best_body, double* best_t) const;
   // Shared by QueryCentres and QueryCentresAhead; forward == nullptr: no half plane.
   void CentresIn(Vec2 centre, double radius, const Vec2* forward, std::vector<int>* out) const;
+  // Orders near->items by (near, id), as GatherNear promises.
+  static void SortByNear(NearBodies* near);
   // Shared by FirstHit and Occluded: any_hit stops at the first hit found.
   void Cast(Vec2 origin, Vec2 dir, double max_t, int ignore_a, int ignore_b, bool any_hit,
             int* best_body, double* best_t) const;
