@@ -7,19 +7,36 @@
 namespace coalesce::behaviors {
 namespace {
 
-// The nearest reading in the front half of every laser and sonar, split by
-// side: where to turn is decided by the side with more room.
-struct FrontRanges {
-  bool any = false;
-  double nearest = 1e9;
-  double left = 1e9;
-  double right = 1e9;
-};
+bool IsRange(const sim::DeviceReading& d) {
+  return d.kind == sim::DeviceKind::kLaser || d.kind == sim::DeviceKind::kSonar;
+}
 
-FrontRanges ScanFront(const sim::RobotReadings& readings) {
-  FrontRanges f;
+}  // namespace
+
+const WanderController::FrontRanges& WanderController::Front(const sim::RobotReadings& readings) {
+  // What the scan depends on, per range device: its update count (negated
+  // while invalid) and stamp; compared exactly, not hashed.
+  bool same = front_of_ == &readings;
+  std::size_t n = 0;
   for (const sim::DeviceReading& d : readings.devices) {
-    if (!d.valid || (d.kind != sim::DeviceKind::kLaser && d.kind != sim::DeviceKind::kSonar)) continue;
+    if (!IsRange(d)) continue;
+    const std::pair<std::int64_t, double> mark{d.valid ? d.updates : -1 - d.updates, d.stamp};
+    if (n < front_marks_.size()) {
+      same = same && front_marks_[n] == mark;
+      front_marks_[n] = mark;
+    } else {
+      same = false;
+      front_marks_.push_back(mark);
+    }
+    ++n;
+  }
+  if (same && n == front_marks_.size()) return front_;
+  front_marks_.resize(n);
+  front_of_ = &readings;
+  FrontRanges& f = front_;
+  f = FrontRanges{};
+  for (const sim::DeviceReading& d : readings.devices) {
+    if (!d.valid || !IsRange(d)) continue;
     f.any = true;
     for (size_t i = 0; i < d.scan.ranges.size() && i < d.scan.bearings.size(); ++i) {
       const double b = d.scan.bearings[i];
@@ -34,12 +51,11 @@ FrontRanges ScanFront(const sim::RobotReadings& readings) {
   return f;
 }
 
-}  // namespace
-
 WanderController::WanderController(const WanderParams& params, sim::Rng rng)
     : params_(params), initial_rng_(rng), rng_(rng) {}
 
 void WanderController::Reset() {
+  front_of_ = nullptr;
   rng_ = initial_rng_;
   curvature_ = 0;
   next_curve_change_ = 0;
@@ -60,7 +76,7 @@ WheelCommand WanderController::Update(double time, const sim::RobotReadings& rea
     return {-0.5 * params_.speed - turn_sign_ * 0.5 * params_.turn_speed,
             -0.5 * params_.speed + turn_sign_ * 0.5 * params_.turn_speed};
   }
-  const FrontRanges front = ScanFront(readings);
+  const FrontRanges& front = Front(readings);
   if (front.any && front.nearest < params_.avoid_distance) {
     // Turn in place toward the side with more room; keep the choice while
     // still blocked so the robot does not dither.

@@ -6,6 +6,8 @@
 #define COALESCE_BEHAVIORS_WANDER_H_
 
 #include <cstdint>
+#include <utility>
+#include <vector>
 
 #include "behaviors/controller.h"
 #include "sim/rng.h"
@@ -29,7 +31,24 @@ class WanderController final : public Controller {
   void Reset() override;
 
  private:
+  // The nearest reading in the front half of every laser and sonar, split by
+  // side: where to turn is decided by the side with more room.
+  struct FrontRanges {
+    bool any = false;
+    double nearest = 1e9;
+    double left = 1e9;
+    double right = 1e9;
+  };
+  // ScanFront of `readings`, remembered while the range devices' readings
+  // are the ones it was computed from (same readings object, same update
+  // count, stamp and validity of each laser and sonar): the controller runs
+  // every physics step, the scans change at their own, lower rate.
+  const FrontRanges& Front(const sim::RobotReadings& readings);
+
   WanderParams params_;
+  const sim::RobotReadings* front_of_ = nullptr;
+  std::vector<std::pair<std::int64_t, double>> front_marks_;
+  FrontRanges front_;
   sim::Rng initial_rng_;
   sim::Rng rng_;
   double curvature_ = 0;        // wheel speed difference while cruising, m/s

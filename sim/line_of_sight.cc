@@ -12,6 +12,8 @@ bool SilhouetteExtremes(Vec2 origin, const BodyState& target, Vec2* left, Vec2* 
   const Vec2 centre{target.pose.x, target.pose.y};
   const Vec2 delta = centre - origin;
   const double d = Norm(delta);
+  double unused_width;
+  if (angular_width == nullptr) angular_width = &unused_width;
   *angular_width = 2 * M_PI;
   if (d < 1e-12) return false;
   const Vec2 u = (1.0 / d) * delta, n{-u.y, u.x};
@@ -60,7 +62,9 @@ bool SilhouetteExtremes(Vec2 origin, const BodyState& target, Vec2* left, Vec2* 
     }
     *left = origin + lv;
     *right = origin + rv;
-    *angular_width = std::atan2(Cross(u, lv), Dot(u, lv)) - std::atan2(Cross(u, rv), Dot(u, rv));
+    if (angular_width != &unused_width)
+      *angular_width =
+          std::atan2(Cross(u, lv), Dot(u, lv)) - std::atan2(Cross(u, rv), Dot(u, rv));
     return true;
   }
   // Close up some corners may lie beside or behind the origin: order them by
@@ -83,8 +87,7 @@ bool InLineOfSight(const SpatialIndex& index, Vec2 origin, int self, const BodyS
   const Vec2 centre{target.pose.x, target.pose.y};
   if (!index.Occluded(origin, centre, self, target_index)) return true;
   Vec2 left, right;
-  double width;
-  if (!SilhouetteExtremes(origin, target, &left, &right, &width)) return false;
+  if (!SilhouetteExtremes(origin, target, &left, &right, nullptr)) return false;
   return !index.Occluded(origin, left, self, target_index) ||
          !index.Occluded(origin, right, self, target_index);
 }

@@ -23,8 +23,10 @@ namespace coalesce::sim {
 // The two extreme points of `target`'s silhouette seen from `origin` (world
 // frame), as the sensors define them (sensors.h: tangent points of a circle,
 // the extreme vertices of a box or polygon by angle from the centre
-// direction), and its angular width [rad]. False when the origin is at the
-// centre or inside a circle target (no silhouette: the centre ray decides).
+// direction), and its angular width [rad] unless `angular_width` is null
+// (a line of sight needs only the points, and a box's width costs two
+// atan2). False when the origin is at the centre or inside a circle target
+// (no silhouette: the centre ray decides).
 bool SilhouetteExtremes(Vec2 origin, const BodyState& target, Vec2* left, Vec2* right,
                         double* angular_width);
 

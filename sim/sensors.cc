@@ -419,10 +419,9 @@ bool SensorSystem::Sees(Vec2 origin, int self, const BodyState& target, int targ
   bool visible = !occluded(centre);
   if (!visible) {
     Vec2 left, right;
-    double width;
     // Without a silhouette (the origin inside or among the corners) the
     // centre ray alone decides.
-    if (SilhouetteExtremes(origin, target, &left, &right, &width))
+    if (SilhouetteExtremes(origin, target, &left, &right, nullptr))
       visible = !occluded(left) || !occluded(right);
   }
   memo_.seen.emplace_back(target_index, visible);

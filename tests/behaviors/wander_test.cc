@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <memory>
+#include <vector>
 
 #include "sim/sensors.h"
 #include "sim/world.h"
@@ -93,6 +94,34 @@ TEST(WanderTest, SameStreamSameWalkAndResetReplays) {
   a.Reset();
   const Trace again = Drive(def, a, 10);
   EXPECT_EQ(again.last.x, ta.last.x);
+}
+
+// The controller remembers its scan of the laser between laser updates
+// (it runs every physics step, the laser at 10 Hz): fed the live readings
+// it commands exactly what a twin fed a fresh copy of them at every step
+// (a new object each time, so nothing remembered is reused) commands.
+TEST(WanderTest, RememberedScanChangesNoCommand) {
+  const sim::WorldDef def = SmallArena();
+  std::unique_ptr<sim::World> world = sim::MakeBox2dWorld(def);
+  sim::SensorSystem sensors(def, 3);
+  WanderController live(WanderParams{}, sim::DeriveStream(1, "w/wander"));
+  WanderController fresh(WanderParams{}, sim::DeriveStream(1, "w/wander"));
+  std::vector<std::unique_ptr<sim::RobotReadings>> copies;
+  sensors.Update(0, world->Bodies(), world->Contacts());
+  int turning = 0;
+  for (int i = 0; i < 1200; ++i) {
+    copies.push_back(std::make_unique<sim::RobotReadings>(sensors.Readings(0)));
+    const WheelCommand a = live.Update(world->Time(), sensors.Readings(0));
+    const WheelCommand b = fresh.Update(world->Time(), *copies.back());
+    ASSERT_EQ(a.left, b.left) << "step " << i;
+    ASSERT_EQ(a.right, b.right) << "step " << i;
+    turning += a.left == -a.right && a.left != 0;  // turning in place, away from a wall
+    world->SetWheelSpeeds(0, a.left, a.right);
+    world->Step();
+    sensors.Update(world->Time(), world->Bodies(), world->Contacts());
+  }
+  // The walk met walls and turned away from them, so the scans mattered.
+  EXPECT_GT(turning, 20);
 }
 
 TEST(ScriptTest, ReplaysCommandsAtTheirTimes) {
