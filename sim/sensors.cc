@@ -119,26 +119,39 @@ struct GatherPlan {
   double slack = 0;  // m
 };
 
-template <typename Devices>
-GatherPlan PlanGather(const Devices& devices, double small_bound) {
-  GatherPlan plan;
-  plan.slack = small_bound + 1e-6;
+// What a robot's devices need of a gathering, independent of the bodies
+// (RobotState::gather_needs, computed once per robot).
+template <typename Needs, typename Devices>
+Needs NeedsOf(const Devices& devices) {
+  Needs needs;
   bool first = true;
   double theta = 0;
   for (const auto& d : devices) {
     if (d.kind == DeviceKind::kLaser || d.kind == DeviceKind::kSonar) {
-      plan.radius = std::max(plan.radius, d.range);
+      needs.ray_range = std::max(needs.ray_range, d.range);
     } else if (d.kind == DeviceKind::kFiducial || d.kind == DeviceKind::kCamera) {
-      plan.radius = std::max(plan.radius, d.range + small_bound);
+      needs.sight_range = std::max(needs.sight_range, d.range);
     } else {
       continue;
     }
     // A sonar's transducers ring the robot, whatever the width of each cone.
     if (d.kind == DeviceKind::kSonar || d.fov > M_PI || (!first && d.def.mount.theta != theta))
-      plan.half_plane = false;
+      needs.half_plane = false;
     theta = d.def.mount.theta;
     first = false;
   }
+  return needs;
+}
+
+// The plan for this tick's bodies. max(range + bound) over the devices is
+// max(range) + bound exactly (adding a constant is monotonic in rounding).
+template <typename Needs>
+GatherPlan PlanGather(const Needs& needs, double small_bound) {
+  GatherPlan plan;
+  plan.slack = small_bound + 1e-6;
+  plan.radius = needs.ray_range;
+  if (needs.sight_range >= 0) plan.radius = std::max(plan.radius, needs.sight_range + small_bound);
+  plan.half_plane = needs.half_plane;
   return plan;
 }
 
@@ -282,6 +295,7 @@ SensorSystem::SensorSystem(const WorldDef& def, std::uint64_t seed, SensorOption
   }
   // Pointers into devices are taken only now that no vector grows any more.
   for (RobotState& rs : robots_) {
+    rs.gather_needs = NeedsOf<GatherNeeds>(rs.devices);
     rs.readings.devices.resize(rs.devices.size());
     for (std::size_t i = 0; i < rs.devices.size(); ++i) {
       DeviceReading& out = rs.readings.devices[i];
@@ -295,11 +309,21 @@ SensorSystem::SensorSystem(const WorldDef& def, std::uint64_t seed, SensorOption
 }
 
 void SensorSystem::Reset() {
+  slots_.clear();
+  slot_begin_.clear();
   for (RobotState& rs : robots_) {
+    slot_begin_.push_back(static_cast<int>(slots_.size()));
     for (std::size_t i = 0; i < rs.devices.size(); ++i) {
       DeviceState& ds = rs.devices[i];
       ds.rng = DeriveStream(seed_, ds.stream_name);
       ds.next_k = 0;
+      Slot slot;
+      slot.due = DueTime(ds);
+      // The bumper, odometry's integration and pure resources run on every
+      // Update; every other device when due.
+      slot.every_update = ds.kind == DeviceKind::kBumper || ds.kind == DeviceKind::kOdometry ||
+                          !HasReading(ds.kind);
+      slots_.push_back(slot);
       ds.odom = Pose2{};
       ds.odom_started = false;
       DeviceReading& out = rs.readings.devices[i];
@@ -341,6 +365,9 @@ void SensorSystem::SetDeviceEnabled(int robot, const std::string& device, bool e
   DeviceReading& out = rs.readings.devices[&ds - rs.devices.data()];
   if (out.enabled == enabled) return;
   out.enabled = enabled;
+  slots_[static_cast<std::size_t>(slot_begin_[static_cast<std::size_t>(robot)] +
+                                  (&ds - rs.devices.data()))]
+      .enabled = enabled;
   if (!enabled) ClearReading(out);
 }
 
@@ -365,7 +392,21 @@ bool SensorSystem::InCommRange(int robot_a, int robot_b) const {
   return Norm(robot_positions_[robot_a] - robot_positions_[robot_b]) <= std::min(ra, rb);
 }
 
+double SensorSystem::DueTime(const DeviceState& dev) {
+  return static_cast<double>(dev.next_k) / dev.rate - kDueSlack;
+}
+
 void SensorSystem::MapBodies(const std::vector<BodyState>& bodies) {
+  // A world lists the same bodies in the same order at every step: the map
+  // of the last call holds while every robot's body is still where it was.
+  if (bodies.size() == body_robot_.size() && robot_body_.size() == robots_.size()) {
+    bool same = true;
+    for (int r = 0; same && r < RobotCount(); ++r) {
+      const BodyState& b = bodies[static_cast<std::size_t>(robot_body_[r])];
+      same = b.kind == BodyKind::kRobot && b.index == r;
+    }
+    if (same) return;
+  }
   robot_body_.assign(robots_.size(), -1);
   body_robot_.assign(bodies.size(), -1);
   for (std::size_t i = 0; i < bodies.size(); ++i) {
@@ -498,7 +539,7 @@ void SensorSystem::RunFiducial(int robot, DeviceState& dev, DeviceReading& out,
   const Pose2 sp = SensorPose(bodies[self], dev.def);
   const Vec2 o{sp.x, sp.y}, axis = CosSin(sp.theta);
   out.fiducial.detections.clear();
-  EnsureNear(index_, o, axis, self, PlanGather(robots_[robot].devices, index_.MaxSmallBound()),
+  EnsureNear(index_, o, axis, self, PlanGather(robots_[robot].gather_needs, index_.MaxSmallBound()),
              &near_);
   QueryFieldOfView(dev, o, axis);
   for (int id : candidates_) {
@@ -532,7 +573,7 @@ void SensorSystem::RunCamera(int robot, DeviceState& dev, DeviceReading& out,
   const Pose2 sp = SensorPose(bodies[self], dev.def);
   const Vec2 o{sp.x, sp.y}, axis = CosSin(sp.theta);
   out.camera.blobs.clear();
-  EnsureNear(index_, o, axis, self, PlanGather(robots_[robot].devices, index_.MaxSmallBound()),
+  EnsureNear(index_, o, axis, self, PlanGather(robots_[robot].gather_needs, index_.MaxSmallBound()),
              &near_);
   QueryFieldOfView(dev, o, axis);
   for (int id : candidates_) {
@@ -581,7 +622,7 @@ void SensorSystem::RunRanges(int robot, DeviceState& dev, DeviceReading& out,
   const Vec2 heading = CosSin(sp.theta);
   const double ca = heading.x, sa = heading.y;
   EnsureNear(index_, o, {ca, sa}, self,
-             PlanGather(robots_[robot].devices, index_.MaxSmallBound()), &near_);
+             PlanGather(robots_[robot].gather_needs, index_.MaxSmallBound()), &near_);
   const int per_beam = dev.kind == DeviceKind::kLaser ? 1 : dev.rays;
   // All rays at once: each nearby body is tested against the rays it spans.
   index_.FanFirstHits(near_, {ca, sa}, dev.ray_dirs, dev.range, &fan_);
@@ -658,10 +699,14 @@ void SensorSystem::Update(double time, const std::vector<BodyState>& bodies,
   for (int r = 0; r < RobotCount(); ++r) {
     RobotState& rs = robots_[r];
     robot_positions_[r] = {bodies[robot_body_[r]].pose.x, bodies[robot_body_[r]].pose.y};
+    Slot* slots = slots_.data() + slot_begin_[static_cast<std::size_t>(r)];
     for (std::size_t i = 0; i < rs.devices.size(); ++i) {
+      // Decided on the packed slot, so a device that is not due costs no
+      // visit to its (large) state and reading.
+      Slot& slot = slots[i];
+      if (!slot.enabled || (!slot.every_update && time < slot.due)) continue;
       DeviceState& dev = rs.devices[i];
       DeviceReading& out = rs.readings.devices[i];
-      if (!out.enabled) continue;
       if (!HasReading(dev.kind)) {
         // Pure resources: present and working while enabled.
         out.valid = true;
@@ -670,10 +715,11 @@ void SensorSystem::Update(double time, const std::vector<BodyState>& bodies,
       }
       if (dev.kind == DeviceKind::kOdometry) IntegrateOdometry(r, dev, bodies, dt);
       if (dev.kind != DeviceKind::kBumper) {
-        if (time < static_cast<double>(dev.next_k) / dev.rate - kDueSlack) continue;
+        if (time < slot.due) continue;
         dev.next_k = std::max(dev.next_k,
                               static_cast<std::int64_t>(std::floor(time * dev.rate + kDueSlack))) +
                      1;
+        slot.due = DueTime(dev);
       }
       if (UsesIndex(dev.kind) && !index_built) {
         index_.Build(bodies);

@@ -148,14 +148,33 @@ class SensorSystem final : public RobotSensors {
     Pose2 odom;                // odometry estimate, world frame
     bool odom_started = false;
   };
+  // Of a robot's laser/sonar (ray_range [m]) and fiducial/camera
+  // (sight_range [m], < 0: none) devices, and whether they all look one way
+  // (half_plane): what a gathering of bodies around it has to cover.
+  struct GatherNeeds {
+    double ray_range = 0;
+    double sight_range = -1;
+    bool half_plane = true;
+  };
   struct RobotState {
     std::string id;
     Shape shape;
     Pose2 start_pose;
     std::vector<DeviceState> devices;
     RobotReadings readings;
+    GatherNeeds gather_needs;
   };
 
+  // Per device, packed and flat over the robots (robot r's at
+  // slot_begin_[r] onwards, in device order): what Update looks at first.
+  struct Slot {
+    double due = 0;             // s; DueTime of the device
+    bool every_update = false;  // bumper, odometry (integration), pure resources
+    bool enabled = true;        // mirrors DeviceReading::enabled
+  };
+  // The time from which a device with rate f is due, next_k / f less the
+  // slack for accumulated rounding of tick times.
+  static double DueTime(const DeviceState& dev);
   DeviceState& FindDevice(int robot, const std::string& device);
   const DeviceState& FindDevice(int robot, const std::string& device) const;
   void MapBodies(const std::vector<BodyState>& bodies);
@@ -185,6 +204,8 @@ class SensorSystem final : public RobotSensors {
   std::uint64_t seed_;
   SensorOptions options_;
   std::vector<RobotState> robots_;
+  std::vector<Slot> slots_;
+  std::vector<int> slot_begin_;
   std::vector<std::string> object_color_names_;  // by object index
   std::vector<int> robot_body_;                  // robot index -> body index
   std::vector<int> body_robot_;                  // body index -> robot index or -1
