@@ -517,6 +517,9 @@ void SensorSystem::QueryFieldOfView(const DeviceState& dev, Vec2 origin, Vec2 ax
     const bool narrow =
         dev.fov < 2 * M_PI && !(dev.fov <= M_PI && dev.fov_cos_margin <= 0);
     for (const NearBodies::Item& it : near_.items) {
+      // In order of near, a lower bound on the centre's distance too: the
+      // rest are out of range.
+      if (it.near > dev.range) break;
       const Vec2 d = Vec2{it.x, it.y} - origin;
       const double d2 = Dot(d, d);
       if (!(d2 <= r2) || (dev.fov <= M_PI && !(Dot(axis, d) >= 0))) continue;
