@@ -19,4 +19,4 @@ add_library(coalesce_sim STATIC
   sensor_scene.cc
   sensor_bench.cc
 )
-target_link_libraries(coalesce_sim PUBLIC box2d::box2d Eigen3::Eigen PkgConfig::OSMESA PNG::PNG)
+target_link_libraries(coalesce_sim PUBLIC box2d::box2d Eigen3::Eigen PkgConfig::OSMESA PNG::PNG ZLIB::ZLIB)

@@ -304,6 +304,77 @@ TEST_F(RenderTest, PngRoundTripEqualsTheBuffer) {
   fs::remove_all(dir);
 }
 
+// The PNG color type byte of the file at `path` (IHDR starts at byte 8, its
+// data at 16; the color type is data byte 9): 2 RGB, 3 indexed.
+int PngColorType(const std::string& path) {
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (f == nullptr) return -1;
+  unsigned char head[26] = {0};
+  const std::size_t n = std::fread(head, 1, sizeof head, f);
+  std::fclose(f);
+  return n == sizeof head ? head[25] : -1;
+}
+
+std::string FileBytes(const std::string& path) {
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  std::string out;
+  if (f == nullptr) return out;
+  char buf[4096];
+  std::size_t n;
+  while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) out.append(buf, n);
+  std::fclose(f);
+  return out;
+}
+
+// An image whose pixel i has color i (r, g, b from the low bits up) for
+// i < colors, repeating after.
+Image ColorRamp(int width, int height, int colors) {
+  Image image(width, height);
+  for (int i = 0; i < width * height; ++i) {
+    const int c = i % colors;
+    image.rgb[3 * i] = static_cast<std::uint8_t>(c & 0xff);
+    image.rgb[3 * i + 1] = static_cast<std::uint8_t>((c >> 8) & 0xff);
+    image.rgb[3 * i + 2] = static_cast<std::uint8_t>(37 * c & 0xff);
+  }
+  return image;
+}
+
+TEST_F(RenderTest, PngIsIndexedUpTo256ColorsAndRgbBeyond) {
+  const fs::path dir = ScratchDir("png_colors");
+  const std::string path = (dir / "f.png").string();
+  // A rendered frame has few colors: indexed, and the same bytes every time.
+  RenderOverlay overlay;
+  overlay.fov_wedges.push_back({0, {0.2, 0, 0}, 90, 3.0, {60, 120, 255, 60}});
+  const Image frame = renderer_.Render(scene_.def, scene_.bodies, overlay);
+  WritePng(path, frame);
+  EXPECT_EQ(PngColorType(path), 3);
+  EXPECT_EQ(ReadPng(path).rgb, frame.rgb);
+  const std::string first = FileBytes(path);
+  WritePng(path, frame);
+  EXPECT_EQ(FileBytes(path), first);
+  // Exactly 256 colors still fit a palette; 257 do not.
+  for (int colors : {1, 255, 256, 257, 5000}) {
+    const Image ramp = ColorRamp(97, 61, colors);
+    for (int level : {0, 1, 9}) {
+      WritePng(path, ramp, level);
+      EXPECT_EQ(PngColorType(path), colors <= 256 ? 3 : 2) << colors << " colors";
+      EXPECT_EQ(ReadPng(path).rgb, ramp.rgb) << colors << " colors, level " << level;
+    }
+  }
+  // One pixel, and a single row.
+  const Image dot = ColorRamp(1, 1, 1);
+  WritePng(path, dot);
+  EXPECT_EQ(ReadPng(path).rgb, dot.rgb);
+  const Image row = ColorRamp(300, 1, 300);
+  WritePng(path, row);
+  EXPECT_EQ(ReadPng(path).rgb, row.rgb);
+  EXPECT_THROW(WritePng(path, frame, 10), std::runtime_error);
+  Image broken(4, 4);
+  broken.rgb.pop_back();
+  EXPECT_THROW(WritePng(path, broken), std::runtime_error);
+  fs::remove_all(dir);
+}
+
 bool HaveFfmpeg() {
   return std::system("ffmpeg -version >/dev/null 2>&1") == 0 &&
          std::system("ffprobe -version >/dev/null 2>&1") == 0;
