@@ -1,10 +1,11 @@
-// Off-screen top-down rendering of a world with OSMesa (software OpenGL 1.x,
-// no display needed). The renderer draws from the read-only definition, the
+// Off-screen top-down rendering of a world with OSMesa (software OpenGL,
+// fixed-function vertex arrays, no display needed). The renderer draws from the read-only definition, the
 // live body states and an overlay of analysis marks; it never sees an engine.
 #ifndef COALESCE_SIM_RENDER_H_
 #define COALESCE_SIM_RENDER_H_
 
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -83,6 +84,9 @@ struct RenderOptions {
   Color wall{60, 60, 70};
 };
 
+// The shapes of one frame in drawing order (render.cc).
+class DrawList;
+
 // Owns one OSMesa RGBA context and its color buffer, created in the
 // constructor and reused for every frame. Not copyable; several renderers may
 // live at once (each Render makes its own context current). Not thread-safe.
@@ -126,6 +130,7 @@ class Renderer {
   RenderOptions options_;
   void* context_ = nullptr;              // OSMesaContext
   std::vector<std::uint8_t> buffer_;     // RGBA, bottom row first
+  std::unique_ptr<DrawList> draw_list_;  // the frame's shapes, storage reused between frames
   std::string gl_info_;
 };
 
