@@ -278,6 +278,133 @@ TEST_F(RenderTest, DeterministicAndSeveralContexts) {
   EXPECT_EQ(renderer_.Render(scene_.def, scene_.bodies, overlay).rgb, a.rgb);
 }
 
+// Two robots overlapping by half, `first` listed before `second`: the later
+// one covers the earlier one's fill, outline and heading mark (painter's
+// order, kept by the depth-layered body pass) and shows its own outline.
+TEST_F(RenderTest, LaterBodiesCoverEarlierOnesOutlinesAndMarks) {
+  const Color light{240, 220, 100}, dark{30, 60, 220};
+  // Darker() is 3/5 of each channel; Contrasting() is (25,25,25) on light
+  // fills and white on dark ones.
+  const Color light_edge{144, 132, 60}, dark_edge{18, 36, 132};
+  const Color light_mark{25, 25, 25}, dark_mark{255, 255, 255};
+  BodyState a = scene_.bodies[2];
+  a.pose = {5, 2, 0};
+  a.color = light;
+  a.index = 0;
+  BodyState b = a;
+  b.pose = {5.3, 2, 0};  // covers a's right edge and most of its mark
+  b.color = dark;
+  b.index = 1;
+  b.id = "r2";
+  const double ppm = renderer_.PixelsPerMetre(scene_.def.arena);
+  const int row = static_cast<int>(renderer_.WorldToPixel(scene_.def.arena, {5, 2}).y);
+  auto column = [&](double x) { return static_cast<int>(renderer_.WorldToPixel(scene_.def.arena, {x, 2}).x); };
+  ASSERT_GT(0.45 * ppm, 15);  // each robot is wide enough to scan inside
+
+  for (bool a_first : {true, false}) {
+    std::vector<BodyState> bodies = a_first ? std::vector<BodyState>{a, b} : std::vector<BodyState>{b, a};
+    const Image image = renderer_.Render(scene_.def, bodies);
+    const BodyState& top = a_first ? b : a;
+    const Color top_fill = a_first ? dark : light, top_edge = a_first ? dark_edge : light_edge;
+    const Color under_fill = a_first ? light : dark, under_edge = a_first ? light_edge : dark_edge;
+    const Color under_mark = a_first ? light_mark : dark_mark;
+    // Inside the top robot (2 px clear of its outline) nothing of the one
+    // underneath shows.
+    const int x0 = column(top.pose.x - 0.225) + 2, x1 = column(top.pose.x + 0.225) - 2;
+    int top_fill_pixels = 0;
+    for (int x = x0; x <= x1; ++x) {
+      const Color c = image.At(x, row);
+      EXPECT_FALSE(Same(c, under_fill) || Same(c, under_edge) || Same(c, under_mark))
+          << "a_first " << a_first << " x " << x << " " << Str(c);
+      top_fill_pixels += Same(c, top_fill);
+    }
+    EXPECT_GT(top_fill_pixels, 4);
+    // The top robot's own outline crosses the overlap: its edge color is
+    // within a pixel of where the edge inside the other robot projects.
+    const double inner_edge = a_first ? b.pose.x - 0.225 : a.pose.x + 0.225;
+    bool edge_found = false;
+    for (int x = column(inner_edge) - 1; x <= column(inner_edge) + 1; ++x) edge_found |= Same(image.At(x, row), top_edge);
+    EXPECT_TRUE(edge_found) << "a_first " << a_first;
+  }
+}
+
+// The 5x7 font cells, drawn translucent: every lit cell is the same blended
+// color (each pixel covered exactly once) and every unlit cell is floor.
+TEST_F(RenderTest, GlyphCellsAreLitOnceEach) {
+  const char* const kT[7] = {"#####", "..#..", "..#..", "..#..", "..#..", "..#..", "..#.."};
+  const char* const k8[7] = {".###.", "#...#", "#...#", ".###.", "#...#", "#...#", ".###."};
+  const char* const kM[7] = {"#...#", "##.##", "#.#.#", "#.#.#", "#...#", "#...#", "#...#"};
+  RenderOverlay overlay;
+  overlay.labels.push_back({{4, 9}, "T8M", {0, 0, 200, 128}});
+  const Image image = renderer_.Render(scene_.def, scene_.bodies, overlay);
+  const Vec2 p = renderer_.WorldToPixel(scene_.def.arena, {4, 9});
+  const int x = static_cast<int>(std::lround(p.x)), y = static_cast<int>(std::lround(p.y));
+  const int scale = RenderOptions{}.text_scale;
+  const Color lit = image.At(x, y);  // top-left cell of 'T' is lit
+  EXPECT_FALSE(Same(lit, RenderOptions{}.floor));
+  EXPECT_GT(lit.b, lit.r);
+  const char* const* glyphs[3] = {kT, k8, kM};
+  int lit_pixels = 0;
+  for (int g = 0; g < 3; ++g) {
+    for (int row = 0; row < 7; ++row) {
+      for (int col = 0; col < 5; ++col) {
+        for (int dy = 0; dy < scale; ++dy) {
+          for (int dx = 0; dx < scale; ++dx) {
+            const Color c = image.At(x + (6 * g + col) * scale + dx, y + row * scale + dy);
+            const bool on = glyphs[g][row][col] == '#';
+            EXPECT_TRUE(Same(c, on ? lit : RenderOptions{}.floor))
+                << "glyph " << g << " row " << row << " col " << col << " " << Str(c);
+            lit_pixels += on;
+          }
+        }
+      }
+    }
+  }
+  EXPECT_EQ(lit_pixels, (11 + 17 + 18) * scale * scale);
+}
+
+TEST_F(RenderTest, RobotIdsBesideTheRobotAndClippedAtTheEdge) {
+  const Image image = renderer_.Render(scene_.def, scene_.bodies);
+  // "r1" is written up and to the right of the robot at (2, 3), in (20,20,20).
+  const Vec2 c = renderer_.WorldToPixel(scene_.def.arena, {2, 3});
+  const double r_px = 0.225 * renderer_.PixelsPerMetre(scene_.def.arena);
+  int ink = 0;
+  for (int y = static_cast<int>(c.y - r_px) - 8; y < static_cast<int>(c.y - r_px); ++y) {
+    for (int x = static_cast<int>(c.x + r_px); x < static_cast<int>(c.x + r_px) + 14; ++x) {
+      ink += Same(image.At(x, y), Color{20, 20, 20});
+    }
+  }
+  EXPECT_GT(ink, 10);
+  // Ids running past the right edge of a small image, one of them past the
+  // top edge too (9 px/m, robots 2 px in radius, ids 1 px per cell: the
+  // lower id's rows are 0..6, the upper one's -4..2).
+  RenderOptions small;
+  small.width = 120;
+  small.height = 90;
+  small.margin = 0;
+  Renderer renderer(small);
+  scene_.def.arena.walls = false;
+  scene_.bodies[2].pose = {9.9, 9.0, 0};
+  scene_.bodies[2].id = "r123456789";
+  BodyState upper = scene_.bodies[2];
+  upper.index = 1;
+  upper.pose = {9.3, 9.5, 0};
+  scene_.bodies.push_back(upper);
+  const Image edge = renderer.Render(scene_.def, scene_.bodies);
+  int right_ink = 0, top_ink = 0;
+  for (int y = 0; y < 7; ++y) {
+    for (int x = 110; x < 120; ++x) right_ink += Same(edge.At(x, y), Color{20, 20, 20});
+  }
+  for (int x = 95; x < 120; ++x) top_ink += Same(edge.At(x, 0), Color{20, 20, 20});
+  EXPECT_GT(right_ink, 5);
+  EXPECT_GE(top_ink, 3);
+  // The upper id starts at column 102, its rows 5 and 6 on image rows 0 and
+  // 1: the 'r' has only its stem there.
+  EXPECT_TRUE(Same(edge.At(102, 0), Color{20, 20, 20})) << Str(edge.At(102, 0));
+  EXPECT_TRUE(Same(edge.At(102, 1), Color{20, 20, 20})) << Str(edge.At(102, 1));
+  EXPECT_FALSE(Same(edge.At(103, 0), Color{20, 20, 20})) << Str(edge.At(103, 0));
+}
+
 fs::path ScratchDir(const std::string& name) {
   const fs::path dir = fs::temp_directory_path() /
                        ("coalesce_render_test_" + std::to_string(::getpid()) + "_" + name);
