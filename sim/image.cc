@@ -32,6 +32,7 @@ struct EncoderState {
   z_stream zs{};
   bool initialised = false;
   int level = -1;
+  int strategy = Z_DEFAULT_STRATEGY;
   std::vector<std::uint8_t> filtered;  // filter byte + row, per row
   std::vector<std::uint8_t> file;      // the whole PNG file
 
@@ -42,16 +43,18 @@ struct EncoderState {
     if (initialised) deflateEnd(&zs);
   }
 
-  // Ready to compress a new stream at `level`; false when zlib is out of memory.
-  bool Reset(int new_level) {
-    if (initialised && level == new_level) return deflateReset(&zs) == Z_OK;
+  // Ready to compress a new stream at `level` with zlib `strategy`; false
+  // when zlib is out of memory.
+  bool Reset(int new_level, int new_strategy) {
+    if (initialised && level == new_level && strategy == new_strategy) return deflateReset(&zs) == Z_OK;
     if (initialised) deflateEnd(&zs);
     zs = z_stream{};
     // memLevel 6 (hash table of 16 k entries, half of zlib's default) keeps
     // the state in cache; measured as fast or faster and within 1% in size
     // on rendered frames.
-    initialised = deflateInit2(&zs, new_level, Z_DEFLATED, 15, 6, Z_DEFAULT_STRATEGY) == Z_OK;
+    initialised = deflateInit2(&zs, new_level, Z_DEFLATED, 15, 6, new_strategy) == Z_OK;
     level = initialised ? new_level : -1;
+    strategy = new_strategy;
     return initialised;
   }
 };
@@ -83,10 +86,10 @@ void FinishChunk(std::vector<std::uint8_t>* out, std::size_t type_start) {
   PutU32(out, static_cast<std::uint32_t>(crc));
 }
 
-// Builds the indexed form of `image` into `filtered` (filter byte None, then
-// one palette index per pixel, per row) and the palette (r, g, b per entry,
-// in order of first appearance, so the same image gives the same file).
-// False when the image has more than 256 colors.
+// Builds the indexed form of `image` into `filtered`, each row filtered Up
+// (filter byte, then each palette index minus the one above it), and the
+// palette (r, g, b per entry, in order of first appearance, so the same image
+// gives the same file). False when the image has more than 256 colors.
 bool IndexImage(const Image& image, std::vector<std::uint8_t>* filtered,
                 std::vector<std::uint8_t>* palette) {
   // Open addressing over 24-bit colors; 1024 slots for at most 256 entries.
@@ -107,7 +110,7 @@ bool IndexImage(const Image& image, std::vector<std::uint8_t>* filtered,
   for (int y = 0; y < image.height; ++y) {
     const std::uint8_t* src = image.rgb.data() + static_cast<std::size_t>(y) * w * 3;
     std::uint8_t* dst = filtered->data() + row_bytes * y;
-    *dst++ = kFilterNone;
+    *dst++ = y == 0 ? kFilterNone : kFilterUp;
     for (int x = 0; x < w; ++x, src += 3) {
       const std::uint32_t c = src[0] | (src[1] << 8) | (static_cast<std::uint32_t>(src[2]) << 16);
       if (c != last) {
@@ -124,6 +127,12 @@ bool IndexImage(const Image& image, std::vector<std::uint8_t>* filtered,
       }
       dst[x] = last_index;
     }
+  }
+  // Up from the bottom row upwards, so each row above is still unfiltered.
+  for (int y = image.height - 1; y > 0; --y) {
+    std::uint8_t* row = filtered->data() + row_bytes * y + 1;
+    const std::uint8_t* above = row - row_bytes;
+    for (int x = 0; x < w; ++x) row[x] = static_cast<std::uint8_t>(row[x] - above[x]);
   }
   return true;
 }
@@ -152,7 +161,14 @@ std::string EncodePng(const Image& image, int level, EncoderState* state) {
   std::vector<std::uint8_t> palette;
   const bool indexed = IndexImage(image, &state->filtered, &palette);
   if (!indexed) FilterRgbUp(image, &state->filtered);
-  if (!state->Reset(level)) return "zlib: out of memory";
+  // At level 1 indexed rows go through zlib's run-length strategy: filtered
+  // Up, a rendered frame's index rows are mostly runs of zeros and of one
+  // value, which it finds faster than the hash chains and codes smaller
+  // (bench frame 21 kB instead of 24 kB, ~7% faster). RGB rows repeat with a
+  // period of 3 bytes that run-length coding cannot use (60 kB instead of
+  // 36 kB), and higher levels ask for the smaller file.
+  const int strategy = indexed && level == 1 ? Z_RLE : Z_DEFAULT_STRATEGY;
+  if (!state->Reset(level, strategy)) return "zlib: out of memory";
 
   std::vector<std::uint8_t>& out = state->file;
   out.clear();

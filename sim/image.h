@@ -29,10 +29,10 @@ struct Image {
 };
 
 // Writes `image` as a PNG that decodes to exactly its pixels: 8-bit indexed
-// color (palette in order of first appearance, rows unfiltered) when it has at
-// most 256 colors, as rendered frames do, else 8-bit RGB with every row
-// filtered Up. Indexing makes deflate's input a third as long: a 100-robot
-// 640x480 frame encodes in ~1.3 ms to 24 kB instead of ~3 ms to 36 kB.
+// color (palette in order of first appearance) when it has at most 256
+// colors, as rendered frames do, else 8-bit RGB; rows filtered Up. Indexing
+// makes deflate's input a third as long: a 100-robot 640x480 frame encodes
+// in ~1.3 ms to 21 kB instead of ~3 ms to 36 kB.
 // compression_level is zlib's 0..9 (1: fast, what snapshots use). Keeps a
 // zlib stream and ~2 MB of buffers per calling thread between calls (freed
 // at thread exit); same input, same bytes. Throws std::runtime_error naming

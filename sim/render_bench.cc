@@ -76,9 +76,17 @@ RenderBenchResult BenchRender(int robots, int width, int height, int frames,
   result.gl_info = renderer.GlInfo();
   // Draw and PNG first, with no ffmpeg running: its encoder threads would
   // compete for the same cores and inflate the drawing figures.
-  std::vector<double> draw, png, both, vid, draw_cpu, png_cpu;
-  const std::string png_path = (std::filesystem::path(scratch_dir) / "bench.png").string();
+  std::vector<double> draw, png, both, vid, period, draw_cpu, png_cpu;
+  // A new file per frame, as the recorder writes snapshots: rewriting one
+  // file makes ext4 (auto_da_alloc) start writeback at each close and the
+  // next open's truncation wait for it, 3-5 ms of disk wait measured here
+  // that snapshots never pay.
+  std::vector<std::string> png_paths;
   for (int f = 0; f < frames; ++f) {
+    png_paths.push_back((std::filesystem::path(scratch_dir) / ("bench_" + std::to_string(f) + ".png")).string());
+  }
+  for (int f = 0; f < frames; ++f) {
+    const std::string& png_path = png_paths[f];
     for (BodyState& b : bodies) b.pose.theta += 0.05;
     overlay.time = f / 30.0;
     const double c0 = ProcessCpuMs();
@@ -104,10 +112,12 @@ RenderBenchResult BenchRender(int robots, int width, int height, int frames,
   for (int f = 0; f < frames && video; ++f) {
     for (BodyState& b : bodies) b.pose.theta += 0.05;
     overlay.time = f / 30.0;
+    const auto start = std::chrono::steady_clock::now();
     const Image image = renderer.Render(def, bodies, overlay);
     const auto t0 = std::chrono::steady_clock::now();
     if (video->WriteFrame(image)) {
       vid.push_back(MsSince(t0));
+      period.push_back(MsSince(start));
     } else {
       result.video_error = video->error();
       video.reset();
@@ -120,8 +130,9 @@ RenderBenchResult BenchRender(int robots, int width, int height, int frames,
   result.draw_ms = Median(draw);
   result.png_ms = Median(png);
   result.video_frame_ms = result.video_error.empty() ? Median(vid) : -1;
+  result.video_period_ms = result.video_error.empty() ? Median(period) : -1;
   std::error_code ec;
-  std::filesystem::remove(png_path, ec);
+  for (const std::string& path : png_paths) std::filesystem::remove(path, ec);
   std::filesystem::remove(video_path, ec);
   return result;
 }

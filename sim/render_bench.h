@@ -17,15 +17,20 @@ struct RenderBenchResult {
   double draw_cpu_ms = 0;     // median process CPU time of a draw (all threads)
   double png_cpu_ms = 0;      // median process CPU time of a PNG encode
   double video_frame_ms = 0;  // median VideoWriter::WriteFrame; < 0: ffmpeg unavailable
+  // Median draw + WriteFrame per frame of the video loop [ms]: once drawing
+  // is faster than ffmpeg encodes, the pipe is full and this is ffmpeg's
+  // time per frame, the write taking up the difference.
+  double video_period_ms = 0;
   std::string gl_info;        // GL_VERSION / GL_RENDERER
   std::string video_error;    // why video_frame_ms < 0
 };
 
 // Renders `frames` frames of a 10 m x 10 m arena with `robots` robots on a
 // grid turning a little each frame (a field-of-view wedge on every fourth)
-// and writes each as a PNG into `scratch_dir` (which must exist; the files
-// are removed); then renders `frames` more and pipes each into ffmpeg, timing
-// only the pipe write (which blocks while ffmpeg is behind).
+// and writes each as a PNG of its own into `scratch_dir` (which must exist;
+// the files are removed), as the recorder writes snapshots; then renders
+// `frames` more and pipes each into ffmpeg, timing the pipe write (which
+// blocks while ffmpeg is behind) and the whole frame.
 // Wall-clock timing; the numbers are for reports, never results.
 RenderBenchResult BenchRender(int robots, int width, int height, int frames,
                               const std::string& scratch_dir);
