@@ -77,10 +77,10 @@ RenderBenchResult BenchRender(int robots, int width, int height, int frames,
   // Draw and PNG first, with no ffmpeg running: its encoder threads would
   // compete for the same cores and inflate the drawing figures.
   std::vector<double> draw, png, both, vid, period, draw_cpu, png_cpu;
-  // A new file per frame, as the recorder writes snapshots: rewriting one
-  // file makes ext4 (auto_da_alloc) start writeback at each close and the
-  // next open's truncation wait for it, 3-5 ms of disk wait measured here
-  // that snapshots never pay.
+  // A new file per frame, as the recorder writes snapshots. Rewriting one
+  // file, open(O_TRUNC) took up to 5 ms under strace here: ext4 starts
+  // writeback when a file replaced by truncation is closed (auto_da_alloc)
+  // and the next truncation waits for that I/O, a cost snapshots never pay.
   std::vector<std::string> png_paths;
   for (int f = 0; f < frames; ++f) {
     png_paths.push_back((std::filesystem::path(scratch_dir) / ("bench_" + std::to_string(f) + ".png")).string());
