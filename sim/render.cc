@@ -129,7 +129,7 @@ const Glyph& FindGlyph(char c) {
 // runs along a row, merged with identical runs in the rows below. The union
 // is the same cells and the rectangles do not overlap, so every pixel is
 // covered exactly once as before (the same colors even for translucent
-// text), with a fifth of the triangles.
+// text), with 378 rectangles for the font's 926 lit cells.
 struct CellRect {
   int col, row, width, height;  // [cells]
 };
@@ -311,8 +311,9 @@ class DrawList {
   // From here to the end of the frame, FillPixelRect (and so DrawText) with
   // an opaque color paints on the CPU after the read-back instead of in GL:
   // the same pixels (whole-pixel rectangles overwrite, nothing is blended),
-  // without llvmpipe's per-triangle setup. The robot ids alone are ~2000
-  // triangles a frame at 100 robots. Nothing may be drawn in GL afterwards.
+  // without llvmpipe's per-triangle setup: the ids of 100 robots are 3486
+  // triangles even with merged glyph cells (7318 with one quad per cell).
+  // Nothing may be drawn in GL afterwards.
   void BeginSoftwareLayer() { software_ = true; }
 
   // Paints the software layer into `image` (top row first), in order.

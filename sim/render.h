@@ -1,6 +1,7 @@
 // Off-screen top-down rendering of a world with OSMesa (software OpenGL,
-// fixed-function vertex arrays, no display needed). The renderer draws from the read-only definition, the
-// live body states and an overlay of analysis marks; it never sees an engine.
+// fixed-function pipeline fed from vertex arrays, no display needed). The
+// renderer draws from the read-only definition, the live body states and an
+// overlay of analysis marks; it never sees an engine.
 #ifndef COALESCE_SIM_RENDER_H_
 #define COALESCE_SIM_RENDER_H_
 
@@ -87,8 +88,9 @@ struct RenderOptions {
 // The shapes of one frame in drawing order (render.cc).
 class DrawList;
 
-// Owns one OSMesa RGBA context and its color buffer, created in the
-// constructor and reused for every frame. Not copyable; several renderers may
+// Owns one OSMesa RGBA context (with a 24-bit depth buffer), its color
+// buffer and the frame's vertex storage, created in the constructor and
+// reused for every frame. Not copyable; several renderers may
 // live at once (each Render makes its own context current). Not thread-safe.
 class Renderer {
  public:
