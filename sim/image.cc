@@ -26,8 +26,8 @@ constexpr std::uint8_t kFilterUp = 2;
 constexpr int kMaxPalette = 256;
 
 // The zlib stream and buffers of one thread, kept between calls: a fresh
-// deflate state is ~270 kB that the kernel would page in on every frame
-// (about a fifth of the encode time when measured with libpng's writer).
+// deflate state is ~270 kB of allocations per file (libpng's writer makes
+// one per file, ~40 page faults each here); kept, a frame allocates nothing.
 struct EncoderState {
   z_stream zs{};
   bool initialised = false;
