@@ -28,6 +28,7 @@ find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+find_package(ZLIB REQUIRED)
 find_package(PNG REQUIRED)
 find_package(GTest REQUIRED)
 
