@@ -8,7 +8,7 @@
 namespace coalesce::sim {
 
 bool SilhouetteExtremes(Vec2 origin, const BodyState& target, Vec2* left, Vec2* right,
-                        double* angular_width) {
+                        double* angular_width, const Vec2* heading) {
   const Vec2 centre{target.pose.x, target.pose.y};
   const Vec2 delta = centre - origin;
   const double d = Norm(delta);
@@ -49,7 +49,8 @@ bool SilhouetteExtremes(Vec2 origin, const BodyState& target, Vec2* left, Vec2* 
   for (std::size_t k = 0; k < count; ++k) bound2 = std::max(bound2, Dot(corners[k], corners[k]));
   // ToWorld's arithmetic with the heading's cosine and sine taken once, not
   // per corner: the same bits.
-  const double c = std::cos(target.pose.theta), s = std::sin(target.pose.theta);
+  const double c = heading != nullptr ? heading->x : std::cos(target.pose.theta);
+  const double s = heading != nullptr ? heading->y : std::sin(target.pose.theta);
   auto to_world = [&](Vec2 p) {
     return Vec2{target.pose.x + c * p.x - s * p.y, target.pose.y + s * p.x + c * p.y};
   };

@@ -27,8 +27,10 @@ namespace coalesce::sim {
 // (a line of sight needs only the points, and a box's width costs two
 // atan2). False when the origin is at the centre or inside a circle target
 // (no silhouette: the centre ray decides).
+// `heading`, when given, is {cos, sin} of target.pose.theta as std::cos and
+// std::sin give them (SpatialIndex::HeadingOf), saving their computation.
 bool SilhouetteExtremes(Vec2 origin, const BodyState& target, Vec2* left, Vec2* right,
-                        double* angular_width);
+                        double* angular_width, const Vec2* heading = nullptr);
 
 // The sensors' occlusion rule: body `target_index` (index into the bodies
 // `index` was built from) is in sight from `origin` when the segment to its

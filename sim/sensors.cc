@@ -462,7 +462,8 @@ bool SensorSystem::Sees(Vec2 origin, int self, const BodyState& target, int targ
     Vec2 left, right;
     // Without a silhouette (the origin inside or among the corners) the
     // centre ray alone decides.
-    if (SilhouetteExtremes(origin, target, &left, &right, nullptr))
+    const Vec2 heading = index_.HeadingOf(target_index);
+    if (SilhouetteExtremes(origin, target, &left, &right, nullptr, &heading))
       visible = !occluded(left) || !occluded(right);
   }
   memo_.seen.emplace_back(target_index, visible);
@@ -598,7 +599,8 @@ void SensorSystem::RunCamera(int robot, DeviceState& dev, DeviceReading& out,
     if (!InFieldOfView(local, dev.fov, &bearing)) continue;
     Vec2 left, right;
     double width;
-    SilhouetteExtremes(o, t, &left, &right, &width);
+    const Vec2 heading = index_.HeadingOf(id);
+    SilhouetteExtremes(o, t, &left, &right, &width, &heading);
     CameraBlob blob;
     blob.body = id;
     if (color_name != nullptr) blob.color_name = *color_name;

@@ -156,6 +156,12 @@ class SpatialIndex {
   double MaxSmallBound() const { return max_small_bound_; }
 
   int BodyCount() const { return static_cast<int>(entries_.size()); }
+  // {std::cos, std::sin} of body `id`'s heading at Build (for the sensors,
+  // which would compute the same values again).
+  Vec2 HeadingOf(int id) const {
+    const Entry& e = entries_[static_cast<std::size_t>(id)];
+    return {e.c, e.s};
+  }
   bool brute_force() const { return brute_force_; }
   // Grid geometry (for tests and the benchmark's report).
   int CellsX() const { return nx_; }
