@@ -268,6 +268,43 @@ TEST(SpatialIndex, GatheredBodiesGiveTheGridsAnswers) {
   }
 }
 
+// GatherNear orders its bodies by (near, id) with a counting sort: the
+// order std::sort gives, ties included. Bodies on a lattice around the
+// origin, ids shuffled, give many exactly equal lower bounds (the lattice's
+// symmetry), bodies around the origin give negative ones, and a large
+// obstacle is gathered by its bounding box.
+TEST(SpatialIndex, GatheredBodiesAreInOrderOfNearThenIndex) {
+  Rng rng = DeriveStream(11, "spatial_index_sort_test");
+  std::vector<BodyState> bodies;
+  for (int x = -6; x <= 6; ++x)
+    for (int y = -6; y <= 6; ++y)
+      if (x != 0 || y != 0) bodies.push_back(Body(Circle(0.25), {10.0 + x, 10.0 + y, 0}));
+  bodies.push_back(Body(Circle(0.5), {10.2, 10.1, 0}));             // the origin inside it
+  bodies.push_back(Body(Box(4, 0.1), {10, 3.2, 0.3}, BodyKind::kWall));  // gathered by its box
+  for (std::size_t i = bodies.size() - 1; i > 0; --i)
+    std::swap(bodies[i], bodies[rng.NextU64() % (i + 1)]);
+  for (bool brute_force : {false, true}) {
+    SpatialIndex index(2.0, brute_force);
+    index.Build(bodies);
+    NearBodies near;
+    int ties = 0;
+    for (double radius : {0.5, 2.0, 4.5, 7.0, 12.0}) {
+      index.GatherNear({10, 10}, radius, -1, &near);
+      std::vector<NearBodies::Item> expected = near.items;
+      std::sort(expected.begin(), expected.end(), [](const auto& a, const auto& b) {
+        return a.near != b.near ? a.near < b.near : a.id < b.id;
+      });
+      ASSERT_EQ(near.items.size(), expected.size());
+      for (std::size_t j = 0; j < expected.size(); ++j) {
+        ASSERT_EQ(near.items[j].id, expected[j].id) << "radius " << radius << " item " << j;
+        ties += j > 0 && expected[j].near == expected[j - 1].near;
+      }
+    }
+    EXPECT_GT(ties, 100);
+    EXPECT_GT(near.items.size(), 150u);
+  }
+}
+
 // GatherNear with a half plane skips grid cells wholly behind it; the grid
 // must gather exactly the bodies (and lower bounds, in order) that brute
 // force does, for headings along, across and nearly along the grid rows and
