@@ -225,12 +225,8 @@ void SpatialIndex::Build(const std::vector<BodyState>& bodies) {
   nx_ = std::max(1, static_cast<int>(std::ceil(w / cell_)));
   ny_ = std::max(1, static_cast<int>(std::ceil(h / cell_)));
 
-  auto cell_x = [&](double x) {
-    return std::clamp(static_cast<int>(std::floor((x - grid_lo_.x) / cell_)), 0, nx_ - 1);
-  };
-  auto cell_y = [&](double y) {
-    return std::clamp(static_cast<int>(std::floor((y - grid_lo_.y) / cell_)), 0, ny_ - 1);
-  };
+  auto cell_x = [&](double x) { return CellX(x); };
+  auto cell_y = [&](double y) { return CellY(y); };
   // Two passes (count, then fill) give a compact cell -> bodies table with
   // bodies in ascending order within each cell.
   cell_start_.assign(static_cast<std::size_t>(nx_) * ny_ + 1, 0);
@@ -326,8 +322,8 @@ void SpatialIndex::Cast(Vec2 origin, Vec2 dir, double max_t, int ignore_a, int i
   }
   if (t0 > t1) return;
   const Vec2 p = origin + t0 * dir;
-  int ix = std::clamp(static_cast<int>(std::floor((p.x - grid_lo_.x) / cell_)), 0, nx_ - 1);
-  int iy = std::clamp(static_cast<int>(std::floor((p.y - grid_lo_.y) / cell_)), 0, ny_ - 1);
+  int ix = CellX(p.x);
+  int iy = CellY(p.y);
   const int step_x = dir.x > 0 ? 1 : (dir.x < 0 ? -1 : 0);
   const int step_y = dir.y > 0 ? 1 : (dir.y < 0 ? -1 : 0);
   double t_max_x = kInf, t_max_y = kInf, t_delta_x = kInf, t_delta_y = kInf;
@@ -441,10 +437,12 @@ void SpatialIndex::GatherNear(Vec2 origin, double radius, int ignore, NearBodies
         if (std::fabs(axis->x) >= 1e-3) {
           const double x = rest / axis->x;  // the line's crossing of the row
           const double k = std::clamp((x - grid_lo_.x) / cell_, ix0 - 2.0, ix1 + 2.0);
+          // floor(k), k being in int range.
+          const int fk = static_cast<int>(k) - (k < static_cast<int>(k) ? 1 : 0);
           if (axis->x > 0) {
-            ia = std::max(ix0, static_cast<int>(std::floor(k)) - 1);
+            ia = std::max(ix0, fk - 1);
           } else {
-            ib = std::min(ix1, static_cast<int>(std::floor(k)) + 1);
+            ib = std::min(ix1, fk + 1);
           }
         } else {
           // Nearly parallel to the rows: the whole row or none of it.

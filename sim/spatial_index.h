@@ -169,13 +169,18 @@ class SpatialIndex {
   double CellSize() const { return cell_; }
 
  private:
+  // clamp(floor(v), 0, n - 1) for a finite v, without std::floor's library
+  // call (x86-64 before SSE4.1 has no rounding instruction): v is clamped
+  // to [-1, n] first, which changes nothing after the outer clamp and keeps
+  // the conversion in range; truncation, corrected below zero, is the floor.
+  static int FloorClamp(double v, int n) {
+    v = std::clamp(v, -1.0, static_cast<double>(n));
+    const int i = static_cast<int>(v);
+    return std::clamp(i - (v < i ? 1 : 0), 0, n - 1);
+  }
   // The grid cell column / row holding coordinate x / y, clamped to the grid.
-  int CellX(double x) const {
-    return std::clamp(static_cast<int>(std::floor((x - grid_lo_.x) / cell_)), 0, nx_ - 1);
-  }
-  int CellY(double y) const {
-    return std::clamp(static_cast<int>(std::floor((y - grid_lo_.y) / cell_)), 0, ny_ - 1);
-  }
+  int CellX(double x) const { return FloorClamp((x - grid_lo_.x) / cell_, nx_); }
+  int CellY(double y) const { return FloorClamp((y - grid_lo_.y) / cell_, ny_); }
   // A body prepared for ray tests: pose trig and body-frame geometry cached.
   struct Entry {
     ShapeKind kind = ShapeKind::kBox;
