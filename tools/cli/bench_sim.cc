@@ -241,7 +241,7 @@ int BenchSimCommand(const std::vector<std::string>& args, Io& io) {
   }
   io.out << "coalesce bench sim on " << MachineDescription() << ", one thread, CPU time; medians of "
          << reps << " runs\n\n";
-  char line[256];
+  char line[512];
   std::snprintf(line, sizeof line, "%6s %8s | %8s | %10s %7s | %10s %7s %6s | %10s %7s | %9s\n",
                 "robots", "sim s", "stock RT", "bare st/s", "bare RT", "no-sens", "RT", "ratio",
                 "sensors", "RT", "sens ms/st");
@@ -279,7 +279,8 @@ int BenchSimCommand(const std::vector<std::string>& args, Io& io) {
             "column\n runs with them off, see SetBox2dProfiling)\n\n";
   if (only_robots > 0) return kExitOk;
 
-  io.out << "sensor system alone (1 s simulated, 60 Hz ticks, sensors at 10 Hz):\n";
+  io.out << "sensor system alone (" << (quick ? "0.5" : "2")
+         << " s simulated, brute force at 1000 robots 0.5 s; 60 Hz ticks, sensors at 10 Hz):\n";
   for (int n : {100, 1000}) {
     sim::SensorBenchOptions o;
     o.robots = n;
@@ -294,9 +295,15 @@ int BenchSimCommand(const std::vector<std::string>& args, Io& io) {
         brute.push_back(sim::RunSensorBench(b).cpu_seconds_per_tick);
       }
     }
-    std::snprintf(line, sizeof line, "  %5d robots: grid %.3f ms/tick, brute force %.3f ms/tick (%.1fx)\n",
-                  n, 1000 * Median(grid), 1000 * Median(brute),
-                  Median(grid) > 0 ? Median(brute) / Median(grid) : 0.0);
+    if (brute.empty()) {
+      std::snprintf(line, sizeof line, "  %5d robots: grid %.3f ms/tick, brute force skipped (--quick)\n",
+                    n, 1000 * Median(grid));
+    } else {
+      std::snprintf(line, sizeof line,
+                    "  %5d robots: grid %.3f ms/tick, brute force %.3f ms/tick (%.1fx)\n", n,
+                    1000 * Median(grid), 1000 * Median(brute),
+                    Median(grid) > 0 ? Median(brute) / Median(grid) : 0.0);
+    }
     io.out << line;
   }
 
