@@ -803,6 +803,28 @@ TEST(Interface, BadAttributesNameTheirKeyPath) {
             "robot_types.bot.devices[1].name: expected a name unique on the robot, got bumper");
 }
 
+// The body-to-robot map is kept between Updates only while it still holds:
+// given the bodies in another order, each robot reads its own body.
+TEST(Interface, ABodyListInAnotherOrderIsMappedAgain) {
+  Scene scene({Dev("gps", {{"noise_xy", 0}, {"noise_theta", 0}})}, {{2, 2, 0}, {7, 6, 1}});
+  SensorSystem s(scene.def, 1);
+  std::vector<BodyState> bodies = scene.Bodies();
+  s.Update(0, bodies, {});
+  EXPECT_EQ(Reading(s, 0, "gps").pose.pose.x, 2);
+  EXPECT_EQ(Reading(s, 1, "gps").pose.pose.x, 7);
+  const int a = RobotBodyIndex(bodies, 0), b = RobotBodyIndex(bodies, 1);
+  std::swap(bodies[a], bodies[b]);
+  bodies[b].pose.x = 3;  // robot 0, now at the other index
+  s.Update(0.1, bodies, {});
+  EXPECT_EQ(Reading(s, 0, "gps").pose.pose.x, 3);
+  EXPECT_EQ(Reading(s, 1, "gps").pose.pose.x, 7);
+  // A list that lost a robot's body (the robots come last) is mapped again
+  // and rejected.
+  ASSERT_EQ(bodies.back().kind, BodyKind::kRobot);
+  bodies.pop_back();
+  EXPECT_THROW(s.Update(0.2, bodies, {}), std::invalid_argument);
+}
+
 TEST(Interface, UpdateRejectsABodyListWithoutTheRobots) {
   Scene scene({Dev("laser")}, {{5, 5, 0}});
   SensorSystem s(scene.def, 1);
