@@ -89,6 +89,13 @@ inline bool MayHit(double x, double y, double bound, Vec2 origin, Vec2 dir, doub
   return mx * mx + my * my - tc * tc <= bound * bound;
 }
 
+// Whether a hit at `t` on body `id` comes before the best so far (none
+// while best_body < 0): nearer, or as near on a lower index, so that every
+// order of testing finds the same hit.
+inline bool Precedes(double t, int id, int best_body, double best_t) {
+  return best_body < 0 || t < best_t || (t == best_t && id < best_body);
+}
+
 // A monotonic stand-in for the angle of v (not zero) measured
 // counterclockwise from the direction (-1, 0), in [0, 4): cheaper than
 // atan2 and enough to order directions.
@@ -284,7 +291,7 @@ void SpatialIndex::TestList(const Item* items, int count, Vec2 origin, Vec2 dir,
     if (!MayHit(item.x, item.y, item.bound, origin, dir, limit)) continue;
     const double t = CastExact(entries_[item.id], origin, dir, limit);
     if (t < 0) continue;
-    if (*best_body < 0 || t < *best_t || (t == *best_t && item.id < *best_body)) {
+    if (Precedes(t, item.id, *best_body, *best_t)) {
       *best_body = item.id;
       *best_t = t;
       if (any_hit) return;
@@ -507,17 +514,20 @@ RayHit SpatialIndex::FirstHitNear(const NearBodies& near, Vec2 dir, double max_r
   for (const NearBodies::Item& it : near.items) {
     // Sorted by near: nothing later can be hit before the best so far.
     if (it.near > hit.distance) break;
-    if (it.id == ignore_b) continue;
-    if (!MayHit(it.x, it.y, it.bound, origin, dir, hit.distance)) continue;
-    const double t = CastExact(entries_[it.id], origin, dir, hit.distance);
-    if (t < 0) continue;
-    if (hit.body < 0 || t < hit.distance || (t == hit.distance && it.id < hit.body)) {
-      hit.body = it.id;
-      hit.distance = t;
-    }
+    if (it.id != ignore_b) TestNear(it, origin, dir, &hit);
   }
   hit.point = origin + hit.distance * dir;
   return hit;
+}
+
+bool SpatialIndex::TestNear(const NearBodies::Item& it, Vec2 origin, Vec2 dir, RayHit* hit) const {
+  if (it.near > hit->distance) return false;
+  if (!MayHit(it.x, it.y, it.bound, origin, dir, hit->distance)) return false;
+  const double t = CastExact(entries_[it.id], origin, dir, hit->distance);
+  if (t < 0 || !Precedes(t, it.id, hit->body, hit->distance)) return false;
+  hit->body = it.id;
+  hit->distance = t;
+  return true;
 }
 
 void SpatialIndex::FanFirstHits(const NearBodies& near, Vec2 heading,
@@ -590,17 +600,10 @@ void SpatialIndex::FanFirstHits(const NearBodies& near, Vec2 heading,
   double worst = max_range;  // the largest best distance over the rays
   auto test = [&](const NearBodies::Item& it, int k, bool* changed) {
     RayHit& h = hits[static_cast<std::size_t>(k)];
-    if (it.near > h.distance) return;
-    const Vec2 dir = dirs[static_cast<std::size_t>(k)];
-    if (!MayHit(it.x, it.y, it.bound, origin, dir, h.distance)) return;
-    const double t = CastExact(entries_[it.id], origin, dir, h.distance);
-    if (t < 0) return;
-    if (h.body < 0 || t < h.distance || (t == h.distance && it.id < h.body)) {
-      // Only a ray that held the largest distance can lower it.
-      if (h.distance == worst) *changed = true;
-      h.body = it.id;
-      h.distance = t;
-    }
+    const double before = h.distance;
+    // Only a ray that held the largest distance can lower it.
+    if (TestNear(it, origin, dirs[static_cast<std::size_t>(k)], &h) && before == worst)
+      *changed = true;
   };
   // The first sorted ray with key >= lo.
   auto first_from = [&](double lo) -> int {

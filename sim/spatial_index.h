@@ -211,6 +211,11 @@ class SpatialIndex {
   void CentresIn(Vec2 centre, double radius, const Vec2* forward, std::vector<int>* out) const;
   // Orders near->items by (near, id), as GatherNear promises.
   static void SortByNear(NearBodies* near);
+  // Tests gathered body `it` on the ray origin + t dir for t in
+  // [0, hit->distance] and takes *hit when its hit comes first (nearer, ties
+  // to the lower index); true when it did. Shared by FirstHitNear and
+  // FanFirstHits.
+  bool TestNear(const NearBodies::Item& it, Vec2 origin, Vec2 dir, RayHit* hit) const;
   // Shared by FirstHit and Occluded: any_hit stops at the first hit found.
   void Cast(Vec2 origin, Vec2 dir, double max_t, int ignore_a, int ignore_b, bool any_hit,
             int* best_body, double* best_t) const;
