@@ -12,9 +12,7 @@ bool SilhouetteExtremes(Vec2 origin, const BodyState& target, Vec2* left, Vec2* 
   const Vec2 centre{target.pose.x, target.pose.y};
   const Vec2 delta = centre - origin;
   const double d = Norm(delta);
-  double unused_width;
-  if (angular_width == nullptr) angular_width = &unused_width;
-  *angular_width = 2 * M_PI;
+  if (angular_width != nullptr) *angular_width = 2 * M_PI;
   if (d < 1e-12) return false;
   const Vec2 u = (1.0 / d) * delta, n{-u.y, u.x};
   if (target.shape.kind == ShapeKind::kCircle) {
@@ -25,7 +23,7 @@ bool SilhouetteExtremes(Vec2 origin, const BodyState& target, Vec2* left, Vec2* 
     const double ca = std::cos(alpha), sa = std::sin(alpha);
     *left = origin + l * (ca * u + sa * n);
     *right = origin + l * (ca * u - (sa * n));
-    *angular_width = 2 * alpha;
+    if (angular_width != nullptr) *angular_width = 2 * alpha;
     return true;
   }
   // A box's corners live on the stack: this runs for many candidates.
@@ -63,7 +61,7 @@ bool SilhouetteExtremes(Vec2 origin, const BodyState& target, Vec2* left, Vec2* 
     }
     *left = origin + lv;
     *right = origin + rv;
-    if (angular_width != &unused_width)
+    if (angular_width != nullptr)
       *angular_width =
           std::atan2(Cross(u, lv), Dot(u, lv)) - std::atan2(Cross(u, rv), Dot(u, rv));
     return true;
@@ -79,18 +77,14 @@ bool SilhouetteExtremes(Vec2 origin, const BodyState& target, Vec2* left, Vec2* 
   }
   *left = origin + lv;
   *right = origin + rv;
-  *angular_width = std::min(hi - lo, 2 * M_PI);
+  if (angular_width != nullptr) *angular_width = std::min(hi - lo, 2 * M_PI);
   return true;
 }
 
 bool InLineOfSight(const SpatialIndex& index, Vec2 origin, int self, const BodyState& target,
                    int target_index) {
-  const Vec2 centre{target.pose.x, target.pose.y};
-  if (!index.Occluded(origin, centre, self, target_index)) return true;
-  Vec2 left, right;
-  if (!SilhouetteExtremes(origin, target, &left, &right, nullptr)) return false;
-  return !index.Occluded(origin, left, self, target_index) ||
-         !index.Occluded(origin, right, self, target_index);
+  return SightRule(origin, target, nullptr,
+                   [&](Vec2 to) { return index.Occluded(origin, to, self, target_index); });
 }
 
 std::optional<DeviceSight> DeviceSees(const SpatialIndex& index,
@@ -108,8 +102,11 @@ std::optional<DeviceSight> DeviceSees(const SpatialIndex& index,
                             : t.fiducial_id >= 0 || t.kind == BodyKind::kObject;
   if (!readable) return std::nullopt;
   const bool camera = kind == DeviceKind::kCamera;
-  const double fov = std::min(device.Attr("fov", camera ? 60 : 180), 360.0) * M_PI / 180.0;
-  const double range = device.Attr("range", camera ? 6 : 4);
+  const double fov =
+      std::min(device.Attr("fov", camera ? kCameraDefaultFovDeg : kFiducialDefaultFovDeg), 360.0) *
+      M_PI / 180.0;
+  const double range =
+      device.Attr("range", camera ? kCameraDefaultRange : kFiducialDefaultRange);
   const BodyState& o = bodies[observer];
   const Vec2 mount = ToWorld(o.pose, {device.mount.x, device.mount.y});
   const double theta = o.pose.theta + device.mount.theta;
@@ -124,8 +121,8 @@ std::optional<DeviceSight> DeviceSees(const SpatialIndex& index,
   s.range = d;
   s.bearing = bearing;
   s.relative_heading = WrapAngle(t.pose.theta - theta);
-  s.quality = FiducialQuality(d, bearing, range, fov, device.Attr("quality_a", 2),
-                              device.Attr("quality_b", 2));
+  s.quality = FiducialQuality(d, bearing, range, fov, device.Attr("quality_a", kDefaultQualityA),
+                              device.Attr("quality_b", kDefaultQualityB));
   return s;
 }
 

@@ -32,10 +32,24 @@ namespace coalesce::sim {
 bool SilhouetteExtremes(Vec2 origin, const BodyState& target, Vec2* left, Vec2* right,
                         double* angular_width, const Vec2* heading = nullptr);
 
-// The sensors' occlusion rule: body `target_index` (index into the bodies
-// `index` was built from) is in sight from `origin` when the segment to its
-// centre, or to one of its two silhouette extremes, meets no body other than
-// `self` and the target (walls, obstacles, objects and robots all block).
+// The sensors' occlusion rule on the caller's segment test: `target` is in
+// sight from `origin` when the segment to its centre, or to one of its two
+// silhouette extremes, is not blocked (`occluded(point)` tells whether the
+// segment from `origin` to `point` meets a body other than the observer and
+// the target). Without a silhouette (the origin inside the target) the
+// centre segment alone decides. `heading` as for SilhouetteExtremes.
+template <typename Occluded>
+bool SightRule(Vec2 origin, const BodyState& target, const Vec2* heading, Occluded occluded) {
+  if (!occluded(Vec2{target.pose.x, target.pose.y})) return true;
+  Vec2 left, right;
+  if (!SilhouetteExtremes(origin, target, &left, &right, nullptr, heading)) return false;
+  return !occluded(left) || !occluded(right);
+}
+
+// SightRule against the whole index: body `target_index` (index into the
+// bodies `index` was built from) is in sight from `origin` when the segments
+// meet no body other than `self` and the target (walls, obstacles, objects
+// and robots all block).
 bool InLineOfSight(const SpatialIndex& index, Vec2 origin, int self, const BodyState& target,
                    int target_index);
 
@@ -53,7 +67,9 @@ struct DeviceSight {
 // `range` and within half the field of view `fov` (defaults: fiducial 4 m and
 // 180 deg, camera 6 m and 60 deg); a fiducial reads only bodies carrying a
 // fiducial (BodyState::fiducial_id >= 0), a camera those with a fiducial or
-// that are objects; and InLineOfSight must hold. Quality uses the device's
+// that are objects (the sensor reports only objects with a colour name,
+// which a BodyState does not carry: ask about robots, or about objects known
+// to be coloured); and InLineOfSight must hold. Quality uses the device's
 // quality_a / quality_b [2, 2] for both kinds. Any other kind, a body looking
 // at itself or an index out of range sees nothing. `index` must have been
 // built from `bodies`.

@@ -222,17 +222,17 @@ SensorSystem::SensorSystem(const WorldDef& def, std::uint64_t seed, SensorOption
       ds.rate = a.Positive("rate", 10);
       switch (ds.kind) {
         case DeviceKind::kFiducial:
-          ds.fov = a.Fov(180);
-          ds.range = a.Positive("range", 4);
+          ds.fov = a.Fov(kFiducialDefaultFovDeg);
+          ds.range = a.Positive("range", kFiducialDefaultRange);
           ds.noise_range = a.NonNegative("noise_range", 0.02);
           ds.noise_bearing = a.NonNegative("noise_bearing", 0.01);
           ds.noise_heading = a.NonNegative("noise_heading", 0.02);
-          ds.quality_a = a.Positive("quality_a", 2);
-          ds.quality_b = a.Positive("quality_b", 2);
+          ds.quality_a = a.Positive("quality_a", kDefaultQualityA);
+          ds.quality_b = a.Positive("quality_b", kDefaultQualityB);
           break;
         case DeviceKind::kCamera:
-          ds.fov = a.Fov(60);
-          ds.range = a.Positive("range", 6);
+          ds.fov = a.Fov(kCameraDefaultFovDeg);
+          ds.range = a.Positive("range", kCameraDefaultRange);
           ds.resolution_x = a.Positive("resolution_x", 640);
           ds.noise_range = a.NonNegative("noise_range", 0.05);
           ds.noise_bearing = a.NonNegative("noise_bearing", 0.005);
@@ -451,21 +451,12 @@ bool SensorSystem::Sees(Vec2 origin, int self, const BodyState& target, int targ
   }
   for (const auto& [id, visible] : memo_.seen)
     if (id == target_index) return visible;
-  const Vec2 centre{target.pose.x, target.pose.y};
   const bool use_near = NearIsFor(near_, origin, self);
-  auto occluded = [&](Vec2 to) {
+  const Vec2 heading = index_.HeadingOf(target_index);
+  const bool visible = SightRule(origin, target, &heading, [&](Vec2 to) {
     return use_near ? index_.OccludedNear(near_, to, target_index)
                     : index_.Occluded(origin, to, self, target_index);
-  };
-  bool visible = !occluded(centre);
-  if (!visible) {
-    Vec2 left, right;
-    // Without a silhouette (the origin inside or among the corners) the
-    // centre ray alone decides.
-    const Vec2 heading = index_.HeadingOf(target_index);
-    if (SilhouetteExtremes(origin, target, &left, &right, nullptr, &heading))
-      visible = !occluded(left) || !occluded(right);
-  }
+  });
   memo_.seen.emplace_back(target_index, visible);
   return visible;
 }
