@@ -16,32 +16,14 @@
 #include "sim/rng.h"
 #include "sim/sensor_scene.h"
 #include "sim/sensors.h"
+#include "tests/sim/shapes.h"
 
 namespace coalesce::sim {
 namespace {
 
-DeviceDef Dev(const std::string& kind, std::map<std::string, double> attrs, Pose2 mount = {}) {
-  DeviceDef d;
-  d.kind = kind;
-  d.name = kind;
-  d.attributes = std::move(attrs);
-  d.mount = mount;
-  return d;
-}
-
-Shape Circle(double r) {
-  Shape s;
-  s.kind = ShapeKind::kCircle;
-  s.radius = r;
-  return s;
-}
-
-Shape Box(double hx, double hy) {
-  Shape s;
-  s.kind = ShapeKind::kBox;
-  s.half_extents = {hx, hy};
-  return s;
-}
+using test::Box;
+using test::Circle;
+using test::Dev;
 
 // Robots of two types (a box with a forward-mounted fiducial and a camera,
 // a circle with a fiducial) among box and circle obstacles and objects.
@@ -55,14 +37,15 @@ WorldDef RandomScene(std::uint64_t seed) {
   boxy.shape = Box(0.225, 0.19);
   boxy.devices = {Dev("fiducial", {{"fov", 180}, {"range", 4}, {"noise_range", 0}, {"noise_bearing", 0},
                                    {"noise_heading", 0}},
-                      {0.2, 0, 0}),
+                      "fiducial", {0.2, 0, 0}),
                   Dev("camera", {{"fov", 60}, {"range", 6}, {"noise_range", 0}, {"noise_bearing", 0}},
-                      {0.1, 0.05, 0.3})};
+                      "camera", {0.1, 0.05, 0.3})};
   RobotTypeDef round;
   round.name = "round";
   round.shape = Circle(0.2);
   round.devices = {Dev("fiducial", {{"fov", 240}, {"range", 3}, {"noise_range", 0}, {"noise_bearing", 0},
-                                    {"noise_heading", 0}, {"quality_a", 3}})};
+                                    {"noise_heading", 0}, {"quality_a", 3}},
+                                    "fiducial")};
   def.robot_types["boxy"] = boxy;
   def.robot_types["round"] = round;
   for (int i = 0; i < 14; ++i) {
@@ -161,7 +144,7 @@ TEST(LineOfSight, ARobotBetweenHidesTheOneBehindButNotAWiderOne) {
   const int first = static_cast<int>(bodies.size()) - 3;
   SpatialIndex index;
   index.Build(bodies);
-  const DeviceDef fiducial = Dev("fiducial", {{"fov", 180}, {"range", 5}});
+  const DeviceDef fiducial = Dev("fiducial", {{"fov", 180}, {"range", 5}}, "fiducial");
   // The middle robot hides the far one: same width, all three on one line.
   EXPECT_TRUE(DeviceSees(index, bodies, first, fiducial, first + 1).has_value());
   EXPECT_FALSE(DeviceSees(index, bodies, first, fiducial, first + 2).has_value());

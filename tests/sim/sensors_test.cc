@@ -9,21 +9,16 @@
 
 #include "sim/sensor_bench.h"
 #include "sim/sensor_scene.h"
+#include "tests/sim/shapes.h"
 
 namespace coalesce::sim {
 namespace {
 
 constexpr double kDeg = M_PI / 180;
 
-DeviceDef Dev(const std::string& kind, std::map<std::string, double> attrs = {},
-              const std::string& name = "", Pose2 mount = {}) {
-  DeviceDef d;
-  d.kind = kind;
-  d.name = name;
-  d.attributes = std::move(attrs);
-  d.mount = mount;
-  return d;
-}
+using test::Box;
+using test::Circle;
+using test::Dev;
 
 // A test scene: a 10 x 10 arena (walls on unless told), one robot type
 // "bot" (a circle of radius 0.2 unless a shape is given) with `devices`,
@@ -32,7 +27,7 @@ DeviceDef Dev(const std::string& kind, std::map<std::string, double> attrs = {},
 struct Scene {
   WorldDef def;
   explicit Scene(std::vector<DeviceDef> devices, std::vector<Pose2> poses, bool walls = true,
-                 Shape shape = CircleShape(0.2)) {
+                 Shape shape = Circle(0.2)) {
     def.arena.walls = walls;
     RobotTypeDef type;
     type.name = "bot";
@@ -46,18 +41,6 @@ struct Scene {
       r.pose = poses[i];
       def.robots.push_back(r);
     }
-  }
-  static Shape CircleShape(double r) {
-    Shape s;
-    s.kind = ShapeKind::kCircle;
-    s.radius = r;
-    return s;
-  }
-  static Shape BoxShape(double hx, double hy) {
-    Shape s;
-    s.kind = ShapeKind::kBox;
-    s.half_extents = {hx, hy};
-    return s;
   }
   void AddObstacle(Shape shape, Pose2 pose) {
     ObstacleDef o;
@@ -142,7 +125,7 @@ TEST(Fiducial, RobotBehindAnotherRobotIsNotSeen) {
 
 TEST(Fiducial, RobotBehindAnObstacleIsNotSeen) {
   Scene scene({Dev("fiducial", kNoiselessFiducial)}, {{5, 5, 0}, {8, 5, 0}, {6, 7, 0}});
-  scene.AddObstacle(Scene::BoxShape(0.2, 1), {6.5, 5, 0});
+  scene.AddObstacle(Box(0.2, 1), {6.5, 5, 0});
   EXPECT_EQ(SeenIds(scene, scene.Bodies()), std::vector<int>({3}));
 }
 
@@ -176,11 +159,11 @@ TEST(Fiducial, LargeTargetSeenPastASmallOccluderButNotPastAWideOne) {
   // A 2 m wide crate carrying fiducial 7, its centre hidden by a thin post:
   // the silhouette rule counts it as seen; a wall wider than it hides it.
   Scene scene({Dev("fiducial", kNoiselessFiducial)}, {{1, 5, 0}});
-  scene.AddObject(Scene::BoxShape(0.3, 1.0), {4.5, 5, 0}, "", 7);
-  scene.AddObstacle(Scene::CircleShape(0.1), {2.5, 5, 0});
+  scene.AddObject(Box(0.3, 1.0), {4.5, 5, 0}, "", 7);
+  scene.AddObstacle(Circle(0.1), {2.5, 5, 0});
   EXPECT_EQ(SeenIds(scene, scene.Bodies()), std::vector<int>({7}));
   Scene hidden = scene;
-  hidden.AddObstacle(Scene::BoxShape(0.05, 1.2), {3, 5, 0});
+  hidden.AddObstacle(Box(0.05, 1.2), {3, 5, 0});
   EXPECT_TRUE(SeenIds(hidden, hidden.Bodies()).empty());
 }
 
@@ -252,9 +235,9 @@ TEST(Camera, SeesColouredPuckWithSizeAndDistance) {
   Scene scene({Dev("camera", {{"fov", 60}, {"range", 6}, {"resolution_x", 320},
                               {"noise_range", 0}, {"noise_bearing", 0}})},
               {{5, 5, 0}, {9, 6, 0}, {6, 6.5, 0}});
-  scene.AddObject(Scene::CircleShape(0.1), {7, 5, 0}, "red");          // seen
-  scene.AddObject(Scene::CircleShape(0.1), {7, 4, 0}, "");             // no colour, no fiducial
-  scene.AddObject(Scene::CircleShape(0.1), {5, 7, 0}, "blue");         // out of fov
+  scene.AddObject(Circle(0.1), {7, 5, 0}, "red");          // seen
+  scene.AddObject(Circle(0.1), {7, 4, 0}, "");             // no colour, no fiducial
+  scene.AddObject(Circle(0.1), {5, 7, 0}, "blue");         // out of fov
   SensorSystem s(scene.def, 1);
   const std::vector<BodyState> bodies = scene.Bodies();
   s.Update(0, bodies, {});
@@ -276,8 +259,8 @@ TEST(Camera, SeesColouredPuckWithSizeAndDistance) {
 TEST(Camera, SeesFiducialRobotsAndNotOccludedOnes) {
   Scene scene({Dev("camera", {{"fov", 60}, {"range", 6}, {"noise_range", 0}, {"noise_bearing", 0}})},
               {{5, 5, 0}, {7, 5.5, 0}, {9, 5, 0}});
-  scene.AddObstacle(Scene::BoxShape(0.2, 0.6), {8, 5, 0});  // hides robot 2
-  scene.AddObject(Scene::CircleShape(0.1), {6.5, 4.5, 0}, "green");
+  scene.AddObstacle(Box(0.2, 0.6), {8, 5, 0});  // hides robot 2
+  scene.AddObject(Circle(0.1), {6.5, 4.5, 0}, "green");
   SensorSystem s(scene.def, 1);
   const std::vector<BodyState> bodies = scene.Bodies();
   s.Update(0, bodies, {});
@@ -298,7 +281,7 @@ TEST(Camera, ApparentWidthOfBoxesFarAndClose) {
   // at 0.5 m (inside its corners' bounding circle) the same corners do.
   for (double d : {4.0, 0.5}) {
     Scene scene({Dev("camera", attrs)}, {{2, 5, 0}});
-    scene.AddObject(Scene::BoxShape(0.2, 1.0), {2 + d, 5, 0}, "red");
+    scene.AddObject(Box(0.2, 1.0), {2 + d, 5, 0}, "red");
     SensorSystem s(scene.def, 1);
     s.Update(0, scene.Bodies(), {});
     const auto& blobs = Reading(s, 0, "camera").camera.blobs;
@@ -307,7 +290,7 @@ TEST(Camera, ApparentWidthOfBoxesFarAndClose) {
   }
   // Turned 90 degrees the same crate shows its 0.4 m side: corners (d - 1, +-0.2).
   Scene scene({Dev("camera", attrs)}, {{2, 5, 0}});
-  scene.AddObject(Scene::BoxShape(0.2, 1.0), {6, 5, M_PI / 2}, "red");
+  scene.AddObject(Box(0.2, 1.0), {6, 5, M_PI / 2}, "red");
   SensorSystem s(scene.def, 1);
   s.Update(0, scene.Bodies(), {});
   ASSERT_EQ(Reading(s, 0, "camera").camera.blobs.size(), 1u);
@@ -325,7 +308,7 @@ TEST(Camera, EdgeOfRangeAndFieldOfView) {
                         Case{3, 30.1, false}, Case{3, -29.9, true}, Case{3, -30.1, false}}) {
     Scene scene({Dev("camera", attrs)}, {{2, 5, 0}});
     const double a = c.deg * kDeg;
-    scene.AddObject(Scene::CircleShape(0.1), {2 + c.distance * std::cos(a), 5 + c.distance * std::sin(a), 0},
+    scene.AddObject(Circle(0.1), {2 + c.distance * std::cos(a), 5 + c.distance * std::sin(a), 0},
                     "red");
     SensorSystem s(scene.def, 1);
     s.Update(0, scene.Bodies(), {});
@@ -336,7 +319,7 @@ TEST(Camera, EdgeOfRangeAndFieldOfView) {
 
 TEST(Camera, DistanceNoiseMatchesTheModel) {
   Scene scene({Dev("camera", {{"noise_range", 0.1}, {"noise_bearing", 0.01}})}, {{5, 5, 0}});
-  scene.AddObject(Scene::CircleShape(0.1), {8, 5, 0}, "red");
+  scene.AddObject(Circle(0.1), {8, 5, 0}, "red");
   SensorSystem s(scene.def, 9);
   const std::vector<BodyState> bodies = scene.Bodies();
   const int n = 10000;
@@ -550,7 +533,7 @@ TEST(Odometry, NoisyOdometryDriftsReproducibly) {
 
 TEST(Bumper, ContactSideInTheBodyFrame) {
   // A box robot facing north: its front is +y, its left is -x (west).
-  Scene scene({Dev("bumper")}, {{5, 5, M_PI / 2}, {2, 2, 0}}, true, Scene::BoxShape(0.25, 0.2));
+  Scene scene({Dev("bumper")}, {{5, 5, M_PI / 2}, {2, 2, 0}}, true, Box(0.25, 0.2));
   SensorSystem s(scene.def, 1);
   const std::vector<BodyState> bodies = scene.Bodies();
   const int self = RobotBodyIndex(bodies, 0), other = RobotBodyIndex(bodies, 1);

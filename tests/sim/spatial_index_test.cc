@@ -6,22 +6,14 @@
 #include <vector>
 
 #include "sim/rng.h"
+#include "tests/sim/shapes.h"
 
 namespace coalesce::sim {
 namespace {
 
-Shape Circle(double r) {
-  Shape s;
-  s.kind = ShapeKind::kCircle;
-  s.radius = r;
-  return s;
-}
-Shape Box(double hx, double hy) {
-  Shape s;
-  s.kind = ShapeKind::kBox;
-  s.half_extents = {hx, hy};
-  return s;
-}
+using test::Box;
+using test::Circle;
+
 Shape Polygon(std::vector<Vec2> v) {
   Shape s;
   s.kind = ShapeKind::kPolygon;
