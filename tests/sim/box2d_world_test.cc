@@ -187,12 +187,19 @@ TEST(Box2dWorldTest, NoSlipWhileTurningAtFullSpeed) {
   EXPECT_NEAR(ForwardSpeed(s), 0.525, 0.0105);
 }
 
-TEST(Box2dWorldTest, NoSlipWhenAMovingBoxHitsTheSide) {
-  // r2 pushes a light box east into the flank of r1, which faces north.
+// r1 (robot 0) at (5, r1_y) facing north; a light box at (4.3, 5) and, west
+// of it, r2 (robot 1) facing east, which drives the box into r1's flank.
+WorldDef SideShoveScene(double r1_y) {
   WorldDef def = Arena();
-  AddRobot(def, "r1", {5, 5, M_PI / 2});
+  AddRobot(def, "r1", {5, r1_y, M_PI / 2});
   AddBox(def, "box", 0.4, {4.3, 5, 0}, kLightMass, kLightFriction);
   AddRobot(def, "r2", {3.6, 5, 0});
+  return def;
+}
+
+TEST(Box2dWorldTest, NoSlipWhenAMovingBoxHitsTheSide) {
+  // r2 pushes a light box east into the flank of r1, which faces north.
+  const WorldDef def = SideShoveScene(5);
   auto w = MakeBox2dWorld(def);
   w->SetWheelSpeeds(1, 0.7, 0.7);
   const double drift = LateralDrift(*w, 0, 5.0);
@@ -214,10 +221,7 @@ TEST(Box2dWorldTest, NoSlipWhileDrivingAndPushedFromTheSideAfterAFault) {
   // r1 drives north at 0.3 m/s while r2 shoves a light box into its flank;
   // r1 first goes through a fault and back, so the no-slip joint it drives
   // with is the one re-attached on SetRobotEnabled(true).
-  WorldDef def = Arena();
-  AddRobot(def, "r1", {5, 4, M_PI / 2});
-  AddBox(def, "box", 0.4, {4.3, 5, 0}, kLightMass, kLightFriction);
-  AddRobot(def, "r2", {3.6, 5, 0});
+  const WorldDef def = SideShoveScene(4);
   auto w = MakeBox2dWorld(def);
   w->SetRobotEnabled(0, false);
   RunFor(*w, 0.5);
