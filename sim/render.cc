@@ -191,6 +191,7 @@ constexpr int kLayerBits = 20;
 // Eye z of layer k is 1 - k * 2^-19 (glOrtho near -1, far 1 maps it to
 // window z = k * 2^-20), inside the clip volume while k <= 2^20.
 constexpr int kMaxLayers = 1 << kLayerBits;
+constexpr float kLayerStep = 1.0f / (1 << (kLayerBits - 1));  // 2^-19 in eye z
 
 }  // namespace
 
@@ -240,8 +241,8 @@ class DrawList {
     triangles_.clear();
     lines_.clear();
     runs_.clear();
-    layer_ = 0;
     layered_ = false;
+    z_ = 0.0f;
   }
 
   void SetColor(Color c) { color_ = {c.r, c.g, c.b, 255}; }
@@ -252,9 +253,12 @@ class DrawList {
   // everything before it in the pass.
   void SetLayered(bool on) {
     layered_ = on;
-    layer_ = 0;
+    z_ = on ? 1.0f : 0.0f;
   }
-  void NextLayer() { ++layer_; }
+  void NextLayer() {
+    // Exact in float: every multiple of 2^-19 in [-1, 1] is representable.
+    if (layered_) z_ -= kLayerStep;
+  }
 
   void FillRect(double x0, double y0, double x1, double y1) {
     Triangle({x0, y0}, {x1, y0}, {x1, y1});
@@ -386,8 +390,7 @@ class DrawList {
 
  private:
   Vertex MakeVertex(Vec2 p) const {
-    const float z = layered_ ? static_cast<float>(1.0 - std::ldexp(static_cast<double>(layer_), 1 - kLayerBits)) : 0.0f;
-    return {static_cast<float>(p.x), static_cast<float>(p.y), z, {color_.r, color_.g, color_.b, color_.a}};
+    return {static_cast<float>(p.x), static_cast<float>(p.y), z_, {color_.r, color_.g, color_.b, color_.a}};
   }
 
   void Triangle(Vec2 a, Vec2 b, Vec2 c) {
@@ -432,7 +435,7 @@ class DrawList {
   RunState state_;
   ColorA color_;
   bool layered_ = false;
-  int layer_ = 0;
+  float z_ = 0.0f;  // eye z of the current layer, 1 - k * kLayerStep; 0 outside the layered pass
   GLuint buffer_ = 0;         // owned by the renderer's context, freed with it
   std::size_t capacity_ = 0;  // [bytes] allocated in buffer_
 };
