@@ -34,6 +34,7 @@ struct EncoderState {
   int level = -1;
   int strategy = Z_DEFAULT_STRATEGY;
   std::vector<std::uint8_t> filtered;  // filter byte + row, per row
+  std::vector<std::uint8_t> palette;   // r, g, b per entry of an indexed image
   std::vector<std::uint8_t> file;      // the whole PNG file
 
   EncoderState() = default;
@@ -158,8 +159,8 @@ void FilterRgbUp(const Image& image, std::vector<std::uint8_t>* filtered) {
 
 // Encodes `image` into state->file; returns an error message or "".
 std::string EncodePng(const Image& image, int level, EncoderState* state) {
-  std::vector<std::uint8_t> palette;
-  const bool indexed = IndexImage(image, &state->filtered, &palette);
+  const std::vector<std::uint8_t>& palette = state->palette;
+  const bool indexed = IndexImage(image, &state->filtered, &state->palette);
   if (!indexed) FilterRgbUp(image, &state->filtered);
   // At level 1 indexed rows go through zlib's run-length strategy: filtered
   // Up, a rendered frame's index rows are mostly runs of zeros and of one
