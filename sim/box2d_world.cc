@@ -206,11 +206,7 @@ void Box2dWorld::Build() {
 
     const b2Vec2 c = body->GetLocalCenter();
     const double force = o.ground_friction * o.mass * g;
-    b2FrictionJointDef fj;
-    fj.Initialize(ground_, body, body->GetWorldCenter());
-    fj.maxForce = static_cast<float>(force);
-    fj.maxTorque = static_cast<float>(force * MeanDistanceFrom(o.shape, Vec2{c.x, c.y}));
-    world_->CreateJoint(&fj);
+    AttachGroundFriction(body, force, force * MeanDistanceFrom(o.shape, Vec2{c.x, c.y}));
   }
 
   first_robot_ = static_cast<int>(bodies_.size());
@@ -249,12 +245,12 @@ void Box2dWorld::AttachNoSlip(RobotRuntime& r) {
   r.no_slip = static_cast<b2WheelJoint*>(world_->CreateJoint(&wj));
 }
 
-void Box2dWorld::AttachGroundFriction(RobotRuntime& r) {
+b2FrictionJoint* Box2dWorld::AttachGroundFriction(b2Body* body, double max_force, double max_torque) {
   b2FrictionJointDef fj;
-  fj.Initialize(ground_, r.body, r.body->GetWorldCenter());
-  fj.maxForce = static_cast<float>(r.max_friction_force);
-  fj.maxTorque = static_cast<float>(r.max_friction_torque);
-  r.friction = static_cast<b2FrictionJoint*>(world_->CreateJoint(&fj));
+  fj.Initialize(ground_, body, body->GetWorldCenter());
+  fj.maxForce = static_cast<float>(max_force);
+  fj.maxTorque = static_cast<float>(max_torque);
+  return static_cast<b2FrictionJoint*>(world_->CreateJoint(&fj));
 }
 
 void Box2dWorld::Reset() { Build(); }
@@ -284,7 +280,7 @@ void Box2dWorld::SetRobotEnabled(int robot, bool enabled) {
   } else {
     if (r.no_slip != nullptr) world_->DestroyJoint(r.no_slip);
     r.no_slip = nullptr;
-    AttachGroundFriction(r);
+    r.friction = AttachGroundFriction(r.body, r.max_friction_force, r.max_friction_torque);
   }
 }
 

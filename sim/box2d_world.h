@@ -96,7 +96,10 @@ class Box2dWorld : public World {
   b2Body* AddBody(bool dynamic, const Shape& shape, const Pose2& pose, double mass, int body_index);
   void ApplyDrive(RobotRuntime& r);
   void AttachNoSlip(RobotRuntime& r);
-  void AttachGroundFriction(RobotRuntime& r);
+  // Coulomb ground friction for `body` (an object, or a disabled robot):
+  // a friction joint from the ground at its centre of mass, limits in N and
+  // N m. The joint is owned by world_.
+  b2FrictionJoint* AttachGroundFriction(b2Body* body, double max_force, double max_torque);
   // Copies poses and velocities from Box2D; all = false skips the static bodies.
   void RefreshStates(bool all);
 
