@@ -278,7 +278,7 @@ void Box2dWorld::SetRobotEnabled(int robot, bool enabled) {
     r.friction = nullptr;
     AttachNoSlip(r);
   } else {
-    if (r.no_slip != nullptr) world_->DestroyJoint(r.no_slip);
+    world_->DestroyJoint(r.no_slip);  // an enabled robot always has one
     r.no_slip = nullptr;
     r.friction = AttachGroundFriction(r.body, r.max_friction_force, r.max_friction_torque);
   }
