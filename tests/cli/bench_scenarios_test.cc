@@ -5,11 +5,10 @@
 #include <unistd.h>
 
 #include <filesystem>
-#include <fstream>
 #include <memory>
-#include <sstream>
 #include <string>
 
+#include "tests/cli/cli_test.h"
 #include "tools/cli/app.h"
 #include "tools/cli/yaml_reader.h"
 
@@ -40,38 +39,18 @@ expect:
   - {task: go, robots: COALITION}
 )";
 
-class BenchScenariosTest : public ::testing::Test {
+// WriteLiveNav writes kLiveNav with its expected coalition filled in.
+class BenchScenariosTest : public CliTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("coalesce-bench-scenarios-test-" + std::to_string(getpid()) + "-" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  fs::path Write(const fs::path& name, const std::string& coalition) {
+  fs::path WriteLiveNav(const fs::path& name, const std::string& coalition) {
     std::string text = kLiveNav;
     text.replace(text.find("COALITION"), 9, coalition);
-    const fs::path p = dir_ / name;
-    fs::create_directories(p.parent_path());
-    std::ofstream(p) << text;
-    return p;
+    return Write(name, text);
   }
-  int Main(std::vector<std::string> args) {
-    out_.str("");
-    err_.str("");
-    Io io{out_, err_, false};
-    return cli::Main(args, io);
-  }
-
-  fs::path dir_;
-  std::ostringstream out_, err_;
 };
 
 TEST_F(BenchScenariosTest, SummaryTimingHasEveryPhaseWithinTheLoopsWallTime) {
-  const fs::path file = Write("live_nav.yaml", "[a]");
+  const fs::path file = WriteLiveNav("live_nav.yaml", "[a]");
   ASSERT_EQ(Main({"run", file.string(), "--out", (dir_ / "out").string(), "--quiet"}), kExitOk) << err_.str();
   const std::unique_ptr<Document> doc = Document::Load((dir_ / "out" / "summary.json").string());
   const Node timing = doc->Root().Get("timing");
@@ -92,15 +71,15 @@ TEST_F(BenchScenariosTest, SummaryTimingHasEveryPhaseWithinTheLoopsWallTime) {
 }
 
 TEST_F(BenchScenariosTest, LiveCoalitionCriterionComparesTheRoundsCoalition) {
-  const fs::path good = Write("good.yaml", "[a]");
+  const fs::path good = WriteLiveNav("good.yaml", "[a]");
   EXPECT_EQ(Main({"run", good.string(), "--out", (dir_ / "good").string()}), kExitOk) << err_.str();
   EXPECT_NE(out_.str().find("PASS live allocation: task go robots [a] (measured task go robots [a])"), std::string::npos) << out_.str();
 
-  const fs::path wrong = Write("wrong.yaml", "[b]");
+  const fs::path wrong = WriteLiveNav("wrong.yaml", "[b]");
   EXPECT_EQ(Main({"run", wrong.string(), "--out", (dir_ / "wrong").string()}), kExitExpectFailed);
   EXPECT_NE(out_.str().find("FAIL live allocation: task go robots [b] (measured task go robots [a])"), std::string::npos) << out_.str();
 
-  const fs::path unknown = Write("unknown.yaml", "[a, zz]");
+  const fs::path unknown = WriteLiveNav("unknown.yaml", "[a, zz]");
   EXPECT_EQ(Main({"run", unknown.string(), "--out", (dir_ / "unknown").string()}), kExitBadInput);
   EXPECT_NE(err_.str().find("expect[1].robots[1]: expected the id of a robot in robots, got the string \"zz\""),
             std::string::npos)
@@ -108,12 +87,12 @@ TEST_F(BenchScenariosTest, LiveCoalitionCriterionComparesTheRoundsCoalition) {
 }
 
 TEST_F(BenchScenariosTest, RunsThePhysicsFilesOfTheFolderAndLeavesNothingBehind) {
-  Write("papers/b_live.yaml", "[a]");
-  Write("papers/a_wrong.yaml", "[b]");
+  WriteLiveNav("papers/b_live.yaml", "[a]");
+  WriteLiveNav("papers/a_wrong.yaml", "[b]");
   // An allocation-only problem file: no world, so not a physics scenario.
-  std::ofstream(dir_ / "papers" / "c_problem.yaml")
-      << "resource_space: {gps: {rarity: 1}}\nrobots: [{id: a, devices: [{kind: gps}]}]\n"
-         "tasks: [{id: go, needs: [{kind: gps}]}]\n";
+  Write("papers/c_problem.yaml",
+        "resource_space: {gps: {rarity: 1}}\nrobots: [{id: a, devices: [{kind: gps}]}]\n"
+        "tasks: [{id: go, needs: [{kind: gps}]}]\n");
   const fs::path scratch = fs::temp_directory_path() / ("coalesce-bench-scenarios-" + std::to_string(getpid()));
   EXPECT_EQ(Main({"bench", "scenarios", "--dir", (dir_ / "papers").string()}), kExitExpectFailed) << err_.str();
   const std::string table = out_.str();

@@ -4,11 +4,10 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
-#include <fstream>
 #include <sstream>
-#include <unistd.h>
 
 #include "tests/cli/bad_files.h"
+#include "tests/cli/cli_test.h"
 #include "tools/cli/app.h"
 #include "tools/cli/scenario_loader.h"
 
@@ -17,28 +16,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-class FaultsRunTest : public ::testing::Test {
- protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("coalesce-faults-test-" + std::to_string(getpid()) + "-" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  int Run(std::vector<std::string> args) {
-    out_.str("");
-    err_.str("");
-    Io io{out_, err_, false};
-    args.insert(args.begin(), "run");
-    return Main(args, io);
-  }
-
-  fs::path dir_;
-  std::ostringstream out_, err_;
-};
+using FaultsRunTest = CliTest;
 
 // Robot a is scripted east at 0.3 m/s for the whole run; its drive dies at
 // t = 1 s. Robot b's laser dies at t = 0.5 s.
@@ -79,12 +57,10 @@ double FinalX(const fs::path& csv, const std::string& id) {
 }
 
 TEST_F(FaultsRunTest, AStoppedDriveGivesNoForceWhateverItIsCommanded) {
-  std::ofstream(dir_ / "healthy.yaml") << ScenarioText(false);
-  std::ofstream(dir_ / "faulty.yaml") << ScenarioText(true);
-  ASSERT_EQ(Run({(dir_ / "healthy.yaml").string(), "--quiet", "--out", (dir_ / "h").string()}), 0)
-      << err_.str();
-  ASSERT_EQ(Run({(dir_ / "faulty.yaml").string(), "--quiet", "--out", (dir_ / "f").string()}), 0)
-      << err_.str();
+  const fs::path healthy = Write("healthy.yaml", ScenarioText(false));
+  const fs::path faulty = Write("faulty.yaml", ScenarioText(true));
+  ASSERT_EQ(Run({healthy.string(), "--quiet", "--out", (dir_ / "h").string()}), 0) << err_.str();
+  ASSERT_EQ(Run({faulty.string(), "--quiet", "--out", (dir_ / "f").string()}), 0) << err_.str();
   // Healthy: about 0.3 m/s for 3 s. Stopped at 1 s: about 0.3 m, and it
   // stays (it coasts only briefly against ground friction).
   EXPECT_NEAR(FinalX(dir_ / "h/trajectories.csv", "a"), 1.9, 0.05);

@@ -6,13 +6,11 @@
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
-#include <unistd.h>
 
 #include "sim/image.h"
 #include "sim/render.h"
 #include "tests/cli/bad_files.h"
+#include "tests/cli/cli_test.h"
 #include "tools/cli/app.h"
 #include "tools/cli/scenario_loader.h"
 
@@ -21,33 +19,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-class RunTest : public ::testing::Test {
- protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("coalesce-run-test-" + std::to_string(getpid()) + "-" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  fs::path Write(const std::string& name, const std::string& text) {
-    const fs::path p = dir_ / name;
-    std::ofstream(p) << text;
-    return p;
-  }
-  int Run(std::vector<std::string> args) {
-    out_.str("");
-    err_.str("");
-    Io io{out_, err_, false};
-    args.insert(args.begin(), "run");
-    return Main(args, io);
-  }
-
-  fs::path dir_;
-  std::ostringstream out_, err_;
-};
+using RunTest = CliTest;
 
 // One scripted robot drives east at 0.3 m/s for 2 s, then stops; a
 // wanderer with a laser roams. Inline world, no world file.
