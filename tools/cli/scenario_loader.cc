@@ -29,6 +29,14 @@ std::vector<std::string> DeclaredKinds(const Node& root) {
   return kinds;
 }
 
+// The index of robot `id` in world.robots, or -1.
+int RobotIndexOf(const sim::WorldDef& world, const std::string& id) {
+  for (size_t r = 0; r < world.robots.size(); ++r) {
+    if (world.robots[r].id == id) return static_cast<int>(r);
+  }
+  return -1;
+}
+
 ControllerSpec ReadController(const Node& n, const ControllerSpec& base) {
   n.CheckKeys({"behavior", "speed", "avoid_distance", "turn_speed"});
   if (!n.IsMap()) n.Fail("a map");
@@ -47,13 +55,12 @@ void ReadControllers(const Node& n, Scenario& s, std::vector<bool>& explicit_con
   s.controllers.assign(s.world.robots.size(), base);
   for (const auto& [key, value] : n.Entries()) {
     if (key == "default") continue;
-    auto it = std::find_if(s.world.robots.begin(), s.world.robots.end(),
-                           [&](const sim::RobotDef& r) { return r.id == key; });
-    if (it == s.world.robots.end()) {
+    const int r = RobotIndexOf(s.world, key);
+    if (r < 0) {
       throw LoadError(value.mark(), value.path(), "a robot id or 'default'", "the key '" + key + "'");
     }
-    s.controllers[it - s.world.robots.begin()] = ReadController(value, base);
-    explicit_controller[it - s.world.robots.begin()] = true;
+    s.controllers[r] = ReadController(value, base);
+    explicit_controller[r] = true;
   }
 }
 
@@ -63,11 +70,8 @@ void ReadScript(const Node& n, Scenario& s, const std::vector<bool>& explicit_co
     if (!item.IsMap()) item.Fail("a map");
     ScriptCommand c;
     const Node robot = item.Get("robot");
-    const std::string id = robot.String();
-    auto it = std::find_if(s.world.robots.begin(), s.world.robots.end(),
-                           [&](const sim::RobotDef& r) { return r.id == id; });
-    if (it == s.world.robots.end()) robot.Fail("a robot id");
-    c.robot = static_cast<int>(it - s.world.robots.begin());
+    c.robot = RobotIndexOf(s.world, robot.String());
+    if (c.robot < 0) robot.Fail("a robot id");
     c.at = item.Get("at").NonNegativeNumber();
     c.left = item.Get("left").Number();
     c.right = item.Get("right").Number();
@@ -127,10 +131,9 @@ void ReadFaults(const Node& n, Scenario& s) {
     }
     const Node robot = item.Get("robot");
     const std::string id = robot.String();
-    auto it = std::find_if(s.world.robots.begin(), s.world.robots.end(),
-                           [&](const sim::RobotDef& r) { return r.id == id; });
-    if (it == s.world.robots.end()) robot.Fail("a robot id of the scenario");
-    f.robot = static_cast<int>(it - s.world.robots.begin());
+    f.robot = RobotIndexOf(s.world, id);
+    if (f.robot < 0) robot.Fail("a robot id of the scenario");
+    const sim::RobotDef& robot_def = s.world.robots[f.robot];
     const auto stop = item.Find("stop");
     const auto kill = item.Find("kill");
     if (stop && kill) kill->Fail("either stop: true or device + kill: true, not both");
@@ -144,7 +147,7 @@ void ReadFaults(const Node& n, Scenario& s) {
     } else {
       if (!kill->Bool()) kill->Fail("true (a fault kills the device; leave out what does not happen)");
       const Node device = item.Get("device");
-      f.device = ResolveDevice(device, *it, s.world.robot_types.at(it->type));
+      f.device = ResolveDevice(device, robot_def, s.world.robot_types.at(robot_def.type));
       key = id + "/" + f.device;
     }
     if (std::find(seen.begin(), seen.end(), key) != seen.end()) {
@@ -196,8 +199,7 @@ void ReadTaskSpecs(const Node& list, Scenario& s) {
       spec.target = v->String();
       const bool object = std::any_of(s.world.objects.begin(), s.world.objects.end(),
                                       [&](const sim::ObjectDef& o) { return o.id == spec.target; });
-      const bool robot = std::any_of(s.world.robots.begin(), s.world.robots.end(),
-                                     [&](const sim::RobotDef& r) { return r.id == spec.target; });
+      const bool robot = RobotIndexOf(s.world, spec.target) >= 0;
       if (!object && !robot) v->Fail("an object or robot id of the world");
       for (const sim::ObjectDef& o : s.world.objects) {
         if (o.id != spec.target) continue;
@@ -269,11 +271,7 @@ bool IsPlanStepId(const std::string& id, const sim::WorldDef& world) {
   const size_t arrow = id.find("->");
   if (id.rfind(prefix, 0) != 0 || arrow == std::string::npos) return false;
   const std::string a = id.substr(prefix.size(), arrow - prefix.size()), b = id.substr(arrow + 2);
-  auto known = [&](const std::string& r) {
-    return std::any_of(world.robots.begin(), world.robots.end(),
-                       [&](const sim::RobotDef& d) { return d.id == r; });
-  };
-  return known(a) && known(b);
+  return RobotIndexOf(world, a) >= 0 && RobotIndexOf(world, b) >= 0;
 }
 
 void ReadExpectations(const Node& n, Scenario& s) {
@@ -327,11 +325,7 @@ void ReadExpectations(const Node& n, Scenario& s) {
       }
     }
     if (auto r = item.Find("robot")) {
-      const std::string id = r->String();
-      if (std::none_of(s.world.robots.begin(), s.world.robots.end(),
-                       [&](const sim::RobotDef& d) { return d.id == id; })) {
-        r->Fail("a robot id of the scenario");
-      }
+      if (RobotIndexOf(s.world, r->String()) < 0) r->Fail("a robot id of the scenario");
     }
     for (const char* bound : {"displacement", "rotation_deg", "distance"}) {
       if (auto b = item.Find(bound)) {
