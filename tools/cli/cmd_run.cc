@@ -165,11 +165,13 @@ sim::RenderOverlay MakeOverlay(const Scenario& s, const sim::SensorSystem& senso
   // task's place, labelled with the task and its state.
   static const sim::Color kCoalition[] = {{230, 90, 20},  {20, 160, 80},  {200, 30, 140},
                                           {240, 190, 0},  {0, 150, 200},  {120, 60, 200}};
-  // A robot localizing through a teammate shows that link (below) instead.
+  // The chains a follower localizes through (follower, the teammate its
+  // fiducial fix comes from), drawn with the sight lines; a linked robot
+  // shows that link (below) instead of its task line.
+  std::vector<std::pair<int, int>> links;
+  if (tasks != nullptr && s.render.sight_lines) links = tasks->LocalizationLinks();
   std::set<int> linked;
-  if (tasks != nullptr) {
-    for (const auto& link : tasks->LocalizationLinks()) linked.insert(link.first);
-  }
+  for (const auto& link : links) linked.insert(link.first);
   if (tasks != nullptr) {
     for (int r = 0; r < static_cast<int>(s.world.robots.size()); ++r) {
       if (tasks->Failed(r)) o.robot_colors[r] = sim::Color{90, 90, 90};  // faults: dropped as faulty
@@ -177,7 +179,7 @@ sim::RenderOverlay MakeOverlay(const Scenario& s, const sim::SensorSystem& senso
       if (t < 0) continue;
       const sim::Color c = kCoalition[t % 6];
       o.robot_colors[r] = c;
-      if (linked.count(r) && s.render.sight_lines) continue;
+      if (linked.count(r)) continue;
       const behaviors::TaskSpec& spec = tasks->Spec(t);  // plan steps are tasks beyond the file's
       if (spec.goal) {
         o.point_lines.push_back({r, *spec.goal,
@@ -220,12 +222,9 @@ sim::RenderOverlay MakeOverlay(const Scenario& s, const sim::SensorSystem& senso
       }
     }
   }
-  // The chains a follower localizes through, drawn over the plain sight
-  // lines: follower -> the teammate its fiducial fix comes from.
-  if (tasks != nullptr && s.render.sight_lines) {
-    for (const auto& [robot, via] : tasks->LocalizationLinks()) {
-      o.sight_lines.push_back({world.RobotBody(robot), world.RobotBody(via), sim::ColorA{0, 40, 230, 255}});
-    }
+  // Drawn over the plain sight lines.
+  for (const auto& [robot, via] : links) {
+    o.sight_lines.push_back({world.RobotBody(robot), world.RobotBody(via), sim::ColorA{0, 40, 230, 255}});
   }
   return o;
 }
@@ -294,6 +293,7 @@ int RunCommand(const std::vector<std::string>& args, Io& io) {
   // strictly as `coalesce allocate` checks it, before anything runs.
   std::optional<ProblemFile> problem;
   if (s.doc->Root().Find("tasks")) problem = LoadProblemFile(flags.scenario);
+  const std::string method = problem && !problem->method.empty() ? problem->method : "optimal";
   if (flags.seed) s.seed = *flags.seed;
   if (flags.duration) s.duration = *flags.duration;
   if (flags.snapshot_every) s.render.snapshot_every = *flags.snapshot_every;
@@ -319,7 +319,7 @@ int RunCommand(const std::vector<std::string>& args, Io& io) {
         specs.push_back(std::move(spec));
       }
       behaviors::TaskManagerOptions topts;
-      topts.method = problem->method.empty() ? "optimal" : problem->method;
+      topts.method = method;
       topts.params = problem->params;
       topts.reannounce_every = s.reannounce_every;
       topts.faults.enabled = s.has_faults;  // faults: the coalition watches for them
@@ -524,7 +524,6 @@ int RunCommand(const std::vector<std::string>& args, Io& io) {
         EvaluateRunExpectations(s, recorder.motions(), records, counts ? &*counts : nullptr);
     if (tasks) {
       // The paper's expected coalitions, checked on the ones the live loop formed.
-      const std::string method = problem->method.empty() ? "optimal" : problem->method;
       for (CriterionResult& r : EvaluateLiveAllocation(*problem, method, records)) {
         results.push_back(r);
       }
@@ -565,7 +564,7 @@ int RunCommand(const std::vector<std::string>& args, Io& io) {
                                                   {"faults_injected", counts->faults_injected},
                                                   {"faults_detected", counts->faults_detected},
                                                   {"repairs", counts->repairs}}));
-      recorder.SetSection("method", problem->method.empty() ? "optimal" : problem->method);
+      recorder.SetSection("method", method);
     }
     bool all_passed = true;
     for (const CriterionResult& r : results) all_passed = all_passed && r.passed;
