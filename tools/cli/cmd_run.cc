@@ -557,13 +557,9 @@ int RunCommand(const std::vector<std::string>& args, Io& io) {
       }
       recorder.SetSection("tasks", std::move(list));
       // `tasks` stays a list (readers index it); its tally sits beside it.
-      recorder.SetSection("task_counts",
-                          sim::JsonValue::Object({{"completed", counts->completed},
-                                                  {"failed", counts->failed},
-                                                  {"completed_despite_faults", counts->completed_despite_faults},
-                                                  {"faults_injected", counts->faults_injected},
-                                                  {"faults_detected", counts->faults_detected},
-                                                  {"repairs", counts->repairs}}));
+      sim::JsonValue tally = sim::JsonValue::Object();
+      for (const std::string& name : FaultCountNames()) tally.Set(name, FaultCount(*counts, name));
+      recorder.SetSection("task_counts", std::move(tally));
       recorder.SetSection("method", method);
     }
     bool all_passed = true;

@@ -33,15 +33,35 @@ void CheckBound(const allocation::Tree& check, const std::string& key, const std
   }
 }
 
+// The tally's names and the members they read, in TaskCounts' order.
+struct CountField {
+  const char* name;
+  int behaviors::TaskCounts::*field;
+};
+constexpr CountField kCountFields[] = {
+    {"completed", &behaviors::TaskCounts::completed},
+    {"failed", &behaviors::TaskCounts::failed},
+    {"completed_despite_faults", &behaviors::TaskCounts::completed_despite_faults},
+    {"faults_injected", &behaviors::TaskCounts::faults_injected},
+    {"faults_detected", &behaviors::TaskCounts::faults_detected},
+    {"repairs", &behaviors::TaskCounts::repairs},
+};
+
 }  // namespace
 
+const std::vector<std::string>& FaultCountNames() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> n;
+    for (const CountField& f : kCountFields) n.push_back(f.name);
+    return n;
+  }();
+  return names;
+}
+
 int FaultCount(const behaviors::TaskCounts& counts, const std::string& name) {
-  if (name == "completed") return counts.completed;
-  if (name == "failed") return counts.failed;
-  if (name == "completed_despite_faults") return counts.completed_despite_faults;
-  if (name == "faults_injected") return counts.faults_injected;
-  if (name == "faults_detected") return counts.faults_detected;
-  if (name == "repairs") return counts.repairs;
+  for (const CountField& f : kCountFields) {
+    if (name == f.name) return counts.*f.field;
+  }
   return -1;
 }
 

@@ -29,14 +29,19 @@ std::vector<CriterionResult> EvaluateRunExpectations(
     const std::vector<behaviors::TaskRecord>& tasks = {},
     const behaviors::TaskCounts* counts = nullptr);
 
-// The counts by the names of FaultCountNames().
+// The names of behaviors::TaskCounts' members, in its order: the keys of
+// summary.json's `task_counts` and the counts a `{faults: {NAME: {min, max}}}`
+// criterion may bound.
+const std::vector<std::string>& FaultCountNames();
+
+// The count of that name (one of FaultCountNames()), or -1.
 int FaultCount(const behaviors::TaskCounts& counts, const std::string& name);
 
 // The scenario's allocation criteria (task robots / size / score /
 // unassigned, total_value) checked against the coalitions the live loop
 // formed (`tasks`' coalitions), so a paper's expected coalition is asserted
 // on the run itself. Entries for another method or other params, and stats
-// or slots entries, are left to `coalesce allocate`.
+// entries, are left to `coalesce allocate`.
 std::vector<CriterionResult> EvaluateLiveAllocation(
     const ProblemFile& problem, const std::string& method,
     const std::vector<behaviors::TaskRecord>& tasks);

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <map>
 
+#include "tools/cli/run_expectations.h"
 #include "tools/cli/world_loader.h"
 
 namespace coalesce::cli {
@@ -414,13 +415,6 @@ Scenario ReadScenario(std::unique_ptr<Document> doc) {
 }
 
 }  // namespace
-
-const std::vector<std::string>& FaultCountNames() {
-  static const std::vector<std::string> names = {"completed",       "failed",
-                                                 "completed_despite_faults", "faults_injected",
-                                                 "faults_detected", "repairs"};
-  return names;
-}
 
 const std::vector<std::string>& ScenarioKeys() {
   static const std::vector<std::string> keys = [] {

@@ -89,10 +89,6 @@ struct Scenario {
   bool messages_everyone = false;    // allocation.messages: everyone (else comm device range)
 };
 
-// The counts a `{faults: {NAME: {min, max}}}` criterion may bound, in the
-// order of behaviors::TaskCounts.
-const std::vector<std::string>& FaultCountNames();
-
 // The top-level keys a scenario may hold.
 const std::vector<std::string>& ScenarioKeys();
 
