@@ -245,11 +245,12 @@ struct PhaseTimes {
   double allocation = 0;  // allocation rounds (TaskManager::AllocationWallSeconds)
   double sensing = 0;     // SensorSystem::Update
   double physics = 0;     // World::Step and the step's contact query
-  double behaviors = 0;   // task behaviors and controllers (allocation taken out)
+  double behaviors = 0;   // fault injection, task behaviors, controllers (allocation taken out)
   double recording = 0;   // trajectories, events, rendering snapshots and video frames
   double other = 0;       // pacing (--realtime-factor) and the progress bar
 };
 
+// steady_clock: a vDSO read, no system call (unlike this thread's CPU clock).
 class PhaseTimer {
  public:
   PhaseTimer() : last_(std::chrono::steady_clock::now()) {}
@@ -421,8 +422,12 @@ int RunCommand(const std::vector<std::string>& args, Io& io) {
     };
     double last_progress = -1;
     const bool progress = io.interactive && !flags.quiet;
-    PhaseTimes phases;  // phase timers
-    PhaseTimer lap;     // phase timers
+    // Four clock reads a step (five with pacing or a progress bar): each lap
+    // closes one phase. Without pacing or progress there is nothing to charge
+    // to `other`, and the loop's own bookkeeping falls to the next phase.
+    const bool pacing_or_progress = flags.realtime_factor > 0 || progress;
+    PhaseTimes phases;
+    PhaseTimer lap;
 
     // Contacts are gathered once per step and shared by the sensors and the
     // event log.
@@ -470,12 +475,7 @@ int RunCommand(const std::vector<std::string>& args, Io& io) {
     for (std::int64_t i = 0; i < steps; ++i) {
       const double t = world->Time();
       inject_faults(t);
-      if (tasks) {
-        tasks->Step(t, world->Bodies(), robot_body, object_body, sensors);
-        lap.Lap(phases.behaviors);
-        task_events();
-        lap.Lap(phases.recording);
-      }
+      if (tasks) tasks->Step(t, world->Bodies(), robot_body, object_body, sensors);
       for (int r = 0; r < static_cast<int>(controllers.size()); ++r) {
         // A robot serving a task follows its task behavior; the others their
         // own controller.
@@ -491,19 +491,25 @@ int RunCommand(const std::vector<std::string>& args, Io& io) {
       lap.Lap(phases.physics);
       sensors.Update(now, world->Bodies(), contacts);
       lap.Lap(phases.sensing);
+      // The step's task events, logged here with the rest of the recording:
+      // nothing is logged between tasks->Step and here, so the log's order is
+      // that of logging them right after it.
+      task_events();
       recorder.Record(now, world->Bodies());
       record_events(now, contacts);
       render_due(now, i + 1 == steps);
       lap.Lap(phases.recording);
-      if (flags.realtime_factor > 0) {
-        const double ahead = now / flags.realtime_factor - wall_seconds();
-        if (ahead > 0) std::this_thread::sleep_for(std::chrono::duration<double>(ahead));
+      if (pacing_or_progress) {
+        if (flags.realtime_factor > 0) {
+          const double ahead = now / flags.realtime_factor - wall_seconds();
+          if (ahead > 0) std::this_thread::sleep_for(std::chrono::duration<double>(ahead));
+        }
+        if (const double w = wall_seconds(); progress && w - last_progress > 0.2) {
+          last_progress = w;
+          ShowProgress(io, now, end_time, w);
+        }
+        lap.Lap(phases.other);
       }
-      if (progress && wall_seconds() - last_progress > 0.2) {
-        last_progress = wall_seconds();
-        ShowProgress(io, now, end_time, last_progress);
-      }
-      lap.Lap(phases.other);
     }
     const double wall = wall_seconds();
     // Allocation rounds run inside TaskManager::Step, timed there.
