@@ -49,7 +49,29 @@ struct Row {
   int exit_code = 0;
   double simulated = 0, wall = 0, total = 0;
   double allocation = 0, sensing = 0, physics = 0, behaviors = 0, recording = 0;
+
+  // The figures of `r` added to these (for the table's last line).
+  void Add(const Row& r) {
+    simulated += r.simulated;
+    wall += r.wall;
+    total += r.total;
+    allocation += r.allocation;
+    sensing += r.sensing;
+    physics += r.physics;
+    behaviors += r.behaviors;
+    recording += r.recording;
+  }
 };
+
+// One line of the table under `label`; `result` (empty on the sum line)
+// closes it.
+std::string TableLine(const std::string& label, const Row& r, const std::string& result) {
+  char buf[400];
+  std::snprintf(buf, sizeof buf, "%-32s %7.2f %7.3f %7.1fx | %7.3f %7.3f %7.3f %7.3f %7.3f | %7.3f",
+                label.c_str(), r.simulated, r.wall, r.wall > 0 ? r.simulated / r.wall : 0.0,
+                r.allocation, r.sensing, r.physics, r.behaviors, r.recording, r.total);
+  return std::string(buf) + (result.empty() ? "" : "  " + result) + "\n";
+}
 
 // A physics scenario has a world; allocation-only problem files do not.
 bool IsPhysicsScenario(const fs::path& file) {
@@ -184,28 +206,12 @@ int BenchScenariosCommand(const std::vector<std::string>& args, Io& io) {
   for (const fs::path& f : files) {
     const Row r = RunOne(f, scratch, io);
     all_ok = all_ok && r.exit_code == kExitOk;
-    std::snprintf(buf, sizeof buf,
-                  "%-32s %7.2f %7.3f %7.1fx | %7.3f %7.3f %7.3f %7.3f %7.3f | %7.3f  %s\n",
-                  r.name.c_str(), r.simulated, r.wall, r.wall > 0 ? r.simulated / r.wall : 0.0,
-                  r.allocation, r.sensing, r.physics, r.behaviors, r.recording, r.total,
-                  ResultText(r.exit_code).c_str());
-    io.out << buf << std::flush;
-    sum.simulated += r.simulated;
-    sum.wall += r.wall;
-    sum.total += r.total;
-    sum.allocation += r.allocation;
-    sum.sensing += r.sensing;
-    sum.physics += r.physics;
-    sum.behaviors += r.behaviors;
-    sum.recording += r.recording;
+    io.out << TableLine(r.name, r, ResultText(r.exit_code)) << std::flush;
+    sum.Add(r);
   }
   fs::remove_all(scratch, ec);
   io.out << std::string(124, '-') << "\n";
-  std::snprintf(buf, sizeof buf, "%-32s %7.2f %7.3f %7.1fx | %7.3f %7.3f %7.3f %7.3f %7.3f | %7.3f\n",
-                ("all (" + std::to_string(files.size()) + ")").c_str(), sum.simulated, sum.wall,
-                sum.wall > 0 ? sum.simulated / sum.wall : 0.0, sum.allocation, sum.sensing,
-                sum.physics, sum.behaviors, sum.recording, sum.total);
-  io.out << buf;
+  io.out << TableLine("all (" + std::to_string(files.size()) + ")", sum, "");
   return all_ok ? kExitOk : kExitExpectFailed;
 }
 
