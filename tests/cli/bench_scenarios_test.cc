@@ -1,6 +1,6 @@
-// The run loop's phase timers (summary.json `timing.phases`), the live
-// coalition criterion of `coalesce run`, and `coalesce bench scenarios`:
-// which files it runs, what it prints, and that it leaves no output behind.
+// The run loop's phase timers (summary.json `timing.phases`) and `coalesce
+// bench scenarios`: which files it runs, what it prints, and that it leaves
+// no output behind. (The live coalition criterion is run_test's.)
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -68,22 +68,6 @@ TEST_F(BenchScenariosTest, SummaryTimingHasEveryPhaseWithinTheLoopsWallTime) {
   EXPECT_GT(phases.Get("allocation").Number(), 0.0);
   EXPECT_LE(sum, wall * 1.0001 + 1e-6);
   EXPECT_GE(sum, 0.5 * wall);
-}
-
-TEST_F(BenchScenariosTest, LiveCoalitionCriterionComparesTheRoundsCoalition) {
-  const fs::path good = WriteLiveNav("good.yaml", "[a]");
-  EXPECT_EQ(Main({"run", good.string(), "--out", (dir_ / "good").string()}), kExitOk) << err_.str();
-  EXPECT_NE(out_.str().find("PASS live allocation: task go robots [a] (measured task go robots [a])"), std::string::npos) << out_.str();
-
-  const fs::path wrong = WriteLiveNav("wrong.yaml", "[b]");
-  EXPECT_EQ(Main({"run", wrong.string(), "--out", (dir_ / "wrong").string()}), kExitExpectFailed);
-  EXPECT_NE(out_.str().find("FAIL live allocation: task go robots [b] (measured task go robots [a])"), std::string::npos) << out_.str();
-
-  const fs::path unknown = WriteLiveNav("unknown.yaml", "[a, zz]");
-  EXPECT_EQ(Main({"run", unknown.string(), "--out", (dir_ / "unknown").string()}), kExitBadInput);
-  EXPECT_NE(err_.str().find("expect[1].robots[1]: expected the id of a robot in robots, got the string \"zz\""),
-            std::string::npos)
-      << err_.str();
 }
 
 TEST_F(BenchScenariosTest, RunsThePhysicsFilesOfTheFolderAndLeavesNothingBehind) {

@@ -199,6 +199,17 @@ TEST_F(RunTest, MeasuredAndLiveAllocationCriteria) {
   EXPECT_NE(out_.str().find("FAIL task go delivered >= 1 (measured not measured (succeeded))"),
             std::string::npos)
       << out_.str();
+
+  // A coalition naming a robot the team lacks is bad input, found before the run.
+  text = kLiveScenario;
+  text.replace(text.find("robots: [a]}"), 12, "robots: [a, zz]}");
+  const fs::path unknown = Write("unknown.yaml", text);
+  EXPECT_EQ(Run({unknown.string(), "--out", (dir_ / "unknown").string()}), kExitBadInput);
+  EXPECT_NE(err_.str().find(
+                "expect[0].robots[1]: expected the id of a robot in robots, got the string \"zz\""),
+            std::string::npos)
+      << err_.str();
+  EXPECT_FALSE(fs::exists(dir_ / "unknown"));
 }
 
 TEST(ScenarioLoaderTest, EveryBadScenarioFailsWithItsExpectedMessage) {
