@@ -165,11 +165,13 @@ sim::RenderOverlay MakeOverlay(const Scenario& s, const sim::SensorSystem& senso
   // task's place, labelled with the task and its state.
   static const sim::Color kCoalition[] = {{230, 90, 20},  {20, 160, 80},  {200, 30, 140},
                                           {240, 190, 0},  {0, 150, 200},  {120, 60, 200}};
-  // A robot localizing through a teammate shows that link (below) instead.
+  // The chains a follower localizes through (follower, the teammate its
+  // fiducial fix comes from), drawn with the sight lines; a linked robot
+  // shows that link (below) instead of its task line.
+  std::vector<std::pair<int, int>> links;
+  if (tasks != nullptr && s.render.sight_lines) links = tasks->LocalizationLinks();
   std::set<int> linked;
-  if (tasks != nullptr) {
-    for (const auto& link : tasks->LocalizationLinks()) linked.insert(link.first);
-  }
+  for (const auto& link : links) linked.insert(link.first);
   if (tasks != nullptr) {
     for (int r = 0; r < static_cast<int>(s.world.robots.size()); ++r) {
       if (tasks->Failed(r)) o.robot_colors[r] = sim::Color{90, 90, 90};  // faults: dropped as faulty
@@ -177,7 +179,7 @@ sim::RenderOverlay MakeOverlay(const Scenario& s, const sim::SensorSystem& senso
       if (t < 0) continue;
       const sim::Color c = kCoalition[t % 6];
       o.robot_colors[r] = c;
-      if (linked.count(r) && s.render.sight_lines) continue;
+      if (linked.count(r)) continue;
       const behaviors::TaskSpec& spec = tasks->Spec(t);  // plan steps are tasks beyond the file's
       if (spec.goal) {
         o.point_lines.push_back({r, *spec.goal,
@@ -220,12 +222,9 @@ sim::RenderOverlay MakeOverlay(const Scenario& s, const sim::SensorSystem& senso
       }
     }
   }
-  // The chains a follower localizes through, drawn over the plain sight
-  // lines: follower -> the teammate its fiducial fix comes from.
-  if (tasks != nullptr && s.render.sight_lines) {
-    for (const auto& [robot, via] : tasks->LocalizationLinks()) {
-      o.sight_lines.push_back({world.RobotBody(robot), world.RobotBody(via), sim::ColorA{0, 40, 230, 255}});
-    }
+  // Drawn over the plain sight lines.
+  for (const auto& [robot, via] : links) {
+    o.sight_lines.push_back({world.RobotBody(robot), world.RobotBody(via), sim::ColorA{0, 40, 230, 255}});
   }
   return o;
 }
@@ -246,11 +245,12 @@ struct PhaseTimes {
   double allocation = 0;  // allocation rounds (TaskManager::AllocationWallSeconds)
   double sensing = 0;     // SensorSystem::Update
   double physics = 0;     // World::Step and the step's contact query
-  double behaviors = 0;   // task behaviors and controllers (allocation taken out)
+  double behaviors = 0;   // fault injection, task behaviors, controllers (allocation taken out)
   double recording = 0;   // trajectories, events, rendering snapshots and video frames
   double other = 0;       // pacing (--realtime-factor) and the progress bar
 };
 
+// steady_clock: a vDSO read, no system call (unlike this thread's CPU clock).
 class PhaseTimer {
  public:
   PhaseTimer() : last_(std::chrono::steady_clock::now()) {}
@@ -294,6 +294,7 @@ int RunCommand(const std::vector<std::string>& args, Io& io) {
   // strictly as `coalesce allocate` checks it, before anything runs.
   std::optional<ProblemFile> problem;
   if (s.doc->Root().Find("tasks")) problem = LoadProblemFile(flags.scenario);
+  const std::string method = problem && !problem->method.empty() ? problem->method : "optimal";
   if (flags.seed) s.seed = *flags.seed;
   if (flags.duration) s.duration = *flags.duration;
   if (flags.snapshot_every) s.render.snapshot_every = *flags.snapshot_every;
@@ -319,7 +320,7 @@ int RunCommand(const std::vector<std::string>& args, Io& io) {
         specs.push_back(std::move(spec));
       }
       behaviors::TaskManagerOptions topts;
-      topts.method = problem->method.empty() ? "optimal" : problem->method;
+      topts.method = method;
       topts.params = problem->params;
       topts.reannounce_every = s.reannounce_every;
       topts.faults.enabled = s.has_faults;  // faults: the coalition watches for them
@@ -421,8 +422,12 @@ int RunCommand(const std::vector<std::string>& args, Io& io) {
     };
     double last_progress = -1;
     const bool progress = io.interactive && !flags.quiet;
-    PhaseTimes phases;  // phase timers
-    PhaseTimer lap;     // phase timers
+    // Four clock reads a step (five with pacing or a progress bar): each lap
+    // closes one phase. Without pacing or progress there is nothing to charge
+    // to `other`, and the loop's own bookkeeping falls to the next phase.
+    const bool pacing_or_progress = flags.realtime_factor > 0 || progress;
+    PhaseTimes phases;
+    PhaseTimer lap;
 
     // Contacts are gathered once per step and shared by the sensors and the
     // event log.
@@ -470,12 +475,7 @@ int RunCommand(const std::vector<std::string>& args, Io& io) {
     for (std::int64_t i = 0; i < steps; ++i) {
       const double t = world->Time();
       inject_faults(t);
-      if (tasks) {
-        tasks->Step(t, world->Bodies(), robot_body, object_body, sensors);
-        lap.Lap(phases.behaviors);
-        task_events();
-        lap.Lap(phases.recording);
-      }
+      if (tasks) tasks->Step(t, world->Bodies(), robot_body, object_body, sensors);
       for (int r = 0; r < static_cast<int>(controllers.size()); ++r) {
         // A robot serving a task follows its task behavior; the others their
         // own controller.
@@ -491,19 +491,25 @@ int RunCommand(const std::vector<std::string>& args, Io& io) {
       lap.Lap(phases.physics);
       sensors.Update(now, world->Bodies(), contacts);
       lap.Lap(phases.sensing);
+      // The step's task events, logged here with the rest of the recording:
+      // nothing is logged between tasks->Step and here, so the log's order is
+      // that of logging them right after it.
+      task_events();
       recorder.Record(now, world->Bodies());
       record_events(now, contacts);
       render_due(now, i + 1 == steps);
       lap.Lap(phases.recording);
-      if (flags.realtime_factor > 0) {
-        const double ahead = now / flags.realtime_factor - wall_seconds();
-        if (ahead > 0) std::this_thread::sleep_for(std::chrono::duration<double>(ahead));
+      if (pacing_or_progress) {
+        if (flags.realtime_factor > 0) {
+          const double ahead = now / flags.realtime_factor - wall_seconds();
+          if (ahead > 0) std::this_thread::sleep_for(std::chrono::duration<double>(ahead));
+        }
+        if (const double w = wall_seconds(); progress && w - last_progress > 0.2) {
+          last_progress = w;
+          ShowProgress(io, now, end_time, w);
+        }
+        lap.Lap(phases.other);
       }
-      if (progress && wall_seconds() - last_progress > 0.2) {
-        last_progress = wall_seconds();
-        ShowProgress(io, now, end_time, last_progress);
-      }
-      lap.Lap(phases.other);
     }
     const double wall = wall_seconds();
     // Allocation rounds run inside TaskManager::Step, timed there.
@@ -524,7 +530,6 @@ int RunCommand(const std::vector<std::string>& args, Io& io) {
         EvaluateRunExpectations(s, recorder.motions(), records, counts ? &*counts : nullptr);
     if (tasks) {
       // The paper's expected coalitions, checked on the ones the live loop formed.
-      const std::string method = problem->method.empty() ? "optimal" : problem->method;
       for (CriterionResult& r : EvaluateLiveAllocation(*problem, method, records)) {
         results.push_back(r);
       }
@@ -558,14 +563,10 @@ int RunCommand(const std::vector<std::string>& args, Io& io) {
       }
       recorder.SetSection("tasks", std::move(list));
       // `tasks` stays a list (readers index it); its tally sits beside it.
-      recorder.SetSection("task_counts",
-                          sim::JsonValue::Object({{"completed", counts->completed},
-                                                  {"failed", counts->failed},
-                                                  {"completed_despite_faults", counts->completed_despite_faults},
-                                                  {"faults_injected", counts->faults_injected},
-                                                  {"faults_detected", counts->faults_detected},
-                                                  {"repairs", counts->repairs}}));
-      recorder.SetSection("method", problem->method.empty() ? "optimal" : problem->method);
+      sim::JsonValue tally = sim::JsonValue::Object();
+      for (const std::string& name : FaultCountNames()) tally.Set(name, FaultCount(*counts, name));
+      recorder.SetSection("task_counts", std::move(tally));
+      recorder.SetSection("method", method);
     }
     bool all_passed = true;
     for (const CriterionResult& r : results) all_passed = all_passed && r.passed;
