@@ -338,7 +338,6 @@ void TaskManager::Step(double time, const std::vector<sim::BodyState>& bodies,
                        const sim::RobotSensors& sensors) {
   MonitorFaults(time, bodies, robot_body, object_body, sensors);  // faults: detect and repair
   sensors_ = &sensors;
-  comm_->Update(bodies, robot_body, &sensors);  // positions at the instant messages are posted
   bool round = false;
   for (size_t t = 0; t < problem_.tasks.size(); ++t) {
     if (records_[t].state == TaskState::kPending && problem_.tasks[t].arrival <= time + 1e-9) {
@@ -373,6 +372,12 @@ void TaskManager::Step(double time, const std::vector<sim::BodyState>& bodies,
       return r.state == TaskState::kAnnounced;
     });
     next_round_ = waiting ? time + options_.reannounce_every : -1;
+  }
+  // Who hears whom: positions at the instant the behaviors post, read only
+  // when a range-limited channel can be posted to (the bodies do not move
+  // within a Step, so this equals an update at its start).
+  if (options_.messages == MessageReach::kCommRange && !running_.empty()) {
+    comm_->Update(bodies, robot_body, &sensors);
   }
   for (auto it = running_.begin(); it != running_.end();) {
     ObserveTaskTarget(time, specs_[it->task], it->target_body, bodies, &it->target_moved_at);
