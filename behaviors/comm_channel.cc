@@ -50,10 +50,6 @@ bool CommModel::Reaches(int from, int to) const {
   return sim::Norm(position_[from] - position_[to]) <= std::min(range_[from], range_[to]);
 }
 
-double CommModel::Range(int robot) const {
-  return robot < 0 || robot >= static_cast<int>(range_.size()) ? -1 : range_[robot];
-}
-
 CoalitionChannel::CoalitionChannel(std::vector<int> members, std::shared_ptr<const CommModel> model)
     : members_(std::move(members)), model_(std::move(model)) {}
 
@@ -62,7 +58,6 @@ void CoalitionChannel::Deliver(int key, std::size_t index) {
   inbox_[key].push_back(index);
   latest_[{key, m.topic, m.from}] = index;
   latest_[{key, m.topic, -1}] = index;
-  ++deliveries_;
 }
 
 void CoalitionChannel::Post(const Message& message) {

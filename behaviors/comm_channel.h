@@ -46,8 +46,6 @@ class CommModel {
               const sim::RobotSensors* sensors);
   // Whether a message of `from` reaches `to` now; false for an unknown robot.
   bool Reaches(int from, int to) const;
-  // The robot's comm range [m] now, or -1 without a working comm device.
-  double Range(int robot) const;
 
  private:
   std::vector<std::vector<std::pair<int, double>>> comm_devices_;  // (device index, range)
@@ -65,10 +63,6 @@ class CoalitionChannel final : public Channel {
   const Message* Latest(int robot, const std::string& topic, int from = -1) const override;
   std::vector<Message> ReceivedSince(int robot, std::size_t* cursor) const override;
 
-  // Messages posted, and deliveries made (receivers, the sender included).
-  std::size_t Posted() const { return log_.size(); }
-  std::size_t Deliveries() const { return deliveries_; }
-
  private:
   int Key(int robot) const { return model_ ? robot : -1; }
   void Deliver(int key, std::size_t index);
@@ -78,7 +72,6 @@ class CoalitionChannel final : public Channel {
   std::deque<Message> log_;  // a deque: Latest's pointers survive later posts
   std::map<int, std::vector<std::size_t>> inbox_;
   std::map<std::tuple<int, std::string, int>, std::size_t> latest_;  // (receiver, topic, from|-1)
-  std::size_t deliveries_ = 0;
 };
 
 }  // namespace coalesce::behaviors

@@ -95,11 +95,10 @@ void FaultMonitor::CheckDevices(double time, int robot, const sim::RobotReadings
                                 std::vector<FaultDetection>* out) {
   RobotState& s = robots_[robot];
   for (const sim::DeviceReading& d : readings.devices) {
-    if (s.lost_set.count(d.name)) continue;
+    if (std::find(s.lost.begin(), s.lost.end(), d.name) != s.lost.end()) continue;
     const double rate = d.def != nullptr ? d.def->Attr("rate", 10) : 10;
     const double silence = time - d.stamp;
     if (silence <= options_.silent_periods / rate + kSlack) continue;
-    s.lost_set.insert(d.name);
     s.lost.push_back(d.name);
     FaultDetection f;
     f.robot = robot;

@@ -36,7 +36,6 @@
 #define COALESCE_BEHAVIORS_FAULT_MONITOR_H_
 
 #include <deque>
-#include <set>
 #include <string>
 #include <vector>
 
@@ -80,8 +79,6 @@ class FaultMonitor {
   // `def` must outlive the monitor (robot types give wheel bases and device
   // rates).
   FaultMonitor(const sim::WorldDef& def, FaultMonitorOptions options);
-
-  const FaultMonitorOptions& options() const { return options_; }
 
   // One observation of robot `robot` at simulated time `time` [s]:
   // `commanded` is what its wheels were told over the step that just ended,
@@ -130,8 +127,7 @@ class FaultMonitor {
     double probe_expected_t = 0, probe_expected_r = 0;
     std::string suspicion;  // what the window measured
     bool stalled = false;
-    std::vector<std::string> lost;
-    std::set<std::string> lost_set;
+    std::vector<std::string> lost;  // silent devices, in detection order
   };
 
   // The measured net translation [m] and |rotation| [rad] of the samples in
