@@ -184,6 +184,16 @@ TaskManager::TaskManager(const sim::WorldDef& def, allocation::Problem problem,
   }
 }
 
+Member TaskManager::MemberFor(int robot, const std::string& role) const {
+  Member m;
+  m.robot = robot;
+  m.id = def_.robots[robot].id;
+  m.role = role;
+  m.type = &def_.robot_types.at(def_.robots[robot].type);
+  m.fiducial_id = def_.robots[robot].fiducial_id;
+  return m;
+}
+
 int TaskManager::ObjectIndex(const std::string& id) const {
   for (int i = 0; i < static_cast<int>(def_.objects.size()); ++i) {
     if (def_.objects[i].id == id) return i;
@@ -266,13 +276,7 @@ void TaskManager::AllocationRound(double time, const std::vector<sim::BodyState>
     for (const auto& [slot, robot] : a.slots) role[robot] = slot;
     if (a.leader >= 0 && !role.count(a.leader)) role[a.leader] = "leader";
     for (int r : MemberOrder(a)) {
-      Member m;
-      m.robot = r;
-      m.id = def_.robots[r].id;
-      m.role = role.count(r) ? role[r] : "";
-      m.type = &def_.robot_types.at(def_.robots[r].type);
-      m.fiducial_id = def_.robots[r].fiducial_id;
-      run.members.push_back(m);
+      run.members.push_back(MemberFor(r, role.count(r) ? role[r] : ""));
       driver_[r] = task;
     }
     run.channel = MakeChannel(run.members);

@@ -159,6 +159,9 @@ class TaskManager {
   void Emit(double time, const std::string& type, int task, const std::vector<int>& robots = {},
             std::map<std::string, double> numbers = {}, std::map<std::string, std::string> texts = {});
   int ObjectIndex(const std::string& id) const;
+  // The coalition member for robot `robot` (an index into def_.robots) in
+  // role `role`; its type points into def_.
+  Member MemberFor(int robot, const std::string& role) const;
 
   // Faults (behaviors/task_repair.cc): observe every robot, drop faulty
   // members and repair their tasks by a new allocation round.

@@ -113,13 +113,7 @@ void TaskManager::StartPlanSteps(double time, const allocation::Result& result,
     run.task = sub;
     run.behavior = MakeTaskBehavior(task.type);
     for (int robot : step.robots) {
-      Member m;
-      m.robot = robot;
-      m.id = def_.robots[robot].id;
-      m.role = "searcher";
-      m.type = &def_.robot_types.at(def_.robots[robot].type);
-      m.fiducial_id = def_.robots[robot].fiducial_id;
-      run.members.push_back(m);
+      run.members.push_back(MemberFor(robot, "searcher"));
       driver_[robot] = sub;
     }
     run.channel = MakeChannel(run.members);
