@@ -95,12 +95,13 @@ void ObserveTaskTarget(double time, const TaskSpec& spec, int body,
 // Forage/cleanup: the pucks of the task's colour in place now that were not
 // at the start of the run, counted from the objects' true poses. Sentry: the
 // detection against the intruder's real motion (when it started moving,
-// where it was when reported). Adds to `measured`; clears `success` when the
-// world disagrees with the behavior.
+// where it was when reported; `target_body` is the run's target body, -1
+// none). Adds to `measured`; clears `success` when the world disagrees with
+// the behavior.
 void JudgeForageAndSentry(double time, const TaskSpec& spec, const sim::WorldDef& def,
                           const TaskBehavior* behavior, double started_at, double target_moved_at,
-                          const std::vector<sim::BodyState>& bodies,
-                          const std::vector<int>& robot_body, const std::vector<int>& object_body,
+                          const std::vector<sim::BodyState>& bodies, int target_body,
+                          const std::vector<int>& object_body,
                           std::map<std::string, double>& measured, bool* success,
                           std::string* why) {
   if (spec.type == "forage" || spec.type == "cleanup") {
@@ -125,7 +126,7 @@ void JudgeForageAndSentry(double time, const TaskSpec& spec, const sim::WorldDef
     }
   } else if (spec.type == "sentry") {
     const auto* sentry = dynamic_cast<const SentryBehavior*>(behavior);
-    const int body = TargetBody(def, spec.target, robot_body, object_body);
+    const int body = target_body;
     if (sentry == nullptr || body < 0 || !sentry->Estimate()) return;
     const sim::Vec2 estimate = *sentry->Estimate();
     const sim::Pose2& truth = bodies[body].pose;
@@ -322,7 +323,7 @@ void TaskManager::Judge(double time, Running& run, const BehaviorStatus& status,
     JudgeFindEntity(run, bodies, robot_body, &success, &why);
   }
   JudgeForageAndSentry(time, spec, def_, run.behavior.get(), rec.allocated_at, run.target_moved_at,
-                       bodies, robot_body, object_body, rec.measured, &success, &why);
+                       bodies, run.target_body, object_body, rec.measured, &success, &why);
   rec.state = success ? TaskState::kSucceeded : TaskState::kFailed;
   rec.finished_at = time;
   rec.reason = why;
