@@ -207,11 +207,7 @@ TEST(FaultMonitorTest, ADeviceSilentForMoreThanFivePeriodsIsLostOnce) {
 
 // The live loop in physics: robots a and b (gps, odometry, laser, fiducial,
 // bumper) in an empty 8 x 6 arena, one navigate task to (7, 3) needing gps.
-struct Live {
-  sim::WorldDef def;
-  allocation::Problem problem;
-  std::vector<TaskSpec> specs;
-};
+using testing::Live;
 
 Live MakeLive(bool b_has_gps) {
   Live l;
@@ -256,43 +252,32 @@ struct Outcome {
 // its drive stopped, at `kill_at` its gps (the kind the task needs) is killed.
 // `kill_robot` >= 0 names the robot whose gps dies instead.
 Outcome RunLive(Live& l, double seconds, double stop_at, double kill_at = -1, int kill_robot = -1) {
-  std::unique_ptr<sim::World> world = sim::MakeBox2dWorld(l.def);
-  sim::SensorSystem sensors(l.def, 1);
+  testing::LiveLoop loop(l.def, 1);
   TaskManagerOptions options;
   options.method = "optimal";
   options.faults.enabled = true;
   TaskManager manager(l.def, l.problem, l.specs, options);
-  std::vector<int> robot_body = {world->RobotBody(0), world->RobotBody(1)};
   Outcome out;
-  sensors.Update(0, world->Bodies(), world->Contacts());
   bool stopped = false, killed = false;
-  for (int i = 0; i < static_cast<int>(seconds / l.def.physics.time_step); ++i) {
-    const double t = world->Time();
+  auto inject = [&](double t) {
     if (!stopped && stop_at >= 0 && t >= stop_at) {
       const int victim = manager.DrivingTask(0) >= 0 ? 0 : 1;
-      world->SetRobotEnabled(victim, false);
+      loop.World().SetRobotEnabled(victim, false);
       manager.NoteInjectedFault(t, victim, "stop");
       stopped = true;
     }
     if (!killed && kill_at >= 0 && t >= kill_at) {
       const int victim = kill_robot >= 0 ? kill_robot : manager.DrivingTask(0) >= 0 ? 0 : 1;
-      sensors.SetDeviceEnabled(victim, "gps", false);
+      loop.Sensors().SetDeviceEnabled(victim, "gps", false);
       manager.NoteInjectedFault(t, victim, "gps");
       killed = true;
     }
-    manager.Step(t, world->Bodies(), robot_body, {}, sensors);
-    for (int r = 0; r < 2; ++r) {
-      const WheelCommand c = manager.Drives(r) ? manager.Command(r) : WheelCommand{};
-      world->SetWheelSpeeds(r, c.left, c.right);
-    }
-    world->Step();
-    sensors.Update(world->Time(), world->Bodies(), world->Contacts());
-    for (TaskEvent& e : manager.TakeEvents()) out.events.push_back(std::move(e));
-  }
+  };
+  out.events = loop.Run(manager, static_cast<int>(seconds / l.def.physics.time_step), inject);
   out.records = manager.Records();
   out.counts = manager.Counts();
-  out.a = world->Bodies()[robot_body[0]].pose;
-  out.b = world->Bodies()[robot_body[1]].pose;
+  out.a = loop.RobotPose(0);
+  out.b = loop.RobotPose(1);
   return out;
 }
 

@@ -14,15 +14,7 @@ namespace {
 
 using harness::TaskRun;
 
-sim::RobotTypeDef ForagerType() {
-  sim::RobotTypeDef t = harness::PusherType();
-  t.name = "forager";
-  t.devices = {harness::Device("bumper"),
-               harness::Device("camera", {{"fov", 60}, {"range", 6}, {"rate", 10}}),
-               harness::Device("sonar", {{"count", 8}, {"range", 5}, {"rate", 10}}),
-               harness::Device("gps", {{"rate", 10}})};
-  return t;
-}
+using harness::ForagerType;
 
 // A 6 x 6 m arena: three red pucks, one green, two foragers.
 sim::WorldDef ForageArena() {

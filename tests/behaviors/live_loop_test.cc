@@ -43,11 +43,7 @@ sim::RobotTypeDef Crate() {
   return t;
 }
 
-struct Live {
-  sim::WorldDef def;
-  allocation::Problem problem;
-  std::vector<TaskSpec> specs;
-};
+using testing::Live;
 
 // The allocation view of `def`'s robots (devices in type order, as the
 // loader makes them) and one navigate task per (follower, goal).
@@ -98,30 +94,16 @@ struct Outcome {
 
 Outcome RunLive(const Live& l, double seconds, const allocation::Tree& params = {},
                 double reannounce = 5) {
-  std::unique_ptr<sim::World> world = sim::MakeBox2dWorld(l.def);
-  sim::SensorSystem sensors(l.def, 1);
+  testing::LiveLoop loop(l.def, 1);
   TaskManagerOptions options;
   options.method = "iq-asymtre";
   options.params = params;
   options.reannounce_every = reannounce;
   TaskManager manager(l.def, l.problem, l.specs, options);
-  std::vector<int> robot_body;
-  for (int r = 0; r < static_cast<int>(l.def.robots.size()); ++r) robot_body.push_back(world->RobotBody(r));
   Outcome out;
-  sensors.Update(0, world->Bodies(), world->Contacts());
-  const int steps = static_cast<int>(seconds / l.def.physics.time_step);
-  for (int i = 0; i < steps; ++i) {
-    manager.Step(world->Time(), world->Bodies(), robot_body, {}, sensors);
-    for (int r = 0; r < static_cast<int>(robot_body.size()); ++r) {
-      const WheelCommand c = manager.Drives(r) ? manager.Command(r) : WheelCommand{};
-      world->SetWheelSpeeds(r, c.left, c.right);
-    }
-    world->Step();
-    sensors.Update(world->Time(), world->Bodies(), world->Contacts());
-    for (TaskEvent& e : manager.TakeEvents()) out.events.push_back(std::move(e));
-  }
+  out.events = loop.Run(manager, static_cast<int>(seconds / l.def.physics.time_step));
   out.records = manager.Records();
-  for (int b : robot_body) out.poses.push_back(world->Bodies()[b].pose);
+  for (int r = 0; r < loop.Robots(); ++r) out.poses.push_back(loop.RobotPose(r));
   return out;
 }
 
@@ -154,10 +136,7 @@ TEST(LiveVisibility, SeesThroughTheSensorModelWithOcclusionByRobotsAndObstacles)
   Live blocked = OccludedLine(true);
   for (Live* l : {&open, &blocked}) {
     const std::vector<sim::BodyState> bodies = sim::BodiesFromDef(l->def);
-    std::vector<int> robot_body;
-    for (int b = 0; b < static_cast<int>(bodies.size()); ++b) {
-      if (bodies[b].kind == sim::BodyKind::kRobot) robot_body.push_back(b);
-    }
+    const std::vector<int> robot_body = testing::RobotBodies(bodies);
     const LiveVisibility v(l->def, l->problem.robots, bodies, robot_body, nullptr);
     const std::optional<allocation::Sighting> s = v.Sees(0, 0, 1);  // F's fiducial, L
     if (l == &open) {
@@ -175,20 +154,14 @@ TEST(LiveVisibility, SeesThroughTheSensorModelWithOcclusionByRobotsAndObstacles)
   Live wall = OccludedLine(false);
   wall.def.obstacles.push_back(testing::Block("pillar", {2.5, 2.0}, {0.1, 0.3}));
   const std::vector<sim::BodyState> bodies = sim::BodiesFromDef(wall.def);
-  std::vector<int> robot_body;
-  for (int b = 0; b < static_cast<int>(bodies.size()); ++b) {
-    if (bodies[b].kind == sim::BodyKind::kRobot) robot_body.push_back(b);
-  }
+  const std::vector<int> robot_body = testing::RobotBodies(bodies);
   EXPECT_FALSE(LiveVisibility(wall.def, wall.problem.robots, bodies, robot_body, nullptr).Sees(0, 0, 1));
 }
 
 TEST(LiveVisibility, ADeadFiducialSeesNothing) {
   Live l = OccludedLine(false);
   const std::vector<sim::BodyState> bodies = sim::BodiesFromDef(l.def);
-  std::vector<int> robot_body;
-  for (int b = 0; b < static_cast<int>(bodies.size()); ++b) {
-    if (bodies[b].kind == sim::BodyKind::kRobot) robot_body.push_back(b);
-  }
+  const std::vector<int> robot_body = testing::RobotBodies(bodies);
   sim::SensorSystem sensors(l.def, 1);
   EXPECT_TRUE(LiveVisibility(l.def, l.problem.robots, bodies, robot_body, &sensors).Sees(0, 0, 1));
   sensors.SetDeviceEnabled(0, "fiducial", false);
@@ -230,10 +203,7 @@ TEST(CommChannel, AMessageReachesOnlyMembersWithinBothCommRanges) {
                 testing::Robot("e", "follower", {18, 2, 0})}; // 17 m from a
   auto model = std::make_shared<CommModel>(def);
   const std::vector<sim::BodyState> bodies = sim::BodiesFromDef(def);
-  std::vector<int> robot_body;
-  for (int b = 0; b < static_cast<int>(bodies.size()); ++b) {
-    if (bodies[b].kind == sim::BodyKind::kRobot) robot_body.push_back(b);
-  }
+  const std::vector<int> robot_body = testing::RobotBodies(bodies);
   model->Update(bodies, robot_body, nullptr);
   CoalitionChannel channel({0, 1, 2, 3, 4}, model);
   channel.Post({0, 0.0, "pose", {1, 2, 3}});

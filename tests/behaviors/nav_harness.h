@@ -14,6 +14,7 @@
 
 #include "allocation/model.h"
 #include "behaviors/task_behavior.h"
+#include "behaviors/task_manager.h"
 #include "tests/behaviors/task_harness.h"
 #include "sim/sensors.h"
 #include "sim/world.h"
@@ -157,6 +158,74 @@ inline std::vector<allocation::Robot> AllocationRobots(const sim::WorldDef& def,
     out.push_back(robot);
   }
   return out;
+}
+
+// A live-loop test's inputs: the world, the allocation problem and the
+// tasks' execution parameters, as the scenario loader makes them.
+struct Live {
+  sim::WorldDef def;
+  allocation::Problem problem;
+  std::vector<TaskSpec> specs;
+};
+
+// The live loop as the run command drives it, in real physics: each step the
+// task manager sees the world and the sensors, the robots it drives get its
+// wheel commands (the others stand), physics steps, the sensors update.
+class LiveLoop {
+ public:
+  // `def` must outlive the loop; `seed` seeds the sensors.
+  LiveLoop(const sim::WorldDef& def, std::uint64_t seed)
+      : world_(sim::MakeBox2dWorld(def)), sensors_(def, seed) {
+    for (int r = 0; r < static_cast<int>(def.robots.size()); ++r) {
+      robot_body_.push_back(world_->RobotBody(r));
+    }
+    for (int o = 0; o < static_cast<int>(def.objects.size()); ++o) {
+      object_body_.push_back(world_->ObjectBody(o));
+    }
+    sensors_.Update(0, world_->Bodies(), world_->Contacts());
+  }
+
+  // Runs `steps` physics steps; returns the events `manager` emitted.
+  // `before(t)` runs at the start of each step, before the manager (fault
+  // injection); `command(t, robot, &c)` may replace a robot's wheel command.
+  std::vector<TaskEvent> Run(
+      TaskManager& manager, int steps, const std::function<void(double)>& before = {},
+      const std::function<void(double, int, WheelCommand*)>& command = {}) {
+    std::vector<TaskEvent> events;
+    for (int i = 0; i < steps; ++i) {
+      const double t = world_->Time();
+      if (before) before(t);
+      manager.Step(t, world_->Bodies(), robot_body_, object_body_, sensors_);
+      for (int r = 0; r < static_cast<int>(robot_body_.size()); ++r) {
+        WheelCommand c = manager.Drives(r) ? manager.Command(r) : WheelCommand{};
+        if (command) command(t, r, &c);
+        world_->SetWheelSpeeds(r, c.left, c.right);
+      }
+      world_->Step();
+      sensors_.Update(world_->Time(), world_->Bodies(), world_->Contacts());
+      for (TaskEvent& e : manager.TakeEvents()) events.push_back(std::move(e));
+    }
+    return events;
+  }
+
+  sim::World& World() { return *world_; }
+  sim::SensorSystem& Sensors() { return sensors_; }
+  const sim::Pose2& RobotPose(int robot) const { return world_->Bodies()[robot_body_[robot]].pose; }
+  int Robots() const { return static_cast<int>(robot_body_.size()); }
+
+ private:
+  std::unique_ptr<sim::World> world_;
+  sim::SensorSystem sensors_;
+  std::vector<int> robot_body_, object_body_;
+};
+
+// The body index of every robot in `bodies` (sim::BodiesFromDef order).
+inline std::vector<int> RobotBodies(const std::vector<sim::BodyState>& bodies) {
+  std::vector<int> robot_body;
+  for (int b = 0; b < static_cast<int>(bodies.size()); ++b) {
+    if (bodies[b].kind == sim::BodyKind::kRobot) robot_body.push_back(b);
+  }
+  return robot_body;
 }
 
 inline double Dist(const sim::Pose2& p, sim::Vec2 q) { return std::hypot(p.x - q.x, p.y - q.y); }

@@ -15,13 +15,7 @@ namespace {
 
 using harness::TaskRun;
 
-sim::RobotTypeDef SentryType() {
-  sim::RobotTypeDef t = harness::WatcherType();
-  t.name = "sentry";
-  t.devices = {harness::Device("laser", {{"fov", 180}, {"range", 8}, {"beams", 16}, {"rate", 10}}),
-               harness::Device("gps", {{"rate", 10}})};
-  return t;
-}
+using harness::SentryType;
 
 // An 8 x 8 m arena; sentries start 1 m from their posts; the intruder waits
 // in the north-west corner.

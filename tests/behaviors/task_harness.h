@@ -152,6 +152,25 @@ inline sim::RobotTypeDef WatcherType() {
   return t;
 }
 
+// A sentry: the watcher's body with a 180-degree laser and a gps.
+inline sim::RobotTypeDef SentryType() {
+  sim::RobotTypeDef t = WatcherType();
+  t.name = "sentry";
+  t.devices = {Device("laser", {{"fov", 180}, {"range", 8}, {"beams", 16}, {"rate", 10}}),
+               Device("gps", {{"rate", 10}})};
+  return t;
+}
+
+// A forager: the pusher's body with a bumper, a camera, a sonar ring and a gps.
+inline sim::RobotTypeDef ForagerType() {
+  sim::RobotTypeDef t = PusherType();
+  t.name = "forager";
+  t.devices = {Device("bumper"), Device("camera", {{"fov", 60}, {"range", 6}, {"rate", 10}}),
+               Device("sonar", {{"count", 8}, {"range", 5}, {"rate", 10}}),
+               Device("gps", {{"rate", 10}})};
+  return t;
+}
+
 inline sim::RobotDef Robot(const std::string& id, const std::string& type, sim::Pose2 pose) {
   sim::RobotDef r;
   r.id = id;

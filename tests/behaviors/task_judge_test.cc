@@ -6,18 +6,12 @@
 #include <memory>
 
 #include "behaviors/task_manager.h"
-#include "tests/behaviors/task_harness.h"
+#include "tests/behaviors/nav_harness.h"
 
 namespace coalesce::behaviors {
 namespace {
 
-sim::RobotTypeDef SentryType() {
-  sim::RobotTypeDef t = harness::WatcherType();
-  t.name = "sentry";
-  t.devices = {harness::Device("laser", {{"fov", 180}, {"range", 8}, {"beams", 16}, {"rate", 10}}),
-               harness::Device("gps", {{"rate", 10}})};
-  return t;
-}
+using harness::SentryType;
 
 sim::RobotTypeDef WalkerType() {
   sim::RobotTypeDef t = harness::WatcherType();
@@ -26,11 +20,7 @@ sim::RobotTypeDef WalkerType() {
   return t;
 }
 
-struct Live {
-  sim::WorldDef def;
-  allocation::Problem problem;
-  std::vector<TaskSpec> specs;
-};
+using testing::Live;
 
 // The allocation problem of `def`'s robots (their devices of `kind` are the
 // one resource) and one task `id` of `type` needing `slots` such devices on
@@ -42,16 +32,7 @@ allocation::Problem OneTaskProblem(const sim::WorldDef& def, const std::string& 
   resource.name = kind;
   problem.space.kinds = {resource};
   allocation::FinishResourceSpace(problem.space);
-  for (const sim::RobotDef& r : def.robots) {
-    allocation::Robot robot;
-    robot.id = r.id;
-    robot.type = r.type;
-    for (const sim::DeviceDef& d : def.robot_types.at(r.type).devices) {
-      robot.devices.push_back({d.kind, d.name, d.attributes});
-    }
-    allocation::DeriveRobotResources(problem.space, robot);
-    problem.robots.push_back(robot);
-  }
+  problem.robots = testing::AllocationRobots(def, problem.space);
   allocation::Task task;
   task.id = id;
   task.type = type;
@@ -72,28 +53,13 @@ allocation::Problem OneTaskProblem(const sim::WorldDef& def, const std::string& 
 // Steps the live loop for `seconds`; robot `walker` (if >= 0) drives east at
 // 0.4 m/s from `walk_at`. Returns the task's record.
 TaskRecord RunLive(Live& l, double seconds, int walker = -1, double walk_at = 0) {
-  std::unique_ptr<sim::World> world = sim::MakeBox2dWorld(l.def);
-  sim::SensorSystem sensors(l.def, 3);
+  testing::LiveLoop loop(l.def, 3);
   TaskManagerOptions options;
   options.method = "optimal";
   TaskManager manager(l.def, l.problem, l.specs, options);
-  const int robots = static_cast<int>(l.def.robots.size());
-  std::vector<int> robot_body, object_body;
-  for (int r = 0; r < robots; ++r) robot_body.push_back(world->RobotBody(r));
-  for (int o = 0; o < static_cast<int>(l.def.objects.size()); ++o) {
-    object_body.push_back(world->ObjectBody(o));
-  }
-  sensors.Update(0, world->Bodies(), world->Contacts());
-  for (int i = 0; i < static_cast<int>(seconds * 60); ++i) {
-    manager.Step(world->Time(), world->Bodies(), robot_body, object_body, sensors);
-    for (int r = 0; r < robots; ++r) {
-      WheelCommand c = manager.Drives(r) ? manager.Command(r) : WheelCommand{};
-      if (r == walker && world->Time() >= walk_at) c = {0.4, 0.4};
-      world->SetWheelSpeeds(r, c.left, c.right);
-    }
-    world->Step();
-    sensors.Update(world->Time(), world->Bodies(), world->Contacts());
-  }
+  loop.Run(manager, static_cast<int>(seconds * 60), {}, [&](double t, int r, WheelCommand* c) {
+    if (r == walker && t >= walk_at) *c = {0.4, 0.4};
+  });
   return manager.Records()[0];
 }
 
@@ -165,13 +131,7 @@ TEST(TaskJudgeTest, CleanupCountsThePucksPutAtAWallNotThoseAlreadyThere) {
   Live l;
   l.def.arena.width = 6;
   l.def.arena.height = 6;
-  sim::RobotTypeDef forager = harness::PusherType();
-  forager.name = "forager";
-  forager.devices = {harness::Device("bumper"),
-                     harness::Device("camera", {{"fov", 60}, {"range", 6}, {"rate", 10}}),
-                     harness::Device("sonar", {{"count", 8}, {"range", 5}, {"rate", 10}}),
-                     harness::Device("gps", {{"rate", 10}})};
-  l.def.robot_types["forager"] = forager;
+  l.def.robot_types["forager"] = harness::ForagerType();
   l.def.objects.push_back(harness::Puck("red1", {1.3, 3.0}, "red"));
   l.def.objects.push_back(harness::Puck("red2", {3.2, 4.7}, "red"));
   l.def.objects.push_back(harness::Puck("red3", {5.92, 1.0}, "red"));

@@ -14,11 +14,7 @@ namespace {
 
 using testing::RoundRobot;
 
-struct Live {
-  sim::WorldDef def;
-  allocation::Problem problem;
-  std::vector<TaskSpec> specs;
-};
+using testing::Live;
 
 // Two round robots with gps in an empty 6 x 6 arena; one task of `type`
 // needing one gps robot, arriving at `arrives`.
@@ -59,27 +55,15 @@ struct Outcome {
 };
 
 Outcome RunLive(Live& l, double seconds, double reannounce = 5) {
-  std::unique_ptr<sim::World> world = sim::MakeBox2dWorld(l.def);
-  sim::SensorSystem sensors(l.def, 1);
+  testing::LiveLoop loop(l.def, 1);
   TaskManagerOptions options;
   options.method = "optimal";
   options.reannounce_every = reannounce;
   TaskManager manager(l.def, l.problem, l.specs, options);
-  std::vector<int> robot_body = {world->RobotBody(0), world->RobotBody(1)};
   Outcome out;
-  sensors.Update(0, world->Bodies(), world->Contacts());
-  for (int i = 0; i < static_cast<int>(seconds / l.def.physics.time_step); ++i) {
-    manager.Step(world->Time(), world->Bodies(), robot_body, {}, sensors);
-    for (int r = 0; r < 2; ++r) {
-      const WheelCommand c = manager.Drives(r) ? manager.Command(r) : WheelCommand{};
-      world->SetWheelSpeeds(r, c.left, c.right);
-    }
-    world->Step();
-    sensors.Update(world->Time(), world->Bodies(), world->Contacts());
-    for (TaskEvent& e : manager.TakeEvents()) out.events.push_back(std::move(e));
-  }
+  out.events = loop.Run(manager, static_cast<int>(seconds / l.def.physics.time_step));
   out.records = manager.Records();
-  out.a = world->Bodies()[robot_body[0]].pose;
+  out.a = loop.RobotPose(0);
   return out;
 }
 
