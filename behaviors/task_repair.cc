@@ -135,17 +135,6 @@ void TaskManager::MonitorFaults(double time, const std::vector<sim::BodyState>& 
     monitor_ = std::make_unique<FaultMonitor>(def_, options_.faults);
     failed_.assign(def_.robots.size(), false);
   }
-  // Remember which post each member holds, for a repair.
-  for (const Running& run : running_) {
-    const TaskSpec& spec = specs_[run.task];
-    if (spec.posts.empty()) continue;
-    std::map<int, sim::Vec2>& had = previous_posts_[run.task];
-    had.clear();
-    for (size_t i = 0; i < run.members.size() && i < spec.posts.size(); ++i) {
-      had[run.members[i].robot] = spec.posts[i];
-    }
-  }
-
   std::vector<FaultDetection> found;
   for (int r = 0; r < static_cast<int>(def_.robots.size()); ++r) {
     monitor_->Observe(time, r, commands_[r], driver_[r] >= 0 && !failed_[r], sensors.Readings(r),
@@ -260,6 +249,15 @@ void TaskManager::RepairTask(double time, int task, const std::vector<int>& faul
   Running old = std::move(*it);
   running_.erase(it);
   diagnosing_.erase(task);
+  // Which post each member held (the judge pairs members[i] with posts[i]),
+  // for StartSpec to keep the stayers on theirs.
+  if (const std::vector<sim::Vec2>& posts = specs_[task].posts; !posts.empty()) {
+    std::map<int, sim::Vec2>& had = previous_posts_[task];
+    had.clear();
+    for (size_t i = 0; i < old.members.size() && i < posts.size(); ++i) {
+      had[old.members[i].robot] = posts[i];
+    }
+  }
   std::vector<int> old_robots;
   for (const Member& m : old.members) {
     old_robots.push_back(m.robot);
