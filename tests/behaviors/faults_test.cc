@@ -205,10 +205,10 @@ TEST(FaultMonitorTest, ADeviceSilentForMoreThanFivePeriodsIsLostOnce) {
   EXPECT_EQ(m.LostDevices(0), (std::vector<std::string>{"laser"}));
 }
 
-// The live loop in physics: robots a and b (gps, odometry, laser, fiducial,
-// bumper) in an empty 8 x 6 arena, one navigate task to (7, 3) needing gps.
 using testing::Live;
 
+// The live loop in physics: robots a and b (gps, odometry, laser, fiducial,
+// bumper) in an empty 8 x 6 arena, one navigate task to (7, 3) needing gps.
 Live MakeLive(bool b_has_gps) {
   Live l;
   l.def.arena.width = 8;
