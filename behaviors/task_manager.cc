@@ -95,12 +95,13 @@ void ObserveTaskTarget(double time, const TaskSpec& spec, int body,
 // Forage/cleanup: the pucks of the task's colour in place now that were not
 // at the start of the run, counted from the objects' true poses. Sentry: the
 // detection against the intruder's real motion (when it started moving,
-// where it was when reported). Adds to `measured`; clears `success` when the
-// world disagrees with the behavior.
+// where it was when reported; `target_body` is the run's target body, -1
+// none). Adds to `measured`; clears `success` when the world disagrees with
+// the behavior.
 void JudgeForageAndSentry(double time, const TaskSpec& spec, const sim::WorldDef& def,
                           const TaskBehavior* behavior, double started_at, double target_moved_at,
-                          const std::vector<sim::BodyState>& bodies,
-                          const std::vector<int>& robot_body, const std::vector<int>& object_body,
+                          const std::vector<sim::BodyState>& bodies, int target_body,
+                          const std::vector<int>& object_body,
                           std::map<std::string, double>& measured, bool* success,
                           std::string* why) {
   if (spec.type == "forage" || spec.type == "cleanup") {
@@ -125,7 +126,7 @@ void JudgeForageAndSentry(double time, const TaskSpec& spec, const sim::WorldDef
     }
   } else if (spec.type == "sentry") {
     const auto* sentry = dynamic_cast<const SentryBehavior*>(behavior);
-    const int body = TargetBody(def, spec.target, robot_body, object_body);
+    const int body = target_body;
     if (sentry == nullptr || body < 0 || !sentry->Estimate()) return;
     const sim::Vec2 estimate = *sentry->Estimate();
     const sim::Pose2& truth = bodies[body].pose;
@@ -182,6 +183,16 @@ TaskManager::TaskManager(const sim::WorldDef& def, allocation::Problem problem,
     enables_.push_back(-1);
     waits_on_.push_back(-1);
   }
+}
+
+Member TaskManager::MemberFor(int robot, const std::string& role) const {
+  Member m;
+  m.robot = robot;
+  m.id = def_.robots[robot].id;
+  m.role = role;
+  m.type = &def_.robot_types.at(def_.robots[robot].type);
+  m.fiducial_id = def_.robots[robot].fiducial_id;
+  return m;
 }
 
 int TaskManager::ObjectIndex(const std::string& id) const {
@@ -266,13 +277,7 @@ void TaskManager::AllocationRound(double time, const std::vector<sim::BodyState>
     for (const auto& [slot, robot] : a.slots) role[robot] = slot;
     if (a.leader >= 0 && !role.count(a.leader)) role[a.leader] = "leader";
     for (int r : MemberOrder(a)) {
-      Member m;
-      m.robot = r;
-      m.id = def_.robots[r].id;
-      m.role = role.count(r) ? role[r] : "";
-      m.type = &def_.robot_types.at(def_.robots[r].type);
-      m.fiducial_id = def_.robots[r].fiducial_id;
-      run.members.push_back(m);
+      run.members.push_back(MemberFor(r, role.count(r) ? role[r] : ""));
       driver_[r] = task;
     }
     run.channel = MakeChannel(run.members);
@@ -318,7 +323,7 @@ void TaskManager::Judge(double time, Running& run, const BehaviorStatus& status,
     JudgeFindEntity(run, bodies, robot_body, &success, &why);
   }
   JudgeForageAndSentry(time, spec, def_, run.behavior.get(), rec.allocated_at, run.target_moved_at,
-                       bodies, robot_body, object_body, rec.measured, &success, &why);
+                       bodies, run.target_body, object_body, rec.measured, &success, &why);
   rec.state = success ? TaskState::kSucceeded : TaskState::kFailed;
   rec.finished_at = time;
   rec.reason = why;
@@ -338,7 +343,6 @@ void TaskManager::Step(double time, const std::vector<sim::BodyState>& bodies,
                        const sim::RobotSensors& sensors) {
   MonitorFaults(time, bodies, robot_body, object_body, sensors);  // faults: detect and repair
   sensors_ = &sensors;
-  comm_->Update(bodies, robot_body, &sensors);  // positions at the instant messages are posted
   bool round = false;
   for (size_t t = 0; t < problem_.tasks.size(); ++t) {
     if (records_[t].state == TaskState::kPending && problem_.tasks[t].arrival <= time + 1e-9) {
@@ -373,6 +377,12 @@ void TaskManager::Step(double time, const std::vector<sim::BodyState>& bodies,
       return r.state == TaskState::kAnnounced;
     });
     next_round_ = waiting ? time + options_.reannounce_every : -1;
+  }
+  // Who hears whom: positions at the instant the behaviors post, read only
+  // when a range-limited channel can be posted to (the bodies do not move
+  // within a Step, so this equals an update at its start).
+  if (options_.messages == MessageReach::kCommRange && !running_.empty()) {
+    comm_->Update(bodies, robot_body, &sensors);
   }
   for (auto it = running_.begin(); it != running_.end();) {
     ObserveTaskTarget(time, specs_[it->task], it->target_body, bodies, &it->target_moved_at);

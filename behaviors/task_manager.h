@@ -159,6 +159,9 @@ class TaskManager {
   void Emit(double time, const std::string& type, int task, const std::vector<int>& robots = {},
             std::map<std::string, double> numbers = {}, std::map<std::string, std::string> texts = {});
   int ObjectIndex(const std::string& id) const;
+  // The coalition member for robot `robot` (an index into def_.robots) in
+  // role `role`; its type points into def_.
+  Member MemberFor(int robot, const std::string& role) const;
 
   // Faults (behaviors/task_repair.cc): observe every robot, drop faulty
   // members and repair their tasks by a new allocation round.
@@ -238,7 +241,7 @@ class TaskManager {
   std::map<int, double> diagnosing_;        // task -> when its members' probes began
   int faults_detected_ = 0;
   const sim::RobotSensors* sensors_ = nullptr;  // the last Step's, for rounds and judging
-  std::shared_ptr<CommModel> comm_;         // who hears whom, updated every Step
+  std::shared_ptr<CommModel> comm_;         // who hears whom, updated before behaviors step
   std::vector<int> enables_;                // per task: the task it is a precondition of, -1
   std::vector<int> waits_on_;               // per task: the plan step task it waits on, -1
   bool plan_round_due_ = false;             // a precondition finished: run a round now
