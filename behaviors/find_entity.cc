@@ -45,7 +45,8 @@ void FindEntityBehavior::Start(double time, const TaskSpec& task, const std::vec
       for (const sim::DeviceDef& d : members[i].type->devices) {
         const sim::DeviceKind kind = sim::ParseDeviceKind(d.kind);
         if (kind == sim::DeviceKind::kGps) m.gps = true;
-        if (kind == sim::DeviceKind::kFiducial) m.fiducial_range = d.Attr("range", 4);
+        if (kind == sim::DeviceKind::kFiducial)
+          m.fiducial_range = d.Attr("range", sim::kFiducialDefaultRange);
       }
     }
     member_fiducials_[members[i].fiducial_id >= 0 ? members[i].fiducial_id : members[i].robot + 1] =
