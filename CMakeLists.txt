@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.22)
-project(coalesce VERSION 0.1.0 LANGUAGES C CXX)
+project(coalesce VERSION 0.2.0 LANGUAGES C CXX)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -10,11 +10,18 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 
 option(COALESCE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
-option(COALESCE_WERROR "Treat warnings as errors" ON)
+# Warnings are errors in CI and tools/test (which turn this on), not for users
+# building with another compiler version that warns about something new.
+option(COALESCE_WERROR "Treat warnings as errors" OFF)
+# The GoogleTest suites and the scenario tests; the libraries and the
+# command need no GoogleTest.
+option(BUILD_TESTING "Build the test suite (needs GoogleTest)" ON)
 
 # Determinism is a build setting: no fused multiply-add contraction, so the same
-# scenario and seed give the same trajectories bit for bit.
-add_compile_options(-ffp-contract=off -Wall -Wextra)
+# scenario and seed give the same trajectories bit for bit. PUBLIC on every
+# library target too (coalesce_options), so a user's program built against the
+# installed package computes what ours does.
+add_compile_options(-Wall -Wextra)
 if(COALESCE_WERROR)
   add_compile_options(-Werror)
 endif()
@@ -30,15 +37,23 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 find_package(ZLIB REQUIRED)
 find_package(PNG REQUIRED)
-find_package(GTest REQUIRED)
 
-enable_testing()
-
-# Every target includes from the repository root: #include "sim/world.h".
-include_directories(${PROJECT_SOURCE_DIR})
+# Every library includes from the repository root (#include "sim/world.h");
+# installed, the same paths resolve under include/coalesce.
+add_library(coalesce_options INTERFACE)
+target_compile_options(coalesce_options INTERFACE -ffp-contract=off)
+target_include_directories(coalesce_options INTERFACE
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:include/coalesce>)
+target_compile_features(coalesce_options INTERFACE cxx_std_20)
 
 add_subdirectory(allocation)
 add_subdirectory(sim)
 add_subdirectory(behaviors)
 add_subdirectory(tools)
-add_subdirectory(tests)
+if(BUILD_TESTING)
+  find_package(GTest REQUIRED)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+include(tools/package/install.cmake)

@@ -16,4 +16,5 @@ add_library(coalesce_allocation STATIC
   visibility.cc
   instances.cc
 )
-target_link_libraries(coalesce_allocation PUBLIC Eigen3::Eigen)
+target_link_libraries(coalesce_allocation PUBLIC coalesce_options Eigen3::Eigen)
+add_library(coalesce::allocation ALIAS coalesce_allocation)

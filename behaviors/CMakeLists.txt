@@ -18,3 +18,4 @@ add_library(coalesce_behaviors STATIC
   task_manager_plan.cc
 )
 target_link_libraries(coalesce_behaviors PUBLIC coalesce_sim coalesce_allocation)
+add_library(coalesce::behaviors ALIAS coalesce_behaviors)

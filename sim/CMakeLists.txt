@@ -10,6 +10,7 @@ add_library(coalesce_sim STATIC
   render.cc
   video.cc
   recorder.cc
+  motion.cc
   render_bench.cc
   rng.cc
   spatial_index.cc
@@ -19,4 +20,5 @@ add_library(coalesce_sim STATIC
   sensor_scene.cc
   sensor_bench.cc
 )
-target_link_libraries(coalesce_sim PUBLIC box2d::box2d Eigen3::Eigen PkgConfig::OSMESA PNG::PNG ZLIB::ZLIB)
+target_link_libraries(coalesce_sim PUBLIC coalesce_options box2d::box2d Eigen3::Eigen PkgConfig::OSMESA PNG::PNG ZLIB::ZLIB)
+add_library(coalesce::sim ALIAS coalesce_sim)

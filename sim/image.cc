@@ -172,8 +172,9 @@ std::string EncodePng(const Image& image, int level, EncoderState* state) {
   if (!state->Reset(level, strategy)) return "zlib: out of memory";
 
   std::vector<std::uint8_t>& out = state->file;
-  out.clear();
-  out.insert(out.end(), kPngSignature.begin(), kPngSignature.end());
+  // assign, not clear() + insert(): GCC 12 at -O3 inlines insert into an
+  // emptied vector and warns of a bogus out-of-bounds memmove (-Warray-bounds).
+  out.assign(kPngSignature.begin(), kPngSignature.end());
   std::size_t chunk = BeginChunk(&out, 13, "IHDR");
   PutU32(&out, static_cast<std::uint32_t>(image.width));
   PutU32(&out, static_cast<std::uint32_t>(image.height));

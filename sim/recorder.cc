@@ -92,33 +92,12 @@ void Recorder::Abort() {
 
 void Recorder::Record(double time, const std::vector<BodyState>& bodies) {
   if (committed_ || aborted_) throw std::logic_error("Recorder::Record after Commit or Abort");
-  if (record_calls_ == 0) {
-    body_count_ = bodies.size();
-    for (std::size_t i = 0; i < bodies.size(); ++i) {
-      const BodyState& b = bodies[i];
-      if (b.kind != BodyKind::kRobot && b.kind != BodyKind::kObject) continue;
-      tracked_.push_back(static_cast<int>(i));
-      BodyMotion m;
-      m.kind = b.kind;
-      m.index = b.index;
-      m.id = b.id;
-      m.first = m.last = b.pose;
-      motions_.push_back(m);
-    }
-  } else {
-    if (bodies.size() != body_count_) {
-      throw std::logic_error("Recorder::Record: " + std::to_string(bodies.size()) +
-                             " bodies, the run started with " + std::to_string(body_count_));
-    }
-    for (std::size_t k = 0; k < tracked_.size(); ++k) {
-      BodyMotion& m = motions_[k];
-      const Pose2& p = bodies[tracked_[k]].pose;
-      m.distance += Norm(Vec2{p.x - m.last.x, p.y - m.last.y});
-      m.rotation += WrapAngle(p.theta - m.last.theta);
-      m.last = p;
-      m.displacement = Norm(Vec2{p.x - m.first.x, p.y - m.first.y});
-    }
+  if (record_calls_ > 0 && bodies.size() != body_count_) {
+    throw std::logic_error("Recorder::Record: " + std::to_string(bodies.size()) +
+                           " bodies, the run started with " + std::to_string(body_count_));
   }
+  body_count_ = bodies.size();
+  motion_.Track(bodies);
   ++record_calls_;
   last_record_time_ = time;
 
@@ -131,8 +110,8 @@ void Recorder::Record(double time, const std::vector<BodyState>& bodies) {
   }
   std::string rows;
   char line[256];
-  for (std::size_t k = 0; k < tracked_.size(); ++k) {
-    const BodyState& b = bodies[tracked_[k]];
+  for (const int body : motion_.tracked()) {
+    const BodyState& b = bodies[body];
     std::snprintf(line, sizeof line, "%.6f,", time);
     rows += line;
     rows += CsvField(b.id);
@@ -234,7 +213,7 @@ std::string Recorder::SummaryJson() const {
   out.Key("duration").Number(totals_set_ ? duration_ : last_record_time_);
   out.Key("steps").Int(totals_set_ ? steps_ : std::max<std::int64_t>(0, record_calls_ - 1));
   out.Key("robots").BeginArray();
-  for (const BodyMotion& m : motions_) {
+  for (const BodyMotion& m : motion_.motions()) {
     if (m.kind != BodyKind::kRobot) continue;
     out.BeginObject().Key("id").String(m.id).Key("distance").Number(m.distance);
     out.Key("final_pose");
@@ -243,7 +222,7 @@ std::string Recorder::SummaryJson() const {
   }
   out.EndArray();
   out.Key("objects").BeginArray();
-  for (const BodyMotion& m : motions_) {
+  for (const BodyMotion& m : motion_.motions()) {
     if (m.kind != BodyKind::kObject) continue;
     out.BeginObject().Key("id").String(m.id);
     out.Key("displacement").Number(m.displacement);

@@ -21,6 +21,7 @@
 
 #include "sim/image.h"
 #include "sim/json_value.h"
+#include "sim/motion.h"
 #include "sim/video.h"
 #include "sim/world.h"
 
@@ -39,21 +40,6 @@ struct RecorderOptions {
   double trajectory_rate = 10;
   int png_compression = 1;   // zlib level for snapshots
   VideoOptions video;        // used by AddVideoFrame
-};
-
-// What the recorder measured for one robot or object from successive Record
-// calls. distance: path length of the origin [m]; displacement: straight
-// distance from the first to the last recorded position [m]; rotation: net
-// signed heading change, unwrapped [rad] (a full turn counts 2 pi).
-struct BodyMotion {
-  BodyKind kind = BodyKind::kRobot;
-  int index = 0;
-  std::string id;
-  Pose2 first;
-  Pose2 last;
-  double distance = 0;
-  double displacement = 0;
-  double rotation = 0;
 };
 
 class Recorder {
@@ -112,7 +98,7 @@ class Recorder {
   const std::string& out_dir() const { return out_dir_; }
   const std::string& staging_dir() const { return staging_dir_; }
   // Robots and objects in the order of the bodies passed to Record.
-  const std::vector<BodyMotion>& motions() const { return motions_; }
+  const std::vector<BodyMotion>& motions() const { return motion_.motions(); }
   // The summary.json text Commit writes (also usable before Commit).
   std::string SummaryJson() const;
 
@@ -129,8 +115,7 @@ class Recorder {
   bool aborted_ = false;
 
   std::size_t body_count_ = 0;
-  std::vector<int> tracked_;          // body index of each motions_ entry
-  std::vector<BodyMotion> motions_;
+  MotionTracker motion_;
   std::int64_t record_calls_ = 0;
   double last_record_time_ = 0;
   std::int64_t next_sample_ = 0;

@@ -16,20 +16,12 @@ coalesce_test(sim_json_tests SOURCES sim/json_test.cc LIBS coalesce_sim)
 # Every scenario is a regression test with its own pass criteria (`expect:`),
 # without a line of C++: files with a world run in physics (`coalesce run`),
 # allocation-only files through `coalesce allocate`; both exit 1 when a
-# criterion fails.
-file(GLOB coalesce_scenarios CONFIGURE_DEPENDS
-     ${PROJECT_SOURCE_DIR}/scenarios/*.yaml ${PROJECT_SOURCE_DIR}/scenarios/papers/*.yaml)
-foreach(file ${coalesce_scenarios})
-  get_filename_component(name ${file} NAME_WE)
-  file(STRINGS ${file} world_lines REGEX "^(world|arena):")
-  if(world_lines)
-    add_test(NAME scenario.${name}
-             COMMAND coalesce run ${file} --quiet --out ${CMAKE_BINARY_DIR}/scenario-out/${name})
-  else()
-    add_test(NAME scenario.${name} COMMAND coalesce allocate ${file})
-  endif()
-  set_tests_properties(scenario.${name} PROPERTIES WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-endforeach()
+# criterion fails. The same function is exported for users' projects.
+include(${PROJECT_SOURCE_DIR}/tools/package/CoalesceScenarioTests.cmake)
+coalesce_add_scenario_tests(DIRECTORY ${PROJECT_SOURCE_DIR}/scenarios COMMAND coalesce
+                            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+coalesce_add_scenario_tests(DIRECTORY ${PROJECT_SOURCE_DIR}/scenarios/papers COMMAND coalesce
+                            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 # Physics paper scenarios whose expect: also holds the papers' allocations
 # (coalitions, leaders, scores at the start poses): `coalesce allocate` checks those.
 foreach(name chen2011_section5_run ren2021_table1_run)
@@ -43,7 +35,7 @@ coalesce_test(cli_world_tests SOURCES cli/world_loader_test.cc LIBS coalesce_cli
 target_compile_definitions(cli_world_tests PRIVATE COALESCE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 coalesce_test(sim_render_tests SOURCES sim/render_test.cc LIBS coalesce_sim)
 coalesce_test(sim_recorder_tests SOURCES sim/recorder_test.cc LIBS coalesce_sim)
-coalesce_test(cli_run_tests SOURCES cli/run_test.cc LIBS coalesce_cli)
+coalesce_test(cli_run_tests SOURCES cli/run_test.cc cli/run_api_test.cc LIBS coalesce_cli)
 coalesce_test(cli_bench_scenarios_tests SOURCES cli/bench_scenarios_test.cc LIBS coalesce_cli)
 target_compile_definitions(cli_run_tests PRIVATE COALESCE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 coalesce_test(sim_sensor_tests SOURCES sim/sensors_test.cc sim/spatial_index_test.cc sim/rng_test.cc LIBS coalesce_sim)

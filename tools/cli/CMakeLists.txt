@@ -7,6 +7,10 @@ add_library(coalesce_cli STATIC
   world_loader.cc
   problem_loader.cc
   expectations.cc
+  params.cc
+  overlay.cc
+  run.cc
+  run_output.cc
   app.cc
   cmd_run.cc
   cmd_allocate.cc
@@ -16,3 +20,17 @@ add_library(coalesce_cli STATIC
   bench_scenarios.cc
 )
 target_link_libraries(coalesce_cli PUBLIC coalesce_allocation coalesce_behaviors coalesce_sim yaml-cpp)
+# The run library of the installed package (run.h): coalesce::run.
+add_library(coalesce::run ALIAS coalesce_cli)
+add_library(coalesce::cli ALIAS coalesce_cli)
+
+# `coalesce --version`: the project version and the commit it was configured
+# from (reconfigure to refresh the commit; "unknown" outside a git checkout).
+execute_process(COMMAND git -C ${PROJECT_SOURCE_DIR} rev-parse --short=12 HEAD
+                OUTPUT_VARIABLE COALESCE_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE
+                ERROR_QUIET RESULT_VARIABLE commit_rc)
+if(NOT commit_rc EQUAL 0 OR COALESCE_COMMIT STREQUAL "")
+  set(COALESCE_COMMIT unknown)
+endif()
+configure_file(version.h.in ${PROJECT_BINARY_DIR}/generated/tools/cli/version.h @ONLY)
+target_include_directories(coalesce_cli PRIVATE ${PROJECT_BINARY_DIR}/generated)

@@ -2,6 +2,7 @@
 
 #include <ostream>
 
+#include "tools/cli/version.h"
 #include "tools/cli/yaml_reader.h"
 
 namespace coalesce::cli {
@@ -20,8 +21,10 @@ commands:
   bench allocation    time and optimality ratio of every allocation method
   bench scenarios     wall time per phase of every physics paper scenario
 
-Run 'coalesce COMMAND --help' for the flags of one command.
-exit codes: 0 success, 1 an expectation failed, 2 bad input
+Run 'coalesce COMMAND --help' for the flags of one command; 'coalesce --version'
+prints the version and commit.
+exit codes: 0 success, 1 an expectation failed, 2 bad input, 3 a run failed,
+            130 stopped by SIGINT or SIGTERM
 )";
 
 int Bench(const std::vector<std::string>& args, Io& io) {
@@ -39,10 +42,16 @@ int Bench(const std::vector<std::string>& args, Io& io) {
 
 }  // namespace
 
+std::string VersionText() { return std::string("coalesce ") + kVersion + " (commit " + kCommit + ")"; }
+
 int Main(const std::vector<std::string>& args, Io& io) {
   if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
     io.out << kUsage;
     return args.empty() ? kExitBadInput : kExitOk;
+  }
+  if (args[0] == "--version" || args[0] == "version") {
+    io.out << VersionText() << "\n";
+    return kExitOk;
   }
   const std::vector<std::string> rest(args.begin() + 1, args.end());
   try {

@@ -9,17 +9,22 @@
 
 namespace coalesce::cli {
 
-// Exit codes: 0 success, 1 a scenario's expectations failed, 2 bad input
-// (scenario, world, problem file or command line).
-constexpr int kExitOk = 0;
-constexpr int kExitExpectFailed = 1;
-constexpr int kExitBadInput = 2;
+// Exit codes, the same for every command.
+constexpr int kExitOk = 0;            // success
+constexpr int kExitExpectFailed = 1;  // a scenario's expectations failed
+constexpr int kExitBadInput = 2;      // bad input: scenario, world, problem file or command line
+constexpr int kExitRunFailed = 3;     // a run failed for a reason not the input's (ffmpeg missing, NaN state)
+constexpr int kExitInterrupted = 130; // stopped by SIGINT or SIGTERM (128 + SIGINT, as shells report)
 
 struct Io {
   std::ostream& out;
   std::ostream& err;
   bool interactive = false;  // stderr is a terminal: progress bars allowed
 };
+
+// "coalesce 0.2.0 (commit 1a2b3c4d5e6f)": the project version and the
+// commit the build was configured from; summary.json and sweeps record it.
+std::string VersionText();
 
 // Runs `coalesce ARGS...` (args excludes the program name).
 int Main(const std::vector<std::string>& args, Io& io);

@@ -1,5 +1,5 @@
 // `coalesce bench scenarios`: runs each physics paper scenario in-process
-// (cli::RunCommand, no video, into a temporary output folder that is removed
+// (through the run library, no video, into a temporary output folder that is removed
 // afterwards) and prints the simulated time, the wall time of the loop, the
 // real-time factor and where the wall time went, phase by phase, as `coalesce
 // run` writes it into summary.json's `timing` section.
@@ -17,6 +17,8 @@
 
 #include "tools/cli/app.h"
 #include "tools/cli/bench_util.h"
+#include "tools/cli/run.h"
+#include "tools/cli/run_output.h"
 #include "tools/cli/yaml_reader.h"
 
 namespace coalesce::cli {
@@ -84,47 +86,38 @@ bool IsPhysicsScenario(const fs::path& file) {
   }
 }
 
-double NumberAt(const Node& map, const std::string& key) {
-  const auto n = map.Find(key);
-  return n ? n->Number() : 0.0;
-}
-
-// Reads back what the run wrote: the simulated duration and the timing section.
-void ReadSummary(const fs::path& summary, Row& row) {
-  const std::unique_ptr<Document> doc = Document::Load(summary.string());
-  const Node root = doc->Root();
-  const Node timing = root.Get("timing");
-  row.wall = NumberAt(timing, "wall_seconds");
-  row.simulated = NumberAt(root, "duration");
-  if (const auto phases = timing.Find("phases")) {
-    row.allocation = NumberAt(*phases, "allocation");
-    row.sensing = NumberAt(*phases, "sensing");
-    row.physics = NumberAt(*phases, "physics");
-    row.behaviors = NumberAt(*phases, "behaviors");
-    row.recording = NumberAt(*phases, "recording");
-  }
-}
-
+// One scenario through the run library, writing its outputs (no video) into
+// a scratch folder as `coalesce run` would, so recording is measured too.
 Row RunOne(const fs::path& file, const fs::path& scratch, Io& io) {
   Row row;
   row.name = file.stem().string();
   const fs::path out = scratch / row.name;
-  std::ostringstream quiet_out, quiet_err;
-  Io sink{quiet_out, quiet_err, false};
   const auto start = std::chrono::steady_clock::now();
   try {
-    row.exit_code = RunCommand({file.string(), "--out", out.string(), "--no-video", "--quiet"}, sink);
+    const LoadedScenario scenario = LoadRunScenario(file.string());
+    Run run(scenario);
+    OutputOptions oo;
+    oo.out_dir = out.string();
+    oo.video = false;
+    RunOutput output(run, oo);
+    run.AddObserver(&output);
+    const RunResult r = run.RunToEnd();
+    row.exit_code = r.passed ? kExitOk : kExitExpectFailed;
+    row.wall = r.wall_seconds;
+    row.simulated = r.simulated;
+    row.allocation = r.phases.allocation;
+    row.sensing = r.phases.sensing;
+    row.physics = r.phases.physics;
+    row.behaviors = r.phases.behaviors;
+    row.recording = r.phases.recording;
   } catch (const LoadError& e) {
-    quiet_err << e.what() << "\n";
+    io.err << "coalesce bench scenarios: " << file.string() << " did not run:\n" << e.what() << "\n";
     row.exit_code = kExitBadInput;
+  } catch (const std::exception& e) {
+    io.err << "coalesce bench scenarios: " << file.string() << " did not run: " << e.what() << "\n";
+    row.exit_code = kExitRunFailed;
   }
   row.total = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (fs::exists(out / "summary.json")) {
-    ReadSummary(out / "summary.json", row);
-  }
-  if (row.exit_code != kExitOk && row.exit_code != kExitExpectFailed) {
-    io.err << "coalesce bench scenarios: " << file.string() << " did not run:\n" << quiet_err.str();
-  }
   std::error_code ignored;
   fs::remove_all(out, ignored);
   return row;
@@ -191,7 +184,7 @@ int BenchScenariosCommand(const std::vector<std::string>& args, Io& io) {
   fs::create_directories(scratch, ec);
   if (ec) {
     io.err << "coalesce bench scenarios: cannot create " << scratch.string() << ": " << ec.message() << "\n";
-    return 3;
+    return kExitRunFailed;
   }
 
   io.out << "coalesce bench scenarios on " << MachineDescription()

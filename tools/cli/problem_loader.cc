@@ -176,7 +176,7 @@ struct Loader {
     if (!w || !w->IsScalar() || out.problem.space.kinds.empty()) return nullptr;
     const std::string file = ResolveInclude(out.path, w->String());
     if (file.empty()) return nullptr;  // scenario_loader reports it with its mark
-    out.world_doc = Document::Load(file);
+    if (out.world_doc == nullptr || out.world_doc->file() != file) out.world_doc = Document::Load(file);
     world_root = out.world_doc->Root();
     return world_root->IsMap() ? &*world_root : nullptr;
   }
@@ -529,6 +529,16 @@ ProblemFile ParseProblemText(const std::string& text, const std::string& file) {
   ProblemFile out;
   out.path = file;
   out.doc = Document::Parse(text, file);
+  Loader{*out.doc, out, {}}.Load();
+  return out;
+}
+
+ProblemFile ReadProblemDocument(std::shared_ptr<const Document> doc,
+                                std::shared_ptr<const Document> world_doc) {
+  ProblemFile out;
+  out.path = doc->file();
+  out.doc = std::move(doc);
+  out.world_doc = std::move(world_doc);
   Loader{*out.doc, out, {}}.Load();
   return out;
 }

@@ -28,8 +28,8 @@ struct AllocationExpectation {
 
 struct ProblemFile {
   std::string path;
-  std::unique_ptr<Document> doc;   // kept so later errors still get file:line:col
-  std::unique_ptr<Document> world_doc;  // the scenario's world file, when the team comes from it
+  std::shared_ptr<const Document> doc;   // kept so later errors still get file:line:col
+  std::shared_ptr<const Document> world_doc;  // the scenario's world file, when the team comes from it
   bool is_explicit = false;
   allocation::Problem problem;     // device or plain form
   allocation::ExplicitProblem explicit_problem;  // explicit form
@@ -43,6 +43,14 @@ struct ProblemFile {
 ProblemFile LoadProblemFile(const std::string& path);
 // The same from text (tests).
 ProblemFile ParseProblemText(const std::string& text, const std::string& file);
+// The same from a document already parsed (a scenario's), so a file is read
+// once; `world_doc` is the scenario's world file when it names one (else
+// it is loaded when the team comes from it).
+ProblemFile ReadProblemDocument(std::shared_ptr<const Document> doc,
+                                std::shared_ptr<const Document> world_doc = nullptr);
+
+// The method of a file whose allocation: names none.
+inline const std::string kDefaultMethod = "optimal";
 
 }  // namespace coalesce::cli
 

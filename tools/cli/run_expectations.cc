@@ -181,7 +181,11 @@ std::vector<CriterionResult> EvaluateLiveAllocation(
   for (const AllocationExpectation& e : problem.expectations) {
     // Another method's or parameters' expectation, or one on the method's
     // statistics, is about a one-shot allocation: `coalesce allocate` checks it.
-    if ((!e.method.empty() && e.method != method) || !e.params.is_null() || e.check.Find("stats")) {
+    // An entry without a method is about the file's method (optimal when
+    // it names none), not about a method a run was told to use instead.
+    const std::string& file_method = problem.method.empty() ? kDefaultMethod : problem.method;
+    if ((e.method.empty() ? file_method : e.method) != method || !e.params.is_null() ||
+        e.check.Find("stats")) {
       continue;
     }
     const ExpectationOutcome o = EvaluateExpectation(e.check, measured);

@@ -67,8 +67,8 @@ struct RunExpectation {
 struct Scenario {
   std::string path;
   std::string name;
-  std::unique_ptr<Document> doc;
-  std::unique_ptr<Document> world_doc;  // null when the world is inline
+  std::shared_ptr<const Document> doc;
+  std::shared_ptr<const Document> world_doc;  // null when the world is inline
   sim::WorldDef world;
   std::string engine = "box2d";
   std::uint64_t seed = 1;

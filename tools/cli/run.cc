@@ -1,0 +1,386 @@
+#include "tools/cli/run.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <utility>
+
+#include "allocation/method.h"
+#include "behaviors/wander.h"
+#include "sim/rng.h"
+#include "tools/cli/params.h"
+
+namespace coalesce::cli {
+namespace {
+
+std::int64_t NowNs() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+
+// steady_clock: a vDSO read, no system call (unlike this thread's CPU clock).
+// Each Lap charges the time since the previous one to a phase.
+class PhaseTimer {
+ public:
+  PhaseTimer() : last_(NowNs()) {}
+  void Lap(double& phase) {
+    const std::int64_t now = NowNs();
+    phase += static_cast<double>(now - last_) * 1e-9;
+    last_ = now;
+  }
+
+ private:
+  std::int64_t last_;
+};
+
+std::unique_ptr<behaviors::Controller> MakeController(const Scenario& s, int robot) {
+  const ControllerSpec& spec = s.controllers[robot];
+  if (spec.behavior == "wander") {
+    behaviors::WanderParams p;
+    p.speed = spec.speed;
+    p.avoid_distance = spec.avoid_distance;
+    p.turn_speed = spec.turn_speed;
+    return std::make_unique<behaviors::WanderController>(
+        p, sim::DeriveStream(s.seed, s.world.robots[robot].id + "/wander"));
+  }
+  std::vector<behaviors::ScriptController::Step> steps;
+  if (spec.behavior == "script") {
+    for (const ScriptCommand& c : s.script) {
+      if (c.robot == robot) steps.push_back({c.at, {c.left, c.right}});
+    }
+  }
+  return std::make_unique<behaviors::ScriptController>(std::move(steps));
+}
+
+// Pairs of bodies in contact, a stable set to diff between steps.
+std::set<std::pair<int, int>> ContactPairs(const std::vector<sim::Contact>& contacts) {
+  std::set<std::pair<int, int>> pairs;
+  for (const sim::Contact& c : contacts) {
+    pairs.insert({std::min(c.body_a, c.body_b), std::max(c.body_a, c.body_b)});
+  }
+  return pairs;
+}
+
+// The bodies a robot's fiducial sensors report now.
+std::set<int> FiducialSightings(const sim::RobotReadings& readings) {
+  std::set<int> seen;
+  for (const sim::DeviceReading& d : readings.devices) {
+    if (d.kind != sim::DeviceKind::kFiducial || !d.valid) continue;
+    for (const sim::FiducialDetection& det : d.fiducial.detections) seen.insert(det.body);
+  }
+  return seen;
+}
+
+// The number of fixed steps that cover `duration` (the last step may end
+// past it by less than one step). Rejects durations that make no step or
+// more than kMaxDuration allows, at the key that set them.
+std::int64_t StepCount(const Scenario& s, bool from_flag) {
+  const double dt = s.world.physics.time_step;
+  const Mark mark = from_flag ? Mark{"--duration", 0, 0} : s.doc->MarkOf("duration");
+  const std::string key = from_flag ? "--duration" : "duration";
+  if (!(s.duration > 0) || s.duration > kMaxDuration) {
+    throw LoadError(mark, key, "a duration in (0, " + std::to_string(static_cast<long long>(kMaxDuration)) + "] s",
+                    std::to_string(s.duration));
+  }
+  const double steps = std::ceil(s.duration / dt - 1e-9);
+  if (steps < 1) throw LoadError(mark, key, "at least one time step (" + std::to_string(dt) + " s)",
+                                 std::to_string(s.duration));
+  return static_cast<std::int64_t>(steps);
+}
+
+// The file's allocation.params with `overrides` (a map) set over them.
+allocation::Tree MergeParams(allocation::Tree base, const allocation::Tree& overrides) {
+  if (!overrides.is_map()) return base;
+  if (!base.is_map()) base = allocation::Tree::Map("allocation.params");
+  for (const auto& [key, value] : overrides.AsMap()) {
+    const allocation::Tree* old = base.Find(key);
+    base.Set(key, value.is_map() && old != nullptr ? MergeParams(*old, value) : value);
+  }
+  return base;
+}
+
+}  // namespace
+
+sim::JsonValue PhaseJson(const PhaseTimes& p) {
+  return sim::JsonValue::Object({{"allocation", p.allocation},
+                                 {"sensing", p.sensing},
+                                 {"physics", p.physics},
+                                 {"behaviors", p.behaviors},
+                                 {"recording", p.recording},
+                                 {"other", p.other}});
+}
+
+std::vector<LoadedScenario::Task> LoadedScenario::Tasks() const {
+  std::vector<Task> out;
+  for (size_t i = 0; i < scenario.tasks.size(); ++i) {
+    Task t;
+    t.spec = &scenario.tasks[i];
+    if (problem && i < problem->problem.tasks.size()) t.need = &problem->problem.tasks[i];
+    out.push_back(t);
+  }
+  return out;
+}
+
+LoadedScenario LoadRunScenario(const std::string& path) {
+  LoadedScenario out;
+  out.scenario = LoadScenario(path);
+  // The allocation part (tasks, method, allocation criteria) is checked as
+  // strictly as `coalesce allocate` checks it, before anything runs, from
+  // the same parsed document.
+  if (out.scenario.doc->Root().Find("tasks")) out.problem = ReadProblemDocument(out.scenario.doc, out.scenario.world_doc);
+  if (out.problem && !out.problem->problem.tasks.empty() &&
+      out.problem->problem.robots.size() != out.scenario.world.robots.size()) {
+    throw LoadError(out.problem->doc->MarkOf("tasks"), "robots",
+                    "the team listed under robots: in the scenario itself",
+                    "tasks for a team defined elsewhere");
+  }
+  return out;
+}
+
+Run::Run(const LoadedScenario& scenario, RunOptions options)
+    : scenario_(scenario), settings_(scenario.scenario) {
+  if (options.seed) settings_.seed = *options.seed;
+  if (options.duration) settings_.duration = *options.duration;
+  steps_ = StepCount(settings_, options.duration.has_value());
+  const ProblemFile* problem = scenario_.problem ? &*scenario_.problem : nullptr;
+  if (!options.method.empty()) CheckMethodName(options.method);
+  if (problem != nullptr && !problem->problem.tasks.empty()) {
+    method_ = !options.method.empty() ? options.method
+              : !problem->method.empty() ? problem->method
+                                         : kDefaultMethod;
+    // The file's params belong to the file's method; another method starts
+    // from its own defaults.
+    const bool file_method = method_ == (problem->method.empty() ? kDefaultMethod : problem->method);
+    params_ = MergeParams(file_method ? problem->params : allocation::Tree(), options.params);
+  }
+  world_ = sim::MakeBox2dWorld(settings_.world);
+  sensors_ = std::make_unique<sim::SensorSystem>(settings_.world, settings_.seed);
+  if (!method_.empty()) {
+    std::vector<behaviors::TaskSpec> specs;
+    for (behaviors::TaskSpec spec : settings_.tasks) {
+      // A behavior's random walk follows the run's seed.
+      spec.numbers["seed"] = static_cast<double>(settings_.seed % (1ULL << 52));
+      specs.push_back(std::move(spec));
+    }
+    behaviors::TaskManagerOptions topts;
+    topts.method = method_;
+    topts.params = params_;
+    topts.reannounce_every = settings_.reannounce_every;
+    topts.faults.enabled = settings_.has_faults;  // faults: the coalition watches for them
+    topts.messages = settings_.messages_everyone ? behaviors::MessageReach::kEveryone
+                                                 : behaviors::MessageReach::kCommRange;
+    tasks_ = std::make_unique<behaviors::TaskManager>(settings_.world, problem->problem,
+                                                      std::move(specs), topts);
+  }
+  const int robots = static_cast<int>(settings_.world.robots.size());
+  for (int r = 0; r < robots; ++r) robot_body_.push_back(world_->RobotBody(r));
+  for (int o = 0; o < static_cast<int>(settings_.world.objects.size()); ++o) {
+    object_body_.push_back(world_->ObjectBody(o));
+  }
+  for (int r = 0; r < robots; ++r) controllers_.push_back(MakeController(settings_, r));
+  seen_.resize(robots);
+}
+
+Run::~Run() = default;
+
+void Run::AddObserver(RunObserver* observer) { observers_.push_back(observer); }
+
+double Run::Time() const { return world_->Time(); }
+
+double Run::WallSeconds() const {
+  if (step_ < 0) return 0;
+  return static_cast<double>((wall_end_ns_ >= 0 ? wall_end_ns_ : NowNs()) - wall_start_ns_) * 1e-9;
+}
+
+void Run::Notify(void (*call)(RunObserver&, const Run&)) {
+  for (RunObserver* o : observers_) {
+    const std::int64_t start = NowNs();
+    call(*o, *this);
+    const double seconds = static_cast<double>(NowNs() - start) * 1e-9;
+    (o->kind() == RunObserver::Kind::kOther ? phases_.other : phases_.recording) += seconds;
+  }
+}
+
+void Run::Emit(double time, const std::string& type, sim::JsonValue fields) {
+  const RunEvent event{time, type, std::move(fields)};
+  for (RunObserver* o : observers_) o->OnEvent(*this, event);
+}
+
+// The initial state: contacts and sensing at t = 0, its events, the first
+// OnStep (the first trajectory row and snapshot).
+void Run::Start() {
+  step_ = 0;
+  wall_start_ns_ = NowNs();
+  PhaseTimer lap;
+  contacts_ = world_->Contacts();
+  lap.Lap(phases_.physics);
+  sensors_->Update(world_->Time(), world_->Bodies(), contacts_);
+  lap.Lap(phases_.sensing);
+  motions_.Track(world_->Bodies());
+  Notify([](RunObserver& o, const Run& r) { o.OnStart(r); });
+  EmitContactAndDetectionEvents(world_->Time());
+  Notify([](RunObserver& o, const Run& r) { o.OnStep(r); });
+}
+
+// Faults: each is injected at its instant, physically (the drive, the
+// device); the task manager is told only for its bookkeeping.
+void Run::InjectFaults(double t) {
+  for (; next_fault_ < settings_.faults.size() && settings_.faults[next_fault_].at <= t + 1e-9;
+       ++next_fault_) {
+    const FaultSpec& f = settings_.faults[next_fault_];
+    sim::JsonValue fields = sim::JsonValue::Object(
+        {{"robot", settings_.world.robots[f.robot].id}, {"fault", f.stop ? "stop" : "kill"}});
+    if (f.stop) {
+      world_->SetRobotEnabled(f.robot, false);
+    } else {
+      sensors_->SetDeviceEnabled(f.robot, f.device, false);
+      fields.Set("device", f.device);
+    }
+    Emit(t, "fault_injected", std::move(fields));
+    if (tasks_) tasks_->NoteInjectedFault(t, f.robot, f.stop ? "stop" : f.device);
+  }
+}
+
+// A robot serving a task follows its task behavior; the others their own
+// controller.
+void Run::DriveRobots(double t) {
+  if (tasks_) tasks_->Step(t, world_->Bodies(), robot_body_, object_body_, *sensors_);
+  for (int r = 0; r < static_cast<int>(controllers_.size()); ++r) {
+    const behaviors::WheelCommand c = tasks_ && tasks_->Drives(r)
+                                          ? tasks_->Command(r)
+                                          : controllers_[r]->Update(t, sensors_->Readings(r));
+    world_->SetWheelSpeeds(r, c.left, c.right);
+  }
+}
+
+void Run::EmitTaskEvents() {
+  if (!tasks_) return;
+  for (const behaviors::TaskEvent& e : tasks_->TakeEvents()) {
+    sim::JsonValue fields = sim::JsonValue::Object();
+    if (!e.task.empty()) fields.Set("task", e.task);  // a fault on an idle robot has none
+    if (!e.robots.empty()) {
+      sim::JsonValue robots = sim::JsonValue::Array();
+      for (const std::string& r : e.robots) robots.Push(r);
+      fields.Set("robots", std::move(robots));
+    }
+    for (const auto& [k, v] : e.numbers) fields.Set(k, v);
+    for (const auto& [k, v] : e.texts) fields.Set(k, v);
+    Emit(e.time, e.type, std::move(fields));
+  }
+}
+
+void Run::EmitContactAndDetectionEvents(double t) {
+  const std::vector<sim::BodyState>& bodies = world_->Bodies();
+  const std::set<std::pair<int, int>> now = ContactPairs(contacts_);
+  auto pair_fields = [&](const std::pair<int, int>& p) {
+    return sim::JsonValue::Object({{"a", bodies[p.first].id}, {"b", bodies[p.second].id}});
+  };
+  for (const auto& p : now) {
+    if (!touching_.count(p)) Emit(t, "contact_began", pair_fields(p));
+  }
+  for (const auto& p : touching_) {
+    if (!now.count(p)) Emit(t, "contact_ended", pair_fields(p));
+  }
+  touching_ = now;
+  for (int r = 0; r < static_cast<int>(seen_.size()); ++r) {
+    const std::set<int> now_seen = FiducialSightings(sensors_->Readings(r));
+    auto fields = [&](int b) {
+      return sim::JsonValue::Object({{"robot", settings_.world.robots[r].id}, {"sees", bodies[b].id}});
+    };
+    for (int b : now_seen) {
+      if (!seen_[r].count(b)) Emit(t, "detection_began", fields(b));
+    }
+    for (int b : seen_[r]) {
+      if (!now_seen.count(b)) Emit(t, "detection_ended", fields(b));
+    }
+    seen_[r] = now_seen;
+  }
+}
+
+// A NaN or infinite pose or velocity would poison every later step and
+// every measurement silently: stop the run and name the body and instant.
+void Run::CheckFinite(double t) const {
+  for (const sim::BodyState& b : world_->Bodies()) {
+    const bool finite = std::isfinite(b.pose.x) && std::isfinite(b.pose.y) &&
+                        std::isfinite(b.pose.theta) && std::isfinite(b.velocity.x) &&
+                        std::isfinite(b.velocity.y) && std::isfinite(b.angular_velocity);
+    if (!finite) {
+      throw RunError("the state of body '" + b.id + "' became non-finite at t = " +
+                     std::to_string(t) + " s (a mass, force or speed beyond what the engine resolves?)");
+    }
+  }
+}
+
+void Run::Step() {
+  if (step_ < 0) Start();
+  if (Done()) return;
+  PhaseTimer lap;
+  const double t = world_->Time();
+  InjectFaults(t);
+  DriveRobots(t);
+  lap.Lap(phases_.behaviors);
+  world_->Step();
+  const double now = world_->Time();
+  contacts_ = world_->Contacts();
+  lap.Lap(phases_.physics);
+  CheckFinite(now);
+  sensors_->Update(now, world_->Bodies(), contacts_);
+  lap.Lap(phases_.sensing);
+  ++step_;
+  // The step's task events first, then contacts and detections: the order
+  // events.jsonl has always had.
+  EmitTaskEvents();
+  motions_.Track(world_->Bodies());
+  EmitContactAndDetectionEvents(now);
+  lap.Lap(phases_.recording);
+  Notify([](RunObserver& o, const Run& r) { o.OnStep(r); });
+  if (Done()) wall_end_ns_ = NowNs();
+}
+
+RunResult Run::RunToEnd() {
+  while (!Done()) Step();
+  return Finish();
+}
+
+RunResult Run::Result() const {
+  RunResult r;
+  r.scenario = settings_.path;
+  r.name = settings_.name;
+  r.engine = world_->EngineName();
+  r.method = method_;
+  r.seed = settings_.seed;
+  r.simulated = world_->Time();
+  r.steps = world_->StepCount();
+  r.motions = motions_.motions();
+  if (tasks_) {
+    r.tasks = tasks_->Records();
+    r.counts = tasks_->Counts();
+  }
+  r.criteria = EvaluateRunExpectations(settings_, r.motions, r.tasks, r.counts ? &*r.counts : nullptr);
+  if (tasks_) {
+    // The paper's expected coalitions, checked on the ones the live loop formed.
+    for (CriterionResult& c : EvaluateLiveAllocation(*scenario_.problem, method_, r.tasks)) {
+      r.criteria.push_back(c);
+    }
+  }
+  for (const CriterionResult& c : r.criteria) r.passed = r.passed && c.passed;
+  r.wall_seconds = WallSeconds();
+  r.phases = phases_;
+  // Allocation rounds run inside TaskManager::Step, timed there.
+  if (tasks_) {
+    r.phases.allocation = tasks_->AllocationWallSeconds();
+    r.phases.behaviors -= r.phases.allocation;
+  }
+  return r;
+}
+
+RunResult Run::Finish() {
+  if (finished_) return *finished_;
+  if (step_ < 0) Start();
+  finished_ = Result();
+  for (RunObserver* o : observers_) o->OnFinish(*this, *finished_);
+  return *finished_;
+}
+
+}  // namespace coalesce::cli

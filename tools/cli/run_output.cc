@@ -1,0 +1,136 @@
+#include "tools/cli/run_output.h"
+
+#include <algorithm>
+#include <cmath>
+#include <utility>
+
+#include "tools/cli/overlay.h"
+
+namespace coalesce::cli {
+namespace {
+
+// Times within this of an instant count as reaching it (steps are
+// multiples of the time step, instants are written in decimal).
+constexpr double kSlack = 1e-9;
+
+sim::RecorderOptions RecorderOptionsOf(const Scenario& s) {
+  sim::RecorderOptions o;
+  o.trajectory_rate = s.trajectory_rate;
+  o.video.fps = s.render.video_fps;
+  return o;
+}
+
+sim::RenderOptions RenderOptionsOf(const Scenario& s) {
+  sim::RenderOptions o;
+  o.width = s.render.width;
+  o.height = s.render.height;
+  return o;
+}
+
+sim::JsonValue StringList(const std::vector<std::string>& items) {
+  sim::JsonValue list = sim::JsonValue::Array();
+  for (const std::string& item : items) list.Push(item);
+  return list;
+}
+
+}  // namespace
+
+sim::JsonValue TaskRecordJson(const behaviors::TaskRecord& t) {
+  sim::JsonValue measured = sim::JsonValue::Object();
+  for (const auto& [k, v] : t.measured) measured.Set(k, v);
+  return sim::JsonValue::Object({{"id", t.id},
+                                 {"type", t.type},
+                                 {"outcome", behaviors::TaskStateName(t.state)},
+                                 {"coalition", StringList(t.coalition)},
+                                 {"leader", t.leader},
+                                 {"enables", t.enables},  // a plan step's initiating task
+                                 {"score", t.score},
+                                 {"score_name", t.score_name},
+                                 {"announced_at", t.announced_at},
+                                 {"allocated_at", t.allocated_at},
+                                 {"finished_at", t.finished_at},
+                                 {"rounds", t.rounds},
+                                 {"reason", t.reason},
+                                 {"measured", std::move(measured)},
+                                 {"faults", t.faults},
+                                 {"repairs", t.repairs},
+                                 {"failed_members", StringList(t.failed_members)}});  // faults: found faulty
+}
+
+RunOutput::RunOutput(const Run& run, OutputOptions options)
+    : options_(std::move(options)),
+      snapshot_every_(options_.snapshot_every.value_or(run.Settings().render.snapshot_every)),
+      video_(options_.video.value_or(run.Settings().render.video)),
+      video_fps_(run.Settings().render.video_fps),
+      recorder_(options_.out_dir,
+                sim::RunInfo{run.Settings().path, run.Settings().seed, run.World().EngineName()},
+                RecorderOptionsOf(run.Settings())),
+      renderer_(RenderOptionsOf(run.Settings())),
+      snapshots_at_(run.Settings().render.snapshots_at) {
+  std::sort(snapshots_at_.begin(), snapshots_at_.end());
+}
+
+RunOutput::~RunOutput() = default;
+
+void RunOutput::OnEvent(const Run& /*run*/, const RunEvent& event) {
+  recorder_.Event(event.time, event.type, event.fields);
+}
+
+// The first instant, every snapshot_every seconds, each snapshots_at
+// instant, and the last instant (OnStep).
+bool RunOutput::SnapshotDue(double t) const {
+  if (next_at_ < snapshots_at_.size() && snapshots_at_[next_at_] <= t + kSlack) return true;
+  return snapshot_every_ > 0 && static_cast<double>(next_every_) * snapshot_every_ <= t + kSlack;
+}
+
+bool RunOutput::FrameDue(double t) const {
+  return video_ && t + kSlack >= static_cast<double>(next_frame_) / video_fps_;
+}
+
+void RunOutput::OnStep(const Run& run) {
+  const double t = run.Time();
+  recorder_.Record(t, run.World().Bodies());
+  const bool first = run.StepIndex() == 0;
+  const bool last = run.Done();
+  const bool snapshot = first || last || SnapshotDue(t);
+  const bool frame = FrameDue(t);
+  if (!snapshot && !frame) return;
+  const sim::Image image = renderer_.Render(run.Settings().world, run.World().Bodies(),
+                                            MakeOverlay(run.Settings(), run.Sensors(), run.World(), t,
+                                                        run.Tasks()));
+  if (snapshot) {
+    recorder_.WriteSnapshot(t, image);
+    while (next_at_ < snapshots_at_.size() && snapshots_at_[next_at_] <= t + kSlack) ++next_at_;
+    if (snapshot_every_ > 0) {
+      while (static_cast<double>(next_every_) * snapshot_every_ <= t + kSlack) ++next_every_;
+    }
+  }
+  if (frame) {
+    recorder_.AddVideoFrame(image);
+    while (static_cast<double>(next_frame_) / video_fps_ <= t + kSlack) ++next_frame_;
+  }
+}
+
+void RunOutput::OnFinish(const Run& run, const RunResult& r) {
+  if (run.Tasks() != nullptr) {
+    sim::JsonValue list = sim::JsonValue::Array();
+    for (const behaviors::TaskRecord& t : r.tasks) list.Push(TaskRecordJson(t));
+    recorder_.SetSection("tasks", std::move(list));
+    // `tasks` stays a list (readers index it); its tally sits beside it.
+    sim::JsonValue tally = sim::JsonValue::Object();
+    for (const std::string& name : FaultCountNames()) tally.Set(name, FaultCount(*r.counts, name));
+    recorder_.SetSection("task_counts", std::move(tally));
+    recorder_.SetSection("method", r.method);
+  }
+  recorder_.SetSection("expectations", CriteriaJson(r.criteria));
+  recorder_.SetSection("passed", r.passed);
+  const double wall = r.wall_seconds;
+  recorder_.SetSection(
+      "timing", sim::JsonValue::Object({{"wall_seconds", wall},
+                                        {"real_time_factor", wall > 0 ? r.simulated / wall : 0.0},
+                                        {"phases", PhaseJson(r.phases)},
+                                        {"note", "wall-clock figures: not part of the deterministic result"}}));
+  recorder_.Commit();
+}
+
+}  // namespace coalesce::cli

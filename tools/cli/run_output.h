@@ -1,0 +1,63 @@
+// The observer that writes a run's output folder: summary.json,
+// events.jsonl, trajectories.csv, PNG snapshots and video.mp4, staged and
+// committed atomically by sim::Recorder (nothing appears unless the run
+// finishes).
+#ifndef COALESCE_TOOLS_CLI_RUN_OUTPUT_H_
+#define COALESCE_TOOLS_CLI_RUN_OUTPUT_H_
+
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "sim/recorder.h"
+#include "sim/render.h"
+#include "tools/cli/run.h"
+
+namespace coalesce::cli {
+
+struct OutputOptions {
+  std::string out_dir;
+  std::optional<double> snapshot_every;  // s; unset: the scenario's render.snapshot_every
+  std::optional<bool> video;             // unset: the scenario's render.video
+};
+
+class RunOutput : public RunObserver {
+ public:
+  // Creates the staging folder (std::runtime_error when it cannot).
+  RunOutput(const Run& run, OutputOptions options);
+  ~RunOutput() override;
+
+  void OnEvent(const Run& run, const RunEvent& event) override;
+  void OnStep(const Run& run) override;
+  // Writes summary.json's sections and commits the folder.
+  void OnFinish(const Run& run, const RunResult& result) override;
+
+  // Removes the staging folder (a run stopped before its end).
+  void Abort() { recorder_.Abort(); }
+  const std::string& staging_dir() const { return recorder_.staging_dir(); }
+
+ private:
+  bool SnapshotDue(double t) const;
+  bool FrameDue(double t) const;
+
+  OutputOptions options_;
+  double snapshot_every_ = 0;
+  bool video_ = false;
+  double video_fps_ = 30;
+  sim::Recorder recorder_;
+  sim::Renderer renderer_;
+  // Snapshots: the instants of render.snapshots_at (sorted, consumed in
+  // order) and the next multiple of snapshot_every, both computed as the run
+  // goes so nothing is precomputed per snapshot.
+  std::vector<double> snapshots_at_;
+  size_t next_at_ = 0;
+  std::int64_t next_every_ = 0;
+  std::int64_t next_frame_ = 0;
+};
+
+// summary.json's `tasks` list entry of one task record.
+sim::JsonValue TaskRecordJson(const behaviors::TaskRecord& t);
+
+}  // namespace coalesce::cli
+
+#endif  // COALESCE_TOOLS_CLI_RUN_OUTPUT_H_
