@@ -40,19 +40,29 @@ WorldDef MakeSensorBenchWorld(const SensorBenchOptions& options) {
 
   RobotTypeDef type;
   type.name = "bench";
-  type.shape.kind = ShapeKind::kBox;
-  type.shape.half_extents = {0.225, 0.19};
+  if (options.robot_radius > 0) {
+    type.shape.kind = ShapeKind::kCircle;
+    type.shape.radius = options.robot_radius;
+  } else {
+    type.shape.kind = ShapeKind::kBox;
+    type.shape.half_extents = {0.225, 0.19};
+  }
+  type.wheel_base = options.wheel_base;
+  type.max_wheel_speed = options.max_wheel_speed;
   auto device = [&](const std::string& kind, std::map<std::string, double> attrs) {
     DeviceDef d;
     d.kind = kind;
     d.attributes = std::move(attrs);
     type.devices.push_back(d);
   };
-  device("bumper", {});
+  if (options.bumper) device("bumper", {});
   if (options.fiducial) device("fiducial", {{"fov", 180}, {"range", 4}, {"rate", sensor_hz}});
   if (options.camera) device("camera", {{"fov", 60}, {"range", 6}, {"rate", sensor_hz}});
   if (options.laser)
-    device("laser", {{"fov", 180}, {"range", 8}, {"beams", 16}, {"rate", sensor_hz}});
+    device("laser", {{"fov", options.laser_fov},
+                     {"range", options.laser_range},
+                     {"beams", static_cast<double>(options.laser_beams)},
+                     {"rate", sensor_hz}});
   def.robot_types[type.name] = type;
 
   // Shuffle the lattice cells (Fisher-Yates on our own stream); a body within
@@ -96,6 +106,20 @@ WorldDef MakeSensorBenchWorld(const SensorBenchOptions& options) {
     def.objects.push_back(o);
   }
   return def;
+}
+
+SensorBenchOptions ArgosLikeBenchOptions(int robots) {
+  SensorBenchOptions o;
+  o.robots = robots;
+  o.bumper = o.fiducial = o.camera = false;
+  o.laser = true;
+  o.laser_beams = 24;
+  o.laser_range = 0.1;
+  o.laser_fov = 360;
+  o.robot_radius = 0.085;
+  o.wheel_base = 0.14;
+  o.max_wheel_speed = 0.3;
+  return o;
 }
 
 SensorBenchResult RunSensorBench(const SensorBenchOptions& options) {

@@ -19,11 +19,28 @@ struct SensorBenchOptions {
   std::uint64_t seed = 1;
   bool brute_force = false;  // test every body on every ray instead of the grid
   double cell_size = 2.0;    // m, grid pitch
-  // Which sensors the robots carry (the bumper always); to see what each costs.
+  // Which sensors the robots carry; to see what each costs.
+  bool bumper = true;
   bool fiducial = true;
   bool camera = true;
   bool laser = true;
+  // The laser's beams, range [m] and field of view [deg].
+  int laser_beams = 16;
+  double laser_range = 8;
+  double laser_fov = 180;
+  // > 0: the robots are discs of this radius [m] (with `wheel_base` [m] and
+  // `max_wheel_speed` [m/s]) instead of the default 0.45 x 0.38 m box; for
+  // the ARGoS-like row (foot-bot: 0.085 m, 0.14 m, 0.3 m/s).
+  double robot_radius = 0;
+  double wheel_base = 0.33;
+  double max_wheel_speed = 0.7;
 };
+
+// The ARGoS-like comparison of `coalesce bench sim`: foot-bot-like robots
+// (discs of 17 cm diameter, 0.14 m wheel base) with proximity sensing only,
+// a 360-degree ring of 24 rays of 10 cm at 10 Hz as ARGoS's foot-bot
+// proximity sensor, and no bumper, fiducial or camera.
+SensorBenchOptions ArgosLikeBenchOptions(int robots);
 
 struct SensorBenchResult {
   int robots = 0;

@@ -2,6 +2,7 @@
 // against bare Box2D stepping the same bodies in the same run, the sensor
 // system alone (grid versus brute force), and the cost of a rendered frame.
 #include <box2d/box2d.h>
+#include <malloc.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -102,8 +103,20 @@ double BareBox2dSeconds(const sim::WorldDef& def, std::int64_t steps,
   b2Body* ground = world.CreateBody(&ground_def);
   const float w = static_cast<float>(def.arena.width), h = static_cast<float>(def.arena.height);
   const float t = static_cast<float>(def.arena.wall_thickness);
-  const float walls[4][4] = {{w / 2, -t / 2, w / 2 + t, t / 2}, {w / 2, h + t / 2, w / 2 + t, t / 2},
-                             {-t / 2, h / 2, t / 2, h / 2 + t}, {w + t / 2, h / 2, t / 2, h / 2 + t}};
+  // The walls Box2dWorld builds, in its order (south, east, north, west) and
+  // with its lengths. The order matters: Box2D's broad-phase tree is built by
+  // inserting proxies one by one, and the four arena-long walls inserted
+  // first shape its top. At 10,000 robots this baseline's earlier order
+  // (south, north, west, east, the side walls spanning the corners) gave a
+  // tree of half the node area (b2World::GetTreeQuality 546 against 1059)
+  // and 2.1x real time against 1.4x with Coalesce's order: most of the
+  // "overhead" of 1.70x was this baseline stepping a luckier tree, not a
+  // cost of Coalesce (with the same walls both spend the same time in
+  // Box2D). Coalesce cannot take the other order without changing
+  // trajectories: the tree's shape orders the pairs found in one step, and
+  // so the contacts in the solver.
+  const float walls[4][4] = {{w / 2, -t / 2, w / 2 + t, t / 2}, {w + t / 2, h / 2, t / 2, h / 2},
+                             {w / 2, h + t / 2, w / 2 + t, t / 2}, {-t / 2, h / 2, t / 2, h / 2}};
   // Each wall its own static body, as in Coalesce: fixtures on the ground
   // body would never touch a robot, since bodies joined by a joint (the
   // friction joints) do not collide.
@@ -165,22 +178,29 @@ double BareBox2dSeconds(const sim::WorldDef& def, std::int64_t steps,
 // Our Box2D world with wandering robots. With sensors the wander controllers
 // read the laser and bumper and run inside the timing, as in a live run;
 // without (`commands` non-null) the robots replay the blind commands the bare
-// loop replays.
+// loop replays. Controllers run every `control_every` physics steps (ARGoS
+// steps its controllers at 10 Hz over 60 Hz physics), wheel commands holding
+// in between.
 double CoalesceSeconds(const sim::WorldDef& def, std::int64_t steps, bool sensors_on,
                        const std::vector<behaviors::WheelCommand>* commands,
-                       double* sensor_seconds) {
+                       double* sensor_seconds, const behaviors::WanderParams& wander = {},
+                       int control_every = 1) {
   std::unique_ptr<sim::World> world = sim::MakeBox2dWorld(def);
   sim::SensorSystem sensors(def, 7);
   std::vector<behaviors::WanderController> controllers;
   for (const sim::RobotDef& r : def.robots) {
-    controllers.emplace_back(behaviors::WanderParams{}, sim::DeriveStream(7, r.id + "/wander"));
+    controllers.emplace_back(wander, sim::DeriveStream(7, r.id + "/wander"));
   }
   sim::RobotReadings blind;
   double in_sensors = 0;
+  // The split is this thread's CPU time from 1000 robots up, wall time
+  // below: reading the CPU clock is a system call (1.5 us here), which twice
+  // a step would weigh on a step of 10 robots but not on one of 1000.
+  const bool cpu_split = def.robots.size() >= 1000;
   const auto start = Clock::now();
   for (std::int64_t i = 0; i < steps; ++i) {
     const double t = world->Time();
-    for (size_t r = 0; r < controllers.size(); ++r) {
+    for (size_t r = 0; r < controllers.size() && i % control_every == 0; ++r) {
       const behaviors::WheelCommand c =
           commands != nullptr
               ? (*commands)[static_cast<std::size_t>(i) * controllers.size() + r]
@@ -188,9 +208,11 @@ double CoalesceSeconds(const sim::WorldDef& def, std::int64_t steps, bool sensor
       world->SetWheelSpeeds(static_cast<int>(r), c.left, c.right);
     }
     world->Step();
-    if (sensors_on) {
-      // The split is wall time: reading this thread's CPU clock is a system
-      // call (1.5 us here), twice per step it would weigh on the total.
+    if (sensors_on && cpu_split) {
+      const double s0 = ThreadCpuSeconds();
+      sensors.Update(world->Time(), world->Bodies(), world->Contacts());
+      in_sensors += ThreadCpuSeconds() - s0;
+    } else if (sensors_on) {
       const auto s0 = std::chrono::steady_clock::now();
       sensors.Update(world->Time(), world->Bodies(), world->Contacts());
       in_sensors += std::chrono::duration<double>(std::chrono::steady_clock::now() - s0).count();
@@ -200,29 +222,80 @@ double CoalesceSeconds(const sim::WorldDef& def, std::int64_t steps, bool sensor
   return Seconds(start, Clock::now());
 }
 
-constexpr const char* kHelp = R"(usage: coalesce bench sim [--quick] [--reps N] [--robots N]
+// Resident set size of this process [bytes], from /proc/self/statm.
+double ResidentBytes() {
+  std::ifstream in("/proc/self/statm");
+  double pages = 0, resident = 0;
+  in >> pages >> resident;
+  return resident * static_cast<double>(sysconf(_SC_PAGESIZE));
+}
 
-Prints, for 10, 100 and 1000 wandering robots at 60 Hz physics, steps per
-second and the real-time factor of bare Box2D stepping the same bodies with
-the same wheel commands (wander driving blind, computed before the timing),
-once as Box2D ships (stock: its step profiler reading the clock per island)
-and once with that profiler off as Coalesce runs it,
-of Coalesce's world replaying those commands without sensors, and of
-Coalesce with bumper, fiducial, camera and a 16-beam laser on every robot at
-10 Hz read by live wander controllers; the sensor system alone with its grid
-and brute force; and the time to draw and encode a 640x480 frame of 100
-robots. Medians over --reps runs (default 3) of this thread's CPU time (the
-loop is single-threaded; CPU time is steadier than wall time on a shared
-machine); rendering in wall time. Figures for reports; never used by tests.
+// What one robot costs in memory: the growth of the resident set and of the
+// heap in use while Coalesce's world and sensor system for `def` are built,
+// stepped once and read once, over the robot count [bytes]. Measured before
+// the row's timed runs, whose freed memory the allocator would reuse.
+struct MemoryPerRobot {
+  double rss = 0;
+  double heap = 0;
+};
+MemoryPerRobot MeasureMemory(const sim::WorldDef& def) {
+  const double rss0 = ResidentBytes();
+  const double heap0 = static_cast<double>(mallinfo2().uordblks);
+  MemoryPerRobot m;
+  {
+    std::unique_ptr<sim::World> world = sim::MakeBox2dWorld(def);
+    sim::SensorSystem sensors(def, 7);
+    world->Step();
+    sensors.Update(world->Time(), world->Bodies(), world->Contacts());
+    const double n = static_cast<double>(std::max<std::size_t>(1, def.robots.size()));
+    m.rss = (ResidentBytes() - rss0) / n;
+    m.heap = (static_cast<double>(mallinfo2().uordblks) - heap0) / n;
+  }
+  return m;
+}
+
+constexpr const char* kHelp = R"(usage: coalesce bench sim [--quick] [--reps N] [--robots N] [--seconds S]
+                          [--phase bare|no-sensors|sensors]
+
+Prints, for 10, 100, 1000 and 10,000 wandering robots at 60 Hz physics
+(20, 20, 10 and 2 simulated seconds), steps per second and the real-time
+factor of bare Box2D stepping the same bodies with the same wheel commands
+(wander driving blind, computed before the timing), once as Box2D ships
+(stock: its step profiler reading the clock per island) and once with that
+profiler off as Coalesce runs it, of Coalesce's world replaying those
+commands without sensors, and of Coalesce with bumper, fiducial, camera and
+a 16-beam laser on every robot at 10 Hz read by live wander controllers;
+the memory a robot costs (resident set and heap growth while Coalesce's
+world and sensors are built, over the robot count); an ARGoS-like row
+(foot-bot-like discs of 17 cm with only a 24-ray 10 cm proximity ring at
+10 Hz, controllers at 10 Hz, as ARGoS was measured); the sensor system
+alone with its grid and brute force; and the time to draw and encode a
+640x480 frame of 100 robots. Medians over --reps runs (default 3; one at
+10,000 robots) of this thread's CPU time (the loop is single-threaded; CPU
+time is steadier than wall time on a shared machine); rendering in wall
+time. Figures for reports; never used by tests.
 --robots N runs the throughput table for N robots only and skips the other
-sections (for profiling one size).
+sections (for profiling one size); --seconds S sets its simulated time;
+--phase runs one of its columns alone (the others print 0), for a profiler.
 )";
+
+// The wander parameters of the ARGoS-like row: slower, and avoiding at the
+// 10 cm the proximity rays reach.
+behaviors::WanderParams ArgosLikeWander() {
+  behaviors::WanderParams w;
+  w.speed = 0.2;
+  w.avoid_distance = 0.08;
+  w.turn_speed = 0.1;
+  return w;
+}
 
 }  // namespace
 
 int BenchSimCommand(const std::vector<std::string>& args, Io& io) {
   int reps = 3;
   int only_robots = 0;
+  double only_seconds = 0;
+  std::string only_phase;
   bool quick = false;
   for (size_t i = 0; i < args.size(); ++i) {
     if (args[i] == "--help" || args[i] == "-h") {
@@ -234,61 +307,108 @@ int BenchSimCommand(const std::vector<std::string>& args, Io& io) {
       reps = std::max(1, std::atoi(args[++i].c_str()));
     } else if (args[i] == "--robots" && i + 1 < args.size()) {
       only_robots = std::max(1, std::atoi(args[++i].c_str()));
+    } else if (args[i] == "--seconds" && i + 1 < args.size()) {
+      only_seconds = std::max(0.1, std::atof(args[++i].c_str()));
+    } else if (args[i] == "--phase" && i + 1 < args.size()) {
+      only_phase = args[++i];
+      if (only_phase != "bare" && only_phase != "no-sensors" && only_phase != "sensors") {
+        io.err << "coalesce bench sim: --phase expects bare, no-sensors or sensors, got '"
+               << only_phase << "'\n";
+        return kExitBadInput;
+      }
     } else {
       io.err << "coalesce bench sim: unknown argument '" << args[i] << "'\n";
       return kExitBadInput;
     }
   }
   io.out << "coalesce bench sim on " << MachineDescription() << ", one thread, CPU time; medians of "
-         << reps << " runs\n\n";
+         << reps << " runs (one at 10,000 robots)\n\n";
   char line[512];
-  std::snprintf(line, sizeof line, "%6s %8s | %8s | %10s %7s | %10s %7s %6s | %10s %7s | %9s\n",
-                "robots", "sim s", "stock RT", "bare st/s", "bare RT", "no-sens", "RT", "ratio",
-                "sensors", "RT", "sens ms/st");
+  std::snprintf(line, sizeof line,
+                "%6s %6s | %8s | %10s %7s | %10s %7s %6s | %10s %7s | %9s | %s\n", "robots",
+                "sim s", "stock RT", "bare st/s", "bare RT", "no-sens", "RT", "ratio", "sensors",
+                "RT", "sens ms/st", "kB/robot RSS heap");
   io.out << line;
   const std::vector<int> sizes = only_robots > 0 ? std::vector<int>{only_robots}
-                                                 : std::vector<int>{10, 100, 1000};
+                                                 : std::vector<int>{10, 100, 1000, 10000};
+  // Seconds per CPU second, or 0 for a column --phase skipped.
+  auto rt = [](double sim_s, double cpu_s) { return cpu_s > 0 ? sim_s / cpu_s : 0.0; };
   for (int n : sizes) {
-    const double sim_seconds = quick ? 2 : (n <= 100 ? 20 : 10);
+    const double sim_seconds = only_seconds > 0 ? only_seconds
+                               : quick         ? (n >= 10000 ? 0.5 : 2)
+                               : n <= 100      ? 20
+                               : n <= 1000     ? 10
+                                               : 2;
+    const int row_reps = n >= 10000 && only_robots == 0 ? 1 : reps;
     sim::SensorBenchOptions world_options;
     world_options.robots = n;
     const sim::WorldDef def = sim::MakeSensorBenchWorld(world_options);
+    const MemoryPerRobot memory = MeasureMemory(def);
     const std::int64_t steps = static_cast<std::int64_t>(sim_seconds / def.physics.time_step);
     const std::vector<behaviors::WheelCommand> commands = BlindCommands(def, steps);
     std::vector<double> stock, bare, plain, full, sens;
-    for (int r = 0; r < reps; ++r) {
+    auto runs = [&](const char* phase) { return only_phase.empty() || only_phase == phase; };
+    for (int r = 0; r < row_reps; ++r) {
       sim::SetBox2dProfiling(true);
-      stock.push_back(BareBox2dSeconds(def, steps, commands));
+      stock.push_back(only_phase.empty() ? BareBox2dSeconds(def, steps, commands) : 0);
       sim::SetBox2dProfiling(false);
-      bare.push_back(BareBox2dSeconds(def, steps, commands));
-      plain.push_back(CoalesceSeconds(def, steps, false, &commands, nullptr));
+      bare.push_back(runs("bare") ? BareBox2dSeconds(def, steps, commands) : 0);
+      plain.push_back(runs("no-sensors") ? CoalesceSeconds(def, steps, false, &commands, nullptr)
+                                         : 0);
       double s = 0;
-      full.push_back(CoalesceSeconds(def, steps, true, nullptr, &s));
+      full.push_back(runs("sensors") ? CoalesceSeconds(def, steps, true, nullptr, &s) : 0);
       sens.push_back(s);
     }
     const double b = Median(bare), p = Median(plain), f = Median(full), s = Median(sens);
     const double st = Median(stock);
     std::snprintf(line, sizeof line,
-                  "%6d %8.0f | %7.1fx | %10.0f %6.1fx | %10.0f %6.1fx %5.2fx | %10.0f %6.1fx | %9.3f\n",
-                  n, sim_seconds, sim_seconds / st, steps / b, sim_seconds / b, steps / p,
-                  sim_seconds / p, p / b, steps / f, sim_seconds / f, 1000 * s / steps);
+                  "%6d %6g | %7.1fx | %10.0f %6.1fx | %10.0f %6.1fx %5.2fx | %10.0f %6.1fx | %9.3f "
+                  "| %8.1f %5.1f\n",
+                  n, sim_seconds, rt(sim_seconds, st), rt(steps, b), rt(sim_seconds, b),
+                  rt(steps, p), rt(sim_seconds, p), b > 0 ? p / b : 0.0, rt(steps, f),
+                  rt(sim_seconds, f), 1000 * s / static_cast<double>(steps), memory.rss / 1024,
+                  memory.heap / 1024);
     io.out << line;
   }
   io.out << "\n(ratio: CPU time of Coalesce without sensors over bare Box2D; RT: simulated over CPU "
             "time;\n stock: bare Box2D with its step profiler's timers on, as Box2D ships; every other "
-            "column\n runs with them off, see SetBox2dProfiling)\n\n";
+            "column\n runs with them off, see SetBox2dProfiling; sens ms/st: sensing per 60 Hz step, CPU "
+            "time\n from 1000 robots up, wall time below;\n kB/robot: growth of the resident set and of the heap in use while one "
+            "world and its\n sensors are built, stepped and read, over the robot count)\n\n";
   if (only_robots > 0) return kExitOk;
 
+  // ARGoS's figures were measured on this machine with its foot-bot and the
+  // 24-ray proximity sensor, dynamics2d, one thread, 60 Hz physics and
+  // 10 Hz control; the same robots and sensing here, so a reader compares
+  // like with like.
+  io.out << "ARGoS-like: foot-bot-like discs (17 cm), only a 24-ray 10 cm proximity ring at 10 Hz,\n"
+            "controllers at 10 Hz, 60 Hz physics (ARGoS3 dynamics2d, one thread, measured here "
+            "earlier:\n95.5x real time at 100 robots, 5.9x at 1000)\n";
+  for (int n : {100, 1000, 10000}) {
+    const sim::SensorBenchOptions o = sim::ArgosLikeBenchOptions(n);
+    const sim::WorldDef def = sim::MakeSensorBenchWorld(o);
+    const double sim_seconds = quick ? (n >= 10000 ? 0.5 : 2) : (n >= 10000 ? 2 : 10);
+    const std::int64_t steps = static_cast<std::int64_t>(sim_seconds / def.physics.time_step);
+    std::vector<double> cpu;
+    for (int r = 0; r < (n >= 10000 ? 1 : reps); ++r)
+      cpu.push_back(CoalesceSeconds(def, steps, true, nullptr, nullptr, ArgosLikeWander(), 6));
+    std::snprintf(line, sizeof line, "  %5d robots, %4g s simulated: %7.1fx real time\n", n,
+                  sim_seconds, rt(sim_seconds, Median(cpu)));
+    io.out << line;
+  }
+  io.out << "\n";
+
   io.out << "sensor system alone (" << (quick ? "0.5" : "2")
-         << " s simulated, brute force at 1000 robots 0.5 s; 60 Hz ticks, sensors at 10 Hz):\n";
-  for (int n : {100, 1000}) {
+         << " s simulated, 10,000 robots 1 s; brute force at 1000 robots 0.5 s, not at 10,000;\n"
+            "60 Hz ticks, sensors at 10 Hz):\n";
+  for (int n : {100, 1000, 10000}) {
     sim::SensorBenchOptions o;
     o.robots = n;
-    o.seconds = quick ? 0.5 : 2;
+    o.seconds = quick ? 0.5 : (n >= 10000 ? 1 : 2);
     std::vector<double> grid, brute;
-    for (int r = 0; r < reps; ++r) {
+    for (int r = 0; r < (n >= 10000 ? 1 : reps); ++r) {
       grid.push_back(sim::RunSensorBench(o).cpu_seconds_per_tick);
-      if (n <= 100 || !quick) {
+      if (n <= 100 || (!quick && n <= 1000)) {
         sim::SensorBenchOptions b = o;
         b.brute_force = true;
         b.seconds = n <= 100 ? o.seconds : 0.5;
@@ -296,7 +416,7 @@ int BenchSimCommand(const std::vector<std::string>& args, Io& io) {
       }
     }
     if (brute.empty()) {
-      std::snprintf(line, sizeof line, "  %5d robots: grid %.3f ms/tick, brute force skipped (--quick)\n",
+      std::snprintf(line, sizeof line, "  %5d robots: grid %.3f ms/tick, brute force skipped\n",
                     n, 1000 * Median(grid));
     } else {
       std::snprintf(line, sizeof line,
