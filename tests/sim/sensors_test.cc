@@ -685,6 +685,46 @@ TEST(Bench, LayoutDoesNotOverlapAndCarriesTheFourSensors) {
   EXPECT_GT(c.grid.detections, 0);
 }
 
+TEST(Bench, DefaultRobotsCarryTheFullSensorSet) {
+  // The bench's default set is what its figures and checksums are about.
+  const WorldDef def = MakeSensorBenchWorld(SensorBenchOptions{.robots = 10});
+  const RobotTypeDef& type = def.robot_types.at("bench");
+  EXPECT_EQ(type.shape.kind, ShapeKind::kBox);
+  ASSERT_EQ(type.devices.size(), 4u);
+  EXPECT_EQ(type.devices[0].kind, "bumper");
+  EXPECT_EQ(type.devices[1].kind, "fiducial");
+  EXPECT_EQ(type.devices[2].kind, "camera");
+  const DeviceDef& laser = type.devices[3];
+  EXPECT_EQ(laser.kind, "laser");
+  EXPECT_EQ(laser.Attr("beams", 0), 16);
+  EXPECT_EQ(laser.Attr("range", 0), 8);
+  EXPECT_EQ(laser.Attr("fov", 0), 180);
+  EXPECT_EQ(laser.Attr("rate", 0), 10);
+}
+
+TEST(Bench, ArgosLikeRobotsAreFootBotDiscsWithOnlyAProximityRing) {
+  const SensorBenchOptions options = ArgosLikeBenchOptions(40);
+  const WorldDef def = MakeSensorBenchWorld(options);
+  EXPECT_TRUE(ValidateWorldDef(def).empty());
+  const RobotTypeDef& type = def.robot_types.at("bench");
+  EXPECT_EQ(type.shape.kind, ShapeKind::kCircle);
+  EXPECT_EQ(type.shape.radius, 0.085);
+  EXPECT_EQ(type.wheel_base, 0.14);
+  ASSERT_EQ(type.devices.size(), 1u);
+  const DeviceDef& ring = type.devices[0];
+  EXPECT_EQ(ring.kind, "laser");
+  EXPECT_EQ(ring.Attr("beams", 0), 24);
+  EXPECT_EQ(ring.Attr("range", 0), 0.1);
+  EXPECT_EQ(ring.Attr("fov", 0), 360);
+
+  SensorBenchOptions run = options;
+  run.seconds = 0.5;
+  const SensorBenchResult r = RunSensorBench(run);
+  // No bumper running every tick: only the ring, at 10 Hz over 0.5 s.
+  EXPECT_EQ(r.device_updates, 40 * 5);
+  EXPECT_EQ(r.detections, 0);
+}
+
 // ------------------------------------------------- faults, comm, interface
 
 TEST(Faults, DisabledDeviceGoesSilentAndComesBack) {
