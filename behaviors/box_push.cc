@@ -11,6 +11,7 @@ constexpr double kArrive = 0.06;        // m, staging point tolerance
 constexpr double kAlignTolerance = 0.03;  // rad
 constexpr double kStallAdvance = 0.1;   // m per stall_time
 constexpr double kWatcherFresh = 1.0;   // s, a watcher report older than this is ignored
+constexpr double kSlotWait = 1.0;       // s, longest wait for every pusher's first pose (gps >= 1 Hz)
 
 double Number(const TaskSpec& t, const char* key, double fallback) {
   auto it = t.numbers.find(key);
@@ -91,15 +92,13 @@ void BoxPushBehavior::Start(double time, const TaskSpec& task, const std::vector
     a.face_heading = std::atan2(dir_.y, dir_.x);
     agents_.push_back(std::move(a));
   }
-  // Slots along the face in role-name order, member order breaking ties.
-  std::vector<std::size_t> order;
-  for (std::size_t i = 0; i < agents_.size(); ++i) {
-    if (agents_[i].role == Role::kPusher) order.push_back(i);
+  // Provisional slots in member order; the first Step replaces them by
+  // geometry (AssignSlotsByGeometry) once every pusher's pose is read.
+  int next_slot = 0;
+  for (Agent& a : agents_) {
+    if (a.role == Role::kPusher) a.slot = next_slot++;
   }
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) {
-    return agents_[x].member.role < agents_[y].member.role;
-  });
-  for (std::size_t s = 0; s < order.size(); ++s) agents_[order[s]].slot = static_cast<int>(s);
+  slots_assigned_ = false;
 
   if (!task.goal) {
     status_ = {BehaviorState::kFailed, "start", "box_push needs the box's expected position (goal)"};
@@ -501,11 +500,43 @@ WheelCommand BoxPushBehavior::StepWatcher(double time, Agent& a, const sim::Robo
   return {};
 }
 
+bool BoxPushBehavior::AssignSlotsByGeometry(const std::vector<const sim::RobotReadings*>& readings) {
+  // Slots are places along the face, so they go by where the pushers stand,
+  // never by role names (a leader-follower coalition names only its leader):
+  // sorted by their offset along the face, the right-most pusher takes the
+  // right-most slot. Sorted matching of points on a line to slots on a
+  // parallel line never crosses two paths, so pushers do not swap sides and
+  // meet head-on behind the box. Returns false (and assigns nothing) while
+  // some pusher has no pose reading yet.
+  std::vector<std::pair<double, std::size_t>> offsets;
+  const sim::Vec2 box = task_.goal.value_or(sim::Vec2{});
+  for (std::size_t i = 0; i < agents_.size(); ++i) {
+    if (agents_[i].role != Role::kPusher) continue;
+    const sim::DeviceReading* d =
+        i < readings.size() && readings[i] != nullptr ? PoseDevice(*readings[i]) : nullptr;
+    if (d == nullptr) return false;
+    offsets.push_back({sim::Dot(sim::Vec2{d->pose.pose.x, d->pose.pose.y} - box, perp_), i});
+  }
+  std::stable_sort(offsets.begin(), offsets.end(),
+                   [](const auto& x, const auto& y) { return x.first < y.first; });
+  for (std::size_t s = 0; s < offsets.size(); ++s) {
+    agents_[offsets[s].second].slot = static_cast<int>(s);
+  }
+  slots_assigned_ = true;
+  return true;
+}
+
 std::vector<WheelCommand> BoxPushBehavior::Step(double time,
                                                 const std::vector<const sim::RobotReadings*>& readings,
                                                 Channel& channel) {
   std::vector<WheelCommand> out(agents_.size());
   if (status_.state != BehaviorState::kRunning) return out;
+  // Pushers wait (at most kSlotWait) for every pusher's first pose, so that
+  // slots go by where they all stand; after that the member-order slots stand.
+  if (!slots_assigned_ && !AssignSlotsByGeometry(readings) && time - start_ < kSlotWait) {
+    return out;
+  }
+  slots_assigned_ = true;
   for (std::size_t i = 0; i < agents_.size() && i < readings.size(); ++i) {
     Agent& a = agents_[i];
     if (readings[i] == nullptr) continue;

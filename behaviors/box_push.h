@@ -5,11 +5,12 @@
 // after Gerkey and Mataric).
 //
 // Members and roles:
-// - Pushers: members with a bumper, unless their role is "watcher". They are
-//   placed along the box's rear face in the order of their role names
-//   ("push_a", "push_b", ...; ties in member order), the first on the right
-//   when looking along TaskSpec::direction. Each needs gps or odometry for
-//   its own pose.
+// - Pushers: members with a bumper, unless their role is "watcher". Their
+//   role names ("push_a", "leader", "") say nothing about where they go:
+//   they are placed along the box's rear face by geometry, in the order of
+//   their start positions across the push (the right-most pusher, looking
+//   along TaskSpec::direction, takes the right-most slot), so no two cross
+//   paths. Each needs gps or odometry for its own pose.
 // - Watcher: the member with role "watcher", or a member without a bumper
 //   that has a camera. It stands beside the box (with a pose source) or
 //   approaches it by camera alone (without one), stays still, and posts its
@@ -132,6 +133,9 @@ class BoxPushBehavior final : public TaskBehavior {
   // camera and laser; returns whether it saw the box this step.
   bool SenseBox(Agent& a, const sim::RobotReadings& r, const sim::Pose2& pose);
   sim::Vec2 StagingPoint(const Agent& a) const;
+  // Gives each pusher its slot along the face from its first pose reading;
+  // false while some pusher has none.
+  bool AssignSlotsByGeometry(const std::vector<const sim::RobotReadings*>& readings);
   bool MatchesBox(int fiducial_id, const std::string& color_name) const;
   // How many pushers are queued ahead of `robot` (stagger), from the
   // "start" messages `a` heard.
@@ -146,6 +150,7 @@ class BoxPushBehavior final : public TaskBehavior {
   double approach_speed_ = 0.4, depart_ = 0, stagger_ = 0;
   double push_speed_ = 0.2, standoff_ = 0.3, stall_time_ = 3, watch_distance_ = 2.5, margin_ = 0.05;
   int pushers_ = 0;
+  bool slots_assigned_ = false;
   bool has_watcher_ = false;
   int watcher_robot_ = -1;
   std::vector<Agent> agents_;

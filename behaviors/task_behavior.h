@@ -42,7 +42,10 @@ struct TaskSpec {
 struct Member {
   int robot = -1;                   // index into WorldDef::robots
   std::string id;
-  std::string role;                 // the slot it fills ("push_a", "leader", "follower", ...); may be empty
+  // The slot it fills ("push_a", "leader", "follower", "watcher", ...); may be
+  // empty. A behavior reads it for what the member does, never as an order:
+  // methods name roles differently (leader-follower names only its leader).
+  std::string role;
   const sim::RobotTypeDef* type = nullptr;  // body limits and devices (read-only)
   int fiducial_id = -1;             // fiducial its body carries (RobotDef::fiducial_id); -1: robot + 1
 };

@@ -69,6 +69,8 @@ target_compile_definitions(iq_asymtre_files_tests PRIVATE COALESCE_SOURCE_DIR="$
 coalesce_test(behaviors_nav_tests SOURCES behaviors/navigate_test.cc behaviors/find_entity_test.cc LIBS coalesce_behaviors)
 coalesce_test(behaviors_fault_tests SOURCES behaviors/faults_test.cc LIBS coalesce_behaviors)
 coalesce_test(cli_faults_tests SOURCES cli/faults_run_test.cc LIBS coalesce_cli)
+coalesce_test(cli_box_push_roles_tests SOURCES cli/box_push_roles_test.cc LIBS coalesce_cli)
+target_compile_definitions(cli_box_push_roles_tests PRIVATE COALESCE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_compile_definitions(cli_faults_tests PRIVATE COALESCE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # The live loop's visibility, channels and plans (IQ-ASyMTRe in physics).
 coalesce_test(sim_line_of_sight_tests SOURCES sim/line_of_sight_test.cc LIBS coalesce_sim)

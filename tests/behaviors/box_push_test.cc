@@ -78,6 +78,20 @@ TEST(BoxPushTest, TwoPushersMoveTheHeavyCrateStraight) {
   EXPECT_NEAR(run.Object(1).pose.x, 5.0, 1e-6);
 }
 
+// Slots go by where the pushers stand, not by their role names: a
+// leader-follower coalition names only its leader ("leader", ""), and with
+// slots in name order the unnamed follower (r2, north) took the south slot,
+// the leader the north one, and the two met head-on behind the crate.
+TEST(BoxPushTest, PushersTakeFaceSlotsByGeometryWhateverTheirRoleNames) {
+  TaskRun run(PushArena(false), 7);
+  BoxPushBehavior push;
+  run.Run(push, CrateTask(), {run.MemberFor("r1", "leader"), run.MemberFor("r2", "")}, 40);
+  const BehaviorStatus& s = push.Status();
+  EXPECT_EQ(s.state, BehaviorState::kDone) << s.phase << ": " << s.reason;
+  EXPECT_GE(run.Object(0).pose.x - 5.0, 1.0) << s.reason;
+  EXPECT_NEAR(run.Object(0).pose.y, 5.0, 0.15);
+}
+
 TEST(BoxPushTest, OnePusherStallsOnTheCrateButMovesTheLightBox) {
   {
     TaskRun run(PushArena(false), 7);
