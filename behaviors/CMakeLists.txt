@@ -11,6 +11,7 @@ add_library(coalesce_behaviors STATIC
   forage.cc
   sentry.cc
   local_planner.cc
+  grid_planner.cc
   navigate.cc
   find_entity.cc
   live_visibility.cc

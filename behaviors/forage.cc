@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "behaviors/grid_planner.h"
+#include "behaviors/local_planner.h"
 #include "sim/rng.h"
 
 namespace coalesce::behaviors {
@@ -16,6 +18,15 @@ constexpr double kLostApproach = 8.0; // s, the same while going round it (it fa
 constexpr double kGoalMargin = 0.25;  // m inside the goal area's rim: surely in despite camera lag
 constexpr double kSweep = 0.4;        // m ahead of the bumper a pusher's body sweeps on its way in
 constexpr double kTouch = 0.15;       // m ahead of the bumper: about to touch
+constexpr double kViewEvery = 0.2;    // s between marking its own view (camera at 10 Hz)
+constexpr double kViewPost = 0.5;     // s between "view" posts: a teammate's grid lags by this
+constexpr double kPlanEvery = 1.0;    // s between search replans (goals seen meanwhile, teammates moved)
+constexpr double kSpread = 2.0;       // m: a cell this near a teammate's search goal is theirs
+constexpr double kSpreadCost = 4.0;   // m added to such a cell's path length
+constexpr double kStuckTime = 4.0;    // s searching with less than kStuckAdvance: give the goal up
+constexpr double kStuckAdvance = 0.2; // m
+constexpr double kReportLife = 10.0;  // s: a reported puck nobody claimed is gone by then
+constexpr double kReachFraction = 0.85;  // of camera range counted as seen: noise and occlusion at the rim
 
 double Number(const TaskSpec& t, const char* key, double fallback) {
   auto it = t.numbers.find(key);
@@ -44,6 +55,17 @@ void ForageBehavior::Start(double time, const TaskSpec& task, const std::vector<
     wp.speed = speed_;
     wp.avoid_distance = 0.5;
     a.wander = std::make_unique<WanderController>(wp, sim::DeriveStream(seed, task.id + "/" + m.id));
+    if (m.type != nullptr) {
+      for (const sim::DeviceDef& d : m.type->devices) {
+        if (sim::ParseDeviceKind(d.kind) != sim::DeviceKind::kCamera) continue;
+        a.cam_mount = d.mount;
+        a.cam_half_fov = 0.5 * d.Attr("fov", 60) * M_PI / 180;
+        a.cam_reach = kReachFraction * d.Attr("range", 5);
+        break;
+      }
+    }
+    if (task.map) a.seen.assign(task.map->Cells(), 0);
+    a.progress_since = time;
     agents_.push_back(std::move(a));
   }
   if (cleanup_ && !(arena_w_ > 0 && arena_h_ > 0)) {
@@ -142,20 +164,33 @@ bool ForageBehavior::FindPuck(double time, Agent& a, const sim::RobotReadings& r
   return true;
 }
 
-WheelCommand ForageBehavior::StepAgent(double time, Agent& a, const sim::RobotReadings& r,
-                                       Channel& channel) {
+void ForageBehavior::ReadMessages(Agent& a, const Channel& channel) {
+  // The latest message per robot (claims, search goals).
+  auto keep_latest = [](std::vector<Claim>* list, const Message& m) {
+    auto it = std::find_if(list->begin(), list->end(), [&](const Claim& c) { return c.robot == m.from; });
+    if (it == list->end()) it = list->insert(list->end(), Claim{m.from, {}, 0});
+    it->at = {m.values[0], m.values[1]};
+    it->time = m.time;
+  };
   for (const Message& m : NewMessages(channel, a.member.robot, &a.cursor)) {
     if (m.topic == "delivered") {
       ++a.deliveries;
       if (m.values.size() >= 2) a.delivered_at.push_back({m.values[0], m.values[1]});
     } else if (m.topic == "claim" && m.values.size() >= 2) {
-      auto it = std::find_if(a.claims.begin(), a.claims.end(),
-                             [&](const Claim& c) { return c.robot == m.from; });
-      if (it == a.claims.end()) it = a.claims.insert(a.claims.end(), Claim{m.from, {}, 0});
-      it->at = {m.values[0], m.values[1]};
-      it->time = m.time;
+      keep_latest(&a.claims, m);
+    } else if (m.topic == "search" && m.values.size() >= 2) {
+      keep_latest(&a.goals, m);
+    } else if (m.topic == "puck" && m.values.size() >= 2) {
+      a.reported.push_back({m.from, {m.values[0], m.values[1]}, m.time});
+    } else if (m.topic == "view" && m.values.size() >= 5 && m.from != a.member.robot) {
+      MarkView(a, {m.values[0], m.values[1], m.values[2]}, m.values[3], m.values[4]);
     }
   }
+}
+
+WheelCommand ForageBehavior::StepAgent(double time, Agent& a, const sim::RobotReadings& r,
+                                       Channel& channel) {
+  ReadMessages(a, channel);
   const std::optional<sim::Pose2> pose_opt = OwnPose(r);
   if (!pose_opt) return {};
   const sim::Pose2 pose = *pose_opt;
@@ -174,6 +209,7 @@ WheelCommand ForageBehavior::StepAgent(double time, Agent& a, const sim::RobotRe
   };
 
   if (a.phase != Phase::kSearch && a.phase != Phase::kBackOff) {
+    if (task_.map) ReportPucks(time, a, r, pose, channel);
     FindPuck(time, a, r, pose, true);
     if (time - a.puck_seen > (a.phase == Phase::kPush ? kLost : kLostApproach)) {
       set_phase(Phase::kSearch);
@@ -189,7 +225,7 @@ WheelCommand ForageBehavior::StepAgent(double time, Agent& a, const sim::RobotRe
         claim();
         return {};
       }
-      return a.wander->Update(time, r);
+      return Search(time, a, r, pose, channel);
     }
     case Phase::kApproach: {
       claim();
@@ -268,6 +304,179 @@ WheelCommand ForageBehavior::StepAgent(double time, Agent& a, const sim::RobotRe
       return {};
   }
   return {};
+}
+
+void ForageBehavior::MarkView(Agent& a, const sim::Pose2& cam, double half_fov, double reach) const {
+  if (!task_.map || reach <= 0) return;
+  const GridMap& map = *task_.map;
+  const sim::Vec2 o{cam.x, cam.y};
+  const int lo = map.CellOf(o - sim::Vec2{reach, reach}), hi = map.CellOf(o + sim::Vec2{reach, reach});
+  const int w = map.Width();
+  for (int y = lo / w; y <= hi / w; ++y) {
+    for (int x = lo % w; x <= hi % w; ++x) {
+      const int c = y * w + x;
+      if (a.seen[c]) continue;
+      const sim::Vec2 d = map.Center(c) - o;
+      const double r = sim::Norm(d);
+      // The cells under and right beside the robot count as seen: a puck
+      // there would be against its bumper or sonar, not somewhere to search.
+      const bool beside = r < 0.3;
+      if (!beside && (r > reach || std::abs(sim::WrapAngle(std::atan2(d.y, d.x) - cam.theta)) > half_fov)) {
+        continue;
+      }
+      if (beside || map.LineOfSight(o, map.Center(c))) a.seen[c] = 1;
+    }
+  }
+}
+
+std::vector<char> ForageBehavior::AvoidCells(const Agent& a) const {
+  const GridMap& map = *task_.map;
+  std::vector<char> avoid(map.Cells(), 0);
+  // The body's half width beyond the area: its side must not sweep the rim.
+  const double rim = task_.goal_radius + SideReach(a.member.type);
+  for (int c = 0; c < map.Cells(); ++c) {
+    const sim::Vec2 q = map.Center(c);
+    const double gap = cleanup_ ? sim::Norm(Destination(q) - q) : sim::Norm(*task_.goal - q);
+    bool near = gap < rim;
+    for (const sim::Vec2& d : a.delivered_at) near = near || sim::Norm(d - q) < kClaimRadius + 0.2;
+    avoid[c] = near ? 1 : 0;
+  }
+  return avoid;
+}
+
+int ForageBehavior::PlanSearch(double time, Agent& a, const sim::Pose2& pose) const {
+  const GridMap& map = *task_.map;
+  const std::vector<char> avoid = AvoidCells(a);
+  // Entering an avoided cell costs 5 m: any detour round the area is cheaper.
+  const DistanceField field(map, {pose.x, pose.y}, &avoid, 5.0);
+  auto taken = [&](sim::Vec2 q) {
+    for (const sim::Vec2& d : a.delivered_at) {
+      if (sim::Norm(d - q) < kClaimRadius) return true;
+    }
+    for (const Claim& c : a.claims) {
+      if (c.robot != a.member.robot && time - c.time < kClaimLife && sim::Norm(c.at - q) < kClaimRadius) {
+        return true;
+      }
+    }
+    return InPlace(q);
+  };
+  int best = -1;
+  double best_cost = 1e18;
+  // A puck a teammate saw and nobody went for comes before the unseen.
+  a.goal_is_report = false;
+  for (const Claim& rep : a.reported) {
+    if (time - rep.time > kReportLife || taken(rep.at)) continue;
+    const int c = map.NearestFree(map.CellOf(rep.at));
+    if (c < 0 || !field.Reachable(c) || field.Distance(c) >= best_cost) continue;
+    best = c;
+    best_cost = field.Distance(c);
+    a.goal_is_report = true;
+  }
+  if (best < 0) {
+    for (int c = 0; c < map.Cells(); ++c) {
+      if (!map.Free(c) || a.seen[c] || !field.Reachable(c)) continue;
+      double cost = field.Distance(c);
+      for (const Claim& g : a.goals) {
+        if (g.robot != a.member.robot && time - g.time < 2 * kPlanEvery + kViewPost &&
+            sim::Norm(map.Center(c) - g.at) < kSpread) {
+          cost += kSpreadCost;
+        }
+      }
+      if (cost < best_cost) {
+        best_cost = cost;
+        best = c;
+      }
+    }
+  }
+  a.goal_cell = best;
+  a.path = best >= 0 ? field.PathTo(best) : std::vector<sim::Vec2>{};
+  return best;
+}
+
+void ForageBehavior::ReportPucks(double time, Agent& a, const sim::RobotReadings& r,
+                                 const sim::Pose2& pose, Channel& channel) {
+  if (time - a.last_report < 1.0) return;
+  for (const sim::DeviceReading* d : r.AllOf(sim::DeviceKind::kCamera)) {
+    if (!d->valid) continue;
+    for (const sim::CameraBlob& b : d->camera.blobs) {
+      if (b.color_name.empty() || (!task_.color.empty() && b.color_name != task_.color)) continue;
+      const sim::Vec2 q = SensedPoint(pose, *d, b.distance, b.bearing);
+      if (sim::Norm(q - a.puck) < kClaimRadius || InPlace(q)) continue;
+      bool known = false;
+      for (const sim::Vec2& dq : a.delivered_at) known = known || sim::Norm(dq - q) < kClaimRadius;
+      if (known) continue;
+      channel.Post({a.member.robot, time, "puck", {q.x, q.y}});
+      a.last_report = time;
+      return;
+    }
+  }
+}
+
+WheelCommand ForageBehavior::Search(double time, Agent& a, const sim::RobotReadings& r,
+                                    const sim::Pose2& pose, Channel& channel) {
+  if (!task_.map || a.cam_reach <= 0) return a.wander->Update(time, r);
+  const sim::Pose2 cam = Compose(pose, a.cam_mount);
+  const sim::Vec2 p{pose.x, pose.y};
+  if (time - a.last_view >= kViewEvery) {
+    MarkView(a, cam, a.cam_half_fov, a.cam_reach);
+    a.last_view = time;
+    // A report inside its own view now is stale: the camera would have
+    // found the puck this step (FindPuck runs first).
+    std::erase_if(a.reported, [&](const Claim& rep) {
+      const sim::Vec2 d = rep.at - sim::Vec2{cam.x, cam.y};
+      return sim::Norm(d) < 0.6 * a.cam_reach &&
+             std::abs(sim::WrapAngle(std::atan2(d.y, d.x) - cam.theta)) < 0.8 * a.cam_half_fov;
+    });
+  }
+  if (time - a.last_view_post >= kViewPost) {
+    channel.Post({a.member.robot, time, "view", {cam.x, cam.y, cam.theta, a.cam_half_fov, a.cam_reach}});
+    a.last_view_post = time;
+  }
+  if (time < a.wander_until) return a.wander->Update(time, r);
+  // No progress for a while (wedged against a robot or an unmapped puck
+  // pile): give that goal up and random-walk out for a moment.
+  if (sim::Norm(p - a.progress_at) > kStuckAdvance) {
+    a.progress_at = p;
+    a.progress_since = time;
+  } else if (time - a.progress_since > kStuckTime) {
+    if (a.goal_cell >= 0 && !a.goal_is_report) a.seen[a.goal_cell] = 1;
+    a.goal_cell = -1;
+    a.progress_since = time;
+    a.wander_until = time + 2.0;
+    return a.wander->Update(time, r);
+  }
+  const bool goal_gone = a.goal_cell < 0 || (!a.goal_is_report && a.seen[a.goal_cell]);
+  if (goal_gone || time - a.last_plan >= kPlanEvery) {
+    a.last_plan = time;
+    if (PlanSearch(time, a, pose) < 0) {
+      // Everything reachable was seen and pucks are still missing: sweep again.
+      std::fill(a.seen.begin(), a.seen.end(), 0);
+      MarkView(a, cam, a.cam_half_fov, a.cam_reach);
+      PlanSearch(time, a, pose);
+    }
+    if (a.goal_cell >= 0) {
+      const sim::Vec2 g = task_.map->Center(a.goal_cell);
+      channel.Post({a.member.robot, time, "search", {g.x, g.y}});
+    }
+  }
+  if (a.goal_cell < 0) return a.wander->Update(time, r);
+  return FollowPath(a, r, pose);
+}
+
+WheelCommand ForageBehavior::FollowPath(Agent& a, const sim::RobotReadings& r, const sim::Pose2& pose) {
+  // The map plans around walls; the range sensors steer round robots and
+  // pucks the map does not hold.
+  const sim::Vec2 p{pose.x, pose.y};
+  const sim::Vec2 target = Lookahead(*task_.map, a.path, p, 1.0);
+  const double wheel_base = a.member.type != nullptr ? a.member.type->wheel_base : 0.33;
+  const ObstacleScan scan = CollectObstacles(r);
+  if (!scan.any_sensor) return DriveTo(pose, target, speed_, wheel_base);
+  const MotionLimits limits = LimitsOf(a.member.type, speed_);
+  const double bearing = sim::WrapAngle(std::atan2(target.y - p.y, target.x - p.x) - pose.theta);
+  const SteerChoice choice = ChooseSector(scan, bearing, limits, a.steer);
+  a.steer = choice.direction;
+  // The goal is a cell to look at, not a place to stop on.
+  return SteerCommand(choice, 10.0, limits);
 }
 
 std::vector<WheelCommand> ForageBehavior::Step(double time,

@@ -1,10 +1,25 @@
 // Foraging and cleanup (Vig and Adams, section V): a loosely coupled,
-// behavior-based task. Every member random-walks with sonar or laser
-// obstacle avoidance until its camera sees a puck of the task's colour, then
-// gets behind it and pushes it to where it belongs, backs off, and walks on.
-// Members do not synchronise; they share two things on the channel: "claim"
-// {x, y} (the puck a member is after, so two do not chase the same one) and
-// "delivered" {x, y} (a puck put in place).
+// behavior-based task. Every member searches until its camera sees a puck of
+// the task's colour, then gets behind it and pushes it to where it belongs,
+// backs off, and searches on. Members do not synchronise; they share on the
+// channel: "claim" {x, y} (the puck a member is after, so two do not chase
+// the same one), "delivered" {x, y} (a puck put in place), "view" {x, y,
+// theta, half fov, reach} (where a member's camera looked from), "search" {x, y} (the cell a
+// member is heading for) and "puck" {x, y} (a puck it saw but left to others).
+//
+// The search: with the static map (TaskSpec::map), a frontier search over
+// what the coalition has seen. Each member marks the grid cells inside its
+// camera's field of view (85% of its range: blob noise and robots in the way
+// at the rim), past no wall, from its own views and the ones it hears; it
+// drives, along a shortest path over the map with local avoidance of robots
+// and pucks, to the nearest reachable unseen cell, preferring cells 2 m or
+// more away from the ones its teammates head for, so they fan out, and
+// keeping out of the goal area (cleanup: the strip along the walls) and away
+// from reported deliveries unless there is no other way; a puck
+// someone reported and nobody claimed comes first. When every reachable
+// cell has been seen and pucks are still missing (moved, or lost while
+// pushed), the seen grid is cleared and the sweep starts again. Without a
+// map (unit tests) it random-walks as before.
 //
 //   forage   pushes pucks into the goal area: TaskSpec::goal (centre, world
 //            frame [m], required) and goal_radius [m]; a puck counts as
@@ -80,11 +95,46 @@ class ForageBehavior final : public TaskBehavior {
     double turn_sign = 1;
     // What it heard: the others' latest claims, and every delivery.
     std::vector<Claim> claims;
+    // The search: cells seen (by it or a teammate it heard), the others'
+    // search goals ("search", robot in Claim::robot), pucks reported.
+    std::vector<char> seen;
+    std::vector<Claim> goals;
+    std::vector<Claim> reported;
+    int goal_cell = -1;
+    bool goal_is_report = false;  // heading for a reported puck, not an unseen cell
+    std::vector<sim::Vec2> path;
+    double last_plan = -1e9, last_view = -1e9, last_view_post = -1e9, last_report = -1e9;
+    sim::Vec2 progress_at;
+    double progress_since = 0;
+    double steer = 0;           // last local-planner direction [rad, body]
+    double wander_until = -1;   // s: random walk out of a spot it is stuck in
+    // Its first camera: mount (body frame), half field of view [rad], and
+    // the range the search counts as seen [m].
+    sim::Pose2 cam_mount;
+    double cam_half_fov = 0.5, cam_reach = 0;
     int deliveries = 0;
     std::vector<sim::Vec2> delivered_at;
   };
 
   WheelCommand StepAgent(double time, Agent& a, const sim::RobotReadings& r, Channel& channel);
+  void ReadMessages(Agent& a, const Channel& channel);
+  // The search phase: frontier search over the map (see the file comment).
+  WheelCommand Search(double time, Agent& a, const sim::RobotReadings& r, const sim::Pose2& pose,
+                      Channel& channel);
+  // Marks the cells a camera at world pose `cam` sees (half field of view
+  // [rad], reach [m]) as seen.
+  void MarkView(Agent& a, const sim::Pose2& cam, double half_fov, double reach) const;
+  // Cells a search path keeps out of: the goal area (or, for cleanup, the
+  // strip along the walls) and round every delivery it heard of, so a
+  // searching member does not shove delivered pucks back out.
+  std::vector<char> AvoidCells(const Agent& a) const;
+  // Picks the search goal and path from `pose`; -1 when nothing is left.
+  int PlanSearch(double time, Agent& a, const sim::Pose2& pose) const;
+  // Steers along a.path (lookahead on the map, local avoidance on its scans).
+  WheelCommand FollowPath(Agent& a, const sim::RobotReadings& r, const sim::Pose2& pose);
+  // Posts a puck it sees but does not go for, for a searching teammate.
+  void ReportPucks(double time, Agent& a, const sim::RobotReadings& r, const sim::Pose2& pose,
+                   Channel& channel);
   // Where the puck at `p` belongs (the goal centre, or the nearest wall point).
   sim::Vec2 Destination(sim::Vec2 p) const;
   bool InPlace(sim::Vec2 p) const;
@@ -103,6 +153,7 @@ class ForageBehavior final : public TaskBehavior {
   double start_ = 0;
   double push_speed_ = 0.25, speed_ = 0.35;
   double arena_w_ = 0, arena_h_ = 0;
+
   std::vector<Agent> agents_;
   int delivered_ = 0;                    // the most any member heard of
   BehaviorStatus status_;

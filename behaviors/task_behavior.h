@@ -22,6 +22,8 @@
 
 namespace coalesce::behaviors {
 
+class GridMap;  // behaviors/grid_planner.h
+
 // What the scenario and the allocation say about one task.
 struct TaskSpec {
   std::string id;
@@ -36,6 +38,9 @@ struct TaskSpec {
   int count = 0;                    // forage/cleanup: pucks to deliver
   std::string color;                // camera color name: box_push's box, forage's pucks ("" any)
   std::map<std::string, double> numbers;  // further numeric parameters by name
+  // The static map (arena walls and obstacles) for global planning; set by
+  // the task manager, shared read-only by every task; nullptr: none known.
+  std::shared_ptr<const GridMap> map;
 };
 
 // One coalition member as the behavior sees it.

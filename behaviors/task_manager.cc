@@ -8,6 +8,7 @@
 
 #include "allocation/method.h"
 #include "behaviors/forage.h"
+#include "behaviors/grid_planner.h"
 #include "behaviors/sentry.h"
 
 namespace coalesce::behaviors {
@@ -175,6 +176,10 @@ TaskManager::TaskManager(const sim::WorldDef& def, allocation::Problem problem,
     throw allocation::InputError("allocation.method", "a registered method",
                                  "\"" + options_.method + "\"");
   }
+  // One static map for every task's global planning (built once: the walls
+  // and obstacles never move).
+  map_ = std::make_shared<const GridMap>(def_);
+  for (TaskSpec& spec : specs_) spec.map = map_;
   for (const allocation::Task& t : problem_.tasks) {
     TaskRecord r;
     r.id = t.id;

@@ -241,6 +241,7 @@ class TaskManager {
   std::map<int, double> diagnosing_;        // task -> when its members' probes began
   int faults_detected_ = 0;
   const sim::RobotSensors* sensors_ = nullptr;  // the last Step's, for rounds and judging
+  std::shared_ptr<const GridMap> map_;      // the static map every TaskSpec shares
   std::shared_ptr<CommModel> comm_;         // who hears whom, updated before behaviors step
   std::vector<int> enables_;                // per task: the task it is a precondition of, -1
   std::vector<int> waits_on_;               // per task: the plan step task it waits on, -1

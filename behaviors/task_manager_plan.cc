@@ -80,6 +80,7 @@ void TaskManager::StartPlanSteps(double time, const allocation::Result& result,
     }
     spec.numbers["arena_width"] = def_.arena.width;
     spec.numbers["arena_height"] = def_.arena.height;
+    spec.map = map_;
     // The initiating task's deadline bounds the search too.
     spec.time_limit = specs_[initiating].time_limit;
     specs_.push_back(spec);

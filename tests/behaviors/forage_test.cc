@@ -6,7 +6,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <memory>
 
+#include "behaviors/grid_planner.h"
 #include "tests/behaviors/task_harness.h"
 
 namespace coalesce::behaviors {
@@ -69,6 +73,63 @@ TEST(ForageTest, DeliversTwoRedPucksIntoTheGoalArea) {
   for (const Message& m : run.Messages().All()) {
     if (m.topic != "claim") continue;
     EXPECT_GT(std::hypot(m.values[0] - 5.2, m.values[1] - 3.8), 0.3) << "claimed the green puck";
+  }
+}
+
+// Two rooms joined by a 3 m gap at the east end of a wall along y = 5: the
+// foragers start in the south room, the two red pucks and the goal lie in
+// the north-west corner of the north room, 9 m of path away.
+sim::WorldDef TwoRoomArena() {
+  sim::WorldDef def;
+  def.arena.width = 10;
+  def.arena.height = 10;
+  def.robot_types["forager"] = ForagerType();
+  sim::ObstacleDef wall;
+  wall.id = "wall";
+  wall.shape.kind = sim::ShapeKind::kBox;
+  wall.shape.half_extents = {3.5, 0.1};
+  wall.pose = {3.5, 5.0, 0};
+  def.obstacles.push_back(wall);
+  def.objects.push_back(harness::Puck("red1", {2.0, 7.5}, "red"));
+  def.objects.push_back(harness::Puck("red2", {3.5, 8.5}, "red"));
+  def.robots.push_back(harness::Robot("f1", "forager", {1.0, 1.0, M_PI}));
+  def.robots.push_back(harness::Robot("f2", "forager", {2.0, 1.0, M_PI}));
+  return def;
+}
+
+// With the static map the coalition searches what it has not seen (the
+// south room, then through the gap into the north one) and delivers both
+// pucks; a random walk, which the test also runs as the control, has to
+// find the gap by chance and misses the time limit on these seeds.
+TEST(ForageTest, SearchFindsPucksInTheOtherRoomAndDeliversThem) {
+  for (std::uint64_t seed : {1, 2, 3}) {
+    const sim::WorldDef def = TwoRoomArena();
+    TaskSpec task = ForageTask();
+    task.goal = sim::Vec2{1.2, 8.8};
+    task.goal_radius = 0.7;
+    task.count = 2;
+    task.time_limit = 90;
+    task.numbers["seed"] = static_cast<double>(seed);
+    task.map = std::make_shared<const GridMap>(def);
+    TaskRun run(def, seed);
+    ForageBehavior forage(false);
+    const double end = run.Run(forage, task, {run.MemberFor("f1", ""), run.MemberFor("f2", "")}, 90);
+    std::printf("seed %d: searched and delivered by t = %.1f s\n", static_cast<int>(seed), end);
+    EXPECT_EQ(forage.Status().state, BehaviorState::kDone) << "seed " << seed << ": " << forage.Status().reason;
+    int in = 0;
+    for (int i = 0; i < 2; ++i) {
+      const sim::Pose2 p = run.Object(i).pose;
+      in += std::hypot(p.x - 1.2, p.y - 8.8) < task.goal_radius ? 1 : 0;
+    }
+    EXPECT_EQ(in, 2) << "seed " << seed;
+    EXPECT_GT(run.Messages().Count("view"), 0);
+
+    // The control: the same task without the map random-walks.
+    task.map = nullptr;
+    TaskRun control(def, seed);
+    ForageBehavior walk(false);
+    control.Run(walk, task, {control.MemberFor("f1", ""), control.MemberFor("f2", "")}, 91);
+    EXPECT_EQ(walk.Status().state, BehaviorState::kFailed) << "seed " << seed << ": " << walk.Status().reason;
   }
 }
 
