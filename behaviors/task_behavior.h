@@ -22,6 +22,8 @@
 
 namespace coalesce::behaviors {
 
+class GridMap;  // behaviors/grid_planner.h
+
 // What the scenario and the allocation say about one task.
 struct TaskSpec {
   std::string id;
@@ -36,13 +38,19 @@ struct TaskSpec {
   int count = 0;                    // forage/cleanup: pucks to deliver
   std::string color;                // camera color name: box_push's box, forage's pucks ("" any)
   std::map<std::string, double> numbers;  // further numeric parameters by name
+  // The static map (arena walls and obstacles) for global planning; set by
+  // the task manager, shared read-only by every task; nullptr: none known.
+  std::shared_ptr<const GridMap> map;
 };
 
 // One coalition member as the behavior sees it.
 struct Member {
   int robot = -1;                   // index into WorldDef::robots
   std::string id;
-  std::string role;                 // the slot it fills ("push_a", "leader", "follower", ...); may be empty
+  // The slot it fills ("push_a", "leader", "follower", "watcher", ...); may be
+  // empty. A behavior reads it for what the member does, never as an order:
+  // methods name roles differently (leader-follower names only its leader).
+  std::string role;
   const sim::RobotTypeDef* type = nullptr;  // body limits and devices (read-only)
   int fiducial_id = -1;             // fiducial its body carries (RobotDef::fiducial_id); -1: robot + 1
 };

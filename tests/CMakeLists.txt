@@ -39,7 +39,7 @@ coalesce_test(cli_run_tests SOURCES cli/run_test.cc cli/run_api_test.cc LIBS coa
 coalesce_test(cli_bench_scenarios_tests SOURCES cli/bench_scenarios_test.cc LIBS coalesce_cli)
 target_compile_definitions(cli_run_tests PRIVATE COALESCE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 coalesce_test(sim_sensor_tests SOURCES sim/sensors_test.cc sim/spatial_index_test.cc sim/rng_test.cc LIBS coalesce_sim)
-coalesce_test(behaviors_tests SOURCES behaviors/wander_test.cc behaviors/task_manager_test.cc LIBS coalesce_behaviors)
+coalesce_test(behaviors_tests SOURCES behaviors/wander_test.cc behaviors/task_manager_test.cc behaviors/grid_planner_test.cc LIBS coalesce_behaviors)
 coalesce_test(allocation_tests
   SOURCES allocation/model_test.cc allocation/requirements_test.cc allocation/visibility_test.cc
           allocation/optimal_test.cc allocation/contract_test.cc
@@ -61,6 +61,8 @@ target_compile_definitions(iq_asymtre_files_tests PRIVATE COALESCE_SOURCE_DIR="$
 coalesce_test(behaviors_nav_tests SOURCES behaviors/navigate_test.cc behaviors/find_entity_test.cc LIBS coalesce_behaviors)
 coalesce_test(behaviors_fault_tests SOURCES behaviors/faults_test.cc LIBS coalesce_behaviors)
 coalesce_test(cli_faults_tests SOURCES cli/faults_run_test.cc LIBS coalesce_cli)
+coalesce_test(cli_box_push_roles_tests SOURCES cli/box_push_roles_test.cc LIBS coalesce_cli)
+target_compile_definitions(cli_box_push_roles_tests PRIVATE COALESCE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_compile_definitions(cli_faults_tests PRIVATE COALESCE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # The live loop's visibility, channels and plans (IQ-ASyMTRe in physics).
 coalesce_test(sim_line_of_sight_tests SOURCES sim/line_of_sight_test.cc LIBS coalesce_sim)
