@@ -128,6 +128,7 @@ SensorBenchResult RunSensorBench(const SensorBenchOptions& options) {
   SensorOptions sensor_options;
   sensor_options.brute_force = options.brute_force;
   sensor_options.cell_size = options.cell_size;
+  sensor_options.phase_groups = options.phase_groups;
   SensorSystem sensors(def, options.seed, sensor_options);
 
   // Each robot drives forward at 0.3 m/s on its own constant turn rate and
@@ -165,7 +166,9 @@ SensorBenchResult RunSensorBench(const SensorBenchOptions& options) {
     const auto start = std::chrono::steady_clock::now();
     sensors.Update(time, bodies, contacts);
     wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    cpu += static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
+    const double tick_cpu = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
+    cpu += tick_cpu;
+    result.cpu_seconds_max_tick = std::max(result.cpu_seconds_max_tick, tick_cpu);
     for (int r = 0; r < sensors.RobotCount(); ++r) {
       for (const DeviceReading& d : sensors.Readings(r).devices) {
         if (!d.valid || d.stamp != time) continue;

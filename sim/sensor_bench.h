@@ -19,6 +19,7 @@ struct SensorBenchOptions {
   std::uint64_t seed = 1;
   bool brute_force = false;  // test every body on every ray instead of the grid
   double cell_size = 2.0;    // m, grid pitch
+  int phase_groups = 1;      // SensorOptions::phase_groups (6: staggered over 60 Hz ticks)
   // Which sensors the robots carry; to see what each costs.
   bool bumper = true;
   bool fiducial = true;
@@ -52,6 +53,7 @@ struct SensorBenchResult {
   double seconds_per_tick = 0;    // wall_seconds / ticks
   double cpu_seconds = 0;         // process CPU time of the Update calls (steadier on a
   double cpu_seconds_per_tick = 0;  // loaded machine than wall time)
+  double cpu_seconds_max_tick = 0;  // the costliest tick's CPU time
   std::uint64_t checksum = 0;     // hash of every reading: equal for grid and brute force
 };
 

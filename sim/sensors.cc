@@ -288,6 +288,10 @@ SensorSystem::SensorSystem(const WorldDef& def, std::uint64_t seed, SensorOption
         }
       }
       if (ds.fov > 0) ds.fov_cos_margin = std::cos(std::min(0.5 * ds.fov + 1e-6, M_PI));
+      if (options_.phase_groups > 1) {
+        const int g = static_cast<int>(r % static_cast<std::size_t>(options_.phase_groups));
+        ds.phase = g / (options_.phase_groups * ds.rate);
+      }
       ds.stream_name = rd.id + "/" + ds.def.name;
       ds.rng = DeriveStream(seed_, ds.stream_name);
       rs.devices.push_back(std::move(ds));
@@ -393,7 +397,10 @@ bool SensorSystem::InCommRange(int robot_a, int robot_b) const {
 }
 
 double SensorSystem::DueTime(const DeviceState& dev) {
-  return static_cast<double>(dev.next_k) / dev.rate - kDueSlack;
+  // Without a phase, the expression of old, so that due instants (and so
+  // readings) stay the same bits.
+  if (dev.phase == 0) return static_cast<double>(dev.next_k) / dev.rate - kDueSlack;
+  return static_cast<double>(dev.next_k) / dev.rate + dev.phase - kDueSlack;
 }
 
 void SensorSystem::MapBodies(const std::vector<BodyState>& bodies) {
@@ -712,9 +719,11 @@ void SensorSystem::Update(double time, const std::vector<BodyState>& bodies,
       if (dev.kind == DeviceKind::kOdometry) IntegrateOdometry(r, dev, bodies, dt);
       if (dev.kind != DeviceKind::kBumper) {
         if (time < slot.due) continue;
-        dev.next_k = std::max(dev.next_k,
-                              static_cast<std::int64_t>(std::floor(time * dev.rate + kDueSlack))) +
-                     1;
+        const double since_phase = dev.phase == 0 ? time : time - dev.phase;
+        dev.next_k =
+            std::max(dev.next_k,
+                     static_cast<std::int64_t>(std::floor(since_phase * dev.rate + kDueSlack))) +
+            1;
         slot.due = DueTime(dev);
       }
       if (UsesIndex(dev.kind) && !index_built) {

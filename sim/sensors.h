@@ -76,6 +76,14 @@ class RobotSensors {
 struct SensorOptions {
   double cell_size = 2.0;    // m, pitch of the spatial grid
   bool brute_force = false;  // test every body on every ray (reference, benchmark)
+  // Phase staggering: robot r's devices with rate f are due at
+  // k / f + (r mod phase_groups) / (phase_groups f) instead of k / f, so
+  // with phase_groups = 6 and 60 Hz ticks each tick runs the 10 Hz devices
+  // of a sixth of the robots, not all of them on one tick in six. The same
+  // work on average, a sixth of it at the worst tick (what pacing a run in
+  // real time needs). It changes readings (robots sense at other instants);
+  // 1, the default, keeps every device due at k / f as before.
+  int phase_groups = 1;
 };
 
 class SensorSystem final : public RobotSensors {
@@ -92,8 +100,8 @@ class SensorSystem final : public RobotSensors {
 
   // Runs every enabled device that is due at simulated time `time` [s]: a
   // device with rate f updates at the first Update with time >= k / f for
-  // k = 0, 1, 2, ... (a late Update runs it once and skips the missed
-  // instants). The bumper runs on every call, odometry integrates on every
+  // k = 0, 1, 2, ... (plus its phase with SensorOptions::phase_groups > 1;
+  // a late Update runs it once and skips the missed instants). The bumper runs on every call, odometry integrates on every
   // call. `bodies` is World::Bodies() (every robot of the definition must be
   // present, kind kRobot with its index), `contacts` World::Contacts().
   // Times must not decrease between calls except after Reset().
@@ -133,7 +141,8 @@ class SensorSystem final : public RobotSensors {
     std::string stream_name;
     Rng rng;
     double rate = 10;          // Hz
-    std::int64_t next_k = 0;   // due at next_k / rate
+    double phase = 0;          // s, SensorOptions::phase_groups' offset, < 1 / rate
+    std::int64_t next_k = 0;   // due at next_k / rate + phase
     // Cached attributes (angles in radians).
     double fov = 0, range = 0, noise_range = 0, noise_bearing = 0, noise_heading = 0;
     double quality_a = 2, quality_b = 2, resolution_x = 640;

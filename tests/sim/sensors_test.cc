@@ -725,6 +725,106 @@ TEST(Bench, ArgosLikeRobotsAreFootBotDiscsWithOnlyAProximityRing) {
   EXPECT_EQ(r.detections, 0);
 }
 
+// ------------------------------------------------------- phase staggering
+
+// What a device read at its last update, noise included, as one comparable value.
+std::vector<double> Flatten(const DeviceReading& d) {
+  std::vector<double> v = {static_cast<double>(d.updates)};
+  for (const FiducialDetection& f : d.fiducial.detections)
+    v.insert(v.end(), {static_cast<double>(f.body), f.range, f.bearing, f.heading, f.quality});
+  for (const CameraBlob& c : d.camera.blobs)
+    v.insert(v.end(), {static_cast<double>(c.body), c.bearing, c.distance, c.angular_width});
+  v.insert(v.end(), d.scan.ranges.begin(), d.scan.ranges.end());
+  return v;
+}
+
+// Six robots in a row that see each other, three sensors at 10 Hz.
+Scene StaggerScene() {
+  std::vector<Pose2> poses;
+  for (int i = 0; i < 6; ++i) poses.push_back({1.5 + 1.2 * i, 5 + 0.3 * (i % 2), 0.2 * i});
+  return Scene({Dev("fiducial"), Dev("camera"), Dev("laser")}, poses);
+}
+
+TEST(PhaseStagger, EachTickRunsTheTenHertzDevicesOfASixthOfTheRobots) {
+  const Scene scene = StaggerScene();
+  const std::vector<BodyState> bodies = scene.Bodies();
+  SensorSystem plain(scene.def, 3);
+  SensorSystem staggered(scene.def, 3, SensorOptions{.phase_groups = 6});
+  std::int64_t plain_before = 0, staggered_before = 0;
+  for (int t = 0; t < 60; ++t) {
+    const double time = t / 60.0;
+    plain.Update(time, bodies, {});
+    staggered.Update(time, bodies, {});
+    const std::int64_t p = plain.DeviceUpdates() - plain_before;
+    const std::int64_t s = staggered.DeviceUpdates() - staggered_before;
+    plain_before = plain.DeviceUpdates();
+    staggered_before = staggered.DeviceUpdates();
+    // Unstaggered: all 18 devices on one tick in six; staggered: robot
+    // t mod 6's three on every tick.
+    EXPECT_EQ(p, t % 6 == 0 ? 18 : 0) << t;
+    EXPECT_EQ(s, 3) << t;
+    for (const DeviceReading& d : staggered.Readings(t % 6).devices)
+      EXPECT_EQ(d.stamp, time) << t << " " << d.name;
+  }
+  // The same rate: ten updates per device in the second.
+  EXPECT_EQ(plain.DeviceUpdates(), staggered.DeviceUpdates());
+}
+
+TEST(PhaseStagger, ReadingsEqualTheUnstaggeredOnesAtTheInstantsBothProduce) {
+  // Bodies at rest: a device's k-th reading sees the same scene whenever it
+  // is taken and draws the same noise from its own stream, so staggering
+  // changes only when it is taken. Robot 0's phase is zero: its readings
+  // come at the same instants as without staggering.
+  const Scene scene = StaggerScene();
+  const std::vector<BodyState> bodies = scene.Bodies();
+  SensorSystem plain(scene.def, 5);
+  SensorSystem staggered(scene.def, 5, SensorOptions{.phase_groups = 6});
+  std::map<std::pair<int, std::string>, std::vector<std::vector<double>>> plain_k, staggered_k;
+  for (int t = 0; t < 30; ++t) {
+    const double time = t / 60.0;
+    plain.Update(time, bodies, {});
+    staggered.Update(time, bodies, {});
+    for (int r = 0; r < 6; ++r) {
+      for (const DeviceReading& d : plain.Readings(r).devices)
+        if (d.valid && d.stamp == time) plain_k[{r, d.name}].push_back(Flatten(d));
+      for (const DeviceReading& d : staggered.Readings(r).devices)
+        if (d.valid && d.stamp == time) staggered_k[{r, d.name}].push_back(Flatten(d));
+    }
+    for (const DeviceReading& d : staggered.Readings(0).devices) {
+      const DeviceReading& p = Reading(plain, 0, d.name);
+      EXPECT_EQ(d.stamp, p.stamp);
+      EXPECT_EQ(Flatten(d), Flatten(p)) << t << " " << d.name;
+    }
+  }
+  ASSERT_EQ(plain_k.size(), 18u);
+  for (const auto& [key, readings] : plain_k) {
+    EXPECT_EQ(readings.size(), 5u);
+    const auto& other = staggered_k[key];
+    // Robot r's fifth reading comes at 0.4 s + r / 60, within the 30 ticks.
+    ASSERT_EQ(other.size(), 5u) << key.first;
+    for (std::size_t k = 0; k < other.size(); ++k) EXPECT_EQ(other[k], readings[k]);
+  }
+  const DeviceReading& fid = Reading(plain, 2, "fiducial");
+  EXPECT_FALSE(fid.fiducial.detections.empty());  // the scene does show something
+}
+
+TEST(PhaseStagger, OneGroupIsTheDefault) {
+  EXPECT_EQ(SensorOptions{}.phase_groups, 1);
+  const Scene scene = StaggerScene();
+  std::vector<BodyState> bodies = scene.Bodies();
+  SensorSystem a(scene.def, 9);
+  SensorSystem b(scene.def, 9, SensorOptions{.phase_groups = 1});
+  for (int t = 0; t < 20; ++t) {
+    for (BodyState& body : bodies)
+      if (body.kind == BodyKind::kRobot) body.pose.x += 0.01;
+    a.Update(t / 60.0, bodies, {});
+    b.Update(t / 60.0, bodies, {});
+    for (int r = 0; r < 6; ++r)
+      for (std::size_t i = 0; i < a.Readings(r).devices.size(); ++i)
+        EXPECT_EQ(Flatten(a.Readings(r).devices[i]), Flatten(b.Readings(r).devices[i]));
+  }
+}
+
 // ------------------------------------------------- faults, comm, interface
 
 TEST(Faults, DisabledDeviceGoesSilentAndComesBack) {

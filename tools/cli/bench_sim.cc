@@ -405,9 +405,18 @@ int BenchSimCommand(const std::vector<std::string>& args, Io& io) {
     sim::SensorBenchOptions o;
     o.robots = n;
     o.seconds = quick ? 0.5 : (n >= 10000 ? 1 : 2);
-    std::vector<double> grid, brute;
+    std::vector<double> grid, brute, worst, staggered, staggered_worst;
     for (int r = 0; r < (n >= 10000 ? 1 : reps); ++r) {
-      grid.push_back(sim::RunSensorBench(o).cpu_seconds_per_tick);
+      const sim::SensorBenchResult g = sim::RunSensorBench(o);
+      grid.push_back(g.cpu_seconds_per_tick);
+      worst.push_back(g.cpu_seconds_max_tick);
+      // Phase staggering (SensorOptions::phase_groups): the same work spread
+      // over the six ticks of a 10 Hz period.
+      sim::SensorBenchOptions p = o;
+      p.phase_groups = 6;
+      const sim::SensorBenchResult st = sim::RunSensorBench(p);
+      staggered.push_back(st.cpu_seconds_per_tick);
+      staggered_worst.push_back(st.cpu_seconds_max_tick);
       if (n <= 100 || (!quick && n <= 1000)) {
         sim::SensorBenchOptions b = o;
         b.brute_force = true;
@@ -424,6 +433,11 @@ int BenchSimCommand(const std::vector<std::string>& args, Io& io) {
                     1000 * Median(grid), 1000 * Median(brute),
                     Median(grid) > 0 ? Median(brute) / Median(grid) : 0.0);
     }
+    io.out << line;
+    std::snprintf(line, sizeof line,
+                  "         worst tick %.3f ms; staggered in 6 phase groups: %.3f ms/tick, worst "
+                  "tick %.3f ms\n",
+                  1000 * Median(worst), 1000 * Median(staggered), 1000 * Median(staggered_worst));
     io.out << line;
   }
 
