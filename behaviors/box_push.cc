@@ -11,6 +11,7 @@ constexpr double kArrive = 0.06;        // m, staging point tolerance
 constexpr double kAlignTolerance = 0.03;  // rad
 constexpr double kStallAdvance = 0.1;   // m per stall_time
 constexpr double kWatcherFresh = 1.0;   // s, a watcher report older than this is ignored
+constexpr std::size_t kBoxTrack = 10;  // fiducial fixes averaged for the box's progress (1 s at 10 Hz)
 constexpr double kSlotWait = 1.0;       // s, longest wait for every pusher's first pose (gps >= 1 Hz)
 
 double Number(const TaskSpec& t, const char* key, double fallback) {
@@ -350,9 +351,15 @@ WheelCommand BoxPushBehavior::StepPusher(double time, Agent& a, const sim::Robot
         a.contact_s = s;
       }
       a.own_progress = a.in_contact ? std::max(0.0, s - a.contact_s) : 0.0;
+      TrackBox(a, r, pose);
       const bool watcher_fresh =
           has_watcher_ && a.watcher_stamp >= 0 && time - a.watcher_stamp < kWatcherFresh;
-      a.belief = watcher_fresh ? a.watcher_progress : a.own_progress;
+      // Closing the loop on the box: the smaller of what the pusher drove
+      // and what the box measurably moved, so neither one's error ends the
+      // push short. The window's lag (0.5 s) only makes it push a little on.
+      const double measured =
+          a.box_progress >= 0 ? std::min(a.own_progress, a.box_progress) : a.own_progress;
+      a.belief = watcher_fresh ? a.watcher_progress : measured;
       if (a.belief >= task_.distance + margin_) {
         channel.Post({a.member.robot, time, "done", {a.belief}});
         set_phase(Phase::kDone);
@@ -498,6 +505,25 @@ WheelCommand BoxPushBehavior::StepWatcher(double time, Agent& a, const sim::Robo
       return {};
   }
   return {};
+}
+
+void BoxPushBehavior::TrackBox(Agent& a, const sim::RobotReadings& r, const sim::Pose2& pose) const {
+  for (const sim::DeviceReading* d : r.AllOf(sim::DeviceKind::kFiducial)) {
+    if (!d->valid || d->stamp <= a.last_fiducial_stamp) continue;
+    for (const sim::FiducialDetection& det : d->fiducial.detections) {
+      if (!MatchesBox(det.fiducial_id, "")) continue;
+      a.last_fiducial_stamp = d->stamp;
+      a.box_track.push_back(SensedPoint(pose, *d, det.range, det.bearing));
+      if (a.box_track.size() > kBoxTrack) a.box_track.pop_front();
+      break;
+    }
+  }
+  if (a.box_track.size() < kBoxTrack) return;
+  sim::Vec2 mean;
+  for (const sim::Vec2& p : a.box_track) mean = mean + p;
+  mean = (1.0 / a.box_track.size()) * mean;
+  const sim::Vec2 n{std::cos(a.face_heading), std::sin(a.face_heading)};
+  a.box_progress = std::max(0.0, sim::Dot(mean - a.box, n));
 }
 
 bool BoxPushBehavior::AssignSlotsByGeometry(const std::vector<const sim::RobotReadings*>& readings) {

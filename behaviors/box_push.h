@@ -110,6 +110,12 @@ class BoxPushBehavior final : public TaskBehavior {
     double contact_s = 0;          // filtered position along the push axis at first bump
     std::deque<std::pair<double, double>> progress_log;  // (time, own progress)
     double own_progress = 0;
+    // The box itself while pushing: its fiducial's recent world fixes, and
+    // its progress from them against the estimate it was aligned on [m];
+    // -1 while there are too few fixes (no fiducial sensor, or not seen).
+    std::deque<sim::Vec2> box_track;
+    double box_progress = -1;
+    double last_fiducial_stamp = -1;
     double watcher_progress = -1;  // last "box_progress" received, -1 none
     double watcher_stamp = -1;
     double belief = 0;
@@ -133,6 +139,8 @@ class BoxPushBehavior final : public TaskBehavior {
   // camera and laser; returns whether it saw the box this step.
   bool SenseBox(Agent& a, const sim::RobotReadings& r, const sim::Pose2& pose);
   sim::Vec2 StagingPoint(const Agent& a) const;
+  // Updates a.box_progress from a fresh fiducial fix of the box.
+  void TrackBox(Agent& a, const sim::RobotReadings& r, const sim::Pose2& pose) const;
   // Gives each pusher its slot along the face from its first pose reading;
   // false while some pusher has none.
   bool AssignSlotsByGeometry(const std::vector<const sim::RobotReadings*>& readings);

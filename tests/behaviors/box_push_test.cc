@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 
 #include "tests/behaviors/task_harness.h"
 
@@ -90,6 +91,23 @@ TEST(BoxPushTest, PushersTakeFaceSlotsByGeometryWhateverTheirRoleNames) {
   EXPECT_EQ(s.state, BehaviorState::kDone) << s.phase << ": " << s.reason;
   EXPECT_GE(run.Object(0).pose.x - 5.0, 1.0) << s.reason;
   EXPECT_NEAR(run.Object(0).pose.y, 5.0, 0.15);
+}
+
+// "Done" means the crate moved the distance: the pushers stop on the box's
+// measured progress (its fiducial), not only on how far they drove, which
+// runs 5-7 cm ahead of the box (the bumper's give, the crate's turn) and so
+// ended pushes at 0.98-0.99 m on some seeds.
+TEST(BoxPushTest, DoneOnlyWhenTheCrateMovedTheDistanceOnEverySeed) {
+  for (std::uint64_t seed = 1; seed <= 12; ++seed) {
+    TaskRun run(PushArena(false), seed);
+    BoxPushBehavior push;
+    TaskSpec task = CrateTask();
+    task.numbers["margin"] = 0.05;
+    run.Run(push, task, {run.MemberFor("r1", "push_a"), run.MemberFor("r2", "push_b")}, 40);
+    ASSERT_EQ(push.Status().state, BehaviorState::kDone) << "seed " << seed << ": " << push.Status().reason;
+    const sim::Pose2 crate = run.Object(0).pose;
+    EXPECT_GE(std::hypot(crate.x - 5.0, crate.y - 5.0), 1.0) << "seed " << seed << ": " << push.Status().reason;
+  }
 }
 
 TEST(BoxPushTest, OnePusherStallsOnTheCrateButMovesTheLightBox) {
