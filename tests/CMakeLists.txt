@@ -10,7 +10,8 @@ function(coalesce_test name)
                        DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60)
 endfunction()
 
-coalesce_test(cli_tests SOURCES cli/yaml_reader_test.cc cli/problem_loader_test.cc LIBS coalesce_cli)
+coalesce_test(cli_tests SOURCES cli/yaml_reader_test.cc cli/problem_loader_test.cc cli/method_params_test.cc
+  LIBS coalesce_cli)
 coalesce_test(sim_json_tests SOURCES sim/json_test.cc LIBS coalesce_sim)
 
 # Every scenario is a regression test with its own pass criteria (`expect:`),

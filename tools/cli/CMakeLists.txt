@@ -8,6 +8,7 @@ add_library(coalesce_cli STATIC
   problem_loader.cc
   expectations.cc
   app.cc
+  method_params.cc
   cmd_run.cc
   cmd_allocate.cc
   bench_util.cc

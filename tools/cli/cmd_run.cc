@@ -22,6 +22,7 @@
 #include "sim/sensors.h"
 #include "sim/world.h"
 #include "tools/cli/app.h"
+#include "tools/cli/method_params.h"
 #include "tools/cli/problem_loader.h"
 #include "tools/cli/run_expectations.h"
 #include "tools/cli/scenario_loader.h"
@@ -49,6 +50,11 @@ flags:
   --no-video             do not write a video even if the scenario asks for one
   --realtime-factor X    pace the run at X times real time (default: as fast as it goes)
   --quiet                no progress bar and no per-criterion lines
+  --method M             run the live loop with method M instead of allocation.method
+                         (then without the file's allocation.params unless M is its method)
+  --param key=value      override one parameter of the method (a YAML scalar; dotted
+                         keys nest: ftc.lambda=0.5); repeatable, checked against the
+                         method's declared parameters
   --help                 this text
 
 exit codes: 0 every expectation passed, 1 an expectation failed,
@@ -64,6 +70,8 @@ struct RunFlags {
   std::optional<bool> video;
   double realtime_factor = 0;
   bool quiet = false;
+  std::string method;               // --method: empty keeps allocation.method
+  std::vector<std::string> params;  // --param key=value, in order
 };
 
 // Flags are checked like any input: a bad one is exit code 2 with the flag
@@ -118,6 +126,21 @@ int ParseFlags(const std::vector<std::string>& args, RunFlags& f, Io& io) {
       f.video = false;
     } else if (a == "--quiet") {
       f.quiet = true;
+    } else if (a == "--method" || a == "--param") {
+      if (i + 1 >= args.size()) {
+        io.err << "coalesce run: " << a << ": expected a value, got nothing\n";
+        return kExitBadInput;
+      }
+      const std::string v = args[++i];
+      if (a == "--method" && allocation::Registry::Global().Find(v) == nullptr) {
+        io.err << "coalesce run: --method: expected one of {" << MethodNames() << "}, got \"" << v << "\"\n";
+        return kExitBadInput;
+      }
+      if (a == "--param" && (v.find('=') == std::string::npos || v.find('=') == 0)) {
+        io.err << "coalesce run: --param: expected key=value, got \"" << v << "\"\n";
+        return kExitBadInput;
+      }
+      (a == "--method" ? f.method : f.params.emplace_back()) = v;
     } else if (!a.empty() && a[0] == '-') {
       io.err << "coalesce run: unknown flag '" << a << "'; see 'coalesce run --help'\n";
       return kExitBadInput;
@@ -294,7 +317,21 @@ int RunCommand(const std::vector<std::string>& args, Io& io) {
   // strictly as `coalesce allocate` checks it, before anything runs.
   std::optional<ProblemFile> problem;
   if (s.doc->Root().Find("tasks")) problem = LoadProblemFile(flags.scenario);
-  const std::string method = problem && !problem->method.empty() ? problem->method : "optimal";
+  const std::string file_method = problem && !problem->method.empty() ? problem->method : "optimal";
+  const std::string method = flags.method.empty() ? file_method : flags.method;
+  // The file's params belong to the file's method; another method starts
+  // from its defaults. Each --param is checked against the method's
+  // declared parameters, so a typo is exit 2, not a silently ignored key.
+  allocation::Tree params = problem && method == file_method ? problem->params : allocation::Tree();
+  for (const std::string& p : flags.params) {
+    const std::string key = p.substr(0, p.find('='));
+    allocation::Tree value = ParseParamScalar(p.substr(p.find('=') + 1), "--param " + key);
+    if (auto bad = CheckParam(*allocation::Registry::Global().Find(method), key, value)) {
+      io.err << "coalesce run: --param " << key << ": expected " << bad->expected << ", got " << bad->got << "\n";
+      return kExitBadInput;
+    }
+    SetParamPath(params, key, std::move(value));
+  }
   if (flags.seed) s.seed = *flags.seed;
   if (flags.duration) s.duration = *flags.duration;
   if (flags.snapshot_every) s.render.snapshot_every = *flags.snapshot_every;
@@ -321,7 +358,7 @@ int RunCommand(const std::vector<std::string>& args, Io& io) {
       }
       behaviors::TaskManagerOptions topts;
       topts.method = method;
-      topts.params = problem->params;
+      topts.params = params;
       topts.reannounce_every = s.reannounce_every;
       topts.faults.enabled = s.has_faults;  // faults: the coalition watches for them
       topts.messages = s.messages_everyone ? behaviors::MessageReach::kEveryone
