@@ -17,3 +17,5 @@ add_library(coalesce_cli STATIC
   bench_scenarios.cc
 )
 target_link_libraries(coalesce_cli PUBLIC coalesce_allocation coalesce_behaviors coalesce_sim yaml-cpp)
+# `coalesce --version`, recorded in every sweep's provenance.
+target_compile_definitions(coalesce_cli PRIVATE COALESCE_VERSION="${PROJECT_VERSION}")

@@ -1,6 +1,8 @@
 #include "tools/cli/app.h"
 
+#include <map>
 #include <ostream>
+#include <utility>
 
 #include "tools/cli/yaml_reader.h"
 
@@ -13,13 +15,14 @@ Heterogeneous robots form coalitions for multi-robot tasks and carry them out
 in a physics world, headless.
 
 commands:
+  --version           print the version
   run SCENARIO        run a scenario headless; write summary, events, trajectories,
                       snapshots and video; check its expectations
   allocate PROBLEM    form coalitions for a problem file with one method
   bench sim           simulation throughput and rendering figures
   bench allocation    time and optimality ratio of every allocation method
   bench scenarios     wall time per phase of every physics paper scenario
-
+%EXTRA%
 Run 'coalesce COMMAND --help' for the flags of one command.
 exit codes: 0 success, 1 an expectation failed, 2 bad input
 )";
@@ -37,18 +40,50 @@ int Bench(const std::vector<std::string>& args, Io& io) {
   return kExitBadInput;
 }
 
+struct Extra {
+  std::string help;
+  CommandFn fn;
+};
+std::map<std::string, Extra>& Extras() {
+  static std::map<std::string, Extra> extras;
+  return extras;
+}
+
+std::string Usage() {
+  std::string extra;
+  for (const auto& [name, e] : Extras()) {
+    std::string head = "  " + name;
+    head.resize(22, ' ');
+    extra += head + e.help + "\n";
+  }
+  std::string usage = kUsage;
+  usage.replace(usage.find("%EXTRA%\n"), 8, extra);
+  return usage;
+}
+
 }  // namespace
+
+void RegisterCommand(const std::string& name, const std::string& help, CommandFn fn) {
+  Extras()[name] = Extra{help, fn};
+}
+
+std::string VersionText() { return std::string("coalesce ") + COALESCE_VERSION; }
 
 int Main(const std::vector<std::string>& args, Io& io) {
   if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
-    io.out << kUsage;
+    io.out << Usage();
     return args.empty() ? kExitBadInput : kExitOk;
+  }
+  if (args[0] == "--version") {
+    io.out << VersionText() << "\n";
+    return kExitOk;
   }
   const std::vector<std::string> rest(args.begin() + 1, args.end());
   try {
     if (args[0] == "run") return RunCommand(rest, io);
     if (args[0] == "allocate") return AllocateCommand(rest, io);
     if (args[0] == "bench") return Bench(rest, io);
+    if (auto it = Extras().find(args[0]); it != Extras().end()) return it->second.fn(rest, io);
   } catch (const LoadError& e) {
     io.err << e.what() << "\n";
     return kExitBadInput;

@@ -24,6 +24,15 @@ struct Io {
 // Runs `coalesce ARGS...` (args excludes the program name).
 int Main(const std::vector<std::string>& args, Io& io);
 
+// A subcommand that lives outside this library (tools/sweep registers
+// `sweep` and `report`), so the layers above the CLI can join its command
+// line without the CLI depending on them. `help` is one line for the usage.
+using CommandFn = int (*)(const std::vector<std::string>& args, Io& io);
+void RegisterCommand(const std::string& name, const std::string& help, CommandFn fn);
+
+// "coalesce 0.1.0" (`coalesce --version`).
+std::string VersionText();
+
 // The subcommands, each in its own file; args exclude the subcommand name.
 int RunCommand(const std::vector<std::string>& args, Io& io);       // cmd_run.cc
 int AllocateCommand(const std::vector<std::string>& args, Io& io);  // cmd_allocate.cc
