@@ -1,5 +1,5 @@
 // The scenario generator for scaling curves (README "Generated scenarios"):
-// a square arena of layout cells, each holding one thing (a 4 x 4 block of
+// a square arena of layout cells, each holding one thing (a 2 x 2 block of
 // robots, a crate to push north, a navigation goal, an obstacle) or
 // nothing, shuffled by the seed.
 //
@@ -20,7 +20,9 @@
 namespace coalesce::sweep {
 namespace {
 
-constexpr int kRobotsPerCell = 16;  // a 4 x 4 block, 1 m apart in a 4 m cell
+// A 2 x 2 block, 2 m apart in a 4 m cell: a 1 m spacing let a leaving robot
+// bulldoze its idle neighbours along (seen in the first layouts).
+constexpr int kRobotsPerCell = 4;
 
 // Largest-remainder counts of `total` by `fractions` (sorted by name, so
 // the result does not depend on the file's key order).
@@ -104,8 +106,8 @@ std::string GenerateScenario(const GeneratorSpec& g, std::uint64_t seed, double 
           << ", " << Num(a) << "]}\n";
       }
     } else {
-      y << "    - {id: post" << o << ", shape: box, size: [" << Num(rng.Uniform(0.4, 1.2)) << ", "
-        << Num(rng.Uniform(0.4, 1.2)) << "], pose: [" << Num(cx) << ", " << Num(cy) << ", "
+      y << "    - {id: post" << o << ", shape: box, size: [" << Num(rng.Uniform(0.3, 0.8)) << ", "
+        << Num(rng.Uniform(0.3, 0.8)) << "], pose: [" << Num(cx) << ", " << Num(cy) << ", "
         << Num(rng.Uniform(0, 3.14159)) << "]}\n";
     }
   }
@@ -116,7 +118,7 @@ std::string GenerateScenario(const GeneratorSpec& g, std::uint64_t seed, double 
     // 15 kg at friction 0.25: 36.8 N, more than one robot's 25 N, less than
     // two (worlds/vig_adams_multitask.yaml's crates).
     y << "    - {id: crate" << b + 1 << ", kind: box, shape: box, size: [1.0, 1.0], pose: [" << Num(cx) << ", "
-      << Num(cy - 0.5) << ", 0], mass: 15, friction: 0.25, color_name: orange}\n";
+      << Num(cy) << ", 0], mass: 15, friction: 0.25, color_name: orange, fiducial: " << 1001 + b << "}\n";
   }
   y << "seed: " << seed << "\nduration: " << Num(duration) << "\n";
   y << "resource_space:\n  laser: {rarity: 1}\n  camera: {rarity: 2}\n  bumper: {rarity: 3}\n"
@@ -124,16 +126,16 @@ std::string GenerateScenario(const GeneratorSpec& g, std::uint64_t seed, double 
   const char* body = "{shape: box, size: [0.45, 0.38], mass: 9, wheel_base: 0.33, max_wheel_speed: 0.7, max_force: 25}";
   const char* common = "{kind: sonar, count: 8, range: 3, rate: 10}, {kind: comm}, {kind: gps, rate: 10}, {kind: bumper}";
   y << "robot_types:\n";
-  y << "  laser:\n    body: " << body << "\n    color: [40, 120, 220]\n    devices: [{kind: laser, fov: 180, range: 5, beams: 16, rate: 10}, " << common << "]\n";
+  y << "  laser:\n    body: " << body << "\n    color: [40, 120, 220]\n    devices: [{kind: laser, fov: 180, range: 5, beams: 16, rate: 10}, {kind: fiducial, fov: 180, range: 5, rate: 10}, " << common << "]\n";
   y << "  camera:\n    body: " << body << "\n    color: [150, 90, 200]\n    devices: [{kind: camera, fov: 60, range: 5, rate: 10}, " << common << "]\n";
   y << "  bumper:\n    body: " << body << "\n    color: [120, 120, 120]\n    devices: [" << common << "]\n";
   y << "robots:\n";
   for (int r = 0; r < n; ++r) {
     auto [cx, cy] = centre(order[r / kRobotsPerCell]);
     const int slot = r % kRobotsPerCell;
-    const double step = g.cell / 4;
-    y << "  - {id: r" << r + 1 << ", type: " << types[r] << ", pose: [" << Num(cx + (slot % 4 - 1.5) * step) << ", "
-      << Num(cy + (slot / 4 - 1.5) * step) << ", 1.5708]}\n";
+    const double step = g.cell / 2;
+    y << "  - {id: r" << r + 1 << ", type: " << types[r] << ", pose: [" << Num(cx + (slot % 2 - 0.5) * step) << ", "
+      << Num(cy + (slot / 2 - 0.5) * step) << ", 1.5708]}\n";
   }
   y << "controllers:\n  default: {behavior: idle}\n";
   const int deadline = static_cast<int>(std::floor(duration * 0.9));
@@ -142,7 +144,7 @@ std::string GenerateScenario(const GeneratorSpec& g, std::uint64_t seed, double 
     y << "  - {id: box" << b + 1 << ", type: box_push, arrives: 0.5, value: 20, max_size: 2,"
       << " needs: [{slot: left, kind: laser}, {slot: right, kind: laser}], constraints: [{different: [left, right]}],"
       << " robot_requires: {comm: 1}, target: crate" << b + 1 << ", distance: 1.0, direction: [0, 1],"
-      << " numbers: {margin: 0.15}, deadline: " << deadline << "}\n";
+      << " numbers: {margin: 0.15, stagger: 2, depart: 0.3}, deadline: " << deadline << "}\n";
   }
   for (int v = 0; v < navs; ++v) {
     auto [cx, cy] = centre(order[robot_cells + boxes + v]);
