@@ -79,3 +79,12 @@ coalesce_test(behaviors_live_tests SOURCES behaviors/live_loop_test.cc LIBS coal
 coalesce_test(sweep_tests SOURCES sweep/sweep_test.cc LIBS coalesce_sweep)
 target_compile_definitions(sweep_tests PRIVATE COALESCE_EXE="$<TARGET_FILE:coalesce>")
 add_dependencies(sweep_tests coalesce)
+# The plots of a small sweep, checked as pictures (Debian's python3 has
+# python3-matplotlib; a pyenv or venv python3 on PATH may not).
+add_test(NAME report.plots COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/report/report_test.py $<TARGET_FILE:coalesce>)
+# A real one-node Slurm cluster, started and stopped by the test
+# (tools/install-deps installs Slurm and MUNGE); CI runs it like any test.
+add_test(NAME sweep.slurm COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/sweep/slurm_test.py
+         $<TARGET_FILE:coalesce> ${PROJECT_SOURCE_DIR})
+set_tests_properties(report.plots sweep.slurm PROPERTIES LABELS "sweep" TIMEOUT 600)
+set_tests_properties(sweep.slurm PROPERTIES LABELS "sweep;slurm" SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)

@@ -351,10 +351,6 @@ TEST_F(SweepTest, SixMethodsTwentySeedsEqualSingleRunsAtAnyPoolSizeAndAfterResum
       << err_.str();
   EXPECT_EQ(results, WithoutWallColumns(Read(out_r / "results.csv")));
 
-  // A changed experiment changes the runs' hashes: --resume redoes them.
-  Write("tiny.yaml", std::string(kTinyScenario) + "# changed\n");
-  ASSERT_EQ(Sweep({file.string(), "--out", out_r.string(), "--jobs", "2", "--resume"}), cli::kExitOk);
-  EXPECT_EQ(err_.str().find("already done"), std::string::npos) << err_.str();
 }
 
 TEST_F(SweepTest, CrashTimeoutAndExitThreeAreRowsAndTheSweepGoesOn) {
@@ -404,6 +400,13 @@ TEST_F(SweepTest, EmittedCommandsRunOneRunEachAndCollectAgrees) {
   ASSERT_EQ(Sweep({file.string(), "--out", sharded.string(), "--shard", "1/2"}), cli::kExitOk);
   ASSERT_EQ(Main({"sweep", "--collect", sharded.string()}), cli::kExitOk);
   EXPECT_EQ(WithoutWallColumns(Read(local / "results.csv")), WithoutWallColumns(Read(sharded / "results.csv")));
+  // --resume skips runs whose hash matches; a changed scenario changes every
+  // run's hash, so --resume redoes them.
+  ASSERT_EQ(Sweep({file.string(), "--out", local.string(), "--resume"}), cli::kExitOk);
+  EXPECT_NE(err_.str().find("--resume: 4 run(s) already done"), std::string::npos) << err_.str();
+  Write("tiny.yaml", std::string(kTinyScenario) + "# changed\n");
+  ASSERT_EQ(Sweep({file.string(), "--out", local.string(), "--resume"}), cli::kExitOk);
+  EXPECT_EQ(err_.str().find("already done"), std::string::npos) << err_.str();
   const std::string prov = Read(local / "provenance.json");
   EXPECT_NE(prov.find("\"version\": \"coalesce 0.1.0\""), std::string::npos) << prov;
   EXPECT_NE(prov.find("\"commit\": \""), std::string::npos);

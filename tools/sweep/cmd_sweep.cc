@@ -287,7 +287,10 @@ int Report(const std::vector<std::string>& args, cli::Io& io) {
     }
   }
   const std::string script = std::string(COALESCE_SOURCE_DIR) + "/tools/report/report";
-  std::vector<std::string> argv = {"python3", script};
+  // Debian's interpreter: python3-matplotlib is installed for it, and a
+  // python3 earlier on PATH (pyenv, a venv) may not have matplotlib.
+  const std::string python = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+  std::vector<std::string> argv = {python, script};
   argv.insert(argv.end(), args.begin(), args.end());
   std::vector<char*> cargv;
   for (std::string& a : argv) cargv.push_back(a.data());
@@ -295,7 +298,7 @@ int Report(const std::vector<std::string>& args, cli::Io& io) {
   io.out.flush();
   const pid_t pid = fork();
   if (pid == 0) {
-    execvp("python3", cargv.data());
+    execvp(cargv[0], cargv.data());
     _exit(127);
   }
   int status = 0;
