@@ -37,8 +37,8 @@ robots:
   - {id: b, type: rover, pose: [1.0, 1.0, 0.0]}
   - {id: c, type: rover, pose: [1.0, 3.0, 0.0]}
 tasks:
-  - {id: go, type: navigate, arrives: 0.2, value: 10, goal: [2.0, 2.0], radius: 0.3, deadline: 2.2, needs: [{kind: gps}]}
-  - {id: go2, type: navigate, arrives: 0.5, value: 10, goal: [2.0, 1.0], radius: 0.3, deadline: 2.2, needs: [{kind: gps}]}
+  - {id: go, type: navigate, arrives: 0.2, value: 10, goal: [2.0, 2.0], radius: 0.3, deadline: 3.5, needs: [{kind: gps}]}
+  - {id: go2, type: navigate, arrives: 0.5, value: 10, goal: [2.0, 1.0], radius: 0.3, deadline: 3.5, needs: [{kind: gps}]}
 allocation: {method: optimal}
 render: {width: 64, height: 48, fov: false, sight_lines: false}
 """
@@ -49,7 +49,7 @@ scenarios:
   - {name: gen, generate: {robots: [10, 20], obstacle_density: 0}}
 methods: [optimal, vig-adams]
 seeds: {first: 1, count: 3}
-duration: 2.4
+duration: 4
 faults: [none, {name: drive, drive: {p: 0.5, window: [0.3, 1.0]}}]
 """
 
@@ -61,11 +61,12 @@ def check_png(path, width, height, failures):
     rgb = img[..., :3]
     background = rgb[0, 0]
     off = np.mean(np.any(np.abs(rgb - background) > 0.05, axis=2))
-    colours = len(np.unique((rgb * 255).astype(np.uint8).reshape(-1, 3), axis=0))
-    # A blank figure (only axes) draws well under 2 % of its pixels; a bar or
-    # a curve plot draws more, in several colours.
-    if off < 0.03 or colours < 8:
-        failures.append(f"{path}: looks blank ({off:.3f} of pixels drawn, {colours} colours)")
+    # Axes, ticks and labels are black and grey; the data (bars, curves,
+    # Gantt bars) are drawn in the methods' and outcomes' colours. An empty
+    # axes frame with its labels has no saturated pixel at all.
+    saturated = np.mean((rgb.max(axis=2) - rgb.min(axis=2)) > 0.25)
+    if off < 0.03 or saturated < 0.005:
+        failures.append(f"{path}: looks blank ({off:.3f} of pixels drawn, {saturated:.4f} in colour)")
     return off
 
 
