@@ -379,6 +379,20 @@ TEST_F(SweepTest, CrashTimeoutAndExitThreeAreRowsAndTheSweepGoesOn) {
   EXPECT_NE(summary.find("crashed (signal 11)=1;ok=2;run_failed=1;timeout=1"), std::string::npos) << summary;
 }
 
+TEST_F(SweepTest, AnUnallocatedTaskCarriesTheMethodsReason) {
+  // A task for four robots in a team of three: no round can allocate it,
+  // and its row says why in the method's words (task_unassigned).
+  std::string text = kTinyScenario;
+  text.replace(text.find("allocation:"), 0,
+               "  - {id: four, type: navigate, arrives: 0.2, value: 5, goal: [3.0, 2.0], radius: 0.3, "
+               "needs: [{kind: gps}, {kind: gps}, {kind: gps}, {kind: gps}]}\n");
+  Write("four.yaml", text);
+  const fs::path file = Write("e.yaml", "scenarios: [{file: four.yaml}]\nmethods: [vig-adams]\nseeds: [1]\n");
+  ASSERT_EQ(Sweep({file.string(), "--out", (dir_ / "out").string()}), cli::kExitOk) << err_.str();
+  const std::string csv = Read(dir_ / "out" / "results.csv");
+  EXPECT_NE(csv.find(",four,navigate,announced,unassigned: "), std::string::npos) << csv;
+}
+
 TEST_F(SweepTest, EmittedCommandsRunOneRunEachAndCollectAgrees) {
   const fs::path file = Write("emit.yaml", "scenarios: [{file: tiny.yaml}]\nmethods: [optimal, vig-adams]\nseeds: [1, 2]\n");
   const fs::path local = dir_ / "local", emitted = dir_ / "emitted";

@@ -117,13 +117,20 @@ void ReadRun(const Plan& plan, RunRow& row, std::map<std::string, double>& optim
   const std::map<std::string, double> values = TaskValues(r.scenario_file);
   // task_started is in the event log only; the first start is the one
   // reported (a repaired task restarts).
+  // A task no round could allocate has no reason in summary.json; the
+  // method's last word on it (task_unassigned) says why, which is what a
+  // comparison of methods needs to show.
   std::map<std::string, double> started;
+  std::map<std::string, std::string> unassigned;
   std::ifstream events(dir + "/events.jsonl");
   for (std::string line; std::getline(events, line);) {
-    if (line.find("\"task_started\"") == std::string::npos) continue;
+    const bool is_start = line.find("\"task_started\"") != std::string::npos;
+    const bool is_unassigned = line.find("\"task_unassigned\"") != std::string::npos;
+    if (!is_start && !is_unassigned) continue;
     const YAML::Node e = YAML::Load(line);
     const std::string task = e["task"].as<std::string>();
-    if (!started.count(task)) started[task] = e["t"].as<double>();
+    if (is_start && !started.count(task)) started[task] = e["t"].as<double>();
+    if (is_unassigned && e["reason"]) unassigned[task] = e["reason"].as<std::string>();
   }
   row.distance = 0;
   for (const YAML::Node& robot : s["robots"]) row.distance += robot["distance"].as<double>();
@@ -146,6 +153,9 @@ void ReadRun(const Plan& plan, RunRow& row, std::map<std::string, double>& optim
       tr.repairs = t["repairs"].as<int>();
       tr.faults = t["faults"].as<int>();
       if (started.count(tr.id)) tr.started = started[tr.id];
+      if (tr.reason.empty() && tr.allocated < 0 && unassigned.count(tr.id)) {
+        tr.reason = "unassigned: " + unassigned[tr.id];
+      }
       if (auto it = values.find(tr.id); it != values.end()) tr.value = it->second;
       if (tr.outcome == "succeeded") {
         ++row.succeeded;
