@@ -99,7 +99,15 @@ double OptimalValue(const std::string& scenario_file, int team_size) {
   }
 }
 
-void ReadRun(const Plan& plan, RunRow& row, std::map<std::string, double>& optimal_cache) {
+// What one collection parses or computes once per scenario file or start
+// problem instead of once per run.
+struct Caches {
+  std::map<std::string, std::map<std::string, double>> values_by_file;
+  std::map<std::string, std::string> key_by_file;
+  std::map<std::string, double> optimal_by_key;
+};
+
+void ReadRun(const Plan& plan, RunRow& row, Caches& caches) {
   const RunSpec& r = *row.spec;
   row.status = ReadStatus(StatusFile(plan, r));
   if (row.status.present && row.status.hash != r.hash) row.status.present = false;  // another plan's
@@ -114,7 +122,10 @@ void ReadRun(const Plan& plan, RunRow& row, std::map<std::string, double>& optim
     return;
   }
   row.has_summary = true;
-  const std::map<std::string, double> values = TaskValues(r.scenario_file);
+  // Parsed once per scenario file: runs of a file share it.
+  auto& values_by_file = caches.values_by_file;
+  if (!values_by_file.count(r.scenario_file)) values_by_file[r.scenario_file] = TaskValues(r.scenario_file);
+  const std::map<std::string, double>& values = values_by_file[r.scenario_file];
   // task_started is in the event log only; the first start is the one
   // reported (a repaired task restarts).
   // A task no round could allocate has no reason in summary.json; the
@@ -174,11 +185,25 @@ void ReadRun(const Plan& plan, RunRow& row, std::map<std::string, double>& optim
     row.faults_detected = s["task_counts"]["faults_detected"].as<int>();
   }
   if (s["timing"] && s["timing"]["phases"]) row.wall_allocation = s["timing"]["phases"]["allocation"].as<double>();
-  // A generated scenario differs per seed; faults do not change the start
-  // problem (they are injected later), so (scenario, seed) is the key.
-  const std::string key = r.scenario + "#" + std::to_string(r.seed);
-  if (!optimal_cache.count(key)) optimal_cache[key] = OptimalValue(r.scenario_file, r.team_size);
-  row.optimal_value = optimal_cache[key];
+  // The exact search costs about half a second at 40 robots: once per
+  // distinct start problem, not per run (it was a quarter of a 10-run
+  // sweep's time). The key is the scenario text without what does not
+  // change the start problem (seed, duration, faults), so a file's runs
+  // share one, and each generated layout has its own.
+  if (r.team_size > 60) return;
+  std::string& key = caches.key_by_file[r.scenario_file];
+  if (key.empty()) try {
+    YAML::Node doc = YAML::LoadFile(r.scenario_file);
+    for (const char* k : {"seed", "duration", "faults"}) doc.remove(k);
+    YAML::Emitter e;
+    e << doc;
+    key = e.c_str();
+  } catch (const std::exception&) {
+    return;
+  }
+  auto& optimal = caches.optimal_by_key;
+  if (!optimal.count(key)) optimal[key] = OptimalValue(r.scenario_file, r.team_size);
+  row.optimal_value = optimal[key];
 }
 
 const char* kResultColumns =
@@ -270,12 +295,12 @@ std::string UtcNow() {
 
 int Collect(const Plan& plan, double sweep_wall, cli::Io& io) {
   std::vector<RunRow> rows(plan.runs.size());
-  std::map<std::string, double> optimal_cache;
+  Caches caches;
   int missing = 0;
   double first_start = INFINITY, last_end = 0;
   for (size_t i = 0; i < plan.runs.size(); ++i) {
     rows[i].spec = &plan.runs[i];
-    ReadRun(plan, rows[i], optimal_cache);
+    ReadRun(plan, rows[i], caches);
     if (!rows[i].status.present) ++missing;
     if (rows[i].status.present) {
       first_start = std::min(first_start, rows[i].status.started_at);
