@@ -358,13 +358,15 @@ TEST_F(SweepTest, CrashTimeoutAndExitThreeAreRowsAndTheSweepGoesOn) {
   // exits 3; the others run the real command.
   const fs::path fake = Write("fake-coalesce",
                               "#!/bin/sh\ncase \"$*\" in\n  *'--seed 2 '*) kill -SEGV $$ ;;\n"
-                              "  *'--seed 3 '*) exec sleep 30 ;;\n  *'--seed 4 '*) exit 3 ;;\nesac\nexec " +
+                              "  *'--seed 3 '*) exec sleep 300 ;;\n  *'--seed 4 '*) exit 3 ;;\nesac\nexec " +
                                   Exe() + " \"$@\"\n");
   fs::permissions(fake, fs::perms::owner_all);
   const fs::path file = Write("crash.yaml", "scenarios: [{file: tiny.yaml}]\nmethods: [optimal]\nseeds: [1, 2, 3, 4, 5]\n");
   const fs::path out = dir_ / "out";
   std::vector<std::string> args = {"sweep", file.string(), "--out", out.string(), "--jobs", "2",
-                                   "--run-timeout", "2", "--coalesce", fake.string()};
+                                   // Well above a normal run's time on a loaded machine (a 2 s
+                                   // limit killed ordinary runs under a CI load of 20).
+                                   "--run-timeout", "15", "--coalesce", fake.string()};
   ASSERT_EQ(Main(args), cli::kExitOk) << err_.str();
   const std::string csv = Read(out / "results.csv");
   EXPECT_NE(csv.find(",optimal,,none,1,c000-s1,ok,0,go,"), std::string::npos) << csv;
