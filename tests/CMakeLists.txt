@@ -10,7 +10,8 @@ function(coalesce_test name)
                        DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60)
 endfunction()
 
-coalesce_test(cli_tests SOURCES cli/yaml_reader_test.cc cli/problem_loader_test.cc LIBS coalesce_cli)
+coalesce_test(cli_tests SOURCES cli/yaml_reader_test.cc cli/problem_loader_test.cc cli/method_params_test.cc
+  LIBS coalesce_cli)
 coalesce_test(sim_json_tests SOURCES sim/json_test.cc LIBS coalesce_sim)
 
 # Every scenario is a regression test with its own pass criteria (`expect:`),
@@ -67,3 +68,17 @@ target_compile_definitions(cli_faults_tests PRIVATE COALESCE_SOURCE_DIR="${PROJE
 # The live loop's visibility, channels and plans (IQ-ASyMTRe in physics).
 coalesce_test(sim_line_of_sight_tests SOURCES sim/line_of_sight_test.cc LIBS coalesce_sim)
 coalesce_test(behaviors_live_tests SOURCES behaviors/live_loop_test.cc LIBS coalesce_behaviors)
+# coalesce sweep: experiment files, the generator, statistics and sweeps
+# compared with single runs (they exec the built `coalesce`).
+coalesce_test(sweep_tests SOURCES sweep/sweep_test.cc LIBS coalesce_sweep)
+target_compile_definitions(sweep_tests PRIVATE COALESCE_EXE="$<TARGET_FILE:coalesce>")
+add_dependencies(sweep_tests coalesce)
+# The plots of a small sweep, checked as pictures (Debian's python3 has
+# python3-matplotlib; a pyenv or venv python3 on PATH may not).
+add_test(NAME report.plots COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/report/report_test.py $<TARGET_FILE:coalesce>)
+# A real one-node Slurm cluster, started and stopped by the test
+# (tools/install-deps installs Slurm and MUNGE); CI runs it like any test.
+add_test(NAME sweep.slurm COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/sweep/slurm_test.py
+         $<TARGET_FILE:coalesce> ${PROJECT_SOURCE_DIR})
+set_tests_properties(report.plots sweep.slurm PROPERTIES LABELS "sweep" TIMEOUT 600)
+set_tests_properties(sweep.slurm PROPERTIES LABELS "sweep;slurm" SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)

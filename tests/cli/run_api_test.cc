@@ -151,7 +151,7 @@ TEST_F(RunApiTest, RefusesDurationsBeyondTheMaximumAndUnknownMethods) {
   EXPECT_EQ(Run({(dir_ / "s.yaml").string(), "--duration", "2e17", "--out", out.string()}), kExitBadInput);
   EXPECT_NE(err_.str().find("--duration: expected at most"), std::string::npos) << err_.str();
   EXPECT_EQ(Run({(dir_ / "s.yaml").string(), "--method", "nope", "--out", out.string()}), kExitBadInput);
-  EXPECT_NE(err_.str().find("--method: no method 'nope'"), std::string::npos) << err_.str();
+  EXPECT_NE(err_.str().find("--method: expected one of {"), std::string::npos) << err_.str();
   EXPECT_FALSE(fs::exists(out));
 }
 

@@ -12,6 +12,7 @@ add_library(coalesce_cli STATIC
   run.cc
   run_output.cc
   app.cc
+  method_params.cc
   cmd_run.cc
   cmd_allocate.cc
   bench_util.cc

@@ -239,16 +239,17 @@ void PrintResult(Io& io, const RunResult& r, bool quiet, const std::string& out)
 int RunCommand(const std::vector<std::string>& args, Io& io) {
   RunFlags flags;
   if (int rc = ParseFlags(args, flags, io); rc != kExitOk) return rc < 0 ? kExitOk : rc;
-  RunOptions options;
+  const LoadedScenario scenario = LoadRunScenario(flags.scenario);
+  std::optional<Run> built;
   try {
-    options = OptionsOf(flags);
+    const RunOptions options = OptionsOf(flags);
     if (!flags.method.empty()) CheckMethodName(flags.method);
+    built.emplace(scenario, options);
   } catch (const UsageError& e) {
     io.err << "coalesce run: " << e.what() << "\n";
     return kExitBadInput;
   }
-  const LoadedScenario scenario = LoadRunScenario(flags.scenario);
-  Run run(scenario, options);
+  Run& run = *built;
   const std::string out = flags.out.empty() ? "out/" + run.Settings().name : flags.out;
   try {
     OutputOptions oo;

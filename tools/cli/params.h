@@ -1,5 +1,6 @@
 // Method parameters from the command line: `--param key=value`, shared by
-// `coalesce allocate` and `coalesce run` so both take the same flags.
+// `coalesce allocate`, `coalesce run` and the run library so all take the
+// same flags with the same checks (method_params.h reads the values).
 #ifndef COALESCE_TOOLS_CLI_PARAMS_H_
 #define COALESCE_TOOLS_CLI_PARAMS_H_
 
@@ -22,6 +23,10 @@ void SetParam(allocation::Tree& params, const std::string& assignment);
 
 // The registered method `name`; UsageError naming --method when unknown.
 void CheckMethodName(const std::string& name);
+// `name` is registered and every leaf of `params` (a map or null) is one of
+// its declared parameters of the right type within its range
+// (method_params.h); UsageError "--param KEY: expected X, got Y" otherwise.
+void CheckParams(const std::string& method, const allocation::Tree& params);
 
 }  // namespace coalesce::cli
 

@@ -152,6 +152,9 @@ Run::Run(const LoadedScenario& scenario, RunOptions options)
     // The file's params belong to the file's method; another method starts
     // from its own defaults.
     const bool file_method = method_ == (problem->method.empty() ? kDefaultMethod : problem->method);
+    // What a caller sets is checked against the method's declared
+    // parameters; the file's own were checked at load.
+    CheckParams(method_, options.params);
     params_ = MergeParams(file_method ? problem->params : allocation::Tree(), options.params);
   }
   world_ = sim::MakeBox2dWorld(settings_.world);
