@@ -24,6 +24,7 @@ if(COALESCE_SANITIZE)
 endif()
 
 find_package(box2d REQUIRED)
+find_package(mujoco REQUIRED)
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(PkgConfig REQUIRED)

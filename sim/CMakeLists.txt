@@ -1,10 +1,12 @@
-# coalesce::sim: the engine-neutral world interface, the Box2D backend, robot
+# coalesce::sim: the engine-neutral world interface, the Box2D and MuJoCo backends, robot
 # drives, sensor models, the off-screen renderer and the recorder.
 add_library(coalesce_sim STATIC
   json.cc
   validate.cc
   overlap.cc
   box2d_world.cc
+  mujoco_world.cc
+  world_factory.cc
   json_value.cc
   image.cc
   render.cc
@@ -19,4 +21,7 @@ add_library(coalesce_sim STATIC
   sensor_scene.cc
   sensor_bench.cc
 )
-target_link_libraries(coalesce_sim PUBLIC box2d::box2d Eigen3::Eigen PkgConfig::OSMESA PNG::PNG ZLIB::ZLIB)
+# mujoco::mujoco from Debian's libmujoco-dev (its config wants libqhull-dev's
+# headers). Never libEGL: with OSMesa in the same process it breaks GL.
+target_link_libraries(coalesce_sim PUBLIC box2d::box2d mujoco::mujoco Eigen3::Eigen PkgConfig::OSMESA
+                      PNG::PNG ZLIB::ZLIB)

@@ -39,6 +39,7 @@ endforeach()
 coalesce_test(sim_world_tests
   SOURCES sim/box2d_world_test.cc sim/determinism_test.cc sim/validate_test.cc
   LIBS coalesce_sim)
+coalesce_test(sim_mujoco_tests SOURCES sim/mujoco_world_test.cc LIBS coalesce_sim)
 coalesce_test(cli_world_tests SOURCES cli/world_loader_test.cc LIBS coalesce_cli)
 target_compile_definitions(cli_world_tests PRIVATE COALESCE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 coalesce_test(sim_render_tests SOURCES sim/render_test.cc LIBS coalesce_sim)
