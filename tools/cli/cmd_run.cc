@@ -21,6 +21,7 @@
 #include "sim/rng.h"
 #include "sim/sensors.h"
 #include "sim/world.h"
+#include "sim/world_factory.h"
 #include "tools/cli/app.h"
 #include "tools/cli/problem_loader.h"
 #include "tools/cli/run_expectations.h"
@@ -49,6 +50,7 @@ flags:
   --no-video             do not write a video even if the scenario asks for one
   --realtime-factor X    pace the run at X times real time (default: as fast as it goes)
   --quiet                no progress bar and no per-criterion lines
+  --engine E             box2d or mujoco: overrides the scenario's engine:
   --help                 this text
 
 exit codes: 0 every expectation passed, 1 an expectation failed,
@@ -62,6 +64,7 @@ struct RunFlags {
   std::optional<double> duration;
   std::optional<double> snapshot_every;
   std::optional<bool> video;
+  std::optional<std::string> engine;
   double realtime_factor = 0;
   bool quiet = false;
 };
@@ -118,6 +121,14 @@ int ParseFlags(const std::vector<std::string>& args, RunFlags& f, Io& io) {
       f.video = false;
     } else if (a == "--quiet") {
       f.quiet = true;
+    } else if (a == "--engine") {
+      const auto& names = sim::EngineNames();
+      if (i + 1 >= args.size() || std::find(names.begin(), names.end(), args[i + 1]) == names.end()) {
+        io.err << "coalesce run: --engine: expected box2d or mujoco, got "
+               << (i + 1 < args.size() ? "\"" + args[i + 1] + "\"" : "nothing") << "\n";
+        return kExitBadInput;
+      }
+      f.engine = args[++i];
     } else if (!a.empty() && a[0] == '-') {
       io.err << "coalesce run: unknown flag '" << a << "'; see 'coalesce run --help'\n";
       return kExitBadInput;
@@ -299,10 +310,11 @@ int RunCommand(const std::vector<std::string>& args, Io& io) {
   if (flags.duration) s.duration = *flags.duration;
   if (flags.snapshot_every) s.render.snapshot_every = *flags.snapshot_every;
   if (flags.video) s.render.video = *flags.video;
+  if (flags.engine) s.engine = *flags.engine;
   const std::string out = flags.out.empty() ? "out/" + s.name : flags.out;
 
   try {
-    std::unique_ptr<sim::World> world = sim::MakeBox2dWorld(s.world);
+    std::unique_ptr<sim::World> world = sim::MakeWorld(s.engine, s.world);
     sim::SensorSystem sensors(s.world, s.seed);
     // The live loop: tasks arrive, the method forms coalitions from the live
     // world, task behaviors drive their members until each task is judged.

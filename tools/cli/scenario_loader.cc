@@ -391,7 +391,7 @@ Scenario ReadScenario(std::unique_ptr<Document> doc) {
     CheckWorld(*s.world_doc, s.world);
   }
 
-  if (auto e = root.Find("engine")) s.engine = e->OneOf({"box2d"});
+  if (auto e = root.Find("engine")) s.engine = e->OneOf({"box2d", "mujoco"});
   if (auto n = root.Find("seed")) s.seed = static_cast<std::uint64_t>(n->Int(0, (1LL << 53)));
   if (auto n = root.Find("duration")) s.duration = n->PositiveNumber();
   s.controllers.assign(s.world.robots.size(), ControllerSpec{});
