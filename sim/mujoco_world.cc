@@ -107,11 +107,15 @@ std::string MjcfWriter::Header(double dt) const {
     << "<compiler angle=\"radian\" inertiafromgeom=\"false\"/>\n"
     << "<option timestep=\"" << Num(dt) << "\" gravity=\"0 0 0\" integrator=\"Euler\""
     << " cone=\"elliptic\" jacobian=\"sparse\" solver=\"Newton\"/>\n";
-  // Contact and constraint capacity: a first guess, doubled on demand (the
-  // constraint arrays are dense in nv, so a generous guess costs memory).
+  // Contact and constraint capacity: a small first guess (a contact point
+  // is three rows, a body's ground friction three), doubled on demand.
+  // MuJoCo 2.2.2 allocates njmax x nv Jacobians and an njmax x njmax matrix
+  // densely, so room for every body touching something would cost
+  // gigabytes at 1000 robots.
   const int movable = static_cast<int>(def_.objects.size() + def_.robots.size());
-  const int contacts = 2 * movable + 32;
-  h << "<size nconmax=\"" << contacts << "\" njmax=\"" << 3 * contacts + 3 * movable << "\"/>\n";
+  const int contacts = movable / 4 + 32;
+  h << "<size nconmax=\"" << contacts << "\" njmax=\"" << 3 * contacts + 3 * def_.objects.size() + 48
+    << "\"/>\n";
   // Critically damped contacts as stiff as the substep allows (solref's time
   // constant two steps); ground friction nearly hard, so a held box does
   // not creep.

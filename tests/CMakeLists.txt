@@ -30,6 +30,18 @@ foreach(file ${coalesce_scenarios})
   endif()
   set_tests_properties(scenario.${name} PROPERTIES WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 endforeach()
+# Parity: every physics scenario again on MuJoCo, against the same expect:
+# (tools/engine-parity tabulates both engines; tools/bench/results/engines.txt).
+foreach(file ${coalesce_scenarios})
+  get_filename_component(name ${file} NAME_WE)
+  file(STRINGS ${file} world_lines REGEX "^(world|arena):")
+  if(world_lines)
+    add_test(NAME scenario_mujoco.${name}
+             COMMAND coalesce run ${file} --engine mujoco --quiet
+                     --out ${CMAKE_BINARY_DIR}/scenario-out-mujoco/${name})
+    set_tests_properties(scenario_mujoco.${name} PROPERTIES WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  endif()
+endforeach()
 # Physics paper scenarios whose expect: also holds the papers' allocations
 # (coalitions, leaders, scores at the start poses): `coalesce allocate` checks those.
 foreach(name chen2011_section5_run ren2021_table1_run)
