@@ -90,12 +90,10 @@ class MjcfWriter {
   void StaticBody(const Shape& shape, const Pose2& pose, int body_index);
   void PlanarBody(const Shape& shape, const Pose2& pose, double mass, double friction,
                   int body_index);
-  void Drive(const RobotTypeDef& type, double dt, int robot);
 
   const WorldDef& def_;
   std::ostringstream bodies_;
   std::ostringstream assets_;
-  std::ostringstream actuators_;
   int dofs_ = 0;
 };
 
@@ -173,28 +171,45 @@ void MjcfWriter::PlanarBody(const Shape& shape, const Pose2& pose, double mass, 
   dofs_ += 3;
 }
 
-// Two wheel servos at the wheels' contact points pushing along the heading,
-// each limited to half the traction, and the no-slip servo across it.
-// Gains: the largest that do not overshoot within a step, for the forward
-// mode (two wheels move m: kv <= m / (2 dt)), the turning mode (kv <= 2 I /
-// (b^2 dt), I about the axle) and the lateral one (kv <= m / dt).
-void MjcfWriter::Drive(const RobotTypeDef& type, double dt, int robot) {
+}  // namespace
+
+// Gains: the largest that do not overshoot within a substep, for the
+// forward mode (two wheels move m: kv <= m / (2 dt)), the turning mode
+// (kv <= 2 I / (b^2 dt), I about the axle) and the lateral one (kv <= m / dt).
+MujocoDrive MakeMujocoDrive(const RobotTypeDef& type, double dt, int dof) {
   const PlanarMass pm = MassOf(type.shape);
   const double m = type.mass, b = type.wheel_base;
   const double inertia = m * (pm.inertia_per_kg + Dot(pm.centroid, pm.centroid));
-  const double kv = std::min(m / (2 * dt), 2 * inertia / (b * b * dt));
-  const double f = type.max_force / 2;
-  const std::string s = "s" + std::to_string(robot);
-  bodies_ << "<site name=\"" << s << "l\" pos=\"0 " << Num(b / 2) << " 0\"/>"
-          << "<site name=\"" << s << "r\" pos=\"0 " << Num(-b / 2) << " 0\"/>"
-          << "<site name=\"" << s << "c\" pos=\"0 0 0\"/>\n";
-  for (const char* side : {"l", "r"}) {
-    actuators_ << "<velocity site=\"" << s << side << "\" gear=\"1 0 0 0 0 0\" kv=\"" << Num(kv)
-               << "\" forcelimited=\"true\" forcerange=\"" << Num(-f) << " " << Num(f) << "\"/>\n";
-  }
-  actuators_ << "<velocity site=\"" << s << "c\" gear=\"0 1 0 0 0 0\" kv=\"" << Num(m / dt)
-             << "\"/>\n";
+  MujocoDrive d;
+  d.dof = dof;
+  d.wheel_gain = std::min(m / (2 * dt), 2 * inertia / (b * b * dt));
+  d.lateral_gain = m / dt;
+  d.max_wheel_force = type.max_force / 2;
+  d.wheel_base = b;
+  return d;
 }
+
+// Two wheel servos at the wheels' contact points, (0, +-b/2), pushing along
+// the heading, each limited to half the traction, and the no-slip servo at
+// the axle across it, as generalized forces on x, y and yaw. (MuJoCo's own
+// velocity actuators with site transmissions would say the same, but 2.2.2
+// keeps their moment arms as a dense actuators x dofs matrix, so their cost
+// grows with the square of the number of robots: 70 % of a step at 100.)
+void ApplyMujocoDrive(const MujocoDrive& d, double left, double right, mjData* data) {
+  const double th = data->qpos[d.dof + 2];
+  const double c = std::cos(th), s = std::sin(th);
+  const double vx = data->qvel[d.dof], vy = data->qvel[d.dof + 1], w = data->qvel[d.dof + 2];
+  const double v = c * vx + s * vy, lateral = -s * vx + c * vy;
+  const double half = d.wheel_base / 2, fmax = d.max_wheel_force;
+  const double fl = std::clamp(d.wheel_gain * (left - (v - w * half)), -fmax, fmax);
+  const double fr = std::clamp(d.wheel_gain * (right - (v + w * half)), -fmax, fmax);
+  const double f = fl + fr, side = -d.lateral_gain * lateral;
+  data->qfrc_applied[d.dof] = c * f - s * side;
+  data->qfrc_applied[d.dof + 1] = s * f + c * side;
+  data->qfrc_applied[d.dof + 2] = (fr - fl) * half;
+}
+
+namespace {
 
 Shape BoxShape(double width, double height) {
   Shape s;
@@ -234,12 +249,12 @@ MujocoLayout MjcfWriter::Write() {
   for (size_t i = 0; i < def_.robots.size(); ++i) {
     const RobotTypeDef& type = def_.robot_types.at(def_.robots[i].type);
     layout.robot_dof.push_back(dofs_);
+    layout.drives.push_back(MakeMujocoDrive(type, dt, dofs_));
     PlanarBody(type.shape, def_.robots[i].pose, type.mass, 0, index++);
-    Drive(type, dt, static_cast<int>(i));
     bodies_ << "</body>\n";
   }
   layout.xml = Header(dt) + "<asset>\n" + assets_.str() + "</asset>\n<worldbody>\n" + bodies_.str() +
-               "</worldbody>\n<actuator>\n" + actuators_.str() + "</actuator>\n</mujoco>\n";
+               "</worldbody>\n</mujoco>\n";
   return layout;
 }
 
@@ -385,7 +400,6 @@ void MujocoWorld::Build() {
     const Vec2 c = MassOf(r.type->shape).centroid;
     r.ground = static_cast<int>(grounds_.size());
     grounds_.push_back({r.dof, force, force * MeanDistanceFrom(r.type->shape, c), false});
-    for (int k = 0; k < 3; ++k) r.gains[k] = model_->actuator_gainprm[(3 * i + k) * mjNGAIN];
     robots_.push_back(r);
   }
   ResetData();
@@ -418,16 +432,11 @@ void MujocoWorld::Reset() { ResetData(); }
 
 double MujocoWorld::Time() const { return static_cast<double>(steps_) * def_.physics.time_step; }
 
-// A stopped robot's servos give no force (gain and velocity feedback zero),
-// and its joints get ground friction; a driving one the reverse.
+// A stopped robot's drive gives no force and its joints get ground
+// friction; a driving one the reverse.
 void MujocoWorld::SetServos(int robot, bool on) {
   RobotRuntime& r = robots_[static_cast<size_t>(robot)];
-  for (int k = 0; k < 3; ++k) {
-    const int a = 3 * robot + k;
-    model_->actuator_gainprm[a * mjNGAIN] = on ? r.gains[k] : 0;
-    model_->actuator_biasprm[a * mjNBIAS + 2] = on ? -r.gains[k] : 0;
-    data_->ctrl[a] = 0;
-  }
+  for (int k = 0; k < 3; ++k) data_->qfrc_applied[r.dof + k] = 0;
   Ground& gr = grounds_[static_cast<size_t>(r.ground)];
   gr.active = !on;
   if (on) {
@@ -468,8 +477,8 @@ void MujocoWorld::AlignGroundFriction() {
     if (std::hypot(vx, vy) < kRestSpeed) {
       // qfrc_constraint includes the friction rows' own force; removing it
       // leaves the contacts' push (see FrictionForces below).
-      ux = data_->qfrc_constraint[gr.dof] + data_->qfrc_actuator[gr.dof] - friction_[static_cast<size_t>(gr.dof)];
-      uy = data_->qfrc_constraint[gr.dof + 1] + data_->qfrc_actuator[gr.dof + 1] - friction_[static_cast<size_t>(gr.dof + 1)];
+      ux = data_->qfrc_constraint[gr.dof] - friction_[static_cast<size_t>(gr.dof)];
+      uy = data_->qfrc_constraint[gr.dof + 1] - friction_[static_cast<size_t>(gr.dof + 1)];
     }
     const double n = std::hypot(ux, uy);
     if (n > 1e-12) {
@@ -493,12 +502,6 @@ void MujocoWorld::CollectFrictionForces() {
 }
 
 void MujocoWorld::Step() {
-  for (size_t i = 0; i < robots_.size(); ++i) {
-    const RobotRuntime& r = robots_[i];
-    if (!r.enabled) continue;
-    data_->ctrl[3 * i] = r.left;
-    data_->ctrl[3 * i + 1] = r.right;
-  }
   for (int s = 0; s < layout_.substeps; ++s) SubStep();
   ++steps_;
   RefreshStates();
@@ -508,6 +511,10 @@ void MujocoWorld::Step() {
 // dropped some: the step is redone from the saved state with twice the room.
 void MujocoWorld::SubStep() {
   AlignGroundFriction();
+  for (size_t i = 0; i < robots_.size(); ++i) {
+    const RobotRuntime& r = robots_[i];
+    if (r.enabled) ApplyMujocoDrive(layout_.drives[i], r.left, r.right, data_);
+  }
   const size_t nv = static_cast<size_t>(model_->nv);
   saved_.resize(3 * nv);
   std::copy(data_->qpos, data_->qpos + nv, saved_.begin());
@@ -533,7 +540,7 @@ void MujocoWorld::GrowCapacity() {
   model_->njmax *= 2;
   model_->nstack *= 2;
   grown = mj_makeData(model_);
-  std::copy(data_->ctrl, data_->ctrl + model_->nu, grown->ctrl);
+  std::copy(data_->qfrc_applied, data_->qfrc_applied + model_->nv, grown->qfrc_applied);
   mj_deleteData(data_);
   data_ = grown;
   ++growths_;

@@ -21,14 +21,16 @@
 //   friction had to push in the step before), so the limit is mu m g along
 //   the motion whatever its direction.
 // - Robots: a differential drive with its axle at the body origin. Each wheel
-//   is a MuJoCo velocity servo acting at its wheel's contact point, (0, +-b/2)
-//   in the body frame, along the heading (a site transmission), with its
-//   force limited to max_force / 2: it pushes the wheel's point toward the
-//   commanded wheel speed, as a force-limited wheel servo with rolling
-//   wheels does. A third servo at the axle, across the heading, commands zero
-//   lateral velocity with no force limit: the wheels' no-slip constraint.
-//   Gains are the largest that never overshoot in one (sub)step (deadbeat).
-//   A stopped robot loses the three servos and gets ground friction.
+//   is a velocity servo acting at its wheel's contact point, (0, +-b/2) in
+//   the body frame, along the heading, with its force limited to
+//   max_force / 2: it pushes the wheel's point toward the commanded wheel
+//   speed, as a force-limited wheel servo with rolling wheels does. A third
+//   servo at the axle, across the heading, commands zero lateral velocity
+//   with no force limit: the wheels' no-slip constraint. Gains are the
+//   largest that never overshoot in one substep (deadbeat); the forces are
+//   computed before each MuJoCo step from its state (ApplyMujocoDrive), as
+//   MuJoCo's explicit actuators would be. A stopped robot loses the drive
+//   and gets ground friction.
 //
 // Why planar joints and servos rather than a chassis on hinge-jointed wheels
 // rolling on a floor: the wheel model needs a free joint and two hinges per
@@ -89,16 +91,30 @@ void InstallMujocoHandlers();
 std::vector<std::string> MujocoWarnings();
 void ClearMujocoWarnings();
 
+// One robot's differential drive in a MuJoCo model (see the top comment).
+struct MujocoDrive {
+  int dof = 0;               // first qpos/qvel index of the robot (x, y, yaw)
+  double wheel_gain = 0;     // N per m/s of wheel speed error
+  double lateral_gain = 0;   // N per m/s of sideways speed
+  double max_wheel_force = 0;  // N
+  double wheel_base = 0;     // m
+};
+
+// Writes the drive's generalized forces for wheel speed commands `left`,
+// `right` [m/s] into data->qfrc_applied, from the robot's state in `data`.
+// Called before every MuJoCo step.
+void ApplyMujocoDrive(const MujocoDrive& drive, double left, double right, mjData_* data);
+
 // How a WorldDef becomes a MuJoCo model; shared with `coalesce bench sim`,
 // whose bare MuJoCo loop steps the same model without this class.
 struct MujocoLayout {
   std::string xml;          // the MJCF text
   int substeps = 1;         // MuJoCo steps per World::Step
-  // Actuator indices of robot i: 3 i (left wheel), 3 i + 1 (right wheel),
-  // 3 i + 2 (lateral no-slip). Joint addresses: robot i's first qpos/qvel
-  // index is robot_dof[i] (x, y, yaw follow).
+  // Joint addresses: robot i's first qpos/qvel index is robot_dof[i] (x, y,
+  // yaw follow), object j's object_dof[j].
   std::vector<int> robot_dof;
   std::vector<int> object_dof;
+  std::vector<MujocoDrive> drives;  // per robot
 };
 MujocoLayout MakeMujocoLayout(const WorldDef& def);
 
@@ -153,7 +169,6 @@ class MujocoWorld : public World {
     const RobotTypeDef* type = nullptr;
     int dof = 0;
     int ground = -1;  // index into grounds_
-    double gains[3] = {0, 0, 0};  // kv of left, right, lateral servos
     double left = 0, right = 0;
     bool enabled = true;
   };

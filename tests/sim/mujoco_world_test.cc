@@ -172,9 +172,11 @@ TEST(MujocoWorldTest, NoSlipWhileTurningAtFullSpeed) {
   AddRobot(def, "r1", {10, 5, 0});
   auto w = Make(def);
   w->SetWheelSpeeds(0, 0.7, 0.35);
-  // One substep's turn of the heading under the velocity, v w dt = 2.3 mm/s,
-  // is what the servo removes in the next substep.
-  EXPECT_LT(MaxLateralSpeed(*w, 0, 5.0), 0.003);
+  // After a step the velocity lags the heading by one substep's turn, v w dt
+  // (4.6 mm/s at 120 Hz), which the servo removes in the next substep; the
+  // position moved along the heading.
+  const double substep = def.physics.time_step / dynamic_cast<MujocoWorld&>(*w).Substeps();
+  EXPECT_LT(MaxLateralSpeed(*w, 0, 5.0), 1.1 * 0.525 * (0.35 / 0.33) * substep);
   // Yaw rate and speed of the kinematics: (r - l) / b and (r + l) / 2.
   const BodyState& s = Robot(*w, 0);
   const double yaw_rate = (0.35 - 0.7) / 0.33;

@@ -2,6 +2,7 @@
 // against bare Box2D stepping the same bodies in the same run, the sensor
 // system alone (grid versus brute force), and the cost of a rendered frame.
 #include <box2d/box2d.h>
+#include <mujoco/mujoco.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -17,11 +18,13 @@
 
 #include "behaviors/wander.h"
 #include "sim/box2d_world.h"
+#include "sim/mujoco_world.h"
 #include "sim/render_bench.h"
 #include "sim/rng.h"
 #include "sim/sensor_bench.h"
 #include "sim/sensors.h"
 #include "sim/world.h"
+#include "sim/world_factory.h"
 #include "tools/cli/app.h"
 #include "tools/cli/bench_util.h"
 
@@ -168,8 +171,8 @@ double BareBox2dSeconds(const sim::WorldDef& def, std::int64_t steps,
 // loop replays.
 double CoalesceSeconds(const sim::WorldDef& def, std::int64_t steps, bool sensors_on,
                        const std::vector<behaviors::WheelCommand>* commands,
-                       double* sensor_seconds) {
-  std::unique_ptr<sim::World> world = sim::MakeBox2dWorld(def);
+                       double* sensor_seconds, const std::string& engine = "box2d") {
+  std::unique_ptr<sim::World> world = sim::MakeWorld(engine, def);
   sim::SensorSystem sensors(def, 7);
   std::vector<behaviors::WanderController> controllers;
   for (const sim::RobotDef& r : def.robots) {
@@ -200,6 +203,77 @@ double CoalesceSeconds(const sim::WorldDef& def, std::int64_t steps, bool sensor
   return Seconds(start, Clock::now());
 }
 
+// Bare MuJoCo: the model MujocoWorld builds (sim::MakeMujocoLayout), stepped
+// by mj_step with each robot's drive forces (sim::ApplyMujocoDrive, the
+// model's actuation) written before each step, and nothing else: no body
+// states copied out, no ground friction laid along the motion (each puck
+// keeps the per-axis limits the MJCF starts with), no capacity check. That
+// is what any program driving these robots in MuJoCo pays.
+double BareMujocoSeconds(const sim::WorldDef& def, std::int64_t steps,
+                         const std::vector<behaviors::WheelCommand>& commands) {
+  const sim::MujocoLayout layout = sim::MakeMujocoLayout(def);
+  mjModel* m = sim::LoadMujocoXml(layout.xml);
+  m->nconmax *= 8;  // room from the start instead of growing
+  m->njmax *= 8;
+  m->nstack *= 8;
+  mjData* d = mj_makeData(m);
+  for (size_t k = 0; k < def.robots.size(); ++k) {
+    d->qpos[layout.robot_dof[k] + 2] = def.robots[k].pose.theta;
+  }
+  for (size_t k = 0; k < def.objects.size(); ++k) {
+    d->qpos[layout.object_dof[k] + 2] = def.objects[k].pose.theta;
+  }
+  mj_forward(m, d);
+  const std::size_t n = def.robots.size();
+  const auto start = Clock::now();
+  for (std::int64_t i = 0; i < steps; ++i) {
+    const behaviors::WheelCommand* row = commands.data() + static_cast<std::size_t>(i) * n;
+    for (int s = 0; s < layout.substeps; ++s) {
+      for (std::size_t k = 0; k < n; ++k) {
+        sim::ApplyMujocoDrive(layout.drives[k], row[k].left, row[k].right, d);
+      }
+      mj_step(m, d);
+    }
+  }
+  const double seconds = Seconds(start, Clock::now());
+  mj_deleteData(d);
+  mj_deleteModel(m);
+  return seconds;
+}
+
+// `bench sim --engine mujoco`: the throughput table for MuJoCo.
+void MujocoTable(const std::vector<int>& sizes, bool quick, int reps, Io& io) {
+  char line[512];
+  std::snprintf(line, sizeof line, "%6s %8s %4s | %10s %7s | %10s %7s %6s | %10s %7s | %9s\n",
+                "robots", "sim s", "sub", "bare st/s", "bare RT", "no-sens", "RT", "ratio",
+                "sensors", "RT", "sens ms/st");
+  io.out << line;
+  for (int n : sizes) {
+    const double sim_seconds = quick ? 2 : (n <= 10 ? 20 : n <= 100 ? 10 : 2);
+    sim::SensorBenchOptions world_options;
+    world_options.robots = n;
+    const sim::WorldDef def = sim::MakeSensorBenchWorld(world_options);
+    const std::int64_t steps = static_cast<std::int64_t>(sim_seconds / def.physics.time_step);
+    const std::vector<behaviors::WheelCommand> commands = BlindCommands(def, steps);
+    std::vector<double> bare, plain, full, sens;
+    for (int r = 0; r < reps; ++r) {
+      bare.push_back(BareMujocoSeconds(def, steps, commands));
+      plain.push_back(CoalesceSeconds(def, steps, false, &commands, nullptr, "mujoco"));
+      double s = 0;
+      full.push_back(CoalesceSeconds(def, steps, true, nullptr, &s, "mujoco"));
+      sens.push_back(s);
+    }
+    const double b = Median(bare), p = Median(plain), f = Median(full), s = Median(sens);
+    std::snprintf(line, sizeof line,
+                  "%6d %8.0f %4d | %10.0f %6.1fx | %10.0f %6.1fx %5.2fx | %10.0f %6.1fx | %9.3f\n", n,
+                  sim_seconds, sim::MakeMujocoLayout(def).substeps, steps / b, sim_seconds / b,
+                  steps / p, sim_seconds / p, p / b, steps / f, sim_seconds / f, 1000 * s / steps);
+    io.out << line;
+  }
+  io.out << "\n(sub: MuJoCo steps per 60 Hz step; ratio: CPU time of Coalesce without sensors over "
+            "bare MuJoCo;\n RT: simulated over CPU time)\n";
+}
+
 constexpr const char* kHelp = R"(usage: coalesce bench sim [--quick] [--reps N] [--robots N]
 
 Prints, for 10, 100 and 1000 wandering robots at 60 Hz physics, steps per
@@ -216,6 +290,9 @@ loop is single-threaded; CPU time is steadier than wall time on a shared
 machine); rendering in wall time. Figures for reports; never used by tests.
 --robots N runs the throughput table for N robots only and skips the other
 sections (for profiling one size).
+--engine mujoco prints the throughput table for the MuJoCo backend instead
+(bare MuJoCo stepping the same model with the same commands, Coalesce
+without and with sensors) and nothing else; --engine box2d is the default.
 )";
 
 }  // namespace
@@ -224,6 +301,7 @@ int BenchSimCommand(const std::vector<std::string>& args, Io& io) {
   int reps = 3;
   int only_robots = 0;
   bool quick = false;
+  std::string engine = "box2d";
   for (size_t i = 0; i < args.size(); ++i) {
     if (args[i] == "--help" || args[i] == "-h") {
       io.out << kHelp;
@@ -234,6 +312,9 @@ int BenchSimCommand(const std::vector<std::string>& args, Io& io) {
       reps = std::max(1, std::atoi(args[++i].c_str()));
     } else if (args[i] == "--robots" && i + 1 < args.size()) {
       only_robots = std::max(1, std::atoi(args[++i].c_str()));
+    } else if (args[i] == "--engine" && i + 1 < args.size() &&
+               (args[i + 1] == "box2d" || args[i + 1] == "mujoco")) {
+      engine = args[++i];
     } else {
       io.err << "coalesce bench sim: unknown argument '" << args[i] << "'\n";
       return kExitBadInput;
@@ -241,6 +322,11 @@ int BenchSimCommand(const std::vector<std::string>& args, Io& io) {
   }
   io.out << "coalesce bench sim on " << MachineDescription() << ", one thread, CPU time; medians of "
          << reps << " runs\n\n";
+  if (engine == "mujoco") {
+    MujocoTable(only_robots > 0 ? std::vector<int>{only_robots} : std::vector<int>{10, 100, 1000},
+                quick, reps, io);
+    return kExitOk;
+  }
   char line[512];
   std::snprintf(line, sizeof line, "%6s %8s | %8s | %10s %7s | %10s %7s %6s | %10s %7s | %9s\n",
                 "robots", "sim s", "stock RT", "bare st/s", "bare RT", "no-sens", "RT", "ratio",
