@@ -119,7 +119,8 @@ std::string MjcfWriter::Header(double dt) const {
   // not creep.
   h << "<default>\n<geom contype=\"1\" conaffinity=\"1\" condim=\"3\" friction=\""
     << Num(MujocoWorld::kContactFriction) << " 0 0\" solref=\"" << Num(2 * dt)
-    << " 1\" solimp=\"0.95 0.99 0.001\"/>\n"
+    << " 1\" solimp=\"0.95 0.99 0.001\" margin=\"" << Num(MujocoWorld::kTouchDistance)
+    << "\" gap=\"" << Num(MujocoWorld::kTouchDistance) << "\"/>\n"
     << "<joint solreffriction=\"" << Num(2 * dt) << " 1\" solimpfriction=\"0.99 0.999 0.001\"/>\n"
     << "</default>\n";
   return h.str();
@@ -582,6 +583,7 @@ int MujocoWorld::ObjectBody(int object) const {
   return first_object_ + object;
 }
 
+// Touching: penetrating or closer than kTouchDistance (see the header).
 // MuJoCo reports several points per touching pair (a box face on a box face
 // gives its corners); the interface reports one contact per pair, at the
 // mean point with the mean normal, as Box2D's manifold does.
@@ -589,7 +591,8 @@ std::vector<Contact> MujocoWorld::Contacts() const {
   std::map<std::pair<int, int>, std::pair<Contact, int>> pairs;  // ordered: deterministic
   for (int i = 0; i < data_->ncon; ++i) {
     const mjContact& c = data_->contact[i];
-    if (c.exclude != 0 || c.dist > 0) continue;
+    // Active contacts (exclude 0) and those in the touch band (1: "in gap").
+    if (c.exclude > 1) continue;
     int a = body_of_geom_[static_cast<size_t>(c.geom1)], b = body_of_geom_[static_cast<size_t>(c.geom2)];
     double sign = 1;
     if (a > b) {

@@ -127,6 +127,13 @@ class MujocoWorld : public World {
  public:
   static constexpr double kContactFriction = 0.4;
   static constexpr double kHalfHeight = 0.1;  // m, half the prisms' height
+  // Bodies closer than this [m] are reported touching (Contacts(), the
+  // bumpers) without any force between them. Box2D keeps resting bodies in
+  // its contact list within its 5 mm linear slop; MuJoCo's soft contacts
+  // open and close by micrometres while a robot pushes a light puck, so
+  // without the band a pushing robot's bumper would flicker (a geom margin
+  // with an equal gap: detected, never in the solver).
+  static constexpr double kTouchDistance = 0.005;
 
   // Builds the world from `def` (copied). Throws std::invalid_argument with
   // one "path: expected X, got Y" line per issue when ValidateWorldDef
