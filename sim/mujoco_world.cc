@@ -129,7 +129,13 @@ std::string MjcfWriter::Header(double dt) const {
 void MjcfWriter::Geom(const Shape& shape, int body_index) {
   const double hz = MujocoWorld::kHalfHeight;
   if (shape.kind == ShapeKind::kCircle) {
-    bodies_ << "<geom type=\"cylinder\" size=\"" << Num(shape.radius) << " " << Num(hz) << "\"/>";
+    // A sphere, not a cylinder: every body's centre is at the same height
+    // and nothing moves in z, so a sphere touches the other bodies exactly
+    // where the circle would, through MuJoCo's analytic sphere colliders.
+    // Two cylinders of equal height (coplanar caps) go through the general
+    // convex collider, which here reported deep false penetrations that
+    // shot a resting puck away at 44 m/s.
+    bodies_ << "<geom type=\"sphere\" size=\"" << Num(shape.radius) << "\"/>";
   } else if (shape.kind == ShapeKind::kBox) {
     bodies_ << "<geom type=\"box\" size=\"" << Num(shape.half_extents.x) << " "
             << Num(shape.half_extents.y) << " " << Num(hz) << "\"/>";

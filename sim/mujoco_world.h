@@ -2,11 +2,11 @@
 // Box2D backend (sim/box2d_world.h), built into an MJCF model generated from
 // the WorldDef and loaded from memory.
 //
-// Model, per body kind (every shape is a prism of height 2 * kHalfHeight
+// Model, per body kind (every shape but the circle is a prism of height 2 * kHalfHeight
 // standing on z = 0; nothing moves in z, so the floor exists only through
 // friction, as in Box2D):
 // - Walls and obstacles: jointless (static) bodies; boxes are box geoms,
-//   circles cylinders, polygons convex meshes (a prism of the outline).
+//   circles spheres (see the .cc), polygons convex meshes (prisms).
 // - Objects and robots: planar bodies, joints slide x, slide y, hinge z in
 //   that order, so qpos is the body origin's displacement and its heading,
 //   and qvel its world velocity and yaw rate. Mass and yaw inertia are the

@@ -207,38 +207,46 @@ double CoalesceSeconds(const sim::WorldDef& def, std::int64_t steps, bool sensor
 // by mj_step with each robot's drive forces (sim::ApplyMujocoDrive, the
 // model's actuation) written before each step, and nothing else: no body
 // states copied out, no ground friction laid along the motion (each puck
-// keeps the per-axis limits the MJCF starts with), no capacity check. That
-// is what any program driving these robots in MuJoCo pays.
+// keeps the per-axis limits the MJCF starts with), no capacity check inside
+// the loop. That is what any program driving these robots in MuJoCo pays.
+// Its contact capacity is the first guess doubled until a whole run drops
+// no contact (only that run is timed), so it works with as much room as
+// MujocoWorld grows to, not more (MuJoCo clears arrays of that size).
 double BareMujocoSeconds(const sim::WorldDef& def, std::int64_t steps,
                          const std::vector<behaviors::WheelCommand>& commands) {
   const sim::MujocoLayout layout = sim::MakeMujocoLayout(def);
   mjModel* m = sim::LoadMujocoXml(layout.xml);
-  m->nconmax *= 8;  // room from the start instead of growing
-  m->njmax *= 8;
-  m->nstack *= 8;
-  mjData* d = mj_makeData(m);
-  for (size_t k = 0; k < def.robots.size(); ++k) {
-    d->qpos[layout.robot_dof[k] + 2] = def.robots[k].pose.theta;
-  }
-  for (size_t k = 0; k < def.objects.size(); ++k) {
-    d->qpos[layout.object_dof[k] + 2] = def.objects[k].pose.theta;
-  }
-  mj_forward(m, d);
-  const std::size_t n = def.robots.size();
-  const auto start = Clock::now();
-  for (std::int64_t i = 0; i < steps; ++i) {
-    const behaviors::WheelCommand* row = commands.data() + static_cast<std::size_t>(i) * n;
-    for (int s = 0; s < layout.substeps; ++s) {
-      for (std::size_t k = 0; k < n; ++k) {
-        sim::ApplyMujocoDrive(layout.drives[k], row[k].left, row[k].right, d);
-      }
-      mj_step(m, d);
+  for (;;) {
+    mjData* d = mj_makeData(m);
+    for (size_t k = 0; k < def.robots.size(); ++k) {
+      d->qpos[layout.robot_dof[k] + 2] = def.robots[k].pose.theta;
     }
+    for (size_t k = 0; k < def.objects.size(); ++k) {
+      d->qpos[layout.object_dof[k] + 2] = def.objects[k].pose.theta;
+    }
+    mj_forward(m, d);
+    const std::size_t n = def.robots.size();
+    const auto start = Clock::now();
+    for (std::int64_t i = 0; i < steps; ++i) {
+      const behaviors::WheelCommand* row = commands.data() + static_cast<std::size_t>(i) * n;
+      for (int s = 0; s < layout.substeps; ++s) {
+        for (std::size_t k = 0; k < n; ++k) {
+          sim::ApplyMujocoDrive(layout.drives[k], row[k].left, row[k].right, d);
+        }
+        mj_step(m, d);
+      }
+    }
+    const double seconds = Seconds(start, Clock::now());
+    const bool dropped = d->warning[mjWARN_CONTACTFULL].number > 0 || d->warning[mjWARN_CNSTRFULL].number > 0;
+    mj_deleteData(d);
+    if (!dropped) {
+      mj_deleteModel(m);
+      return seconds;
+    }
+    m->nconmax *= 2;
+    m->njmax *= 2;
+    m->nstack *= 2;
   }
-  const double seconds = Seconds(start, Clock::now());
-  mj_deleteData(d);
-  mj_deleteModel(m);
-  return seconds;
 }
 
 // `bench sim --engine mujoco`: the throughput table for MuJoCo.
