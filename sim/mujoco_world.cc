@@ -86,7 +86,7 @@ class MjcfWriter {
 
  private:
   std::string Header(double dt) const;
-  void Geom(const Shape& shape, int body_index);
+  void Geom(const Shape& shape, int body_index, bool movable);
   void StaticBody(const Shape& shape, const Pose2& pose, int body_index);
   void PlanarBody(const Shape& shape, const Pose2& pose, double mass, double friction,
                   int body_index);
@@ -104,7 +104,8 @@ std::string MjcfWriter::Header(double dt) const {
   h << "<mujoco model=\"coalesce\">\n"
     << "<compiler angle=\"radian\" inertiafromgeom=\"false\"/>\n"
     << "<option timestep=\"" << Num(dt) << "\" gravity=\"0 0 0\" integrator=\"Euler\""
-    << " cone=\"elliptic\" jacobian=\"sparse\" solver=\"Newton\"/>\n";
+    << " cone=\"elliptic\" jacobian=\"sparse\" solver=\"Newton\">\n"
+    << "<flag multiccd=\"enable\"/></option>\n";
   // Contact and constraint capacity: a small first guess (a contact point
   // is three rows, a body's ground friction three), doubled on demand.
   // MuJoCo 2.2.2 allocates njmax x nv Jacobians and an njmax x njmax matrix
@@ -126,23 +127,35 @@ std::string MjcfWriter::Header(double dt) const {
   return h.str();
 }
 
-void MjcfWriter::Geom(const Shape& shape, int body_index) {
-  const double hz = MujocoWorld::kHalfHeight;
+// Every prism gets its own height, within 2 % of 2 kHalfHeight, all centred
+// at kHalfHeight, so no two caps are coplanar (a degenerate case for convex
+// collision). Nothing moves in z, so heights change no contact in the plane.
+double PrismHalfHeight(int body_index) {
+  const double golden = 0.6180339887498949;
+  const double f = body_index * golden - std::floor(body_index * golden);  // distinct in [0, 1)
+  return MujocoWorld::kHalfHeight * (0.98 + 0.04 * f);
+}
+
+void MjcfWriter::Geom(const Shape& shape, int body_index, bool movable) {
+  const double hz = PrismHalfHeight(body_index);
   if (shape.kind == ShapeKind::kCircle) {
     // A sphere, not a cylinder: every body's centre is at the same height
     // and nothing moves in z, so a sphere touches the other bodies exactly
-    // where the circle would, through MuJoCo's analytic sphere colliders.
-    // Two cylinders of equal height (coplanar caps) go through the general
-    // convex collider, which here reported deep false penetrations that
-    // shot a resting puck away at 44 m/s.
+    // where the circle would, through MuJoCo's analytic sphere colliders
+    // (cheaper and exact, where cylinders go through the convex collider).
     bodies_ << "<geom type=\"sphere\" size=\"" << Num(shape.radius) << "\"/>";
-  } else if (shape.kind == ShapeKind::kBox) {
+  } else if (shape.kind == ShapeKind::kBox && !movable) {
+    // Static boxes (walls, obstacles) use MuJoCo's box colliders. Movable
+    // boxes are meshes (below), colliding through the general convex
+    // collider with multi-point contacts (multiccd): MuJoCo 2.2.2's box-box
+    // collider reported false penetrations of 15-64 cm between two robots,
+    // which spun them at 16-30 rad/s and shot pucks away at up to 45 m/s.
     bodies_ << "<geom type=\"box\" size=\"" << Num(shape.half_extents.x) << " "
             << Num(shape.half_extents.y) << " " << Num(hz) << "\"/>";
   } else {
     // A prism of the outline; MuJoCo takes the convex hull (qhull).
     assets_ << "<mesh name=\"m" << body_index << "\" vertex=\"";
-    for (const Vec2& v : shape.vertices) {
+    for (const Vec2& v : WorldVertices(shape, Pose2{})) {
       assets_ << Num(v.x) << " " << Num(v.y) << " " << Num(-hz) << " " << Num(v.x) << " "
               << Num(v.y) << " " << Num(hz) << " ";
     }
@@ -154,7 +167,7 @@ void MjcfWriter::Geom(const Shape& shape, int body_index) {
 void MjcfWriter::StaticBody(const Shape& shape, const Pose2& pose, int body_index) {
   bodies_ << "<body pos=\"" << Num(pose.x) << " " << Num(pose.y) << " " << Num(MujocoWorld::kHalfHeight)
           << "\" euler=\"0 0 " << Num(pose.theta) << "\">";
-  Geom(shape, body_index);
+  Geom(shape, body_index, false);
   bodies_ << "</body>\n";
 }
 
@@ -173,7 +186,7 @@ void MjcfWriter::PlanarBody(const Shape& shape, const Pose2& pose, double mass, 
   for (const char* axis : axes) {
     bodies_ << "<joint type=\"" << axis << "\" frictionloss=\"" << Num(friction) << "\"/>\n";
   }
-  Geom(shape, body_index);
+  Geom(shape, body_index, true);
   bodies_ << "\n";
   dofs_ += 3;
 }
@@ -590,11 +603,17 @@ int MujocoWorld::ObjectBody(int object) const {
 }
 
 // Touching: penetrating or closer than kTouchDistance (see the header).
-// MuJoCo reports several points per touching pair (a box face on a box face
-// gives its corners); the interface reports one contact per pair, at the
-// mean point with the mean normal, as Box2D's manifold does.
+// MuJoCo reports several points per touching pair (a face on a face gives
+// points along the overlap, not always symmetric ones); the interface
+// reports one contact per pair, at the centre of the points' extent (the
+// middle of the overlap, where Box2D's two-point manifold has its mean)
+// with the mean normal.
 std::vector<Contact> MujocoWorld::Contacts() const {
-  std::map<std::pair<int, int>, std::pair<Contact, int>> pairs;  // ordered: deterministic
+  struct Pair {
+    Contact contact;
+    Vec2 lo{1e300, 1e300}, hi{-1e300, -1e300};
+  };
+  std::map<std::pair<int, int>, Pair> pairs;  // ordered: deterministic
   for (int i = 0; i < data_->ncon; ++i) {
     const mjContact& c = data_->contact[i];
     // Active contacts (exclude 0) and those in the touch band (1: "in gap").
@@ -605,17 +624,17 @@ std::vector<Contact> MujocoWorld::Contacts() const {
       std::swap(a, b);
       sign = -1;
     }
-    auto& [k, n] = pairs[{a, b}];
-    k.body_a = a;
-    k.body_b = b;
-    k.point = k.point + Vec2{c.pos[0], c.pos[1]};
-    k.normal = k.normal + sign * Vec2{c.frame[0], c.frame[1]};
-    ++n;
+    Pair& p = pairs[{a, b}];
+    p.contact.body_a = a;
+    p.contact.body_b = b;
+    p.contact.normal = p.contact.normal + sign * Vec2{c.frame[0], c.frame[1]};
+    p.lo = {std::min(p.lo.x, c.pos[0]), std::min(p.lo.y, c.pos[1])};
+    p.hi = {std::max(p.hi.x, c.pos[0]), std::max(p.hi.y, c.pos[1])};
   }
   std::vector<Contact> out;
-  for (auto& [key, value] : pairs) {
-    Contact k = value.first;
-    k.point = (1.0 / value.second) * k.point;
+  for (auto& [key, p] : pairs) {
+    Contact k = p.contact;
+    k.point = 0.5 * (p.lo + p.hi);
     const double len = Norm(k.normal);
     if (len > 0) k.normal = (1.0 / len) * k.normal;
     out.push_back(k);
