@@ -76,7 +76,6 @@ PlanarMass MassOf(const Shape& s) {
   return {centroid, j / area - Dot(centroid, centroid)};
 }
 
-
 // Writes the MJCF of a WorldDef: one MuJoCo body per Bodies() entry, in the
 // same order (MuJoCo body id = Bodies() index + 1), one geom each.
 class MjcfWriter {
@@ -113,8 +112,8 @@ std::string MjcfWriter::Header(double dt) const {
   // gigabytes at 1000 robots.
   const int movable = static_cast<int>(def_.objects.size() + def_.robots.size());
   const int contacts = movable / 4 + 32;
-  h << "<size nconmax=\"" << contacts << "\" njmax=\"" << 3 * contacts + 3 * def_.objects.size() + 48
-    << "\"/>\n";
+  h << "<size nconmax=\"" << contacts << "\" njmax=\""
+    << 3 * contacts + 3 * def_.objects.size() + 48 << "\"/>\n";
   // Critically damped contacts as stiff as the substep allows (solref's time
   // constant two steps); ground friction nearly hard, so a held box does
   // not creep.
@@ -165,8 +164,8 @@ void MjcfWriter::Geom(const Shape& shape, int body_index, bool movable) {
 }
 
 void MjcfWriter::StaticBody(const Shape& shape, const Pose2& pose, int body_index) {
-  bodies_ << "<body pos=\"" << Num(pose.x) << " " << Num(pose.y) << " " << Num(MujocoWorld::kHalfHeight)
-          << "\" euler=\"0 0 " << Num(pose.theta) << "\">";
+  bodies_ << "<body pos=\"" << Num(pose.x) << " " << Num(pose.y) << " "
+          << Num(MujocoWorld::kHalfHeight) << "\" euler=\"0 0 " << Num(pose.theta) << "\">";
   Geom(shape, body_index, false);
   bodies_ << "</body>\n";
 }
@@ -179,9 +178,9 @@ void MjcfWriter::PlanarBody(const Shape& shape, const Pose2& pose, double mass, 
   const double inertia = mass * pm.inertia_per_kg;
   bodies_ << "<body pos=\"" << Num(pose.x) << " " << Num(pose.y) << " "
           << Num(MujocoWorld::kHalfHeight) << "\">\n"
-          << "<inertial pos=\"" << Num(pm.centroid.x) << " " << Num(pm.centroid.y)
-          << " 0\" mass=\"" << Num(mass) << "\" diaginertia=\"" << Num(inertia) << " "
-          << Num(inertia) << " " << Num(inertia) << "\"/>\n";
+          << "<inertial pos=\"" << Num(pm.centroid.x) << " " << Num(pm.centroid.y) << " 0\" mass=\""
+          << Num(mass) << "\" diaginertia=\"" << Num(inertia) << " " << Num(inertia) << " "
+          << Num(inertia) << "\"/>\n";
   const char* axes[] = {"slide\" axis=\"1 0 0", "slide\" axis=\"0 1 0", "hinge\" axis=\"0 0 1"};
   for (const char* axis : axes) {
     bodies_ << "<joint type=\"" << axis << "\" frictionloss=\"" << Num(friction) << "\"/>\n";
@@ -255,7 +254,8 @@ std::vector<WallDef> Walls(const ArenaDef& a) {
 
 MujocoLayout MjcfWriter::Write() {
   MujocoLayout layout;
-  layout.substeps = std::max(1, static_cast<int>(std::ceil(def_.physics.time_step / kMaxSubstep - 1e-9)));
+  layout.substeps =
+      std::max(1, static_cast<int>(std::ceil(def_.physics.time_step / kMaxSubstep - 1e-9)));
   const double dt = def_.physics.time_step / layout.substeps;
   int index = 0;
   for (const WallDef& w : Walls(def_.arena)) StaticBody(w.shape, w.pose, index++);
@@ -273,8 +273,8 @@ MujocoLayout MjcfWriter::Write() {
     PlanarBody(type.shape, def_.robots[i].pose, type.mass, 0, index++);
     bodies_ << "</body>\n";
   }
-  layout.xml = Header(dt) + "<asset>\n" + assets_.str() + "</asset>\n<worldbody>\n" + bodies_.str() +
-               "</worldbody>\n</mujoco>\n";
+  layout.xml = Header(dt) + "<asset>\n" + assets_.str() + "</asset>\n<worldbody>\n" +
+               bodies_.str() + "</worldbody>\n</mujoco>\n";
   return layout;
 }
 
@@ -404,7 +404,8 @@ void MujocoWorld::BuildStates() {
 void MujocoWorld::Build() {
   BuildStates();
   body_of_geom_.assign(static_cast<size_t>(model_->ngeom), -1);
-  for (int g = 0; g < model_->ngeom; ++g) body_of_geom_[static_cast<size_t>(g)] = model_->geom_bodyid[g] - 1;
+  for (int g = 0; g < model_->ngeom; ++g)
+    body_of_geom_[static_cast<size_t>(g)] = model_->geom_bodyid[g] - 1;
   const double g = def_.physics.gravity;
   for (size_t i = 0; i < def_.objects.size(); ++i) {
     const ObjectDef& o = def_.objects[i];
@@ -482,7 +483,9 @@ void MujocoWorld::SetRobotEnabled(int robot, bool enabled) {
   if (!enabled) AlignGroundFriction();
 }
 
-bool MujocoWorld::RobotEnabled(int robot) const { return robots_.at(static_cast<size_t>(robot)).enabled; }
+bool MujocoWorld::RobotEnabled(int robot) const {
+  return robots_.at(static_cast<size_t>(robot)).enabled;
+}
 
 // Lays each active ground friction limit along the direction the body
 // slides in or, nearly at rest, the direction of the other forces on it in
@@ -543,7 +546,9 @@ void MujocoWorld::SubStep() {
   const double time = data_->time;
   for (;;) {
     mj_step(model_, data_);
-    if (data_->warning[mjWARN_CONTACTFULL].number == 0 && data_->warning[mjWARN_CNSTRFULL].number == 0) break;
+    if (data_->warning[mjWARN_CONTACTFULL].number == 0 &&
+        data_->warning[mjWARN_CNSTRFULL].number == 0)
+      break;
     GrowCapacity();
     std::copy(saved_.begin(), saved_.begin() + nv, data_->qpos);
     std::copy(saved_.begin() + nv, saved_.begin() + 2 * nv, data_->qvel);
@@ -574,7 +579,8 @@ void MujocoWorld::CheckFinite() {
   for (int k = 0; k < 3; ++k) {
     if (data_->warning[bad[k]].number > 0) {
       throw MujocoError("MuJoCo: non-finite " + std::string(names[k]) + " at step " +
-                        std::to_string(steps_) + " (dof " + std::to_string(data_->warning[bad[k]].lastinfo) +
+                        std::to_string(steps_) + " (dof " +
+                        std::to_string(data_->warning[bad[k]].lastinfo) +
                         "); the state was reset by MuJoCo, the run cannot go on");
     }
   }
@@ -593,12 +599,14 @@ void MujocoWorld::RefreshStates() {
 }
 
 int MujocoWorld::RobotBody(int robot) const {
-  if (robot < 0 || robot >= static_cast<int>(robots_.size())) throw std::out_of_range("robot index");
+  if (robot < 0 || robot >= static_cast<int>(robots_.size()))
+    throw std::out_of_range("robot index");
   return first_robot_ + robot;
 }
 
 int MujocoWorld::ObjectBody(int object) const {
-  if (object < 0 || object >= static_cast<int>(def_.objects.size())) throw std::out_of_range("object index");
+  if (object < 0 || object >= static_cast<int>(def_.objects.size()))
+    throw std::out_of_range("object index");
   return first_object_ + object;
 }
 
@@ -618,7 +626,8 @@ std::vector<Contact> MujocoWorld::Contacts() const {
     const mjContact& c = data_->contact[i];
     // Active contacts (exclude 0) and those in the touch band (1: "in gap").
     if (c.exclude > 1) continue;
-    int a = body_of_geom_[static_cast<size_t>(c.geom1)], b = body_of_geom_[static_cast<size_t>(c.geom2)];
+    int a = body_of_geom_[static_cast<size_t>(c.geom1)],
+        b = body_of_geom_[static_cast<size_t>(c.geom2)];
     double sign = 1;
     if (a > b) {
       std::swap(a, b);

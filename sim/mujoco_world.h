@@ -93,11 +93,11 @@ void ClearMujocoWarnings();
 
 // One robot's differential drive in a MuJoCo model (see the top comment).
 struct MujocoDrive {
-  int dof = 0;               // first qpos/qvel index of the robot (x, y, yaw)
-  double wheel_gain = 0;     // N per m/s of wheel speed error
-  double lateral_gain = 0;   // N per m/s of sideways speed
+  int dof = 0;                 // first qpos/qvel index of the robot (x, y, yaw)
+  double wheel_gain = 0;       // N per m/s of wheel speed error
+  double lateral_gain = 0;     // N per m/s of sideways speed
   double max_wheel_force = 0;  // N
-  double wheel_base = 0;     // m
+  double wheel_base = 0;       // m
 };
 
 // Writes the drive's generalized forces for wheel speed commands `left`,
@@ -108,8 +108,8 @@ void ApplyMujocoDrive(const MujocoDrive& drive, double left, double right, mjDat
 // How a WorldDef becomes a MuJoCo model; shared with `coalesce bench sim`,
 // whose bare MuJoCo loop steps the same model without this class.
 struct MujocoLayout {
-  std::string xml;          // the MJCF text
-  int substeps = 1;         // MuJoCo steps per World::Step
+  std::string xml;   // the MJCF text
+  int substeps = 1;  // MuJoCo steps per World::Step
   // Joint addresses: robot i's first qpos/qvel index is robot_dof[i] (x, y,
   // yaw follow), object j's object_dof[j].
   std::vector<int> robot_dof;
@@ -167,9 +167,9 @@ class MujocoWorld : public World {
  private:
   struct Ground {  // ground friction of one planar body
     int dof = 0;
-    double force = 0;   // N, mu m g
-    double torque = 0;  // N m
-    bool active = false;  // objects always, robots while stopped
+    double force = 0;             // N, mu m g
+    double torque = 0;            // N m
+    bool active = false;          // objects always, robots while stopped
     double dir_x = 1, dir_y = 0;  // unit direction the friction limit is laid along
   };
   struct RobotRuntime {
@@ -198,11 +198,11 @@ class MujocoWorld : public World {
   std::vector<RobotRuntime> robots_;
   std::vector<Ground> grounds_;
   std::vector<BodyState> bodies_;
-  std::vector<int> body_of_geom_;   // Bodies() index per MuJoCo geom
-  std::vector<int> dof_of_body_;    // first dof per Bodies() entry, -1 if static
-  std::vector<Pose2> start_;        // per Bodies() entry
-  std::vector<double> saved_;       // qpos, qvel, qacc_warmstart before a substep
-  std::vector<double> friction_;    // per dof: its friction row's force, last substep
+  std::vector<int> body_of_geom_;  // Bodies() index per MuJoCo geom
+  std::vector<int> dof_of_body_;   // first dof per Bodies() entry, -1 if static
+  std::vector<Pose2> start_;       // per Bodies() entry
+  std::vector<double> saved_;      // qpos, qvel, qacc_warmstart before a substep
+  std::vector<double> friction_;   // per dof: its friction row's force, last substep
   int first_object_ = 0;
   int first_robot_ = 0;
   int growths_ = 0;

@@ -61,8 +61,12 @@ void RunFor(World& w, double seconds) {
   for (int i = 0; i < n; ++i) w.Step();
 }
 
-const BodyState& Robot(const World& w, int i) { return w.Bodies()[static_cast<size_t>(w.RobotBody(i))]; }
-const BodyState& Object(const World& w, int i) { return w.Bodies()[static_cast<size_t>(w.ObjectBody(i))]; }
+const BodyState& Robot(const World& w, int i) {
+  return w.Bodies()[static_cast<size_t>(w.RobotBody(i))];
+}
+const BodyState& Object(const World& w, int i) {
+  return w.Bodies()[static_cast<size_t>(w.ObjectBody(i))];
+}
 
 double ForwardSpeed(const BodyState& s) {
   return std::cos(s.pose.theta) * s.velocity.x + std::sin(s.pose.theta) * s.velocity.y;
@@ -293,7 +297,8 @@ TEST(MujocoWorldTest, WallsStopARobot) {
   EXPECT_GT(s.pose.x + 0.225, 10 - 0.01);
   bool touches_wall = false;
   for (const Contact& c : w->Contacts()) {
-    touches_wall |= c.body_b == w->RobotBody(0) && w->Bodies()[static_cast<size_t>(c.body_a)].kind == BodyKind::kWall;
+    touches_wall |= c.body_b == w->RobotBody(0) &&
+                    w->Bodies()[static_cast<size_t>(c.body_a)].kind == BodyKind::kWall;
   }
   EXPECT_TRUE(touches_wall);
 }
@@ -437,7 +442,8 @@ TEST(MujocoErrorsTest, MujocoErrorThrowsInsteadOfExiting) {
 
 TEST(MujocoErrorsTest, BadModelTextThrowsWithMujocosMessage) {
   try {
-    mj_deleteModel(LoadMujocoXml("<mujoco><worldbody><geom type=\"sphere\"/></worldbody></mujoco>"));
+    mj_deleteModel(
+        LoadMujocoXml("<mujoco><worldbody><geom type=\"sphere\"/></worldbody></mujoco>"));
     FAIL() << "expected a throw";
   } catch (const MujocoError& e) {
     EXPECT_NE(std::string(e.what()).find("size"), std::string::npos) << e.what();
