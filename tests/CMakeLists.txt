@@ -23,6 +23,12 @@ coalesce_add_scenario_tests(DIRECTORY ${PROJECT_SOURCE_DIR}/scenarios COMMAND co
                             WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 coalesce_add_scenario_tests(DIRECTORY ${PROJECT_SOURCE_DIR}/scenarios/papers COMMAND coalesce
                             WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+# Parity: every physics scenario again on MuJoCo, against the same expect:
+# (tools/engine-parity tabulates both engines; tools/bench/results/engines.txt).
+foreach(dir scenarios scenarios/papers)
+  coalesce_add_scenario_tests(DIRECTORY ${PROJECT_SOURCE_DIR}/${dir} PREFIX scenario_mujoco PHYSICS_ONLY
+                              COMMAND coalesce ARGS --engine mujoco WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+endforeach()
 # Physics paper scenarios whose expect: also holds the papers' allocations
 # (coalitions, leaders, scores at the start poses): `coalesce allocate` checks those.
 foreach(name chen2011_section5_run ren2021_table1_run)
@@ -32,6 +38,7 @@ endforeach()
 coalesce_test(sim_world_tests
   SOURCES sim/box2d_world_test.cc sim/determinism_test.cc sim/validate_test.cc
   LIBS coalesce_sim)
+coalesce_test(sim_mujoco_tests SOURCES sim/mujoco_world_test.cc LIBS coalesce_sim)
 coalesce_test(cli_world_tests SOURCES cli/world_loader_test.cc LIBS coalesce_cli)
 target_compile_definitions(cli_world_tests PRIVATE COALESCE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 coalesce_test(sim_render_tests SOURCES sim/render_test.cc LIBS coalesce_sim)

@@ -16,6 +16,7 @@
 #include <atomic>
 #include <csignal>
 
+#include "sim/world_factory.h"
 #include "tools/cli/app.h"
 #include "tools/cli/params.h"
 #include "tools/cli/run.h"
@@ -49,6 +50,7 @@ flags:
                          ftc.lambda=0.5); repeatable; as for 'coalesce allocate'
   --realtime-factor X    pace the run at X times real time (default: as fast as it goes)
   --keep-partial         on SIGINT/SIGTERM keep the staging folder OUT.partial-PID
+  --engine E             box2d or mujoco: overrides the scenario's engine:
   --quiet                no progress bar and no per-criterion lines
   --help                 this text
 
@@ -66,6 +68,7 @@ struct RunFlags {
   std::optional<bool> video;
   std::string method;
   std::vector<std::string> params;  // KEY=VALUE
+  std::optional<std::string> engine;
   double realtime_factor = 0;
   bool quiet = false;
   bool keep_partial = false;
@@ -127,6 +130,14 @@ int ParseFlags(const std::vector<std::string>& args, RunFlags& f, Io& io) {
         return kExitBadInput;
       }
       (a == "--method" ? f.method : f.params.emplace_back()) = args[++i];
+    } else if (a == "--engine") {
+      const auto& names = sim::EngineNames();
+      if (i + 1 >= args.size() || std::find(names.begin(), names.end(), args[i + 1]) == names.end()) {
+        io.err << "coalesce run: --engine: expected box2d or mujoco, got "
+               << (i + 1 < args.size() ? "\"" + args[i + 1] + "\"" : "nothing") << "\n";
+        return kExitBadInput;
+      }
+      f.engine = args[++i];
     } else if (a == "--keep-partial") {
       f.keep_partial = true;
     } else if (a == "--video") {
@@ -216,6 +227,7 @@ RunOptions OptionsOf(const RunFlags& flags) {
   o.seed = flags.seed;
   o.duration = flags.duration;
   o.method = flags.method;
+  o.engine = flags.engine;
   for (const std::string& p : flags.params) SetParam(o.params, p);
   return o;
 }

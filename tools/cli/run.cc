@@ -8,6 +8,7 @@
 #include "allocation/method.h"
 #include "behaviors/wander.h"
 #include "sim/rng.h"
+#include "sim/world_factory.h"
 #include "tools/cli/params.h"
 
 namespace coalesce::cli {
@@ -142,6 +143,7 @@ Run::Run(const LoadedScenario& scenario, RunOptions options)
     : scenario_(scenario), settings_(scenario.scenario) {
   if (options.seed) settings_.seed = *options.seed;
   if (options.duration) settings_.duration = *options.duration;
+  if (options.engine) settings_.engine = *options.engine;
   steps_ = StepCount(settings_, options.duration.has_value());
   const ProblemFile* problem = scenario_.problem ? &*scenario_.problem : nullptr;
   if (!options.method.empty()) CheckMethodName(options.method);
@@ -157,7 +159,7 @@ Run::Run(const LoadedScenario& scenario, RunOptions options)
     CheckParams(method_, options.params);
     params_ = MergeParams(file_method ? problem->params : allocation::Tree(), options.params);
   }
-  world_ = sim::MakeBox2dWorld(settings_.world);
+  world_ = sim::MakeWorld(settings_.engine, settings_.world);
   sensors_ = std::make_unique<sim::SensorSystem>(settings_.world, settings_.seed);
   if (!method_.empty()) {
     std::vector<behaviors::TaskSpec> specs;

@@ -62,6 +62,7 @@ LoadedScenario LoadRunScenario(const std::string& path);
 struct RunOptions {
   std::optional<std::uint64_t> seed;
   std::optional<double> duration;  // s, (0, kMaxDuration]
+  std::optional<std::string> engine;  // "box2d" | "mujoco" (sim::EngineNames())
   std::string method;              // an allocation::Registry name; "": the file's (default optimal)
   allocation::Tree params;         // a map merged over the file's allocation.params
 };
