@@ -69,7 +69,17 @@ Recorder::Recorder(const std::string& out_dir, const RunInfo& info, const Record
 }
 
 Recorder::~Recorder() {
-  if (!committed_) Abort();
+  if (!committed_ && !kept_) Abort();
+}
+
+void Recorder::Keep() {
+  if (committed_ || aborted_ || kept_) return;
+  kept_ = true;
+  CloseFiles();
+  if (video_) {
+    video_->Close();
+    video_.reset();
+  }
 }
 
 void Recorder::CloseFiles() {

@@ -93,6 +93,9 @@ class Recorder {
   void Commit();
   // Removes the staging folder; nothing is left. Safe to call twice.
   void Abort();
+  // Closes the files and leaves the staging folder as it is, uncommitted
+  // (a stopped run kept for inspection); nothing is written after.
+  void Keep();
 
   bool committed() const { return committed_; }
   const std::string& out_dir() const { return out_dir_; }
@@ -113,6 +116,7 @@ class Recorder {
   std::FILE* trajectories_ = nullptr;
   bool committed_ = false;
   bool aborted_ = false;
+  bool kept_ = false;
 
   std::size_t body_count_ = 0;
   MotionTracker motion_;

@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -64,6 +65,35 @@ class Counter : public RunObserver {
   std::vector<std::string> events;
 };
 
+// Kills and reaps a forked child whose test failed before it finished, so
+// no run of 100000 simulated seconds outlives the test.
+struct ChildGuard {
+  pid_t pid;
+  ~ChildGuard() {
+    if (pid <= 0) return;
+    kill(pid, SIGKILL);
+    waitpid(pid, nullptr, 0);
+  }
+};
+
+// Starts `coalesce ARGS...` in a child process; its exit status is the
+// command's.
+pid_t StartChild(const std::vector<std::string>& args) {
+  const pid_t child = fork();
+  if (child == 0) {
+    std::ostringstream o, e;
+    Io io{o, e, false};
+    _exit(cli::Main(args, io));
+  }
+  return child;
+}
+
+// Waits (up to a minute: a loaded machine starts slowly) for `path`.
+bool AppearsWithinAMinute(const fs::path& path) {
+  for (int i = 0; i < 1200 && !fs::exists(path); ++i) usleep(50000);
+  return fs::exists(path);
+}
+
 int CountLines(const fs::path& file) {
   std::ifstream in(file);
   int n = 0;
@@ -73,7 +103,7 @@ int CountLines(const fs::path& file) {
 
 TEST_F(RunApiTest, SteppedRunMeasuresWhatHappenedAndWritesNothing) {
   const LoadedScenario s = LoadRunScenario(Write("s.yaml", kScenario).string());
-  Run run(s);
+  cli::Run run(s);
   Counter counter;
   run.AddObserver(&counter);
   int steps = 0;
@@ -88,8 +118,11 @@ TEST_F(RunApiTest, SteppedRunMeasuresWhatHappenedAndWritesNothing) {
   EXPECT_EQ(counter.finishes, 1);
   EXPECT_NEAR(counter.last_time, 3.0, 1e-9);
   ASSERT_EQ(r.motions.size(), 3u);  // a, b, box1
-  EXPECT_EQ(r.motions[0].id, "a");
-  EXPECT_NEAR(r.motions[0].last.x, 1.6, 0.1);  // 0.3 m/s for 2 s
+  const auto a = std::find_if(r.motions.begin(), r.motions.end(),
+                              [](const sim::BodyMotion& m) { return m.id == "a"; });
+  ASSERT_NE(a, r.motions.end());
+  EXPECT_NEAR(a->last.x, 1.6, 0.1);  // 0.3 m/s for 2 s
+  EXPECT_NEAR(a->distance, 0.6, 0.05);
   EXPECT_TRUE(r.passed);
   EXPECT_TRUE(counter.passed);
   EXPECT_EQ(r.seed, 5u);
@@ -105,7 +138,7 @@ TEST_F(RunApiTest, TheOutputObserverWritesWhatTheCommandWrites) {
   ASSERT_EQ(Run({file.string(), "--out", (dir_ / "cli").string(), "--quiet"}), kExitOk) << err_.str();
 
   const LoadedScenario s = LoadRunScenario(file.string());
-  Run run(s);
+  cli::Run run(s);
   OutputOptions oo;
   oo.out_dir = (dir_ / "api").string();
   RunOutput output(run, oo);
@@ -130,7 +163,7 @@ TEST_F(RunApiTest, OptionsOverrideSeedAndDuration) {
   RunOptions o;
   o.seed = 9;
   o.duration = 1.0;
-  Run run(s, o);
+  cli::Run run(s, o);
   const RunResult r = run.RunToEnd();
   EXPECT_EQ(r.seed, 9u);
   EXPECT_NEAR(r.simulated, 1.0, 1e-9);
@@ -142,10 +175,10 @@ TEST_F(RunApiTest, RefusesDurationsBeyondTheMaximumAndUnknownMethods) {
   const LoadedScenario s = LoadRunScenario(Write("s.yaml", kScenario).string());
   RunOptions o;
   o.duration = 2 * kMaxDuration;
-  EXPECT_THROW(Run(s, o), LoadError);
+  EXPECT_THROW(cli::Run(s, o), LoadError);
   RunOptions m;
   m.method = "no-such-method";
-  EXPECT_THROW(Run(s, m), UsageError);
+  EXPECT_THROW(cli::Run(s, m), UsageError);
 
   const fs::path out = dir_ / "out";
   EXPECT_EQ(Run({(dir_ / "s.yaml").string(), "--duration", "2e17", "--out", out.string()}), kExitBadInput);
@@ -209,26 +242,45 @@ TEST_F(RunApiTest, MethodFlagRunsTheLiveLoopWithAnotherMethod) {
 TEST_F(RunApiTest, SigintStopsTheRunAndLeavesNothing) {
   const fs::path file = Write("s.yaml", kScenario);
   const fs::path out = dir_ / "out";
-  const pid_t child = fork();
-  ASSERT_GE(child, 0);
-  if (child == 0) {
-    std::ostringstream o, e;
-    Io io{o, e, false};
-    _exit(cli::Main({"run", file.string(), "--duration", "100000", "--realtime-factor", "1",
-                     "--out", out.string(), "--quiet"},
-                    io));
-  }
+  ChildGuard guard{StartChild({"run", file.string(), "--duration", "100000", "--realtime-factor", "1",
+                               "--out", out.string(), "--quiet"})};
+  const pid_t child = guard.pid;
+  ASSERT_GT(child, 0);
   // The staging folder appears once the run has started.
   const fs::path staging = out.string() + ".partial-" + std::to_string(child);
-  for (int i = 0; i < 200 && !fs::exists(staging); ++i) usleep(50000);
-  ASSERT_TRUE(fs::exists(staging));
+  ASSERT_TRUE(AppearsWithinAMinute(staging));
   kill(child, SIGINT);
   int status = 0;
   ASSERT_EQ(waitpid(child, &status, 0), child);
+  guard.pid = 0;
   ASSERT_TRUE(WIFEXITED(status));
   EXPECT_EQ(WEXITSTATUS(status), kExitInterrupted);
   EXPECT_FALSE(fs::exists(out));
   EXPECT_FALSE(fs::exists(staging));
+}
+
+// With --keep-partial the staging folder stays, uncommitted, with what was
+// recorded up to the signal.
+TEST_F(RunApiTest, SigintWithKeepPartialKeepsTheStagingFolder) {
+  const fs::path file = Write("s.yaml", kScenario);
+  const fs::path out = dir_ / "out";
+  ChildGuard guard{StartChild({"run", file.string(), "--duration", "100000", "--realtime-factor", "1",
+                               "--out", out.string(), "--quiet", "--keep-partial"})};
+  const pid_t child = guard.pid;
+  ASSERT_GT(child, 0);
+  const fs::path staging = out.string() + ".partial-" + std::to_string(child);
+  ASSERT_TRUE(AppearsWithinAMinute(staging));
+  usleep(200000);
+  kill(child, SIGTERM);
+  int status = 0;
+  ASSERT_EQ(waitpid(child, &status, 0), child);
+  guard.pid = 0;
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), kExitInterrupted);
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_TRUE(fs::exists(staging / "trajectories.csv"));
+  EXPECT_GT(CountLines(staging / "trajectories.csv"), 1);
+  fs::remove_all(staging);
 }
 
 }  // namespace

@@ -239,6 +239,9 @@ void PrintResult(Io& io, const RunResult& r, bool quiet, const std::string& out)
 int RunCommand(const std::vector<std::string>& args, Io& io) {
   RunFlags flags;
   if (int rc = ParseFlags(args, flags, io); rc != kExitOk) return rc < 0 ? kExitOk : rc;
+  // Before anything is written, so a signal never finds a staging folder
+  // without the handler that removes it.
+  const StopSignals signals;
   RunOptions options;
   try {
     options = OptionsOf(flags);
@@ -259,10 +262,9 @@ int RunCommand(const std::vector<std::string>& args, Io& io) {
     Progress progress(io, flags.realtime_factor, io.interactive && !flags.quiet);
     run.AddObserver(&output);
     if (flags.realtime_factor > 0 || (io.interactive && !flags.quiet)) run.AddObserver(&progress);
-    const StopSignals signals;
     while (!run.Done() && signals.received() == 0) run.Step();
     if (const int sig = signals.received(); sig != 0) {
-      if (!flags.keep_partial) output.Abort();
+      flags.keep_partial ? output.Keep() : output.Abort();
       io.err << "coalesce run: stopped by " << (sig == SIGINT ? "SIGINT" : "SIGTERM") << " at t = "
              << run.Time() << " s; "
              << (flags.keep_partial ? "kept the partial output in " + output.staging_dir()

@@ -29,6 +29,7 @@
 #include "sim/motion.h"
 #include "sim/sensors.h"
 #include "sim/world.h"
+#include "tools/cli/params.h"
 #include "tools/cli/problem_loader.h"
 #include "tools/cli/run_expectations.h"
 #include "tools/cli/scenario_loader.h"
@@ -127,8 +128,8 @@ class Run {
  public:
   // Builds the world (the scenario's engine), the sensors, the controllers
   // and, with tasks, the live loop. `scenario` must outlive the run. Throws
-  // LoadError for options that do not fit the scenario (a method or
-  // parameter the registry rejects, a duration out of range).
+  // LoadError for a duration out of range and UsageError for a method the
+  // registry does not know.
   Run(const LoadedScenario& scenario, RunOptions options = {});
   ~Run();
   Run(const Run&) = delete;

@@ -32,8 +32,10 @@ class RunOutput : public RunObserver {
   // Writes summary.json's sections and commits the folder.
   void OnFinish(const Run& run, const RunResult& result) override;
 
-  // Removes the staging folder (a run stopped before its end).
+  // A run stopped before its end: remove the staging folder, or keep it
+  // uncommitted for inspection.
   void Abort() { recorder_.Abort(); }
+  void Keep() { recorder_.Keep(); }
   const std::string& staging_dir() const { return recorder_.staging_dir(); }
 
  private:
