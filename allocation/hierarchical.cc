@@ -692,7 +692,8 @@ void RegisterHierarchical(Registry& registry) {
                      "Ren et al.: managers in layers, bottom-up resource vectors, top-down "
                      "Algorithm 1, matching degree (eq. 2) within [sigma1, sigma2] (eq. 5)",
                      HierarchicalParamSpecs(),
-                     [] { return std::make_unique<HierarchicalCoalition>(); }});
+                     [] { return std::make_unique<HierarchicalCoalition>(); },
+                     [](const Problem&, const Tree& params) { HierarchicalParams::FromTree(params); }});
 }
 
 }  // namespace coalesce::allocation

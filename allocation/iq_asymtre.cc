@@ -673,7 +673,13 @@ void RegisterIqAsymtre(Registry& registry) {
   registry.Register({"iq-asymtre",
                      "IQ-ASyMTRe (Zhang and Parker): executable coalitions from schemas and live "
                      "sensing, expected cost vs reward, Easy and IMS auctions with find-entity plans",
-                     IqAsymtreParamSpecs(), [] { return std::make_unique<IqAsymtre>(); }});
+                     IqAsymtreParamSpecs(), [] { return std::make_unique<IqAsymtre>(); },
+                     [](const Problem& problem, const Tree& params) {
+                       const IqAsymtreConfig config = ParseIqAsymtreParams(params);
+                       for (int t = 0; t < static_cast<int>(problem.tasks.size()); ++t) {
+                         ParseIqTask(problem, t, config);
+                       }
+                     }});
 }
 
 }  // namespace coalesce::allocation

@@ -810,7 +810,8 @@ void RegisterLeaderFollower(Registry& registry) {
        "distance, refinement B.1-B.4, smallest coalition then largest utility (15)",
        {{"monitoring_distance", "number", "3", "d > 0",
          "A.2 monitoring distance d [m]: followers lie closer than d to their leader"}},
-       [] { return std::make_unique<LeaderFollowerMethod>(); }});
+       [] { return std::make_unique<LeaderFollowerMethod>(); },
+       [](const Problem&, const Tree& params) { ParseLeaderFollowerParams(params); }});
   registry.Register(
       {"exhaustive-15",
        "Chen et al. 2011 section V comparison: every feasible coalition, allocated by "
@@ -821,7 +822,8 @@ void RegisterLeaderFollower(Registry& registry) {
          "monitoring: leader-follower coalitions only (the paper's comparison); all: every subset"},
         {"max_pool", "integer", "20", "[1, 30]",
          "a leader with more candidate members leaves the task unassigned (2^n search)"}},
-       [] { return std::make_unique<Exhaustive15Method>(); }});
+       [] { return std::make_unique<Exhaustive15Method>(); },
+       [](const Problem&, const Tree& params) { ParseExhaustive15Params(params); }});
 }
 
 }  // namespace coalesce::allocation

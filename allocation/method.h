@@ -37,6 +37,10 @@ struct MethodInfo {
   std::string help;         // one line
   std::vector<ParamSpec> params;
   std::function<std::unique_ptr<Method>()> make;
+  // Optional: reads `params` (and the tasks' own params) as Allocate would
+  // and throws the InputError Allocate would throw, without allocating, so a
+  // loader rejects a bad parameter with its position before a run starts.
+  std::function<void(const Problem& problem, const Tree& params)> check_params;
 };
 
 class Registry {
@@ -58,6 +62,11 @@ class Registry {
 // `unassigned` and `idle` consistently. Throws InputError for an unknown method
 // (path "allocation.method") or a bad parameter.
 Result RunMethod(const std::string& name, const Problem& problem, const Tree& params);
+
+// Checks `params` for method `name` on `problem` with the method's
+// check_params (nothing for a method without one); throws the InputError
+// RunMethod would throw for a bad parameter or an unknown method.
+void CheckMethodParams(const std::string& name, const Problem& problem, const Tree& params);
 
 // Each built-in method registers itself through one of these (one per file).
 void RegisterLeaderFollower(Registry& registry);  // leader-follower, exhaustive-15

@@ -348,14 +348,27 @@ bool EnumerateMinimalCoalitions(const Problem& problem, int task, int max_size,
   return true;
 }
 
-Result OptimalMethod::Allocate(const Problem& problem, const Tree& params) const {
+struct OptimalParams {
+  int max_size = 0;
+  long long node_limit = 5000000;
+};
+
+OptimalParams ParseOptimalParams(const Tree& params) {
   params.CheckKeys({"max_coalition_size", "node_limit"});
-  const int max_size = params.Find("max_coalition_size") != nullptr
-                           ? static_cast<int>(params.At("max_coalition_size").AsInt(0, 1000000))
-                           : 0;
-  const long long node_limit = params.Find("node_limit") != nullptr
-                                   ? params.At("node_limit").AsInt(1, 1000000000000LL)
-                                   : 5000000;
+  OptimalParams p;
+  if (params.Find("max_coalition_size") != nullptr) {
+    p.max_size = static_cast<int>(params.At("max_coalition_size").AsInt(0, 1000000));
+  }
+  if (params.Find("node_limit") != nullptr) {
+    p.node_limit = params.At("node_limit").AsInt(1, 1000000000000LL);
+  }
+  return p;
+}
+
+Result OptimalMethod::Allocate(const Problem& problem, const Tree& params) const {
+  const OptimalParams parsed = ParseOptimalParams(params);
+  const int max_size = parsed.max_size;
+  const long long node_limit = parsed.node_limit;
   Result result;
   result.method = "optimal";
   Search search;
@@ -440,7 +453,8 @@ void RegisterOptimal(Registry& registry) {
            "coalitions enumerated plus search nodes; when reached the result is not proven "
            "optimal (stats.extra.proven_optimal = 0)"},
       },
-      [] { return std::make_unique<OptimalMethod>(); }});
+      [] { return std::make_unique<OptimalMethod>(); },
+      [](const Problem&, const Tree& params) { ParseOptimalParams(params); }});
 }
 
 }  // namespace coalesce::allocation

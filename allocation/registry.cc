@@ -43,7 +43,9 @@ std::vector<const MethodInfo*> Registry::List() const {
   return out;
 }
 
-Result RunMethod(const std::string& name, const Problem& problem, const Tree& params) {
+namespace {
+
+const MethodInfo& FindOrThrow(const std::string& name) {
   const MethodInfo* info = Registry::Global().Find(name);
   if (info == nullptr) {
     std::string names;
@@ -52,6 +54,18 @@ Result RunMethod(const std::string& name, const Problem& problem, const Tree& pa
     }
     throw InputError("allocation.method", "one of {" + names + "}", "\"" + name + "\"");
   }
+  return *info;
+}
+
+}  // namespace
+
+void CheckMethodParams(const std::string& name, const Problem& problem, const Tree& params) {
+  const MethodInfo& info = FindOrThrow(name);
+  if (info.check_params) info.check_params(problem, params);
+}
+
+Result RunMethod(const std::string& name, const Problem& problem, const Tree& params) {
+  const MethodInfo* info = &FindOrThrow(name);
   ValidateProblem(problem);
   Result result = info->make()->Allocate(problem, params);
   result.method = name;

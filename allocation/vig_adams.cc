@@ -898,7 +898,17 @@ void RegisterVigAdams(Registry& registry) {
   registry.Register({"vig-adams",
                      "Vig and Adams: Shehory-Kraus coalition formation modified for robots "
                      "(CSP locational constraints, balance and fault-tolerance coefficients)",
-                     VigAdamsParamSpecs(), [] { return std::make_unique<VigAdams>(); }});
+                     VigAdamsParamSpecs(), [] { return std::make_unique<VigAdams>(); },
+                     [](const Problem& problem, const Tree& params) {
+                       VigAdamsOptions::FromParams(params);
+                       for (size_t t = 0; t < problem.tasks.size(); ++t) {
+                         const Tree& tp = problem.tasks[t].params;
+                         if (const Tree* c = tp.is_map() ? tp.Find("cost_unused") : nullptr) {
+                           ParseUnusedCost(*c, PathOr(*c, "tasks[" + std::to_string(t) +
+                                                              "].params.cost_unused"));
+                         }
+                       }
+                     }});
 }
 
 }  // namespace coalesce::allocation

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "sim/overlap.h"
+#include "sim/sensor_readings.h"
 #include "sim/world_def.h"
 
 namespace coalesce::sim {
@@ -19,6 +20,27 @@ constexpr double kTouchTolerance = 1e-9;
 // polygon with such vertices would silently change shape.
 constexpr double kMinPolygonEdge = 0.005;
 constexpr size_t kMaxPolygonVertices = 8;
+
+// Box2D stores positions, angles and mass properties in single-precision
+// floats and asserts (b2IsValid) on a non-finite one, so every number that
+// reaches it is bounded well inside the float range, where it also keeps
+// millimetre precision. The ranges are documented in worlds/README.md.
+constexpr double kMaxLength = 1000;      // m: arena sides, sizes, |coordinates|
+constexpr double kMinLength = 0.005;     // m: radii, wheel base; Box2D's linear slop
+constexpr double kMaxAngle = 100;        // rad: |theta|, 16 turns
+constexpr double kMinMass = 1e-3;        // kg; Box2D inverts masses
+constexpr double kMaxMass = 1e5;         // kg
+constexpr double kMaxFriction = 10;      // Coulomb coefficient
+constexpr double kMaxForce = 1e5;        // N
+constexpr double kMaxWheelSpeed = 100;   // m/s: under 2 m (Box2D's b2_maxTranslation) a step
+constexpr double kMaxGravity = 100;      // m/s^2
+constexpr double kMinTimeStep = 1e-4;    // s
+constexpr double kMaxTimeStep = 0.1;     // s
+constexpr double kMaxRate = 1000;        // Hz: device update rates
+constexpr double kMaxAttribute = 1e9;    // |any other device attribute|
+constexpr int kMaxBeams = 4096;          // laser beams; a scan is ray cast every step
+constexpr int kMaxSonarCount = 64;       // transducers on a ring
+constexpr int kMaxSonarRays = 64;        // rays per transducer cone
 
 std::string Num(double v) {
   std::ostringstream os;
@@ -71,22 +93,68 @@ class Validator {
     }
     return true;
   }
-  bool FinitePose(const std::string& path, const Pose2& p) {
-    if (std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.theta)) return true;
-    Add(path, "a pose of finite numbers", "(" + Num(p.x) + ", " + Num(p.y) + ", " + Num(p.theta) + ")");
+  // A finite number in [lo, hi] (in (lo, hi] when `lo_open`).
+  bool InRange(const std::string& path, double v, double lo, double hi, bool lo_open = false) {
+    if (!std::isfinite(v)) {
+      Add(path, "a finite number", NumberGot(v));
+      return false;
+    }
+    if (v < lo || v > hi || (lo_open && v == lo)) {
+      Add(path, std::string("a number in ") + (lo_open ? "(" : "[") + Num(lo) + ", " + Num(hi) + "]",
+          NumberGot(v));
+      return false;
+    }
+    return true;
+  }
+  // A finite number > 0 and at most `hi`.
+  bool Positive(const std::string& path, double v, double hi) {
+    return Positive(path, v) && InRange(path, v, 0, hi, true);
+  }
+  bool NonNegative(const std::string& path, double v, double hi) {
+    return NonNegative(path, v) && InRange(path, v, 0, hi);
+  }
+  // A whole number in [lo, hi].
+  bool WholeInRange(const std::string& path, double v, int lo, int hi) {
+    if (std::isfinite(v) && v == std::floor(v) && v >= lo && v <= hi) return true;
+    Add(path, "a whole number in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]",
+        NumberGot(v));
     return false;
+  }
+  bool FinitePose(const std::string& path, const Pose2& p) {
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.theta)) {
+      Add(path, "a pose of finite numbers",
+          "(" + Num(p.x) + ", " + Num(p.y) + ", " + Num(p.theta) + ")");
+      return false;
+    }
+    if (std::fabs(p.x) > kMaxLength || std::fabs(p.y) > kMaxLength) {
+      Add(path, "a pose with |x|, |y| <= " + Num(kMaxLength) + " m",
+          "(" + Num(p.x) + ", " + Num(p.y) + ", " + Num(p.theta) + ")");
+      return false;
+    }
+    if (std::fabs(p.theta) > kMaxAngle) {
+      Add(path, "a pose with |theta| <= " + Num(kMaxAngle) + " rad",
+          "(" + Num(p.x) + ", " + Num(p.y) + ", " + Num(p.theta) + ")");
+      return false;
+    }
+    return true;
   }
 
   // `prefix` is the map holding the shape keys (size, radius, vertices).
   bool CheckShape(const std::string& prefix, const Shape& s) {
     switch (s.kind) {
       case ShapeKind::kCircle:
-        return Positive(prefix + ".radius", s.radius);
+        return Positive(prefix + ".radius", s.radius) &&
+               InRange(prefix + ".radius", s.radius, kMinLength, kMaxLength);
       case ShapeKind::kBox: {
         const std::string path = prefix + ".size";
         for (double h : {s.half_extents.x, s.half_extents.y}) {
           if (!std::isfinite(h) || !(h > 0)) {
             Add(path, "two finite positive sizes",
+                "(" + Num(2 * s.half_extents.x) + ", " + Num(2 * s.half_extents.y) + ")");
+            return false;
+          }
+          if (2 * h > kMaxLength) {
+            Add(path, "two sizes of at most " + Num(kMaxLength) + " m",
                 "(" + Num(2 * s.half_extents.x) + ", " + Num(2 * s.half_extents.y) + ")");
             return false;
           }
@@ -116,6 +184,11 @@ class Validator {
     for (const Vec2& p : v) {
       if (!std::isfinite(p.x) || !std::isfinite(p.y)) {
         Add(path, "finite vertices", "(" + Num(p.x) + ", " + Num(p.y) + ")");
+        return false;
+      }
+      if (std::fabs(p.x) > kMaxLength || std::fabs(p.y) > kMaxLength) {
+        Add(path, "vertices with |x|, |y| <= " + Num(kMaxLength) + " m",
+            "(" + Num(p.x) + ", " + Num(p.y) + ")");
         return false;
       }
     }
@@ -148,8 +221,12 @@ class Validator {
 
   void CheckPhysics() {
     const PhysicsDef& p = def_.physics;
-    if (!std::isfinite(p.time_step) || !(p.time_step > 0) || p.time_step > 0.1) {
-      Add("physics.time_step", "a time step in (0, 0.1] s", NumberGot(p.time_step));
+    // The lower bound keeps a run's step count (duration / time_step) far
+    // from overflowing and from rounding to zero steps.
+    if (!std::isfinite(p.time_step) || !(p.time_step >= kMinTimeStep) ||
+        p.time_step > kMaxTimeStep) {
+      Add("physics.time_step", "a time step in [" + Num(kMinTimeStep) + ", " + Num(kMaxTimeStep) + "] s",
+          NumberGot(p.time_step));
     }
     if (p.velocity_iterations < 1 || p.velocity_iterations > 1000) {
       Add("physics.velocity_iterations", "a whole number in [1, 1000]", NumberGot(p.velocity_iterations));
@@ -157,24 +234,27 @@ class Validator {
     if (p.position_iterations < 1 || p.position_iterations > 1000) {
       Add("physics.position_iterations", "a whole number in [1, 1000]", NumberGot(p.position_iterations));
     }
-    Positive("physics.gravity", p.gravity);
+    Positive("physics.gravity", p.gravity, kMaxGravity);
   }
 
   void CheckArena() {
     const ArenaDef& a = def_.arena;
-    arena_ok_ = Positive("arena.width", a.width);
-    arena_ok_ = Positive("arena.height", a.height) && arena_ok_;
-    if (a.walls) arena_ok_ = Positive("arena.wall_thickness", a.wall_thickness) && arena_ok_;
+    arena_ok_ = Positive("arena.width", a.width, kMaxLength);
+    arena_ok_ = Positive("arena.height", a.height, kMaxLength) && arena_ok_;
+    if (a.walls) {
+      arena_ok_ = Positive("arena.wall_thickness", a.wall_thickness, kMaxLength) && arena_ok_;
+    }
   }
 
   void CheckRobotType(const std::string& name, const RobotTypeDef& t) {
     const std::string body = "robot_types." + name + ".body";
     bool ok = CheckShape(body, t.shape);
-    ok = Positive(body + ".mass", t.mass) && ok;
-    ok = Positive(body + ".wheel_base", t.wheel_base) && ok;
-    ok = Positive(body + ".max_wheel_speed", t.max_wheel_speed) && ok;
-    ok = Positive(body + ".max_force", t.max_force) && ok;
-    ok = NonNegative(body + ".friction", t.ground_friction) && ok;
+    ok = Mass(body + ".mass", t.mass) && ok;
+    ok = (Positive(body + ".wheel_base", t.wheel_base) &&
+          InRange(body + ".wheel_base", t.wheel_base, kMinLength, kMaxLength)) && ok;
+    ok = Positive(body + ".max_wheel_speed", t.max_wheel_speed, kMaxWheelSpeed) && ok;
+    ok = Positive(body + ".max_force", t.max_force, kMaxForce) && ok;
+    ok = NonNegative(body + ".friction", t.ground_friction, kMaxFriction) && ok;
     std::map<std::string, size_t> names;
     for (size_t j = 0; j < t.devices.size(); ++j) {
       const DeviceDef& d = t.devices[j];
@@ -187,12 +267,54 @@ class Validator {
               Quote(d.name) + ", also devices[" + std::to_string(it->second) + "]");
         }
       }
-      for (const auto& [key, value] : d.attributes) {
-        if (!std::isfinite(value)) Add(dp + "." + key, "a finite number", NumberGot(value));
-      }
+      CheckDeviceAttributes(dp, d);
       FinitePose(dp + ".mount", d.mount);
     }
     type_ok_[name] = ok;
+  }
+
+  bool Mass(const std::string& path, double v) {
+    return Positive(path, v) && InRange(path, v, kMinMass, kMaxMass);
+  }
+
+  // The attributes the sensor models read (sim::SensorSystem), with the
+  // ranges they need, so a bad one is rejected at load with its position
+  // instead of when the run builds its sensors.
+  void CheckDeviceAttributes(const std::string& dp, const DeviceDef& d) {
+    const DeviceKind kind = ParseDeviceKind(d.kind);
+    const bool sensing = kind == DeviceKind::kFiducial || kind == DeviceKind::kCamera ||
+                         kind == DeviceKind::kLaser || kind == DeviceKind::kSonar;
+    for (const auto& [key, value] : d.attributes) {
+      const std::string path = dp + "." + key;
+      if (!std::isfinite(value)) {
+        Add(path, "a finite number", NumberGot(value));
+      } else if (key == "rate") {
+        Positive(path, value, kMaxRate);
+      } else if (sensing && key == "fov") {
+        InRange(path, value, 0, 360, true);
+      } else if ((sensing || kind == DeviceKind::kComm) && key == "range") {
+        Positive(path, value, kMaxLength);
+      } else if (sensing && key.rfind("noise_", 0) == 0) {
+        NonNegative(path, value, kMaxLength);
+      } else if ((kind == DeviceKind::kGps || kind == DeviceKind::kOdometry) &&
+                 key.rfind("noise_", 0) == 0) {
+        NonNegative(path, value, kMaxLength);
+      } else if (kind == DeviceKind::kFiducial && (key == "quality_a" || key == "quality_b")) {
+        Positive(path, value, kMaxAttribute);
+      } else if (kind == DeviceKind::kCamera && key == "resolution_x") {
+        Positive(path, value, kMaxAttribute);
+      } else if (kind == DeviceKind::kLaser && key == "beams") {
+        WholeInRange(path, value, 1, kMaxBeams);
+      } else if (kind == DeviceKind::kSonar && key == "count") {
+        WholeInRange(path, value, 1, kMaxSonarCount);
+      } else if (kind == DeviceKind::kSonar && key == "rays") {
+        WholeInRange(path, value, 1, kMaxSonarRays);
+      } else if (std::fabs(value) > kMaxAttribute) {
+        // Allocation adds and compares resource attributes (lift, push, ...).
+        Add(path, "a number in [-" + Num(kMaxAttribute) + ", " + Num(kMaxAttribute) + "]",
+            NumberGot(value));
+      }
+    }
   }
 
   // Ids name bodies for sensors, the renderer and expectations, so they are
@@ -255,8 +377,8 @@ class Validator {
       const ObjectDef& o = def_.objects[i];
       const std::string p = "objects[" + std::to_string(i) + "]";
       bool ok = CheckShape(p, o.shape);
-      ok = Positive(p + ".mass", o.mass) && ok;
-      ok = NonNegative(p + ".friction", o.ground_friction) && ok;
+      ok = Mass(p + ".mass", o.mass) && ok;
+      ok = NonNegative(p + ".friction", o.ground_friction, kMaxFriction) && ok;
       if (o.kind.empty()) Add(p + ".kind", "an object kind", "an empty string");
       ok = FinitePose(p + ".pose", o.pose) && ok;
       ok = ok && CheckInArena(p + ".pose", o.shape, o.pose);

@@ -46,6 +46,8 @@ coalesce_test(sim_recorder_tests SOURCES sim/recorder_test.cc LIBS coalesce_sim)
 coalesce_test(cli_run_tests SOURCES cli/run_test.cc LIBS coalesce_cli)
 coalesce_test(cli_bench_scenarios_tests SOURCES cli/bench_scenarios_test.cc LIBS coalesce_cli)
 target_compile_definitions(cli_run_tests PRIVATE COALESCE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+coalesce_test(cli_bad_input_tests SOURCES cli/bad_input_test.cc LIBS coalesce_cli)
+target_compile_definitions(cli_bad_input_tests PRIVATE COALESCE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 coalesce_test(sim_sensor_tests SOURCES sim/sensors_test.cc sim/spatial_index_test.cc sim/rng_test.cc LIBS coalesce_sim)
 coalesce_test(behaviors_tests SOURCES behaviors/wander_test.cc behaviors/task_manager_test.cc LIBS coalesce_behaviors)
 coalesce_test(allocation_tests

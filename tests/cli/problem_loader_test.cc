@@ -55,6 +55,13 @@ const BadCase kBadCases[] = {
     {"bad_param.yaml",
      "9:24: allocation.params.node_limit: expected a whole number in [1, 1000000000000], got the "
      "number -3"},
+    // Ended in std::terminate: nothing caught the method's InputError.
+    {"nan_cost_unused.yaml",
+     "10:25: allocation.params.cost_unused: expected a finite number, got the number nan"},
+    {"huge_k.yaml",
+     "10:15: allocation.params.k: expected a whole number in [0, 64], got the number 2.14748e+09"},
+    {"unknown_task_robot.yaml",
+     "8:62: tasks[0].params.robot: expected a robot id, got the string \"r9\""},
 };
 
 std::string Dir() { return "tests/cli/bad_problems/"; }

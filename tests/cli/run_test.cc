@@ -12,6 +12,7 @@
 #include "tests/cli/bad_files.h"
 #include "tests/cli/cli_test.h"
 #include "tools/cli/app.h"
+#include "tools/cli/problem_loader.h"
 #include "tools/cli/scenario_loader.h"
 
 namespace coalesce::cli {
@@ -216,7 +217,9 @@ TEST(ScenarioLoaderTest, EveryBadScenarioFailsWithItsExpectedMessage) {
   // Parsed with their real paths, so `world:` includes resolve as for a user.
   ExpectEveryBadFileFails(fs::path(COALESCE_SOURCE_DIR) / "tests/cli/bad_scenarios", 15,
                           [](const std::string& text, const std::string& path) {
-                            ParseScenario(text, path);
+                            const Scenario s = ParseScenario(text, path);
+                            // `coalesce run` reads a scenario's tasks with the problem loader.
+                            if (s.doc->Root().Find("tasks")) ParseProblemText(text, path);
                           });
 }
 

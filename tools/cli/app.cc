@@ -1,7 +1,9 @@
 #include "tools/cli/app.h"
 
+#include <exception>
 #include <ostream>
 
+#include "allocation/tree.h"
 #include "tools/cli/yaml_reader.h"
 
 namespace coalesce::cli {
@@ -21,7 +23,7 @@ commands:
   bench scenarios     wall time per phase of every physics paper scenario
 
 Run 'coalesce COMMAND --help' for the flags of one command.
-exit codes: 0 success, 1 an expectation failed, 2 bad input
+exit codes: 0 success, 1 an expectation failed, 2 bad input, 3 a run failed
 )";
 
 int Bench(const std::vector<std::string>& args, Io& io) {
@@ -52,6 +54,14 @@ int Main(const std::vector<std::string>& args, Io& io) {
   } catch (const LoadError& e) {
     io.err << e.what() << "\n";
     return kExitBadInput;
+  } catch (const allocation::InputError& e) {
+    // The last catch: every loader maps these to file:line:col, so one that
+    // reaches here is a gap in a loader, still the input's fault.
+    io.err << "coalesce " << args[0] << ": " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    io.err << "coalesce " << args[0] << ": failed: " << e.what() << "\n";
+    return kExitFailed;
   }
   io.err << "coalesce: unknown command '" << args[0] << "'; see 'coalesce --help'\n";
   return kExitBadInput;

@@ -14,6 +14,7 @@ namespace coalesce::cli {
 constexpr int kExitOk = 0;
 constexpr int kExitExpectFailed = 1;
 constexpr int kExitBadInput = 2;
+constexpr int kExitFailed = 3;  // a run failed for a reason that is not the input's
 
 struct Io {
   std::ostream& out;
@@ -21,7 +22,9 @@ struct Io {
   bool interactive = false;  // stderr is a terminal: progress bars allowed
 };
 
-// Runs `coalesce ARGS...` (args excludes the program name).
+// Runs `coalesce ARGS...` (args excludes the program name). Never throws:
+// bad input (LoadError, allocation::InputError) is printed and gives
+// kExitBadInput, anything else gives kExitFailed with its message.
 int Main(const std::vector<std::string>& args, Io& io);
 
 // The subcommands, each in its own file; args exclude the subcommand name.

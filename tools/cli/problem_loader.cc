@@ -351,6 +351,18 @@ struct Loader {
         out.params = p->ToTree();
       }
     }
+    if (!out.method.empty()) CheckParams(out.method, out.params);
+  }
+
+  // A bad method parameter is bad input of the file, found at load with the
+  // message `coalesce allocate` gives, not when a run's first round calls
+  // the method.
+  void CheckParams(const std::string& method, const allocation::Tree& params) {
+    try {
+      allocation::CheckMethodParams(method, out.problem, params);
+    } catch (const allocation::InputError& e) {
+      throw doc.ErrorAt(e.path(), e.expected(), e.got());
+    }
   }
 
   void Expectations(const Node& root) {
@@ -377,6 +389,7 @@ struct Loader {
       if (e.method.empty() && out.method.empty()) {
         en.Fail("a method (the entry's or allocation.method)", "neither");
       }
+      if (!e.params.is_null()) CheckParams(e.method.empty() ? out.method : e.method, e.params);
       CheckExpectation(en);
       out.expectations.push_back(std::move(e));
     }

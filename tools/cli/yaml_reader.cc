@@ -3,16 +3,43 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <set>
 #include <sstream>
+#include <vector>
 
 namespace coalesce::cli {
 namespace {
 
+// Aliases let a few hundred bytes describe billions of nodes (anchors nested
+// a few levels deep, each listing the previous one several times). The
+// committed files have at most about 1,200 nodes; a hundred thousand leaves
+// room for large generated teams and bounds the work of walking a document.
+constexpr size_t kMaxNodes = 100000;
+
+// An echoed value (a key in the path, a string in what was got) can be as
+// long as the file; a message stays one readable line. What is expected is
+// our own text and stays whole (a list of the allowed keys).
+constexpr size_t kMaxEcho = 160;
+constexpr size_t kEchoHead = 120;
+
+// The first kEchoHead bytes of `s`, never splitting a UTF-8 sequence.
+std::string Head(const std::string& s) {
+  size_t cut = std::min(kEchoHead, s.size());
+  while (cut > 0 && cut < s.size() && (static_cast<unsigned char>(s[cut]) & 0xC0) == 0x80) --cut;
+  return s.substr(0, cut);
+}
+
+std::string Shorten(const std::string& s) {
+  if (s.size() <= kMaxEcho) return s;
+  return Head(s) + "... (" + std::to_string(s.size()) + " characters)";
+}
+
 std::string FormatError(const Mark& mark, const std::string& path, const std::string& expected,
                         const std::string& got) {
   std::ostringstream os;
-  os << mark.file << ":" << mark.line << ":" << mark.col << ": " << (path.empty() ? "(top)" : path)
-     << ": expected " << expected << ", got " << got;
+  os << mark.file << ":" << mark.line << ":" << mark.col << ": "
+     << (path.empty() ? "(top)" : Shorten(path)) << ": expected " << expected << ", got "
+     << Shorten(got);
   return os.str();
 }
 
@@ -84,7 +111,11 @@ std::string Node::Describe() const {
   if (node_.IsSequence()) return "a list of " + std::to_string(node_.size());
   if (auto b = ScalarBool(node_)) return *b ? "true" : "false";
   if (auto v = ScalarNumber(node_)) return "the number " + FormatNumber(*v);
-  return "the string \"" + node_.Scalar() + "\"";
+  const std::string& s = node_.Scalar();
+  if (s.size() > kMaxEcho) {
+    return "the string \"" + Head(s) + "...\" (" + std::to_string(s.size()) + " characters)";
+  }
+  return "the string \"" + s + "\"";
 }
 
 void Node::Fail(const std::string& expected) const { Fail(expected, Describe()); }
@@ -126,16 +157,15 @@ std::vector<std::pair<std::string, Node>> Node::Entries() const {
   std::vector<std::pair<std::string, Node>> out;
   if (IsNull()) return out;
   if (!node_.IsMap()) Fail("a map");
+  std::set<std::string> seen;  // a map of many keys stays linear
   for (auto it = node_.begin(); it != node_.end(); ++it) {
     if (!it->first.IsScalar()) {
       throw LoadError(ToMark(doc_->file(), it->first.Mark()), path_, "a plain key", "a complex key");
     }
     const std::string key = it->first.Scalar();
-    for (const auto& [k, v] : out) {
-      if (k == key) {
-        throw LoadError(ToMark(doc_->file(), it->first.Mark()), JoinPath(path_, key),
-                        "a key given once", "a duplicate key");
-      }
+    if (!seen.insert(key).second) {
+      throw LoadError(ToMark(doc_->file(), it->first.Mark()), JoinPath(path_, key),
+                      "a key given once", "a duplicate key");
     }
     out.emplace_back(key, Node(it->second, JoinPath(path_, key), doc_));
   }
@@ -244,9 +274,58 @@ std::unique_ptr<Document> Document::Parse(const std::string& text, const std::st
   try {
     doc->root_ = YAML::Load(text);
   } catch (const YAML::Exception& e) {
-    throw LoadError(ToMark(file, e.mark), "", "well-formed YAML", e.msg);
+    Mark mark = ToMark(file, e.mark);
+    if (mark.line == 0) {
+      // yaml-cpp gives no position for some errors at the end of the input
+      // (a file cut short inside a map); the end is where it went wrong.
+      mark.line = 1 + static_cast<int>(std::count(text.begin(), text.end(), '\n'));
+      const size_t last = text.rfind('\n');
+      mark.col = 1 + static_cast<int>(last == std::string::npos ? text.size() : text.size() - last - 1);
+    }
+    throw LoadError(mark, "", "well-formed YAML", e.msg);
+  }
+  // Count the nodes with aliases expanded, without recursion, before
+  // anything walks the tree. Each top-level entry is counted in full before
+  // the next, so the one that goes past the bound is the one reported.
+  struct Pending {
+    YAML::Node node;
+    int top;  // index into `tops`: the top-level entry the node lies in
+  };
+  std::vector<std::pair<std::string, YAML::Node>> tops;  // (key path, value)
+  if (doc->root_.IsMap()) {
+    for (auto it = doc->root_.begin(); it != doc->root_.end(); ++it) {
+      tops.emplace_back(it->first.IsScalar() ? it->first.Scalar() : "", it->second);
+    }
+  } else if (doc->root_.IsSequence()) {
+    for (size_t i = 0; i < doc->root_.size(); ++i) {
+      tops.emplace_back("[" + std::to_string(i) + "]", doc->root_[i]);
+    }
+  }
+  size_t nodes = 1;  // the root
+  for (int t = 0; t < static_cast<int>(tops.size()); ++t) {
+    std::vector<Pending> stack = {{tops[t].second, t}};
+    while (!stack.empty()) {
+      const YAML::Node n = stack.back().node;
+      stack.pop_back();
+      if (!n.IsDefined()) continue;
+      if (++nodes > kMaxNodes) {
+        throw LoadError(ToMark(file, tops[t].second.Mark()), tops[t].first,
+                        "a document of at most " + std::to_string(kMaxNodes) +
+                            " nodes with aliases expanded",
+                        "more (aliases nested too deep)");
+      }
+      if (n.IsMap()) {
+        for (auto it = n.begin(); it != n.end(); ++it) stack.push_back({it->second, t});
+      } else if (n.IsSequence()) {
+        for (auto it = n.begin(); it != n.end(); ++it) stack.push_back({*it, t});
+      }
+    }
   }
   doc->Index(doc->root_, "");
+  if (doc->marks_[""].line == 0) {
+    // An empty document (nothing, or only comments) is wrong as a whole.
+    doc->marks_[""] = Mark{file, 1, 1};
+  }
   return doc;
 }
 
