@@ -120,7 +120,10 @@ bool EnforceArcConsistency(LocationalCsp& csp, long long* revisions) {
     }
   }
   while (!queue.empty()) {
-    const auto [a, b] = queue.front();
+    // Plain variables, not a structured binding: clang before 16 (the
+    // libFuzzer build, tools/fuzz) cannot capture bindings in the lambda below.
+    const int a = queue.front().first;
+    const int b = queue.front().second;
     queue.pop_front();
     if (revisions != nullptr) ++*revisions;
     auto& domain = csp.variables[a].domain;

@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <sstream>
+#include <string>
 
 #include "tools/cli/run_expectations.h"
 #include "tools/cli/world_loader.h"
@@ -398,7 +400,19 @@ Scenario ReadScenario(std::unique_ptr<Document> doc) {
   std::vector<bool> explicit_controller(s.world.robots.size(), false);
   if (auto c = root.Find("controllers")) ReadControllers(*c, s, explicit_controller);
   if (auto c = root.Find("script")) ReadScript(*c, s, explicit_controller);
-  if (auto r = root.Find("render")) ReadRender(*r, s.render);
+  if (auto r = root.Find("render")) {
+    ReadRender(*r, s.render);
+    // Snapshots are rendered at steps: an interval under one step asks for
+    // more snapshots than there are steps (and 1e-300 s for an endless list).
+    const auto every = r->Find("snapshot_every");
+    if (every && s.render.snapshot_every > 0 &&
+        s.render.snapshot_every < s.world.physics.time_step) {
+      std::ostringstream step;
+      step << s.world.physics.time_step;
+      every->Fail("0 (the first and last instant only) or an interval of at least the time step (" +
+                  step.str() + " s)");
+    }
+  }
   if (auto r = root.Find("record")) {
     r->CheckKeys({"trajectory_rate"});
     if (auto v = r->Find("trajectory_rate")) s.trajectory_rate = v->PositiveNumber();

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -261,6 +262,11 @@ allocation::Tree Node::ToTree() const {
 }
 
 std::unique_ptr<Document> Document::Load(const std::string& file) {
+  // A device or a pipe (a `world: /dev/zero`) would be read without end.
+  std::error_code ec;
+  if (std::filesystem::exists(file, ec) && !std::filesystem::is_regular_file(file, ec)) {
+    throw LoadError(Mark{file, 0, 0}, "", "a readable YAML file", "not a regular file");
+  }
   std::ifstream in(file, std::ios::binary);
   if (!in) throw LoadError(Mark{file, 0, 0}, "", "a readable YAML file", "no such file");
   std::stringstream ss;
