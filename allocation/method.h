@@ -40,7 +40,8 @@ struct MethodInfo {
   // Optional: reads `params` (and the tasks' own params) as Allocate would
   // and throws the InputError Allocate would throw, without allocating, so a
   // loader rejects a bad parameter with its position before a run starts.
-  std::function<void(const Problem& problem, const Tree& params)> check_params;
+  // (A default member initializer, so four-field registrations stay warning-free.)
+  std::function<void(const Problem& problem, const Tree& params)> check_params = {};
 };
 
 class Registry {
