@@ -5,10 +5,10 @@
 # The targets need the loaders, allocation, the physics and the sensors, not
 # the live loop, the renderer or the subcommands: they link those sources
 # alone, which keeps an instrumented build on a two-core machine to about
-# half of coalesce_cli's. The loaders' only references into behaviors/
-# (TaskStateName, for printing a run's measured criteria) and the recorder's
-# into the renderer are never reached while loading and stepping, so they
-# are left unresolved instead of building what they name.
+# half of coalesce_cli's. The loaders' one reference into behaviors/
+# (TaskStateName, for printing a run's measured criteria) is never reached
+# while loading; it is bound to abort(), so that reaching it is a finding,
+# instead of building the live loop.
 set(sim ${PROJECT_SOURCE_DIR}/sim)
 add_library(coalesce_fuzz_loaders STATIC
   ${sim}/validate.cc ${sim}/overlap.cc ${sim}/box2d_world.cc ${sim}/rng.cc
@@ -28,5 +28,5 @@ foreach(target fuzz_world fuzz_scenario fuzz_problem)
   target_link_libraries(${target} PRIVATE coalesce_fuzz_loaders)
   target_compile_definitions(${target} PRIVATE COALESCE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_link_options(${target} PRIVATE -fsanitize=fuzzer
-                      -Wl,--unresolved-symbols=ignore-in-object-files)
+                      -Wl,--defsym=_ZN8coalesce9behaviors13TaskStateNameENS0_9TaskStateE=abort)
 endforeach()
