@@ -1,9 +1,11 @@
 #include "tools/cli/app.h"
 
+#include <exception>
 #include <map>
 #include <ostream>
 #include <utility>
 
+#include "allocation/tree.h"
 #include "tools/cli/version.h"
 #include "tools/cli/yaml_reader.h"
 
@@ -90,6 +92,14 @@ int Main(const std::vector<std::string>& args, Io& io) {
   } catch (const LoadError& e) {
     io.err << e.what() << "\n";
     return kExitBadInput;
+  } catch (const allocation::InputError& e) {
+    // The last catch: every loader maps these to file:line:col, so one that
+    // reaches here is a gap in a loader, still the input's fault.
+    io.err << "coalesce " << args[0] << ": " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    io.err << "coalesce " << args[0] << ": failed: " << e.what() << "\n";
+    return kExitRunFailed;
   }
   io.err << "coalesce: unknown command '" << args[0] << "'; see 'coalesce --help'\n";
   return kExitBadInput;

@@ -26,7 +26,9 @@ struct Io {
 // commit the build was configured from; summary.json and sweeps record it.
 std::string VersionText();
 
-// Runs `coalesce ARGS...` (args excludes the program name).
+// Runs `coalesce ARGS...` (args excludes the program name). Never throws:
+// bad input (LoadError, allocation::InputError) is printed and gives
+// kExitBadInput, anything else gives kExitRunFailed with its message.
 int Main(const std::vector<std::string>& args, Io& io);
 
 // A subcommand that lives outside this library (tools/sweep registers
@@ -34,9 +36,6 @@ int Main(const std::vector<std::string>& args, Io& io);
 // line without the CLI depending on them. `help` is one line for the usage.
 using CommandFn = int (*)(const std::vector<std::string>& args, Io& io);
 void RegisterCommand(const std::string& name, const std::string& help, CommandFn fn);
-
-// "coalesce 0.1.0" (`coalesce --version`).
-std::string VersionText();
 
 // The subcommands, each in its own file; args exclude the subcommand name.
 int RunCommand(const std::vector<std::string>& args, Io& io);       // cmd_run.cc
