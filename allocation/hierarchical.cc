@@ -11,6 +11,7 @@
 #include <map>
 #include <memory>
 #include <numeric>
+#include <optional>
 #include <sstream>
 #include <utility>
 
@@ -82,7 +83,11 @@ class Searcher {
            const HierarchicalCoalition::SearchOptions& options, int task_index,
            const HierarchicalCoalition::CandidateSink& sink, bool check_needs)
       : problem_(problem), tree_(tree), requirement_(requirement), options_(options),
-        task_index_(task_index), sink_(sink), check_needs_(check_needs) {}
+        task_index_(task_index), sink_(sink), check_needs_(check_needs) {
+    // Com() may test hundreds of thousands of combinations against the
+    // needs: MeetsTask's answer without its per-call allocations.
+    if (check_needs_) checker_.emplace(problem_, task_index_);
+  }
 
   HierarchicalCoalition::SearchOutcome Run() {
     // Line 1-2: n = 1, Omega_rc empty, search(M_1). A framework of one
@@ -211,7 +216,8 @@ class Searcher {
           break;
         }
       }
-      if (meets && check_needs_) meets = MeetsTask(problem_, task_index_, chosen_);
+      // v is CombineResources(chosen_): the same operations in the same order.
+      if (meets && check_needs_) meets = checker_->Meets(chosen_, &v);
       if (meets) {
         // One scratch candidate, reused: no allocation per coalition unless
         // Omega_rc is kept.
@@ -239,6 +245,7 @@ class Searcher {
   const int task_index_;
   const HierarchicalCoalition::CandidateSink& sink_;
   const bool check_needs_;
+  std::optional<TaskChecker> checker_;
   HierarchicalCoalition::SearchOutcome out_;
   HierarchicalCoalition::CoalitionCandidate scratch_;
   // Com() state.

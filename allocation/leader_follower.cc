@@ -80,6 +80,111 @@ std::vector<int> AvailableRobots(const Problem& problem, const std::vector<bool>
   return available;
 }
 
+// A.2's neighbour search: a uniform grid of cell d, so every robot within d
+// of a leader lies in the leader's cell or one of its eight neighbours. Poses
+// are copied into the grid so that the scan stays in one compact array. The
+// grid is built once per round over the robots available at its start and
+// robots taken by earlier tasks are skipped (`taken`), because rebuilding and
+// sorting it for each of 200 tasks of a 10,000-robot team costs more than
+// the whole search. Cells are indexed densely when the occupied bounding box
+// is small (the usual arena), else found by binary search.
+class MonitoringGrid {
+ public:
+  MonitoringGrid(const Problem& problem, const std::vector<int>& robots, double d)
+      : d_(d), d2_(d * d) {
+    constexpr double kMaxCell = 1e15;  // beyond this the cell index would overflow
+    entries_.reserve(robots.size());
+    for (int r : robots) {
+      const auto& pose = problem.robots[r].pose;
+      if (!pose) continue;
+      const double fx = std::floor(pose->x / d);
+      const double fy = std::floor(pose->y / d);
+      if (!(std::fabs(fx) < kMaxCell && std::fabs(fy) < kMaxCell)) grid_ok_ = false;
+      entries_.push_back({grid_ok_ ? static_cast<long long>(fx) : 0,
+                          grid_ok_ ? static_cast<long long>(fy) : 0, r, pose->x, pose->y});
+    }
+    if (!grid_ok_) return;
+    std::sort(entries_.begin(), entries_.end(), Less);
+    if (entries_.empty()) return;
+    min_x_ = max_x_ = entries_[0].cx;
+    min_y_ = max_y_ = entries_[0].cy;
+    for (const Entry& e : entries_) {
+      min_x_ = std::min(min_x_, e.cx);
+      max_x_ = std::max(max_x_, e.cx);
+      min_y_ = std::min(min_y_, e.cy);
+      max_y_ = std::max(max_y_, e.cy);
+    }
+    const double cells = (static_cast<double>(max_x_ - min_x_) + 1) *
+                         (static_cast<double>(max_y_ - min_y_) + 1);
+    if (cells > 4.0 * static_cast<double>(entries_.size()) + 1024) return;
+    // Sorted by (cx, cy): cell (cx, cy) is the run starting at
+    // start_[(cx - min_x) * height + (cy - min_y)].
+    height_ = max_y_ - min_y_ + 1;
+    start_.assign(static_cast<size_t>(cells) + 1, 0);
+    for (const Entry& e : entries_) ++start_[CellIndex(e.cx, e.cy) + 1];
+    for (size_t i = 1; i < start_.size(); ++i) start_[i] += start_[i - 1];
+  }
+
+  // The robots (ascending) within distance < d of `leader`, the leader
+  // itself and robots with taken[r] excluded (taken may be null).
+  void Followers(const Problem& problem, int leader, const std::vector<char>* taken,
+                 std::vector<int>& out) const {
+    out.clear();
+    const auto& lpose = problem.robots[leader].pose;
+    if (!lpose) return;
+    const double lx = lpose->x;
+    const double ly = lpose->y;
+    auto consider = [&](const Entry& e) {
+      if (e.robot == leader || (taken != nullptr && (*taken)[e.robot])) return;
+      const double dx = e.x - lx;
+      const double dy = e.y - ly;
+      if (dx * dx + dy * dy < d2_) out.push_back(e.robot);
+    };
+    if (!grid_ok_) {
+      for (const Entry& e : entries_) consider(e);
+    } else {
+      const long long cx = static_cast<long long>(std::floor(lx / d_));
+      const long long cy = static_cast<long long>(std::floor(ly / d_));
+      for (long long dx = -1; dx <= 1; ++dx) {
+        for (long long dy = -1; dy <= 1; ++dy) {
+          const long long x = cx + dx, y = cy + dy;
+          if (!start_.empty()) {
+            if (x < min_x_ || x > max_x_ || y < min_y_ || y > max_y_) continue;
+            const size_t c = CellIndex(x, y);
+            for (int i = start_[c]; i < start_[c + 1]; ++i) consider(entries_[i]);
+            continue;
+          }
+          const Entry lo{x, y, std::numeric_limits<int>::min(), 0, 0};
+          auto it = std::lower_bound(entries_.begin(), entries_.end(), lo, Less);
+          for (; it != entries_.end() && it->cx == x && it->cy == y; ++it) consider(*it);
+        }
+      }
+    }
+    std::sort(out.begin(), out.end());
+  }
+
+ private:
+  struct Entry {
+    long long cx, cy;
+    int robot;
+    double x, y;
+  };
+  static bool Less(const Entry& a, const Entry& b) {
+    if (a.cx != b.cx) return a.cx < b.cx;
+    if (a.cy != b.cy) return a.cy < b.cy;
+    return a.robot < b.robot;
+  }
+  size_t CellIndex(long long x, long long y) const {
+    return static_cast<size_t>((x - min_x_) * height_ + (y - min_y_));
+  }
+
+  double d_, d2_;
+  bool grid_ok_ = true;
+  std::vector<Entry> entries_;
+  long long min_x_ = 0, max_x_ = 0, min_y_ = 0, max_y_ = 0, height_ = 0;
+  std::vector<int> start_;  // empty: binary search
+};
+
 const Tree* ParamNode(const Tree& params, const std::string& key) {
   return params.is_null() ? nullptr : params.Find(key);
 }
@@ -268,67 +373,13 @@ std::vector<int> NominateLeaders(const std::vector<RobotProfile>& profiles,
 std::vector<PreliminaryCoalition> FormPreliminaryCoalitions(
     const Problem& problem, const std::vector<int>& leaders, const std::vector<int>& available,
     double monitoring_distance) {
-  const double d = monitoring_distance;
-  const double d2 = d * d;
-  // Grid cells of side d: every robot within d of a leader lies in the
-  // leader's cell or one of its eight neighbours.
-  // Poses are copied into the grid so that the distance scan stays in one
-  // compact array instead of touching every Robot.
-  struct Entry {
-    long long cx, cy;
-    int robot;
-    double x, y;
-  };
-  constexpr double kMaxCell = 1e15;  // beyond this the cell index would overflow
-  bool grid_ok = true;
-  std::vector<Entry> grid;
-  grid.reserve(available.size());
-  for (int r : available) {
-    const auto& pose = problem.robots[r].pose;
-    if (!pose) continue;
-    const double fx = std::floor(pose->x / d);
-    const double fy = std::floor(pose->y / d);
-    if (!(std::fabs(fx) < kMaxCell && std::fabs(fy) < kMaxCell)) grid_ok = false;
-    grid.push_back({grid_ok ? static_cast<long long>(fx) : 0,
-                    grid_ok ? static_cast<long long>(fy) : 0, r, pose->x, pose->y});
-  }
-  auto less = [](const Entry& a, const Entry& b) {
-    if (a.cx != b.cx) return a.cx < b.cx;
-    if (a.cy != b.cy) return a.cy < b.cy;
-    return a.robot < b.robot;
-  };
-  if (grid_ok) std::sort(grid.begin(), grid.end(), less);
-
+  const MonitoringGrid grid(problem, available, monitoring_distance);
   std::vector<PreliminaryCoalition> out;
   out.reserve(leaders.size());
   for (int leader : leaders) {
     PreliminaryCoalition c;
     c.leader = leader;
-    const auto& lpose = problem.robots[leader].pose;
-    if (lpose) {
-      const double lx = lpose->x;
-      const double ly = lpose->y;
-      auto consider = [&](const Entry& e) {
-        if (e.robot == leader) return;
-        const double dx = e.x - lx;
-        const double dy = e.y - ly;
-        if (dx * dx + dy * dy < d2) c.followers.push_back(e.robot);
-      };
-      if (grid_ok) {
-        const long long cx = static_cast<long long>(std::floor(lx / d));
-        const long long cy = static_cast<long long>(std::floor(ly / d));
-        for (long long dx = -1; dx <= 1; ++dx) {
-          for (long long dy = -1; dy <= 1; ++dy) {
-            const Entry lo{cx + dx, cy + dy, std::numeric_limits<int>::min(), 0, 0};
-            auto it = std::lower_bound(grid.begin(), grid.end(), lo, less);
-            for (; it != grid.end() && it->cx == cx + dx && it->cy == cy + dy; ++it) consider(*it);
-          }
-        }
-      } else {
-        for (const Entry& e : grid) consider(e);
-      }
-      std::sort(c.followers.begin(), c.followers.end());
-    }
+    grid.Followers(problem, leader, nullptr, c.followers);
     out.push_back(std::move(c));
   }
   return out;
@@ -518,12 +569,95 @@ Exhaustive15Params ParseExhaustive15Params(const Tree& params) {
 
 namespace {
 
+// Every device of every robot grouped by kind, with its attributes in the
+// kind's order (Device::Attr, 0 when missing) and its eq. 10 share: built once
+// per round, so that B.1 for each task visits only the devices of the kinds
+// the task needs, with no kind-name comparisons or attribute look-ups.
+class DeviceTable {
+ public:
+  struct Entry {
+    int robot;
+    int attr_begin;  // into attrs_
+    double utility;  // DeviceUtility(kind, device)
+  };
+
+  DeviceTable(const ResourceSpace& space, const std::vector<Robot>& robots)
+      : by_kind_(space.kinds.size()) {
+    for (int r = 0; r < static_cast<int>(robots.size()); ++r) {
+      for (const Device& d : robots[r].devices) {
+        const int k = space.KindIndex(d.kind);
+        if (k < 0) continue;
+        const ResourceKind& kind = space.kinds[k];
+        by_kind_[k].push_back({r, static_cast<int>(attrs_.size()), DeviceUtility(kind, d)});
+        for (const AttributeSpec& a : kind.attributes) attrs_.push_back(d.Attr(a.name, 0.0));
+      }
+    }
+  }
+
+  // B.1 for one task into `profiles` (one per robot, reused across tasks so
+  // that a 10,000-robot round allocates nothing per task): the same counts,
+  // sums and summation order as ProfileRobot, so the figures are identical.
+  void Profile(const ResourceSpace& space, const TaskConstraints& constraints,
+               std::vector<RobotProfile>& profiles) const {
+    const int q_count = static_cast<int>(constraints.needs.size());
+    for (RobotProfile& p : profiles) {
+      p.useful.assign(q_count, 0);
+      p.held.assign(q_count, 0);
+      p.utility.assign(q_count, 0.0);
+      p.suffix.assign(q_count + 1, 0.0);
+    }
+    touched_.clear();
+    for (int q = 0; q < q_count; ++q) {
+      const ResourceConstraint& c = constraints.needs[q];
+      const size_t n_attr = space.kinds[c.kind].attributes.size();
+      const std::vector<Entry>& entries = by_kind_[c.kind];
+      // Entries are in robot order, then device order: u sums a robot's
+      // useful devices in the order ProfileRobot does.
+      for (size_t i = 0; i < entries.size();) {
+        const int r = entries[i].robot;
+        RobotProfile& p = profiles[r];
+        double u = 0;
+        for (; i < entries.size() && entries[i].robot == r; ++i) {
+          const Entry& e = entries[i];
+          p.held[q] += 1;
+          bool useful = true;
+          for (size_t l = 0; l < n_attr && useful; ++l) {
+            useful = !(attrs_[e.attr_begin + l] < c.min[l]);
+          }
+          if (!useful) continue;
+          p.useful[q] += 1;
+          u += e.utility;
+        }
+        p.utility[q] = c.weight * u;
+        touched_.push_back(r);
+      }
+    }
+    // Robots holding none of the needed kinds keep suffix 0, as ProfileRobot's
+    // sums of zeros give.
+    for (int r : touched_) {
+      RobotProfile& p = profiles[r];
+      for (int q = q_count - 1; q >= 0; --q) {
+        double s = 0;
+        for (int qq = q; qq < q_count; ++qq) s += p.utility[qq];
+        p.suffix[q] = s;
+      }
+    }
+  }
+
+ private:
+  std::vector<std::vector<Entry>> by_kind_;
+  std::vector<double> attrs_;
+  mutable std::vector<int> touched_;
+};
+
 // The parts both online loops share: serve tasks in TaskOrder, skip what the
 // model cannot express, and take the chosen robots out of the pool.
 template <typename ServeTask>
 Result OnlineLoop(const Problem& problem, ServeTask serve) {
   Result result;
   std::vector<bool> taken(problem.robots.size(), false);
+  const DeviceTable devices(problem.space, problem.robots);
+  std::vector<RobotProfile> profiles(problem.robots.size());
   for (int t : TaskOrder(problem)) {
     const Task& task = problem.tasks[t];
     const std::string unsupported = UnsupportedReason(task);
@@ -537,7 +671,7 @@ Result OnlineLoop(const Problem& problem, ServeTask serve) {
       continue;
     }
     const std::vector<int> available = AvailableRobots(problem, taken);
-    const std::vector<RobotProfile> profiles = ProfileRobots(problem, constraints);
+    devices.Profile(problem.space, constraints, profiles);
     std::optional<Assignment> a = serve(t, constraints, available, profiles, result);
     if (!a) continue;
     for (int r : a->robots) taken[r] = true;
@@ -574,6 +708,9 @@ void TraceNomination(const Problem& problem, int t, const TaskConstraints& const
 
 Result AllocateLeaderFollower(const Problem& problem, const LeaderFollowerParams& params) {
   const double d = params.monitoring_distance;
+  // Built over the robots available to the first task that reaches A.2;
+  // later tasks see a subset of them.
+  std::optional<MonitoringGrid> grid;
   return OnlineLoop(problem, [&](int t, const TaskConstraints& constraints,
                                  const std::vector<int>& available,
                                  const std::vector<RobotProfile>& profiles,
@@ -588,9 +725,15 @@ Result AllocateLeaderFollower(const Problem& problem, const LeaderFollowerParams
           {t, "no available robot holds a useful " + KeyKindName(problem, constraints) + " (A.1)"});
       return std::nullopt;
     }
-    const std::vector<PreliminaryCoalition> preliminary =
-        FormPreliminaryCoalitions(problem, leaders, available, d);
-    result.trace.reserve(result.trace.size() + 4 * preliminary.size() + 4);
+    // A.2 on the grid of the round (robots taken by earlier tasks skipped).
+    if (!grid) grid.emplace(problem, available, d);
+    std::vector<char> taken(problem.robots.size(), 1);
+    for (int r : available) taken[r] = 0;
+    std::vector<PreliminaryCoalition> preliminary(leaders.size());
+    for (size_t i = 0; i < leaders.size(); ++i) {
+      preliminary[i].leader = leaders[i];
+      grid->Followers(problem, leaders[i], &taken, preliminary[i].followers);
+    }
     std::vector<SubmittedCoalition> submitted;
     std::vector<CoalitionCandidate> candidates;
     std::map<int, int> failures;  // need index -> preliminary coalitions that lacked it

@@ -40,6 +40,47 @@ bool MeetsTask(const Problem& problem, int task, const std::vector<int>& robots,
 // Whether a device satisfies a need's kind and `min` attributes (eq. 8).
 bool DeviceFillsNeed(const Device& device, const Need& need);
 
+// MeetsTask's yes/no answer for many coalitions of one task, without its
+// per-call allocations: which device of which robot fills which need is
+// decided once (DeviceFillsNeed), and the slot search runs on reused arrays.
+// Methods that test hundreds of thousands of coalitions (Ren et al.'s Com,
+// the set-packing enumeration of optimal-ilp) use it; every answer equals
+// MeetsTask(problem, task, robots) (tests/allocation/requirements_test.cc
+// compares them on random coalitions). Holds references to `problem`.
+class TaskChecker {
+ public:
+  TaskChecker(const Problem& problem, int task);
+  // Same conditions, same comparisons, as MeetsTask (robots: valid indices
+  // in any order). `combined`, when given, must be CombineResources(problem,
+  // robots) (a caller that builds it incrementally in the same order passes
+  // it to save the recomputation).
+  bool Meets(const std::vector<int>& robots, const std::vector<double>* combined = nullptr) const;
+
+ private:
+  struct SlotSpec {
+    int need = 0;
+    bool named = false;
+  };
+  bool MeetsNeeds(const std::vector<int>& robots) const;
+  bool Fill(size_t k) const;
+  bool Consistent() const;
+
+  const Problem& problem_;
+  const Task& task_;
+  int n_needs_ = 0;
+  std::vector<SlotSpec> slots_;                 // per need, `count` copies, adjacent
+  std::vector<std::vector<int>> constraint_slots_;  // slot indices per constraint
+  std::vector<bool> constraint_same_;
+  std::vector<int> fill_begin_;  // per (robot, need): range into fill_devices_
+  std::vector<int> fill_devices_;
+  // Search state, reused between calls.
+  mutable std::vector<std::vector<std::pair<int, int>>> candidates_;  // per need
+  mutable std::vector<int> order_, filler_, device_;
+  mutable std::vector<std::pair<int, int>> used_;  // device per slot, (-1, -1): open
+  mutable std::vector<int> sorted_;
+  mutable std::vector<double> have_;
+};
+
 }  // namespace coalesce::allocation
 
 #endif  // COALESCE_ALLOCATION_REQUIREMENTS_H_
