@@ -11,9 +11,17 @@ add_library(coalesce_allocation STATIC
   iq_asymtre.cc
   iq_schemas.cc
   optimal.cc
+  optimal_ilp.cc
   explicit_form.cc
   requirements.cc
   visibility.cc
   instances.cc
 )
 target_link_libraries(coalesce_allocation PUBLIC Eigen3::Eigen)
+# optimal-ilp's solvers (Debian: coinor-libcbc-dev, libglpk-dev), private to
+# the library: no public header includes them.
+pkg_check_modules(CBC REQUIRED IMPORTED_TARGET cbc)
+find_library(GLPK_LIBRARY glpk REQUIRED)
+find_path(GLPK_INCLUDE_DIR glpk.h REQUIRED)
+target_include_directories(coalesce_allocation PRIVATE ${GLPK_INCLUDE_DIR})
+target_link_libraries(coalesce_allocation PRIVATE PkgConfig::CBC ${GLPK_LIBRARY})

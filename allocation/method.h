@@ -65,6 +65,7 @@ void RegisterVigAdams(Registry& registry);        // vig-adams
 void RegisterHierarchical(Registry& registry);    // hierarchical
 void RegisterIqAsymtre(Registry& registry);       // iq-asymtre
 void RegisterOptimal(Registry& registry);         // optimal
+void RegisterOptimalIlp(Registry& registry);      // optimal-ilp
 
 }  // namespace coalesce::allocation
 

@@ -13,6 +13,7 @@ Registry& Registry::Global() {
     RegisterHierarchical(*r);
     RegisterIqAsymtre(*r);
     RegisterOptimal(*r);
+    RegisterOptimalIlp(*r);
     return r;
   }();
   return *registry;

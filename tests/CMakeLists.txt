@@ -50,7 +50,7 @@ coalesce_test(sim_sensor_tests SOURCES sim/sensors_test.cc sim/spatial_index_tes
 coalesce_test(behaviors_tests SOURCES behaviors/wander_test.cc behaviors/task_manager_test.cc LIBS coalesce_behaviors)
 coalesce_test(allocation_tests
   SOURCES allocation/model_test.cc allocation/requirements_test.cc allocation/visibility_test.cc
-          allocation/optimal_test.cc allocation/contract_test.cc
+          allocation/optimal_test.cc allocation/optimal_ilp_test.cc allocation/contract_test.cc
   LIBS coalesce_allocation)
 coalesce_test(allocation_cli_tests SOURCES allocation/registry_test.cc LIBS coalesce_cli)
 coalesce_test(behaviors_task_tests

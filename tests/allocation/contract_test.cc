@@ -1,7 +1,8 @@
 // The contract every registered method keeps, on seeded random instances:
 // each coalition meets its task (MeetsTask), no robot serves two coalitions,
 // busy robots are never used, no task is served twice, indices are valid,
-// results are deterministic, and no method beats `optimal`.
+// results are deterministic, and no method beats `optimal` or `optimal-ilp`,
+// which agree with each other.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -43,6 +44,12 @@ bool HasRequirements(const Task& t) {
     if (v > 0) return true;
   }
   return false;
+}
+
+size_t RobotsUsed(const Result& r) {
+  size_t n = 0;
+  for (const Assignment& a : r.assignments) n += a.robots.size();
+  return n;
 }
 
 class MethodContractTest : public ::testing::TestWithParam<std::string> {};
@@ -110,6 +117,14 @@ TEST_P(MethodContractTest, KeepsTheContractOnRandomInstances) {
     const Result best = RunMethod("optimal", p, Tree());
     ASSERT_EQ(best.stats.extra.at("proven_optimal"), 1);
     EXPECT_LE(TotalValue(p, r), TotalValue(p, best) + 1e-9) << "beat the optimum";
+    // The integer programme proves the same optimum: nothing beats it either,
+    // and it equals the branch and bound in value and in robots used (both
+    // break ties towards fewer robots).
+    const Result ilp = RunMethod("optimal-ilp", p, Tree());
+    ASSERT_EQ(ilp.stats.extra.at("proven_optimal"), 1);
+    EXPECT_LE(TotalValue(p, r), TotalValue(p, ilp) + 1e-9) << "beat the ILP optimum";
+    EXPECT_NEAR(TotalValue(p, ilp), TotalValue(p, best), 1e-9);
+    EXPECT_EQ(RobotsUsed(ilp), RobotsUsed(best));
   }
   if (refused > 0) {
     std::cout << "[ NOTE     ] " << method << " refused " << refused << " of " << kInstances
