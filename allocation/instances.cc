@@ -101,6 +101,28 @@ Problem RandomInstance(const InstanceOptions& o, std::uint64_t seed) {
   }
   FinishResourceSpace(p.space);
 
+  // The catalogue, drawn from its own stream so that the default
+  // (robot_types = 0) draws exactly what it always did.
+  std::vector<std::vector<Device>> catalogue;
+  if (o.device_form && o.robot_types > 0) {
+    Rng types_rng(seed ^ 0x7E57C0DEULL);
+    for (int k = 0; k < o.robot_types; ++k) {
+      std::vector<Device> devices;
+      const int n_devices = types_rng.Int(1, 3);
+      for (int d = 0; d < n_devices; ++d) {
+        const KindSpec& ks = Kinds()[types_rng.Int(0, static_cast<int>(Kinds().size()) - 1)];
+        Device dev;
+        dev.kind = ks.kind;
+        dev.name = ks.kind + std::string("_") + std::to_string(d + 1);
+        for (size_t a = 0; a < ks.attrs.size(); ++a) {
+          dev.attributes[ks.attrs[a].first] =
+              Round1(types_rng.Real(ks.ranges[a].first, ks.ranges[a].second));
+        }
+        devices.push_back(dev);
+      }
+      catalogue.push_back(devices);
+    }
+  }
   for (int i = 0; i < o.robots; ++i) {
     Robot r;
     r.id = "r" + std::to_string(i + 1);
@@ -119,6 +141,12 @@ Problem RandomInstance(const InstanceOptions& o, std::uint64_t seed) {
           dev.attributes[k.attrs[a].first] = Round1(rng.Real(k.ranges[a].first, k.ranges[a].second));
         }
         r.devices.push_back(dev);
+      }
+      if (!catalogue.empty()) {
+        // The robot's own draws above keep the stream aligned; the type replaces them.
+        const int k = static_cast<int>(rng.Next() % catalogue.size());
+        r.type = "type" + std::to_string(k + 1);
+        r.devices = catalogue[k];
       }
       DeriveRobotResources(p.space, r);
     } else {

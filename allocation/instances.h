@@ -23,6 +23,11 @@ struct InstanceOptions {
   double arena = 10;         // m, poses uniform in [0, arena]^2
   bool constraints = true;   // locational constraints over named slots
   bool vectors = true;       // coalition-level and robot-level requirement vectors
+  // 0: every robot draws its own devices (practically every robot unique).
+  // T > 0: T robot types draw their devices first and each robot is one of
+  // them (a team built from a catalogue, the setting of Vig and Adams's class
+  // reduction, section IV-D). Device form only.
+  int robot_types = 0;
 };
 
 // A validated problem with a GeometricVisibility from the generated poses.

@@ -1,5 +1,10 @@
 #include "allocation/requirements.h"
 
+#include <algorithm>
+#include <cstdint>
+
+#include "allocation/instances.h"
+
 #include <gtest/gtest.h>
 
 #include "tests/allocation/test_util.h"
@@ -133,6 +138,45 @@ TEST(MeetsTaskTest, VectorsSizeAndBusy) {
   EXPECT_EQ(why, "robot b is busy");
   EXPECT_FALSE(MeetsTask(p, 0, {}, &why));
   EXPECT_EQ(why, "the coalition is empty");
+}
+
+TEST(TaskCheckerTest, AnswersAsMeetsTaskOnRandomCoalitions) {
+  // Every task of random device- and plain-form problems, random coalitions
+  // of 1-5 robots in random order: the checker's yes/no is MeetsTask's.
+  int yes = 0, no = 0;
+  std::uint64_t state = 12345;
+  auto next = [&state] {
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    return static_cast<int>(state >> 33);
+  };
+  for (int i = 0; i < 40; ++i) {
+    InstanceOptions o;
+    o.robots = 12;
+    o.tasks = 4;
+    o.device_form = i % 3 != 2;
+    o.robot_types = i % 4 == 1 ? 4 : 0;
+    const Problem p = RandomInstance(o, 300 + i);
+    for (int t = 0; t < static_cast<int>(p.tasks.size()); ++t) {
+      const TaskChecker checker(p, t);
+      for (int c = 0; c < 200; ++c) {
+        std::vector<int> robots;
+        const int size = 1 + next() % 5;
+        while (static_cast<int>(robots.size()) < size) {
+          const int r = next() % o.robots;
+          if (std::find(robots.begin(), robots.end(), r) == robots.end()) robots.push_back(r);
+        }
+        const bool expected = MeetsTask(p, t, robots);
+        EXPECT_EQ(checker.Meets(robots), expected) << "instance " << i << " task " << t;
+        std::vector<int> sorted = robots;
+        std::sort(sorted.begin(), sorted.end());
+        const std::vector<double> combined = CombineResources(p, sorted);
+        EXPECT_EQ(checker.Meets(sorted, &combined), expected);
+        (expected ? yes : no) += 1;
+      }
+    }
+  }
+  EXPECT_GT(yes, 500);  // both answers are exercised
+  EXPECT_GT(no, 500);
 }
 
 }  // namespace

@@ -4,6 +4,8 @@
 // are the source of truth (their comments say what was reconstructed).
 #include "allocation/vig_adams.h"
 
+#include "allocation/instances.h"
+
 #include <gtest/gtest.h>
 
 #include <array>
@@ -465,6 +467,43 @@ TEST(VigAdamsStage1, ClassReductionKeepsTheResultWithFewerCandidates) {
     EXPECT_EQ(plain.stats.generated, 298);
     EXPECT_EQ(reduced.stats.generated, 19);
   }
+}
+
+TEST(VigAdamsStage1, ClassReductionEqualsSubsetsOnRandomTypedTeams) {
+  // Teams from a catalogue of 3-5 robot types (InstanceOptions::robot_types),
+  // so classes hold several robots: the reduced enumeration must choose the
+  // same coalitions, slots and figures as the one over robot subsets, with
+  // every ranking of stage 2.
+  int with_classes = 0;
+  for (int i = 0; i < 30; ++i) {
+    SCOPED_TRACE("instance " + std::to_string(i));
+    InstanceOptions io;
+    io.robots = 8 + i % 7;
+    io.tasks = 2 + i % 4;
+    io.robot_types = 3 + i % 3;
+    const Problem p = RandomInstance(io, 900 + i);
+    for (int variant = 0; variant < 3; ++variant) {
+      VigAdamsOptions o;
+      o.k = 3;
+      o.ftc = variant == 1;
+      o.balance = variant == 2 ? 0.0 : 1.0;
+      o.class_reduction = false;
+      const Result plain = VigAdams().Allocate(p, o);
+      o.class_reduction = true;
+      const Result reduced = VigAdams().Allocate(p, o);
+      ASSERT_EQ(reduced.assignments.size(), plain.assignments.size());
+      for (size_t k = 0; k < plain.assignments.size(); ++k) {
+        EXPECT_EQ(reduced.assignments[k].task, plain.assignments[k].task);
+        EXPECT_EQ(reduced.assignments[k].robots, plain.assignments[k].robots);
+        EXPECT_DOUBLE_EQ(reduced.assignments[k].score, plain.assignments[k].score);
+        EXPECT_EQ(reduced.assignments[k].slots, plain.assignments[k].slots);
+        EXPECT_DOUBLE_EQ(reduced.assignments[k].details.at("balance"),
+                         plain.assignments[k].details.at("balance"));
+      }
+      if (reduced.stats.generated < plain.stats.generated) ++with_classes;
+    }
+  }
+  EXPECT_GE(with_classes, 60);  // the reduction did reduce, on most instances
 }
 
 TEST(VigAdamsStage1, RefusesAnEnumerationBeyondTheGuard) {

@@ -11,6 +11,9 @@
 //    8 robots and 3 tasks (where the optimum is computable and proven).
 // 3. The explicit-form optimum (SolveExplicit) for n = 16, m = 8 (random and
 //    superadditive values) and for an 18-agent partition.
+// 4. Issue 14's sizes (ScaleSection): vig-adams 1000 x 100 on typed teams,
+//    hierarchical 1000, leader-follower 10000 x 200, optimal-ilp 100 x 10
+//    with its proof, bound and gap.
 // Timing figures (thread CPU time) appear here only; no result depends on them.
 #include <time.h>
 
@@ -81,8 +84,10 @@ void TimingSection(std::ostream& out, bool quick) {
         out << std::setw(14) << "skipped";
         continue;
       }
-      if (info->name == "optimal" && n > 50) {
-        skip_reason = "optimal: exponential exact search, run up to 50 robots";
+      if ((info->name == "optimal" && n > 50) || (info->name == "optimal-ilp" && n > 100)) {
+        skip_reason = info->name == "optimal"
+                          ? "optimal: exponential exact search, run up to 50 robots"
+                          : "optimal-ilp: exact, run up to 100 robots (see the scale section)";
         notes.push_back(skip_reason);
         out << std::setw(14) << "skipped";
         continue;
@@ -180,6 +185,88 @@ void TargetSection(std::ostream& out) {
     out << std::left << std::setw(18) << t.method << std::setw(44) << t.setting << std::setw(12)
         << FormatTime(med) << std::setw(12) << ("< " + FormatTime(t.target))
         << (med < t.target ? "met" : "NOT met") << "\n";
+  }
+}
+
+// Issue 14's sizes: one allocation round each, CPU time, median of `reps`.
+// vig-adams runs on teams built from a catalogue of robot types (Vig and
+// Adams's class reduction, section IV-D, enumerates class multisets, so its
+// cost follows the number of types, not of robots); with every robot unique
+// (robot_types = 0) there is nothing to reduce and stage 1 has C(n, 3)
+// coalitions. optimal-ilp reports its proven optimum, bound and gap, with
+// optimal's branch and bound on the same instance beside it.
+void ScaleSection(std::ostream& out, bool quick) {
+  out << "\n== allocation at scale (issue 14; CPU time per round, median) ==\n";
+  struct Row {
+    std::string method, setting;
+    allocation::Problem problem;
+    double target;  // s
+  };
+  std::vector<Row> rows;
+  for (int types : {20, 40}) {
+    allocation::InstanceOptions o = TeamOptions(1000);
+    o.tasks = 100;
+    o.robot_types = types;
+    rows.push_back({"vig-adams", "1000 robots of " + std::to_string(types) + " types, 100 tasks",
+                    allocation::RandomInstance(o, 1), 1.0});
+  }
+  {
+    rows.push_back({"hierarchical", "1000 robots, 20 tasks, groups of 3-12",
+                    allocation::RandomInstance(TeamOptions(1000), 1), 0.1});
+  }
+  {
+    allocation::InstanceOptions o = TeamOptions(10000);
+    o.tasks = 200;
+    rows.push_back({"leader-follower", "10000 robots, 200 tasks", allocation::RandomInstance(o, 1),
+                    1.0});
+  }
+  {
+    allocation::InstanceOptions o = TeamOptions(100);
+    o.tasks = 10;
+    rows.push_back({"optimal-ilp", "100 robots, 10 tasks (CBC)", allocation::RandomInstance(o, 1),
+                    10.0});
+  }
+  const int reps = quick ? 1 : 3;
+  out << std::left << std::setw(18) << "method" << std::setw(40) << "setting" << std::setw(12)
+      << "time" << std::setw(12) << "target" << "result\n";
+  for (const Row& row : rows) {
+    std::vector<double> times;
+    allocation::Result res;
+    for (int r = 0; r < reps; ++r) {
+      const auto t0 = Clock::now();
+      res = allocation::RunMethod(row.method, row.problem, allocation::Tree());
+      times.push_back(Seconds(t0, Clock::now()));
+    }
+    const double med = Median(times);
+    std::ostringstream result;
+    result << "value " << allocation::TotalValue(row.problem, res) << ", "
+           << res.assignments.size() << "/" << row.problem.tasks.size() << " tasks";
+    if (row.method == "optimal-ilp") {
+      result << ", proven_optimal " << res.stats.extra.at("proven_optimal") << ", bound "
+             << res.stats.extra.at("bound") << ", gap " << res.stats.extra.at("gap") << ", "
+             << res.stats.extra.at("columns") << " columns, " << res.stats.extra.at("rows")
+             << " rows, " << res.stats.extra.at("nodes") << " nodes";
+    }
+    out << std::left << std::setw(18) << row.method << std::setw(40) << row.setting
+        << std::setw(12) << FormatTime(med) << std::setw(12) << ("< " + FormatTime(row.target))
+        << (med < row.target ? "met; " : "NOT met; ") << result.str() << "\n";
+    if (row.method == "optimal-ilp") {
+      // The same optimum by the other solver and by the branch and bound.
+      allocation::Tree glpk = allocation::Tree::Map("allocation.params");
+      glpk.Set("solver", allocation::Tree::String("glpk", "allocation.params.solver"));
+      glpk.Set("time_limit", allocation::Tree::Number(60, "allocation.params.time_limit"));
+      for (const std::string& m : {std::string("optimal-ilp/glpk"), std::string("optimal")}) {
+        const auto t0 = Clock::now();
+        const allocation::Result other =
+            m == "optimal" ? allocation::RunMethod("optimal", row.problem, allocation::Tree())
+                           : allocation::RunMethod("optimal-ilp", row.problem, glpk);
+        const double t = Seconds(t0, Clock::now());
+        out << std::left << std::setw(18) << m << std::setw(40) << "  same instance, one run"
+            << std::setw(12) << FormatTime(t) << std::setw(12) << "" << "value "
+            << allocation::TotalValue(row.problem, other) << ", proven_optimal "
+            << other.stats.extra.at("proven_optimal") << "\n";
+      }
+    }
   }
 }
 
@@ -295,6 +382,7 @@ int BenchAllocationCommand(const std::vector<std::string>& args, Io& io) {
   for (const auto* m : allocation::Registry::Global().List()) io.out << " " << m->name;
   io.out << "\n";
   TargetSection(io.out);
+  ScaleSection(io.out, quick);
   TimingSection(io.out, quick);
   RatioSection(io.out, seeds);
   ExplicitSection(io.out, quick);
