@@ -247,6 +247,7 @@ void ScaleSection(std::ostream& out, bool quick) {
              << res.stats.extra.at("columns") << " columns, " << res.stats.extra.at("rows")
              << " rows, " << res.stats.extra.at("nodes") << " nodes";
     }
+    out << std::flush;
     out << std::left << std::setw(18) << row.method << std::setw(40) << row.setting
         << std::setw(12) << FormatTime(med) << std::setw(12) << ("< " + FormatTime(row.target))
         << (med < row.target ? "met; " : "NOT met; ") << result.str() << "\n";
@@ -255,10 +256,14 @@ void ScaleSection(std::ostream& out, bool quick) {
       allocation::Tree glpk = allocation::Tree::Map("allocation.params");
       glpk.Set("solver", allocation::Tree::String("glpk", "allocation.params.solver"));
       glpk.Set("time_limit", allocation::Tree::Number(60, "allocation.params.time_limit"));
+      // The branch and bound's enumeration at 100 robots runs for minutes
+      // before its default limit: a smaller one shows it unproven sooner.
+      allocation::Tree bb_params = allocation::Tree::Map("allocation.params");
+      bb_params.Set("node_limit", allocation::Tree::Number(200000, "allocation.params.node_limit"));
       for (const std::string& m : {std::string("optimal-ilp/glpk"), std::string("optimal")}) {
         const auto t0 = Clock::now();
         const allocation::Result other =
-            m == "optimal" ? allocation::RunMethod("optimal", row.problem, allocation::Tree())
+            m == "optimal" ? allocation::RunMethod("optimal", row.problem, bb_params)
                            : allocation::RunMethod("optimal-ilp", row.problem, glpk);
         const double t = Seconds(t0, Clock::now());
         out << std::left << std::setw(18) << m << std::setw(40) << "  same instance, one run"
