@@ -8,6 +8,9 @@ add_library(coalesce_sim STATIC
   json_value.cc
   image.cc
   render.cc
+  draw_list.cc
+  label_layout.cc
+  text.cc
   video.cc
   recorder.cc
   render_bench.cc
@@ -19,4 +22,8 @@ add_library(coalesce_sim STATIC
   sensor_scene.cc
   sensor_bench.cc
 )
-target_link_libraries(coalesce_sim PUBLIC box2d::box2d Eigen3::Eigen PkgConfig::OSMESA PNG::PNG ZLIB::ZLIB)
+# FreeType renders the snapshots' text (Debian: libfreetype-dev; the face is
+# fonts-dejavu-core's DejaVu Sans).
+find_package(Freetype REQUIRED)
+target_link_libraries(coalesce_sim PUBLIC box2d::box2d Eigen3::Eigen PkgConfig::OSMESA PNG::PNG ZLIB::ZLIB
+                      Freetype::Freetype)

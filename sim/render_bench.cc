@@ -67,11 +67,14 @@ RenderBenchResult BenchRender(int robots, int width, int height, int frames,
     bodies.push_back(b);
   }
   RenderOverlay overlay;
-  for (int i = 0; i < robots; i += 4) overlay.fov_wedges.push_back({i, {0.2, 0, 0}, 60, 1.5, {60, 120, 255, 50}});
+  for (int i = 0; i < robots; i += 4) {
+    overlay.fov_wedges.push_back({i, {0.2, 0, 0}, 60, 1.5, FieldColor(FieldKind::kCamera), FieldKind::kCamera});
+  }
 
   RenderOptions options;
   options.width = width;
   options.height = height;
+  options.legend = true;  // as runs draw it
   Renderer renderer(options);
   result.gl_info = renderer.GlInfo();
   // Draw and PNG first, with no ffmpeg running: its encoder threads would
@@ -103,9 +106,11 @@ RenderBenchResult BenchRender(int robots, int width, int height, int frames,
   }
 
   std::unique_ptr<VideoWriter> video;
+  const VideoOptions video_options;
+  result.video_preset = video_options.preset;
   const std::string video_path = (std::filesystem::path(scratch_dir) / "bench.mp4").string();
   try {
-    video = std::make_unique<VideoWriter>(video_path, width, height);
+    video = std::make_unique<VideoWriter>(video_path, width, height, video_options);
   } catch (const std::runtime_error& e) {
     result.video_error = e.what();
   }

@@ -23,6 +23,7 @@ struct RenderBenchResult {
   double video_period_ms = 0;
   std::string gl_info;        // GL_VERSION / GL_RENDERER
   std::string video_error;    // why video_frame_ms < 0
+  std::string video_preset;   // the x264 preset of the video loop
 };
 
 // Renders `frames` frames of a 10 m x 10 m arena with `robots` robots on a

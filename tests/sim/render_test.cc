@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <set>
 #include <string>
 
 #include "sim/image.h"
@@ -26,6 +27,8 @@ std::string Str(Color c) {
   return "(" + std::to_string(c.r) + "," + std::to_string(c.g) + "," + std::to_string(c.b) + ")";
 }
 bool Dark(Color c) { return c.r < 70 && c.g < 70 && c.b < 70; }
+bool Purplish(Color c) { return c.r > c.g + 60 && c.b > c.g + 60; }
+bool Bluish(Color c) { return c.b > c.r + 60 && c.b > c.g + 30; }
 
 // Arena 10 x 10, one red robot at (2, 3) heading east, a gray obstacle at
 // (7, 7), a box at (5, 5). No wall bodies: the renderer draws the walls the
@@ -157,13 +160,15 @@ TEST_F(RenderTest, SightLineAndPointLine) {
   const Image image = renderer_.Render(scene_.def, scene_.bodies, overlay);
   EXPECT_TRUE(Same(PixelAt(image, {3.5, 4}), Color{0, 150, 0})) << Str(PixelAt(image, {3.5, 4}));
   EXPECT_TRUE(Same(PixelAt(image, {2, 6}), Color{170, 0, 170})) << Str(PixelAt(image, {2, 6}));
-  // The label beside the target point has purple pixels to its right.
+  // The label beside the target point is placed near it, with purple text.
   const Vec2 p = renderer_.WorldToPixel(scene_.def.arena, {2, 8});
+  ASSERT_EQ(renderer_.label_boxes().size(), 2u);  // the label and the id "r1"
+  const PixelBox box = renderer_.label_boxes()[0];
+  EXPECT_LT(std::abs((box.x0 + box.x1) / 2 - p.x), 120);
+  EXPECT_LT(std::abs((box.y0 + box.y1) / 2 - p.y), 40);
   int purple = 0;
-  for (int y = static_cast<int>(p.y) - 20; y < static_cast<int>(p.y); ++y) {
-    for (int x = static_cast<int>(p.x) + 7; x < static_cast<int>(p.x) + 7 + TextWidth("push_crate", 2); ++x) {
-      purple += Same(image.At(x, y), Color{170, 0, 170});
-    }
+  for (int y = box.y0; y < box.y1; ++y) {
+    for (int x = box.x0; x < box.x1; ++x) purple += Purplish(image.At(x, y));
   }
   EXPECT_GT(purple, 40);
 }
@@ -180,9 +185,7 @@ TEST_F(RenderTest, TimeTextPutsDarkPixelsInTheTopLeftCorner) {
   RenderOverlay overlay;
   overlay.time = 12.5;
   const Image image = renderer_.Render(scene_.def, scene_.bodies, overlay);
-  EXPECT_GT(dark_in_corner(image), 100);
-  // "t = 12.50 s" is 11 glyphs of 6 x 2 px advance.
-  EXPECT_EQ(TextWidth("t = 12.50 s", 2), (11 * 6 - 1) * 2);
+  EXPECT_GT(dark_in_corner(image), 60);
 }
 
 TEST_F(RenderTest, ScaleBarIsOneMetreLong) {
@@ -233,12 +236,10 @@ TEST_F(RenderTest, WallBodiesLabelsAndFullCircleWedges) {
   EXPECT_TRUE(Same(PixelAt(image, {10.05, 5}), RenderOptions{}.background));
   const Vec2 p = renderer_.WorldToPixel(scene_.def.arena, {5, 9});
   int blue = 0;
-  for (int y = static_cast<int>(p.y); y < static_cast<int>(p.y) + 14; ++y) {
-    for (int x = static_cast<int>(p.x); x < static_cast<int>(p.x) + TextWidth("AB", 2); ++x) {
-      blue += Same(image.At(x, y), Color{0, 0, 200});
-    }
+  for (int y = static_cast<int>(p.y); y < static_cast<int>(p.y) + 16; ++y) {
+    for (int x = static_cast<int>(p.x); x < static_cast<int>(p.x) + 20; ++x) blue += Bluish(image.At(x, y));
   }
-  EXPECT_GT(blue, 40);
+  EXPECT_GT(blue, 25);
   // A 360 degree field of view tints behind the robot too.
   const Color behind = PixelAt(image, {2 - 0.7, 3});
   EXPECT_FALSE(Same(behind, RenderOptions{}.floor));
@@ -328,81 +329,272 @@ TEST_F(RenderTest, LaterBodiesCoverEarlierOnesOutlinesAndMarks) {
   }
 }
 
-// The 5x7 font cells, drawn translucent: every lit cell is the same blended
-// color (each pixel covered exactly once) and every unlit cell is floor.
-TEST_F(RenderTest, GlyphCellsAreLitOnceEach) {
-  const char* const kT[7] = {"#####", "..#..", "..#..", "..#..", "..#..", "..#..", "..#.."};
-  const char* const k8[7] = {".###.", "#...#", "#...#", ".###.", "#...#", "#...#", ".###."};
-  const char* const kM[7] = {"#...#", "##.##", "#.#.#", "#.#.#", "#...#", "#...#", "#...#"};
+// Text comes from FreeType: a drawn string puts ink where it is written,
+// anti-aliased (grey levels between ink and floor), and "g" has a
+// descender below the baseline, which the bitmap font's "g" had not.
+TEST_F(RenderTest, FreeTypeTextHasInkWhereTheStringIsDrawn) {
+  ASSERT_TRUE(renderer_.text().freetype()) << renderer_.text_error();
   RenderOverlay overlay;
-  overlay.labels.push_back({{4, 9}, "T8M", {0, 0, 200, 128}});
+  overlay.labels.push_back({{4, 9}, "gap", {20, 20, 20, 255}});
   const Image image = renderer_.Render(scene_.def, scene_.bodies, overlay);
-  const Vec2 p = renderer_.WorldToPixel(scene_.def.arena, {4, 9});
-  const int x = static_cast<int>(std::lround(p.x)), y = static_cast<int>(std::lround(p.y));
-  const int scale = RenderOptions{}.text_scale;
-  const Color lit = image.At(x, y);  // top-left cell of 'T' is lit
-  EXPECT_FALSE(Same(lit, RenderOptions{}.floor));
-  EXPECT_GT(lit.b, lit.r);
-  const char* const* glyphs[3] = {kT, k8, kM};
-  int lit_pixels = 0;
-  for (int g = 0; g < 3; ++g) {
-    for (int row = 0; row < 7; ++row) {
-      for (int col = 0; col < 5; ++col) {
-        for (int dy = 0; dy < scale; ++dy) {
-          for (int dx = 0; dx < scale; ++dx) {
-            const Color c = image.At(x + (6 * g + col) * scale + dx, y + row * scale + dy);
-            const bool on = glyphs[g][row][col] == '#';
-            EXPECT_TRUE(Same(c, on ? lit : RenderOptions{}.floor))
-                << "glyph " << g << " row " << row << " col " << col << " " << Str(c);
-            lit_pixels += on;
-          }
-        }
-      }
+  const PixelBox box = renderer_.label_boxes()[0];
+  int ink = 0, grey = 0;
+  for (int y = box.y0; y < box.y1; ++y) {
+    for (int x = box.x0; x < box.x1; ++x) {
+      const Color c = image.At(x, y);
+      ink += Dark(c);
+      grey += !Dark(c) && !Same(c, RenderOptions{}.floor);
     }
   }
-  EXPECT_EQ(lit_pixels, (11 + 17 + 18) * scale * scale);
+  EXPECT_GT(ink, 20);
+  EXPECT_GT(grey, 10);  // anti-aliased glyph edges
+  // Below the baseline: the descenders of g and p.
+  const TextMetrics m = renderer_.text().Measure("gap", RenderOptions{}.font_px);
+  int below = 0;
+  for (int y = box.y0 + m.ascent + 1; y < box.y1; ++y) {
+    for (int x = box.x0; x < box.x1; ++x) below += Dark(image.At(x, y));
+  }
+  EXPECT_GE(below, 3);
+  // Nothing outside the label's box but the robot and its id.
+  int stray = 0;
+  for (int y = box.y0 - 6; y < box.y0; ++y) {
+    for (int x = box.x0; x < box.x1; ++x) stray += Dark(image.At(x, y));
+  }
+  EXPECT_EQ(stray, 0);
 }
 
-TEST_F(RenderTest, RobotIdsBesideTheRobotAndClippedAtTheEdge) {
-  const Image image = renderer_.Render(scene_.def, scene_.bodies);
-  // "r1" is written up and to the right of the robot at (2, 3), in (20,20,20).
-  const Vec2 c = renderer_.WorldToPixel(scene_.def.arena, {2, 3});
-  const double r_px = 0.225 * renderer_.PixelsPerMetre(scene_.def.arena);
-  int ink = 0;
-  for (int y = static_cast<int>(c.y - r_px) - 8; y < static_cast<int>(c.y - r_px); ++y) {
-    for (int x = static_cast<int>(c.x + r_px); x < static_cast<int>(c.x + r_px) + 14; ++x) {
-      ink += Same(image.At(x, y), Color{20, 20, 20});
+// A missing font is not fatal: the bitmap font stands in and the error
+// names the path and the package.
+TEST_F(RenderTest, MissingFontFallsBackToTheBitmapFontWithAClearError) {
+  RenderOptions options;
+  options.font_path = "/no/such/font.ttf";
+  Renderer renderer(options);
+  EXPECT_FALSE(renderer.text().freetype());
+  EXPECT_NE(renderer.text_error().find("/no/such/font.ttf"), std::string::npos) << renderer.text_error();
+  EXPECT_NE(renderer.text_error().find("fonts-dejavu-core"), std::string::npos);
+  RenderOverlay overlay;
+  overlay.labels.push_back({{4, 9}, "T8M", {0, 0, 200, 255}});
+  const Image image = renderer.Render(scene_.def, scene_.bodies, overlay);
+  const PixelBox box = renderer.label_boxes()[0];
+  int lit = 0;
+  for (int y = box.y0; y < box.y1; ++y) {
+    for (int x = box.x0; x < box.x1; ++x) lit += Same(image.At(x, y), Color{0, 0, 200});
+  }
+  // T, 8 and M have 11 + 17 + 18 lit cells, each 2 x 2 px at 14 px.
+  EXPECT_EQ(lit, (11 + 17 + 18) * 4);
+}
+
+// The legend sits in its own panel right of the arena: its robot swatch has
+// the type's colour there, and the arena (fitted into what is left) does
+// not reach under it.
+TEST_F(RenderTest, LegendSwatchHasTheTypeColourInThePanel) {
+  RenderOptions options;
+  options.legend = true;
+  Renderer renderer(options);
+  RobotDef r1;
+  r1.id = "r1";
+  r1.type = "pusher";
+  scene_.def.robots.push_back(r1);  // the default legend lists the team's types
+  const Image image = renderer.Render(scene_.def, scene_.bodies);
+  const PixelBox panel = renderer.LegendPanel();
+  ASSERT_GT(panel.Width(), 0);
+  EXPECT_LT(renderer.WorldToPixel(scene_.def.arena, {10.2, 5}).x, panel.x0);
+  int red = 0, first_row = -1;
+  for (int y = 0; y < image.height; ++y) {
+    for (int x = panel.x0; x < panel.x1; ++x) {
+      if (!Same(image.At(x, y), kRed)) continue;
+      ++red;
+      if (first_row < 0) first_row = y;
     }
   }
-  EXPECT_GT(ink, 10);
-  // Ids running past the right edge of a small image, one of them past the
-  // top edge too (9 px/m, robots 2 px in radius, ids 1 px per cell: the
-  // lower id's rows are 0..6, the upper one's -4..2).
-  RenderOptions small;
-  small.width = 120;
-  small.height = 90;
-  small.margin = 0;
-  Renderer renderer(small);
-  scene_.def.arena.walls = false;
-  scene_.bodies[2].pose = {9.9, 9.0, 0};
-  scene_.bodies[2].id = "r123456789";
-  BodyState upper = scene_.bodies[2];
-  upper.index = 1;
-  upper.pose = {9.3, 9.5, 0};
-  scene_.bodies.push_back(upper);
-  const Image edge = renderer.Render(scene_.def, scene_.bodies);
-  int right_ink = 0, top_ink = 0;
-  for (int y = 0; y < 7; ++y) {
-    for (int x = 110; x < 120; ++x) right_ink += Same(edge.At(x, y), Color{20, 20, 20});
+  EXPECT_GT(red, 80);          // a 16 x 12 px swatch, less its border
+  EXPECT_LT(first_row, 80);    // the first entry, near the top
+  // Without the legend the panel's place shows only background.
+  int red_without = 0;
+  const Image plain = renderer_.Render(scene_.def, scene_.bodies);
+  for (int y = 0; y < plain.height; ++y) {
+    for (int x = panel.x0; x < panel.x1; ++x) red_without += Same(plain.At(x, y), kRed);
   }
-  for (int x = 95; x < 120; ++x) top_ink += Same(edge.At(x, 0), Color{20, 20, 20});
-  EXPECT_GT(right_ink, 5);
-  EXPECT_GE(top_ink, 3);
-  // The upper id starts at column 102, its rows 5 and 6 on image rows 0 and
-  // 1: the 'r' has only its stem there.
-  EXPECT_TRUE(Same(edge.At(102, 0), Color{20, 20, 20})) << Str(edge.At(102, 0));
-  EXPECT_TRUE(Same(edge.At(102, 1), Color{20, 20, 20})) << Str(edge.At(102, 1));
-  EXPECT_FALSE(Same(edge.At(103, 0), Color{20, 20, 20})) << Str(edge.At(103, 0));
+  EXPECT_EQ(red_without, 0);
+}
+
+// A laser's measured beam is drawn as a ray in the laser's colour, darker
+// than the fan around it, and stops at the measured range.
+TEST_F(RenderTest, LaserFanAndItsBeamHaveTheLaserColour) {
+  RenderOverlay overlay;
+  FovWedge laser{0, {0, 0, 0}, 270, 4.0, FieldColor(FieldKind::kLaser), FieldKind::kLaser};
+  laser.beams.push_back({0.0, 2.5});  // straight ahead, hits at 2.5 m
+  overlay.fov_wedges.push_back(laser);
+  const Image image = renderer_.Render(scene_.def, scene_.bodies, overlay);
+  const Color purple = palette::Field(FieldKind::kLaser);
+  const Color floor = RenderOptions{}.floor;
+  for (double d : {1.0, 1.5, 2.0}) {
+    const Color on = PixelAt(image, {2 + d, 3});
+    const Color fan = PixelAt(image, {2 + d * std::cos(0.5), 3 + d * std::sin(0.5)});
+    // Along the beam: much nearer the laser's colour than the fan is.
+    auto distance = [&](Color c) { return std::abs(c.r - purple.r) + std::abs(c.g - purple.g) + std::abs(c.b - purple.b); };
+    EXPECT_LT(distance(on) + 60, distance(fan)) << "d " << d << " " << Str(on) << " " << Str(fan);
+    // The fan itself is tinted: floor minus some green.
+    EXPECT_LT(fan.g, floor.g) << Str(fan);
+  }
+  // Beyond the measured range only the fan's tint is left: no ray.
+  const Color past = PixelAt(image, {2 + 3.2, 3});
+  EXPECT_GT(past.g, PixelAt(image, {2 + 2.0, 3}).g + 40) << Str(past);
+}
+
+// A judged task keeps its outcome mark: a tick in the succeeded colour, a
+// cross in the failed one, while an active task has neither.
+TEST_F(RenderTest, OutcomeMarksOfJudgedTasks) {
+  auto count = [&](TaskOutcome outcome, Color want) {
+    RenderOverlay overlay;
+    TaskMark t;
+    t.label = "forage1";
+    t.place = {5, 8};
+    t.has_place = true;
+    t.area = TaskArea::kGoal;
+    t.radius = 0.6;
+    t.outcome = outcome;
+    overlay.tasks.push_back(t);
+    const Image image = renderer_.Render(scene_.def, scene_.bodies, overlay);
+    const Vec2 p = renderer_.WorldToPixel(scene_.def.arena, {5, 8});
+    int n = 0;
+    for (int y = static_cast<int>(p.y) - 8; y <= static_cast<int>(p.y) + 8; ++y) {
+      for (int x = static_cast<int>(p.x) - 8; x <= static_cast<int>(p.x) + 8; ++x) n += Same(image.At(x, y), want);
+    }
+    return n;
+  };
+  EXPECT_GT(count(TaskOutcome::kSucceeded, palette::kSucceeded), 20);
+  EXPECT_EQ(count(TaskOutcome::kActive, palette::kSucceeded), 0);
+  EXPECT_GT(count(TaskOutcome::kFailed, palette::kFailed), 20);
+  EXPECT_EQ(count(TaskOutcome::kSucceeded, palette::kFailed), 0);
+}
+
+// A goal area tints the floor inside its radius; a watched circle leaves the
+// inside clear and dashes its rim.
+TEST_F(RenderTest, GoalAreaAndWatchedCircle) {
+  RenderOverlay overlay;
+  TaskMark goal;
+  goal.place = {7, 2};
+  goal.has_place = true;
+  goal.area = TaskArea::kGoal;
+  goal.radius = 1.0;
+  TaskMark watch = goal;
+  watch.place = {4, 7.5};
+  watch.area = TaskArea::kWatch;
+  overlay.tasks = {goal, watch};
+  const Image image = renderer_.Render(scene_.def, scene_.bodies, overlay);
+  const Color floor = RenderOptions{}.floor;
+  EXPECT_FALSE(Same(PixelAt(image, {7.5, 2.3}), floor));
+  EXPECT_TRUE(Same(PixelAt(image, {8.3, 2}), floor));
+  EXPECT_TRUE(Same(PixelAt(image, {4.4, 7.8}), floor));  // inside the watched circle
+  int rim = 0;
+  for (int k = 0; k < 72; ++k) {
+    const Color c = PixelAt(image, {4 + std::cos(k * M_PI / 36), 7.5 + std::sin(k * M_PI / 36)});
+    rim += Bluish(c);
+  }
+  EXPECT_GT(rim, 20);  // dashed: about half the rim
+  EXPECT_LT(rim, 60);
+}
+
+// A failed robot is crossed in the failure colour through its centre and
+// no longer shows its fill there.
+TEST_F(RenderTest, FailedRobotIsCrossedInTheFailureColour) {
+  RenderOverlay overlay;
+  overlay.failed_robots.push_back(0);
+  const Image image = renderer_.Render(scene_.def, scene_.bodies, overlay);
+  EXPECT_TRUE(Same(PixelAt(image, {2, 3}), palette::kFailed)) << Str(PixelAt(image, {2, 3}));
+  const Image healthy = renderer_.Render(scene_.def, scene_.bodies);
+  EXPECT_TRUE(Same(PixelAt(healthy, {2, 3}), kRed));
+}
+
+// Shapes are anti-aliased: across a body's edge the colour passes through
+// values between the border's and the floor's; without anti-aliasing it
+// jumps.
+TEST_F(RenderTest, AntialiasedEdgesHaveIntermediateValues) {
+  auto intermediates = [&](Renderer& renderer) {
+    const Image image = renderer.Render(scene_.def, scene_.bodies);
+    // A row through the pillar (gray, 6.5..7.5 m), rotated bodies aside.
+    const int row = static_cast<int>(renderer.WorldToPixel(scene_.def.arena, {7, 7.13}).y);
+    const int x0 = static_cast<int>(renderer.WorldToPixel(scene_.def.arena, {7.5, 7}).x) - 4;
+    int n = 0;
+    for (int x = x0; x < x0 + 9; ++x) {
+      const Color c = image.At(x, row);
+      const Color floor = RenderOptions{}.floor;
+      n += c.r > 60 && c.r < floor.r - 10 && !Same(c, kGray);
+    }
+    return n;
+  };
+  RenderOptions hard;
+  hard.antialias = false;
+  Renderer aliased(hard);
+  EXPECT_GE(intermediates(renderer_), 1);
+  EXPECT_EQ(intermediates(aliased), 0);
+  // A rotated box (the crate at 0.3 rad) has many blended edge pixels.
+  const Image image = renderer_.Render(scene_.def, scene_.bodies);
+  std::set<int> levels;
+  const int row = static_cast<int>(renderer_.WorldToPixel(scene_.def.arena, {5, 5}).y);
+  for (int x = 0; x < image.width; ++x) {
+    const Color c = image.At(x, row);
+    if (c.r > c.b + 20 && !Same(c, kBoxColor)) levels.insert(c.g);
+  }
+  EXPECT_GE(levels.size(), 3u);
+}
+
+// Labels are placed off the bodies and never leave the image: one beside a
+// point at the top-right corner is moved inside, ids of robots at the edge
+// stay whole.
+TEST_F(RenderTest, LabelsStayInsideTheImageAndOffTheBodies) {
+  RenderOverlay overlay;
+  overlay.point_lines.push_back({0, {9.95, 9.95}, "a rather long task label", {0, 114, 178, 255}});
+  overlay.point_lines.push_back({0, {5, 5.5}, "crate label", {0, 114, 178, 255}});  // next to the crate
+  scene_.bodies[2].pose = {9.9, 0.1, 0};
+  scene_.bodies[2].id = "robot_at_the_edge";
+  const Image image = renderer_.Render(scene_.def, scene_.bodies, overlay);
+  ASSERT_EQ(renderer_.label_boxes().size(), 3u);
+  for (const PixelBox& b : renderer_.label_boxes()) {
+    EXPECT_GE(b.x0, 0);
+    EXPECT_GE(b.y0, 0);
+    EXPECT_LE(b.x1, image.width);
+    EXPECT_LE(b.y1, image.height);
+  }
+  // The crate (0.4 m half extents, rotated) is not under its label.
+  const Vec2 c = renderer_.WorldToPixel(scene_.def.arena, {5, 5});
+  const double r = 0.57 * renderer_.PixelsPerMetre(scene_.def.arena);
+  const PixelBox crate{static_cast<int>(c.x - r), static_cast<int>(c.y - r), static_cast<int>(c.x + r),
+                       static_cast<int>(c.y + r)};
+  const PixelBox label = renderer_.label_boxes()[1];
+  EXPECT_FALSE(label.x0 < crate.x1 && crate.x0 < label.x1 && label.y0 < crate.y1 && crate.y0 < label.y1);
+  // With a legend, labels keep out of its panel too.
+  RenderOptions options;
+  options.legend = true;
+  Renderer with_legend(options);
+  with_legend.Render(scene_.def, scene_.bodies, overlay);
+  for (const PixelBox& b : with_legend.label_boxes()) EXPECT_LE(b.x1, with_legend.LegendPanel().x0);
+}
+
+// Trails fade from the newest point back to the oldest.
+TEST_F(RenderTest, TrailsAreDrawnFadingTowardsTheOldestPoint) {
+  RenderOverlay overlay;
+  overlay.trails.push_back({0, {{2, 8}, {5, 8}, {8, 8}}, {0, 0, 0, 255}});
+  const Image image = renderer_.Render(scene_.def, scene_.bodies, overlay);
+  const Color old_end = PixelAt(image, {2.5, 8}), new_end = PixelAt(image, {7.5, 8});
+  EXPECT_LT(new_end.r, old_end.r) << Str(new_end) << " " << Str(old_end);
+  EXPECT_LT(old_end.r, RenderOptions{}.floor.r);
+}
+
+// A scenario's scale decides the image size.
+TEST(RenderScaleTest, ImageFitsTheArenaAtTheGivenScale) {
+  ArenaDef arena;
+  arena.width = 10;
+  arena.height = 5;
+  arena.wall_thickness = 0.1;
+  RenderOptions options;
+  options.legend = true;
+  FitImageToScale(arena, 50, &options);
+  EXPECT_EQ(options.width, 510 + 2 * options.margin + options.legend_width);
+  EXPECT_EQ(options.height, 260 + 2 * options.margin);
+  Renderer renderer(options);
+  EXPECT_DOUBLE_EQ(renderer.PixelsPerMetre(arena), 50);
 }
 
 fs::path ScratchDir(const std::string& name) {

@@ -9,6 +9,7 @@ add_library(coalesce_cli STATIC
   expectations.cc
   app.cc
   cmd_run.cc
+  overlay.cc
   cmd_allocate.cc
   bench_util.cc
   bench_sim.cc

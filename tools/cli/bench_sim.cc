@@ -314,10 +314,10 @@ int BenchSimCommand(const std::vector<std::string>& args, Io& io) {
   std::filesystem::remove_all(scratch);
   std::snprintf(line, sizeof line,
                 "\nrendering 640x480, 100 robots (%s), median of %d frames:\n"
-                "  draw %.2f ms, PNG level 1 %.2f ms, draw + PNG %.2f ms;\n"
-                "  video: frame piped %.2f ms, draw + pipe %.2f ms a frame (paced by ffmpeg's encoder)\n",
-                rb.gl_info.c_str(), rb.frames, rb.draw_ms, rb.png_ms, rb.draw_png_ms, rb.video_frame_ms,
-                rb.video_period_ms);
+                "  draw %.2f ms, PNG level 1 %.2f ms, draw + PNG %.2f ms (CPU: draw %.2f ms, PNG %.2f ms);\n"
+                "  video (x264 preset %s): frame piped %.2f ms, draw + pipe %.2f ms a frame (paced by ffmpeg's encoder)\n",
+                rb.gl_info.c_str(), rb.frames, rb.draw_ms, rb.png_ms, rb.draw_png_ms, rb.draw_cpu_ms, rb.png_cpu_ms,
+                rb.video_preset.c_str(), rb.video_frame_ms, rb.video_period_ms);
   io.out << line;
   if (!rb.video_error.empty()) io.out << "  video: " << rb.video_error << "\n";
   return kExitOk;

@@ -163,19 +163,36 @@ void ReadFaults(const Node& n, Scenario& s) {
 }
 
 void ReadRender(const Node& n, RenderSpec& r) {
-  n.CheckKeys({"width", "height", "snapshot_every", "snapshots_at", "video", "video_fps", "fov",
-               "sight_lines"});
+  n.CheckKeys({"width", "height", "pixels_per_metre", "snapshot_every", "snapshots_at", "video", "video_fps",
+               "video_preset", "video_crf", "fov", "fields", "sight_lines", "legend", "antialias", "ids",
+               "font_size", "trails"});
   if (!n.IsMap()) n.Fail("a map");
   if (auto v = n.Find("width")) r.width = static_cast<int>(v->Int(16, 4096));
   if (auto v = n.Find("height")) r.height = static_cast<int>(v->Int(16, 4096));
+  r.size_given = n.Find("width") || n.Find("height");
+  if (auto v = n.Find("pixels_per_metre")) r.pixels_per_metre = v->NumberIn(1, 1000);
   if (auto v = n.Find("snapshot_every")) r.snapshot_every = v->NonNegativeNumber();
   if (auto v = n.Find("snapshots_at")) {
     for (const Node& t : v->Items()) r.snapshots_at.push_back(t.NonNegativeNumber());
   }
   if (auto v = n.Find("video")) r.video = v->Bool();
   if (auto v = n.Find("video_fps")) r.video_fps = v->NumberIn(1, 120);
+  if (auto v = n.Find("video_preset")) {
+    r.video_preset = v->OneOf({"ultrafast", "superfast", "veryfast", "faster", "fast", "medium", "slow",
+                               "slower", "veryslow"});
+  }
+  if (auto v = n.Find("video_crf")) r.video_crf = static_cast<int>(v->Int(0, 51));
   if (auto v = n.Find("fov")) r.fov = v->Bool();
+  if (auto v = n.Find("fields")) {
+    r.fields.clear();
+    for (const Node& k : v->Items()) r.fields.push_back(k.OneOf({"fiducial", "camera", "laser", "sonar"}));
+  }
   if (auto v = n.Find("sight_lines")) r.sight_lines = v->Bool();
+  if (auto v = n.Find("legend")) r.legend = v->Bool();
+  if (auto v = n.Find("antialias")) r.antialias = v->Bool();
+  if (auto v = n.Find("ids")) r.ids = v->Bool();
+  if (auto v = n.Find("font_size")) r.font_size = static_cast<int>(v->Int(6, 72));
+  if (auto v = n.Find("trails")) r.trails = v->NonNegativeNumber();
 }
 
 sim::Vec2 ReadPoint(const Node& n) {

@@ -38,12 +38,23 @@ struct ControllerSpec {
 struct RenderSpec {
   int width = 640;
   int height = 480;
+  bool size_given = false;          // width or height written in the file
+  double pixels_per_metre = 0;      // 0: fit the arena into the image
   double snapshot_every = 0;        // s; 0: first and last instant only
   std::vector<double> snapshots_at;  // s, further instants
   bool video = false;
   double video_fps = 30;            // frames per simulated second
+  std::string video_preset = "veryfast";  // x264 preset
+  int video_crf = 23;               // x264 constant rate factor
   bool fov = true;                  // draw sensor fields of view
+  // Which device kinds' fields are drawn when fov is on.
+  std::vector<std::string> fields = {"fiducial", "camera", "laser", "sonar"};
   bool sight_lines = true;          // draw fiducial sight lines
+  bool legend = true;               // a legend panel on the right
+  bool antialias = true;            // coverage-faded edges
+  bool ids = true;                  // robot ids beside the robots
+  int font_size = 14;               // em size of labels [px]
+  double trails = 0;                // s of each robot's path drawn behind it; 0: none
 };
 
 // A fault the run injects at simulated time `at` [s] into robot `robot`:
