@@ -546,7 +546,7 @@ TEST_F(RenderTest, AntialiasedEdgesHaveIntermediateValues) {
 TEST_F(RenderTest, LabelsStayInsideTheImageAndOffTheBodies) {
   RenderOverlay overlay;
   overlay.point_lines.push_back({0, {9.95, 9.95}, "a rather long task label", {0, 114, 178, 255}});
-  overlay.point_lines.push_back({0, {5, 5.5}, "crate label", {0, 114, 178, 255}});  // next to the crate
+  overlay.point_lines.push_back({0, {5, 5}, "crate label", {0, 114, 178, 255}});  // on the crate
   scene_.bodies[2].pose = {9.9, 0.1, 0};
   scene_.bodies[2].id = "robot_at_the_edge";
   const Image image = renderer_.Render(scene_.def, scene_.bodies, overlay);
