@@ -39,7 +39,7 @@ double MsSince(std::chrono::steady_clock::time_point start) {
 }  // namespace
 
 RenderBenchResult BenchRender(int robots, int width, int height, int frames,
-                              const std::string& scratch_dir) {
+                              const std::string& scratch_dir, const std::string& preset) {
   RenderBenchResult result;
   result.frames = frames;
   result.robots = robots;
@@ -106,7 +106,8 @@ RenderBenchResult BenchRender(int robots, int width, int height, int frames,
   }
 
   std::unique_ptr<VideoWriter> video;
-  const VideoOptions video_options;
+  VideoOptions video_options;
+  video_options.preset = preset;
   result.video_preset = video_options.preset;
   const std::string video_path = (std::filesystem::path(scratch_dir) / "bench.mp4").string();
   try {

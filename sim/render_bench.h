@@ -33,8 +33,9 @@ struct RenderBenchResult {
 // `frames` more and pipes each into ffmpeg, timing the pipe write (which
 // blocks while ffmpeg is behind) and the whole frame.
 // Wall-clock timing; the numbers are for reports, never results.
+// `preset` is the x264 preset of the video loop.
 RenderBenchResult BenchRender(int robots, int width, int height, int frames,
-                              const std::string& scratch_dir);
+                              const std::string& scratch_dir, const std::string& preset = "ultrafast");
 
 }  // namespace coalesce::sim
 

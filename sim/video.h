@@ -15,7 +15,10 @@ namespace coalesce::sim {
 struct VideoOptions {
   double fps = 30;                  // frames per simulated-and-played second
   int crf = 23;                     // x264 constant rate factor
-  std::string preset = "veryfast";  // x264 preset
+  // x264 preset: ultrafast keeps a 640x480 frame near 1 ms of encoding
+  // (veryfast: ~5 ms, the pace of a whole video run); flat rendered frames
+  // lose little at crf 23.
+  std::string preset = "ultrafast";
   std::string ffmpeg = "ffmpeg";    // executable, searched on PATH when it has no '/'
 };
 

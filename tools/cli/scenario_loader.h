@@ -44,7 +44,7 @@ struct RenderSpec {
   std::vector<double> snapshots_at;  // s, further instants
   bool video = false;
   double video_fps = 30;            // frames per simulated second
-  std::string video_preset = "veryfast";  // x264 preset
+  std::string video_preset = "ultrafast";  // x264 preset (sim/video.h)
   int video_crf = 23;               // x264 constant rate factor
   bool fov = true;                  // draw sensor fields of view
   // Which device kinds' fields are drawn when fov is on.
