@@ -10,6 +10,9 @@ add_library(coalesce_sim STATIC
   json_value.cc
   image.cc
   render.cc
+  draw_list.cc
+  label_layout.cc
+  text.cc
   video.cc
   recorder.cc
   motion.cc
@@ -22,8 +25,11 @@ add_library(coalesce_sim STATIC
   sensor_scene.cc
   sensor_bench.cc
 )
+# FreeType renders the snapshots' text (Debian: libfreetype-dev; the face is
+# fonts-dejavu-core's DejaVu Sans).
+find_package(Freetype REQUIRED)
 # mujoco::mujoco from Debian's libmujoco-dev (its config wants libqhull-dev's
 # headers). Never libEGL: with OSMesa in the same process it breaks GL.
 target_link_libraries(coalesce_sim PUBLIC coalesce_options box2d::box2d mujoco::mujoco Eigen3::Eigen
-                      PkgConfig::OSMESA PNG::PNG ZLIB::ZLIB)
+                      PkgConfig::OSMESA PNG::PNG ZLIB::ZLIB Freetype::Freetype)
 add_library(coalesce::sim ALIAS coalesce_sim)

@@ -23,6 +23,7 @@ struct RenderBenchResult {
   double video_period_ms = 0;
   std::string gl_info;        // GL_VERSION / GL_RENDERER
   std::string video_error;    // why video_frame_ms < 0
+  std::string video_preset;   // the x264 preset of the video loop
 };
 
 // Renders `frames` frames of a 10 m x 10 m arena with `robots` robots on a
@@ -32,8 +33,9 @@ struct RenderBenchResult {
 // `frames` more and pipes each into ffmpeg, timing the pipe write (which
 // blocks while ffmpeg is behind) and the whole frame.
 // Wall-clock timing; the numbers are for reports, never results.
+// `preset` is the x264 preset of the video loop.
 RenderBenchResult BenchRender(int robots, int width, int height, int frames,
-                              const std::string& scratch_dir);
+                              const std::string& scratch_dir, const std::string& preset = "ultrafast");
 
 }  // namespace coalesce::sim
 

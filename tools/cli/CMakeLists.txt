@@ -14,6 +14,7 @@ add_library(coalesce_cli STATIC
   app.cc
   method_params.cc
   cmd_run.cc
+  overlay.cc
   cmd_allocate.cc
   bench_util.cc
   bench_sim.cc

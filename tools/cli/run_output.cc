@@ -16,14 +16,7 @@ constexpr double kSlack = 1e-9;
 sim::RecorderOptions RecorderOptionsOf(const Scenario& s) {
   sim::RecorderOptions o;
   o.trajectory_rate = s.trajectory_rate;
-  o.video.fps = s.render.video_fps;
-  return o;
-}
-
-sim::RenderOptions RenderOptionsOf(const Scenario& s) {
-  sim::RenderOptions o;
-  o.width = s.render.width;
-  o.height = s.render.height;
+  o.video = MakeVideoOptions(s);
   return o;
 }
 
@@ -65,7 +58,7 @@ RunOutput::RunOutput(const Run& run, OutputOptions options)
       recorder_(options_.out_dir,
                 sim::RunInfo{run.Settings().path, run.Settings().seed, run.World().EngineName()},
                 RecorderOptionsOf(run.Settings())),
-      renderer_(RenderOptionsOf(run.Settings())),
+      renderer_(MakeRenderOptions(run.Settings())),
       snapshots_at_(run.Settings().render.snapshots_at) {
   std::sort(snapshots_at_.begin(), snapshots_at_.end());
 }
@@ -90,6 +83,9 @@ bool RunOutput::FrameDue(double t) const {
 void RunOutput::OnStep(const Run& run) {
   const double t = run.Time();
   recorder_.Record(t, run.World().Bodies());
+  // Trails get a point every step, not only at drawn frames.
+  memory_.Sample(run.World(), static_cast<int>(run.Settings().world.robots.size()), t,
+                 run.Settings().render.trails);
   const bool first = run.StepIndex() == 0;
   const bool last = run.Done();
   const bool snapshot = first || last || SnapshotDue(t);
@@ -97,7 +93,7 @@ void RunOutput::OnStep(const Run& run) {
   if (!snapshot && !frame) return;
   const sim::Image image = renderer_.Render(run.Settings().world, run.World().Bodies(),
                                             MakeOverlay(run.Settings(), run.Sensors(), run.World(), t,
-                                                        run.Tasks()));
+                                                        run.Tasks(), &memory_));
   if (snapshot) {
     recorder_.WriteSnapshot(t, image);
     while (next_at_ < snapshots_at_.size() && snapshots_at_[next_at_] <= t + kSlack) ++next_at_;

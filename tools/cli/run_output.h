@@ -11,6 +11,7 @@
 
 #include "sim/recorder.h"
 #include "sim/render.h"
+#include "tools/cli/overlay.h"
 #include "tools/cli/run.h"
 
 namespace coalesce::cli {
@@ -48,6 +49,7 @@ class RunOutput : public RunObserver {
   double video_fps_ = 30;
   sim::Recorder recorder_;
   sim::Renderer renderer_;
+  OverlayMemory memory_;  // trails and detection marks between frames
   // Snapshots: the instants of render.snapshots_at (sorted, consumed in
   // order) and the next multiple of snapshot_every, both computed as the run
   // goes so nothing is precomputed per snapshot.
