@@ -178,7 +178,11 @@ Run::Run(const LoadedScenario& scenario, RunOptions options)
   for (int o = 0; o < static_cast<int>(settings_.world.objects.size()); ++o) {
     object_body_.push_back(world_->ObjectBody(o));
   }
-  for (int r = 0; r < robots; ++r) controllers_.push_back(MakeController(settings_, r));
+  for (int r = 0; r < robots; ++r) {
+    std::unique_ptr<behaviors::Controller> own =
+        options.controller ? options.controller(settings_, r) : nullptr;
+    controllers_.push_back(own ? std::move(own) : MakeController(settings_, r));
+  }
   seen_.resize(robots);
 }
 

@@ -15,6 +15,7 @@
 #define COALESCE_TOOLS_CLI_RUN_H_
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <set>
@@ -64,6 +65,13 @@ struct RunOptions {
   std::optional<double> duration;  // s, (0, kMaxDuration]
   std::string method;              // an allocation::Registry name; "": the file's (default optimal)
   allocation::Tree params;         // a map merged over the file's allocation.params
+  // The controller of robot `robot` (index into the world's robots) while it
+  // serves no task, in place of the file's (wander, script, idle); returning
+  // null keeps the file's. Called once per robot when the run is built. It is
+  // how a program (the Python module) drives robots with its own controller
+  // without a controller registry.
+  std::function<std::unique_ptr<behaviors::Controller>(const cli::Scenario& scenario, int robot)>
+      controller;
 };
 
 // Wall-clock seconds per phase of the loop (summary.json `timing.phases`).
