@@ -38,6 +38,27 @@ pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 find_package(ZLIB REQUIRED)
 find_package(PNG REQUIRED)
 
+# The Python module (tools/python) needs pybind11 and the interpreter whose
+# site-packages hold it: Debian's /usr/bin/python3 unless Python3_EXECUTABLE
+# names another. FindPython3 first, so pybind11 uses the same interpreter.
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3)
+endif()
+find_package(Python3 COMPONENTS Interpreter Development.Module QUIET)
+if(Python3_FOUND)
+  find_package(pybind11 CONFIG QUIET)
+endif()
+option(COALESCE_PYTHON "Build the Python module (needs pybind11)" ${pybind11_FOUND})
+if(COALESCE_PYTHON)
+  if(NOT pybind11_FOUND)
+    message(FATAL_ERROR "COALESCE_PYTHON is ON but pybind11 was not found (apt install pybind11-dev python3-pybind11)")
+  endif()
+  # The module links the static libraries into a shared object, so they are
+  # position-independent code (-fPIC; Debian's default -fPIE objects refer to
+  # glibc data in a way a shared object cannot).
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+endif()
+
 # Every library includes from the repository root (#include "sim/world.h");
 # installed, the same paths resolve under include/coalesce.
 add_library(coalesce_options INTERFACE)
