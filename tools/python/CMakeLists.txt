@@ -26,11 +26,5 @@ if(NOT DEFINED COALESCE_PYTHON_INSTALL_DIR)
       "Install directory of the Python module, relative to the install prefix")
 endif()
 install(TARGETS coalesce_python LIBRARY DESTINATION ${COALESCE_PYTHON_INSTALL_DIR})
-
-if(BUILD_TESTING)
-  add_test(NAME python.pytest
-           COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests
-           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-  set_tests_properties(python.pytest PROPERTIES
-    ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};COALESCE_EXE=$<TARGET_FILE:coalesce>;COALESCE_ROOT=${PROJECT_SOURCE_DIR}")
-endif()
+# The suite is registered by tools/python/tests/CMakeLists.txt, from the top
+# level after enable_testing().
