@@ -233,6 +233,31 @@ double ResidentBytes() {
   return resident * static_cast<double>(sysconf(_SC_PAGESIZE));
 }
 
+// What one robot costs in memory: the growth of the resident set and of the
+// heap in use while Coalesce's world and sensor system for `def` are built,
+// stepped once and read once, over the robot count [bytes]. Measured before
+// the row's timed runs, whose freed memory the allocator would reuse.
+struct MemoryPerRobot {
+  double rss = 0;
+  double heap = 0;
+};
+MemoryPerRobot MeasureMemory(const sim::WorldDef& def) {
+  const double rss0 = ResidentBytes();
+  const double heap0 = static_cast<double>(mallinfo2().uordblks);
+  MemoryPerRobot m;
+  {
+    std::unique_ptr<sim::World> world = sim::MakeBox2dWorld(def);
+    sim::SensorSystem sensors(def, 7);
+    world->Step();
+    sensors.Update(world->Time(), world->Bodies(), world->Contacts());
+    const double n = static_cast<double>(std::max<std::size_t>(1, def.robots.size()));
+    m.rss = (ResidentBytes() - rss0) / n;
+    m.heap = (static_cast<double>(mallinfo2().uordblks) - heap0) / n;
+  }
+  return m;
+}
+
+
 // Bare MuJoCo: the model MujocoWorld builds (sim::MakeMujocoLayout), stepped
 // by mj_step with each robot's drive forces (sim::ApplyMujocoDrive, the
 // model's actuation) written before each step, and nothing else: no body
@@ -312,34 +337,8 @@ void MujocoTable(const std::vector<int>& sizes, bool quick, int reps, Io& io) {
             "bare MuJoCo;\n RT: simulated over CPU time)\n";
 }
 
-constexpr const char* kHelp = R"(usage: coalesce bench sim [--quick] [--reps N] [--robots N]
-
-// What one robot costs in memory: the growth of the resident set and of the
-// heap in use while Coalesce's world and sensor system for `def` are built,
-// stepped once and read once, over the robot count [bytes]. Measured before
-// the row's timed runs, whose freed memory the allocator would reuse.
-struct MemoryPerRobot {
-  double rss = 0;
-  double heap = 0;
-};
-MemoryPerRobot MeasureMemory(const sim::WorldDef& def) {
-  const double rss0 = ResidentBytes();
-  const double heap0 = static_cast<double>(mallinfo2().uordblks);
-  MemoryPerRobot m;
-  {
-    std::unique_ptr<sim::World> world = sim::MakeBox2dWorld(def);
-    sim::SensorSystem sensors(def, 7);
-    world->Step();
-    sensors.Update(world->Time(), world->Bodies(), world->Contacts());
-    const double n = static_cast<double>(std::max<std::size_t>(1, def.robots.size()));
-    m.rss = (ResidentBytes() - rss0) / n;
-    m.heap = (static_cast<double>(mallinfo2().uordblks) - heap0) / n;
-  }
-  return m;
-}
-
 constexpr const char* kHelp = R"(usage: coalesce bench sim [--quick] [--reps N] [--robots N] [--seconds S]
-                          [--phase bare|no-sensors|sensors]
+                          [--phase bare|no-sensors|sensors] [--engine box2d|mujoco]
 
 Prints, for 10, 100, 1000 and 10,000 wandering robots at 60 Hz physics
 (20, 20, 10 and 2 simulated seconds), steps per second and the real-time

@@ -119,6 +119,10 @@ int ParseFlags(const std::vector<std::string>& args, RunFlags& f, Io& io) {
     } else if (a == "--snapshot-every") {
       auto v = value(0);
       if (!v) return kExitBadInput;
+      if (*v > 0 && *v < 1e-3) {
+        io.err << "coalesce run: --snapshot-every: expected 0 or at least 0.001 s, got " << args[i] << "\n";
+        return kExitBadInput;
+      }
       f.snapshot_every = *v;
     } else if (a == "--realtime-factor") {
       auto v = value(1e-6);

@@ -98,6 +98,10 @@ void RunOutput::OnStep(const Run& run) {
     recorder_.WriteSnapshot(t, image);
     while (next_at_ < snapshots_at_.size() && snapshots_at_[next_at_] <= t + kSlack) ++next_at_;
     if (snapshot_every_ > 0) {
+      // The next multiple after t: computed (a long run at a small interval
+      // would count for long), then stepped past what round-off left due.
+      next_every_ = std::max(next_every_,
+                             static_cast<std::int64_t>(std::floor((t + kSlack) / snapshot_every_)));
       while (static_cast<double>(next_every_) * snapshot_every_ <= t + kSlack) ++next_every_;
     }
   }
