@@ -13,6 +13,7 @@
 #include "tests/cli/cli_test.h"
 #include "tools/cli/app.h"
 #include "tools/cli/problem_loader.h"
+#include "tools/cli/overlay.h"
 #include "tools/cli/scenario_loader.h"
 
 namespace coalesce::cli {
@@ -69,10 +70,8 @@ TEST_F(RunTest, WritesEveryOutputAndTheSnapshotShowsTheRobotWhereItIs) {
 
   // The last snapshot has robot a, red, where the script left it (1.6, 1.0),
   // and the floor where it started.
-  sim::RenderOptions options;
-  options.width = 320;
-  options.height = 240;
-  sim::Renderer renderer(options);
+  // The renderer the run drew with (its legend panel shifts the arena).
+  sim::Renderer renderer(MakeRenderOptions(LoadScenario(scenario.string())));
   sim::ArenaDef arena;
   arena.width = 6;
   arena.height = 4;

@@ -17,6 +17,7 @@
 #include <sstream>
 #include <thread>
 
+#include "allocation/method.h"
 #include "tests/cli/cli_test.h"
 #include "tools/cli/scenario_loader.h"
 
@@ -142,7 +143,7 @@ TEST_F(SweepTest, BadExperimentFilesExitTwoWithPositionAndWriteNothing) {
       {head + "methods: [optimal]\nseeds: [1]\ncolour: red\n", "4:1: colour: expected one of"},
       {head + "methods: [optimal, greedy]\nseeds: [1]\n",
        "2:20: methods[1]: expected one of {exhaustive-15, hierarchical, iq-asymtre, leader-follower, optimal, "
-       "vig-adams}, got the string \"greedy\""},
+       "optimal-ilp, vig-adams}, got the string \"greedy\""},
       {head + "methods: [{name: vig-adams, params: {k: [2, 0]}}]\nseeds: [1]\n",
        "2:45: methods[0].params.k[1]: expected a integer in [1, 64], got 0"},
       {head + "methods: [{name: vig-adams, params: {ftc: {lamda: 0.5}}}]\nseeds: [1]\n",
@@ -282,7 +283,8 @@ TEST_F(SweepTest, SixMethodsTwentySeedsEqualSingleRunsAtAnyPoolSizeAndAfterResum
   const fs::path out2 = dir_ / "jobs2", out1 = dir_ / "jobs1", out_r = dir_ / "resumed";
   ASSERT_EQ(Sweep({file.string(), "--out", out2.string(), "--jobs", "2"}), cli::kExitOk) << err_.str();
   const Plan plan = ReadPlan(out2.string());
-  ASSERT_EQ(plan.runs.size(), 120u);
+  // `methods: all` is every registered method (the papers' six and optimal-ilp).
+  ASSERT_EQ(plan.runs.size(), 20 * allocation::Registry::Global().List().size());
 
   // Each run alone, as its command line says, gives the same outcomes.
   std::set<std::string> outcomes;
@@ -424,7 +426,7 @@ TEST_F(SweepTest, EmittedCommandsRunOneRunEachAndCollectAgrees) {
   ASSERT_EQ(Sweep({file.string(), "--out", local.string(), "--resume"}), cli::kExitOk);
   EXPECT_EQ(err_.str().find("already done"), std::string::npos) << err_.str();
   const std::string prov = Read(local / "provenance.json");
-  EXPECT_NE(prov.find("\"version\": \"coalesce 0.1.0\""), std::string::npos) << prov;
+  EXPECT_NE(prov.find("\"version\": \"" + cli::VersionText() + "\""), std::string::npos) << prov;
   EXPECT_NE(prov.find("\"commit\": \""), std::string::npos);
   EXPECT_NE(prov.find("\"sweep_wall_seconds\": "), std::string::npos);
   EXPECT_EQ(Read(local / "experiment.yaml"), Read(file));
