@@ -22,6 +22,13 @@ option(BUILD_TESTING "Build the test suite (needs GoogleTest)" ON)
 # library target too (coalesce_options), so a user's program built against the
 # installed package computes what ours does.
 add_compile_options(-Wall -Wextra)
+# GCC 12 at -O3 (Release) reports overlapping memcpy in std::string's
+# operator+(const char*, std::string&&) wherever a literal is prepended to a
+# temporary string: a false positive of the compiler (GCC bug 105329, fixed
+# in GCC 13), not of this code, met in a dozen files. Off for GCC 12 only.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  add_compile_options(-Wno-restrict)
+endif()
 if(COALESCE_WERROR)
   add_compile_options(-Werror)
 endif()
