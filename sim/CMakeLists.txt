@@ -1,6 +1,9 @@
 # coalesce::sim: the engine-neutral world interface, the Box2D and MuJoCo backends, robot
-# drives, sensor models, the off-screen renderer and the recorder.
+# drives, sensor models, the off-screen renderer, the recorder, and the world
+# files (worlds/*.yaml) with the strict YAML reader they are read with.
 add_library(coalesce_sim STATIC
+  yaml_file.cc
+  world_file.cc
   json.cc
   validate.cc
   overlap.cc
@@ -32,4 +35,8 @@ find_package(Freetype REQUIRED)
 # headers). Never libEGL: with OSMesa in the same process it breaks GL.
 target_link_libraries(coalesce_sim PUBLIC coalesce_options box2d::box2d mujoco::mujoco Eigen3::Eigen
                       PkgConfig::OSMESA PNG::PNG ZLIB::ZLIB Freetype::Freetype)
+# The YAML reader converts a subtree to allocation::Tree (Node::ToTree), how
+# allocation reads input without a parser; yaml-cpp itself stays in the .cc
+# files (no header includes it).
+target_link_libraries(coalesce_sim PUBLIC coalesce_allocation PRIVATE yaml-cpp)
 add_library(coalesce::sim ALIAS coalesce_sim)

@@ -1,10 +1,10 @@
-#include "tools/cli/world_loader.h"
+#include "sim/world_file.h"
 
 #include <algorithm>
 #include <cmath>
 #include <utility>
 
-namespace coalesce::cli {
+namespace coalesce::sim {
 namespace {
 
 using sim::Color;
@@ -211,7 +211,7 @@ bool PaletteColor(const std::string& name, Color* color) {
 Color ReadColor(const Node& node, std::string* name) {
   const std::string want = "a color [r, g, b] of whole numbers 0-255 or one of " + PaletteNames();
   if (node.IsList()) {
-    if (node.raw().size() != 3) node.Fail(want);
+    if (node.Size() != 3) node.Fail(want);
     std::vector<Node> items = node.Items();
     Color c;
     c.r = static_cast<std::uint8_t>(items[0].Int(0, 255));
@@ -221,13 +221,13 @@ Color ReadColor(const Node& node, std::string* name) {
   }
   if (!node.IsScalar() || node.IsNull()) node.Fail(want);
   Color c;
-  if (!PaletteColor(node.raw().Scalar(), &c)) node.Fail(want);
-  if (name) *name = node.raw().Scalar();
+  if (!PaletteColor(node.Scalar(), &c)) node.Fail(want);
+  if (name) *name = node.Scalar();
   return c;
 }
 
 Pose2 ReadPose(const Node& node) {
-  if (!node.IsList() || (node.raw().size() != 2 && node.raw().size() != 3)) {
+  if (!node.IsList() || (node.Size() != 2 && node.Size() != 3)) {
     node.Fail("a pose [x, y] or [x, y, theta]");
   }
   const std::vector<double> v = node.Numbers(0);
@@ -240,7 +240,7 @@ Shape ReadShape(const Node& map) {
   if (kind == "box") {
     RejectKeys(map, kind, {"radius", "vertices"}, "size");
     const Node size = map.Get("size");
-    if (!size.IsList() || size.raw().size() != 2) size.Fail("a size [width, height]");
+    if (!size.IsList() || size.Size() != 2) size.Fail("a size [width, height]");
     std::vector<Node> items = size.Items();
     s.kind = ShapeKind::kBox;
     s.half_extents = {items[0].PositiveNumber() / 2, items[1].PositiveNumber() / 2};
@@ -336,4 +336,4 @@ WorldFile ParseWorld(const std::string& text, const std::string& file) {
 
 sim::WorldDef LoadWorldFile(const std::string& path) { return LoadWorld(path).def; }
 
-}  // namespace coalesce::cli
+}  // namespace coalesce::sim

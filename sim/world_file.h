@@ -5,17 +5,17 @@
 // The pieces are separate so the scenario loader can read the same keys from
 // a scenario file (inline world, robot_types, robots) and check the result
 // against the document they came from.
-#ifndef COALESCE_TOOLS_CLI_WORLD_LOADER_H_
-#define COALESCE_TOOLS_CLI_WORLD_LOADER_H_
+#ifndef COALESCE_SIM_WORLD_FILE_H_
+#define COALESCE_SIM_WORLD_FILE_H_
 
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "sim/world_def.h"
-#include "tools/cli/yaml_reader.h"
+#include "sim/yaml_file.h"
 
-namespace coalesce::cli {
+namespace coalesce::sim {
 
 // The keys ReadWorldKeys reads: name, arena, physics, obstacles, objects.
 const std::vector<std::string>& WorldKeys();
@@ -79,6 +79,6 @@ WorldFile ParseWorld(const std::string& text, const std::string& file);
 // LoadWorld(path).def.
 sim::WorldDef LoadWorldFile(const std::string& path);
 
-}  // namespace coalesce::cli
+}  // namespace coalesce::sim
 
-#endif  // COALESCE_TOOLS_CLI_WORLD_LOADER_H_
+#endif  // COALESCE_SIM_WORLD_FILE_H_

@@ -1,4 +1,6 @@
-#include "tools/cli/yaml_reader.h"
+#include "sim/yaml_file.h"
+
+#include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <cmath>
@@ -8,8 +10,17 @@
 #include <sstream>
 #include <vector>
 
-namespace coalesce::cli {
+namespace coalesce::sim {
+
+struct YamlNode {
+  YAML::Node node;
+};
+
 namespace {
+
+std::shared_ptr<const YamlNode> Wrap(YAML::Node node) {
+  return std::make_shared<const YamlNode>(YamlNode{std::move(node)});
+}
 
 // Aliases let a few hundred bytes describe billions of nodes (anchors nested
 // a few levels deep, each listing the previous one several times). The
@@ -95,12 +106,21 @@ std::string JoinPath(const std::string& parent, const std::string& key) {
   return parent + "." + key;
 }
 
-Node::Node(YAML::Node node, std::string path, const Document* doc)
+Node::Node(std::shared_ptr<const YamlNode> node, std::string path, const Document* doc)
     : node_(std::move(node)), path_(std::move(path)), doc_(doc) {}
 
+bool Node::IsMap() const { return node_->node.IsMap(); }
+bool Node::IsList() const { return node_->node.IsSequence(); }
+bool Node::IsScalar() const { return node_->node.IsScalar(); }
+bool Node::IsNull() const { return !node_->node.IsDefined() || node_->node.IsNull(); }
+size_t Node::Size() const {
+  return node_->node.IsMap() || node_->node.IsSequence() ? node_->node.size() : 0;
+}
+const std::string& Node::Scalar() const { return node_->node.Scalar(); }
+
 Mark Node::mark() const {
-  if (node_.IsDefined()) {
-    Mark m = ToMark(doc_->file(), node_.Mark());
+  if (node_->node.IsDefined()) {
+    Mark m = ToMark(doc_->file(), node_->node.Mark());
     if (m.line > 0) return m;
   }
   return doc_->MarkOf(path_);
@@ -108,11 +128,11 @@ Mark Node::mark() const {
 
 std::string Node::Describe() const {
   if (IsNull()) return "nothing";
-  if (node_.IsMap()) return "a map";
-  if (node_.IsSequence()) return "a list of " + std::to_string(node_.size());
-  if (auto b = ScalarBool(node_)) return *b ? "true" : "false";
-  if (auto v = ScalarNumber(node_)) return "the number " + FormatNumber(*v);
-  const std::string& s = node_.Scalar();
+  if (node_->node.IsMap()) return "a map";
+  if (node_->node.IsSequence()) return "a list of " + std::to_string(node_->node.size());
+  if (auto b = ScalarBool(node_->node)) return *b ? "true" : "false";
+  if (auto v = ScalarNumber(node_->node)) return "the number " + FormatNumber(*v);
+  const std::string& s = node_->node.Scalar();
   if (s.size() > kMaxEcho) {
     return "the string \"" + Head(s) + "...\" (" + std::to_string(s.size()) + " characters)";
   }
@@ -126,10 +146,10 @@ void Node::Fail(const std::string& expected, const std::string& got) const {
 
 std::optional<Node> Node::Find(const std::string& key) const {
   if (IsNull()) return std::nullopt;
-  if (!node_.IsMap()) Fail("a map");
-  for (auto it = node_.begin(); it != node_.end(); ++it) {
+  if (!node_->node.IsMap()) Fail("a map");
+  for (auto it = node_->node.begin(); it != node_->node.end(); ++it) {
     if (it->first.IsScalar() && it->first.Scalar() == key) {
-      return Node(it->second, JoinPath(path_, key), doc_);
+      return Node(Wrap(it->second), JoinPath(path_, key), doc_);
     }
   }
   return std::nullopt;
@@ -142,8 +162,8 @@ Node Node::Get(const std::string& key) const {
 
 void Node::CheckKeys(const std::vector<std::string>& allowed) const {
   if (IsNull()) return;
-  if (!node_.IsMap()) Fail("a map");
-  for (auto it = node_.begin(); it != node_.end(); ++it) {
+  if (!node_->node.IsMap()) Fail("a map");
+  for (auto it = node_->node.begin(); it != node_->node.end(); ++it) {
     const std::string key = it->first.IsScalar() ? it->first.Scalar() : "?";
     if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
       std::string list;
@@ -157,9 +177,9 @@ void Node::CheckKeys(const std::vector<std::string>& allowed) const {
 std::vector<std::pair<std::string, Node>> Node::Entries() const {
   std::vector<std::pair<std::string, Node>> out;
   if (IsNull()) return out;
-  if (!node_.IsMap()) Fail("a map");
+  if (!node_->node.IsMap()) Fail("a map");
   std::set<std::string> seen;  // a map of many keys stays linear
-  for (auto it = node_.begin(); it != node_.end(); ++it) {
+  for (auto it = node_->node.begin(); it != node_->node.end(); ++it) {
     if (!it->first.IsScalar()) {
       throw LoadError(ToMark(doc_->file(), it->first.Mark()), path_, "a plain key", "a complex key");
     }
@@ -168,22 +188,22 @@ std::vector<std::pair<std::string, Node>> Node::Entries() const {
       throw LoadError(ToMark(doc_->file(), it->first.Mark()), JoinPath(path_, key),
                       "a key given once", "a duplicate key");
     }
-    out.emplace_back(key, Node(it->second, JoinPath(path_, key), doc_));
+    out.emplace_back(key, Node(Wrap(it->second), JoinPath(path_, key), doc_));
   }
   return out;
 }
 
 std::vector<Node> Node::Items() const {
   std::vector<Node> out;
-  if (!node_.IsSequence()) Fail("a list");
-  for (size_t i = 0; i < node_.size(); ++i) {
-    out.emplace_back(node_[i], path_ + "[" + std::to_string(i) + "]", doc_);
+  if (!node_->node.IsSequence()) Fail("a list");
+  for (size_t i = 0; i < node_->node.size(); ++i) {
+    out.push_back(Node(Wrap(node_->node[i]), path_ + "[" + std::to_string(i) + "]", doc_));
   }
   return out;
 }
 
 double Node::Number() const {
-  auto v = ScalarNumber(node_);
+  auto v = ScalarNumber(node_->node);
   if (!v) Fail("a number");
   if (!std::isfinite(*v)) Fail("a finite number");
   return *v;
@@ -204,7 +224,7 @@ double Node::NumberIn(double lo, double hi) const {
   return v;
 }
 long long Node::Int(long long lo, long long hi) const {
-  auto v = ScalarNumber(node_);
+  auto v = ScalarNumber(node_->node);
   const std::string want = "a whole number in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
   if (!v || !std::isfinite(*v) || *v != std::floor(*v) || *v < static_cast<double>(lo) ||
       *v > static_cast<double>(hi)) {
@@ -213,31 +233,31 @@ long long Node::Int(long long lo, long long hi) const {
   return static_cast<long long>(*v);
 }
 bool Node::Bool() const {
-  auto b = ScalarBool(node_);
+  auto b = ScalarBool(node_->node);
   if (!b) Fail("true or false");
   return *b;
 }
 std::string Node::String() const {
-  if (!node_.IsScalar() || IsNull()) Fail("a string");
-  return node_.Scalar();
+  if (!node_->node.IsScalar() || IsNull()) Fail("a string");
+  return node_->node.Scalar();
 }
 std::string Node::OneOf(const std::vector<std::string>& choices) const {
   std::string list;
   for (const auto& c : choices) list += (list.empty() ? "" : "|") + c;
-  if (!node_.IsScalar()) Fail(list);
-  const std::string s = node_.Scalar();
+  if (!node_->node.IsScalar()) Fail(list);
+  const std::string s = node_->node.Scalar();
   if (std::find(choices.begin(), choices.end(), s) == choices.end()) Fail(list);
   return s;
 }
 std::vector<double> Node::Numbers(size_t n) const {
   const std::string want = n == 0 ? "a list of numbers" : "a list of " + std::to_string(n) + " numbers";
-  if (!node_.IsSequence() || (n != 0 && node_.size() != n)) Fail(want);
+  if (!node_->node.IsSequence() || (n != 0 && node_->node.size() != n)) Fail(want);
   std::vector<double> out;
   for (const Node& item : Items()) out.push_back(item.Number());
   return out;
 }
 std::vector<std::string> Node::Strings() const {
-  if (!node_.IsSequence()) Fail("a list of strings");
+  if (!node_->node.IsSequence()) Fail("a list of strings");
   std::vector<std::string> out;
   for (const Node& item : Items()) out.push_back(item.String());
   return out;
@@ -246,20 +266,41 @@ std::vector<std::string> Node::Strings() const {
 allocation::Tree Node::ToTree() const {
   using allocation::Tree;
   if (IsNull()) return Tree::Null(path_);
-  if (node_.IsMap()) {
+  if (node_->node.IsMap()) {
     Tree t = Tree::Map(path_);
     for (const auto& [k, v] : Entries()) t.Set(k, v.ToTree());
     return t;
   }
-  if (node_.IsSequence()) {
+  if (node_->node.IsSequence()) {
     Tree t = Tree::List(path_);
     for (const Node& item : Items()) t.Add(item.ToTree());
     return t;
   }
-  if (auto b = ScalarBool(node_)) return Tree::Bool(*b, path_);
-  if (auto v = ScalarNumber(node_)) return Tree::Number(*v, path_);
-  return Tree::String(node_.Scalar(), path_);
+  if (auto b = ScalarBool(node_->node)) return Tree::Bool(*b, path_);
+  if (auto v = ScalarNumber(node_->node)) return Tree::Number(*v, path_);
+  return Tree::String(node_->node.Scalar(), path_);
 }
+
+namespace {
+// Records the mark of every key path below `node`.
+void IndexMarks(const YAML::Node& node, const std::string& path, const std::string& file,
+                std::map<std::string, Mark>& marks, std::map<std::string, Mark>& key_marks) {
+  if (!node.IsDefined()) return;
+  marks[path] = ToMark(file, node.Mark());
+  if (node.IsMap()) {
+    for (auto it = node.begin(); it != node.end(); ++it) {
+      if (!it->first.IsScalar()) continue;
+      const std::string key_path = JoinPath(path, it->first.Scalar());
+      key_marks.emplace(key_path, ToMark(file, it->first.Mark()));
+      IndexMarks(it->second, key_path, file, marks, key_marks);
+    }
+  } else if (node.IsSequence()) {
+    for (size_t i = 0; i < node.size(); ++i) {
+      IndexMarks(node[i], path + "[" + std::to_string(i) + "]", file, marks, key_marks);
+    }
+  }
+}
+}  // namespace
 
 std::unique_ptr<Document> Document::Load(const std::string& file) {
   // A device or a pipe (a `world: /dev/zero`) would be read without end.
@@ -277,8 +318,9 @@ std::unique_ptr<Document> Document::Load(const std::string& file) {
 std::unique_ptr<Document> Document::Parse(const std::string& text, const std::string& file) {
   std::unique_ptr<Document> doc(new Document());
   doc->file_ = file;
+  YAML::Node root;
   try {
-    doc->root_ = YAML::Load(text);
+    root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     Mark mark = ToMark(file, e.mark);
     if (mark.line == 0) {
@@ -298,13 +340,13 @@ std::unique_ptr<Document> Document::Parse(const std::string& text, const std::st
     int top;  // index into `tops`: the top-level entry the node lies in
   };
   std::vector<std::pair<std::string, YAML::Node>> tops;  // (key path, value)
-  if (doc->root_.IsMap()) {
-    for (auto it = doc->root_.begin(); it != doc->root_.end(); ++it) {
+  if (root.IsMap()) {
+    for (auto it = root.begin(); it != root.end(); ++it) {
       tops.emplace_back(it->first.IsScalar() ? it->first.Scalar() : "", it->second);
     }
-  } else if (doc->root_.IsSequence()) {
-    for (size_t i = 0; i < doc->root_.size(); ++i) {
-      tops.emplace_back("[" + std::to_string(i) + "]", doc->root_[i]);
+  } else if (root.IsSequence()) {
+    for (size_t i = 0; i < root.size(); ++i) {
+      tops.emplace_back("[" + std::to_string(i) + "]", root[i]);
     }
   }
   size_t nodes = 1;  // the root
@@ -327,24 +369,13 @@ std::unique_ptr<Document> Document::Parse(const std::string& text, const std::st
       }
     }
   }
-  doc->Index(doc->root_, "");
+  IndexMarks(root, "", file, doc->marks_, doc->key_marks_);
+  doc->root_ = Wrap(root);
   if (doc->marks_[""].line == 0) {
     // An empty document (nothing, or only comments) is wrong as a whole.
     doc->marks_[""] = Mark{file, 1, 1};
   }
   return doc;
-}
-
-void Document::Index(const YAML::Node& node, const std::string& path) {
-  if (!node.IsDefined()) return;
-  marks_[path] = ToMark(file_, node.Mark());
-  if (node.IsMap()) {
-    for (auto it = node.begin(); it != node.end(); ++it) {
-      if (it->first.IsScalar()) Index(it->second, JoinPath(path, it->first.Scalar()));
-    }
-  } else if (node.IsSequence()) {
-    for (size_t i = 0; i < node.size(); ++i) Index(node[i], path + "[" + std::to_string(i) + "]");
-  }
 }
 
 Node Document::Root() const { return Node(root_, "", this); }
@@ -360,9 +391,15 @@ Mark Document::MarkOf(const std::string& path) const {
   }
 }
 
+Mark Document::KeyMarkOf(const std::string& path) const {
+  auto it = key_marks_.find(path);
+  if (it != key_marks_.end() && it->second.line > 0) return it->second;
+  return MarkOf(path);
+}
+
 LoadError Document::ErrorAt(const std::string& path, const std::string& expected,
                             const std::string& got) const {
   return LoadError(MarkOf(path), path, expected, got);
 }
 
-}  // namespace coalesce::cli
+}  // namespace coalesce::sim

@@ -2,10 +2,8 @@
 // column and key path, so every complaint about input reads
 //   file:line:col: key.path: expected X, got Y
 // Unknown keys are errors; numbers must be finite; types are never guessed.
-#ifndef COALESCE_TOOLS_CLI_YAML_READER_H_
-#define COALESCE_TOOLS_CLI_YAML_READER_H_
-
-#include <yaml-cpp/yaml.h>
+#ifndef COALESCE_SIM_YAML_FILE_H_
+#define COALESCE_SIM_YAML_FILE_H_
 
 #include <map>
 #include <memory>
@@ -17,7 +15,7 @@
 
 #include "allocation/tree.h"
 
-namespace coalesce::cli {
+namespace coalesce::sim {
 
 struct Mark {
   std::string file;
@@ -41,18 +39,21 @@ class LoadError : public std::runtime_error {
 };
 
 class Document;
+// The parser's node, kept out of the headers (the parser is private to sim).
+struct YamlNode;
 
 // A value in a loaded document, with its key path ("robots[2].pose").
 class Node {
  public:
-  Node(YAML::Node node, std::string path, const Document* doc);
 
   const std::string& path() const { return path_; }
   Mark mark() const;
-  bool IsMap() const { return node_.IsMap(); }
-  bool IsList() const { return node_.IsSequence(); }
-  bool IsScalar() const { return node_.IsScalar(); }
-  bool IsNull() const { return !node_.IsDefined() || node_.IsNull(); }
+  bool IsMap() const;
+  bool IsList() const;
+  bool IsScalar() const;
+  bool IsNull() const;
+  size_t Size() const;                 // items of a list, entries of a map, else 0
+  const std::string& Scalar() const;   // a scalar's text as written; empty for others
 
   // Map access. Find: nullopt when absent; Get: LoadError when absent.
   std::optional<Node> Find(const std::string& key) const;
@@ -82,10 +83,11 @@ class Node {
   [[noreturn]] void Fail(const std::string& expected) const;
   [[noreturn]] void Fail(const std::string& expected, const std::string& got) const;
 
-  const YAML::Node& raw() const { return node_; }
-
  private:
-  YAML::Node node_;
+  friend class Document;
+  Node(std::shared_ptr<const YamlNode> node, std::string path, const Document* doc);
+
+  std::shared_ptr<const YamlNode> node_;
   std::string path_;
   const Document* doc_;
 };
@@ -104,22 +106,25 @@ class Document {
   const std::string& file() const { return file_; }
   // The mark of `path`, or of its longest known prefix, or line 0.
   Mark MarkOf(const std::string& path) const;
+  // The mark of the key that ends `path` ("tasks[0].bogus": where "bogus"
+  // is written), or MarkOf(path) when `path` does not end in a key.
+  Mark KeyMarkOf(const std::string& path) const;
   // Turns an error known only by path into a LoadError with position.
   LoadError ErrorAt(const std::string& path, const std::string& expected,
                     const std::string& got) const;
 
  private:
   Document() = default;
-  void Index(const YAML::Node& node, const std::string& path);
 
   std::string file_;
-  YAML::Node root_;
+  std::shared_ptr<const YamlNode> root_;
   std::map<std::string, Mark> marks_;
+  std::map<std::string, Mark> key_marks_;
 };
 
 // Joins key paths: Join("robots[2]", "pose") == "robots[2].pose".
 std::string JoinPath(const std::string& parent, const std::string& key);
 
-}  // namespace coalesce::cli
+}  // namespace coalesce::sim
 
-#endif  // COALESCE_TOOLS_CLI_YAML_READER_H_
+#endif  // COALESCE_SIM_YAML_FILE_H_

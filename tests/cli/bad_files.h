@@ -13,9 +13,11 @@
 #include <string>
 #include <vector>
 
-#include "tools/cli/yaml_reader.h"
+#include "sim/yaml_file.h"
 
 namespace coalesce::cli {
+
+using sim::LoadError;
 
 inline std::string ReadText(const std::filesystem::path& p) {
   std::ifstream in(p, std::ios::binary);

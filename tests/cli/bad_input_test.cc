@@ -14,8 +14,8 @@
 #include "tools/cli/app.h"
 #include "tools/cli/problem_loader.h"
 #include "tools/cli/scenario_loader.h"
-#include "tools/cli/world_loader.h"
-#include "tools/cli/yaml_reader.h"
+#include "sim/world_file.h"
+#include "sim/yaml_file.h"
 
 namespace coalesce::cli {
 namespace {

@@ -10,10 +10,13 @@
 
 #include "tests/cli/cli_test.h"
 #include "tools/cli/app.h"
-#include "tools/cli/yaml_reader.h"
+#include "sim/yaml_file.h"
 
 namespace coalesce::cli {
 namespace {
+
+using sim::Document;
+using sim::Node;
 
 namespace fs = std::filesystem;
 

@@ -1,7 +1,7 @@
 // World loading: the example worlds load into the structs they describe, and
 // every file in tests/cli/bad_worlds/ fails with exactly the message in its
 // sidecar .expected file (file:line:col: path: expected X, got Y).
-#include "tools/cli/world_loader.h"
+#include "sim/world_file.h"
 
 #include <gtest/gtest.h>
 
@@ -15,6 +15,16 @@
 
 namespace coalesce::cli {
 namespace {
+
+using sim::CheckWorld;
+using sim::Document;
+using sim::Node;
+using sim::LoadWorldFile;
+using sim::ParseWorld;
+using sim::ReadRobots;
+using sim::ReadRobotTypes;
+using sim::ReadWorldKeys;
+using sim::WorldFile;
 
 namespace fs = std::filesystem;
 

@@ -1,8 +1,8 @@
-#include "tools/cli/yaml_reader.h"
+#include "sim/yaml_file.h"
 
 #include <gtest/gtest.h>
 
-namespace coalesce::cli {
+namespace coalesce::sim {
 namespace {
 
 TEST(YamlReaderTest, ErrorNamesFileLineColumnPathAndBothSides) {
@@ -67,4 +67,4 @@ TEST(YamlReaderTest, ToTreeKeepsPaths) {
 }
 
 }  // namespace
-}  // namespace coalesce::cli
+}  // namespace coalesce::sim

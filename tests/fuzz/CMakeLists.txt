@@ -13,9 +13,7 @@ set(sim ${PROJECT_SOURCE_DIR}/sim)
 add_library(coalesce_fuzz_loaders STATIC
   ${sim}/validate.cc ${sim}/overlap.cc ${sim}/box2d_world.cc ${sim}/rng.cc
   ${sim}/spatial_index.cc ${sim}/line_of_sight.cc ${sim}/sensor_readings.cc ${sim}/sensors.cc
-  ${sim}/sensor_scene.cc ${sim}/json.cc ${sim}/json_value.cc
-  ${PROJECT_SOURCE_DIR}/tools/cli/yaml_reader.cc
-  ${PROJECT_SOURCE_DIR}/tools/cli/world_loader.cc
+  ${sim}/sensor_scene.cc ${sim}/json.cc ${sim}/json_value.cc ${sim}/yaml_file.cc ${sim}/world_file.cc
   ${PROJECT_SOURCE_DIR}/tools/cli/scenario_loader.cc
   ${PROJECT_SOURCE_DIR}/tools/cli/problem_loader.cc
   ${PROJECT_SOURCE_DIR}/tools/cli/run_expectations.cc

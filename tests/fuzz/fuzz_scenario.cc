@@ -9,7 +9,7 @@
 #include "tests/fuzz/fuzz_common.h"
 #include "tools/cli/problem_loader.h"
 #include "tools/cli/scenario_loader.h"
-#include "tools/cli/yaml_reader.h"
+#include "sim/yaml_file.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text = coalesce::fuzz::Text(data, size);

@@ -1,10 +1,8 @@
-# coalesce::cli: input loading (strict YAML with file:line:col), the
-# subcommands and benchmarks behind the `coalesce` executable.
+# coalesce::cli: scenario and problem loading (over sim/'s YAML reader and
+# world files), the subcommands and benchmarks behind the `coalesce` executable.
 add_library(coalesce_cli STATIC
-  yaml_reader.cc
   scenario_loader.cc
   run_expectations.cc
-  world_loader.cc
   problem_loader.cc
   expectations.cc
   params.cc
@@ -21,7 +19,7 @@ add_library(coalesce_cli STATIC
   bench_allocation.cc
   bench_scenarios.cc
 )
-target_link_libraries(coalesce_cli PUBLIC coalesce_allocation coalesce_behaviors coalesce_sim yaml-cpp)
+target_link_libraries(coalesce_cli PUBLIC coalesce_allocation coalesce_behaviors coalesce_sim)
 # The run library of the installed package (run.h): coalesce::run.
 add_library(coalesce::run ALIAS coalesce_cli)
 add_library(coalesce::cli ALIAS coalesce_cli)

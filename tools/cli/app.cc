@@ -7,9 +7,11 @@
 
 #include "allocation/tree.h"
 #include "tools/cli/version.h"
-#include "tools/cli/yaml_reader.h"
+#include "sim/yaml_file.h"
 
 namespace coalesce::cli {
+
+using sim::LoadError;
 namespace {
 
 constexpr const char* kUsage = R"(usage: coalesce COMMAND [ARGS...]

@@ -19,9 +19,13 @@
 #include "tools/cli/bench_util.h"
 #include "tools/cli/run.h"
 #include "tools/cli/run_output.h"
-#include "tools/cli/yaml_reader.h"
+#include "sim/yaml_file.h"
 
 namespace coalesce::cli {
+
+using sim::Document;
+using sim::LoadError;
+using sim::Node;
 namespace {
 
 namespace fs = std::filesystem;

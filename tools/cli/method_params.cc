@@ -5,9 +5,12 @@
 #include <sstream>
 #include <vector>
 
-#include "tools/cli/yaml_reader.h"
+#include "sim/yaml_file.h"
 
 namespace coalesce::cli {
+
+using sim::Document;
+using sim::Node;
 namespace {
 
 using allocation::Tree;

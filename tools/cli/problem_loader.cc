@@ -38,7 +38,7 @@ Combine ParseCombine(const Node& n) {
 }
 
 allocation::Position ParsePose(const Node& n) {
-  if (!n.IsList() || (n.raw().size() != 2 && n.raw().size() != 3)) {
+  if (!n.IsList() || (n.Size() != 2 && n.Size() != 3)) {
     n.Fail("[x, y] or [x, y, theta] (m, m, rad)");
   }
   const std::vector<double> v = n.Numbers(0);
@@ -47,7 +47,7 @@ allocation::Position ParsePose(const Node& n) {
 
 void CheckColor(const Node& n) {
   if (n.IsList()) {
-    const size_t k = n.raw().size();
+    const size_t k = n.Size();
     if (k != 3 && k != 4) n.Fail("a color [r, g, b] with components in [0, 255]");
     for (const Node& c : n.Items()) c.NumberIn(0, 255);
     return;
@@ -69,7 +69,7 @@ Device ParseDevice(const Node& n) {
     if (key == "name") {
       d.name = value.String();
     } else if (key == "mount") {
-      if (!value.IsList() || (value.raw().size() != 2 && value.raw().size() != 3)) {
+      if (!value.IsList() || (value.Size() != 2 && value.Size() != 3)) {
         value.Fail("[x, y] or [x, y, theta] in the robot body frame");
       }
       value.Numbers(0);
@@ -458,36 +458,22 @@ struct Loader {
     if (auto n = root.Find("partition")) ep.partition = n->Bool();
     const Node values = root.Get("values");
     const size_t rows = size_t{1} << ep.n_agents;
-    if (!values.IsList() || values.raw().size() != rows) {
+    if (!values.IsList() || values.Size() != rows) {
       values.Fail("a list of 2^" + std::to_string(ep.n_agents) + " = " + std::to_string(rows) +
                   " rows (one per coalition bitmask)");
     }
     ep.values.resize(rows);
-    // Direct access: the Items() path strings would cost more than the numbers
-    // for 2^20 rows.
-    const YAML::Node& raw = values.raw();
+    // Rows and cells through Items(): a document holds at most 100,000 nodes
+    // (sim/yaml_file.cc), so their key paths cost little.
+    const std::vector<Node> row_nodes = values.Items();
     for (size_t c = 0; c < rows; ++c) {
-      const YAML::Node row = raw[c];
-      if (!row.IsSequence() || row.size() != static_cast<size_t>(ep.n_tasks)) {
-        Node(row, values.path() + "[" + std::to_string(c) + "]", &doc)
-            .Fail("a list of " + std::to_string(ep.n_tasks) + " numbers (one per task)");
+      const Node& row = row_nodes[c];
+      if (!row.IsList() || row.Size() != static_cast<size_t>(ep.n_tasks)) {
+        row.Fail("a list of " + std::to_string(ep.n_tasks) + " numbers (one per task)");
       }
       ep.values[c].resize(ep.n_tasks);
-      for (int t = 0; t < ep.n_tasks; ++t) {
-        const YAML::Node cell = row[t];
-        if (cell.IsScalar()) {
-          const std::string& s = cell.Scalar();
-          char* end = nullptr;
-          const double v = std::strtod(s.c_str(), &end);
-          if (!s.empty() && *end == '\0' && std::isfinite(v) && cell.Tag() != "!" &&
-              s.find_first_of("xXnNiI") == std::string::npos) {
-            ep.values[c][t] = v;
-            continue;
-          }
-        }
-        Node(cell, values.path() + "[" + std::to_string(c) + "][" + std::to_string(t) + "]", &doc)
-            .Number();
-      }
+      const std::vector<Node> cells = row.Items();
+      for (int t = 0; t < ep.n_tasks; ++t) ep.values[c][t] = cells[t].Number();
     }
     Allocation(root);
     if (!out.method.empty() && out.method != "optimal") {

@@ -14,9 +14,17 @@
 #include "allocation/explicit_form.h"
 #include "allocation/model.h"
 #include "allocation/tree.h"
-#include "tools/cli/yaml_reader.h"
+#include "sim/yaml_file.h"
 
 namespace coalesce::cli {
+
+// The strict YAML reader lives in sim/ (sim/yaml_file.h); the run library
+// names its types as it always has.
+using sim::Document;
+using sim::JoinPath;
+using sim::LoadError;
+using sim::Mark;
+using sim::Node;
 
 // One pass criterion on an allocation (the file's `expect:` list).
 struct AllocationExpectation {

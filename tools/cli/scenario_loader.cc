@@ -8,10 +8,20 @@
 #include <sstream>
 #include <string>
 
+#include "sim/world_file.h"
 #include "tools/cli/run_expectations.h"
-#include "tools/cli/world_loader.h"
 
 namespace coalesce::cli {
+
+// The world keys are sim/'s (sim/world_file.h).
+using sim::CheckWorld;
+using sim::LoadWorld;
+using sim::ReadRobots;
+using sim::ReadRobotTypes;
+using sim::ReadWorldKeys;
+using sim::WorldFile;
+using sim::WorldFileKeys;
+using sim::WorldKeys;
 namespace {
 
 namespace fs = std::filesystem;

@@ -1,5 +1,5 @@
 // Loads a scenario: a world (a file or inline), robots, tasks, a method, run
-// settings and pass criteria. The world keys are read by world_loader, the
+// settings and pass criteria. The world keys are read by sim/world_file.h, the
 // allocation keys (resource_space, tasks, allocation, allocation
 // expectations) by problem_loader; this file reads what a run adds. Keys are
 // documented in scenarios/README.md.
@@ -14,9 +14,17 @@
 #include "allocation/tree.h"
 #include "behaviors/task_behavior.h"
 #include "sim/world_def.h"
-#include "tools/cli/yaml_reader.h"
+#include "sim/yaml_file.h"
 
 namespace coalesce::cli {
+
+// The strict YAML reader lives in sim/ (sim/yaml_file.h); the run library
+// names its types as it always has.
+using sim::Document;
+using sim::JoinPath;
+using sim::LoadError;
+using sim::Mark;
+using sim::Node;
 
 // A scripted wheel command: from time `at` [s] on, robot `robot` drives its
 // wheels at `left`, `right` [m/s] until its next command.

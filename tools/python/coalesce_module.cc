@@ -23,7 +23,7 @@
 #include "tools/cli/params.h"
 #include "tools/cli/problem_loader.h"
 #include "tools/cli/run.h"
-#include "tools/cli/yaml_reader.h"
+#include "sim/yaml_file.h"
 #include "tools/python/convert.h"
 
 namespace coalesce::python {

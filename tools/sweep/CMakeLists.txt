@@ -11,5 +11,7 @@ add_library(coalesce_sweep STATIC
   cmd_sweep.cc
 )
 target_link_libraries(coalesce_sweep PUBLIC coalesce_cli)
+# Experiment files are rewritten and results read back with yaml-cpp directly.
+target_link_libraries(coalesce_sweep PRIVATE yaml-cpp)
 # The source tree: provenance's commit and `coalesce report`'s script.
 target_compile_definitions(coalesce_sweep PRIVATE COALESCE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

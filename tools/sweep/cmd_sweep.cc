@@ -316,7 +316,7 @@ int SweepCommand(const std::vector<std::string>& args, cli::Io& io) {
   } catch (const UsageError& e) {
     io.err << "coalesce sweep: " << e.what() << "\n";
     return cli::kExitBadInput;
-  } catch (const cli::LoadError& e) {
+  } catch (const sim::LoadError& e) {
     io.err << e.what() << "\n";
     return cli::kExitBadInput;
   } catch (const std::exception& e) {

@@ -9,6 +9,7 @@
 // the wall_ columns: the order of rows is the plan's, never completion order.
 #include <sys/utsname.h>
 #include <unistd.h>
+#include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <chrono>

@@ -64,7 +64,7 @@ std::vector<MethodEntry> ReadMethod(const Node& n) {
     for (const MethodEntry& m : out) {
       for (const Node& v : values) {
         MethodEntry e = m;
-        e.params.push_back({key, v.raw().Scalar()});
+        e.params.push_back({key, v.Scalar()});
         next.push_back(std::move(e));
       }
     }

@@ -20,7 +20,7 @@
 #include <vector>
 
 #include "tools/cli/app.h"
-#include "tools/cli/yaml_reader.h"
+#include "sim/yaml_file.h"
 
 namespace coalesce::sweep {
 
