@@ -2,7 +2,8 @@
 # commands; sees sim's sensor interfaces only, never an engine header.
 add_library(coalesce_behaviors STATIC
   wander.cc
-  task_behavior.cc
+  task_registry.cc
+  controller_registry.cc
   task_manager.cc
   task_repair.cc
   fault_monitor.cc

@@ -101,7 +101,8 @@ class TaskBehavior {
   virtual BehaviorStatus Status() const = 0;
 };
 
-// Makes the behavior for a task type; nullptr for an unknown type.
+// Makes the behavior for a task type, from the task registry
+// (task_registry.h); nullptr for a type nobody registered.
 std::unique_ptr<TaskBehavior> MakeTaskBehavior(const std::string& type);
 
 }  // namespace coalesce::behaviors

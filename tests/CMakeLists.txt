@@ -44,6 +44,10 @@ target_compile_definitions(cli_world_tests PRIVATE COALESCE_SOURCE_DIR="${PROJEC
 coalesce_test(sim_render_tests SOURCES sim/render_test.cc LIBS coalesce_sim)
 coalesce_test(sim_recorder_tests SOURCES sim/recorder_test.cc LIBS coalesce_sim)
 coalesce_test(cli_run_tests SOURCES cli/run_test.cc cli/run_api_test.cc LIBS coalesce_cli)
+# Regression in users' projects: registries, reference runs, JUnit reports.
+coalesce_test(cli_regress_tests SOURCES cli/regress_test.cc LIBS coalesce_cli)
+add_test(NAME cli.junit_xml COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/cli/junit_test.py
+         $<TARGET_FILE:coalesce>)
 coalesce_test(cli_bench_scenarios_tests SOURCES cli/bench_scenarios_test.cc LIBS coalesce_cli)
 target_compile_definitions(cli_run_tests PRIVATE COALESCE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 coalesce_test(cli_bad_input_tests SOURCES cli/bad_input_test.cc LIBS coalesce_cli)

@@ -11,6 +11,9 @@ add_library(coalesce_cli STATIC
   overlay.cc
   run.cc
   run_output.cc
+  reference.cc
+  junit.cc
+  cmd_list.cc
   app.cc
   method_params.cc
   cmd_run.cc

@@ -25,6 +25,7 @@ commands:
   bench sim           simulation throughput and rendering figures
   bench allocation    time and optimality ratio of every allocation method
   bench scenarios     wall time per phase of every physics paper scenario
+  list [WHAT]         the registered methods, task types and controllers
 %EXTRA%
 Run 'coalesce COMMAND --help' for the flags of one command; 'coalesce --version'
 prints the version and commit.
@@ -88,6 +89,7 @@ int Main(const std::vector<std::string>& args, Io& io) {
     if (args[0] == "run") return RunCommand(rest, io);
     if (args[0] == "allocate") return AllocateCommand(rest, io);
     if (args[0] == "bench") return Bench(rest, io);
+    if (args[0] == "list") return ListCommand(rest, io);
     if (auto it = Extras().find(args[0]); it != Extras().end()) return it->second.fn(rest, io);
   } catch (const LoadError& e) {
     io.err << e.what() << "\n";

@@ -43,6 +43,7 @@ int AllocateCommand(const std::vector<std::string>& args, Io& io);  // cmd_alloc
 int BenchSimCommand(const std::vector<std::string>& args, Io& io);         // bench_sim.cc
 int BenchAllocationCommand(const std::vector<std::string>& args, Io& io);  // bench_allocation.cc
 int BenchScenariosCommand(const std::vector<std::string>& args, Io& io);   // bench_scenarios.cc
+int ListCommand(const std::vector<std::string>& args, Io& io);             // cmd_list.cc
 
 }  // namespace coalesce::cli
 

@@ -18,7 +18,9 @@
 
 #include "sim/world_factory.h"
 #include "tools/cli/app.h"
+#include "tools/cli/junit.h"
 #include "tools/cli/params.h"
+#include "tools/cli/reference.h"
 #include "tools/cli/run.h"
 #include "tools/cli/run_output.h"
 
@@ -51,7 +53,19 @@ flags:
   --realtime-factor X    pace the run at X times real time (default: as fast as it goes)
   --keep-partial         on SIGINT/SIGTERM keep the staging folder OUT.partial-PID
   --engine E             box2d or mujoco: overrides the scenario's engine:
-  --quiet                no progress bar and no per-criterion lines
+  --junit FILE           also write the expectations as JUnit XML to FILE (one
+                         testcase per criterion, its measured value, a <failure>
+                         when it failed), written atomically
+  --compare-to DIR       compare the run, as it goes, with an earlier run's output
+                         folder DIR (trajectories.csv, events.jsonl): the first
+                         divergence (time, body, quantity, values, tolerance) is
+                         printed and fails the run like an expectation
+  --pose-tolerance X     --compare-to: allowed difference of x, y [m] and heading
+                         [rad] (default 1e-6)
+  --time-tolerance S     --compare-to: allowed difference of event times [s]
+                         (default 1e-6)
+  --quiet                no progress bar and no per-criterion lines (failed
+                         criteria still go to stderr)
   --help                 this text
 
 exit codes: 0 every expectation passed, 1 an expectation failed,
@@ -72,6 +86,9 @@ struct RunFlags {
   double realtime_factor = 0;
   bool quiet = false;
   bool keep_partial = false;
+  std::string junit;       // --junit FILE
+  std::string compare_to;  // --compare-to DIR
+  ReferenceTolerances tolerances;
 };
 
 // Flags are checked like any input: a bad one is exit code 2 with the flag
@@ -142,6 +159,17 @@ int ParseFlags(const std::vector<std::string>& args, RunFlags& f, Io& io) {
         return kExitBadInput;
       }
       f.engine = args[++i];
+    } else if (a == "--junit" || a == "--compare-to") {
+      if (i + 1 >= args.size()) {
+        io.err << "coalesce run: " << a << ": expected a " << (a == "--junit" ? "file" : "folder")
+               << ", got nothing\n";
+        return kExitBadInput;
+      }
+      (a == "--junit" ? f.junit : f.compare_to) = args[++i];
+    } else if (a == "--pose-tolerance" || a == "--time-tolerance") {
+      auto v = value(0);
+      if (!v) return kExitBadInput;
+      (a == "--pose-tolerance" ? f.tolerances.pose : f.tolerances.time) = *v;
     } else if (a == "--keep-partial") {
       f.keep_partial = true;
     } else if (a == "--video") {
@@ -237,10 +265,11 @@ RunOptions OptionsOf(const RunFlags& flags) {
 }
 
 void PrintResult(Io& io, const RunResult& r, bool quiet, const std::string& out) {
-  if (!quiet) {
-    for (const CriterionResult& c : r.criteria) {
-      io.out << (c.passed ? "PASS " : "FAIL ") << c.text << " (measured " << c.measured << ")\n";
-    }
+  for (const CriterionResult& c : r.criteria) {
+    // Quiet runs (CTest) still say why they failed.
+    if (quiet && c.passed) continue;
+    (quiet ? io.err : io.out) << (c.passed ? "PASS " : "FAIL ") << c.text << " (measured " << c.measured
+                              << ")\n";
   }
   char buf[200];
   std::snprintf(buf, sizeof buf, "%s: %.2f s simulated in %.2f s wall (%.1fx real time), %lld steps\n",
@@ -269,6 +298,17 @@ int RunCommand(const std::vector<std::string>& args, Io& io) {
     return kExitBadInput;
   }
   Run& run = *built;
+  std::optional<ReferenceCheck> reference;
+  if (!flags.compare_to.empty()) {
+    try {
+      reference.emplace(LoadReferenceRun(flags.compare_to), flags.tolerances, Mark{"--compare-to", 0, 0});
+    } catch (const std::runtime_error& e) {
+      io.err << "coalesce run: --compare-to: expected a run's output folder (trajectories.csv, "
+             << "events.jsonl), got \"" << flags.compare_to << "\" (" << e.what() << ")\n";
+      return kExitBadInput;
+    }
+    run.AddObserver(&*reference);
+  }
   const std::string out = flags.out.empty() ? "out/" + run.Settings().name : flags.out;
   try {
     OutputOptions oo;
@@ -291,6 +331,14 @@ int RunCommand(const std::vector<std::string>& args, Io& io) {
     }
     const RunResult result = run.Finish();
     PrintResult(io, result, flags.quiet, out);
+    if (!flags.junit.empty()) {
+      try {
+        WriteJunit(flags.junit, result);
+      } catch (const std::runtime_error& e) {
+        io.err << "coalesce run: " << e.what() << " (the output folder " << out << " is complete)\n";
+        return kExitRunFailed;
+      }
+    }
     return result.passed ? kExitOk : kExitExpectFailed;
   } catch (const LoadError&) {
     throw;

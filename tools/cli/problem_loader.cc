@@ -373,7 +373,7 @@ struct Loader {
       // Run criteria (an object's or robot's motion, a task's outcome in the
       // world) belong to `coalesce run`.
       if (en.Find("object") || en.Find("robot") || en.Find("outcome") || en.Find("measured") ||
-          en.Find("faults")) {
+          en.Find("faults") || en.Find("reference")) {
         continue;
       }
       en.CheckKeys({"method", "params", "task", "robots", "leader", "score", "unassigned",

@@ -6,10 +6,11 @@
 #include <utility>
 
 #include "allocation/method.h"
-#include "behaviors/wander.h"
+#include "behaviors/controller_registry.h"
 #include "sim/rng.h"
 #include "sim/world_factory.h"
 #include "tools/cli/params.h"
+#include "tools/cli/reference.h"
 
 namespace coalesce::cli {
 namespace {
@@ -35,23 +36,21 @@ class PhaseTimer {
   std::int64_t last_;
 };
 
+// The robot's controller, from the controller registry (the loader checked
+// the name and parameters).
 std::unique_ptr<behaviors::Controller> MakeController(const Scenario& s, int robot) {
   const ControllerSpec& spec = s.controllers[robot];
-  if (spec.behavior == "wander") {
-    behaviors::WanderParams p;
-    p.speed = spec.speed;
-    p.avoid_distance = spec.avoid_distance;
-    p.turn_speed = spec.turn_speed;
-    return std::make_unique<behaviors::WanderController>(
-        p, sim::DeriveStream(s.seed, s.world.robots[robot].id + "/wander"));
+  const behaviors::ControllerInfo& info = *behaviors::ControllerRegistry::Global().Find(spec.behavior);
+  behaviors::ControllerContext context;
+  context.robot = robot;
+  context.robot_id = s.world.robots[robot].id;
+  context.seed = s.seed;
+  context.params = behaviors::ControllerParams(info, spec.params);
+  for (const ScriptCommand& c : s.script) {
+    if (c.robot == robot) context.script.push_back({c.at, {c.left, c.right}});
   }
-  std::vector<behaviors::ScriptController::Step> steps;
-  if (spec.behavior == "script") {
-    for (const ScriptCommand& c : s.script) {
-      if (c.robot == robot) steps.push_back({c.at, {c.left, c.right}});
-    }
-  }
-  return std::make_unique<behaviors::ScriptController>(std::move(steps));
+  context.type = &s.world.robot_types.at(s.world.robots[robot].type);
+  return info.make(context);
 }
 
 // Pairs of bodies in contact, a stable set to diff between steps.
@@ -189,6 +188,12 @@ Run::Run(const LoadedScenario& scenario, RunOptions options)
     controllers_.push_back(own ? std::move(own) : MakeController(settings_, r));
   }
   seen_.resize(robots);
+  // An expect: entry naming a reference run is judged as the run goes.
+  for (const RunExpectation& e : settings_.expect) {
+    if (e.check.Find("reference") == nullptr) continue;
+    own_observers_.push_back(ReferenceCheckOf(settings_.path, e.check, e.mark));
+    AddObserver(own_observers_.back().get());
+  }
 }
 
 Run::~Run() = default;
@@ -372,6 +377,9 @@ RunResult Run::Result() const {
     for (CriterionResult& c : EvaluateLiveAllocation(*scenario_.problem, method_, r.tasks)) {
       r.criteria.push_back(c);
     }
+  }
+  for (const RunObserver* o : observers_) {
+    for (CriterionResult& c : o->Criteria(*this)) r.criteria.push_back(std::move(c));
   }
   for (const CriterionResult& c : r.criteria) r.passed = r.passed && c.passed;
   r.wall_seconds = WallSeconds();

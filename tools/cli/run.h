@@ -131,6 +131,9 @@ class RunObserver {
   virtual void OnStep(const Run& /*run*/) {}
   // Once, when the last step has been taken (Run::Finish).
   virtual void OnFinish(const Run& /*run*/, const RunResult& /*result*/) {}
+  // Criteria this observer judges (a reference comparison, reference.h):
+  // part of every RunResult, after the scenario's own.
+  virtual std::vector<CriterionResult> Criteria(const Run& /*run*/) const { return {}; }
 };
 
 class Run {
@@ -200,6 +203,7 @@ class Run {
   size_t next_fault_ = 0;
   sim::MotionTracker motions_;
   std::vector<RunObserver*> observers_;
+  std::vector<std::unique_ptr<RunObserver>> own_observers_;  // the scenario's reference checks
   PhaseTimes phases_;
   std::int64_t wall_start_ns_ = 0;
   std::int64_t wall_end_ns_ = -1;

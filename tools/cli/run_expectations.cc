@@ -71,6 +71,7 @@ std::vector<CriterionResult> EvaluateRunExpectations(
   std::vector<CriterionResult> out;
   for (const RunExpectation& e : scenario.expect) {
     const allocation::Tree& c = e.check;
+    if (c.Find("reference")) continue;  // judged while the run goes (reference.h)
     if (const allocation::Tree* measured = c.Find("measured")) {
       const std::string id = c.At("task").AsString();
       const behaviors::TaskRecord* rec = nullptr;

@@ -8,6 +8,9 @@
 #include <sstream>
 #include <string>
 
+#include "behaviors/controller_registry.h"
+#include "behaviors/task_registry.h"
+#include "tools/cli/reference.h"
 #include "tools/cli/run_expectations.h"
 #include "tools/cli/world_loader.h"
 
@@ -40,14 +43,23 @@ int RobotIndexOf(const sim::WorldDef& world, const std::string& id) {
   return -1;
 }
 
+// The behavior is a registered controller (behaviors/controller_registry.h);
+// the other keys are its declared parameters, each within its range.
 ControllerSpec ReadController(const Node& n, const ControllerSpec& base) {
-  n.CheckKeys({"behavior", "speed", "avoid_distance", "turn_speed"});
   if (!n.IsMap()) n.Fail("a map");
+  const behaviors::ControllerRegistry& registry = behaviors::ControllerRegistry::Global();
   ControllerSpec c = base;
-  if (auto v = n.Find("behavior")) c.behavior = v->OneOf({"idle", "wander", "script"});
-  if (auto v = n.Find("speed")) c.speed = v->PositiveNumber();
-  if (auto v = n.Find("avoid_distance")) c.avoid_distance = v->PositiveNumber();
-  if (auto v = n.Find("turn_speed")) c.turn_speed = v->PositiveNumber();
+  if (auto v = n.Find("behavior")) {
+    c.behavior = v->OneOf(registry.Names());
+    if (c.behavior != base.behavior) c.params.clear();  // the default's belong to its behavior
+  }
+  const behaviors::ControllerInfo& info = *registry.Find(c.behavior);
+  std::vector<std::string> keys = {"behavior"};
+  for (const behaviors::NumberParam& p : info.params) keys.push_back(p.name);
+  n.CheckKeys(keys);
+  for (const behaviors::NumberParam& p : info.params) {
+    if (auto v = n.Find(p.name)) c.params[p.name] = v->NumberIn(p.min, p.max);
+  }
   return c;
 }
 
@@ -209,7 +221,8 @@ void ReadTaskSpecs(const Node& list, Scenario& s) {
   for (const Node& item : list.Items()) {
     behaviors::TaskSpec spec;
     spec.id = item.Get("id").String();
-    if (auto v = item.Find("type")) spec.type = v->String();
+    // A physics task is carried out by its type's registered behavior.
+    if (auto v = item.Find("type")) spec.type = v->OneOf(behaviors::TaskRegistry::Global().Names());
     if (auto v = item.Find("goal")) spec.goal = ReadPoint(*v);
     if (!spec.goal) {
       if (auto v = item.Find("place")) spec.goal = ReadPoint(*v);
@@ -284,6 +297,24 @@ void ReadMeasuredExpectation(const Node& item, Scenario& s) {
   s.expect.push_back({item.ToTree(), item.mark()});
 }
 
+// {reference: {dir, pose_tolerance, time_tolerance}}: the folder must hold a
+// readable run (tools/cli/reference.h), checked now rather than at the end.
+void ReadReferenceExpectation(const Node& item, const Node& ref, Scenario& s) {
+  item.CheckKeys({"reference"});
+  if (!ref.IsMap()) ref.Fail("a map {dir: FOLDER, pose_tolerance: M, time_tolerance: S}");
+  ref.CheckKeys({"dir", "pose_tolerance", "time_tolerance"});
+  if (auto v = ref.Find("pose_tolerance")) v->NonNegativeNumber();
+  if (auto v = ref.Find("time_tolerance")) v->NonNegativeNumber();
+  const Node dir = ref.Get("dir");
+  try {
+    LoadReferenceRun(ResolveReferenceDir(s.path, dir.String()));
+  } catch (const std::runtime_error& e) {
+    dir.Fail("a run's output folder (trajectories.csv, events.jsonl)",
+             "\"" + dir.String() + "\" (" + e.what() + ")");
+  }
+  s.expect.push_back({item.ToTree(), item.mark()});
+}
+
 // A task the live loop adds from an IQ-ASyMTRe plan (find-entity:F3->L3,
 // behaviors/task_manager_plan.cc), between two robots of the scenario.
 bool IsPlanStepId(const std::string& id, const sim::WorldDef& world) {
@@ -329,6 +360,10 @@ void ReadExpectations(const Node& n, Scenario& s) {
     }
     if (item.Find("measured")) {
       ReadMeasuredExpectation(item, s);
+      continue;
+    }
+    if (auto ref = item.Find("reference")) {
+      ReadReferenceExpectation(item, *ref, s);
       continue;
     }
     if (!item.Find("object") && !item.Find("robot")) continue;

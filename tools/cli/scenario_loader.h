@@ -7,6 +7,7 @@
 #define COALESCE_TOOLS_CLI_SCENARIO_LOADER_H_
 
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -29,10 +30,8 @@ struct ScriptCommand {
 
 // The controller of one robot when no task drives it.
 struct ControllerSpec {
-  std::string behavior = "idle";  // idle | wander | script
-  double speed = 0.4;             // m/s, wander cruise speed
-  double avoid_distance = 0.7;    // m, wander turns away from anything nearer
-  double turn_speed = 0.3;        // m/s, wheel speed difference when turning
+  std::string behavior = "idle";  // a behaviors::ControllerRegistry name (idle | wander | script | ...)
+  std::map<std::string, double> params;  // the file's values of the controller's parameters
 };
 
 struct RenderSpec {

@@ -1,0 +1,91 @@
+// `coalesce list [methods|tasks|controllers]`: what the registries hold, with
+// each entry's help and parameters, including what a program registered
+// before calling cli::Main (a user's own method, task type or controller).
+#include <cstdio>
+#include <ostream>
+#include <string>
+
+#include "allocation/method.h"
+#include "behaviors/controller_registry.h"
+#include "behaviors/task_registry.h"
+#include "tools/cli/app.h"
+
+namespace coalesce::cli {
+namespace {
+
+constexpr const char* kHelp = R"(usage: coalesce list [methods|tasks|controllers]
+
+Lists the registered allocation methods (allocation.method, --method), task
+types (tasks[].type) and controllers (controllers.ROBOT.behavior) with one
+line of help each and their parameters; without an argument, all three.
+)";
+
+// "  name                help" with the help aligned.
+std::string Row(const std::string& indent, const std::string& name, const std::string& help) {
+  std::string head = indent + name;
+  if (head.size() < 22) head.resize(22, ' ');
+  return head + " " + help + "\n";
+}
+
+std::string Number(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+
+void ListMethods(std::ostream& out) {
+  out << "methods:\n";
+  for (const allocation::MethodInfo* m : allocation::Registry::Global().List()) {
+    out << Row("  ", m->name, m->help);
+    for (const allocation::ParamSpec& p : m->params) {
+      out << Row("      ", p.name, p.type + ", default " + p.default_value + ", " + p.range + ": " + p.help);
+    }
+  }
+}
+
+void ListTasks(std::ostream& out) {
+  out << "tasks:\n";
+  for (const behaviors::TaskTypeInfo* t : behaviors::TaskRegistry::Global().List()) {
+    out << Row("  ", t->name, t->help);
+  }
+}
+
+void ListControllers(std::ostream& out) {
+  out << "controllers:\n";
+  for (const behaviors::ControllerInfo* c : behaviors::ControllerRegistry::Global().List()) {
+    out << Row("  ", c->name, c->help);
+    for (const behaviors::NumberParam& p : c->params) {
+      out << Row("      ", p.name, "number, default " + Number(p.default_value) + ", in [" +
+                                       Number(p.min) + ", " + Number(p.max) + "]: " + p.help);
+    }
+  }
+}
+
+}  // namespace
+
+int ListCommand(const std::vector<std::string>& args, Io& io) {
+  if (args.size() > 1) {
+    io.err << "coalesce list: expected at most one of methods, tasks, controllers; see 'coalesce list --help'\n";
+    return kExitBadInput;
+  }
+  const std::string what = args.empty() ? "" : args[0];
+  if (what == "--help" || what == "-h") {
+    io.out << kHelp;
+  } else if (what == "methods") {
+    ListMethods(io.out);
+  } else if (what == "tasks") {
+    ListTasks(io.out);
+  } else if (what == "controllers") {
+    ListControllers(io.out);
+  } else if (what.empty()) {
+    ListMethods(io.out);
+    ListTasks(io.out);
+    ListControllers(io.out);
+  } else {
+    io.err << "coalesce list: expected methods, tasks or controllers, got '" << what << "'\n";
+    return kExitBadInput;
+  }
+  return kExitOk;
+}
+
+}  // namespace coalesce::cli

@@ -1,0 +1,28 @@
+// A run's expectations as JUnit XML, the report format CI systems (GitLab,
+// Jenkins, GitHub test reporters) read: one <testsuite> per run, one
+// <testcase> per criterion with its measured value, and a <failure> with the
+// message when it failed.
+#ifndef COALESCE_TOOLS_CLI_JUNIT_H_
+#define COALESCE_TOOLS_CLI_JUNIT_H_
+
+#include <string>
+
+#include "tools/cli/run.h"
+
+namespace coalesce::cli {
+
+// The XML document for `result`.
+std::string JunitXml(const RunResult& result);
+
+// Writes JunitXml(result) to `path` atomically (a temporary file beside it,
+// renamed over it), creating the parent folder; std::runtime_error when it
+// cannot.
+void WriteJunit(const std::string& path, const RunResult& result);
+
+// `text` with &, <, >, " and ' escaped, and characters XML 1.0 forbids
+// (control characters other than tab, newline, return) dropped.
+std::string XmlEscape(const std::string& text);
+
+}  // namespace coalesce::cli
+
+#endif  // COALESCE_TOOLS_CLI_JUNIT_H_
