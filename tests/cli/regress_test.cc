@@ -241,6 +241,33 @@ TEST_F(RegressTest, AnEventThePosesToleratedStillDiverges) {
       << err_.str();
 }
 
+TEST_F(RegressTest, AnEventLaterThanTheReferenceDivergesInTime) {
+  // Both runs: a drives into b; in the reference faster, so the contact
+  // begins earlier there. Poses may differ by 100 m, the event time may not.
+  ASSERT_EQ(this->Run({Write("fast.yaml", Scripted(0.4, "", 0.4, 4)).string(), "--quiet", "--out",
+                       (dir_ / "ref").string()}),
+            kExitOk);
+  EXPECT_EQ(this->Run({Write("slow.yaml", Scripted(0.3, "", 0.3, 4)).string(), "--quiet", "--out",
+                       (dir_ / "m").string(), "--compare-to", (dir_ / "ref").string(), "--pose-tolerance",
+                       "100", "--time-tolerance", "0.05"}),
+            kExitExpectFailed);
+  EXPECT_NE(err_.str().find(", body a, event: reference {\"type\":\"contact_began\""), std::string::npos)
+      << err_.str();
+  EXPECT_NE(err_.str().find("actual none by "), std::string::npos) << err_.str();
+  // The other way round the run's contact comes early: the same event, at another time.
+  EXPECT_EQ(this->Run({(dir_ / "fast.yaml").string(), "--quiet", "--out", (dir_ / "f").string(),
+                       "--compare-to", (dir_ / "m").string(), "--pose-tolerance", "100",
+                       "--time-tolerance", "0.05"}),
+            kExitExpectFailed);
+  EXPECT_NE(err_.str().find(", body a, event time: reference 2."), std::string::npos) << err_.str();
+  // Within a tolerance wider than the difference, the same runs match.
+  EXPECT_EQ(this->Run({(dir_ / "slow.yaml").string(), "--quiet", "--out", (dir_ / "m2").string(),
+                       "--compare-to", (dir_ / "ref").string(), "--pose-tolerance", "100",
+                       "--time-tolerance", "2"}),
+            kExitOk)
+      << err_.str();
+}
+
 TEST_F(RegressTest, AReferenceExpectationIsCheckedByEveryRun) {
   ASSERT_EQ(this->Run({Write("s.yaml", Scripted(0.3)).string(), "--quiet", "--out", (dir_ / "ref").string()}),
             kExitOk);
