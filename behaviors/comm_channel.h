@@ -62,6 +62,8 @@ class CoalitionChannel final : public Channel {
   void Post(const Message& message) override;
   const Message* Latest(int robot, const std::string& topic, int from = -1) const override;
   std::vector<Message> ReceivedSince(int robot, std::size_t* cursor) const override;
+  // Messages posted on this channel so far (summary.json tasks[].messages).
+  std::size_t Posted() const { return log_.size(); }
 
  private:
   int Key(int robot) const { return model_ ? robot : -1; }

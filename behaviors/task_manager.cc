@@ -251,6 +251,7 @@ void TaskManager::AllocationRound(double time, const std::vector<sim::BodyState>
   if (offered.empty()) return;
   const allocation::Result result = allocation::RunMethod(options_.method, snapshot, options_.params);
   for (int t : offered) ++records_[t].rounds;
+  if (options_.reference_optimal) ReferenceOptimal(snapshot, result, offered);
   for (const allocation::Assignment& a : result.assignments) {
     const int task = offered[a.task];
     TaskRecord& rec = records_[task];
@@ -300,6 +301,47 @@ void TaskManager::AllocationRound(double time, const std::vector<sim::BodyState>
   }
   // Preconditions the method planned (IQ-ASyMTRe's find-entity) start now.
   StartPlanSteps(time, result, offered);
+}
+
+void TaskManager::ReferenceOptimal(const allocation::Problem& snapshot, const allocation::Result& result,
+                                   const std::vector<int>& offered) {
+  const auto start = std::chrono::steady_clock::now();
+  const double value = allocation::TotalValue(snapshot, result);
+  double optimal = -1;
+  std::string note;
+  const long long free_robots = std::count_if(snapshot.robots.begin(), snapshot.robots.end(),
+                                              [](const allocation::Robot& r) { return !r.busy; });
+  // The exact search grows as C(free robots, k): past a few dozen it is no
+  // reference within a bounded time, as for the start optimum.
+  if (free_robots > kReferenceMaxRobots) {
+    note = std::to_string(free_robots) + " free robots, over " + std::to_string(kReferenceMaxRobots);
+  } else {
+    try {
+      const allocation::Result best = options_.method == "optimal"
+                                          ? result
+                                          : allocation::RunMethod("optimal", snapshot, allocation::Tree());
+      // Past its node limit the search's best is a proven optimum only when
+      // it serves every task offered (the bound: their summed value).
+      const auto hit = best.stats.extra.find("node_limit_hit");
+      double all = 0;
+      for (const allocation::Task& t : snapshot.tasks) all += t.value;
+      const double found = allocation::TotalValue(snapshot, best);
+      if (hit != best.stats.extra.end() && hit->second != 0 && found < all - 1e-9) {
+        note = "optimal: node limit reached, not proven";
+      } else {
+        optimal = found;
+      }
+    } catch (const std::exception& e) {
+      note = std::string("optimal: ") + e.what();
+    }
+  }
+  for (int t : offered) {
+    records_[t].round_value = value;
+    records_[t].round_optimal = optimal;
+    records_[t].optimal_note = note;
+  }
+  reference_wall_seconds_ +=
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
 void TaskManager::Judge(double time, Running& run, const BehaviorStatus& status,
@@ -375,9 +417,11 @@ void TaskManager::Step(double time, const std::vector<sim::BodyState>& bodies,
   if (round) {
     // Timed for the run's timing section only; nothing depends on it.
     const auto round_start = std::chrono::steady_clock::now();
+    const double reference_before = reference_wall_seconds_;
     AllocationRound(time, bodies, robot_body, object_body);
     allocation_wall_seconds_ +=
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - round_start).count();
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - round_start).count() -
+        (reference_wall_seconds_ - reference_before);
     const bool waiting = std::any_of(records_.begin(), records_.end(), [](const TaskRecord& r) {
       return r.state == TaskState::kAnnounced;
     });
@@ -393,7 +437,9 @@ void TaskManager::Step(double time, const std::vector<sim::BodyState>& bodies,
     ObserveTaskTarget(time, specs_[it->task], it->target_body, bodies, &it->target_moved_at);
     std::vector<const sim::RobotReadings*> readings;
     for (const Member& m : it->members) readings.push_back(&sensors.Readings(m.robot));
+    const std::size_t posted = it->channel->Posted();
     const std::vector<WheelCommand> cmds = it->behavior->Step(time, readings, *it->channel);
+    records_[it->task].messages += static_cast<int>(it->channel->Posted() - posted);
     for (size_t i = 0; i < it->members.size() && i < cmds.size(); ++i) {
       commands_[it->members[i].robot] = cmds[i];
     }

@@ -71,6 +71,13 @@ struct TaskRecord {
   int repairs = 0;
   std::vector<std::string> failed_members;   // robots dropped as faulty
   std::string enables;                       // a plan step: the task it is a precondition of
+  int messages = 0;                          // posted on its coalition channels, every coalition it had
+  // With TaskManagerOptions::reference_optimal, of the last round that
+  // offered it: the method's and `optimal`'s total value on that round's
+  // problem; -1 when not computed, and optimal_note says why.
+  double round_value = -1;
+  double round_optimal = -1;
+  std::string optimal_note;
 };
 
 // The run's task and fault tally for summary.json and run criteria.
@@ -91,7 +98,12 @@ struct TaskManagerOptions {
   // Who hears a coalition's messages (behaviors/comm_channel.h): members
   // within comm device range of the sender, or every member.
   MessageReach messages = MessageReach::kCommRange;
+  // Also solve every round's problem with `optimal` (at most
+  // kReferenceMaxRobots free robots, its default node limit), to report the
+  // method's distance from the optimum round by round. Never changes the run.
+  bool reference_optimal = false;
 };
+inline constexpr int kReferenceMaxRobots = 60;
 
 class TaskManager {
  public:
@@ -145,7 +157,7 @@ class TaskManager {
     int task = -1;
     std::unique_ptr<TaskBehavior> behavior;
     std::vector<Member> members;
-    std::unique_ptr<Channel> channel;  // the coalition's messages
+    std::unique_ptr<CoalitionChannel> channel;  // the coalition's messages
     sim::Pose2 target_start;  // the pushed object's pose at the start
     int target_body = -1;         // the target's body index (an object or a robot), -1 none
     double target_moved_at = -1;  // s: when the target (a sentry's intruder) was first seen moving
@@ -194,7 +206,11 @@ class TaskManager {
       const allocation::Problem& snapshot, const std::vector<sim::BodyState>& bodies,
       const std::vector<int>& robot_body) const;
   // A coalition's channel under options_.messages.
-  std::unique_ptr<Channel> MakeChannel(const std::vector<Member>& members) const;
+  std::unique_ptr<CoalitionChannel> MakeChannel(const std::vector<Member>& members) const;
+  // TaskManagerOptions::reference_optimal: the round's and the optimum's
+  // total value on `snapshot`, into the offered tasks' records.
+  void ReferenceOptimal(const allocation::Problem& snapshot, const allocation::Result& result,
+                        const std::vector<int>& offered);
   // The coalition's robots in the order its behavior gets them: along the
   // information chain from the robot that terminates it (the leader) back to
   // the executor, where the method reports one; else as allocated.
@@ -223,6 +239,7 @@ class TaskManager {
   std::vector<TaskEvent> events_;
   double next_round_ = -1;                  // time of the next re-announcement round
   double allocation_wall_seconds_ = 0;      // see AllocationWallSeconds()
+  double reference_wall_seconds_ = 0;       // ReferenceOptimal's share, not the method's
   // Faults.
   struct Origin {
     double time = 0;           // s, the task's first start

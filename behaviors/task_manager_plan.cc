@@ -25,7 +25,7 @@ std::shared_ptr<const allocation::Visibility> TaskManager::LiveVisibilityNow(
   return std::make_shared<LiveVisibility>(def_, snapshot.robots, bodies, robot_body, sensors_);
 }
 
-std::unique_ptr<Channel> TaskManager::MakeChannel(const std::vector<Member>& members) const {
+std::unique_ptr<CoalitionChannel> TaskManager::MakeChannel(const std::vector<Member>& members) const {
   std::vector<int> robots;
   for (const Member& m : members) robots.push_back(m.robot);
   return std::make_unique<CoalitionChannel>(

@@ -82,6 +82,11 @@ coalesce_test(behaviors_live_tests SOURCES behaviors/live_loop_test.cc LIBS coal
 coalesce_test(sweep_tests SOURCES sweep/sweep_test.cc LIBS coalesce_sweep)
 target_compile_definitions(sweep_tests PRIVATE COALESCE_EXE="$<TARGET_FILE:coalesce>")
 add_dependencies(sweep_tests coalesce)
+# Under ASan/UBSan the six-method sweep test checks memory errors, not
+# breadth: 3 seeds instead of 20 (it took ~350 s of the CI budget).
+if(COALESCE_SANITIZE)
+  target_compile_definitions(sweep_tests PRIVATE COALESCE_SWEEP_TEST_SEEDS=3)
+endif()
 # The plots of a small sweep, checked as pictures (Debian's python3 has
 # python3-matplotlib; a pyenv or venv python3 on PATH may not).
 add_test(NAME report.plots COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/report/report_test.py $<TARGET_FILE:coalesce>)

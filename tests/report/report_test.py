@@ -2,7 +2,8 @@
 """`coalesce report`: the plots of a small sweep, checked as pictures.
 
 Runs a sweep (2 methods x 3 seeds on a tiny scenario with and without drive
-faults, and generated teams of 10 and 20 robots for the scaling curves),
+faults, and generated teams of 10 and 20 robots, one seed, for the scaling
+curves: two sizes draw them as well as three seeds would),
 then `coalesce report DIR`, and checks every PNG decodes with the expected
 size and is not blank (enough pixels off the background, more than one
 colour), every SVG parses as SVG, and the timeline shows the run asked for.
@@ -46,7 +47,7 @@ render: {width: 64, height: 48, fov: false, sight_lines: false}
 EXPERIMENT = """name: report_small
 scenarios:
   - {file: tiny.yaml}
-  - {name: gen, generate: {robots: [10, 20], obstacle_density: 0}}
+  - {name: gen, seeds: [1], generate: {robots: [10, 20], obstacle_density: 0}}
 methods: [optimal, vig-adams]
 seeds: {first: 1, count: 3}
 duration: 4

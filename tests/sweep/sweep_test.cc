@@ -9,10 +9,12 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
 #include <thread>
@@ -277,14 +279,22 @@ TEST(SweepGeneratorTest, DeterministicSizedMixedAndTrapFree) {
 
 // --- Sweeps equal single runs, at any pool size, interrupted or not ---
 
+// 20 seeds in the normal build; the sanitizer build (tests/CMakeLists.txt)
+// runs 3: it checks memory errors, the normal build checks breadth.
+#ifndef COALESCE_SWEEP_TEST_SEEDS
+#define COALESCE_SWEEP_TEST_SEEDS 20
+#endif
+
 TEST_F(SweepTest, SixMethodsTwentySeedsEqualSingleRunsAtAnyPoolSizeAndAfterResume) {
-  const fs::path file = Write("six.yaml",
-                              "name: six\nscenarios: [{file: tiny.yaml}]\nmethods: all\nseeds: {first: 1, count: 20}\n");
+  constexpr int kSeeds = COALESCE_SWEEP_TEST_SEEDS;
+  const fs::path file = Write("six.yaml", "name: six\nscenarios: [{file: tiny.yaml}]\nmethods: all\nseeds: {first: 1, count: " +
+                                              std::to_string(kSeeds) + "}\n");
   const fs::path out2 = dir_ / "jobs2", out1 = dir_ / "jobs1", out_r = dir_ / "resumed";
   ASSERT_EQ(Sweep({file.string(), "--out", out2.string(), "--jobs", "2"}), cli::kExitOk) << err_.str();
   const Plan plan = ReadPlan(out2.string());
   // `methods: all` is every registered method (the papers' six and optimal-ilp).
-  ASSERT_EQ(plan.runs.size(), 20 * allocation::Registry::Global().List().size());
+  const int runs = static_cast<int>(plan.runs.size());
+  ASSERT_EQ(runs, kSeeds * static_cast<int>(allocation::Registry::Global().List().size()));
 
   // Each run alone, as its command line says, gives the same outcomes.
   std::set<std::string> outcomes;
@@ -328,7 +338,9 @@ TEST_F(SweepTest, SixMethodsTwentySeedsEqualSingleRunsAtAnyPoolSizeAndAfterResum
     for (auto it = fs::directory_iterator(out_r / "status", ec); !ec && it != fs::directory_iterator(); ++it) ++n;
     return n;
   };
-  while (done() < 30 && std::chrono::steady_clock::now() < deadline) {
+  // Interrupted after a quarter of the runs (30 of 140 in the normal build).
+  const int quarter = std::max(1, runs * 3 / 14);
+  while (done() < quarter && std::chrono::steady_clock::now() < deadline) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   kill(pid, SIGINT);
@@ -337,8 +349,8 @@ TEST_F(SweepTest, SixMethodsTwentySeedsEqualSingleRunsAtAnyPoolSizeAndAfterResum
   ASSERT_TRUE(WIFEXITED(status));
   EXPECT_EQ(WEXITSTATUS(status), 130) << Read(dir_ / "interrupted.log");
   const int finished = done();
-  EXPECT_GE(finished, 30);
-  EXPECT_LT(finished, 120);
+  EXPECT_GE(finished, quarter);
+  EXPECT_LT(finished, runs);
   EXPECT_FALSE(fs::exists(out_r / "results.csv"));
   // Only complete runs are left: a folder for each status file, no staging folder.
   int folders = 0;
@@ -395,6 +407,65 @@ TEST_F(SweepTest, AnUnallocatedTaskCarriesTheMethodsReason) {
   ASSERT_EQ(Sweep({file.string(), "--out", (dir_ / "out").string()}), cli::kExitOk) << err_.str();
   const std::string csv = Read(dir_ / "out" / "results.csv");
   EXPECT_NE(csv.find(",four,navigate,announced,unassigned: "), std::string::npos) << csv;
+}
+
+// results.csv as rows of column -> field (quoted fields may hold commas).
+std::vector<std::map<std::string, std::string>> CsvRows(const std::string& csv) {
+  std::istringstream in(csv);
+  std::vector<std::vector<std::string>> lines;
+  for (std::string line; std::getline(in, line);) {
+    std::vector<std::string> fields(1);
+    bool quoted = false;
+    for (char c : line) {
+      if (c == '"') quoted = !quoted;
+      if (c == ',' && !quoted) fields.emplace_back();
+      else if (c != '"') fields.back() += c;
+    }
+    lines.push_back(fields);
+  }
+  std::vector<std::map<std::string, std::string>> rows;
+  for (size_t i = 1; i < lines.size(); ++i) {
+    std::map<std::string, std::string> row;
+    for (size_t k = 0; k < lines[0].size() && k < lines[i].size(); ++k) row[lines[0][k]] = lines[i][k];
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+TEST_F(SweepTest, RowsCarryMessagesTheRoundOptimumAndAnEntrysOwnSeeds) {
+  // go (value 10) takes one gps robot, four (value 5) four of the three:
+  // the only round's optimum is 10, whatever the method answered.
+  std::string text = kTinyScenario;
+  text.replace(text.find("allocation:"), 0,
+               "  - {id: four, type: navigate, arrives: 0.2, value: 5, goal: [3.0, 2.0], radius: 0.3, "
+               "needs: [{kind: gps}, {kind: gps}, {kind: gps}, {kind: gps}]}\n");
+  Write("four.yaml", text);
+  const fs::path file = Write("m.yaml",
+                              "scenarios: [{file: four.yaml}, {file: tiny.yaml, name: own, seeds: [7]}]\n"
+                              "methods: [optimal, vig-adams, leader-follower]\nseeds: [1, 2]\n");
+  const Plan plan = MakePlan(LoadExperiment(file.string()), (dir_ / "p").string());
+  ASSERT_EQ(plan.runs.size(), 3u * 2 + 3u * 1);
+  EXPECT_EQ(plan.runs.back().scenario, "own");
+  EXPECT_EQ(plan.runs.back().seed, 7u);
+  ASSERT_EQ(Sweep({file.string(), "--out", (dir_ / "out").string(), "--jobs", "2"}), cli::kExitOk) << err_.str();
+  int started = 0, compared = 0;
+  for (const auto& row : CsvRows(Read(dir_ / "out" / "results.csv"))) {
+    if (!row.at("started_at").empty()) {
+      // A gps member of a navigate coalition posts its pose on every fix.
+      EXPECT_GT(std::stoi(row.at("messages")), 0) << row.at("run");
+      ++started;
+    }
+    if (row.at("scenario") != "four") continue;
+    ASSERT_FALSE(row.at("optimal_value_round").empty()) << row.at("run") << " " << row.at("optimal_note");
+    EXPECT_EQ(std::stod(row.at("optimal_value_round")), 10) << row.at("run");
+    EXPECT_LE(std::stod(row.at("round_value")), 10) << row.at("run");
+    if (row.at("method") == "optimal") {
+      EXPECT_EQ(row.at("round_value"), row.at("optimal_value_round"));
+    }
+    ++compared;
+  }
+  EXPECT_GE(started, 4);
+  EXPECT_EQ(compared, 3 * 2 * 2);
 }
 
 TEST_F(SweepTest, EmittedCommandsRunOneRunEachAndCollectAgrees) {

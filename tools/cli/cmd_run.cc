@@ -52,6 +52,8 @@ flags:
   --keep-partial         on SIGINT/SIGTERM keep the staging folder OUT.partial-PID
   --engine E             box2d or mujoco: overrides the scenario's engine:
   --quiet                no progress bar and no per-criterion lines
+  --reference-optimal    also solve each allocation round with 'optimal' (up to 60
+                         free robots) and report both totals per task in summary.json
   --help                 this text
 
 exit codes: 0 every expectation passed, 1 an expectation failed,
@@ -72,6 +74,7 @@ struct RunFlags {
   double realtime_factor = 0;
   bool quiet = false;
   bool keep_partial = false;
+  bool reference_optimal = false;
 };
 
 // Flags are checked like any input: a bad one is exit code 2 with the flag
@@ -150,6 +153,8 @@ int ParseFlags(const std::vector<std::string>& args, RunFlags& f, Io& io) {
       f.video = false;
     } else if (a == "--quiet") {
       f.quiet = true;
+    } else if (a == "--reference-optimal") {
+      f.reference_optimal = true;
     } else if (!a.empty() && a[0] == '-') {
       io.err << "coalesce run: unknown flag '" << a << "'; see 'coalesce run --help'\n";
       return kExitBadInput;
@@ -232,6 +237,7 @@ RunOptions OptionsOf(const RunFlags& flags) {
   o.duration = flags.duration;
   o.method = flags.method;
   o.engine = flags.engine;
+  o.reference_optimal = flags.reference_optimal;
   for (const std::string& p : flags.params) SetParam(o.params, p);
   return o;
 }

@@ -172,6 +172,7 @@ Run::Run(const LoadedScenario& scenario, RunOptions options)
     topts.method = method_;
     topts.params = params_;
     topts.reannounce_every = settings_.reannounce_every;
+    topts.reference_optimal = options.reference_optimal;
     topts.faults.enabled = settings_.has_faults;  // faults: the coalition watches for them
     topts.messages = settings_.messages_everyone ? behaviors::MessageReach::kEveryone
                                                  : behaviors::MessageReach::kCommRange;

@@ -67,6 +67,9 @@ struct RunOptions {
   std::optional<std::string> engine;  // "box2d" | "mujoco" (sim::EngineNames())
   std::string method;              // an allocation::Registry name; "": the file's (default optimal)
   allocation::Tree params;         // a map merged over the file's allocation.params
+  // Also solve every allocation round with `optimal` (summary.json
+  // tasks[].round_optimal); the run's outcome is the same either way.
+  bool reference_optimal = false;
   // The controller of robot `robot` (index into the world's robots) while it
   // serves no task, in place of the file's (wander, script, idle); returning
   // null keeps the file's. Called once per robot when the run is built. It is

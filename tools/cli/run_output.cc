@@ -47,6 +47,10 @@ sim::JsonValue TaskRecordJson(const behaviors::TaskRecord& t) {
                                  {"measured", std::move(measured)},
                                  {"faults", t.faults},
                                  {"repairs", t.repairs},
+                                 {"messages", t.messages},            // on its coalition channels
+                                 {"round_value", t.round_value},      // -1: no reference (--reference-optimal)
+                                 {"round_optimal", t.round_optimal},
+                                 {"optimal_note", t.optimal_note},
                                  {"failed_members", StringList(t.failed_members)}});  // faults: found faulty
 }
 

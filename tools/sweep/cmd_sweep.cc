@@ -7,6 +7,7 @@
 #include <climits>
 #include <cstdlib>
 #include <filesystem>
+#include <future>
 #include <ostream>
 #include <sstream>
 
@@ -273,9 +274,13 @@ int Sweep(const std::vector<std::string>& args, cli::Io& io) {
   io.err << "coalesce sweep: " << e.name << ": " << which.size() << " runs (" << plan.runs.size() << " in the plan) with "
          << opt.jobs << " jobs into " << plan.out << "/\n";
   const auto t0 = std::chrono::steady_clock::now();
+  // The start optima and provenance facts while the runs run: the sweep's
+  // process is idle then, and they were most of a short sweep's own cost.
+  std::future<CollectPrep> prep;
+  if (f.shard.empty()) prep = std::async(std::launch::async, PrepareCollect, std::cref(plan));
   if (const int rc = RunPool(plan, which, opt, io); rc != 0) return rc;
   if (!f.shard.empty()) return cli::kExitOk;  // the collect job (or --collect) gathers the shards
-  Collect(plan, Seconds(t0), io);
+  Collect(plan, Seconds(t0), prep.get(), io);
   return cli::kExitOk;
 }
 

@@ -40,6 +40,11 @@ struct TaskRow {
   double announced = -1, allocated = -1, started = -1, finished = -1;
   int coalition_size = 0, rounds = 0, repairs = 0, faults = 0;
   double value = NAN;  // the task's declared value (NAN: a plan step)
+  int messages = -1;   // -1: the run did not report them
+  // The last round that offered it (coalesce run --reference-optimal): the
+  // method's and the optimum's total value; NAN when not computed (the note says why).
+  double round_value = NAN, round_optimal = NAN;
+  std::string optimal_note;
 };
 
 struct RunRow {
@@ -87,13 +92,18 @@ std::map<std::string, double> TaskValues(const std::string& scenario_file) {
 // The optimum's total value of the scenario's problem at the start (every
 // task, the start poses): the first round's instance. Blank beyond 60
 // robots or when the exact method gives up (the node limit).
-double OptimalValue(const std::string& scenario_file, int team_size) {
-  if (team_size > 60) return NAN;
+double OptimalValue(const std::string& scenario_file) {
   try {
     const cli::ProblemFile pf = cli::LoadProblemFile(scenario_file);
     if (pf.problem.tasks.empty()) return NAN;
     const allocation::Result r = allocation::RunMethod("optimal", pf.problem, allocation::Tree());
-    return allocation::TotalValue(pf.problem, r);
+    // Past the node limit, the best found is the optimum only when it serves
+    // every task (the bound); otherwise it is no reference.
+    double all = 0;
+    for (const allocation::Task& t : pf.problem.tasks) all += t.value;
+    const double found = allocation::TotalValue(pf.problem, r);
+    const auto hit = r.stats.extra.find("node_limit_hit");
+    return hit != r.stats.extra.end() && hit->second != 0 && found < all - 1e-9 ? NAN : found;
   } catch (const std::exception&) {
     return NAN;
   }
@@ -103,11 +113,20 @@ double OptimalValue(const std::string& scenario_file, int team_size) {
 // problem instead of once per run.
 struct Caches {
   std::map<std::string, std::map<std::string, double>> values_by_file;
-  std::map<std::string, std::string> key_by_file;
-  std::map<std::string, double> optimal_by_key;
 };
 
-void ReadRun(const Plan& plan, RunRow& row, Caches& caches) {
+// summary.json's per-round reference (-1: none) into the row's NAN
+// convention; `reference`: the run was asked for it (--reference-optimal).
+void ReadRoundReference(const YAML::Node& t, bool reference, TaskRow& tr) {
+  if (!reference || !t["round_value"]) return;
+  const double value = t["round_value"].as<double>(), optimal = t["round_optimal"].as<double>();
+  if (value >= 0) tr.round_value = value;
+  if (optimal >= 0) tr.round_optimal = optimal;
+  tr.optimal_note = t["optimal_note"].as<std::string>();
+  if (value < 0 && tr.optimal_note.empty()) tr.optimal_note = "no allocation round offered it";
+}
+
+void ReadRun(const Plan& plan, const CollectPrep& prep, RunRow& row, Caches& caches) {
   const RunSpec& r = *row.spec;
   row.status = ReadStatus(StatusFile(plan, r));
   if (row.status.present && row.status.hash != r.hash) row.status.present = false;  // another plan's
@@ -143,6 +162,7 @@ void ReadRun(const Plan& plan, RunRow& row, Caches& caches) {
     if (is_start && !started.count(task)) started[task] = e["t"].as<double>();
     if (is_unassigned && e["reason"]) unassigned[task] = e["reason"].as<std::string>();
   }
+  const bool reference = std::find(r.args.begin(), r.args.end(), "--reference-optimal") != r.args.end();
   row.distance = 0;
   for (const YAML::Node& robot : s["robots"]) row.distance += robot["distance"].as<double>();
   bool all_done = true;
@@ -163,6 +183,8 @@ void ReadRun(const Plan& plan, RunRow& row, Caches& caches) {
       tr.rounds = t["rounds"].as<int>();
       tr.repairs = t["repairs"].as<int>();
       tr.faults = t["faults"].as<int>();
+      if (t["messages"]) tr.messages = t["messages"].as<int>();
+      ReadRoundReference(t, reference, tr);
       if (started.count(tr.id)) tr.started = started[tr.id];
       if (tr.reason.empty() && tr.allocated < 0 && unassigned.count(tr.id)) {
         tr.reason = "unassigned: " + unassigned[tr.id];
@@ -185,31 +207,16 @@ void ReadRun(const Plan& plan, RunRow& row, Caches& caches) {
     row.faults_detected = s["task_counts"]["faults_detected"].as<int>();
   }
   if (s["timing"] && s["timing"]["phases"]) row.wall_allocation = s["timing"]["phases"]["allocation"].as<double>();
-  // The exact search costs about half a second at 40 robots: once per
-  // distinct start problem, not per run (it was a quarter of a 10-run
-  // sweep's time). The key is the scenario text without what does not
-  // change the start problem (seed, duration, faults), so a file's runs
-  // share one, and each generated layout has its own.
-  if (r.team_size > 60) return;
-  std::string& key = caches.key_by_file[r.scenario_file];
-  if (key.empty()) try {
-    YAML::Node doc = YAML::LoadFile(r.scenario_file);
-    for (const char* k : {"seed", "duration", "faults"}) doc.remove(k);
-    YAML::Emitter e;
-    e << doc;
-    key = e.c_str();
-  } catch (const std::exception&) {
-    return;
+  if (auto it = prep.optimal_by_file.find(r.scenario_file); it != prep.optimal_by_file.end()) {
+    row.optimal_value = it->second;
   }
-  auto& optimal = caches.optimal_by_key;
-  if (!optimal.count(key)) optimal[key] = OptimalValue(r.scenario_file, r.team_size);
-  row.optimal_value = optimal[key];
 }
 
 const char* kResultColumns =
     "cell,scenario,team_size,method,params,faults,seed,run,run_status,exit_code,task,task_type,outcome,reason,"
     "announced_at,allocated_at,allocation_delay,started_at,finished_at,completion_time,coalition_size,"
     "coalition,rounds,repairs,task_faults,value,run_tasks,run_succeeded,run_value,optimal_value_start,"
+    "round_value,optimal_value_round,optimal_note,"
     "makespan,distance,faults_injected,faults_detected,messages,wall_run_seconds,wall_allocation_seconds";
 
 std::string RunPrefix(const RunRow& row) {
@@ -221,15 +228,22 @@ std::string RunPrefix(const RunRow& row) {
   return os.str();
 }
 
-std::string RunSuffix(const RunRow& row) {
+// The run's columns around the task's own `t` (null: a row without a task).
+std::string RunSuffix(const RunRow& row, const TaskRow* t) {
   std::ostringstream os;
   os << (row.has_summary ? std::to_string(row.tasks.size()) : "") << ","
      << (row.has_summary ? std::to_string(row.succeeded) : "") << "," << Num(row.run_value) << ","
-     << Num(row.optimal_value) << "," << Num(row.makespan) << "," << Num(row.distance) << ","
+     << Num(row.optimal_value) << ",";
+  if (t) {
+    os << Num(t->round_value) << "," << Num(t->round_optimal) << "," << CsvField(t->optimal_note) << ",";
+  } else {
+    os << ",,,";
+  }
+  os << Num(row.makespan) << "," << Num(row.distance) << ","
      << (row.has_summary ? std::to_string(row.faults_injected) : "") << ","
      << (row.has_summary ? std::to_string(row.faults_detected) : "") << ","
-     // messages: `coalesce run` does not count a coalition's messages yet.
-     << "," << Num(row.wall_run) << "," << Num(row.wall_allocation);
+     << (t && t->messages >= 0 ? std::to_string(t->messages) : "") << "," << Num(row.wall_run) << ","
+     << Num(row.wall_allocation);
   return os.str();
 }
 
@@ -252,6 +266,8 @@ struct CellSummary {
   const RunSpec* first = nullptr;
   int runs = 0, runs_done = 0, runs_all = 0, tasks = 0, tasks_ok = 0;
   std::vector<double> completion, makespan, distance, value, wall_alloc;
+  std::vector<double> messages;   // per started task
+  std::vector<double> round_gap;  // per task: round_value - optimal_value_round (<= 0)
   double optimal = NAN;
   std::map<std::string, int> status_counts;
 };
@@ -291,16 +307,61 @@ std::string UtcNow() {
   return buf;
 }
 
+// The file's first "model name" line, without the key.
+std::string CpuName() {
+  std::ifstream in("/proc/cpuinfo");
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("model name", 0) != 0) continue;
+    std::string cpu = line.substr(line.find(':') + 1);
+    while (!cpu.empty() && cpu.front() == ' ') cpu.erase(0, 1);
+    return cpu;
+  }
+  return "";
+}
+
 }  // namespace
 
-int Collect(const Plan& plan, double sweep_wall, cli::Io& io) {
+CollectPrep PrepareCollect(const Plan& plan) {
+  CollectPrep prep;
+  // The exact search costs about half a second at 40 robots: once per
+  // distinct start problem, not per run. The key is the scenario text
+  // without what does not change the start problem (seed, duration, faults),
+  // so a file's runs share one, and each generated layout has its own.
+  std::map<std::string, double> optimal_by_key;
+  for (const RunSpec& r : plan.runs) {
+    if (r.team_size > 60 || prep.optimal_by_file.count(r.scenario_file)) continue;
+    std::string key;
+    try {
+      YAML::Node doc = YAML::LoadFile(r.scenario_file);
+      for (const char* k : {"seed", "duration", "faults"}) doc.remove(k);
+      YAML::Emitter e;
+      e << doc;
+      key = e.c_str();
+    } catch (const std::exception&) {
+      continue;
+    }
+    if (!optimal_by_key.count(key)) optimal_by_key[key] = OptimalValue(r.scenario_file);
+    prep.optimal_by_file[r.scenario_file] = optimal_by_key[key];
+  }
+  const std::string source = COALESCE_SOURCE_DIR;
+  if (!source.empty()) {
+    prep.commit = Shell("git -C '" + source + "' rev-parse HEAD 2>/dev/null");
+    prep.dirty = !Shell("git -C '" + source + "' status --porcelain --untracked-files=no 2>/dev/null").empty();
+  }
+  prep.cpu = CpuName();
+  return prep;
+}
+
+int Collect(const Plan& plan, double sweep_wall, cli::Io& io) { return Collect(plan, sweep_wall, PrepareCollect(plan), io); }
+
+int Collect(const Plan& plan, double sweep_wall, const CollectPrep& prep, cli::Io& io) {
   std::vector<RunRow> rows(plan.runs.size());
   Caches caches;
   int missing = 0;
   double first_start = INFINITY, last_end = 0;
   for (size_t i = 0; i < plan.runs.size(); ++i) {
     rows[i].spec = &plan.runs[i];
-    ReadRun(plan, rows[i], caches);
+    ReadRun(plan, prep, rows[i], caches);
     if (!rows[i].status.present) ++missing;
     if (rows[i].status.present) {
       first_start = std::min(first_start, rows[i].status.started_at);
@@ -314,7 +375,7 @@ int Collect(const Plan& plan, double sweep_wall, cli::Io& io) {
   csv << kResultColumns << "\n";
   for (const RunRow& row : rows) {
     if (row.tasks.empty()) {
-      csv << RunPrefix(row) << ",,,,,,,,,,,,,,,,," << RunSuffix(row) << "\n";
+      csv << RunPrefix(row) << ",,,,,,,,,,,,,,,,," << RunSuffix(row, nullptr) << "\n";
       continue;
     }
     for (const TaskRow& t : row.tasks) {
@@ -324,7 +385,7 @@ int Collect(const Plan& plan, double sweep_wall, cli::Io& io) {
           << (t.allocated >= 0 ? Num(t.allocated - t.announced) : "") << "," << Time(t.started) << ","
           << Time(t.finished) << "," << (ok ? Num(t.finished - t.announced) : "") << "," << t.coalition_size << ","
           << CsvField(t.coalition) << "," << t.rounds << "," << t.repairs << "," << t.faults << "," << Num(t.value)
-          << "," << RunSuffix(row) << "\n";
+          << "," << RunSuffix(row, &t) << "\n";
     }
   }
   WriteFileAtomic(plan.out + "/results.csv", csv.str());
@@ -345,6 +406,8 @@ int Collect(const Plan& plan, double sweep_wall, cli::Io& io) {
     for (const TaskRow& t : row.tasks) {
       if (std::isnan(t.value)) continue;  // plan steps are means, not tasks of the file
       ++c.tasks;
+      if (t.messages >= 0 && t.started >= 0) c.messages.push_back(t.messages);
+      if (!std::isnan(t.round_value) && !std::isnan(t.round_optimal)) c.round_gap.push_back(t.round_value - t.round_optimal);
       if (t.outcome == "succeeded") {
         ++c.tasks_ok;
         c.completion.push_back(t.finished - t.announced);
@@ -366,7 +429,8 @@ int Collect(const Plan& plan, double sweep_wall, cli::Io& io) {
         "run_success_lo,run_success_hi,tasks,tasks_succeeded,task_success,task_success_lo,task_success_hi,"
         "completion_median,completion_q1,completion_q3,makespan_median,makespan_q1,makespan_q3,distance_median,"
         "distance_q1,distance_q3,value_median,value_q1,value_q3,optimal_value_start,statuses,"
-        "wall_allocation_median,wall_allocation_q1,wall_allocation_q3\n";
+        "wall_allocation_median,wall_allocation_q1,wall_allocation_q3,messages_median,messages_q1,messages_q3,"
+        "round_gap_median,round_gap_min,round_gap_tasks\n";
   std::ostringstream md;
   md << "# " << plan.experiment.name << "\n\n";
   md << plan.runs.size() << " runs in " << cells.size() << " cells (experiment hash " << plan.hash
@@ -383,8 +447,11 @@ int Collect(const Plan& plan, double sweep_wall, cli::Io& io) {
   if (has("distance")) md << " distance [m] |";
   if (has("value")) md << " value (optimum) |";
   if (has("allocation_time")) md << " allocation [s wall] |";
+  if (has("messages")) md << " messages per task |";
+  if (has("round_optimum")) md << " round value - optimum (tasks) |";
   md << " not ok |\n|---|---|---|---|---|---|";
-  for (const char* k : {"success", "completion_time", "makespan", "distance", "value", "allocation_time"}) {
+  for (const char* k : {"success", "completion_time", "makespan", "distance", "value", "allocation_time", "messages",
+                        "round_optimum"}) {
     if (has(k)) md << "---|";
   }
   md << "---|\n";
@@ -400,7 +467,10 @@ int Collect(const Plan& plan, double sweep_wall, cli::Io& io) {
        << "," << c.tasks << "," << c.tasks_ok << "," << Num(c.tasks ? static_cast<double>(c.tasks_ok) / c.tasks : NAN)
        << "," << Num(task_ci.lo) << "," << Num(task_ci.hi) << "," << StatCsv(Describe(c.completion)) << ","
        << StatCsv(Describe(c.makespan)) << "," << StatCsv(Describe(c.distance)) << "," << StatCsv(Describe(c.value))
-       << "," << Num(c.optimal) << "," << CsvField(statuses) << "," << StatCsv(Describe(c.wall_alloc)) << "\n";
+       << "," << Num(c.optimal) << "," << CsvField(statuses) << "," << StatCsv(Describe(c.wall_alloc)) << ","
+       << StatCsv(Describe(c.messages)) << "," << Num(Describe(c.round_gap).median) << ","
+       << Num(c.round_gap.empty() ? NAN : *std::min_element(c.round_gap.begin(), c.round_gap.end())) << ","
+       << c.round_gap.size() << "\n";
     char buf[128];
     md << "| " << r.scenario << " | " << r.team_size << " | " << r.method << (r.params.empty() ? "" : " " + r.params)
        << " | " << r.faults << " | " << c.runs << " | " << c.runs_all << " |";
@@ -414,6 +484,10 @@ int Collect(const Plan& plan, double sweep_wall, cli::Io& io) {
     if (has("distance")) md << " " << StatMd(Describe(c.distance), 1) << " |";
     if (has("value")) md << " " << StatMd(Describe(c.value), 0) << (std::isnan(c.optimal) ? "" : " (" + Num(c.optimal) + ")") << " |";
     if (has("allocation_time")) md << " " << StatMd(Describe(c.wall_alloc), 3) << " |";
+    if (has("messages")) md << " " << StatMd(Describe(c.messages), 0) << " |";
+    if (has("round_optimum")) {
+      md << " " << StatMd(Describe(c.round_gap), 0) << " (" << c.round_gap.size() << ") |";
+    }
     auto count = [&c](const std::string& k) {
       const auto it = c.status_counts.find(k);
       return it == c.status_counts.end() ? 0 : it->second;
@@ -489,11 +563,9 @@ int Collect(const Plan& plan, double sweep_wall, cli::Io& io) {
   if (sweep_wall <= 0 && last_end > 0) sweep_wall = last_end - first_start;
   struct utsname u {};
   uname(&u);
-  const std::string source = COALESCE_SOURCE_DIR;
-  const std::string commit = source.empty() ? "" : Shell("git -C '" + source + "' rev-parse HEAD 2>/dev/null");
-  const bool dirty = !source.empty() && !Shell("git -C '" + source + "' status --porcelain --untracked-files=no 2>/dev/null").empty();
-  std::string cpu = Shell("grep -m1 'model name' /proc/cpuinfo | cut -d: -f2");
-  while (!cpu.empty() && cpu.front() == ' ') cpu.erase(0, 1);
+  const std::string& commit = prep.commit;
+  const bool dirty = prep.dirty;
+  const std::string& cpu = prep.cpu;
   std::ostringstream prov;
   prov << "{\n  \"experiment\": " << JsonString(plan.experiment.name) << ",\n  \"experiment_file\": "
        << JsonString(plan.experiment.file) << ",\n  \"experiment_copy\": \"experiment.yaml\",\n  \"experiment_hash\": "

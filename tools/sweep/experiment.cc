@@ -137,11 +137,35 @@ FaultSetting ReadFault(const Node& n, double duration_hint) {
   return f;
 }
 
+// `seeds:` as a list or {first, count}: at the top level, or on one
+// scenario entry (its runs use these instead, e.g. fewer seeds for the
+// largest generated teams).
+std::vector<std::uint64_t> ReadSeeds(const Node& seeds) {
+  std::vector<std::uint64_t> out;
+  if (seeds.IsList()) {
+    std::set<std::uint64_t> seen;
+    for (const Node& s : seeds.Items()) {
+      const auto v = static_cast<std::uint64_t>(s.Int(0, 1LL << 52));
+      if (!seen.insert(v).second) s.Fail("distinct seeds", "seed " + std::to_string(v) + " again");
+      out.push_back(v);
+    }
+    if (out.empty()) seeds.Fail("at least one seed");
+  } else if (seeds.IsMap()) {
+    seeds.CheckKeys({"first", "count"});
+    const long long first = seeds.Find("first") ? seeds.Get("first").Int(0, 1LL << 52) : 1;
+    const long long count = seeds.Get("count").Int(1, 100000);
+    for (long long i = 0; i < count; ++i) out.push_back(static_cast<std::uint64_t>(first + i));
+  } else {
+    seeds.Fail("a list of seeds or {first, count}");
+  }
+  return out;
+}
+
 }  // namespace
 
 const std::vector<std::string>& MeasureNames() {
   static const std::vector<std::string> names = {"success", "completion_time", "makespan", "distance",
-                                                 "allocation_time", "value"};
+                                                 "allocation_time", "value", "messages", "round_optimum"};
   return names;
 }
 
@@ -149,7 +173,7 @@ Experiment LoadExperiment(const std::string& file) {
   std::unique_ptr<cli::Document> doc = cli::Document::Load(file);
   const Node root = doc->Root();
   if (!root.IsMap()) root.Fail("an experiment (a map with scenarios, methods, seeds)");
-  root.CheckKeys({"name", "description", "scenarios", "methods", "seeds", "faults", "duration",
+  root.CheckKeys({"name", "description", "scenarios", "methods", "seeds", "faults", "duration", "optimal_per_round",
                   "run_timeout", "measures"});
   Experiment e;
   e.file = file;
@@ -159,13 +183,16 @@ Experiment LoadExperiment(const std::string& file) {
   if (auto d = root.Find("description")) d->String();
   if (auto d = root.Find("duration")) e.duration = d->PositiveNumber();
   if (auto t = root.Find("run_timeout")) e.run_timeout = t->PositiveNumber();
+  if (auto o = root.Find("optimal_per_round")) e.optimal_per_round = o->Bool();
 
   const Node scenarios = root.Get("scenarios");
   if (!scenarios.IsList() || scenarios.Items().empty()) scenarios.Fail("a list of scenarios");
   std::set<std::string> labels;
   for (const Node& s : scenarios.Items()) {
     if (!s.IsMap()) s.Fail("{file: PATH} or {generate: {...}}");
-    s.CheckKeys({"file", "generate", "name"});
+    s.CheckKeys({"file", "generate", "name", "seeds"});
+    std::vector<std::uint64_t> own_seeds;
+    if (auto n = s.Find("seeds")) own_seeds = ReadSeeds(*n);
     if (s.Find("file") && s.Find("generate")) s.Fail("file: or generate:, not both");
     if (auto f = s.Find("file")) {
       ScenarioEntry entry;
@@ -174,6 +201,7 @@ Experiment LoadExperiment(const std::string& file) {
       entry.file = std::filesystem::weakly_canonical(entry.file).string();
       entry.label = s.Find("name") ? s.Get("name").String() : std::filesystem::path(entry.file).stem().string();
       if (!labels.insert(entry.label).second) s.Fail("a scenario name used once", "\"" + entry.label + "\" again");
+      entry.seeds = own_seeds;
       e.scenarios.push_back(entry);
     } else if (auto g = s.Find("generate")) {
       if (!g->IsMap()) g->Fail("a map of generator settings");
@@ -186,6 +214,7 @@ Experiment LoadExperiment(const std::string& file) {
         entry.generate = spec;
         entry.generate->robots = size;
         entry.label = base + "_n" + std::to_string(size);
+        entry.seeds = own_seeds;
         if (!labels.insert(entry.label).second) g->Get("robots").Fail("distinct team sizes", "\"" + entry.label + "\" again");
         e.scenarios.push_back(entry);
       }
@@ -206,23 +235,7 @@ Experiment LoadExperiment(const std::string& file) {
     }
   }
 
-  const Node seeds = root.Get("seeds");
-  if (seeds.IsList()) {
-    std::set<std::uint64_t> seen;
-    for (const Node& s : seeds.Items()) {
-      const auto v = static_cast<std::uint64_t>(s.Int(0, 1LL << 52));
-      if (!seen.insert(v).second) s.Fail("distinct seeds", "seed " + std::to_string(v) + " again");
-      e.seeds.push_back(v);
-    }
-    if (e.seeds.empty()) seeds.Fail("at least one seed");
-  } else if (seeds.IsMap()) {
-    seeds.CheckKeys({"first", "count"});
-    const long long first = seeds.Find("first") ? seeds.Get("first").Int(0, 1LL << 52) : 1;
-    const long long count = seeds.Get("count").Int(1, 100000);
-    for (long long i = 0; i < count; ++i) e.seeds.push_back(static_cast<std::uint64_t>(first + i));
-  } else {
-    seeds.Fail("a list of seeds or {first, count}");
-  }
+  e.seeds = ReadSeeds(root.Get("seeds"));
 
   e.faults.push_back(FaultSetting{});  // `none` when the key is absent
   if (auto faults = root.Find("faults")) {

@@ -111,7 +111,7 @@ Plan MakePlan(const Experiment& e, const std::string& out) {
         for (const auto& [k, v] : m.params) params += (params.empty() ? "" : ";") + k + "=" + v;
         const std::string label = sc.label + " | " + m.name + (params.empty() ? "" : " " + params) +
                                   " | " + fault.name;
-        for (std::uint64_t seed : e.seeds) {
+        for (std::uint64_t seed : sc.seeds.empty() ? e.seeds : sc.seeds) {
           RunSpec r;
           r.index = static_cast<int>(plan.runs.size());
           r.cell = cell;
@@ -167,6 +167,7 @@ Plan MakePlan(const Experiment& e, const std::string& out) {
           }
           r.args = {"run", r.scenario_file, "--seed", std::to_string(seed), "--quiet", "--no-video",
                     "--method", m.name};
+          if (e.optimal_per_round) r.args.push_back("--reference-optimal");
           for (const auto& [k, v] : m.params) {
             r.args.push_back("--param");
             r.args.push_back(k + "=" + v);

@@ -57,6 +57,7 @@ struct ScenarioEntry {
   std::string label;                 // the `scenario` column
   std::string file;                  // absolute path, empty when generated
   std::optional<GeneratorSpec> generate;
+  std::vector<std::uint64_t> seeds;  // the entry's own `seeds:`; empty: the experiment's
 };
 
 struct MethodEntry {
@@ -77,6 +78,9 @@ struct Experiment {
   std::optional<double> duration;
   double run_timeout = 0;  // s; 0: none
   std::vector<std::string> measures;
+  // Runs solve every allocation round with `optimal` too (`coalesce run
+  // --reference-optimal`): results.csv's optimal_value_round.
+  bool optimal_per_round = true;
 };
 
 // Reads and checks an experiment file; bad input throws cli::LoadError
@@ -179,6 +183,19 @@ int RunPool(const Plan& plan, const std::vector<int>& which, const PoolOptions& 
 // into plan.out. `sweep_wall` [s] is the wall time of the sweep (0: from the
 // status files). Returns the number of runs without a status file.
 int Collect(const Plan& plan, double sweep_wall, cli::Io& io);
+
+// What collecting computes besides reading the runs: the start optimum of
+// each distinct start problem (by scenario file; absent: none) and the
+// provenance's commit and CPU. The local sweep prepares it on a thread while
+// the runs run (it was most of a 10-run sweep's own time); the scenario
+// files must be written (WritePlanFiles) first.
+struct CollectPrep {
+  std::map<std::string, double> optimal_by_file;
+  std::string commit, cpu;
+  bool dirty = false;
+};
+CollectPrep PrepareCollect(const Plan& plan);
+int Collect(const Plan& plan, double sweep_wall, const CollectPrep& prep, cli::Io& io);
 
 // --- Statistics (stats.cc) ---
 
