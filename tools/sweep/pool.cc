@@ -3,6 +3,7 @@
 // its exit status written to its status file when it ends.
 #include <fcntl.h>
 #include <signal.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -72,14 +73,14 @@ pid_t Spawn(const std::string& coalesce, const Plan& plan, const RunSpec& run) {
 }
 
 void WriteStatus(const Plan& plan, const RunSpec& run, int wstatus, bool timed_out, double started,
-                 double wall) {
+                 double wall, double cpu) {
   char buf[512];
   const int code = !timed_out && WIFEXITED(wstatus) ? WEXITSTATUS(wstatus) : -1;
   const int sig = WIFSIGNALED(wstatus) ? WTERMSIG(wstatus) : 0;
   std::snprintf(buf, sizeof buf,
                 "{\"run\": \"%s\", \"hash\": \"%s\", \"exit_code\": %d, \"signal\": %d, \"timed_out\": %s, "
-                "\"wall_seconds\": %.6f, \"started_at\": %.3f}\n",
-                run.id.c_str(), run.hash.c_str(), code, sig, timed_out ? "true" : "false", wall, started);
+                "\"wall_seconds\": %.6f, \"cpu_seconds\": %.6f, \"started_at\": %.3f}\n",
+                run.id.c_str(), run.hash.c_str(), code, sig, timed_out ? "true" : "false", wall, cpu, started);
   WriteFileAtomic(StatusFile(plan, run), buf);
 }
 
@@ -183,13 +184,18 @@ int RunPool(const Plan& plan, const std::vector<int>& which, const PoolOptions& 
       running[c.pid] = c;
     }
     int wstatus = 0;
-    const pid_t pid = waitpid(-1, &wstatus, WNOHANG);
+    // wait4: the run's own CPU time too (status cpu_seconds), which the
+    // overhead benchmark sets against the sweep's, whatever the machine's load.
+    struct rusage usage {};
+    const pid_t pid = wait4(-1, &wstatus, WNOHANG, &usage);
     if (pid > 0 && running.count(pid)) {
       const Child c = running[pid];
       running.erase(pid);
       const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - c.start).count();
       if (c.killed_for_timeout || WIFSIGNALED(wstatus)) RemovePartials(plan, plan.runs[c.index]);
-      WriteStatus(plan, plan.runs[c.index], wstatus, c.killed_for_timeout, c.started, wall);
+      const double cpu = static_cast<double>(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
+                         1e-6 * static_cast<double>(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
+      WriteStatus(plan, plan.runs[c.index], wstatus, c.killed_for_timeout, c.started, wall, cpu);
       ++done;
       if (c.killed_for_timeout || !WIFEXITED(wstatus) || WEXITSTATUS(wstatus) > 1) ++failed;
       if (opt.progress) show(false);
