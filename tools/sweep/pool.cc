@@ -2,6 +2,7 @@
 // process group, so a timeout or Ctrl-C kills it and nothing it started),
 // its exit status written to its status file when it ends.
 #include <fcntl.h>
+#include <poll.h>
 #include <signal.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -15,7 +16,6 @@
 #include <filesystem>
 #include <map>
 #include <ostream>
-#include <thread>
 
 #include "tools/sweep/sweep.h"
 
@@ -25,7 +25,29 @@ namespace {
 namespace fs = std::filesystem;
 
 volatile std::sig_atomic_t g_stop = 0;
-void OnStop(int) { g_stop = 1; }
+// Self-pipe: SIGCHLD (and a stop signal) write a byte, the pool sleeps in
+// poll() on the read end until a child ends or a timeout is due.
+int g_wake[2] = {-1, -1};
+void Wake() {
+  const char c = 0;
+  [[maybe_unused]] const ssize_t n = write(g_wake[1], &c, 1);
+}
+void OnStop(int) {
+  g_stop = 1;
+  Wake();
+}
+void OnChild(int) { Wake(); }
+
+// Sleeps until a child ends, a signal stops the pool or `ms` pass; drains
+// the pipe.
+void WaitForEvent(int ms) {
+  pollfd p{g_wake[0], POLLIN, 0};
+  if (poll(&p, 1, ms) > 0) {
+    char buf[64];
+    while (read(g_wake[0], buf, sizeof buf) > 0) {
+    }
+  }
+}
 
 double Now() {
   return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
@@ -145,11 +167,16 @@ int RunPool(const Plan& plan, const std::vector<int>& which, const PoolOptions& 
   if (skipped > 0) io.err << "coalesce sweep: --resume: " << skipped << " run(s) already done\n";
 
   g_stop = 0;
-  struct sigaction sa {}, old_int {}, old_term {};
+  if (pipe2(g_wake, O_NONBLOCK | O_CLOEXEC) != 0) throw std::runtime_error(std::string("pipe: ") + std::strerror(errno));
+  struct sigaction sa {}, old_int {}, old_term {}, chld {}, old_chld {};
   sa.sa_handler = OnStop;
   sigemptyset(&sa.sa_mask);
   sigaction(SIGINT, &sa, &old_int);
   sigaction(SIGTERM, &sa, &old_term);
+  chld.sa_handler = OnChild;
+  chld.sa_flags = SA_RESTART | SA_NOCLDSTOP;
+  sigemptyset(&chld.sa_mask);
+  sigaction(SIGCHLD, &chld, &old_chld);
 
   std::map<pid_t, Child> running;
   size_t next = 0;
@@ -211,8 +238,10 @@ int RunPool(const Plan& plan, const std::vector<int>& which, const PoolOptions& 
       }
     }
     if (opt.progress) show(false);
-    // Poll: 2 ms keeps a pool of short runs busy without spinning a core.
-    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    // Woken by the child's end (SIGCHLD), not by a clock: the 2 ms polling
+    // this replaces cost a tenth of a 10-run sweep's own CPU. 100 ms bounds
+    // how late a timeout or the progress bar can be.
+    WaitForEvent(100);
   }
 
   int rc = 0;
@@ -237,6 +266,10 @@ int RunPool(const Plan& plan, const std::vector<int>& which, const PoolOptions& 
   }
   sigaction(SIGINT, &old_int, nullptr);
   sigaction(SIGTERM, &old_term, nullptr);
+  sigaction(SIGCHLD, &old_chld, nullptr);
+  close(g_wake[0]);
+  close(g_wake[1]);
+  g_wake[0] = g_wake[1] = -1;
   return rc;
 }
 

@@ -13,9 +13,20 @@
 name: scaling_generated
 description: all methods on generated arenas of 10 to 500 robots, one task mix
 scenarios:
+  # The largest teams first, with one seed (a 500-robot run takes minutes of
+  # wall time here): if the sweep is cut short, what is missing is the third
+  # seed of a small size, not a size.
+  - name: gen
+    seeds: [1]
+    generate:
+      robots: [200, 500]
+      mix: {laser: 0.5, camera: 0.3, bumper: 0.2}
+      box_push_per_robot: 0.1
+      navigate_per_robot: 0.05
+      obstacle_density: 0
   - name: gen
     generate:
-      robots: [10, 20, 50, 100, 200, 500]
+      robots: [10, 20, 50, 100]
       mix: {laser: 0.5, camera: 0.3, bumper: 0.2}
       box_push_per_robot: 0.1
       navigate_per_robot: 0.05
@@ -24,4 +35,4 @@ methods: all
 seeds: {first: 1, count: 3}
 duration: 90
 run_timeout: 120
-measures: [success, completion_time, makespan, distance, allocation_time]
+measures: [success, completion_time, makespan, distance, allocation_time, messages, round_optimum]
