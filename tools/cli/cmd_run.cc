@@ -66,6 +66,8 @@ flags:
                          (default 1e-6)
   --quiet                no progress bar and no per-criterion lines (failed
                          criteria still go to stderr)
+  --reference-optimal    also solve each allocation round with 'optimal' (up to 60
+                         free robots) and report both totals per task in summary.json
   --help                 this text
 
 exit codes: 0 every expectation passed, 1 an expectation failed,
@@ -89,6 +91,7 @@ struct RunFlags {
   std::string junit;       // --junit FILE
   std::string compare_to;  // --compare-to DIR
   ReferenceTolerances tolerances;
+  bool reference_optimal = false;
 };
 
 // Flags are checked like any input: a bad one is exit code 2 with the flag
@@ -178,6 +181,8 @@ int ParseFlags(const std::vector<std::string>& args, RunFlags& f, Io& io) {
       f.video = false;
     } else if (a == "--quiet") {
       f.quiet = true;
+    } else if (a == "--reference-optimal") {
+      f.reference_optimal = true;
     } else if (!a.empty() && a[0] == '-') {
       io.err << "coalesce run: unknown flag '" << a << "'; see 'coalesce run --help'\n";
       return kExitBadInput;
@@ -260,6 +265,7 @@ RunOptions OptionsOf(const RunFlags& flags) {
   o.duration = flags.duration;
   o.method = flags.method;
   o.engine = flags.engine;
+  o.reference_optimal = flags.reference_optimal;
   for (const std::string& p : flags.params) SetParam(o.params, p);
   return o;
 }

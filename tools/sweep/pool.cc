@@ -2,7 +2,9 @@
 // process group, so a timeout or Ctrl-C kills it and nothing it started),
 // its exit status written to its status file when it ends.
 #include <fcntl.h>
+#include <poll.h>
 #include <signal.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 #include <yaml-cpp/yaml.h>
@@ -15,7 +17,6 @@
 #include <filesystem>
 #include <map>
 #include <ostream>
-#include <thread>
 
 #include "tools/sweep/sweep.h"
 
@@ -25,7 +26,29 @@ namespace {
 namespace fs = std::filesystem;
 
 volatile std::sig_atomic_t g_stop = 0;
-void OnStop(int) { g_stop = 1; }
+// Self-pipe: SIGCHLD (and a stop signal) write a byte, the pool sleeps in
+// poll() on the read end until a child ends or a timeout is due.
+int g_wake[2] = {-1, -1};
+void Wake() {
+  const char c = 0;
+  [[maybe_unused]] const ssize_t n = write(g_wake[1], &c, 1);
+}
+void OnStop(int) {
+  g_stop = 1;
+  Wake();
+}
+void OnChild(int) { Wake(); }
+
+// Sleeps until a child ends, a signal stops the pool or `ms` pass; drains
+// the pipe.
+void WaitForEvent(int ms) {
+  pollfd p{g_wake[0], POLLIN, 0};
+  if (poll(&p, 1, ms) > 0) {
+    char buf[64];
+    while (read(g_wake[0], buf, sizeof buf) > 0) {
+    }
+  }
+}
 
 double Now() {
   return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
@@ -73,14 +96,14 @@ pid_t Spawn(const std::string& coalesce, const Plan& plan, const RunSpec& run) {
 }
 
 void WriteStatus(const Plan& plan, const RunSpec& run, int wstatus, bool timed_out, double started,
-                 double wall) {
+                 double wall, double cpu) {
   char buf[512];
   const int code = !timed_out && WIFEXITED(wstatus) ? WEXITSTATUS(wstatus) : -1;
   const int sig = WIFSIGNALED(wstatus) ? WTERMSIG(wstatus) : 0;
   std::snprintf(buf, sizeof buf,
                 "{\"run\": \"%s\", \"hash\": \"%s\", \"exit_code\": %d, \"signal\": %d, \"timed_out\": %s, "
-                "\"wall_seconds\": %.6f, \"started_at\": %.3f}\n",
-                run.id.c_str(), run.hash.c_str(), code, sig, timed_out ? "true" : "false", wall, started);
+                "\"wall_seconds\": %.6f, \"cpu_seconds\": %.6f, \"started_at\": %.3f}\n",
+                run.id.c_str(), run.hash.c_str(), code, sig, timed_out ? "true" : "false", wall, cpu, started);
   WriteFileAtomic(StatusFile(plan, run), buf);
 }
 
@@ -145,11 +168,16 @@ int RunPool(const Plan& plan, const std::vector<int>& which, const PoolOptions& 
   if (skipped > 0) io.err << "coalesce sweep: --resume: " << skipped << " run(s) already done\n";
 
   g_stop = 0;
-  struct sigaction sa {}, old_int {}, old_term {};
+  if (pipe2(g_wake, O_NONBLOCK | O_CLOEXEC) != 0) throw std::runtime_error(std::string("pipe: ") + std::strerror(errno));
+  struct sigaction sa {}, old_int {}, old_term {}, chld {}, old_chld {};
   sa.sa_handler = OnStop;
   sigemptyset(&sa.sa_mask);
   sigaction(SIGINT, &sa, &old_int);
   sigaction(SIGTERM, &sa, &old_term);
+  chld.sa_handler = OnChild;
+  chld.sa_flags = SA_RESTART | SA_NOCLDSTOP;
+  sigemptyset(&chld.sa_mask);
+  sigaction(SIGCHLD, &chld, &old_chld);
 
   std::map<pid_t, Child> running;
   size_t next = 0;
@@ -184,13 +212,18 @@ int RunPool(const Plan& plan, const std::vector<int>& which, const PoolOptions& 
       running[c.pid] = c;
     }
     int wstatus = 0;
-    const pid_t pid = waitpid(-1, &wstatus, WNOHANG);
+    // wait4: the run's own CPU time too (status cpu_seconds), which the
+    // overhead benchmark sets against the sweep's, whatever the machine's load.
+    struct rusage usage {};
+    const pid_t pid = wait4(-1, &wstatus, WNOHANG, &usage);
     if (pid > 0 && running.count(pid)) {
       const Child c = running[pid];
       running.erase(pid);
       const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - c.start).count();
       if (c.killed_for_timeout || WIFSIGNALED(wstatus)) RemovePartials(plan, plan.runs[c.index]);
-      WriteStatus(plan, plan.runs[c.index], wstatus, c.killed_for_timeout, c.started, wall);
+      const double cpu = static_cast<double>(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
+                         1e-6 * static_cast<double>(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
+      WriteStatus(plan, plan.runs[c.index], wstatus, c.killed_for_timeout, c.started, wall, cpu);
       ++done;
       if (c.killed_for_timeout || !WIFEXITED(wstatus) || WEXITSTATUS(wstatus) > 1) ++failed;
       if (opt.progress) show(false);
@@ -206,8 +239,10 @@ int RunPool(const Plan& plan, const std::vector<int>& which, const PoolOptions& 
       }
     }
     if (opt.progress) show(false);
-    // Poll: 2 ms keeps a pool of short runs busy without spinning a core.
-    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    // Woken by the child's end (SIGCHLD), not by a clock: the 2 ms polling
+    // this replaces cost a tenth of a 10-run sweep's own CPU. 100 ms bounds
+    // how late a timeout or the progress bar can be.
+    WaitForEvent(100);
   }
 
   int rc = 0;
@@ -232,6 +267,10 @@ int RunPool(const Plan& plan, const std::vector<int>& which, const PoolOptions& 
   }
   sigaction(SIGINT, &old_int, nullptr);
   sigaction(SIGTERM, &old_term, nullptr);
+  sigaction(SIGCHLD, &old_chld, nullptr);
+  close(g_wake[0]);
+  close(g_wake[1]);
+  g_wake[0] = g_wake[1] = -1;
   return rc;
 }
 
