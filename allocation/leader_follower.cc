@@ -34,6 +34,17 @@ std::string RobotName(const Problem* problem, int r) {
   return "#" + std::to_string(r);
 }
 
+// Appends RobotName(problem, r) to `out` without a temporary: a
+// 10,000-robot round writes a few million names into its trace.
+void AppendRobotName(std::string& out, const Problem* problem, int r) {
+  if (problem != nullptr && r >= 0 && r < static_cast<int>(problem->robots.size())) {
+    out += problem->robots[r].id;
+  } else {
+    out += '#';
+    out += std::to_string(r);
+  }
+}
+
 std::string KindName(const Problem* problem, const ResourceConstraint& c) {
   if (problem != nullptr && c.kind >= 0 && c.kind < static_cast<int>(problem->space.kinds.size())) {
     return problem->space.kinds[c.kind].name;
@@ -451,23 +462,34 @@ SubmittedCoalition RefineCoalition(const TaskConstraints& constraints,
       sc.utility += gain;
       for (int qq = 0; qq < q_count; ++qq) covered[qq] += p.useful[qq];
       if (trace != nullptr) {
-        picks += (picks.empty() ? "" : ", ") + RobotName(problem, robot) + " for " +
-                 KindName(problem, need) + " (+" + Num(gain) + ")";
+        if (!picks.empty()) picks += ", ";
+        AppendRobotName(picks, problem, robot);
+        picks += " for ";
+        picks += KindName(problem, need);
+        picks += " (+";
+        picks += Num(gain);
+        picks += ')';
       }
     }
   }
   sc.submitted = true;
   if (trace != nullptr) {
     if (!sc.followers.empty()) {
-      trace->push_back({"B.3.3", task, sc.followers, "selected",
-                        "C_" + RobotName(problem, coalition.leader) + " takes " + picks,
-                        sc.utility});
+      std::string why = "C_";
+      AppendRobotName(why, problem, coalition.leader);
+      why += " takes ";
+      why += picks;
+      trace->push_back({"B.3.3", task, sc.followers, "selected", std::move(why), sc.utility});
     }
     // B.2's leader utility is reported here rather than in an entry of its own.
-    trace->push_back({"B.4", task, sc.Robots(), "submitted",
-                      "SC_" + RobotName(problem, coalition.leader) + " u^SC = " + Num(sc.utility) +
-                          " (B.2 leader " + Num(sc.leader_utility) + ")",
-                      sc.utility});
+    std::string why = "SC_";
+    AppendRobotName(why, problem, coalition.leader);
+    why += " u^SC = ";
+    why += Num(sc.utility);
+    why += " (B.2 leader ";
+    why += Num(sc.leader_utility);
+    why += ')';
+    trace->push_back({"B.4", task, sc.Robots(), "submitted", std::move(why), sc.utility});
   }
   return sc;
 }
@@ -541,8 +563,11 @@ std::vector<int> TaskOrder(const Problem& problem) {
 LeaderFollowerParams ParseLeaderFollowerParams(const Tree& params) {
   LeaderFollowerParams p;
   if (params.is_null()) return p;
-  params.CheckKeys({"monitoring_distance"});
+  params.CheckKeys({"monitoring_distance", "trace_coalitions"});
   p.monitoring_distance = ReadMonitoringDistance(params, p.monitoring_distance);
+  if (const Tree* node = ParamNode(params, "trace_coalitions")) {
+    p.trace_coalitions = node->AsInt(0, 1LL << 40);
+  }
   return p;
 }
 
@@ -736,18 +761,53 @@ Result AllocateLeaderFollower(const Problem& problem, const LeaderFollowerParams
     }
     std::vector<SubmittedCoalition> submitted;
     std::vector<CoalitionCandidate> candidates;
+    submitted.reserve(preliminary.size());
+    candidates.reserve(preliminary.size());
     std::map<int, int> failures;  // need index -> preliminary coalitions that lacked it
-    for (const PreliminaryCoalition& c : preliminary) {
+    // Up to four trace entries per preliminary coalition: reserved, and the
+    // texts appended in place, since at 10,000 robots the trace is most of
+    // the round's time.
+    const long long limit = params.trace_coalitions;
+    const size_t traced_count = std::min(preliminary.size(), static_cast<size_t>(limit));
+    const size_t needed = result.trace.size() + 4 * traced_count + 3;
+    if (result.trace.capacity() < needed) {
+      result.trace.reserve(std::max(needed, 2 * result.trace.capacity()));
+    }
+    const std::string within = " followers within d = " + Num(d) + " m";
+    std::vector<char> candidate_traced;  // by candidate: its coalition within the limit
+    candidate_traced.reserve(preliminary.size());
+    for (size_t i = 0; i < preliminary.size(); ++i) {
+      const PreliminaryCoalition& c = preliminary[i];
+      const bool traced = i < traced_count;
+      std::vector<TraceEntry>* trace = traced ? &result.trace : nullptr;
       result.stats.generated += 1;
-      std::vector<int> members = c.followers;
-      members.insert(members.begin(), c.leader);
-      result.trace.push_back({"A.2", t, members, "kept",
-                              "C_" + problem.robots[c.leader].id + ": " +
-                                  std::to_string(c.followers.size()) + " followers within d = " +
-                                  Num(d) + " m",
-                              0});
       result.stats.evaluated += 1;
-      SubmittedCoalition sc = RefineCoalition(constraints, profiles, c, &result.trace, t, &problem);
+      if (!traced) {
+        SubmittedCoalition sc = RefineCoalition(constraints, profiles, c, nullptr, t, &problem);
+        if (!sc.submitted) {
+          failures[sc.failed_need] += 1;
+          continue;
+        }
+        std::vector<int> robots = sc.Robots();
+        if (task.max_size > 0 && static_cast<int>(robots.size()) > task.max_size) continue;
+        result.stats.feasible += 1;
+        result.stats.messages += 1;  // the leader's bid to the server
+        candidates.push_back({sc.leader, std::move(robots), sc.utility});
+        candidate_traced.push_back(0);
+        submitted.push_back(std::move(sc));
+        continue;
+      }
+      std::vector<int> members;
+      members.reserve(c.followers.size() + 1);
+      members.push_back(c.leader);
+      members.insert(members.end(), c.followers.begin(), c.followers.end());
+      std::string why = "C_";
+      why += problem.robots[c.leader].id;
+      why += ": ";
+      why += std::to_string(c.followers.size());
+      why += within;
+      result.trace.push_back({"A.2", t, std::move(members), "kept", std::move(why), 0});
+      SubmittedCoalition sc = RefineCoalition(constraints, profiles, c, trace, t, &problem);
       if (!sc.submitted) {
         failures[sc.failed_need] += 1;
         continue;
@@ -762,7 +822,16 @@ Result AllocateLeaderFollower(const Problem& problem, const LeaderFollowerParams
       result.stats.feasible += 1;
       result.stats.messages += 1;  // the leader's bid to the server
       candidates.push_back({sc.leader, robots, sc.utility});
+      candidate_traced.push_back(1);
       submitted.push_back(std::move(sc));
+    }
+    if (traced_count < preliminary.size()) {
+      result.trace.push_back(
+          {"A.2", t, {}, "kept",
+           std::to_string(preliminary.size() - traced_count) + " more preliminary coalitions (of " +
+               std::to_string(preliminary.size()) + ") refined but not traced: trace_coalitions = " +
+               std::to_string(limit),
+           0});
     }
     const int win = AllocateByPrinciple15(candidates);
     if (win < 0) {
@@ -776,6 +845,7 @@ Result AllocateLeaderFollower(const Problem& problem, const LeaderFollowerParams
     }
     for (int i = 0; i < static_cast<int>(candidates.size()); ++i) {
       const CoalitionCandidate& c = candidates[i];
+      if (i != win && !candidate_traced[i]) continue;
       std::string why;
       if (i == win) {
         why = "smallest (" + std::to_string(c.robots.size()) + " robots), then largest utility";
@@ -786,8 +856,12 @@ Result AllocateLeaderFollower(const Problem& problem, const LeaderFollowerParams
       } else {
         why = "tie on size and utility: lower robot set / leader index wins";
       }
+      std::string text = "SC_";
+      text += problem.robots[c.leader].id;
+      text += ": ";
+      text += why;
       result.trace.push_back({"(15)", t, c.robots, i == win ? "selected" : "dropped",
-                              "SC_" + problem.robots[c.leader].id + ": " + why, c.utility});
+                              std::move(text), c.utility});
     }
     const SubmittedCoalition& sc = submitted[win];
     Assignment a;
@@ -952,7 +1026,10 @@ void RegisterLeaderFollower(Registry& registry) {
        "Chen et al. 2011: leaders hold the key resource, followers within the monitoring "
        "distance, refinement B.1-B.4, smallest coalition then largest utility (15)",
        {{"monitoring_distance", "number", "3", "d > 0",
-         "A.2 monitoring distance d [m]: followers lie closer than d to their leader"}},
+         "A.2 monitoring distance d [m]: followers lie closer than d to their leader"},
+        {"trace_coalitions", "integer", "200", ">= 0",
+         "per task, how many preliminary coalitions get their own A.2-B.4 and (15) trace "
+         "entries (the rest are counted in one entry; the selection is always traced)"}},
        [] { return std::make_unique<LeaderFollowerMethod>(); },
        [](const Problem&, const Tree& params) { ParseLeaderFollowerParams(params); }});
   registry.Register(

@@ -175,8 +175,15 @@ std::vector<int> TaskOrder(const Problem& problem);
 
 struct LeaderFollowerParams {
   double monitoring_distance = 3.0;  // d, m, > 0 (the paper gives no value)
+  // Per task, how many preliminary coalitions (in leader order) get their
+  // A.2, B.3 and B.4 trace entries and their (15) verdict; the rest are
+  // counted in one A.2 summary entry, and (15)'s selection is always traced.
+  // A 10,000-robot round has thousands of leaders a task, and writing all
+  // their entries took most of the round (as hierarchical's trace_candidates).
+  long long trace_coalitions = 200;
 };
-// Reads allocation.params ({monitoring_distance}); null gives the defaults.
+// Reads allocation.params ({monitoring_distance, trace_coalitions}); null
+// gives the defaults.
 LeaderFollowerParams ParseLeaderFollowerParams(const Tree& params);
 
 // The leader-follower method: for each task in TaskOrder, A.1, A.2, B.1-B.4

@@ -3,9 +3,12 @@
 // loader can point at file:line:col.
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <map>
 #include <sstream>
 #include <string>
+#include <unordered_map>
+#include <vector>
 
 #include "sim/overlap.h"
 #include "sim/sensor_readings.h"
@@ -49,6 +52,68 @@ std::string Num(double v) {
 }
 std::string Quote(const std::string& s) { return "\"" + s + "\""; }
 std::string NumberGot(double v) { return "the number " + Num(v); }
+
+// The bodies already accepted, bucketed by bounding box on a 1 m grid, so
+// that a start-pose overlap check visits the few bodies near a new one
+// instead of every earlier body (10,000 robots took 88% of a short run's
+// time in the pairwise loop). Bodies spanning more than kMaxCells cells
+// (long obstacles) sit in a list every query returns. Candidates come back
+// ascending, so the first overlap reported is the one the pairwise loop
+// reported: two shapes that interpenetrate have overlapping bounds.
+class OverlapGrid {
+ public:
+  void Add(int id, const Bounds& b) {
+    CellRange r;
+    if (!Range(b, &r)) {
+      big_.push_back(id);
+      return;
+    }
+    for (std::int64_t y = r.y0; y <= r.y1; ++y)
+      for (std::int64_t x = r.x0; x <= r.x1; ++x) cells_[Key(x, y)].push_back(id);
+  }
+  // The ids added whose bounds may meet `b`, ascending and without repeats.
+  void Candidates(const Bounds& b, std::vector<int>* out) const {
+    out->assign(big_.begin(), big_.end());
+    CellRange r;
+    if (!Range(b, &r)) {
+      // A large query: every body added, still ascending.
+      for (const auto& [key, ids] : cells_) out->insert(out->end(), ids.begin(), ids.end());
+    } else {
+      for (std::int64_t y = r.y0; y <= r.y1; ++y) {
+        for (std::int64_t x = r.x0; x <= r.x1; ++x) {
+          auto it = cells_.find(Key(x, y));
+          if (it != cells_.end()) out->insert(out->end(), it->second.begin(), it->second.end());
+        }
+      }
+    }
+    std::sort(out->begin(), out->end());
+    out->erase(std::unique(out->begin(), out->end()), out->end());
+  }
+
+ private:
+  static constexpr double kCell = 1.0;           // m
+  static constexpr std::int64_t kMaxCells = 64;  // per body, else in big_
+  struct CellRange {
+    std::int64_t x0, y0, x1, y1;
+  };
+  // Cell coordinates of the bounds widened by a margin (so rounding never
+  // splits touching bounds); false when they span too many cells or lie
+  // outside the range a key holds.
+  static bool Range(const Bounds& b, CellRange* r) {
+    constexpr double kMargin = 1e-6, kLimit = 1e6;
+    const double lo_x = (b.lo.x - kMargin) / kCell, lo_y = (b.lo.y - kMargin) / kCell;
+    const double hi_x = (b.hi.x + kMargin) / kCell, hi_y = (b.hi.y + kMargin) / kCell;
+    if (!(lo_x > -kLimit && lo_y > -kLimit && hi_x < kLimit && hi_y < kLimit)) return false;
+    *r = {static_cast<std::int64_t>(std::floor(lo_x)), static_cast<std::int64_t>(std::floor(lo_y)),
+          static_cast<std::int64_t>(std::floor(hi_x)), static_cast<std::int64_t>(std::floor(hi_y))};
+    return (r->x1 - r->x0 + 1) * (r->y1 - r->y0 + 1) <= kMaxCells;
+  }
+  static std::int64_t Key(std::int64_t x, std::int64_t y) { return x * (1 << 22) + y; }
+  // Looked up by key only; Candidates sorts what it collects, so the map's
+  // order never reaches a result.
+  std::unordered_map<std::int64_t, std::vector<int>> cells_;
+  std::vector<int> big_;
+};
 
 class Validator {
  public:
@@ -347,6 +412,7 @@ class Validator {
       bool ok = CheckShape(p, o.shape);
       ok = FinitePose(p + ".pose", o.pose) && ok;
       obstacle_ok_.push_back(ok);
+      if (ok) obstacle_grid_.Add(static_cast<int>(i), WorldBounds(o.shape, o.pose));
     }
   }
 
@@ -383,22 +449,15 @@ class Validator {
       ok = FinitePose(p + ".pose", o.pose) && ok;
       ok = ok && CheckInArena(p + ".pose", o.shape, o.pose);
       if (ok) ok = ClearOfStatic(p + ".pose", o.shape, o.pose);
-      for (size_t j = 0; ok && j < i; ++j) {
-        if (!object_ok_[j]) continue;
-        const ObjectDef& other = def_.objects[j];
-        const double depth = Penetration(o.shape, o.pose, other.shape, other.pose);
-        if (depth > kTouchTolerance) {
-          Add(p + ".pose", "a start pose clear of object " + other.id, "an overlap of " + Num(depth) + " m");
-          ok = false;
-        }
-      }
+      if (ok) ok = ClearOfObjects(p + ".pose", o.shape, o.pose);
       object_ok_.push_back(ok);
+      if (ok) object_grid_.Add(static_cast<int>(i), WorldBounds(o.shape, o.pose));
     }
   }
 
   bool ClearOfStatic(const std::string& path, const Shape& shape, const Pose2& pose) {
-    for (size_t j = 0; j < def_.obstacles.size(); ++j) {
-      if (!obstacle_ok_[j]) continue;
+    obstacle_grid_.Candidates(WorldBounds(shape, pose), &candidates_);
+    for (int j : candidates_) {
       const ObstacleDef& ob = def_.obstacles[j];
       const double depth = Penetration(shape, pose, ob.shape, ob.pose);
       if (depth > kTouchTolerance) {
@@ -409,8 +468,36 @@ class Validator {
     return true;
   }
 
+  // The accepted objects (all earlier ones while objects are checked).
+  bool ClearOfObjects(const std::string& path, const Shape& shape, const Pose2& pose) {
+    object_grid_.Candidates(WorldBounds(shape, pose), &candidates_);
+    for (int j : candidates_) {
+      const ObjectDef& o = def_.objects[j];
+      const double depth = Penetration(shape, pose, o.shape, o.pose);
+      if (depth > kTouchTolerance) {
+        Add(path, "a start pose clear of object " + o.id, "an overlap of " + Num(depth) + " m");
+        return false;
+      }
+    }
+    return true;
+  }
+
+  // The accepted earlier robots.
+  bool ClearOfRobots(const std::string& path, const Shape& shape, const Pose2& pose) {
+    robot_grid_.Candidates(WorldBounds(shape, pose), &candidates_);
+    for (int j : candidates_) {
+      const RobotDef& other = def_.robots[j];
+      const Shape& other_shape = def_.robot_types.at(other.type).shape;
+      const double depth = Penetration(shape, pose, other_shape, other.pose);
+      if (depth > kTouchTolerance) {
+        Add(path, "a start pose clear of robot " + other.id, "an overlap of " + Num(depth) + " m");
+        return false;
+      }
+    }
+    return true;
+  }
+
   void CheckRobots() {
-    std::vector<bool> robot_ok;
     for (size_t i = 0; i < def_.robots.size(); ++i) {
       const RobotDef& r = def_.robots[i];
       const std::string p = "robots[" + std::to_string(i) + "]";
@@ -421,33 +508,15 @@ class Validator {
         for (const auto& [name, t] : def_.robot_types) known += (known.empty() ? "" : ", ") + name;
         Add(p + ".type", "a robot type defined in robot_types (" + (known.empty() ? "none" : known) + ")",
             Quote(r.type));
-        robot_ok.push_back(false);
         continue;
       }
       const Shape& shape = type->second.shape;
       ok = ok && type_ok_[r.type];
       ok = ok && CheckInArena(p + ".pose", shape, r.pose);
       if (ok) ok = ClearOfStatic(p + ".pose", shape, r.pose);
-      for (size_t j = 0; ok && j < def_.objects.size(); ++j) {
-        if (!object_ok_[j]) continue;
-        const ObjectDef& o = def_.objects[j];
-        const double depth = Penetration(shape, r.pose, o.shape, o.pose);
-        if (depth > kTouchTolerance) {
-          Add(p + ".pose", "a start pose clear of object " + o.id, "an overlap of " + Num(depth) + " m");
-          ok = false;
-        }
-      }
-      for (size_t j = 0; ok && j < i; ++j) {
-        if (!robot_ok[j]) continue;
-        const RobotDef& other = def_.robots[j];
-        const Shape& other_shape = def_.robot_types.at(other.type).shape;
-        const double depth = Penetration(shape, r.pose, other_shape, other.pose);
-        if (depth > kTouchTolerance) {
-          Add(p + ".pose", "a start pose clear of robot " + other.id, "an overlap of " + Num(depth) + " m");
-          ok = false;
-        }
-      }
-      robot_ok.push_back(ok);
+      if (ok) ok = ClearOfObjects(p + ".pose", shape, r.pose);
+      if (ok) ok = ClearOfRobots(p + ".pose", shape, r.pose);
+      if (ok) robot_grid_.Add(static_cast<int>(i), WorldBounds(shape, r.pose));
     }
   }
 
@@ -457,6 +526,9 @@ class Validator {
   std::map<std::string, bool> type_ok_;
   std::vector<bool> obstacle_ok_;
   std::vector<bool> object_ok_;
+  // The accepted bodies, for the overlap checks; candidates_ is their scratch.
+  OverlapGrid obstacle_grid_, object_grid_, robot_grid_;
+  std::vector<int> candidates_;
 };
 
 }  // namespace

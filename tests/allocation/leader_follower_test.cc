@@ -909,5 +909,55 @@ TEST(LeaderFollowerProperty, GreedyRefinementCanBeLargerThanTheSearch) {
 
 // ---------------------------------------------------------------- scale
 
+// trace_coalitions caps the trace, never the search: the same assignments,
+// unassigned reasons and statistics; per task at most `limit` A.2 entries
+// of their own plus one summary when more coalitions were refined, and the
+// same (15) selection entry.
+TEST(LeaderFollowerScale, TraceLimitLeavesTheAllocationAlone) {
+  std::mt19937 rng(20261220);
+  int summarised = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    const Problem p = RandomProblem(rng, 10 + trial % 20, 4);
+    LeaderFollowerParams limited;
+    limited.trace_coalitions = 1;
+    const Result full = AllocateLeaderFollower(p, {});
+    const Result cut = AllocateLeaderFollower(p, limited);
+    ASSERT_EQ(full.assignments.size(), cut.assignments.size()) << "trial " << trial;
+    for (size_t i = 0; i < full.assignments.size(); ++i) {
+      EXPECT_EQ(full.assignments[i].task, cut.assignments[i].task);
+      EXPECT_EQ(full.assignments[i].robots, cut.assignments[i].robots);
+      EXPECT_EQ(full.assignments[i].score, cut.assignments[i].score);
+      EXPECT_EQ(full.assignments[i].leader, cut.assignments[i].leader);
+    }
+    ASSERT_EQ(full.unassigned.size(), cut.unassigned.size());
+    for (size_t i = 0; i < full.unassigned.size(); ++i) {
+      EXPECT_EQ(full.unassigned[i].reason, cut.unassigned[i].reason);
+    }
+    EXPECT_EQ(full.stats.generated, cut.stats.generated);
+    EXPECT_EQ(full.stats.feasible, cut.stats.feasible);
+    EXPECT_EQ(full.stats.messages, cut.stats.messages);
+    for (int t = 0; t < static_cast<int>(p.tasks.size()); ++t) {
+      int full_a2 = 0, cut_a2 = 0, cut_summary = 0;
+      std::vector<std::string> full_selected, cut_selected;
+      for (const TraceEntry& e : full.trace) {
+        if (e.task != t) continue;
+        if (e.step == "A.2") ++full_a2;
+        if (e.step == "(15)" && e.verdict == "selected") full_selected.push_back(e.why);
+      }
+      for (const TraceEntry& e : cut.trace) {
+        if (e.task != t) continue;
+        if (e.step == "A.2") (e.robots.empty() ? cut_summary : cut_a2) += 1;
+        if (e.step == "(15)" && e.verdict == "selected") cut_selected.push_back(e.why);
+      }
+      EXPECT_EQ(cut_a2, std::min(full_a2, 1)) << "trial " << trial << " task " << t;
+      EXPECT_EQ(cut_summary, full_a2 > 1 ? 1 : 0) << "trial " << trial << " task " << t;
+      EXPECT_EQ(cut_selected, full_selected) << "trial " << trial << " task " << t;
+      summarised += cut_summary;
+    }
+    EXPECT_LE(cut.trace.size(), full.trace.size());
+  }
+  EXPECT_GT(summarised, 50);  // the cap did bite
+}
+
 }  // namespace
 }  // namespace coalesce::allocation

@@ -2,6 +2,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
+#include <map>
+#include <string>
+#include <tuple>
+#include <vector>
 
 #include "sim/overlap.h"
 #include "sim/world_def.h"
@@ -214,6 +219,97 @@ TEST(ValidateTest, ObjectsAgainstObstaclesWallsAndEachOther) {
   def.objects[1].id = "crate2";
   def.objects[1].pose = {5.5, 5.5, 0.3};
   EXPECT_EQ(First(def).path, "objects[1].pose");
+}
+
+// The pairwise reference the grid-bucketed checks must reproduce: for each
+// body in order, the first earlier (or static) body it overlaps, in the
+// order obstacles, objects, robots, and only bodies not themselves rejected.
+std::vector<std::string> PairwiseOverlaps(const WorldDef& def) {
+  std::vector<std::string> out;
+  auto first_hit = [&](const Shape& s, const Pose2& p, auto&& bodies) {
+    for (const auto& [id, shape, pose] : bodies) {
+      if (Penetration(s, p, shape, pose) > 1e-9) return id;
+    }
+    return std::string();
+  };
+  using Body = std::tuple<std::string, Shape, Pose2>;
+  std::vector<Body> statics, objects, robots;
+  for (const ObstacleDef& o : def.obstacles) statics.emplace_back(o.id, o.shape, o.pose);
+  for (const ObjectDef& o : def.objects) {
+    std::string hit = first_hit(o.shape, o.pose, statics);
+    if (hit.empty()) hit = first_hit(o.shape, o.pose, objects);
+    if (hit.empty()) objects.emplace_back(o.id, o.shape, o.pose);
+    out.push_back(o.id + ":" + hit);
+  }
+  for (const RobotDef& r : def.robots) {
+    const Shape& s = def.robot_types.at(r.type).shape;
+    std::string hit = first_hit(s, r.pose, statics);
+    if (hit.empty()) hit = first_hit(s, r.pose, objects);
+    if (hit.empty()) hit = first_hit(s, r.pose, robots);
+    if (hit.empty()) robots.emplace_back(r.id, s, r.pose);
+    out.push_back(r.id + ":" + hit);
+  }
+  return out;
+}
+
+TEST(ValidateTest, CrowdedWorldReportsTheSameOverlapsAsEveryPair) {
+  // 600 robots, 150 objects and 40 obstacles (some 12 m long, more than the
+  // overlap grid's cells per body) dropped at random in 20 x 20 m: many
+  // overlap, several bodies at once, so the first one named must be the
+  // lowest index, as a loop over every pair names it.
+  WorldDef def = Valid();
+  def.arena.width = def.arena.height = 20;
+  def.arena.walls = false;
+  def.robots.clear();
+  def.objects.clear();
+  def.obstacles.clear();
+  std::uint64_t state = 12345;
+  auto uniform = [&](double lo, double hi) {
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    return lo + (hi - lo) * static_cast<double>(state >> 11) / 9007199254740992.0;
+  };
+  for (int i = 0; i < 40; ++i) {
+    ObstacleDef o;
+    o.id = "ob" + std::to_string(i);
+    o.shape = i % 8 == 0 ? Box(12, 0.2) : Circle(uniform(0.1, 0.6));
+    o.pose = {uniform(1, 19), uniform(1, 19), uniform(-3, 3)};
+    def.obstacles.push_back(o);
+  }
+  for (int i = 0; i < 150; ++i) {
+    ObjectDef o;
+    o.id = "obj" + std::to_string(i);
+    o.shape = i % 2 ? Box(uniform(0.1, 1.5), uniform(0.1, 0.5)) : Circle(uniform(0.05, 0.3));
+    o.pose = {uniform(0.5, 19.5), uniform(0.5, 19.5), uniform(-3, 3)};
+    def.objects.push_back(o);
+  }
+  for (int i = 0; i < 600; ++i) {
+    RobotDef r;
+    r.id = "r" + std::to_string(i);
+    r.type = "pusher";
+    r.pose = {uniform(0.3, 19.7), uniform(0.3, 19.7), uniform(-3, 3)};
+    def.robots.push_back(r);
+  }
+  std::vector<std::string> got;
+  std::map<std::string, std::string> issue_of;  // "objects[i].pose" -> the body named
+  for (const DefIssue& issue : ValidateWorldDef(def)) {
+    const std::string prefix = "a start pose clear of ";
+    ASSERT_EQ(issue.expected.rfind(prefix, 0), 0u) << issue.path << ": " << issue.expected;
+    const std::string what = issue.expected.substr(prefix.size());
+    issue_of[issue.path] = what.substr(what.find(' ') + 1);
+  }
+  for (size_t i = 0; i < def.objects.size(); ++i) {
+    const auto it = issue_of.find("objects[" + std::to_string(i) + "].pose");
+    got.push_back(def.objects[i].id + ":" + (it == issue_of.end() ? "" : it->second));
+  }
+  for (size_t i = 0; i < def.robots.size(); ++i) {
+    const auto it = issue_of.find("robots[" + std::to_string(i) + "].pose");
+    got.push_back(def.robots[i].id + ":" + (it == issue_of.end() ? "" : it->second));
+  }
+  const std::vector<std::string> want = PairwiseOverlaps(def);
+  EXPECT_EQ(got, want);
+  int overlapping = 0;
+  for (const std::string& w : want) overlapping += w.back() != ':';
+  EXPECT_GT(overlapping, 200);  // the scene does exercise the checks
 }
 
 TEST(ValidateTest, PolygonsMustBeConvexCounterClockwiseAndSimple) {
