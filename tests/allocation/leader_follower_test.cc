@@ -590,8 +590,9 @@ TEST_F(Section5Test, ParamsAreCheckedWithTheirPaths) {
   EXPECT_EQ(RunMethod("leader-follower", p_, Tree()).assignments.size(), 3u);
   const MethodInfo* info = Registry::Global().Find("leader-follower");
   ASSERT_NE(info, nullptr);
-  ASSERT_EQ(info->params.size(), 1u);
+  ASSERT_EQ(info->params.size(), 2u);
   EXPECT_EQ(info->params[0].name, "monitoring_distance");
+  EXPECT_EQ(info->params[1].name, "trace_coalitions");
   ASSERT_NE(Registry::Global().Find("exhaustive-15"), nullptr);
 }
 
