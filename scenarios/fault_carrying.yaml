@@ -1,0 +1,48 @@
+# Mid-task fault, foraging: the forager dies while it carries its puck. f1
+# starts 1.3 m behind the red puck, facing it and the goal area beyond, so it
+# sees the puck at once and pushes it toward (1.2, 5). At t = 9.5 s, when the
+# puck is about half way (it starts moving at 5.1-5.9 s over seeds 1-3 and
+# is pushed at 0.25 m/s), f1's drive dies with the puck against its bumper.
+# The monitor notices the stalled drive and the method sends the spare f2,
+# which finds the puck where f1 left it (in front of the dead robot) and
+# pushes it on into the goal area.
+name: fault_carrying
+world: {arena: {width: 6, height: 6}}
+seed: 5
+duration: 60
+resource_space:
+  camera: {rarity: 1, attributes: {range: {max: 10, combine: max}}}
+robot_types:
+  forager:
+    body: {shape: box, size: [0.45, 0.38], mass: 9, wheel_base: 0.33, max_wheel_speed: 0.7, max_force: 25, friction: 0.6}
+    devices:
+      - {kind: bumper}
+      - {kind: camera, fov: 60, range: 6, rate: 10}
+      - {kind: sonar, count: 8, range: 5, rate: 10}
+      - {kind: gps, rate: 10}
+objects:
+  - {id: red1, kind: puck, shape: circle, radius: 0.05, pose: [1.2, 2.5], mass: 0.2, color_name: red}
+robots:
+  - {id: f1, type: forager, pose: [1.2, 1.2, 1.5708]}
+  - {id: f2, type: forager, pose: [5.0, 1.0, 2.0]}
+controllers:
+  default: {behavior: idle}
+tasks:
+  - id: gather
+    type: forage
+    arrives: 0.5
+    value: 10
+    goal: [1.2, 5.0]
+    radius: 0.6
+    count: 1
+    color: red
+    deadline: 58
+    needs: [{kind: camera}]
+allocation: {method: optimal}
+faults:
+  - {at: 9.5, robot: f1, stop: true}
+render: {snapshot_every: 10}
+expect:
+  - {task: gather, outcome: succeeded}
+  - {object: red1, position: [1.2, 5.0], within: 0.6}
+  - {faults: {faults_detected: {min: 1, max: 1}, repairs: {min: 1}, completed_despite_faults: {min: 1}}}
