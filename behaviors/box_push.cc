@@ -35,6 +35,34 @@ double NearestFaceNormal(double psi, double reference) {
   return sim::WrapAngle(psi + k * M_PI / 2);
 }
 
+// A body's half extents [m]: x along its heading, y across it.
+sim::Vec2 HalfExtents(const sim::RobotTypeDef* type) {
+  if (type == nullptr) return {0.2, 0.2};
+  switch (type->shape.kind) {
+    case sim::ShapeKind::kCircle:
+      return {type->shape.radius, type->shape.radius};
+    case sim::ShapeKind::kBox:
+      return type->shape.half_extents;
+    case sim::ShapeKind::kPolygon: {
+      sim::Vec2 h;
+      for (const sim::Vec2& v : type->shape.vertices) {
+        h = {std::max(h.x, std::abs(v.x)), std::max(h.y, std::abs(v.y))};
+      }
+      return h;
+    }
+  }
+  return {0.2, 0.2};
+}
+
+// Backs straight up to a point just behind the robot, steering its rear at it.
+WheelCommand BackTo(const sim::Pose2& pose, sim::Vec2 target, double wheel_base) {
+  const sim::Vec2 d = target - sim::Vec2{pose.x, pose.y};
+  const double error = sim::WrapAngle(std::atan2(-d.y, -d.x) - pose.theta);
+  const double v = -std::clamp(sim::Norm(d), 0.05, 0.15);
+  const double w = std::clamp(2.0 * error, -0.5, 0.5);
+  return {v - 0.5 * w * wheel_base, v + 0.5 * w * wheel_base};
+}
+
 std::string Fmt(const char* format, double a, double b = 0, double c = 0) {
   char buf[160];
   std::snprintf(buf, sizeof buf, format, a, b, c);
@@ -67,6 +95,10 @@ void BoxPushBehavior::Start(double time, const TaskSpec& task, const std::vector
   stall_time_ = Number(task, "stall_time", 3.0);
   watch_distance_ = Number(task, "watch_distance", 2.5);
   margin_ = Number(task, "margin", 0.05);
+  moved_before_ = Number(task, "moved_before", 0.0);
+  lane_lo_ = -half_width_;
+  lane_hi_ = half_width_;
+  column_ = false;
   pushers_ = 0;
   has_watcher_ = false;
   watcher_robot_ = -1;
@@ -100,6 +132,7 @@ void BoxPushBehavior::Start(double time, const TaskSpec& task, const std::vector
     if (a.role == Role::kPusher) a.slot = next_slot++;
   }
   slots_assigned_ = false;
+  if (task.goal && pushers_ > 0) PlanAroundBlocked(task.blocked);
 
   if (!task.goal) {
     status_ = {BehaviorState::kFailed, "start", "box_push needs the box's expected position (goal)"};
@@ -138,13 +171,66 @@ int BoxPushBehavior::QueueDepth(const Agent& a, int robot, int limit) const {
   return depth;
 }
 
+void BoxPushBehavior::PlanAroundBlocked(const std::vector<sim::Vec2>& blocked) {
+  sim::Vec2 half;  // the largest pusher's half extents
+  for (const Agent& a : agents_) {
+    if (a.role != Role::kPusher) continue;
+    const sim::Vec2 h = HalfExtents(a.member.type);
+    half = {std::max(half.x, h.x), std::max(half.y, h.y)};
+  }
+  constexpr double kClearance = 0.05;  // m, between a pusher and the dead robot
+  // The depth behind the face where pushers stand: a column of all of them.
+  const double depth = pushers_ * (2 * half.x + standoff_) + 0.3;
+  const sim::Vec2 box = task_.goal.value_or(sim::Vec2{});
+  // Spans of the face taken by failed members standing behind it. A member
+  // that died pushing stands square to the face, its own half width across.
+  std::vector<std::pair<double, double>> taken;
+  for (const sim::Vec2& b : blocked) {
+    const double along = sim::Dot(b - box, dir_), across = sim::Dot(b - box, perp_);
+    const double r = half.y + kClearance;
+    if (along > -half_length_ || along < -half_length_ - depth) continue;
+    if (std::abs(across) > half_width_ + r) continue;
+    taken.push_back({across - r, across + r});
+  }
+  if (taken.empty()) return;
+  std::sort(taken.begin(), taken.end());
+  // The widest free span of [-half_width_, half_width_].
+  double best_lo = 0, best_hi = 0, from = -half_width_;
+  for (std::size_t i = 0; i <= taken.size(); ++i) {
+    const double to = i < taken.size() ? std::min(taken[i].first, half_width_) : half_width_;
+    if (to - from > best_hi - best_lo) best_lo = from, best_hi = to;
+    if (i < taken.size()) from = std::max(from, taken[i].second);
+  }
+  const double lane = 2 * half.y + 0.02;  // a pusher's width with 1 cm either side
+  if (best_hi - best_lo >= pushers_ * lane) {
+    lane_lo_ = best_lo;
+    lane_hi_ = best_hi;
+  } else if (best_hi - best_lo >= lane) {
+    // One pusher wide: a column at the point of the span nearest the middle.
+    const double c = std::clamp(0.0, best_lo + 0.5 * lane, best_hi - 0.5 * lane);
+    lane_lo_ = c - 0.5 * lane;
+    lane_hi_ = c + 0.5 * lane;
+    column_ = pushers_ > 1;
+    // Close behind: with the standoff between them the rear pusher caught
+    // up only after the front one had stood at the crate (which one robot
+    // cannot move) long enough to be judged stalled.
+    column_step_ = 2 * half.x + 0.1;
+  }
+  // Narrower than one pusher: nothing fits beside it; push as planned.
+}
+
 sim::Vec2 BoxPushBehavior::StagingPoint(const Agent& a) const {
   const sim::Vec2 n{std::cos(a.face_heading), std::sin(a.face_heading)};
   const sim::Vec2 side{-n.y, n.x};
-  const double spacing = 2.0 * half_width_ / pushers_;
-  // Slot 0 on the right (negative side) when looking along the push.
-  const double offset = (a.slot - 0.5 * (pushers_ - 1)) * spacing;
-  const double back = half_length_ + standoff_ + FrontReach(a.member.type);
+  double back = half_length_ + standoff_ + FrontReach(a.member.type);
+  double offset = 0.5 * (lane_lo_ + lane_hi_);
+  if (column_) {
+    back += a.slot * column_step_;  // slot 0 at the face, the others behind it
+  } else {
+    // Slot 0 on the right (negative side) when looking along the push.
+    const double spacing = (lane_hi_ - lane_lo_) / pushers_;
+    offset += (a.slot - 0.5 * (pushers_ - 1)) * spacing;
+  }
   return a.box - back * n + offset * side;
 }
 
@@ -299,6 +385,11 @@ WheelCommand BoxPushBehavior::StepPusher(double time, Agent& a, const sim::Robot
         set_phase(Phase::kAlign);
         return {};
       }
+      const sim::Vec2 to = target - p;
+      if (!task_.blocked.empty() && sim::Norm(to) < 0.6 &&
+          sim::Dot(to, {std::cos(pose.theta), std::sin(pose.theta)}) < -0.8 * sim::Norm(to)) {
+        return BackTo(pose, target, wheel_base);
+      }
       return DriveTo(pose, target, approach_speed_, wheel_base);
     }
     case Phase::kAlign: {
@@ -360,7 +451,10 @@ WheelCommand BoxPushBehavior::StepPusher(double time, Agent& a, const sim::Robot
       const double measured =
           a.box_progress >= 0 ? std::min(a.own_progress, a.box_progress) : a.own_progress;
       a.belief = watcher_fresh ? a.watcher_progress : measured;
-      if (a.belief >= task_.distance + margin_) {
+      // In a column only the pusher at the face sees the box past nobody:
+      // the ones behind it stop on its "done", not on how far they drove.
+      const bool judges = !column_ || a.slot == 0;
+      if (judges && a.belief >= task_.distance + margin_) {
         channel.Post({a.member.robot, time, "done", {a.belief}});
         set_phase(Phase::kDone);
         return {};
@@ -534,14 +628,19 @@ bool BoxPushBehavior::AssignSlotsByGeometry(const std::vector<const sim::RobotRe
   // parallel line never crosses two paths, so pushers do not swap sides and
   // meet head-on behind the box. Returns false (and assigns nothing) while
   // some pusher has no pose reading yet.
+  // In a column the pusher nearest the front place takes it, the next the
+  // place behind, and so on: nobody passes anybody.
   std::vector<std::pair<double, std::size_t>> offsets;
   const sim::Vec2 box = task_.goal.value_or(sim::Vec2{});
+  const sim::Vec2 front =
+      box - (half_length_ + standoff_) * dir_ + (0.5 * (lane_lo_ + lane_hi_)) * perp_;
   for (std::size_t i = 0; i < agents_.size(); ++i) {
     if (agents_[i].role != Role::kPusher) continue;
     const sim::DeviceReading* d =
         i < readings.size() && readings[i] != nullptr ? PoseDevice(*readings[i]) : nullptr;
     if (d == nullptr) return false;
-    offsets.push_back({sim::Dot(sim::Vec2{d->pose.pose.x, d->pose.pose.y} - box, perp_), i});
+    const sim::Vec2 p{d->pose.pose.x, d->pose.pose.y};
+    offsets.push_back({column_ ? sim::Norm(p - front) : sim::Dot(p - box, perp_), i});
   }
   std::stable_sort(offsets.begin(), offsets.end(),
                    [](const auto& x, const auto& y) { return x.first < y.first; });
@@ -587,7 +686,8 @@ std::vector<WheelCommand> BoxPushBehavior::Step(double time,
     if (a.phase == Phase::kStalled) {
       status_ = {BehaviorState::kFailed, "stalled",
                  a.member.id + Fmt(" stalled at t=%.2f s: the box moved %.2f m of %.2f m", time,
-                                   a.own_progress, task_.distance)};
+                                   moved_before_ + a.own_progress,
+                                   moved_before_ + task_.distance)};
       std::fill(out.begin(), out.end(), WheelCommand{});
       return out;
     }
@@ -596,14 +696,21 @@ std::vector<WheelCommand> BoxPushBehavior::Step(double time,
   if (done == pushers_) {
     const bool watched = has_watcher_ && lead->watcher_stamp >= 0;
     status_ = {BehaviorState::kDone, "done", ""};
-    status_.reason = Fmt("the box moved %.2f m", lead->belief) +
+    // The pusher that measured the most: one that stopped on a teammate's
+    // "done" (in a column, the rear one often ends first) measured less.
+    double measured = lead->belief;
+    for (const Agent& a : agents_) {
+      if (a.role == Role::kPusher) measured = std::max(measured, a.belief);
+    }
+    status_.reason = Fmt("the box moved %.2f m", moved_before_ + measured) +
                      (watched ? " (watcher's estimate)" : " (pushers' own progress)") +
                      Fmt(" at t=%.2f s", time);
     return out;
   }
   if (task_.time_limit > 0 && time - start_ >= task_.time_limit) {
     status_ = {BehaviorState::kFailed, "timeout",
-               Fmt("time limit %.1f s reached; the box moved %.2f m", task_.time_limit, lead->belief)};
+               Fmt("time limit %.1f s reached; the box moved %.2f m", task_.time_limit,
+                   moved_before_ + lead->belief)};
     std::fill(out.begin(), out.end(), WheelCommand{});
     return out;
   }

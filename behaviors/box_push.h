@@ -41,6 +41,23 @@
 //   margin        m, pushed beyond `distance` so that the belief's error (gps
 //                 noise, about 2 cm after filtering) still leaves the box at
 //                 least `distance` from its start [0.05]
+//   moved_before  m, how far the box had already moved along the push when
+//                 this coalition took over (set by the task manager after a
+//                 repair); added to what its reasons report, so progress is
+//                 told from the task's first start [0]
+//
+// Re-planned push (TaskSpec::blocked, after a repair): a failed former member
+// standing behind the rear face (a pusher whose drive died mid-push) takes
+// that part of the face; no robot can shove it away (its chassis friction,
+// 53 N for the 9 kg pusher, is more than two drives' 50 N). The pushers use
+// the widest free span of the face, beside it, with 5 cm clearance: side by
+// side when they fit there, else in a column (one behind the other, the
+// pusher nearest the face in front, the others pushing on its back), at the
+// free span's point nearest the face's middle so that the push turns the box
+// least; in a column the pusher at the face, which sees the box, says when it
+// is done. In a re-planned push, a pusher whose staging point lies just behind
+// it backs up straight to it instead of turning round next to the box and
+// the dead robot.
 //
 // Phases of a pusher: approach (drive to its staging point behind its slot of
 // the face, by a side waypoint when it starts in front of the box), align
@@ -145,6 +162,9 @@ class BoxPushBehavior final : public TaskBehavior {
   // false while some pusher has none.
   bool AssignSlotsByGeometry(const std::vector<const sim::RobotReadings*>& readings);
   bool MatchesBox(int fiducial_id, const std::string& color_name) const;
+  // Chooses the span of the rear face the pushers use and whether they
+  // stand in a column, from the failed members' positions (TaskSpec::blocked).
+  void PlanAroundBlocked(const std::vector<sim::Vec2>& blocked);
   // How many pushers are queued ahead of `robot` (stagger), from the
   // "start" messages `a` heard.
   int QueueDepth(const Agent& a, int robot, int limit) const;
@@ -158,6 +178,12 @@ class BoxPushBehavior final : public TaskBehavior {
   double approach_speed_ = 0.4, depart_ = 0, stagger_ = 0;
   double push_speed_ = 0.2, standoff_ = 0.3, stall_time_ = 3, watch_distance_ = 2.5, margin_ = 0.05;
   int pushers_ = 0;
+  double moved_before_ = 0;
+  // The part of the rear face the pushers use [m, across the push, from the
+  // box centre, positive to the left]: the whole face unless re-planned.
+  double lane_lo_ = -0.5, lane_hi_ = 0.5;
+  bool column_ = false;          // pushers one behind another at the lane's centre
+  double column_step_ = 0;       // m, from one column place to the next
   bool slots_assigned_ = false;
   bool has_watcher_ = false;
   int watcher_robot_ = -1;

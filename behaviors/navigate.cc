@@ -357,7 +357,16 @@ WheelCommand NavigateBehavior::Command(double time, MemberState& m, const sim::R
     m.phase = "arrived";
     return {};
   }
-  const ObstacleScan scan = CollectObstacles(r);
+  ObstacleScan scan = CollectObstacles(r);
+  // Failed former members (TaskSpec::blocked, after a repair) stand where
+  // they died, a dead leader right ahead of its follower: obstacles the
+  // coalition knows of, whatever its own sensors see (a follower has none).
+  for (const sim::Vec2& b : task_.blocked) {
+    for (int k = 0; k < 8; ++k) {
+      const sim::Vec2 rim = b + 0.25 * sim::Vec2{std::cos(k * M_PI / 4), std::sin(k * M_PI / 4)};
+      scan.points.push_back(sim::ToBody(m.est, rim));
+    }
+  }
   sim::Vec2 target = m.goal;
   double allowed_min = -M_PI, allowed_max = M_PI;
   double stop_short = 0;

@@ -11,6 +11,9 @@ constexpr double kArrive = 0.1;        // m
 constexpr double kFaceTolerance = 0.04;  // rad
 constexpr double kMateRadius = 0.7;    // m: changes this near a teammate are the coalition
 constexpr double kPosePeriod = 0.5;    // s between "pose" posts
+// m: a post this near a failed former member (TaskSpec::blocked), who may
+// still stand on it, moves this far from that robot.
+constexpr double kBlockedClear = 0.6;
 
 double Number(const TaskSpec& t, const char* key, double fallback) {
   auto it = t.numbers.find(key);
@@ -52,13 +55,42 @@ void SentryBehavior::Start(double time, const TaskSpec& task, const std::vector<
     a.phase_since = time;
     if (i < task.posts.size()) {
       a.has_post = true;
-      a.post = task.posts[i];
+      a.post = ClearOfBlocked(task.posts[i]);
     }
     if (!HasDevice(members[i].type, sim::DeviceKind::kLaser)) {
       status_ = {BehaviorState::kFailed, "start", members[i].id + " has no laser to watch with"};
     }
     agents_.push_back(std::move(a));
   }
+}
+
+sim::Vec2 SentryBehavior::ClearOfBlocked(sim::Vec2 post) const {
+  for (const sim::Vec2& b : task_.blocked) {
+    if (sim::Norm(post - b) >= kBlockedClear) continue;
+    // Toward the watched centre: the view (and the range to what it
+    // watches) stays nearly the planned one, the robot left behind is
+    // behind the laser.
+    sim::Vec2 away = centre_ ? *centre_ - b : post - b;
+    if (sim::Norm(away) < 1e-6) away = {1, 0};
+    post = b + (kBlockedClear / sim::Norm(away)) * away;
+  }
+  return post;
+}
+
+sim::Vec2 SentryBehavior::WayPast(sim::Vec2 from, sim::Vec2 post) const {
+  const double length = sim::Norm(post - from);
+  if (length < 1e-6) return post;
+  const sim::Vec2 dir = (1.0 / length) * (post - from);
+  const sim::Vec2 left{-dir.y, dir.x};
+  for (const sim::Vec2& b : task_.blocked) {
+    const double along = sim::Dot(b - from, dir), across = sim::Dot(b - from, left);
+    // Round a failed former member in the way: shoving it would make it
+    // an intruder to the one already watching.
+    if (along > 0 && along < length && std::abs(across) < kBlockedClear) {
+      return b + (across > 0 ? -kBlockedClear - 0.2 : kBlockedClear + 0.2) * left;
+    }
+  }
+  return post;
 }
 
 int SentryBehavior::Watching() const {
@@ -99,6 +131,7 @@ WheelCommand SentryBehavior::StepAgent(double time, Agent& a, const sim::RobotRe
         a.has_post = true;
         a.post = {pose.x, pose.y};
       }
+
       // Arrival on the filtered fix: one noisy gps fix near the post is not
       // arrival.
       if (sim::Norm(a.post - a.filter.value()) < kArrive) {
@@ -106,7 +139,7 @@ WheelCommand SentryBehavior::StepAgent(double time, Agent& a, const sim::RobotRe
         return {};
       }
       const sim::Vec2 f = a.filter.value();
-      return DriveTo({f.x, f.y, pose.theta}, a.post, 0.4, wheel_base);
+      return DriveTo({f.x, f.y, pose.theta}, WayPast(f, a.post), 0.4, wheel_base);
     }
     case Phase::kFace: {
       if (!a.heading_set) {
@@ -153,6 +186,9 @@ WheelCommand SentryBehavior::StepAgent(double time, Agent& a, const sim::RobotRe
         const sim::Vec2 p = SensedPoint(pose, *laser, range, b.bearing);
         bool mate = false;
         for (const Teammate& t : a.mates) mate = mate || sim::Norm(t.at - p) < kMateRadius;
+        // A failed former member is still the coalition's, not an intruder,
+        // if a newcomer nudges it.
+        for (const sim::Vec2& b : task_.blocked) mate = mate || sim::Norm(b - p) < kMateRadius;
         if (mate) continue;
         // Outside the watched area: another task's robots, not an intruder.
         if (area_ && sim::Norm(p - *area_) > area_radius_) continue;

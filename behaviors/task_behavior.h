@@ -38,6 +38,11 @@ struct TaskSpec {
   int count = 0;                    // forage/cleanup: pucks to deliver
   std::string color;                // camera color name: box_push's box, forage's pucks ("" any)
   std::map<std::string, double> numbers;  // further numeric parameters by name
+  // Where failed former members of this task stand (world frame [m], from
+  // their own last pose readings), set by the task manager when a repaired
+  // task restarts: the new coalition plans around them (box_push's push
+  // points, sentry's posts). Empty on a first start.
+  std::vector<sim::Vec2> blocked;
   // The static map (arena walls and obstacles) for global planning; set by
   // the task manager, shared read-only by every task; nullptr: none known.
   std::shared_ptr<const GridMap> map;

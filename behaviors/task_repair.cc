@@ -19,6 +19,17 @@ bool IsPoseKind(sim::DeviceKind k) {
   return k == sim::DeviceKind::kGps || k == sim::DeviceKind::kOdometry;
 }
 
+// Where a robot's own working pose device (gps, else odometry) says it is.
+std::optional<sim::Vec2> LastPose(const sim::RobotReadings& r, const std::vector<std::string>& lost) {
+  for (sim::DeviceKind kind : {sim::DeviceKind::kGps, sim::DeviceKind::kOdometry}) {
+    for (const sim::DeviceReading* d : r.AllOf(kind)) {
+      if (!d->valid || std::find(lost.begin(), lost.end(), d->name) != lost.end()) continue;
+      return sim::Vec2{d->pose.pose.x, d->pose.pose.y};
+    }
+  }
+  return std::nullopt;
+}
+
 }  // namespace
 
 void TaskManager::NoteInjectedFault(double time, int robot, const std::string& what) {
@@ -114,14 +125,22 @@ TaskSpec TaskManager::StartSpec(double time, Running& run, const std::vector<sim
   }
   TaskSpec spec = kept;
   if (spec.time_limit > 0) spec.time_limit = std::max(1e-3, spec.time_limit - (time - origin.time));
+  // The new coalition plans around the members that failed on this task.
+  for (const std::string& id : records_[task].failed_members) {
+    for (const auto& [robot, at] : failed_at_) {
+      if (def_.robots[robot].id == id) spec.blocked.push_back(at);
+    }
+  }
   const int object = ObjectIndex(spec.target);
   if (spec.type == "box_push" && object >= 0) {
-    // The box is pushed on from where it stands for the rest of the way.
+    // The box is pushed on from where it stands for the rest of the way;
+    // the behavior reports progress from the first start (moved_before).
     const sim::Pose2& now = bodies[object_body[object]].pose;
     const double moved = (now.x - origin.target_start.x) * spec.direction.x +
                          (now.y - origin.target_start.y) * spec.direction.y;
     spec.goal = sim::Vec2{now.x, now.y};
     spec.distance = std::max(0.05, spec.distance - moved);
+    spec.numbers["moved_before"] = std::max(0.0, moved);
   }
   return spec;
 }
@@ -197,6 +216,9 @@ void TaskManager::MonitorFaults(double time, const std::vector<sim::BodyState>& 
     if (!fatal) continue;
     const bool already = failed_[f.robot];
     failed_[f.robot] = true;
+    const std::optional<sim::Vec2> at =
+        LastPose(sensors.Readings(f.robot), monitor_->LostDevices(f.robot));
+    if (at) failed_at_[f.robot] = *at;
     if (task < 0 || already) continue;  // one repair per robot
     TaskRecord& rec = records_[task];
     ++rec.faults;

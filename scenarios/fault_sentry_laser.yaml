@@ -9,7 +9,8 @@
 # s1's laser dies. The monitor notices the silence (five scan periods); the
 # method forms {s2, s3}: s2 keeps its post, the spare s3 takes s1's, where s1
 # still stands (its drive works, it is dropped, idle), so the post moves 0.6
-# m from s1 toward the centre; once s3 stands watch it sees x still walking.
+# m from s1 toward the centre and s3 drives round s1 to it (shoving s1 would
+# make it an intruder to s2); once s3 stands watch it sees x still walking.
 # The sentries carry comm devices: without teammates' poses a sentry still
 # walking to its post is an intruder to the one already watching.
 name: fault_sentry_laser

@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <string>
 
 #include "tests/behaviors/task_harness.h"
 
@@ -264,6 +265,39 @@ TEST(BoxPushTest, PushersLeavingAPackedRowQueueUpAndNeverTouch) {
   EXPECT_EQ(robot_contacts, 0);
   EXPECT_GE(run.Object(0).pose.y - 4.0, 1.0);
   EXPECT_LT(std::abs(sim::WrapAngle(run.Object(0).pose.theta)), 10 * kDeg);
+}
+
+// A re-planned push (TaskSpec::blocked, after a repair): r3 stands where the
+// south pusher would, against the crate's rear face, and cannot be shoved
+// (it holds still on its 25 N drive; a dead one holds with 53 N of chassis
+// friction). The pushers take the free north span of the face in a column,
+// r2 at the crate and r1 on its back, and move the crate the whole metre
+// without turning it; r3 stays where it is. Planned as a first start, r1
+// took the slot behind r3 and the crate did not move.
+TEST(BoxPushTest, RePlannedPushUsesTheFreeSpanOfTheFaceInAColumn) {
+  sim::WorldDef def;
+  def.robot_types["pusher"] = harness::PusherType();
+  def.objects.push_back(harness::BoxObject("crate1", 1.0, {5, 5, 0}, 15, 0.25, "orange", 101));
+  def.robots.push_back(harness::Robot("r1", "pusher", {2.0, 4.6, 0.0}));
+  def.robots.push_back(harness::Robot("r2", "pusher", {3.0, 5.2, 0.0}));
+  def.robots.push_back(harness::Robot("r3", "pusher", {4.265, 4.75, 0.0}));
+  TaskRun run(def, 7);
+  BoxPushBehavior push;
+  TaskSpec task = CrateTask();
+  task.blocked = {{4.265, 4.75}};
+  task.numbers["moved_before"] = 0.3;
+  run.Run(push, task, {run.MemberFor("r1", "push_a"), run.MemberFor("r2", "push_b")}, 40);
+  const BehaviorStatus& s = push.Status();
+  ASSERT_EQ(s.state, BehaviorState::kDone) << s.phase << ": " << s.reason;
+  EXPECT_GE(run.Object(0).pose.x - 5.0, 1.0) << s.reason;
+  EXPECT_LT(std::abs(sim::WrapAngle(run.Object(0).pose.theta)), 10 * kDeg);
+  // In a column: r1 right behind r2, both north of the dead robot's span.
+  EXPECT_LT(run.Robot(0).pose.x, run.Robot(1).pose.x - 0.4);
+  EXPECT_NEAR(run.Robot(0).pose.y, run.Robot(1).pose.y, 0.1);
+  EXPECT_GT(run.Robot(1).pose.y, 4.75 + 0.38);
+  EXPECT_LT(std::hypot(run.Robot(2).pose.x - 4.265, run.Robot(2).pose.y - 4.75), 0.05);
+  // Progress is told from the task's first start: 0.3 m before, 1 m now.
+  EXPECT_NE(s.reason.find("the box moved 1.3"), std::string::npos) << s.reason;
 }
 
 TEST(BoxPushTest, SameSeedSameTrajectory) {

@@ -6,6 +6,11 @@
 # The monitor notices the stalled drive and the method sends the spare f2,
 # which finds the puck where f1 left it (in front of the dead robot) and
 # pushes it on into the goal area.
+#
+# Open: fails on every seed (tools/bench/results/seeds_midtask_faults.txt).
+# The puck stays pressed against the dead f1's front; the point behind it,
+# where f2 would push from, is inside f1, and a sideways push along f1's
+# face jams f2's corner on f1's after some 13 cm. Not run by CTest.
 name: fault_carrying
 world: {arena: {width: 6, height: 6}}
 seed: 5
