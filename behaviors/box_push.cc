@@ -179,8 +179,10 @@ void BoxPushBehavior::PlanAroundBlocked(const std::vector<sim::Vec2>& blocked) {
     half = {std::max(half.x, h.x), std::max(half.y, h.y)};
   }
   constexpr double kClearance = 0.05;  // m, between a pusher and the dead robot
-  // The depth behind the face where pushers stand: a column of all of them.
-  const double depth = pushers_ * (2 * half.x + standoff_) + 0.3;
+  // The depth behind the face where a pusher at the face stands: a failed
+  // member farther back (one that died on its way) blocks no part of the
+  // face, and the plan for the whole face stands (fault_box_push).
+  const double depth = 2 * half.x + standoff_;
   const sim::Vec2 box = task_.goal.value_or(sim::Vec2{});
   // Spans of the face taken by failed members standing behind it. A member
   // that died pushing stands square to the face, its own half width across.
@@ -645,7 +647,12 @@ bool BoxPushBehavior::AssignSlotsByGeometry(const std::vector<const sim::RobotRe
   std::stable_sort(offsets.begin(), offsets.end(),
                    [](const auto& x, const auto& y) { return x.first < y.first; });
   for (std::size_t s = 0; s < offsets.size(); ++s) {
-    agents_[offsets[s].second].slot = static_cast<int>(s);
+    Agent& a = agents_[offsets[s].second];
+    a.slot = static_cast<int>(s);
+    // Behind the first pusher of a column the box is hidden by it, and a
+    // part-hidden box's fixes lean aside (toward the dead robot): line up on
+    // where the box was given instead.
+    if (column_ && s > 0) a.box_frozen = a.box_seen = true;
   }
   slots_assigned_ = true;
   return true;

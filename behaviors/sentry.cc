@@ -55,7 +55,7 @@ void SentryBehavior::Start(double time, const TaskSpec& task, const std::vector<
     a.phase_since = time;
     if (i < task.posts.size()) {
       a.has_post = true;
-      a.post = ClearOfBlocked(task.posts[i]);
+      a.post = task.posts[i];
     }
     if (!HasDevice(members[i].type, sim::DeviceKind::kLaser)) {
       status_ = {BehaviorState::kFailed, "start", members[i].id + " has no laser to watch with"};
@@ -64,31 +64,23 @@ void SentryBehavior::Start(double time, const TaskSpec& task, const std::vector<
   }
 }
 
-sim::Vec2 SentryBehavior::ClearOfBlocked(sim::Vec2 post) const {
+sim::Vec2 SentryBehavior::ClearOfBlocked(sim::Vec2 post, sim::Vec2 from) const {
   for (const sim::Vec2& b : task_.blocked) {
     if (sim::Norm(post - b) >= kBlockedClear) continue;
-    // Toward the watched centre: the view (and the range to what it
-    // watches) stays nearly the planned one, the robot left behind is
-    // behind the laser.
-    sim::Vec2 away = centre_ ? *centre_ - b : post - b;
+    // Beside it, across the watch direction and on the side the newcomer
+    // comes from: it does not drive through that robot (shoving it, which
+    // the one already watching takes for an intruder), and the robot stands
+    // at the edge of its laser's field, not in the middle of its view.
+    // (Toward the centre, reached round the robot, kept the range but took
+    // so long that the intruder had stopped on most seeds.)
+    sim::Vec2 away = from - b;
+    if (centre_ && sim::Norm(*centre_ - b) > 1e-6) {
+      const sim::Vec2 look = (1.0 / sim::Norm(*centre_ - b)) * (*centre_ - b);
+      const sim::Vec2 across{-look.y, look.x};
+      away = sim::Dot(from - b, across) >= 0 ? across : -1.0 * across;
+    }
     if (sim::Norm(away) < 1e-6) away = {1, 0};
     post = b + (kBlockedClear / sim::Norm(away)) * away;
-  }
-  return post;
-}
-
-sim::Vec2 SentryBehavior::WayPast(sim::Vec2 from, sim::Vec2 post) const {
-  const double length = sim::Norm(post - from);
-  if (length < 1e-6) return post;
-  const sim::Vec2 dir = (1.0 / length) * (post - from);
-  const sim::Vec2 left{-dir.y, dir.x};
-  for (const sim::Vec2& b : task_.blocked) {
-    const double along = sim::Dot(b - from, dir), across = sim::Dot(b - from, left);
-    // Round a failed former member in the way: shoving it would make it
-    // an intruder to the one already watching.
-    if (along > 0 && along < length && std::abs(across) < kBlockedClear) {
-      return b + (across > 0 ? -kBlockedClear - 0.2 : kBlockedClear + 0.2) * left;
-    }
   }
   return post;
 }
@@ -131,6 +123,10 @@ WheelCommand SentryBehavior::StepAgent(double time, Agent& a, const sim::RobotRe
         a.has_post = true;
         a.post = {pose.x, pose.y};
       }
+      if (!a.post_cleared) {
+        a.post_cleared = true;
+        a.post = ClearOfBlocked(a.post, {pose.x, pose.y});
+      }
 
       // Arrival on the filtered fix: one noisy gps fix near the post is not
       // arrival.
@@ -139,7 +135,7 @@ WheelCommand SentryBehavior::StepAgent(double time, Agent& a, const sim::RobotRe
         return {};
       }
       const sim::Vec2 f = a.filter.value();
-      return DriveTo({f.x, f.y, pose.theta}, WayPast(f, a.post), 0.4, wheel_base);
+      return DriveTo({f.x, f.y, pose.theta}, a.post, 0.4, wheel_base);
     }
     case Phase::kFace: {
       if (!a.heading_set) {

@@ -30,9 +30,8 @@
 //
 // After a repair (TaskSpec::blocked: where failed former members stand): a
 // post within 0.6 m of one (the robot whose laser died still stands on it)
-// moves 0.6 m from that robot toward the watched centre, a member whose way
-// there runs past such a robot goes round it (0.8 m beside it), and changes
-// within
+// moves 0.6 m from that robot, across the watch direction on the side the
+// member comes from, and changes within
 // 0.7 m of one are the coalition's, like a teammate's.
 #ifndef COALESCE_BEHAVIORS_SENTRY_H_
 #define COALESCE_BEHAVIORS_SENTRY_H_
@@ -72,6 +71,7 @@ class SentryBehavior final : public TaskBehavior {
     double phase_since = 0;
     bool has_post = false;
     sim::Vec2 post;
+    bool post_cleared = false;     // ClearOfBlocked applied (needs its first pose)
     double heading = 0;
     bool heading_set = false;
     std::size_t cursor = 0;
@@ -83,11 +83,9 @@ class SentryBehavior final : public TaskBehavior {
   };
 
   WheelCommand StepAgent(double time, Agent& a, const sim::RobotReadings& r, Channel& channel);
-  // The post moved clear of any failed former member standing near it.
-  sim::Vec2 ClearOfBlocked(sim::Vec2 post) const;
-  // Where to drive from `from` toward `post`: beside the first failed former
-  // member in the way, else the post.
-  sim::Vec2 WayPast(sim::Vec2 from, sim::Vec2 post) const;
+  // The post moved clear of any failed former member standing near it, for
+  // a member coming from `from`.
+  sim::Vec2 ClearOfBlocked(sim::Vec2 post, sim::Vec2 from) const;
 
   TaskSpec task_;
   double start_ = 0;

@@ -9,8 +9,14 @@
 # s1's laser dies. The monitor notices the silence (five scan periods); the
 # method forms {s2, s3}: s2 keeps its post, the spare s3 takes s1's, where s1
 # still stands (its drive works, it is dropped, idle), so the post moves 0.6
-# m from s1 toward the centre and s3 drives round s1 to it (shoving s1 would
-# make it an intruder to s2); once s3 stands watch it sees x still walking.
+# m from s1, across the watch direction on s3's side (s3 does not drive
+# through s1, which s2 would take for an intruder); once s3 stands watch it
+# sees x still walking when x is within its 6 m range.
+#
+# Open: 72 of 100 seeds pass (tools/bench/results/seeds_midtask_faults.txt);
+# on the others nobody detects x before the deadline: from the moved post x is
+# 5.8-6.1 m away, at the edge of the laser's 6 m range.
+# Not run by CTest.
 # The sentries carry comm devices: without teammates' poses a sentry still
 # walking to its post is an intruder to the one already watching.
 name: fault_sentry_laser
