@@ -11,6 +11,9 @@ constexpr double kArrive = 0.1;        // m
 constexpr double kFaceTolerance = 0.04;  // rad
 constexpr double kMateRadius = 0.7;    // m: changes this near a teammate are the coalition
 constexpr double kPosePeriod = 0.5;    // s between "pose" posts
+// m: a post this near a failed former member (TaskSpec::blocked), who may
+// still stand on it, moves this far from that robot.
+constexpr double kBlockedClear = 0.6;
 
 double Number(const TaskSpec& t, const char* key, double fallback) {
   auto it = t.numbers.find(key);
@@ -61,6 +64,27 @@ void SentryBehavior::Start(double time, const TaskSpec& task, const std::vector<
   }
 }
 
+sim::Vec2 SentryBehavior::ClearOfBlocked(sim::Vec2 post, sim::Vec2 from) const {
+  for (const sim::Vec2& b : task_.blocked) {
+    if (sim::Norm(post - b) >= kBlockedClear) continue;
+    // Beside it, across the watch direction and on the side the newcomer
+    // comes from: it does not drive through that robot (shoving it, which
+    // the one already watching takes for an intruder), and the robot stands
+    // at the edge of its laser's field, not in the middle of its view.
+    // (Toward the centre, reached round the robot, kept the range but took
+    // so long that the intruder had stopped on most seeds.)
+    sim::Vec2 away = from - b;
+    if (centre_ && sim::Norm(*centre_ - b) > 1e-6) {
+      const sim::Vec2 look = (1.0 / sim::Norm(*centre_ - b)) * (*centre_ - b);
+      const sim::Vec2 across{-look.y, look.x};
+      away = sim::Dot(from - b, across) >= 0 ? across : -1.0 * across;
+    }
+    if (sim::Norm(away) < 1e-6) away = {1, 0};
+    post = b + (kBlockedClear / sim::Norm(away)) * away;
+  }
+  return post;
+}
+
 int SentryBehavior::Watching() const {
   int n = 0;
   for (const Agent& a : agents_) n += a.phase == Phase::kWatch ? 1 : 0;
@@ -99,6 +123,11 @@ WheelCommand SentryBehavior::StepAgent(double time, Agent& a, const sim::RobotRe
         a.has_post = true;
         a.post = {pose.x, pose.y};
       }
+      if (!a.post_cleared) {
+        a.post_cleared = true;
+        a.post = ClearOfBlocked(a.post, {pose.x, pose.y});
+      }
+
       // Arrival on the filtered fix: one noisy gps fix near the post is not
       // arrival.
       if (sim::Norm(a.post - a.filter.value()) < kArrive) {
@@ -153,6 +182,9 @@ WheelCommand SentryBehavior::StepAgent(double time, Agent& a, const sim::RobotRe
         const sim::Vec2 p = SensedPoint(pose, *laser, range, b.bearing);
         bool mate = false;
         for (const Teammate& t : a.mates) mate = mate || sim::Norm(t.at - p) < kMateRadius;
+        // A failed former member is still the coalition's, not an intruder,
+        // if a newcomer nudges it.
+        for (const sim::Vec2& b : task_.blocked) mate = mate || sim::Norm(b - p) < kMateRadius;
         if (mate) continue;
         // Outside the watched area: another task's robots, not an intruder.
         if (area_ && sim::Norm(p - *area_) > area_radius_) continue;
