@@ -52,7 +52,7 @@ flags:
                          ftc.lambda=0.5); repeatable; as for 'coalesce allocate'
   --realtime-factor X    pace the run at X times real time (default: as fast as it goes)
   --keep-partial         on SIGINT/SIGTERM keep the staging folder OUT.partial-PID
-  --engine E             box2d or mujoco: overrides the scenario's engine:
+  --engine E             box2d or mujoco: overrides the scenario's engine
   --junit FILE           also write the expectations as JUnit XML to FILE (one
                          testcase per criterion, its measured value, a <failure>
                          when it failed), written atomically
