@@ -34,6 +34,16 @@ constexpr double kTrailReached = 0.45;
 constexpr double kFinalApproach = 0.8;
 // Seconds of pursuit without closing in by 0.2 m before following the path.
 constexpr double kReacquireHeadway = 3.0;
+// Global plan: how far ahead along the path [m] a member steers (far enough
+// to cut the grid's staircase, near enough not to cut a wall's corner), the
+// progress along it [m] that counts as getting nearer, and the extra cost
+// [m] of a cell next to a robot or object the member saw blocking it when
+// it replanned (a detour up to that much longer is taken instead).
+constexpr double kPlanLookahead = 1.2;
+constexpr double kPlanProgress = 0.25;
+constexpr double kBlockedCost = 4.0;
+// Scan points within this range [m] count as blocking when replanning.
+constexpr double kBlockerRange = 1.2;
 
 sim::Pose2 Blend(const sim::Pose2& prior, const sim::Pose2& fix, double alpha) {
   return {prior.x + alpha * (fix.x - prior.x), prior.y + alpha * (fix.y - prior.y),
@@ -49,6 +59,17 @@ sim::Pose2 Extrapolate(const sim::Pose2& p, double v, double w, double dt) {
 }
 
 double Distance(const sim::Pose2& p, sim::Vec2 q) { return std::hypot(q.x - p.x, q.y - p.y); }
+
+// Whether the static map leaves the straight way a-b open, not counting the
+// last kEndSlack m at either end: a goal or a robot right next to an arena
+// wall has that wall in its own cell, which hides nothing.
+constexpr double kEndSlack = 0.3;
+bool ClearView(const GridMap& map, sim::Vec2 a, sim::Vec2 b) {
+  const double len = sim::Norm(b - a);
+  if (len <= 2 * kEndSlack) return true;
+  const sim::Vec2 u = (1.0 / len) * (b - a);
+  return map.LineOfSight(a + kEndSlack * u, b - kEndSlack * u);
+}
 
 std::string Format(const char* fmt, double value) {
   char buf[64];
@@ -79,6 +100,7 @@ void NavigateBehavior::Start(double time, const TaskSpec& task, const std::vecto
   lost_timeout_ = number("lost_timeout", 10);
   spacing_ = number("spacing", 1.2);
   speed_ = number("speed", 0.5);
+  replan_after_ = number("replan_after", 3);
   members_.clear();
   member_of_fiducial_.clear();
   member_of_robot_.clear();
@@ -118,6 +140,78 @@ bool NavigateBehavior::PoseEstimate(int member, sim::Pose2* pose, double* stamp)
 int NavigateBehavior::Localizer(int member) const {
   if (member < 0 || member >= static_cast<int>(members_.size())) return -1;
   return members_[member].localizer;
+}
+
+int NavigateBehavior::Plans(int member) const {
+  if (member < 0 || member >= static_cast<int>(members_.size())) return 0;
+  return members_[member].plans;
+}
+
+void NavigateBehavior::Replan(double time, MemberState& m, const ObstacleScan* scan) {
+  const GridMap& map = *task_.map;
+  // What the range sensors see that the static map does not explain (a
+  // robot, a box, a dead teammate) is kept clear of unless there is no
+  // other way; a hit on a wall or obstacle is not a blocker.
+  std::vector<char> avoid(map.Cells(), 0);
+  bool any = false;
+  if (scan != nullptr) {
+    const int nx = map.Width(), ny = map.Height();
+    const int reach = static_cast<int>(std::ceil((m.limits.radius + 0.2) / map.CellSize()));
+    for (const sim::Vec2& body : scan->points) {
+      if (sim::Norm(body) > kBlockerRange) continue;
+      const sim::Vec2 p = sim::ToWorld(m.est, body);
+      const int c = map.CellOf(p);
+      bool static_hit = false;
+      for (int dy = -1; dy <= 1 && !static_hit; ++dy) {
+        for (int dx = -1; dx <= 1 && !static_hit; ++dx) {
+          const int x = c % nx + dx, y = c / nx + dy;
+          static_hit = x >= 0 && y >= 0 && x < nx && y < ny && map.Solid(y * nx + x);
+        }
+      }
+      if (static_hit) continue;
+      for (int dy = -reach; dy <= reach; ++dy) {
+        for (int dx = -reach; dx <= reach; ++dx) {
+          const int x = c % nx + dx, y = c / nx + dy;
+          if (x < 0 || y < 0 || x >= nx || y >= ny) continue;
+          if (sim::Norm(map.Center(y * nx + x) - p) > m.limits.radius + 0.2) continue;
+          avoid[y * nx + x] = 1;
+          any = true;
+        }
+      }
+    }
+  }
+  m.plan = std::make_shared<const DistanceField>(map, m.goal, any ? &avoid : nullptr, kBlockedCost);
+  ++m.plans;
+  const int here = map.NearestFree(map.CellOf({m.est.x, m.est.y}));
+  m.plan_best = here >= 0 ? m.plan->Distance(here) : 0;
+  m.plan_progress_time = time;
+}
+
+sim::Vec2 NavigateBehavior::PlannedTarget(double time, MemberState& m, const ObstacleScan& scan) {
+  const sim::Vec2 at{m.est.x, m.est.y};
+  // With the goal in plain sight past the static map the local planner alone
+  // drives there (what it always did in an open arena).
+  if (task_.map == nullptr || ClearView(*task_.map, at, m.goal)) return m.goal;
+  const GridMap& map = *task_.map;
+  if (m.plan == nullptr) Replan(time, m, nullptr);
+  int here = map.NearestFree(map.CellOf(at));
+  if (here < 0 || !m.plan->Reachable(here)) return m.goal;
+  const double along = m.plan->Distance(here);
+  if (along < m.plan_best - kPlanProgress) {
+    m.plan_best = along;
+    m.plan_progress_time = time;
+  } else if (time - m.plan_progress_time > replan_after_) {
+    // No headway along the plan: something the map does not know is in the
+    // way; plan around what the sensors see now.
+    Replan(time, m, &scan);
+    if (!m.plan->Reachable(here)) return m.goal;
+  }
+  // The field is rooted at the goal: the path read back from here runs goal
+  // first; the member wants it from its own end.
+  std::vector<sim::Vec2> path = m.plan->PathTo(here);
+  std::reverse(path.begin(), path.end());
+  path.push_back(m.goal);
+  return Lookahead(map, path, at, kPlanLookahead);
 }
 
 void NavigateBehavior::UpdateOdometry(MemberState& m, const sim::RobotReadings& r) {
@@ -361,6 +455,7 @@ WheelCommand NavigateBehavior::Command(double time, MemberState& m, const sim::R
   sim::Vec2 target = m.goal;
   double allowed_min = -M_PI, allowed_max = M_PI;
   double stop_short = 0;
+  bool toward_goal = true;  // false while chasing a localizer or its path
   m.phase = "drive";
   // The last stretch to the goal may take the localizer out of view for a
   // moment: odometry alone carries the estimate that far.
@@ -402,11 +497,13 @@ WheelCommand NavigateBehavior::Command(double time, MemberState& m, const sim::R
       if (follow_path && !m.trail.empty()) {
         m.phase = "follow path";
         target = m.trail.front();
+        toward_goal = false;
       } else {
         m.phase = "reacquire";
         if (std::abs(bearing) > std::max(0.2, keep - kTurnMargin)) return Wheels(0, 2.0 * bearing, lim);
         target = {loc.x, loc.y};
         stop_short = 1.0;
+        toward_goal = false;
       }
     } else {
       if (std::abs(bearing) > m.half_fov - kTurnMargin) {
@@ -429,6 +526,7 @@ WheelCommand NavigateBehavior::Command(double time, MemberState& m, const sim::R
         m.phase = "close up";
         target = {loc.x, loc.y};
         stop_short = 1.0;
+        toward_goal = false;
       } else {
         m.phase = "follow";
       }
@@ -438,8 +536,19 @@ WheelCommand NavigateBehavior::Command(double time, MemberState& m, const sim::R
     m.phase = "wait for follower";
     return {};
   }
+  // Toward the goal itself: along the global plan when a wall hides it, the
+  // speed still set by the distance left to the goal.
+  double remaining = -1;
+  if (toward_goal && !final_approach) {
+    const sim::Vec2 planned = PlannedTarget(time, m, scan);
+    if (planned.x != target.x || planned.y != target.y) {
+      target = planned;
+      remaining = to_goal;
+    }
+  }
   const sim::Vec2 rel = sim::ToBody(m.est, target);
-  const double distance = std::max(0.0, sim::Norm(rel) - stop_short);
+  const double distance =
+      remaining >= 0 ? remaining : std::max(0.0, sim::Norm(rel) - stop_short);
   if (stop_short > 0 && distance <= 0) return {};
   SteerChoice choice = ChooseSector(scan, std::atan2(rel.y, rel.x), lim, m.previous_direction,
                                     allowed_min, allowed_max);

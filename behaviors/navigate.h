@@ -20,7 +20,15 @@
 //   time_limit             s; 0: none;
 //   numbers["lost_timeout"]  s a follower may go without a fix [10];
 //   numbers["spacing"]       m between line slots [1.2];
-//   numbers["speed"]         m/s cruise speed [0.5].
+//   numbers["speed"]         m/s cruise speed [0.5];
+//   numbers["replan_after"]  s without getting 0.25 m nearer the goal along
+//                            the plan before replanning around what the
+//                            member's range sensors see [3];
+//   map                      the static map: when the goal is hidden behind
+//                            a wall or obstacle, members drive along the
+//                            shortest grid path to it (behaviors/grid_planner.h),
+//                            the local planner still avoiding robots and
+//                            objects; nullptr: straight at the goal.
 // Roles: a member with a gps device leads (localizes by gps) while that gps
 // reports; one without gps, whose gps is dead, or whose Member::role is
 // "follower" (a gps robot cast as a follower) localizes through a teammate.
@@ -37,9 +45,11 @@
 
 #include <deque>
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "behaviors/grid_planner.h"
 #include "behaviors/local_planner.h"
 #include "behaviors/task_behavior.h"
 
@@ -67,6 +77,9 @@ class NavigateBehavior final : public TaskBehavior {
   bool PoseEstimate(int member, sim::Pose2* pose, double* stamp = nullptr) const;
   // The member index a follower last localized through, -1 if none.
   int Localizer(int member) const;
+  // How often the member planned its path to the goal over the static map
+  // (the first plan counts); 0 when it never needed one.
+  int Plans(int member) const;
 
  private:
   struct PoseMessage {
@@ -119,6 +132,12 @@ class NavigateBehavior final : public TaskBehavior {
     std::map<int, Tracker> trackers;  // by robot index
     std::size_t inbox_cursor = 0;     // Channel::ReceivedSince position
     std::string phase;
+    // Global plan to the goal: a distance field rooted at the goal (so the
+    // path from wherever the member is reads straight off it), and the
+    // progress along it that decides when to replan.
+    std::shared_ptr<const DistanceField> plan;
+    double plan_best = 0, plan_progress_time = 0;  // m along the plan, s
+    int plans = 0;
   };
   enum class FixResult { kFixed, kNone, kDefer };
 
@@ -132,12 +151,15 @@ class NavigateBehavior final : public TaskBehavior {
   bool MustWait(double time, const MemberState& m) const;
   WheelCommand Command(double time, MemberState& m, const sim::RobotReadings& r);
   PoseMessage LatestPose(const Channel& channel, int robot, int from) const;
+  sim::Vec2 PlannedTarget(double time, MemberState& m, const ObstacleScan& scan);
+  void Replan(double time, MemberState& m, const ObstacleScan* scan);
 
   TaskSpec task_;
   double start_time_ = 0;
   double lost_timeout_ = 10;
   double spacing_ = 1.2;
   double speed_ = 0.5;
+  double replan_after_ = 3;
   std::vector<MemberState> members_;
   std::map<int, int> member_of_fiducial_;  // fiducial id -> member index
   std::map<int, int> member_of_robot_;     // robot index -> member index

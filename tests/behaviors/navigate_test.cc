@@ -9,8 +9,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <string>
 
+#include "behaviors/grid_planner.h"
 #include "tests/behaviors/nav_harness.h"
 
 namespace coalesce::behaviors {
@@ -70,6 +72,68 @@ TEST(NavigateTest, GpsRobotReachesAGoalBehindAnObstacleWithoutTouchingIt) {
   EXPECT_GT(min_gap, 0.05);
   // 6 m straight would take 12 s at 0.5 m/s; the detour costs a few more.
   EXPECT_LT(result.end_time, 30.0);
+}
+
+// The U of worlds/trap_u.yaml: open toward the robot, the goal behind it.
+sim::WorldDef UTrap() {
+  sim::WorldDef def = Arena(9, 6);
+  def.obstacles.push_back(Block("u_bottom", {5.0, 3.0}, {0.1, 1.5}));
+  def.obstacles.push_back(Block("u_south", {4.2, 1.6}, {0.9, 0.1}));
+  def.obstacles.push_back(Block("u_north", {4.2, 4.4}, {0.9, 0.1}));
+  return def;
+}
+
+TEST(NavigateTest, GpsRobotPlansAroundAUShapedTrapBetweenItAndTheGoal) {
+  sim::WorldDef def = UTrap();
+  def.robots.push_back(Robot("r", "leader", {1.0, 3.0, 0.0}));
+  TaskSpec task;
+  task.type = "navigate";
+  task.goal = sim::Vec2{8.0, 3.0};
+  task.goal_radius = 0.3;
+  task.time_limit = 40;
+  task.map = std::make_shared<const GridMap>(def);
+  NavigateBehavior nav;
+  double deepest = 0;  // m the robot got past the U's mouth (x = 3.3) inside it
+  const auto result = RunTask(def, 5, nav, task, {0}, 45, [&](const sim::World& w, const sim::SensorSystem&) {
+    const sim::Pose2 p = w.Bodies()[w.RobotBody(0)].pose;
+    if (p.y > 1.7 && p.y < 4.3) deepest = std::max(deepest, p.x - 3.3);
+  });
+  ASSERT_EQ(result.status.state, BehaviorState::kDone) << result.status.reason;
+  EXPECT_LT(Dist(result.final_poses[0], {8.0, 3.0}), 0.3);
+  // Around an arm (~9 m at 0.5 m/s), not into the U and out again.
+  EXPECT_LT(deepest, 0.3);
+  EXPECT_LT(result.end_time, 30.0);
+  EXPECT_GE(nav.Plans(0), 1);
+}
+
+TEST(NavigateTest, ReplansThroughTheOtherGapWhenARobotBlocksTheNearOne) {
+  // A wall across the arena with two gaps: the near one (0.9 m, on the
+  // straight way) has a robot standing in it that the map does not know;
+  // the far one (1.2 m) is 2.6 m off the straight way.
+  sim::WorldDef def = Arena(8, 6);
+  def.obstacles.push_back(Block("south", {4.0, 1.0}, {0.1, 1.0}));        // y 0 .. 2.0
+  def.obstacles.push_back(Block("middle", {4.0, 3.4}, {0.1, 0.5}));       // y 2.9 .. 3.9
+  def.obstacles.push_back(Block("north", {4.0, 5.55}, {0.1, 0.45}));      // y 5.1 .. 6.0
+  def.robots.push_back(Robot("r", "leader", {1.0, 1.0, 0.0}));
+  def.robots.push_back(Robot("stone", "leader", {4.0, 2.45, 0.0}));       // idle, in the near gap
+  // The straight way from (1, 1) to (7, 2.45) is hidden by the south wall:
+  // the plan goes through the near gap, where the idle robot stands.
+  TaskSpec task;
+  task.type = "navigate";
+  task.goal = sim::Vec2{7.0, 2.45};
+  task.goal_radius = 0.3;
+  task.time_limit = 50;
+  task.map = std::make_shared<const GridMap>(def);
+  NavigateBehavior nav;
+  bool far_gap = false;
+  const auto result = RunTask(def, 9, nav, task, {0}, 55, [&](const sim::World& w, const sim::SensorSystem&) {
+    const sim::Pose2 p = w.Bodies()[w.RobotBody(0)].pose;
+    if (std::abs(p.x - 4.0) < 0.15 && p.y > 3.9 && p.y < 5.1) far_gap = true;
+  });
+  ASSERT_EQ(result.status.state, BehaviorState::kDone) << result.status.reason;
+  EXPECT_LT(Dist(result.final_poses[0], {7.0, 2.45}), 0.3);
+  EXPECT_TRUE(far_gap);
+  EXPECT_GE(nav.Plans(0), 2);  // the first plan, and one around the robot in the way
 }
 
 TEST(NavigateTest, LeaderAndFollowerWithoutGpsBothReachTheirGoals) {
