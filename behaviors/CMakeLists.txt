@@ -17,6 +17,8 @@ add_library(coalesce_behaviors STATIC
   live_visibility.cc
   comm_channel.cc
   task_manager_plan.cc
+  task_jams.cc
+  jam_monitor.cc
 )
 target_link_libraries(coalesce_behaviors PUBLIC coalesce_sim coalesce_allocation)
 add_library(coalesce::behaviors ALIAS coalesce_behaviors)

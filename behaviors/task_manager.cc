@@ -180,6 +180,7 @@ TaskManager::TaskManager(const sim::WorldDef& def, allocation::Problem problem,
   // and obstacles never move).
   map_ = std::make_shared<const GridMap>(def_);
   for (TaskSpec& spec : specs_) spec.map = map_;
+  jams_ = JamMonitor(options_.jams);
   for (const allocation::Task& t : problem_.tasks) {
     TaskRecord r;
     r.id = t.id;
@@ -416,6 +417,7 @@ void TaskManager::Step(double time, const std::vector<sim::BodyState>& bodies,
       ++it;
     }
   }
+  WatchJams(time, bodies, robot_body, sensors);  // jams: report, yield
   ApplyProbes();  // faults: a suspect's wheels follow the drive probe
 }
 

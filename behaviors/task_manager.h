@@ -17,6 +17,7 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,7 @@
 #include "allocation/tree.h"
 #include "behaviors/comm_channel.h"
 #include "behaviors/fault_monitor.h"
+#include "behaviors/jam_monitor.h"
 #include "behaviors/task_behavior.h"
 #include "sim/sensors.h"
 #include "sim/world.h"
@@ -88,6 +90,7 @@ struct TaskManagerOptions {
   allocation::Tree params;
   double reannounce_every = 5;  // s: a task nobody could take is announced again
   FaultMonitorOptions faults;   // off unless faults.enabled
+  JamOptions jams;              // jam watch and yield rule (behaviors/jam_monitor.h)
   // Who hears a coalition's messages (behaviors/comm_channel.h): members
   // within comm device range of the sender, or every member.
   MessageReach messages = MessageReach::kCommRange;
@@ -139,6 +142,8 @@ class TaskManager {
   // Whether robot `robot` was found faulty (it is never allocated again).
   bool Failed(int robot) const;
   TaskCounts Counts() const;
+  // Jams detected so far (behaviors/task_jams.cc), in detection order.
+  const std::vector<JamRecord>& Jams() const { return jams_.Jams(); }
 
  private:
   struct Running {
@@ -187,6 +192,12 @@ class TaskManager {
   // task is judged; true while the probes run (the task is not judged yet).
   // A member found stalled is repaired like any fault (MonitorFaults).
   bool DiagnoseFailure(double time, const Running& run, const sim::RobotSensors& sensors);
+  // task_jams.cc: the jam watch over every robot, after the behaviors
+  // stepped: events, yields (a yielding member's command replaced), and no
+  // stall suspicion for a robot jammed against a dead one.
+  void WatchJams(double time, const std::vector<sim::BodyState>& bodies,
+                 const std::vector<int>& robot_body, const sim::RobotSensors& sensors);
+  void EmitJam(const JamRecord& jam, const std::string& type);
   // task_manager_plan.cc: the live pieces IQ-ASyMTRe needs.
   // The round's visibility query, from the sensors' models and the world now.
   // `snapshot` is the round's problem (its robots' devices after faults).
@@ -246,6 +257,8 @@ class TaskManager {
   std::vector<int> enables_;                // per task: the task it is a precondition of, -1
   std::vector<int> waits_on_;               // per task: the plan step task it waits on, -1
   bool plan_round_due_ = false;             // a precondition finished: run a round now
+  JamMonitor jams_{JamOptions{}};           // set from options_.jams at construction
+  std::set<int> jam_end_reported_;          // jam ids whose jam_ended event went out
 };
 
 }  // namespace coalesce::behaviors

@@ -49,7 +49,8 @@ target_compile_definitions(cli_run_tests PRIVATE COALESCE_SOURCE_DIR="${PROJECT_
 coalesce_test(cli_bad_input_tests SOURCES cli/bad_input_test.cc LIBS coalesce_cli)
 target_compile_definitions(cli_bad_input_tests PRIVATE COALESCE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 coalesce_test(sim_sensor_tests SOURCES sim/sensors_test.cc sim/spatial_index_test.cc sim/rng_test.cc LIBS coalesce_sim)
-coalesce_test(behaviors_tests SOURCES behaviors/wander_test.cc behaviors/task_manager_test.cc behaviors/grid_planner_test.cc LIBS coalesce_behaviors)
+coalesce_test(behaviors_tests SOURCES behaviors/wander_test.cc behaviors/task_manager_test.cc behaviors/grid_planner_test.cc
+  behaviors/jam_monitor_test.cc LIBS coalesce_behaviors)
 coalesce_test(allocation_tests
   SOURCES allocation/model_test.cc allocation/requirements_test.cc allocation/visibility_test.cc
           allocation/optimal_test.cc allocation/optimal_ilp_test.cc allocation/contract_test.cc
@@ -68,7 +69,8 @@ coalesce_test(hierarchical_file_tests SOURCES allocation/hierarchical_file_test.
 coalesce_test(iq_asymtre_tests SOURCES allocation/iq_asymtre_test.cc LIBS coalesce_allocation)
 coalesce_test(iq_asymtre_files_tests SOURCES allocation/iq_asymtre_files_test.cc LIBS coalesce_cli)
 target_compile_definitions(iq_asymtre_files_tests PRIVATE COALESCE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-coalesce_test(behaviors_nav_tests SOURCES behaviors/navigate_test.cc behaviors/find_entity_test.cc LIBS coalesce_behaviors)
+coalesce_test(behaviors_nav_tests SOURCES behaviors/navigate_test.cc behaviors/find_entity_test.cc
+  behaviors/jam_live_test.cc LIBS coalesce_behaviors)
 coalesce_test(behaviors_fault_tests SOURCES behaviors/faults_test.cc LIBS coalesce_behaviors)
 coalesce_test(cli_faults_tests SOURCES cli/faults_run_test.cc LIBS coalesce_cli)
 coalesce_test(cli_box_push_roles_tests SOURCES cli/box_push_roles_test.cc LIBS coalesce_cli)

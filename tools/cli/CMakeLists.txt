@@ -3,6 +3,7 @@
 add_library(coalesce_cli STATIC
   yaml_reader.cc
   scenario_loader.cc
+  monitor_keys.cc
   run_expectations.cc
   world_loader.cc
   problem_loader.cc

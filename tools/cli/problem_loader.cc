@@ -23,7 +23,8 @@ using allocation::Task;
 // ignored by `coalesce allocate`.
 const std::vector<std::string> kScenarioKeys = {
     "world", "engine", "seed", "duration", "run", "objects", "obstacles", "arena",
-    "physics", "faults", "controllers", "render", "description", "script", "record"};
+    "physics", "faults", "controllers", "render", "description", "script", "record",
+    "fault_monitor", "jams"};
 // Task keys that belong to the task's behavior in a scenario (ignored here).
 const std::vector<std::string> kBehaviorTaskKeys = {"target", "distance", "area",   "radius",
                                                     "deadline", "goal",   "route",  "objects",

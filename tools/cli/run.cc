@@ -172,7 +172,9 @@ Run::Run(const LoadedScenario& scenario, RunOptions options)
     topts.method = method_;
     topts.params = params_;
     topts.reannounce_every = settings_.reannounce_every;
+    topts.faults = settings_.fault_monitor;  // thresholds: scenario key fault_monitor
     topts.faults.enabled = settings_.has_faults;  // faults: the coalition watches for them
+    topts.jams = settings_.jams;
     topts.messages = settings_.messages_everyone ? behaviors::MessageReach::kEveryone
                                                  : behaviors::MessageReach::kCommRange;
     tasks_ = std::make_unique<behaviors::TaskManager>(settings_.world, problem->problem,

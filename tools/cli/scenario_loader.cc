@@ -8,6 +8,7 @@
 #include <sstream>
 #include <string>
 
+#include "tools/cli/monitor_keys.h"
 #include "tools/cli/run_expectations.h"
 #include "tools/cli/world_loader.h"
 
@@ -440,6 +441,7 @@ Scenario ReadScenario(std::unique_ptr<Document> doc) {
     if (auto m = a->Find("messages")) s.messages_everyone = m->OneOf({"comm", "everyone"}) == "everyone";
   }
   if (auto f = root.Find("faults")) ReadFaults(*f, s);
+  ReadMonitorKeys(root, &s.fault_monitor, &s.jams);  // fault_monitor, jams
   if (auto e = root.Find("expect")) ReadExpectations(*e, s);
   s.doc = std::move(doc);
   return s;
@@ -452,7 +454,7 @@ const std::vector<std::string>& ScenarioKeys() {
     std::vector<std::string> k = {"name",       "description", "world",  "engine", "seed",
                                   "duration",   "robot_types", "robots", "controllers",
                                   "script",     "render",      "record", "expect",
-                                  "faults"};
+                                  "faults",     "fault_monitor", "jams"};
     for (const std::string& w : WorldKeys()) k.push_back(w);
     for (const std::string& a : AllocationKeys()) k.push_back(a);
     std::vector<std::string> unique;

@@ -12,6 +12,8 @@
 #include <vector>
 
 #include "allocation/tree.h"
+#include "behaviors/fault_monitor.h"
+#include "behaviors/jam_monitor.h"
 #include "behaviors/task_behavior.h"
 #include "sim/world_def.h"
 #include "tools/cli/yaml_reader.h"
@@ -98,6 +100,9 @@ struct Scenario {
   std::vector<FaultSpec> faults;
   bool has_faults = false;
   bool messages_everyone = false;    // allocation.messages: everyone (else comm device range)
+  // Scenario keys fault_monitor and jams (tools/cli/monitor_keys.h).
+  behaviors::FaultMonitorOptions fault_monitor;
+  behaviors::JamOptions jams;
 };
 
 // The top-level keys a scenario may hold.

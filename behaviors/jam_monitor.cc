@@ -1,0 +1,217 @@
+#include "behaviors/jam_monitor.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <set>
+#include <tuple>
+
+namespace coalesce::behaviors {
+namespace {
+
+// Within this distance [m] of its retreat point a yielding member holds.
+constexpr double kAtRetreat = 0.15;
+// How far [m] a yielding member steps aside of the line from the jam place
+// once backed off: more than a body and its clearance (0.2 + 0.15 m) each
+// side of a robot coming through.
+constexpr double kAside = 1.0;
+
+sim::Vec2 At(const sim::Pose2& p) { return {p.x, p.y}; }
+
+int Find(std::vector<int>& parent, int i) {
+  while (parent[i] != i) i = parent[i] = parent[parent[i]];
+  return i;
+}
+
+}  // namespace
+
+bool JamMonitor::Stuck(int robot) const {
+  const std::deque<Sample>& s = samples_[robot];
+  if (s.empty() || s.back().time - s.front().time < options_.window - 1e-9) return false;
+  for (const Sample& x : s) {
+    if (sim::Norm(x.position - s.back().position) >= options_.progress) return false;
+  }
+  return true;
+}
+
+bool JamMonitor::MostlyTrying(int robot) const {
+  const std::deque<Sample>& s = samples_[robot];
+  const auto trying = std::count_if(s.begin(), s.end(), [](const Sample& x) { return x.trying; });
+  return !s.empty() && 2 * trying >= static_cast<long>(s.size());
+}
+
+bool JamMonitor::Yielding(int robot) const {
+  if (robot < 0 || robot >= static_cast<int>(now_.size())) return false;
+  const auto it = yields_.find(now_[robot].task);
+  return it != yields_.end() && it->second.retreat.count(robot) > 0;
+}
+
+bool JamMonitor::BlockedByDead(int robot) const {
+  for (int j : open_) {
+    const JamRecord& jam = jams_[j];
+    if (jam.cause == "dead_robot" && !now_[robot].failed &&
+        std::find(jam.robots.begin(), jam.robots.end(), robot) != jam.robots.end())
+      return true;
+  }
+  return false;
+}
+
+WheelCommand JamMonitor::YieldCommand(int robot, const sim::RobotReadings& readings,
+                                      const MotionLimits& limits) const {
+  const Yield& y = yields_.at(now_[robot].task);
+  const sim::Vec2 rel = sim::ToBody(now_[robot].pose, y.retreat.at(robot));
+  const double distance = sim::Norm(rel);
+  if (distance < kAtRetreat) return {};
+  const ObstacleScan scan = CollectObstacles(readings);
+  const SteerChoice choice = ChooseSector(scan, std::atan2(rel.y, rel.x), limits, 0);
+  return SteerCommand(choice, distance, limits);
+}
+
+void JamMonitor::UpdateOpenJams(double time, const std::vector<JamRobot>& robots) {
+  auto running = [&](int task) {
+    return std::any_of(robots.begin(), robots.end(), [&](const JamRobot& r) { return r.task == task; });
+  };
+  for (auto it = open_.begin(); it != open_.end();) {
+    JamRecord& jam = jams_[*it];
+    bool ended = false;
+    if (jam.goes_on >= 0) {
+      // A yield ends when the coalition that goes on is through (all its
+      // members clear of the jam place), gone, or the yield timed out.
+      bool through = true;
+      for (size_t r = 0; r < robots.size(); ++r) {
+        if (robots[r].task == jam.goes_on && sim::Norm(At(robots[r].pose) - jam.place) < options_.clear)
+          through = false;
+      }
+      const double since = yields_.count(jam.yielding.front()) ? yields_[jam.yielding.front()].since : time;
+      ended = through || !running(jam.goes_on) || time - since > options_.timeout;
+      if (ended) {
+        jam.resolution = "yield";
+        for (int t : jam.yielding) yields_.erase(t);
+      }
+    } else {
+      // Without a rule it lasts while a driven robot of it still stands.
+      ended = std::none_of(jam.robots.begin(), jam.robots.end(), [&](int r) {
+        return robots[r].task >= 0 && !robots[r].failed && Stuck(r);
+      });
+      if (ended) jam.resolution = "dissolved";
+    }
+    if (ended) {
+      jam.end = time;
+      it = open_.erase(it);
+    } else {
+      ++it;
+    }
+  }
+  // A yielding coalition whose task ended yields no more.
+  for (auto it = yields_.begin(); it != yields_.end();) {
+    it = running(it->first) ? std::next(it) : yields_.erase(it);
+  }
+}
+
+void JamMonitor::StartYield(double time, int jam, const std::vector<JamRobot>& robots) {
+  const JamRecord& record = jams_[jam];
+  for (int task : record.yielding) {
+    Yield y;
+    y.jam = jam;
+    y.since = time;
+    // Members nearest the jam place first: each backs off straight away from
+    // it and then steps aside, alternately left and right of that line, so
+    // the waiting members leave the way through free instead of standing
+    // in a row across it.
+    std::vector<std::pair<double, int>> near;
+    for (size_t r = 0; r < robots.size(); ++r) {
+      if (robots[r].task == task) near.push_back({sim::Norm(At(robots[r].pose) - record.place), static_cast<int>(r)});
+    }
+    std::sort(near.begin(), near.end());
+    for (size_t k = 0; k < near.size(); ++k) {
+      const int r = near[k].second;
+      const sim::Vec2 at = At(robots[r].pose);
+      const double d = near[k].first;
+      if (d >= options_.backoff + kAside) {
+        y.retreat[r] = at;  // far enough already: waits where it is
+        continue;
+      }
+      // A member on the place itself backs up.
+      const sim::Vec2 dir = d > 1e-6 ? (1.0 / d) * (at - record.place)
+                                     : sim::Vec2{-std::cos(robots[r].pose.theta), -std::sin(robots[r].pose.theta)};
+      const sim::Vec2 side = (k % 2 == 0 ? kAside : -kAside) * sim::Vec2{-dir.y, dir.x};
+      y.retreat[r] = record.place + options_.backoff * dir + side;
+    }
+    yields_[task] = y;
+  }
+}
+
+std::vector<JamRecord> JamMonitor::Observe(double time, const std::vector<JamRobot>& robots) {
+  std::vector<JamRecord> detected;
+  if (!options_.enabled) return detected;
+  const int n = static_cast<int>(robots.size());
+  samples_.resize(n);
+  now_ = robots;
+  for (int r = 0; r < n; ++r) {
+    std::deque<Sample>& s = samples_[r];
+    s.push_back({time, At(robots[r].pose), robots[r].trying});
+    // Keep one sample at or before the window's start, so a full window spans it.
+    while (s.size() > 1 && s[1].time <= time - options_.window + 1e-9) s.pop_front();
+  }
+  UpdateOpenJams(time, robots);
+  std::vector<char> busy(n, 0);  // in an open jam, or yielding: not jammed again
+  for (int j : open_) {
+    for (int r : jams_[j].robots) busy[r] = 1;
+  }
+  for (int r = 0; r < n; ++r) {
+    if (yields_.count(robots[r].task)) busy[r] = 1;
+  }
+  std::vector<int> parent(n);
+  std::iota(parent.begin(), parent.end(), 0);
+  std::vector<char> jammed(n, 0);
+  auto driven = [&](int r) { return robots[r].task >= 0 && !robots[r].failed; };
+  for (int i = 0; i < n; ++i) {
+    for (int k = i + 1; k < n; ++k) {
+      if (busy[i] || busy[k]) continue;
+      if (robots[i].task >= 0 && robots[i].task == robots[k].task) continue;
+      const double gap = sim::Norm(At(robots[i].pose) - At(robots[k].pose)) -
+                         robots[i].radius - robots[k].radius;
+      if (gap > options_.proximity || !Stuck(i) || !Stuck(k)) continue;
+      if (!(driven(i) && MostlyTrying(i)) && !(driven(k) && MostlyTrying(k))) continue;
+      parent[Find(parent, i)] = Find(parent, k);
+      jammed[i] = jammed[k] = 1;
+    }
+  }
+  std::map<int, std::vector<int>> clusters;  // root -> robots, ascending
+  for (int r = 0; r < n; ++r) {
+    if (jammed[r]) clusters[Find(parent, r)].push_back(r);
+  }
+  for (const auto& [root, members] : clusters) {
+    JamRecord jam;
+    jam.id = static_cast<int>(jams_.size()) + 1;
+    jam.detected_at = time;
+    jam.start = time - options_.window;
+    jam.robots = members;
+    for (int r : members) jam.place = jam.place + (1.0 / members.size()) * At(robots[r].pose);
+    const bool dead = std::any_of(members.begin(), members.end(), [&](int r) { return robots[r].failed; });
+    const bool idle = std::any_of(members.begin(), members.end(), [&](int r) { return robots[r].task < 0; });
+    jam.cause = dead ? "dead_robot" : idle ? "idle_robot" : "robots";
+    if (jam.cause == "robots") {
+      // The yield rule: task priority (higher first), then robot id.
+      std::vector<int> order = members;
+      std::sort(order.begin(), order.end(), [&](int a, int b) {
+        return std::make_tuple(-robots[a].priority, robots[a].id) <
+               std::make_tuple(-robots[b].priority, robots[b].id);
+      });
+      jam.goes_on = robots[order.front()].task;
+      std::set<int> yielding;
+      for (int r : order) {
+        if (robots[r].task != jam.goes_on && robots[r].can_yield) yielding.insert(robots[r].task);
+      }
+      jam.yielding.assign(yielding.begin(), yielding.end());
+      if (jam.yielding.empty()) jam.goes_on = -1;
+    }
+    jams_.push_back(jam);
+    open_.push_back(static_cast<int>(jams_.size()) - 1);
+    if (!jams_.back().yielding.empty()) StartYield(time, static_cast<int>(jams_.size()) - 1, robots);
+    detected.push_back(jams_.back());
+  }
+  return detected;
+}
+
+}  // namespace coalesce::behaviors

@@ -1,0 +1,94 @@
+// Jams in the live loop, in physics: a healthy robot blocked behind a dead
+// one in a corridor is reported as jammed against the dead robot and is not
+// found faulty itself (issue 13: it was flagged as a fault).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "behaviors/task_manager.h"
+#include "tests/behaviors/nav_harness.h"
+
+namespace coalesce::behaviors {
+namespace {
+
+using testing::Block;
+using testing::Live;
+
+// A 10 m x 3 m arena whose middle is a corridor 1.0 m wide (y 1.0 .. 2.0,
+// x 3 .. 7); robots a and b (gps) at the west end; one navigate task to the
+// east end needing gps. a takes it, its drive dies in the corridor, b takes
+// over and finds a in the way: no room to pass.
+Live Corridor() {
+  Live l;
+  l.def.arena.width = 10;
+  l.def.arena.height = 3;
+  l.def.obstacles = {Block("south", {5.0, 0.5}, {2.0, 0.5}), Block("north", {5.0, 2.5}, {2.0, 0.5})};
+  l.def.robot_types["gps_bot"] = testing::RoundRobot("gps_bot", true);
+  l.def.robots = {testing::Robot("a", "gps_bot", {1.5, 1.5, 0}), testing::Robot("b", "gps_bot", {0.6, 2.4, 0})};
+  allocation::ResourceKind gps;
+  gps.name = "gps";
+  l.problem.space.kinds = {gps};
+  allocation::FinishResourceSpace(l.problem.space);
+  l.problem.robots = testing::AllocationRobots(l.def, l.problem.space, true);
+  allocation::Task task;
+  task.id = "go";
+  task.type = "navigate";
+  task.value = 10;
+  task.arrival = 0.5;
+  allocation::Need need;
+  need.kind = "gps";
+  task.needs = {need};
+  l.problem.tasks = {task};
+  TaskSpec spec;
+  spec.id = "go";
+  spec.type = "navigate";
+  spec.goal = sim::Vec2{9.0, 1.5};
+  spec.goal_radius = 0.3;
+  spec.time_limit = 30;
+  l.specs = {spec};
+  return l;
+}
+
+TEST(JamLiveTest, ARobotBlockedBehindADeadOneIsJammedNotFaulty) {
+  Live l = Corridor();
+  testing::LiveLoop loop(l.def, 3);
+  TaskManagerOptions options;
+  options.method = "optimal";
+  options.faults.enabled = true;
+  TaskManager manager(l.def, l.problem, l.specs, options);
+  bool stopped = false;
+  int victim = -1;
+  // a's drive dies once it is 1.5 m into the corridor.
+  auto inject = [&](double t) {
+    if (stopped) return;
+    for (int r = 0; r < 2; ++r) {
+      if (manager.DrivingTask(r) >= 0 && loop.RobotPose(r).x > 4.5) {
+        loop.World().SetRobotEnabled(r, false);
+        manager.NoteInjectedFault(t, r, "stop");
+        stopped = true;
+        victim = r;
+      }
+    }
+  };
+  const std::vector<TaskEvent> events = loop.Run(manager, static_cast<int>(32 / l.def.physics.time_step), inject);
+  ASSERT_TRUE(stopped);
+  const int healthy = 1 - victim;
+  EXPECT_TRUE(manager.Failed(victim));
+  EXPECT_FALSE(manager.Failed(healthy));
+  EXPECT_EQ(manager.Counts().faults_detected, 1);
+  // The healthy robot drove up to the dead one and was reported jammed
+  // against it.
+  bool jam = false;
+  for (const JamRecord& j : manager.Jams()) {
+    jam = jam || (j.cause == "dead_robot" && j.robots == std::vector<int>{0, 1});
+  }
+  EXPECT_TRUE(jam);
+  EXPECT_LT(std::hypot(loop.RobotPose(healthy).x - loop.RobotPose(victim).x,
+                       loop.RobotPose(healthy).y - loop.RobotPose(victim).y),
+            2.5);
+}
+
+}  // namespace
+}  // namespace coalesce::behaviors

@@ -1,0 +1,156 @@
+// The jam monitor on scripted positions: a standstill at close range between
+// two coalitions is a jam from the start of the standstill, the yield rule
+// picks by task priority then robot id, the yielders back off until the
+// other coalition is through, and a robot pressed against a dead one is
+// blocked, not a jam to resolve.
+#include "behaviors/jam_monitor.h"
+
+#include <gtest/gtest.h>
+
+#include <vector>
+
+namespace coalesce::behaviors {
+namespace {
+
+constexpr double kStep = 0.1;  // s between observations
+
+JamRobot At(const std::string& id, double x, double y, int task, double priority = 0) {
+  JamRobot r;
+  r.id = id;
+  r.pose = {x, y, 0};
+  r.radius = 0.2;
+  r.task = task;
+  r.priority = priority;
+  r.trying = true;
+  r.can_yield = true;
+  return r;
+}
+
+// Observes `robots` unchanged from `from` for `seconds`; returns the jams
+// detected and sets `*at` to the first detection time.
+std::vector<JamRecord> Hold(JamMonitor& m, const std::vector<JamRobot>& robots, double from,
+                            double seconds, double* at = nullptr) {
+  std::vector<JamRecord> all;
+  for (double t = from; t < from + seconds - 1e-9; t += kStep) {
+    for (const JamRecord& j : m.Observe(t, robots)) {
+      if (all.empty() && at != nullptr) *at = t;
+      all.push_back(j);
+    }
+  }
+  return all;
+}
+
+TEST(JamMonitorTest, HeadOnStandstillIsOneJamFromTheStartOfTheStandstill) {
+  JamMonitor m(JamOptions{});
+  // Bodies 0.1 m apart (centres 0.5 m), neither moving, both told to move.
+  const std::vector<JamRobot> robots = {At("w1", 5.0, 3.0, 0), At("e1", 5.5, 3.0, 1)};
+  double at = -1;
+  const std::vector<JamRecord> jams = Hold(m, robots, 0.0, 6.0, &at);
+  ASSERT_EQ(jams.size(), 1u);
+  EXPECT_NEAR(at, 3.0, kStep + 1e-9);  // the window
+  EXPECT_NEAR(jams[0].start, at - 3.0, 1e-9);
+  EXPECT_EQ(jams[0].robots, (std::vector<int>{0, 1}));
+  EXPECT_EQ(jams[0].cause, "robots");
+  EXPECT_NEAR(jams[0].place.x, 5.25, 1e-9);
+  EXPECT_NEAR(jams[0].place.y, 3.0, 1e-9);
+}
+
+TEST(JamMonitorTest, YieldRuleGoesByTaskPriorityThenRobotId) {
+  {
+    // Equal priority: "e1" < "w1", so e1's coalition goes on and w1 yields.
+    JamMonitor m(JamOptions{});
+    const std::vector<JamRecord> jams = Hold(m, {At("w1", 5.0, 3.0, 0), At("e1", 5.5, 3.0, 1)}, 0, 4);
+    ASSERT_EQ(jams.size(), 1u);
+    EXPECT_EQ(jams[0].goes_on, 1);
+    EXPECT_EQ(jams[0].yielding, (std::vector<int>{0}));
+    EXPECT_TRUE(m.Yielding(0));
+    EXPECT_FALSE(m.Yielding(1));
+  }
+  {
+    // w1's task has the higher priority: e1 yields despite its id.
+    JamMonitor m(JamOptions{});
+    const std::vector<JamRecord> jams =
+        Hold(m, {At("w1", 5.0, 3.0, 0, 2.0), At("e1", 5.5, 3.0, 1, 1.0)}, 0, 4);
+    ASSERT_EQ(jams.size(), 1u);
+    EXPECT_EQ(jams[0].goes_on, 0);
+    EXPECT_TRUE(m.Yielding(1));
+    EXPECT_FALSE(m.Yielding(0));
+  }
+}
+
+TEST(JamMonitorTest, YieldLastsUntilTheOtherCoalitionIsThrough) {
+  JamOptions o;
+  JamMonitor m(o);
+  std::vector<JamRobot> robots = {At("w1", 5.0, 3.0, 0, 2.0), At("e1", 5.5, 3.0, 1)};
+  Hold(m, robots, 0, 4);
+  ASSERT_TRUE(m.Yielding(1));
+  // w1 drives on east past the place: the yield holds while it is nearer
+  // than `clear` to the jam place (5.25, 3) and ends once it is beyond.
+  double t = 4;
+  for (; robots[0].pose.x < 5.25 + o.clear - 0.2; t += kStep) {
+    robots[0].pose.x += 0.05;
+    m.Observe(t, robots);
+    ASSERT_TRUE(m.Yielding(1)) << "at x = " << robots[0].pose.x;
+  }
+  robots[0].pose.x += 0.5;
+  m.Observe(t, robots);
+  EXPECT_FALSE(m.Yielding(1));
+  ASSERT_EQ(m.Jams().size(), 1u);
+  EXPECT_EQ(m.Jams()[0].resolution, "yield");
+  EXPECT_NEAR(m.Jams()[0].end, t, 1e-9);
+}
+
+TEST(JamMonitorTest, TheYieldingMemberBacksOffAwayFromTheJamPlace) {
+  JamMonitor m(JamOptions{});
+  std::vector<JamRobot> robots = {At("w1", 5.0, 3.0, 0), At("e1", 5.5, 3.0, 1)};
+  robots[0].pose.theta = 0;  // w1 faces the jam place (east), must go west
+  Hold(m, robots, 0, 4);
+  ASSERT_TRUE(m.Yielding(0));
+  sim::RobotReadings none;  // no range readings: nothing to avoid
+  const WheelCommand c = m.YieldCommand(0, none, MotionLimits{});
+  // The retreat point lies behind it: it turns (wheels opposite) or reverses,
+  // never drives on toward the other robot.
+  EXPECT_LT(c.left + c.right, 1e-9);
+}
+
+TEST(JamMonitorTest, NoJamWithinOneCoalitionOrWhenNobodyIsToldToMove) {
+  {
+    JamMonitor m(JamOptions{});
+    EXPECT_TRUE(Hold(m, {At("a", 5.0, 3.0, 0), At("b", 5.5, 3.0, 0)}, 0, 6).empty());
+  }
+  {
+    JamMonitor m(JamOptions{});
+    std::vector<JamRobot> robots = {At("a", 5.0, 3.0, 0), At("b", 5.5, 3.0, 1)};
+    for (JamRobot& r : robots) r.trying = false;  // both waiting on purpose
+    EXPECT_TRUE(Hold(m, robots, 0, 6).empty());
+  }
+  {
+    JamMonitor m(JamOptions{});  // 0.6 m apart: not close
+    EXPECT_TRUE(Hold(m, {At("a", 5.0, 3.0, 0), At("b", 6.0, 3.0, 1)}, 0, 6).empty());
+  }
+}
+
+TEST(JamMonitorTest, ARobotPressedAgainstADeadOneIsBlockedNotYielding) {
+  JamMonitor m(JamOptions{});
+  std::vector<JamRobot> robots = {At("dead", 5.0, 3.0, -1), At("b", 5.45, 3.0, 1)};
+  robots[0].failed = true;
+  robots[0].trying = false;
+  const std::vector<JamRecord> jams = Hold(m, robots, 0, 4);
+  ASSERT_EQ(jams.size(), 1u);
+  EXPECT_EQ(jams[0].cause, "dead_robot");
+  EXPECT_EQ(jams[0].goes_on, -1);
+  EXPECT_TRUE(m.BlockedByDead(1));
+  EXPECT_FALSE(m.BlockedByDead(0));
+  EXPECT_FALSE(m.Yielding(1));
+  // b backs away: the jam dissolves and b is no longer blocked.
+  double t = 4;
+  for (int k = 0; k < 40; ++k, t += kStep) {
+    robots[1].pose.x += 0.05;
+    m.Observe(t, robots);
+  }
+  EXPECT_FALSE(m.BlockedByDead(1));
+  EXPECT_EQ(m.Jams()[0].resolution, "dissolved");
+}
+
+}  // namespace
+}  // namespace coalesce::behaviors
