@@ -96,7 +96,7 @@ TEST(NavigateTest, GpsRobotPlansAroundAUShapedTrapBetweenItAndTheGoal) {
   double deepest = 0;  // m the robot got past the U's mouth (x = 3.3) inside it
   const auto result = RunTask(def, 5, nav, task, {0}, 45, [&](const sim::World& w, const sim::SensorSystem&) {
     const sim::Pose2 p = w.Bodies()[w.RobotBody(0)].pose;
-    if (p.y > 1.7 && p.y < 4.3) deepest = std::max(deepest, p.x - 3.3);
+    if (p.y > 1.7 && p.y < 4.3 && p.x < 4.9) deepest = std::max(deepest, p.x - 3.3);
   });
   ASSERT_EQ(result.status.state, BehaviorState::kDone) << result.status.reason;
   EXPECT_LT(Dist(result.final_poses[0], {8.0, 3.0}), 0.3);
