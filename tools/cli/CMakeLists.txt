@@ -2,6 +2,7 @@
 # world files), the subcommands and benchmarks behind the `coalesce` executable.
 add_library(coalesce_cli STATIC
   scenario_loader.cc
+  monitor_keys.cc
   run_expectations.cc
   problem_loader.cc
   expectations.cc

@@ -11,6 +11,7 @@
 #include "behaviors/controller_registry.h"
 #include "behaviors/task_registry.h"
 #include "sim/world_file.h"
+#include "tools/cli/monitor_keys.h"
 #include "tools/cli/reference.h"
 #include "tools/cli/run_expectations.h"
 
@@ -485,6 +486,7 @@ Scenario ReadScenario(std::unique_ptr<Document> doc) {
     if (auto m = a->Find("messages")) s.messages_everyone = m->OneOf({"comm", "everyone"}) == "everyone";
   }
   if (auto f = root.Find("faults")) ReadFaults(*f, s);
+  ReadMonitorKeys(root, &s.fault_monitor, &s.jams);  // fault_monitor, jams
   if (auto e = root.Find("expect")) ReadExpectations(*e, s);
   s.doc = std::move(doc);
   return s;
@@ -497,7 +499,7 @@ const std::vector<std::string>& ScenarioKeys() {
     std::vector<std::string> k = {"name",       "description", "world",  "engine", "seed",
                                   "duration",   "robot_types", "robots", "controllers",
                                   "script",     "render",      "record", "expect",
-                                  "faults"};
+                                  "faults",     "fault_monitor", "jams"};
     for (const std::string& w : WorldKeys()) k.push_back(w);
     for (const std::string& a : AllocationKeys()) k.push_back(a);
     std::vector<std::string> unique;

@@ -13,6 +13,8 @@
 #include <vector>
 
 #include "allocation/tree.h"
+#include "behaviors/fault_monitor.h"
+#include "behaviors/jam_monitor.h"
 #include "behaviors/task_behavior.h"
 #include "sim/world_def.h"
 #include "sim/yaml_file.h"
@@ -105,6 +107,9 @@ struct Scenario {
   std::vector<FaultSpec> faults;
   bool has_faults = false;
   bool messages_everyone = false;    // allocation.messages: everyone (else comm device range)
+  // Scenario keys fault_monitor and jams (tools/cli/monitor_keys.h).
+  behaviors::FaultMonitorOptions fault_monitor;
+  behaviors::JamOptions jams;
 };
 
 // The top-level keys a scenario may hold.
