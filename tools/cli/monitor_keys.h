@@ -10,9 +10,11 @@
 
 #include "behaviors/fault_monitor.h"
 #include "behaviors/jam_monitor.h"
-#include "tools/cli/yaml_reader.h"
+#include "sim/yaml_file.h"
 
 namespace coalesce::cli {
+
+using sim::Node;
 
 // Reads `root`'s fault_monitor and jams keys, when present, into the options;
 // bad input throws LoadError naming the key.
