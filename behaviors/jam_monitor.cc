@@ -88,6 +88,12 @@ void JamMonitor::UpdateOpenJams(double time, const std::vector<JamRobot>& robots
         jam.resolution = "yield";
         for (int t : jam.yielding) yields_.erase(t);
       }
+    } else if (jam.cause == "dead_robot" && !jam.yielding.empty()) {
+      ended = BackedOff(jam, time) || !running(jam.yielding.front());
+      if (ended) {
+        jam.resolution = "backed_off";
+        for (int t : jam.yielding) yields_.erase(t);
+      }
     } else {
       // Without a rule it lasts while a driven robot of it still stands.
       ended = std::none_of(jam.robots.begin(), jam.robots.end(), [&](int r) {
@@ -139,6 +145,41 @@ void JamMonitor::StartYield(double time, int jam, const std::vector<JamRobot>& r
     }
     yields_[task] = y;
   }
+}
+
+void JamMonitor::StartBackOff(double time, int jam, const std::vector<JamRobot>& robots) {
+  const JamRecord& record = jams_[jam];
+  sim::Vec2 dead;
+  int count = 0;
+  for (int r : record.robots) {
+    if (robots[r].failed) dead = dead + At(robots[r].pose), ++count;
+  }
+  dead = (1.0 / count) * dead;
+  for (int task : record.yielding) {
+    Yield& y = yields_[task];
+    y.jam = jam;
+    y.since = time;
+    for (int r : record.robots) {
+      if (robots[r].task != task || robots[r].failed) continue;
+      const sim::Vec2 at = At(robots[r].pose);
+      const double d = sim::Norm(at - dead);
+      const sim::Vec2 dir = d > 1e-6 ? (1.0 / d) * (at - dead)
+                                     : sim::Vec2{-std::cos(robots[r].pose.theta), -std::sin(robots[r].pose.theta)};
+      y.retreat[r] = at + options_.dead_backoff * dir;
+    }
+  }
+}
+
+bool JamMonitor::BackedOff(const JamRecord& jam, double time) const {
+  for (int task : jam.yielding) {
+    const auto it = yields_.find(task);
+    if (it == yields_.end()) continue;
+    if (time - it->second.since > options_.timeout) return true;
+    for (const auto& [r, point] : it->second.retreat) {
+      if (sim::Norm(At(now_[r].pose) - point) >= kAtRetreat) return false;
+    }
+  }
+  return true;
 }
 
 std::vector<JamRecord> JamMonitor::Observe(double time, const std::vector<JamRobot>& robots) {
@@ -205,10 +246,19 @@ std::vector<JamRecord> JamMonitor::Observe(double time, const std::vector<JamRob
       }
       jam.yielding.assign(yielding.begin(), yielding.end());
       if (jam.yielding.empty()) jam.goes_on = -1;
+    } else if (dead) {
+      // Nobody goes on past a dead robot: its healthy navigate neighbours back away.
+      std::set<int> backing;
+      for (int r : members) {
+        if (!robots[r].failed && robots[r].can_yield) backing.insert(robots[r].task);
+      }
+      jam.yielding.assign(backing.begin(), backing.end());
     }
     jams_.push_back(jam);
-    open_.push_back(static_cast<int>(jams_.size()) - 1);
-    if (!jams_.back().yielding.empty()) StartYield(time, static_cast<int>(jams_.size()) - 1, robots);
+    const int index = static_cast<int>(jams_.size()) - 1;
+    open_.push_back(index);
+    if (jam.cause == "robots" && !jam.yielding.empty()) StartYield(time, index, robots);
+    if (jam.cause == "dead_robot" && !jam.yielding.empty()) StartBackOff(time, index, robots);
     detected.push_back(jams_.back());
   }
   return detected;

@@ -26,6 +26,12 @@
 // from the jam place (it went through), its task ended, or `timeout`
 // seconds passed. Then the yielders' behaviors drive them again.
 //
+// Against a dead robot (cause "dead_robot") nobody can go on: a healthy
+// navigate member pressed against it backs straight away from the dead
+// robot by `dead_backoff` m (resolution "backed_off" once there, or after
+// `timeout`), so that its behavior, no longer pressed against the body,
+// can steer round it. Its standstill meanwhile is no stall of its drive.
+//
 // Frames and units: world frame, metres, seconds. Reads positions, commands
 // and readings only; no engine types.
 #ifndef COALESCE_BEHAVIORS_JAM_MONITOR_H_
@@ -51,6 +57,7 @@ struct JamOptions {
   double proximity = 0.3;  // m between two bodies that counts as close
   double backoff = 2.0;    // m from the jam place a yielding member backs off to
   double clear = 1.8;      // m every robot going on must be from the jam place
+  double dead_backoff = 0.6;  // m a member pressed against a dead robot backs away: more than a body length
   double timeout = 20;     // s a yield lasts at most
 };
 
@@ -77,7 +84,8 @@ struct JamRecord {
   std::string cause;            // "robots" | "dead_robot" | "idle_robot"
   int goes_on = -1;             // task index that goes on under the yield rule, -1 none
   std::vector<int> yielding;    // task indices that yield
-  std::string resolution;       // "yield" (the rule resolved it), "dissolved", "" while open
+  std::string resolution;       // "yield" (the rule resolved it), "backed_off" (from a dead
+                                // robot), "dissolved", "" while open
 };
 
 class JamMonitor {
@@ -115,6 +123,8 @@ class JamMonitor {
   bool MostlyTrying(int robot) const;
   void UpdateOpenJams(double time, const std::vector<JamRobot>& robots);
   void StartYield(double time, int jam, const std::vector<JamRobot>& robots);
+  void StartBackOff(double time, int jam, const std::vector<JamRobot>& robots);
+  bool BackedOff(const JamRecord& jam, double time) const;
 
   JamOptions options_;
   std::vector<std::deque<Sample>> samples_;

@@ -2,7 +2,7 @@
 // two coalitions is a jam from the start of the standstill, the yield rule
 // picks by task priority then robot id, the yielders back off until the
 // other coalition is through, and a robot pressed against a dead one is
-// blocked, not a jam to resolve.
+// blocked (no stall of its own) and backs away from it.
 #include "behaviors/jam_monitor.h"
 
 #include <gtest/gtest.h>
@@ -130,26 +130,32 @@ TEST(JamMonitorTest, NoJamWithinOneCoalitionOrWhenNobodyIsToldToMove) {
   }
 }
 
-TEST(JamMonitorTest, ARobotPressedAgainstADeadOneIsBlockedNotYielding) {
+TEST(JamMonitorTest, ARobotPressedAgainstADeadOneBacksAwayFromIt) {
   JamMonitor m(JamOptions{});
   std::vector<JamRobot> robots = {At("dead", 5.0, 3.0, -1), At("b", 5.45, 3.0, 1)};
   robots[0].failed = true;
   robots[0].trying = false;
-  const std::vector<JamRecord> jams = Hold(m, robots, 0, 4);
+  const std::vector<JamRecord> jams = Hold(m, robots, 0.0, 4.0);
   ASSERT_EQ(jams.size(), 1u);
   EXPECT_EQ(jams[0].cause, "dead_robot");
-  EXPECT_EQ(jams[0].goes_on, -1);
+  EXPECT_EQ(jams[0].goes_on, -1);  // nobody goes on past a dead robot
   EXPECT_TRUE(m.BlockedByDead(1));
   EXPECT_FALSE(m.BlockedByDead(0));
-  EXPECT_FALSE(m.Yielding(1));
-  // b backs away: the jam dissolves and b is no longer blocked.
+  // b backs straight away from the dead robot (+x here) by dead_backoff.
+  ASSERT_TRUE(m.Yielding(1));
+  EXPECT_FALSE(m.Yielding(0));
+  sim::RobotReadings none;
+  const WheelCommand back = m.YieldCommand(1, none, MotionLimits{});
+  EXPECT_GT(back.left + back.right, 0) << "b faces +x, away from the dead robot: forward";
   double t = 4;
-  for (int k = 0; k < 40; ++k, t += kStep) {
+  for (int k = 0; k < 40 && m.Jams()[0].end < 0; ++k, t += kStep) {
     robots[1].pose.x += 0.05;
     m.Observe(t, robots);
   }
+  EXPECT_EQ(m.Jams()[0].resolution, "backed_off");
+  EXPECT_NEAR(robots[1].pose.x, 5.45 + JamOptions{}.dead_backoff, 0.15 + 0.05);
   EXPECT_FALSE(m.BlockedByDead(1));
-  EXPECT_EQ(m.Jams()[0].resolution, "dissolved");
+  EXPECT_FALSE(m.Yielding(1));
 }
 
 }  // namespace

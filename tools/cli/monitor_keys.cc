@@ -17,7 +17,7 @@ void ReadMonitorKeys(const Node& root, behaviors::FaultMonitorOptions* faults,
     }
   }
   if (auto j = root.Find("jams")) {
-    j->CheckKeys({"enabled", "window", "progress", "proximity", "backoff", "clear", "timeout"});
+    j->CheckKeys({"enabled", "window", "progress", "proximity", "backoff", "clear", "timeout", "dead_backoff"});
     if (auto v = j->Find("enabled")) jams->enabled = v->Bool();
     if (auto v = j->Find("window")) jams->window = v->PositiveNumber();
     if (auto v = j->Find("progress")) jams->progress = v->PositiveNumber();
@@ -25,6 +25,7 @@ void ReadMonitorKeys(const Node& root, behaviors::FaultMonitorOptions* faults,
     if (auto v = j->Find("backoff")) jams->backoff = v->PositiveNumber();
     if (auto v = j->Find("clear")) jams->clear = v->PositiveNumber();
     if (auto v = j->Find("timeout")) jams->timeout = v->PositiveNumber();
+    if (auto v = j->Find("dead_backoff")) jams->dead_backoff = v->PositiveNumber();
   }
 }
 

@@ -2,7 +2,7 @@
 //   fault_monitor: {stall_window, average, probe_time, probe_speed, silent_periods}
 //     the fault monitor's thresholds (behaviors/fault_monitor.h); whether it
 //     runs is still the `faults:` key's presence;
-//   jams: {enabled, window, progress, proximity, backoff, clear, timeout}
+//   jams: {enabled, window, progress, proximity, backoff, clear, timeout, dead_backoff}
 //     the jam watch and its yield rule (behaviors/jam_monitor.h).
 // A key left out keeps its documented default (the structs' initializers).
 #ifndef COALESCE_TOOLS_CLI_MONITOR_KEYS_H_
