@@ -73,8 +73,9 @@ struct RunOptions {
   // The controller of robot `robot` (index into the world's robots) while it
   // serves no task, in place of the file's (wander, script, idle); returning
   // null keeps the file's. Called once per robot when the run is built. It is
-  // how a program (the Python module) drives robots with its own controller
-  // without a controller registry.
+  // how a program (the Python module) drives chosen robots with a controller
+  // of its own for one run, without registering it by name
+  // (behaviors/controller_registry.h) for every scenario to use.
   std::function<std::unique_ptr<behaviors::Controller>(const cli::Scenario& scenario, int robot)>
       controller;
 };
