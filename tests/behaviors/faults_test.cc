@@ -217,27 +217,7 @@ Live MakeLive(bool b_has_gps) {
   l.def.robot_types["plain_bot"] = testing::RoundRobot("plain_bot", false);
   l.def.robots = {testing::Robot("a", "gps_bot", {1, 3, 0}),
                   testing::Robot("b", b_has_gps ? "gps_bot" : "plain_bot", {1, 1, 0})};
-  allocation::ResourceKind gps;
-  gps.name = "gps";
-  l.problem.space.kinds = {gps};
-  allocation::FinishResourceSpace(l.problem.space);
-  l.problem.robots = testing::AllocationRobots(l.def, l.problem.space);
-  allocation::Task task;
-  task.id = "go";
-  task.type = "navigate";
-  task.value = 10;
-  task.arrival = 0.5;
-  allocation::Need need;
-  need.kind = "gps";
-  task.needs = {need};
-  l.problem.tasks = {task};
-  TaskSpec spec;
-  spec.id = "go";
-  spec.type = "navigate";
-  spec.goal = sim::Vec2{7, 3};
-  spec.goal_radius = 0.3;
-  spec.time_limit = 28;
-  l.specs = {spec};
+  testing::AddGpsNavigateTask(&l, {7, 3}, 28);
   return l;
 }
 

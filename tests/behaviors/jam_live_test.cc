@@ -27,27 +27,7 @@ Live Corridor() {
   l.def.obstacles = {Block("south", {5.0, 0.5}, {2.0, 0.5}), Block("north", {5.0, 2.5}, {2.0, 0.5})};
   l.def.robot_types["gps_bot"] = testing::RoundRobot("gps_bot", true);
   l.def.robots = {testing::Robot("a", "gps_bot", {1.5, 1.5, 0}), testing::Robot("b", "gps_bot", {0.6, 2.4, 0})};
-  allocation::ResourceKind gps;
-  gps.name = "gps";
-  l.problem.space.kinds = {gps};
-  allocation::FinishResourceSpace(l.problem.space);
-  l.problem.robots = testing::AllocationRobots(l.def, l.problem.space, true);
-  allocation::Task task;
-  task.id = "go";
-  task.type = "navigate";
-  task.value = 10;
-  task.arrival = 0.5;
-  allocation::Need need;
-  need.kind = "gps";
-  task.needs = {need};
-  l.problem.tasks = {task};
-  TaskSpec spec;
-  spec.id = "go";
-  spec.type = "navigate";
-  spec.goal = sim::Vec2{9.0, 1.5};
-  spec.goal_radius = 0.3;
-  spec.time_limit = 30;
-  l.specs = {spec};
+  testing::AddGpsNavigateTask(&l, {9.0, 1.5}, 30, true);
   return l;
 }
 

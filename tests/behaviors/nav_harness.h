@@ -168,6 +168,32 @@ struct Live {
   std::vector<TaskSpec> specs;
 };
 
+// One navigate task "go" (value 10, announced at 0.5 s) needing gps, to
+// `goal`, for `l`'s team (already in l->def) over a gps-only resource space.
+inline void AddGpsNavigateTask(Live* l, sim::Vec2 goal, double time_limit, bool with_poses = false) {
+  allocation::ResourceKind gps;
+  gps.name = "gps";
+  l->problem.space.kinds = {gps};
+  allocation::FinishResourceSpace(l->problem.space);
+  l->problem.robots = AllocationRobots(l->def, l->problem.space, with_poses);
+  allocation::Task task;
+  task.id = "go";
+  task.type = "navigate";
+  task.value = 10;
+  task.arrival = 0.5;
+  allocation::Need need;
+  need.kind = "gps";
+  task.needs = {need};
+  l->problem.tasks = {task};
+  TaskSpec spec;
+  spec.id = "go";
+  spec.type = "navigate";
+  spec.goal = goal;
+  spec.goal_radius = 0.3;
+  spec.time_limit = time_limit;
+  l->specs = {spec};
+}
+
 // The live loop as the run command drives it, in real physics: each step the
 // task manager sees the world and the sensors, the robots it drives get its
 // wheel commands (the others stand), physics steps, the sensors update.
