@@ -1,5 +1,5 @@
 // The allocation problem: one snapshot of a team and its tasks, as every
-// coalition method sees it. Plain structs; the loader (tools/cli) or the live
+// coalition method sees it. Plain structs; the loader (behaviors/live) or the live
 // task manager (behaviors/) fills them, ValidateProblem checks them, and the
 // methods only read them. Nothing here knows about physics engines.
 #ifndef COALESCE_ALLOCATION_MODEL_H_

@@ -23,3 +23,4 @@ add_library(coalesce_behaviors STATIC
 )
 target_link_libraries(coalesce_behaviors PUBLIC coalesce_sim coalesce_allocation)
 add_library(coalesce::behaviors ALIAS coalesce_behaviors)
+add_subdirectory(live)

@@ -46,7 +46,7 @@
 namespace coalesce::behaviors {
 
 // The thresholds are the scenario key `fault_monitor:` (scenarios/README.md,
-// tools/cli/monitor_keys.h); these defaults hold when it is left out.
+// behaviors/live/monitor_keys.h); these defaults hold when it is left out.
 struct FaultMonitorOptions {
   bool enabled = false;       // the live loop runs it when the scenario has `faults:`
   double stall_window = 2.0;  // s of commanded motion before a robot is suspect

@@ -1,5 +1,5 @@
 // Engine-neutral description of a world: plain structs with defaults, filled by
-// the loader (tools/cli) or by code, checked by ValidateWorldDef before a
+// the loader (sim/world_file.h) or by code, checked by ValidateWorldDef before a
 // backend builds them. Units: metres, kilograms, seconds, radians; device
 // angles (fov) are degrees because that is how data sheets state them.
 #ifndef COALESCE_SIM_WORLD_DEF_H_

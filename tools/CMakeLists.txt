@@ -1,7 +1,7 @@
 add_subdirectory(cli)
 add_subdirectory(sweep)
 
-# The `coalesce` command; everything it does lives in tools/cli and tools/sweep.
+# The `coalesce` command; flags and printing in tools/cli and tools/sweep over the run library (behaviors/live).
 add_executable(coalesce main.cc)
 target_link_libraries(coalesce PRIVATE coalesce_cli coalesce_sweep)
 

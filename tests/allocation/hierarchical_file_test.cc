@@ -8,8 +8,8 @@
 
 #include "allocation/hierarchical.h"
 #include "allocation/method.h"
+#include "behaviors/live/problem_loader.h"
 #include "tests/allocation/ren2021_table1.h"
-#include "tools/cli/problem_loader.h"
 
 namespace coalesce::allocation {
 namespace {
@@ -41,7 +41,7 @@ void ExpectMirrors(const Problem& loaded, const Problem& mirror) {
 }
 
 TEST(Ren2021Files, T1FileMirrorsTableIAndReproducesSectionIVA) {
-  const cli::ProblemFile f = cli::LoadProblemFile("scenarios/papers/ren2021_table1_t1.yaml");
+  const live::ProblemFile f = live::LoadProblemFile("scenarios/papers/ren2021_table1_t1.yaml");
   Problem mirror = TableIProblem();
   mirror.tasks = {TaskT1()};
   ExpectMirrors(f.problem, mirror);
@@ -55,7 +55,7 @@ TEST(Ren2021Files, T1FileMirrorsTableIAndReproducesSectionIVA) {
 }
 
 TEST(Ren2021Files, T2FileMirrorsTableIAndReproducesSectionIVA) {
-  const cli::ProblemFile f = cli::LoadProblemFile("scenarios/papers/ren2021_table1_t2.yaml");
+  const live::ProblemFile f = live::LoadProblemFile("scenarios/papers/ren2021_table1_t2.yaml");
   Problem mirror = TableIProblem();
   for (const char* id : {"R8", "R9", "R10"}) mirror.robots[mirror.RobotIndex(id)].busy = true;
   mirror.tasks = {TaskT2()};

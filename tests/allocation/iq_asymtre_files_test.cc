@@ -8,13 +8,13 @@
 #include <string>
 
 #include "allocation/method.h"
-#include "tools/cli/problem_loader.h"
+#include "behaviors/live/problem_loader.h"
 
 namespace coalesce::allocation {
 namespace {
 
-cli::ProblemFile Load(const std::string& name) {
-  return cli::LoadProblemFile(std::string(COALESCE_SOURCE_DIR) + "/scenarios/papers/" + name);
+live::ProblemFile Load(const std::string& name) {
+  return live::LoadProblemFile(std::string(COALESCE_SOURCE_DIR) + "/scenarios/papers/" + name);
 }
 const Assignment* Find(const Result& r, const Problem& p, const std::string& task) {
   for (const Assignment& a : r.assignments) {
@@ -24,7 +24,7 @@ const Assignment* Find(const Result& r, const Problem& p, const std::string& tas
 }
 
 TEST(IqAsymtreFiles, Fig6Table2) {
-  const cli::ProblemFile f = Load("zhang_parker_fig6_table2.yaml");
+  const live::ProblemFile f = Load("zhang_parker_fig6_table2.yaml");
   const Result r = RunMethod(f.method, f.problem, f.params);
   EXPECT_EQ(r.stats.feasible, 3825);  // Table II, Fig. 6: 3824 in the paper (see the file)
   EXPECT_EQ(r.stats.executable, 12);  // Table II, Fig. 6: Exec. 12
@@ -41,7 +41,7 @@ TEST(IqAsymtreFiles, Table2Rows) {
   const int rows[10][4] = {{1, 4, 33, 17}, {2, 3, 13, 9}, {3, 2, 3, 3}, {4, 2, 5, 3}, {5, 2, 6, 5},
                            {6, 1, 3, 3},   {7, 2, 15, 9}, {8, 4, 4, 4}, {9, 4, 11, 9}, {10, 4, 12, 11}};
   for (const auto& row : rows) {
-    const cli::ProblemFile f = Load("zhang_parker_table2_conf" + std::to_string(row[0]) + ".yaml");
+    const live::ProblemFile f = Load("zhang_parker_table2_conf" + std::to_string(row[0]) + ".yaml");
     const Result r = RunMethod(f.method, f.problem, f.params);
     EXPECT_EQ(r.stats.extra.at("tasks_enabled"), row[1]) << row[0];
     EXPECT_EQ(r.stats.executable, row[2]) << row[0];
@@ -55,7 +55,7 @@ TEST(IqAsymtreFiles, Table2Rows) {
 }
 
 TEST(IqAsymtreFiles, Fig5Line) {
-  const cli::ProblemFile f = Load("zhang_parker_fig5_line.yaml");
+  const live::ProblemFile f = Load("zhang_parker_fig5_line.yaml");
   const Result r = RunMethod(f.method, f.problem, f.params);
   for (int n = 1; n <= 9; ++n) {
     const Assignment* a = Find(r, f.problem, "nav_line" + std::to_string(n));
@@ -66,7 +66,7 @@ TEST(IqAsymtreFiles, Fig5Line) {
 }
 
 TEST(IqAsymtreFiles, Fig8PlansFindEntity) {
-  const cli::ProblemFile f = Load("zhang_parker_fig8.yaml");
+  const live::ProblemFile f = Load("zhang_parker_fig8.yaml");
   const Result r = RunMethod(f.method, f.problem, f.params);
   const Problem& p = f.problem;
   ASSERT_EQ(r.assignments.size(), 2u);  // Fig. 8(b)

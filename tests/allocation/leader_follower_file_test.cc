@@ -10,8 +10,8 @@
 
 #include "allocation/method.h"
 #include "allocation/requirements.h"
+#include "behaviors/live/problem_loader.h"
 #include "tools/cli/app.h"
-#include "tools/cli/problem_loader.h"
 
 namespace coalesce::allocation {
 namespace {
@@ -56,7 +56,7 @@ const std::vector<Expected> kPublished = {{"t1", {"r1", "r7", "r8"}, "r8", 1.478
                                           {"t3", {"r2", "r3", "r4", "r6"}, "r2", 2.44070}};
 
 TEST(Section5Loader, LeaderFollowerGivesThePublishedAllocation) {
-  const cli::ProblemFile file = cli::LoadProblemFile(kFile);
+  const live::ProblemFile file = live::LoadProblemFile(kFile);
   ASSERT_EQ(file.method, "leader-follower");
   ASSERT_EQ(file.problem.robots.size(), 10u);
   CheckPublished(file.problem, RunMethod(file.method, file.problem, file.params), kPublished);
@@ -65,7 +65,7 @@ TEST(Section5Loader, LeaderFollowerGivesThePublishedAllocation) {
 TEST(Section5Loader, Exhaustive15GivesTheSameAllocation) {
   // Section V: "these results are the same as the results of the
   // leader-follower coalition method".
-  const cli::ProblemFile file = cli::LoadProblemFile(kFile);
+  const live::ProblemFile file = live::LoadProblemFile(kFile);
   CheckPublished(file.problem, RunMethod("exhaustive-15", file.problem, file.params), kPublished);
 }
 

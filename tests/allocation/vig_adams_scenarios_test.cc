@@ -10,11 +10,18 @@
 #include <vector>
 
 #include "allocation/method.h"
-#include "tools/cli/expectations.h"
-#include "tools/cli/problem_loader.h"
+#include "behaviors/live/expectations.h"
+#include "behaviors/live/problem_loader.h"
 
 namespace coalesce::cli {
 namespace {
+
+// The run library under test (behaviors/live).
+using live::AllocationExpectation;
+using live::EvaluateExpectation;
+using live::ExpectationOutcome;
+using live::LoadProblemFile;
+using live::ProblemFile;
 
 std::vector<std::string> ScenarioFiles() {
   std::vector<std::string> files;

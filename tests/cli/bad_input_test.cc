@@ -9,16 +9,20 @@
 #include <string>
 #include <vector>
 
+#include "behaviors/live/problem_loader.h"
+#include "behaviors/live/scenario_file.h"
+#include "sim/world_file.h"
+#include "sim/yaml_file.h"
 #include "tests/cli/bad_files.h"
 #include "tests/cli/cli_test.h"
 #include "tools/cli/app.h"
-#include "tools/cli/problem_loader.h"
-#include "tools/cli/scenario_loader.h"
-#include "sim/world_file.h"
-#include "sim/yaml_file.h"
 
 namespace coalesce::cli {
 namespace {
+
+// The run library under test (behaviors/live).
+using live::ParseScenario;
+using sim::Document;
 
 namespace fs = std::filesystem;
 

@@ -8,13 +8,14 @@
 #include <memory>
 #include <string>
 
+#include "sim/yaml_file.h"
 #include "tests/cli/cli_test.h"
 #include "tools/cli/app.h"
-#include "sim/yaml_file.h"
 
 namespace coalesce::cli {
 namespace {
 
+// The run library under test (behaviors/live).
 using sim::Document;
 using sim::Node;
 

@@ -6,13 +6,17 @@
 #include <filesystem>
 #include <sstream>
 
+#include "behaviors/live/scenario_file.h"
 #include "tests/cli/bad_files.h"
 #include "tests/cli/cli_test.h"
 #include "tools/cli/app.h"
-#include "tools/cli/scenario_loader.h"
 
 namespace coalesce::cli {
 namespace {
+
+// The run library under test (behaviors/live).
+using live::LoadScenario;
+using live::Scenario;
 
 namespace fs = std::filesystem;
 

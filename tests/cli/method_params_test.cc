@@ -1,6 +1,6 @@
 // `coalesce run --method M --param k=v`: the method and its parameters from
 // the command line, checked against the registry and each ParamSpec.
-#include "tools/cli/method_params.h"
+#include "behaviors/live/method_params.h"
 
 #include <gtest/gtest.h>
 
@@ -11,6 +11,11 @@
 
 namespace coalesce::cli {
 namespace {
+
+// The run library under test (behaviors/live).
+using live::CheckParam;
+using live::ParseParamScalar;
+using live::SetParamPath;
 
 using allocation::Tree;
 

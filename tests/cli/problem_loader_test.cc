@@ -1,4 +1,4 @@
-#include "tools/cli/problem_loader.h"
+#include "behaviors/live/problem_loader.h"
 
 #include <gtest/gtest.h>
 
@@ -13,6 +13,12 @@
 
 namespace coalesce::cli {
 namespace {
+
+// The run library under test (behaviors/live).
+using live::ParseProblemText;
+using live::ProblemFile;
+using sim::Document;
+using sim::LoadError;
 
 struct BadCase {
   const char* file;

@@ -12,14 +12,24 @@
 #include <string>
 
 #include "behaviors/controller_registry.h"
+#include "behaviors/live/junit.h"
+#include "behaviors/live/reference.h"
+#include "behaviors/live/run.h"
 #include "behaviors/task_registry.h"
 #include "tests/cli/cli_test.h"
-#include "tools/cli/junit.h"
-#include "tools/cli/reference.h"
-#include "tools/cli/run.h"
 
 namespace coalesce::cli {
 namespace {
+
+// The run library under test (behaviors/live).
+using live::Divergence;
+using live::LoadReferenceRun;
+using live::LoadRunScenario;
+using live::LoadedScenario;
+using live::ReferenceCheck;
+using live::RunResult;
+using live::XmlEscape;
+using sim::Mark;
 
 namespace fs = std::filesystem;
 
@@ -104,7 +114,7 @@ robots: [{id: a, type: bot, pose: [2, 2, 0]}, {id: b, type: bot, pose: [4, 2, 0]
 controllers: {a: {behavior: spin, rate: 0.15}}
 )");
   const LoadedScenario scenario = LoadRunScenario(file.string());
-  const RunResult r = cli::Run(scenario).RunToEnd();
+  const RunResult r = live::Run(scenario).RunToEnd();
   auto motion = [&](const std::string& id) {
     for (const sim::BodyMotion& m : r.motions) {
       if (m.id == id) return m;
@@ -199,7 +209,7 @@ TEST_F(RegressTest, AChangedControllerDivergesAtItsRobotWhenItChanged) {
   const auto changed = Write("changed.yaml", Scripted(0.25));
   const LoadedScenario scenario = LoadRunScenario(changed.string());
   ReferenceCheck check(LoadReferenceRun((dir_ / "ref").string()), {}, Mark{"test", 0, 0});
-  cli::Run run(scenario);
+  live::Run run(scenario);
   run.AddObserver(&check);
   const RunResult r = run.RunToEnd();
   EXPECT_FALSE(r.passed);
@@ -273,9 +283,9 @@ TEST_F(RegressTest, AReferenceExpectationIsCheckedByEveryRun) {
             kExitOk);
   const std::string entry = "expect:\n  - reference: {dir: ref, pose_tolerance: 0.001}\n";
   const LoadedScenario same = LoadRunScenario(Write("same.yaml", Scripted(0.3, entry)).string());
-  EXPECT_TRUE(cli::Run(same).RunToEnd().passed);
+  EXPECT_TRUE(live::Run(same).RunToEnd().passed);
   const LoadedScenario changed = LoadRunScenario(Write("changed.yaml", Scripted(0.25, entry)).string());
-  const RunResult r = cli::Run(changed).RunToEnd();
+  const RunResult r = live::Run(changed).RunToEnd();
   ASSERT_FALSE(r.passed);
   ASSERT_EQ(r.criteria.size(), 1u);
   EXPECT_EQ(r.criteria[0].mark.line, 16);

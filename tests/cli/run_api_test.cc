@@ -1,4 +1,4 @@
-// The run library (tools/cli/run.h): a scenario loaded once, stepped by the
+// The run library (behaviors/live/run.h): a scenario loaded once, stepped by the
 // caller, observed by hooks; the same outcome as `coalesce run`; options
 // that override the file; what a run refuses.
 #include <gtest/gtest.h>
@@ -11,12 +11,25 @@
 #include <fstream>
 #include <sstream>
 
+#include "behaviors/live/run.h"
+#include "behaviors/live/run_output.h"
 #include "tests/cli/cli_test.h"
-#include "tools/cli/run.h"
-#include "tools/cli/run_output.h"
 
 namespace coalesce::cli {
 namespace {
+
+// The run library under test (behaviors/live).
+using live::LoadRunScenario;
+using live::LoadedScenario;
+using live::OutputOptions;
+using live::Run;
+using live::RunEvent;
+using live::RunObserver;
+using live::RunOptions;
+using live::RunOutput;
+using live::RunResult;
+using live::UsageError;
+using live::kMaxDuration;
 
 namespace fs = std::filesystem;
 
@@ -103,7 +116,7 @@ int CountLines(const fs::path& file) {
 
 TEST_F(RunApiTest, SteppedRunMeasuresWhatHappenedAndWritesNothing) {
   const LoadedScenario s = LoadRunScenario(Write("s.yaml", kScenario).string());
-  cli::Run run(s);
+  live::Run run(s);
   Counter counter;
   run.AddObserver(&counter);
   int steps = 0;
@@ -138,7 +151,7 @@ TEST_F(RunApiTest, TheOutputObserverWritesWhatTheCommandWrites) {
   ASSERT_EQ(Run({file.string(), "--out", (dir_ / "cli").string(), "--quiet"}), kExitOk) << err_.str();
 
   const LoadedScenario s = LoadRunScenario(file.string());
-  cli::Run run(s);
+  live::Run run(s);
   OutputOptions oo;
   oo.out_dir = (dir_ / "api").string();
   RunOutput output(run, oo);
@@ -163,7 +176,7 @@ TEST_F(RunApiTest, OptionsOverrideSeedAndDuration) {
   RunOptions o;
   o.seed = 9;
   o.duration = 1.0;
-  cli::Run run(s, o);
+  live::Run run(s, o);
   const RunResult r = run.RunToEnd();
   EXPECT_EQ(r.seed, 9u);
   EXPECT_NEAR(r.simulated, 1.0, 1e-9);
@@ -175,10 +188,10 @@ TEST_F(RunApiTest, RefusesDurationsBeyondTheMaximumAndUnknownMethods) {
   const LoadedScenario s = LoadRunScenario(Write("s.yaml", kScenario).string());
   RunOptions o;
   o.duration = 2 * kMaxDuration;
-  EXPECT_THROW(cli::Run(s, o), LoadError);
+  EXPECT_THROW(live::Run(s, o), LoadError);
   RunOptions m;
   m.method = "no-such-method";
-  EXPECT_THROW(cli::Run(s, m), UsageError);
+  EXPECT_THROW(live::Run(s, m), UsageError);
 
   const fs::path out = dir_ / "out";
   EXPECT_EQ(Run({(dir_ / "s.yaml").string(), "--duration", "2e17", "--out", out.string()}), kExitBadInput);

@@ -7,17 +7,24 @@
 #include <chrono>
 #include <filesystem>
 
+#include "behaviors/live/overlay.h"
+#include "behaviors/live/problem_loader.h"
+#include "behaviors/live/scenario_file.h"
 #include "sim/image.h"
 #include "sim/render.h"
 #include "tests/cli/bad_files.h"
 #include "tests/cli/cli_test.h"
 #include "tools/cli/app.h"
-#include "tools/cli/problem_loader.h"
-#include "tools/cli/overlay.h"
-#include "tools/cli/scenario_loader.h"
 
 namespace coalesce::cli {
 namespace {
+
+// The run library under test (behaviors/live).
+using live::LoadScenario;
+using live::MakeRenderOptions;
+using live::ParseProblemText;
+using live::ParseScenario;
+using live::Scenario;
 
 namespace fs = std::filesystem;
 

@@ -14,10 +14,10 @@ add_library(coalesce_fuzz_loaders STATIC
   ${sim}/validate.cc ${sim}/overlap.cc ${sim}/box2d_world.cc ${sim}/rng.cc
   ${sim}/spatial_index.cc ${sim}/line_of_sight.cc ${sim}/sensor_readings.cc ${sim}/sensors.cc
   ${sim}/sensor_scene.cc ${sim}/json.cc ${sim}/json_value.cc ${sim}/yaml_file.cc ${sim}/world_file.cc
-  ${PROJECT_SOURCE_DIR}/tools/cli/scenario_loader.cc
-  ${PROJECT_SOURCE_DIR}/tools/cli/problem_loader.cc
-  ${PROJECT_SOURCE_DIR}/tools/cli/run_expectations.cc
-  ${PROJECT_SOURCE_DIR}/tools/cli/expectations.cc
+  ${PROJECT_SOURCE_DIR}/behaviors/live/scenario_file.cc
+  ${PROJECT_SOURCE_DIR}/behaviors/live/problem_loader.cc
+  ${PROJECT_SOURCE_DIR}/behaviors/live/run_expectations.cc
+  ${PROJECT_SOURCE_DIR}/behaviors/live/expectations.cc
 )
 target_link_libraries(coalesce_fuzz_loaders PUBLIC coalesce_allocation box2d::box2d Eigen3::Eigen
                       yaml-cpp)

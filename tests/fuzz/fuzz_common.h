@@ -1,7 +1,7 @@
 // What every loader fuzz target shares: the input as text, and a world that
 // loaded is built and stepped, because what the loaders accept must be safe
 // for the engine (Box2D aborts on a non-finite float) and for the sensors.
-// Bad input must surface as cli::LoadError; any other exception, a crash, a
+// Bad input must surface as sim::LoadError; any other exception, a crash, a
 // hang or a leak is a finding.
 #ifndef COALESCE_TESTS_FUZZ_FUZZ_COMMON_H_
 #define COALESCE_TESTS_FUZZ_FUZZ_COMMON_H_

@@ -6,19 +6,19 @@
 #include <cstdint>
 #include <string>
 
-#include "tests/fuzz/fuzz_common.h"
-#include "tools/cli/problem_loader.h"
-#include "tools/cli/scenario_loader.h"
+#include "behaviors/live/problem_loader.h"
+#include "behaviors/live/scenario_file.h"
 #include "sim/yaml_file.h"
+#include "tests/fuzz/fuzz_common.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text = coalesce::fuzz::Text(data, size);
   const std::string file = COALESCE_SOURCE_DIR "/scenarios/papers/fuzz.yaml";
-  coalesce::cli::Scenario s;
+  coalesce::live::Scenario s;
   try {
-    s = coalesce::cli::ParseScenario(text, file);
-    if (s.doc->Root().Find("tasks")) coalesce::cli::ParseProblemText(text, file);
-  } catch (const coalesce::cli::LoadError&) {
+    s = coalesce::live::ParseScenario(text, file);
+    if (s.doc->Root().Find("tasks")) coalesce::live::ParseProblemText(text, file);
+  } catch (const coalesce::sim::LoadError&) {
     return 0;
   }
   coalesce::fuzz::BuildAndStep(s.world);

@@ -20,8 +20,8 @@
 #include <thread>
 
 #include "allocation/method.h"
+#include "behaviors/live/scenario_file.h"
 #include "tests/cli/cli_test.h"
-#include "tools/cli/scenario_loader.h"
 
 namespace coalesce::sweep {
 namespace {
@@ -193,14 +193,14 @@ TEST_F(SweepTest, GridsExpandIntoCellsAndFlagsAreChecked) {
   const RunSpec& faulty = plan.runs[15];
   EXPECT_EQ(faulty.faults, "d");
   EXPECT_EQ(std::count(faulty.derived_text.begin(), faulty.derived_text.end(), '\n') > 0, true);
-  const cli::Scenario s = cli::ParseScenario(faulty.derived_text, faulty.scenario_file);
+  const live::Scenario s = live::ParseScenario(faulty.derived_text, faulty.scenario_file);
   ASSERT_EQ(s.faults.size(), 3u);
-  for (const cli::FaultSpec& f : s.faults) {
+  for (const live::FaultSpec& f : s.faults) {
     EXPECT_TRUE(f.stop);
     EXPECT_GE(f.at, 0.5);
     EXPECT_LT(f.at, 1.0);
   }
-  const cli::Scenario same_seed_other_method = cli::ParseScenario(plan.runs[18].derived_text, "x.yaml");
+  const live::Scenario same_seed_other_method = live::ParseScenario(plan.runs[18].derived_text, "x.yaml");
   EXPECT_EQ(plan.runs[18].seed, faulty.seed);
   EXPECT_EQ(same_seed_other_method.faults[0].at, s.faults[0].at);
   EXPECT_EQ(Sweep({file.string(), "--shard", "3/3"}), cli::kExitBadInput);
@@ -249,7 +249,7 @@ TEST(SweepGeneratorTest, DeterministicSizedMixedAndTrapFree) {
     const std::string a = GenerateScenario(g, 7, 60, "gen");
     EXPECT_EQ(a, GenerateScenario(g, 7, 60, "gen"));
     EXPECT_NE(a, GenerateScenario(g, 8, 60, "gen"));
-    const cli::Scenario s = cli::ParseScenario(a, "gen.yaml");  // loads and validates
+    const live::Scenario s = live::ParseScenario(a, "gen.yaml");  // loads and validates
     ASSERT_EQ(static_cast<int>(s.world.robots.size()), n);
     std::map<std::string, int> types;
     for (const sim::RobotDef& r : s.world.robots) ++types[r.type];

@@ -1,31 +1,16 @@
-# coalesce::cli: scenario and problem loading (over sim/'s YAML reader and
-# world files), the subcommands and benchmarks behind the `coalesce` executable.
+# coalesce::cli: the subcommands and benchmarks behind the `coalesce`
+# executable: flags and printing over the run library (behaviors/live).
 add_library(coalesce_cli STATIC
-  scenario_loader.cc
-  monitor_keys.cc
-  run_expectations.cc
-  problem_loader.cc
-  expectations.cc
-  params.cc
-  overlay.cc
-  run.cc
-  run_output.cc
-  reference.cc
-  junit.cc
   cmd_list.cc
   app.cc
-  method_params.cc
   cmd_run.cc
-  overlay.cc
   cmd_allocate.cc
   bench_util.cc
   bench_sim.cc
   bench_allocation.cc
   bench_scenarios.cc
 )
-target_link_libraries(coalesce_cli PUBLIC coalesce_allocation coalesce_behaviors coalesce_sim)
-# The run library of the installed package (run.h): coalesce::run.
-add_library(coalesce::run ALIAS coalesce_cli)
+target_link_libraries(coalesce_cli PUBLIC coalesce_live)
 add_library(coalesce::cli ALIAS coalesce_cli)
 
 # `coalesce --version`: the project version and the commit it was configured

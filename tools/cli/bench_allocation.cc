@@ -28,9 +28,9 @@
 #include "allocation/explicit_form.h"
 #include "allocation/instances.h"
 #include "allocation/method.h"
+#include "behaviors/live/problem_loader.h"
 #include "tools/cli/app.h"
 #include "tools/cli/bench_util.h"
-#include "tools/cli/problem_loader.h"
 
 namespace coalesce::cli {
 namespace {
@@ -166,7 +166,7 @@ void TargetSection(std::ostream& out) {
   // paper's 12-robot team (8 leaders, 4 followers) from the scenario file.
   const std::string iq_file = "scenarios/papers/zhang_parker_fig6_table2.yaml";
   try {
-    ProblemFile f = LoadProblemFile(iq_file);
+    live::ProblemFile f = live::LoadProblemFile(iq_file);
     targets.push_back({"iq-asymtre", "12 robots (" + iq_file + ")", std::move(f.problem), f.params,
                        0.010});
   } catch (const std::exception& e) {

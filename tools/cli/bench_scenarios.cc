@@ -15,11 +15,11 @@
 #include <string>
 #include <vector>
 
+#include "behaviors/live/run.h"
+#include "behaviors/live/run_output.h"
+#include "sim/yaml_file.h"
 #include "tools/cli/app.h"
 #include "tools/cli/bench_util.h"
-#include "tools/cli/run.h"
-#include "tools/cli/run_output.h"
-#include "sim/yaml_file.h"
 
 namespace coalesce::cli {
 
@@ -82,10 +82,10 @@ std::string TableLine(const std::string& label, const Row& r, const std::string&
 // A physics scenario has a world; allocation-only problem files do not.
 bool IsPhysicsScenario(const fs::path& file) {
   try {
-    const std::unique_ptr<Document> doc = Document::Load(file.string());
-    const Node root = doc->Root();
+    const std::unique_ptr<sim::Document> doc = sim::Document::Load(file.string());
+    const sim::Node root = doc->Root();
     return root.IsMap() && (root.Find("world") || root.Find("arena"));
-  } catch (const LoadError&) {
+  } catch (const sim::LoadError&) {
     return false;
   }
 }
@@ -98,14 +98,14 @@ Row RunOne(const fs::path& file, const fs::path& scratch, Io& io) {
   const fs::path out = scratch / row.name;
   const auto start = std::chrono::steady_clock::now();
   try {
-    const LoadedScenario scenario = LoadRunScenario(file.string());
-    Run run(scenario);
-    OutputOptions oo;
+    const live::LoadedScenario scenario = live::LoadRunScenario(file.string());
+    live::Run run(scenario);
+    live::OutputOptions oo;
     oo.out_dir = out.string();
     oo.video = false;
-    RunOutput output(run, oo);
+    live::RunOutput output(run, oo);
     run.AddObserver(&output);
-    const RunResult r = run.RunToEnd();
+    const live::RunResult r = run.RunToEnd();
     row.exit_code = r.passed ? kExitOk : kExitExpectFailed;
     row.wall = r.wall_seconds;
     row.simulated = r.simulated;
@@ -114,7 +114,7 @@ Row RunOne(const fs::path& file, const fs::path& scratch, Io& io) {
     row.physics = r.phases.physics;
     row.behaviors = r.phases.behaviors;
     row.recording = r.phases.recording;
-  } catch (const LoadError& e) {
+  } catch (const sim::LoadError& e) {
     io.err << "coalesce bench scenarios: " << file.string() << " did not run:\n" << e.what() << "\n";
     row.exit_code = kExitBadInput;
   } catch (const std::exception& e) {

@@ -8,11 +8,11 @@
 
 #include "allocation/explicit_form.h"
 #include "allocation/method.h"
+#include "behaviors/live/expectations.h"
+#include "behaviors/live/params.h"
+#include "behaviors/live/problem_loader.h"
 #include "sim/json.h"
 #include "tools/cli/app.h"
-#include "tools/cli/params.h"
-#include "tools/cli/expectations.h"
-#include "tools/cli/problem_loader.h"
 
 namespace coalesce::cli {
 namespace {
@@ -315,7 +315,7 @@ int ListMethods(Io& io) {
 
 int MethodHelp(Io& io, const std::string& name) {
   const allocation::MethodInfo* m = allocation::Registry::Global().Find(name);
-  if (m == nullptr) throw UsageError("--method: no method '" + name + "' (see --list-methods)");
+  if (m == nullptr) throw live::UsageError("--method: no method '" + name + "' (see --list-methods)");
   io.out << m->name << ": " << m->help << "\nparameters:\n";
   if (m->params.empty()) io.out << "  (none)\n";
   for (const auto& p : m->params) {
@@ -332,7 +332,7 @@ int Allocate(const std::vector<std::string>& args, Io& io) {
   for (size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
     const auto value = [&]() -> std::string {
-      if (i + 1 >= args.size()) throw UsageError(a + ": expected a value, got nothing");
+      if (i + 1 >= args.size()) throw live::UsageError(a + ": expected a value, got nothing");
       return args[++i];
     };
     if (a == "--method") {
@@ -348,11 +348,11 @@ int Allocate(const std::vector<std::string>& args, Io& io) {
     } else if (a == "--help" || a == "-h") {
       help = true;
     } else if (!a.empty() && a[0] == '-') {
-      throw UsageError("unknown flag '" + a + "'; see 'coalesce allocate --help'");
+      throw live::UsageError("unknown flag '" + a + "'; see 'coalesce allocate --help'");
     } else if (file.empty()) {
       file = a;
     } else {
-      throw UsageError("one problem file only, got '" + file + "' and '" + a + "'");
+      throw live::UsageError("one problem file only, got '" + file + "' and '" + a + "'");
     }
   }
   if (help) {
@@ -361,16 +361,16 @@ int Allocate(const std::vector<std::string>& args, Io& io) {
     return kExitOk;
   }
   if (list) return ListMethods(io);
-  if (file.empty()) throw UsageError("expected a problem file; see 'coalesce allocate --help'");
+  if (file.empty()) throw live::UsageError("expected a problem file; see 'coalesce allocate --help'");
   if (!method.empty() && allocation::Registry::Global().Find(method) == nullptr) {
     std::string names;
     for (const auto* m : allocation::Registry::Global().List()) {
       names += (names.empty() ? "" : ", ") + m->name;
     }
-    throw UsageError("--method: expected one of {" + names + "}, got \"" + method + "\"");
+    throw live::UsageError("--method: expected one of {" + names + "}, got \"" + method + "\"");
   }
 
-  ProblemFile pf = LoadProblemFile(file);
+  live::ProblemFile pf = live::LoadProblemFile(file);
   // The runs: the file's (or --method's) base run first, then each
   // (method, params) pair the expectations name.
   std::vector<Run> runs;
@@ -390,17 +390,17 @@ int Allocate(const std::vector<std::string>& args, Io& io) {
     throw pf.doc->ErrorAt("allocation.method", "a method name (or --method M)", "nothing");
   }
   if (pf.is_explicit && base != "optimal") {
-    throw UsageError("--method: expected optimal (the only method of the explicit form), got \"" +
+    throw live::UsageError("--method: expected optimal (the only method of the explicit form), got \"" +
                      base + "\"");
   }
   Tree base_params = base == pf.method ? pf.params : Tree();
-  for (const std::string& p : param_args) SetParam(base_params, p);
+  for (const std::string& p : param_args) live::SetParam(base_params, p);
   add_run(base, base_params);
   // An expectation's run: its method (or the file's), its params (or the
   // file's when it runs the file's method).
   std::vector<int> expectation_run(pf.expectations.size(), -1);
   for (size_t i = 0; i < pf.expectations.size(); ++i) {
-    const AllocationExpectation& e = pf.expectations[i];
+    const live::AllocationExpectation& e = pf.expectations[i];
     const std::string m = e.method.empty() ? pf.method : e.method;
     if (!method.empty() && m != method) continue;
     Tree params = !e.params.is_null() ? e.params : (m == base ? base_params : Tree());
@@ -430,9 +430,9 @@ int Allocate(const std::vector<std::string>& args, Io& io) {
       run.result = allocation::RunMethod(run.method, pf.problem, run.params);
     } catch (const allocation::InputError& e) {
       if (e.path().rfind("--param", 0) == 0) {
-        throw UsageError(e.path() + ": expected " + e.expected() + ", got " + e.got());
+        throw live::UsageError(e.path() + ": expected " + e.expected() + ", got " + e.got());
       }
-      if (e.path().empty()) throw UsageError(run.method + ": " + e.what());
+      if (e.path().empty()) throw live::UsageError(run.method + ": " + e.what());
       throw pf.doc->ErrorAt(e.path(), e.expected(), e.got());
     }
     run.total_value = allocation::TotalValue(pf.problem, run.result);
@@ -451,11 +451,11 @@ int Allocate(const std::vector<std::string>& args, Io& io) {
   for (size_t i = 0; i < pf.expectations.size(); ++i) {
     if (expectation_run[i] < 0) continue;
     const Run& run = runs[expectation_run[i]];
-    MeasuredAllocation measured{problem, &run.result, run.total_value};
-    const ExpectationOutcome o = EvaluateExpectation(pf.expectations[i].check, measured);
+    live::MeasuredAllocation measured{problem, &run.result, run.total_value};
+    const live::ExpectationOutcome o = live::EvaluateExpectation(pf.expectations[i].check, measured);
     all_pass = all_pass && o.pass;
     ++checked;
-    const Mark& mk = pf.expectations[i].mark;
+    const sim::Mark& mk = pf.expectations[i].mark;
     verdicts << (o.pass ? "PASS" : "FAIL") << "  " << mk.file << ":" << mk.line << "  ["
              << run.method << "] expected " << o.expected << "; measured " << o.measured << "\n";
   }
@@ -472,7 +472,7 @@ int Allocate(const std::vector<std::string>& args, Io& io) {
 int AllocateCommand(const std::vector<std::string>& args, Io& io) {
   try {
     return Allocate(args, io);
-  } catch (const UsageError& e) {
+  } catch (const live::UsageError& e) {
     io.err << "coalesce allocate: " << e.what() << "\n";
     return kExitBadInput;
   }

@@ -16,13 +16,13 @@
 #include <atomic>
 #include <csignal>
 
+#include "behaviors/live/junit.h"
+#include "behaviors/live/params.h"
+#include "behaviors/live/reference.h"
+#include "behaviors/live/run.h"
+#include "behaviors/live/run_output.h"
 #include "sim/world_factory.h"
 #include "tools/cli/app.h"
-#include "tools/cli/junit.h"
-#include "tools/cli/params.h"
-#include "tools/cli/reference.h"
-#include "tools/cli/run.h"
-#include "tools/cli/run_output.h"
 
 namespace coalesce::cli {
 namespace {
@@ -90,7 +90,7 @@ struct RunFlags {
   bool keep_partial = false;
   std::string junit;       // --junit FILE
   std::string compare_to;  // --compare-to DIR
-  ReferenceTolerances tolerances;
+  live::ReferenceTolerances tolerances;
   bool reference_optimal = false;
 };
 
@@ -131,8 +131,8 @@ int ParseFlags(const std::vector<std::string>& args, RunFlags& f, Io& io) {
     } else if (a == "--duration") {
       auto v = value(1e-9);
       if (!v) return kExitBadInput;
-      if (*v > kMaxDuration) {
-        io.err << "coalesce run: --duration: expected at most " << kMaxDuration << " s, got " << args[i] << "\n";
+      if (*v > live::kMaxDuration) {
+        io.err << "coalesce run: --duration: expected at most " << live::kMaxDuration << " s, got " << args[i] << "\n";
         return kExitBadInput;
       }
       f.duration = *v;
@@ -202,12 +202,12 @@ int ParseFlags(const std::vector<std::string>& args, RunFlags& f, Io& io) {
 
 // The progress bar and pacing: an observer whose time is charged to the
 // `other` phase.
-class Progress : public RunObserver {
+class Progress : public live::RunObserver {
  public:
   Progress(Io& io, double realtime_factor, bool bar)
       : io_(io), realtime_factor_(realtime_factor), bar_(bar) {}
   Kind kind() const override { return Kind::kOther; }
-  void OnStep(const Run& run) override {
+  void OnStep(const live::Run& run) override {
     if (run.StepIndex() == 0) return;
     if (realtime_factor_ > 0) {
       const double ahead = run.Time() / realtime_factor_ - run.WallSeconds();
@@ -259,19 +259,19 @@ class StopSignals {
   void (*old_term_)(int) = SIG_DFL;
 };
 
-RunOptions OptionsOf(const RunFlags& flags) {
-  RunOptions o;
+live::RunOptions OptionsOf(const RunFlags& flags) {
+  live::RunOptions o;
   o.seed = flags.seed;
   o.duration = flags.duration;
   o.method = flags.method;
   o.engine = flags.engine;
   o.reference_optimal = flags.reference_optimal;
-  for (const std::string& p : flags.params) SetParam(o.params, p);
+  for (const std::string& p : flags.params) live::SetParam(o.params, p);
   return o;
 }
 
-void PrintResult(Io& io, const RunResult& r, bool quiet, const std::string& out) {
-  for (const CriterionResult& c : r.criteria) {
+void PrintResult(Io& io, const live::RunResult& r, bool quiet, const std::string& out) {
+  for (const live::CriterionResult& c : r.criteria) {
     // Quiet runs (CTest) still say why they failed.
     if (quiet && c.passed) continue;
     (quiet ? io.err : io.out) << (c.passed ? "PASS " : "FAIL ") << c.text << " (measured " << c.measured
@@ -293,21 +293,21 @@ int RunCommand(const std::vector<std::string>& args, Io& io) {
   // Before anything is written, so a signal never finds a staging folder
   // without the handler that removes it.
   const StopSignals signals;
-  const LoadedScenario scenario = LoadRunScenario(flags.scenario);
-  std::optional<Run> built;
+  const live::LoadedScenario scenario = live::LoadRunScenario(flags.scenario);
+  std::optional<live::Run> built;
   try {
-    const RunOptions options = OptionsOf(flags);
-    if (!flags.method.empty()) CheckMethodName(flags.method);
+    const live::RunOptions options = OptionsOf(flags);
+    if (!flags.method.empty()) live::CheckMethodName(flags.method);
     built.emplace(scenario, options);
-  } catch (const UsageError& e) {
+  } catch (const live::UsageError& e) {
     io.err << "coalesce run: " << e.what() << "\n";
     return kExitBadInput;
   }
-  Run& run = *built;
-  std::optional<ReferenceCheck> reference;
+  live::Run& run = *built;
+  std::optional<live::ReferenceCheck> reference;
   if (!flags.compare_to.empty()) {
     try {
-      reference.emplace(LoadReferenceRun(flags.compare_to), flags.tolerances, Mark{"--compare-to", 0, 0});
+      reference.emplace(live::LoadReferenceRun(flags.compare_to), flags.tolerances, sim::Mark{"--compare-to", 0, 0});
     } catch (const std::runtime_error& e) {
       io.err << "coalesce run: --compare-to: expected a run's output folder (trajectories.csv, "
              << "events.jsonl), got \"" << flags.compare_to << "\" (" << e.what() << ")\n";
@@ -317,11 +317,11 @@ int RunCommand(const std::vector<std::string>& args, Io& io) {
   }
   const std::string out = flags.out.empty() ? "out/" + run.Settings().name : flags.out;
   try {
-    OutputOptions oo;
+    live::OutputOptions oo;
     oo.out_dir = out;
     oo.snapshot_every = flags.snapshot_every;
     oo.video = flags.video;
-    RunOutput output(run, oo);
+    live::RunOutput output(run, oo);
     Progress progress(io, flags.realtime_factor, io.interactive && !flags.quiet);
     run.AddObserver(&output);
     if (flags.realtime_factor > 0 || (io.interactive && !flags.quiet)) run.AddObserver(&progress);
@@ -335,18 +335,18 @@ int RunCommand(const std::vector<std::string>& args, Io& io) {
              << "\n";
       return kExitInterrupted;
     }
-    const RunResult result = run.Finish();
+    const live::RunResult result = run.Finish();
     PrintResult(io, result, flags.quiet, out);
     if (!flags.junit.empty()) {
       try {
-        WriteJunit(flags.junit, result);
+        live::WriteJunit(flags.junit, result);
       } catch (const std::runtime_error& e) {
         io.err << "coalesce run: " << e.what() << " (the output folder " << out << " is complete)\n";
         return kExitRunFailed;
       }
     }
     return result.passed ? kExitOk : kExitExpectFailed;
-  } catch (const LoadError&) {
+  } catch (const sim::LoadError&) {
     throw;
   } catch (const std::exception& e) {
     io.err << "coalesce run: " << flags.scenario << ": the run failed: " << e.what()

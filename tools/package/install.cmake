@@ -3,7 +3,7 @@
 # (find_package(coalesce)) under P. Targets: coalesce::allocation,
 # coalesce::sim, coalesce::behaviors, coalesce::run (the run library) and the
 # executable coalesce::coalesce. Headers keep the repository's paths under
-# include/coalesce (#include "tools/cli/run.h").
+# include/coalesce (#include "behaviors/live/run.h").
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
@@ -11,9 +11,10 @@ set(COALESCE_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/coalesce)
 set_target_properties(coalesce_allocation PROPERTIES EXPORT_NAME allocation)
 set_target_properties(coalesce_sim PROPERTIES EXPORT_NAME sim)
 set_target_properties(coalesce_behaviors PROPERTIES EXPORT_NAME behaviors)
-set_target_properties(coalesce_cli PROPERTIES EXPORT_NAME run)
+set_target_properties(coalesce_live PROPERTIES EXPORT_NAME run)
+set_target_properties(coalesce_cli PROPERTIES EXPORT_NAME cli)
 set_target_properties(coalesce_options PROPERTIES EXPORT_NAME options)
-install(TARGETS coalesce_options coalesce_allocation coalesce_sim coalesce_behaviors coalesce_cli coalesce
+install(TARGETS coalesce_options coalesce_allocation coalesce_sim coalesce_behaviors coalesce_live coalesce_cli coalesce
         EXPORT coalesceTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}

@@ -1,7 +1,7 @@
 // The Python module `coalesce`: load a scenario, run or step it, read poses,
 // readings, task records and the result; allocate on a problem file or dict
 // with any registered method; register allocation methods and controllers
-// written in Python. Everything goes through the run library (tools/cli/run.h)
+// written in Python. Everything goes through the run library (behaviors/live/run.h)
 // and the loaders, so a Python run is the command's run and a bad file gives
 // the command's file:line:col message.
 //
@@ -20,9 +20,9 @@
 #include <vector>
 
 #include "allocation/method.h"
-#include "tools/cli/params.h"
-#include "tools/cli/problem_loader.h"
-#include "tools/cli/run.h"
+#include "behaviors/live/params.h"
+#include "behaviors/live/problem_loader.h"
+#include "behaviors/live/run.h"
 #include "sim/yaml_file.h"
 #include "tools/python/convert.h"
 
@@ -36,19 +36,19 @@ void RegisterGreedyForTests(const std::string& name);
 namespace {
 #endif
 
-// A scenario loaded once; shared so a Run keeps it alive (cli::Run holds a
+// A scenario loaded once; shared so a Run keeps it alive (live::Run holds a
 // reference to it).
 struct Scenario {
-  std::shared_ptr<const cli::LoadedScenario> loaded;
+  std::shared_ptr<const live::LoadedScenario> loaded;
 };
 
 // Samples every `every`-th step's body poses into one growing buffer, so the
 // trajectory reaches Python as one (samples, bodies, 3) array without a
 // Python call per step.
-class TrajectoryRecorder final : public cli::RunObserver {
+class TrajectoryRecorder final : public live::RunObserver {
  public:
   explicit TrajectoryRecorder(int every) : every_(every) {}
-  void OnStep(const cli::Run& run) override {
+  void OnStep(const live::Run& run) override {
     if (run.StepIndex() % every_ != 0) return;
     const std::vector<sim::BodyState>& bodies = run.World().Bodies();
     bodies_ = static_cast<int>(bodies.size());
@@ -148,21 +148,21 @@ class PyRun {
         const std::string& method, const py::object& params, const py::object& controller,
         int record_every)
       : scenario_(scenario.loaded) {
-    cli::RunOptions options;
+    live::RunOptions options;
     options.seed = seed;
     options.duration = duration;
     options.method = method;
     if (!params.is_none()) options.params = ToTree(params, "params");
     if (!controller.is_none()) {
       // Called here, with the GIL held: the factory answers per robot id.
-      options.controller = [&controller](const cli::Scenario& s,
+      options.controller = [&controller](const live::Scenario& s,
                                          int robot) -> std::unique_ptr<behaviors::Controller> {
         const py::object made = controller(s.world.robots[robot].id, robot);
         if (made.is_none()) return nullptr;
         return std::make_unique<PyController>(made);
       };
     }
-    run_ = std::make_unique<cli::Run>(*scenario_, std::move(options));
+    run_ = std::make_unique<live::Run>(*scenario_, std::move(options));
     if (record_every < 0) throw py::value_error("record_every: expected >= 0, got " + std::to_string(record_every));
     if (record_every > 0) {
       recorder_ = std::make_unique<TrajectoryRecorder>(record_every);
@@ -175,7 +175,7 @@ class PyRun {
     for (int i = 0; i < n && !run_->Done(); ++i) run_->Step();
   }
   py::dict RunToEnd() {
-    cli::RunResult r;
+    live::RunResult r;
     {
       py::gil_scoped_release release;
       r = run_->RunToEnd();
@@ -183,7 +183,7 @@ class PyRun {
     return RunResultToPython(r);
   }
   py::dict Finish() {
-    cli::RunResult r;
+    live::RunResult r;
     {
       py::gil_scoped_release release;
       r = run_->Finish();
@@ -264,16 +264,16 @@ class PyRun {
     if (!recorder_) throw py::value_error("trajectory_times: construct the Run with record_every=N (N >= 1)");
     return recorder_->Times();
   }
-  const cli::Run& run() const { return *run_; }
+  const live::Run& run() const { return *run_; }
 
  private:
-  std::shared_ptr<const cli::LoadedScenario> scenario_;  // before run_: outlives it
+  std::shared_ptr<const live::LoadedScenario> scenario_;  // before run_: outlives it
   std::unique_ptr<TrajectoryRecorder> recorder_;
-  std::unique_ptr<cli::Run> run_;
+  std::unique_ptr<live::Run> run_;
 };
 
 Scenario Load(const std::string& path) {
-  auto loaded = std::make_shared<cli::LoadedScenario>(cli::LoadRunScenario(path));
+  auto loaded = std::make_shared<live::LoadedScenario>(live::LoadRunScenario(path));
   return Scenario{std::move(loaded)};
 }
 
@@ -283,20 +283,20 @@ Scenario Load(const std::string& path) {
 // `method` is given; `params` set over them.
 py::dict Allocate(const py::object& problem, const std::string& method, const py::object& params,
                   bool trace) {
-  cli::ProblemFile pf;
+  live::ProblemFile pf;
   if (py::isinstance<py::dict>(problem)) {
     const std::string text =
         py::module_::import("json").attr("dumps")(problem, py::arg("indent") = 2).cast<std::string>();
-    pf = cli::ParseProblemText(text, "<dict>");
+    pf = live::ParseProblemText(text, "<dict>");
   } else {
-    pf = cli::LoadProblemFile(py::str(py::module_::import("os").attr("fspath")(problem)).cast<std::string>());
+    pf = live::LoadProblemFile(py::str(py::module_::import("os").attr("fspath")(problem)).cast<std::string>());
   }
   if (pf.is_explicit) {
     throw py::value_error("allocate: the explicit form (values per coalition) is solved by `coalesce allocate`, not from Python");
   }
   const std::string name = method.empty() ? pf.method : method;
   if (name.empty()) throw pf.doc->ErrorAt("allocation.method", "a method name (or method=...)", "nothing");
-  cli::CheckMethodName(name);
+  live::CheckMethodName(name);
   allocation::Tree merged = name == pf.method ? pf.params : allocation::Tree();
   if (!params.is_none()) {
     const allocation::Tree over = ToTree(params, "params");
@@ -326,12 +326,12 @@ PYBIND11_MODULE(coalesce, m) {
 
   // Bad input: the loader's "file:line:col: key: expected X, got Y" line,
   // with its parts as attributes. A ValueError, as Python's own parsers raise.
-  static py::exception<cli::LoadError> load_error(m, "LoadError", PyExc_ValueError);
-  static py::exception<cli::RunError> run_error(m, "RunError", PyExc_RuntimeError);
+  static py::exception<sim::LoadError> load_error(m, "LoadError", PyExc_ValueError);
+  static py::exception<live::RunError> run_error(m, "RunError", PyExc_RuntimeError);
   py::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);
-    } catch (const cli::LoadError& e) {
+    } catch (const sim::LoadError& e) {
       py::object err = py::reinterpret_borrow<py::object>(load_error.ptr())(e.what());
       err.attr("file") = e.mark().file;
       err.attr("line") = e.mark().line;
@@ -340,11 +340,11 @@ PYBIND11_MODULE(coalesce, m) {
       err.attr("expected") = e.expected();
       err.attr("got") = e.got();
       PyErr_SetObject(load_error.ptr(), err.ptr());
-    } catch (const cli::RunError& e) {
+    } catch (const live::RunError& e) {
       PyErr_SetString(run_error.ptr(), e.what());
     } catch (const allocation::InputError& e) {
       PyErr_SetString(PyExc_ValueError, e.what());
-    } catch (const cli::UsageError& e) {
+    } catch (const live::UsageError& e) {
       PyErr_SetString(PyExc_ValueError, e.what());
     }
   });
@@ -381,7 +381,7 @@ PYBIND11_MODULE(coalesce, m) {
   m.def("load", &Load, py::arg("path"),
         "Reads and checks a scenario file; bad input raises coalesce.LoadError (file:line:col)");
 
-  py::class_<PyRun>(m, "Run", "A run of a scenario, stepped or run to the end (tools/cli/run.h)")
+  py::class_<PyRun>(m, "Run", "A run of a scenario, stepped or run to the end (behaviors/live/run.h)")
       .def(py::init<const Scenario&, std::optional<std::uint64_t>, std::optional<double>, const std::string&,
                     const py::object&, const py::object&, int>(),
            py::arg("scenario"), py::kw_only(), py::arg("seed") = py::none(), py::arg("duration") = py::none(),

@@ -440,7 +440,7 @@ py::dict TaskRecordToPython(const behaviors::TaskRecord& t) {
   return d;
 }
 
-py::dict RunResultToPython(const cli::RunResult& r) {
+py::dict RunResultToPython(const live::RunResult& r) {
   py::dict d;
   d["scenario"] = r.scenario;
   d["name"] = r.name;
@@ -479,7 +479,7 @@ py::dict RunResultToPython(const cli::RunResult& r) {
     d["counts"] = py::none();
   }
   py::list criteria;
-  for (const cli::CriterionResult& c : r.criteria) {
+  for (const live::CriterionResult& c : r.criteria) {
     py::dict cd;
     cd["text"] = c.text;
     cd["measured"] = c.measured;

@@ -11,9 +11,9 @@
 
 #include "allocation/model.h"
 #include "allocation/tree.h"
+#include "behaviors/live/run.h"
 #include "behaviors/task_manager.h"
 #include "sim/sensor_readings.h"
-#include "tools/cli/run.h"
 
 namespace coalesce::python {
 
@@ -53,7 +53,7 @@ py::dict AllocationToPython(const allocation::Problem& problem, const allocation
 py::dict ReadingsToPython(const sim::RobotReadings& readings);
 
 py::dict TaskRecordToPython(const behaviors::TaskRecord& record);
-py::dict RunResultToPython(const cli::RunResult& result);
+py::dict RunResultToPython(const live::RunResult& result);
 
 }  // namespace coalesce::python
 

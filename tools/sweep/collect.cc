@@ -24,7 +24,7 @@
 #include <sstream>
 
 #include "allocation/method.h"
-#include "tools/cli/problem_loader.h"
+#include "behaviors/live/problem_loader.h"
 #include "tools/sweep/sweep.h"
 
 #ifndef COALESCE_SOURCE_DIR
@@ -95,7 +95,7 @@ std::map<std::string, double> TaskValues(const std::string& scenario_file) {
 // robots or when the exact method gives up (the node limit).
 double OptimalValue(const std::string& scenario_file) {
   try {
-    const cli::ProblemFile pf = cli::LoadProblemFile(scenario_file);
+    const live::ProblemFile pf = live::LoadProblemFile(scenario_file);
     if (pf.problem.tasks.empty()) return NAN;
     const allocation::Result r = allocation::RunMethod("optimal", pf.problem, allocation::Tree());
     // Past the node limit, the best found is the optimum only when it serves

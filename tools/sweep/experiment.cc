@@ -6,14 +6,14 @@
 #include <set>
 
 #include "allocation/method.h"
-#include "tools/cli/method_params.h"
-#include "tools/cli/scenario_loader.h"
+#include "behaviors/live/method_params.h"
+#include "behaviors/live/scenario_file.h"
 #include "tools/sweep/sweep.h"
 
 namespace coalesce::sweep {
 namespace {
 
-using cli::Node;
+using sim::Node;
 
 // A parameter grid: nested maps flatten into dotted keys; a list is one
 // axis of the grid (no method parameter takes a list).
@@ -44,7 +44,7 @@ std::vector<MethodEntry> ReadMethod(const Node& n) {
   }
   const Node& name_node = n.IsScalar() ? n : n.Get("name");
   const allocation::MethodInfo* info = allocation::Registry::Global().Find(name);
-  if (info == nullptr) name_node.Fail("one of {" + cli::MethodNames() + "}");
+  if (info == nullptr) name_node.Fail("one of {" + live::MethodNames() + "}");
   std::vector<std::pair<std::string, std::vector<Node>>> axes;
   if (params) {
     if (!params->IsMap()) params->Fail("a map of parameter: value or [values...]");
@@ -55,7 +55,7 @@ std::vector<MethodEntry> ReadMethod(const Node& n) {
   for (const auto& [key, values] : axes) {
     for (const Node& v : values) {
       if (!v.IsScalar()) v.Fail("a scalar parameter value");
-      if (auto bad = cli::CheckParam(*info, key, v.ToTree())) v.Fail(bad->expected, bad->got);
+      if (auto bad = live::CheckParam(*info, key, v.ToTree())) v.Fail(bad->expected, bad->got);
     }
   }
   std::vector<MethodEntry> out = {MethodEntry{name, {}}};
@@ -170,7 +170,7 @@ const std::vector<std::string>& MeasureNames() {
 }
 
 Experiment LoadExperiment(const std::string& file) {
-  std::unique_ptr<cli::Document> doc = cli::Document::Load(file);
+  std::unique_ptr<sim::Document> doc = sim::Document::Load(file);
   const Node root = doc->Root();
   if (!root.IsMap()) root.Fail("an experiment (a map with scenarios, methods, seeds)");
   root.CheckKeys({"name", "description", "scenarios", "methods", "seeds", "faults", "duration", "optimal_per_round",
@@ -196,7 +196,7 @@ Experiment LoadExperiment(const std::string& file) {
     if (s.Find("file") && s.Find("generate")) s.Fail("file: or generate:, not both");
     if (auto f = s.Find("file")) {
       ScenarioEntry entry;
-      entry.file = cli::ResolveInclude(file, f->String());
+      entry.file = live::ResolveInclude(file, f->String());
       if (entry.file.empty()) f->Fail("a scenario file (relative to the experiment or a folder above it)", "\"" + f->String() + "\", not found");
       entry.file = std::filesystem::weakly_canonical(entry.file).string();
       entry.label = s.Find("name") ? s.Get("name").String() : std::filesystem::path(entry.file).stem().string();

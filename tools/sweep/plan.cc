@@ -9,8 +9,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "behaviors/live/scenario_file.h"
 #include "sim/rng.h"
-#include "tools/cli/scenario_loader.h"
 #include "tools/sweep/sweep.h"
 
 namespace coalesce::sweep {
@@ -25,7 +25,7 @@ struct Team {
   double duration = 0;
 };
 
-Team ReadTeam(const cli::Scenario& s) {
+Team ReadTeam(const live::Scenario& s) {
   Team t;
   t.duration = s.duration;
   for (const sim::RobotDef& r : s.world.robots) {
@@ -36,7 +36,7 @@ Team ReadTeam(const cli::Scenario& s) {
     t.ids.push_back(r.id);
     for (const sim::DeviceDef& d : type.devices) t.kinds[r.id].push_back(d.kind);
   }
-  for (const cli::FaultSpec& f : s.faults) {
+  for (const live::FaultSpec& f : s.faults) {
     if (f.stop) t.stopped.insert(s.world.robots[f.robot].id);
   }
   return t;
@@ -96,12 +96,12 @@ Plan MakePlan(const Experiment& e, const std::string& out) {
   int cell = 0;
   std::uint64_t plan_hash = sim::Fnv1a64(version);
   for (const ScenarioEntry& sc : e.scenarios) {
-    std::optional<cli::Scenario> loaded;
+    std::optional<live::Scenario> loaded;
     std::string file_text;
     if (!sc.file.empty()) {
       // Loaded once, here: a bad scenario is bad input of the sweep (exit 2),
       // not a column of failed runs.
-      loaded = cli::LoadScenario(sc.file);
+      loaded = live::LoadScenario(sc.file);
       teams[sc.file] = ReadTeam(*loaded);
       file_text = ReadFile(sc.file);
     }
@@ -132,14 +132,14 @@ Plan MakePlan(const Experiment& e, const std::string& out) {
           const std::string derived_file = plan.out + "/scenarios/" + r.id + ".yaml";
           if (sc.generate) {
             const std::string text = GenerateScenario(*sc.generate, seed, *e.duration, sc.label);
-            team = ReadTeam(cli::ParseScenario(text, derived_file));
+            team = ReadTeam(live::ParseScenario(text, derived_file));
             doc = YAML::Load(text);
           } else {
             team = teams[sc.file];
           }
           const double duration = e.duration.value_or(team.duration);
           if (fault.Any() && fault.window_hi >= duration) {
-            throw cli::LoadError(cli::Mark{e.file, 0, 0}, "faults",
+            throw sim::LoadError(sim::Mark{e.file, 0, 0}, "faults",
                                  "fault windows ending before " + sc.label + "'s duration (" +
                                      FormatDouble(duration) + " s)",
                                  "a window to " + FormatDouble(fault.window_hi) + " s");
@@ -148,7 +148,7 @@ Plan MakePlan(const Experiment& e, const std::string& out) {
           if (derive && !sc.generate) {
             doc = YAML::Load(file_text);
             if (doc["world"] && doc["world"].IsScalar()) {
-              doc["world"] = cli::ResolveInclude(sc.file, doc["world"].Scalar());
+              doc["world"] = live::ResolveInclude(sc.file, doc["world"].Scalar());
             }
             if (e.duration) doc["duration"] = *e.duration;
           }

@@ -19,8 +19,8 @@
 #include <string>
 #include <vector>
 
-#include "tools/cli/app.h"
 #include "sim/yaml_file.h"
+#include "tools/cli/app.h"
 
 namespace coalesce::sweep {
 
@@ -83,7 +83,7 @@ struct Experiment {
   bool optimal_per_round = true;
 };
 
-// Reads and checks an experiment file; bad input throws cli::LoadError
+// Reads and checks an experiment file; bad input throws sim::LoadError
 // with file:line:col, before anything is written.
 Experiment LoadExperiment(const std::string& file);
 

@@ -5,8 +5,8 @@
 // scenario's expectations pass.
 #include <iostream>
 
+#include "behaviors/live/run.h"
 #include "extensions.h"
-#include "tools/cli/run.h"
 
 int main(int argc, char** argv) {
   using namespace coalesce;
@@ -16,11 +16,11 @@ int main(int argc, char** argv) {
   }
   custom_method::RegisterExtensions();
   try {
-    const cli::LoadedScenario scenario = cli::LoadRunScenario(argv[1]);
-    cli::RunOptions options;
+    const live::LoadedScenario scenario = live::LoadRunScenario(argv[1]);
+    live::RunOptions options;
     options.method = "nearest";
-    cli::Run run(scenario, options);
-    const cli::RunResult result = run.RunToEnd();
+    live::Run run(scenario, options);
+    const live::RunResult result = run.RunToEnd();
     for (const auto& t : result.tasks) {
       std::cout << t.id << ": " << behaviors::TaskStateName(t.state) << " by";
       for (const auto& id : t.coalition) std::cout << " " << id;

@@ -11,8 +11,8 @@
 // progress bar are observers (RunObserver, in the manner of ARGoS's loop
 // functions), attached before the first Step; a run without observers writes
 // nothing. The run decides fault injection and robot driving in one place.
-#ifndef COALESCE_TOOLS_CLI_RUN_H_
-#define COALESCE_TOOLS_CLI_RUN_H_
+#ifndef COALESCE_BEHAVIORS_LIVE_RUN_H_
+#define COALESCE_BEHAVIORS_LIVE_RUN_H_
 
 #include <cstdint>
 #include <functional>
@@ -25,17 +25,17 @@
 
 #include "allocation/tree.h"
 #include "behaviors/controller.h"
+#include "behaviors/live/params.h"
+#include "behaviors/live/problem_loader.h"
+#include "behaviors/live/run_expectations.h"
+#include "behaviors/live/scenario_file.h"
 #include "behaviors/task_manager.h"
 #include "sim/json_value.h"
 #include "sim/motion.h"
 #include "sim/sensors.h"
 #include "sim/world.h"
-#include "tools/cli/params.h"
-#include "tools/cli/problem_loader.h"
-#include "tools/cli/run_expectations.h"
-#include "tools/cli/scenario_loader.h"
 
-namespace coalesce::cli {
+namespace coalesce::live {
 
 // Longest simulated duration a run accepts [s] (about 11.6 days): beyond it
 // a typo (--duration 1e9) would run for days and write without bound.
@@ -76,7 +76,7 @@ struct RunOptions {
   // how a program (the Python module) drives chosen robots with a controller
   // of its own for one run, without registering it by name
   // (behaviors/controller_registry.h) for every scenario to use.
-  std::function<std::unique_ptr<behaviors::Controller>(const cli::Scenario& scenario, int robot)>
+  std::function<std::unique_ptr<behaviors::Controller>(const live::Scenario& scenario, int robot)>
       controller;
 };
 
@@ -169,7 +169,7 @@ class Run {
   RunResult Result() const;
 
   const LoadedScenario& Scenario() const { return scenario_; }
-  const cli::Scenario& Settings() const { return settings_; }  // the scenario with options applied
+  const live::Scenario& Settings() const { return settings_; }  // the scenario with options applied
   const sim::World& World() const { return *world_; }
   const sim::SensorSystem& Sensors() const { return *sensors_; }
   const behaviors::TaskManager* Tasks() const { return tasks_.get(); }
@@ -191,7 +191,7 @@ class Run {
   void CheckFinite(double time) const;
 
   const LoadedScenario& scenario_;
-  cli::Scenario settings_;  // copy with seed and duration applied
+  live::Scenario settings_;  // copy with seed and duration applied
   std::string method_;
   allocation::Tree params_;
   std::int64_t steps_ = 0;
@@ -220,6 +220,6 @@ class RunError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-}  // namespace coalesce::cli
+}  // namespace coalesce::live
 
-#endif  // COALESCE_TOOLS_CLI_RUN_H_
+#endif  // COALESCE_BEHAVIORS_LIVE_RUN_H_

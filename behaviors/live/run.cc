@@ -1,4 +1,4 @@
-#include "tools/cli/run.h"
+#include "behaviors/live/run.h"
 
 #include <algorithm>
 #include <chrono>
@@ -7,12 +7,12 @@
 
 #include "allocation/method.h"
 #include "behaviors/controller_registry.h"
+#include "behaviors/live/params.h"
+#include "behaviors/live/reference.h"
 #include "sim/rng.h"
 #include "sim/world_factory.h"
-#include "tools/cli/params.h"
-#include "tools/cli/reference.h"
 
-namespace coalesce::cli {
+namespace coalesce::live {
 namespace {
 
 std::int64_t NowNs() {
@@ -403,4 +403,4 @@ RunResult Run::Finish() {
   return *finished_;
 }
 
-}  // namespace coalesce::cli
+}  // namespace coalesce::live

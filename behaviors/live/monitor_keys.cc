@@ -1,6 +1,6 @@
-#include "tools/cli/monitor_keys.h"
+#include "behaviors/live/monitor_keys.h"
 
-namespace coalesce::cli {
+namespace coalesce::live {
 
 void ReadMonitorKeys(const Node& root, behaviors::FaultMonitorOptions* faults,
                      behaviors::JamOptions* jams) {
@@ -29,4 +29,4 @@ void ReadMonitorKeys(const Node& root, behaviors::FaultMonitorOptions* faults,
   }
 }
 
-}  // namespace coalesce::cli
+}  // namespace coalesce::live

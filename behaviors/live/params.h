@@ -1,15 +1,15 @@
 // Method parameters from the command line: `--param key=value`, shared by
 // `coalesce allocate`, `coalesce run` and the run library so all take the
 // same flags with the same checks (method_params.h reads the values).
-#ifndef COALESCE_TOOLS_CLI_PARAMS_H_
-#define COALESCE_TOOLS_CLI_PARAMS_H_
+#ifndef COALESCE_BEHAVIORS_LIVE_PARAMS_H_
+#define COALESCE_BEHAVIORS_LIVE_PARAMS_H_
 
 #include <stdexcept>
 #include <string>
 
 #include "allocation/tree.h"
 
-namespace coalesce::cli {
+namespace coalesce::live {
 
 // A malformed --param or --method flag (exit code 2).
 struct UsageError : std::runtime_error {
@@ -28,6 +28,6 @@ void CheckMethodName(const std::string& name);
 // (method_params.h); UsageError "--param KEY: expected X, got Y" otherwise.
 void CheckParams(const std::string& method, const allocation::Tree& params);
 
-}  // namespace coalesce::cli
+}  // namespace coalesce::live
 
-#endif  // COALESCE_TOOLS_CLI_PARAMS_H_
+#endif  // COALESCE_BEHAVIORS_LIVE_PARAMS_H_

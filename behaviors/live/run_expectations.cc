@@ -1,4 +1,4 @@
-#include "tools/cli/run_expectations.h"
+#include "behaviors/live/run_expectations.h"
 
 #include <algorithm>
 #include <cmath>
@@ -6,9 +6,9 @@
 #include <map>
 
 #include "allocation/model.h"
-#include "tools/cli/expectations.h"
+#include "behaviors/live/expectations.h"
 
-namespace coalesce::cli {
+namespace coalesce::live {
 namespace {
 
 std::string Fmt(double v, const char* unit) {
@@ -206,4 +206,4 @@ sim::JsonValue CriteriaJson(const std::vector<CriterionResult>& results) {
   return list;
 }
 
-}  // namespace coalesce::cli
+}  // namespace coalesce::live

@@ -1,18 +1,18 @@
 // Evaluates a scenario's run criteria (what happened in the world) against
 // the recorder's measurements.
-#ifndef COALESCE_TOOLS_CLI_RUN_EXPECTATIONS_H_
-#define COALESCE_TOOLS_CLI_RUN_EXPECTATIONS_H_
+#ifndef COALESCE_BEHAVIORS_LIVE_RUN_EXPECTATIONS_H_
+#define COALESCE_BEHAVIORS_LIVE_RUN_EXPECTATIONS_H_
 
 #include <string>
 #include <vector>
 
+#include "behaviors/live/problem_loader.h"
+#include "behaviors/live/scenario_file.h"
 #include "behaviors/task_manager.h"
 #include "sim/json_value.h"
 #include "sim/recorder.h"
-#include "tools/cli/problem_loader.h"
-#include "tools/cli/scenario_loader.h"
 
-namespace coalesce::cli {
+namespace coalesce::live {
 
 struct CriterionResult {
   std::string text;      // "crate1 displacement >= 1 m"
@@ -48,6 +48,6 @@ std::vector<CriterionResult> EvaluateLiveAllocation(
 
 sim::JsonValue CriteriaJson(const std::vector<CriterionResult>& results);
 
-}  // namespace coalesce::cli
+}  // namespace coalesce::live
 
-#endif  // COALESCE_TOOLS_CLI_RUN_EXPECTATIONS_H_
+#endif  // COALESCE_BEHAVIORS_LIVE_RUN_EXPECTATIONS_H_

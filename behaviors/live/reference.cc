@@ -1,4 +1,4 @@
-#include "tools/cli/reference.h"
+#include "behaviors/live/reference.h"
 
 #include <cmath>
 #include <cstdio>
@@ -11,7 +11,7 @@
 #include "sim/geometry.h"
 #include "sim/json.h"
 
-namespace coalesce::cli {
+namespace coalesce::live {
 namespace {
 
 namespace fs = std::filesystem;
@@ -270,4 +270,4 @@ std::unique_ptr<ReferenceCheck> ReferenceCheckOf(const std::string& scenario_pat
   }
 }
 
-}  // namespace coalesce::cli
+}  // namespace coalesce::live

@@ -1,12 +1,12 @@
-#include "tools/cli/run_output.h"
+#include "behaviors/live/run_output.h"
 
 #include <algorithm>
 #include <cmath>
 #include <utility>
 
-#include "tools/cli/overlay.h"
+#include "behaviors/live/overlay.h"
 
-namespace coalesce::cli {
+namespace coalesce::live {
 namespace {
 
 // Times within this of an instant count as reaching it (steps are
@@ -150,4 +150,4 @@ void RunOutput::OnFinish(const Run& run, const RunResult& r) {
   recorder_.Commit();
 }
 
-}  // namespace coalesce::cli
+}  // namespace coalesce::live

@@ -2,14 +2,14 @@
 // Jenkins, GitHub test reporters) read: one <testsuite> per run, one
 // <testcase> per criterion with its measured value, and a <failure> with the
 // message when it failed.
-#ifndef COALESCE_TOOLS_CLI_JUNIT_H_
-#define COALESCE_TOOLS_CLI_JUNIT_H_
+#ifndef COALESCE_BEHAVIORS_LIVE_JUNIT_H_
+#define COALESCE_BEHAVIORS_LIVE_JUNIT_H_
 
 #include <string>
 
-#include "tools/cli/run.h"
+#include "behaviors/live/run.h"
 
-namespace coalesce::cli {
+namespace coalesce::live {
 
 // The XML document for `result`.
 std::string JunitXml(const RunResult& result);
@@ -23,6 +23,6 @@ void WriteJunit(const std::string& path, const RunResult& result);
 // (control characters other than tab, newline, return) dropped.
 std::string XmlEscape(const std::string& text);
 
-}  // namespace coalesce::cli
+}  // namespace coalesce::live
 
-#endif  // COALESCE_TOOLS_CLI_JUNIT_H_
+#endif  // COALESCE_BEHAVIORS_LIVE_JUNIT_H_

@@ -1,15 +1,15 @@
 // Evaluation of allocation expectations (the `expect:` entries of a problem
 // or scenario file) against one method's result. Shared by `coalesce
 // allocate` and `coalesce run`.
-#ifndef COALESCE_TOOLS_CLI_EXPECTATIONS_H_
-#define COALESCE_TOOLS_CLI_EXPECTATIONS_H_
+#ifndef COALESCE_BEHAVIORS_LIVE_EXPECTATIONS_H_
+#define COALESCE_BEHAVIORS_LIVE_EXPECTATIONS_H_
 
 #include <string>
 
 #include "allocation/model.h"
 #include "allocation/tree.h"
 
-namespace coalesce::cli {
+namespace coalesce::live {
 
 // What an expectation is measured on. For the explicit form `problem` is a
 // naming shell (robot and task ids "0", "1", ...) and `total_value` is the DP
@@ -39,6 +39,6 @@ ExpectationOutcome EvaluateExpectation(const allocation::Tree& check,
 // the matcher as written, for messages.
 bool MatchNumber(const allocation::Tree& matcher, double value, std::string* text = nullptr);
 
-}  // namespace coalesce::cli
+}  // namespace coalesce::live
 
-#endif  // COALESCE_TOOLS_CLI_EXPECTATIONS_H_
+#endif  // COALESCE_BEHAVIORS_LIVE_EXPECTATIONS_H_

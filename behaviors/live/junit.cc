@@ -1,4 +1,4 @@
-#include "tools/cli/junit.h"
+#include "behaviors/live/junit.h"
 
 #include <unistd.h>
 
@@ -8,7 +8,7 @@
 #include <stdexcept>
 #include <system_error>
 
-namespace coalesce::cli {
+namespace coalesce::live {
 namespace {
 
 namespace fs = std::filesystem;
@@ -99,4 +99,4 @@ void WriteJunit(const std::string& path, const RunResult& result) {
   }
 }
 
-}  // namespace coalesce::cli
+}  // namespace coalesce::live

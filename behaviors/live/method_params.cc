@@ -1,4 +1,4 @@
-#include "tools/cli/method_params.h"
+#include "behaviors/live/method_params.h"
 
 #include <cmath>
 #include <cstdlib>
@@ -7,7 +7,7 @@
 
 #include "sim/yaml_file.h"
 
-namespace coalesce::cli {
+namespace coalesce::live {
 
 using sim::Document;
 using sim::Node;
@@ -155,4 +155,4 @@ void SetParamPath(Tree& params, const std::string& key, Tree value) {
   params = std::move(value);
 }
 
-}  // namespace coalesce::cli
+}  // namespace coalesce::live

@@ -1,11 +1,11 @@
-#include "tools/cli/params.h"
+#include "behaviors/live/params.h"
 
 #include <utility>
 
 #include "allocation/method.h"
-#include "tools/cli/method_params.h"
+#include "behaviors/live/method_params.h"
 
-namespace coalesce::cli {
+namespace coalesce::live {
 
 void SetParam(allocation::Tree& params, const std::string& assignment) {
   const size_t eq = assignment.find('=');
@@ -43,4 +43,4 @@ void CheckParams(const std::string& method, const allocation::Tree& params) {
   if (params.is_map()) CheckParamTree(*allocation::Registry::Global().Find(method), "", params);
 }
 
-}  // namespace coalesce::cli
+}  // namespace coalesce::live

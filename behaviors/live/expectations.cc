@@ -1,11 +1,11 @@
-#include "tools/cli/expectations.h"
+#include "behaviors/live/expectations.h"
 
 #include <algorithm>
 #include <cmath>
 #include <optional>
 #include <sstream>
 
-namespace coalesce::cli {
+namespace coalesce::live {
 namespace {
 
 using allocation::Assignment;
@@ -168,4 +168,4 @@ ExpectationOutcome EvaluateExpectation(const Tree& check, const MeasuredAllocati
   return out;
 }
 
-}  // namespace coalesce::cli
+}  // namespace coalesce::live

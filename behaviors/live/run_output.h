@@ -2,19 +2,19 @@
 // events.jsonl, trajectories.csv, PNG snapshots and video.mp4, staged and
 // committed atomically by sim::Recorder (nothing appears unless the run
 // finishes).
-#ifndef COALESCE_TOOLS_CLI_RUN_OUTPUT_H_
-#define COALESCE_TOOLS_CLI_RUN_OUTPUT_H_
+#ifndef COALESCE_BEHAVIORS_LIVE_RUN_OUTPUT_H_
+#define COALESCE_BEHAVIORS_LIVE_RUN_OUTPUT_H_
 
 #include <cstdint>
 #include <memory>
 #include <string>
 
+#include "behaviors/live/overlay.h"
+#include "behaviors/live/run.h"
 #include "sim/recorder.h"
 #include "sim/render.h"
-#include "tools/cli/overlay.h"
-#include "tools/cli/run.h"
 
-namespace coalesce::cli {
+namespace coalesce::live {
 
 struct OutputOptions {
   std::string out_dir;
@@ -62,6 +62,6 @@ class RunOutput : public RunObserver {
 // summary.json's `tasks` list entry of one task record.
 sim::JsonValue TaskRecordJson(const behaviors::TaskRecord& t);
 
-}  // namespace coalesce::cli
+}  // namespace coalesce::live
 
-#endif  // COALESCE_TOOLS_CLI_RUN_OUTPUT_H_
+#endif  // COALESCE_BEHAVIORS_LIVE_RUN_OUTPUT_H_

@@ -1,13 +1,13 @@
-#include "tools/cli/problem_loader.h"
+#include "behaviors/live/problem_loader.h"
 
 #include <algorithm>
 #include <cmath>
 
 #include "allocation/method.h"
 #include "allocation/visibility.h"
-#include "tools/cli/scenario_loader.h"
+#include "behaviors/live/scenario_file.h"
 
-namespace coalesce::cli {
+namespace coalesce::live {
 namespace {
 
 using allocation::Combine;
@@ -176,7 +176,7 @@ struct Loader {
     auto w = root.Find("world");
     if (!w || !w->IsScalar() || out.problem.space.kinds.empty()) return nullptr;
     const std::string file = ResolveInclude(out.path, w->String());
-    if (file.empty()) return nullptr;  // scenario_loader reports it with its mark
+    if (file.empty()) return nullptr;  // the scenario file reports it with its mark
     if (out.world_doc == nullptr || out.world_doc->file() != file) out.world_doc = Document::Load(file);
     world_root = out.world_doc->Root();
     return world_root->IsMap() ? &*world_root : nullptr;
@@ -543,4 +543,4 @@ ProblemFile ReadProblemDocument(std::shared_ptr<const Document> doc,
   return out;
 }
 
-}  // namespace coalesce::cli
+}  // namespace coalesce::live

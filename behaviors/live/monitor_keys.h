@@ -5,14 +5,14 @@
 //   jams: {enabled, window, progress, proximity, backoff, clear, timeout, dead_backoff}
 //     the jam watch and its yield rule (behaviors/jam_monitor.h).
 // A key left out keeps its documented default (the structs' initializers).
-#ifndef COALESCE_TOOLS_CLI_MONITOR_KEYS_H_
-#define COALESCE_TOOLS_CLI_MONITOR_KEYS_H_
+#ifndef COALESCE_BEHAVIORS_LIVE_MONITOR_KEYS_H_
+#define COALESCE_BEHAVIORS_LIVE_MONITOR_KEYS_H_
 
 #include "behaviors/fault_monitor.h"
 #include "behaviors/jam_monitor.h"
 #include "sim/yaml_file.h"
 
-namespace coalesce::cli {
+namespace coalesce::live {
 
 using sim::Node;
 
@@ -21,6 +21,6 @@ using sim::Node;
 void ReadMonitorKeys(const Node& root, behaviors::FaultMonitorOptions* faults,
                      behaviors::JamOptions* jams);
 
-}  // namespace coalesce::cli
+}  // namespace coalesce::live
 
-#endif  // COALESCE_TOOLS_CLI_MONITOR_KEYS_H_
+#endif  // COALESCE_BEHAVIORS_LIVE_MONITOR_KEYS_H_

@@ -3,8 +3,8 @@
 // the device form (resource_space + robot_types/robots with devices), the
 // plain numeric form (resources + robots with resources), and the explicit
 // form of the coalition-formation literature (n_agents, n_tasks, values).
-#ifndef COALESCE_TOOLS_CLI_PROBLEM_LOADER_H_
-#define COALESCE_TOOLS_CLI_PROBLEM_LOADER_H_
+#ifndef COALESCE_BEHAVIORS_LIVE_PROBLEM_LOADER_H_
+#define COALESCE_BEHAVIORS_LIVE_PROBLEM_LOADER_H_
 
 #include <memory>
 #include <optional>
@@ -16,7 +16,7 @@
 #include "allocation/tree.h"
 #include "sim/yaml_file.h"
 
-namespace coalesce::cli {
+namespace coalesce::live {
 
 // The strict YAML reader lives in sim/ (sim/yaml_file.h); the run library
 // names its types as it always has.
@@ -60,6 +60,6 @@ ProblemFile ReadProblemDocument(std::shared_ptr<const Document> doc,
 // The method of a file whose allocation: names none.
 inline const std::string kDefaultMethod = "optimal";
 
-}  // namespace coalesce::cli
+}  // namespace coalesce::live
 
-#endif  // COALESCE_TOOLS_CLI_PROBLEM_LOADER_H_
+#endif  // COALESCE_BEHAVIORS_LIVE_PROBLEM_LOADER_H_

@@ -1,4 +1,4 @@
-#include "tools/cli/scenario_loader.h"
+#include "behaviors/live/scenario_file.h"
 
 #include <algorithm>
 #include <cmath>
@@ -9,13 +9,13 @@
 #include <string>
 
 #include "behaviors/controller_registry.h"
+#include "behaviors/live/monitor_keys.h"
+#include "behaviors/live/reference.h"
+#include "behaviors/live/run_expectations.h"
 #include "behaviors/task_registry.h"
 #include "sim/world_file.h"
-#include "tools/cli/monitor_keys.h"
-#include "tools/cli/reference.h"
-#include "tools/cli/run_expectations.h"
 
-namespace coalesce::cli {
+namespace coalesce::live {
 
 // The world keys are sim/'s (sim/world_file.h).
 using sim::CheckWorld;
@@ -309,7 +309,7 @@ void ReadMeasuredExpectation(const Node& item, Scenario& s) {
 }
 
 // {reference: {dir, pose_tolerance, time_tolerance}}: the folder must hold a
-// readable run (tools/cli/reference.h), checked now rather than at the end.
+// readable run (behaviors/live/reference.h), checked now rather than at the end.
 void ReadReferenceExpectation(const Node& item, const Node& ref, Scenario& s) {
   item.CheckKeys({"reference"});
   if (!ref.IsMap()) ref.Fail("a map {dir: FOLDER, pose_tolerance: M, time_tolerance: S}");
@@ -528,4 +528,4 @@ Scenario ParseScenario(const std::string& text, const std::string& file) {
   return ReadScenario(Document::Parse(text, file));
 }
 
-}  // namespace coalesce::cli
+}  // namespace coalesce::live

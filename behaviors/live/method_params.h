@@ -2,8 +2,8 @@
 // --method M --param k=v`, an experiment file's method grid), checked against
 // allocation::Registry and each method's ParamSpec before anything runs, so a
 // typo is bad input (exit 2) and not a run that silently ignored it.
-#ifndef COALESCE_TOOLS_CLI_METHOD_PARAMS_H_
-#define COALESCE_TOOLS_CLI_METHOD_PARAMS_H_
+#ifndef COALESCE_BEHAVIORS_LIVE_METHOD_PARAMS_H_
+#define COALESCE_BEHAVIORS_LIVE_METHOD_PARAMS_H_
 
 #include <optional>
 #include <string>
@@ -11,7 +11,7 @@
 #include "allocation/method.h"
 #include "allocation/tree.h"
 
-namespace coalesce::cli {
+namespace coalesce::live {
 
 // "exhaustive-15, hierarchical, ...": the registered names, for messages.
 std::string MethodNames();
@@ -37,6 +37,6 @@ allocation::Tree ParseParamScalar(const std::string& text, const std::string& pa
 // sets params.ftc.lambda); `params` becomes a map when it was null.
 void SetParamPath(allocation::Tree& params, const std::string& key, allocation::Tree value);
 
-}  // namespace coalesce::cli
+}  // namespace coalesce::live
 
-#endif  // COALESCE_TOOLS_CLI_METHOD_PARAMS_H_
+#endif  // COALESCE_BEHAVIORS_LIVE_METHOD_PARAMS_H_

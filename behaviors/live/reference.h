@@ -10,8 +10,8 @@
 //   - reference: {dir: ref/demo, pose_tolerance: 0.001, time_tolerance: 0.01}
 // (dir relative to the scenario file), which the Run attaches itself, so
 // every program that runs the scenario checks it.
-#ifndef COALESCE_TOOLS_CLI_REFERENCE_H_
-#define COALESCE_TOOLS_CLI_REFERENCE_H_
+#ifndef COALESCE_BEHAVIORS_LIVE_REFERENCE_H_
+#define COALESCE_BEHAVIORS_LIVE_REFERENCE_H_
 
 #include <cstddef>
 #include <map>
@@ -21,9 +21,9 @@
 #include <vector>
 
 #include "allocation/tree.h"
-#include "tools/cli/run.h"
+#include "behaviors/live/run.h"
 
-namespace coalesce::cli {
+namespace coalesce::live {
 
 // An output folder's trajectories and events, as written by RunOutput.
 struct ReferenceRun {
@@ -106,6 +106,6 @@ class ReferenceCheck : public RunObserver {
 std::unique_ptr<ReferenceCheck> ReferenceCheckOf(const std::string& scenario_path,
                                                  const allocation::Tree& entry, const Mark& mark);
 
-}  // namespace coalesce::cli
+}  // namespace coalesce::live
 
-#endif  // COALESCE_TOOLS_CLI_REFERENCE_H_
+#endif  // COALESCE_BEHAVIORS_LIVE_REFERENCE_H_

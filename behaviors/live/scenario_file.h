@@ -3,8 +3,8 @@
 // allocation keys (resource_space, tasks, allocation, allocation
 // expectations) by problem_loader; this file reads what a run adds. Keys are
 // documented in scenarios/README.md.
-#ifndef COALESCE_TOOLS_CLI_SCENARIO_LOADER_H_
-#define COALESCE_TOOLS_CLI_SCENARIO_LOADER_H_
+#ifndef COALESCE_BEHAVIORS_LIVE_SCENARIO_FILE_H_
+#define COALESCE_BEHAVIORS_LIVE_SCENARIO_FILE_H_
 
 #include <cstdint>
 #include <map>
@@ -19,7 +19,7 @@
 #include "sim/world_def.h"
 #include "sim/yaml_file.h"
 
-namespace coalesce::cli {
+namespace coalesce::live {
 
 // The strict YAML reader lives in sim/ (sim/yaml_file.h); the run library
 // names its types as it always has.
@@ -107,7 +107,7 @@ struct Scenario {
   std::vector<FaultSpec> faults;
   bool has_faults = false;
   bool messages_everyone = false;    // allocation.messages: everyone (else comm device range)
-  // Scenario keys fault_monitor and jams (tools/cli/monitor_keys.h).
+  // Scenario keys fault_monitor and jams (behaviors/live/monitor_keys.h).
   behaviors::FaultMonitorOptions fault_monitor;
   behaviors::JamOptions jams;
 };
@@ -124,6 +124,6 @@ Scenario ParseScenario(const std::string& text, const std::string& file);
 // "worlds/arena.yaml" works from scenarios/papers/. Empty when not found.
 std::string ResolveInclude(const std::string& from_file, const std::string& name);
 
-}  // namespace coalesce::cli
+}  // namespace coalesce::live
 
-#endif  // COALESCE_TOOLS_CLI_SCENARIO_LOADER_H_
+#endif  // COALESCE_BEHAVIORS_LIVE_SCENARIO_FILE_H_

@@ -3,21 +3,21 @@
 // (coalition colours, device fields, sight lines, task areas and outcomes,
 // failed robots, trails, the legend) built from the live state. Plain data
 // for sim::Renderer; the run loop calls these.
-#ifndef COALESCE_TOOLS_CLI_OVERLAY_H_
-#define COALESCE_TOOLS_CLI_OVERLAY_H_
+#ifndef COALESCE_BEHAVIORS_LIVE_OVERLAY_H_
+#define COALESCE_BEHAVIORS_LIVE_OVERLAY_H_
 
 #include <deque>
 #include <map>
 #include <vector>
 
+#include "behaviors/live/scenario_file.h"
 #include "behaviors/task_manager.h"
 #include "sim/render.h"
 #include "sim/sensors.h"
 #include "sim/video.h"
 #include "sim/world.h"
-#include "tools/cli/scenario_loader.h"
 
-namespace coalesce::cli {
+namespace coalesce::live {
 
 // The renderer's options for scenario `s` (render: width, height,
 // pixels_per_metre, legend, antialias, ids, font_size).
@@ -62,6 +62,6 @@ sim::RenderOverlay MakeOverlay(const Scenario& s, const sim::SensorSystem& senso
 // and the task marks its task types can produce.
 std::vector<sim::LegendEntry> ScenarioLegend(const Scenario& s);
 
-}  // namespace coalesce::cli
+}  // namespace coalesce::live
 
-#endif  // COALESCE_TOOLS_CLI_OVERLAY_H_
+#endif  // COALESCE_BEHAVIORS_LIVE_OVERLAY_H_

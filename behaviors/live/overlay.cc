@@ -1,4 +1,4 @@
-#include "tools/cli/overlay.h"
+#include "behaviors/live/overlay.h"
 
 #include <algorithm>
 #include <set>
@@ -6,7 +6,7 @@
 
 #include "sim/sensor_readings.h"
 
-namespace coalesce::cli {
+namespace coalesce::live {
 namespace {
 
 // The field kind a device draws as, or kOther for devices without a field.
@@ -308,4 +308,4 @@ sim::RenderOverlay MakeOverlay(const Scenario& s, const sim::SensorSystem& senso
   return o;
 }
 
-}  // namespace coalesce::cli
+}  // namespace coalesce::live
