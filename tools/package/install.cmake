@@ -1,8 +1,9 @@
 # The installable package: `cmake --install BUILD --prefix P` puts the
 # libraries, their headers, the `coalesce` command and a CMake package
 # (find_package(coalesce)) under P. Targets: coalesce::allocation,
-# coalesce::sim, coalesce::behaviors, coalesce::run (the run library) and the
-# executable coalesce::coalesce. Headers keep the repository's paths under
+# coalesce::sim, coalesce::behaviors, coalesce::run (the run library,
+# behaviors/live), coalesce::cli (the command line as a library, cli::Main)
+# and the executable coalesce::coalesce. Headers keep the repository's paths under
 # include/coalesce (#include "behaviors/live/run.h").
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)

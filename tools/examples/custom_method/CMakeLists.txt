@@ -15,7 +15,7 @@ add_executable(custom_method main.cc)
 target_link_libraries(custom_method PRIVATE coalesce::run)
 # The project's own command line: `coalesce` with "nearest" and "circle" known.
 add_executable(my_coalesce my_coalesce.cc)
-target_link_libraries(my_coalesce PRIVATE coalesce::run)
+target_link_libraries(my_coalesce PRIVATE coalesce::cli)
 
 enable_testing()
 add_test(NAME custom_method.nearest
