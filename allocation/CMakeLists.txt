@@ -1,7 +1,10 @@
-# coalesce::allocation: the problem model and every coalition method. Pure and
-# deterministic: the standard library and Eigen only, never sim/ or an engine.
+# coalesce::allocation: the problem model, the problem file reader (from a
+# Tree: no parser) and every coalition method. Pure and deterministic: the
+# standard library and Eigen only, never sim/, yaml-cpp or an engine.
 add_library(coalesce_allocation STATIC
   tree.cc
+  tree_reader.cc
+  problem_file.cc
   model.cc
   registry.cc
   leader_follower.cc

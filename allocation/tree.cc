@@ -73,7 +73,7 @@ const std::vector<std::pair<std::string, Tree>>& Tree::AsMap() const {
 const Tree* Tree::Find(const std::string& key) const {
   if (kind_ == Kind::kNull) return nullptr;
   for (const auto& [k, v] : AsMap()) {
-    if (k == key) return &v;
+    if (k == key && !v.complex_key_) return &v;
   }
   return nullptr;
 }
@@ -109,6 +109,35 @@ void Tree::CheckKeys(const std::vector<std::string>& allowed) const {
   }
 }
 
+bool Tree::is_scalar() const {
+  return kind_ == Kind::kBool || kind_ == Kind::kNumber || kind_ == Kind::kString;
+}
+size_t Tree::size() const {
+  if (kind_ == Kind::kList) return items_.size();
+  return kind_ == Kind::kMap ? entries_.size() : 0;
+}
+
+std::string Tree::text() const {
+  if (kind_ == Kind::kString) return string_;
+  if (!text_.empty() || !is_scalar()) return text_;
+  if (kind_ == Kind::kBool) return bool_ ? "true" : "false";
+  std::ostringstream os;
+  os << number_;
+  return os.str();
+}
+Tree& Tree::set_text(std::string text) {
+  text_ = std::move(text);
+  return *this;
+}
+Tree& Tree::set_source(int source) {
+  source_ = source;
+  return *this;
+}
+Tree& Tree::set_complex_key(bool complex) {
+  complex_key_ = complex;
+  return *this;
+}
+
 Tree& Tree::Add(Tree item) {
   if (kind_ == Kind::kNull) kind_ = Kind::kList;
   items_.push_back(std::move(item));
@@ -122,6 +151,10 @@ Tree& Tree::Set(const std::string& key, Tree value) {
       return v;
     }
   }
+  return Append(key, std::move(value));
+}
+Tree& Tree::Append(const std::string& key, Tree value) {
+  if (kind_ == Kind::kNull) kind_ = Kind::kMap;
   entries_.emplace_back(key, std::move(value));
   return entries_.back().second;
 }

@@ -1,8 +1,17 @@
 // A small ordered document tree (null, bool, number, string, list, map) for
-// method parameters and method-specific problem sections. The loader builds it
-// from YAML and records each node's key path; a method that rejects a node
-// throws InputError with that path, and the loader turns the path into
-// file:line:col. Keeps allocation/ free of any parser dependency.
+// method parameters, method-specific problem sections and whole problem files
+// (problem_file.h). The loader builds it from YAML and records each node's key
+// path; a method that rejects a node throws InputError with that path, and the
+// loader turns the path into file:line:col. Keeps allocation/ free of any
+// parser dependency.
+//
+// A tree read from a file keeps what the file wrote, so a message about it
+// reads as one about the file: a scalar's text as written (`text()`: an id
+// written 3 reads "3", a number written 1e308 still says so), every entry of
+// a map in file order, duplicate keys and complex keys included (`Append`,
+// `complex_key()`: the reader rejects them where it reads the map, as the
+// YAML reader does), and a `source()` id by which the builder finds the
+// node's position again. Quoting needs no flag: a quoted "3" is a string.
 #ifndef COALESCE_ALLOCATION_TREE_H_
 #define COALESCE_ALLOCATION_TREE_H_
 
@@ -24,8 +33,23 @@ class InputError : public std::runtime_error {
   const std::string& expected() const { return expected_; }
   const std::string& got() const { return got_; }
 
+  // Where the complaint points when the thrower holds the node: its
+  // Tree::source() (-1: find the position by path), and whether it is about
+  // the node's key (an unknown or duplicate key) rather than its value. The
+  // path alone cannot say which of two duplicate keys, or which file of a
+  // scenario and its world file, is meant.
+  InputError& At(int source, bool at_key = false) {
+    source_ = source;
+    at_key_ = at_key;
+    return *this;
+  }
+  int source() const { return source_; }
+  bool at_key() const { return at_key_; }
+
  private:
   std::string path_, expected_, got_;
+  int source_ = -1;
+  bool at_key_ = false;
 };
 
 class Tree {
@@ -45,10 +69,29 @@ class Tree {
   bool is_null() const { return kind_ == Kind::kNull; }
   bool is_map() const { return kind_ == Kind::kMap; }
   bool is_list() const { return kind_ == Kind::kList; }
+  // A bool, number or string (null is no scalar).
+  bool is_scalar() const;
+  // Items of a list, entries of a map (duplicates counted), else 0.
+  size_t size() const;
+
+  // A scalar as the file wrote it; for a tree built in code, the string, or
+  // the number or bool written out. Empty for null, lists and maps.
+  std::string text() const;
+  Tree& set_text(std::string text);
+  // The builder's id for the node's position in its source; -1: none.
+  int source() const { return source_; }
+  Tree& set_source(int source);
+  // This node is the value of a map entry whose key is not a plain scalar
+  // (YAML `? [a, b] : v`); its key reads "?" and Find never matches it.
+  bool complex_key() const { return complex_key_; }
+  Tree& set_complex_key(bool complex);
 
   // Typed access; each throws InputError(path, expected, what it is).
   bool AsBool() const;
   double AsNumber() const;
+  // The number as stored, finite or not (0 unless a number): for a reader
+  // with messages of its own (tree_reader.h).
+  double raw_number() const { return number_; }
   // A number that is a whole number within [lo, hi].
   long long AsInt(long long lo, long long hi) const;
   const std::string& AsString() const;
@@ -69,6 +112,9 @@ class Tree {
   // Building.
   Tree& Add(Tree item);                         // list
   Tree& Set(const std::string& key, Tree value);  // map, keeps insertion order
+  // Map: adds the entry even when the key is there already (a file's map as
+  // written; Find returns the first).
+  Tree& Append(const std::string& key, Tree value);
 
   // "a number 3.5", "a string \"abc\"", "a map", ...: for messages.
   std::string Describe() const;
@@ -81,6 +127,9 @@ class Tree {
   std::vector<Tree> items_;
   std::vector<std::pair<std::string, Tree>> entries_;
   std::string path_;
+  std::string text_;  // a file's scalar as written; empty: built in code
+  int source_ = -1;
+  bool complex_key_ = false;
 };
 
 }  // namespace coalesce::allocation

@@ -35,8 +35,8 @@ find_package(Freetype REQUIRED)
 # headers). Never libEGL: with OSMesa in the same process it breaks GL.
 target_link_libraries(coalesce_sim PUBLIC coalesce_options box2d::box2d mujoco::mujoco Eigen3::Eigen
                       PkgConfig::OSMESA PNG::PNG ZLIB::ZLIB Freetype::Freetype)
-# The YAML reader converts a subtree to allocation::Tree (Node::ToTree), how
-# allocation reads input without a parser; yaml-cpp itself stays in the .cc
-# files (no header includes it).
+# The YAML reader converts a subtree or a whole file to allocation::Tree
+# (Node::ToTree, Node::ToFileTree), how allocation reads input without a
+# parser; yaml-cpp itself stays in the .cc files (no header includes it).
 target_link_libraries(coalesce_sim PUBLIC coalesce_allocation PRIVATE yaml-cpp)
 add_library(coalesce::sim ALIAS coalesce_sim)

@@ -281,6 +281,39 @@ allocation::Tree Node::ToTree() const {
   return Tree::String(node_->node.Scalar(), path_);
 }
 
+allocation::Tree Node::ToFileTree(TreeMarks& marks) const { return FileTree(marks, mark()); }
+
+allocation::Tree Node::FileTree(TreeMarks& marks, const Mark& key) const {
+  using allocation::Tree;
+  const YAML::Node& n = node_->node;
+  Tree t;
+  if (IsNull()) {
+    t = Tree::Null(path_);
+  } else if (n.IsMap()) {
+    t = Tree::Map(path_);
+    for (auto it = n.begin(); it != n.end(); ++it) {
+      const bool plain = it->first.IsScalar();
+      const std::string k = plain ? it->first.Scalar() : "?";
+      const Node child(Wrap(it->second), JoinPath(path_, k), doc_);
+      t.Append(k, child.FileTree(marks, ToMark(doc_->file(), it->first.Mark())))
+          .set_complex_key(!plain);
+    }
+  } else if (n.IsSequence()) {
+    t = Tree::List(path_);
+    for (const Node& item : Items()) t.Add(item.FileTree(marks, item.mark()));
+  } else if (auto b = ScalarBool(n)) {
+    t = Tree::Bool(*b, path_).set_text(n.Scalar());
+  } else if (auto v = ScalarNumber(n)) {
+    t = Tree::Number(*v, path_).set_text(n.Scalar());
+  } else {
+    t = Tree::String(n.Scalar(), path_);
+  }
+  marks.value.push_back(mark());
+  marks.key.push_back(key);
+  t.set_source(static_cast<int>(marks.value.size()) - 1);
+  return t;
+}
+
 namespace {
 // Records the mark of every key path below `node`.
 void IndexMarks(const YAML::Node& node, const std::string& path, const std::string& file,

@@ -39,6 +39,15 @@ class LoadError : public std::runtime_error {
 };
 
 class Document;
+
+// Positions of the nodes of a tree built by Node::ToFileTree, indexed by
+// allocation::Tree::source(): where each node is written (Node::mark()) and
+// where the key of its map entry is (the node's own mark when it has none).
+struct TreeMarks {
+  std::vector<Mark> value;
+  std::vector<Mark> key;
+};
+
 // The parser's node, kept out of the headers (the parser is private to sim).
 struct YamlNode;
 
@@ -76,7 +85,15 @@ class Node {
   std::vector<std::string> Strings() const;
 
   // Converts this subtree into an allocation::Tree carrying the same paths.
+  // Duplicate and complex keys are LoadErrors here (a section handed whole
+  // to a method).
   allocation::Tree ToTree() const;
+  // The subtree as a Tree that keeps what the file wrote, for a loader that
+  // reads a whole file through allocation::Tree (allocation/tree.h): scalar
+  // text, every entry with duplicate and complex keys, each node's source()
+  // an index into `marks`. Appends to `marks`, so one table serves a scenario
+  // and its world file. Never throws on content: the reader judges it.
+  allocation::Tree ToFileTree(TreeMarks& marks) const;
 
   // "the string \"x\"", "the number 3", "a list of 2", "a map", "nothing".
   std::string Describe() const;
@@ -86,6 +103,7 @@ class Node {
  private:
   friend class Document;
   Node(std::shared_ptr<const YamlNode> node, std::string path, const Document* doc);
+  allocation::Tree FileTree(TreeMarks& marks, const Mark& key) const;
 
   std::shared_ptr<const YamlNode> node_;
   std::string path_;

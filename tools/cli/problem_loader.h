@@ -1,8 +1,8 @@
 // Loads allocation problem files (and the allocation part of scenario files)
-// into allocation::Problem. Three forms, documented in allocation/README.md:
-// the device form (resource_space + robot_types/robots with devices), the
-// plain numeric form (resources + robots with resources), and the explicit
-// form of the coalition-formation literature (n_agents, n_tasks, values).
+// into allocation::Problem: the YAML side of allocation/problem_file.h, which
+// reads the keys (three forms, allocation/README.md). This part parses the
+// file once, hands it over as an allocation::Tree, and puts file:line:col on
+// what the reader rejects.
 #ifndef COALESCE_TOOLS_CLI_PROBLEM_LOADER_H_
 #define COALESCE_TOOLS_CLI_PROBLEM_LOADER_H_
 
