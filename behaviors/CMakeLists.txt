@@ -3,6 +3,7 @@
 add_library(coalesce_behaviors STATIC
   wander.cc
   task_registry.cc
+  task_judges.cc
   controller_registry.cc
   task_manager.cc
   task_repair.cc

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
 namespace coalesce::behaviors {
 namespace {
@@ -14,10 +15,10 @@ constexpr double kWatcherFresh = 1.0;   // s, a watcher report older than this i
 constexpr std::size_t kBoxTrack = 10;  // fiducial fixes averaged for the box's progress (1 s at 10 Hz)
 constexpr double kSlotWait = 1.0;       // s, longest wait for every pusher's first pose (gps >= 1 Hz)
 
-double Number(const TaskSpec& t, const char* key, double fallback) {
-  auto it = t.numbers.find(key);
-  return it == t.numbers.end() ? fallback : it->second;
-}
+constexpr double kTiny = 1e-9;  // "greater than zero" as an inclusive bound
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+double Number(const TaskSpec& t, const char* key) { return TaskNumber(t, BoxPushParams(), key); }
 
 const sim::DeviceReading* PoseDevice(const sim::RobotReadings& r) {
   for (sim::DeviceKind kind : {sim::DeviceKind::kGps, sim::DeviceKind::kOdometry}) {
@@ -71,6 +72,36 @@ std::string Fmt(const char* format, double a, double b = 0, double c = 0) {
 
 }  // namespace
 
+const std::vector<NumberParam>& BoxPushParams() {
+  static const std::vector<NumberParam> params = {
+      {.name = "box_length", .default_value = 1.0, .min = kTiny, .max = kInf,
+       .help = "the box's extent along the push (default: the target box's own, else 1)", .unit = "m"},
+      {.name = "box_width", .default_value = 1.0, .min = kTiny, .max = kInf,
+       .help = "the box's extent along its rear face (default: the target box's own, else 1)",
+       .unit = "m"},
+      {.name = "fiducial", .default_value = -1, .min = -1, .max = kInf,
+       .help = "the box's fiducial id, -1: recognise it by color only (default: the target's own)"},
+      {.name = "push_speed", .default_value = 0.2, .min = kTiny, .max = kInf,
+       .help = "the common pushing speed", .unit = "m/s"},
+      {.name = "approach_speed", .default_value = 0.4, .min = kTiny, .max = kInf,
+       .help = "driving to the staging point", .unit = "m/s"},
+      {.name = "depart", .default_value = 0, .min = 0, .max = kInf,
+       .help = "driven straight ahead before turning toward the staging point", .unit = "m"},
+      {.name = "stagger", .default_value = 0, .min = 0, .max = kInf,
+       .help = "a pusher's approach waits this long per pusher queued ahead of it", .unit = "s"},
+      {.name = "standoff", .default_value = 0.3, .min = 0, .max = kInf,
+       .help = "gap between bumper and face while waiting", .unit = "m"},
+      {.name = "stall_time", .default_value = 3, .min = kTiny, .max = kInf,
+       .help = "a pusher advancing less than 0.1 m in this long is stuck", .unit = "s"},
+      {.name = "watch_distance", .default_value = 2.5, .min = kTiny, .max = kInf,
+       .help = "the watcher's distance from the box", .unit = "m"},
+      {.name = "margin", .default_value = 0.05, .min = 0, .max = kInf,
+       .help = "pushed beyond `distance`, so the belief's error still leaves the box far enough",
+       .unit = "m"},
+  };
+  return params;
+}
+
 bool BoxPushBehavior::MatchesBox(int fiducial_id, const std::string& color_name) const {
   if (fiducial_ >= 0) return fiducial_id == fiducial_;
   return !task_.color.empty() && color_name == task_.color;
@@ -84,18 +115,20 @@ void BoxPushBehavior::Start(double time, const TaskSpec& task, const std::vector
   const double n = sim::Norm(task.direction);
   dir_ = n > 1e-9 ? (1.0 / n) * task.direction : sim::Vec2{1, 0};
   perp_ = {-dir_.y, dir_.x};
-  half_length_ = 0.5 * Number(task, "box_length", 1.0);
-  half_width_ = 0.5 * Number(task, "box_width", 1.0);
-  fiducial_ = static_cast<int>(Number(task, "fiducial", -1));
-  push_speed_ = Number(task, "push_speed", 0.2);
-  approach_speed_ = Number(task, "approach_speed", 0.4);
-  depart_ = Number(task, "depart", 0.0);
-  stagger_ = Number(task, "stagger", 0.0);
-  standoff_ = Number(task, "standoff", 0.3);
-  stall_time_ = Number(task, "stall_time", 3.0);
-  watch_distance_ = Number(task, "watch_distance", 2.5);
-  margin_ = Number(task, "margin", 0.05);
-  moved_before_ = Number(task, "moved_before", 0.0);
+  half_length_ = 0.5 * Number(task, "box_length");
+  half_width_ = 0.5 * Number(task, "box_width");
+  fiducial_ = static_cast<int>(Number(task, "fiducial"));
+  push_speed_ = Number(task, "push_speed");
+  approach_speed_ = Number(task, "approach_speed");
+  depart_ = Number(task, "depart");
+  stagger_ = Number(task, "stagger");
+  standoff_ = Number(task, "standoff");
+  stall_time_ = Number(task, "stall_time");
+  watch_distance_ = Number(task, "watch_distance");
+  margin_ = Number(task, "margin");
+  // Not a parameter: the task manager's fact after a repair.
+  const auto before = task.numbers.find("moved_before");
+  moved_before_ = before == task.numbers.end() ? 0.0 : before->second;
   lane_lo_ = -half_width_;
   lane_hi_ = half_width_;
   column_ = false;

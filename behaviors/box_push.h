@@ -41,10 +41,11 @@
 //   margin        m, pushed beyond `distance` so that the belief's error (gps
 //                 noise, about 2 cm after filtering) still leaves the box at
 //                 least `distance` from its start [0.05]
+//   (the ones above are declared in BoxPushParams(), with their ranges)
 //   moved_before  m, how far the box had already moved along the push when
 //                 this coalition took over (set by the task manager after a
-//                 repair); added to what its reasons report, so progress is
-//                 told from the task's first start [0]
+//                 repair, not a parameter); added to what its reasons report,
+//                 so progress is told from the task's first start [0]
 //
 // Re-planned push (TaskSpec::blocked, after a repair): a failed former member
 // standing behind the rear face (a pusher whose drive died mid-push) takes
@@ -83,6 +84,11 @@
 #include "behaviors/task_motion.h"
 
 namespace coalesce::behaviors {
+
+// The numeric parameters of box_push tasks (TaskSpec::numbers) with their
+// defaults and ranges: the type's declaration (task_registry.cc), which the
+// scenario loader checks and the behavior and its judge read (TaskNumber).
+const std::vector<NumberParam>& BoxPushParams();
 
 class BoxPushBehavior final : public TaskBehavior {
  public:

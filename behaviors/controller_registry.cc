@@ -27,9 +27,12 @@ void RegisterBuiltins(ControllerRegistry& r) {
   const WanderParams d;
   r.Register({"wander",
               "cruise, curve at random, turn away from what the laser or sonar sees, back off on a bump",
-              {{"speed", d.speed, kTiny, kInf, "cruise speed of both wheels [m/s]"},
-               {"avoid_distance", d.avoid_distance, kTiny, kInf, "turn away from anything nearer [m]"},
-               {"turn_speed", d.turn_speed, kTiny, kInf, "wheel speed when turning in place [m/s]"}},
+              {{.name = "speed", .default_value = d.speed, .min = kTiny, .max = kInf,
+                .help = "cruise speed of both wheels", .unit = "m/s"},
+               {.name = "avoid_distance", .default_value = d.avoid_distance, .min = kTiny, .max = kInf,
+                .help = "turn away from anything nearer", .unit = "m"},
+               {.name = "turn_speed", .default_value = d.turn_speed, .min = kTiny, .max = kInf,
+                .help = "wheel speed when turning in place", .unit = "m/s"}},
               MakeWander});
   r.Register({"script", "replay the robot's `script:` wheel commands", {},
               [](const ControllerContext& c) { return std::make_unique<ScriptController>(c.script); }});
@@ -48,12 +51,7 @@ ControllerRegistry& ControllerRegistry::Global() {
 
 void ControllerRegistry::Register(ControllerInfo info) {
   if (!info.make) throw std::invalid_argument("controller '" + info.name + "' needs a factory");
-  for (const NumberParam& p : info.params) {
-    if (!(p.default_value >= p.min && p.default_value <= p.max)) {
-      throw std::invalid_argument("controller '" + info.name + "': the default of '" + p.name +
-                                  "' lies outside its range");
-    }
-  }
+  CheckNumberParams("controller '" + info.name + "'", info.params);
   NamedRegistry::Register(std::move(info));
 }
 

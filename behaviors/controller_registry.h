@@ -22,15 +22,6 @@
 
 namespace coalesce::behaviors {
 
-// A numeric parameter with its range, checked at load (file:line:col).
-struct NumberParam {
-  std::string name;
-  double default_value = 0;
-  double min = -std::numeric_limits<double>::infinity();  // inclusive
-  double max = std::numeric_limits<double>::infinity();   // inclusive
-  std::string help;  // with the unit
-};
-
 // What a controller is built from: one robot of a run.
 struct ControllerContext {
   int robot = -1;                         // index into WorldDef::robots

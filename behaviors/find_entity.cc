@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
 namespace coalesce::behaviors {
 namespace {
@@ -21,16 +22,25 @@ std::string Format(const char* fmt, double value) {
 
 }  // namespace
 
+const std::vector<NumberParam>& FindEntityParams() {
+  constexpr double kTiny = 1e-9, kInf = std::numeric_limits<double>::infinity();
+  static const std::vector<NumberParam> params = {
+      {.name = "target_fiducial", .default_value = -1, .min = -1, .max = kInf,
+       .help = "the fiducial id the target's body carries, -1: any fiducial not a member's"},
+      {.name = "lane_spacing", .default_value = 0, .min = 0, .max = kInf,
+       .help = "between sweep lanes or spiral rings, 0: from the fiducial range", .unit = "m"},
+      {.name = "speed", .default_value = 0.4, .min = kTiny, .max = kInf, .help = "cruise speed",
+       .unit = "m/s"},
+  };
+  return params;
+}
+
 void FindEntityBehavior::Start(double time, const TaskSpec& task, const std::vector<Member>& members) {
   task_ = task;
   start_time_ = time;
-  auto number = [&](const char* key, double fallback) {
-    auto it = task.numbers.find(key);
-    return it == task.numbers.end() ? fallback : it->second;
-  };
-  target_fiducial_ = static_cast<int>(number("target_fiducial", -1));
-  lane_spacing_ = number("lane_spacing", 0);
-  speed_ = number("speed", 0.4);
+  target_fiducial_ = static_cast<int>(TaskNumber(task, FindEntityParams(), "target_fiducial"));
+  lane_spacing_ = TaskNumber(task, FindEntityParams(), "lane_spacing");
+  speed_ = TaskNumber(task, FindEntityParams(), "speed");
   members_.clear();
   member_fiducials_.clear();
   finder_ = -1;

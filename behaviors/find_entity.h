@@ -13,9 +13,10 @@
 //
 // TaskSpec fields read:
 //   target                      the robot id searched for (for messages);
+//   numbers (declared with ranges in FindEntityParams()):
 //   numbers["target_fiducial"]  the fiducial id its body carries (the world's
 //                               RobotDef::fiducial_id, or robot index + 1). When
-//                               absent, any fiducial not carried by a member counts;
+//                               absent (-1), any fiducial not carried by a member counts;
 //   numbers["lane_spacing"]     m between sweep lanes [1.6 x fiducial range] or spiral
 //                               rings [0.75 x fiducial range, <= 3];
 //   numbers["speed"]            m/s cruise speed [0.4];
@@ -33,6 +34,11 @@
 #include "behaviors/task_behavior.h"
 
 namespace coalesce::behaviors {
+
+// The numeric parameters of find_entity tasks (TaskSpec::numbers) with their
+// defaults and ranges: the type's declaration (task_registry.cc), which the
+// scenario loader checks and the behavior and its judge read (TaskNumber).
+const std::vector<NumberParam>& FindEntityParams();
 
 class FindEntityBehavior final : public TaskBehavior {
  public:

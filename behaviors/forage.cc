@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
 #include "behaviors/grid_planner.h"
 #include "behaviors/local_planner.h"
@@ -28,12 +29,24 @@ constexpr double kStuckAdvance = 0.2; // m
 constexpr double kReportLife = 10.0;  // s: a reported puck nobody claimed is gone by then
 constexpr double kReachFraction = 0.85;  // of camera range counted as seen: noise and occlusion at the rim
 
-double Number(const TaskSpec& t, const char* key, double fallback) {
+// The loader's and the run's facts, not parameters: 0 when absent.
+double Fact(const TaskSpec& t, const char* key) {
   auto it = t.numbers.find(key);
-  return it == t.numbers.end() ? fallback : it->second;
+  return it == t.numbers.end() ? 0 : it->second;
 }
 
 }  // namespace
+
+const std::vector<NumberParam>& ForageParams() {
+  constexpr double kTiny = 1e-9, kInf = std::numeric_limits<double>::infinity();
+  static const std::vector<NumberParam> params = {
+      {.name = "push_speed", .default_value = 0.25, .min = kTiny, .max = kInf,
+       .help = "while pushing a puck", .unit = "m/s"},
+      {.name = "speed", .default_value = 0.35, .min = kTiny, .max = kInf,
+       .help = "cruising in the random walk", .unit = "m/s"},
+  };
+  return params;
+}
 
 void ForageBehavior::Start(double time, const TaskSpec& task, const std::vector<Member>& members) {
   task_ = task;
@@ -41,11 +54,11 @@ void ForageBehavior::Start(double time, const TaskSpec& task, const std::vector<
   status_ = BehaviorStatus{};
   status_.phase = "search";
   delivered_ = 0;
-  push_speed_ = Number(task, "push_speed", 0.25);
-  speed_ = Number(task, "speed", 0.35);
-  arena_w_ = Number(task, "arena_width", 0);
-  arena_h_ = Number(task, "arena_height", 0);
-  const auto seed = static_cast<std::uint64_t>(Number(task, "seed", 0));
+  push_speed_ = TaskNumber(task, ForageParams(), "push_speed");
+  speed_ = TaskNumber(task, ForageParams(), "speed");
+  arena_w_ = Fact(task, "arena_width");
+  arena_h_ = Fact(task, "arena_height");
+  const auto seed = static_cast<std::uint64_t>(Fact(task, "seed"));
   agents_.clear();
   for (const Member& m : members) {
     Agent a;

@@ -39,9 +39,10 @@
 //
 // Task fields read: count (pucks to deliver; done when the members believe
 // that many were delivered), time_limit [s] (failed when reached), color
-// (the pucks' camera color name; "" accepts any named blob), numbers:
-//   seed        random-walk stream seed [0]; each member's stream is
-//               DeriveStream(seed, task id + "/" + member id)
+// (the pucks' camera color name; "" accepts any named blob), numbers
+// (push_speed and speed declared with ranges in ForageParams()):
+//   seed        random-walk stream seed [0], the run's (not a parameter);
+//               each member's stream is DeriveStream(seed, task id + "/" + member id)
 //   push_speed  m/s while pushing a puck [0.25]
 //   speed       m/s cruising in the random walk [0.35]
 // Every member needs a camera and gps or odometry; obstacle avoidance uses
@@ -60,6 +61,11 @@
 #include "behaviors/wander.h"
 
 namespace coalesce::behaviors {
+
+// The numeric parameters of forage and cleanup tasks (TaskSpec::numbers) with
+// their defaults and ranges: the types' declaration (task_registry.cc), which
+// the scenario loader checks and the behavior and its judge read (TaskNumber).
+const std::vector<NumberParam>& ForageParams();
 
 class ForageBehavior final : public TaskBehavior {
  public:

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdio>
+#include <limits>
 
 namespace coalesce::behaviors {
 namespace {
@@ -90,17 +91,29 @@ sim::Pose2 PoseFromFiducial(const sim::Pose2& seen_pose, const sim::FiducialDete
   return {sensor.x - (c * mount.x - s * mount.y), sensor.y - (s * mount.x + c * mount.y), theta};
 }
 
+const std::vector<NumberParam>& NavigateParams() {
+  constexpr double kTiny = 1e-9, kInf = std::numeric_limits<double>::infinity();
+  static const std::vector<NumberParam> params = {
+      {.name = "lost_timeout", .default_value = 10, .min = kTiny, .max = kInf,
+       .help = "a follower may go this long without a fix", .unit = "s"},
+      {.name = "spacing", .default_value = 1.2, .min = kTiny, .max = kInf,
+       .help = "between line slots behind the goal (the judge measures the slots with it)", .unit = "m"},
+      {.name = "speed", .default_value = 0.5, .min = kTiny, .max = kInf, .help = "cruise speed",
+       .unit = "m/s"},
+      {.name = "replan_after", .default_value = 3, .min = kTiny, .max = kInf,
+       .help = "without getting 0.25 m nearer the goal before replanning around what is seen",
+       .unit = "s"},
+  };
+  return params;
+}
+
 void NavigateBehavior::Start(double time, const TaskSpec& task, const std::vector<Member>& members) {
   task_ = task;
   start_time_ = time;
-  auto number = [&](const char* key, double fallback) {
-    auto it = task.numbers.find(key);
-    return it == task.numbers.end() ? fallback : it->second;
-  };
-  lost_timeout_ = number("lost_timeout", 10);
-  spacing_ = number("spacing", 1.2);
-  speed_ = number("speed", 0.5);
-  replan_after_ = number("replan_after", 3);
+  lost_timeout_ = TaskNumber(task, NavigateParams(), "lost_timeout");
+  spacing_ = TaskNumber(task, NavigateParams(), "spacing");
+  speed_ = TaskNumber(task, NavigateParams(), "speed");
+  replan_after_ = TaskNumber(task, NavigateParams(), "replan_after");
   members_.clear();
   member_of_fiducial_.clear();
   member_of_robot_.clear();

@@ -18,6 +18,7 @@
 //   posts                  one goal per member, in member order (when it has at
 //                          least as many entries as there are members);
 //   time_limit             s; 0: none;
+//   numbers (declared with ranges in NavigateParams(), `coalesce list tasks`):
 //   numbers["lost_timeout"]  s a follower may go without a fix [10];
 //   numbers["spacing"]       m between line slots [1.2];
 //   numbers["speed"]         m/s cruise speed [0.5];
@@ -63,6 +64,11 @@ namespace coalesce::behaviors {
 // undone.
 sim::Pose2 PoseFromFiducial(const sim::Pose2& seen_pose, const sim::FiducialDetection& detection,
                             const sim::Pose2& mount);
+
+// The numeric parameters of navigate tasks (TaskSpec::numbers) with their
+// defaults and ranges: the type's declaration (task_registry.cc), which the
+// scenario loader checks and the behavior and its judge read (TaskNumber).
+const std::vector<NumberParam>& NavigateParams();
 
 class NavigateBehavior final : public TaskBehavior {
  public:

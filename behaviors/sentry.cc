@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
 namespace coalesce::behaviors {
 namespace {
@@ -15,12 +16,28 @@ constexpr double kPosePeriod = 0.5;    // s between "pose" posts
 // still stand on it, moves this far from that robot.
 constexpr double kBlockedClear = 0.6;
 
-double Number(const TaskSpec& t, const char* key, double fallback) {
-  auto it = t.numbers.find(key);
-  return it == t.numbers.end() ? fallback : it->second;
-}
-
 }  // namespace
+
+const std::vector<NumberParam>& SentryParams() {
+  constexpr double kTiny = 1e-9, kInf = std::numeric_limits<double>::infinity();
+  static const std::vector<NumberParam> params = {
+      {.name = "motion_threshold", .default_value = 0.2, .min = kTiny, .max = kInf,
+       .help = "a laser range change that counts as motion", .unit = "m"},
+      {.name = "settle", .default_value = 0.5, .min = 0, .max = kInf,
+       .help = "standing still before the first reference scan", .unit = "s"},
+      {.name = "heading", .min = -kInf, .max = kInf, .help = "watch heading, world frame "
+       "(default: toward the watched area, centre_x/centre_y, the arena centre)", .unit = "rad",
+       .has_default = false},
+      {.name = "centre_x", .help = "x of the point watched when there is no `place`", .unit = "m",
+       .has_default = false},
+      {.name = "centre_y", .help = "y of the point watched when there is no `place`", .unit = "m",
+       .has_default = false},
+      {.name = "detect_within", .default_value = 1.0, .min = 0, .max = kInf,
+       .help = "the judge's tolerance between the reported and the true intruder position",
+       .unit = "m"},
+  };
+  return params;
+}
 
 void SentryBehavior::Start(double time, const TaskSpec& task, const std::vector<Member>& members) {
   task_ = task;
@@ -29,8 +46,8 @@ void SentryBehavior::Start(double time, const TaskSpec& task, const std::vector<
   status_.phase = "go";
   estimate_.reset();
   detection_time_ = -1;
-  threshold_ = Number(task, "motion_threshold", 0.2);
-  settle_ = Number(task, "settle", 0.5);
+  threshold_ = TaskNumber(task, SentryParams(), "motion_threshold");
+  settle_ = TaskNumber(task, SentryParams(), "settle");
   heading_.reset();
   centre_.reset();
   area_ = task.goal;

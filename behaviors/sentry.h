@@ -24,7 +24,9 @@
 // "arena_width"/2, "arena_height"/2), the posts' centroid (two or more
 // posts), else the member's heading on arrival.
 // Further numbers: motion_threshold (m, range change that counts [0.2]),
-// settle (s, standing still before the first reference scan [0.5]).
+// settle (s, standing still before the first reference scan [0.5]),
+// detect_within (m, the judge's tolerance [1]); declared with ranges in
+// SentryParams().
 // time_limit (s): failed when reached ("no intruder"). Every member needs a
 // laser and gps or odometry.
 //
@@ -44,6 +46,11 @@
 #include "behaviors/task_motion.h"
 
 namespace coalesce::behaviors {
+
+// The numeric parameters of sentry tasks (TaskSpec::numbers) with their
+// defaults and ranges: the type's declaration (task_registry.cc), which the
+// scenario loader checks and the behavior and its judge read (TaskNumber).
+const std::vector<NumberParam>& SentryParams();
 
 class SentryBehavior final : public TaskBehavior {
  public:

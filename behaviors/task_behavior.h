@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "behaviors/controller.h"
+#include "behaviors/named_registry.h"
 #include "sim/geometry.h"
 #include "sim/sensor_readings.h"
 #include "sim/world_def.h"
@@ -27,7 +28,7 @@ class GridMap;  // behaviors/grid_planner.h
 // What the scenario and the allocation say about one task.
 struct TaskSpec {
   std::string id;
-  std::string type;                 // navigate | box_push | forage | cleanup | sentry | find_entity
+  std::string type;                 // a registered task type (task_registry.h): navigate, box_push, ...
   std::optional<sim::Vec2> goal;    // world frame [m]: navigate's goal, forage's goal area centre
   double goal_radius = 0.3;         // m: arrival tolerance / goal area radius
   std::string target;               // object id (box_push: the box; find_entity: a robot id)
@@ -37,7 +38,12 @@ struct TaskSpec {
   std::vector<sim::Vec2> posts;     // sentry: posts, one per member in order
   int count = 0;                    // forage/cleanup: pucks to deliver
   std::string color;                // camera color name: box_push's box, forage's pucks ("" any)
-  std::map<std::string, double> numbers;  // further numeric parameters by name
+  // Further numeric parameters by name: the ones the type declares
+  // (TaskTypeInfo::params, checked and given their defaults at load), and
+  // facts the loader and the live loop add for every task: arena_width and
+  // arena_height [m], seed (the run's), moved_before (m, box_push after a
+  // repair). Read a declared one with TaskNumber.
+  std::map<std::string, double> numbers;
   // Where failed former members of this task stand (world frame [m], from
   // their own last pose readings), set by the task manager when a repaired
   // task restarts: the new coalition plans around them (box_push's push
@@ -105,6 +111,16 @@ class TaskBehavior {
                                          Channel& channel) = 0;
   virtual BehaviorStatus Status() const = 0;
 };
+
+// Task parameter `key` of `task`: its value in task.numbers, else the
+// default `declared` (the type's TaskTypeInfo::params) gives it; the one
+// place a default lives, whether or not a loader resolved it. Throws
+// std::logic_error for a key `declared` lacks or gives no default (a
+// programming error, not bad input).
+double TaskNumber(const TaskSpec& task, const std::vector<NumberParam>& declared, const std::string& key);
+
+// Fills in every default of `declared` that `task->numbers` lacks.
+void ResolveTaskNumbers(const std::vector<NumberParam>& declared, TaskSpec* task);
 
 // Makes the behavior for a task type, from the task registry
 // (task_registry.h); nullptr for a type nobody registered.

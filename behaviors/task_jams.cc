@@ -29,7 +29,7 @@ void TaskManager::WatchJams(double time, const std::vector<sim::BodyState>& bodi
                      ? problem_.tasks[v.task].priority
                      : 0;
     v.failed = Failed(static_cast<int>(r));
-    v.can_yield = v.task >= 0 && specs_[v.task].type == "navigate";
+    v.can_yield = v.task >= 0 && types_[v.task] != nullptr && types_[v.task]->yields_in_jams;
     // A member of a running task stands still for a reason of its own or
     // because it is blocked; its command does not tell which (a blocked
     // local planner stops), so a driven robot counts as trying.

@@ -2,14 +2,11 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cmath>
-#include <cstdio>
 #include <utility>
 
 #include "allocation/method.h"
-#include "behaviors/forage.h"
 #include "behaviors/grid_planner.h"
-#include "behaviors/sentry.h"
+#include "behaviors/task_registry.h"
 
 namespace coalesce::behaviors {
 namespace {
@@ -27,130 +24,13 @@ int TargetBody(const sim::WorldDef& def, const std::string& id, const std::vecto
   return -1;
 }
 
-// Where a puck of a forage (goal area) or cleanup (arena wall) task belongs,
-// judged on its true position [world frame, m]: the behavior's own test, on
-// ground truth instead of camera estimates.
-bool PuckInPlace(const TaskSpec& spec, const sim::WorldDef& def, sim::Vec2 p) {
-  if (spec.type == "cleanup") {
-    const double w = def.arena.width, h = def.arena.height;
-    return std::min({p.x, w - p.x, p.y, h - p.y}) < spec.goal_radius;
-  }
-  return spec.goal && std::hypot(p.x - spec.goal->x, p.y - spec.goal->y) < spec.goal_radius;
-}
-
-std::string Format(const char* format, double a, double b = 0, double c = 0) {
-  char buf[200];
-  std::snprintf(buf, sizeof buf, format, a, b, c);
-  return buf;
-}
-
-// Navigate, judged on true poses: with one post per member, each member's
-// distance to its post; in a line (navigate.h: member k at k * spacing
-// behind the goal), the first member's distance to the goal and each
-// follower's error in distance from the goal against its slot's. A behavior
-// that believes it arrived while the world puts a member more than twice
-// the goal radius from its place has not arrived.
-void JudgeNavigate(const TaskSpec& spec, const std::vector<Member>& members,
-                   const std::vector<sim::BodyState>& bodies, const std::vector<int>& robot_body,
-                   std::map<std::string, double>& measured, bool* success, std::string* why) {
-  auto at = [&](size_t i) {
-    const sim::Pose2& p = bodies[robot_body[members[i].robot]].pose;
-    return sim::Vec2{p.x, p.y};
-  };
-  double worst = 0;
-  std::string worst_id;
-  if (spec.posts.size() >= members.size()) {
-    for (size_t i = 0; i < members.size(); ++i) {
-      const double d = sim::Norm(at(i) - spec.posts[i]);
-      if (d > worst) worst = d, worst_id = members[i].id;
-    }
-  } else if (!members.empty()) {
-    const auto it = spec.numbers.find("spacing");
-    const double spacing = it == spec.numbers.end() ? 1.2 : it->second;
-    worst = sim::Norm(at(0) - *spec.goal);
-    worst_id = members[0].id;
-    double slot_error = 0;
-    for (size_t i = 1; i < members.size(); ++i) {
-      slot_error = std::max(slot_error, std::abs(sim::Norm(at(i) - *spec.goal) -
-                                                 spacing * static_cast<double>(i)));
-    }
-    if (members.size() > 1) measured["line_slot_error"] = slot_error;
-  }
-  measured["farthest_from_goal"] = worst;
-  if (*success && worst > 2 * spec.goal_radius) {
-    *success = false;
-    *why = "the behavior reported arrival but " + worst_id + " is " + Format("%.2f m", worst) +
-           " from its place";
-  }
-}
-
 // Records when a task's target (a sentry task's intruder, a robot or an
 // object) first moves while the task runs: faster than 5 cm/s.
 // `body` is the target's body index (-1: none), resolved once at the start.
-void ObserveTaskTarget(double time, const TaskSpec& spec, int body,
-                       const std::vector<sim::BodyState>& bodies, double* moved_at) {
-  if (spec.type != "sentry" || *moved_at >= 0 || body < 0) return;
+void ObserveTaskTarget(double time, int body, const std::vector<sim::BodyState>& bodies,
+                       double* moved_at) {
+  if (*moved_at >= 0 || body < 0) return;
   if (sim::Norm(bodies[body].velocity) > 0.05) *moved_at = time;
-}
-
-// Forage/cleanup: the pucks of the task's colour in place now that were not
-// at the start of the run, counted from the objects' true poses. Sentry: the
-// detection against the intruder's real motion (when it started moving,
-// where it was when reported; `target_body` is the run's target body, -1
-// none). Adds to `measured`; clears `success` when the world disagrees with
-// the behavior.
-void JudgeForageAndSentry(double time, const TaskSpec& spec, const sim::WorldDef& def,
-                          const TaskBehavior* behavior, double started_at, double target_moved_at,
-                          const std::vector<sim::BodyState>& bodies, int target_body,
-                          const std::vector<int>& object_body,
-                          std::map<std::string, double>& measured, bool* success,
-                          std::string* why) {
-  if (spec.type == "forage" || spec.type == "cleanup") {
-    int delivered = 0;
-    for (size_t i = 0; i < def.objects.size(); ++i) {
-      const sim::ObjectDef& o = def.objects[i];
-      if (o.kind != "puck" || (!spec.color.empty() && o.color_name != spec.color)) continue;
-      const sim::Pose2& now = bodies[object_body[i]].pose;
-      if (PuckInPlace(spec, def, {now.x, now.y}) && !PuckInPlace(spec, def, {o.pose.x, o.pose.y})) {
-        ++delivered;
-      }
-    }
-    measured["delivered"] = delivered;
-    measured["elapsed"] = time - started_at;
-    if (const auto* forage = dynamic_cast<const ForageBehavior*>(behavior)) {
-      measured["delivered_believed"] = forage->Delivered();
-    }
-    if (*success && delivered < spec.count) {
-      *success = false;
-      *why = "the behavior reported done but " + std::to_string(delivered) + " of " +
-             std::to_string(spec.count) + " pucks are in place";
-    }
-  } else if (spec.type == "sentry") {
-    const auto* sentry = dynamic_cast<const SentryBehavior*>(behavior);
-    const int body = target_body;
-    if (sentry == nullptr || body < 0 || !sentry->Estimate()) return;
-    const sim::Vec2 estimate = *sentry->Estimate();
-    const sim::Pose2& truth = bodies[body].pose;
-    const double error = std::hypot(estimate.x - truth.x, estimate.y - truth.y);
-    measured["detected_at"] = sentry->DetectionTime();
-    measured["detection_error"] = error;
-    if (target_moved_at >= 0) {
-      measured["intruder_moved_at"] = target_moved_at;
-      measured["detection_time"] = sentry->DetectionTime() - target_moved_at;
-    }
-    auto within = spec.numbers.find("detect_within");
-    const double tolerance = within == spec.numbers.end() ? 1.0 : within->second;
-    if (!*success) return;
-    if (target_moved_at < 0) {
-      *success = false;
-      *why = "a detection at t=" + Format("%.2f s", sentry->DetectionTime()) + " before " +
-             spec.target + " moved";
-    } else if (error > tolerance) {
-      *success = false;
-      *why = "the detection lies " + Format("%.2f m", error) + " from " + spec.target +
-             Format(" (tolerance %.2f m)", tolerance);
-    }
-  }
 }
 
 }  // namespace
@@ -179,7 +59,12 @@ TaskManager::TaskManager(const sim::WorldDef& def, allocation::Problem problem,
   // One static map for every task's global planning (built once: the walls
   // and obstacles never move).
   map_ = std::make_shared<const GridMap>(def_);
-  for (TaskSpec& spec : specs_) spec.map = map_;
+  for (TaskSpec& spec : specs_) {
+    spec.map = map_;
+    // Each task's type, looked up once: its judge, parameters and flags.
+    types_.push_back(TaskRegistry::Global().Find(spec.type));
+    if (types_.back() != nullptr) ResolveTaskNumbers(types_.back()->params, &spec);
+  }
   jams_ = JamMonitor(options_.jams);
   for (const allocation::Task& t : problem_.tasks) {
     TaskRecord r;
@@ -349,29 +234,31 @@ void TaskManager::Judge(double time, Running& run, const BehaviorStatus& status,
                         const std::vector<sim::BodyState>& bodies,
                         const std::vector<int>& robot_body, const std::vector<int>& object_body) {
   TaskRecord& rec = records_[run.task];
-  const TaskSpec& spec = specs_[run.task];
-  bool success = status.state == BehaviorState::kDone;
-  std::string why = status.reason;
-  // What the world says, where the world can say it.
-  const int object = ObjectIndex(spec.target);
-  if (spec.type == "box_push" && object >= 0) {
-    const sim::Pose2& now = bodies[object_body[object]].pose;
-    const double moved = std::hypot(now.x - run.target_start.x, now.y - run.target_start.y);
-    const double rotation = std::abs(sim::WrapAngle(now.theta - run.target_start.theta)) * 180 / M_PI;
-    rec.measured["displacement"] = moved;
-    rec.measured["rotation_deg"] = rotation;
-    if (success && moved + 1e-9 < spec.distance) {
-      success = false;
-      why = "the behavior reported done but " + spec.target + " moved " + std::to_string(moved) +
-            " m of " + std::to_string(spec.distance);
-    }
-  } else if (spec.type == "navigate" && (spec.goal || !spec.posts.empty())) {
-    JudgeNavigate(spec, run.members, bodies, robot_body, rec.measured, &success, &why);
-  } else if (spec.type == "find_entity") {
-    JudgeFindEntity(run, bodies, robot_body, &success, &why);
+  // What the world says, where the task's type can say it (its registered
+  // judge, task_judge.h); without one the behavior's word stands.
+  Verdict verdict{status.state == BehaviorState::kDone, status.reason, rec.measured};
+  const TaskTypeInfo* type = types_[run.task];
+  if (type != nullptr && type->judge) {
+    const JudgeInput world{.time = time,
+                           .started_at = rec.allocated_at,
+                           .spec = specs_[run.task],
+                           .members = run.members,
+                           .behavior = *run.behavior,
+                           .def = def_,
+                           .bodies = bodies,
+                           .robot_body = robot_body,
+                           .object_body = object_body,
+                           .target_object = ObjectIndex(specs_[run.task].target),
+                           .target_body = run.target_body,
+                           .target_start = run.target_start,
+                           .target_moved_at = run.target_moved_at,
+                           .robots = problem_.robots,
+                           .sensors = sensors_};
+    type->judge(world, &verdict);
   }
-  JudgeForageAndSentry(time, spec, def_, run.behavior.get(), rec.allocated_at, run.target_moved_at,
-                       bodies, run.target_body, object_body, rec.measured, &success, &why);
+  rec.measured = std::move(verdict.measured);
+  const bool success = verdict.success;
+  const std::string& why = verdict.reason;
   rec.state = success ? TaskState::kSucceeded : TaskState::kFailed;
   rec.finished_at = time;
   rec.reason = why;
@@ -435,7 +322,9 @@ void TaskManager::Step(double time, const std::vector<sim::BodyState>& bodies,
     comm_->Update(bodies, robot_body, &sensors);
   }
   for (auto it = running_.begin(); it != running_.end();) {
-    ObserveTaskTarget(time, specs_[it->task], it->target_body, bodies, &it->target_moved_at);
+    if (types_[it->task] != nullptr && types_[it->task]->watches_target_motion) {
+      ObserveTaskTarget(time, it->target_body, bodies, &it->target_moved_at);
+    }
     std::vector<const sim::RobotReadings*> readings;
     for (const Member& m : it->members) readings.push_back(&sensors.Readings(m.robot));
     const std::size_t posted = it->channel->Posted();

@@ -9,7 +9,10 @@
 // as tasks of their own that the initiating task waits on
 // (task_manager_plan.cc). Outcomes are judged from the world itself (a
 // box's measured displacement, robots' distances to their goals), not from
-// what the behaviors believe. It sees the engine-neutral body states and the
+// what the behaviors believe, by the judge each task's type registered
+// (behaviors/task_registry.h, task_judge.h); the type's flags, not its
+// name, say whether its target's motion is watched and whether its members
+// yield in a jam. It sees the engine-neutral body states and the
 // sensor readings only.
 #ifndef COALESCE_BEHAVIORS_TASK_MANAGER_H_
 #define COALESCE_BEHAVIORS_TASK_MANAGER_H_
@@ -27,6 +30,7 @@
 #include "behaviors/fault_monitor.h"
 #include "behaviors/jam_monitor.h"
 #include "behaviors/task_behavior.h"
+#include "behaviors/task_registry.h"
 #include "sim/sensors.h"
 #include "sim/world.h"
 
@@ -231,10 +235,6 @@ class TaskManager {
   // allocated to the step's robots, started), and the initiating task waits
   // on it (task_waiting).
   void StartPlanSteps(double time, const allocation::Result& result, const std::vector<int>& offered);
-  // A find-entity task is judged in the world: does a member's fiducial see
-  // the target robot now? Sets `success`/`why` and the measurements.
-  void JudgeFindEntity(Running& run, const std::vector<sim::BodyState>& bodies,
-                       const std::vector<int>& robot_body, bool* success, std::string* why);
   // A plan step finished: its initiating task is announced again (Easy
   // Auction) and a round runs for it at the next Step.
   void PlanStepFinished(double time, int step_task, bool success);
@@ -242,6 +242,9 @@ class TaskManager {
   const sim::WorldDef& def_;
   allocation::Problem problem_;
   std::vector<TaskSpec> specs_;
+  // Per task (specs_ order): its registered type, null for a type nobody
+  // registered (it fails at allocation: no behavior).
+  std::vector<const TaskTypeInfo*> types_;
   TaskManagerOptions options_;
   std::vector<TaskRecord> records_;
   std::vector<Running> running_;

@@ -65,6 +65,8 @@ void TaskManager::StartPlanSteps(double time, const allocation::Result& result,
     int same_id = 0;
     for (const allocation::Task& t : problem_.tasks) same_id += t.id.rfind(step.id, 0) == 0;
     if (same_id > 0) task.id += "#" + std::to_string(same_id + 1);  // a second try after a failure
+    // The method names the step; the type that carries it out is the
+    // built-in find_entity (the one name the task manager knows).
     task.type = "find_entity";
     task.arrival = time;
     task.priority = problem_.tasks[initiating].priority;
@@ -83,6 +85,8 @@ void TaskManager::StartPlanSteps(double time, const allocation::Result& result,
     spec.map = map_;
     // The initiating task's deadline bounds the search too.
     spec.time_limit = specs_[initiating].time_limit;
+    types_.push_back(TaskRegistry::Global().Find(spec.type));
+    if (types_.back() != nullptr) ResolveTaskNumbers(types_.back()->params, &spec);
     specs_.push_back(spec);
     TaskRecord rec;
     rec.id = task.id;
@@ -122,26 +126,6 @@ void TaskManager::StartPlanSteps(double time, const allocation::Result& result,
     r.state = TaskState::kRunning;
     Emit(time, "task_started", sub, step.robots);
     running_.push_back(std::move(run));
-  }
-}
-
-void TaskManager::JudgeFindEntity(Running& run, const std::vector<sim::BodyState>& bodies,
-                                  const std::vector<int>& robot_body, bool* success,
-                                  std::string* why) {
-  TaskRecord& rec = records_[run.task];
-  const std::string& target_id = specs_[run.task].target;
-  int target = -1;
-  for (int r = 0; r < static_cast<int>(def_.robots.size()); ++r) {
-    if (def_.robots[r].id == target_id) target = r;
-  }
-  if (target < 0) return;  // no robot to look for: the behavior's word stands
-  const LiveVisibility now(def_, problem_.robots, bodies, robot_body, sensors_);
-  bool seen = false;
-  for (const Member& m : run.members) seen = seen || now.FiducialSees(m.robot, target);
-  rec.measured["target_in_view"] = seen ? 1 : 0;
-  if (*success && !seen) {
-    *success = false;
-    *why = "the behavior reported done but no searcher's fiducial sees " + target_id;
   }
 }
 

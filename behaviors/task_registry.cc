@@ -13,20 +13,42 @@ namespace coalesce::behaviors {
 namespace {
 
 // The built-in types, in the order error messages list them. Each type's
-// behavior lives in its own file; this is the one place that names them all.
+// behavior and parameters live in its own file, the judges in
+// task_judges.cc; this is the one place that names them all.
 void RegisterBuiltins(TaskRegistry& r) {
-  r.Register({"box_push", "push the target box `distance` m along `direction`; a watcher may track it",
-              [] { return std::make_unique<BoxPushBehavior>(); }});
-  r.Register({"forage", "search for `count` pucks (of `color`) and push them into the goal area",
-              [] { return std::make_unique<ForageBehavior>(false); }});
-  r.Register({"cleanup", "push `count` pucks (of `color`) against the arena walls",
-              [] { return std::make_unique<ForageBehavior>(true); }});
-  r.Register({"sentry", "go to the posts and watch for motion with the lasers (an intruder)",
-              [] { return std::make_unique<SentryBehavior>(); }});
-  r.Register({"navigate", "drive to the goal (or one post per member), localizing from teammates without gps",
-              [] { return std::make_unique<NavigateBehavior>(); }});
-  r.Register({"find_entity", "search until a fiducial sensor sees the target robot, then face it",
-              [] { return std::make_unique<FindEntityBehavior>(); }});
+  r.Register({.name = "box_push",
+              .help = "push the target box `distance` m along `direction`; a watcher may track it",
+              .make = [] { return std::make_unique<BoxPushBehavior>(); },
+              .params = BoxPushParams(),
+              .judge = JudgeBoxPush,
+              .resume = ResumeBoxPush});
+  r.Register({.name = "forage",
+              .help = "search for `count` pucks (of `color`) and push them into the goal area",
+              .make = [] { return std::make_unique<ForageBehavior>(false); },
+              .params = ForageParams(),
+              .judge = JudgeForage});
+  r.Register({.name = "cleanup",
+              .help = "push `count` pucks (of `color`) against the arena walls",
+              .make = [] { return std::make_unique<ForageBehavior>(true); },
+              .params = ForageParams(),
+              .judge = JudgeCleanup});
+  r.Register({.name = "sentry",
+              .help = "go to the posts and watch for motion with the lasers (an intruder)",
+              .make = [] { return std::make_unique<SentryBehavior>(); },
+              .params = SentryParams(),
+              .judge = JudgeSentry,
+              .watches_target_motion = true});
+  r.Register({.name = "navigate",
+              .help = "drive to the goal (or one post per member), localizing from teammates without gps",
+              .make = [] { return std::make_unique<NavigateBehavior>(); },
+              .params = NavigateParams(),
+              .judge = JudgeNavigate,
+              .yields_in_jams = true});
+  r.Register({.name = "find_entity",
+              .help = "search until a fiducial sensor sees the target robot, then face it",
+              .make = [] { return std::make_unique<FindEntityBehavior>(); },
+              .params = FindEntityParams(),
+              .judge = JudgeFindEntity});
 }
 
 }  // namespace
@@ -42,6 +64,7 @@ TaskRegistry& TaskRegistry::Global() {
 
 void TaskRegistry::Register(TaskTypeInfo info) {
   if (!info.make) throw std::invalid_argument("task type '" + info.name + "' needs a factory");
+  CheckNumberParams("task type '" + info.name + "'", info.params);
   NamedRegistry::Register(std::move(info));
 }
 
@@ -49,6 +72,22 @@ void TaskRegistry::Register(TaskTypeInfo info) {
 std::unique_ptr<TaskBehavior> MakeTaskBehavior(const std::string& type) {
   const TaskTypeInfo* info = TaskRegistry::Global().Find(type);
   return info != nullptr ? info->make() : nullptr;
+}
+
+double TaskNumber(const TaskSpec& task, const std::vector<NumberParam>& declared, const std::string& key) {
+  const auto it = task.numbers.find(key);
+  if (it != task.numbers.end()) return it->second;
+  const NumberParam* p = FindNumberParam(declared, key);
+  if (p == nullptr || !p->has_default) {
+    throw std::logic_error("task parameter '" + key + "' has no declared default");
+  }
+  return p->default_value;
+}
+
+void ResolveTaskNumbers(const std::vector<NumberParam>& declared, TaskSpec* task) {
+  for (const NumberParam& p : declared) {
+    if (p.has_default && !task->numbers.count(p.name)) task->numbers[p.name] = p.default_value;
+  }
 }
 
 }  // namespace coalesce::behaviors

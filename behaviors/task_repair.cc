@@ -7,7 +7,6 @@
 // no coalition can be formed, the task fails with the reason and what was
 // measured so far.
 #include <algorithm>
-#include <cmath>
 #include <optional>
 
 #include "behaviors/task_manager.h"
@@ -131,16 +130,12 @@ TaskSpec TaskManager::StartSpec(double time, Running& run, const std::vector<sim
       if (def_.robots[robot].id == id) spec.blocked.push_back(at);
     }
   }
+  // What is left of it, from where its target object stands (the type's
+  // resume, e.g. box_push: the rest of the way from here).
   const int object = ObjectIndex(spec.target);
-  if (spec.type == "box_push" && object >= 0) {
-    // The box is pushed on from where it stands for the rest of the way;
-    // the behavior reports progress from the first start (moved_before).
-    const sim::Pose2& now = bodies[object_body[object]].pose;
-    const double moved = (now.x - origin.target_start.x) * spec.direction.x +
-                         (now.y - origin.target_start.y) * spec.direction.y;
-    spec.goal = sim::Vec2{now.x, now.y};
-    spec.distance = std::max(0.05, spec.distance - moved);
-    spec.numbers["moved_before"] = std::max(0.0, moved);
+  if (types_[task] != nullptr && types_[task]->resume && object >= 0) {
+    std::map<std::string, double> progress;  // reported by RepairTask
+    types_[task]->resume(origin.target_start, bodies[object_body[object]].pose, &spec, &progress);
   }
   return spec;
 }
@@ -306,10 +301,10 @@ void TaskManager::RepairTask(double time, int task, const std::vector<int>& faul
     for (int r : faulty) replaced += (replaced.empty() ? "" : ", ") + def_.robots[r].id;
     std::map<std::string, double> numbers;
     const int object = ObjectIndex(specs_[task].target);
-    if (specs_[task].type == "box_push" && object >= 0) {
-      const sim::Pose2& p = bodies[object_body[object]].pose;
-      numbers["displacement_so_far"] =
-          std::hypot(p.x - origins_[task].target_start.x, p.y - origins_[task].target_start.y);
+    if (types_[task] != nullptr && types_[task]->resume && object >= 0) {
+      TaskSpec rest = specs_[task];  // the restarted spec is the behavior's; only progress here
+      types_[task]->resume(origins_[task].target_start, bodies[object_body[object]].pose, &rest,
+                           &numbers);
     }
     Emit(time, "task_repaired", task, now, numbers, {{"replaced", replaced}, {"cause", cause}});
     return;

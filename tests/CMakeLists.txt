@@ -83,6 +83,8 @@ target_compile_definitions(cli_faults_tests PRIVATE COALESCE_SOURCE_DIR="${PROJE
 # The live loop's visibility, channels and plans (IQ-ASyMTRe in physics).
 coalesce_test(sim_line_of_sight_tests SOURCES sim/line_of_sight_test.cc LIBS coalesce_sim)
 coalesce_test(behaviors_live_tests SOURCES behaviors/live_loop_test.cc LIBS coalesce_behaviors)
+# A user task type with its own judge, through the live loop.
+coalesce_test(behaviors_user_task_tests SOURCES behaviors/user_task_type_test.cc LIBS coalesce_behaviors)
 # coalesce sweep: experiment files, the generator, statistics and sweeps
 # compared with single runs (they exec the built `coalesce`).
 coalesce_test(sweep_tests SOURCES sweep/sweep_test.cc LIBS coalesce_sweep)

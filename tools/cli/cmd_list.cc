@@ -17,7 +17,8 @@ constexpr const char* kHelp = R"(usage: coalesce list [methods|tasks|controllers
 
 Lists the registered allocation methods (allocation.method, --method), task
 types (tasks[].type) and controllers (controllers.ROBOT.behavior) with one
-line of help each and their parameters; without an argument, all three.
+line of help each and their parameters (a task type's are its tasks[].numbers
+keys); without an argument, all three.
 )";
 
 // "  name                help" with the help aligned.
@@ -31,6 +32,13 @@ std::string Number(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%g", v);
   return buf;
+}
+
+// "number, default 0.5, in [0, inf]: cruise speed [m/s]".
+std::string ParamRow(const behaviors::NumberParam& p) {
+  const std::string unit = p.unit.empty() ? "" : " [" + p.unit + "]";
+  const std::string value = p.has_default ? "default " + Number(p.default_value) : "no default";
+  return "number, " + value + ", in [" + Number(p.min) + ", " + Number(p.max) + "]: " + p.help + unit;
 }
 
 void ListMethods(std::ostream& out) {
@@ -47,6 +55,7 @@ void ListTasks(std::ostream& out) {
   out << "tasks:\n";
   for (const behaviors::TaskTypeInfo* t : behaviors::TaskRegistry::Global().List()) {
     out << Row("  ", t->name, t->help);
+    for (const behaviors::NumberParam& p : t->params) out << Row("      ", p.name, ParamRow(p));
   }
 }
 
@@ -54,10 +63,7 @@ void ListControllers(std::ostream& out) {
   out << "controllers:\n";
   for (const behaviors::ControllerInfo* c : behaviors::ControllerRegistry::Global().List()) {
     out << Row("  ", c->name, c->help);
-    for (const behaviors::NumberParam& p : c->params) {
-      out << Row("      ", p.name, "number, default " + Number(p.default_value) + ", in [" +
-                                       Number(p.min) + ", " + Number(p.max) + "]: " + p.help);
-    }
+    for (const behaviors::NumberParam& p : c->params) out << Row("      ", p.name, ParamRow(p));
   }
 }
 

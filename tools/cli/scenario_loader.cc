@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <string>
 
@@ -226,6 +227,29 @@ sim::Vec2 ReadPoint(const Node& n) {
   return {v[0], v[1]};
 }
 
+// tasks[i].numbers: each key a parameter its type declares
+// (behaviors/task_registry.h), within its range; then every default the
+// file leaves out, so each is resolved once, here.
+void ReadTaskNumbers(const std::optional<Node>& n, behaviors::TaskSpec& spec) {
+  const behaviors::TaskTypeInfo* type = behaviors::TaskRegistry::Global().Find(spec.type);
+  if (n) {
+    std::vector<std::string> keys;
+    if (type != nullptr) {
+      for (const behaviors::NumberParam& p : type->params) keys.push_back(p.name);
+    }
+    if (keys.empty() && n->Size() > 0) {
+      n->Fail(spec.type.empty() ? "no numbers (the task has no type)"
+                                : "no numbers (task type " + spec.type + " declares none)");
+    }
+    n->CheckKeys(keys);
+    for (const auto& [k, v] : n->Entries()) {
+      const behaviors::NumberParam& p = *behaviors::FindNumberParam(type->params, k);
+      spec.numbers[k] = v.NumberIn(p.min, p.max);
+    }
+  }
+  if (type != nullptr) behaviors::ResolveTaskNumbers(type->params, &spec);
+}
+
 // The task keys that say how a task is carried out; the problem loader reads
 // the rest (and checks the key set).
 void ReadTaskSpecs(const Node& list, Scenario& s) {
@@ -277,9 +301,7 @@ void ReadTaskSpecs(const Node& list, Scenario& s) {
     }
     if (auto v = item.Find("count")) spec.count = static_cast<int>(v->Int(1, 1000000));
     if (auto v = item.Find("color")) spec.color = v->String();
-    if (auto v = item.Find("numbers")) {
-      for (const auto& [k, n] : v->Entries()) spec.numbers[k] = n.Number();
-    }
+    ReadTaskNumbers(item.Find("numbers"), spec);
     spec.numbers["arena_width"] = s.world.arena.width;
     spec.numbers["arena_height"] = s.world.arena.height;
     s.tasks.push_back(std::move(spec));
