@@ -11,6 +11,10 @@
 // type. The find-entity plan step of IQ-ASyMTRe (allocation's PlanStep) runs
 // as the built-in "find_entity" type (task_manager_plan.cc): the method
 // names the step, the manager maps it to the type that carries it out.
+// Outside it, by name still: tools/cli/overlay.cc draws the built-in types'
+// areas (a picture, not a verdict; another type gets the plain marks), and
+// allocation's IQ-ASyMTRe picks motor schemas by type (allocation must not
+// see this registry).
 #ifndef COALESCE_BEHAVIORS_TASK_REGISTRY_H_
 #define COALESCE_BEHAVIORS_TASK_REGISTRY_H_
 

@@ -1,5 +1,6 @@
 // What this project adds to Coalesce without editing it: an allocation
-// method ("nearest") and a controller ("circle"), registered by name with
+// method ("nearest"), a controller ("circle") and a task type ("turn", with
+// its parameter and its own ground-truth judge), registered by name with
 // help text, as the library registers its own.
 #ifndef CUSTOM_METHOD_EXTENSIONS_H_
 #define CUSTOM_METHOD_EXTENSIONS_H_
@@ -13,6 +14,7 @@
 #include "allocation/method.h"
 #include "allocation/requirements.h"
 #include "behaviors/controller_registry.h"
+#include "behaviors/task_registry.h"
 
 namespace custom_method {
 
@@ -70,6 +72,54 @@ class Circle : public behaviors::Controller {
   bool drift_;
 };
 
+// The "turn" task: every member turns in place at `speed` for `seconds`,
+// then believes it is done. Its judge measures the first member's true
+// heading change in the world (turned_deg) and fails the task when the robot
+// turned less than 30 degrees, whatever the behavior believes.
+inline const std::vector<behaviors::NumberParam>& TurnParams() {
+  static const std::vector<behaviors::NumberParam> params = {
+      {.name = "speed", .default_value = 0.2, .min = 0, .max = 1, .help = "wheel speed", .unit = "m/s"},
+      {.name = "seconds", .default_value = 2, .min = 0, .max = 60, .help = "turning time", .unit = "s"}};
+  return params;
+}
+
+class Turn : public behaviors::TaskBehavior {
+ public:
+  void Start(double time, const behaviors::TaskSpec& task,
+             const std::vector<behaviors::Member>& members) override {
+    end_ = time + behaviors::TaskNumber(task, TurnParams(), "seconds");
+    speed_ = behaviors::TaskNumber(task, TurnParams(), "speed");
+    members_ = members.size();
+  }
+  std::vector<behaviors::WheelCommand> Step(double time, const std::vector<const sim::RobotReadings*>&,
+                                            behaviors::Channel&) override {
+    done_ = time >= end_;
+    return std::vector<behaviors::WheelCommand>(
+        members_, done_ ? behaviors::WheelCommand{} : behaviors::WheelCommand{-speed_, speed_});
+  }
+  behaviors::BehaviorStatus Status() const override {
+    return done_ ? behaviors::BehaviorStatus{behaviors::BehaviorState::kDone, "done", "turned"}
+                 : behaviors::BehaviorStatus{behaviors::BehaviorState::kRunning, "turn", ""};
+  }
+
+ private:
+  double end_ = 0, speed_ = 0;
+  size_t members_ = 0;
+  bool done_ = false;
+};
+
+inline void JudgeTurn(const behaviors::JudgeInput& w, behaviors::Verdict* v) {
+  if (w.members.empty()) return;
+  const int robot = w.members[0].robot;
+  const double now = w.bodies[w.robot_body[robot]].pose.theta;
+  const double turned = std::abs(sim::WrapAngle(now - w.def.robots[robot].pose.theta)) * 180 / M_PI;
+  v->measured["turned_deg"] = turned;
+  if (v->success && turned < 30) {
+    v->success = false;
+    v->reason = "the behavior reported done but the robot turned less than 30 degrees";
+  }
+}
+
 inline void RegisterExtensions() {
   allocation::Registry::Global().Register(
       {"nearest", "each task gets the nearest idle robot that can serve it alone", {},
@@ -82,6 +132,11 @@ inline void RegisterExtensions() {
        [](const behaviors::ControllerContext& c) {
          return std::make_unique<Circle>(c.params.at("speed"), c.params.at("turn"));
        }});
+  behaviors::TaskRegistry::Global().Register({.name = "turn",
+                                              .help = "turn in place for a while (judged on the true heading)",
+                                              .make = [] { return std::make_unique<Turn>(); },
+                                              .params = TurnParams(),
+                                              .judge = JudgeTurn});
 }
 
 }  // namespace custom_method

@@ -1,5 +1,5 @@
 // The project's own `coalesce` command: the library's command line with this
-// project's method and controller registered first, so its scenarios (and
+// project's method, controller and task type registered first, so its scenarios (and
 // `my_coalesce list`) know them. CTest runs the scenarios through it.
 #include <unistd.h>
 
