@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <stdexcept>
 #include <utility>
 
 #include "allocation/method.h"
@@ -77,7 +78,10 @@ std::set<int> FiducialSightings(const sim::RobotReadings& readings) {
 // more than kMaxDuration allows, at the key that set them.
 std::int64_t StepCount(const Scenario& s, bool from_flag) {
   const double dt = s.world.physics.time_step;
-  const Mark mark = from_flag ? Mark{"--duration", 0, 0} : s.doc->MarkOf("duration");
+  // A scenario built in code has no document to point into.
+  const Mark mark = from_flag ? Mark{"--duration", 0, 0}
+                    : s.doc  ? s.doc->MarkOf("duration")
+                             : Mark{s.path, 0, 0};
   const std::string key = from_flag ? "--duration" : "duration";
   if (!(s.duration > 0) || s.duration > kMaxDuration) {
     throw LoadError(mark, key, "a duration in (0, " + std::to_string(static_cast<long long>(kMaxDuration)) + "] s",
@@ -98,6 +102,18 @@ allocation::Tree MergeParams(allocation::Tree base, const allocation::Tree& over
     base.Set(key, value.is_map() && old != nullptr ? MergeParams(*old, value) : value);
   }
   return base;
+}
+
+// A program's faults are not checked by the loader: a robot out of range
+// would index past the world's robots mid-run.
+void CheckFaults(const Scenario& s) {
+  for (const FaultSpec& f : s.faults) {
+    if (!f.task.empty()) continue;
+    if (f.robot < 0 || f.robot >= static_cast<int>(s.world.robots.size())) {
+      throw std::invalid_argument("a fault for robot " + std::to_string(f.robot) + " of " +
+                                  std::to_string(s.world.robots.size()));
+    }
+  }
 }
 
 }  // namespace
@@ -138,12 +154,48 @@ LoadedScenario LoadRunScenario(const std::string& path) {
   return out;
 }
 
+LoadedScenario ScenarioFromDef(sim::WorldDef world, const std::string& name) {
+  LoadedScenario out;
+  out.scenario.path = name;
+  out.scenario.name = name;
+  // Idle: a robot nobody drives stands still.
+  out.scenario.controllers.resize(world.robots.size());
+  out.scenario.world = std::move(world);
+  return out;
+}
+
+void SetTasks(LoadedScenario& scenario, allocation::Problem problem,
+              std::vector<behaviors::TaskSpec> specs, const std::string& method,
+              allocation::Tree params) {
+  if (problem.robots.size() != scenario.scenario.world.robots.size()) {
+    throw std::invalid_argument("SetTasks: the problem's team is not the world's (" +
+                                std::to_string(problem.robots.size()) + " robots, the world has " +
+                                std::to_string(scenario.scenario.world.robots.size()) + ")");
+  }
+  if (specs.size() != problem.tasks.size()) {
+    throw std::invalid_argument("SetTasks: one TaskSpec per problem task (" +
+                                std::to_string(specs.size()) + " for " +
+                                std::to_string(problem.tasks.size()) + ")");
+  }
+  ProblemFile file;
+  file.path = scenario.scenario.path;
+  file.problem = std::move(problem);
+  file.method = method;
+  file.params = std::move(params);
+  scenario.problem = std::move(file);
+  scenario.scenario.tasks = std::move(specs);
+}
+
 Run::Run(const LoadedScenario& scenario, RunOptions options)
-    : scenario_(scenario), settings_(scenario.scenario) {
+    : scenario_(scenario), settings_(scenario.scenario), team_(options.team) {
   if (options.seed) settings_.seed = *options.seed;
   if (options.duration) settings_.duration = *options.duration;
   if (options.engine) settings_.engine = *options.engine;
   steps_ = StepCount(settings_, options.duration.has_value());
+  CheckFaults(settings_);
+  // A file's faults are sorted at load; a program's may come in any order.
+  std::stable_sort(settings_.faults.begin(), settings_.faults.end(),
+                   [](const FaultSpec& a, const FaultSpec& b) { return a.at < b.at; });
   const ProblemFile* problem = scenario_.problem ? &*scenario_.problem : nullptr;
   if (!options.method.empty()) CheckMethodName(options.method);
   if (problem != nullptr && !problem->problem.tasks.empty()) {
@@ -240,40 +292,63 @@ void Run::Start() {
   Notify([](RunObserver& o, const Run& r) { o.OnStep(r); });
 }
 
+// The robot a fault hits: its own, or the first one its task drives now
+// (-1: nobody serves that task).
+int Run::FaultVictim(const FaultSpec& f) const {
+  if (f.task.empty()) return f.robot;
+  int task = -1;
+  for (int i = 0; i < static_cast<int>(settings_.tasks.size()); ++i) {
+    if (settings_.tasks[i].id == f.task) task = i;
+  }
+  if (task < 0 || !tasks_) return -1;
+  for (int r = 0; r < static_cast<int>(robot_body_.size()); ++r) {
+    if (tasks_->DrivingTask(r) == task) return r;
+  }
+  return -1;
+}
+
 // Faults: each is injected at its instant, physically (the drive, the
 // device); the task manager is told only for its bookkeeping.
 void Run::InjectFaults(double t) {
   for (; next_fault_ < settings_.faults.size() && settings_.faults[next_fault_].at <= t + 1e-9;
        ++next_fault_) {
     const FaultSpec& f = settings_.faults[next_fault_];
+    const int robot = FaultVictim(f);
+    if (robot < 0) continue;
     sim::JsonValue fields = sim::JsonValue::Object(
-        {{"robot", settings_.world.robots[f.robot].id}, {"fault", f.stop ? "stop" : "kill"}});
+        {{"robot", settings_.world.robots[robot].id}, {"fault", f.stop ? "stop" : "kill"}});
     if (f.stop) {
-      world_->SetRobotEnabled(f.robot, false);
+      world_->SetRobotEnabled(robot, false);
     } else {
-      sensors_->SetDeviceEnabled(f.robot, f.device, false);
+      sensors_->SetDeviceEnabled(robot, f.device, false);
       fields.Set("device", f.device);
     }
     Emit(t, "fault_injected", std::move(fields));
-    if (tasks_) tasks_->NoteInjectedFault(t, f.robot, f.stop ? "stop" : f.device);
+    if (tasks_) tasks_->NoteInjectedFault(t, robot, f.stop ? "stop" : f.device);
   }
 }
 
-// A robot serving a task follows its task behavior; the others their own
-// controller.
+// A robot the program's team driver drives follows it; one serving a task
+// its task behavior; the others their own controller.
 void Run::DriveRobots(double t) {
   if (tasks_) tasks_->Step(t, world_->Bodies(), robot_body_, object_body_, *sensors_);
+  if (team_) team_->Step(t, *this);
   for (int r = 0; r < static_cast<int>(controllers_.size()); ++r) {
-    const behaviors::WheelCommand c = tasks_ && tasks_->Drives(r)
-                                          ? tasks_->Command(r)
-                                          : controllers_[r]->Update(t, sensors_->Readings(r));
+    const behaviors::WheelCommand c = CommandOf(r, t);
     world_->SetWheelSpeeds(r, c.left, c.right);
   }
 }
 
+behaviors::WheelCommand Run::CommandOf(int r, double t) {
+  if (team_ && team_->Drives(r)) return team_->Command(r);
+  if (tasks_ && tasks_->Drives(r)) return tasks_->Command(r);
+  return controllers_[r]->Update(t, sensors_->Readings(r));
+}
+
 void Run::EmitTaskEvents() {
   if (!tasks_) return;
-  for (const behaviors::TaskEvent& e : tasks_->TakeEvents()) {
+  step_task_events_ = tasks_->TakeEvents();
+  for (const behaviors::TaskEvent& e : step_task_events_) {
     sim::JsonValue fields = sim::JsonValue::Object();
     if (!e.task.empty()) fields.Set("task", e.task);  // a fault on an idle robot has none
     if (!e.robots.empty()) {

@@ -60,6 +60,41 @@ struct LoadedScenario {
 // (file:line:col: key.path: expected X, got Y).
 LoadedScenario LoadRunScenario(const std::string& path);
 
+// A scenario built by a program rather than read from a file: `world` with
+// the run settings' defaults (box2d, seed 1, 10 s, every robot idle, no
+// tasks), named `name`. Change the fields of `scenario` (seed, duration,
+// engine, controllers, script, faults) before the Run is built.
+//
+//   LoadedScenario s = ScenarioFromDef(def);
+//   s.scenario.duration = 30;
+//   Run run(s);
+LoadedScenario ScenarioFromDef(sim::WorldDef world, const std::string& name = "program");
+
+// Gives a scenario built in code its tasks: the allocation problem of its
+// team (`problem.robots` in world order) and each task's execution
+// parameters (`specs`, one per problem task, same order), solved by
+// `method` (an allocation::Registry name) with `params`. Throws
+// std::invalid_argument when the counts do not match.
+void SetTasks(LoadedScenario& scenario, allocation::Problem problem,
+              std::vector<behaviors::TaskSpec> specs, const std::string& method = kDefaultMethod,
+              allocation::Tree params = {});
+
+class Run;
+
+// A program's own team: the robots it drives follow it each step in place of
+// the task manager and their controllers (a task behavior under test with
+// its members and its own channel). Not owned by the run; must outlive it.
+class TeamDriver {
+ public:
+  virtual ~TeamDriver() = default;
+  // Once per step at simulated time `time`, after the faults due and before
+  // any robot is driven, with the readings of the previous step.
+  virtual void Step(double time, const Run& run) = 0;
+  // Whether it drives robot `robot` this step, and with what.
+  virtual bool Drives(int robot) const = 0;
+  virtual behaviors::WheelCommand Command(int robot) const = 0;
+};
+
 // What a run may change of its scenario. Unset fields keep the file's value.
 struct RunOptions {
   std::optional<std::uint64_t> seed;
@@ -78,6 +113,8 @@ struct RunOptions {
   // (behaviors/controller_registry.h) for every scenario to use.
   std::function<std::unique_ptr<behaviors::Controller>(const live::Scenario& scenario, int robot)>
       controller;
+  // Robots this driver drives follow it, whatever a task or controller says.
+  TeamDriver* team = nullptr;
 };
 
 // Wall-clock seconds per phase of the loop (summary.json `timing.phases`).
@@ -117,8 +154,6 @@ struct RunEvent {
   sim::JsonValue fields;  // an object
 };
 
-class Run;
-
 // Hooks into a run. Observers are not owned; they must outlive the run's
 // last call. Their time is charged to the phase `Kind` names.
 class RunObserver {
@@ -144,8 +179,9 @@ class Run {
  public:
   // Builds the world (the scenario's engine), the sensors, the controllers
   // and, with tasks, the live loop. `scenario` must outlive the run. Throws
-  // LoadError for a duration out of range and UsageError for a method the
-  // registry does not know.
+  // LoadError for a duration out of range, UsageError for a method the
+  // registry does not know and std::invalid_argument for a fault (of a
+  // scenario built in code) on a robot the world does not have.
   Run(const LoadedScenario& scenario, RunOptions options = {});
   ~Run();
   Run(const Run&) = delete;
@@ -177,12 +213,18 @@ class Run {
   double Time() const;
   double EndTime() const { return static_cast<double>(steps_) * settings_.world.physics.time_step; }
   std::int64_t StepIndex() const { return step_; }
+  // The task manager's events of the last step as it reported them (the
+  // observers' OnEvent has them as RunEvents, with the run's own); empty
+  // without tasks.
+  const std::vector<behaviors::TaskEvent>& StepTaskEvents() const { return step_task_events_; }
   double WallSeconds() const;
 
  private:
   void Start();
   void InjectFaults(double time);
+  int FaultVictim(const FaultSpec& fault) const;
   void DriveRobots(double time);
+  behaviors::WheelCommand CommandOf(int robot, double time);
   void Sense(double time);
   void EmitTaskEvents();
   void EmitContactAndDetectionEvents(double time);
@@ -206,6 +248,8 @@ class Run {
   std::vector<std::set<int>> seen_;
   size_t next_fault_ = 0;
   sim::MotionTracker motions_;
+  TeamDriver* team_ = nullptr;
+  std::vector<behaviors::TaskEvent> step_task_events_;
   std::vector<RunObserver*> observers_;
   std::vector<std::unique_ptr<RunObserver>> own_observers_;  // the scenario's reference checks
   PhaseTimes phases_;

@@ -70,9 +70,16 @@ struct RenderSpec {
 // its drive dies (stop: the wheels give no force from then on, whatever they
 // are commanded; the body stays as an obstacle), or one of its devices
 // stops producing readings (kill; as a resource it is gone too).
+// A program (a test) may instead aim the fault at whoever serves a task at
+// that instant (`task`): the fault is the run's either way, injected at its
+// step, physically, and told to the task manager.
 struct FaultSpec {
   double at = 0;
   int robot = 0;        // index into WorldDef::robots
+  // When not empty: the robot with the lowest index that task `task` (a
+  // TaskSpec id) drives at `at`, in place of `robot`; a task nobody serves
+  // then gets no fault (no fault_injected event).
+  std::string task;
   bool stop = false;    // true: the drive; false: the device below
   std::string device;   // the killed device's name on the robot (DeviceDef::name)
   Mark mark;

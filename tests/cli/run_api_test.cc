@@ -146,6 +146,56 @@ TEST_F(RunApiTest, SteppedRunMeasuresWhatHappenedAndWritesNothing) {
   EXPECT_EQ(counter.finishes, 1);
 }
 
+// Drives robot `robot` at `speed` [m/s] straight ahead; the others it leaves
+// to the run.
+class Forward : public live::TeamDriver {
+ public:
+  Forward(int robot, double speed) : robot_(robot), speed_(speed) {}
+  void Step(double, const live::Run&) override { ++steps; }
+  bool Drives(int robot) const override { return robot == robot_; }
+  behaviors::WheelCommand Command(int) const override { return {speed_, speed_}; }
+  int steps = 0;
+
+ private:
+  int robot_;
+  double speed_;
+};
+
+// A scenario built in code (the file's world only): robots without a
+// controller stand still, a team driver drives its robot, a fault of the
+// program's own stops it, and a fault aimed at a task nobody serves is none.
+TEST_F(RunApiTest, AScenarioBuiltInCodeRunsWithATeamDriverAndItsOwnFaults) {
+  const LoadedScenario file = LoadRunScenario(Write("s.yaml", kScenario).string());
+  LoadedScenario s = live::ScenarioFromDef(file.scenario.world, "built");
+  s.scenario.duration = 2;
+  live::FaultSpec stop;
+  stop.at = 1.0;
+  stop.robot = 0;
+  stop.stop = true;
+  live::FaultSpec nobody = stop;
+  nobody.task = "no_such_task";
+  s.scenario.faults = {nobody, stop};
+  Forward team(0, 0.3);
+  RunOptions options;
+  options.team = &team;
+  live::Run run(s, options);
+  Counter counter;
+  run.AddObserver(&counter);
+  const RunResult r = run.RunToEnd();
+  EXPECT_EQ(team.steps, 120);
+  EXPECT_EQ(std::count(counter.events.begin(), counter.events.end(), "fault_injected"), 1);
+  auto motion = [&](const std::string& id) {
+    return *std::find_if(r.motions.begin(), r.motions.end(), [&](const sim::BodyMotion& m) { return m.id == id; });
+  };
+  ASSERT_EQ(r.motions.size(), 3u);
+  EXPECT_NEAR(motion("a").last.x, 1.3, 0.06);  // 0.3 m/s until its drive died at 1 s
+  EXPECT_NEAR(motion("b").distance, 0.0, 1e-6);  // idle
+  EXPECT_TRUE(r.tasks.empty());
+  // A fault on a robot the world does not have is refused.
+  s.scenario.faults[1].robot = 7;
+  EXPECT_THROW(live::Run(s, options), std::invalid_argument);
+}
+
 TEST_F(RunApiTest, TheOutputObserverWritesWhatTheCommandWrites) {
   const fs::path file = Write("s.yaml", kScenario);
   ASSERT_EQ(Run({file.string(), "--out", (dir_ / "cli").string(), "--quiet"}), kExitOk) << err_.str();
