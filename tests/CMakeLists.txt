@@ -54,7 +54,7 @@ coalesce_test(cli_bad_input_tests SOURCES cli/bad_input_test.cc LIBS coalesce_cl
 target_compile_definitions(cli_bad_input_tests PRIVATE COALESCE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 coalesce_test(sim_sensor_tests SOURCES sim/sensors_test.cc sim/spatial_index_test.cc sim/rng_test.cc LIBS coalesce_sim)
 coalesce_test(behaviors_tests SOURCES behaviors/wander_test.cc behaviors/task_manager_test.cc behaviors/grid_planner_test.cc
-  behaviors/jam_monitor_test.cc LIBS coalesce_behaviors)
+  behaviors/jam_monitor_test.cc LIBS coalesce_live)
 coalesce_test(allocation_tests
   SOURCES allocation/model_test.cc allocation/requirements_test.cc allocation/visibility_test.cc
           allocation/optimal_test.cc allocation/optimal_ilp_test.cc allocation/contract_test.cc
@@ -63,7 +63,7 @@ coalesce_test(allocation_cli_tests SOURCES allocation/registry_test.cc LIBS coal
 coalesce_test(behaviors_task_tests
   SOURCES behaviors/box_push_test.cc behaviors/forage_test.cc behaviors/sentry_test.cc
           behaviors/task_judge_test.cc
-  LIBS coalesce_behaviors)
+  LIBS coalesce_live)
 coalesce_test(leader_follower_tests SOURCES allocation/leader_follower_test.cc LIBS coalesce_allocation yaml-cpp)
 coalesce_test(leader_follower_file_tests SOURCES allocation/leader_follower_file_test.cc LIBS coalesce_cli)
 coalesce_test(vig_adams_tests SOURCES allocation/vig_adams_test.cc LIBS coalesce_allocation)
@@ -74,15 +74,15 @@ coalesce_test(iq_asymtre_tests SOURCES allocation/iq_asymtre_test.cc LIBS coales
 coalesce_test(iq_asymtre_files_tests SOURCES allocation/iq_asymtre_files_test.cc LIBS coalesce_cli)
 target_compile_definitions(iq_asymtre_files_tests PRIVATE COALESCE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 coalesce_test(behaviors_nav_tests SOURCES behaviors/navigate_test.cc behaviors/find_entity_test.cc
-  behaviors/jam_live_test.cc LIBS coalesce_behaviors)
-coalesce_test(behaviors_fault_tests SOURCES behaviors/faults_test.cc LIBS coalesce_behaviors)
+  behaviors/jam_live_test.cc LIBS coalesce_live)
+coalesce_test(behaviors_fault_tests SOURCES behaviors/faults_test.cc LIBS coalesce_live)
 coalesce_test(cli_faults_tests SOURCES cli/faults_run_test.cc LIBS coalesce_cli)
 coalesce_test(cli_box_push_roles_tests SOURCES cli/box_push_roles_test.cc LIBS coalesce_cli)
 target_compile_definitions(cli_box_push_roles_tests PRIVATE COALESCE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_compile_definitions(cli_faults_tests PRIVATE COALESCE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # The live loop's visibility, channels and plans (IQ-ASyMTRe in physics).
 coalesce_test(sim_line_of_sight_tests SOURCES sim/line_of_sight_test.cc LIBS coalesce_sim)
-coalesce_test(behaviors_live_tests SOURCES behaviors/live_loop_test.cc LIBS coalesce_behaviors)
+coalesce_test(behaviors_live_tests SOURCES behaviors/live_loop_test.cc LIBS coalesce_live)
 # coalesce sweep: experiment files, the generator, statistics and sweeps
 # compared with single runs (they exec the built `coalesce`).
 coalesce_test(sweep_tests SOURCES sweep/sweep_test.cc LIBS coalesce_sweep)

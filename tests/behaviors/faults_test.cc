@@ -232,30 +232,19 @@ struct Outcome {
 // its drive stopped, at `kill_at` its gps (the kind the task needs) is killed.
 // `kill_robot` >= 0 names the robot whose gps dies instead.
 Outcome RunLive(Live& l, double seconds, double stop_at, double kill_at = -1, int kill_robot = -1) {
-  testing::LiveLoop loop(l.def, 1);
-  TaskManagerOptions options;
-  options.method = "optimal";
-  options.faults.enabled = true;
-  TaskManager manager(l.def, l.problem, l.specs, options);
+  testing::LiveOptions options;
+  options.fault_monitor = true;
+  testing::LiveLoop loop(l, 1, options);
+  if (stop_at >= 0) loop.Fault(testing::StopServing("go", stop_at));
+  if (kill_at >= 0) {
+    live::FaultSpec kill = testing::KillDevice(kill_robot, "gps", kill_at);
+    if (kill_robot < 0) kill.task = "go";  // whoever serves the task then
+    loop.Fault(kill);
+  }
   Outcome out;
-  bool stopped = false, killed = false;
-  auto inject = [&](double t) {
-    if (!stopped && stop_at >= 0 && t >= stop_at) {
-      const int victim = manager.DrivingTask(0) >= 0 ? 0 : 1;
-      loop.World().SetRobotEnabled(victim, false);
-      manager.NoteInjectedFault(t, victim, "stop");
-      stopped = true;
-    }
-    if (!killed && kill_at >= 0 && t >= kill_at) {
-      const int victim = kill_robot >= 0 ? kill_robot : manager.DrivingTask(0) >= 0 ? 0 : 1;
-      loop.Sensors().SetDeviceEnabled(victim, "gps", false);
-      manager.NoteInjectedFault(t, victim, "gps");
-      killed = true;
-    }
-  };
-  out.events = loop.Run(manager, static_cast<int>(seconds / l.def.physics.time_step), inject);
-  out.records = manager.Records();
-  out.counts = manager.Counts();
+  out.events = loop.Run(seconds);
+  out.records = loop.Manager().Records();
+  out.counts = loop.Manager().Counts();
   out.a = loop.RobotPose(0);
   out.b = loop.RobotPose(1);
   return out;

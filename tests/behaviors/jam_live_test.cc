@@ -39,27 +39,28 @@ Live Corridor() {
 // 2). Run with --gtest_also_run_disabled_tests to see it fail.
 TEST(JamLiveTest, DISABLED_ARobotBlockedBehindADeadOneIsJammedNotFaulty) {
   Live l = Corridor();
-  testing::LiveLoop loop(l.def, 3);
-  TaskManagerOptions options;
-  options.method = "optimal";
-  options.faults.enabled = true;
-  TaskManager manager(l.def, l.problem, l.specs, options);
-  bool stopped = false;
-  int victim = -1;
-  // a's drive dies once it is 1.5 m into the corridor.
-  auto inject = [&](double t) {
-    if (stopped) return;
-    for (int r = 0; r < 2; ++r) {
-      if (manager.DrivingTask(r) >= 0 && loop.RobotPose(r).x > 4.5) {
-        loop.World().SetRobotEnabled(r, false);
-        manager.NoteInjectedFault(t, r, "stop");
-        stopped = true;
-        victim = r;
+  testing::LiveOptions options;
+  options.fault_monitor = true;
+  // a's drive dies once it is 1.5 m into the corridor: the instant is found
+  // on a run without the fault (the same until then, the runs are
+  // deterministic) and the second run injects its own fault then.
+  double in_corridor = -1;
+  {
+    testing::LiveLoop probe(l, 3, options);
+    probe.EachStep([&](const live::Run& run) {
+      for (int r = 0; r < 2 && in_corridor < 0; ++r) {
+        if (run.Tasks()->DrivingTask(r) >= 0 && probe.RobotPose(r).x > 4.5) in_corridor = run.Time();
       }
-    }
-  };
-  const std::vector<TaskEvent> events = loop.Run(manager, static_cast<int>(32 / l.def.physics.time_step), inject);
-  ASSERT_TRUE(stopped);
+    });
+    probe.Run(32);
+  }
+  ASSERT_GE(in_corridor, 0);
+  testing::LiveLoop loop(l, 3, options);
+  loop.Fault(testing::StopServing("go", in_corridor));
+  loop.Run(32);
+  ASSERT_EQ(loop.Injected().size(), 1u);
+  const TaskManager& manager = loop.Manager();
+  const int victim = loop.Injected()[0];
   const int healthy = 1 - victim;
   EXPECT_TRUE(manager.Failed(victim));
   EXPECT_FALSE(manager.Failed(healthy));

@@ -94,15 +94,14 @@ struct Outcome {
 
 Outcome RunLive(const Live& l, double seconds, const allocation::Tree& params = {},
                 double reannounce = 5) {
-  testing::LiveLoop loop(l.def, 1);
-  TaskManagerOptions options;
+  testing::LiveOptions options;
   options.method = "iq-asymtre";
   options.params = params;
   options.reannounce_every = reannounce;
-  TaskManager manager(l.def, l.problem, l.specs, options);
+  testing::LiveLoop loop(l, 1, options);
   Outcome out;
-  out.events = loop.Run(manager, static_cast<int>(seconds / l.def.physics.time_step));
-  out.records = manager.Records();
+  out.events = loop.Run(seconds);
+  out.records = loop.Manager().Records();
   for (int r = 0; r < loop.Robots(); ++r) out.poses.push_back(loop.RobotPose(r));
   return out;
 }

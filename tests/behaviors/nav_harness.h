@@ -1,8 +1,10 @@
-// Runs one task behavior in real physics (Box2D) with real sensors and an
-// all-connected message channel, for the behavior tests.
+// Runs one task behavior, or the live loop, in real physics (Box2D) with real
+// sensors, for the behavior tests, through the run library's one step loop
+// (live::Run).
 #ifndef COALESCE_TESTS_BEHAVIORS_NAV_HARNESS_H_
 #define COALESCE_TESTS_BEHAVIORS_NAV_HARNESS_H_
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -13,6 +15,7 @@
 #include <vector>
 
 #include "allocation/model.h"
+#include "behaviors/live/run.h"
 #include "behaviors/task_behavior.h"
 #include "behaviors/task_manager.h"
 #include "tests/behaviors/task_harness.h"
@@ -78,65 +81,102 @@ struct RunResult {
   std::vector<std::vector<sim::Pose2>> trail;  // true member poses every 0.5 s
 };
 
-// Steps world, sensors and behavior until the behavior stops or `max_time`
-// [s] passes; `after_step` sees the world after every physics step, `roles`
-// override the members' roles, `setup` may kill devices before the start.
+// A fault of the run's own (live::FaultSpec) that kills device `device` of
+// robot `robot` at `at` [s]; at 0 the behavior never sees a reading of it.
+inline live::FaultSpec KillDevice(int robot, const std::string& device, double at = 0) {
+  live::FaultSpec f;
+  f.at = at;
+  f.robot = robot;
+  f.device = device;
+  return f;
+}
+
+// What RunTask measures after every physics step while the behavior runs:
+// members touching obstacles or walls, the members' trail, the test's own
+// `after_step`, and (NAVDBG set) a trace.
+class NavRecorder final : public live::RunObserver {
+ public:
+  NavRecorder(const harness::BehaviorTeam& team, std::vector<int> robots, RunResult* result,
+              std::function<void(const sim::World&, const sim::SensorSystem&)> after_step)
+      : team_(team), robots_(std::move(robots)), result_(result), after_step_(std::move(after_step)) {}
+
+  void OnStep(const live::Run& run) override {
+    // Not the initial state, nor the step in which the behavior stopped:
+    // that one is no part of the behavior's run.
+    if (run.StepIndex() == 0 || !team_.Running()) return;
+    const sim::World& world = run.World();
+    const std::int64_t s = run.StepIndex() - 1;
+    if (TouchesObstacle(world)) ++result_->obstacle_contacts;
+    if (s % 30 == 0) {
+      std::vector<sim::Pose2> poses;
+      for (int r : robots_) poses.push_back(Pose(world, r));
+      result_->trail.push_back(poses);
+    }
+    if (after_step_) after_step_(world, run.Sensors());
+    if (std::getenv("NAVDBG") != nullptr && s % 60 == 0) {
+      std::printf("%5.1f", world.Time());
+      for (int r : robots_) std::printf(" (%.2f %.2f %.2f)", Pose(world, r).x, Pose(world, r).y, Pose(world, r).theta);
+      std::printf(" %s\n", team_.Behavior().Status().phase.c_str());
+    }
+  }
+
+ private:
+  static const sim::Pose2& Pose(const sim::World& world, int robot) {
+    return world.Bodies()[world.RobotBody(robot)].pose;
+  }
+  bool TouchesObstacle(const sim::World& world) const {
+    for (const sim::Contact& c : world.Contacts()) {
+      for (int r : robots_) {
+        const int b = world.RobotBody(r);
+        const int other = c.body_a == b ? c.body_b : (c.body_b == b ? c.body_a : -1);
+        if (other < 0) continue;
+        const sim::BodyKind k = world.Bodies()[other].kind;
+        if (k == sim::BodyKind::kObstacle || k == sim::BodyKind::kWall) return true;
+      }
+    }
+    return false;
+  }
+
+  const harness::BehaviorTeam& team_;
+  std::vector<int> robots_;
+  RunResult* result_;
+  std::function<void(const sim::World&, const sim::SensorSystem&)> after_step_;
+};
+
+// Runs `behavior` with robots `robots` as its members until it stops or
+// `max_time` [s] passes; `after_step` sees the world after every physics
+// step, `roles` override the members' roles, `faults` are the run's own
+// (KillDevice(r, "gps") kills a device before the start). The step in which
+// the behavior stops is stepped with its last commands; `end_time` is that
+// step's start, as when the loop stopped before it.
 inline RunResult RunTask(const sim::WorldDef& def, std::uint64_t seed, TaskBehavior& behavior,
                          const TaskSpec& task, const std::vector<int>& robots, double max_time,
                          const std::function<void(const sim::World&, const sim::SensorSystem&)>&
                              after_step = nullptr,
                          const std::vector<std::string>& roles = {},
-                         const std::function<void(sim::SensorSystem&)>& setup = nullptr) {
-  std::unique_ptr<sim::World> world = sim::MakeBox2dWorld(def);
-  sim::SensorSystem sensors(def, seed);
-  if (setup) setup(sensors);
-  AllChannel channel;
-  RunResult result;
-  sensors.Update(world->Time(), world->Bodies(), world->Contacts());
-  std::vector<Member> members = MembersOf(def, robots);
+                         const std::vector<live::FaultSpec>& faults = {}) {
+  live::LoadedScenario scenario = live::ScenarioFromDef(def, "run_task");
+  scenario.scenario.seed = seed;
+  scenario.scenario.duration = max_time;
+  scenario.scenario.faults = faults;
+  std::vector<Member> members = MembersOf(scenario.scenario.world, robots);
   for (size_t i = 0; i < roles.size() && i < members.size(); ++i) members[i].role = roles[i];
-  behavior.Start(world->Time(), task, members);
-  const int steps = static_cast<int>(std::lround(max_time / def.physics.time_step));
-  std::vector<int> member_body;
-  for (int r : robots) member_body.push_back(world->RobotBody(r));
-  for (int s = 0; s < steps; ++s) {
-    std::vector<const sim::RobotReadings*> readings;
-    for (int r : robots) readings.push_back(&sensors.Readings(r));
-    const std::vector<WheelCommand> commands = behavior.Step(world->Time(), readings, channel);
-    if (behavior.Status().state != BehaviorState::kRunning) break;
-    for (size_t i = 0; i < robots.size(); ++i)
-      world->SetWheelSpeeds(robots[i], commands[i].left, commands[i].right);
-    world->Step();
-    sensors.Update(world->Time(), world->Bodies(), world->Contacts());
-    bool touching = false;
-    for (const sim::Contact& c : world->Contacts()) {
-      for (int b : member_body) {
-        const int other = c.body_a == b ? c.body_b : (c.body_b == b ? c.body_a : -1);
-        if (other < 0) continue;
-        const sim::BodyKind k = world->Bodies()[other].kind;
-        touching = touching || k == sim::BodyKind::kObstacle || k == sim::BodyKind::kWall;
-      }
-    }
-    if (touching) ++result.obstacle_contacts;
-    if (s % 30 == 0) {
-      std::vector<sim::Pose2> poses;
-      for (int b : member_body) poses.push_back(world->Bodies()[b].pose);
-      result.trail.push_back(poses);
-    }
-    if (after_step) after_step(*world, sensors);
-    if (std::getenv("NAVDBG") != nullptr && s % 60 == 0) {
-      std::printf("%5.1f", world->Time());
-      for (int b : member_body)
-        std::printf(" (%.2f %.2f %.2f)", world->Bodies()[b].pose.x, world->Bodies()[b].pose.y,
-                    world->Bodies()[b].pose.theta);
-      std::printf(" %s\n", behavior.Status().phase.c_str());
-    }
-  }
+  AllChannel channel;
+  harness::BehaviorTeam team(behavior, members, channel);
+  live::RunOptions options;
+  options.team = &team;
+  live::Run run(scenario, std::move(options));
+  RunResult result;
+  NavRecorder recorder(team, robots, &result, after_step);
+  run.AddObserver(&recorder);
+  behavior.Start(0, task, members);
+  while (!run.Done() && team.Running()) run.Step();
   result.status = behavior.Status();
-  result.end_time = world->Time();
+  result.end_time = team.StoppedAt() >= 0 ? team.StoppedAt() : run.Time();
+  const sim::World& world = run.World();
   for (size_t r = 0; r < def.robots.size(); ++r)
-    result.final_poses.push_back(world->Bodies()[world->RobotBody(static_cast<int>(r))].pose);
-  result.hash = world->StateHash();
+    result.final_poses.push_back(world.Bodies()[world.RobotBody(static_cast<int>(r))].pose);
+  result.hash = world.StateHash();
   return result;
 }
 
@@ -194,56 +234,95 @@ inline void AddGpsNavigateTask(Live* l, sim::Vec2 goal, double time_limit, bool 
   l->specs = {spec};
 }
 
-// The live loop as the run command drives it, in real physics: each step the
-// task manager sees the world and the sensors, the robots it drives get its
-// wheel commands (the others stand), physics steps, the sensors update.
+// How a live-loop test runs its tasks (what the scenario keys allocation:,
+// faults: and the run's seed say in a file).
+struct LiveOptions {
+  std::string method = "optimal";
+  allocation::Tree params;
+  double reannounce_every = 5;  // s
+  bool fault_monitor = false;   // the coalition watches for faults
+};
+
+// The task manager's events as the run reports them, step by step, and the
+// faults the run injected (robot indices).
+class LiveLog final : public live::RunObserver {
+ public:
+  void OnStep(const live::Run& run) override {
+    for (const TaskEvent& e : run.StepTaskEvents()) events.push_back(e);
+  }
+  void OnEvent(const live::Run& run, const live::RunEvent& e) override {
+    if (e.type != "fault_injected") return;
+    const std::string& id = e.fields.Find("robot")->string();
+    const auto& robots = run.Settings().world.robots;
+    for (int r = 0; r < static_cast<int>(robots.size()); ++r) {
+      if (robots[r].id == id) injected.push_back(r);
+    }
+  }
+  std::vector<TaskEvent> events;
+  std::vector<int> injected;
+};
+
+// The live loop as the run command drives it, in real physics: `l` as a
+// scenario built in code, run by live::Run (the task manager it builds from
+// l.problem and l.specs drives the robots it serves; the others stand or
+// follow a script), with the run's own faults.
 class LiveLoop {
  public:
-  // `def` must outlive the loop; `seed` seeds the sensors.
-  LiveLoop(const sim::WorldDef& def, std::uint64_t seed)
-      : world_(sim::MakeBox2dWorld(def)), sensors_(def, seed) {
-    for (int r = 0; r < static_cast<int>(def.robots.size()); ++r) {
-      robot_body_.push_back(world_->RobotBody(r));
-    }
-    for (int o = 0; o < static_cast<int>(def.objects.size()); ++o) {
-      object_body_.push_back(world_->ObjectBody(o));
-    }
-    sensors_.Update(0, world_->Bodies(), world_->Contacts());
+  // `seed` is the run's (sensors, behaviors' random walks).
+  LiveLoop(const Live& l, std::uint64_t seed, const LiveOptions& options = {})
+      : scenario_(live::ScenarioFromDef(l.def, "live_loop")) {
+    live::SetTasks(scenario_, l.problem, l.specs, options.method, options.params);
+    scenario_.scenario.seed = seed;
+    scenario_.scenario.reannounce_every = options.reannounce_every;
+    scenario_.scenario.has_faults = options.fault_monitor;
+  }
+  LiveLoop(const LiveLoop&) = delete;  // the run holds the scenario by reference
+  LiveLoop& operator=(const LiveLoop&) = delete;
+
+  // Before Run: robot `robot` replays `script`; a fault is injected.
+  void Script(int robot, const std::vector<ScriptController::Step>& script) {
+    harness::AddScript(scenario_.scenario, robot, script);
+  }
+  void Fault(const live::FaultSpec& fault) { scenario_.scenario.faults.push_back(fault); }
+
+  // Before Run: `call` sees the run after every physics step.
+  void EachStep(std::function<void(const live::Run&)> call) {
+    each_step_ = std::make_unique<harness::EachStep>(std::move(call));
   }
 
-  // Runs `steps` physics steps; returns the events `manager` emitted.
-  // `before(t)` runs at the start of each step, before the manager (fault
-  // injection); `command(t, robot, &c)` may replace a robot's wheel command.
-  std::vector<TaskEvent> Run(
-      TaskManager& manager, int steps, const std::function<void(double)>& before = {},
-      const std::function<void(double, int, WheelCommand*)>& command = {}) {
-    std::vector<TaskEvent> events;
-    for (int i = 0; i < steps; ++i) {
-      const double t = world_->Time();
-      if (before) before(t);
-      manager.Step(t, world_->Bodies(), robot_body_, object_body_, sensors_);
-      for (int r = 0; r < static_cast<int>(robot_body_.size()); ++r) {
-        WheelCommand c = manager.Drives(r) ? manager.Command(r) : WheelCommand{};
-        if (command) command(t, r, &c);
-        world_->SetWheelSpeeds(r, c.left, c.right);
-      }
-      world_->Step();
-      sensors_.Update(world_->Time(), world_->Bodies(), world_->Contacts());
-      for (TaskEvent& e : manager.TakeEvents()) events.push_back(std::move(e));
-    }
-    return events;
+  // Runs `seconds`; returns the events the task manager emitted. Once.
+  const std::vector<TaskEvent>& Run(double seconds) {
+    scenario_.scenario.duration = seconds;
+    run_ = std::make_unique<live::Run>(scenario_);
+    run_->AddObserver(&log_);
+    if (each_step_) run_->AddObserver(each_step_.get());
+    while (!run_->Done()) run_->Step();
+    return log_.events;
   }
 
-  sim::World& World() { return *world_; }
-  sim::SensorSystem& Sensors() { return sensors_; }
-  const sim::Pose2& RobotPose(int robot) const { return world_->Bodies()[robot_body_[robot]].pose; }
-  int Robots() const { return static_cast<int>(robot_body_.size()); }
+  const TaskManager& Manager() const { return *run_->Tasks(); }
+  const sim::World& World() const { return run_->World(); }
+  const sim::Pose2& RobotPose(int robot) const { return World().Bodies()[World().RobotBody(robot)].pose; }
+  int Robots() const { return static_cast<int>(scenario_.scenario.world.robots.size()); }
+  // The robots the run's faults hit, in order.
+  const std::vector<int>& Injected() const { return log_.injected; }
 
  private:
-  std::unique_ptr<sim::World> world_;
-  sim::SensorSystem sensors_;
-  std::vector<int> robot_body_, object_body_;
+  live::LoadedScenario scenario_;
+  LiveLog log_;
+  std::unique_ptr<harness::EachStep> each_step_;
+  std::unique_ptr<live::Run> run_;  // last: destroyed before what it points to
 };
+
+// A fault that stops the drive of whichever robot serves task `task` at
+// `at` [s] (the run's own fault, live::FaultSpec::task).
+inline live::FaultSpec StopServing(const std::string& task, double at) {
+  live::FaultSpec f;
+  f.at = at;
+  f.task = task;
+  f.stop = true;
+  return f;
+}
 
 // The body index of every robot in `bodies` (sim::BodiesFromDef order).
 inline std::vector<int> RobotBodies(const std::vector<sim::BodyState>& bodies) {

@@ -239,7 +239,7 @@ TEST(NavigateTest, GpsRobotCastAsFollowerOrWithADeadGpsLocalizesThroughTheLeader
                                 [&](const sim::World&, const sim::SensorSystem&) {
                                   if (nav.Localizer(1) == 0) ++through_leader;
                                 },
-                                {}, [](sim::SensorSystem& s) { s.SetDeviceEnabled(1, "gps", false); });
+                                {}, {testing::KillDevice(1, "gps")});
     ASSERT_EQ(result.status.state, BehaviorState::kDone) << result.status.reason;
     EXPECT_LT(Dist(result.final_poses[1], {6.8, 3.2}), 0.3);
     EXPECT_GT(through_leader, 100);

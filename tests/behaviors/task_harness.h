@@ -1,18 +1,23 @@
 // Runs one task behavior in real physics (Box2D) with the real sensors and an
-// all-connected message channel, the way the live loop will: readings ->
-// behavior -> wheel commands -> physics step -> sensors. Robots that are not
-// members can be driven by a script (an intruder).
+// all-connected message channel, through the run library's one step loop
+// (live::Run): readings -> behavior -> wheel commands -> physics step ->
+// sensors. The behavior and its members are the run's team (live::TeamDriver);
+// robots that are not members follow the scenario's controllers: idle, or a
+// script (an intruder).
 #ifndef COALESCE_TESTS_BEHAVIORS_TASK_HARNESS_H_
 #define COALESCE_TESTS_BEHAVIORS_TASK_HARNESS_H_
 
+#include <algorithm>
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <memory>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "behaviors/comm_channel.h"
+#include "behaviors/live/run.h"
 #include "behaviors/task_behavior.h"
 #include "behaviors/wander.h"
 #include "sim/sensors.h"
@@ -47,67 +52,121 @@ class AllChannel final : public Channel {
   CoalitionChannel channel_{{}, nullptr};
 };
 
+// The behavior under test as the run's team: each step it gets its members'
+// readings and `channel`, and its members follow its commands. A member it
+// gave no command keeps its last one (none yet: it is not driven).
+class BehaviorTeam final : public live::TeamDriver {
+ public:
+  BehaviorTeam(TaskBehavior& behavior, std::vector<Member> members, Channel& channel)
+      : behavior_(behavior), members_(std::move(members)), channel_(channel) {}
+
+  void Step(double time, const live::Run& run) override {
+    std::vector<const sim::RobotReadings*> readings;
+    for (const Member& m : members_) readings.push_back(&run.Sensors().Readings(m.robot));
+    const std::vector<WheelCommand> commands = behavior_.Step(time, readings, channel_);
+    for (std::size_t k = 0; k < members_.size() && k < commands.size(); ++k) {
+      commands_[members_[k].robot] = commands[k];
+    }
+    if (stopped_at_ < 0 && behavior_.Status().state != BehaviorState::kRunning) stopped_at_ = time;
+  }
+  bool Drives(int robot) const override { return commands_.count(robot) > 0; }
+  WheelCommand Command(int robot) const override { return commands_.at(robot); }
+
+  bool Running() const { return behavior_.Status().state == BehaviorState::kRunning; }
+  const TaskBehavior& Behavior() const { return behavior_; }
+  // The time of the step in which the behavior stopped running (-1: not yet).
+  double StoppedAt() const { return stopped_at_; }
+
+ private:
+  TaskBehavior& behavior_;
+  std::vector<Member> members_;
+  Channel& channel_;
+  std::map<int, WheelCommand> commands_;
+  double stopped_at_ = -1;
+};
+
+// Calls `call` after every physics step (not on the run's initial state).
+class EachStep final : public live::RunObserver {
+ public:
+  explicit EachStep(std::function<void(const live::Run&)> call) : call_(std::move(call)) {}
+  void OnStep(const live::Run& run) override {
+    if (run.StepIndex() > 0 && call_) call_(run);
+  }
+
+ private:
+  std::function<void(const live::Run&)> call_;
+};
+
+// Robot `robot` replays `script` (its controller becomes the scenario's
+// `script` controller, as a scenario file's script: key makes it).
+inline void AddScript(live::Scenario& s, int robot, const std::vector<ScriptController::Step>& script) {
+  s.controllers[robot].behavior = "script";
+  for (const ScriptController::Step& step : script) {
+    s.script.push_back({robot, step.at, step.command.left, step.command.right});
+  }
+  std::stable_sort(s.script.begin(), s.script.end(), [](const live::ScriptCommand& a, const live::ScriptCommand& b) {
+    return a.at != b.at ? a.at < b.at : a.robot < b.robot;
+  });
+}
+
 class TaskRun {
  public:
-  TaskRun(const sim::WorldDef& def, std::uint64_t seed)
-      : def_(def), world_(sim::MakeBox2dWorld(def_)), sensors_(def_, seed) {
-    sensors_.Update(0, world_->Bodies(), world_->Contacts());
+  TaskRun(const sim::WorldDef& def, std::uint64_t seed) : scenario_(live::ScenarioFromDef(def, "task_run")) {
+    scenario_.scenario.seed = seed;
   }
+  TaskRun(const TaskRun&) = delete;  // the run holds the scenario by reference
+  TaskRun& operator=(const TaskRun&) = delete;
 
   // Member for robot `id` with `role`; its type points into this run's def.
   Member MemberFor(const std::string& id, const std::string& role) const {
-    for (std::size_t i = 0; i < def_.robots.size(); ++i) {
-      if (def_.robots[i].id != id) continue;
-      return Member{static_cast<int>(i), id, role, &def_.robot_types.at(def_.robots[i].type)};
+    const sim::WorldDef& def = Def();
+    for (std::size_t i = 0; i < def.robots.size(); ++i) {
+      if (def.robots[i].id != id) continue;
+      return Member{static_cast<int>(i), id, role, &def.robot_types.at(def.robots[i].type)};
     }
     return Member{};
   }
 
   // Robot `robot` (not a member) replays `script`.
   void Script(int robot, std::vector<ScriptController::Step> script) {
-    scripts_.push_back({robot, ScriptController(std::move(script))});
+    AddScript(scenario_.scenario, robot, script);
   }
 
   // Steps until the behavior is no longer running or `seconds` have passed,
-  // calling `each_step` after every physics step. Returns the time.
+  // calling `each_step` after every physics step. Returns the time. Once per
+  // TaskRun.
   double Run(TaskBehavior& behavior, const TaskSpec& task, const std::vector<Member>& members,
              double seconds, const std::function<void()>& each_step = {}) {
-    behavior.Start(world_->Time(), task, members);
-    const int steps = static_cast<int>(seconds / def_.physics.time_step);
-    for (int i = 0; i < steps && behavior.Status().state == BehaviorState::kRunning; ++i) {
-      std::vector<const sim::RobotReadings*> readings;
-      for (const Member& m : members) readings.push_back(&sensors_.Readings(m.robot));
-      const std::vector<WheelCommand> commands = behavior.Step(world_->Time(), readings, channel_);
-      for (std::size_t k = 0; k < members.size() && k < commands.size(); ++k) {
-        world_->SetWheelSpeeds(members[k].robot, commands[k].left, commands[k].right);
-      }
-      for (auto& [robot, script] : scripts_) {
-        const WheelCommand c = script.Update(world_->Time(), sensors_.Readings(robot));
-        world_->SetWheelSpeeds(robot, c.left, c.right);
-      }
-      world_->Step();
-      sensors_.Update(world_->Time(), world_->Bodies(), world_->Contacts());
+    scenario_.scenario.duration = seconds;
+    team_ = std::make_unique<BehaviorTeam>(behavior, members, channel_);
+    live::RunOptions options;
+    options.team = team_.get();
+    run_ = std::make_unique<live::Run>(scenario_, std::move(options));
+    each_step_ = std::make_unique<EachStep>([each_step](const live::Run&) {
       if (each_step) each_step();
-    }
-    return world_->Time();
+    });
+    run_->AddObserver(each_step_.get());
+    behavior.Start(0, task, members);
+    while (!run_->Done() && team_->Running()) run_->Step();
+    return run_->Time();
   }
 
   const sim::BodyState& Object(int object) const {
-    return world_->Bodies()[static_cast<std::size_t>(world_->ObjectBody(object))];
+    return World().Bodies()[static_cast<std::size_t>(World().ObjectBody(object))];
   }
   const sim::BodyState& Robot(int robot) const {
-    return world_->Bodies()[static_cast<std::size_t>(world_->RobotBody(robot))];
+    return World().Bodies()[static_cast<std::size_t>(World().RobotBody(robot))];
   }
-  const sim::World& World() const { return *world_; }
+  const sim::World& World() const { return run_->World(); }
   const AllChannel& Messages() const { return channel_; }
-  const sim::WorldDef& Def() const { return def_; }
+  const sim::WorldDef& Def() const { return scenario_.scenario.world; }
 
  private:
-  sim::WorldDef def_;
-  std::unique_ptr<sim::World> world_;
-  sim::SensorSystem sensors_;
+  live::LoadedScenario scenario_;
   AllChannel channel_;
-  std::vector<std::pair<int, ScriptController>> scripts_;
+  std::unique_ptr<BehaviorTeam> team_;
+  std::unique_ptr<EachStep> each_step_;
+  std::unique_ptr<live::Run> run_;  // last: destroyed before what it points to
 };
 
 inline sim::DeviceDef Device(const std::string& kind, std::map<std::string, double> attributes = {},

@@ -53,14 +53,10 @@ allocation::Problem OneTaskProblem(const sim::WorldDef& def, const std::string& 
 // Steps the live loop for `seconds`; robot `walker` (if >= 0) drives east at
 // 0.4 m/s from `walk_at`. Returns the task's record.
 TaskRecord RunLive(Live& l, double seconds, int walker = -1, double walk_at = 0) {
-  testing::LiveLoop loop(l.def, 3);
-  TaskManagerOptions options;
-  options.method = "optimal";
-  TaskManager manager(l.def, l.problem, l.specs, options);
-  loop.Run(manager, static_cast<int>(seconds * 60), {}, [&](double t, int r, WheelCommand* c) {
-    if (r == walker && t >= walk_at) *c = {0.4, 0.4};
-  });
-  return manager.Records()[0];
+  testing::LiveLoop loop(l, 3);
+  if (walker >= 0) loop.Script(walker, {{0.0, {0, 0}}, {walk_at, {0.4, 0.4}}});
+  loop.Run(seconds);
+  return loop.Manager().Records()[0];
 }
 
 // An 8 x 8 m arena: two sentries, an intruder (starting just west of the

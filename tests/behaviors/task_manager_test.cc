@@ -55,14 +55,12 @@ struct Outcome {
 };
 
 Outcome RunLive(Live& l, double seconds, double reannounce = 5) {
-  testing::LiveLoop loop(l.def, 1);
-  TaskManagerOptions options;
-  options.method = "optimal";
+  testing::LiveOptions options;
   options.reannounce_every = reannounce;
-  TaskManager manager(l.def, l.problem, l.specs, options);
+  testing::LiveLoop loop(l, 1, options);
   Outcome out;
-  out.events = loop.Run(manager, static_cast<int>(seconds / l.def.physics.time_step));
-  out.records = manager.Records();
+  out.events = loop.Run(seconds);
+  out.records = loop.Manager().Records();
   out.a = loop.RobotPose(0);
   return out;
 }
