@@ -103,18 +103,15 @@ struct Outcome {
   std::vector<TaskEvent> events;
 };
 
-// Runs the live loop for 3 s; `hold` holds robot a's wheels still (the
-// behavior does not know).
+// Runs the live loop for 3 s; `hold` stops robot a's drive one step after
+// the task is allocated (0.5 s), a fault nobody tells the behavior (no
+// fault monitor), so it believes it drove.
 Outcome RunDriveAhead(const testing::Live& l, bool hold) {
-  testing::LiveLoop loop(l.def, 4);
-  TaskManagerOptions options;
-  options.method = "optimal";
-  TaskManager manager(l.def, l.problem, l.specs, options);
+  testing::LiveLoop loop(l, 4);
+  if (hold) loop.Fault(testing::StopServing("ahead", 0.52));
   Outcome o;
-  o.events = loop.Run(manager, 180, {}, [&](double, int, WheelCommand* c) {
-    if (hold) *c = {};
-  });
-  o.record = manager.Records()[0];
+  o.events = loop.Run(3.0);
+  o.record = loop.Manager().Records()[0];
   return o;
 }
 
