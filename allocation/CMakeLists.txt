@@ -2,6 +2,7 @@
 # deterministic: the standard library and Eigen only, never sim/ or an engine.
 add_library(coalesce_allocation STATIC
   tree.cc
+  device_attributes.cc
   model.cc
   registry.cc
   leader_follower.cc

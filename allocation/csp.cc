@@ -9,7 +9,7 @@ namespace {
 bool DeviceServes(const Device& device, const Need& need) {
   if (device.kind != need.kind) return false;
   for (const auto& [attr, minimum] : need.min) {
-    if (device.Attr(attr, 0.0) < minimum) return false;
+    if (device.Amount(attr) < minimum) return false;
   }
   return true;
 }

@@ -206,8 +206,10 @@ std::optional<Sighting> IqPoseVisibility::Sees(int observer, int device, int tar
     return std::nullopt;
   }
   const Device& d = o.devices[device];
-  const double fov = d.Attr("fov", -1);
-  const double range = d.Attr("range", -1);
+  // As GeometricVisibility: a device sees when it has a field of view and a range.
+  if (!d.attributes.contains("fov") || !d.attributes.contains("range")) return std::nullopt;
+  const double fov = d.Attr("fov");
+  const double range = d.Attr("range");
   if (fov <= 0 || range <= 0) return std::nullopt;
   const double dx = t.pose->x - o.pose->x;
   const double dy = t.pose->y - o.pose->y;
@@ -223,8 +225,10 @@ std::optional<Sighting> IqPoseVisibility::Sees(int observer, int device, int tar
   s.range = dist;
   s.bearing = bearing;
   s.relative_heading = wrap(t.pose->theta - o.pose->theta);
-  const double qa = d.Attr("quality_a", a_);
-  const double qb = d.Attr("quality_b", b_);
+  // The device's own quality model (fiducial, camera: the table's) wins; a
+  // kind without one (laser, sonar) uses the method's exponents.
+  const double qa = d.attributes.contains("quality_a") ? d.Attr("quality_a") : a_;
+  const double qb = d.attributes.contains("quality_b") ? d.Attr("quality_b") : b_;
   s.quality = std::clamp((1 - std::pow(dist / range, qa)) * (1 - std::pow(std::abs(bearing) / half, qb)),
                          0.0, 1.0);
   return s;

@@ -367,7 +367,7 @@ bool CanCommunicate(const Problem& problem, int a, int b) {
   auto reach = [](const Robot& r) {
     double best = -1;
     for (const Device& d : r.devices) {
-      if (d.kind == "comm") best = std::max(best, d.Attr("range", std::numeric_limits<double>::infinity()));
+      if (d.kind == "comm") best = std::max(best, d.Attr("range"));
     }
     return best;
   };

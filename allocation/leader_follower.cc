@@ -283,7 +283,7 @@ bool DeviceIsUseful(const ResourceSpace& space, const Device& device,
   const ResourceKind& kind = space.kinds[constraint.kind];
   if (device.kind != kind.name) return false;
   for (int l = 0; l < static_cast<int>(kind.attributes.size()); ++l) {
-    if (device.Attr(kind.attributes[l].name, 0.0) < constraint.min[l]) return false;
+    if (device.Amount(kind.attributes[l].name) < constraint.min[l]) return false;
   }
   return true;
 }
@@ -305,7 +305,7 @@ static double DeviceUtility(const ResourceKind& kind, const Device& device) {
   if (kind.attributes.empty()) return 1.0;
   double sum = 0;
   for (const AttributeSpec& a : kind.attributes) {
-    sum += FunctionalElementUtility(device.Attr(a.name, 0.0) / a.max);
+    sum += FunctionalElementUtility(device.Amount(a.name) / a.max);
   }
   return sum / static_cast<double>(kind.attributes.size());
 }
@@ -614,7 +614,7 @@ class DeviceTable {
         if (k < 0) continue;
         const ResourceKind& kind = space.kinds[k];
         by_kind_[k].push_back({r, static_cast<int>(attrs_.size()), DeviceUtility(kind, d)});
-        for (const AttributeSpec& a : kind.attributes) attrs_.push_back(d.Attr(a.name, 0.0));
+        for (const AttributeSpec& a : kind.attributes) attrs_.push_back(d.Amount(a.name));
       }
     }
   }

@@ -73,7 +73,7 @@ void DeriveRobotResources(const ResourceSpace& space, Robot& robot) {
     for (const AttributeSpec& attr : kind.attributes) {
       const int d = space.DimensionIndex(kind.name + "." + attr.name);
       // A device without the attribute contributes 0 (it does not provide it).
-      const double v = device.Attr(attr.name, 0.0);
+      const double v = device.Amount(attr.name);
       if (!seen[d]) {
         robot.resources[d] = v;
         seen[d] = true;

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "allocation/device_attributes.h"
 #include "allocation/tree.h"
 
 namespace coalesce::allocation {
@@ -55,10 +56,14 @@ struct ResourceSpace {
 struct Device {
   std::string kind;
   std::string name;                        // unique on its robot
-  std::map<std::string, double> attributes;
-  double Attr(const std::string& key, double fallback) const {
+  std::map<std::string, double> attributes;  // every attribute of the kind (device_attributes.h)
+  // An attribute of the kind, which the loader resolved: missing is a bug, not 0.
+  double Attr(const std::string& key) const { return RequireAttribute(attributes, kind, name, key); }
+  // A resource amount the resource space names (lift, push, a declared
+  // kind's own): a device that does not state one offers none.
+  double Amount(const std::string& key) const {
     auto it = attributes.find(key);
-    return it == attributes.end() ? fallback : it->second;
+    return it == attributes.end() ? 0.0 : it->second;
   }
 };
 

@@ -350,7 +350,7 @@ std::vector<double> VigAdams::CapabilityVector(const ResourceSpace& space,
         value += 1;
         continue;
       }
-      const double a = d.Attr(name.substr(dot + 1), 0.0);
+      const double a = d.Amount(name.substr(dot + 1));
       switch (dims[u].combine) {
         case Combine::kSum:
           value += a;

@@ -5,6 +5,14 @@
 #include <numbers>
 
 namespace coalesce::allocation {
+namespace {
+
+double QualityExponent(const Device& dev, const std::string& key) {
+  if (dev.attributes.contains(key)) return dev.Attr(key);
+  return FindDeviceAttribute("fiducial", key)->default_value;
+}
+
+}  // namespace
 
 GeometricVisibility::GeometricVisibility(const std::vector<Robot>& robots) : robots_(robots) {}
 
@@ -18,8 +26,11 @@ std::optional<Sighting> GeometricVisibility::Sees(int observer, int device, int 
   if (device < 0 || device >= static_cast<int>(o.devices.size())) return std::nullopt;
   if (!o.pose || !t.pose) return std::nullopt;
   const Device& dev = o.devices[device];
-  const double fov_deg = dev.Attr("fov", 0);
-  const double range = dev.Attr("range", 0);
+  // A device sees when it has a field of view and a range (its kind's, from
+  // the table, or a declared kind's stated ones); a gps or an arm does not.
+  if (!dev.attributes.contains("fov") || !dev.attributes.contains("range")) return std::nullopt;
+  const double fov_deg = dev.Attr("fov");
+  const double range = dev.Attr("range");
   if (fov_deg <= 0 || range <= 0) return std::nullopt;
   const double dx = t.pose->x - o.pose->x;
   const double dy = t.pose->y - o.pose->y;
@@ -30,8 +41,10 @@ std::optional<Sighting> GeometricVisibility::Sees(int observer, int device, int 
   bearing = std::remainder(bearing, 2 * pi);
   const double half_fov = std::min(fov_deg, 360.0) * pi / 360.0;
   if (std::fabs(bearing) > half_fov) return std::nullopt;
-  const double a = dev.Attr("quality_a", 2);
-  const double b = dev.Attr("quality_b", 2);
+  // Kinds without a quality model of their own (a laser) use the table's
+  // fiducial exponents.
+  const double a = QualityExponent(dev, "quality_a");
+  const double b = QualityExponent(dev, "quality_b");
   double q = (1 - std::pow(d / range, a)) * (1 - std::pow(std::fabs(bearing) / half_fov, b));
   q = std::clamp(q, 0.0, 1.0);
   Sighting s;

@@ -14,7 +14,7 @@ CommModel::CommModel(const sim::WorldDef& def)
     for (size_t i = 0; i < type->second.devices.size(); ++i) {
       const sim::DeviceDef& d = type->second.devices[i];
       if (sim::ParseDeviceKind(d.kind) != sim::DeviceKind::kComm) continue;
-      comm_devices_[r].push_back({static_cast<int>(i), d.Attr("range", 10)});
+      comm_devices_[r].push_back({static_cast<int>(i), d.Attr("range")});
     }
     if (!comm_devices_[r].empty()) range_[r] = comm_devices_[r].front().second;
   }

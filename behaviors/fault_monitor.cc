@@ -24,7 +24,7 @@ const sim::DeviceReading* PoseSource(double time, const sim::RobotReadings& r,
                                      double silent_periods) {
   for (sim::DeviceKind kind : {sim::DeviceKind::kOdometry, sim::DeviceKind::kGps}) {
     for (const sim::DeviceReading* d : r.AllOf(kind)) {
-      const double rate = d->def != nullptr ? d->def->Attr("rate", 10) : 10;
+      const double rate = d->def->Attr("rate");  // SensorSystem sets def on every reading
       if (d->valid && time - d->stamp <= silent_periods / rate + kSlack) return d;
     }
   }
@@ -96,7 +96,7 @@ void FaultMonitor::CheckDevices(double time, int robot, const sim::RobotReadings
   RobotState& s = robots_[robot];
   for (const sim::DeviceReading& d : readings.devices) {
     if (std::find(s.lost.begin(), s.lost.end(), d.name) != s.lost.end()) continue;
-    const double rate = d.def != nullptr ? d.def->Attr("rate", 10) : 10;
+    const double rate = d.def->Attr("rate");
     const double silence = time - d.stamp;
     if (silence <= options_.silent_periods / rate + kSlack) continue;
     s.lost.push_back(d.name);

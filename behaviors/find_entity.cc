@@ -46,7 +46,7 @@ void FindEntityBehavior::Start(double time, const TaskSpec& task, const std::vec
         const sim::DeviceKind kind = sim::ParseDeviceKind(d.kind);
         if (kind == sim::DeviceKind::kGps) m.gps = true;
         if (kind == sim::DeviceKind::kFiducial)
-          m.fiducial_range = d.Attr("range", sim::kFiducialDefaultRange);
+          m.fiducial_range = d.Attr("range");
       }
     }
     member_fiducials_[members[i].fiducial_id >= 0 ? members[i].fiducial_id : members[i].robot + 1] =

@@ -59,8 +59,8 @@ void ForageBehavior::Start(double time, const TaskSpec& task, const std::vector<
       for (const sim::DeviceDef& d : m.type->devices) {
         if (sim::ParseDeviceKind(d.kind) != sim::DeviceKind::kCamera) continue;
         a.cam_mount = d.mount;
-        a.cam_half_fov = 0.5 * d.Attr("fov", 60) * M_PI / 180;
-        a.cam_reach = kReachFraction * d.Attr("range", 5);
+        a.cam_half_fov = 0.5 * d.Attr("fov") * M_PI / 180;
+        a.cam_reach = kReachFraction * d.Attr("range");
         break;
       }
     }

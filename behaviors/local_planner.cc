@@ -19,9 +19,9 @@ ObstacleScan CollectObstacles(const sim::RobotReadings& readings) {
     if (!d.valid || (d.kind != sim::DeviceKind::kLaser && d.kind != sim::DeviceKind::kSonar))
       continue;
     scan.any_sensor = true;
-    const sim::Pose2 mount = d.def != nullptr ? d.def->mount : sim::Pose2{};
+    const sim::Pose2 mount = d.def->mount;  // SensorSystem sets def on every reading
     const bool sonar = d.kind == sim::DeviceKind::kSonar;
-    const double fov_deg = d.def != nullptr ? d.def->Attr("fov", sonar ? 30 : 180) : 180;
+    const double fov_deg = d.def->Attr("fov");
     // A sonar's transducers ring the body; a laser covers its fov about its axis.
     if (sonar || fov_deg >= 359.0) {
       scan.full_circle = true;

@@ -334,8 +334,8 @@ NavigateBehavior::FixResult NavigateBehavior::TryFiducialFix(double time, int i,
   m.localizer_pose = best_pose;
   m.updated = true;
   if (fid->def != nullptr) {
-    m.range_limit = fid->def->Attr("range", sim::kFiducialDefaultRange);
-    m.half_fov = 0.5 * fid->def->Attr("fov", sim::kFiducialDefaultFovDeg) * M_PI / 180.0;
+    m.range_limit = fid->def->Attr("range");
+    m.half_fov = 0.5 * fid->def->Attr("fov") * M_PI / 180.0;
   }
   const double bearing_body = sim::WrapAngle(mount.theta + best_detection->bearing);
   Message track;

@@ -101,12 +101,8 @@ std::optional<DeviceSight> DeviceSees(const SpatialIndex& index,
                             ? t.fiducial_id >= 0
                             : t.fiducial_id >= 0 || t.kind == BodyKind::kObject;
   if (!readable) return std::nullopt;
-  const bool camera = kind == DeviceKind::kCamera;
-  const double fov =
-      std::min(device.Attr("fov", camera ? kCameraDefaultFovDeg : kFiducialDefaultFovDeg), 360.0) *
-      M_PI / 180.0;
-  const double range =
-      device.Attr("range", camera ? kCameraDefaultRange : kFiducialDefaultRange);
+  const double fov = std::min(device.Attr("fov"), 360.0) * M_PI / 180.0;
+  const double range = device.Attr("range");
   const BodyState& o = bodies[observer];
   const Vec2 mount = ToWorld(o.pose, {device.mount.x, device.mount.y});
   const double theta = o.pose.theta + device.mount.theta;
@@ -121,8 +117,8 @@ std::optional<DeviceSight> DeviceSees(const SpatialIndex& index,
   s.range = d;
   s.bearing = bearing;
   s.relative_heading = WrapAngle(t.pose.theta - theta);
-  s.quality = FiducialQuality(d, bearing, range, fov, device.Attr("quality_a", kDefaultQualityA),
-                              device.Attr("quality_b", kDefaultQualityB));
+  s.quality =
+      FiducialQuality(d, bearing, range, fov, device.Attr("quality_a"), device.Attr("quality_b"));
   return s;
 }
 

@@ -64,13 +64,13 @@ struct DeviceSight {
 // Whether device `device` (kind fiducial or camera) on body `observer` sees
 // body `target` now, by the model of sensors.h: the sensor pose is the body
 // pose composed with the device's mount; the target's centre must be within
-// `range` and within half the field of view `fov` (defaults: fiducial 4 m and
-// 180 deg, camera 6 m and 60 deg); a fiducial reads only bodies carrying a
+// `range` and within half the field of view `fov` (the device's attributes,
+// resolved at load from allocation/device_attributes.h); a fiducial reads only bodies carrying a
 // fiducial (BodyState::fiducial_id >= 0), a camera those with a fiducial or
 // that are objects (the sensor reports only objects with a colour name,
 // which a BodyState does not carry: ask about robots, or about objects known
 // to be coloured); and InLineOfSight must hold. Quality uses the device's
-// quality_a / quality_b [2, 2] for both kinds. Any other kind, a body looking
+// quality_a / quality_b for both kinds. Any other kind, a body looking
 // at itself or an index out of range sees nothing. `index` must have been
 // built from `bodies`.
 std::optional<DeviceSight> DeviceSees(const SpatialIndex& index,

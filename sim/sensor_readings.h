@@ -148,24 +148,16 @@ struct MotionBeam {
 std::vector<MotionBeam> DetectMotion(const RangeScan& previous_scan, const RangeScan& current_scan,
                                      double threshold);
 
-// Defaults of the sight devices' attributes (sensors.h), shared by the
-// sensors and the on-demand sight queries (line_of_sight.h).
-inline constexpr double kFiducialDefaultFovDeg = 180;
-inline constexpr double kFiducialDefaultRange = 4;    // m
-inline constexpr double kCameraDefaultFovDeg = 60;
-inline constexpr double kCameraDefaultRange = 6;      // m
-inline constexpr double kDefaultQualityA = 2;
-inline constexpr double kDefaultQualityB = 2;
-
 // The laser fiducial sensor's information quality, in [0, 1], of a target at
 // distance `distance` [m] and bearing `bearing` [rad] from a sensor with
 // range `range` [m] and field of view `fov` [rad]:
 //   q = (1 - (d / range)^a) * (1 - (|bearing| / (fov / 2))^b), clamped to [0, 1].
 // It is 1 on the axis at zero distance and falls to 0 at the edge of range
 // or of the field of view; larger exponents keep it high for longer.
-// Defaults (device attributes quality_a, quality_b): a = 2, b = 2.
-double FiducialQuality(double distance, double bearing, double range, double fov,
-                       double a = kDefaultQualityA, double b = kDefaultQualityB);
+// a and b are the device attributes quality_a, quality_b (defaults in
+// allocation/device_attributes.h).
+double FiducialQuality(double distance, double bearing, double range, double fov, double a,
+                       double b);
 
 }  // namespace coalesce::sim
 

@@ -26,29 +26,31 @@ std::string FormatNumber(double v) {
   return os.str();
 }
 
-// Reads and checks one numeric attribute; `path` prefixes the key in errors.
+// Reads and checks one numeric attribute, which ResolveDeviceDefaults put
+// there; `path` prefixes the key in errors. The checks stay for definitions
+// built in code, which skip ValidateWorldDef.
 class AttrReader {
  public:
   AttrReader(const DeviceDef& def, std::string path) : def_(def), path_(std::move(path)) {}
 
-  double Positive(const std::string& key, double fallback) const {
-    const double v = def_.Attr(key, fallback);
+  double Positive(const std::string& key) const {
+    const double v = def_.Attr(key);
     if (!(v > 0) || !std::isfinite(v)) Fail(key, "a finite number > 0", v);
     return v;
   }
-  double NonNegative(const std::string& key, double fallback) const {
-    const double v = def_.Attr(key, fallback);
+  double NonNegative(const std::string& key) const {
+    const double v = def_.Attr(key);
     if (!(v >= 0) || !std::isfinite(v)) Fail(key, "a finite number >= 0", v);
     return v;
   }
   // A field of view in degrees, (0, 360]; returned in radians.
-  double Fov(double fallback_deg) const {
-    const double v = def_.Attr("fov", fallback_deg);
+  double Fov() const {
+    const double v = def_.Attr("fov");
     if (!(v > 0 && v <= 360)) Fail("fov", "degrees in (0, 360]", v);
     return v * kDeg;
   }
-  int IntAtLeast(const std::string& key, int fallback, int min) const {
-    const double v = def_.Attr(key, fallback);
+  int IntAtLeast(const std::string& key, int min) const {
+    const double v = def_.Attr(key);
     if (!(v >= min) || v != std::floor(v) || v > 1e6)
       Fail(key, "an integer >= " + std::to_string(min), v);
     return static_cast<int>(v);
@@ -62,6 +64,57 @@ class AttrReader {
   const DeviceDef& def_;
   std::string path_;
 };
+
+// The attributes the sensor model of `ds.kind` reads into its state (a
+// template because SensorSystem::DeviceState is private).
+template <typename DeviceState>
+void ReadAttributes(const AttrReader& a, DeviceState& ds) {
+  ds.rate = a.Positive("rate");
+  switch (ds.kind) {
+    case DeviceKind::kFiducial:
+      ds.fov = a.Fov();
+      ds.range = a.Positive("range");
+      ds.noise_range = a.NonNegative("noise_range");
+      ds.noise_bearing = a.NonNegative("noise_bearing");
+      ds.noise_heading = a.NonNegative("noise_heading");
+      ds.quality_a = a.Positive("quality_a");
+      ds.quality_b = a.Positive("quality_b");
+      break;
+    case DeviceKind::kCamera:
+      ds.fov = a.Fov();
+      ds.range = a.Positive("range");
+      ds.resolution_x = a.Positive("resolution_x");
+      ds.noise_range = a.NonNegative("noise_range");
+      ds.noise_bearing = a.NonNegative("noise_bearing");
+      break;
+    case DeviceKind::kLaser:
+      ds.fov = a.Fov();
+      ds.range = a.Positive("range");
+      ds.beams = a.IntAtLeast("beams", 1);
+      ds.noise_range = a.NonNegative("noise_range");
+      break;
+    case DeviceKind::kSonar:
+      ds.count = a.IntAtLeast("count", 1);
+      ds.fov = a.Fov();
+      ds.range = a.Positive("range");
+      ds.rays = a.IntAtLeast("rays", 1);
+      ds.noise_range = a.NonNegative("noise_range");
+      break;
+    case DeviceKind::kGps:
+      ds.noise_xy = a.NonNegative("noise_xy");
+      ds.noise_theta = a.NonNegative("noise_theta");
+      break;
+    case DeviceKind::kOdometry:
+      ds.noise_v = a.NonNegative("noise_v");
+      ds.noise_w = a.NonNegative("noise_w");
+      break;
+    case DeviceKind::kComm:
+      ds.range = a.Positive("range");
+      break;
+    default:
+      break;
+  }
+}
 
 void ClearReading(DeviceReading& r) {
   r.valid = false;
@@ -218,52 +271,10 @@ SensorSystem::SensorSystem(const WorldDef& def, std::uint64_t seed, SensorOption
           throw std::invalid_argument(path + ".name: expected a name unique on the robot, got " +
                                       ds.def.name);
       ds.kind = ParseDeviceKind(dd.kind);
-      const AttrReader a(dd, path);
-      ds.rate = a.Positive("rate", 10);
-      switch (ds.kind) {
-        case DeviceKind::kFiducial:
-          ds.fov = a.Fov(kFiducialDefaultFovDeg);
-          ds.range = a.Positive("range", kFiducialDefaultRange);
-          ds.noise_range = a.NonNegative("noise_range", 0.02);
-          ds.noise_bearing = a.NonNegative("noise_bearing", 0.01);
-          ds.noise_heading = a.NonNegative("noise_heading", 0.02);
-          ds.quality_a = a.Positive("quality_a", kDefaultQualityA);
-          ds.quality_b = a.Positive("quality_b", kDefaultQualityB);
-          break;
-        case DeviceKind::kCamera:
-          ds.fov = a.Fov(kCameraDefaultFovDeg);
-          ds.range = a.Positive("range", kCameraDefaultRange);
-          ds.resolution_x = a.Positive("resolution_x", 640);
-          ds.noise_range = a.NonNegative("noise_range", 0.05);
-          ds.noise_bearing = a.NonNegative("noise_bearing", 0.005);
-          break;
-        case DeviceKind::kLaser:
-          ds.fov = a.Fov(180);
-          ds.range = a.Positive("range", 8);
-          ds.beams = a.IntAtLeast("beams", 16, 1);
-          ds.noise_range = a.NonNegative("noise_range", 0.01);
-          break;
-        case DeviceKind::kSonar:
-          ds.count = a.IntAtLeast("count", 8, 1);
-          ds.fov = a.Fov(30);
-          ds.range = a.Positive("range", 5);
-          ds.rays = a.IntAtLeast("rays", 3, 1);
-          ds.noise_range = a.NonNegative("noise_range", 0.02);
-          break;
-        case DeviceKind::kGps:
-          ds.noise_xy = a.NonNegative("noise_xy", 0.05);
-          ds.noise_theta = a.NonNegative("noise_theta", 0.02);
-          break;
-        case DeviceKind::kOdometry:
-          ds.noise_v = a.NonNegative("noise_v", 0.05);
-          ds.noise_w = a.NonNegative("noise_w", 0.05);
-          break;
-        case DeviceKind::kComm:
-          ds.range = a.Positive("range", 10);
-          break;
-        default:
-          break;
-      }
+      // A definition built in code has not met the loader: resolve it here,
+      // from the same table.
+      allocation::ResolveDeviceDefaults(ds.def.kind, ds.def.attributes);
+      ReadAttributes(AttrReader(ds.def, path), ds);
       if (ds.kind == DeviceKind::kLaser) {
         // Beams span the field of view edge to edge; a full circle would put
         // the first and last beam on the same line, so it is divided into

@@ -39,11 +39,7 @@ constexpr double kMaxWheelSpeed = 100;   // m/s: under 2 m (Box2D's b2_maxTransl
 constexpr double kMaxGravity = 100;      // m/s^2
 constexpr double kMinTimeStep = 1e-4;    // s
 constexpr double kMaxTimeStep = 0.1;     // s
-constexpr double kMaxRate = 1000;        // Hz: device update rates
-constexpr double kMaxAttribute = 1e9;    // |any other device attribute|
-constexpr int kMaxBeams = 4096;          // laser beams; a scan is ray cast every step
-constexpr int kMaxSonarCount = 64;       // transducers on a ring
-constexpr int kMaxSonarRays = 64;        // rays per transducer cone
+constexpr double kMaxAttribute = 1e9;    // |a declared kind's attribute|; the table bounds the rest
 
 std::string Num(double v) {
   std::ostringstream os;
@@ -342,40 +338,18 @@ class Validator {
     return Positive(path, v) && InRange(path, v, kMinMass, kMaxMass);
   }
 
-  // The attributes the sensor models read (sim::SensorSystem), with the
-  // ranges they need, so a bad one is rejected at load with its position
-  // instead of when the run builds its sensors.
+  // Every attribute against the table (allocation/device_attributes.h): a
+  // bad one is rejected at load with its position instead of when the run
+  // builds its sensors. A declared kind's own attributes are resource amounts,
+  // which allocation adds and compares.
   void CheckDeviceAttributes(const std::string& dp, const DeviceDef& d) {
-    const DeviceKind kind = ParseDeviceKind(d.kind);
-    const bool sensing = kind == DeviceKind::kFiducial || kind == DeviceKind::kCamera ||
-                         kind == DeviceKind::kLaser || kind == DeviceKind::kSonar;
     for (const auto& [key, value] : d.attributes) {
       const std::string path = dp + "." + key;
       if (!std::isfinite(value)) {
         Add(path, "a finite number", NumberGot(value));
-      } else if (key == "rate") {
-        Positive(path, value, kMaxRate);
-      } else if (sensing && key == "fov") {
-        InRange(path, value, 0, 360, true);
-      } else if ((sensing || kind == DeviceKind::kComm) && key == "range") {
-        Positive(path, value, kMaxLength);
-      } else if (sensing && key.rfind("noise_", 0) == 0) {
-        NonNegative(path, value, kMaxLength);
-      } else if ((kind == DeviceKind::kGps || kind == DeviceKind::kOdometry) &&
-                 key.rfind("noise_", 0) == 0) {
-        NonNegative(path, value, kMaxLength);
-      } else if (kind == DeviceKind::kFiducial && (key == "quality_a" || key == "quality_b")) {
-        Positive(path, value, kMaxAttribute);
-      } else if (kind == DeviceKind::kCamera && key == "resolution_x") {
-        Positive(path, value, kMaxAttribute);
-      } else if (kind == DeviceKind::kLaser && key == "beams") {
-        WholeInRange(path, value, 1, kMaxBeams);
-      } else if (kind == DeviceKind::kSonar && key == "count") {
-        WholeInRange(path, value, 1, kMaxSonarCount);
-      } else if (kind == DeviceKind::kSonar && key == "rays") {
-        WholeInRange(path, value, 1, kMaxSonarRays);
-      } else if (std::fabs(value) > kMaxAttribute) {
-        // Allocation adds and compares resource attributes (lift, push, ...).
+      } else if (auto bad = allocation::CheckDeviceAttribute(d.kind, key, value)) {
+        Add(path, bad->expected, bad->got);
+      } else if (!allocation::FindDeviceAttribute(d.kind, key) && std::fabs(value) > kMaxAttribute) {
         Add(path, "a number in [-" + Num(kMaxAttribute) + ", " + Num(kMaxAttribute) + "]",
             NumberGot(value));
       }
@@ -534,5 +508,11 @@ class Validator {
 }  // namespace
 
 std::vector<DefIssue> ValidateWorldDef(const WorldDef& def) { return Validator(def).Run(); }
+
+void ResolveDeviceDefaults(WorldDef& def) {
+  for (auto& [name, type] : def.robot_types) {
+    for (DeviceDef& d : type.devices) allocation::ResolveDeviceDefaults(d.kind, d.attributes);
+  }
+}
 
 }  // namespace coalesce::sim

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "allocation/device_attributes.h"
 #include "sim/geometry.h"
 
 namespace coalesce::sim {
@@ -16,17 +17,19 @@ namespace coalesce::sim {
 // A device on a robot: at once a sensor or actuator in the world and a
 // resource for allocation. `kind` is one of bumper, camera, fiducial, laser,
 // sonar, gps (localization), odometry, arm, container, comm, or a kind the
-// scenario declares. `attributes` hold the numeric attributes: fov [deg],
-// range [m], rate [Hz], beams, resolution_x, noise_range [m, std dev],
-// noise_bearing [rad, std dev], lift [kg], capacity, push [N], ...
+// scenario declares. `attributes` hold the numeric attributes (fov [deg],
+// range [m], rate [Hz], ...), every one of the kind's: the table with units,
+// defaults and ranges is allocation/device_attributes.h.
 struct DeviceDef {
   std::string kind;
   std::string name;  // unique on its robot; defaults to kind, kind_2, ...
   std::map<std::string, double> attributes;
   Pose2 mount;       // in the robot body frame
-  double Attr(const std::string& key, double fallback) const {
-    auto it = attributes.find(key);
-    return it == attributes.end() ? fallback : it->second;
+  // An attribute of the kind. The loader (or SensorSystem, for a definition
+  // built in code) resolves every default from allocation/device_attributes.h,
+  // so a missing one is a bug: it throws instead of guessing.
+  double Attr(const std::string& key) const {
+    return allocation::RequireAttribute(attributes, kind, name, key);
   }
 };
 
@@ -109,6 +112,11 @@ struct DefIssue {
 // non-positive masses and sizes, robots overlapping each other, an obstacle,
 // an object or a wall at start, an unknown robot type, duplicate ids.
 std::vector<DefIssue> ValidateWorldDef(const WorldDef& def);
+
+// Gives every device of every robot type each attribute of its kind it lacks,
+// with the table's default (allocation/device_attributes.h). The loader calls
+// it once; code that builds a WorldDef by hand calls it before using one.
+void ResolveDeviceDefaults(WorldDef& def);
 
 }  // namespace coalesce::sim
 

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <utility>
 
+#include "allocation/device_attributes.h"
+
 namespace coalesce::sim {
 namespace {
 
@@ -126,10 +128,14 @@ sim::DeviceDef ReadDevice(const Node& item, const std::vector<std::string>& decl
     } else if (key == "mount") {
       d.mount = ReadPose(value);
     } else {
-      // Any other key is a numeric attribute (fov [deg], range [m], rate [Hz], ...).
+      // Any other key is a numeric attribute (fov [deg], range [m], rate [Hz], ...);
+      // ValidateWorldDef checks names and ranges against the table.
       d.attributes[key] = value.Number();
     }
   }
+  // The one place defaults are resolved for worlds and scenarios: from here
+  // on the device carries every attribute of its kind.
+  allocation::ResolveDeviceDefaults(d.kind, d.attributes);
   return d;
 }
 

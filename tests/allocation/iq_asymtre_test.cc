@@ -20,7 +20,9 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 
+// A device as the loaders make it: every attribute the table gives its kind.
 Device Dev(const std::string& kind, std::map<std::string, double> attrs = {}) {
+  ResolveDeviceDefaults(kind, attrs);
   return Device{kind, kind, std::move(attrs)};
 }
 

@@ -732,7 +732,7 @@ bool IndependentlyFeasible(const Problem& p, int task, const std::vector<int>& r
       for (const Device& d : p.robots[r].devices) {
         if (d.kind != kind) continue;
         bool ok = true;
-        for (const auto& [a, v] : req.second) ok = ok && d.Attr(a, 0) >= v;
+        for (const auto& [a, v] : req.second) ok = ok && d.Amount(a) >= v;
         have += ok;
       }
     }

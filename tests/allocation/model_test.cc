@@ -11,6 +11,40 @@ using testing::Dev;
 using testing::DeviceRobot;
 using testing::PusherSpace;
 
+TEST(DeviceTableTest, EveryDefaultIsInItsRangeAndNamesAreUnique) {
+  for (const DeviceKindSpec& k : DeviceTable()) {
+    EXPECT_EQ(FindDeviceKind(k.kind), &k);
+    for (const DeviceAttribute& a : k.attributes) {
+      EXPECT_TRUE(InRange(a, a.default_value)) << k.kind << "." << a.name;
+      EXPECT_EQ(FindDeviceAttribute(k.kind, a.name), &a) << k.kind << "." << a.name;
+    }
+  }
+  EXPECT_EQ(FindDeviceKind("gripper"), nullptr);
+  ASSERT_NE(FindDeviceAttribute("gripper", "rate"), nullptr);  // common to every kind
+  EXPECT_EQ(FindDeviceAttribute("gripper", "grip"), nullptr);
+}
+
+TEST(DeviceTableTest, CheckNamesUnknownKeysAndRanges) {
+  EXPECT_FALSE(CheckDeviceAttribute("camera", "fov", 360));
+  EXPECT_EQ(CheckDeviceAttribute("camera", "fov", 0)->expected, "a number in (0, 360]");
+  EXPECT_EQ(CheckDeviceAttribute("laser", "beams", 2.5)->expected, "a whole number in [1, 4096]");
+  EXPECT_EQ(CheckDeviceAttribute("bumper", "push", -1)->got, "the number -1");
+  EXPECT_EQ(CheckDeviceAttribute("gps", "range", 3)->got, "\"range\"");  // a gps has no range
+  EXPECT_FALSE(CheckDeviceAttribute("gripper", "grip", -7));  // a declared kind's amount
+}
+
+TEST(DeviceTableTest, ResolvedDeviceCarriesDefaultsAndAMissingOneThrows) {
+  Device d{"comm", "radio", {}};
+  EXPECT_THROW(d.Attr("range"), std::logic_error);
+  EXPECT_EQ(d.Amount("range"), 0);
+  ResolveDeviceDefaults(d.kind, d.attributes);
+  EXPECT_EQ(d.Attr("range"), 10);
+  EXPECT_EQ(d.Attr("rate"), 10);
+  d.attributes["range"] = 25;
+  ResolveDeviceDefaults(d.kind, d.attributes);  // idempotent, keeps stated values
+  EXPECT_EQ(d.Attr("range"), 25);
+}
+
 TEST(ResourceSpaceTest, DeviceFormOrdersKindsByRarityThenName) {
   const ResourceSpace s = PusherSpace();
   std::vector<std::string> names;

@@ -33,6 +33,8 @@ struct Synthetic {
     laser.attributes["rate"] = 10;
     bumper.kind = "bumper";
     bumper.name = "bumper";
+    for (sim::DeviceDef* d : {&gps, &laser, &bumper})
+      allocation::ResolveDeviceDefaults(d->kind, d->attributes);
     readings.robot = 0;
     readings.robot_id = "a";
     readings.devices.resize(3);

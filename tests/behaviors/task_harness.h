@@ -116,6 +116,7 @@ inline sim::DeviceDef Device(const std::string& kind, std::map<std::string, doub
   d.kind = kind;
   d.name = kind;
   d.attributes = std::move(attributes);
+  allocation::ResolveDeviceDefaults(kind, d.attributes);  // as the loader does
   d.mount = mount;
   return d;
 }

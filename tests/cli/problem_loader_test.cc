@@ -63,6 +63,11 @@ const BadCase kBadCases[] = {
      "10:15: allocation.params.k: expected a whole number in [0, 64], got the number 2.14748e+09"},
     {"unknown_task_robot.yaml",
      "8:62: tasks[0].params.robot: expected a robot id, got the string \"r9\""},
+    {"device_range_zero.yaml",
+     "5:44: robots[0].devices[0].range: expected a number in (0, 1000], got the number 0"},
+    {"unknown_device_attribute.yaml",
+     "5:54: robots[0].devices[0].zoom: expected an attribute of laser "
+     "(rate|fov|range|beams|noise_range), got \"zoom\""},
 };
 
 std::string Dir() { return "tests/cli/bad_problems/"; }

@@ -174,7 +174,8 @@ TEST_F(RegressTest, ListShowsTheRegistriesWithUserEntries) {
   ASSERT_EQ(Main({"list"}), kExitOk);
   const std::string out = out_.str();
   for (const char* want : {"methods:", "optimal", "tasks:", "box_push", "noop", "controllers:", "wander",
-                           "avoid_distance", "spin", "rate"}) {
+                           "avoid_distance", "spin", "rate", "devices:", "quality_a",
+                           "the forage behavior assumed 5"}) {
     EXPECT_NE(out.find(want), std::string::npos) << want << "\n" << out;
   }
   ASSERT_EQ(Main({"list", "controllers"}), kExitOk);

@@ -35,6 +35,38 @@ TEST(WorldLoaderTest, EveryBadWorldFailsWithItsExpectedMessage) {
                           });
 }
 
+// Issue 11: defaults are resolved once, at load, from the one table; a device
+// that states nothing carries every attribute of its kind with its default.
+TEST(WorldLoaderTest, ADeviceWithoutAttributesGetsTheTablesDefaults) {
+  const sim::WorldDef def = ParseWorld(R"(
+robot_types:
+  bare: {devices: [{kind: bumper}, {kind: camera}, {kind: fiducial}, {kind: laser}, {kind: sonar},
+                   {kind: gps}, {kind: odometry}, {kind: arm}, {kind: container}, {kind: comm}]}
+  given: {devices: [{kind: camera, range: 3}]}
+)", "d.yaml").def;
+  const std::vector<sim::DeviceDef>& devices = def.robot_types.at("bare").devices;
+  ASSERT_EQ(devices.size(), allocation::DeviceTable().size());
+  for (size_t i = 0; i < devices.size(); ++i) {
+    const allocation::DeviceKindSpec& spec = allocation::DeviceTable()[i];
+    ASSERT_EQ(devices[i].kind, spec.kind);
+    EXPECT_EQ(devices[i].attributes.size(), spec.attributes.size() + 1) << spec.kind;  // + rate
+    EXPECT_EQ(devices[i].Attr("rate"), 10) << spec.kind;
+    for (const allocation::DeviceAttribute& a : spec.attributes)
+      EXPECT_EQ(devices[i].Attr(a.name), a.default_value) << spec.kind << "." << a.name;
+  }
+  // The disputed ones, by value: what the sensor models simulate.
+  EXPECT_EQ(devices[1].Attr("range"), 6);   // camera (forage assumed 5)
+  EXPECT_EQ(devices[3].Attr("fov"), 180);   // laser (the overlay drew 270)
+  EXPECT_EQ(devices[9].Attr("range"), 10);  // comm (IQ-ASyMTRe assumed no limit)
+  const sim::DeviceDef& given = def.robot_types.at("given").devices[0];
+  EXPECT_EQ(given.Attr("range"), 3);  // a stated value wins
+  EXPECT_EQ(given.Attr("fov"), 60);
+  // A definition built in code without the loader fails loudly, not with a guess.
+  sim::DeviceDef raw;
+  raw.kind = "camera";
+  EXPECT_THROW(raw.Attr("range"), std::logic_error);
+}
+
 TEST(WorldLoaderTest, ExampleArenaLoadsAndBuilds) {
   const std::string path = std::string(COALESCE_SOURCE_DIR) + "/worlds/arena_10x10.yaml";
   const sim::WorldDef def = LoadWorldFile(path);
@@ -56,7 +88,7 @@ TEST(WorldLoaderTest, ExampleArenaLoadsAndBuilds) {
   ASSERT_EQ(pusher.devices.size(), 3u);
   EXPECT_EQ(pusher.devices[1].kind, "camera");
   EXPECT_EQ(pusher.devices[1].name, "camera");
-  EXPECT_EQ(pusher.devices[1].Attr("fov", 0), 60);
+  EXPECT_EQ(pusher.devices[1].Attr("fov"), 60);
   EXPECT_EQ(pusher.devices[2].mount.x, 0.2);
   ASSERT_GE(def.robots.size(), 2u);
   EXPECT_EQ(def.robots[0].group, (std::vector<std::string>{"m2_1", "m3_1"}));
@@ -115,7 +147,7 @@ robots:
   EXPECT_THROW(ReadRobotTypes(root.Get("robot_types"), def, {"gripper"}), LoadError);  // cost
   EXPECT_THROW(ReadRobotTypes(root.Get("robot_types"), def, {}, {"cost"}), LoadError);  // gripper
   ReadRobotTypes(root.Get("robot_types"), def, {"gripper"}, {"cost"});
-  EXPECT_EQ(def.robot_types.at("lifter").devices[0].Attr("lift", 0), 4);
+  EXPECT_EQ(def.robot_types.at("lifter").devices[0].Attr("lift"), 4);
   EXPECT_THROW(ReadRobots(root.Get("robots"), def), LoadError);  // busy
   def.robots.clear();
   ReadRobots(root.Get("robots"), def, {"busy"});

@@ -154,7 +154,7 @@ TEST(LineOfSight, ARobotBetweenHidesTheOneBehindButNotAWiderOne) {
   const std::optional<DeviceSight> s = DeviceSees(index, bodies, first, fiducial, first + 2);
   ASSERT_TRUE(s.has_value());
   EXPECT_NEAR(s->range, std::hypot(4.0, 0.4), 1e-12);
-  EXPECT_NEAR(s->quality, FiducialQuality(s->range, std::atan2(0.4, 4.0), 5, M_PI), 1e-12);
+  EXPECT_NEAR(s->quality, FiducialQuality(s->range, std::atan2(0.4, 4.0), 5, M_PI, 2, 2), 1e-12);
   // Behind the observer (a 180 degree fiducial looks forward) nothing is seen.
   EXPECT_FALSE(DeviceSees(index, bodies, first + 1, fiducial, first).has_value());
 }

@@ -101,7 +101,7 @@ TEST(Fiducial, ReportsRangeBearingHeadingAndQualityOfAVisibleRobot) {
   EXPECT_NEAR(d.range, std::sqrt(5.0), 1e-12);
   EXPECT_NEAR(d.bearing, std::atan2(1, 2), 1e-12);
   EXPECT_NEAR(d.heading, 0.3, 1e-12);
-  EXPECT_NEAR(d.quality, FiducialQuality(std::sqrt(5.0), std::atan2(1, 2), 4, M_PI), 1e-12);
+  EXPECT_NEAR(d.quality, FiducialQuality(std::sqrt(5.0), std::atan2(1, 2), 4, M_PI, 2, 2), 1e-12);
   EXPECT_NEAR(d.quality, (1 - 5.0 / 16) * (1 - std::pow(std::atan2(1, 2) / (M_PI / 2), 2)), 1e-12);
 }
 
@@ -201,9 +201,9 @@ TEST(Fiducial, NoiseMatchesTheConfiguredModel) {
 
 TEST(FiducialQualityModel, MonotoneBoundedAndExactAtTheEnds) {
   const double range = 4, fov = M_PI;
-  EXPECT_DOUBLE_EQ(FiducialQuality(0, 0, range, fov), 1.0);
-  EXPECT_DOUBLE_EQ(FiducialQuality(range, 0, range, fov), 0.0);
-  EXPECT_DOUBLE_EQ(FiducialQuality(1, fov / 2, range, fov), 0.0);
+  EXPECT_DOUBLE_EQ(FiducialQuality(0, 0, range, fov, 2, 2), 1.0);
+  EXPECT_DOUBLE_EQ(FiducialQuality(range, 0, range, fov, 2, 2), 0.0);
+  EXPECT_DOUBLE_EQ(FiducialQuality(1, fov / 2, range, fov, 2, 2), 0.0);
   EXPECT_DOUBLE_EQ(FiducialQuality(2, 0, range, fov, 1, 1), 0.5);
   EXPECT_DOUBLE_EQ(FiducialQuality(2, fov / 4, range, fov, 2, 2), 0.75 * 0.75);
   for (double a : {0.5, 1.0, 2.0, 4.0}) {
@@ -696,10 +696,10 @@ TEST(Bench, DefaultRobotsCarryTheFullSensorSet) {
   EXPECT_EQ(type.devices[2].kind, "camera");
   const DeviceDef& laser = type.devices[3];
   EXPECT_EQ(laser.kind, "laser");
-  EXPECT_EQ(laser.Attr("beams", 0), 16);
-  EXPECT_EQ(laser.Attr("range", 0), 8);
-  EXPECT_EQ(laser.Attr("fov", 0), 180);
-  EXPECT_EQ(laser.Attr("rate", 0), 10);
+  EXPECT_EQ(laser.Attr("beams"), 16);
+  EXPECT_EQ(laser.Attr("range"), 8);
+  EXPECT_EQ(laser.Attr("fov"), 180);
+  EXPECT_EQ(laser.Attr("rate"), 10);
 }
 
 TEST(Bench, ArgosLikeRobotsAreFootBotDiscsWithOnlyAProximityRing) {
@@ -713,9 +713,9 @@ TEST(Bench, ArgosLikeRobotsAreFootBotDiscsWithOnlyAProximityRing) {
   ASSERT_EQ(type.devices.size(), 1u);
   const DeviceDef& ring = type.devices[0];
   EXPECT_EQ(ring.kind, "laser");
-  EXPECT_EQ(ring.Attr("beams", 0), 24);
-  EXPECT_EQ(ring.Attr("range", 0), 0.1);
-  EXPECT_EQ(ring.Attr("fov", 0), 360);
+  EXPECT_EQ(ring.Attr("beams"), 24);
+  EXPECT_EQ(ring.Attr("range"), 0.1);
+  EXPECT_EQ(ring.Attr("fov"), 360);
 
   SensorBenchOptions run = options;
   run.seconds = 0.5;
@@ -895,7 +895,7 @@ TEST(Interface, ReadingsListDevicesByNameAndKind) {
   EXPECT_EQ(r.AllOf(DeviceKind::kLaser).size(), 2u);
   EXPECT_EQ(r.FirstOf(DeviceKind::kCamera)->name, "camera");
   EXPECT_EQ(r.FirstOf(DeviceKind::kGps)->name, "localization");
-  EXPECT_EQ(r.Find("arm")->def->Attr("lift", 0), 5);
+  EXPECT_EQ(r.Find("arm")->def->Attr("lift"), 5);
   EXPECT_EQ(r.Find("sonar"), nullptr);
   EXPECT_FALSE(r.Find("laser")->valid);  // nothing before the first update
   s.Update(0, scene.Bodies(), {});

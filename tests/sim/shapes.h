@@ -35,6 +35,7 @@ inline DeviceDef Dev(const std::string& kind, std::map<std::string, double> attr
   d.kind = kind;
   d.name = name;
   d.attributes = std::move(attrs);
+  allocation::ResolveDeviceDefaults(kind, d.attributes);  // as the loader does
   d.mount = mount;
   return d;
 }

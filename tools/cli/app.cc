@@ -27,7 +27,7 @@ commands:
   bench sim           simulation throughput and rendering figures
   bench allocation    time and optimality ratio of every allocation method
   bench scenarios     wall time per phase of every physics paper scenario
-  list [WHAT]         the registered methods, task types and controllers
+  list [WHAT]         the registered methods, task types, controllers; the device table
 %EXTRA%
 Run 'coalesce COMMAND --help' for the flags of one command; 'coalesce --version'
 prints the version and commit.

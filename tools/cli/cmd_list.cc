@@ -1,10 +1,12 @@
-// `coalesce list [methods|tasks|controllers]`: what the registries hold, with
-// each entry's help and parameters, including what a program registered
-// before calling cli::Main (a user's own method, task type or controller).
+// `coalesce list [methods|tasks|controllers|devices]`: what the registries
+// hold, with each entry's help and parameters, including what a program
+// registered before calling cli::Main (a user's own method, task type or
+// controller), and the device attribute table with units, defaults, ranges.
 #include <cstdio>
 #include <ostream>
 #include <string>
 
+#include "allocation/device_attributes.h"
 #include "allocation/method.h"
 #include "behaviors/controller_registry.h"
 #include "behaviors/task_registry.h"
@@ -13,11 +15,13 @@
 namespace coalesce::cli {
 namespace {
 
-constexpr const char* kHelp = R"(usage: coalesce list [methods|tasks|controllers]
+constexpr const char* kHelp = R"(usage: coalesce list [methods|tasks|controllers|devices]
 
 Lists the registered allocation methods (allocation.method, --method), task
 types (tasks[].type) and controllers (controllers.ROBOT.behavior) with one
-line of help each and their parameters; without an argument, all three.
+line of help each and their parameters, and the built-in device kinds with
+every attribute's unit, default and valid range (what a device that does not
+state the attribute gets); without an argument, all four.
 )";
 
 // "  name                help" with the help aligned.
@@ -61,11 +65,27 @@ void ListControllers(std::ostream& out) {
   }
 }
 
+std::string AttributeRow(const allocation::DeviceAttribute& a) {
+  std::string text = (a.unit.empty() ? "" : a.unit + ", ") + "default " + Number(a.default_value) +
+                     ", " + allocation::ExpectedRange(a).substr(2);  // drop "a "
+  return a.why.empty() ? text : text + ": " + a.why;
+}
+
+void ListDevices(std::ostream& out) {
+  out << "devices:\n";
+  for (const allocation::DeviceKindSpec& k : allocation::DeviceTable()) {
+    out << Row("  ", k.kind, k.what);
+    for (const allocation::DeviceAttribute& a : allocation::CommonDeviceAttributes())
+      out << Row("      ", a.name, AttributeRow(a));
+    for (const allocation::DeviceAttribute& a : k.attributes) out << Row("      ", a.name, AttributeRow(a));
+  }
+}
+
 }  // namespace
 
 int ListCommand(const std::vector<std::string>& args, Io& io) {
   if (args.size() > 1) {
-    io.err << "coalesce list: expected at most one of methods, tasks, controllers; see 'coalesce list --help'\n";
+    io.err << "coalesce list: expected at most one of methods, tasks, controllers, devices; see 'coalesce list --help'\n";
     return kExitBadInput;
   }
   const std::string what = args.empty() ? "" : args[0];
@@ -77,12 +97,15 @@ int ListCommand(const std::vector<std::string>& args, Io& io) {
     ListTasks(io.out);
   } else if (what == "controllers") {
     ListControllers(io.out);
+  } else if (what == "devices") {
+    ListDevices(io.out);
   } else if (what.empty()) {
     ListMethods(io.out);
     ListTasks(io.out);
     ListControllers(io.out);
+    ListDevices(io.out);
   } else {
-    io.err << "coalesce list: expected methods, tasks or controllers, got '" << what << "'\n";
+    io.err << "coalesce list: expected methods, tasks, controllers or devices, got '" << what << "'\n";
     return kExitBadInput;
   }
   return kExitOk;

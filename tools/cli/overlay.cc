@@ -25,31 +25,16 @@ bool DrawsField(const Scenario& s, sim::FieldKind kind) {
   return std::find(s.render.fields.begin(), s.render.fields.end(), sim::FieldKindName(kind)) != s.render.fields.end();
 }
 
-// Field of view and range of a device as the sensor models default them.
+// Field of view and range of a device, as resolved at load.
 sim::FovWedge WedgeOf(const sim::DeviceReading& d, int robot) {
   sim::FovWedge w;
   w.robot = robot;
   w.mount = d.def->mount;
   w.kind = FieldOf(d.kind);
   w.color = sim::FieldColor(w.kind);
-  switch (d.kind) {
-    case sim::DeviceKind::kCamera:
-      w.fov_deg = d.def->Attr("fov", 60);
-      w.range = d.def->Attr("range", 6);
-      break;
-    case sim::DeviceKind::kFiducial:
-      w.fov_deg = d.def->Attr("fov", 180);
-      w.range = d.def->Attr("range", 4);
-      break;
-    case sim::DeviceKind::kLaser:
-      w.fov_deg = d.def->Attr("fov", 270);
-      w.range = d.def->Attr("range", 8);
-      break;
-    default:  // sonar: a ring of transducers
-      w.fov_deg = d.def->Attr("fov", 360);
-      w.range = d.def->Attr("range", 5);
-      break;
-  }
+  // A sonar's fov is one transducer's cone; its transducers ring the body.
+  w.fov_deg = d.kind == sim::DeviceKind::kSonar ? 360 : d.def->Attr("fov");
+  w.range = d.def->Attr("range");
   // The measured rays, when there is a scan: where the device's beams stop.
   if (d.valid && (d.kind == sim::DeviceKind::kLaser || d.kind == sim::DeviceKind::kSonar)) {
     for (std::size_t i = 0; i < d.scan.bearings.size() && i < d.scan.ranges.size(); ++i) {

@@ -76,8 +76,11 @@ Device ParseDevice(const Node& n) {
       value.Numbers(0);
     } else {
       d.attributes[key] = value.NonNegativeNumber();
+      if (auto bad = allocation::CheckDeviceAttribute(d.kind, key, d.attributes[key]))
+        value.Fail(bad->expected, bad->got);
     }
   }
+  allocation::ResolveDeviceDefaults(d.kind, d.attributes);  // the world loader's table
   return d;
 }
 

@@ -55,7 +55,7 @@ class GreedyForTests final : public allocation::Method {
             const allocation::Device& device = p.robots[r].devices[d];
             if (device_used[d] || device.kind != need.kind) continue;
             bool enough = true;
-            for (const auto& [attr, min] : need.min) enough = enough && device.Attr(attr, 0) >= min;
+            for (const auto& [attr, min] : need.min) enough = enough && device.Amount(attr) >= min;
             if (!enough) continue;
             device_used[d] = true;
             --left[i];
