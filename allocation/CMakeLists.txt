@@ -5,6 +5,7 @@ add_library(coalesce_allocation STATIC
   tree.cc
   tree_reader.cc
   problem_file.cc
+  device_attributes.cc
   model.cc
   registry.cc
   leader_follower.cc

@@ -3,6 +3,7 @@
 #include <map>
 #include <memory>
 
+#include "allocation/device_attributes.h"
 #include "allocation/method.h"
 #include "allocation/tree_reader.h"
 #include "allocation/visibility.h"
@@ -75,8 +76,12 @@ Device ParseDevice(const Tree& n) {
       read::Numbers(value, 0);
     } else {
       d.attributes[key] = read::NonNegativeNumber(value);
+      if (auto bad = CheckDeviceAttribute(d.kind, key, d.attributes[key])) {
+        Fail(value, bad->expected, bad->got);
+      }
     }
   }
+  ResolveDeviceDefaults(d.kind, d.attributes);  // the world loader's table
   return d;
 }
 

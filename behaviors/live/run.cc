@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include "allocation/device_attributes.h"
 #include "allocation/method.h"
 #include "behaviors/controller_registry.h"
 #include "behaviors/live/params.h"
@@ -161,6 +162,9 @@ LoadedScenario ScenarioFromDef(sim::WorldDef world, const std::string& name) {
   // Idle: a robot nobody drives stands still.
   out.scenario.controllers.resize(world.robots.size());
   out.scenario.world = std::move(world);
+  // What the world loader does for a file: every device gets each attribute
+  // of its kind it does not state (allocation/device_attributes.h).
+  sim::ResolveDeviceDefaults(out.scenario.world);
   return out;
 }
 
@@ -176,6 +180,10 @@ void SetTasks(LoadedScenario& scenario, allocation::Problem problem,
     throw std::invalid_argument("SetTasks: one TaskSpec per problem task (" +
                                 std::to_string(specs.size()) + " for " +
                                 std::to_string(problem.tasks.size()) + ")");
+  }
+  // As the problem loader does: the same device table as the world's.
+  for (allocation::Robot& robot : problem.robots) {
+    for (allocation::Device& d : robot.devices) allocation::ResolveDeviceDefaults(d.kind, d.attributes);
   }
   ProblemFile file;
   file.path = scenario.scenario.path;
