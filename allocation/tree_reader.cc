@@ -8,8 +8,8 @@
 namespace coalesce::allocation::read {
 namespace {
 
-// A string echoed in a message stays one readable line; the YAML reader
-// cuts at the same lengths (sim/yaml_file.cc).
+// A string echoed in a message stays one readable line (Shorten,
+// DescribeString; the YAML reader uses the same).
 constexpr size_t kMaxEcho = 160;
 constexpr size_t kEchoHead = 120;
 
@@ -20,17 +20,29 @@ std::string Head(const std::string& s) {
   return s.substr(0, cut);
 }
 
-std::string FormatNumber(double v) {
-  std::ostringstream os;
-  os << v;
-  return os.str();
-}
-
 std::string KeyOf(const std::pair<std::string, Tree>& entry) {
   return entry.second.complex_key() ? "?" : entry.first;
 }
 
 }  // namespace
+
+std::string Shorten(const std::string& s) {
+  if (s.size() <= kMaxEcho) return s;
+  return Head(s) + "... (" + std::to_string(s.size()) + " characters)";
+}
+
+std::string DescribeString(const std::string& s) {
+  if (s.size() > kMaxEcho) {
+    return "the string \"" + Head(s) + "...\" (" + std::to_string(s.size()) + " characters)";
+  }
+  return "the string \"" + s + "\"";
+}
+
+std::string FormatNumber(double v) {
+  std::ostringstream os;
+  os << v;
+  return os.str();
+}
 
 std::string JoinPath(const std::string& parent, const std::string& key) {
   if (parent.empty()) return key;
@@ -53,11 +65,7 @@ std::string Describe(const Tree& n) {
     case Tree::Kind::kString:
       break;
   }
-  const std::string& s = n.AsString();
-  if (s.size() > kMaxEcho) {
-    return "the string \"" + Head(s) + "...\" (" + std::to_string(s.size()) + " characters)";
-  }
-  return "the string \"" + s + "\"";
+  return DescribeString(n.AsString());
 }
 
 void Fail(const Tree& n, const std::string& expected) { Fail(n, expected, Describe(n)); }

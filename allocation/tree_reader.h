@@ -22,6 +22,14 @@ std::string JoinPath(const std::string& parent, const std::string& key);
 // "the string \"x\"" (long strings cut), "the number 3", "true", "a list of 2",
 // "a map", "nothing".
 std::string Describe(const Tree& n);
+
+// How messages echo a file's text, shared with the YAML reader
+// (sim/yaml_file.cc) so both say the same: an echoed path or value stays one
+// readable line (cut after 120 bytes when longer than 160, never inside a
+// UTF-8 sequence); a string as got; a number as printed.
+std::string Shorten(const std::string& s);
+std::string DescribeString(const std::string& s);
+std::string FormatNumber(double v);
 [[noreturn]] void Fail(const Tree& n, const std::string& expected);
 [[noreturn]] void Fail(const Tree& n, const std::string& expected, const std::string& got);
 

@@ -10,6 +10,8 @@
 #include <sstream>
 #include <vector>
 
+#include "allocation/tree_reader.h"
+
 namespace coalesce::sim {
 
 struct YamlNode {
@@ -30,21 +32,11 @@ constexpr size_t kMaxNodes = 100000;
 
 // An echoed value (a key in the path, a string in what was got) can be as
 // long as the file; a message stays one readable line. What is expected is
-// our own text and stays whole (a list of the allowed keys).
-constexpr size_t kMaxEcho = 160;
-constexpr size_t kEchoHead = 120;
-
-// The first kEchoHead bytes of `s`, never splitting a UTF-8 sequence.
-std::string Head(const std::string& s) {
-  size_t cut = std::min(kEchoHead, s.size());
-  while (cut > 0 && cut < s.size() && (static_cast<unsigned char>(s[cut]) & 0xC0) == 0x80) --cut;
-  return s.substr(0, cut);
-}
-
-std::string Shorten(const std::string& s) {
-  if (s.size() <= kMaxEcho) return s;
-  return Head(s) + "... (" + std::to_string(s.size()) + " characters)";
-}
+// our own text and stays whole (a list of the allowed keys). The cutting is
+// allocation::read's, so a message reads the same whoever parsed the file.
+using allocation::read::DescribeString;
+using allocation::read::FormatNumber;
+using allocation::read::Shorten;
 
 std::string FormatError(const Mark& mark, const std::string& path, const std::string& expected,
                         const std::string& got) {
@@ -87,12 +79,6 @@ std::optional<bool> ScalarBool(const YAML::Node& n) {
   return std::nullopt;
 }
 
-std::string FormatNumber(double v) {
-  std::ostringstream os;
-  os << v;
-  return os.str();
-}
-
 }  // namespace
 
 LoadError::LoadError(const Mark& mark, const std::string& path, const std::string& expected,
@@ -101,9 +87,7 @@ LoadError::LoadError(const Mark& mark, const std::string& path, const std::strin
       mark_(mark), path_(path), expected_(expected), got_(got) {}
 
 std::string JoinPath(const std::string& parent, const std::string& key) {
-  if (parent.empty()) return key;
-  if (!key.empty() && key[0] == '[') return parent + key;
-  return parent + "." + key;
+  return allocation::read::JoinPath(parent, key);
 }
 
 Node::Node(std::shared_ptr<const YamlNode> node, std::string path, const Document* doc)
@@ -132,11 +116,7 @@ std::string Node::Describe() const {
   if (node_->node.IsSequence()) return "a list of " + std::to_string(node_->node.size());
   if (auto b = ScalarBool(node_->node)) return *b ? "true" : "false";
   if (auto v = ScalarNumber(node_->node)) return "the number " + FormatNumber(*v);
-  const std::string& s = node_->node.Scalar();
-  if (s.size() > kMaxEcho) {
-    return "the string \"" + Head(s) + "...\" (" + std::to_string(s.size()) + " characters)";
-  }
-  return "the string \"" + s + "\"";
+  return DescribeString(node_->node.Scalar());
 }
 
 void Node::Fail(const std::string& expected) const { Fail(expected, Describe()); }
