@@ -7,8 +7,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <cstdio>
-#include <cstdlib>
 #include <functional>
 #include <memory>
 #include <string>
@@ -92,8 +90,8 @@ inline live::FaultSpec KillDevice(int robot, const std::string& device, double a
 }
 
 // What RunTask measures after every physics step while the behavior runs:
-// members touching obstacles or walls, the members' trail, the test's own
-// `after_step`, and (NAVDBG set) a trace.
+// members touching obstacles or walls, the members' trail and the test's own
+// `after_step`.
 class NavRecorder final : public live::RunObserver {
  public:
   NavRecorder(const harness::BehaviorTeam& team, std::vector<int> robots, RunResult* result,
@@ -113,11 +111,6 @@ class NavRecorder final : public live::RunObserver {
       result_->trail.push_back(poses);
     }
     if (after_step_) after_step_(world, run.Sensors());
-    if (std::getenv("NAVDBG") != nullptr && s % 60 == 0) {
-      std::printf("%5.1f", world.Time());
-      for (int r : robots_) std::printf(" (%.2f %.2f %.2f)", Pose(world, r).x, Pose(world, r).y, Pose(world, r).theta);
-      std::printf(" %s\n", team_.Behavior().Status().phase.c_str());
-    }
   }
 
  private:
