@@ -102,6 +102,30 @@ struct Constraint {
   std::vector<std::string> slots;
 };
 
+// What a robot playing a role must know to act (Zhang and Parker's
+// information requirements, section III-A) and the device kinds any one of
+// which perceives it: the box's pose relative to the pusher from a fiducial,
+// camera or laser; its own pose from gps or odometry. `via_teammate`: another
+// member may supply it instead, by perceiving this robot and telling it
+// (followers localized through a leader, F_G(self) <= F_G(X) + F_R(self, X)).
+struct InfoNeed {
+  std::string what;                  // own_pose | target_pose | teammate_pose | entity_pose
+  std::vector<std::string> sources;  // device kinds; any one suffices
+  bool via_teammate = false;
+};
+
+// One role of a task, as its type declares it (behaviors/task_registry.h)
+// with the count resolved from the task's numbers: `count` robots, pairwise
+// different and different from every other role's robots, each carrying the
+// role's devices (`needs`, per robot: a need of count 2 is two such devices
+// on that one robot; slot names unused) and information (`info`).
+struct Role {
+  std::string name;                  // pusher, leader, follower, forager, guard, seeker
+  int count = 1;
+  std::vector<Need> needs;
+  std::vector<InfoNeed> info;
+};
+
 struct Task {
   std::string id;
   std::string type;                 // navigate, box_push, forage, sentry, ... or "" (pure allocation)
@@ -114,6 +138,11 @@ struct Task {
   std::vector<double> coalition_requires;       // coalition-level vector, per dimension (0: none)
   std::vector<double> robot_requires;  // every member must have at least this (Ren et al.)
   int max_size = 0;                 // 0: unbounded
+  // The roles its type declares (empty: a task stated by needs only, as in
+  // allocation-only files). Roles are what a coalition must be able to play
+  // (BindRoles, task_views.h); the needs, CSP slots, requirement vector and
+  // IQ-ASyMTRe schemas each method reads are derived from them there.
+  std::vector<Role> roles;
   Tree params;                      // method-specific task data (a map or null)
 };
 
