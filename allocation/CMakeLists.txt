@@ -18,6 +18,7 @@ add_library(coalesce_allocation STATIC
   optimal_ilp.cc
   explicit_form.cc
   requirements.cc
+  task_views.cc
   visibility.cc
   instances.cc
 )

@@ -7,7 +7,7 @@ namespace coalesce::allocation {
 namespace {
 
 bool DeviceServes(const Device& device, const Need& need) {
-  if (device.kind != need.kind) return false;
+  if (!need.Accepts(device.kind)) return false;
   for (const auto& [attr, minimum] : need.min) {
     if (device.Amount(attr) < minimum) return false;
   }

@@ -177,6 +177,12 @@ void ValidateProblem(const Problem& problem) {
     for (size_t j = 0; j < t.needs.size(); ++j) {
       const Need& n = t.needs[j];
       const std::string nat = at + ".needs[" + std::to_string(j) + "]";
+      for (size_t a = 0; a < n.alternatives.size(); ++a) {
+        if (space.KindIndex(n.alternatives[a]) < 0) {
+          throw InputError(nat + ".kind[" + std::to_string(a + 1) + "]",
+                           "a device kind declared in resource_space", Quoted(n.alternatives[a]));
+        }
+      }
       if (!device_form || space.KindIndex(n.kind) < 0) {
         std::string kinds;
         for (const ResourceKind& k : space.kinds) kinds += (kinds.empty() ? "" : ", ") + k.name;

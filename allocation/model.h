@@ -92,6 +92,17 @@ struct Need {
   int count = 1;
   std::map<std::string, double> min;
   double weight = 1;                // Chen et al.'s lambda_{j,k}, eq. 11
+  // Further kinds any one of which fills it as well (an information need
+  // derived from a role: the box's pose from a fiducial, camera or laser).
+  // A method whose paper counts devices by kind reads `kind` alone.
+  std::vector<std::string> alternatives{};  // {}: aggregate initializers may leave it out
+  bool Accepts(const std::string& device_kind) const {
+    if (device_kind == kind) return true;
+    for (const std::string& k : alternatives) {
+      if (k == device_kind) return true;
+    }
+    return false;
+  }
 };
 
 // A locational constraint over slots (Vig and Adams, section IV-B): the named
@@ -105,20 +116,23 @@ struct Constraint {
 // What a robot playing a role must know to act (Zhang and Parker's
 // information requirements, section III-A) and the device kinds any one of
 // which perceives it: the box's pose relative to the pusher from a fiducial,
-// camera or laser; its own pose from gps or odometry. `via_teammate`: another
-// member may supply it instead, by perceiving this robot and telling it
-// (followers localized through a leader, F_G(self) <= F_G(X) + F_R(self, X)).
+// camera or laser; its own pose from gps or odometry. `via_teammate`: device
+// kinds with which another member may supply it instead, by perceiving this
+// robot and telling it (a follower localized through a leader's fiducial
+// sensor, F_G(self) <= F_G(X) + F_R(self, X)); empty: the robot's own only.
 struct InfoNeed {
-  std::string what;                  // own_pose | target_pose | teammate_pose | entity_pose
-  std::vector<std::string> sources;  // device kinds; any one suffices
-  bool via_teammate = false;
+  std::string what;                       // own_pose | target_pose | entity_pose
+  std::vector<std::string> sources;       // device kinds; any one suffices
+  std::vector<std::string> via_teammate;  // a teammate's device kinds that may supply it
 };
 
 // One role of a task, as its type declares it (behaviors/task_registry.h)
 // with the count resolved from the task's numbers: `count` robots, pairwise
 // different and different from every other role's robots, each carrying the
 // role's devices (`needs`, per robot: a need of count 2 is two such devices
-// on that one robot; slot names unused) and information (`info`).
+// on that one robot; slot names unused) and information (`info`). A count of
+// 0 declares a role that only members beyond the counted ones play (box
+// push's watcher; navigate's followers unless the task asks for some).
 struct Role {
   std::string name;                  // pusher, leader, follower, forager, guard, seeker
   int count = 1;
@@ -142,7 +156,7 @@ struct Task {
   // allocation-only files). Roles are what a coalition must be able to play
   // (BindRoles, task_views.h); the needs, CSP slots, requirement vector and
   // IQ-ASyMTRe schemas each method reads are derived from them there.
-  std::vector<Role> roles;
+  std::vector<Role> roles{};
   Tree params;                      // method-specific task data (a map or null)
 };
 
@@ -193,6 +207,9 @@ struct Assignment {
   std::string score_name;
   int leader = -1;                  // robot index, where the method has leaders
   std::map<std::string, int> slots;  // slot name -> robot index, where slots were filled
+  // Robot index -> the role it plays (BindRoles, task_views.h), for a task
+  // with roles; RunMethod fills it for every method.
+  std::map<int, std::string> roles{};
   std::map<std::string, double> details;  // further named figures (balance, ftc, cost, ...)
   // Where the method chains information through its members (IQ-ASyMTRe):
   // robot indices from the executor to the robot that terminates the chain

@@ -2,6 +2,7 @@
 #include <stdexcept>
 
 #include "allocation/method.h"
+#include "allocation/task_views.h"
 
 namespace coalesce::allocation {
 
@@ -58,6 +59,32 @@ const MethodInfo& FindOrThrow(const std::string& name) {
   return *info;
 }
 
+// Where a paper's model cannot express a task's roles, its coalition goes
+// through the one role binding (task_views.h) before anyone executes it: a
+// coalition that cannot play the roles is the method's infeasible answer,
+// with the reason, and its robots are free again.
+void BindEveryCoalition(const Problem& problem, Result& result) {
+  std::vector<Assignment> kept;
+  for (Assignment& a : result.assignments) {
+    if (a.task < 0 || a.task >= static_cast<int>(problem.tasks.size())) {
+      kept.push_back(std::move(a));
+      continue;
+    }
+    RoleBinding b = BindRoles(problem, a.task, a.robots);
+    if (!b.ok) {
+      std::string members;
+      for (int r : a.robots) members += (members.empty() ? "" : ", ") + problem.robots[r].id;
+      result.unassigned.push_back(
+          {a.task, "the method's coalition {" + members + "} cannot play the task's roles: " + b.why});
+      result.trace.push_back({"role binding", a.task, a.robots, "dropped", b.why, a.score});
+      continue;
+    }
+    a.roles = std::move(b.role_of);
+    kept.push_back(std::move(a));
+  }
+  result.assignments = std::move(kept);
+}
+
 }  // namespace
 
 void CheckMethodParams(const std::string& name, const Problem& problem, const Tree& params) {
@@ -70,6 +97,7 @@ Result RunMethod(const std::string& name, const Problem& problem, const Tree& pa
   ValidateProblem(problem);
   Result result = info->make()->Allocate(problem, params);
   result.method = name;
+  BindEveryCoalition(problem, result);
   // Every task the method did not assign is reported, with the method's reason
   // where it gave one; every robot in no coalition is idle.
   std::vector<bool> assigned_task(problem.tasks.size(), false);

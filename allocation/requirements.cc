@@ -127,7 +127,7 @@ std::vector<double> CombineResources(const Problem& problem, const std::vector<i
 }
 
 bool DeviceFillsNeed(const Device& device, const Need& need) {
-  if (device.kind != need.kind) return false;
+  if (!need.Accepts(device.kind)) return false;
   for (const auto& [key, min] : need.min) {
     auto it = device.attributes.find(key);
     if (it == device.attributes.end() || it->second < min) return false;

@@ -4,6 +4,7 @@ add_library(coalesce_behaviors STATIC
   wander.cc
   task_registry.cc
   task_judges.cc
+  task_roles.cc
   controller_registry.cc
   task_manager.cc
   task_repair.cc

@@ -35,6 +35,11 @@ void ObserveTaskTarget(double time, int body, const std::vector<sim::BodyState>&
 
 }  // namespace
 
+const char* TaskOutcome(const TaskRecord& record) {
+  return record.state == TaskState::kAnnounced && record.rounds > 0 ? "unassigned"
+                                                                    : TaskStateName(record.state);
+}
+
 const char* TaskStateName(TaskState state) {
   switch (state) {
     case TaskState::kPending: return "pending";
@@ -163,11 +168,16 @@ void TaskManager::AllocationRound(double time, const std::vector<sim::BodyState>
       Emit(time, "task_failed", task, a.robots, {}, {{"reason", rec.reason}});
       continue;
     }
-    // Roles are the slots the method filled; the leader of a leader-follower
-    // coalition is "leader".
+    // Roles are the ones the coalition was bound to (allocation's
+    // BindRoles, the same for every method); for a task of no declared
+    // roles, the slots the method filled, and "leader" for the leader of a
+    // leader-follower coalition.
     std::map<int, std::string> role;
     for (const auto& [slot, robot] : a.slots) role[robot] = slot;
     if (a.leader >= 0 && !role.count(a.leader)) role[a.leader] = "leader";
+    for (const auto& [robot, bound] : a.roles) {
+      if (!bound.empty()) role[robot] = bound;
+    }
     for (int r : MemberOrder(a)) {
       run.members.push_back(MemberFor(r, role.count(r) ? role[r] : ""));
       driver_[r] = task;
@@ -184,6 +194,9 @@ void TaskManager::AllocationRound(double time, const std::vector<sim::BodyState>
   }
   for (const allocation::Unassigned& u : result.unassigned) {
     Emit(time, "task_unassigned", offered[u.task], {}, {}, {{"reason", u.reason}});
+    // The last round's word on a task nobody serves, for its outcome.
+    TaskRecord& rec = records_[offered[u.task]];
+    if (rec.state == TaskState::kAnnounced) rec.reason = options_.method + ": " + u.reason;
   }
   // Preconditions the method planned (IQ-ASyMTRe's find-entity) start now.
   StartPlanSteps(time, result, offered);

@@ -86,6 +86,11 @@ struct TaskRecord {
   std::string optimal_note;
 };
 
+// A task's outcome as summary.json and expectations name it: its state, or
+// "unassigned" for one still announced after allocation rounds left it
+// unserved (its reason is then the last round's, from the method).
+const char* TaskOutcome(const TaskRecord& record);
+
 // The run's task and fault tally for summary.json and run criteria.
 struct TaskCounts {
   int completed = 0;                 // tasks succeeded
@@ -94,6 +99,7 @@ struct TaskCounts {
   int faults_injected = 0;           // faults the run injected (NoteInjectedFault)
   int faults_detected = 0;           // faults the monitor noticed
   int repairs = 0;                   // times a new coalition took over a task
+  int unassigned = 0;                // tasks no round served (TaskOutcome "unassigned")
 };
 
 struct TaskManagerOptions {

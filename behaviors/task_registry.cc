@@ -8,9 +8,15 @@
 #include "behaviors/forage.h"
 #include "behaviors/navigate.h"
 #include "behaviors/sentry.h"
+#include "behaviors/task_roles.h"
 
 namespace coalesce::behaviors {
 namespace {
+
+std::vector<NumberParam> WithRoleCounts(std::vector<NumberParam> params, const std::string& type) {
+  for (NumberParam& p : RoleCountParams(type)) params.push_back(std::move(p));
+  return params;
+}
 
 // The built-in types, in the order error messages list them. Each type's
 // behavior and parameters live in its own file, the judges in
@@ -19,35 +25,41 @@ void RegisterBuiltins(TaskRegistry& r) {
   r.Register({.name = "box_push",
               .help = "push the target box `distance` m along `direction`; a watcher may track it",
               .make = [] { return std::make_unique<BoxPushBehavior>(); },
-              .params = BoxPushParams(),
+              .params = WithRoleCounts(BoxPushParams(), "box_push"),
+              .roles = BoxPushRoles,
               .judge = JudgeBoxPush,
               .resume = ResumeBoxPush});
   r.Register({.name = "forage",
               .help = "search for `count` pucks (of `color`) and push them into the goal area",
               .make = [] { return std::make_unique<ForageBehavior>(false); },
-              .params = ForageParams(),
+              .params = WithRoleCounts(ForageParams(), "forage"),
+              .roles = ForageRoles,
               .judge = JudgeForage});
   r.Register({.name = "cleanup",
               .help = "push `count` pucks (of `color`) against the arena walls",
               .make = [] { return std::make_unique<ForageBehavior>(true); },
-              .params = ForageParams(),
+              .params = WithRoleCounts(ForageParams(), "cleanup"),
+              .roles = ForageRoles,
               .judge = JudgeCleanup});
   r.Register({.name = "sentry",
               .help = "go to the posts and watch for motion with the lasers (an intruder)",
               .make = [] { return std::make_unique<SentryBehavior>(); },
-              .params = SentryParams(),
+              .params = WithRoleCounts(SentryParams(), "sentry"),
+              .roles = SentryRoles,
               .judge = JudgeSentry,
               .watches_target_motion = true});
   r.Register({.name = "navigate",
               .help = "drive to the goal (or one post per member), localizing from teammates without gps",
               .make = [] { return std::make_unique<NavigateBehavior>(); },
-              .params = NavigateParams(),
+              .params = WithRoleCounts(NavigateParams(), "navigate"),
+              .roles = NavigateRoles,
               .judge = JudgeNavigate,
               .yields_in_jams = true});
   r.Register({.name = "find_entity",
               .help = "search until a fiducial sensor sees the target robot, then face it",
               .make = [] { return std::make_unique<FindEntityBehavior>(); },
-              .params = FindEntityParams(),
+              .params = WithRoleCounts(FindEntityParams(), "find_entity"),
+              .roles = FindEntityRoles,
               .judge = JudgeFindEntity});
 }
 

@@ -23,6 +23,7 @@
 #include <string>
 #include <vector>
 
+#include "allocation/model.h"
 #include "behaviors/named_registry.h"
 #include "behaviors/task_behavior.h"
 #include "behaviors/task_judge.h"
@@ -39,6 +40,11 @@ struct TaskTypeInfo {
   // The keys a scenario's tasks[].numbers may set; the loader checks each
   // against its range and fills in the defaults.
   std::vector<NumberParam> params{};
+  // The roles a task of this type needs, with counts from the task
+  // (task_roles.h): every method's view derives from them
+  // (allocation/task_views.h) and the coalition is bound to them before it
+  // runs. Empty: the type declares none, and a task states its needs.
+  std::function<std::vector<allocation::Role>(const TaskSpec&)> roles{};
   // The ground-truth judge when the behavior finishes; empty: the
   // behavior's word stands.
   TaskJudge judge{};

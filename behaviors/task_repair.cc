@@ -47,6 +47,7 @@ TaskCounts TaskManager::Counts() const {
       if (r.faults > 0) ++c.completed_despite_faults;
     }
     if (r.state == TaskState::kFailed) ++c.failed;
+    if (std::string(TaskOutcome(r)) == "unassigned") ++c.unassigned;
     c.repairs += r.repairs;
   }
   c.faults_injected = static_cast<int>(injected_.size());

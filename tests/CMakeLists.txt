@@ -35,6 +35,19 @@ foreach(name chen2011_section5_run ren2021_table1_run)
   add_test(NAME scenario.${name}.allocation
            COMMAND coalesce allocate ${PROJECT_SOURCE_DIR}/scenarios/papers/${name}.yaml)
 endforeach()
+# One task, every method (issue 9): scenarios no paper has, with tasks
+# declared by type and numbers only, run under each registered method and
+# judged by the same expect: (what happened in the world).
+# tools/methods-matrix tabulates every physics scenario this way.
+set(COALESCE_METHODS vig-adams optimal optimal-ilp)
+foreach(name warehouse_mixed)
+  foreach(method ${COALESCE_METHODS})
+    add_test(NAME scenario_methods.${name}.${method}
+             COMMAND coalesce run ${PROJECT_SOURCE_DIR}/scenarios/${name}.yaml --method ${method} --quiet
+                     --no-video --out ${CMAKE_BINARY_DIR}/scenario_methods-out/${name}-${method}
+             WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  endforeach()
+endforeach()
 coalesce_test(sim_world_tests
   SOURCES sim/box2d_world_test.cc sim/determinism_test.cc sim/validate_test.cc
   LIBS coalesce_sim)
@@ -59,6 +72,7 @@ coalesce_test(allocation_tests
   SOURCES allocation/model_test.cc allocation/requirements_test.cc allocation/visibility_test.cc
           allocation/problem_file_test.cc
           allocation/optimal_test.cc allocation/optimal_ilp_test.cc allocation/contract_test.cc
+          allocation/task_views_test.cc
   LIBS coalesce_allocation)
 coalesce_test(allocation_cli_tests SOURCES allocation/registry_test.cc LIBS coalesce_cli)
 coalesce_test(behaviors_task_tests

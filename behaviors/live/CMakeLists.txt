@@ -8,6 +8,7 @@
 # never includes an engine header.
 add_library(coalesce_live STATIC
   scenario_file.cc
+  task_roles_check.cc
   monitor_keys.cc
   run_expectations.cc
   problem_loader.cc

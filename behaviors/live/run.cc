@@ -11,6 +11,7 @@
 #include "behaviors/controller_registry.h"
 #include "behaviors/live/params.h"
 #include "behaviors/live/reference.h"
+#include "behaviors/live/task_roles_check.h"
 #include "sim/rng.h"
 #include "sim/world_factory.h"
 
@@ -152,6 +153,10 @@ LoadedScenario LoadRunScenario(const std::string& path) {
                     "the team listed under robots: in the scenario itself",
                     "tasks for a team defined elsewhere");
   }
+  if (out.problem) {
+    out.scenario.warnings =
+        AttachRoles(out.scenario.tasks, out.problem->problem, out.scenario.doc.get());
+  }
   return out;
 }
 
@@ -185,6 +190,7 @@ void SetTasks(LoadedScenario& scenario, allocation::Problem problem,
   for (allocation::Robot& robot : problem.robots) {
     for (allocation::Device& d : robot.devices) allocation::ResolveDeviceDefaults(d.kind, d.attributes);
   }
+  scenario.scenario.warnings = AttachRoles(specs, problem, nullptr);
   ProblemFile file;
   file.path = scenario.scenario.path;
   file.problem = std::move(problem);

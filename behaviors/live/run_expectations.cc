@@ -45,6 +45,7 @@ constexpr CountField kCountFields[] = {
     {"faults_injected", &behaviors::TaskCounts::faults_injected},
     {"faults_detected", &behaviors::TaskCounts::faults_detected},
     {"repairs", &behaviors::TaskCounts::repairs},
+    {"unassigned", &behaviors::TaskCounts::unassigned},
 };
 
 }  // namespace
@@ -89,7 +90,7 @@ std::vector<CriterionResult> EvaluateRunExpectations(
           MatchNumber(bound, 0, &text);
           const std::string why = rec == nullptr ? "never announced"
                                                  : std::string("not measured (") +
-                                                       behaviors::TaskStateName(rec->state) + ")";
+                                                       behaviors::TaskOutcome(*rec) + ")";
           out.push_back({"task " + id + " " + name + " " + text, why, false, e.mark});
           continue;
         }
@@ -114,7 +115,7 @@ std::vector<CriterionResult> EvaluateRunExpectations(
       std::string measured = "never announced";
       for (const behaviors::TaskRecord& t : tasks) {
         if (t.id != id) continue;
-        measured = behaviors::TaskStateName(t.state);
+        measured = behaviors::TaskOutcome(t);
         if (!t.reason.empty()) measured += ": " + t.reason;
       }
       const std::string want = outcome->AsString();

@@ -33,7 +33,7 @@ sim::JsonValue TaskRecordJson(const behaviors::TaskRecord& t) {
   for (const auto& [k, v] : t.measured) measured.Set(k, v);
   return sim::JsonValue::Object({{"id", t.id},
                                  {"type", t.type},
-                                 {"outcome", behaviors::TaskStateName(t.state)},
+                                 {"outcome", behaviors::TaskOutcome(t)},
                                  {"coalition", StringList(t.coalition)},
                                  {"leader", t.leader},
                                  {"enables", t.enables},  // a plan step's initiating task
@@ -65,6 +65,7 @@ RunOutput::RunOutput(const Run& run, OutputOptions options)
       renderer_(MakeRenderOptions(run.Settings())),
       snapshots_at_(run.Settings().render.snapshots_at) {
   std::sort(snapshots_at_.begin(), snapshots_at_.end());
+  for (const std::string& w : run.Settings().warnings) recorder_.AddWarning(w);
 }
 
 RunOutput::~RunOutput() = default;

@@ -387,7 +387,7 @@ void ReadExpectations(const Node& n, Scenario& s) {
           !IsPlanStepId(id, s.world)) {
         item.Get("task").Fail("a task id of the scenario or a plan step find-entity:ROBOT->ROBOT");
       }
-      item.Get("outcome").OneOf({"succeeded", "failed"});
+      item.Get("outcome").OneOf({"succeeded", "failed", "unassigned"});
       s.expect.push_back({item.ToTree(), item.mark()});
       continue;
     }

@@ -117,6 +117,9 @@ struct Scenario {
   // Scenario keys fault_monitor and jams (behaviors/live/monitor_keys.h).
   behaviors::FaultMonitorOptions fault_monitor;
   behaviors::JamOptions jams;
+  // What loading found doubtful but not wrong ("file:line:col: path: ..."),
+  // for summary.json `warnings` (task_roles_check.h).
+  std::vector<std::string> warnings;
 };
 
 // The top-level keys a scenario may hold.

@@ -422,6 +422,7 @@ py::dict TaskRecordToPython(const behaviors::TaskRecord& t) {
   d["id"] = t.id;
   d["type"] = t.type;
   d["state"] = behaviors::TaskStateName(t.state);
+  d["outcome"] = behaviors::TaskOutcome(t);  // as summary.json names it: "unassigned" too
   d["coalition"] = py::cast(t.coalition);
   d["leader"] = t.leader;
   d["slots"] = py::cast(t.slots);

@@ -1,0 +1,230 @@
+#include "allocation/task_views.h"
+
+#include <algorithm>
+#include <functional>
+
+#include "allocation/requirements.h"
+
+namespace coalesce::allocation {
+namespace {
+
+// The slot names of one role instance: its devices, then its own-device
+// information needs (a need a teammate may supply is no slot: which robot
+// supplies it is not fixed by the role).
+std::vector<Need> InstanceNeeds(const Role& role, int instance) {
+  const std::string prefix = role.name + std::to_string(instance) + ".";
+  std::vector<Need> out;
+  std::map<std::string, int> used;
+  for (const Need& n : role.needs) {
+    for (int c = 0; c < n.count; ++c) {
+      Need one = n;
+      one.count = 1;
+      const int k = ++used[n.kind];
+      one.slot = prefix + n.kind + (k > 1 ? std::to_string(k) : "");
+      out.push_back(std::move(one));
+    }
+  }
+  for (const InfoNeed& info : role.info) {
+    if (!info.via_teammate.empty() || info.sources.empty()) continue;
+    Need one;
+    one.kind = info.sources.front();
+    one.alternatives.assign(info.sources.begin() + 1, info.sources.end());
+    one.slot = prefix + info.what;
+    out.push_back(std::move(one));
+  }
+  return out;
+}
+
+// Every kind the derived needs name joins the resource space (rarity after
+// the declared ones, no attributes), so that a scenario need not declare the
+// sensors its task types imply.
+void DeclareKinds(const std::vector<Need>& needs, ResourceSpace& space) {
+  for (const Need& n : needs) {
+    std::vector<std::string> kinds = n.alternatives;
+    kinds.insert(kinds.begin(), n.kind);
+    for (const std::string& k : kinds) {
+      if (space.KindIndex(k) >= 0) continue;
+      int rarity = 1;
+      for (const ResourceKind& r : space.kinds) rarity = std::max(rarity, r.rarity + 1);
+      space.kinds.push_back({k, rarity, {}});
+    }
+  }
+}
+
+// Whether robot `r` carries, among distinct devices, one per device need of
+// the role (eq. 8 per device).
+bool CarriesDevices(const Robot& r, const Role& role) {
+  std::vector<const Need*> slots;
+  for (const Need& n : role.needs) {
+    for (int c = 0; c < n.count; ++c) slots.push_back(&n);
+  }
+  std::vector<bool> used(r.devices.size(), false);
+  std::function<bool(size_t)> fill = [&](size_t k) {
+    if (k == slots.size()) return true;
+    for (size_t d = 0; d < r.devices.size(); ++d) {
+      if (used[d] || !DeviceFillsNeed(r.devices[d], *slots[k])) continue;
+      used[d] = true;
+      if (fill(k + 1)) return true;
+      used[d] = false;
+    }
+    return false;
+  };
+  return fill(0);
+}
+
+bool CarriesKind(const Robot& r, const std::vector<std::string>& kinds) {
+  for (const Device& d : r.devices) {
+    if (std::find(kinds.begin(), kinds.end(), d.kind) != kinds.end()) return true;
+  }
+  return false;
+}
+
+std::string KindList(const std::vector<std::string>& kinds) {
+  std::string out;
+  for (size_t i = 0; i < kinds.size(); ++i) out += (i == 0 ? "" : i + 1 == kinds.size() ? " or " : ", ") + kinds[i];
+  return out;
+}
+
+// Why role `role` (index k) found no member: too few can play it (the first
+// who cannot, and why), or every able one is needed elsewhere (and a member
+// that can play no role at all, and why not this one).
+std::string WhyUnfilled(const Role& role, size_t k, const std::vector<std::vector<bool>>& can,
+                        const std::vector<std::vector<std::string>>& why) {
+  int able = 0;
+  std::string first;
+  for (size_t m = 0; m < can.size(); ++m) {
+    able += can[m][k] ? 1 : 0;
+    if (!can[m][k] && first.empty()) first = why[m][k];
+  }
+  if (able < role.count) {
+    return std::to_string(able) + " of the coalition's " + std::to_string(can.size()) + " members can play " +
+           role.name + " (" + std::to_string(role.count) + " needed)" + (first.empty() ? "" : ": " + first);
+  }
+  for (size_t m = 0; m < can.size(); ++m) {
+    if (std::none_of(can[m].begin(), can[m].end(), [](bool c) { return c; })) {
+      return "its members cannot fill every role with a different robot: " + why[m][k];
+    }
+  }
+  return "its members cannot fill every role with a different robot";
+}
+
+}  // namespace
+
+bool StatesRequirements(const Task& task) {
+  const auto any = [](const std::vector<double>& v) {
+    return std::any_of(v.begin(), v.end(), [](double x) { return x > 0; });
+  };
+  return !task.needs.empty() || any(task.coalition_requires) || any(task.robot_requires);
+}
+
+std::string WhyCannotPlay(const Problem& problem, int member, const std::vector<int>& robots,
+                       const Role& role) {
+  const Robot& r = problem.robots[member];
+  if (!CarriesDevices(r, role)) return r.id + " lacks the devices";
+  for (const InfoNeed& info : role.info) {
+    if (CarriesKind(r, info.sources)) continue;
+    bool teammate = false;
+    for (int m : robots) {
+      teammate |= m != member && CarriesKind(problem.robots[m], info.via_teammate);
+    }
+    if (!teammate) {
+      return r.id + " has no " + KindList(info.sources) + " for the " + info.what +
+             (info.via_teammate.empty() ? "" : " (nor a teammate with a " + KindList(info.via_teammate) + ")");
+    }
+  }
+  return "";
+}
+
+void DeriveNeedsFromRoles(Problem& problem, int task) {
+  Task& t = problem.tasks[task];
+  // The plain numeric form has no device kinds to need: its tasks say what
+  // they require as vectors, and the binding alone checks the roles.
+  const bool device_form = !problem.space.kinds.empty() || problem.space.dimensions.empty();
+  if (StatesRequirements(t) || t.roles.empty() || !device_form) return;
+  std::vector<std::string> firsts;
+  for (const Role& role : t.roles) {
+    for (int i = 1; i <= role.count; ++i) {
+      std::vector<Need> mine = InstanceNeeds(role, i);
+      if (mine.empty()) continue;
+      firsts.push_back(mine.front().slot);
+      if (mine.size() > 1) {
+        Constraint same{Constraint::Kind::kSame, {}};
+        for (const Need& n : mine) same.slots.push_back(n.slot);
+        t.constraints.push_back(std::move(same));
+      }
+      t.needs.insert(t.needs.end(), mine.begin(), mine.end());
+    }
+  }
+  if (firsts.size() > 1) t.constraints.push_back({Constraint::Kind::kDifferent, firsts});
+  const size_t before = problem.space.kinds.size();
+  DeclareKinds(t.needs, problem.space);
+  if (problem.space.kinds.size() == before) return;
+  // The new kinds' dimensions come after the declared ones (rarity after
+  // every declared kind), so a stated requirement vector keeps its meaning
+  // with zeros (no requirement) appended.
+  FinishResourceSpace(problem.space);
+  for (Robot& r : problem.robots) DeriveRobotResources(problem.space, r);
+  const size_t dims = problem.space.dimensions.size();
+  for (Task& other : problem.tasks) {
+    if (!other.coalition_requires.empty()) other.coalition_requires.resize(dims, 0.0);
+    if (!other.robot_requires.empty()) other.robot_requires.resize(dims, 0.0);
+  }
+}
+
+RoleBinding BindRoles(const Problem& problem, int task, const std::vector<int>& robots) {
+  const Task& t = problem.tasks[task];
+  RoleBinding b;
+  if (t.roles.empty()) {
+    for (int r : robots) b.role_of[r] = "";
+    b.ok = true;
+    return b;
+  }
+  // can[m][k]: member m can play role k. Then the instances are a bipartite
+  // matching of role instances to members (Kuhn's augmenting paths, members
+  // and instances in order, so the binding is deterministic).
+  const size_t n = robots.size();
+  std::vector<std::vector<bool>> can(n, std::vector<bool>(t.roles.size()));
+  std::vector<std::vector<std::string>> why(n, std::vector<std::string>(t.roles.size()));
+  for (size_t m = 0; m < n; ++m) {
+    for (size_t k = 0; k < t.roles.size(); ++k) {
+      why[m][k] = WhyCannotPlay(problem, robots[m], robots, t.roles[k]);
+      can[m][k] = why[m][k].empty();
+    }
+  }
+  std::vector<int> instance_role;
+  for (size_t k = 0; k < t.roles.size(); ++k) instance_role.insert(instance_role.end(), t.roles[k].count, static_cast<int>(k));
+  std::vector<int> member_of(instance_role.size(), -1), instance_of(n, -1);
+  std::function<bool(size_t, std::vector<bool>&)> augment = [&](size_t i, std::vector<bool>& seen) {
+    for (size_t m = 0; m < n; ++m) {
+      if (seen[m] || !can[m][instance_role[i]]) continue;
+      seen[m] = true;
+      if (instance_of[m] < 0 || augment(instance_of[m], seen)) {
+        instance_of[m] = static_cast<int>(i);
+        member_of[i] = static_cast<int>(m);
+        return true;
+      }
+    }
+    return false;
+  };
+  for (size_t i = 0; i < instance_role.size(); ++i) {
+    std::vector<bool> seen(n, false);
+    if (augment(i, seen)) continue;
+    b.why = WhyUnfilled(t.roles[instance_role[i]], instance_role[i], can, why);
+    return b;
+  }
+  for (size_t m = 0; m < n; ++m) {
+    std::string role;
+    if (instance_of[m] >= 0) {
+      role = t.roles[instance_role[instance_of[m]]].name;
+    } else {
+      for (size_t k = 0; k < t.roles.size() && role.empty(); ++k) {
+        if (can[m][k]) role = t.roles[k].name;
+      }
+    }
+    b.role_of[robots[m]] = role;
+  }
+  b.ok = true;
+  return b;
+}
+
+}  // namespace coalesce::allocation

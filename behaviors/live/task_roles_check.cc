@@ -1,0 +1,130 @@
+#include "behaviors/live/task_roles_check.h"
+
+#include <algorithm>
+#include <map>
+#include <utility>
+
+#include "allocation/requirements.h"
+#include "allocation/task_views.h"
+#include "behaviors/task_registry.h"
+#include "behaviors/task_roles.h"
+
+namespace coalesce::live {
+namespace {
+
+using allocation::Problem;
+using allocation::Role;
+
+// The table's roles for `spec`; a task with needs of its own keeps at most
+// one of each role unless the file set a role count.
+std::vector<Role> RolesOf(const behaviors::TaskSpec& spec, bool states_needs) {
+  const behaviors::TaskTypeInfo* type = behaviors::TaskRegistry::Global().Find(spec.type);
+  if (type == nullptr || !type->roles) return {};
+  std::vector<Role> roles = type->roles(spec);
+  bool counted = false;
+  for (const behaviors::NumberParam& p : behaviors::RoleCountParams(spec.type)) {
+    counted |= spec.numbers.count(p.name) != 0;
+  }
+  if (states_needs && !counted) {
+    for (Role& r : roles) r.count = std::min(r.count, 1);
+  }
+  return roles;
+}
+
+// Robot `r` and, for each need of `role` a teammate may supply, the first
+// other robot of the team that carries a supplying device: the coalition in
+// which r could play the role if it can play it at all.
+std::vector<int> Supplied(const Problem& p, int r, const Role& role) {
+  std::vector<int> coalition{r};
+  for (const allocation::InfoNeed& info : role.info) {
+    for (int o = 0; o < static_cast<int>(p.robots.size()) && !info.via_teammate.empty(); ++o) {
+      const auto& devices = p.robots[o].devices;
+      const bool supplies = std::any_of(devices.begin(), devices.end(), [&](const allocation::Device& d) {
+        return std::find(info.via_teammate.begin(), info.via_teammate.end(), d.kind) != info.via_teammate.end();
+      });
+      if (o != r && supplies) {
+        coalition.push_back(o);
+        break;
+      }
+    }
+  }
+  return coalition;
+}
+
+bool CouldPlay(const Problem& p, int r, const Role& role) {
+  return allocation::WhyCannotPlay(p, r, Supplied(p, r, role), role).empty();
+}
+
+std::string Where(const sim::Document* doc, const std::string& path) {
+  if (doc == nullptr) return path;
+  const sim::Mark m = doc->MarkOf(path);
+  return m.file + ":" + std::to_string(m.line) + ":" + std::to_string(m.col) + ": " + path;
+}
+
+// The first role fewer robots can play than it needs: {expected, got}, or
+// an empty expected.
+std::pair<std::string, std::string> UnplayableRole(const Problem& p, int task) {
+  for (const Role& role : p.tasks[task].roles) {
+    int able = 0;
+    std::string first_why;
+    for (int r = 0; r < static_cast<int>(p.robots.size()); ++r) {
+      std::vector<int> coalition = Supplied(p, r, role);
+      const std::string why = allocation::WhyCannotPlay(p, r, coalition, role);
+      able += why.empty() ? 1 : 0;
+      if (!why.empty() && first_why.empty()) first_why = why;
+    }
+    if (able < role.count) {
+      return {std::to_string(role.count) + " robots that can play " + role.name + " (task type " +
+                  p.tasks[task].type + ", behaviors/task_roles.cc)",
+              std::to_string(able) + " in the team" + (first_why.empty() ? "" : " (" + first_why + ")")};
+    }
+  }
+  return {};
+}
+
+// Robot types that fill some of the task's stated needs but play none of its roles.
+std::vector<std::string> MisfitTypes(const Problem& p, int task) {
+  std::map<std::string, bool> fills, plays;
+  for (int r = 0; r < static_cast<int>(p.robots.size()); ++r) {
+    const allocation::Robot& robot = p.robots[r];
+    for (const allocation::Device& d : robot.devices) {
+      for (const allocation::Need& n : p.tasks[task].needs) fills[robot.type] |= allocation::DeviceFillsNeed(d, n);
+    }
+    for (size_t k = 0; k < p.tasks[task].roles.size(); ++k) plays[robot.type] |= CouldPlay(p, r, p.tasks[task].roles[k]);
+  }
+  std::vector<std::string> out;
+  for (const auto& [type, f] : fills) {
+    if (f && !plays[type]) out.push_back(type);
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<std::string> AttachRoles(const std::vector<behaviors::TaskSpec>& specs, Problem& problem,
+                                     const sim::Document* doc) {
+  std::vector<std::string> warnings;
+  for (int i = 0; i < static_cast<int>(problem.tasks.size()); ++i) {
+    allocation::Task& t = problem.tasks[i];
+    const auto spec = std::find_if(specs.begin(), specs.end(),
+                                   [&](const behaviors::TaskSpec& s) { return s.id == t.id; });
+    if (spec == specs.end()) continue;
+    const bool states_needs = allocation::StatesRequirements(t);
+    t.roles = RolesOf(*spec, states_needs);
+    if (t.roles.empty()) continue;
+    allocation::DeriveNeedsFromRoles(problem, i);
+    const std::string at = "tasks[" + std::to_string(i) + "]";
+    if (const auto [expected, got] = UnplayableRole(problem, i); !expected.empty()) {
+      if (doc == nullptr) throw std::invalid_argument(at + ".type: expected " + expected + ", got " + got);
+      throw sim::LoadError(doc->MarkOf(at + ".type"), at + ".type", expected, got);
+    }
+    if (!states_needs) continue;
+    for (const std::string& type : MisfitTypes(problem, i)) {
+      warnings.push_back(Where(doc, at) + ": robot type " + type + " fills the task's needs but can play none of " +
+                         spec->type + "'s roles (behaviors/task_roles.h); a coalition with it is refused");
+    }
+  }
+  return warnings;
+}
+
+}  // namespace coalesce::live

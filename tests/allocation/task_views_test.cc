@@ -1,0 +1,137 @@
+// One task declaration, every method's view: needs derived from roles, the
+// role binding, and RunMethod refusing a coalition that cannot play the roles.
+#include "allocation/task_views.h"
+
+#include <gtest/gtest.h>
+
+#include "allocation/method.h"
+#include "allocation/requirements.h"
+#include "tests/allocation/test_util.h"
+
+namespace coalesce::allocation {
+namespace {
+
+using testing::Dev;
+using testing::DeviceRobot;
+
+// box_push's table (behaviors/task_roles.cc): pushers with a bumper that see
+// the box and know their pose.
+Role Pusher(int count) {
+  Need bumper;
+  bumper.kind = "bumper";
+  return {"pusher", count, {bumper},
+          {{"target_pose", {"fiducial", "camera", "laser"}, {}}, {"own_pose", {"gps", "odometry"}, {}}}};
+}
+
+// Two pushers that see (a: fiducial, c: laser), one blind (b), one without
+// a bumper (d). The space declares only bumpers, as a scenario would.
+Problem PushProblem() {
+  Problem p;
+  p.space.kinds = {{"bumper", 1, {{"push", 20, Combine::kSum}}}};
+  FinishResourceSpace(p.space);
+  p.robots = {DeviceRobot(p.space, "a", {Dev("bumper", {{"push", 12}}), Dev("fiducial"), Dev("gps")}),
+              DeviceRobot(p.space, "b", {Dev("bumper", {{"push", 12}}), Dev("gps")}),
+              DeviceRobot(p.space, "c", {Dev("bumper", {{"push", 12}}), Dev("laser"), Dev("odometry")}),
+              DeviceRobot(p.space, "d", {Dev("camera"), Dev("gps")})};
+  Task t;
+  t.id = "push";
+  t.type = "box_push";
+  t.value = 10;
+  t.roles = {Pusher(2)};
+  p.tasks.push_back(t);
+  return p;
+}
+
+TEST(DeriveNeedsFromRolesTest, OneSlotPerDeviceAndInformationNeedBoundPerInstance) {
+  Problem p = PushProblem();
+  DeriveNeedsFromRoles(p, 0);
+  const Task& t = p.tasks[0];
+  std::vector<std::string> slots;
+  for (const Need& n : t.needs) slots.push_back(n.slot);
+  EXPECT_EQ(slots, (std::vector<std::string>{"pusher1.bumper", "pusher1.target_pose", "pusher1.own_pose",
+                                             "pusher2.bumper", "pusher2.target_pose", "pusher2.own_pose"}));
+  EXPECT_EQ(t.needs[1].kind, "fiducial");
+  EXPECT_EQ(t.needs[1].alternatives, (std::vector<std::string>{"camera", "laser"}));
+  ASSERT_EQ(t.constraints.size(), 3u);
+  EXPECT_EQ(t.constraints[0].kind, Constraint::Kind::kSame);
+  EXPECT_EQ(t.constraints[2].kind, Constraint::Kind::kDifferent);
+  EXPECT_EQ(t.constraints[2].slots, (std::vector<std::string>{"pusher1.bumper", "pusher2.bumper"}));
+  // The sensors the roles imply joined the resource space.
+  for (const char* kind : {"fiducial", "camera", "laser", "gps", "odometry"}) {
+    EXPECT_GE(p.space.KindIndex(kind), 0) << kind;
+  }
+  // The common check now reads the roles: the blind pusher cannot fill one.
+  EXPECT_TRUE(MeetsTask(p, 0, {0, 2}));
+  EXPECT_FALSE(MeetsTask(p, 0, {0, 1}));
+  EXPECT_FALSE(MeetsTask(p, 0, {0, 3}));
+}
+
+TEST(BindRolesTest, BindsPushersThatSeeTheBoxAndSaysWhoCannot) {
+  const Problem p = PushProblem();
+  RoleBinding b = BindRoles(p, 0, {0, 2});
+  ASSERT_TRUE(b.ok) << b.why;
+  EXPECT_EQ(b.role_of.at(0), "pusher");
+  EXPECT_EQ(b.role_of.at(2), "pusher");
+  b = BindRoles(p, 0, {0, 1});
+  EXPECT_FALSE(b.ok);
+  EXPECT_EQ(b.why,
+            "1 of the coalition's 2 members can play pusher (2 needed): b has no fiducial, camera or laser "
+            "for the target_pose");
+  // Members beyond the instances play the first role they can, or none.
+  b = BindRoles(p, 0, {0, 2, 3});
+  ASSERT_TRUE(b.ok) << b.why;
+  EXPECT_EQ(b.role_of.at(3), "");
+}
+
+TEST(BindRolesTest, AFollowerWithoutPoseIsLocalizedThroughATeammate) {
+  Problem p;
+  p.robots = {DeviceRobot(p.space, "leader", {Dev("gps"), Dev("fiducial")}),
+              DeviceRobot(p.space, "blind", {}), DeviceRobot(p.space, "gps_only", {Dev("gps")})};
+  Task t;
+  t.id = "go";
+  t.roles = {{"leader", 1, {}, {{"own_pose", {"gps", "odometry"}, {}}}},
+             {"follower", 1, {}, {{"own_pose", {"gps", "odometry"}, {"fiducial"}}}}};
+  p.tasks.push_back(t);
+  RoleBinding b = BindRoles(p, 0, {0, 1});
+  ASSERT_TRUE(b.ok) << b.why;
+  EXPECT_EQ(b.role_of.at(0), "leader");
+  EXPECT_EQ(b.role_of.at(1), "follower");
+  // Nobody in {gps_only, blind} carries a fiducial sensor to see the follower.
+  b = BindRoles(p, 0, {1, 2});
+  EXPECT_FALSE(b.ok);
+  // gps_only could lead or follow, but not both.
+  EXPECT_EQ(b.why,
+            "its members cannot fill every role with a different robot: blind has no gps or odometry for the "
+            "own_pose (nor a teammate with a fiducial)");
+}
+
+TEST(RunMethodRolesTest, ACoalitionThatCannotPlayTheRolesIsTheMethodsInfeasibleAnswer) {
+  // The task states its own needs (two bumpers on different robots), which
+  // say nothing of seeing the box: the optimum by needs is {a, b} (fewest
+  // robots, first in order), and b is blind.
+  Problem p = PushProblem();
+  Need bumper;
+  bumper.kind = "bumper";
+  bumper.slot = "push_a";
+  p.tasks[0].needs = {bumper, bumper};
+  p.tasks[0].needs[1].slot = "push_b";
+  p.tasks[0].constraints = {{Constraint::Kind::kDifferent, {"push_a", "push_b"}}};
+  Result r = RunMethod("optimal", p, Tree());
+  EXPECT_TRUE(r.assignments.empty());
+  ASSERT_EQ(r.unassigned.size(), 1u);
+  EXPECT_EQ(r.unassigned[0].reason,
+            "the method's coalition {a, b} cannot play the task's roles: 1 of the coalition's 2 members can "
+            "play pusher (2 needed): b has no fiducial, camera or laser for the target_pose");
+  // With the needs derived from the roles the same method finds {a, c}, and
+  // the members arrive bound to their roles.
+  p = PushProblem();
+  DeriveNeedsFromRoles(p, 0);
+  r = RunMethod("optimal", p, Tree());
+  ASSERT_EQ(r.assignments.size(), 1u);
+  EXPECT_EQ(r.assignments[0].robots, (std::vector<int>{0, 2}));
+  EXPECT_EQ(r.assignments[0].roles.at(0), "pusher");
+  EXPECT_EQ(r.assignments[0].roles.at(2), "pusher");
+}
+
+}  // namespace
+}  // namespace coalesce::allocation
