@@ -17,6 +17,7 @@ constexpr double kRelTol = 1e-9;
 // Strictly greater beyond rounding: ties between mathematically equal values
 // (all exact coalitions of Fig. 4 have e = 55) must stay ties.
 bool Greater(double a, double b) {
+  if (a <= b) return false;  // the common case, without the tolerance
   return a > b + kRelTol * std::max({1.0, std::fabs(a), std::fabs(b)});
 }
 
@@ -115,6 +116,26 @@ std::vector<int> Concretize(Parts parts, const std::vector<RobotClass>& classes)
   return robots;
 }
 
+// Concretize without allocating (k <= 64): the members into `out`, ascending;
+// returns their number.
+int ConcretizeInto(Parts parts, const std::vector<RobotClass>& classes, std::array<int, 64>& out) {
+  int n = 0;
+  for (const auto& [cls, count] : parts) {
+    for (int i = 0; i < count; ++i) out[n++] = classes[cls].members[i];
+  }
+  std::sort(out.begin(), out.begin() + n);
+  return n;
+}
+
+// The lower robot indices first (the tie-break of stage 2, on coalitions of
+// equal size).
+bool LowerRobots(Parts a, Parts b, const std::vector<RobotClass>& classes) {
+  std::array<int, 64> ra, rb;
+  const int na = ConcretizeInto(a, classes, ra);
+  const int nb = ConcretizeInto(b, classes, rb);
+  return std::lexicographical_compare(ra.begin(), ra.begin() + na, rb.begin(), rb.begin() + nb);
+}
+
 bool Alive(Parts parts, const std::vector<RobotClass>& classes) {
   for (const auto& [cls, count] : parts) {
     if (static_cast<int>(classes[cls].members.size()) < count) return false;
@@ -201,6 +222,192 @@ double CountCandidates(const std::vector<int>& capacity, int k) {
   for (int s = 1; s <= k; ++s) total += ways[s];
   return total;
 }
+
+// The tallies of the paper's stage 1 over the class multisets of size 1..k
+// (capacity[c] robots of class c at most): how many it forms, how many
+// member evaluations they cost (section IV-A), and how many contain each
+// class. Counted by polynomial products, not by visiting the multisets.
+struct EnumerationCounts {
+  double coalitions = 0;
+  double member_evaluations = 0;
+  std::vector<double> per_class;
+};
+
+std::vector<double> AddClass(const std::vector<double>& ways, int cap, int k) {
+  std::vector<double> next(k + 1, 0.0);
+  for (int s = 0; s <= k; ++s) {
+    for (int c = 0; c <= cap && s + c <= k; ++c) next[s + c] += ways[s];
+  }
+  return next;
+}
+
+EnumerationCounts CountEnumeration(const std::vector<int>& capacity, int k) {
+  const size_t n = capacity.size();
+  std::vector<std::vector<double>> suffix(n + 1, std::vector<double>(k + 1, 0.0));
+  suffix[n][0] = 1;
+  for (size_t i = n; i-- > 0;) suffix[i] = AddClass(suffix[i + 1], capacity[i], k);
+  EnumerationCounts counts;
+  for (int s = 1; s <= k; ++s) {
+    counts.coalitions += suffix[0][s];
+    counts.member_evaluations += s * suffix[0][s];
+  }
+  std::vector<double> prefix(k + 1, 0.0);
+  prefix[0] = 1;
+  for (size_t i = 0; i < n; ++i) {
+    double without = 0;  // multisets of size 1..k leaving class i out
+    for (int s = 1; s <= k; ++s) {
+      for (int a = 0; a <= s; ++a) without += prefix[a] * suffix[i + 1][s - a];
+    }
+    counts.per_class.push_back(counts.coalitions - without);
+    prefix = AddClass(prefix, capacity[i], k);
+  }
+  return counts;
+}
+
+// Greater with twice the margin: for bounds computed in another order than
+// the coalition's own B_C, so that a pruned task is one Greater would reject.
+bool ClearlyGreater(double a, double b) {
+  return a > b + 2 * kRelTol * std::max({1.0, std::fabs(a), std::fabs(b)});
+}
+
+// Stage 1 without the hopeless coalitions (issue 14). It visits the class
+// multisets in the paper's enumeration order (by size; classes ascending, a
+// class's larger count first), builds each B_C from its prefix's (the same
+// additions, in the same order, as combining the whole coalition), and
+// carries the tasks the prefix can still serve. A task leaves the list when
+// the coalition would exceed its max_size, when a member fails its
+// robot-level requirement (so does every superset), or when even the
+// strongest remaining classes cannot raise a required dimension of B_C to
+// B_t. A prefix with no task left is not extended. Each multiset reached is
+// passed to `leaf` with exactly the tasks that pass steps a-b for it.
+class CoalitionScreen {
+ public:
+  CoalitionScreen(const Problem& problem, const std::vector<ResourceSpace::Dimension>& dims,
+                  const std::vector<RobotClass>& classes,
+                  const std::vector<std::vector<double>>& requirement,
+                  const std::vector<std::vector<double>>& robot_req)
+      : problem_(problem), dims_(dims), classes_(classes), requirement_(requirement) {
+    const size_t n = classes.size(), d = dims.size(), n_tasks = requirement.size();
+    fits_.assign(n * n_tasks, 1);
+    for (size_t c = 0; c < n; ++c) {
+      for (size_t t = 0; t < n_tasks; ++t) {
+        for (size_t u = 0; u < d; ++u) {
+          if (robot_req[t][u] > 0 && Greater(robot_req[t][u], classes[c].caps[u])) fits_[c * n_tasks + t] = 0;
+        }
+      }
+    }
+    required_.resize(n_tasks);
+    for (size_t t = 0; t < n_tasks; ++t) {
+      for (size_t u = 0; u < d; ++u) {
+        if (requirement[t][u] > 0) required_[t].push_back(static_cast<int>(u));
+      }
+    }
+    suffix_max_.assign((n + 1) * d, -std::numeric_limits<double>::infinity());
+    for (size_t c = n; c-- > 0;) {
+      for (size_t u = 0; u < d; ++u)
+        suffix_max_[c * d + u] = std::max(suffix_max_[(c + 1) * d + u], classes[c].caps[u]);
+    }
+  }
+
+  template <typename Leaf>
+  void Enumerate(int k, const std::vector<int>& capacity, std::vector<std::pair<int, int>>& parts,
+                 Leaf&& leaf) const {
+    Walk walk{capacity, parts, std::vector<std::vector<double>>(k + 1, std::vector<double>(dims_.size(), 0.0)),
+              std::vector<std::vector<int>>(k + 1), 0};
+    for (int size = 1; size <= k; ++size) {
+      walk.size = size;
+      walk.live[0].clear();
+      for (int t = 0; t < static_cast<int>(required_.size()); ++t) {
+        const int max_size = problem_.tasks[t].max_size;
+        if (max_size <= 0 || size <= max_size) walk.live[0].push_back(t);
+      }
+      if (!walk.live[0].empty()) Extend(walk, 0, 0, size, leaf);
+    }
+  }
+
+ private:
+  struct Walk {
+    const std::vector<int>& capacity;
+    std::vector<std::pair<int, int>>& parts;
+    std::vector<std::vector<double>> caps;  // B_C of the prefix, by depth
+    std::vector<std::vector<int>> live;     // tasks the prefix can serve, by depth
+    int size;
+  };
+
+  template <typename Leaf>
+  void Extend(Walk& w, int depth, int next, int remaining, Leaf& leaf) const {
+    for (int cls = next; cls < static_cast<int>(classes_.size()); ++cls) {
+      for (int c = std::min(remaining, w.capacity[cls]); c >= 1; --c) {
+        const int left = remaining - c;
+        CombineInto(w.caps[depth], cls, c, depth == 0, w.caps[depth + 1]);
+        Screen(w, depth, cls, left);
+        if (w.live[depth + 1].empty()) continue;
+        w.parts.emplace_back(cls, c);
+        if (left == 0) {
+          leaf(w.size, w.caps[depth + 1], std::span<const int>(w.live[depth + 1]));
+        } else {
+          Extend(w, depth + 1, cls + 1, left, leaf);
+        }
+        w.parts.pop_back();
+      }
+    }
+  }
+
+  // Step 1, one class at a time: `out` = `prefix` combined with c robots of `cls`.
+  void CombineInto(const std::vector<double>& prefix, int cls, int c, bool first,
+               std::vector<double>& out) const {
+    const std::vector<double>& v = classes_[cls].caps;
+    for (size_t u = 0; u < dims_.size(); ++u) {
+      switch (dims_[u].combine) {
+        case Combine::kSum:
+          out[u] = (first ? 0.0 : prefix[u]) + c * v[u];
+          break;
+        case Combine::kMax:
+          out[u] = first ? v[u] : std::max(prefix[u], v[u]);
+          break;
+        case Combine::kMin:
+          out[u] = first ? v[u] : std::min(prefix[u], v[u]);
+          break;
+      }
+    }
+  }
+
+  // live[depth + 1]: the tasks of live[depth] that the prefix with `cls`
+  // added can still serve, with `left` robots of classes after `cls` to come.
+  void Screen(Walk& w, int depth, int cls, int left) const {
+    const std::vector<double>& caps = w.caps[depth + 1];
+    const size_t d = dims_.size(), n_tasks = required_.size();
+    const double* best = &suffix_max_[(cls + 1) * d];
+    std::vector<int>& out = w.live[depth + 1];
+    out.clear();
+    for (const int t : w.live[depth]) {
+      if (!fits_[cls * n_tasks + t]) continue;
+      bool can = true;
+      for (const int u : required_[t]) {
+        const double req = requirement_[t][u];
+        if (left == 0) {
+          can = !Greater(req, caps[u]);  // steps a-b, exactly
+        } else if (dims_[u].combine == Combine::kSum) {
+          can = !ClearlyGreater(req, caps[u] + left * best[u]);
+        } else if (dims_[u].combine == Combine::kMax) {
+          can = !ClearlyGreater(req, std::max(caps[u], best[u]));
+        } else {
+          can = !ClearlyGreater(req, caps[u]);  // a minimum only falls
+        }
+        if (!can) break;
+      }
+      if (can) out.push_back(t);
+    }
+  }
+
+  const Problem& problem_;
+  const std::vector<ResourceSpace::Dimension>& dims_;
+  const std::vector<RobotClass>& classes_;
+  const std::vector<std::vector<double>>& requirement_;
+  std::vector<char> fits_;              // [class * n_tasks + task]: robot-level requirement met
+  std::vector<std::vector<int>> required_;  // the dimensions with B_t,u > 0, per task
+  std::vector<double> suffix_max_;      // [class * dims + u]: max capability of classes >= class
+};
 
 }  // namespace
 
@@ -547,9 +754,9 @@ Result VigAdams::Allocate(const Problem& problem, const VigAdamsOptions& opt) co
   std::vector<std::pair<int, int>> parts;
   std::vector<long long> per_class_load(classes.size(), 0);
   long long member_evaluations = 0;
-  auto evaluate = [&](int size) {
-    // Step 1: B_C, combined class by class (a class of c identical robots
-    // adds c times its vector under the sum rule).
+  // Step 1: B_C of `parts`, combined class by class (a class of c identical
+  // robots adds c times its vector under the sum rule).
+  auto combine_caps = [&]() {
     std::fill(caps.begin(), caps.end(), 0.0);
     for (size_t u = 0; u < dims.size(); ++u) {
       bool first = true;
@@ -569,23 +776,32 @@ Result VigAdams::Allocate(const Problem& problem, const VigAdamsOptions& opt) co
         first = false;
       }
     }
+  };
+  // Steps 2a-d for the coalition `parts` with B_C `coal`, over `tasks`.
+  // `screened`: the pruned enumeration has already checked steps a-b (and
+  // the size limit) for these tasks, and counts the evaluations itself.
+  auto evaluate_tasks = [&](int size, const std::vector<double>& coal, std::span<const int> tasks,
+                            bool screened) {
     const Parts view(parts.data(), parts.size());
     pairs_buf.clear();
     std::vector<int> concrete;
-    for (int t = 0; t < n_tasks; ++t) {  // step 2
+    for (const int t : tasks) {  // step 2
       const Task& task = problem.tasks[t];
-      ++result.stats.evaluated;
-      if (task.max_size > 0 && size > task.max_size) continue;
-      bool covers = true;  // steps a-b
-      for (size_t u = 0; u < dims.size() && covers; ++u) {
-        if (requirement[t][u] > 0 && Greater(requirement[t][u], caps[u])) covers = false;
-      }
-      for (const auto& [cls, cnt] : parts) {
+      if (!screened) {
+        ++result.stats.evaluated;
+        if (task.max_size > 0 && size > task.max_size) continue;
+        bool covers = true;  // steps a-b
         for (size_t u = 0; u < dims.size() && covers; ++u) {
-          if (robot_req[t][u] > 0 && Greater(robot_req[t][u], classes[cls].caps[u])) covers = false;
+          if (requirement[t][u] > 0 && Greater(requirement[t][u], coal[u])) covers = false;
         }
+        for (const auto& [cls, cnt] : parts) {
+          for (size_t u = 0; u < dims.size() && covers; ++u) {
+            if (robot_req[t][u] > 0 && Greater(robot_req[t][u], classes[cls].caps[u]))
+              covers = false;
+          }
+        }
+        if (!covers) continue;
       }
-      if (!covers) continue;
       if (!task.needs.empty()) {  // step c: arc consistency
         if (concrete.empty()) concrete = Concretize(view, classes);
         LocationalCsp& csp = csp_work[t];
@@ -600,15 +816,17 @@ Result VigAdams::Allocate(const Problem& problem, const VigAdamsOptions& opt) co
       ++feasible_per_task[t];
       PairEval pair;  // step d
       pair.task = t;
-      pair.e = task.value - UnusedCostOf(caps, requirement[t], cost[t]);
+      pair.e = task.value - UnusedCostOf(coal, requirement[t], cost[t]);
       if (pair.e <= 0) continue;  // never beneficial: stage 2 would skip it
       pairs_buf.push_back(pair);
     }
-    ++result.stats.generated;
-    // Section IV-A: every member evaluates the coalition (no stage-1 messages).
-    for (const auto& [cls, cnt] : parts) {
-      ++per_class_load[cls];
-      member_evaluations += cnt;
+    if (!screened) {
+      ++result.stats.generated;
+      // Section IV-A: every member evaluates the coalition (no stage-1 messages).
+      for (const auto& [cls, cnt] : parts) {
+        ++per_class_load[cls];
+        member_evaluations += cnt;
+      }
     }
     if (!pairs_buf.empty()) {
       const int idx = static_cast<int>(candidates.size());
@@ -635,20 +853,39 @@ Result VigAdams::Allocate(const Problem& problem, const VigAdamsOptions& opt) co
     }
   };
   // Enumerate the class multisets of size 1..k, smaller coalitions first.
-  for (int size = 1; size <= opt.k; ++size) {
-    auto recurse = [&](auto&& self, int cls, int remaining) -> void {
-      if (remaining == 0) {
-        evaluate(size);
-        return;
-      }
-      if (cls == static_cast<int>(classes.size())) return;
-      for (int c = std::min(remaining, capacity[cls]); c >= 0; --c) {
-        if (c > 0) parts.emplace_back(cls, c);
-        self(self, cls + 1, remaining - c);
-        if (c > 0) parts.pop_back();
-      }
-    };
-    recurse(recurse, 0, size);
+  if (opt.reference_search) {
+    std::vector<int> every_task(n_tasks);
+    for (int t = 0; t < n_tasks; ++t) every_task[t] = t;
+    for (int size = 1; size <= opt.k; ++size) {
+      auto recurse = [&](auto&& self, int cls, int remaining) -> void {
+        if (remaining == 0) {
+          combine_caps();
+          evaluate_tasks(size, caps, every_task, false);
+          return;
+        }
+        if (cls == static_cast<int>(classes.size())) return;
+        for (int c = std::min(remaining, capacity[cls]); c >= 0; --c) {
+          if (c > 0) parts.emplace_back(cls, c);
+          self(self, cls + 1, remaining - c);
+          if (c > 0) parts.pop_back();
+        }
+      };
+      recurse(recurse, 0, size);
+    }
+  } else {
+    const CoalitionScreen screen(problem, dims, classes, requirement, robot_req);
+    screen.Enumerate(opt.k, capacity, parts,
+                     [&](int size, const std::vector<double>& coal, std::span<const int> tasks) {
+                       evaluate_tasks(size, coal, tasks, true);
+                     });
+    // The tallies of the paper's stage 1, which forms every multiset: the
+    // screen leaves out whole subtrees it proves infeasible for every task.
+    const EnumerationCounts counts = CountEnumeration(capacity, opt.k);
+    result.stats.generated = static_cast<long long>(counts.coalitions);
+    result.stats.evaluated += result.stats.generated * n_tasks;
+    member_evaluations = static_cast<long long>(counts.member_evaluations);
+    for (size_t c = 0; c < classes.size(); ++c)
+      per_class_load[c] = static_cast<long long>(counts.per_class[c]);
   }
   for (int t = 0; t < n_tasks; ++t) {
     TraceEntry entry{"stage 1", t, {}, "kept", "", 0};
@@ -705,6 +942,22 @@ Result VigAdams::Allocate(const Problem& problem, const VigAdamsOptions& opt) co
   const long long round1_bytes = 12 + 8;
   const long long round2_bytes = 12 + 4 + (n_robots + 7) / 8 + 8 + 8;
   int iteration = 1;
+  struct Live {
+    int cand;
+    int pair;
+  };
+  struct Ranked {
+    int cand;
+    int pair;
+    double key;
+    double bc;
+    double ftc;
+    std::vector<int> robots;
+  };
+  std::vector<Live> h_ct;     // kept across iterations: its capacity is reused
+  std::vector<Ranked> window;
+  std::vector<int> open_candidates(candidates.size());
+  for (size_t ci = 0; ci < candidates.size(); ++ci) open_candidates[ci] = static_cast<int>(ci);
   while (tasks_left > 0) {
     int active = 0;
     for (const RobotClass& c : classes) active += static_cast<int>(c.members.size());
@@ -713,14 +966,20 @@ Result VigAdams::Allocate(const Problem& problem, const VigAdamsOptions& opt) co
     const std::string it_key = "stage2.iteration" + std::to_string(iteration);
     // Step 1 (round 1: every agent broadcasts its best value): H_CT holds each
     // live coalition's best live task.
-    struct Live {
-      int cand;
-      int pair;
-    };
-    std::vector<Live> h_ct;
-    for (int ci = 0; ci < static_cast<int>(candidates.size()); ++ci) {
-      const Candidate& c = candidates[ci];
+    h_ct.clear();
+    for (const int ci : open_candidates) {
+      Candidate& c = candidates[ci];
       if (!Alive(parts_of(c), classes)) continue;
+      if (!opt.reference_search) {
+        // Pairs of formed tasks and false positives are skipped below for
+        // good: drop them, in order, so later iterations do not see them.
+        int kept = 0;
+        for (int pi = 0; pi < c.pairs_len; ++pi) {
+          const PairEval& p = pair_of(c, pi);
+          if (!p.dead && task_alive[p.task]) pair_of(c, kept++) = p;
+        }
+        c.pairs_len = kept;
+      }
       int best = -1;
       for (int pi = 0; pi < c.pairs_len; ++pi) {
         const PairEval& p = pair_of(c, pi);
@@ -728,6 +987,12 @@ Result VigAdams::Allocate(const Problem& problem, const VigAdamsOptions& opt) co
         if (best < 0 || Greater(p.e, pair_of(c, best).e)) best = pi;
       }
       if (best >= 0) h_ct.push_back({ci, best});
+    }
+    if (!opt.reference_search) {
+      // Robots and tasks only leave and dead pairs stay dead: a coalition
+      // missing from H_CT now is missing from it for good.
+      open_candidates.clear();
+      for (const Live& l : h_ct) open_candidates.push_back(l.cand);
     }
     result.stats.messages += fanout;
     result.stats.message_bytes += fanout * round1_bytes;
@@ -745,15 +1010,7 @@ Result VigAdams::Allocate(const Problem& problem, const VigAdamsOptions& opt) co
     }
     // Step 2: the window around e_max.
     const double threshold = e_max * (1.0 - opt.window);
-    struct Ranked {
-      int cand;
-      int pair;
-      double key;
-      double bc;
-      double ftc;
-      std::vector<int> robots;
-    };
-    std::vector<Ranked> window;
+    window.clear();
     for (const Live& l : h_ct) {
       const PairEval& p = pair_of(candidates[l.cand], l.pair);
       if (Greater(threshold, p.e)) continue;
@@ -769,7 +1026,8 @@ Result VigAdams::Allocate(const Problem& problem, const VigAdamsOptions& opt) co
       } else if (opt.balance > 0) {
         key = opt.balance * bc + (1.0 - opt.balance) * p.e / e_max;  // step 3
       }
-      window.push_back({l.cand, l.pair, key, bc, ftc, Concretize(parts_of(c), classes)});
+      window.push_back({l.cand, l.pair, key, bc, ftc, {}});
+      if (opt.reference_search) window.back().robots = Concretize(parts_of(c), classes);
     }
     // Steps 4-5 (round 2): the window pair with the highest key; ties go to
     // the higher value, then the smaller coalition, then the lower robot
@@ -781,11 +1039,23 @@ Result VigAdams::Allocate(const Problem& problem, const VigAdamsOptions& opt) co
       if (Greater(b.key, a.key)) return false;
       if (Greater(pa.e, pb.e)) return true;
       if (Greater(pb.e, pa.e)) return false;
-      if (a.robots.size() != b.robots.size()) return a.robots.size() < b.robots.size();
-      if (a.robots != b.robots) return a.robots < b.robots;
+      const Candidate& ca = candidates[a.cand];
+      const Candidate& cb = candidates[b.cand];
+      if (ca.size != cb.size) return ca.size < cb.size;
+      if (LowerRobots(parts_of(ca), parts_of(cb), classes)) return true;
+      if (LowerRobots(parts_of(cb), parts_of(ca), classes)) return false;
       return pa.task < pb.task;
     };
-    std::sort(window.begin(), window.end(), better);
+    const size_t kMaxWindowTrace = 20;
+    if (opt.reference_search) {
+      std::sort(window.begin(), window.end(), better);
+    } else {  // only the top of the window is chosen and traced
+      const size_t top = std::min(window.size(), kMaxWindowTrace);
+      std::partial_sort(window.begin(), window.begin() + static_cast<std::ptrdiff_t>(top),
+                        window.end(), better);
+      for (size_t i = 0; i < top; ++i)
+        window[i].robots = Concretize(parts_of(candidates[window[i].cand]), classes);
+    }
     result.stats.messages += fanout;
     result.stats.message_bytes += fanout * round2_bytes;
     result.stats.extra[it_key + ".messages"] += static_cast<double>(fanout);
@@ -799,7 +1069,6 @@ Result VigAdams::Allocate(const Problem& problem, const VigAdamsOptions& opt) co
                                   std::to_string(window.size()) + " pairs)",
                               e_max});
     }
-    const size_t kMaxWindowTrace = 20;
     for (size_t i = 0; i < window.size() && i < kMaxWindowTrace; ++i) {
       const PairEval& p = pair_of(candidates[window[i].cand], window[i].pair);
       result.trace.push_back({"window", p.task, window[i].robots, i == 0 ? "top" : "kept",

@@ -83,6 +83,11 @@ struct VigAdamsOptions {
   UnusedCost cost_unused;
   bool class_reduction = true;          // section IV-D
   long long max_candidates = 20000000;  // guard on the stage-1 enumeration
+  // Not a param: true runs the search as it was before its pruning (every
+  // class multiset evaluated against every task, stage 2 rescanning every
+  // candidate and sorting the whole window). Kept so that tests can check the
+  // pruned search against it on random instances.
+  bool reference_search = false;
 
   // Parses allocation.params. Bad values throw InputError with the param's
   // path ("allocation.params.ftc.lambda").

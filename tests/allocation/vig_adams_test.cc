@@ -506,6 +506,79 @@ TEST(VigAdamsStage1, ClassReductionEqualsSubsetsOnRandomTypedTeams) {
   EXPECT_GE(with_classes, 60);  // the reduction did reduce, on most instances
 }
 
+// The pruned search must reproduce the reference search (every multiset
+// against every task, the whole window sorted) to the last bit: assignments,
+// figures, unassigned reasons, stats and trace.
+void ExpectSameResult(const Result& pruned, const Result& reference) {
+  ASSERT_EQ(pruned.assignments.size(), reference.assignments.size());
+  for (size_t i = 0; i < reference.assignments.size(); ++i) {
+    const Assignment& a = pruned.assignments[i];
+    const Assignment& b = reference.assignments[i];
+    EXPECT_EQ(a.task, b.task);
+    EXPECT_EQ(a.robots, b.robots);
+    EXPECT_EQ(a.score, b.score);
+    EXPECT_EQ(a.slots, b.slots);
+    EXPECT_EQ(a.details, b.details);
+  }
+  ASSERT_EQ(pruned.unassigned.size(), reference.unassigned.size());
+  for (size_t i = 0; i < reference.unassigned.size(); ++i) {
+    EXPECT_EQ(pruned.unassigned[i].task, reference.unassigned[i].task);
+    EXPECT_EQ(pruned.unassigned[i].reason, reference.unassigned[i].reason);
+  }
+  EXPECT_EQ(pruned.idle, reference.idle);
+  EXPECT_EQ(pruned.stats.generated, reference.stats.generated);
+  EXPECT_EQ(pruned.stats.evaluated, reference.stats.evaluated);
+  EXPECT_EQ(pruned.stats.feasible, reference.stats.feasible);
+  EXPECT_EQ(pruned.stats.messages, reference.stats.messages);
+  EXPECT_EQ(pruned.stats.message_bytes, reference.stats.message_bytes);
+  EXPECT_EQ(pruned.stats.extra, reference.stats.extra);
+  ASSERT_EQ(pruned.trace.size(), reference.trace.size());
+  for (size_t i = 0; i < reference.trace.size(); ++i) {
+    SCOPED_TRACE("trace entry " + std::to_string(i));
+    EXPECT_EQ(pruned.trace[i].step, reference.trace[i].step);
+    EXPECT_EQ(pruned.trace[i].task, reference.trace[i].task);
+    EXPECT_EQ(pruned.trace[i].robots, reference.trace[i].robots);
+    EXPECT_EQ(pruned.trace[i].verdict, reference.trace[i].verdict);
+    EXPECT_EQ(pruned.trace[i].why, reference.trace[i].why);
+    EXPECT_EQ(pruned.trace[i].score, reference.trace[i].score);
+  }
+}
+
+TEST(VigAdamsStage1, PrunedSearchEqualsTheReferenceOnRandomTeams) {
+  // Unique robots (robot_types = 0) and catalogue teams, device and plain
+  // forms, k from 1 to 4 and every stage-2 ranking, with and without the
+  // class reduction. Over the range, coalitions are formed on most instances
+  // and some tasks are left unassigned, so both outcomes are compared.
+  int formed = 0, left = 0;
+  for (int i = 0; i < 48; ++i) {
+    SCOPED_TRACE("instance " + std::to_string(i));
+    InstanceOptions io;
+    io.robots = 6 + (i * 7) % 30;
+    io.tasks = 2 + i % 6;
+    io.robot_types = i % 3 == 0 ? 0 : 2 + i % 5;
+    io.device_form = i % 8 != 7;
+    if (!io.device_form) io.robot_types = 0;
+    const Problem p = RandomInstance(io, 4100 + i);
+    VigAdamsOptions o;
+    o.k = 1 + i % 4;
+    o.ftc = i % 3 == 1;
+    o.balance = i % 3 == 2 ? 0.0 : 1.0;
+    o.window = i % 2 == 0 ? 0.05 : 0.3;
+    for (const bool classes : {true, false}) {
+      o.class_reduction = classes;
+      o.reference_search = true;
+      const Result reference = VigAdams().Allocate(p, o);
+      o.reference_search = false;
+      const Result pruned = VigAdams().Allocate(p, o);
+      ExpectSameResult(pruned, reference);
+      if (!reference.assignments.empty()) ++formed;
+      if (!reference.unassigned.empty()) ++left;
+    }
+  }
+  EXPECT_GE(formed, 48);
+  EXPECT_GE(left, 24);
+}
+
 TEST(VigAdamsStage1, RefusesAnEnumerationBeyondTheGuard) {
   VigAdamsOptions o = FtcOptions('a');
   o.class_reduction = false;  // sum_{w<=15} C(40, w) = 84,585,398,827 subsets
