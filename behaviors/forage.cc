@@ -27,6 +27,13 @@ constexpr double kSpreadCost = 4.0;   // m added to such a cell's path length
 constexpr double kStuckTime = 4.0;    // s searching with less than kStuckAdvance: give the goal up
 constexpr double kStuckAdvance = 0.2; // m
 constexpr double kReportLife = 10.0;  // s: a reported puck nobody claimed is gone by then
+constexpr double kWedgedTime = 3.0;   // s after a puck without moving kStuckAdvance or turning kWedgedTurn
+constexpr double kWedgedTurn = 0.5;   // rad
+constexpr double kIgnoreBase = 3.0;   // s a wedged member leaves its puck alone, plus...
+constexpr double kIgnorePerIndex = 2.0;  // s per place in the coalition: the first returns first
+constexpr double kEscapeReverse = 1.0;   // s a stuck searcher reverses before its random walk
+constexpr double kOwnPuck = 0.2;      // m round its own puck's estimate: range hits there are that puck
+constexpr double kStraightIn = 0.6;   // m from a drive's end: straight in, no avoidance
 constexpr double kReachFraction = 0.85;  // of camera range counted as seen: noise and occlusion at the rim
 
 // The loader's and the run's facts, not parameters: 0 when absent.
@@ -79,6 +86,7 @@ void ForageBehavior::Start(double time, const TaskSpec& task, const std::vector<
     }
     if (task.map) a.seen.assign(task.map->Cells(), 0);
     a.progress_since = time;
+    a.index = static_cast<int>(agents_.size());
     agents_.push_back(std::move(a));
   }
   if (cleanup_ && !(arena_w_ > 0 && arena_h_ > 0)) {
@@ -148,6 +156,7 @@ bool ForageBehavior::FindPuck(double time, Agent& a, const sim::RobotReadings& r
         continue;
       }
       if (InPlace(p)) continue;
+      if (!tracking && time < a.ignore_until && sim::Norm(p - a.ignore_at) < kClaimRadius) continue;
       bool claimed = false;
       for (const sim::Vec2& q : a.delivered_at) claimed = claimed || sim::Norm(q - p) < kClaimRadius;
       for (const Claim& c : a.claims) {
@@ -221,7 +230,23 @@ WheelCommand ForageBehavior::StepAgent(double time, Agent& a, const sim::RobotRe
     }
   };
 
-  if (a.phase != Phase::kSearch && a.phase != Phase::kBackOff) {
+  const bool after_puck = a.phase != Phase::kSearch && a.phase != Phase::kBackOff;
+  if (!after_puck) {
+    a.moved_at = pose;
+    a.moved_since = time;
+    a.moved_phase = a.phase;
+  } else if (Wedged(time, a, pose)) {
+    // Head on with a teammate (both pushing toward the goal along one lane)
+    // or wedged beside one: neither gets through by pressing on. Back off and
+    // leave that puck for a while (the coalition's first members return to
+    // theirs first, so two wedged members do not meet again).
+    a.ignore_at = a.puck;
+    a.ignore_until = time + kIgnoreBase + kIgnorePerIndex * a.index;
+    a.turn_sign = a.turn_sign > 0 ? -1 : 1;
+    set_phase(Phase::kBackOff);
+    return {};
+  }
+  if (after_puck) {
     if (task_.map) ReportPucks(time, a, r, pose, channel);
     FindPuck(time, a, r, pose, true);
     if (time - a.puck_seen > (a.phase == Phase::kPush ? kLost : kLostApproach)) {
@@ -254,13 +279,13 @@ WheelCommand ForageBehavior::StepAgent(double time, Agent& a, const sim::RobotRe
         const double s = sim::Cross(u, p - a.puck) >= 0 ? 1.0 : -1.0;
         const sim::Vec2 side = a.puck + (reach + 0.35) * s * sim::Vec2{-u.y, u.x} - 0.2 * u;
         if (sim::Norm(side - p) < 0.15 || sim::Dot(p - a.puck, u) < -0.3) a.detour = false;
-        return DriveTo(pose, side, speed_, wheel_base);
+        return DriveAround(a, r, pose, side);
       }
       if (sim::Norm(behind - p) < 0.1) {
         set_phase(Phase::kAlign);
         return {};
       }
-      return DriveTo(pose, behind, speed_, wheel_base);
+      return DriveAround(a, r, pose, behind);
     }
     case Phase::kAlign: {
       claim();
@@ -317,6 +342,33 @@ WheelCommand ForageBehavior::StepAgent(double time, Agent& a, const sim::RobotRe
       return {};
   }
   return {};
+}
+
+bool ForageBehavior::Wedged(double time, Agent& a, const sim::Pose2& pose) const {
+  // Pushing, progress is the puck's toward where it belongs (a pusher
+  // shoving a puck against a teammate still wiggles); otherwise its own
+  // motion or turn.
+  const bool moved =
+      a.phase == Phase::kPush
+          ? sim::Norm(Destination(a.puck) - a.puck) < a.moved_gap - kStuckAdvance
+          : sim::Norm(sim::Vec2{pose.x - a.moved_at.x, pose.y - a.moved_at.y}) > kStuckAdvance ||
+                std::abs(sim::WrapAngle(pose.theta - a.moved_at.theta)) > kWedgedTurn;
+  if (a.phase != a.moved_phase && (a.phase == Phase::kPush || a.moved_phase == Phase::kPush)) {
+    // Into or out of the push: the measure changes, so does the anchor.
+    a.moved_phase = a.phase;
+    a.moved_at = pose;
+    a.moved_since = time;
+    a.moved_gap = sim::Norm(Destination(a.puck) - a.puck);
+    return false;
+  }
+  a.moved_phase = a.phase;
+  if (moved || time - a.moved_since >= kWedgedTime) {
+    a.moved_at = pose;
+    a.moved_since = time;
+    a.moved_gap = sim::Norm(Destination(a.puck) - a.puck);
+    return !moved;
+  }
+  return false;
 }
 
 void ForageBehavior::MarkView(Agent& a, const sim::Pose2& cam, double half_fov, double reach) const {
@@ -445,7 +497,11 @@ WheelCommand ForageBehavior::Search(double time, Agent& a, const sim::RobotReadi
     channel.Post({a.member.robot, time, "view", {cam.x, cam.y, cam.theta, a.cam_half_fov, a.cam_reach}});
     a.last_view_post = time;
   }
-  if (time < a.wander_until) return a.wander->Update(time, r);
+  if (time < a.wander_until) {
+    // Wedged bodies do not turn free: reverse out first.
+    if (time < a.wander_until - 2.0) return {-0.25, -0.25};
+    return a.wander->Update(time, r);
+  }
   // No progress for a while (wedged against a robot or an unmapped puck
   // pile): give that goal up and random-walk out for a moment.
   if (sim::Norm(p - a.progress_at) > kStuckAdvance) {
@@ -455,8 +511,8 @@ WheelCommand ForageBehavior::Search(double time, Agent& a, const sim::RobotReadi
     if (a.goal_cell >= 0 && !a.goal_is_report) a.seen[a.goal_cell] = 1;
     a.goal_cell = -1;
     a.progress_since = time;
-    a.wander_until = time + 2.0;
-    return a.wander->Update(time, r);
+    a.wander_until = time + 2.0 + kEscapeReverse;
+    return {-0.25, -0.25};
   }
   const bool goal_gone = a.goal_cell < 0 || (!a.goal_is_report && a.seen[a.goal_cell]);
   if (goal_gone || time - a.last_plan >= kPlanEvery) {
@@ -476,13 +532,48 @@ WheelCommand ForageBehavior::Search(double time, Agent& a, const sim::RobotReadi
   return FollowPath(a, r, pose);
 }
 
+ObstacleScan ForageBehavior::ScanWithPucks(const sim::RobotReadings& r, const sim::Vec2* own) const {
+  ObstacleScan scan = CollectObstacles(r);
+  // Pucks slip between the beams of a sparse laser: the ones its camera sees
+  // (a teammate's claim it must not shove away) are obstacles too.
+  for (const sim::DeviceReading* d : r.AllOf(sim::DeviceKind::kCamera)) {
+    if (!d->valid) continue;
+    for (const sim::CameraBlob& b : d->camera.blobs) {
+      if (b.color_name.empty() || (!task_.color.empty() && b.color_name != task_.color)) continue;
+      scan.points.push_back(SensedPoint(sim::Pose2{}, *d, b.distance, b.bearing));
+    }
+  }
+  // Its own puck (body frame) is where it is going, not in the way.
+  if (own != nullptr) {
+    std::erase_if(scan.points, [&](const sim::Vec2& q) { return sim::Norm(q - *own) < kOwnPuck; });
+  }
+  return scan;
+}
+
+WheelCommand ForageBehavior::DriveAround(Agent& a, const sim::RobotReadings& r, const sim::Pose2& pose,
+                                         sim::Vec2 target) {
+  // A straight drive to the point behind its puck crosses the others' pucks
+  // and shoves them off; near the point it drives straight to stop on it.
+  const double wheel_base = a.member.type != nullptr ? a.member.type->wheel_base : 0.33;
+  const sim::Vec2 p{pose.x, pose.y};
+  const double distance = sim::Norm(target - p);
+  const sim::Vec2 own = sim::ToBody(pose, a.puck);
+  const ObstacleScan scan = ScanWithPucks(r, &own);
+  if (!scan.any_sensor || distance < kStraightIn) return DriveTo(pose, target, speed_, wheel_base);
+  const MotionLimits limits = LimitsOf(a.member.type, speed_);
+  const double bearing = sim::WrapAngle(std::atan2(target.y - p.y, target.x - p.x) - pose.theta);
+  const SteerChoice choice = ChooseSector(scan, bearing, limits, a.steer);
+  a.steer = choice.direction;
+  return SteerCommand(choice, distance, limits);
+}
+
 WheelCommand ForageBehavior::FollowPath(Agent& a, const sim::RobotReadings& r, const sim::Pose2& pose) {
   // The map plans around walls; the range sensors steer round robots and
   // pucks the map does not hold.
   const sim::Vec2 p{pose.x, pose.y};
   const sim::Vec2 target = Lookahead(*task_.map, a.path, p, 1.0);
   const double wheel_base = a.member.type != nullptr ? a.member.type->wheel_base : 0.33;
-  const ObstacleScan scan = CollectObstacles(r);
+  const ObstacleScan scan = ScanWithPucks(r, nullptr);
   if (!scan.any_sensor) return DriveTo(pose, target, speed_, wheel_base);
   const MotionLimits limits = LimitsOf(a.member.type, speed_);
   const double bearing = sim::WrapAngle(std::atan2(target.y - p.y, target.x - p.x) - pose.theta);

@@ -19,7 +19,17 @@
 // someone reported and nobody claimed comes first. When every reachable
 // cell has been seen and pucks are still missing (moved, or lost while
 // pushed), the seen grid is cleared and the sweep starts again. Without a
-// map (unit tests) it random-walks as before.
+// map (unit tests) it random-walks as before. A searcher stuck for 4 s
+// reverses out for 1 s, then random-walks for 2 s.
+//
+// Getting to a puck: a member drives to the point behind it (or round its
+// side) with local avoidance of robots and of the other pucks its camera
+// sees (a straight drive shoved a teammate's puck across the room), straight
+// in over the last 0.6 m. A member after a puck that neither moves 0.2 m nor
+// turns 0.5 rad for 3 s (pushing: whose puck gets no 0.2 m nearer its place)
+// is wedged, head on with a teammate or one in its lane: it backs off and
+// leaves that puck for 3 s plus 2 s per place in the coalition, so two
+// wedged members do not meet on it again.
 //
 //   forage   pushes pucks into the goal area: TaskSpec::goal (centre, world
 //            frame [m], required) and goal_radius [m]; a puck counts as
@@ -57,6 +67,7 @@
 #include <vector>
 
 #include "behaviors/task_behavior.h"
+#include "behaviors/local_planner.h"
 #include "behaviors/task_motion.h"
 #include "behaviors/wander.h"
 
@@ -114,6 +125,15 @@ class ForageBehavior final : public TaskBehavior {
     double progress_since = 0;
     double steer = 0;           // last local-planner direction [rad, body]
     double wander_until = -1;   // s: random walk out of a spot it is stuck in
+    // Wedged while after a puck: where and when it last moved or turned,
+    // and the puck it then leaves alone for a while.
+    sim::Pose2 moved_at;
+    double moved_since = 0;
+    double moved_gap = 0;       // m, the pushed puck's distance to its place then
+    Phase moved_phase = Phase::kSearch;
+    sim::Vec2 ignore_at;
+    double ignore_until = -1;
+    int index = 0;              // its place in the coalition (symmetry breaking)
     // Its first camera: mount (body frame), half field of view [rad], and
     // the range the search counts as seen [m].
     sim::Pose2 cam_mount;
@@ -122,6 +142,9 @@ class ForageBehavior final : public TaskBehavior {
     std::vector<sim::Vec2> delivered_at;
   };
 
+  // Whether a member after a puck has neither moved nor turned for a while
+  // (two pushers head on, a teammate in its lane); updates the anchor.
+  bool Wedged(double time, Agent& a, const sim::Pose2& pose) const;
   WheelCommand StepAgent(double time, Agent& a, const sim::RobotReadings& r, Channel& channel);
   void ReadMessages(Agent& a, const Channel& channel);
   // The search phase: frontier search over the map (see the file comment).
@@ -136,6 +159,12 @@ class ForageBehavior final : public TaskBehavior {
   std::vector<char> AvoidCells(const Agent& a) const;
   // Picks the search goal and path from `pose`; -1 when nothing is left.
   int PlanSearch(double time, Agent& a, const sim::Pose2& pose) const;
+  // The range sensors' obstacles plus the pucks its camera sees, less its
+  // own puck at body-frame `own` (nullptr: none).
+  ObstacleScan ScanWithPucks(const sim::RobotReadings& r, const sim::Vec2* own) const;
+  // Drives to `target` round robots and other pucks (approach, detour).
+  WheelCommand DriveAround(Agent& a, const sim::RobotReadings& r, const sim::Pose2& pose,
+                           sim::Vec2 target);
   // Steers along a.path (lookahead on the map, local avoidance on its scans).
   WheelCommand FollowPath(Agent& a, const sim::RobotReadings& r, const sim::Pose2& pose);
   // Posts a puck it sees but does not go for, for a searching teammate.
