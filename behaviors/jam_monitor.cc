@@ -212,7 +212,14 @@ std::vector<JamRecord> JamMonitor::Observe(double time, const std::vector<JamRob
       if (robots[i].task >= 0 && robots[i].task == robots[k].task) continue;
       const double gap = sim::Norm(At(robots[i].pose) - At(robots[k].pose)) -
                          robots[i].radius - robots[k].radius;
-      if (gap > options_.proximity || !Stuck(i) || !Stuck(k)) continue;
+      // A healthy robot's local planner stops it short of a body it cannot
+      // pass (the clearance plus the free path a sector needs), farther than
+      // `proximity`: against a dead robot that standoff counts as close.
+      const MotionLimits planner;
+      const double close = robots[i].failed || robots[k].failed
+                               ? std::max(options_.proximity, planner.clearance + planner.min_free)
+                               : options_.proximity;
+      if (gap > close || !Stuck(i) || !Stuck(k)) continue;
       if (!(driven(i) && MostlyTrying(i)) && !(driven(k) && MostlyTrying(k))) continue;
       parent[Find(parent, i)] = Find(parent, k);
       jammed[i] = jammed[k] = 1;

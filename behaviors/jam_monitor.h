@@ -5,7 +5,9 @@
 // Detection: a robot makes no progress when its net motion over the last
 // `window` seconds stays under `progress` m. Two robots are jammed when both
 // make no progress, their bodies are within `proximity` m of each other
-// (centre distance less both radii: contact or close), at least one of them
+// (centre distance less both radii: contact or close; against a dead robot
+// within the local planner's standoff, its clearance plus the free path a
+// sector needs, 0.6 m by default, where a blocked healthy robot stops), at least one of them
 // was trying to move on most steps of the window (the live loop counts every
 // robot a running task drives: a blocked local planner stops, so its command
 // does not tell), and they are not of the same coalition

@@ -31,13 +31,12 @@ Live Corridor() {
   return l;
 }
 
-// DISABLED: the symptom of issue 13 this reproduces is not fixed yet. The
-// healthy robot's local planner stops it ~0.4 m short of the dead one, beyond
-// the default jams.proximity (0.3 m), so no dead_robot jam is detected; and
-// the fault monitor's stall window (2 s) ends before the jam window (3 s)
-// would, so the healthy robot is probed and found stalled (faults_detected
-// 2). Run with --gtest_also_run_disabled_tests to see it fail.
-TEST(JamLiveTest, DISABLED_ARobotBlockedBehindADeadOneIsJammedNotFaulty) {
+// The healthy robot's local planner stops it ~0.4 m short of the dead one
+// (its clearance plus the free path a sector needs), beyond the default
+// jams.proximity (0.3 m): the jam monitor counts that standoff as close
+// against a dead robot, so the jam is detected and the healthy robot's
+// standstill is not taken for a stalled drive.
+TEST(JamLiveTest, ARobotBlockedBehindADeadOneIsJammedNotFaulty) {
   Live l = Corridor();
   testing::LiveOptions options;
   options.fault_monitor = true;
