@@ -9,10 +9,12 @@ add_library(coalesce_sim STATIC
   overlap.cc
   box2d_world.cc
   mujoco_world.cc
+  mujoco_render.cc
   world_factory.cc
   json_value.cc
   image.cc
   render.cc
+  render_view.cc
   draw_list.cc
   label_layout.cc
   text.cc

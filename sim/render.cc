@@ -14,6 +14,7 @@
 #include <stdexcept>
 
 #include "sim/draw_list.h"
+#include "sim/mujoco_render.h"
 #include "sim/label_layout.h"
 
 #if defined(__SANITIZE_ADDRESS__)
@@ -768,7 +769,31 @@ Image Renderer::ReadBack(const Frame& f) {
   return image;
 }
 
+// MuJoCo's view of the same states. The model is built from the definition
+// at the first frame (and again for another world): rendering needs no
+// MuJoCo physics, so a Box2D run draws it too.
+Image Renderer::RenderPerspective(const WorldDef& def, const std::vector<BodyState>& bodies,
+                                  const RenderOverlay& overlay) {
+  if (!perspective_ || perspective_world_ != def.name ||
+      perspective_->def().robots.size() != def.robots.size() ||
+      perspective_->def().objects.size() != def.objects.size()) {
+    perspective_ = std::make_unique<MujocoRenderer>(def, options_.width, options_.height,
+                                                    options_.perspective_samples);
+    perspective_world_ = def.name;
+  }
+  Image image = perspective_->RenderPerspective(bodies, options_.camera, overlay.robot_colors,
+                                                overlay.failed_robots);
+  if (overlay.time >= 0) {
+    char text[48];
+    std::snprintf(text, sizeof text, "t = %.2f s", overlay.time);
+    text_->Draw(&image, text, options_.font_px, 5, 4, 255, 255, 255);
+    text_->Draw(&image, text, options_.font_px, 4, 3, kInk.r, kInk.g, kInk.b);
+  }
+  return image;
+}
+
 Image Renderer::Render(const WorldDef& def, const std::vector<BodyState>& bodies, const RenderOverlay& overlay) {
+  if (options_.view == RenderView::kPerspective) return RenderPerspective(def, bodies, overlay);
   MakeCurrent();
   const int w = options_.width, h = options_.height;
   glViewport(0, 0, w, h);

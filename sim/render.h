@@ -12,6 +12,7 @@
 
 #include "sim/geometry.h"
 #include "sim/image.h"
+#include "sim/render_view.h"
 #include "sim/text.h"
 #include "sim/world.h"
 #include "sim/world_def.h"
@@ -194,6 +195,15 @@ struct RenderOptions {
   Color background{225, 225, 225};
   Color floor{250, 250, 244};
   Color wall{60, 60, 70};
+  // kPerspective: the frame is MuJoCo's perspective view from `camera`
+  // (sim/mujoco_render.h) instead of the top-down drawing: the bodies in
+  // their colours (the overlay's robot_colors and failed_robots apply), lit
+  // with shadows, and the time; no fields, labels, task marks or legend.
+  // Works on either engine (the model is built from the definition, for
+  // drawing only).
+  RenderView view = RenderView::kTopDown;
+  PerspectiveCamera camera;
+  int perspective_samples = 4;  // multisamples per pixel of the perspective view
 };
 
 // The image size [px] that shows `arena` (with its walls) at `ppm` pixels
@@ -202,6 +212,7 @@ void FitImageToScale(const ArenaDef& arena, double ppm, RenderOptions* options);
 
 // The shapes of one frame (draw_list.h).
 class DrawList;
+class MujocoRenderer;
 
 // Owns one OSMesa RGBA context (with a 24-bit depth buffer), its color
 // buffer and the frame's vertex storage, created in the constructor and
@@ -267,6 +278,8 @@ class Renderer {
   void PlaceLabels(Frame& f);
   void Submit();
   Image ReadBack(const Frame& f);
+  Image RenderPerspective(const WorldDef& def, const std::vector<BodyState>& bodies,
+                          const RenderOverlay& overlay);
 
   RenderOptions options_;
   void* context_ = nullptr;              // OSMesaContext
@@ -277,6 +290,8 @@ class Renderer {
   unsigned int gl_buffer_ = 0;           // vertex buffer object, lives with the context
   std::size_t gl_capacity_ = 0;          // [bytes] allocated in gl_buffer_
   std::string gl_info_;
+  std::unique_ptr<MujocoRenderer> perspective_;  // built at the first perspective frame
+  std::string perspective_world_;                // the name of the world it was built for
 };
 
 

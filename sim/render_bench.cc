@@ -11,6 +11,8 @@
 #include <vector>
 
 #include "sim/image.h"
+#include "sim/mujoco_render.h"
+#include "sim/mujoco_world.h"
 #include "sim/render.h"
 #include "sim/video.h"
 
@@ -140,6 +142,43 @@ RenderBenchResult BenchRender(int robots, int width, int height, int frames,
   std::error_code ec;
   for (const std::string& path : png_paths) std::filesystem::remove(path, ec);
   std::filesystem::remove(video_path, ec);
+  return result;
+}
+
+PerspectiveBenchResult BenchPerspective(int robots, int width, int height, int frames, int samples) {
+  PerspectiveBenchResult result{frames, robots, width, height, samples, 0, 0};
+  WorldDef def;
+  def.name = "perspective_bench";
+  RobotTypeDef type;
+  type.name = "bench";
+  type.color = {200, 40, 40};
+  def.robot_types[type.name] = type;
+  const int side = std::max(1, static_cast<int>(std::ceil(std::sqrt(static_cast<double>(robots)))));
+  for (int i = 0; i < robots; ++i) {
+    RobotDef r;
+    r.id = "r" + std::to_string(i + 1);
+    r.type = type.name;
+    r.pose = {0.5 + 9.0 * (i % side) / side, 0.5 + 9.0 * (i / side) / side, 0.1 * i};
+    def.robots.push_back(r);
+  }
+  MujocoWorld world(def);
+  std::vector<BodyState> bodies = world.Bodies();
+  MujocoRenderer renderer(def, width, height, samples);
+  PerspectiveCamera camera;
+  renderer.RenderPerspective(bodies, camera);  // warm-up: shaders, shadow map, buffers
+  std::vector<double> wall, cpu;
+  for (int f = 0; f < frames; ++f) {
+    for (BodyState& b : bodies) {
+      if (b.kind == BodyKind::kRobot) b.pose.theta += 0.05;
+    }
+    const double c0 = ProcessCpuMs();
+    const auto t0 = std::chrono::steady_clock::now();
+    const Image image = renderer.RenderPerspective(bodies, camera);
+    wall.push_back(MsSince(t0));
+    cpu.push_back(ProcessCpuMs() - c0);
+  }
+  result.frame_ms = Median(wall);
+  result.frame_cpu_ms = Median(cpu);
   return result;
 }
 

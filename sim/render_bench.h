@@ -37,6 +37,22 @@ struct RenderBenchResult {
 RenderBenchResult BenchRender(int robots, int width, int height, int frames,
                               const std::string& scratch_dir, const std::string& preset = "ultrafast");
 
+// MuJoCo's perspective view (sim/mujoco_render.h) of the same kind of
+// scene: `robots` robots on a grid in a 10 m x 10 m arena, turning a little
+// each frame, `frames` frames from the default camera, `samples`
+// multisamples. Medians [ms] of wall time and process CPU time per frame,
+// read-back included.
+struct PerspectiveBenchResult {
+  int frames = 0;
+  int robots = 0;
+  int width = 0;
+  int height = 0;
+  int samples = 0;
+  double frame_ms = 0;
+  double frame_cpu_ms = 0;
+};
+PerspectiveBenchResult BenchPerspective(int robots, int width, int height, int frames, int samples);
+
 }  // namespace coalesce::sim
 
 #endif  // COALESCE_SIM_RENDER_BENCH_H_

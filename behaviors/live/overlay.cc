@@ -190,6 +190,8 @@ sim::RenderOptions MakeRenderOptions(const Scenario& s) {
   o.font_px = s.render.font_size;
   o.id_font_px = std::max(6, s.render.font_size - 3);
   o.pixels_per_metre = s.render.pixels_per_metre;
+  o.view = s.render.view;
+  o.camera = s.render.camera;
   // A scale without a size: the image is as large as the arena needs.
   if (s.render.pixels_per_metre > 0 && !s.render.size_given) {
     sim::FitImageToScale(s.world.arena, s.render.pixels_per_metre, &o);

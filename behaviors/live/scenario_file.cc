@@ -191,8 +191,9 @@ void ReadFaults(const Node& n, Scenario& s) {
 void ReadRender(const Node& n, RenderSpec& r) {
   n.CheckKeys({"width", "height", "pixels_per_metre", "snapshot_every", "snapshots_at", "video", "video_fps",
                "video_preset", "video_crf", "fov", "fields", "sight_lines", "legend", "antialias", "ids",
-               "font_size", "trails"});
+               "font_size", "trails", "view", "camera"});
   if (!n.IsMap()) n.Fail("a map");
+  sim::ReadRenderView(n, &r.view, &r.camera);
   if (auto v = n.Find("width")) r.width = static_cast<int>(v->Int(16, 4096));
   if (auto v = n.Find("height")) r.height = static_cast<int>(v->Int(16, 4096));
   r.size_given = n.Find("width") || n.Find("height");

@@ -16,6 +16,7 @@
 #include "behaviors/fault_monitor.h"
 #include "behaviors/jam_monitor.h"
 #include "behaviors/task_behavior.h"
+#include "sim/render_view.h"
 #include "sim/world_def.h"
 #include "sim/yaml_file.h"
 
@@ -64,6 +65,8 @@ struct RenderSpec {
   bool ids = true;                  // robot ids beside the robots
   int font_size = 14;               // em size of labels [px]
   double trails = 0;                // s of each robot's path drawn behind it; 0: none
+  sim::RenderView view = sim::RenderView::kTopDown;  // render.view, render.camera (sim/render_view.h)
+  sim::PerspectiveCamera camera;
 };
 
 // A fault the run injects at simulated time `at` [s] into robot `robot`:

@@ -549,6 +549,13 @@ int BenchSimCommand(const std::vector<std::string>& args, Io& io) {
                 rb.video_preset.c_str(), rb.video_frame_ms, rb.video_period_ms);
   io.out << line;
   if (!rb.video_error.empty()) io.out << "  video: " << rb.video_error << "\n";
+  for (int samples : {0, 4}) {
+    const sim::PerspectiveBenchResult pb = sim::BenchPerspective(100, 640, 480, quick ? 10 : 60, samples);
+    std::snprintf(line, sizeof line,
+                  "  perspective view (MuJoCo, OSMesa, %d samples, shadows): %.2f ms a frame (CPU %.2f ms)\n",
+                  samples, pb.frame_ms, pb.frame_cpu_ms);
+    io.out << line;
+  }
   return kExitOk;
 }
 
