@@ -10,6 +10,7 @@ add_library(coalesce_sim STATIC
   box2d_world.cc
   mujoco_world.cc
   mujoco_render.cc
+  rendered_camera.cc
   world_factory.cc
   json_value.cc
   image.cc

@@ -156,8 +156,8 @@ struct MujocoRenderer::Gl {
   }
 };
 
-MujocoRenderer::MujocoRenderer(const WorldDef& def, int width, int height, int samples)
-    : def_(def), width_(width), height_(height), gl_(std::make_unique<Gl>()) {
+MujocoRenderer::MujocoRenderer(const WorldDef& def, int width, int height, int samples, int shadow_size)
+    : def_(def), width_(width), height_(height), shadows_(shadow_size > 0), gl_(std::make_unique<Gl>()) {
   if (width <= 0 || height <= 0 || width > 4096 || height > 4096) {
     throw std::runtime_error("mujoco renderer: image size must be within 1..4096, got " +
                              std::to_string(width) + "x" + std::to_string(height));
@@ -178,7 +178,7 @@ MujocoRenderer::MujocoRenderer(const WorldDef& def, int width, int height, int s
   g.model->vis.global.offwidth = width;
   g.model->vis.global.offheight = height;
   g.model->vis.quality.offsamples = std::clamp(samples, 0, 16);
-  g.model->vis.quality.shadowsize = 2048;  // 4096 costs llvmpipe 2x for no visible gain here
+  g.model->vis.quality.shadowsize = std::clamp(shadow_size, 64, 8192);
   // The context must be current before mjr_makeContext: MuJoCo then finds
   // OSMesa's GL without any MUJOCO_GL / PYOPENGL variable.
   g.osmesa = OSMesaCreateContextExt(OSMESA_RGBA, 24, 8, 0, nullptr);
@@ -334,7 +334,7 @@ void MujocoRenderer::Draw(const CameraFrame& frame, double fovy, double znear, d
     s.geoms[i].shininess = 0.3f;
     s.geoms[i].reflectance = 0;
   }
-  s.flags[mjRND_SHADOW] = lit;
+  s.flags[mjRND_SHADOW] = lit && shadows_;
   s.flags[mjRND_SKYBOX] = 0;
   s.flags[mjRND_REFLECTION] = 0;
   // Lights: the headlight (from the camera) and, lit, a sun from the south
@@ -353,7 +353,9 @@ void MujocoRenderer::Draw(const CameraFrame& frame, double fovy, double znear, d
   if (lit) {
     mjvLight& sun = s.lights[s.nlight++];
     sun = mjvLight{};
-    const Vector3d dir = Vector3d(0.35, 0.5, -1).normalized();
+    // 20 deg from the vertical: steeper, shadows get short; shallower, a
+    // 1024 map shows acne (self-shadowing dots) on the floor.
+    const Vector3d dir = Vector3d(0.2, 0.3, -1).normalized();
     const Vector3d centre(def_.arena.width / 2, def_.arena.height / 2, 0);
     const Vector3d pos = centre - 20 * dir;
     Set(sun.pos, pos.x(), pos.y(), pos.z());
@@ -361,7 +363,7 @@ void MujocoRenderer::Draw(const CameraFrame& frame, double fovy, double znear, d
     Set(sun.attenuation, 1, 0, 0);
     sun.cutoff = 180;
     sun.directional = 1;
-    sun.castshadow = 1;
+    sun.castshadow = shadows_;
     Set(sun.diffuse, 0.5f, 0.5f, 0.5f);
     Set(sun.specular, 0.2f, 0.2f, 0.2f);
   }

@@ -68,10 +68,11 @@ class MujocoRenderer {
   static constexpr double kMountHeight = 0.1;
 
   // Builds `def`'s model for drawing (copied), `width` x `height` pixels,
-  // `samples` multisamples per pixel (0: none). Throws MujocoError when
+  // `samples` multisamples per pixel (0: none), a `shadow_size` square
+  // shadow map (0: no shadows). Throws MujocoError when
   // MuJoCo rejects the model, std::runtime_error when OSMesa or MuJoCo's GL
   // context cannot be made.
-  MujocoRenderer(const WorldDef& def, int width, int height, int samples = 4);
+  MujocoRenderer(const WorldDef& def, int width, int height, int samples = 0, int shadow_size = 1024);
   ~MujocoRenderer();
   MujocoRenderer(const MujocoRenderer&) = delete;
   MujocoRenderer& operator=(const MujocoRenderer&) = delete;
@@ -116,6 +117,7 @@ class MujocoRenderer {
   WorldDef def_;
   int width_ = 0;
   int height_ = 0;
+  bool shadows_ = true;
   std::unique_ptr<Gl> gl_;
   // Per MuJoCo body (0: the world), its kind and index within the kind.
   std::vector<std::pair<BodyKind, int>> model_bodies_;

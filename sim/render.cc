@@ -778,7 +778,8 @@ Image Renderer::RenderPerspective(const WorldDef& def, const std::vector<BodySta
       perspective_->def().robots.size() != def.robots.size() ||
       perspective_->def().objects.size() != def.objects.size()) {
     perspective_ = std::make_unique<MujocoRenderer>(def, options_.width, options_.height,
-                                                    options_.perspective_samples);
+                                                    options_.perspective_samples,
+                                                    options_.perspective_shadow_size);
     perspective_world_ = def.name;
   }
   Image image = perspective_->RenderPerspective(bodies, options_.camera, overlay.robot_colors,

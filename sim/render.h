@@ -203,7 +203,12 @@ struct RenderOptions {
   // drawing only).
   RenderView view = RenderView::kTopDown;
   PerspectiveCamera camera;
-  int perspective_samples = 4;  // multisamples per pixel of the perspective view
+  // Multisamples per pixel and shadow map size (0: no shadows) of the
+  // perspective view. llvmpipe here, 640x480, 100 robots: 6.6 ms CPU a frame
+  // without shadows, 16 ms with a 1024 map, 36 ms with 4 samples as well
+  // (tools/bench/results/render.txt).
+  int perspective_samples = 0;
+  int perspective_shadow_size = 1024;
 };
 
 // The image size [px] that shows `arena` (with its walls) at `ppm` pixels

@@ -145,8 +145,9 @@ RenderBenchResult BenchRender(int robots, int width, int height, int frames,
   return result;
 }
 
-PerspectiveBenchResult BenchPerspective(int robots, int width, int height, int frames, int samples) {
-  PerspectiveBenchResult result{frames, robots, width, height, samples, 0, 0};
+PerspectiveBenchResult BenchPerspective(int robots, int width, int height, int frames, int samples,
+                                        int shadow_size) {
+  PerspectiveBenchResult result{frames, robots, width, height, samples, shadow_size, 0, 0};
   WorldDef def;
   def.name = "perspective_bench";
   RobotTypeDef type;
@@ -163,7 +164,7 @@ PerspectiveBenchResult BenchPerspective(int robots, int width, int height, int f
   }
   MujocoWorld world(def);
   std::vector<BodyState> bodies = world.Bodies();
-  MujocoRenderer renderer(def, width, height, samples);
+  MujocoRenderer renderer(def, width, height, samples, shadow_size);
   PerspectiveCamera camera;
   renderer.RenderPerspective(bodies, camera);  // warm-up: shaders, shadow map, buffers
   std::vector<double> wall, cpu;

@@ -48,10 +48,12 @@ struct PerspectiveBenchResult {
   int width = 0;
   int height = 0;
   int samples = 0;
+  int shadow_size = 0;
   double frame_ms = 0;
   double frame_cpu_ms = 0;
 };
-PerspectiveBenchResult BenchPerspective(int robots, int width, int height, int frames, int samples);
+PerspectiveBenchResult BenchPerspective(int robots, int width, int height, int frames, int samples,
+                                        int shadow_size = 1024);
 
 }  // namespace coalesce::sim
 

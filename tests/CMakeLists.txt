@@ -41,7 +41,7 @@ coalesce_test(sim_world_tests
 coalesce_test(sim_mujoco_tests SOURCES sim/mujoco_world_test.cc LIBS coalesce_sim)
 coalesce_test(cli_world_tests SOURCES cli/world_loader_test.cc LIBS coalesce_cli)
 target_compile_definitions(cli_world_tests PRIVATE COALESCE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-coalesce_test(sim_render_tests SOURCES sim/render_test.cc sim/mujoco_render_test.cc LIBS coalesce_sim)
+coalesce_test(sim_render_tests SOURCES sim/render_test.cc sim/mujoco_render_test.cc sim/rendered_camera_test.cc LIBS coalesce_sim)
 coalesce_test(sim_recorder_tests SOURCES sim/recorder_test.cc LIBS coalesce_sim)
 coalesce_test(cli_run_tests SOURCES cli/run_test.cc cli/run_api_test.cc LIBS coalesce_cli)
 # Regression in users' projects: registries, reference runs, JUnit reports.

@@ -117,8 +117,8 @@ TEST(MujocoRenderTest, BoxToTheLeftAppearsAtTheColumnOfItsBearing) {
 
 TEST(MujocoRenderTest, TheObserverIsNotInItsOwnImage) {
   WorldDef def = Scene({3, 3, 0});
-  // The camera at the robot's centre, inside its own body.
-  def.robot_types.at("scout").devices[0].mount = {0, 0, 0};
+  // The camera 0.6 m behind the robot's centre, looking through its own body.
+  def.robot_types.at("scout").devices[0].mount = {-0.6, 0, 0};
   auto world = MakeWorld("mujoco", def);
   const DeviceDef& cam = Camera(def);
   MujocoRenderer renderer(def, OnboardWidth(cam), OnboardHeight(cam));

@@ -15,6 +15,7 @@
 #include <memory>
 #include <ostream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "behaviors/wander.h"
@@ -549,11 +550,13 @@ int BenchSimCommand(const std::vector<std::string>& args, Io& io) {
                 rb.video_preset.c_str(), rb.video_frame_ms, rb.video_period_ms);
   io.out << line;
   if (!rb.video_error.empty()) io.out << "  video: " << rb.video_error << "\n";
-  for (int samples : {0, 4}) {
-    const sim::PerspectiveBenchResult pb = sim::BenchPerspective(100, 640, 480, quick ? 10 : 60, samples);
+  // The perspective view: without and with shadows (the default, a 1024
+  // map), and with 4 multisamples too.
+  for (const auto& [samples, shadow] : {std::pair{0, 0}, std::pair{0, 1024}, std::pair{4, 1024}}) {
+    const sim::PerspectiveBenchResult pb = sim::BenchPerspective(100, 640, 480, quick ? 10 : 60, samples, shadow);
     std::snprintf(line, sizeof line,
-                  "  perspective view (MuJoCo, OSMesa, %d samples, shadows): %.2f ms a frame (CPU %.2f ms)\n",
-                  samples, pb.frame_ms, pb.frame_cpu_ms);
+                  "  perspective view (MuJoCo, OSMesa, %d samples, shadow map %d): %.2f ms a frame (CPU %.2f ms)\n",
+                  samples, shadow, pb.frame_ms, pb.frame_cpu_ms);
     io.out << line;
   }
   return kExitOk;
