@@ -72,15 +72,16 @@ class MujocoRenderer {
   // shadow map (0: no shadows). Throws MujocoError when
   // MuJoCo rejects the model, std::runtime_error when OSMesa or MuJoCo's GL
   // context cannot be made.
-  MujocoRenderer(const WorldDef& def, int width, int height, int samples = 0, int shadow_size = 1024);
+  MujocoRenderer(const WorldDef& def, int width, int height, int samples = 0, int shadow_size = 0);
   ~MujocoRenderer();
   MujocoRenderer(const MujocoRenderer&) = delete;
   MujocoRenderer& operator=(const MujocoRenderer&) = delete;
 
   // The whole arena from `camera`, bodies posed as `bodies` (World::Bodies(),
-  // matched by kind and index; a body not given stays at its start), lit from above with shadows. `robot_colors` replaces robots'
-  // fills (key: robot index), `failed_robots` are drawn in the failure
-  // colour. Top row first.
+  // matched by kind and index; a body not given stays at its start), lit
+  // from above, with shadows when the renderer has a shadow map.
+  // `robot_colors` replaces robots' fills (key: robot index),
+  // `failed_robots` are drawn in the failure colour. Top row first.
   Image RenderPerspective(const std::vector<BodyState>& bodies, const PerspectiveCamera& camera,
                           const std::map<int, Color>& robot_colors = {},
                           const std::vector<int>& failed_robots = {});

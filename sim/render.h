@@ -198,17 +198,18 @@ struct RenderOptions {
   // kPerspective: the frame is MuJoCo's perspective view from `camera`
   // (sim/mujoco_render.h) instead of the top-down drawing: the bodies in
   // their colours (the overlay's robot_colors and failed_robots apply), lit
-  // with shadows, and the time; no fields, labels, task marks or legend.
+  // from above, and the time; no fields, labels, task marks or legend.
   // Works on either engine (the model is built from the definition, for
   // drawing only).
   RenderView view = RenderView::kTopDown;
   PerspectiveCamera camera;
   // Multisamples per pixel and shadow map size (0: no shadows) of the
-  // perspective view. llvmpipe here, 640x480, 100 robots: 6.6 ms CPU a frame
-  // without shadows, 16 ms with a 1024 map, 36 ms with 4 samples as well
-  // (tools/bench/results/render.txt).
+  // perspective view. llvmpipe here, 640x480, 100 robots: 4.5 ms CPU a frame
+  // as set, 14 ms with a 1024 map, 34 ms with 4 samples as well
+  // (tools/bench/results/render.txt). Shadows are off: at 1024 the floor of
+  // a 10 m arena shows shadow acne (dotted self-shadowing).
   int perspective_samples = 0;
-  int perspective_shadow_size = 1024;
+  int perspective_shadow_size = 0;
 };
 
 // The image size [px] that shows `arena` (with its walls) at `ppm` pixels

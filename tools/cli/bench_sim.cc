@@ -550,8 +550,8 @@ int BenchSimCommand(const std::vector<std::string>& args, Io& io) {
                 rb.video_preset.c_str(), rb.video_frame_ms, rb.video_period_ms);
   io.out << line;
   if (!rb.video_error.empty()) io.out << "  video: " << rb.video_error << "\n";
-  // The perspective view: without and with shadows (the default, a 1024
-  // map), and with 4 multisamples too.
+  // The perspective view: as set (no shadows, no multisampling), with a
+  // 1024 shadow map, and with 4 multisamples too.
   for (const auto& [samples, shadow] : {std::pair{0, 0}, std::pair{0, 1024}, std::pair{4, 1024}}) {
     const sim::PerspectiveBenchResult pb = sim::BenchPerspective(100, 640, 480, quick ? 10 : 60, samples, shadow);
     std::snprintf(line, sizeof line,
