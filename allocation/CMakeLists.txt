@@ -12,6 +12,7 @@ add_library(coalesce_allocation STATIC
   vig_adams.cc
   csp.cc
   hierarchical.cc
+  task_views_methods.cc
   iq_asymtre.cc
   iq_schemas.cc
   optimal.cc

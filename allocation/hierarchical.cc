@@ -4,6 +4,7 @@
 #include "allocation/hierarchical.h"
 
 #include "allocation/requirements.h"
+#include "allocation/task_views.h"
 
 #include <algorithm>
 #include <cmath>
@@ -41,15 +42,10 @@ std::vector<double> Padded(const std::vector<double>& v, size_t dims) {
 // need at least n in K's count dimension, so that count joins F(T) (for the
 // pruning of Algorithm 1 and for eq. 2), and an effective coalition must
 // also pass the common MeetsTask check of the needs.
+// Ren et al.'s F(T): the task's vector, raised to what its needs ask for
+// (task_views.h, RenRequirement).
 std::vector<double> TaskRequirement(const Problem& problem, const Task& task) {
-  std::vector<double> f = Padded(task.coalition_requires, problem.space.dimensions.size());
-  std::map<std::string, double> counts;
-  for (const Need& n : task.needs) counts[n.kind] += n.count;
-  for (const auto& [kind, count] : counts) {
-    const int k = problem.space.DimensionIndex(kind);
-    if (k >= 0) f[k] = std::max(f[k], count);
-  }
-  return f;
+  return RenRequirement(problem, task);
 }
 
 bool AtLeast(double have, double need) {
@@ -264,7 +260,10 @@ class Searcher {
 HierarchicalParams HierarchicalParams::FromTree(const Tree& params) {
   HierarchicalParams p;
   if (params.is_null()) return p;
-  params.CheckKeys({"sigma1", "sigma2", "max_combinations", "trace_candidates"});
+  params.CheckKeys({"sigma1", "sigma2", "max_combinations", "trace_candidates", "group_size"});
+  if (const Tree* t = params.Find("group_size")) {
+    p.group_size = static_cast<int>(t->AsInt(1, 1000000));
+  }
   if (const Tree* t = params.Find("sigma1")) {
     p.sigma1 = t->AsNumber();
     if (p.sigma1 < 0) throw InputError(ParamPath(*t, "sigma1"), "a number >= 0", t->Describe());
@@ -291,8 +290,9 @@ HierarchicalParams HierarchicalParams::FromTree(const Tree& params) {
 
 std::vector<ParamSpec> HierarchicalParamSpecs() {
   return {
-      {"sigma1", "number", "0.5", ">= 0",
-       "eq. 5: lowest matching degree a winning coalition may have (section IV: 0.5)"},
+      {"sigma1", "number", "0", ">= 0",
+       "eq. 5: lowest matching degree a winning coalition may have (section IV: 0.5, which "
+       "excludes an exact match, degree 0; the general default admits it)"},
       {"sigma2", "number", "1.5", ">= sigma1",
        "eq. 5: highest matching degree a winning coalition may have; coalitions with much "
        "more than the task needs are excluded (section IV: 1.5)"},
@@ -301,6 +301,9 @@ std::vector<ParamSpec> HierarchicalParamSpecs() {
        "manager's combinations are never candidates (counted in stats.extra.com_truncated)"},
       {"trace_candidates", "integer", "200", ">= 0",
        "per task, how many candidates get their own eq. 5 trace entry"},
+      {"group_size", "integer", "6", "[1, 1000000]",
+       "when no robot has a group: spatial groups of at most this many robots (median "
+       "bisection of the poses) are the bottom managers under one top manager"},
   };
 }
 
@@ -397,11 +400,78 @@ std::vector<bool> HierarchicalCoalition::ScreenRobots(const Problem& problem, co
 
 HierarchicalCoalition::ManagerTree HierarchicalCoalition::BuildManagerTree(
     const Problem& problem) {
+  std::vector<std::vector<std::string>> paths;
+  for (const Robot& r : problem.robots) paths.push_back(r.group);
+  return TreeFromPaths(paths);
+}
+
+HierarchicalCoalition::ManagerTree HierarchicalCoalition::BuildManagerTree(
+    const Problem& problem, int default_group_size) {
+  bool grouped = false;
+  for (const Robot& r : problem.robots) grouped |= !r.group.empty();
+  if (grouped || default_group_size <= 0 ||
+      static_cast<int>(problem.robots.size()) <= default_group_size) {
+    return BuildManagerTree(problem);
+  }
+  return TreeFromPaths(SpatialGroups(problem, default_group_size));
+}
+
+namespace {
+
+// BuildManagerTree(problem, size)'s spatial groups as one-name paths.
+void Bisect(const Problem& problem, std::vector<int> robots, int size,
+            std::vector<std::vector<int>>& parts) {
+  if (static_cast<int>(robots.size()) <= size) {
+    parts.push_back(std::move(robots));
+    return;
+  }
+  double lo_x = 1e300, hi_x = -1e300, lo_y = 1e300, hi_y = -1e300;
+  for (int r : robots) {
+    const Position& p = *problem.robots[r].pose;
+    lo_x = std::min(lo_x, p.x);
+    hi_x = std::max(hi_x, p.x);
+    lo_y = std::min(lo_y, p.y);
+    hi_y = std::max(hi_y, p.y);
+  }
+  const bool along_x = hi_x - lo_x >= hi_y - lo_y;
+  std::stable_sort(robots.begin(), robots.end(), [&](int a, int b) {
+    const Position& pa = *problem.robots[a].pose;
+    const Position& pb = *problem.robots[b].pose;
+    return along_x ? pa.x < pb.x : pa.y < pb.y;
+  });
+  const auto mid = robots.begin() + static_cast<long>((robots.size() + 1) / 2);
+  Bisect(problem, std::vector<int>(robots.begin(), mid), size, parts);
+  Bisect(problem, std::vector<int>(mid, robots.end()), size, parts);
+}
+
+}  // namespace
+
+std::vector<std::vector<std::string>> HierarchicalCoalition::SpatialGroups(const Problem& problem,
+                                                                          int size) {
+  std::vector<int> placed, unplaced;
+  for (int r = 0; r < static_cast<int>(problem.robots.size()); ++r) {
+    (problem.robots[r].pose ? placed : unplaced).push_back(r);
+  }
+  std::vector<std::vector<int>> parts;
+  if (!placed.empty()) Bisect(problem, placed, size, parts);
+  for (size_t i = 0; i < unplaced.size(); i += static_cast<size_t>(size)) {
+    parts.emplace_back(unplaced.begin() + static_cast<long>(i),
+                       unplaced.begin() + static_cast<long>(std::min(unplaced.size(), i + size)));
+  }
+  std::vector<std::vector<std::string>> paths(problem.robots.size());
+  for (size_t g = 0; g < parts.size(); ++g) {
+    for (int r : parts[g]) paths[r] = {"g" + std::to_string(g + 1)};
+  }
+  return paths;
+}
+
+HierarchicalCoalition::ManagerTree HierarchicalCoalition::TreeFromPaths(
+    const std::vector<std::vector<std::string>>& paths) {
   ManagerTree tree;
-  const size_t n = problem.robots.size();
-  size_t depth = n == 0 ? 0 : problem.robots[0].group.size();
+  const size_t n = paths.size();
+  size_t depth = n == 0 ? 0 : paths[0].size();
   for (size_t r = 0; r < n; ++r) {
-    const auto& g = problem.robots[r].group;
+    const auto& g = paths[r];
     if (g.size() != depth) {
       throw InputError("robots[" + std::to_string(r) + "].group",
                        "a manager path of " + std::to_string(depth) + " names (as robots[0]'s)",
@@ -410,10 +480,10 @@ HierarchicalCoalition::ManagerTree HierarchicalCoalition::BuildManagerTree(
   }
   bool shared_top = depth > 0;
   for (size_t r = 1; r < n && shared_top; ++r) {
-    shared_top = problem.robots[r].group[0] == problem.robots[0].group[0];
+    shared_top = paths[r][0] == paths[0][0];
   }
   Manager top;
-  top.name = shared_top ? problem.robots[0].group[0] : "(top)";
+  top.name = shared_top ? paths[0][0] : "(top)";
   top.layer = 1;
   tree.managers.push_back(top);
   // A manager is the path prefix that leads to it; std::map only looks nodes
@@ -421,7 +491,7 @@ HierarchicalCoalition::ManagerTree HierarchicalCoalition::BuildManagerTree(
   std::map<std::vector<std::string>, int> index;
   const size_t first = shared_top ? 1 : 0;
   for (size_t r = 0; r < n; ++r) {
-    const auto& g = problem.robots[r].group;
+    const auto& g = paths[r];
     int parent = 0;
     std::vector<std::string> prefix;
     for (size_t d = first; d < depth; ++d) {
@@ -590,6 +660,10 @@ int HierarchicalCoalition::SelectOptimalCoalition(
 // ---------------------------------------------------------------- allocate
 
 Result HierarchicalCoalition::Allocate(const Problem& problem, const Tree& params) const {
+  // Tasks with roles are read in their device form (task_views.h).
+  if (HasRoleTasks(problem)) {
+    return Allocate(WithDeviceViews(problem), HierarchicalParams::FromTree(params));
+  }
   return Allocate(problem, HierarchicalParams::FromTree(params));
 }
 
@@ -605,7 +679,7 @@ Result HierarchicalCoalition::Allocate(const Problem& problem,
   }
   Result result;
   result.method = "hierarchical";
-  ManagerTree tree = BuildManagerTree(problem);
+  ManagerTree tree = BuildManagerTree(problem, params.group_size);
   std::vector<double> f_max, f_min;
   ResourceRange(problem, f_max, f_min);
   std::vector<bool> busy(problem.robots.size());

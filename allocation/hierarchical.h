@@ -29,9 +29,16 @@ namespace coalesce::allocation {
 // The method's parameters (allocation.params), with the paper's defaults.
 struct HierarchicalParams {
   // Eq. 5: only coalitions with sigma1 <= |F(T), F(A_T)| <= sigma2 may win.
-  // Section IV uses sigma1 = 0.5 and sigma2 = 1.5.
-  double sigma1 = 0.5;
+  // Section IV uses sigma1 = 0.5 and sigma2 = 1.5 (the paper's files state
+  // them). The general default sigma1 = 0 admits an exact match (degree 0),
+  // which the paper's 0.5 excludes: with it, a team that has just what a task
+  // needs would never be allocated.
+  double sigma1 = 0;
   double sigma2 = 1.5;
+  // The default manager structure when no robot has a group path (section
+  // II's layers are the scenario's to give): spatial groups of at most
+  // `group_size` robots under one top manager (BuildManagerTree).
+  int group_size = 6;
   // The most robot combinations one Com(Omega_rl, M) call of Algorithm 1 may
   // enumerate (the paper enumerates all 2^n - 1). When a manager has more,
   // enumeration stops after this many in lexicographic order: coalitions past
@@ -148,6 +155,18 @@ class HierarchicalCoalition : public Method {
   // holds all robots (N = 2). Paths of different lengths throw InputError
   // ("robots[i].group").
   static ManagerTree BuildManagerTree(const Problem& problem);
+  // The same, except that when every path is empty and the team has more
+  // than `default_group_size` robots (> 0), the robots are split into
+  // spatial groups first: the set is halved at the median of its longer
+  // extent (x or y of the poses; robots without a pose come last, in index
+  // order) until each part has at most default_group_size robots; the parts,
+  // named g1, g2, ... in that order, are the bottom managers under a virtual
+  // top manager "(top)" (N = 3).
+  static ManagerTree BuildManagerTree(const Problem& problem, int default_group_size);
+  // The spatial groups above, as one-name group paths per robot.
+  static std::vector<std::vector<std::string>> SpatialGroups(const Problem& problem, int size);
+  // BuildManagerTree over explicit paths (one per robot).
+  static ManagerTree TreeFromPaths(const std::vector<std::vector<std::string>>& paths);
 
   // Eq. 4 for the bottom managers (their qualified robots only) and eq. 3
   // bottom-up for the others, each dimension with its combine rule.

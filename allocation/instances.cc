@@ -1,6 +1,7 @@
 #include "allocation/instances.h"
 
 #include <cmath>
+#include <map>
 #include <memory>
 #include <numbers>
 #include <string>
@@ -79,6 +80,81 @@ void AssignGroups(const InstanceOptions& o, Rng& rng, std::vector<Robot>& robots
   }
 }
 
+InfoNeed Info(const char* what, std::vector<std::string> sources, bool via = false) {
+  return InfoNeed{what, std::move(sources), via};
+}
+
+// One task of a built-in type, with the role counts drawn: the role tables
+// of behaviors/ (box_push pushers, navigate leader and followers, forage
+// foragers, sentry guards, find_entity seeker).
+void DrawRoles(Rng& rng, Task& t) {
+  const std::vector<std::string> sees = {"fiducial", "camera", "laser"};
+  const std::vector<std::string> pose = {"gps", "odometry"};
+  switch (rng.Int(0, 4)) {
+    case 0: {
+      t.type = "box_push";
+      Role pusher{"pusher", rng.Int(1, 3), {Need{"", "bumper", 1, {}, 1}}, {}};
+      if (rng.Chance(0.5)) pusher.needs[0].min["push"] = Round1(rng.Real(4, 10));
+      pusher.info = {Info("target_pose", sees), Info("own_pose", pose)};
+      t.roles = {pusher};
+      break;
+    }
+    case 1:
+      t.type = "navigate";
+      t.roles = {Role{"leader", 1, {}, {Info("own_pose", pose)}},
+                 Role{"follower", rng.Int(0, 2), {}, {Info("own_pose", pose, true)}}};
+      if (t.roles[1].count == 0) t.roles.pop_back();
+      break;
+    case 2:
+      t.type = "forage";
+      t.roles = {Role{"forager", rng.Int(1, 2), {}, {Info("entity_pose", {"camera"}),
+                                                      Info("own_pose", pose)}}};
+      break;
+    case 3:
+      t.type = "sentry";
+      t.roles = {Role{"guard", rng.Int(1, 2), {}, {Info("entity_pose", {"laser", "camera", "fiducial"}),
+                                                    Info("own_pose", pose)}}};
+      break;
+    default:
+      t.type = "find_entity";
+      t.roles = {Role{"seeker", 1, {}, {Info("entity_pose", sees), Info("own_pose", pose)}}};
+  }
+}
+
+// The needs DeriveNeedsFromRoles gives (task_views.h): one slot per device
+// of each role instance, `same` within an instance, `different` over the
+// first slots of the instances.
+void NeedsFromRoles(Task& t) {
+  std::vector<std::string> firsts;
+  for (const Role& role : t.roles) {
+    int devices = 0;
+    for (const Need& n : role.needs) devices += n.count;
+    for (int i = 1; i <= role.count; ++i) {
+      const std::string base = role.name + std::to_string(i);
+      std::vector<std::string> slots;
+      std::map<std::string, int> per_kind;
+      for (const Need& n : role.needs) {
+        for (int c = 0; c < n.count; ++c) {
+          Need slot = n;
+          slot.count = 1;
+          slot.slot = devices == 1 ? base : base + "." + n.kind + std::to_string(++per_kind[n.kind]);
+          slots.push_back(slot.slot);
+          t.needs.push_back(slot);
+        }
+      }
+      if (slots.size() >= 2) t.constraints.push_back({Constraint::Kind::kSame, slots});
+      if (!slots.empty()) firsts.push_back(slots.front());
+    }
+  }
+  if (firsts.size() >= 2) t.constraints.push_back({Constraint::Kind::kDifferent, firsts});
+}
+
+int RoleInstances(const Task& t) {
+  int n = 0;
+  for (const Role& r : t.roles) n += r.count;
+  return n;
+}
+
 }  // namespace
 
 Problem RandomInstance(const InstanceOptions& o, std::uint64_t seed) {
@@ -92,6 +168,10 @@ Problem RandomInstance(const InstanceOptions& o, std::uint64_t seed) {
         kind.attributes.push_back({k.attrs[a].first, k.ranges[a].second, k.attrs[a].second});
       }
       p.space.kinds.push_back(kind);
+    }
+    if (o.roles) {
+      p.space.kinds.push_back({"odometry", 6, {}});
+      p.space.kinds.push_back({"comm", 6, {{"range", 20, Combine::kMax}}});
     }
   } else {
     p.space.dimensions = {{"lift", Combine::kSum, 10},
@@ -148,6 +228,12 @@ Problem RandomInstance(const InstanceOptions& o, std::uint64_t seed) {
         r.type = "type" + std::to_string(k + 1);
         r.devices = catalogue[k];
       }
+      if (o.roles) {
+        // Their own stream, so the device draws stay those of roles = false.
+        Rng extras(seed ^ (0x0D0E7ULL + 977ULL * static_cast<std::uint64_t>(i)));
+        if (extras.Chance(0.6)) r.devices.push_back({"odometry", "odometry_1", {}});
+        if (extras.Chance(0.5)) r.devices.push_back({"comm", "comm_1", {{"range", 10}}});
+      }
       DeriveRobotResources(p.space, r);
     } else {
       r.type = "plain";
@@ -165,7 +251,10 @@ Problem RandomInstance(const InstanceOptions& o, std::uint64_t seed) {
     t.value = rng.Int(1, 10) * 10;
     t.priority = rng.Int(0, 2);
     t.place = Position{Round1(rng.Real(0, o.arena)), Round1(rng.Real(0, o.arena)), 0};
-    if (o.device_form) {
+    if (o.device_form && o.roles) {
+      DrawRoles(rng, t);
+      NeedsFromRoles(t);
+    } else if (o.device_form) {
       const int n_needs = rng.Int(1, 3);
       std::vector<std::string> slot_names;
       for (int k = 0; k < n_needs; ++k) {
@@ -210,6 +299,7 @@ Problem RandomInstance(const InstanceOptions& o, std::uint64_t seed) {
       if (p.space.dimensions[d].combine == Combine::kMax) t.robot_requires[d] = 1;
     }
     if (rng.Chance(0.3)) t.max_size = rng.Int(2, 4);
+    if (t.max_size > 0 && t.max_size < RoleInstances(t)) t.max_size = RoleInstances(t);
     p.tasks.push_back(t);
   }
   p.visibility = std::make_shared<GeometricVisibility>(p.robots);

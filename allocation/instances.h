@@ -28,6 +28,13 @@ struct InstanceOptions {
   // them (a team built from a catalogue, the setting of Vig and Adams's class
   // reduction, section IV-D). Device form only.
   int robot_types = 0;
+  // Tasks declared by roles, as the built-in task types declare them
+  // (box_push, forage, sentry, find_entity, navigate; task_views.h), with the
+  // device needs, CSP slots and constraints DeriveNeedsFromRoles gives them,
+  // instead of random needs; robots also carry odometry and comm devices at
+  // random. Every method reads such an instance (its own view of the roles).
+  // Device form only; false draws exactly what it always did.
+  bool roles = false;
 };
 
 // A validated problem with a GeometricVisibility from the generated poses.

@@ -1,7 +1,11 @@
 #include "allocation/iq_asymtre.h"
 
+#include "allocation/requirements.h"
+#include "allocation/task_views.h"
+
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <limits>
 #include <memory>
 #include <numbers>
@@ -236,6 +240,34 @@ std::optional<Sighting> IqPoseVisibility::Sees(int observer, int device, int tar
 
 namespace {
 
+// The schemas of a role's own pose (Zhang and Parker's navigation library,
+// section IV): F_G(self)@self from a PS on each listed source kind that
+// provides global position (gps, odometry), or from a teammate X through
+// F_G(self) <= F_G(X) + F_R(self, X) with X's fiducial, camera or laser EPS
+// and a CS. The paper's own library has gps only and no laser EPS; the role
+// library is used for tasks with roles only, so the papers' files see the
+// paper's library.
+SchemaLibrary RoleLibrary(const SchemaCosts& costs, const std::vector<std::string>& sources) {
+  SchemaLibrary nav = SchemaLibrary::Navigation(costs);
+  SchemaLibrary lib;
+  const auto listed = [&](const std::string& kind) {
+    return std::find(sources.begin(), sources.end(), kind) != sources.end();
+  };
+  for (const Schema& schema : nav.schemas) {
+    if (schema.name == "PS:gps-localization" && !listed("gps")) continue;
+    lib.schemas.push_back(schema);
+  }
+  if (listed("odometry")) {
+    lib.schemas.push_back(Schema{"PS:odometry-localization", SchemaKind::kPerceptual, "odometry", {},
+                              InformationInstance{"F_G", {"s"}, "s"}, "",
+                              costs.sensor + costs.perceptual});
+  }
+  lib.schemas.push_back(Schema{"EPS:laser", SchemaKind::kPerceptual, "laser", {},
+                            InformationInstance{"F_R", {"X", "s"}, "s"}, "X",
+                            costs.sensor + costs.perceptual});
+  return lib;
+}
+
 // Everything one allocation call derives once from the problem and params.
 struct Context {
   const Problem& problem;
@@ -247,6 +279,15 @@ struct Context {
   std::vector<int> solution_of;                 // task -> index into solutions (-1: none)
   std::vector<PotentialSolutions> solutions;
   std::vector<std::string> unsupported;         // task -> reason when no solution space
+  // Tasks with roles and no motor schemas: one executor per role instance
+  // (task_views.h, IqExecutorViews), its own pose from the role library of
+  // its sources (RoleLibrary).
+  std::vector<std::vector<IqExecutorView>> executors;  // task -> views (empty: schema task)
+  struct RoleSchemas {
+    SchemaLibrary library;
+    PotentialSolutions solutions;
+  };
+  std::map<std::vector<std::string>, RoleSchemas> role_schemas;  // own-pose sources -> schemas
 
   Context(const Problem& p, const IqAsymtreConfig& c, const Visibility* given) : problem(p), config(c) {
     if (given != nullptr) {
@@ -264,6 +305,18 @@ struct Context {
       unsupported.push_back("");
       solution_of.push_back(-1);
       const std::vector<std::string>& ms = specs.back().motor_schemas;
+      executors.push_back({});
+      if (ms.empty() && !p.tasks[t].roles.empty()) {
+        executors.back() = IqExecutorViews(p.tasks[t]);
+        for (const IqExecutorView& v : executors.back()) {
+          if (v.own_pose_sources.empty() || role_schemas.count(v.own_pose_sources)) continue;
+          RoleSchemas rs{RoleLibrary(c.costs, v.own_pose_sources), {}};
+          rs.solutions = ExtractPotentialSolutions(rs.library,
+                                                   BuildSolutionSpace(rs.library, {"go_to_goal"}));
+          role_schemas.emplace(v.own_pose_sources, std::move(rs));
+        }
+        continue;
+      }
       if (ms.empty()) {
         unsupported.back() = "task type '" + p.tasks[t].type + "' names no motor schemas";
         continue;
@@ -278,6 +331,82 @@ struct Context {
     }
   }
 };
+
+// One role task's bid (section III-B, Algorithm 2, for several executors):
+// the role instances in order, each taking the free robot whose own
+// executable solution (its own-pose chain from InstantiateOnRobots, plus an
+// EPS for every other information need, which the executor perceives
+// itself: the box, pucks or intruder are not robots, so no visibility query
+// applies) has the lowest expected cost; ties go to the lower index. The
+// coalition is the union of the executors and their chains; its cost is the
+// sum, its quality the product, and it must pass the common check
+// (requirements.h: the task's needs, vectors, max_size).
+struct RoleBid {
+  std::string why;                     // "" when the coalition was formed
+  InstantiatedSolution solution;       // chain: the executors, in instance order
+  std::map<std::string, int> slots;    // "<role><i>" -> executor
+};
+
+RoleBid BidForRoles(const Context& ctx, int t, const std::vector<bool>& taken, long long& states) {
+  const Problem& p = ctx.problem;
+  const IqAsymtreConfig& cfg = ctx.config;
+  const double gamma = ctx.specs[t].gamma;
+  RoleBid bid;
+  bid.solution.quality = 1;
+  std::vector<bool> used = taken;
+  for (const IqExecutorView& v : ctx.executors[t]) {
+    const double perceive =
+        static_cast<double>(v.perceived.size()) * (cfg.costs.sensor + cfg.costs.perceptual);
+    double best = kInf;
+    InstantiatedSolution chosen;
+    std::string shortfall;
+    for (int e = 0; e < static_cast<int>(p.robots.size()); ++e) {
+      if (used[e]) continue;
+      const std::string why = IqExecutorShortfall(p.robots[e], v);
+      if (!why.empty()) {
+        if (shortfall.empty()) shortfall = p.robots[e].id + ": " + why;
+        continue;
+      }
+      std::vector<InstantiatedSolution> options;
+      if (v.own_pose_sources.empty()) {
+        options.push_back({{e}, {e}, {}, cfg.costs.motor, 1});
+      } else {
+        const Context::RoleSchemas& rs = ctx.role_schemas.at(v.own_pose_sources);
+        const int k = v.own_pose_via_teammate ? cfg.k : 1;
+        const Instantiation inst = InstantiateOnRobots(rs.library, rs.solutions, p, *ctx.visibility,
+                                                       cfg.model, e, used, gamma,
+                                                       {k, cfg.max_states, p.tasks[t].value});
+        states += inst.states;
+        options = inst.solutions;
+        if (options.empty() && shortfall.empty()) shortfall = p.robots[e].id + ": no own pose";
+      }
+      for (InstantiatedSolution& o : options) {
+        o.cost += perceive;
+        const double ex = ExpectedCost(o.cost, o.quality, gamma);
+        if (ex < best) {
+          best = ex;
+          chosen = o;
+        }
+      }
+    }
+    const std::string name = v.role + std::to_string(v.instance);
+    if (best == kInf) {
+      bid.why = "no free robot can execute role " + name +
+                (shortfall.empty() ? "" : " (first refusal " + shortfall + ")");
+      return bid;
+    }
+    for (int r : chosen.robots) used[r] = true;
+    bid.slots[name] = chosen.chain.front();
+    bid.solution.chain.push_back(chosen.chain.front());
+    bid.solution.robots.insert(bid.solution.robots.end(), chosen.robots.begin(), chosen.robots.end());
+    bid.solution.cost += chosen.cost;
+    bid.solution.quality *= chosen.quality;
+  }
+  std::sort(bid.solution.robots.begin(), bid.solution.robots.end());
+  std::string why;
+  if (!MeetsTask(p, t, bid.solution.robots, &why)) bid.why = "the role coalition fails the task: " + why;
+  return bid;
+}
 
 CoalitionCounts Count(const Context& ctx, int k) {
   CoalitionCounts counts;
@@ -413,7 +542,9 @@ Result IqAsymtre::Allocate(const Problem& problem, const Tree& params) const {
     int executor;
     InstantiatedSolution solution;
     double expected;
+    std::map<std::string, int> roles;  // role tasks: "<role><i>" -> executor
   };
+  std::vector<std::string> role_reason(n_tasks);
   bool truncated = false;
   int round = 0;
   // Algorithm 1, Easy Auction: announce the tasks whose preconditions hold;
@@ -433,6 +564,35 @@ Result IqAsymtre::Allocate(const Problem& problem, const Tree& params) const {
     std::vector<int> executable_count(n_tasks, 0);
     for (int t : announce) {
       result.stats.messages += free_count();
+      if (!ctx.executors[t].empty()) {
+        long long states = 0;
+        RoleBid rb = BidForRoles(ctx, t, taken, states);
+        result.stats.generated += states;
+        if (!rb.why.empty()) {
+          role_reason[t] = rb.why;
+          result.trace.push_back({"Algorithm 2: Easy Auction bid", t, {}, "dropped", rb.why, 0});
+          continue;
+        }
+        ++result.stats.evaluated;
+        ++result.stats.executable;
+        ++executable_count[t];
+        const double expected = ExpectedCost(rb.solution.cost, rb.solution.quality, ctx.specs[t].gamma);
+        lowest[t] = std::min(lowest[t], expected);
+        const bool beneficial = expected <= p.tasks[t].value;
+        std::string roles;
+        for (const auto& [slot, r] : rb.slots) roles += (roles.empty() ? "" : ", ") + slot + " " + p.robots[r].id;
+        result.trace.push_back({"Algorithm 2: Easy Auction bid", t, rb.solution.robots,
+                                beneficial ? "submitted" : "dropped",
+                                "roles " + roles + ": quality " + Fmt(rb.solution.quality) +
+                                    ", cost " + Fmt(rb.solution.cost) + ", expected cost " +
+                                    Fmt(expected) + (beneficial ? " <= reward " : " > reward ") +
+                                    Fmt(p.tasks[t].value),
+                                expected});
+        if (!beneficial) continue;
+        ++result.stats.messages;
+        bids.push_back({t, rb.solution.chain.front(), rb.solution, expected, rb.slots});
+        continue;
+      }
       const PotentialSolutions& sol = ctx.solutions[ctx.solution_of[t]];
       int traced = 0;
       for (int e : ctx.specs[t].executors) {
@@ -460,7 +620,7 @@ Result IqAsymtre::Allocate(const Problem& problem, const Tree& params) const {
           }
           if (!beneficial) continue;
           ++result.stats.messages;
-          bids.push_back({t, e, s, expected});
+          bids.push_back({t, e, s, expected, {}});
         }
       }
     }
@@ -493,8 +653,15 @@ Result IqAsymtre::Allocate(const Problem& problem, const Tree& params) const {
       a.robots = b.solution.robots;
       a.score = b.solution.quality;
       a.score_name = "coalition_quality";
-      a.leader = b.solution.chain.back();
-      a.chain = b.solution.chain;
+      if (b.roles.empty()) {
+        a.leader = b.solution.chain.back();
+        a.chain = b.solution.chain;
+      } else {
+        // Several executors: no single chain; each role instance's robot.
+        a.leader = b.executor;
+        a.slots = b.roles;
+        a.details["executors"] = static_cast<double>(b.roles.size());
+      }
       a.details["expected_cost"] = b.expected;
       a.details["cost"] = b.solution.cost;
       a.details["reward"] = p.tasks[b.task].value;
@@ -503,8 +670,12 @@ Result IqAsymtre::Allocate(const Problem& problem, const Tree& params) const {
       a.details["awarded_at"] = at;
       std::string chain;
       for (int r : b.solution.chain) chain += (chain.empty() ? "" : " <- ") + p.robots[r].id;
+      if (!b.roles.empty()) {
+        chain.clear();
+        for (const auto& [slot, r] : b.roles) chain += (chain.empty() ? "" : ", ") + slot + " " + p.robots[r].id;
+      }
       result.trace.push_back({"Algorithm 1: Easy Auction award", b.task, a.robots, "selected",
-                              "chain " + chain + ", expected cost " + Fmt(b.expected) +
+                              (b.roles.empty() ? "chain " : "roles ") + chain + ", expected cost " + Fmt(b.expected) +
                                   ", quality " + Fmt(b.solution.quality),
                               b.expected});
       result.assignments.push_back(std::move(a));
@@ -514,7 +685,7 @@ Result IqAsymtre::Allocate(const Problem& problem, const Tree& params) const {
       // No bid, or none beneficial: the task moves to the announced list.
       announced[t] = true;
       if (executable_count[t] == 0) {
-        reason[t] = "no executable coalition";
+        reason[t] = role_reason[t].empty() ? "no executable coalition" : role_reason[t];
       } else {
         reason[t] = "no beneficial bid: lowest expected cost " + Fmt(lowest[t]) + " > reward " +
                     Fmt(p.tasks[t].value);
@@ -552,6 +723,10 @@ Result IqAsymtre::Allocate(const Problem& problem, const Tree& params) const {
     const double at = p.time + (round + 1) * cfg.bid_wait;
     for (int t : order) {
       if (assigned[t] || !announced[t]) continue;
+      // Role tasks: the executors perceive their task's entity themselves;
+      // an information task (find-entity) is planned for one executor's
+      // own-pose link only, which the Easy phase already searched.
+      if (!ctx.executors[t].empty()) continue;
       result.stats.messages += free_count();
       const PotentialSolutions& sol = ctx.solutions[ctx.solution_of[t]];
       double motor = 0;

@@ -12,8 +12,12 @@
 // Task params (strict): robot (id of the robot that runs the motor schemas;
 // absent: any free robot may), goal ([x, y] m, carried for the behavior),
 // motor_schemas (list of go_to_goal | localize; default navigate ->
-// [go_to_goal], localize -> [localize]; other types without motor_schemas
-// are left unassigned).
+// [go_to_goal], localize -> [localize]). A task of another type with roles
+// (Task::roles) has one executor per role instance, whose motor schema needs
+// the role's information (task_views.h, IqExecutorViews): its coalition is
+// the executors and their own-pose chains, bid as one in the Easy auction
+// (allocation/README.md, "One task, every method"). Other tasks without
+// motor schemas are left unassigned.
 #ifndef COALESCE_ALLOCATION_IQ_ASYMTRE_H_
 #define COALESCE_ALLOCATION_IQ_ASYMTRE_H_
 

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <charconv>
 #include <limits>
 #include <map>
@@ -15,6 +16,8 @@
 #include <vector>
 
 #include "allocation/method.h"
+#include "allocation/requirements.h"
+#include "allocation/task_views.h"
 
 namespace coalesce::allocation {
 namespace {
@@ -66,21 +69,36 @@ std::vector<int> RarityOrder(const ResourceSpace& space) {
   return order;
 }
 
-// Why the method cannot serve a task it was given; "" when it can. Chen et
-// al. model devices only: plain resource vectors and locational constraints
-// are outside the model, so such a task is reported unassigned rather than
-// given a coalition that might not meet it.
-std::string UnsupportedReason(const Task& task) {
-  if (!task.constraints.empty()) {
-    return "leader-follower does not model locational constraints (Vig and Adams)";
-  }
+// Whether the task asks for more than Chen et al.'s model expresses (device
+// counts and attribute minimums, eq. 8): locational constraints (Vig and
+// Adams) or a coalition resource vector. Such a task's candidate coalitions
+// also go through the common check (requirements.h), which refines or drops
+// them; robot-level requirements are applied before A.1 (RobotLevelUnfit).
+bool NeedsCommonCheck(const Task& task) {
+  if (!task.constraints.empty()) return true;
   for (double v : task.coalition_requires) {
-    if (v != 0) return "leader-follower models device needs only, not coalition resource vectors";
+    if (v != 0) return true;
   }
-  for (double v : task.robot_requires) {
-    if (v != 0) return "leader-follower models device needs only, not robot-level requirements";
+  return false;
+}
+
+// Robots below the task's robot-level requirement (Ren et al.'s F~_T(R)),
+// which no coalition of the task may contain: outside Chen et al.'s model, so
+// they are taken out of the pool before A.1 and traced.
+std::vector<int> RobotLevelUnfit(const Problem& problem, const Task& task,
+                                 const std::vector<int>& available) {
+  std::vector<int> unfit;
+  for (int r : available) {
+    const std::vector<double>& have = problem.robots[r].resources;
+    for (size_t d = 0; d < task.robot_requires.size(); ++d) {
+      const double need = task.robot_requires[d];
+      if (need > 0 && (d >= have.size() || have[d] < need)) {
+        unfit.push_back(r);
+        break;
+      }
+    }
   }
-  return "";
+  return unfit;
 }
 
 std::vector<int> AvailableRobots(const Problem& problem, const std::vector<bool>& taken) {
@@ -685,19 +703,27 @@ Result OnlineLoop(const Problem& problem, ServeTask serve) {
   std::vector<RobotProfile> profiles(problem.robots.size());
   for (int t : TaskOrder(problem)) {
     const Task& task = problem.tasks[t];
-    const std::string unsupported = UnsupportedReason(task);
-    if (!unsupported.empty()) {
-      result.unassigned.push_back({t, unsupported});
-      continue;
-    }
     const TaskConstraints constraints = BuildTaskConstraints(problem, t);
     if (constraints.needs.empty()) {
       result.unassigned.push_back({t, "task has no device needs, so no key resource (A.1)"});
       continue;
     }
-    const std::vector<int> available = AvailableRobots(problem, taken);
+    std::vector<int> available = AvailableRobots(problem, taken);
+    const std::vector<int> unfit = RobotLevelUnfit(problem, task, available);
+    if (!unfit.empty()) {
+      result.trace.push_back({"robot_requires", t, unfit, "dropped",
+                              "below the task's robot-level requirement (outside eq. 8; "
+                              "common check)", 0});
+      std::vector<int> kept;
+      std::set_difference(available.begin(), available.end(), unfit.begin(), unfit.end(),
+                          std::back_inserter(kept));
+      available = std::move(kept);
+    }
+    std::optional<TaskChecker> checker;
+    if (NeedsCommonCheck(task)) checker.emplace(problem, t);
     devices.Profile(problem.space, constraints, profiles);
-    std::optional<Assignment> a = serve(t, constraints, available, profiles, result);
+    std::optional<Assignment> a =
+        serve(t, constraints, available, profiles, checker ? &*checker : nullptr, result);
     if (!a) continue;
     for (int r : a->robots) taken[r] = true;
     result.assignments.push_back(std::move(*a));
@@ -729,6 +755,63 @@ void TraceNomination(const Problem& problem, int t, const TaskConstraints& const
   }
 }
 
+// The common check (requirements.h) on a submitted coalition of a task that
+// asks for more than eq. 8 (NeedsCommonCheck). A coalition that fails it is
+// refined: the other members of its preliminary coalition join in
+// decreasing eq. 11 utility (lower index on ties) until it passes, within
+// max_size; then each one that joined is taken out again if the coalition
+// passes without it. False: dropped, with MeetsTask's reason in `why`; true
+// with a non-empty `why`: refined, `why` names who joined.
+bool RefineForCommonCheck(const Problem& problem, int t, const TaskChecker& checker,
+                          const PreliminaryCoalition& c, const std::vector<RobotProfile>& profiles,
+                          SubmittedCoalition& sc, std::string& why) {
+  why.clear();
+  std::vector<int> robots = sc.Robots();
+  if (checker.Meets(robots)) return true;
+  std::vector<int> pool;
+  for (int f : c.followers) {
+    if (!std::binary_search(robots.begin(), robots.end(), f)) pool.push_back(f);
+  }
+  std::sort(pool.begin(), pool.end());
+  std::stable_sort(pool.begin(), pool.end(),
+                   [&](int a, int b) { return profiles[a].suffix[0] > profiles[b].suffix[0]; });
+  const int max_size = problem.tasks[t].max_size;
+  std::vector<int> added;
+  bool ok = false;
+  for (int r : pool) {
+    if (max_size > 0 && static_cast<int>(robots.size()) >= max_size) break;
+    robots.insert(std::upper_bound(robots.begin(), robots.end(), r), r);
+    added.push_back(r);
+    if (checker.Meets(robots)) {
+      ok = true;
+      break;
+    }
+  }
+  if (!ok) {
+    MeetsTask(problem, t, sc.Robots(), &why);
+    why = "fails the task's common check (" + why + ") and its preliminary coalition cannot mend it";
+    return false;
+  }
+  std::vector<int> kept;
+  for (int r : added) {
+    std::vector<int> without;
+    std::remove_copy(robots.begin(), robots.end(), std::back_inserter(without), r);
+    if (checker.Meets(without)) {
+      robots = std::move(without);
+    } else {
+      kept.push_back(r);
+    }
+  }
+  why = "common check: joined";
+  for (int r : kept) {
+    sc.followers.push_back(r);
+    sc.gains.push_back(profiles[r].suffix[0]);
+    sc.utility += profiles[r].suffix[0];
+    why += " " + problem.robots[r].id;
+  }
+  return true;
+}
+
 }  // namespace
 
 Result AllocateLeaderFollower(const Problem& problem, const LeaderFollowerParams& params) {
@@ -739,6 +822,7 @@ Result AllocateLeaderFollower(const Problem& problem, const LeaderFollowerParams
   return OnlineLoop(problem, [&](int t, const TaskConstraints& constraints,
                                  const std::vector<int>& available,
                                  const std::vector<RobotProfile>& profiles,
+                                 const TaskChecker* checker,
                                  Result& result) -> std::optional<Assignment> {
     const Task& task = problem.tasks[t];
     // The server announces the task to every available robot.
@@ -788,8 +872,13 @@ Result AllocateLeaderFollower(const Problem& problem, const LeaderFollowerParams
           failures[sc.failed_need] += 1;
           continue;
         }
+        if (task.max_size > 0 && static_cast<int>(sc.Robots().size()) > task.max_size) continue;
+        std::string why;
+        if (checker != nullptr && !RefineForCommonCheck(problem, t, *checker, c, profiles, sc, why)) {
+          failures[-1] += 1;
+          continue;
+        }
         std::vector<int> robots = sc.Robots();
-        if (task.max_size > 0 && static_cast<int>(robots.size()) > task.max_size) continue;
         result.stats.feasible += 1;
         result.stats.messages += 1;  // the leader's bid to the server
         candidates.push_back({sc.leader, std::move(robots), sc.utility});
@@ -812,13 +901,25 @@ Result AllocateLeaderFollower(const Problem& problem, const LeaderFollowerParams
         failures[sc.failed_need] += 1;
         continue;
       }
-      const std::vector<int> robots = sc.Robots();
-      if (task.max_size > 0 && static_cast<int>(robots.size()) > task.max_size) {
-        result.trace.push_back({"B.4", t, robots, "dropped",
+      if (task.max_size > 0 && static_cast<int>(sc.Robots().size()) > task.max_size) {
+        result.trace.push_back({"B.4", t, sc.Robots(), "dropped",
                                 "larger than the task's max_size " + std::to_string(task.max_size),
                                 sc.utility});
         continue;
       }
+      if (checker != nullptr) {
+        std::string why;
+        const bool ok = RefineForCommonCheck(problem, t, *checker, c, profiles, sc, why);
+        if (!ok || !why.empty()) {
+          result.trace.push_back({"common check", t, sc.Robots(), ok ? "refined" : "dropped",
+                                  "SC_" + problem.robots[c.leader].id + " " + why, sc.utility});
+        }
+        if (!ok) {
+          failures[-1] += 1;
+          continue;
+        }
+      }
+      const std::vector<int> robots = sc.Robots();
       result.stats.feasible += 1;
       result.stats.messages += 1;  // the leader's bid to the server
       candidates.push_back({sc.leader, robots, sc.utility});
@@ -837,7 +938,13 @@ Result AllocateLeaderFollower(const Problem& problem, const LeaderFollowerParams
     if (win < 0) {
       std::string reason = "no preliminary coalition submitted (B.3.4):";
       for (const auto& [q, n] : failures) {
+        if (q < 0) continue;
         reason += " " + std::to_string(n) + " lacked useful " + KindName(&problem, constraints.needs[q]);
+      }
+      if (failures.count(-1) > 0) {
+        reason += (failures.size() > 1 ? ";" : "") + std::string(" ") +
+                  std::to_string(failures.at(-1)) +
+                  " failed the task's common check (locational constraints, requires)";
       }
       if (failures.empty()) reason = "no submitted coalition within the task's max_size";
       result.unassigned.push_back({t, reason});
@@ -906,6 +1013,7 @@ Result AllocateExhaustive15(const Problem& problem, const Exhaustive15Params& pa
   return OnlineLoop(problem, [&](int t, const TaskConstraints& constraints,
                                  const std::vector<int>& available,
                                  const std::vector<RobotProfile>& profiles,
+                                 const TaskChecker* checker,
                                  Result& result) -> std::optional<Assignment> {
     const Task& task = problem.tasks[t];
     const std::vector<int> leaders = NominateLeaders(profiles, available);
@@ -947,6 +1055,15 @@ Result AllocateExhaustive15(const Problem& problem, const Exhaustive15Params& pa
       int leader = -1;
       bool feasible = false;
     };
+    long long checked_out = 0;  // met eq. 8 but failed the common check
+    auto trace_checked_out = [&] {
+      if (checked_out == 0) return;
+      result.trace.push_back({"common check", t, {}, "dropped",
+                              std::to_string(checked_out) +
+                                  " coalitions met eq. 8 but failed the task's common check "
+                                  "(locational constraints, requires)",
+                              0});
+    };
     for (int size = 1; size <= max_size; ++size) {
       // Every coalition of this size once, with its best leader: a map keyed
       // by the sorted robot set, so the outcome is independent of which
@@ -961,6 +1078,11 @@ Result AllocateExhaustive15(const Problem& problem, const Exhaustive15Params& pa
           if (fresh) {
             result.stats.generated += 1;
             b.feasible = MeetsConstraints(constraints, profiles, robots);
+            // Beyond eq. 8: the common check drops the coalition.
+            if (b.feasible && checker != nullptr && !checker->Meets(robots)) {
+              b.feasible = false;
+              ++checked_out;
+            }
             if (b.feasible) result.stats.feasible += 1;
           }
           if (!b.feasible) return;
@@ -978,6 +1100,7 @@ Result AllocateExhaustive15(const Problem& problem, const Exhaustive15Params& pa
         if (b.feasible) candidates.push_back({b.leader, robots, b.utility});
       }
       if (candidates.empty()) continue;
+      trace_checked_out();
       const int win = AllocateByPrinciple15(candidates);
       const CoalitionCandidate& c = candidates[win];
       result.trace.push_back({"(15)", t, c.robots, "selected",
@@ -995,9 +1118,13 @@ Result AllocateExhaustive15(const Problem& problem, const Exhaustive15Params& pa
       a.details["smallest_feasible"] = static_cast<double>(candidates.size());
       return a;
     }
+    trace_checked_out();
     result.unassigned.push_back(
         {t, std::string("no coalition of the available robots meets the constraints") +
-                (monitoring ? " with every member within d of a leader" : "")});
+                (monitoring ? " with every member within d of a leader" : "") +
+                (checked_out > 0 ? " (" + std::to_string(checked_out) +
+                                       " met eq. 8 but failed the common check)"
+                                 : "")});
     return std::nullopt;
   });
 }
@@ -1007,6 +1134,9 @@ namespace {
 class LeaderFollowerMethod : public Method {
  public:
   Result Allocate(const Problem& problem, const Tree& params) const override {
+    if (HasRoleTasks(problem)) {
+      return AllocateLeaderFollower(WithDeviceViews(problem), ParseLeaderFollowerParams(params));
+    }
     return AllocateLeaderFollower(problem, ParseLeaderFollowerParams(params));
   }
 };
@@ -1014,6 +1144,9 @@ class LeaderFollowerMethod : public Method {
 class Exhaustive15Method : public Method {
  public:
   Result Allocate(const Problem& problem, const Tree& params) const override {
+    if (HasRoleTasks(problem)) {
+      return AllocateExhaustive15(WithDeviceViews(problem), ParseExhaustive15Params(params));
+    }
     return AllocateExhaustive15(problem, ParseExhaustive15Params(params));
   }
 };

@@ -7,7 +7,13 @@
 //
 // Only the device form of the problem is used: counts n_{i,k} and functional
 // elements (p_l)_{i,k} come from Robot::devices, normalised by the attribute
-// maxima (p_l)_k of ResourceSpace::kinds. Robot::resources is never read.
+// maxima (p_l)_k of ResourceSpace::kinds. What eq. 8 cannot express is
+// applied around the method, not inside it: robots below robot_requires
+// leave the pool before A.1 (the only place Robot::resources is read), and
+// a task with locational constraints or a coalition `requires` has each
+// candidate coalition judged by the common check (requirements.h), refined
+// from its preliminary coalition or dropped, with the reason in the trace.
+// A task with roles is read in its device form (task_views.h, DeviceView).
 #ifndef COALESCE_ALLOCATION_LEADER_FOLLOWER_H_
 #define COALESCE_ALLOCATION_LEADER_FOLLOWER_H_
 

@@ -45,6 +45,62 @@ struct RoleBinding {
 // (backtracking over members in index order), deterministic.
 RoleBinding BindRoles(const Problem& problem, int task, const std::vector<int>& robots);
 
+// Per-method views
+//
+// What each coalition method reads of a task with roles (allocation/README.md,
+// "One task, every method"). A task without roles is its own view: the
+// papers' files are read exactly as before.
+
+// The device form of a task (Chen et al.'s device needs and key resource,
+// eq. 8; Ren et al.'s requirement vector is computed from it): the task's
+// needs (as DeriveNeedsFromRoles gives them; derived the same way here when a
+// task with roles states none) plus, for each role instance and each
+// information need the instance must perceive itself (not via_teammate), one
+// device slot "<role><i>.<what>" of one of its source kinds. Neither paper
+// models alternative kinds, so the view takes the source kind that most
+// robots of the problem carry (ties: the first listed). The instance's slots
+// get a `same` constraint and the first slots of all instances one
+// `different` constraint. Every coalition meeting the view meets the task.
+Task DeviceView(const Problem& problem, const Task& task);
+
+// Whether any task of `problem` has roles.
+bool HasRoleTasks(const Problem& problem);
+
+// `problem` with every task replaced by its DeviceView (a copy; indices unchanged).
+Problem WithDeviceViews(const Problem& problem);
+
+// Ren et al.'s requirement vector F(T) (eq. 1-2) in the problem's dimensions:
+// the task's coalition `requires`, raised to the device counts its needs
+// ask for (dimension "<kind>") and to the attribute minimums (dimension
+// "<kind>.<attr>": n times the minimum for a summed attribute, the minimum
+// for a max-combined one; min-combined attributes are left to the needs
+// check, since a member without the kind would pull the minimum to 0).
+std::vector<double> RenRequirement(const Problem& problem, const Task& task);
+
+// Zhang and Parker's view of one role instance: an executor whose motor
+// schema requires the role's information (section III-A): its own global
+// position F_G(self)@self from one of `own_pose_sources` on itself, or, when
+// `own_pose_via_teammate`, through a teammate that perceives it
+// (F_G(self) <= F_G(X) + F_R(self, X), the recursion of the solution space),
+// and every other information need perceived by itself from one of its
+// source kinds. The executor also carries the role's device needs.
+struct IqExecutorView {
+  std::string role;
+  int instance = 1;                          // 1-based within the role
+  std::vector<Need> needs;                   // per robot, as Role::needs
+  std::vector<std::string> own_pose_sources;  // empty: the role needs no own pose
+  bool own_pose_via_teammate = false;
+  std::vector<InfoNeed> perceived;           // the other information needs
+};
+
+// One executor view per role instance, roles in order, instances 1..count.
+std::vector<IqExecutorView> IqExecutorViews(const Task& task);
+
+// Whether robot `robot` can be the executor of `view` by itself: it carries
+// the view's device needs (DeviceFillsNeed, distinct devices) and a device of
+// a source kind for every perceived need. "" when it can, else why not.
+std::string IqExecutorShortfall(const Robot& robot, const IqExecutorView& view);
+
 }  // namespace coalesce::allocation
 
 #endif  // COALESCE_ALLOCATION_TASK_VIEWS_H_

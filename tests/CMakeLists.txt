@@ -59,6 +59,7 @@ coalesce_test(allocation_tests
   SOURCES allocation/model_test.cc allocation/requirements_test.cc allocation/visibility_test.cc
           allocation/problem_file_test.cc
           allocation/optimal_test.cc allocation/optimal_ilp_test.cc allocation/contract_test.cc
+          allocation/task_views_methods_test.cc
   LIBS coalesce_allocation)
 coalesce_test(allocation_cli_tests SOURCES allocation/registry_test.cc LIBS coalesce_cli)
 coalesce_test(behaviors_task_tests

@@ -16,7 +16,7 @@
 namespace coalesce::allocation {
 namespace {
 
-constexpr int kInstances = 40;
+constexpr int kInstances = 60;  // 40 with needs stated by hand, 20 declared by roles
 
 std::vector<std::string> MethodNames() {
   std::vector<std::string> names;
@@ -30,6 +30,11 @@ Problem Instance(int i) {
   o.tasks = 2 + i % 3;
   o.device_form = i % 3 != 2;
   o.busy_fraction = 0.15;
+  if (i >= 40) {
+    // Tasks declared by roles (issue 9): every method reads them in its view.
+    o.device_form = true;
+    o.roles = true;
+  }
   return RandomInstance(o, 5000 + i);
 }
 

@@ -381,7 +381,7 @@ TEST(HierarchicalOptimum, Equation5ArgmaxWithinSigmaWindow) {
 
 TEST(HierarchicalParamsTest, DefaultsAndBadValues) {
   const HierarchicalParams d = HierarchicalParams::FromTree(Tree());
-  EXPECT_DOUBLE_EQ(d.sigma1, 0.5);  // section IV
+  EXPECT_DOUBLE_EQ(d.sigma1, 0);  // general default; section IV's 0.5 is in the paper's files
   EXPECT_DOUBLE_EQ(d.sigma2, 1.5);
   Tree bad = Tree::Map("allocation.params");
   bad.Set("sigma1", Tree::Number(0.8, "allocation.params.sigma1"));
@@ -404,8 +404,8 @@ TEST(HierarchicalParamsTest, DefaultsAndBadValues) {
   std::vector<std::string> names;
   for (const ParamSpec& s : info->params) names.push_back(s.name);
   EXPECT_EQ(names, (std::vector<std::string>{"sigma1", "sigma2", "max_combinations",
-                                             "trace_candidates"}));
-  EXPECT_EQ(info->params[0].default_value, "0.5");
+                                             "trace_candidates", "group_size"}));
+  EXPECT_EQ(info->params[0].default_value, "0");
 }
 
 // ---------------------------------------------------------------- section IV-A, Table I

@@ -8,7 +8,8 @@
 //    larger sizes; `optimal` is exponential and runs only up to 50 robots
 //    (a * marks a run that hit its node limit: not proven optimal).
 // 2. Each method's TotalValue over optimal's, on `seeds` random instances of
-//    8 robots and 3 tasks (where the optimum is computable and proven).
+//    8 robots and 3 tasks declared by roles (InstanceOptions::roles; where
+//    the optimum is computable and proven).
 // 3. The explicit-form optimum (SolveExplicit) for n = 16, m = 8 (random and
 //    superadditive values) and for an 18-agent partition.
 // 4. Issue 14's sizes (ScaleSection): vig-adams 1000 x 100 on typed teams,
@@ -277,7 +278,7 @@ void ScaleSection(std::ostream& out, bool quick) {
 
 void RatioSection(std::ostream& out, int seeds) {
   out << "\n== TotalValue(method) / TotalValue(optimal), " << seeds
-      << " random instances (8 robots, 3 tasks, device and plain forms alternating) ==\n";
+      << " random instances (8 robots, 3 tasks declared by roles: box_push, navigate, forage, sentry, find_entity) ==\n";
   struct Acc {
     double sum = 0, min = 1e300;
     int n = 0, equal = 0, errors = 0;
@@ -290,7 +291,11 @@ void RatioSection(std::ostream& out, int seeds) {
     allocation::InstanceOptions o;
     o.robots = 8;
     o.tasks = 3;
-    o.device_form = s % 2 == 0;
+    // Tasks declared by roles (InstanceOptions::roles): every method reads
+    // each of them in its own view, so the ratios measure the methods, not
+    // which input forms they can read.
+    o.device_form = true;
+    o.roles = true;
     const allocation::Problem p = allocation::RandomInstance(o, 1000 + s);
     const allocation::Result opt = allocation::RunMethod("optimal", p, allocation::Tree());
     const double best = allocation::TotalValue(p, opt);
