@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "allocation/method.h"
+#include "allocation/requirements.h"
 
 namespace coalesce::allocation {
 namespace {
@@ -596,15 +597,30 @@ TEST_F(Section5Test, ParamsAreCheckedWithTheirPaths) {
   ASSERT_NE(Registry::Global().Find("exhaustive-15"), nullptr);
 }
 
-TEST(LeaderFollowerMethod, UnsupportedTasksAreUnassignedWithAReason) {
+// A locational constraint is outside eq. 8: the task is no longer refused
+// (issue 9); its coalitions go through the common check, so what is
+// allocated meets it. A task without device needs still has no key resource.
+TEST(LeaderFollowerMethod, ConstrainedTasksGoThroughTheCommonCheck) {
   Problem p = Section5();
+  Need a = p.tasks[1].needs[0];
+  a.count = 1;
+  a.slot = "a";
+  Need b = a;
+  b.slot = "b";
+  p.tasks[1].needs = {a, b};
   p.tasks[1].constraints = {{Constraint::Kind::kDifferent, {"a", "b"}}};
   p.tasks[2].needs.clear();
   const Result r = AllocateLeaderFollower(p, {});
-  ASSERT_EQ(r.assignments.size(), 1u);
-  ASSERT_EQ(r.unassigned.size(), 2u);
-  EXPECT_NE(r.unassigned[0].reason.find("locational"), std::string::npos);
-  EXPECT_NE(r.unassigned[1].reason.find("no device needs"), std::string::npos);
+  ASSERT_EQ(r.unassigned.size(), 1u);
+  EXPECT_EQ(r.unassigned[0].task, 2);
+  EXPECT_NE(r.unassigned[0].reason.find("no device needs"), std::string::npos);
+  bool served = false;
+  for (const Assignment& x : r.assignments) {
+    std::string why;
+    EXPECT_TRUE(MeetsTask(p, x.task, x.robots, &why)) << why;
+    served |= x.task == 1;
+  }
+  EXPECT_TRUE(served);
 }
 
 // The scenario file and the C++ mirror above describe the same instance, and
