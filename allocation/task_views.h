@@ -70,11 +70,11 @@ bool HasRoleTasks(const Problem& problem);
 Problem WithDeviceViews(const Problem& problem);
 
 // Ren et al.'s requirement vector F(T) (eq. 1-2) in the problem's dimensions:
-// the task's coalition `requires`, raised to the device counts its needs
-// ask for (dimension "<kind>") and to the attribute minimums (dimension
-// "<kind>.<attr>": n times the minimum for a summed attribute, the minimum
-// for a max-combined one; min-combined attributes are left to the needs
-// check, since a member without the kind would pull the minimum to 0).
+// the task's coalition `requires`, raised to the device counts its needs ask
+// for (dimension "<kind>"). Attribute minimums stay with the needs check
+// (MeetsTask on every candidate): as dimensions of F(T) they made Algorithm
+// 1's manager pruning fail whole groups and fall back to combining their
+// parents' robots (180 robots: 68 ms -> 1.02 s in `coalesce bench allocation`).
 std::vector<double> RenRequirement(const Problem& problem, const Task& task);
 
 // Zhang and Parker's view of one role instance: an executor whose motor

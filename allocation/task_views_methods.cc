@@ -122,25 +122,9 @@ std::vector<double> RenRequirement(const Problem& problem, const Task& task) {
   std::vector<double> f = task.coalition_requires;
   f.resize(space.dimensions.size(), 0.0);
   std::map<std::string, double> counts;
-  std::map<std::string, double> attrs;
-  for (const Need& n : task.needs) {
-    counts[n.kind] += n.count;
-    const int k = space.KindIndex(n.kind);
-    for (const auto& [attr, min] : n.min) {
-      const std::string dim = n.kind + "." + attr;
-      const int d = space.DimensionIndex(dim);
-      if (k < 0 || d < 0) continue;
-      const Combine rule = space.dimensions[d].combine;
-      if (rule == Combine::kSum) attrs[dim] += n.count * min;
-      if (rule == Combine::kMax) attrs[dim] = std::max(attrs[dim], min);
-    }
-  }
-  for (const auto& [dim, v] : counts) {
-    const int d = space.DimensionIndex(dim);
-    if (d >= 0) f[d] = std::max(f[d], v);
-  }
-  for (const auto& [dim, v] : attrs) {
-    const int d = space.DimensionIndex(dim);
+  for (const Need& n : task.needs) counts[n.kind] += n.count;
+  for (const auto& [kind, v] : counts) {
+    const int d = space.DimensionIndex(kind);
     if (d >= 0) f[d] = std::max(f[d], v);
   }
   return f;

@@ -168,7 +168,7 @@ TEST(DeviceView, RolesWithoutDevicesGetTheirInformationSlots) {
   EXPECT_TRUE(DeviceView(p, plain).needs.empty());
 }
 
-TEST(RenRequirement, CountsAndAttributeMinimumsOfTheNeeds) {
+TEST(RenRequirement, DeviceCountsOfTheNeeds) {
   Task t = BoxPush(2);
   const Problem p0 = Team({t});
   Task v = DeviceView(p0, t);
@@ -181,7 +181,7 @@ TEST(RenRequirement, CountsAndAttributeMinimumsOfTheNeeds) {
   EXPECT_EQ(f[p.space.DimensionIndex("camera")], 2);
   EXPECT_EQ(f[p.space.DimensionIndex("gps")], 2);
   EXPECT_EQ(f[p.space.DimensionIndex("laser")], 0);
-  EXPECT_EQ(f[p.space.DimensionIndex("bumper.push")], 12);  // summed: 6 per bumper
+  EXPECT_EQ(f[p.space.DimensionIndex("bumper.push")], 0);  // minimums: the needs check's
 }
 
 TEST(IqExecutorViews, OneExecutorPerRoleInstance) {
