@@ -135,14 +135,9 @@ std::string WhyCannotPlay(const Problem& problem, int member, const std::vector<
   return "";
 }
 
-void DeriveNeedsFromRoles(Problem& problem, int task) {
-  Task& t = problem.tasks[task];
-  // The plain numeric form has no device kinds to need: its tasks say what
-  // they require as vectors, and the binding alone checks the roles.
-  const bool device_form = !problem.space.kinds.empty() || problem.space.dimensions.empty();
-  if (StatesRequirements(t) || t.roles.empty() || !device_form) return;
+void RoleNeeds(const Task& task, std::vector<Need>* needs, std::vector<Constraint>* constraints) {
   std::vector<std::string> firsts;
-  for (const Role& role : t.roles) {
+  for (const Role& role : task.roles) {
     for (int i = 1; i <= role.count; ++i) {
       std::vector<Need> mine = InstanceNeeds(role, i);
       if (mine.empty()) continue;
@@ -150,12 +145,21 @@ void DeriveNeedsFromRoles(Problem& problem, int task) {
       if (mine.size() > 1) {
         Constraint same{Constraint::Kind::kSame, {}};
         for (const Need& n : mine) same.slots.push_back(n.slot);
-        t.constraints.push_back(std::move(same));
+        constraints->push_back(std::move(same));
       }
-      t.needs.insert(t.needs.end(), mine.begin(), mine.end());
+      needs->insert(needs->end(), mine.begin(), mine.end());
     }
   }
-  if (firsts.size() > 1) t.constraints.push_back({Constraint::Kind::kDifferent, firsts});
+  if (firsts.size() > 1) constraints->push_back({Constraint::Kind::kDifferent, firsts});
+}
+
+void DeriveNeedsFromRoles(Problem& problem, int task) {
+  Task& t = problem.tasks[task];
+  // The plain numeric form has no device kinds to need: its tasks say what
+  // they require as vectors, and the binding alone checks the roles.
+  const bool device_form = !problem.space.kinds.empty() || problem.space.dimensions.empty();
+  if (StatesRequirements(t) || t.roles.empty() || !device_form) return;
+  RoleNeeds(t, &t.needs, &t.constraints);
   const size_t before = problem.space.kinds.size();
   DeclareKinds(t.needs, problem.space);
   if (problem.space.kinds.size() == before) return;

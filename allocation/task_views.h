@@ -34,6 +34,10 @@ namespace coalesce::allocation {
 // plain numeric form.
 void DeriveNeedsFromRoles(Problem& problem, int task);
 
+// The needs and constraints DeriveNeedsFromRoles gives `task`, appended to
+// `needs` and `constraints` (kinds as the roles name them, declared or not).
+void RoleNeeds(const Task& task, std::vector<Need>* needs, std::vector<Constraint>* constraints);
+
 // Whether a task states needs, or a requirement vector with a value > 0.
 bool StatesRequirements(const Task& task);
 
@@ -60,6 +64,62 @@ RoleBinding BindRoles(const Problem& problem, int task, const std::vector<int>& 
 // can (the per-member test BindRoles matches with).
 std::string WhyCannotPlay(const Problem& problem, int member, const std::vector<int>& robots,
                           const Role& role);
+
+// Per-method views
+//
+// What each coalition method reads of a task with roles (allocation/README.md,
+// "One task, every method"). A task without roles is its own view: the
+// papers' files are read exactly as before.
+
+// The device form of a task for the methods whose papers count devices by
+// kind (Chen et al.'s device needs and key resource, eq. 8; Ren et al.'s
+// requirement vector is computed from it): the task's needs, or those
+// RoleNeeds gives a task with roles that states none, with every need that
+// admits alternative kinds (an information need: the box's pose from a
+// fiducial, camera or laser) fixed to the declared kind most robots of the
+// problem carry (ties: the first listed); a need no declared kind can fill
+// is dropped with its slot's constraints (the role binding still checks
+// it). A task without alternatives, and so every paper's file, is its own
+// view. Every coalition meeting the view fills the task's needs.
+Task DeviceView(const Problem& problem, const Task& task);
+
+// Whether any task of `problem` has roles.
+bool HasRoleTasks(const Problem& problem);
+
+// `problem` with every task replaced by its DeviceView (a copy; indices unchanged).
+Problem WithDeviceViews(const Problem& problem);
+
+// Ren et al.'s requirement vector F(T) (eq. 1-2) in the problem's dimensions:
+// the task's coalition `requires`, raised to the device counts its needs ask
+// for (dimension "<kind>"). Attribute minimums stay with the needs check
+// (MeetsTask on every candidate): as dimensions of F(T) they made Algorithm
+// 1's manager pruning fail whole groups and fall back to combining their
+// parents' robots (180 robots: 68 ms -> 1.02 s in `coalesce bench allocation`).
+std::vector<double> RenRequirement(const Problem& problem, const Task& task);
+
+// Zhang and Parker's view of one role instance: an executor whose motor
+// schema requires the role's information (section III-A): its own global
+// position F_G(self)@self from one of `own_pose_sources` on itself, or, when
+// `own_pose_via_teammate`, through a teammate that perceives it
+// (F_G(self) <= F_G(X) + F_R(self, X), the recursion of the solution space),
+// and every other information need perceived by itself from one of its
+// source kinds. The executor also carries the role's device needs.
+struct IqExecutorView {
+  std::string role;
+  int instance = 1;                          // 1-based within the role
+  std::vector<Need> needs;                   // per robot, as Role::needs
+  std::vector<std::string> own_pose_sources;  // empty: the role needs no own pose
+  bool own_pose_via_teammate = false;
+  std::vector<InfoNeed> perceived;           // the other information needs
+};
+
+// One executor view per role instance, roles in order, instances 1..count.
+std::vector<IqExecutorView> IqExecutorViews(const Task& task);
+
+// Whether robot `robot` can be the executor of `view` by itself: it carries
+// the view's device needs (DeviceFillsNeed, distinct devices) and a device of
+// a source kind for every perceived need. "" when it can, else why not.
+std::string IqExecutorShortfall(const Robot& robot, const IqExecutorView& view);
 
 }  // namespace coalesce::allocation
 
