@@ -224,6 +224,7 @@ RoleBinding BindRoles(const Problem& problem, int task, const std::vector<int>& 
       for (size_t k = 0; k < t.roles.size() && role.empty(); ++k) {
         if (can[m][k]) role = t.roles[k].name;
       }
+      if (role.empty()) role = kSpareRole;
     }
     b.role_of[robots[m]] = role;
   }

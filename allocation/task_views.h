@@ -41,6 +41,9 @@ void RoleNeeds(const Task& task, std::vector<Need>* needs, std::vector<Constrain
 // Whether a task states needs, or a requirement vector with a value > 0.
 bool StatesRequirements(const Task& task);
 
+// The role of a coalition member that can play none of its task's roles.
+inline constexpr const char* kSpareRole = "spare";
+
 // A coalition's members bound to a task's role instances.
 struct RoleBinding {
   bool ok = false;
@@ -53,8 +56,9 @@ struct RoleBinding {
 // for each information need, a device of one of its source kinds, or, where
 // the need allows it, a teammate in the coalition that carries one (whether
 // it sees this robot now is IQ-ASyMTRe's executability, not a role's). Members
-// beyond the instances play the first role they can, or none (role "": a
-// member a method such as Ren et al.'s adds for its own measure). A task
+// beyond the instances play the first role they can, or none (role
+// kSpareRole: a member a method such as Ren et al.'s adds for its own
+// measure; the behavior leaves it standing). A task
 // without roles binds every member to "". Exact (a bipartite matching of
 // instances to members, in index order), deterministic. On failure `why`
 // names the role and the first member that cannot play it, and why not.

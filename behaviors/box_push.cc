@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <limits>
 
+#include "allocation/task_views.h"
+
 namespace coalesce::behaviors {
 namespace {
 
@@ -140,7 +142,9 @@ void BoxPushBehavior::Start(double time, const TaskSpec& task, const std::vector
   for (const Member& m : members) {
     Agent a;
     a.member = m;
-    if (m.role == "watcher" ||
+    if (m.role == allocation::kSpareRole) {
+      // Bound to no role (a method added it for its own measure): it stands.
+    } else if (m.role == "watcher" ||
         (!HasDevice(m.type, sim::DeviceKind::kBumper) && HasDevice(m.type, sim::DeviceKind::kCamera) &&
          !has_watcher_)) {
       if (!has_watcher_) {

@@ -58,9 +58,10 @@ struct TaskSpec {
 struct Member {
   int robot = -1;                   // index into WorldDef::robots
   std::string id;
-  // The slot it fills ("push_a", "leader", "follower", "watcher", ...); may be
-  // empty. A behavior reads it for what the member does, never as an order:
-  // methods name roles differently (leader-follower names only its leader).
+  // The role it was bound to (behaviors/task_roles.h: "pusher", "watcher",
+  // "leader", "follower", ...; "spare", allocation::kSpareRole, when it can
+  // play none), or for a task without roles the slot it fills; may be empty.
+  // A behavior reads it for what the member does, never as an order.
   std::string role;
   const sim::RobotTypeDef* type = nullptr;  // body limits and devices (read-only)
   int fiducial_id = -1;             // fiducial its body carries (RobotDef::fiducial_id); -1: robot + 1

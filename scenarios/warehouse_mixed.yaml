@@ -12,7 +12,7 @@
 #    walker, who starts at 14 s.
 # Ten robots of four types, a pusher and a scout to spare: pushers see a box
 # by fiducial, scouts by camera, guards have lasers and tell each other where
-# they stand (comm), the walker has only a bumper (no role of any task). The
+# they stand (comm), the walker has no device (no method can take it). The
 # same file runs under every registered method (tests/CMakeLists.txt:
 # scenario_methods.warehouse_mixed.<method>), each judged by what happened
 # in the world; tools/bench/results/methods.txt has the matrix.
@@ -56,8 +56,7 @@ robot_types:
   walker:
     body: {shape: circle, radius: 0.2, mass: 6, wheel_base: 0.3, max_wheel_speed: 0.7, max_force: 20}
     color: red
-    devices:
-      - {kind: bumper}
+    devices: []   # an intruder no method can take (scenarios/README.md)
 robots:
   - {id: p1, type: pusher, pose: [1.5, 2.5, 0.0]}
   - {id: p2, type: pusher, pose: [1.5, 5.0, 0.0]}

@@ -39,7 +39,7 @@ endforeach()
 # declared by type and numbers only, run under each registered method and
 # judged by the same expect: (what happened in the world).
 # tools/methods-matrix tabulates every physics scenario this way.
-set(COALESCE_METHODS vig-adams optimal optimal-ilp)
+set(COALESCE_METHODS leader-follower exhaustive-15 vig-adams hierarchical iq-asymtre optimal optimal-ilp)
 foreach(name warehouse_mixed)
   foreach(method ${COALESCE_METHODS})
     add_test(NAME scenario_methods.${name}.${method}

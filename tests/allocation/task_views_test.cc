@@ -80,7 +80,7 @@ TEST(BindRolesTest, BindsPushersThatSeeTheBoxAndSaysWhoCannot) {
   // Members beyond the instances play the first role they can, or none.
   b = BindRoles(p, 0, {0, 2, 3});
   ASSERT_TRUE(b.ok) << b.why;
-  EXPECT_EQ(b.role_of.at(3), "");
+  EXPECT_EQ(b.role_of.at(3), kSpareRole);
 }
 
 TEST(BindRolesTest, AFollowerWithoutPoseIsLocalizedThroughATeammate) {

@@ -10,6 +10,7 @@
 #include "behaviors/live/overlay.h"
 #include "behaviors/live/problem_loader.h"
 #include "behaviors/live/scenario_file.h"
+#include "behaviors/live/task_roles_check.h"
 #include "sim/image.h"
 #include "sim/render.h"
 #include "tests/cli/bad_files.h"
@@ -224,8 +225,11 @@ TEST(ScenarioLoaderTest, EveryBadScenarioFailsWithItsExpectedMessage) {
   ExpectEveryBadFileFails(fs::path(COALESCE_SOURCE_DIR) / "tests/cli/bad_scenarios", 15,
                           [](const std::string& text, const std::string& path) {
                             const Scenario s = ParseScenario(text, path);
-                            // `coalesce run` reads a scenario's tasks with the problem loader.
-                            if (s.doc->Root().Find("tasks")) ParseProblemText(text, path);
+                            // `coalesce run` reads a scenario's tasks with the problem loader,
+                            // then checks the tasks' roles (LoadRunScenario).
+                            if (!s.doc->Root().Find("tasks")) return;
+                            live::ProblemFile problem = ParseProblemText(text, path);
+                            live::AttachRoles(s.tasks, problem.problem, s.doc.get());
                           });
 }
 

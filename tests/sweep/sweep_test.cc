@@ -397,7 +397,8 @@ TEST_F(SweepTest, CrashTimeoutAndExitThreeAreRowsAndTheSweepGoesOn) {
 
 TEST_F(SweepTest, AnUnallocatedTaskCarriesTheMethodsReason) {
   // A task for four robots in a team of three: no round can allocate it,
-  // and its row says why in the method's words (task_unassigned).
+  // its outcome is `unassigned` and its row says why in the method's words
+  // (the last round's reason, summary.json tasks[].reason).
   std::string text = kTinyScenario;
   text.replace(text.find("allocation:"), 0,
                "  - {id: four, type: navigate, arrives: 0.2, value: 5, goal: [3.0, 2.0], radius: 0.3, "
@@ -406,7 +407,8 @@ TEST_F(SweepTest, AnUnallocatedTaskCarriesTheMethodsReason) {
   const fs::path file = Write("e.yaml", "scenarios: [{file: four.yaml}]\nmethods: [vig-adams]\nseeds: [1]\n");
   ASSERT_EQ(Sweep({file.string(), "--out", (dir_ / "out").string()}), cli::kExitOk) << err_.str();
   const std::string csv = Read(dir_ / "out" / "results.csv");
-  EXPECT_NE(csv.find(",four,navigate,announced,unassigned: "), std::string::npos) << csv;
+  EXPECT_NE(csv.find(",four,navigate,unassigned,vig-adams: no coalition of at most k robots"), std::string::npos)
+      << csv;
 }
 
 // results.csv as rows of column -> field (quoted fields may hold commas).
