@@ -119,6 +119,29 @@ TEST_F(RunTest, FailedExpectationExitsOneAndStillWritesTheRecord) {
   EXPECT_NE(ReadText(out / "summary.json").find("\"passed\": false"), std::string::npos);
 }
 
+// Issue 9: a task whose own needs a robot type fills while it can play none
+// of the task's roles is said at load, with its position, on stderr and in
+// summary.json `warnings`; the run still goes on.
+TEST_F(RunTest, NeedsARobotTypeFillsWithoutPlayingARoleAreAWarning) {
+  const fs::path scenario = Write("w.yaml", R"(world: {arena: {width: 8, height: 6}, objects: [{id: crate, shape: box, size: [0.6, 0.6], mass: 3, pose: [4, 3]}]}
+robot_types:
+  seeing: {body: {shape: box, size: [0.4, 0.3], mass: 8, wheel_base: 0.3, max_wheel_speed: 0.5, max_force: 20}, devices: [{kind: bumper}, {kind: fiducial}, {kind: gps}]}
+  blind: {body: {shape: box, size: [0.4, 0.3], mass: 8, wheel_base: 0.3, max_wheel_speed: 0.5, max_force: 20}, devices: [{kind: bumper}, {kind: gps}]}
+robots: [{id: a, type: seeing, pose: [2, 2.5]}, {id: b, type: blind, pose: [2, 3.5]}]
+resource_space: {bumper: {rarity: 1}}
+tasks:
+  - {id: push, type: box_push, value: 10, target: crate, needs: [{kind: bumper}]}
+)");
+  const fs::path out = dir_ / "out";
+  EXPECT_EQ(Run({scenario.string(), "--duration", "0.5", "--quiet", "--no-video", "--out", out.string()}), 0)
+      << err_.str();
+  const std::string warning = scenario.string() +
+                              ":8:5: tasks[0]: robot type blind fills the task's needs but can play none of "
+                              "box_push's roles (behaviors/task_roles.h); a coalition with it is refused";
+  EXPECT_NE(ReadText(out / "summary.json").find(warning), std::string::npos) << ReadText(out / "summary.json");
+  EXPECT_NE(err_.str().find("warning: " + warning), std::string::npos) << err_.str();
+}
+
 TEST_F(RunTest, BadInputExitsTwoWithPositionAndLeavesNoOutputFolder) {
   std::string text = kScenario;
   text.replace(text.find("mass: 9"), 7, "mass: -9");

@@ -294,6 +294,9 @@ int RunCommand(const std::vector<std::string>& args, Io& io) {
   // without the handler that removes it.
   const StopSignals signals;
   const live::LoadedScenario scenario = live::LoadRunScenario(flags.scenario);
+  // What loading found doubtful (task roles, task_roles_check.h): said now,
+  // and kept in summary.json's `warnings`.
+  for (const std::string& w : scenario.scenario.warnings) io.err << "warning: " << w << "\n";
   std::optional<live::Run> built;
   try {
     const live::RunOptions options = OptionsOf(flags);
