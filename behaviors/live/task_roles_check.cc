@@ -15,7 +15,7 @@ namespace {
 using allocation::Problem;
 using allocation::Role;
 
-// The table's roles for `spec`; a task with needs of its own keeps at most
+// The table's roles for `spec`; a task with requirements of its own keeps at most
 // one of each role unless the file set a role count.
 std::vector<Role> RolesOf(const behaviors::TaskSpec& spec, bool states_needs) {
   const behaviors::TaskTypeInfo* type = behaviors::TaskRegistry::Global().Find(spec.type);
