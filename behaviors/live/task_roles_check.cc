@@ -1,6 +1,7 @@
 #include "behaviors/live/task_roles_check.h"
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <utility>
 
@@ -15,9 +16,35 @@ namespace {
 using allocation::Problem;
 using allocation::Role;
 
-// The table's roles for `spec`; a task with requirements of its own keeps at most
-// one of each role unless the file set a role count.
-std::vector<Role> RolesOf(const behaviors::TaskSpec& spec, bool states_needs) {
+// Devices of the role's kinds the task's stated requirements ask for: the
+// counts of its needs, and of its requires vector where a dimension is a
+// device kind (device form: that dimension counts devices). A role without
+// devices of its own is counted by the kinds it reads its information from
+// (a forager's camera). 0 when the requirements name none of them.
+int StatedCount(const allocation::Task& t, const allocation::ResourceSpace& space, const Role& role) {
+  std::vector<std::string> kinds;
+  for (const allocation::Need& n : role.needs) kinds.push_back(n.kind);
+  for (const allocation::InfoNeed& info : role.info) {
+    if (!role.needs.empty() || info.what == "own_pose") continue;
+    kinds.insert(kinds.end(), info.sources.begin(), info.sources.end());
+  }
+  const auto named = [&](const std::string& k) { return std::find(kinds.begin(), kinds.end(), k) != kinds.end(); };
+  int count = 0;
+  for (const allocation::Need& n : t.needs) count += named(n.kind) ? n.count : 0;
+  for (size_t d = 0; d < t.coalition_requires.size() && d < space.dimensions.size(); ++d) {
+    if (named(space.dimensions[d].name) && space.KindIndex(space.dimensions[d].name) >= 0) {
+      count += static_cast<int>(std::ceil(t.coalition_requires[d]));
+    }
+  }
+  return count;
+}
+
+// The table's roles for task `t`. A task with requirements of its own and no
+// role count in its numbers gets, per counted role, as many robots as its
+// requirements ask for devices of the role's kinds, or one when they name
+// none: the file's requirements, not the table's default, say how many.
+std::vector<Role> RolesOf(const behaviors::TaskSpec& spec, const allocation::Task& t,
+                          const allocation::ResourceSpace& space) {
   const behaviors::TaskTypeInfo* type = behaviors::TaskRegistry::Global().Find(spec.type);
   if (type == nullptr || !type->roles) return {};
   std::vector<Role> roles = type->roles(spec);
@@ -25,8 +52,11 @@ std::vector<Role> RolesOf(const behaviors::TaskSpec& spec, bool states_needs) {
   for (const behaviors::NumberParam& p : behaviors::RoleCountParams(spec.type)) {
     counted |= spec.numbers.count(p.name) != 0;
   }
-  if (states_needs && !counted) {
-    for (Role& r : roles) r.count = std::min(r.count, 1);
+  if (!allocation::StatesRequirements(t) || counted) return roles;
+  for (Role& r : roles) {
+    if (r.count == 0) continue;  // an optional role stays optional
+    const int stated = StatedCount(t, space, r);
+    r.count = stated > 0 ? stated : 1;
   }
   return roles;
 }
@@ -110,7 +140,7 @@ std::vector<std::string> AttachRoles(const std::vector<behaviors::TaskSpec>& spe
                                    [&](const behaviors::TaskSpec& s) { return s.id == t.id; });
     if (spec == specs.end()) continue;
     const bool states_needs = allocation::StatesRequirements(t);
-    t.roles = RolesOf(*spec, states_needs);
+    t.roles = RolesOf(*spec, t, problem.space);
     if (t.roles.empty()) continue;
     allocation::DeriveNeedsFromRoles(problem, i);
     const std::string at = "tasks[" + std::to_string(i) + "]";
