@@ -159,7 +159,12 @@ IqTaskSpec ParseIqTask(const Problem& problem, int t, const IqAsymtreConfig& con
   const std::string base =
       task.params.path().empty() ? "tasks[" + std::to_string(t) + "].params" : task.params.path();
   std::vector<std::string> ms;
-  if (task.type == "navigate") ms = {"go_to_goal"};
+  // A navigate task of one robot is the paper's go_to_goal; one whose roles
+  // count more (a leader and its followers) gets an executor per role
+  // instance like any task with roles (IqExecutorViews).
+  int instances = 0;
+  for (const Role& role : task.roles) instances += role.count;
+  if (task.type == "navigate" && instances <= 1) ms = {"go_to_goal"};
   if (task.type == "localize") ms = {"localize"};
   int robot = -1;
   if (!task.params.is_null()) {

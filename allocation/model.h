@@ -117,13 +117,14 @@ struct Constraint {
 // information requirements, section III-A) and the device kinds any one of
 // which perceives it: the box's pose relative to the pusher from a fiducial,
 // camera or laser; its own pose from gps or odometry. `via_teammate`: device
-// kinds with which another member may supply it instead, by perceiving this
-// robot and telling it (a follower localized through a leader's fiducial
-// sensor, F_G(self) <= F_G(X) + F_R(self, X)); empty: the robot's own only.
+// kinds of the robot's own with which it may instead derive it through a
+// teammate that has it: a follower whose fiducial sensor sees a localized
+// teammate, whose pose it hears (F_G(self) <= F_G(X) + F_R(self, X), the
+// chain navigate.cc runs); empty: from its own sources only.
 struct InfoNeed {
   std::string what;                       // own_pose | target_pose | entity_pose
   std::vector<std::string> sources;       // device kinds; any one suffices
-  std::vector<std::string> via_teammate;  // a teammate's device kinds that may supply it
+  std::vector<std::string> via_teammate;  // its device kinds that perceive a teammate having it
 };
 
 // One role of a task, as its type declares it (behaviors/task_registry.h)

@@ -24,7 +24,7 @@ const std::vector<std::string> kScenarioKeys = {
 // Task keys that belong to the task's behavior in a scenario (ignored here).
 const std::vector<std::string> kBehaviorTaskKeys = {
     "target",  "distance",  "area",  "radius", "deadline", "goal",   "route",
-    "objects", "direction", "posts", "count",  "color",    "numbers"};
+    "objects", "direction", "posts", "count",  "color",    "numbers", "after"};
 
 std::string JoinNames(const std::vector<std::string>& names) {
   std::string out;

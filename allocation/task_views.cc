@@ -8,9 +8,11 @@
 namespace coalesce::allocation {
 namespace {
 
-// The slot names of one role instance: its devices, then its own-device
-// information needs (a need a teammate may supply is no slot: which robot
-// supplies it is not fixed by the role).
+// The slot names of one role instance: its devices, then its information
+// needs. A need derived through a teammate (a follower's own pose, from its
+// fiducial sighting of a localized teammate) is a slot filled by a source
+// device or a via device: which teammate supplies the rest is not fixed by
+// the role, so the binding checks it (WhyCannotPlay).
 std::vector<Need> InstanceNeeds(const Role& role, int instance) {
   const std::string prefix = role.name + std::to_string(instance) + ".";
   std::vector<Need> out;
@@ -25,10 +27,11 @@ std::vector<Need> InstanceNeeds(const Role& role, int instance) {
     }
   }
   for (const InfoNeed& info : role.info) {
-    if (!info.via_teammate.empty() || info.sources.empty()) continue;
+    if (info.sources.empty()) continue;
     Need one;
     one.kind = info.sources.front();
     one.alternatives.assign(info.sources.begin() + 1, info.sources.end());
+    one.alternatives.insert(one.alternatives.end(), info.via_teammate.begin(), info.via_teammate.end());
     one.slot = prefix + info.what;
     out.push_back(std::move(one));
   }
@@ -108,6 +111,41 @@ std::string WhyUnfilled(const Role& role, size_t k, const std::vector<std::vecto
   return "its members cannot fill every role with a different robot";
 }
 
+// Whether coalition member `member` derives `info` through teammates: with
+// live visibility, a chain of sightings by via devices ending at a member
+// with a source (Zhang and Parker's F_G(self) <= F_G(X) + F_R(self, X),
+// applied until nothing changes); without, some other member has a source.
+bool ChainReaches(const Problem& problem, int member, const std::vector<int>& robots, const InfoNeed& info) {
+  std::vector<bool> has(robots.size());
+  for (size_t i = 0; i < robots.size(); ++i) has[i] = CarriesKind(problem.robots[robots[i]], info.sources);
+  if (!problem.visibility) {
+    for (size_t i = 0; i < robots.size(); ++i) {
+      if (robots[i] != member && has[i]) return true;
+    }
+    return false;
+  }
+  const auto sees_one_that_has = [&](size_t i) {
+    const Robot& obs = problem.robots[robots[i]];
+    for (size_t d = 0; d < obs.devices.size(); ++d) {
+      if (std::find(info.via_teammate.begin(), info.via_teammate.end(), obs.devices[d].kind) == info.via_teammate.end()) continue;
+      for (size_t j = 0; j < robots.size(); ++j) {
+        if (j != i && has[j] && problem.visibility->Sees(robots[i], static_cast<int>(d), robots[j])) return true;
+      }
+    }
+    return false;
+  };
+  for (bool grew = true; grew;) {
+    grew = false;
+    for (size_t i = 0; i < robots.size(); ++i) {
+      if (has[i] || !sees_one_that_has(i)) continue;
+      has[i] = true;
+      grew = true;
+    }
+  }
+  const auto it = std::find(robots.begin(), robots.end(), member);
+  return it != robots.end() && has[it - robots.begin()];
+}
+
 }  // namespace
 
 bool StatesRequirements(const Task& task) {
@@ -123,13 +161,12 @@ std::string WhyCannotPlay(const Problem& problem, int member, const std::vector<
   if (!CarriesDevices(r, role)) return r.id + " lacks the devices";
   for (const InfoNeed& info : role.info) {
     if (CarriesKind(r, info.sources)) continue;
-    bool teammate = false;
-    for (int m : robots) {
-      teammate |= m != member && CarriesKind(problem.robots[m], info.via_teammate);
-    }
-    if (!teammate) {
-      return r.id + " has no " + KindList(info.sources) + " for the " + info.what +
-             (info.via_teammate.empty() ? "" : " (nor a teammate with a " + KindList(info.via_teammate) + ")");
+    const std::string lacks = r.id + " has no " + KindList(info.sources) + " for the " + info.what;
+    if (info.via_teammate.empty()) return lacks;
+    if (!CarriesKind(r, info.via_teammate)) return lacks + " (nor a " + KindList(info.via_teammate) + " to derive it through a teammate)";
+    if (!ChainReaches(problem, member, robots, info)) {
+      return lacks + ", and its " + KindList(info.via_teammate) + " sees no teammate that has it" +
+             (problem.visibility ? " now" : "");
     }
   }
   return "";

@@ -25,8 +25,9 @@ namespace coalesce::allocation {
 // need it must perceive itself, named "<role><i>.<what>", filled by a device
 // of any of the need's source kinds (Need::alternatives). A `same` constraint
 // binds one instance's slots to one robot, a `different` constraint the
-// instances' first slots to different robots. A need a teammate may supply
-// (InfoNeed::via_teammate) gets no slot: BindRoles checks it. Source kinds the
+// instances' first slots to different robots. A need it may derive through a
+// teammate (InfoNeed::via_teammate) is a slot filled by a source device or a
+// via device; BindRoles checks that a teammate has it. Source kinds the
 // resource space does not declare join it (after the declared ones in rarity,
 // no attributes) and the robots' resource vectors are derived again. Does
 // nothing to a task that states requirements of its own (needs, requires or
@@ -65,7 +66,11 @@ struct RoleBinding {
 RoleBinding BindRoles(const Problem& problem, int task, const std::vector<int>& robots);
 
 // Why robot `member` of coalition `robots` cannot play `role`: "" when it
-// can (the per-member test BindRoles matches with).
+// can (the per-member test BindRoles matches with). An information need
+// derived through a teammate (InfoNeed::via_teammate) asks, with the
+// problem's live visibility, for a chain now: the member's via device sees a
+// member that has a source, or one that sees such a member, and so on;
+// without visibility, for a member with a source.
 std::string WhyCannotPlay(const Problem& problem, int member, const std::vector<int>& robots,
                           const Role& role);
 

@@ -605,9 +605,15 @@ std::vector<double> VigAdams::RequirementVector(const std::vector<ResourceSpace:
   for (size_t u = 0; u < dims.size() && u < task.coalition_requires.size(); ++u) {
     req[u] = task.coalition_requires[u];
   }
+  // A slot that devices of several kinds may fill (a role's information
+  // need: own pose from gps or odometry) asks for no one kind: the
+  // requirement vector is a necessary condition, and the CSP (step c) fills
+  // such a slot exactly.
   std::map<std::string, int> slots_per_kind;
-  for (const Need& need : task.needs)
+  for (const Need& need : task.needs) {
+    if (!need.alternatives.empty()) continue;
     slots_per_kind[need.kind] += need.slot.empty() ? need.count : 1;
+  }
   for (size_t u = 0; u < dims.size(); ++u) {
     auto it = slots_per_kind.find(dims[u].name);
     if (it != slots_per_kind.end()) req[u] = std::max(req[u], static_cast<double>(it->second));

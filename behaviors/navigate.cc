@@ -6,6 +6,8 @@
 #include <cstdio>
 #include <limits>
 
+#include "allocation/task_views.h"
+
 namespace coalesce::behaviors {
 namespace {
 
@@ -126,9 +128,12 @@ void NavigateBehavior::Start(double time, const TaskSpec& task, const std::vecto
     m.limits = LimitsOf(members[i].type, speed_);
     if (members[i].type != nullptr) {
       for (const sim::DeviceDef& d : members[i].type->devices) {
-        if (sim::ParseDeviceKind(d.kind) == sim::DeviceKind::kGps) m.gps = members[i].role != "follower";
+        if (sim::ParseDeviceKind(d.kind) == sim::DeviceKind::kGps) m.gps = true;
       }
     }
+    // A member bound to no role (one a method added for its own measure)
+    // stands where it is: it neither drives nor needs to localize.
+    m.spare = members[i].role == allocation::kSpareRole;
     member_of_fiducial_[m.fiducial_id] = static_cast<int>(i);
     member_of_robot_[m.member.robot] = static_cast<int>(i);
     members_.push_back(m);
@@ -638,6 +643,12 @@ std::vector<WheelCommand> NavigateBehavior::Step(double time,
   int arrived = 0;
   for (int i = 0; i < n; ++i) {
     MemberState& m = members_[i];
+    if (m.spare) {
+      m.arrived = true;
+      m.phase = "spare";
+      ++arrived;
+      continue;
+    }
     commands[i] = Command(time, m, *readings[i]);
     if (m.arrived) ++arrived;
     // An arrived follower tells its localizer not to wait for it, seen or not.

@@ -30,10 +30,11 @@
 //                            shortest grid path to it (behaviors/grid_planner.h),
 //                            the local planner still avoiding robots and
 //                            objects; nullptr: straight at the goal.
-// Roles: a member with a gps device leads (localizes by gps) while that gps
-// reports; one without gps, whose gps is dead, or whose Member::role is
-// "follower" (a gps robot cast as a follower) localizes through a teammate.
-// Any other role string is ignored. Member::fiducial_id
+// Roles: a member with a gps device localizes by gps while that gps reports,
+// whatever its role; one without gps, or whose gps is dead, localizes through
+// a teammate. Member 0 takes the goal (the task manager puts the member bound
+// to "leader" first). A member bound to "spare" (allocation::kSpareRole)
+// stands still and counts as arrived. Any other role string is ignored. Member::fiducial_id
 // names the fiducial its body carries (-1: robot index + 1, the world's default).
 //
 // Messages posted (Message::values):
@@ -109,6 +110,7 @@ class NavigateBehavior final : public TaskBehavior {
     MotionLimits limits;
     bool gps = false;          // has a gps device and is not cast as a follower
     bool leader_now = false;   // gps reporting this step
+    bool spare = false;        // Member::role kSpareRole: stands still, counts as arrived
     // Pose estimate (world frame), valid once has_pose.
     bool has_pose = false;
     sim::Pose2 est;

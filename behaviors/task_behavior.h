@@ -44,6 +44,10 @@ struct TaskSpec {
   // arena_height [m], seed (the run's), moved_before (m, box_push after a
   // repair). Read a declared one with TaskNumber.
   std::map<std::string, double> numbers;
+  // Tasks (ids, listed before this one) that must have succeeded before this
+  // one is announced; when one of them fails, this one fails unstarted
+  // (the scenario's own partial order, TaskManager::PreconditionsMet).
+  std::vector<std::string> after;
   // Where failed former members of this task stand (world frame [m], from
   // their own last pose readings), set by the task manager when a repaired
   // task restarts: the new coalition plans around them (box_push's push

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <utility>
 
 #include "allocation/method.h"
@@ -178,7 +179,14 @@ void TaskManager::AllocationRound(double time, const std::vector<sim::BodyState>
     for (const auto& [robot, bound] : a.roles) {
       if (!bound.empty()) role[robot] = bound;
     }
-    for (int r : MemberOrder(a)) {
+    std::function<double(int)> to_goal;
+    if (const std::optional<sim::Vec2>& goal = specs_[task].goal) {
+      to_goal = [&, g = *goal](int r) {
+        const sim::Pose2& p = bodies[robot_body[r]].pose;
+        return std::hypot(p.x - g.x, p.y - g.y);
+      };
+    }
+    for (int r : MemberOrder(task, a, to_goal)) {
       run.members.push_back(MemberFor(r, role.count(r) ? role[r] : ""));
       driver_[r] = task;
     }
@@ -293,7 +301,8 @@ void TaskManager::Step(double time, const std::vector<sim::BodyState>& bodies,
   sensors_ = &sensors;
   bool round = false;
   for (size_t t = 0; t < problem_.tasks.size(); ++t) {
-    if (records_[t].state == TaskState::kPending && problem_.tasks[t].arrival <= time + 1e-9) {
+    if (records_[t].state == TaskState::kPending && problem_.tasks[t].arrival <= time + 1e-9 &&
+        PreconditionsMet(time, static_cast<int>(t))) {
       records_[t].state = TaskState::kAnnounced;
       records_[t].announced_at = time;
       Emit(time, "task_announced", static_cast<int>(t), {}, {{"priority", problem_.tasks[t].priority}});

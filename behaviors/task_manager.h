@@ -17,6 +17,7 @@
 #ifndef COALESCE_BEHAVIORS_TASK_MANAGER_H_
 #define COALESCE_BEHAVIORS_TASK_MANAGER_H_
 
+#include <functional>
 #include <map>
 #include <memory>
 #include <optional>
@@ -77,6 +78,7 @@ struct TaskRecord {
   int repairs = 0;
   std::vector<std::string> failed_members;   // robots dropped as faulty
   std::string enables;                       // a plan step: the task it is a precondition of
+  std::string waiting_on;                    // the precondition (TaskSpec::after) it last waited on
   int messages = 0;                          // posted on its coalition channels, every coalition it had
   // With TaskManagerOptions::reference_optimal, of the last round that
   // offered it: the method's and `optimal`'s total value on that round's
@@ -234,8 +236,13 @@ class TaskManager {
                         const std::vector<int>& offered);
   // The coalition's robots in the order its behavior gets them: along the
   // information chain from the robot that terminates it (the leader) back to
-  // the executor, where the method reports one; else as allocated.
-  std::vector<int> MemberOrder(const allocation::Assignment& a) const;
+  // the executor, where the method reports one; else as allocated; then by
+  // the task's roles (RoleOrder). `task` indexes problem_ (a.task the round's
+  // snapshot); `to_goal`: a robot's distance to the task's goal now, or null.
+  std::vector<int> MemberOrder(int task, const allocation::Assignment& a,
+                               const std::function<double(int)>& to_goal) const;
+  std::vector<int> RoleOrder(int task, const allocation::Assignment& a, std::vector<int> order,
+                             const std::function<double(int)>& to_goal) const;
   // Section III-C and Fig. 8: every plan step of the round's result whose
   // initiating task is still unassigned becomes a task of its own (announced,
   // allocated to the step's robots, started), and the initiating task waits
@@ -244,6 +251,9 @@ class TaskManager {
   // A plan step finished: its initiating task is announced again (Easy
   // Auction) and a round runs for it at the next Step.
   void PlanStepFinished(double time, int step_task, bool success);
+  // The scenario's own partial order (TaskSpec::after): true when every task
+  // `task` names has succeeded; else it waits, or fails when one failed.
+  bool PreconditionsMet(double time, int task);
 
   const sim::WorldDef& def_;
   allocation::Problem problem_;

@@ -12,7 +12,9 @@
 // (the Easy Auction of Fig. 8(d)).
 #include <algorithm>
 #include <cmath>
+#include <functional>
 
+#include "allocation/task_views.h"
 #include "behaviors/live_visibility.h"
 #include "behaviors/navigate.h"
 #include "behaviors/task_manager.h"
@@ -32,8 +34,9 @@ std::unique_ptr<CoalitionChannel> TaskManager::MakeChannel(const std::vector<Mem
       std::move(robots), options_.messages == MessageReach::kCommRange ? comm_ : nullptr);
 }
 
-std::vector<int> TaskManager::MemberOrder(const allocation::Assignment& a) const {
-  if (a.chain.empty()) return a.robots;
+std::vector<int> TaskManager::MemberOrder(int task, const allocation::Assignment& a,
+                                          const std::function<double(int)>& to_goal) const {
+  if (a.chain.empty()) return RoleOrder(task, a, a.robots, to_goal);
   // The chain runs executor -> ... -> terminal; the behavior puts member 0
   // at the front (navigate: at the goal, the others in line behind it), so
   // the terminal (the leader) comes first and each follower behind the robot
@@ -42,6 +45,30 @@ std::vector<int> TaskManager::MemberOrder(const allocation::Assignment& a) const
   for (int r : a.robots) {
     if (std::find(order.begin(), order.end(), r) == order.end()) order.push_back(r);
   }
+  return RoleOrder(task, a, order, nullptr);
+}
+
+std::vector<int> TaskManager::RoleOrder(int task, const allocation::Assignment& a, std::vector<int> order,
+                                        const std::function<double(int)>& to_goal) const {
+  // A type whose members line up behind member 0 (navigate) gets them
+  // nearest the goal first, so that nobody drives through the line to a slot
+  // behind a teammate, and as member 0 the nearest that can play its first
+  // role (the leader: the one the line localizes from), whichever the binding
+  // labelled leader; spares last. A chain's order (to_goal null) stays.
+  const std::vector<allocation::Role>& roles = problem_.tasks[task].roles;
+  if (to_goal == nullptr || roles.empty() || types_[task] == nullptr || !types_[task]->lines_up_at_goal) return order;
+  const auto spare = [&](int r) {
+    const auto it = a.roles.find(r);
+    return it != a.roles.end() && it->second == allocation::kSpareRole;
+  };
+  std::stable_sort(order.begin(), order.end(), [&](int x, int y) {
+    if (spare(x) != spare(y)) return spare(y);
+    return to_goal(x) < to_goal(y);
+  });
+  const auto front = std::find_if(order.begin(), order.end(), [&](int r) {
+    return !spare(r) && allocation::WhyCannotPlay(problem_, r, order, roles.front()).empty();
+  });
+  if (front != order.end()) std::rotate(order.begin(), front, front + 1);
   return order;
 }
 
@@ -141,6 +168,28 @@ void TaskManager::PlanStepFinished(double time, int step_task, bool success) {
        {{"reason", "precondition " + problem_.tasks[step_task].id +
                        (success ? " succeeded" : " failed")}});
   plan_round_due_ = true;
+}
+
+bool TaskManager::PreconditionsMet(double time, int task) {
+  TaskRecord& rec = records_[task];
+  for (const std::string& id : specs_[task].after) {
+    const int pre = problem_.TaskIndex(id);  // the loader checked that it exists
+    const TaskState state = pre < 0 ? TaskState::kSucceeded : records_[pre].state;
+    if (state == TaskState::kSucceeded) continue;
+    if (state == TaskState::kFailed) {
+      // Its coalition could not be given what it presupposes: failed
+      // unstarted, so that the run ends with the outcome said, not "pending".
+      rec.state = TaskState::kFailed;
+      rec.finished_at = time;
+      rec.reason = "precondition " + id + " failed";
+      Emit(time, "task_failed", task, {}, {}, {{"reason", rec.reason}});
+    } else if (rec.waiting_on != id) {
+      rec.waiting_on = id;
+      Emit(time, "task_waiting", task, {}, {}, {{"on", id}});
+    }
+    return false;
+  }
+  return true;
 }
 
 std::vector<std::pair<int, int>> TaskManager::LocalizationLinks() const {

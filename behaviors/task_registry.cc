@@ -54,7 +54,8 @@ void RegisterBuiltins(TaskRegistry& r) {
               .params = WithRoleCounts(NavigateParams(), "navigate"),
               .roles = NavigateRoles,
               .judge = JudgeNavigate,
-              .yields_in_jams = true});
+              .yields_in_jams = true,
+              .lines_up_at_goal = true});
   r.Register({.name = "find_entity",
               .help = "search until a fiducial sensor sees the target robot, then face it",
               .make = [] { return std::make_unique<FindEntityBehavior>(); },

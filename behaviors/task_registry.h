@@ -57,6 +57,10 @@ struct TaskTypeInfo {
   // (jam_monitor.h's yield rule): robots that only drive somewhere, not
   // ones holding a box or a post.
   bool yields_in_jams = false;
+  // Member 0 takes the goal and the others line up behind it by index
+  // (navigate.h): the task manager hands members nearest the goal first,
+  // member 0 one that can play the type's first role (TaskManager::RoleOrder).
+  bool lines_up_at_goal = false;
 };
 
 class TaskRegistry : public NamedRegistry<TaskTypeInfo> {

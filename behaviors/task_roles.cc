@@ -38,11 +38,12 @@ std::vector<Role> BoxPushRoles(const TaskSpec& task) {
 }
 
 std::vector<Role> NavigateRoles(const TaskSpec& task) {
-  // navigate.cc: members without gps localize from a teammate's fiducial
-  // fixes of them (the IQ-ASyMTRe chain F_G(self) <= F_G(X) + F_R(self, X)).
-  Role leader{"leader", 1, {}, {OwnPoseNeed()}};
-  Role follower{"follower", Count(task, "followers", 0), {},
-                {{"own_pose", {"gps", "odometry"}, {"fiducial"}}}};
+  // navigate.cc: members without gps localize by their fiducial sighting of
+  // a localized teammate and its posted pose (the IQ-ASyMTRe chain
+  // F_G(self) <= F_G(X) + F_R(self, X)).
+  // A member leads by gps (navigate.cc); odometry alone gives no arena frame.
+  Role leader{"leader", 1, {}, {{"own_pose", {"gps"}, {}}}};
+  Role follower{"follower", Count(task, "followers", 0), {}, {{"own_pose", {"gps"}, {"fiducial"}}}};
   return {leader, follower};
 }
 
@@ -58,8 +59,13 @@ std::vector<Role> SentryRoles(const TaskSpec& task) {
 }
 
 std::vector<Role> FindEntityRoles(const TaskSpec&) {
-  // find_entity.cc: the target is found by its fiducial.
-  return {{"seeker", 1, {}, {{"entity_pose", {"fiducial"}, {}}, OwnPoseNeed()}}};
+  // find_entity.cc: the target is found by its fiducial. The sweep needs the
+  // arena frame, which only gps gives: from odometry alone (a start-relative
+  // frame) PlanSweep can only spiral out from the start, which walls and
+  // robots cut short (a method picking such a seeker failed its search in
+  // scenarios/convoy_find_entity.yaml). IQ-ASyMTRe's find-entity plan steps
+  // are not declared tasks and keep their spiral.
+  return {{"seeker", 1, {}, {{"entity_pose", {"fiducial"}, {}}, {"own_pose", {"gps"}, {}}}}};
 }
 
 std::vector<NumberParam> RoleCountParams(const std::string& type) {

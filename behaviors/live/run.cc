@@ -463,7 +463,7 @@ RunResult Run::Result() const {
     r.tasks = tasks_->Records();
     r.counts = tasks_->Counts();
   }
-  r.criteria = EvaluateRunExpectations(settings_, r.motions, r.tasks, r.counts ? &*r.counts : nullptr);
+  r.criteria = EvaluateRunExpectations(settings_, r.motions, r.tasks, r.counts ? &*r.counts : nullptr, method_);
   if (tasks_) {
     // The paper's expected coalitions, checked on the ones the live loop formed.
     for (CriterionResult& c : EvaluateLiveAllocation(*scenario_.problem, method_, r.tasks)) {

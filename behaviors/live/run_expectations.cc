@@ -68,10 +68,12 @@ int FaultCount(const behaviors::TaskCounts& counts, const std::string& name) {
 
 std::vector<CriterionResult> EvaluateRunExpectations(
     const Scenario& scenario, const std::vector<sim::BodyMotion>& motions,
-    const std::vector<behaviors::TaskRecord>& tasks, const behaviors::TaskCounts* counts) {
+    const std::vector<behaviors::TaskRecord>& tasks, const behaviors::TaskCounts* counts,
+    const std::string& method) {
   std::vector<CriterionResult> out;
   for (const RunExpectation& e : scenario.expect) {
     const allocation::Tree& c = e.check;
+    if (const allocation::Tree* m = c.Find("method"); m != nullptr && m->AsString() != method) continue;
     if (c.Find("reference")) continue;  // judged while the run goes (reference.h)
     if (const allocation::Tree* measured = c.Find("measured")) {
       const std::string id = c.At("task").AsString();

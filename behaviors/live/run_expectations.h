@@ -23,11 +23,12 @@ struct CriterionResult {
 
 // One result per bound: an entry {object: crate1, displacement: {min: 1},
 // rotation_deg: {max: 10}} gives two. `counts` is the live loop's tally
-// (null without tasks: a `faults:` criterion then fails).
+// (null without tasks: a `faults:` criterion then fails). An entry naming a
+// `method` other than `method` (the run's) is not this run's criterion.
 std::vector<CriterionResult> EvaluateRunExpectations(
     const Scenario& scenario, const std::vector<sim::BodyMotion>& motions,
     const std::vector<behaviors::TaskRecord>& tasks = {},
-    const behaviors::TaskCounts* counts = nullptr);
+    const behaviors::TaskCounts* counts = nullptr, const std::string& method = "");
 
 // The names of behaviors::TaskCounts' members, in its order: the keys of
 // summary.json's `task_counts` and the counts a `{faults: {NAME: {min, max}}}`

@@ -9,6 +9,7 @@
 #include <sstream>
 #include <string>
 
+#include "allocation/method.h"
 #include "behaviors/controller_registry.h"
 #include "behaviors/live/monitor_keys.h"
 #include "behaviors/live/reference.h"
@@ -251,6 +252,20 @@ void ReadTaskNumbers(const std::optional<Node>& n, behaviors::TaskSpec& spec) {
   if (type != nullptr) behaviors::ResolveTaskNumbers(type->params, &spec);
 }
 
+// `after: [id, ...]`: tasks listed before this one (so the order has no cycle).
+std::vector<std::string> ReadPreconditions(const Node& list, const std::vector<behaviors::TaskSpec>& earlier) {
+  if (!list.IsList()) list.Fail("a list of task ids [id, ...]");
+  std::vector<std::string> ids;
+  for (const Node& item : list.Items()) {
+    const std::string id = item.String();
+    if (std::none_of(earlier.begin(), earlier.end(), [&](const behaviors::TaskSpec& t) { return t.id == id; })) {
+      item.Fail("the id of a task listed before this one");
+    }
+    ids.push_back(id);
+  }
+  return ids;
+}
+
 // The task keys that say how a task is carried out; the problem loader reads
 // the rest (and checks the key set).
 void ReadTaskSpecs(const Node& list, Scenario& s) {
@@ -303,6 +318,7 @@ void ReadTaskSpecs(const Node& list, Scenario& s) {
     if (auto v = item.Find("count")) spec.count = static_cast<int>(v->Int(1, 1000000));
     if (auto v = item.Find("color")) spec.color = v->String();
     ReadTaskNumbers(item.Find("numbers"), spec);
+    if (auto v = item.Find("after")) spec.after = ReadPreconditions(*v, s.tasks);
     spec.numbers["arena_width"] = s.world.arena.width;
     spec.numbers["arena_height"] = s.world.arena.height;
     s.tasks.push_back(std::move(spec));
@@ -312,7 +328,7 @@ void ReadTaskSpecs(const Node& list, Scenario& s) {
 // {task: T, measured: {name: {min: a, max: b}, ...}}: bounds on the values
 // the live loop measured in the world when it judged task T.
 void ReadMeasuredExpectation(const Node& item, Scenario& s) {
-  item.CheckKeys({"task", "measured"});
+  item.CheckKeys({"task", "measured", "method"});
   const std::string id = item.Get("task").String();
   if (std::none_of(s.tasks.begin(), s.tasks.end(),
                    [&](const behaviors::TaskSpec& t) { return t.id == id; })) {
@@ -359,14 +375,29 @@ bool IsPlanStepId(const std::string& id, const sim::WorldDef& world) {
   return RobotIndexOf(world, a) >= 0 && RobotIndexOf(world, b) >= 0;
 }
 
+// `method: M` on a run criterion: it holds for runs under method M only
+// (`coalesce run --method M`, or the file's own), so that one file states
+// what each method is expected to do with the same tasks.
+void ReadMethodFilter(const Node& item) {
+  auto m = item.Find("method");
+  if (!m) return;
+  std::vector<std::string> names;
+  for (const allocation::MethodInfo* info : allocation::Registry::Global().List()) names.push_back(info->name);
+  m->OneOf(names);
+}
+
 void ReadExpectations(const Node& n, Scenario& s) {
   for (const Node& item : n.Items()) {
     if (!item.IsMap()) item.Fail("a map");
+    if (item.Find("faults") || item.Find("outcome") || item.Find("measured") || item.Find("object") ||
+        item.Find("robot")) {
+      ReadMethodFilter(item);  // a run criterion's; an allocation criterion's is the problem loader's
+    }
     // Allocation criteria (task, method, stats, total_value) are the problem
     // loader's; run criteria name an object, a robot, or a task's outcome.
     if (auto f = item.Find("faults")) {
       // The run's task and fault tally (TaskCounts), each a {min, max} bound.
-      item.CheckKeys({"faults"});
+      item.CheckKeys({"faults", "method"});
       if (!f->IsMap() || f->Entries().empty()) f->Fail("a map of count name to {min: X, max: Y}");
       f->CheckKeys(FaultCountNames());
       for (const auto& [name, b] : f->Entries()) {
@@ -380,7 +411,7 @@ void ReadExpectations(const Node& n, Scenario& s) {
       continue;
     }
     if (item.Find("outcome")) {
-      item.CheckKeys({"task", "outcome", "reason"});
+      item.CheckKeys({"task", "outcome", "reason", "method"});
       if (auto r = item.Find("reason")) r->String();
       const std::string id = item.Get("task").String();
       if (std::none_of(s.tasks.begin(), s.tasks.end(),
@@ -402,7 +433,7 @@ void ReadExpectations(const Node& n, Scenario& s) {
     }
     if (!item.Find("object") && !item.Find("robot")) continue;
     item.CheckKeys({"object", "robot", "displacement", "rotation_deg", "distance", "position",
-                    "within"});
+                    "within", "method"});
     RunExpectation e;
     e.check = item.ToTree();
     e.mark = item.mark();

@@ -61,16 +61,16 @@ std::vector<Role> RolesOf(const behaviors::TaskSpec& spec, const allocation::Tas
   return roles;
 }
 
-// Robot `r` and, for each need of `role` a teammate may supply, the first
-// other robot of the team that carries a supplying device: the coalition in
-// which r could play the role if it can play it at all.
+// Robot `r` and, for each need of `role` it may derive through a teammate,
+// the first other robot of the team that has it (a source device): the
+// coalition in which r could play the role if it can play it at all.
 std::vector<int> Supplied(const Problem& p, int r, const Role& role) {
   std::vector<int> coalition{r};
   for (const allocation::InfoNeed& info : role.info) {
     for (int o = 0; o < static_cast<int>(p.robots.size()) && !info.via_teammate.empty(); ++o) {
       const auto& devices = p.robots[o].devices;
       const bool supplies = std::any_of(devices.begin(), devices.end(), [&](const allocation::Device& d) {
-        return std::find(info.via_teammate.begin(), info.via_teammate.end(), d.kind) != info.via_teammate.end();
+        return std::find(info.sources.begin(), info.sources.end(), d.kind) != info.sources.end();
       });
       if (o != r && supplies) {
         coalition.push_back(o);
@@ -134,6 +134,9 @@ std::vector<std::string> MisfitTypes(const Problem& p, int task) {
 std::vector<std::string> AttachRoles(const std::vector<behaviors::TaskSpec>& specs, Problem& problem,
                                      const sim::Document* doc) {
   std::vector<std::string> warnings;
+  // Whether a robot could ever play a role, not whether it can from the start
+  // poses: no sightings asked (WhyCannotPlay without visibility).
+  const auto visibility = std::exchange(problem.visibility, nullptr);
   for (int i = 0; i < static_cast<int>(problem.tasks.size()); ++i) {
     allocation::Task& t = problem.tasks[i];
     const auto spec = std::find_if(specs.begin(), specs.end(),
@@ -154,6 +157,7 @@ std::vector<std::string> AttachRoles(const std::vector<behaviors::TaskSpec>& spe
                          spec->type + "'s roles (behaviors/task_roles.h); a coalition with it is refused");
     }
   }
+  problem.visibility = visibility;
   return warnings;
 }
 

@@ -6,6 +6,7 @@
 
 #include "allocation/method.h"
 #include "allocation/requirements.h"
+#include "allocation/visibility.h"
 #include "tests/allocation/test_util.h"
 
 namespace coalesce::allocation {
@@ -83,26 +84,38 @@ TEST(BindRolesTest, BindsPushersThatSeeTheBoxAndSaysWhoCannot) {
   EXPECT_EQ(b.role_of.at(3), kSpareRole);
 }
 
-TEST(BindRolesTest, AFollowerWithoutPoseIsLocalizedThroughATeammate) {
+TEST(BindRolesTest, AFollowerWithoutPoseLocalizesThroughATeammateItSees) {
+  // navigate.cc's chain: a follower without gps derives its pose from its own
+  // fiducial sighting of a teammate that has one (F_G(self) <= F_G(X) + F_R(self, X)).
   Problem p;
-  p.robots = {DeviceRobot(p.space, "leader", {Dev("gps"), Dev("fiducial")}),
-              DeviceRobot(p.space, "blind", {}), DeviceRobot(p.space, "gps_only", {Dev("gps")})};
+  p.robots = {DeviceRobot(p.space, "leader", {Dev("gps")}), DeviceRobot(p.space, "blind", {}),
+              DeviceRobot(p.space, "eyes", {Dev("fiducial")}), DeviceRobot(p.space, "eyes2", {Dev("fiducial")})};
   Task t;
   t.id = "go";
-  t.roles = {{"leader", 1, {}, {{"own_pose", {"gps", "odometry"}, {}}}},
-             {"follower", 1, {}, {{"own_pose", {"gps", "odometry"}, {"fiducial"}}}}};
+  t.roles = {{"leader", 1, {}, {{"own_pose", {"gps"}, {}}}},
+             {"follower", 2, {}, {{"own_pose", {"gps"}, {"fiducial"}}}}};
   p.tasks.push_back(t);
-  RoleBinding b = BindRoles(p, 0, {0, 1});
+  // Without visibility, a teammate with gps is enough.
+  RoleBinding b = BindRoles(p, 0, {0, 2, 3});
   ASSERT_TRUE(b.ok) << b.why;
   EXPECT_EQ(b.role_of.at(0), "leader");
-  EXPECT_EQ(b.role_of.at(1), "follower");
-  // Nobody in {gps_only, blind} carries a fiducial sensor to see the follower.
-  b = BindRoles(p, 0, {1, 2});
+  EXPECT_EQ(b.role_of.at(2), "follower");
+  // A follower with no fiducial of its own cannot localize through anyone.
+  b = BindRoles(p, 0, {0, 1, 2});
   EXPECT_FALSE(b.ok);
-  // gps_only could lead or follow, but not both.
   EXPECT_EQ(b.why,
-            "its members cannot fill every role with a different robot: blind has no gps or odometry for the "
-            "own_pose (nor a teammate with a fiducial)");
+            "its members cannot fill every role with a different robot: blind has no gps for the own_pose "
+            "(nor a fiducial to derive it through a teammate)");
+  // With live visibility, a chain now: eyes2 sees eyes, eyes sees the leader.
+  p.visibility = std::make_shared<TableVisibility>(std::vector<TableVisibility::Entry>{
+      {3, 0, 2, Sighting{1.2, 0, 0, 1}}, {2, 0, 0, Sighting{1.2, 0, 0, 1}}});
+  b = BindRoles(p, 0, {0, 2, 3});
+  EXPECT_TRUE(b.ok) << b.why;
+  // eyes sees nobody with a pose if the leader is out of its view.
+  p.visibility = std::make_shared<TableVisibility>(std::vector<TableVisibility::Entry>{{3, 0, 2, Sighting{1.2, 0, 0, 1}}});
+  b = BindRoles(p, 0, {0, 2, 3});
+  EXPECT_FALSE(b.ok);
+  EXPECT_NE(b.why.find("sees no teammate that has it now"), std::string::npos) << b.why;
 }
 
 TEST(RunMethodRolesTest, ACoalitionThatCannotPlayTheRolesIsTheMethodsInfeasibleAnswer) {

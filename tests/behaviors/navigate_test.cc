@@ -211,7 +211,7 @@ TEST(NavigateTest, FollowerDeadReckonsThroughAnOcclusionAndReacquiresItsLeader) 
   EXPECT_LT(worst_error, 0.25);
 }
 
-TEST(NavigateTest, GpsRobotCastAsFollowerOrWithADeadGpsLocalizesThroughTheLeader) {
+TEST(NavigateTest, GpsRobotCastAsFollowerKeepsItsGpsAndWithItDeadLocalizesThroughTheLeader) {
   sim::WorldDef def = Arena(10, 6);
   def.robots.push_back(Robot("lead", "leader", {2.0, 2.0, 0.0}));
   def.robots.push_back(Robot("other", "leader", {1.0, 3.2, 0.0}));  // has gps too
@@ -230,7 +230,9 @@ TEST(NavigateTest, GpsRobotCastAsFollowerOrWithADeadGpsLocalizesThroughTheLeader
                                 {"leader", "follower"});
     ASSERT_EQ(result.status.state, BehaviorState::kDone) << result.status.reason;
     EXPECT_LT(Dist(result.final_poses[1], {6.8, 3.2}), 0.3);
-    EXPECT_GT(through_leader, 100);
+    // The follower role says where it drives, not how it localizes: its
+    // gps reports, so it never localizes through the leader.
+    EXPECT_EQ(through_leader, 0);
   }
   {
     NavigateBehavior nav;

@@ -1,0 +1,74 @@
+# One task, every method (issue 9): a follower convoy with a find-entity
+# precondition, which no paper has as one file. A scout must first find the
+# marker robot hidden behind the wall in the north-east (`find_marker`, a
+# find_entity task: judged by the scout's fiducial seeing the marker's
+# fiducial 9 at the end); only then is the convoy announced (`after:
+# [find_marker]`, scenarios/README.md "Task order"): a leader with gps and
+# two followers without gps, which localize through a teammate's fiducial
+# fixes (navigate's followers, IQ-ASyMTRe's F_G(self) <= F_G(X) + F_R(self, X)),
+# drive in line to the depot in the east.
+#
+# Tasks are declared by type and numbers only; each method reads its own view
+# of the roles (allocation/task_views.h). The team: one scout (fiducial,
+# laser, gps), two leaders (gps, odometry, fiducial), two followers
+# (odometry, fiducial, no gps), the marker (no devices). The file runs under
+# every registered method (tests/CMakeLists.txt: scenario_methods.<name>.<method>);
+# the expectations below hold for every method unless they name one.
+name: convoy_find_entity
+world:
+  arena: {width: 14, height: 8}
+  obstacles:
+    - {id: wall, shape: box, size: [0.3, 3.5], pose: [9.0, 5.9, 0]}   # the wall that hides the marker
+seed: 21
+duration: 90
+robot_types:
+  scout:
+    body: {shape: circle, radius: 0.2, mass: 6, wheel_base: 0.3, max_wheel_speed: 0.7, max_force: 20}
+    color: [0, 158, 115]
+    devices:
+      - {kind: fiducial, fov: 180, range: 4, rate: 10}
+      - {kind: laser, fov: 180, range: 4, beams: 31, rate: 10}
+      - {kind: gps, rate: 10}
+      - {kind: bumper}
+  leader:
+    body: {shape: box, size: [0.45, 0.38]}
+    color: [40, 90, 220]
+    devices: [{kind: gps}, {kind: fiducial, fov: 180, range: 4}, {kind: odometry}, {kind: comm, range: 30}]
+  follower:
+    body: {shape: box, size: [0.45, 0.38]}
+    color: [220, 50, 40]
+    devices: [{kind: fiducial, fov: 180, range: 4}, {kind: odometry}, {kind: comm, range: 30}]
+  marker:
+    body: {shape: circle, radius: 0.2, mass: 6, wheel_base: 0.3, max_wheel_speed: 0.7, max_force: 20}
+    color: red
+    devices: []   # no method can take it
+robots:
+  - {id: scout, type: scout, pose: [1.0, 7.0, 0.0]}
+  - {id: F2, type: follower, pose: [0.8, 2.0, 0.0]}
+  - {id: F1, type: follower, pose: [2.0, 2.0, 0.0]}
+  - {id: L1, type: leader, pose: [3.2, 2.0, 0.0]}
+  - {id: L2, type: leader, pose: [3.2, 4.5, 0.0]}
+  - {id: marker, type: marker, pose: [11.5, 6.8, 0.0], fiducial: 9}
+controllers:
+  default: {behavior: idle}
+tasks:
+  - {id: find_marker, type: find_entity, arrives: 0.5, value: 20, target: marker, deadline: 60,
+     numbers: {target_fiducial: 9}}
+  - {id: convoy, type: navigate, arrives: 0.5, value: 60, goal: [12.5, 2.0], deadline: 60,
+     numbers: {followers: 2}, after: [find_marker]}
+render: {snapshot_every: 15}
+expect:
+  - {task: find_marker, outcome: succeeded}
+  - {robot: marker, distance: {max: 0.05}}
+  # Every method serves the convoy but hierarchical: Ren et al.'s matching
+  # degree (eq. 5) over the required dimensions puts every three-robot
+  # coalition beyond sigma2 = 1.5, since each member carries a fiducial
+  # where the roles need two (the follower slots) and a gps where they need
+  # one: over-supply is what the window excludes.
+  - {task: convoy, outcome: succeeded, method: vig-adams}
+  - {task: convoy, outcome: succeeded, method: leader-follower}
+  - {task: convoy, outcome: succeeded, method: exhaustive-15}
+  - {task: convoy, outcome: succeeded, method: iq-asymtre}
+  - {task: convoy, outcome: succeeded, method: optimal}
+  - {task: convoy, outcome: succeeded, method: optimal-ilp}
+  - {task: convoy, outcome: unassigned, method: hierarchical}
