@@ -74,6 +74,9 @@ Device ParseDevice(const Tree& n) {
         Fail(value, "[x, y] or [x, y, theta] in the robot body frame");
       }
       read::Numbers(value, 0);
+    } else if (key == "model") {
+      // A camera's sensor model (geometric | rendered): the simulator's to
+      // read and check (sim/world_file.cc); no resource of allocation's.
     } else {
       d.attributes[key] = read::NonNegativeNumber(value);
       if (auto bad = CheckDeviceAttribute(d.kind, key, d.attributes[key])) {

@@ -29,6 +29,7 @@ add_library(coalesce_sim STATIC
   sensor_readings.cc
   sensors.cc
   sensor_scene.cc
+  sensors_rendered.cc
   sensor_bench.cc
 )
 # FreeType renders the snapshots' text (Debian: libfreetype-dev; the face is

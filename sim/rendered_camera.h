@@ -32,9 +32,15 @@ class RenderedCameras {
   CameraReading Read(int robot, const DeviceDef& camera, const std::vector<BodyState>& bodies);
   // The image of the last Read.
   const Image& last_image() const { return last_image_; }
+  // The onboard image alone (RenderOnboard, top row first), without
+  // segmentation: what the run's output saves (render.onboard). Any camera
+  // device, whatever its model; the same renderers as Read.
+  Image Render(int robot, const DeviceDef& camera, const std::vector<BodyState>& bodies);
 
  private:
   WorldDef def_;
+  MujocoRenderer& RendererFor(const DeviceDef& camera);
+
   std::map<std::pair<int, int>, std::unique_ptr<MujocoRenderer>> renderers_;
   Image last_image_;
 };

@@ -275,6 +275,7 @@ SensorSystem::SensorSystem(const WorldDef& def, std::uint64_t seed, SensorOption
       // from the same table.
       allocation::ResolveDeviceDefaults(ds.def.kind, ds.def.attributes);
       ReadAttributes(AttrReader(ds.def, path), ds);
+      ds.rendered = ds.kind == DeviceKind::kCamera && dd.model == CameraModel::kRendered;
       if (ds.kind == DeviceKind::kLaser) {
         // Beams span the field of view edge to edge; a full circle would put
         // the first and last beam on the same line, so it is divided into
@@ -308,6 +309,7 @@ SensorSystem::SensorSystem(const WorldDef& def, std::uint64_t seed, SensorOption
       rs.devices.push_back(std::move(ds));
     }
   }
+  SetUpRenderedCameras(def);
   // Pointers into devices are taken only now that no vector grows any more.
   for (RobotState& rs : robots_) {
     rs.gather_needs = NeedsOf<GatherNeeds>(rs.devices);
@@ -582,6 +584,7 @@ void SensorSystem::RunFiducial(int robot, DeviceState& dev, DeviceReading& out,
 
 void SensorSystem::RunCamera(int robot, DeviceState& dev, DeviceReading& out,
                              const std::vector<BodyState>& bodies) {
+  if (dev.rendered) return RunRenderedCamera(robot, dev, out, bodies);
   const int self = robot_body_[robot];
   const Pose2 sp = SensorPose(bodies[self], dev.def);
   const Vec2 o{sp.x, sp.y}, axis = CosSin(sp.theta);

@@ -37,6 +37,9 @@
 //             FiducialQuality(true range, true bearing, range, fov, quality_a, quality_b).
 //   camera    angular_width is the silhouette's true angular extent; width_px maps
 //             it linearly, width / fov * resolution_x (an equiangular image).
+//             With `model: rendered` (DeviceDef::model) none of the above: the
+//             blobs are segmented from the onboard image (sim/rendered_camera.h,
+//             sensors_rendered.cc), then get the same noise.
 //   laser     beams from -fov/2 to +fov/2 inclusive, evenly spaced (fov = 360:
 //             `beams` equal gaps starting at -180 deg); a beam that hits nothing
 //             reads exactly `range` with no noise.
@@ -50,6 +53,7 @@
 #define COALESCE_SIM_SENSORS_H_
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -61,6 +65,8 @@
 #include "sim/world_def.h"
 
 namespace coalesce::sim {
+
+class RenderedCameras;  // sim/rendered_camera.h
 
 // What controllers see of the sensors: per robot, its devices' last
 // readings. Behaviors depend on this interface only.
@@ -156,6 +162,7 @@ class SensorSystem final : public RobotSensors {
     double noise_xy = 0, noise_theta = 0, noise_v = 0, noise_w = 0;
     Pose2 odom;                // odometry estimate, world frame
     bool odom_started = false;
+    bool rendered = false;     // a camera with model: rendered
   };
   // Of a robot's laser/sonar (ray_range [m]) and fiducial/camera
   // (sight_range [m], < 0: none) devices, and whether they all look one way
@@ -203,6 +210,11 @@ class SensorSystem final : public RobotSensors {
                    const std::vector<BodyState>& bodies);
   void RunCamera(int robot, DeviceState& dev, DeviceReading& out,
                  const std::vector<BodyState>& bodies);
+  // The rendered-camera hook (sensors_rendered.cc): builds rendered_ when a
+  // camera device has model: rendered; reads such a camera from pixels.
+  void SetUpRenderedCameras(const WorldDef& def);
+  void RunRenderedCamera(int robot, DeviceState& dev, DeviceReading& out,
+                         const std::vector<BodyState>& bodies);
   void RunRanges(int robot, DeviceState& dev, DeviceReading& out,
                  const std::vector<BodyState>& bodies);
   void RunGps(int robot, DeviceState& dev, DeviceReading& out,
@@ -234,6 +246,13 @@ class SensorSystem final : public RobotSensors {
   Vec2 trig_cs_[2] = {{1, 0}, {1, 0}};
   int trig_next_ = 0;
   SpatialIndex index_;
+  // Null unless a camera has model: rendered, so a system without one never
+  // makes a GL context. The deleter lives with the hook, which alone sees
+  // the complete type.
+  struct RenderedCamerasDeleter {
+    void operator()(RenderedCameras* cameras) const;
+  };
+  std::unique_ptr<RenderedCameras, RenderedCamerasDeleter> rendered_;
   std::int64_t device_updates_ = 0;
   double last_time_ = 0;
   bool has_time_ = false;

@@ -14,6 +14,12 @@
 
 namespace coalesce::sim {
 
+// How a camera device computes its readings (`model:` in a device map,
+// worlds/README.md): the geometric model of sim/sensors.h, or colour
+// segmentation of the onboard image MuJoCo's renderer draws
+// (sim/rendered_camera.h).
+enum class CameraModel { kGeometric, kRendered };
+
 // A device on a robot: at once a sensor or actuator in the world and a
 // resource for allocation. `kind` is one of bumper, camera, fiducial, laser,
 // sonar, gps (localization), odometry, arm, container, comm, or a kind the
@@ -25,6 +31,7 @@ struct DeviceDef {
   std::string name;  // unique on its robot; defaults to kind, kind_2, ...
   std::map<std::string, double> attributes;
   Pose2 mount;       // in the robot body frame
+  CameraModel model = CameraModel::kGeometric;  // cameras only
   // An attribute of the kind. The loader (or SensorSystem, for a definition
   // built in code) resolves every default from allocation/device_attributes.h,
   // so a missing one is a bug: it throws instead of guessing.

@@ -110,6 +110,17 @@ void ReadObjects(const Node& list, std::vector<sim::ObjectDef>& out) {
   }
 }
 
+// A camera's `model:`; any other kind has no such key (its readings have
+// one computation).
+sim::CameraModel ReadCameraModel(const std::string& kind, const Node& value) {
+  if (kind != "camera") {
+    value.Fail("an attribute of " + kind + " (" + allocation::AttributeNames(kind) + ")",
+               "\"model\" (a camera's key)");
+  }
+  return value.OneOf({"geometric", "rendered"}) == "rendered" ? sim::CameraModel::kRendered
+                                                              : sim::CameraModel::kGeometric;
+}
+
 sim::DeviceDef ReadDevice(const Node& item, const std::vector<std::string>& declared_kinds) {
   if (!item.IsMap()) item.Fail("a map");
   sim::DeviceDef d;
@@ -127,6 +138,8 @@ sim::DeviceDef ReadDevice(const Node& item, const std::vector<std::string>& decl
       if (d.name.empty()) value.Fail("a non-empty device name");
     } else if (key == "mount") {
       d.mount = ReadPose(value);
+    } else if (key == "model") {
+      d.model = ReadCameraModel(d.kind, value);
     } else {
       // Any other key is a numeric attribute (fov [deg], range [m], rate [Hz], ...);
       // ValidateWorldDef checks names and ranges against the table.

@@ -56,7 +56,7 @@ coalesce_test(cli_world_tests SOURCES cli/world_loader_test.cc LIBS coalesce_cli
 target_compile_definitions(cli_world_tests PRIVATE COALESCE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 coalesce_test(sim_render_tests SOURCES sim/render_test.cc sim/mujoco_render_test.cc sim/rendered_camera_test.cc LIBS coalesce_sim)
 coalesce_test(sim_recorder_tests SOURCES sim/recorder_test.cc LIBS coalesce_sim)
-coalesce_test(cli_run_tests SOURCES cli/run_test.cc cli/run_api_test.cc LIBS coalesce_cli)
+coalesce_test(cli_run_tests SOURCES cli/run_test.cc cli/run_api_test.cc cli/onboard_test.cc LIBS coalesce_cli)
 # Regression in users' projects: registries, reference runs, JUnit reports.
 coalesce_test(cli_regress_tests SOURCES cli/regress_test.cc LIBS coalesce_cli)
 add_test(NAME cli.junit_xml COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/cli/junit_test.py

@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <stdexcept>
 #include <utility>
 
 #include "behaviors/live/overlay.h"
@@ -24,6 +27,13 @@ sim::JsonValue StringList(const std::vector<std::string>& items) {
   sim::JsonValue list = sim::JsonValue::Array();
   for (const std::string& item : items) list.Push(item);
   return list;
+}
+
+// onboard/ROBOT.DEVICE/tSSSS.SS.png, named as the snapshots are.
+std::string OnboardName(const std::string& robot, const std::string& device, double time) {
+  char stamp[32];
+  std::snprintf(stamp, sizeof stamp, "t%07.2f.png", time);
+  return "onboard/" + robot + "." + device + "/" + stamp;
 }
 
 }  // namespace
@@ -66,6 +76,38 @@ RunOutput::RunOutput(const Run& run, OutputOptions options)
       snapshots_at_(run.Settings().render.snapshots_at) {
   std::sort(snapshots_at_.begin(), snapshots_at_.end());
   for (const std::string& w : run.Settings().warnings) recorder_.AddWarning(w);
+  SetUpOnboard(run);
+}
+
+// Every camera device of each robot asked for; a robot id the world does
+// not have is std::invalid_argument (the loader and the command check first).
+void RunOutput::SetUpOnboard(const Run& run) {
+  const sim::WorldDef& world = run.Settings().world;
+  onboard_every_ = run.Settings().render.onboard_every;
+  for (const std::string& id : options_.onboard.value_or(run.Settings().render.onboard)) {
+    const auto robot = std::find_if(world.robots.begin(), world.robots.end(),
+                                    [&](const sim::RobotDef& r) { return r.id == id; });
+    if (robot == world.robots.end()) throw std::invalid_argument("onboard images: no robot " + id);
+    for (const sim::DeviceDef& d : world.robot_types.at(robot->type).devices) {
+      if (d.kind != "camera") continue;
+      onboard_cameras_.push_back({static_cast<int>(robot - world.robots.begin()), id, d});
+      if (onboard_cameras_.back().camera.name.empty()) onboard_cameras_.back().camera.name = "camera";
+    }
+  }
+  if (!onboard_cameras_.empty()) onboard_ = std::make_unique<sim::RenderedCameras>(world);
+}
+
+void RunOutput::WriteOnboard(const Run& run, double t) {
+  for (const OnboardCamera& c : onboard_cameras_) {
+    const std::string name = OnboardName(c.robot_id, c.camera.name, t);
+    const std::filesystem::path path = std::filesystem::path(recorder_.staging_dir()) / name;
+    std::filesystem::create_directories(path.parent_path());
+    sim::WritePng(path.string(), onboard_->Render(c.robot, c.camera, run.World().Bodies()));
+    onboard_files_.push_back(name);
+  }
+  next_onboard_ = std::max(next_onboard_,
+                           static_cast<std::int64_t>(std::floor((t + kSlack) / onboard_every_)));
+  while (static_cast<double>(next_onboard_) * onboard_every_ <= t + kSlack) ++next_onboard_;
 }
 
 RunOutput::~RunOutput() = default;
@@ -93,6 +135,9 @@ void RunOutput::OnStep(const Run& run) {
                  run.Settings().render.trails);
   const bool first = run.StepIndex() == 0;
   const bool last = run.Done();
+  if (onboard_ && (first || last || static_cast<double>(next_onboard_) * onboard_every_ <= t + kSlack)) {
+    WriteOnboard(run, t);
+  }
   const bool snapshot = first || last || SnapshotDue(t);
   const bool frame = FrameDue(t);
   if (!snapshot && !frame) return;
@@ -140,6 +185,7 @@ void RunOutput::OnFinish(const Run& run, const RunResult& r) {
     recorder_.SetSection("jams", std::move(jams));
     recorder_.SetSection("method", r.method);
   }
+  if (onboard_) recorder_.SetSection("onboard", StringList(onboard_files_));
   recorder_.SetSection("expectations", CriteriaJson(r.criteria));
   recorder_.SetSection("passed", r.passed);
   const double wall = r.wall_seconds;

@@ -8,11 +8,13 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "behaviors/live/overlay.h"
 #include "behaviors/live/run.h"
 #include "sim/recorder.h"
 #include "sim/render.h"
+#include "sim/rendered_camera.h"
 
 namespace coalesce::live {
 
@@ -20,6 +22,9 @@ struct OutputOptions {
   std::string out_dir;
   std::optional<double> snapshot_every;  // s; unset: the scenario's render.snapshot_every
   std::optional<bool> video;             // unset: the scenario's render.video
+  // Robot ids whose cameras' onboard images are saved; unset: the scenario's
+  // render.onboard (every render.onboard.every seconds either way).
+  std::optional<std::vector<std::string>> onboard;
 };
 
 class RunOutput : public RunObserver {
@@ -42,6 +47,10 @@ class RunOutput : public RunObserver {
  private:
   bool SnapshotDue(double t) const;
   bool FrameDue(double t) const;
+  // Onboard images: each listed robot's camera devices, rendered and written
+  // as onboard/ROBOT.DEVICE/tSSSS.SS.png, listed in summary.json `onboard`.
+  void SetUpOnboard(const Run& run);
+  void WriteOnboard(const Run& run, double t);
 
   OutputOptions options_;
   double snapshot_every_ = 0;
@@ -57,6 +66,16 @@ class RunOutput : public RunObserver {
   size_t next_at_ = 0;
   std::int64_t next_every_ = 0;
   std::int64_t next_frame_ = 0;
+  struct OnboardCamera {
+    int robot = 0;  // index into the world's robots
+    std::string robot_id;
+    sim::DeviceDef camera;
+  };
+  std::vector<OnboardCamera> onboard_cameras_;
+  std::unique_ptr<sim::RenderedCameras> onboard_;  // null without onboard images
+  double onboard_every_ = 1;
+  std::int64_t next_onboard_ = 0;
+  std::vector<std::string> onboard_files_;
 };
 
 // summary.json's `tasks` list entry of one task record.

@@ -191,7 +191,7 @@ void ReadFaults(const Node& n, Scenario& s) {
 void ReadRender(const Node& n, RenderSpec& r) {
   n.CheckKeys({"width", "height", "pixels_per_metre", "snapshot_every", "snapshots_at", "video", "video_fps",
                "video_preset", "video_crf", "fov", "fields", "sight_lines", "legend", "antialias", "ids",
-               "font_size", "trails", "view", "camera"});
+               "font_size", "trails", "view", "camera", "onboard"});
   if (!n.IsMap()) n.Fail("a map");
   sim::ReadRenderView(n, &r.view, &r.camera);
   if (auto v = n.Find("width")) r.width = static_cast<int>(v->Int(16, 4096));
@@ -220,6 +220,26 @@ void ReadRender(const Node& n, RenderSpec& r) {
   if (auto v = n.Find("ids")) r.ids = v->Bool();
   if (auto v = n.Find("font_size")) r.font_size = static_cast<int>(v->Int(6, 72));
   if (auto v = n.Find("trails")) r.trails = v->NonNegativeNumber();
+}
+
+// render.onboard: {robots: [id...], every: S}; each robot of the world's
+// team and with a camera device.
+void ReadOnboard(const Node& n, const sim::WorldDef& world, RenderSpec& r) {
+  if (!n.IsMap()) n.Fail("a map {robots: [id...], every: S}");
+  n.CheckKeys({"robots", "every"});
+  for (const Node& id : n.Get("robots").Items()) {
+    const std::string name = id.String();
+    const auto robot = std::find_if(world.robots.begin(), world.robots.end(),
+                                    [&](const sim::RobotDef& rd) { return rd.id == name; });
+    if (robot == world.robots.end()) id.Fail("a robot id of the scenario");
+    const auto type = world.robot_types.find(robot->type);
+    const bool camera = type != world.robot_types.end() &&
+                        std::any_of(type->second.devices.begin(), type->second.devices.end(),
+                                    [](const sim::DeviceDef& d) { return d.kind == "camera"; });
+    if (!camera) id.Fail("a robot with a camera device");
+    r.onboard.push_back(name);
+  }
+  if (auto v = n.Find("every")) r.onboard_every = v->NumberIn(1e-3, 1e6);
 }
 
 sim::Vec2 ReadPoint(const Node& n) {
@@ -488,6 +508,7 @@ Scenario ReadScenario(std::unique_ptr<Document> doc) {
   if (auto c = root.Find("script")) ReadScript(*c, s, explicit_controller);
   if (auto r = root.Find("render")) {
     ReadRender(*r, s.render);
+    if (auto o = r->Find("onboard")) ReadOnboard(*o, s.world, s.render);
     // Snapshots are rendered at steps: an interval under one step asks for
     // more snapshots than there are steps (and 1e-300 s for an endless list).
     const auto every = r->Find("snapshot_every");

@@ -67,6 +67,11 @@ struct RenderSpec {
   double trails = 0;                // s of each robot's path drawn behind it; 0: none
   sim::RenderView view = sim::RenderView::kTopDown;  // render.view, render.camera (sim/render_view.h)
   sim::PerspectiveCamera camera;
+  // render.onboard: robots (ids) whose cameras' onboard images are saved
+  // (sim/rendered_camera.h), at the first instant, every `onboard_every`
+  // seconds and at the last.
+  std::vector<std::string> onboard;
+  double onboard_every = 1;  // s
 };
 
 // A fault the run injects at simulated time `at` [s] into robot `robot`:

@@ -71,7 +71,8 @@ TEST_F(BadInputTest, RunRejectsWorldsOutsideTheEnginesRangeAtLoad) {
   for (const char* name :
        {"huge_pose_angle", "huge_arena", "huge_polygon_vertex", "huge_object_mass",
         "huge_robot_mass", "huge_max_force", "huge_max_wheel_speed", "tiny_time_step",
-        "laser_beams_out_of_range", "fov_out_of_range", "alias_bomb"}) {
+        "laser_beams_out_of_range", "fov_out_of_range", "alias_bomb", "camera_model_unknown",
+        "model_on_laser"}) {
     ExpectRunRejects(dir / (std::string(name) + ".yaml"));
   }
 }

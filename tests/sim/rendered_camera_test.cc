@@ -8,8 +8,10 @@
 #include <string>
 
 #include "sim/render_view.h"
+#include "sim/rng.h"
 #include "sim/sensors.h"
 #include "sim/world_factory.h"
+#include "sim/world_file.h"
 
 namespace coalesce::sim {
 namespace {
@@ -83,6 +85,90 @@ TEST(RenderedCameraTest, SeesEachColouredPuckWhereTheGeometricCameraDoes) {
   EXPECT_LT(red.bearing, green.bearing);
   EXPECT_EQ(cameras.last_image().width, 240);
   EXPECT_EQ(cameras.last_image().height, 180);
+}
+
+// A world file as a user writes it: one robot with two cameras on the same
+// mount, one `model: rendered`, one geometric (the default), a red box ahead
+// to the left. `noise` is both cameras' noise_bearing and noise_range.
+WorldDef TwoCameraWorld(double noise = 0) {
+  const std::string n = std::to_string(noise);
+  return ParseWorld(R"(
+arena: {width: 6, height: 6}
+objects:
+  - {id: crate, kind: box, shape: box, size: [0.4, 0.4], pose: [3, 3.5, 0.3], mass: 2, color: red}
+robot_types:
+  scout:
+    color: [0, 114, 178]
+    devices:
+      - {kind: camera, name: pixels, model: rendered, fov: 60, range: 5, resolution_x: 320,
+         noise_bearing: )" + n + ", noise_range: " + n + R"(}
+      - {kind: camera, name: geometry, fov: 60, range: 5, resolution_x: 320,
+         noise_bearing: )" + n + ", noise_range: " + n + R"(}
+robots:
+  - {id: r1, type: scout, pose: [1, 3, 0]}
+)", "two_cameras.yaml").def;
+}
+
+// The tolerances of worlds/README.md (Rendering, onboard images): bearing
+// within 0.025 rad, width within 0.02 rad; distance to the visible face,
+// nearer than the centre.
+TEST(RenderedCameraDeviceTest, ARenderedCameraAgreesWithTheGeometricOneOnEitherEngine) {
+  const WorldDef def = TwoCameraWorld();
+  ASSERT_EQ(def.robot_types.at("scout").devices[0].model, CameraModel::kRendered);
+  ASSERT_EQ(def.robot_types.at("scout").devices[1].model, CameraModel::kGeometric);
+  for (const char* engine : {"box2d", "mujoco"}) {
+    SCOPED_TRACE(engine);
+    auto world = MakeWorld(engine, def);
+    SensorSystem sensors(def, 1);
+    sensors.Update(0, world->Bodies(), {});
+    const CameraReading& rendered = sensors.Readings(0).Find("pixels")->camera;
+    const CameraReading& geometric = sensors.Readings(0).Find("geometry")->camera;
+    ASSERT_EQ(rendered.blobs.size(), 1u);
+    ASSERT_EQ(geometric.blobs.size(), 1u);
+    const CameraBlob& r = rendered.blobs[0];
+    const CameraBlob& g = geometric.blobs[0];
+    EXPECT_EQ(r.body, world->ObjectBody(0));
+    EXPECT_EQ(r.color_name, "red");
+    EXPECT_GT(r.bearing, 0.1);  // to the left
+    EXPECT_NEAR(r.bearing, g.bearing, 0.025);
+    EXPECT_NEAR(r.angular_width, g.angular_width, 0.02);
+    // The face is at least 0.2 m nearer than the centre (a box turned 0.3 rad).
+    EXPECT_LT(r.distance, g.distance - 0.15);
+    EXPECT_NEAR(r.distance, g.distance, 0.3);
+  }
+}
+
+// At the device's rate, like any device: 10 Hz over one second of 60 Hz
+// ticks is 10 readings, stamped at the same instants as the geometric one's.
+TEST(RenderedCameraDeviceTest, ARenderedCameraReadsAtItsRate) {
+  const WorldDef def = TwoCameraWorld();
+  auto world = MakeWorld("box2d", def);
+  SensorSystem sensors(def, 1);
+  for (int tick = 0; tick < 60; ++tick) sensors.Update(tick / 60.0, world->Bodies(), {});
+  const DeviceReading& rendered = *sensors.Readings(0).Find("pixels");
+  const DeviceReading& geometric = *sensors.Readings(0).Find("geometry");
+  EXPECT_EQ(rendered.updates, 10);
+  EXPECT_EQ(rendered.updates, geometric.updates);
+  EXPECT_EQ(rendered.stamp, geometric.stamp);
+}
+
+// Noise as for the geometric model: per blob a bearing, then a distance draw
+// from the device's own stream (robot id / device name).
+TEST(RenderedCameraDeviceTest, ARenderedCameraGetsTheDevicesSeededNoise) {
+  const WorldDef exact = TwoCameraWorld(0), noisy = TwoCameraWorld(0.02);
+  auto world = MakeWorld("box2d", exact);
+  SensorSystem clean(exact, 7), seeded(noisy, 7);
+  clean.Update(0, world->Bodies(), {});
+  seeded.Update(0, world->Bodies(), {});
+  const CameraBlob& c = clean.Readings(0).Find("pixels")->camera.blobs.at(0);
+  const CameraBlob& s = seeded.Readings(0).Find("pixels")->camera.blobs.at(0);
+  Rng stream = DeriveStream(7, "r1/pixels");
+  const double bearing = stream.Normal(c.bearing, 0.02);
+  const double distance = stream.Normal(c.distance, 0.02);
+  EXPECT_NE(s.bearing, c.bearing);
+  EXPECT_DOUBLE_EQ(s.bearing, bearing);
+  EXPECT_DOUBLE_EQ(s.distance, distance);
+  EXPECT_EQ(s.angular_width, c.angular_width);  // the geometric model adds none to widths either
 }
 
 }  // namespace

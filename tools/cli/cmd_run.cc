@@ -11,6 +11,9 @@
 #include <memory>
 #include <optional>
 #include <ostream>
+#include <sstream>
+#include <string>
+#include <vector>
 #include <thread>
 
 #include <atomic>
@@ -45,6 +48,10 @@ flags:
   --snapshot-every S     a PNG snapshot every S simulated seconds (0: first and last)
   --video                also write video.mp4 (needs ffmpeg)
   --no-video             do not write a video even if the scenario asks for one
+  --onboard ID[,ID...]   save what these robots' cameras see as
+                         onboard/ID.DEVICE/tSSSS.SS.png (in place of the
+                         scenario's render.onboard; every render.onboard.every
+                         seconds, default 1)
   --method M             allocate with method M instead of the file's (see
                          'coalesce allocate --list-methods'); the file's
                          allocation criteria then apply only to entries naming M
@@ -82,6 +89,7 @@ struct RunFlags {
   std::optional<double> duration;
   std::optional<double> snapshot_every;
   std::optional<bool> video;
+  std::optional<std::vector<std::string>> onboard;  // --onboard, robot ids
   std::string method;
   std::vector<std::string> params;  // KEY=VALUE
   std::optional<std::string> engine;
@@ -162,6 +170,14 @@ int ParseFlags(const std::vector<std::string>& args, RunFlags& f, Io& io) {
         return kExitBadInput;
       }
       f.engine = args[++i];
+    } else if (a == "--onboard") {
+      if (i + 1 >= args.size() || args[i + 1].empty()) {
+        io.err << "coalesce run: --onboard: expected robot ids ID[,ID...], got nothing\n";
+        return kExitBadInput;
+      }
+      f.onboard.emplace();
+      std::stringstream ids(args[++i]);
+      for (std::string id; std::getline(ids, id, ',');) f.onboard->push_back(id);
     } else if (a == "--junit" || a == "--compare-to") {
       if (i + 1 >= args.size()) {
         io.err << "coalesce run: " << a << ": expected a " << (a == "--junit" ? "file" : "folder")
@@ -284,6 +300,27 @@ void PrintResult(Io& io, const live::RunResult& r, bool quiet, const std::string
   io.out << buf << "wrote " << out << "/\n";
 }
 
+// --onboard: every id a robot of the world with a camera device.
+bool CheckOnboardRobots(const std::vector<std::string>& ids, const sim::WorldDef& world, Io& io) {
+  std::vector<std::string> with_camera;
+  for (const sim::RobotDef& r : world.robots) {
+    const auto& devices = world.robot_types.at(r.type).devices;
+    if (std::any_of(devices.begin(), devices.end(),
+                    [](const sim::DeviceDef& d) { return d.kind == "camera"; })) {
+      with_camera.push_back(r.id);
+    }
+  }
+  for (const std::string& id : ids) {
+    if (std::find(with_camera.begin(), with_camera.end(), id) != with_camera.end()) continue;
+    std::string list;
+    for (const std::string& c : with_camera) list += (list.empty() ? "" : ", ") + c;
+    io.err << "coalesce run: --onboard: expected the id of a robot with a camera ("
+           << (list.empty() ? "none has one" : list) << "), got \"" << id << "\"\n";
+    return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 
@@ -307,6 +344,7 @@ int RunCommand(const std::vector<std::string>& args, Io& io) {
     return kExitBadInput;
   }
   live::Run& run = *built;
+  if (flags.onboard && !CheckOnboardRobots(*flags.onboard, run.Settings().world, io)) return kExitBadInput;
   std::optional<live::ReferenceCheck> reference;
   if (!flags.compare_to.empty()) {
     try {
@@ -324,6 +362,7 @@ int RunCommand(const std::vector<std::string>& args, Io& io) {
     oo.out_dir = out;
     oo.snapshot_every = flags.snapshot_every;
     oo.video = flags.video;
+    oo.onboard = flags.onboard;
     live::RunOutput output(run, oo);
     Progress progress(io, flags.realtime_factor, io.interactive && !flags.quiet);
     run.AddObserver(&output);
