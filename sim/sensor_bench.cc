@@ -23,6 +23,60 @@ void HashBytes(std::uint64_t& h, const void* data, std::size_t n) {
   }
 }
 void HashDouble(std::uint64_t& h, double v) { HashBytes(h, &v, sizeof v); }
+void HashInt(std::uint64_t& h, std::int64_t v) { HashBytes(h, &v, sizeof v); }
+
+// Every field of a reading, for SensorBenchResult::full_checksum.
+void HashReading(std::uint64_t& h, const DeviceReading& d) {
+  HashInt(h, static_cast<int>(d.kind));
+  HashInt(h, d.updates);
+  const BumperReading& b = d.bumper;
+  HashInt(h, b.contact + 2 * b.front + 4 * b.back + 8 * b.left + 16 * b.right);
+  for (const BumpContact& c : b.contacts) {
+    HashInt(h, c.body);
+    HashDouble(h, c.point.x);
+    HashDouble(h, c.point.y);
+    HashInt(h, static_cast<int>(c.side));
+  }
+  for (const FiducialDetection& f : d.fiducial.detections) {
+    HashInt(h, f.fiducial_id);
+    HashInt(h, f.body);
+    for (double v : {f.range, f.bearing, f.heading, f.quality}) HashDouble(h, v);
+  }
+  for (const CameraBlob& c : d.camera.blobs) {
+    HashInt(h, c.body);
+    HashBytes(h, c.color_name.data(), c.color_name.size());
+    HashInt(h, c.color.r * 65536 + c.color.g * 256 + c.color.b);
+    HashInt(h, c.fiducial_id);
+    for (double v : {c.bearing, c.distance, c.angular_width, c.width_px}) HashDouble(h, v);
+  }
+  HashDouble(h, d.scan.max_range);
+  for (double v : d.scan.bearings) HashDouble(h, v);
+  for (double v : d.scan.ranges) HashDouble(h, v);
+  for (int v : d.scan.hit_body) HashInt(h, v);
+  for (double v : {d.pose.pose.x, d.pose.pose.y, d.pose.pose.theta}) HashDouble(h, v);
+}
+
+// The per-tick figures of SensorBenchResult from each tick's device updates
+// and CPU time.
+void SummariseTicks(const std::vector<std::int64_t>& updates, const std::vector<double>& cpu,
+                    SensorBenchResult* result) {
+  if (updates.empty()) return;
+  result->min_tick_updates = *std::min_element(updates.begin(), updates.end());
+  result->max_tick_updates = *std::max_element(updates.begin(), updates.end());
+  double busy = 0, other = 0;
+  int busy_n = 0, other_n = 0;
+  for (std::size_t t = 0; t < updates.size(); ++t) {
+    if (updates[t] == result->max_tick_updates) {
+      busy += cpu[t];
+      ++busy_n;
+    } else {
+      other += cpu[t];
+      ++other_n;
+    }
+  }
+  result->cpu_seconds_per_busy_tick = busy / busy_n;
+  result->cpu_seconds_per_other_tick = other_n > 0 ? other / other_n : 0;
+}
 
 }  // namespace
 
@@ -146,8 +200,10 @@ SensorBenchResult RunSensorBench(const SensorBenchOptions& options) {
   result.robots = options.robots;
   result.bodies = static_cast<int>(bodies.size());
   result.ticks = ticks;
-  std::uint64_t h = 0xcbf29ce484222325ull;
+  std::uint64_t h = 0xcbf29ce484222325ull, full = h;
   double wall = 0, cpu = 0;
+  std::vector<std::int64_t> tick_updates;
+  std::vector<double> tick_cpu_seconds;
   for (int t = 0; t < ticks; ++t) {
     const double time = t * dt;
     if (t > 0) {
@@ -169,9 +225,13 @@ SensorBenchResult RunSensorBench(const SensorBenchOptions& options) {
     const double tick_cpu = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
     cpu += tick_cpu;
     result.cpu_seconds_max_tick = std::max(result.cpu_seconds_max_tick, tick_cpu);
+    tick_cpu_seconds.push_back(tick_cpu);
+    tick_updates.push_back(sensors.DeviceUpdates() - result.device_updates);
+    result.device_updates = sensors.DeviceUpdates();
     for (int r = 0; r < sensors.RobotCount(); ++r) {
       for (const DeviceReading& d : sensors.Readings(r).devices) {
         if (!d.valid || d.stamp != time) continue;
+        HashReading(full, d);
         result.detections += static_cast<std::int64_t>(d.fiducial.detections.size() +
                                                        d.camera.blobs.size());
         for (const FiducialDetection& f : d.fiducial.detections) {
@@ -186,12 +246,13 @@ SensorBenchResult RunSensorBench(const SensorBenchOptions& options) {
       }
     }
   }
-  result.device_updates = sensors.DeviceUpdates();
+  SummariseTicks(tick_updates, tick_cpu_seconds, &result);
   result.wall_seconds = wall;
   result.seconds_per_tick = ticks > 0 ? wall / ticks : 0;
   result.cpu_seconds = cpu;
   result.cpu_seconds_per_tick = ticks > 0 ? cpu / ticks : 0;
   result.checksum = h;
+  result.full_checksum = full;
   return result;
 }
 

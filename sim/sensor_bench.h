@@ -55,6 +55,16 @@ struct SensorBenchResult {
   double cpu_seconds_per_tick = 0;  // loaded machine than wall time)
   double cpu_seconds_max_tick = 0;  // the costliest tick's CPU time
   std::uint64_t checksum = 0;     // hash of every reading: equal for grid and brute force
+  // Hash of every field of every reading produced (bumper, fiducial, camera,
+  // scans, poses): what a change that must not alter readings leaves equal.
+  std::uint64_t full_checksum = 0;
+  // Device updates run by one tick, the fewest and the most over the ticks
+  // (phase staggering evens them out), and the mean CPU time of the ticks
+  // that ran the most and of the others.
+  std::int64_t min_tick_updates = 0;
+  std::int64_t max_tick_updates = 0;
+  double cpu_seconds_per_busy_tick = 0;
+  double cpu_seconds_per_other_tick = 0;
 };
 
 // The benchmark world: a square arena of about 4 m^2 per robot, robots on a

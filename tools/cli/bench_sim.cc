@@ -340,6 +340,8 @@ void MujocoTable(const std::vector<int>& sizes, bool quick, int reps, Io& io) {
 
 constexpr const char* kHelp = R"(usage: coalesce bench sim [--quick] [--reps N] [--robots N] [--seconds S]
                           [--phase bare|no-sensors|sensors] [--engine box2d|mujoco]
+       coalesce bench sim --sensor-system [--robots N] [--seconds S] [--reps N]
+                          [--phase-groups G]
 
 Prints, for 10, 100, 1000 and 10,000 wandering robots at 60 Hz physics
 (20, 20, 10 and 2 simulated seconds), steps per second and the real-time
@@ -364,7 +366,48 @@ sections (for profiling one size); --seconds S sets its simulated time;
 --engine mujoco prints the throughput table for the MuJoCo backend instead
 (bare MuJoCo stepping the same model with the same commands, Coalesce
 without and with sensors) and nothing else; --engine box2d is the default.
+--sensor-system runs only the sensor system alone (kinematic motion, no
+physics) for --robots N (default 10000) over --seconds S (default 1), with
+SensorOptions::phase_groups G (default 1), and prints its CPU time per
+60 Hz tick, the device updates per tick and the checksums of its readings
+(equal before and after a change that must not alter a reading).
 )";
+
+// --sensor-system: the sensor system alone, for profiling and for comparing
+// two binaries (the checksums).
+int SensorSystemTable(int robots, double seconds, int reps, int phase_groups, Io& io) {
+  sim::SensorBenchOptions o;
+  o.robots = robots;
+  o.seconds = seconds;
+  o.phase_groups = phase_groups;
+  std::vector<double> per_tick, busy, other, worst;
+  char line[512];
+  for (int r = 0; r < reps; ++r) {
+    const sim::SensorBenchResult b = sim::RunSensorBench(o);
+    per_tick.push_back(b.cpu_seconds_per_tick);
+    busy.push_back(b.cpu_seconds_per_busy_tick);
+    other.push_back(b.cpu_seconds_per_other_tick);
+    worst.push_back(b.cpu_seconds_max_tick);
+    std::snprintf(line, sizeof line,
+                  "sensor system, %d robots, %g s, phase groups %d, run %d: %.3f ms/tick CPU "
+                  "(ticks with the most updates %.3f, others %.3f, worst %.3f); device updates "
+                  "%lld, per tick %lld-%lld; checksum %016llx, full %016llx\n",
+                  robots, seconds, phase_groups, r + 1, 1000 * b.cpu_seconds_per_tick,
+                  1000 * b.cpu_seconds_per_busy_tick, 1000 * b.cpu_seconds_per_other_tick,
+                  1000 * b.cpu_seconds_max_tick, static_cast<long long>(b.device_updates),
+                  static_cast<long long>(b.min_tick_updates),
+                  static_cast<long long>(b.max_tick_updates),
+                  static_cast<unsigned long long>(b.checksum),
+                  static_cast<unsigned long long>(b.full_checksum));
+    io.out << line;
+  }
+  std::snprintf(line, sizeof line,
+                "median of %d: %.3f ms/tick CPU (most updates %.3f, others %.3f, worst %.3f)\n",
+                reps, 1000 * Median(per_tick), 1000 * Median(busy), 1000 * Median(other),
+                1000 * Median(worst));
+  io.out << line;
+  return kExitOk;
+}
 
 // The wander parameters of the ARGoS-like row: slower, and avoiding at the
 // 10 cm the proximity rays reach.
@@ -384,6 +427,8 @@ int BenchSimCommand(const std::vector<std::string>& args, Io& io) {
   double only_seconds = 0;
   std::string only_phase;
   bool quick = false;
+  bool sensor_system = false;
+  int phase_groups = 1;
   std::string engine = "box2d";
   for (size_t i = 0; i < args.size(); ++i) {
     if (args[i] == "--help" || args[i] == "-h") {
@@ -391,6 +436,10 @@ int BenchSimCommand(const std::vector<std::string>& args, Io& io) {
       return kExitOk;
     } else if (args[i] == "--quick") {
       quick = true;
+    } else if (args[i] == "--sensor-system") {
+      sensor_system = true;
+    } else if (args[i] == "--phase-groups" && i + 1 < args.size()) {
+      phase_groups = std::max(1, std::atoi(args[++i].c_str()));
     } else if (args[i] == "--reps" && i + 1 < args.size()) {
       reps = std::max(1, std::atoi(args[++i].c_str()));
     } else if (args[i] == "--robots" && i + 1 < args.size()) {
@@ -411,6 +460,11 @@ int BenchSimCommand(const std::vector<std::string>& args, Io& io) {
       io.err << "coalesce bench sim: unknown argument '" << args[i] << "'\n";
       return kExitBadInput;
     }
+  }
+  if (sensor_system) {
+    io.out << "coalesce bench sim --sensor-system on " << MachineDescription() << "\n";
+    return SensorSystemTable(only_robots > 0 ? only_robots : 10000,
+                             only_seconds > 0 ? only_seconds : 1, reps, phase_groups, io);
   }
   io.out << "coalesce bench sim on " << MachineDescription() << ", one thread, CPU time; medians of "
          << reps << " runs (one at 10,000 robots)\n\n";
