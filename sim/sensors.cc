@@ -546,6 +546,30 @@ void SensorSystem::QueryFieldOfView(const DeviceState& dev, Vec2 origin, Vec2 ax
   }
 }
 
+void SensorSystem::PrefetchCandidates(const std::vector<BodyState>& bodies) const {
+  // Each candidate's state is read next, in no order over a large body list
+  // (at 10,000 robots nearly always a cache miss, several lines each):
+  // asked for together, the misses overlap.
+  for (int id : candidates_) {
+    const char* p = reinterpret_cast<const char*>(&bodies[static_cast<std::size_t>(id)]);
+    for (std::size_t at = 0; at < sizeof(BodyState); at += 64) __builtin_prefetch(p + at);
+  }
+}
+
+void SensorSystem::PrefetchDueDevices(int robot, double time) const {
+  // A robot's device states and readings live in their own heap blocks:
+  // while one robot senses, the next one's due devices are fetched.
+  const RobotState& rs = robots_[static_cast<std::size_t>(robot)];
+  const Slot* slots = slots_.data() + slot_begin_[static_cast<std::size_t>(robot)];
+  for (std::size_t i = 0; i < rs.devices.size(); ++i) {
+    if (!slots[i].enabled || (!slots[i].every_update && time < slots[i].due)) continue;
+    const char* state = reinterpret_cast<const char*>(&rs.devices[i]);
+    const char* reading = reinterpret_cast<const char*>(&rs.readings.devices[i]);
+    for (std::size_t at = 0; at < 192; at += 64) __builtin_prefetch(state + at);
+    for (std::size_t at = 0; at < sizeof(DeviceReading); at += 64) __builtin_prefetch(reading + at);
+  }
+}
+
 void SensorSystem::RunFiducial(int robot, DeviceState& dev, DeviceReading& out,
                                const std::vector<BodyState>& bodies) {
   const int self = robot_body_[robot];
@@ -555,6 +579,7 @@ void SensorSystem::RunFiducial(int robot, DeviceState& dev, DeviceReading& out,
   EnsureNear(index_, o, axis, self, PlanGather(robots_[robot].gather_needs, index_.MaxSmallBound()),
              &near_);
   QueryFieldOfView(dev, o, axis);
+  PrefetchCandidates(bodies);
   for (int id : candidates_) {
     if (id == self) continue;
     const BodyState& t = bodies[id];
@@ -589,6 +614,7 @@ void SensorSystem::RunCamera(int robot, DeviceState& dev, DeviceReading& out,
   EnsureNear(index_, o, axis, self, PlanGather(robots_[robot].gather_needs, index_.MaxSmallBound()),
              &near_);
   QueryFieldOfView(dev, o, axis);
+  PrefetchCandidates(bodies);
   for (int id : candidates_) {
     if (id == self) continue;
     const BodyState& t = bodies[id];
@@ -712,6 +738,7 @@ void SensorSystem::Update(double time, const std::vector<BodyState>& bodies,
   near_.radius = -1;
   for (int r = 0; r < RobotCount(); ++r) {
     RobotState& rs = robots_[r];
+    if (r + 1 < RobotCount()) PrefetchDueDevices(r + 1, time);
     robot_positions_[r] = {bodies[robot_body_[r]].pose.x, bodies[robot_body_[r]].pose.y};
     Slot* slots = slots_.data() + slot_begin_[static_cast<std::size_t>(r)];
     for (std::size_t i = 0; i < rs.devices.size(); ++i) {

@@ -135,10 +135,12 @@ class SensorSystem final : public RobotSensors {
   std::int64_t DeviceUpdates() const { return device_updates_; }
 
  private:
+  // What a sensing tick reads comes first, the definition (strings and an
+  // attribute map, read at construction) last: at 10,000 robots each
+  // device's state is a cache miss, and this way its first lines hold
+  // everything a run of the device needs.
   struct DeviceState {
-    DeviceDef def;
     DeviceKind kind = DeviceKind::kOther;
-    std::string stream_name;
     Rng rng;
     double rate = 10;          // Hz
     double phase = 0;          // s, SensorOptions::phase_groups' offset, < 1 / rate
@@ -156,6 +158,8 @@ class SensorSystem final : public RobotSensors {
     double noise_xy = 0, noise_theta = 0, noise_v = 0, noise_w = 0;
     Pose2 odom;                // odometry estimate, world frame
     bool odom_started = false;
+    DeviceDef def;
+    std::string stream_name;
   };
   // Of a robot's laser/sonar (ray_range [m]) and fiducial/camera
   // (sight_range [m], < 0: none) devices, and whether they all look one way
@@ -199,6 +203,11 @@ class SensorSystem final : public RobotSensors {
   // Fills candidates_ with the bodies whose centres may lie in the device's
   // field of view.
   void QueryFieldOfView(const DeviceState& dev, Vec2 origin, Vec2 axis);
+  // Asks the cache for the body states of candidates_ ahead of their tests.
+  void PrefetchCandidates(const std::vector<BodyState>& bodies) const;
+  // Asks the cache for the states and readings of the devices of `robot`
+  // due at `time` (the next robot of Update's loop).
+  void PrefetchDueDevices(int robot, double time) const;
   void RunFiducial(int robot, DeviceState& dev, DeviceReading& out,
                    const std::vector<BodyState>& bodies);
   void RunCamera(int robot, DeviceState& dev, DeviceReading& out,

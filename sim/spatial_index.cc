@@ -165,40 +165,43 @@ SpatialIndex::SpatialIndex(double cell_size, bool brute_force)
 void SpatialIndex::Build(const std::vector<BodyState>& bodies) {
   const int n = static_cast<int>(bodies.size());
   entries_.assign(n, Entry{});
+  boxes_.resize(n);
   poly_.clear();
   all_items_.resize(n);
   Aabb world{{kInf, kInf}, {-kInf, -kInf}};
   for (int i = 0; i < n; ++i) {
     const BodyState& b = bodies[i];
     Entry& e = entries_[i];
+    double bound = 0;  // radius of a bounding circle about pos
     e.kind = b.shape.kind;
     e.pos = {b.pose.x, b.pose.y};
     e.c = std::cos(b.pose.theta);
     e.s = std::sin(b.pose.theta);
     switch (b.shape.kind) {
       case ShapeKind::kCircle:
-        e.radius = b.shape.radius;
-        e.bound = b.shape.radius;
+        e.half = {b.shape.radius, 0};
+        bound = b.shape.radius;
         break;
       case ShapeKind::kBox:
         e.half = b.shape.half_extents;
-        e.bound = Norm(b.shape.half_extents);
+        bound = Norm(b.shape.half_extents);
         break;
       case ShapeKind::kPolygon:
         e.poly_begin = static_cast<int>(poly_.size());
         e.poly_count = static_cast<int>(b.shape.vertices.size());
         for (const Vec2& v : b.shape.vertices) {
           poly_.push_back(v);
-          e.bound = std::max(e.bound, Norm(v));
+          bound = std::max(bound, Norm(v));
         }
         break;
     }
-    e.box = ShapeAabb(b.shape, b.pose);
-    all_items_[i] = {e.pos.x, e.pos.y, e.bound * (1 + 1e-9) + 1e-12, i};
-    world.lo.x = std::min(world.lo.x, e.box.lo.x);
-    world.lo.y = std::min(world.lo.y, e.box.lo.y);
-    world.hi.x = std::max(world.hi.x, e.box.hi.x);
-    world.hi.y = std::max(world.hi.y, e.box.hi.y);
+    const Aabb& box = boxes_[i] = ShapeAabb(b.shape, b.pose);
+    all_items_[i] = {e.pos.x, e.pos.y, bound * (1 + 1e-9) + 1e-12, i};
+    e.large = bound > requested_cell_;
+    world.lo.x = std::min(world.lo.x, box.lo.x);
+    world.lo.y = std::min(world.lo.y, box.lo.y);
+    world.hi.x = std::max(world.hi.x, box.hi.x);
+    world.hi.y = std::max(world.hi.y, box.hi.y);
   }
   cell_start_.clear();
   cell_items_.clear();
@@ -212,9 +215,7 @@ void SpatialIndex::Build(const std::vector<BodyState>& bodies) {
   // Bodies much larger than a cell would make a gather by centres scan a
   // wide square; they are few (walls, long obstacles) and listed apart.
   for (int i = 0; i < n; ++i) {
-    Entry& e = entries_[i];
-    e.large = e.bound > requested_cell_;
-    if (e.large) {
+    if (entries_[i].large) {
       large_.push_back(i);
     } else {
       max_small_bound_ = std::max(max_small_bound_, all_items_[i].bound);
@@ -237,9 +238,9 @@ void SpatialIndex::Build(const std::vector<BodyState>& bodies) {
   // Two passes (count, then fill) give a compact cell -> bodies table with
   // bodies in ascending order within each cell.
   cell_start_.assign(static_cast<std::size_t>(nx_) * ny_ + 1, 0);
-  for (const Entry& e : entries_) {
-    const int ix0 = cell_x(e.box.lo.x), ix1 = cell_x(e.box.hi.x);
-    const int iy0 = cell_y(e.box.lo.y), iy1 = cell_y(e.box.hi.y);
+  for (const Aabb& box : boxes_) {
+    const int ix0 = cell_x(box.lo.x), ix1 = cell_x(box.hi.x);
+    const int iy0 = cell_y(box.lo.y), iy1 = cell_y(box.hi.y);
     for (int iy = iy0; iy <= iy1; ++iy)
       for (int ix = ix0; ix <= ix1; ++ix) ++cell_start_[static_cast<std::size_t>(iy) * nx_ + ix + 1];
   }
@@ -247,9 +248,9 @@ void SpatialIndex::Build(const std::vector<BodyState>& bodies) {
   cell_items_.resize(cell_start_.back());
   std::vector<int> fill(cell_start_.begin(), cell_start_.end() - 1);
   for (int i = 0; i < n; ++i) {
-    const Entry& e = entries_[i];
-    const int ix0 = cell_x(e.box.lo.x), ix1 = cell_x(e.box.hi.x);
-    const int iy0 = cell_y(e.box.lo.y), iy1 = cell_y(e.box.hi.y);
+    const Aabb& box = boxes_[i];
+    const int ix0 = cell_x(box.lo.x), ix1 = cell_x(box.hi.x);
+    const int iy0 = cell_y(box.lo.y), iy1 = cell_y(box.hi.y);
     for (int iy = iy0; iy <= iy1; ++iy)
       for (int ix = ix0; ix <= ix1; ++ix)
         cell_items_[fill[static_cast<std::size_t>(iy) * nx_ + ix]++] = all_items_[i];
@@ -274,7 +275,7 @@ void SpatialIndex::Build(const std::vector<BodyState>& bodies) {
 }
 
 double SpatialIndex::CastExact(const Entry& e, Vec2 origin, Vec2 dir, double max_t) const {
-  if (e.kind == ShapeKind::kCircle) return RayCircle(e.pos, e.radius, origin, dir, max_t);
+  if (e.kind == ShapeKind::kCircle) return RayCircle(e.pos, e.half.x, origin, dir, max_t);
   const Vec2 o = ToLocal(origin, e.pos, e.c, e.s), d = RotateToLocal(dir, e.c, e.s);
   if (e.kind == ShapeKind::kBox) return RayBoxLocal(e.half, o, d, max_t);
   return RayPolygonLocal(poly_.data() + e.poly_begin, e.poly_count, o, d, max_t);
@@ -403,7 +404,7 @@ void SpatialIndex::GatherNear(Vec2 origin, double radius, int ignore, NearBodies
     const double mx = it.x - origin.x, my = it.y - origin.y;
     double near;
     if (large) {
-      near = AabbDistance(entries_[id].box, origin) - 1e-9;
+      near = AabbDistance(boxes_[id], origin) - 1e-9;
     } else {
       // A point of the body that a ray reaches lies within bound of the
       // centre; 1e-9 m spare for rounding.
@@ -463,6 +464,12 @@ void SpatialIndex::GatherNear(Vec2 origin, double radius, int ignore, NearBodies
         consider(small_items_[j], false);
     }
   }
+  // The exact tests that follow (a laser's fan, lines of sight) read the
+  // entries of these bodies, scattered over the index: asked for all at
+  // once, their cache misses overlap each other and the sort, instead of
+  // stalling one test after another (at 10,000 robots most are misses).
+  for (const NearBodies::Item& it : out->items)
+    __builtin_prefetch(&entries_[static_cast<std::size_t>(it.id)]);
   SortByNear(out);
 }
 
@@ -686,7 +693,7 @@ void SpatialIndex::QueryCircle(Vec2 centre, double radius, std::vector<int>* out
   if (entries_.empty()) return;
   if (brute_force_) {
     for (int i = 0; i < static_cast<int>(entries_.size()); ++i)
-      if (AabbMeetsDisc(entries_[i].box, centre, radius)) out->push_back(i);
+      if (AabbMeetsDisc(boxes_[i], centre, radius)) out->push_back(i);
     return;
   }
   const int ix0 = CellX(centre.x - radius), ix1 = CellX(centre.x + radius);
@@ -696,7 +703,7 @@ void SpatialIndex::QueryCircle(Vec2 centre, double radius, std::vector<int>* out
       const std::size_t k = static_cast<std::size_t>(iy) * nx_ + ix;
       for (int j = cell_start_[k]; j < cell_start_[k + 1]; ++j) {
         const int id = cell_items_[j].id;
-        if (AabbMeetsDisc(entries_[id].box, centre, radius)) out->push_back(id);
+        if (AabbMeetsDisc(boxes_[id], centre, radius)) out->push_back(id);
       }
     }
   std::sort(out->begin(), out->end());

@@ -182,18 +182,19 @@ class SpatialIndex {
   int CellX(double x) const { return FloorClamp((x - grid_lo_.x) / cell_, nx_); }
   int CellY(double y) const { return FloorClamp((y - grid_lo_.y) / cell_, ny_); }
   // A body prepared for ray tests: pose trig and body-frame geometry cached.
-  struct Entry {
-    ShapeKind kind = ShapeKind::kBox;
+  // Exactly one cache line, aligned: the exact tests of a sensing tick visit
+  // entries in no order, and at 10,000 robots each visit was a miss on one
+  // or two lines (the bounding box, read only by gathers, is in boxes_).
+  struct alignas(64) Entry {
     Vec2 pos;
     double c = 1, s = 0;     // cos and sin of the heading
-    double radius = 0;       // circle radius
-    Vec2 half;               // box half extents
+    Vec2 half;               // box half extents; a circle's radius in half.x
+    ShapeKind kind = ShapeKind::kBox;
     int poly_begin = 0;      // into poly_
     int poly_count = 0;
-    double bound = 0;        // radius of a bounding circle about pos
     bool large = false;      // bound > the grid pitch: in large_, not gathered by centre
-    Aabb box;
   };
+  static_assert(sizeof(Entry) == 64);
 
   // What a cell lists per body: the bounding circle beside the index, so the
   // common early rejection reads one contiguous array.
@@ -226,6 +227,7 @@ class SpatialIndex {
   Vec2 grid_lo_;
   int nx_ = 0, ny_ = 0;
   std::vector<Entry> entries_;
+  std::vector<Aabb> boxes_;         // by body, world frame
   std::vector<Vec2> poly_;          // body-frame polygon vertices, all bodies
   std::vector<Item> all_items_;     // every body, for the brute-force path
   std::vector<int> cell_start_;     // CSR: the bodies of cell k are
