@@ -238,8 +238,21 @@ BumpSide SideOf(Vec2 p, Vec2 half) {
 
 }  // namespace
 
+SensorOptions SensorOptionsOf(const WorldDef& def) {
+  SensorOptions options;
+  options.phase_groups = def.sensing.phase_groups;
+  return options;
+}
+
+SensorSystem::SensorSystem(const WorldDef& def, std::uint64_t seed)
+    : SensorSystem(def, seed, SensorOptionsOf(def)) {}
+
 SensorSystem::SensorSystem(const WorldDef& def, std::uint64_t seed, SensorOptions options)
     : seed_(seed), options_(options), index_(options.cell_size, options.brute_force) {
+  // A definition built in code has not met the loader's check.
+  if (options_.phase_groups < 1)
+    throw std::invalid_argument("sensing.phase_groups: expected an integer >= 1, got " +
+                                std::to_string(options_.phase_groups));
   for (const ObjectDef& o : def.objects) object_color_names_.push_back(o.color_name);
   robots_.resize(def.robots.size());
   for (std::size_t r = 0; r < def.robots.size(); ++r) {

@@ -82,9 +82,13 @@ struct SensorOptions {
   // of a sixth of the robots, not all of them on one tick in six. The same
   // work on average, a sixth of it at the worst tick (what pacing a run in
   // real time needs). It changes readings (robots sense at other instants);
-  // 1, the default, keeps every device due at k / f as before.
+  // 1, the default, keeps every device due at k / f as before. World key
+  // sensing.phase_groups (WorldDef::sensing).
   int phase_groups = 1;
 };
+
+// The options a world asks for (WorldDef::sensing), the rest at their defaults.
+SensorOptions SensorOptionsOf(const WorldDef& def);
 
 class SensorSystem final : public RobotSensors {
  public:
@@ -94,7 +98,10 @@ class SensorSystem final : public RobotSensors {
   // robot. Throws std::invalid_argument naming the key path on a bad
   // attribute ("robot_types.pusher.devices[2].beams: expected an integer >= 1,
   // got 0") or an unknown robot type.
-  SensorSystem(const WorldDef& def, std::uint64_t seed, SensorOptions options = {});
+  // The options are the world's (SensorOptionsOf(def): its `sensing` key)
+  // unless given.
+  SensorSystem(const WorldDef& def, std::uint64_t seed);
+  SensorSystem(const WorldDef& def, std::uint64_t seed, SensorOptions options);
   SensorSystem(const SensorSystem&) = delete;
   SensorSystem& operator=(const SensorSystem&) = delete;
 

@@ -89,10 +89,20 @@ struct PhysicsDef {
   double gravity = 9.81;          // m/s^2, only for ground friction forces (top-down world)
 };
 
+// How the sensors are run (sim/sensors.h, SensorOptions): world key `sensing`.
+struct SensingDef {
+  // Phase staggering: robot r's devices of rate f are due at
+  // k / f + (r mod phase_groups) / (phase_groups f), so each 60 Hz step
+  // carries a share of the 10 Hz work instead of all of it one step in six.
+  // It changes readings (robots sense at other instants); 1 keeps them.
+  int phase_groups = 1;
+};
+
 struct WorldDef {
   std::string name;
   ArenaDef arena;
   PhysicsDef physics;
+  SensingDef sensing;
   std::vector<ObstacleDef> obstacles;
   std::vector<ObjectDef> objects;
   std::map<std::string, RobotTypeDef> robot_types;

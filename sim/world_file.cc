@@ -64,6 +64,12 @@ void ReadPhysics(const Node& n, sim::PhysicsDef& p) {
   if (auto v = n.Find("gravity")) p.gravity = v->PositiveNumber();
 }
 
+void ReadSensing(const Node& n, sim::SensingDef& sensing) {
+  n.CheckKeys({"phase_groups"});
+  if (!n.IsMap()) n.Fail("a map");
+  if (auto v = n.Find("phase_groups")) sensing.phase_groups = static_cast<int>(v->Int(1, 1000));
+}
+
 std::string ReadId(const Node& map) {
   const Node id = map.Get("id");
   const std::string s = id.String();
@@ -188,13 +194,14 @@ void ReadRobotType(const std::string& name, const Node& n, sim::RobotTypeDef& t,
 }  // namespace
 
 const std::vector<std::string>& WorldKeys() {
-  static const std::vector<std::string> keys = {"name", "arena", "physics", "obstacles", "objects"};
+  static const std::vector<std::string> keys = {"name",      "arena",   "physics",
+                                                "sensing",   "obstacles", "objects"};
   return keys;
 }
 
 const std::vector<std::string>& WorldFileKeys() {
-  static const std::vector<std::string> keys = {"name",    "arena",       "physics", "obstacles",
-                                                "objects", "robot_types", "robots"};
+  static const std::vector<std::string> keys = {"name",    "arena",       "physics", "sensing",
+                                                "obstacles", "objects", "robot_types", "robots"};
   return keys;
 }
 
@@ -277,6 +284,7 @@ void ReadWorldKeys(const Node& map, sim::WorldDef& def) {
   if (auto n = map.Find("name")) def.name = n->String();
   if (auto n = map.Find("arena")) ReadArena(*n, def.arena);
   if (auto n = map.Find("physics")) ReadPhysics(*n, def.physics);
+  if (auto n = map.Find("sensing")) ReadSensing(*n, def.sensing);
   if (auto n = map.Find("obstacles")) ReadObstacles(*n, def.obstacles);
   if (auto n = map.Find("objects")) ReadObjects(*n, def.objects);
 }

@@ -17,7 +17,7 @@
 
 namespace coalesce::sim {
 
-// The keys ReadWorldKeys reads: name, arena, physics, obstacles, objects.
+// The keys ReadWorldKeys reads: name, arena, physics, sensing, obstacles, objects.
 const std::vector<std::string>& WorldKeys();
 // The keys a world file may hold: WorldKeys() plus robot_types and robots.
 const std::vector<std::string>& WorldFileKeys();

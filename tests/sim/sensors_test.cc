@@ -9,6 +9,7 @@
 
 #include "sim/sensor_bench.h"
 #include "sim/sensor_scene.h"
+#include "sim/world_file.h"
 #include "tests/sim/shapes.h"
 
 namespace coalesce::sim {
@@ -823,6 +824,69 @@ TEST(PhaseStagger, OneGroupIsTheDefault) {
       for (std::size_t i = 0; i < a.Readings(r).devices.size(); ++i)
         EXPECT_EQ(Flatten(a.Readings(r).devices[i]), Flatten(b.Readings(r).devices[i]));
   }
+}
+
+// Device updates run by each of `ticks` 60 Hz Updates of `sensors` on `bodies`.
+std::vector<std::int64_t> UpdatesPerTick(SensorSystem& sensors, const std::vector<BodyState>& bodies,
+                                         int ticks) {
+  std::vector<std::int64_t> out;
+  for (int t = 0; t < ticks; ++t) {
+    const std::int64_t before = sensors.DeviceUpdates();
+    sensors.Update(t / 60.0, bodies, {});
+    out.push_back(sensors.DeviceUpdates() - before);
+  }
+  return out;
+}
+
+TEST(SensingKey, PhaseGroupsIsReadWithItsDefaultAndCheckedWithItsPosition) {
+  const std::string head = "arena: {width: 10, height: 10}\n";
+  EXPECT_EQ(ParseWorld(head, "plain.yaml").def.sensing.phase_groups, 1);
+  EXPECT_EQ(ParseWorld(head + "sensing: {phase_groups: 6}\n", "six.yaml").def.sensing.phase_groups,
+            6);
+  auto error = [&](const std::string& sensing) {
+    try {
+      ParseWorld(head + sensing, "bad.yaml");
+    } catch (const LoadError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(error("sensing: {phase_groups: 0}\n").rfind("bad.yaml:2:25: sensing.phase_groups: expected", 0),
+            0u)
+      << error("sensing: {phase_groups: 0}\n");
+  EXPECT_NE(error("sensing: {phase_groups: 2.5}\n").find("sensing.phase_groups"), std::string::npos);
+  EXPECT_NE(error("sensing: {phases: 6}\n").find("bad.yaml:2:11: sensing"), std::string::npos)
+      << error("sensing: {phases: 6}\n");
+  EXPECT_NE(error("sensing: 6\n").find("bad.yaml:2:10: sensing"), std::string::npos)
+      << error("sensing: 6\n");
+}
+
+TEST(SensingKey, TheWorldsPhaseGroupsSpreadTheWorkAndOneKeepsEveryReading) {
+  const Scene scene = StaggerScene();
+  const std::vector<BodyState> bodies = scene.Bodies();
+  WorldDef def = scene.def;
+  ASSERT_EQ(def.sensing.phase_groups, 1);
+  // The default: the readings of explicit options with one group, tick by tick.
+  SensorSystem from_world(def, 4);
+  SensorSystem explicit_one(def, 4, SensorOptions{.phase_groups = 1});
+  for (int t = 0; t < 13; ++t) {
+    from_world.Update(t / 60.0, bodies, {});
+    explicit_one.Update(t / 60.0, bodies, {});
+    for (int r = 0; r < 6; ++r)
+      for (std::size_t i = 0; i < from_world.Readings(r).devices.size(); ++i)
+        EXPECT_EQ(Flatten(from_world.Readings(r).devices[i]),
+                  Flatten(explicit_one.Readings(r).devices[i]));
+  }
+  SensorSystem one(def, 4);
+  EXPECT_EQ(UpdatesPerTick(one, bodies, 12),
+            (std::vector<std::int64_t>{18, 0, 0, 0, 0, 0, 18, 0, 0, 0, 0, 0}));
+  // Six groups from the world: three devices (one robot's) on every tick,
+  // the same eighteen per tenth of a second.
+  def.sensing.phase_groups = 6;
+  SensorSystem six(def, 4);
+  EXPECT_EQ(UpdatesPerTick(six, bodies, 12), std::vector<std::int64_t>(12, 3));
+  def.sensing.phase_groups = 0;
+  EXPECT_THROW(SensorSystem(def, 4), std::invalid_argument);
 }
 
 // ------------------------------------------------- faults, comm, interface
