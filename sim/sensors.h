@@ -88,9 +88,13 @@ struct SensorOptions {
   // of a sixth of the robots, not all of them on one tick in six. The same
   // work on average, a sixth of it at the worst tick (what pacing a run in
   // real time needs). It changes readings (robots sense at other instants);
-  // 1, the default, keeps every device due at k / f as before.
+  // 1, the default, keeps every device due at k / f as before. World key
+  // sensing.phase_groups (WorldDef::sensing).
   int phase_groups = 1;
 };
+
+// The options a world asks for (WorldDef::sensing), the rest at their defaults.
+SensorOptions SensorOptionsOf(const WorldDef& def);
 
 class SensorSystem final : public RobotSensors {
  public:
@@ -100,7 +104,10 @@ class SensorSystem final : public RobotSensors {
   // robot. Throws std::invalid_argument naming the key path on a bad
   // attribute ("robot_types.pusher.devices[2].beams: expected an integer >= 1,
   // got 0") or an unknown robot type.
-  SensorSystem(const WorldDef& def, std::uint64_t seed, SensorOptions options = {});
+  // The options are the world's (SensorOptionsOf(def): its `sensing` key)
+  // unless given.
+  SensorSystem(const WorldDef& def, std::uint64_t seed);
+  SensorSystem(const WorldDef& def, std::uint64_t seed, SensorOptions options);
   SensorSystem(const SensorSystem&) = delete;
   SensorSystem& operator=(const SensorSystem&) = delete;
 
@@ -141,10 +148,12 @@ class SensorSystem final : public RobotSensors {
   std::int64_t DeviceUpdates() const { return device_updates_; }
 
  private:
+  // What a sensing tick reads comes first, the definition (strings and an
+  // attribute map, read at construction) last: at 10,000 robots each
+  // device's state is a cache miss, and this way its first lines hold
+  // everything a run of the device needs.
   struct DeviceState {
-    DeviceDef def;
     DeviceKind kind = DeviceKind::kOther;
-    std::string stream_name;
     Rng rng;
     double rate = 10;          // Hz
     double phase = 0;          // s, SensorOptions::phase_groups' offset, < 1 / rate
@@ -163,6 +172,8 @@ class SensorSystem final : public RobotSensors {
     Pose2 odom;                // odometry estimate, world frame
     bool odom_started = false;
     bool rendered = false;     // a camera with model: rendered
+    DeviceDef def;
+    std::string stream_name;
   };
   // Of a robot's laser/sonar (ray_range [m]) and fiducial/camera
   // (sight_range [m], < 0: none) devices, and whether they all look one way
@@ -206,6 +217,11 @@ class SensorSystem final : public RobotSensors {
   // Fills candidates_ with the bodies whose centres may lie in the device's
   // field of view.
   void QueryFieldOfView(const DeviceState& dev, Vec2 origin, Vec2 axis);
+  // Asks the cache for the body states of candidates_ ahead of their tests.
+  void PrefetchCandidates(const std::vector<BodyState>& bodies) const;
+  // Asks the cache for the states and readings of the devices of `robot`
+  // due at `time` (the next robot of Update's loop).
+  void PrefetchDueDevices(int robot, double time) const;
   void RunFiducial(int robot, DeviceState& dev, DeviceReading& out,
                    const std::vector<BodyState>& bodies);
   void RunCamera(int robot, DeviceState& dev, DeviceReading& out,
