@@ -48,6 +48,20 @@ const std::vector<std::string>& FaultMonitor::LostDevices(int robot) const {
 }
 bool FaultMonitor::Stalled(int robot) const { return robots_.at(robot).stalled; }
 
+std::optional<sim::Pose2> FaultMonitor::MeanPose(int robot) const {
+  const RobotState& s = robots_.at(robot);
+  if (s.poses.empty()) return std::nullopt;
+  double x = 0, y = 0, c = 0, n = 0;
+  for (const Sample& p : s.poses) {
+    x += p.pose.x;
+    y += p.pose.y;
+    c += std::cos(p.pose.theta);
+    n += std::sin(p.pose.theta);
+  }
+  const double k = 1.0 / static_cast<double>(s.poses.size());
+  return sim::Pose2{k * x, k * y, std::atan2(n, c)};
+}
+
 void FaultMonitor::ResetMotion(int robot) {
   RobotState& s = robots_.at(robot);
   s.poses.clear();
@@ -155,6 +169,13 @@ void FaultMonitor::CheckStall(double time, int robot, const WheelCommand& comman
       f.how = "probe_cleared";
       f.detail = "a reverse probe moved it " + Fmt("%.3f m, %.3f rad", moved, turned);
       out->push_back(std::move(f));
+    }
+    if (s.stalled) {
+      // Its probe's poses stay: where it stands (MeanPose).
+      s.probing = false;
+      s.probe = {};
+      s.commands.clear();
+      return;
     }
     // Blocked, not broken (or too few samples to tell): watch afresh.
     ResetMotion(robot);

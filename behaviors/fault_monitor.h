@@ -36,6 +36,7 @@
 #define COALESCE_BEHAVIORS_FAULT_MONITOR_H_
 
 #include <deque>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -99,6 +100,11 @@ class FaultMonitor {
   const std::vector<std::string>& LostDevices(int robot) const;
   // Whether robot `robot`'s drive was found stalled.
   bool Stalled(int robot) const;
+  // The mean of the pose samples held for `robot` (position, and heading as
+  // a mean direction); nullopt when none. Once it is found stalled these are
+  // the probe's, over which it barely moved: where it stands, to about a
+  // centimetre instead of one gps fix's 5 cm.
+  std::optional<sim::Pose2> MeanPose(int robot) const;
   // Forgets the stall history of `robot` (a new behavior starts with it).
   void ResetMotion(int robot);
   // Probes robot `robot` now, whatever its history: it is commanded to back

@@ -35,6 +35,18 @@ constexpr double kEscapeReverse = 1.0;   // s a stuck searcher reverses before i
 constexpr double kOwnPuck = 0.2;      // m round its own puck's estimate: range hits there are that puck
 constexpr double kStraightIn = 0.6;   // m from a drive's end: straight in, no avoidance
 constexpr double kReachFraction = 0.85;  // of camera range counted as seen: noise and occlusion at the rim
+// Sliding a puck off a dead robot's face (Phase::kClear).
+constexpr double kPinMargin = 0.03;   // m between the pusher's path and a dead robot: that push is pinned
+constexpr double kPuckRadius = 0.05;  // m, the pucks' (a larger one only starts the slide farther out)
+constexpr double kClearLead = 0.3;    // m of run-up along the face before the bumper meets the puck
+constexpr double kClearHeight = 0.06; // m the pusher's side starts above the face: its pose is a gps fix
+constexpr double kClearTilt = 0.14;   // rad toward the face while not rubbing it: 4 cm lower per 0.3 m
+constexpr double kRubOut = 0.03;      // rad away from the face while rubbing it
+constexpr double kHintView = 0.8;     // m in front of a dead member's puck: where to look from
+constexpr double kRoundOut = 0.6;     // m out from the face, level with a puck just slid free...
+constexpr double kRoundAlong = 0.6;   // ...then this far beyond it along the face, level with it
+constexpr double kLookAt = 2.0;       // m from a dead member's puck: turn the camera to it
+constexpr double kClearRoom = 1.2;    // m of free map a slide wants ahead of the puck
 
 // The loader's and the run's facts, not parameters: 0 when absent.
 double Fact(const TaskSpec& t, const char* key) {
@@ -85,6 +97,14 @@ void ForageBehavior::Start(double time, const TaskSpec& task, const std::vector<
       }
     }
     if (task.map) a.seen.assign(task.map->Cells(), 0);
+    // A member that died carrying a puck left it at its bumper: in front of
+    // each failed former member is where to look first (a report of no
+    // one's, robot -1, that does not lapse; dropped once in view).
+    for (std::size_t i = 0; i < task.blocked.size() && i < task.blocked_heading.size(); ++i) {
+      const double ahead = FrontReach(m.type) + 0.1, th = task.blocked_heading[i];
+      a.reported.push_back({-1 - static_cast<int>(i),
+                            task.blocked[i] + ahead * sim::Vec2{std::cos(th), std::sin(th)}, time});
+    }
     a.progress_since = time;
     a.index = static_cast<int>(agents_.size());
     agents_.push_back(std::move(a));
@@ -242,14 +262,25 @@ WheelCommand ForageBehavior::StepAgent(double time, Agent& a, const sim::RobotRe
     // theirs first, so two wedged members do not meet again).
     a.ignore_at = a.puck;
     a.ignore_until = time + kIgnoreBase + kIgnorePerIndex * a.index;
+    // Sliding off a dead robot's face failed this way: try the other next.
+    if (a.phase == Phase::kClear) a.clear_flip = !a.clear_flip;
     a.turn_sign = a.turn_sign > 0 ? -1 : 1;
     set_phase(Phase::kBackOff);
     return {};
   }
   if (after_puck) {
     if (task_.map) ReportPucks(time, a, r, pose, channel);
-    FindPuck(time, a, r, pose, true);
-    if (time - a.puck_seen > (a.phase == Phase::kPush ? kLost : kLostApproach)) {
+    const bool at_bumper = a.puck_local.x < FrontReach(a.member.type) + 0.15 &&
+                           std::abs(a.puck_local.y) < SideReach(a.member.type) + 0.05;
+    if (!FindPuck(time, a, r, pose, true) && a.phase == Phase::kClear && a.clear_stage == 2 && at_bumper) {
+      // At the bumper's corner the puck is at the camera's edge: it rides
+      // on the bumper where the camera last saw it.
+      a.puck = sim::ToWorld(pose, a.puck_local);
+    }
+    // A puck against a dead robot's face does not move off by itself, and
+    // that robot hides it from most sides while the pusher gets to the face.
+    const bool pinned_still = a.phase == Phase::kClear && a.clear_stage != 2;
+    if (!pinned_still && time - a.puck_seen > (a.phase == Phase::kPush ? kLost : kLostApproach)) {
       set_phase(Phase::kSearch);
       return {};
     }
@@ -267,6 +298,25 @@ WheelCommand ForageBehavior::StepAgent(double time, Agent& a, const sim::RobotRe
     }
     case Phase::kApproach: {
       claim();
+      if (std::optional<PinFace> pin = PinnedBy(a, a.puck, kPinMargin)) {
+        // Against a dead robot's face: the point behind the puck is inside
+        // that robot. Slide the puck along the face, from the side it is on.
+        const sim::Vec2 axis = pin->t;
+        // Away from the side it is on, unless a wall is nearer that way.
+        bool away = sim::Dot(p - a.puck, axis) > 0;
+        if (Room(a.puck, away ? -1.0 * axis : axis) < kClearRoom &&
+            Room(a.puck, away ? axis : -1.0 * axis) > Room(a.puck, away ? -1.0 * axis : axis)) {
+          away = !away;
+        }
+        pin->t = away != a.clear_flip ? -1.0 * axis : axis;
+        pin->end = pin->end_base + sim::Dot(pin->centre, pin->t);
+        a.pin = *pin;
+        // Back on the face it was just sliding along (the puck's estimate
+        // crossed the edge of the check): slide on.
+        if (a.clear_stage != 2 || time - a.clear_left > 1.0) a.clear_stage = 0;
+        set_phase(Phase::kClear);
+        return {};
+      }
       const sim::Vec2 dest = Destination(a.puck);
       const sim::Vec2 to_dest = dest - a.puck;
       const double nd = sim::Norm(to_dest);
@@ -276,8 +326,13 @@ WheelCommand ForageBehavior::StepAgent(double time, Agent& a, const sim::RobotRe
       // behind it would shove the puck the wrong way: go round its side.
       if (sim::Dot(p - a.puck, u) > -0.15 && sim::Norm(p - a.puck) < 1.5) a.detour = true;
       if (a.detour) {
-        const double s = sim::Cross(u, p - a.puck) >= 0 ? 1.0 : -1.0;
-        const sim::Vec2 side = a.puck + (reach + 0.35) * s * sim::Vec2{-u.y, u.x} - 0.2 * u;
+        double s = sim::Cross(u, p - a.puck) >= 0 ? 1.0 : -1.0;
+        sim::Vec2 side = a.puck + (reach + 0.35) * s * sim::Vec2{-u.y, u.x} - 0.2 * u;
+        if (NearBlocked(a, side, kPinMargin)) {
+          // That side is a dead robot's (the puck just slid off its face): the other.
+          s = -s;
+          side = a.puck + (reach + 0.35) * s * sim::Vec2{-u.y, u.x} - 0.2 * u;
+        }
         if (sim::Norm(side - p) < 0.15 || sim::Dot(p - a.puck, u) < -0.3) a.detour = false;
         return DriveAround(a, r, pose, side);
       }
@@ -340,8 +395,145 @@ WheelCommand ForageBehavior::StepAgent(double time, Agent& a, const sim::RobotRe
     }
     case Phase::kIdle:
       return {};
+    case Phase::kClear:
+      claim();
+      return ClearPuck(time, a, r, pose);
   }
   return {};
+}
+
+sim::Vec2 ForageBehavior::HintAhead(const Claim& hint) const {
+  const double th = task_.blocked_heading.at(static_cast<std::size_t>(-1 - hint.robot));
+  return {std::cos(th), std::sin(th)};
+}
+
+bool ForageBehavior::NearBlocked(const Agent& a, sim::Vec2 q, double margin) const {
+  const double reach = FrontReach(a.member.type), half = SideReach(a.member.type);
+  for (std::size_t i = 0; i < task_.blocked.size() && i < task_.blocked_heading.size(); ++i) {
+    const sim::Vec2 l = sim::ToBody({task_.blocked[i].x, task_.blocked[i].y, task_.blocked_heading[i]}, q);
+    if (std::hypot(std::max(std::abs(l.x) - reach, 0.0), std::max(std::abs(l.y) - half, 0.0)) <
+        half + margin) {
+      return true;
+    }
+  }
+  return false;
+}
+
+double ForageBehavior::Room(sim::Vec2 from, sim::Vec2 dir) const {
+  if (!task_.map) return kClearRoom;
+  double s = 0;
+  while (s < kClearRoom && task_.map->Free(task_.map->CellOf(from + (s + 0.05) * dir))) s += 0.05;
+  return s;
+}
+
+std::optional<ForageBehavior::PinFace> ForageBehavior::PinnedBy(const Agent& a, sim::Vec2 puck,
+                                                               double margin) const {
+  if (task_.blocked.size() != task_.blocked_heading.size()) return std::nullopt;
+  // The dead robot's extent is taken as the member's own: TaskSpec does not
+  // carry its type, and a coalition's foragers are of one kind.
+  const double reach = FrontReach(a.member.type), half = SideReach(a.member.type);
+  const sim::Vec2 to = Destination(puck) - puck;
+  const sim::Vec2 u = sim::Norm(to) > 1e-6 ? (1.0 / sim::Norm(to)) * to : sim::Vec2{1, 0};
+  for (std::size_t i = 0; i < task_.blocked.size(); ++i) {
+    const sim::Pose2 b{task_.blocked[i].x, task_.blocked[i].y, task_.blocked_heading[i]};
+    // The pusher's body along its way in and its push: discs of its half
+    // width on its axis, from its bumper at the puck back to the point behind.
+    bool hit = false;
+    for (double s = 0.1; s <= 2 * reach + 0.25 && !hit; s += 0.05) {
+      const sim::Vec2 l = sim::ToBody(b, puck - s * u);
+      hit = std::hypot(std::max(std::abs(l.x) - reach, 0.0), std::max(std::abs(l.y) - half, 0.0)) <
+            half + margin;
+    }
+    if (!hit) continue;
+    // The face the puck lies against: the nearest in units of the half extents.
+    const sim::Vec2 l = sim::ToBody(b, puck);
+    const bool front = std::abs(l.x) / reach >= std::abs(l.y) / half;
+    const sim::Vec2 nl = front ? sim::Vec2{l.x >= 0 ? 1.0 : -1.0, 0} : sim::Vec2{0, l.y >= 0 ? 1.0 : -1.0};
+    PinFace f;
+    f.n = {std::cos(b.theta) * nl.x - std::sin(b.theta) * nl.y,
+           std::sin(b.theta) * nl.x + std::cos(b.theta) * nl.y};
+    f.t = {-f.n.y, f.n.x};
+    f.centre = {b.x, b.y};
+    f.face = sim::Dot(f.centre, f.n) + (front ? reach : half);
+    f.end_base = front ? half : reach;
+    f.end = f.end_base + sim::Dot(f.centre, f.t);
+    return f;
+  }
+  return std::nullopt;
+}
+
+WheelCommand ForageBehavior::ClearPuck(double time, Agent& a, const sim::RobotReadings& r,
+                                       const sim::Pose2& pose) {
+  // Done once the straight push is free, by more margin than the check that
+  // started the slide (no dithering at the edge).
+  const double reach = FrontReach(a.member.type), half = SideReach(a.member.type);
+  const double wheel_base = a.member.type != nullptr ? a.member.type->wheel_base : 0.33;
+  const PinFace& f = a.pin;
+  const sim::Vec2 p{pose.x, pose.y};
+  if (a.clear_stage == 2 && !PinnedBy(a, a.puck, kPinMargin + 0.05) &&
+      sim::Dot(p, f.t) - reach > f.end + kPinMargin) {
+    // The puck is free and the pusher's own body past the face's end, so
+    // it can turn without its rear corner catching the dead robot. The puck
+    // lies between it and the way round to the point behind the puck: out
+    // from the face first, then past the puck's top to beside it, on the
+    // side away from the dead robot, from where the approach has a clear
+    // way to the point behind it.
+    a.clear_stage = 4;
+    a.clear_out = p + (kRoundOut - sim::Dot(p - a.puck, f.n)) * f.n;
+    a.clear_round = a.puck + kRoundAlong * f.t;
+  }
+  if (a.clear_stage == 4) {
+    if (sim::Norm(a.clear_out - p) < 0.15) a.clear_stage = 5;
+    return DriveTo(pose, a.clear_out, speed_, wheel_base);
+  }
+  if (a.clear_stage == 5) {
+    if (sim::Norm(a.clear_round - p) < 0.15) {
+      a.clear_left = time;
+      a.puck_seen = time;  // where it left the puck: the approach's lost clock starts now
+      a.phase = Phase::kApproach;
+      a.phase_since = time;
+      a.detour = false;
+      return {};
+    }
+    return DriveAround(a, r, pose, a.clear_round, true);
+  }
+  const double in = sim::Cross(f.t, -1.0 * f.n) >= 0 ? 1.0 : -1.0;  // toward the face: + turns left
+  const double along = std::atan2(f.t.y, f.t.x);
+  if (a.clear_stage == 0) {
+    // Beside the face's line, its side just above the face, a run-up short of the puck.
+    const sim::Vec2 start = a.puck - (kPuckRadius + reach + kClearLead) * f.t +
+                            (f.face + kClearHeight + half - sim::Dot(a.puck, f.n)) * f.n;
+    if (sim::Norm(start - sim::Vec2{pose.x, pose.y}) < 0.1) {
+      a.clear_stage = 1;
+      a.phase_since = time;
+      return {};
+    }
+    return DriveAround(a, r, pose, start);
+  }
+  if (a.clear_stage == 1) {
+    const double heading = along + in * kClearTilt;
+    if (std::abs(sim::WrapAngle(heading - pose.theta)) < 0.08) a.clear_stage = 2;
+    if (time - a.phase_since > 4.0) a.clear_stage = 0;
+    return TurnTo(pose, heading, 0.2);
+  }
+  // Sliding: the side rubbing the face keeps the puck at the bumper's lower
+  // corner (its centre a puck radius above the face); the gps fix alone is
+  // as coarse as that.
+  bool rub = false;
+  for (const sim::DeviceReading* d : r.AllOf(sim::DeviceKind::kBumper)) {
+    if (!d->valid) continue;
+    for (const sim::BumpContact& c : d->bumper.contacts) {
+      rub = rub || c.side == (in > 0 ? sim::BumpSide::kLeft : sim::BumpSide::kRight);
+    }
+  }
+  // Not rubbing: steer for the line 2 cm into the face (so it comes to rub),
+  // at most kClearTilt off the face's line.
+  const double above = sim::Dot(sim::Vec2{pose.x, pose.y}, f.n) - half - f.face + 0.02;
+  const double heading = along + (rub ? -in * kRubOut : in * std::clamp(3.0 * above, -kRubOut, kClearTilt));
+  const double error = sim::WrapAngle(heading - pose.theta);
+  const double w = std::clamp(2.5 * error, -1.2, 1.2);
+  const double v = push_speed_ * std::max(0.2, std::cos(error));
+  return {v - 0.5 * w * wheel_base, v + 0.5 * w * wheel_base};
 }
 
 bool ForageBehavior::Wedged(double time, Agent& a, const sim::Pose2& pose) const {
@@ -429,13 +621,18 @@ int ForageBehavior::PlanSearch(double time, Agent& a, const sim::Pose2& pose) co
   double best_cost = 1e18;
   // A puck a teammate saw and nobody went for comes before the unseen.
   a.goal_is_report = false;
+  a.goal_is_hint = false;
   for (const Claim& rep : a.reported) {
-    if (time - rep.time > kReportLife || taken(rep.at)) continue;
-    const int c = map.NearestFree(map.CellOf(rep.at));
+    if ((rep.robot >= 0 && time - rep.time > kReportLife) || taken(rep.at)) continue;
+    // A dead member's puck is looked for from in front of it: from beside
+    // or behind, its body hides what lies at its bumper.
+    const int c = map.NearestFree(map.CellOf(rep.robot >= 0 ? rep.at : rep.at + kHintView * HintAhead(rep)));
     if (c < 0 || !field.Reachable(c) || field.Distance(c) >= best_cost) continue;
     best = c;
     best_cost = field.Distance(c);
     a.goal_is_report = true;
+    a.goal_is_hint = rep.robot < 0;
+    a.hint = rep;
   }
   if (best < 0) {
     for (int c = 0; c < map.Cells(); ++c) {
@@ -489,6 +686,9 @@ WheelCommand ForageBehavior::Search(double time, Agent& a, const sim::RobotReadi
     // found the puck this step (FindPuck runs first).
     std::erase_if(a.reported, [&](const Claim& rep) {
       const sim::Vec2 d = rep.at - sim::Vec2{cam.x, cam.y};
+      // A dead member's puck may be hidden behind it: that hint goes only
+      // when the camera has it close.
+      if (rep.robot < 0 && sim::Norm(d) > 1.0) return false;
       return sim::Norm(d) < 0.6 * a.cam_reach &&
              std::abs(sim::WrapAngle(std::atan2(d.y, d.x) - cam.theta)) < 0.8 * a.cam_half_fov;
     });
@@ -529,6 +729,16 @@ WheelCommand ForageBehavior::Search(double time, Agent& a, const sim::RobotReadi
     }
   }
   if (a.goal_cell < 0) return a.wander->Update(time, r);
+  if (a.goal_is_hint) {
+    // Near a dead member's puck, look at it: the path round that robot
+    // passes it with the camera turned away.
+    const sim::Vec2 g = a.hint.at, ahead = HintAhead(a.hint);
+    const double look = std::atan2(g.y - cam.y, g.x - cam.x);
+    if (sim::Norm(g - p) < kLookAt && sim::Dot(sim::Vec2{cam.x, cam.y} - g, ahead) > 0 &&
+        std::abs(sim::WrapAngle(look - cam.theta)) > 0.7 * a.cam_half_fov) {
+      return TurnTo(pose, look - a.cam_mount.theta, 0.3);
+    }
+  }
   return FollowPath(a, r, pose);
 }
 
@@ -551,14 +761,14 @@ ObstacleScan ForageBehavior::ScanWithPucks(const sim::RobotReadings& r, const si
 }
 
 WheelCommand ForageBehavior::DriveAround(Agent& a, const sim::RobotReadings& r, const sim::Pose2& pose,
-                                         sim::Vec2 target) {
+                                         sim::Vec2 target, bool round_own) {
   // A straight drive to the point behind its puck crosses the others' pucks
   // and shoves them off; near the point it drives straight to stop on it.
   const double wheel_base = a.member.type != nullptr ? a.member.type->wheel_base : 0.33;
   const sim::Vec2 p{pose.x, pose.y};
   const double distance = sim::Norm(target - p);
   const sim::Vec2 own = sim::ToBody(pose, a.puck);
-  const ObstacleScan scan = ScanWithPucks(r, &own);
+  const ObstacleScan scan = ScanWithPucks(r, round_own ? nullptr : &own);
   if (!scan.any_sensor || distance < kStraightIn) return DriveTo(pose, target, speed_, wheel_base);
   const MotionLimits limits = LimitsOf(a.member.type, speed_);
   const double bearing = sim::WrapAngle(std::atan2(target.y - p.y, target.x - p.x) - pose.theta);
@@ -608,7 +818,7 @@ std::vector<WheelCommand> ForageBehavior::Step(double time,
     std::fill(out.begin(), out.end(), WheelCommand{});
     return out;
   }
-  static const char* kNames[] = {"search", "approach", "align", "push", "back_off", "idle"};
+  static const char* kNames[] = {"search", "approach", "align", "push", "back_off", "idle", "clear"};
   status_.phase = agents_.empty() ? "idle" : kNames[static_cast<int>(agents_[0].phase)];
   return out;
 }

@@ -31,6 +31,20 @@
 // leaves that puck for 3 s plus 2 s per place in the coalition, so two
 // wedged members do not meet on it again.
 //
+// After a repair (TaskSpec::blocked and blocked_heading: where failed former
+// members stand and face): the point in front of each is searched first,
+// from 0.8 m ahead of it (a member that died carrying left its puck at its
+// bumper, hidden from behind and beside it). A puck whose straight push
+// would run into a dead robot (its body within 3 cm of the pusher's path) is
+// slid along that robot's face first (Phase::kClear), away from the side
+// the pusher is on unless a wall is within 1.2 m that way: the pusher stands
+// beside the face, turns along it, and drives along it with its side
+// rubbing the face (the bumper says when; without contact it steers for a
+// line 2 cm into the face), so the puck sits a puck radius from the
+// bumper's corner; once the puck is free and the pusher's body is past the
+// face's end, it drives out 0.6 m from the face, then past the puck to 0.6 m
+// beyond it, and approaches it as usual. A wedged slide is tried the other way next.
+//
 //   forage   pushes pucks into the goal area: TaskSpec::goal (centre, world
 //            frame [m], required) and goal_radius [m]; a puck counts as
 //            delivered when its estimate is within half the goal radius of
@@ -63,6 +77,7 @@
 #include <cstddef>
 #include <deque>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -91,7 +106,17 @@ class ForageBehavior final : public TaskBehavior {
   int Delivered() const { return delivered_; }
 
  private:
-  enum class Phase { kSearch, kApproach, kAlign, kPush, kBackOff, kIdle };
+  enum class Phase { kSearch, kApproach, kAlign, kPush, kBackOff, kIdle, kClear };
+  // A face of a failed former member (TaskSpec::blocked) that a puck lies
+  // against: outward normal `n`, the face's line along `t` (the way the
+  // puck is slid), `face` = Dot(q, n) on the face, `end` = Dot(q, t) of the
+  // face's far end.
+  struct PinFace {
+    sim::Vec2 n, t;
+    double face = 0, end = 0;
+    sim::Vec2 centre;     // the dead robot's
+    double end_base = 0;  // m from its centre to the face's ends
+  };
   struct Claim {
     int robot = -1;
     sim::Vec2 at;
@@ -119,6 +144,8 @@ class ForageBehavior final : public TaskBehavior {
     std::vector<Claim> reported;
     int goal_cell = -1;
     bool goal_is_report = false;  // heading for a reported puck, not an unseen cell
+    bool goal_is_hint = false;    // ...for the puck of a failed former member
+    Claim hint;                   // that one (robot -1 - its index in TaskSpec::blocked)
     std::vector<sim::Vec2> path;
     double last_plan = -1e9, last_view = -1e9, last_view_post = -1e9, last_report = -1e9;
     sim::Vec2 progress_at;
@@ -133,6 +160,14 @@ class ForageBehavior final : public TaskBehavior {
     Phase moved_phase = Phase::kSearch;
     sim::Vec2 ignore_at;
     double ignore_until = -1;
+    // Sliding a puck off a dead robot's face (Phase::kClear): the face, the
+    // stage (0 to the start point, 1 turning, 2 sliding, 4 out from the face, 5 round the puck) and whether to try
+    // the other way along the face (after a wedged attempt).
+    PinFace pin;
+    int clear_stage = 0;
+    double clear_left = -1e9;  // s, when it last left the slide
+    sim::Vec2 clear_out, clear_round;  // stages 4 and 5: out from the face to, round the puck to
+    bool clear_flip = false;
     int index = 0;              // its place in the coalition (symmetry breaking)
     // Its first camera: mount (body frame), half field of view [rad], and
     // the range the search counts as seen [m].
@@ -163,8 +198,9 @@ class ForageBehavior final : public TaskBehavior {
   // own puck at body-frame `own` (nullptr: none).
   ObstacleScan ScanWithPucks(const sim::RobotReadings& r, const sim::Vec2* own) const;
   // Drives to `target` round robots and other pucks (approach, detour).
+  // `round_own`: its own puck is an obstacle too (going round it).
   WheelCommand DriveAround(Agent& a, const sim::RobotReadings& r, const sim::Pose2& pose,
-                           sim::Vec2 target);
+                           sim::Vec2 target, bool round_own = false);
   // Steers along a.path (lookahead on the map, local avoidance on its scans).
   WheelCommand FollowPath(Agent& a, const sim::RobotReadings& r, const sim::Pose2& pose);
   // Posts a puck it sees but does not go for, for a searching teammate.
@@ -182,6 +218,21 @@ class ForageBehavior final : public TaskBehavior {
   // by another member; false when none. Updates `a.puck` when tracking.
   bool FindPuck(double time, Agent& a, const sim::RobotReadings& r, const sim::Pose2& pose,
                 bool tracking);
+
+  // The face of a failed former member that the straight push of the puck
+  // at `puck` would run into (its body within `margin` of the path behind
+  // the puck), or nullopt when the push is free.
+  // Whether a pusher centred at `q` would be within `margin` of a failed
+  // former member's body.
+  // The heading of the failed former member of a hint (Claim::robot < 0), as a unit vector.
+  sim::Vec2 HintAhead(const Claim& hint) const;
+  bool NearBlocked(const Agent& a, sim::Vec2 q, double margin) const;
+  // Free map from `from` along unit `dir` [m], up to kClearRoom (that much without a map).
+  double Room(sim::Vec2 from, sim::Vec2 dir) const;
+  std::optional<PinFace> PinnedBy(const Agent& a, sim::Vec2 puck, double margin) const;
+  // Phase::kClear: slides the puck along the dead robot's face with the
+  // bumper's lower corner, rubbing along the face, until it can be pushed.
+  WheelCommand ClearPuck(double time, Agent& a, const sim::RobotReadings& r, const sim::Pose2& pose);
 
   bool cleanup_;
   TaskSpec task_;

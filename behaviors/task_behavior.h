@@ -49,6 +49,10 @@ struct TaskSpec {
   // task restarts: the new coalition plans around them (box_push's push
   // points, sentry's posts). Empty on a first start.
   std::vector<sim::Vec2> blocked;
+  // Their headings (world frame [rad], same order as `blocked`, from the
+  // same pose readings): which face of a dead robot a puck lies against
+  // (forage). Empty when unknown (set by hand in a test).
+  std::vector<double> blocked_heading;
   // The static map (arena walls and obstacles) for global planning; set by
   // the task manager, shared read-only by every task; nullptr: none known.
   std::shared_ptr<const GridMap> map;

@@ -274,7 +274,7 @@ class TaskManager {
   std::vector<bool> failed_;                // per robot
   // Per failed robot, where its own pose device last put it (world frame);
   // what the coalition knows of where a dead member stands.
-  std::map<int, sim::Vec2> failed_at_;
+  std::map<int, sim::Pose2> failed_at_;
   std::map<int, Origin> origins_;           // by task index
   std::map<int, std::map<int, sim::Vec2>> previous_posts_;  // task -> robot -> post
   std::vector<Injected> injected_;

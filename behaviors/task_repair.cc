@@ -19,11 +19,11 @@ bool IsPoseKind(sim::DeviceKind k) {
 }
 
 // Where a robot's own working pose device (gps, else odometry) says it is.
-std::optional<sim::Vec2> LastPose(const sim::RobotReadings& r, const std::vector<std::string>& lost) {
+std::optional<sim::Pose2> LastPose(const sim::RobotReadings& r, const std::vector<std::string>& lost) {
   for (sim::DeviceKind kind : {sim::DeviceKind::kGps, sim::DeviceKind::kOdometry}) {
     for (const sim::DeviceReading* d : r.AllOf(kind)) {
       if (!d->valid || std::find(lost.begin(), lost.end(), d->name) != lost.end()) continue;
-      return sim::Vec2{d->pose.pose.x, d->pose.pose.y};
+      return d->pose.pose;
     }
   }
   return std::nullopt;
@@ -128,7 +128,9 @@ TaskSpec TaskManager::StartSpec(double time, Running& run, const std::vector<sim
   // The new coalition plans around the members that failed on this task.
   for (const std::string& id : records_[task].failed_members) {
     for (const auto& [robot, at] : failed_at_) {
-      if (def_.robots[robot].id == id) spec.blocked.push_back(at);
+      if (def_.robots[robot].id != id) continue;
+      spec.blocked.push_back({at.x, at.y});
+      spec.blocked_heading.push_back(at.theta);
     }
   }
   // What is left of it, from where its target object stands (the type's
@@ -212,8 +214,10 @@ void TaskManager::MonitorFaults(double time, const std::vector<sim::BodyState>& 
     if (!fatal) continue;
     const bool already = failed_[f.robot];
     failed_[f.robot] = true;
-    const std::optional<sim::Vec2> at =
-        LastPose(sensors.Readings(f.robot), monitor_->LostDevices(f.robot));
+    // A stalled drive was probed standing still: the probe's mean fix is
+    // where it stands (a push re-planned beside it, a puck slid off its face).
+    std::optional<sim::Pose2> at = monitor_->Stalled(f.robot) ? monitor_->MeanPose(f.robot) : std::nullopt;
+    if (!at) at = LastPose(sensors.Readings(f.robot), monitor_->LostDevices(f.robot));
     if (at) failed_at_[f.robot] = *at;
     if (task < 0 || already) continue;  // one repair per robot
     TaskRecord& rec = records_[task];

@@ -7,10 +7,18 @@
 # which finds the puck where f1 left it (in front of the dead robot) and
 # pushes it on into the goal area.
 #
-# Open: fails on every seed (tools/bench/results/seeds_midtask_faults.txt).
-# The puck stays pressed against the dead f1's front; the point behind it,
-# where f2 would push from, is inside f1, and a sideways push along f1's
-# face jams f2's corner on f1's after some 13 cm. Not run by CTest.
+# The puck stays against the dead f1's front; the point behind it, where f2
+# would push from, is inside f1 (no robot can shove f1: 53 N of chassis
+# friction against a drive's 25 N). f2 looks for it from in front of f1 and
+# slides it east along f1's face with its bumper's corner, its side rubbing
+# the face (west, 1.2 m to the wall, leaves no room to go round the puck),
+# then goes round it and pushes it north.
+#
+# Open: 39 of 100 seeds pass (tools/bench/results/seeds_midtask_faults.txt,
+# "After (s8)"), the committed seed 5 among the failures; on most of the
+# others the puck is slid free and being pushed when the deadline comes (the
+# spare starts 15-17.5 s in and has to drive round f1 to the face's far end).
+# Not run by CTest.
 name: fault_carrying
 world: {arena: {width: 6, height: 6}}
 seed: 5

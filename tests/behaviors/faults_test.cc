@@ -7,6 +7,7 @@
 #include <cmath>
 #include <functional>
 #include <memory>
+#include <optional>
 
 #include "behaviors/fault_monitor.h"
 #include "behaviors/task_manager.h"
@@ -106,6 +107,25 @@ TEST(FaultMonitorTest, ARobotThatIsCommandedButDoesNotMoveIsProbedThenStalled) {
   EXPECT_TRUE(m.Stalled(0));
   EXPECT_NE(found[1].detail.find("reverse probe moved it 0.000 m"), std::string::npos)
       << found[1].detail;
+}
+
+// A dead drive's gps fixes scatter by some 5 cm round where it stands; the
+// probe's samples, kept once it is found stalled, average that out: the
+// coalition re-plans round the robot from MeanPose (fails when the samples
+// are dropped with the probe, as they were).
+TEST(FaultMonitorTest, AStalledRobotsMeanPoseIsWhereItStands) {
+  Synthetic s;
+  FaultMonitor m(s.def, On());
+  const auto noisy = [](double t) {
+    return sim::Pose2{1 + 0.05 * std::sin(97.3 * t), 1 + 0.05 * std::cos(53.1 * t),
+                      0.5 + 0.02 * std::sin(71.7 * t)};
+  };
+  const auto found = Drive(m, s, 0, 4.0, {0.3, 0.3}, noisy);
+  ASSERT_EQ(Hows(found), (std::vector<std::string>{"probe_started", "stalled"}));
+  const std::optional<sim::Pose2> mean = m.MeanPose(0);
+  ASSERT_TRUE(mean.has_value());
+  EXPECT_LT(std::hypot(mean->x - 1, mean->y - 1), 0.02);
+  EXPECT_NEAR(mean->theta, 0.5, 0.01);
 }
 
 TEST(FaultMonitorTest, TheProbeCommandsTheOppositeMotion) {

@@ -191,5 +191,57 @@ TEST(CleanupTest, WithoutTheArenaExtentItFailsAtStart) {
   EXPECT_NE(cleanup.Status().reason.find("arena_width"), std::string::npos);
 }
 
+// A forager that died carrying (d1, standing still, not a member) left its
+// puck against its bumper, on the way to the goal straight ahead of it; the
+// point behind the puck is inside d1. Told where d1 stands (TaskSpec::blocked
+// and blocked_heading, as the task manager passes them after a repair), the
+// spare slides the puck along d1's face with its bumper's corner, goes round
+// it and pushes it into the goal area. Without that knowledge it tries to get
+// behind the puck and never moves it toward the goal (the control).
+sim::WorldDef DeadForagerArena() {
+  sim::WorldDef def;
+  def.arena.width = 6;
+  def.arena.height = 6;
+  def.robot_types["forager"] = ForagerType();
+  def.objects.push_back(harness::Puck("red1", {3.0, 3.28}, "red"));
+  def.robots.push_back(harness::Robot("d1", "forager", {3.0, 3.0, M_PI / 2}));
+  def.robots.push_back(harness::Robot("f2", "forager", {4.6, 3.7, M_PI}));
+  return def;
+}
+
+TaskSpec DeadForagerTask(bool told) {
+  TaskSpec t;
+  t.id = "gather";
+  t.type = "forage";
+  t.goal = sim::Vec2{3.0, 5.0};
+  t.goal_radius = 0.6;
+  t.count = 1;
+  t.color = "red";
+  t.time_limit = 40;
+  if (told) {
+    t.blocked = {{3.0, 3.0}};
+    t.blocked_heading = {M_PI / 2};
+  }
+  return t;
+}
+
+TEST(ForageTest, SlidesAPuckOffADeadForagersFaceAndDeliversIt) {
+  for (bool told : {true, false}) {
+    TaskRun run(DeadForagerArena(), 5);
+    ForageBehavior forage(false);
+    const TaskSpec task = DeadForagerTask(told);
+    run.Run(forage, task, {run.MemberFor("f2", "")}, 40);
+    const sim::Pose2 puck = run.Object(0).pose;
+    const double gap = std::hypot(puck.x - 3.0, puck.y - 5.0);
+    if (told) {
+      EXPECT_EQ(forage.Status().state, BehaviorState::kDone) << forage.Status().reason;
+      EXPECT_LT(gap, task.goal_radius);
+    } else {
+      EXPECT_NE(forage.Status().state, BehaviorState::kDone) << "the control delivered too";
+      EXPECT_GT(gap, task.goal_radius);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace coalesce::behaviors
