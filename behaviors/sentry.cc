@@ -15,6 +15,17 @@ constexpr double kPosePeriod = 0.5;    // s between "pose" posts
 // m: a post this near a failed former member (TaskSpec::blocked), who may
 // still stand on it, moves this far from that robot.
 constexpr double kBlockedClear = 0.6;
+// m: a newcomer's straight drive to such a post passes that robot's centre
+// at least this far off (two 0.2 m sentries and 0.1 m to spare).
+constexpr double kPassClear = 0.5;
+
+// Distance from `q` to the segment from `a` to `b`.
+double SegmentDistance(sim::Vec2 a, sim::Vec2 b, sim::Vec2 q) {
+  const sim::Vec2 ab = b - a;
+  const double l2 = sim::Dot(ab, ab);
+  const double u = l2 > 1e-12 ? std::clamp(sim::Dot(q - a, ab) / l2, 0.0, 1.0) : 0.0;
+  return sim::Norm(q - (a + u * ab));
+}
 
 }  // namespace
 
@@ -89,12 +100,22 @@ sim::Vec2 SentryBehavior::ClearOfBlocked(sim::Vec2 post, sim::Vec2 from) const {
     // the one already watching takes for an intruder), and the robot stands
     // at the edge of its laser's field, not in the middle of its view.
     // (Toward the centre, reached round the robot, kept the range but took
-    // so long that the intruder had stopped on most seeds.)
+    // so long that the intruder had stopped on most seeds; straight across,
+    // the intruder was at the edge of the laser's range on 28 of 100.)
     sim::Vec2 away = from - b;
     if (centre_ && sim::Norm(*centre_ - b) > 1e-6) {
       const sim::Vec2 look = (1.0 / sim::Norm(*centre_ - b)) * (*centre_ - b);
       const sim::Vec2 across{-look.y, look.x};
       away = sim::Dot(from - b, across) >= 0 ? across : -1.0 * across;
+      // As far toward the watched area as the straight drive from `from`
+      // still passes the robot with kPassClear to spare: the range the
+      // post had is kept where the way allows.
+      for (int k = 1; k <= 8; ++k) {
+        const double a = k * M_PI / 16;
+        const sim::Vec2 d = std::cos(a) * away + std::sin(a) * look;
+        if (SegmentDistance(from, b + kBlockedClear * d, b) < kPassClear) break;
+        away = d;
+      }
     }
     if (sim::Norm(away) < 1e-6) away = {1, 0};
     post = b + (kBlockedClear / sim::Norm(away)) * away;

@@ -33,7 +33,9 @@
 // After a repair (TaskSpec::blocked: where failed former members stand): a
 // post within 0.6 m of one (the robot whose laser died still stands on it)
 // moves 0.6 m from that robot, across the watch direction on the side the
-// member comes from, and changes within
+// member comes from, turned toward the watched area in steps of 11.25
+// degrees as far as the member's straight drive there still passes the
+// robot's centre 0.5 m off, and changes within
 // 0.7 m of one are the coalition's, like a teammate's.
 #ifndef COALESCE_BEHAVIORS_SENTRY_H_
 #define COALESCE_BEHAVIORS_SENTRY_H_

@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <cmath>
 
 #include "tests/behaviors/task_harness.h"
@@ -106,6 +108,38 @@ TEST(SentryTest, SameSeedSameTrajectory) {
   EXPECT_EQ(a.first, b.first);
   EXPECT_EQ(a.second, b.second);
   EXPECT_NE(a.first, trace(12).first);
+}
+
+// After a repair: s1, whose laser died, still stands on its post (2, 2),
+// watching (4, 4); the spare s3 comes from (0.8, 1.0). Its post moves 0.6 m
+// from s1, turned from straight across the watch direction toward the
+// watched area as far as its straight drive still passes s1 0.5 m off
+// (from (0.3, 2.6) most of the way): it keeps more of the range the post
+// had (straight across, as before, none), and it never touches s1.
+TEST(SentryTest, APostOnADeadSentryMovesTowardTheAreaAsFarAsTheWayAllows) {
+  sim::WorldDef def;
+  def.arena.width = 8;
+  def.arena.height = 8;
+  def.robot_types["sentry"] = SentryType();
+  def.robots.push_back(harness::Robot("s1", "sentry", {2.0, 2.0, M_PI / 4}));
+  def.robots.push_back(harness::Robot("s3", "sentry", {0.3, 2.6, 0.0}));
+  TaskRun run(def, 11);
+  SentryBehavior sentry;
+  TaskSpec task = SentryTask();
+  task.posts = {{2.0, 2.0}};
+  task.numbers = {{"centre_x", 4}, {"centre_y", 4}};
+  task.blocked = {{2.0, 2.0}};
+  task.time_limit = 15;
+  double closest = 1e9;
+  run.Run(sentry, task, {run.MemberFor("s3", "sentry")}, 15, [&] {
+    const sim::Pose2 p = run.Robot(1).pose, d = run.Robot(0).pose;
+    closest = std::min(closest, std::hypot(p.x - d.x, p.y - d.y));
+  });
+  const sim::Pose2 p = run.Robot(1).pose;
+  const double ahead = ((p.x - 2.0) + (p.y - 2.0)) / std::sqrt(2.0);  // along the watch direction
+  EXPECT_NEAR(std::hypot(p.x - 2.0, p.y - 2.0), 0.6, 0.15);
+  EXPECT_GT(ahead, 0.3) << "at (" << p.x << ", " << p.y << ")";
+  EXPECT_GT(closest, 0.45);
 }
 
 }  // namespace

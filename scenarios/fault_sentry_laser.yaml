@@ -9,14 +9,15 @@
 # s1's laser dies. The monitor notices the silence (five scan periods); the
 # method forms {s2, s3}: s2 keeps its post, the spare s3 takes s1's, where s1
 # still stands (its drive works, it is dropped, idle), so the post moves 0.6
-# m from s1, across the watch direction on s3's side (s3 does not drive
-# through s1, which s2 would take for an intruder); once s3 stands watch it
-# sees x still walking when x is within its 6 m range.
+# m from s1, across the watch direction on s3's side, turned 11 degrees toward
+# the centre (as far as s3's straight drive there passes s1 0.5 m off: s3
+# does not drive through s1, which s2 would take for an intruder); once s3
+# stands watch it sees x still walking when x is within its 6 m range.
 #
-# Open: 72 of 100 seeds pass (tools/bench/results/seeds_midtask_faults.txt);
-# on the others nobody detects x before the deadline: from the moved post x is
-# 5.8-6.1 m away, at the edge of the laser's 6 m range.
-# Not run by CTest.
+# 99 of 100 seeds pass (tools/bench/results/seeds_midtask_faults.txt, "After
+# (s8)"; 72 with the post straight across, which put x 5.8-6.1 m away, at the
+# edge of the laser's range). The margin is thin: the turned post is only
+# about 0.1 m nearer x, still near the edge of the 6 m range.
 # The sentries carry comm devices: without teammates' poses a sentry still
 # walking to its post is an intruder to the one already watching.
 name: fault_sentry_laser
