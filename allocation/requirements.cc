@@ -5,8 +5,6 @@
 #include <set>
 #include <sstream>
 
-#include "allocation/task_views.h"
-
 namespace coalesce::allocation {
 namespace {
 
@@ -228,17 +226,12 @@ bool MeetsTask(const Problem& problem, int task, const std::vector<int>& robots,
   } else if (slots != nullptr) {
     slots->clear();
   }
-  // (f)
-  if (!t.roles.empty()) {
-    const RoleBinding b = BindRoles(problem, task, robots);
-    if (!b.ok) return fail("cannot play the task's roles: " + b.why);
-  }
   return true;
 }
 
 
 TaskChecker::TaskChecker(const Problem& problem, int task)
-    : problem_(problem), task_(problem.tasks[task]), task_index_(task) {
+    : problem_(problem), task_(problem.tasks[task]) {
   const Task& t = task_;
   n_needs_ = static_cast<int>(t.needs.size());
   std::map<std::string, int> slot_index;
@@ -328,8 +321,7 @@ bool TaskChecker::Meets(const std::vector<int>& robots, const std::vector<double
       if (t.coalition_requires[d] > 0 && have_[d] < t.coalition_requires[d]) return false;
     }
   }
-  if (!t.needs.empty() && !MeetsNeeds(robots)) return false;
-  return t.roles.empty() || BindRoles(problem_, task_index_, robots).ok;  // (f)
+  return t.needs.empty() || MeetsNeeds(robots);
 }
 
 bool TaskChecker::MeetsNeeds(const std::vector<int>& robots) const {

@@ -30,9 +30,6 @@ std::vector<double> CombineResources(const Problem& problem, const std::vector<i
 //  (c) every member meets robot_requires;
 //  (d) the coalition has at most max_size members (when max_size > 0);
 //  (e) no member is busy;
-//  (f) for a task with roles, the members can play them (BindRoles,
-//      task_views.h: what a paper's model cannot say, checked inside every
-//      method's search so that it looks for a coalition that can);
 //  and the coalition is not empty.
 // On failure `why` (when given) says which condition failed first; on success
 // `slots` (when given) receives one filling: slot name -> robot index, for the
@@ -70,7 +67,6 @@ class TaskChecker {
 
   const Problem& problem_;
   const Task& task_;
-  int task_index_;
   int n_needs_ = 0;
   std::vector<SlotSpec> slots_;                 // per need, `count` copies, adjacent
   std::vector<std::vector<int>> constraint_slots_;  // slot indices per constraint

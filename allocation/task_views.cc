@@ -111,39 +111,17 @@ std::string WhyUnfilled(const Role& role, size_t k, const std::vector<std::vecto
   return "its members cannot fill every role with a different robot";
 }
 
-// Whether coalition member `member` derives `info` through teammates: with
-// live visibility, a chain of sightings by via devices ending at a member
-// with a source (Zhang and Parker's F_G(self) <= F_G(X) + F_R(self, X),
-// applied until nothing changes); without, some other member has a source.
+// Whether coalition member `member` can derive `info` through a teammate:
+// another member has a source (Zhang and Parker's F_G(self) <= F_G(X) +
+// F_R(self, X) with X that member). Whether its via device will see that
+// teammate is the behavior's to bring about (navigate lines followers up
+// behind the leader); the binding asks for devices, not for today's sightings,
+// so that it is the same check for every method and for the optimum's model.
 bool ChainReaches(const Problem& problem, int member, const std::vector<int>& robots, const InfoNeed& info) {
-  std::vector<bool> has(robots.size());
-  for (size_t i = 0; i < robots.size(); ++i) has[i] = CarriesKind(problem.robots[robots[i]], info.sources);
-  if (!problem.visibility) {
-    for (size_t i = 0; i < robots.size(); ++i) {
-      if (robots[i] != member && has[i]) return true;
-    }
-    return false;
+  for (int m : robots) {
+    if (m != member && CarriesKind(problem.robots[m], info.sources)) return true;
   }
-  const auto sees_one_that_has = [&](size_t i) {
-    const Robot& obs = problem.robots[robots[i]];
-    for (size_t d = 0; d < obs.devices.size(); ++d) {
-      if (std::find(info.via_teammate.begin(), info.via_teammate.end(), obs.devices[d].kind) == info.via_teammate.end()) continue;
-      for (size_t j = 0; j < robots.size(); ++j) {
-        if (j != i && has[j] && problem.visibility->Sees(robots[i], static_cast<int>(d), robots[j])) return true;
-      }
-    }
-    return false;
-  };
-  for (bool grew = true; grew;) {
-    grew = false;
-    for (size_t i = 0; i < robots.size(); ++i) {
-      if (has[i] || !sees_one_that_has(i)) continue;
-      has[i] = true;
-      grew = true;
-    }
-  }
-  const auto it = std::find(robots.begin(), robots.end(), member);
-  return it != robots.end() && has[it - robots.begin()];
+  return false;
 }
 
 }  // namespace
@@ -165,8 +143,7 @@ std::string WhyCannotPlay(const Problem& problem, int member, const std::vector<
     if (info.via_teammate.empty()) return lacks;
     if (!CarriesKind(r, info.via_teammate)) return lacks + " (nor a " + KindList(info.via_teammate) + " to derive it through a teammate)";
     if (!ChainReaches(problem, member, robots, info)) {
-      return lacks + ", and its " + KindList(info.via_teammate) + " sees no teammate that has it" +
-             (problem.visibility ? " now" : "");
+      return lacks + ", nor a teammate with one to derive it through";
     }
   }
   return "";

@@ -67,10 +67,8 @@ RoleBinding BindRoles(const Problem& problem, int task, const std::vector<int>& 
 
 // Why robot `member` of coalition `robots` cannot play `role`: "" when it
 // can (the per-member test BindRoles matches with). An information need
-// derived through a teammate (InfoNeed::via_teammate) asks, with the
-// problem's live visibility, for a chain now: the member's via device sees a
-// member that has a source, or one that sees such a member, and so on;
-// without visibility, for a member with a source.
+// derived through a teammate (InfoNeed::via_teammate) asks for the member's
+// own via device and another member with a source.
 std::string WhyCannotPlay(const Problem& problem, int member, const std::vector<int>& robots,
                           const Role& role);
 

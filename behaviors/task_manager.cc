@@ -180,7 +180,8 @@ void TaskManager::AllocationRound(double time, const std::vector<sim::BodyState>
       if (!bound.empty()) role[robot] = bound;
     }
     std::function<double(int)> to_goal;
-    if (const std::optional<sim::Vec2>& goal = specs_[task].goal) {
+    // In a line only: with one post per member, a member's index is its post.
+    if (const std::optional<sim::Vec2>& goal = specs_[task].goal; goal && specs_[task].posts.empty()) {
       to_goal = [&, g = *goal](int r) {
         const sim::Pose2& p = bodies[robot_body[r]].pose;
         return std::hypot(p.x - g.x, p.y - g.y);

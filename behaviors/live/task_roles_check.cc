@@ -134,9 +134,6 @@ std::vector<std::string> MisfitTypes(const Problem& p, int task) {
 std::vector<std::string> AttachRoles(const std::vector<behaviors::TaskSpec>& specs, Problem& problem,
                                      const sim::Document* doc) {
   std::vector<std::string> warnings;
-  // Whether a robot could ever play a role, not whether it can from the start
-  // poses: no sightings asked (WhyCannotPlay without visibility).
-  const auto visibility = std::exchange(problem.visibility, nullptr);
   for (int i = 0; i < static_cast<int>(problem.tasks.size()); ++i) {
     allocation::Task& t = problem.tasks[i];
     const auto spec = std::find_if(specs.begin(), specs.end(),
@@ -157,7 +154,6 @@ std::vector<std::string> AttachRoles(const std::vector<behaviors::TaskSpec>& spe
                          spec->type + "'s roles (behaviors/task_roles.h); a coalition with it is refused");
     }
   }
-  problem.visibility = visibility;
   return warnings;
 }
 

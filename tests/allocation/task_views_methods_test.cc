@@ -162,8 +162,10 @@ TEST(DeviceView, RolesWithoutDevicesGetTheirInformationSlots) {
                                    "guard2.entity_pose:camera", "guard2.own_pose:gps"}));
   EXPECT_EQ(Slots(DeviceView(p, p.tasks[2])),
             (std::set<std::string>{"seeker1.entity_pose:camera", "seeker1.own_pose:gps"}));
-  // Followers localized through a teammate need no device of their own.
-  EXPECT_EQ(Slots(DeviceView(p, p.tasks[3])), (std::set<std::string>{"leader1.own_pose:gps"}));
+  // A follower takes a robot of its own: one with gps or with the fiducial
+  // it derives its pose with (gps, the commonest of the two here).
+  EXPECT_EQ(Slots(DeviceView(p, p.tasks[3])),
+            (std::set<std::string>{"follower1.own_pose:gps", "follower2.own_pose:gps", "leader1.own_pose:gps"}));
   // A task without roles is its own view (the papers' files).
   Task plain = BoxPush(2);
   plain.roles.clear();

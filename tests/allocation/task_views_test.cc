@@ -6,7 +6,6 @@
 
 #include "allocation/method.h"
 #include "allocation/requirements.h"
-#include "allocation/visibility.h"
 #include "tests/allocation/test_util.h"
 
 namespace coalesce::allocation {
@@ -106,22 +105,15 @@ TEST(BindRolesTest, AFollowerWithoutPoseLocalizesThroughATeammateItSees) {
   EXPECT_EQ(b.why,
             "its members cannot fill every role with a different robot: blind has no gps for the own_pose "
             "(nor a fiducial to derive it through a teammate)");
-  // With live visibility, a chain now: eyes2 sees eyes, eyes sees the leader.
-  p.visibility = std::make_shared<TableVisibility>(std::vector<TableVisibility::Entry>{
-      {3, 0, 2, Sighting{1.2, 0, 0, 1}}, {2, 0, 0, Sighting{1.2, 0, 0, 1}}});
-  b = BindRoles(p, 0, {0, 2, 3});
-  EXPECT_TRUE(b.ok) << b.why;
-  // eyes sees nobody with a pose if the leader is out of its view.
-  p.visibility = std::make_shared<TableVisibility>(std::vector<TableVisibility::Entry>{{3, 0, 2, Sighting{1.2, 0, 0, 1}}});
-  b = BindRoles(p, 0, {0, 2, 3});
+  // Nobody with a pose to derive one through.
+  b = BindRoles(p, 0, {1, 2, 3});
   EXPECT_FALSE(b.ok);
-  EXPECT_NE(b.why.find("sees no teammate that has it now"), std::string::npos) << b.why;
 }
 
 TEST(RunMethodRolesTest, ACoalitionThatCannotPlayTheRolesIsTheMethodsInfeasibleAnswer) {
   // The task states its own needs (two bumpers on different robots), which
-  // say nothing of seeing the box: the optimum by needs is {a, b} (fewest
-  // robots, first in order), and b is blind.
+  // say nothing of seeing the box: Vig and Adams' CSP by needs picks {a, b}
+  // (fewest robots, first in order), and b is blind.
   Problem p = PushProblem();
   Need bumper;
   bumper.kind = "bumper";
@@ -129,12 +121,14 @@ TEST(RunMethodRolesTest, ACoalitionThatCannotPlayTheRolesIsTheMethodsInfeasibleA
   p.tasks[0].needs = {bumper, bumper};
   p.tasks[0].needs[1].slot = "push_b";
   p.tasks[0].constraints = {{Constraint::Kind::kDifferent, {"push_a", "push_b"}}};
-  Result r = RunMethod("optimal", p, Tree());
+  Result r = RunMethod("vig-adams", p, Tree());
   EXPECT_TRUE(r.assignments.empty());
   ASSERT_EQ(r.unassigned.size(), 1u);
   EXPECT_EQ(r.unassigned[0].reason,
             "the method's coalition {a, b} cannot play the task's roles: 1 of the coalition's 2 members can "
             "play pusher (2 needed): b has no fiducial, camera or laser for the target_pose");
+  r = RunMethod("optimal", p, Tree());
+  EXPECT_TRUE(r.assignments.empty());
   // With the needs derived from the roles the same method finds {a, c}, and
   // the members arrive bound to their roles.
   p = PushProblem();

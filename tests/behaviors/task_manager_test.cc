@@ -112,6 +112,40 @@ TEST(TaskManagerTest, ATaskTypeWithoutABehaviorFailsWithTheReason) {
             std::string::npos);
 }
 
+// Two tasks, the second after the first (TaskSpec::after): `first_type`
+// decides how the first ends ("dance" has no behavior, so it fails at once).
+Live MakeOrdered(const std::string& first_type) {
+  Live l = MakeLive(first_type, 0.5);
+  l.problem.tasks.push_back(l.problem.tasks[0]);
+  l.problem.tasks[1].id = "then";
+  l.problem.tasks[1].type = "navigate";
+  l.specs.push_back(l.specs[0]);
+  l.specs[1].id = "then";
+  l.specs[1].type = "navigate";
+  l.specs[1].goal = sim::Vec2{4, 5};
+  l.specs[1].after = {"go"};
+  return l;
+}
+
+TEST(TaskManagerTest, ATaskAfterAnotherWaitsForItsSuccessAndFailsWithItsFailure) {
+  Live l = MakeOrdered("navigate");
+  Outcome o = RunLive(l, 25);
+  ASSERT_EQ(o.records.size(), 2u);
+  EXPECT_EQ(o.records[0].state, TaskState::kSucceeded);
+  EXPECT_EQ(o.records[1].state, TaskState::kSucceeded);
+  // Announced only when "go" succeeded, though it arrived with it.
+  EXPECT_EQ(o.records[1].waiting_on, "go");
+  EXPECT_GE(o.records[1].announced_at, o.records[0].finished_at);
+  EXPECT_GT(o.records[1].announced_at, 1.0);
+
+  Live bad = MakeOrdered("dance");
+  o = RunLive(bad, 3);
+  EXPECT_EQ(o.records[0].state, TaskState::kFailed);
+  EXPECT_EQ(o.records[1].state, TaskState::kFailed);
+  EXPECT_EQ(o.records[1].reason, "precondition go failed");
+  EXPECT_TRUE(o.records[1].coalition.empty());
+}
+
 TEST(TaskManagerTest, UnknownMethodIsBadInput) {
   Live l = MakeLive("navigate", 0);
   TaskManagerOptions options;
