@@ -56,6 +56,7 @@ tasks:
      numbers: {target_fiducial: 9}}
   - {id: convoy, type: navigate, arrives: 0.5, value: 60, goal: [12.5, 2.0], deadline: 60,
      numbers: {followers: 2}, after: [find_marker]}
+allocation: {method: vig-adams}   # the file's own; tests/CMakeLists.txt runs every method
 render: {snapshot_every: 15}
 expect:
   - {task: find_marker, outcome: succeeded}
