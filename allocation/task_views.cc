@@ -117,7 +117,7 @@ std::string WhyUnfilled(const Role& role, size_t k, const std::vector<std::vecto
 // teammate is the behavior's to bring about (navigate lines followers up
 // behind the leader); the binding asks for devices, not for today's sightings,
 // so that it is the same check for every method and for the optimum's model.
-bool ChainReaches(const Problem& problem, int member, const std::vector<int>& robots, const InfoNeed& info) {
+bool TeammateHasIt(const Problem& problem, int member, const std::vector<int>& robots, const InfoNeed& info) {
   for (int m : robots) {
     if (m != member && CarriesKind(problem.robots[m], info.sources)) return true;
   }
@@ -142,7 +142,7 @@ std::string WhyCannotPlay(const Problem& problem, int member, const std::vector<
     const std::string lacks = r.id + " has no " + KindList(info.sources) + " for the " + info.what;
     if (info.via_teammate.empty()) return lacks;
     if (!CarriesKind(r, info.via_teammate)) return lacks + " (nor a " + KindList(info.via_teammate) + " to derive it through a teammate)";
-    if (!ChainReaches(problem, member, robots, info)) {
+    if (!TeammateHasIt(problem, member, robots, info)) {
       return lacks + ", nor a teammate with one to derive it through";
     }
   }

@@ -83,7 +83,7 @@ TEST(BindRolesTest, BindsPushersThatSeeTheBoxAndSaysWhoCannot) {
   EXPECT_EQ(b.role_of.at(3), kSpareRole);
 }
 
-TEST(BindRolesTest, AFollowerWithoutPoseLocalizesThroughATeammateItSees) {
+TEST(BindRolesTest, AFollowerWithoutPoseLocalizesThroughATeammateWithOne) {
   // navigate.cc's chain: a follower without gps derives its pose from its own
   // fiducial sighting of a teammate that has one (F_G(self) <= F_G(X) + F_R(self, X)).
   Problem p;
