@@ -12,6 +12,9 @@ namespace {
 
 constexpr double kArrive = 0.06;        // m, staging point tolerance
 constexpr double kAlignTolerance = 0.03;  // rad
+// m behind its staging point (beyond its front reach) a pusher that comes
+// along the face goes first, so it passes behind the pushers standing there.
+constexpr double kLaneBack = 0.5;
 constexpr double kStallAdvance = 0.1;   // m per stall_time
 constexpr double kWatcherFresh = 1.0;   // s, a watcher report older than this is ignored
 constexpr std::size_t kBoxTrack = 10;  // fiducial fixes averaged for the box's progress (1 s at 10 Hz)
@@ -258,19 +261,54 @@ void BoxPushBehavior::PlanAroundBlocked(const std::vector<sim::Vec2>& blocked) {
   // Narrower than one pusher: nothing fits beside it; push as planned.
 }
 
-sim::Vec2 BoxPushBehavior::StagingPoint(const Agent& a) const {
+sim::Vec2 BoxPushBehavior::StagingPointFor(const Agent& a, int slot) const {
   const sim::Vec2 n{std::cos(a.face_heading), std::sin(a.face_heading)};
   const sim::Vec2 side{-n.y, n.x};
   double back = half_length_ + standoff_ + FrontReach(a.member.type);
   double offset = 0.5 * (lane_lo_ + lane_hi_);
   if (column_) {
-    back += a.slot * column_step_;  // slot 0 at the face, the others behind it
+    back += slot * column_step_;  // slot 0 at the face, the others behind it
   } else {
     // Slot 0 on the right (negative side) when looking along the push.
     const double spacing = (lane_hi_ - lane_lo_) / pushers_;
-    offset += (a.slot - 0.5 * (pushers_ - 1)) * spacing;
+    offset += (slot - 0.5 * (pushers_ - 1)) * spacing;
   }
   return a.box - back * n + offset * side;
+}
+
+bool BoxPushBehavior::PassesSlot(const Agent& a, sim::Vec2 p, int slot) const {
+  // Within the slot's front reach plus its own bounding radius and 15 cm of
+  // that slot's staging point, where its straight way from `p` to its own
+  // staging point crosses the slot's offset across the push.
+  const sim::Vec2 n{std::cos(a.face_heading), std::sin(a.face_heading)};
+  const sim::Vec2 side{-n.y, n.x};
+  const sim::Vec2 target = StagingPoint(a);
+  const double u = sim::Dot(p - target, n), v = sim::Dot(p - target, side);
+  const double w = sim::Dot(StagingPointFor(a, slot) - target, side);
+  if (std::abs(v) < 1e-9 || w / v <= 0 || w / v >= 1) return false;
+  const double reach = FrontReach(a.member.type);
+  return std::abs(u * w / v) < reach + std::hypot(reach, SideReach(a.member.type)) + 0.15;
+}
+
+void BoxPushBehavior::PlanLaneBacks(const std::vector<sim::Vec2>& at) {
+  // Slots go to pushers in their order across the push, which keeps the ways
+  // of pushers that come from behind the face apart. Pushers that come along
+  // the face from one side (beside it, in a row at one offset) can have a
+  // slot on their way that its own pusher, nearer to it, reaches first:
+  // driving straight, the later one shoves it off its place and the two
+  // wedge against the box. That one goes first to a point behind its own
+  // slot and passes behind the row.
+  if (column_) return;
+  for (std::size_t i = 0; i < agents_.size(); ++i) {
+    Agent& a = agents_[i];
+    if (a.role != Role::kPusher) continue;
+    for (std::size_t j = 0; j < agents_.size(); ++j) {
+      const Agent& b = agents_[j];
+      if (j == i || b.role != Role::kPusher || !PassesSlot(a, at[i], b.slot)) continue;
+      const sim::Vec2 there = StagingPointFor(a, b.slot);
+      if (sim::Norm(at[j] - there) < sim::Norm(at[i] - there)) a.lane_back = true;
+    }
+  }
 }
 
 bool BoxPushBehavior::SenseBox(Agent& a, const sim::RobotReadings& r, const sim::Pose2& pose) {
@@ -420,6 +458,12 @@ WheelCommand BoxPushBehavior::StepPusher(double time, Agent& a, const sim::Robot
         return DriveTo(pose, side_point, approach_speed_, wheel_base);
       }
       const sim::Vec2 target = StagingPoint(a);
+      if (a.lane_back) {
+        // Behind the row by more than a body length, then straight up to it.
+        const sim::Vec2 behind = target - (FrontReach(a.member.type) + kLaneBack) * n;
+        if (sim::Norm(behind - p) < 0.2) a.lane_back = false;
+        return DriveTo(pose, behind, approach_speed_, wheel_base);
+      }
       if (sim::Norm(target - p) < kArrive) {
         set_phase(Phase::kAlign);
         return {};
@@ -670,6 +714,7 @@ bool BoxPushBehavior::AssignSlotsByGeometry(const std::vector<const sim::RobotRe
   // In a column the pusher nearest the front place takes it, the next the
   // place behind, and so on: nobody passes anybody.
   std::vector<std::pair<double, std::size_t>> offsets;
+  std::vector<sim::Vec2> at(agents_.size());
   const sim::Vec2 box = task_.goal.value_or(sim::Vec2{});
   const sim::Vec2 front =
       box - (half_length_ + standoff_) * dir_ + (0.5 * (lane_lo_ + lane_hi_)) * perp_;
@@ -679,6 +724,7 @@ bool BoxPushBehavior::AssignSlotsByGeometry(const std::vector<const sim::RobotRe
         i < readings.size() && readings[i] != nullptr ? PoseDevice(*readings[i]) : nullptr;
     if (d == nullptr) return false;
     const sim::Vec2 p{d->pose.pose.x, d->pose.pose.y};
+    at[i] = p;
     offsets.push_back({column_ ? sim::Norm(p - front) : sim::Dot(p - box, perp_), i});
   }
   std::stable_sort(offsets.begin(), offsets.end(),
@@ -691,6 +737,7 @@ bool BoxPushBehavior::AssignSlotsByGeometry(const std::vector<const sim::RobotRe
     // where the box was given instead.
     if (column_ && s > 0) a.box_frozen = a.box_seen = true;
   }
+  PlanLaneBacks(at);
   slots_assigned_ = true;
   return true;
 }

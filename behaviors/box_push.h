@@ -10,7 +10,11 @@
 //   they are placed along the box's rear face by geometry, in the order of
 //   their start positions across the push (the right-most pusher, looking
 //   along TaskSpec::direction, takes the right-most slot), so no two cross
-//   paths. Each needs gps or odometry for its own pose.
+//   paths. Pushers that come along the face from one side have the slots
+//   on their side on their way: one whose straight way runs through a slot
+//   that the slot's own pusher, nearer to it, reaches first goes to a point
+//   0.5 m behind its own staging point first and passes behind it.
+//   Each needs gps or odometry for its own pose.
 // - Watcher: the member with role "watcher", or a member without a bumper
 //   that has a camera. It stands beside the box (with a pose source) or
 //   approaches it by camera alone (without one), stays still, and posts its
@@ -119,6 +123,7 @@ class BoxPushBehavior final : public TaskBehavior {
     double face_heading = 0;       // rad, world: push heading perpendicular to the face
     bool started = false;          // first approach step taken
     bool detour = false;           // still going to the side waypoint
+    bool lane_back = false;        // still going to the point behind its slot (PlanLaneBacks)
     bool departing = false;        // still driving straight out of its start row
     double go_at = -1;             // s: when its approach may begin (stagger), -1 not yet known
     bool start_posted = false;
@@ -161,7 +166,15 @@ class BoxPushBehavior final : public TaskBehavior {
   // Refines the agent's box estimate and face heading from its fiducial,
   // camera and laser; returns whether it saw the box this step.
   bool SenseBox(Agent& a, const sim::RobotReadings& r, const sim::Pose2& pose);
-  sim::Vec2 StagingPoint(const Agent& a) const;
+  sim::Vec2 StagingPoint(const Agent& a) const { return StagingPointFor(a, a.slot); }
+  // Where slot `slot` stands by `a`'s estimate of the box.
+  sim::Vec2 StagingPointFor(const Agent& a, int slot) const;
+  // Whether `a`'s straight way from `p` to its staging point runs through
+  // the staging point of slot `slot` (it comes along the face from one side).
+  bool PassesSlot(const Agent& a, sim::Vec2 p, int slot) const;
+  // Sets lane_back for each pusher whose way runs through a slot that its own
+  // pusher (at[j], by agent index) reaches first.
+  void PlanLaneBacks(const std::vector<sim::Vec2>& at);
   // Updates a.box_progress from a fresh fiducial fix of the box.
   void TrackBox(Agent& a, const sim::RobotReadings& r, const sim::Pose2& pose) const;
   // Gives each pusher its slot along the face from its first pose reading;

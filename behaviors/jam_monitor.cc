@@ -15,6 +15,10 @@ constexpr double kAtRetreat = 0.15;
 // once backed off: more than a body and its clearance (0.2 + 0.15 m) each
 // side of a robot coming through.
 constexpr double kAside = 1.0;
+// An idle robot stepping aside stops at least this far [m] from any other body.
+constexpr double kAsideClearance = 0.1;
+// How far [m] a blocked robot backs off while an idle robot steps aside.
+constexpr double kMakeRoom = 0.4;
 
 sim::Vec2 At(const sim::Pose2& p) { return {p.x, p.y}; }
 
@@ -67,6 +71,79 @@ WheelCommand JamMonitor::YieldCommand(int robot, const sim::RobotReadings& readi
   return SteerCommand(choice, distance, limits);
 }
 
+WheelCommand JamMonitor::StepAsideCommand(int robot, const sim::RobotReadings& readings,
+                                          const MotionLimits& limits) const {
+  const sim::Vec2 rel = sim::ToBody(now_[robot].pose, asides_.at(robot).point);
+  const double distance = sim::Norm(rel);
+  if (distance < kAtRetreat) return {};
+  const ObstacleScan scan = CollectObstacles(readings);
+  const SteerChoice choice = ChooseSector(scan, std::atan2(rel.y, rel.x), limits, 0);
+  return SteerCommand(choice, distance, limits);
+}
+
+sim::Vec2 JamMonitor::AsidePoint(int r, int blocked, const std::vector<JamRobot>& robots) const {
+  // Off the blocked robot's line of travel: first to the side it already
+  // stands on, then the other; a full step, else half of one, where it stays
+  // 10 cm clear of every other robot (packed spares leave less than a step).
+  const sim::Vec2 at = At(robots[r].pose), from = At(robots[blocked].pose);
+  const sim::Vec2 heading{std::cos(robots[blocked].pose.theta), std::sin(robots[blocked].pose.theta)};
+  const double own_side = sim::Cross(heading, at - from) >= 0 ? 1.0 : -1.0;
+  auto clearance = [&](sim::Vec2 p) {
+    double c = 1e9;
+    for (std::size_t k = 0; k < robots.size(); ++k) {
+      if (static_cast<int>(k) == r) continue;
+      c = std::min(c, sim::Norm(At(robots[k].pose) - p) - robots[k].radius - robots[r].radius);
+    }
+    return c;
+  };
+  for (double side : {own_side, -own_side}) {
+    for (double step : {options_.aside, 0.5 * options_.aside}) {
+      const sim::Vec2 p = at + (side * step) * sim::Vec2{-heading.y, heading.x};
+      if (clearance(p) >= kAsideClearance) return p;
+    }
+  }
+  return at + (own_side * 0.5 * options_.aside) * sim::Vec2{-heading.y, heading.x};
+}
+
+void JamMonitor::StartStepAside(double time, int jam, const std::vector<JamRobot>& robots) {
+  JamRecord& record = jams_[jam];
+  for (int r : record.robots) {
+    if (robots[r].task >= 0 || robots[r].failed || !robots[r].can_step_aside) continue;
+    // The driven robot it stands in the way of: the nearest in the jam.
+    const sim::Vec2 at = At(robots[r].pose);
+    int blocked = -1;
+    for (int d : record.robots) {
+      if (robots[d].task < 0 || robots[d].failed) continue;
+      if (blocked < 0 || sim::Norm(At(robots[d].pose) - at) < sim::Norm(At(robots[blocked].pose) - at))
+        blocked = d;
+    }
+    if (blocked < 0) continue;
+    asides_[r] = {time, AsidePoint(r, blocked, robots)};
+    record.aside.push_back(r);
+    // A blocked robot that may yield (navigate) backs off a little and waits:
+    // pressed against the idle robot it would keep it from turning away.
+    const int task = robots[blocked].task;
+    if (!robots[blocked].can_yield || yields_.count(task)) continue;
+    const sim::Vec2 from = At(robots[blocked].pose);
+    const double d = sim::Norm(from - at);
+    Yield y;
+    y.jam = jam;
+    y.since = time;
+    y.retreat[blocked] = d > 1e-6 ? from + (kMakeRoom / d) * (from - at) : from;
+    yields_[task] = y;
+    record.yielding.push_back(task);
+  }
+}
+
+bool JamMonitor::SteppedAside(const JamRecord& jam, double time) const {
+  for (int r : jam.aside) {
+    const auto it = asides_.find(r);
+    if (it == asides_.end() || time - it->second.since > options_.timeout) continue;
+    if (sim::Norm(At(now_[r].pose) - it->second.point) >= kAtRetreat) return false;
+  }
+  return true;
+}
+
 void JamMonitor::UpdateOpenJams(double time, const std::vector<JamRobot>& robots) {
   auto running = [&](int task) {
     return std::any_of(robots.begin(), robots.end(), [&](const JamRobot& r) { return r.task == task; });
@@ -92,6 +169,13 @@ void JamMonitor::UpdateOpenJams(double time, const std::vector<JamRobot>& robots
       ended = BackedOff(jam, time) || !running(jam.yielding.front());
       if (ended) {
         jam.resolution = "backed_off";
+        for (int t : jam.yielding) yields_.erase(t);
+      }
+    } else if (!jam.aside.empty()) {
+      ended = SteppedAside(jam, time);
+      if (ended) {
+        jam.resolution = "stepped_aside";
+        for (int r : jam.aside) asides_.erase(r);
         for (int t : jam.yielding) yields_.erase(t);
       }
     } else {
@@ -200,7 +284,7 @@ std::vector<JamRecord> JamMonitor::Observe(double time, const std::vector<JamRob
     for (int r : jams_[j].robots) busy[r] = 1;
   }
   for (int r = 0; r < n; ++r) {
-    if (yields_.count(robots[r].task)) busy[r] = 1;
+    if (yields_.count(robots[r].task) || asides_.count(r)) busy[r] = 1;
   }
   std::vector<int> parent(n);
   std::iota(parent.begin(), parent.end(), 0);
@@ -266,7 +350,8 @@ std::vector<JamRecord> JamMonitor::Observe(double time, const std::vector<JamRob
     open_.push_back(index);
     if (jam.cause == "robots" && !jam.yielding.empty()) StartYield(time, index, robots);
     if (jam.cause == "dead_robot" && !jam.yielding.empty()) StartBackOff(time, index, robots);
-    detected.push_back(jams_.back());
+    if (jam.cause == "idle_robot") StartStepAside(time, index, robots);
+    detected.push_back(jams_[index]);
   }
   return detected;
 }

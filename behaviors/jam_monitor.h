@@ -28,6 +28,17 @@
 // from the jam place (it went through), its task ended, or `timeout`
 // seconds passed. Then the yielders' behaviors drive them again.
 //
+// An idle robot in the way (cause "idle_robot": a robot no task drives,
+// standing by its idle controller, with no script) steps aside: it drives
+// `aside` m (or half that where a full step would leave it less than 10 cm
+// from another robot) across the nearest driven robot's heading, to the side
+// it already stands on unless only the other has room, with local avoidance,
+// and stands there again (resolution "stepped_aside" once every such robot is
+// there, or after `timeout`). Meanwhile that driven robot, if it may yield,
+// backs off 0.4 m and waits, so that it does not pin the idle one. A
+// robot that moves by a controller or script of its own is left alone, so a
+// scenario's walker or wanderer is never moved by the monitor.
+//
 // Against a dead robot (cause "dead_robot") nobody can go on: a healthy
 // navigate member pressed against it backs straight away from the dead
 // robot by `dead_backoff` m (resolution "backed_off" once there, or after
@@ -61,6 +72,7 @@ struct JamOptions {
   double clear = 1.8;      // m every robot going on must be from the jam place
   double dead_backoff = 0.6;  // m a member pressed against a dead robot backs away: more than a body length
   double timeout = 20;     // s a yield lasts at most
+  double aside = 1.0;      // m an idle robot in the way steps aside: a body and its clearance each side
 };
 
 // One robot as the monitor sees it at a step.
@@ -73,6 +85,7 @@ struct JamRobot {
   bool failed = false;      // found faulty (a dead robot)
   bool trying = false;      // trying to move (the live loop: driven by a running task)
   bool can_yield = false;   // its behavior may be paused to back off (navigate)
+  bool can_step_aside = false;  // idle, standing by its idle controller: may be moved aside
 };
 
 // A jam, for events.jsonl (type "jam") and summary.json's `jams` list.
@@ -86,8 +99,10 @@ struct JamRecord {
   std::string cause;            // "robots" | "dead_robot" | "idle_robot"
   int goes_on = -1;             // task index that goes on under the yield rule, -1 none
   std::vector<int> yielding;    // task indices that yield
+  std::vector<int> aside;       // idle robots told to step aside
   std::string resolution;       // "yield" (the rule resolved it), "backed_off" (from a dead
-                                // robot), "dissolved", "" while open
+                                // robot), "stepped_aside" (an idle robot made way),
+                                // "dissolved", "" while open
 };
 
 class JamMonitor {
@@ -103,6 +118,11 @@ class JamMonitor {
   bool Yielding(int robot) const;
   WheelCommand YieldCommand(int robot, const sim::RobotReadings& readings,
                             const MotionLimits& limits) const;
+  // Whether idle robot `robot` is stepping aside now, and the command that
+  // takes it there (local avoidance from its own range readings).
+  bool SteppingAside(int robot) const { return asides_.count(robot) > 0; }
+  WheelCommand StepAsideCommand(int robot, const sim::RobotReadings& readings,
+                                const MotionLimits& limits) const;
   // Whether robot `robot` is jammed against a dead robot now (blocked, so its
   // standstill says nothing about its drive).
   bool BlockedByDead(int robot) const;
@@ -127,6 +147,9 @@ class JamMonitor {
   void StartYield(double time, int jam, const std::vector<JamRobot>& robots);
   void StartBackOff(double time, int jam, const std::vector<JamRobot>& robots);
   bool BackedOff(const JamRecord& jam, double time) const;
+  void StartStepAside(double time, int jam, const std::vector<JamRobot>& robots);
+  sim::Vec2 AsidePoint(int r, int blocked, const std::vector<JamRobot>& robots) const;
+  bool SteppedAside(const JamRecord& jam, double time) const;
 
   JamOptions options_;
   std::vector<std::deque<Sample>> samples_;
@@ -134,6 +157,11 @@ class JamMonitor {
   std::vector<JamRecord> jams_;
   std::vector<int> open_;               // indices into jams_ not yet ended
   std::map<int, Yield> yields_;         // yielding task -> its yield
+  struct Aside {
+    double since = 0;    // s
+    sim::Vec2 point;     // where it stands again, world frame
+  };
+  std::map<int, Aside> asides_;         // idle robot stepping aside -> where to
 };
 
 }  // namespace coalesce::behaviors

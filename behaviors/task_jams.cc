@@ -34,6 +34,7 @@ void TaskManager::WatchJams(double time, const std::vector<sim::BodyState>& bodi
     // because it is blocked; its command does not tell which (a blocked
     // local planner stops), so a driven robot counts as trying.
     v.trying = v.task >= 0 && !v.failed;
+    v.can_step_aside = v.task < 0 && !v.failed && r < options_.standing.size() && options_.standing[r];
   }
   for (const JamRecord& jam : jams_.Observe(time, view)) EmitJam(jam, "jam");
   const std::vector<JamRecord>& all = jams_.Jams();
@@ -48,6 +49,10 @@ void TaskManager::WatchJams(double time, const std::vector<sim::BodyState>& bodi
     if (driver_[r] >= 0 && jams_.Yielding(robot)) {
       commands_[r] = jams_.YieldCommand(robot, sensors.Readings(robot),
                                         LimitsOf(&def_.robot_types.at(def_.robots[r].type), kYieldSpeed));
+    }
+    if (jams_.SteppingAside(robot)) {
+      commands_[r] = jams_.StepAsideCommand(robot, sensors.Readings(robot),
+                                            LimitsOf(&def_.robot_types.at(def_.robots[r].type), kYieldSpeed));
     }
     // Blocked by a dead robot: its standstill is no stall of its own drive.
     if (monitor_ != nullptr && jams_.BlockedByDead(robot)) monitor_->ResetMotion(robot);
@@ -66,6 +71,11 @@ void TaskManager::EmitJam(const JamRecord& jam, const std::string& type) {
     std::string yielding;
     for (int t : jam.yielding) yielding += (yielding.empty() ? "" : " ") + records_[t].id;
     e.texts["yielding"] = yielding;
+  }
+  if (!jam.aside.empty()) {
+    std::string aside;
+    for (int r : jam.aside) aside += (aside.empty() ? "" : " ") + def_.robots[r].id;
+    e.texts["stepping_aside"] = aside;
   }
   if (type == "jam_ended") e.texts["resolution"] = jam.resolution;
   events_.push_back(std::move(e));

@@ -117,6 +117,9 @@ struct TaskManagerOptions {
   // kReferenceMaxRobots free robots, its default node limit), to report the
   // method's distance from the optimum round by round. Never changes the run.
   bool reference_optimal = false;
+  // Per robot (WorldDef order): it stands by its idle controller, with no
+  // script, so the jam watch may move it aside when it is in a task's way.
+  std::vector<bool> standing;
 };
 inline constexpr int kReferenceMaxRobots = 60;
 
@@ -135,8 +138,9 @@ class TaskManager {
             const std::vector<int>& robot_body, const std::vector<int>& object_body,
             const sim::RobotSensors& sensors);
 
-  // Whether a task behavior drives robot `robot` now, and its command.
-  bool Drives(int robot) const { return driver_[robot] >= 0; }
+  // Whether a task behavior drives robot `robot` now (or the jam watch moves
+  // an idle robot out of a task's way), and its command.
+  bool Drives(int robot) const { return driver_[robot] >= 0 || jams_.SteppingAside(robot); }
   WheelCommand Command(int robot) const { return commands_[robot]; }
   // The task (index) whose behavior drives robot `robot`, or -1.
   int DrivingTask(int robot) const { return driver_[robot]; }

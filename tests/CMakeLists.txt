@@ -48,6 +48,17 @@ foreach(name warehouse_mixed convoy_find_entity)
              WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   endforeach()
 endforeach()
+# The 30-robot team: every method but optimal, whose branch and bound reaches
+# its node limit before it has enumerated the coalitions (the file's header).
+foreach(method ${COALESCE_METHODS})
+  if(method STREQUAL "optimal")
+    continue()
+  endif()
+  add_test(NAME scenario_methods.warehouse_30.${method}
+           COMMAND coalesce run ${PROJECT_SOURCE_DIR}/scenarios/warehouse_30.yaml --method ${method} --quiet
+                   --no-video --out ${CMAKE_BINARY_DIR}/scenario_methods-out/warehouse_30-${method}
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+endforeach()
 coalesce_test(sim_world_tests
   SOURCES sim/box2d_world_test.cc sim/determinism_test.cc sim/validate_test.cc
   LIBS coalesce_sim)

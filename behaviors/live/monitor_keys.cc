@@ -17,7 +17,7 @@ void ReadMonitorKeys(const Node& root, behaviors::FaultMonitorOptions* faults,
     }
   }
   if (auto j = root.Find("jams")) {
-    j->CheckKeys({"enabled", "window", "progress", "proximity", "backoff", "clear", "timeout", "dead_backoff"});
+    j->CheckKeys({"enabled", "window", "progress", "proximity", "backoff", "clear", "timeout", "dead_backoff", "aside"});
     if (auto v = j->Find("enabled")) jams->enabled = v->Bool();
     if (auto v = j->Find("window")) jams->window = v->PositiveNumber();
     if (auto v = j->Find("progress")) jams->progress = v->PositiveNumber();
@@ -26,6 +26,7 @@ void ReadMonitorKeys(const Node& root, behaviors::FaultMonitorOptions* faults,
     if (auto v = j->Find("clear")) jams->clear = v->PositiveNumber();
     if (auto v = j->Find("timeout")) jams->timeout = v->PositiveNumber();
     if (auto v = j->Find("dead_backoff")) jams->dead_backoff = v->PositiveNumber();
+    if (auto v = j->Find("aside")) jams->aside = v->PositiveNumber();
   }
 }
 

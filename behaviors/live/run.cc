@@ -56,6 +56,18 @@ std::unique_ptr<behaviors::Controller> MakeController(const Scenario& s, int rob
   return info.make(context);
 }
 
+// Per robot: it stands by the built-in idle controller with no script (and
+// the caller installs no controllers of its own), so nothing but the jam
+// watch would ever move it.
+std::vector<bool> StandingIdle(const Scenario& s, bool own_controllers) {
+  std::vector<bool> standing(s.world.robots.size(), !own_controllers);
+  for (std::size_t r = 0; r < standing.size(); ++r) {
+    if (s.controllers[r].behavior != "idle") standing[r] = false;
+  }
+  for (const ScriptCommand& c : s.script) standing[c.robot] = false;
+  return standing;
+}
+
 // Pairs of bodies in contact, a stable set to diff between steps.
 std::set<std::pair<int, int>> ContactPairs(const std::vector<sim::Contact>& contacts) {
   std::set<std::pair<int, int>> pairs;
@@ -243,6 +255,7 @@ Run::Run(const LoadedScenario& scenario, RunOptions options)
     topts.jams = settings_.jams;
     topts.messages = settings_.messages_everyone ? behaviors::MessageReach::kEveryone
                                                  : behaviors::MessageReach::kCommRange;
+    topts.standing = StandingIdle(settings_, options.controller != nullptr);
     tasks_ = std::make_unique<behaviors::TaskManager>(settings_.world, problem->problem,
                                                       std::move(specs), topts);
   }

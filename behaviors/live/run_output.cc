@@ -173,14 +173,15 @@ void RunOutput::OnFinish(const Run& run, const RunResult& r) {
     // Jams (behaviors/jam_monitor.h): robots by id, the yield rule's tasks by id.
     sim::JsonValue jams = sim::JsonValue::Array();
     for (const behaviors::JamRecord& j : run.Tasks()->Jams()) {
-      std::vector<std::string> robots, yielding;
+      std::vector<std::string> robots, yielding, aside;
       for (int i : j.robots) robots.push_back(run.Settings().world.robots[i].id);
+      for (int i : j.aside) aside.push_back(run.Settings().world.robots[i].id);
       for (int t : j.yielding) yielding.push_back(r.tasks[t].id);
       jams.Push(sim::JsonValue::Object(
           {{"id", j.id}, {"robots", StringList(robots)}, {"place", sim::JsonValue::Array({j.place.x, j.place.y})},
            {"start", j.start}, {"detected_at", j.detected_at}, {"end", j.end}, {"cause", j.cause},
            {"goes_on", j.goes_on >= 0 ? r.tasks[j.goes_on].id : ""}, {"yielding", StringList(yielding)},
-           {"resolution", j.resolution}}));
+           {"aside", StringList(aside)}, {"resolution", j.resolution}}));
     }
     recorder_.SetSection("jams", std::move(jams));
     recorder_.SetSection("method", r.method);

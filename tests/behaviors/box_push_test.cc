@@ -267,6 +267,28 @@ TEST(BoxPushTest, PushersLeavingAPackedRowQueueUpAndNeverTouch) {
   EXPECT_LT(std::abs(sim::WrapAngle(run.Object(0).pose.theta)), 10 * kDeg);
 }
 
+// Two pushers that come along the face from one side (both north-west of
+// the crate, in a row at the same offset across the push) have the north
+// slot on the south pusher's way. Driving straight, the far one (a, slot 0,
+// south) shoved b off the north slot and the two wedged against the crate's
+// corner for the rest of the run (the 30-robot warehouse, optimal-ilp's
+// coalition); going first to a point behind its slot, a passes behind b.
+TEST(BoxPushTest, PushersComingAlongTheFacePassBehindTheSlotsOnTheirWay) {
+  sim::WorldDef def;
+  def.robot_types["pusher"] = harness::PusherType();
+  def.objects.push_back(harness::BoxObject("crate1", 1.0, {5, 5, 0}, 15, 0.25, "orange", 101));
+  def.robots.push_back(harness::Robot("a", "pusher", {1.7, 7.0, 0.0}));
+  def.robots.push_back(harness::Robot("b", "pusher", {2.9, 7.0, 0.0}));
+  for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+    TaskRun run(def, seed);
+    BoxPushBehavior push;
+    run.Run(push, CrateTask(), {run.MemberFor("a", "push_a"), run.MemberFor("b", "push_b")}, 40);
+    const BehaviorStatus& s = push.Status();
+    EXPECT_EQ(s.state, BehaviorState::kDone) << "seed " << seed << ": " << s.phase << ": " << s.reason;
+    EXPECT_GE(run.Object(0).pose.x - 5.0, 1.0) << "seed " << seed;
+  }
+}
+
 // A re-planned push (TaskSpec::blocked, after a repair): r3 stands where the
 // south pusher would, against the crate's rear face, and cannot be shoved
 // (it holds still on its 25 N drive; a dead one holds with 53 N of chassis

@@ -158,5 +158,56 @@ TEST(JamMonitorTest, ARobotPressedAgainstADeadOneBacksAwayFromIt) {
   EXPECT_FALSE(m.Yielding(1));
 }
 
+// An idle robot standing in a driven robot's way steps aside across that
+// robot's heading, to the side with room, while the driven robot backs off
+// and waits; the jam ends "stepped_aside" once it is there. In the 30-robot
+// warehouse a convoy follower stood pressed against a spare follower from
+// 20 s to the end of the run ("idle_robot", never resolved).
+TEST(JamMonitorTest, AnIdleRobotInTheWayStepsAsideToTheSideWithRoom) {
+  JamMonitor m(JamOptions{});
+  std::vector<JamRobot> robots = {At("d", 5.0, 3.0, 0), At("idle", 5.45, 3.0, -1),
+                                  At("spare", 5.45, 3.9, -1)};
+  for (int r : {1, 2}) {
+    robots[r].trying = false;
+    robots[r].can_yield = false;
+    robots[r].can_step_aside = true;
+  }
+  const std::vector<JamRecord> jams = Hold(m, robots, 0.0, 4.0);
+  ASSERT_EQ(jams.size(), 1u);
+  EXPECT_EQ(jams[0].cause, "idle_robot");
+  EXPECT_EQ(jams[0].robots, (std::vector<int>{0, 1}));  // the spare is 0.5 m off: not in it
+  EXPECT_EQ(jams[0].aside, (std::vector<int>{1}));
+  ASSERT_TRUE(m.SteppingAside(1));
+  EXPECT_FALSE(m.SteppingAside(2));
+  EXPECT_TRUE(m.Yielding(0)) << "the blocked robot backs off while the idle one turns away";
+  // Left of d's heading (+y) is the spare: the idle robot goes right, a full step.
+  sim::RobotReadings none;
+  const WheelCommand go = m.StepAsideCommand(1, none, MotionLimits{});
+  EXPECT_GT(go.left - go.right, 0) << "it faces +x and its point lies to its right: turns right";
+  double t = 4;
+  for (int k = 0; k < 40 && m.Jams()[0].end < 0; ++k, t += kStep) {
+    robots[1].pose.y -= 0.05;
+    m.Observe(t, robots);
+  }
+  EXPECT_EQ(m.Jams()[0].resolution, "stepped_aside");
+  EXPECT_NEAR(robots[1].pose.y, 3.0 - JamOptions{}.aside, 0.15 + 0.05);
+  EXPECT_FALSE(m.SteppingAside(1));
+  EXPECT_FALSE(m.Yielding(0));
+}
+
+// A robot that moves by a controller or script of its own (a scenario's
+// walker) is never moved by the monitor: the jam is reported, nothing more.
+TEST(JamMonitorTest, ARobotWithItsOwnControllerIsNeverMovedAside) {
+  JamMonitor m(JamOptions{});
+  std::vector<JamRobot> robots = {At("d", 5.0, 3.0, 0), At("walker", 5.45, 3.0, -1)};
+  robots[1].trying = false;
+  const std::vector<JamRecord> jams = Hold(m, robots, 0.0, 4.0);
+  ASSERT_EQ(jams.size(), 1u);
+  EXPECT_EQ(jams[0].cause, "idle_robot");
+  EXPECT_TRUE(jams[0].aside.empty());
+  EXPECT_FALSE(m.SteppingAside(1));
+  EXPECT_FALSE(m.Yielding(0));
+}
+
 }  // namespace
 }  // namespace coalesce::behaviors
