@@ -160,9 +160,12 @@ void JamMonitor::UpdateOpenJams(double time, const std::vector<JamRobot>& robots
           through = false;
       }
       const double since = yields_.count(jam.yielding.front()) ? yields_[jam.yielding.front()].since : time;
-      ended = through || !running(jam.goes_on) || time - since > options_.timeout;
+      // Every yielding task ended: its robots are free (idle ones in the way
+      // are then a jam of their own, and step aside).
+      const bool yielders_gone = std::none_of(jam.yielding.begin(), jam.yielding.end(), running);
+      ended = through || !running(jam.goes_on) || yielders_gone || time - since > options_.timeout;
       if (ended) {
-        jam.resolution = "yield";
+        jam.resolution = yielders_gone && !through ? "dissolved" : "yield";
         for (int t : jam.yielding) yields_.erase(t);
       }
     } else if (jam.cause == "dead_robot" && !jam.yielding.empty()) {
@@ -324,11 +327,13 @@ std::vector<JamRecord> JamMonitor::Observe(double time, const std::vector<JamRob
     const bool idle = std::any_of(members.begin(), members.end(), [&](int r) { return robots[r].task < 0; });
     jam.cause = dead ? "dead_robot" : idle ? "idle_robot" : "robots";
     if (jam.cause == "robots") {
-      // The yield rule: task priority (higher first), then robot id.
+      // The yield rule: a coalition that cannot yield (it holds or pushes
+      // objects) first, since one that can would otherwise wait on it for
+      // nothing; then task priority (higher first), then robot id.
       std::vector<int> order = members;
       std::sort(order.begin(), order.end(), [&](int a, int b) {
-        return std::make_tuple(-robots[a].priority, robots[a].id) <
-               std::make_tuple(-robots[b].priority, robots[b].id);
+        return std::make_tuple(robots[a].can_yield, -robots[a].priority, robots[a].id) <
+               std::make_tuple(robots[b].can_yield, -robots[b].priority, robots[b].id);
       });
       jam.goes_on = robots[order.front()].task;
       std::set<int> yielding;

@@ -18,8 +18,10 @@
 // when one is driven by no task, else "robots".
 //
 // The yield rule (cause "robots" between two or more coalitions): the
-// robots of the jam are ordered by their task's priority (higher first),
-// then by robot id; the first robot's coalition goes on, every other
+// robots of the jam are ordered with those whose coalition cannot yield
+// first (it holds or pushes objects: one that can yield would otherwise wait
+// on it for nothing), then by their task's priority (higher first), then by
+// robot id; the first robot's coalition goes on, every other
 // coalition in the jam yields if it can (a navigate coalition; one holding
 // or pushing objects is reported, never made to back off). Each member of a yielding coalition backs off
 // to `backoff` m from the jam place (directly away from it, with local

@@ -55,7 +55,7 @@ TEST(JamMonitorTest, HeadOnStandstillIsOneJamFromTheStartOfTheStandstill) {
   EXPECT_NEAR(jams[0].place.y, 3.0, 1e-9);
 }
 
-TEST(JamMonitorTest, YieldRuleGoesByTaskPriorityThenRobotId) {
+TEST(JamMonitorTest, YieldRuleGoesByYieldingThenTaskPriorityThenRobotId) {
   {
     // Equal priority: "e1" < "w1", so e1's coalition goes on and w1 yields.
     JamMonitor m(JamOptions{});
@@ -75,6 +75,21 @@ TEST(JamMonitorTest, YieldRuleGoesByTaskPriorityThenRobotId) {
     EXPECT_EQ(jams[0].goes_on, 0);
     EXPECT_TRUE(m.Yielding(1));
     EXPECT_FALSE(m.Yielding(0));
+  }
+  {
+    // e1's coalition pushes a box (it cannot yield): it goes on whatever the
+    // priorities, and w1's navigate coalition yields. By priority and id
+    // alone w1 went on, e1 could not yield, and the jam stood unresolved (a
+    // convoy follower against a crate's pushers, the 30-robot warehouse).
+    JamMonitor m(JamOptions{});
+    std::vector<JamRobot> robots = {At("w1", 5.0, 3.0, 0, 2.0), At("e1", 5.5, 3.0, 1, 1.0)};
+    robots[1].can_yield = false;
+    const std::vector<JamRecord> jams = Hold(m, robots, 0, 4);
+    ASSERT_EQ(jams.size(), 1u);
+    EXPECT_EQ(jams[0].goes_on, 1);
+    EXPECT_EQ(jams[0].yielding, (std::vector<int>{0}));
+    EXPECT_TRUE(m.Yielding(0));
+    EXPECT_FALSE(m.Yielding(1));
   }
 }
 
