@@ -90,6 +90,13 @@ TEST(JamMonitorTest, YieldRuleGoesByYieldingThenTaskPriorityThenRobotId) {
     EXPECT_EQ(jams[0].yielding, (std::vector<int>{0}));
     EXPECT_TRUE(m.Yielding(0));
     EXPECT_FALSE(m.Yielding(1));
+    // w1's task ends (its convoy failed) while e1 still pushes: the yield
+    // is over ("dissolved"), so an idle w1 still in the way can be a jam of
+    // its own; open, it kept w1 out of every later jam.
+    robots[0].task = -1;
+    m.Observe(4.0, robots);
+    EXPECT_EQ(m.Jams()[0].resolution, "dissolved");
+    EXPECT_NEAR(m.Jams()[0].end, 4.0, 1e-9);
   }
 }
 
