@@ -150,8 +150,15 @@ void FaultMonitor::CheckStall(double time, int robot, const WheelCommand& comman
     if (time - s.probe_start < options_.probe_time - kSlack) return;
     double moved = 0, turned = 0;
     const bool ok = Measured(s, s.probe_start, time, &moved, &turned, nullptr, nullptr);
-    const bool healthy = ok && ((s.probe_expected_t > 0 && moved >= 0.5 * s.probe_expected_t) ||
-                                (s.probe_expected_r > 0 && turned >= 0.5 * s.probe_expected_r));
+    // A turn probe asks for a back-off and a turn at once; a body wedged
+    // against a corner may give part of each (a spare pressed on a dead
+    // robot's face backed off 0.117 of 0.300 m while turning 0.434 of
+    // 0.909 rad), a dead drive almost nothing of either. Healthy when the
+    // two fractions together reach one half.
+    double fraction = 0;
+    if (s.probe_expected_t > 0) fraction += moved / s.probe_expected_t;
+    if (s.probe_expected_r > 0) fraction += turned / s.probe_expected_r;
+    const bool healthy = ok && fraction >= 0.5;
     if (!healthy && ok) {
       s.stalled = true;
       FaultDetection f;

@@ -22,8 +22,8 @@
 //   opposite motion (back off at `probe_speed`; or, for a stalled turn, back
 //   off at `probe_speed` while turning the other way at half that wheel
 //   speed: a body that cannot turn is mostly wedged against a corner). A
-//   robot that moves at least half of the probe's translation or of its
-//   turn is healthy (it was
+//   robot whose probe motion, as fractions of the probe's translation and
+//   of its turn added together, reaches one half is healthy (it was
 //   blocked, not broken); one that does not is stalled.
 // - A silent device. A device whose last reading is older than
 //   `silent_periods` periods (1 / rate, rate from DeviceDef "rate" [10 Hz])

@@ -47,6 +47,14 @@ constexpr double kRoundOut = 0.6;     // m out from the face, level with a puck 
 constexpr double kRoundAlong = 0.6;   // ...then this far beyond it along the face, level with it
 constexpr double kLookAt = 2.0;       // m from a dead member's puck: turn the camera to it
 constexpr double kClearRoom = 1.2;    // m of free map a slide wants ahead of the puck
+// m its rear is past the face's end when the slide stops: the turn out from
+// the face swings the rear corner toward it, and the pose is a gps fix (5 cm).
+constexpr double kClearPast = 0.1;
+constexpr double kRoundClear = 0.12;   // m round the puck and a dead robot the loop to behind the puck keeps
+constexpr double kRoundKeepOut = 50.0; // m a kept-out cell costs: a path crosses one only to leave it
+constexpr double kRoundLookahead = 0.6; // m along that loop's path: steered smoothly, no turns in place
+constexpr double kRoundDone = 0.2;     // m from the point behind the puck: the approach takes over
+constexpr double kFreshFix = 0.5;     // s without sight of its puck: the next fix starts the mean afresh
 
 // The loader's and the run's facts, not parameters: 0 when absent.
 double Fact(const TaskSpec& t, const char* key) {
@@ -194,7 +202,10 @@ bool ForageBehavior::FindPuck(double time, Agent& a, const sim::RobotReadings& r
   if (best >= 1e9) return false;
   if (tracking) {
     // Running mean over the last few fixes: the camera's range noise (5 cm)
-    // is large next to a puck.
+    // is large next to a puck. Fixes from before a gap in sight are not
+    // among them: the puck may have moved meanwhile (slid along a dead
+    // robot's face out of view, then 16 cm from the mean).
+    if (time - a.puck_seen > kFreshFix) a.puck_fixes = 0;
     a.puck_fixes = std::min(a.puck_fixes + 1, 4);
     a.puck = a.puck + (1.0 / a.puck_fixes) * (best_p - a.puck);
   } else {
@@ -272,10 +283,17 @@ WheelCommand ForageBehavior::StepAgent(double time, Agent& a, const sim::RobotRe
     if (task_.map) ReportPucks(time, a, r, pose, channel);
     const bool at_bumper = a.puck_local.x < FrontReach(a.member.type) + 0.15 &&
                            std::abs(a.puck_local.y) < SideReach(a.member.type) + 0.05;
-    if (!FindPuck(time, a, r, pose, true) && a.phase == Phase::kClear && a.clear_stage == 2 && at_bumper) {
+    if (!FindPuck(time, a, r, pose, true) && a.phase == Phase::kClear && a.clear_stage == 2) {
       // At the bumper's corner the puck is at the camera's edge: it rides
-      // on the bumper where the camera last saw it.
-      a.puck = sim::ToWorld(pose, a.puck_local);
+      // on the bumper where the camera last saw it. A bumper that has
+      // passed the estimate (a fix off by a few cm, the puck seen last from
+      // afar) has the pinned puck at its corner on the face's side.
+      if (at_bumper) {
+        a.puck = sim::ToWorld(pose, a.puck_local);
+      } else if (sim::ToBody(pose, a.puck).x < FrontReach(a.member.type) + kPuckRadius) {
+        a.puck_local = SlideCorner(a);
+        a.puck = sim::ToWorld(pose, a.puck_local);
+      }
     }
     // A puck against a dead robot's face does not move off by itself, and
     // that robot hides it from most sides while the pusher gets to the face.
@@ -402,6 +420,12 @@ WheelCommand ForageBehavior::StepAgent(double time, Agent& a, const sim::RobotRe
   return {};
 }
 
+sim::Vec2 ForageBehavior::SlideCorner(const Agent& a) const {
+  const PinFace& f = a.pin;
+  const double in = sim::Cross(f.t, -1.0 * f.n) >= 0 ? 1.0 : -1.0;  // the face's side: + is left
+  return {FrontReach(a.member.type) + kPuckRadius, in * (SideReach(a.member.type) - kPuckRadius)};
+}
+
 sim::Vec2 ForageBehavior::HintAhead(const Claim& hint) const {
   const double th = task_.blocked_heading.at(static_cast<std::size_t>(-1 - hint.robot));
   return {std::cos(th), std::sin(th)};
@@ -471,7 +495,7 @@ WheelCommand ForageBehavior::ClearPuck(double time, Agent& a, const sim::RobotRe
   const PinFace& f = a.pin;
   const sim::Vec2 p{pose.x, pose.y};
   if (a.clear_stage == 2 && !PinnedBy(a, a.puck, kPinMargin + 0.05) &&
-      sim::Dot(p, f.t) - reach > f.end + kPinMargin) {
+      sim::Dot(p, f.t) - reach > f.end + kClearPast) {
     // The puck is free and the pusher's own body past the face's end, so
     // it can turn without its rear corner catching the dead robot. The puck
     // lies between it and the way round to the point behind the puck: out
@@ -483,9 +507,13 @@ WheelCommand ForageBehavior::ClearPuck(double time, Agent& a, const sim::RobotRe
     a.clear_round = a.puck + kRoundAlong * f.t;
   }
   if (a.clear_stage == 4) {
-    if (sim::Norm(a.clear_out - p) < 0.15) a.clear_stage = 5;
+    if (sim::Norm(a.clear_out - p) < 0.15) {
+      a.clear_stage = 5;
+      a.path.clear();
+    }
     return DriveTo(pose, a.clear_out, speed_, wheel_base);
   }
+  if (a.clear_stage == 5 && task_.map) return RoundPuck(time, a, pose);
   if (a.clear_stage == 5) {
     if (sim::Norm(a.clear_round - p) < 0.15) {
       a.clear_left = time;
@@ -534,6 +562,40 @@ WheelCommand ForageBehavior::ClearPuck(double time, Agent& a, const sim::RobotRe
   const double w = std::clamp(2.5 * error, -1.2, 1.2);
   const double v = push_speed_ * std::max(0.2, std::cos(error));
   return {v - 0.5 * w * wheel_base, v + 0.5 * w * wheel_base};
+}
+
+WheelCommand ForageBehavior::RoundPuck(double time, Agent& a, const sim::Pose2& pose) {
+  const double reach = FrontReach(a.member.type), half = SideReach(a.member.type);
+  const double wheel_base = a.member.type != nullptr ? a.member.type->wheel_base : 0.33;
+  const sim::Vec2 p{pose.x, pose.y};
+  const sim::Vec2 to = Destination(a.puck) - a.puck;
+  const sim::Vec2 u = sim::Norm(to) > 1e-6 ? (1.0 / sim::Norm(to)) * to : sim::Vec2{1, 0};
+  const sim::Vec2 behind = a.puck - (reach + 0.25) * u;
+  if (sim::Norm(behind - p) < kRoundDone) {
+    a.clear_left = time;
+    a.puck_seen = time;  // where it left the puck: the approach's lost clock starts now
+    a.phase = Phase::kApproach;
+    a.phase_since = time;
+    a.detour = false;
+    a.last_plan = -1e9;  // the search plans afresh from here if it comes to that
+    return {};
+  }
+  if (a.path.empty() || time - a.last_plan >= kPlanEvery) {
+    // The puck and the dead robots as cells to keep out of (the body's half
+    // width and a margin round each): the only way left to the point behind
+    // the puck is the loop past its far side.
+    const GridMap& map = *task_.map;
+    std::vector<char> keep_out(map.Cells(), 0);
+    for (int c = 0; c < map.Cells(); ++c) {
+      const sim::Vec2 q = map.Center(c);
+      keep_out[c] = sim::Norm(q - a.puck) < kPuckRadius + half + kRoundClear || NearBlocked(a, q, kRoundClear);
+    }
+    const DistanceField field(map, p, &keep_out, kRoundKeepOut);
+    a.path = field.PathTo(map.NearestFree(map.CellOf(behind)));
+    a.path.push_back(behind);
+    a.last_plan = time;
+  }
+  return DriveTo(pose, Lookahead(*task_.map, a.path, p, kRoundLookahead), speed_, wheel_base);
 }
 
 bool ForageBehavior::Wedged(double time, Agent& a, const sim::Pose2& pose) const {

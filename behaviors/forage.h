@@ -224,12 +224,19 @@ class ForageBehavior final : public TaskBehavior {
   // the puck), or nullopt when the push is free.
   // Whether a pusher centred at `q` would be within `margin` of a failed
   // former member's body.
+  // Where a puck slid along a dead robot's face rides (Phase::kClear, body
+  // frame): at the bumper's corner on the face's side, a puck radius in.
+  sim::Vec2 SlideCorner(const Agent& a) const;
   // The heading of the failed former member of a hint (Claim::robot < 0), as a unit vector.
   sim::Vec2 HintAhead(const Claim& hint) const;
   bool NearBlocked(const Agent& a, sim::Vec2 q, double margin) const;
   // Free map from `from` along unit `dir` [m], up to kClearRoom (that much without a map).
   double Room(sim::Vec2 from, sim::Vec2 dir) const;
   std::optional<PinFace> PinnedBy(const Agent& a, sim::Vec2 puck, double margin) const;
+  // Phase::kClear after the slide (with a map): along a path round the
+  // puck's far side, clear of it and of the dead robots, to the point
+  // behind it for its push; then Phase::kApproach.
+  WheelCommand RoundPuck(double time, Agent& a, const sim::Pose2& pose);
   // Phase::kClear: slides the puck along the dead robot's face with the
   // bumper's lower corner, rubbing along the face, until it can be pushed.
   WheelCommand ClearPuck(double time, Agent& a, const sim::RobotReadings& r, const sim::Pose2& pose);

@@ -163,6 +163,35 @@ TEST(FaultMonitorTest, ABlockedRobotThatBacksOffInTheProbeIsHealthy) {
   EXPECT_FALSE(m.Stalled(0));
 }
 
+// A spare wedged against a dead robot's face, told to turn in place, is
+// probed with a back-off and a turn; pressed on that face it gives 40 % of
+// the back-off and 45 % of the turn: blocked, not broken (it was judged
+// stalled when either half alone had to reach one half, and the task failed
+// for want of a coalition). A drive that gives a tenth of each is stalled.
+TEST(FaultMonitorTest, ATurnProbeThatGivesPartOfEachMotionIsHealthy) {
+  const double wheel_base = Synthetic().def.robot_types["bot"].wheel_base;
+  for (const double give : {0.42, 0.1}) {
+    SCOPED_TRACE(give);
+    Synthetic s;
+    FaultMonitor m(s.def, On());
+    double probe_start = -1;
+    std::vector<FaultDetection> out;
+    for (double t = 0; t < 4.0; t += kDt) {
+      if (m.Probing(0) && probe_start < 0) probe_start = t;
+      const double dt = probe_start < 0 ? 0 : t - probe_start;
+      // The probe asks for 0.2 m/s back and 0.2 / wheel_base rad/s right.
+      const double back = (give < 0.2 ? give : 0.40) * 0.2 * dt;
+      const double turn = (give < 0.2 ? give : 0.45) * 0.2 / wheel_base * dt;
+      s.Report(t, {1.0 - back, 1, -turn});
+      m.Observe(t, 0, m.Probing(0) ? m.ProbeCommand(0) : WheelCommand{-0.2, 0.2}, true, s.readings,
+                &out);
+    }
+    ASSERT_GE(probe_start, 0);
+    ASSERT_EQ(out.size(), 2u);
+    EXPECT_EQ(out[1].how, give < 0.2 ? "stalled" : "probe_cleared") << out[1].detail;
+  }
+}
+
 TEST(FaultMonitorTest, AFrontBumpWhileDrivingForwardIsBlockedNotSuspect) {
   Synthetic s;
   FaultMonitor m(s.def, On());
