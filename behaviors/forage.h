@@ -41,9 +41,15 @@
 // beside the face, turns along it, and drives along it with its side
 // rubbing the face (the bumper says when; without contact it steers for a
 // line 2 cm into the face), so the puck sits a puck radius from the
-// bumper's corner; once the puck is free and the pusher's body is past the
-// face's end, it drives out 0.6 m from the face, then past the puck to 0.6 m
-// beyond it, and approaches it as usual. A wedged slide is tried the other way next.
+// bumper's corner (where the estimate is put once the bumper has passed it
+// and the camera, at its edge there, lost the puck); once the puck is free and
+// the pusher's rear is 0.1 m past the face's end (its turn out swings that
+// corner toward the face), it drives out 0.6 m from the face, then, with the
+// map, along a grid path that keeps out of the puck and the dead robots to
+// the point behind the puck, steered without stops (without a map: to 0.6 m
+// beyond the puck), and approaches it as usual. A wedged slide is tried the
+// other way next. A puck's estimate is the mean of its last four fixes, none
+// from before a gap of 0.5 s in sight (the puck may have moved meanwhile).
 //
 //   forage   pushes pucks into the goal area: TaskSpec::goal (centre, world
 //            frame [m], required) and goal_radius [m]; a puck counts as

@@ -14,10 +14,13 @@
 # the face (west, 1.2 m to the wall, leaves no room to go round the puck),
 # then goes round it and pushes it north.
 #
-# Open: 39 of 100 seeds pass (tools/bench/results/seeds_midtask_faults.txt,
-# "After (s8)"), the committed seed 5 among the failures; on most of the
-# others the puck is slid free and being pushed when the deadline comes (the
-# spare starts 15-17.5 s in and has to drive round f1 to the face's far end).
+# Open: 80 of 100 seeds pass (tools/bench/results/seeds_midtask_faults.txt,
+# "After (s9)"), the committed seed 5 among the failures. The set-up is
+# tight rather than unfair: the fault is found 2.5-8 s after it (the dead
+# forager's bumper on its puck reads as blocked until its behavior backs
+# off), the spare starts 5.5 m away at 0.35 m/s, and slide, loop round the
+# puck and push take some 20 s; the failing seeds run out of the 58 s
+# deadline with the puck on its way (14), or the puck was not slid (5).
 # Not run by CTest.
 name: fault_carrying
 world: {arena: {width: 6, height: 6}}
