@@ -41,9 +41,15 @@
 // beside the face, turns along it, and drives along it with its side
 // rubbing the face (the bumper says when; without contact it steers for a
 // line 2 cm into the face), so the puck sits a puck radius from the
-// bumper's corner; once the puck is free and the pusher's body is past the
-// face's end, it drives out 0.6 m from the face, then past the puck to 0.6 m
-// beyond it, and approaches it as usual. A wedged slide is tried the other way next.
+// bumper's corner (where the estimate is put once the bumper has passed it
+// and the camera, at its edge there, lost the puck); once the puck is free and
+// the pusher's rear is 0.1 m past the face's end (its turn out swings that
+// corner toward the face), it drives out 0.6 m from the face, then, with the
+// map, along a grid path that keeps out of the puck and the dead robots to
+// the point behind the puck, steered without stops (without a map: to 0.6 m
+// beyond the puck), and approaches it as usual. A wedged slide is tried the
+// other way next. A puck's estimate is the mean of its last four fixes, none
+// from before a gap of 0.5 s in sight (the puck may have moved meanwhile).
 //
 //   forage   pushes pucks into the goal area: TaskSpec::goal (centre, world
 //            frame [m], required) and goal_radius [m]; a puck counts as
@@ -224,12 +230,19 @@ class ForageBehavior final : public TaskBehavior {
   // the puck), or nullopt when the push is free.
   // Whether a pusher centred at `q` would be within `margin` of a failed
   // former member's body.
+  // Where a puck slid along a dead robot's face rides (Phase::kClear, body
+  // frame): at the bumper's corner on the face's side, a puck radius in.
+  sim::Vec2 SlideCorner(const Agent& a) const;
   // The heading of the failed former member of a hint (Claim::robot < 0), as a unit vector.
   sim::Vec2 HintAhead(const Claim& hint) const;
   bool NearBlocked(const Agent& a, sim::Vec2 q, double margin) const;
   // Free map from `from` along unit `dir` [m], up to kClearRoom (that much without a map).
   double Room(sim::Vec2 from, sim::Vec2 dir) const;
   std::optional<PinFace> PinnedBy(const Agent& a, sim::Vec2 puck, double margin) const;
+  // Phase::kClear after the slide (with a map): along a path round the
+  // puck's far side, clear of it and of the dead robots, to the point
+  // behind it for its push; then Phase::kApproach.
+  WheelCommand RoundPuck(double time, Agent& a, const sim::Pose2& pose);
   // Phase::kClear: slides the puck along the dead robot's face with the
   // bumper's lower corner, rubbing along the face, until it can be pushed.
   WheelCommand ClearPuck(double time, Agent& a, const sim::RobotReadings& r, const sim::Pose2& pose);
