@@ -67,6 +67,20 @@ bool MayJoin(const Problem& problem, const Task& t, const Robot& robot) {
 //  min dim and robot_requires: x_{r,t} absent for robots below (MayJoin)  (b), (c)
 //  size:      sum_r x_{r,t} <= max_size             (d)
 //  non-empty: sum_r x_{r,t} >= y_t
+// Metres from a robot to a task's place; 0 when either is unknown.
+double Distance(const Robot& robot, const Task& task) {
+  if (!robot.pose || !task.place) return 0;
+  return std::hypot(robot.pose->x - task.place->x, robot.pose->y - task.place->y);
+}
+
+double LargestDistance(const Problem& problem) {
+  double largest = 0;
+  for (const Task& t : problem.tasks) {
+    for (const Robot& r : problem.robots) largest = std::max(largest, Distance(r, t));
+  }
+  return largest;
+}
+
 IlpModel BuildIlpModel(const Problem& problem, int max_coalition_size, Columns& cols) {
   IlpModel m;
   const auto& dims = problem.space.dimensions;
@@ -77,6 +91,13 @@ IlpModel BuildIlpModel(const Problem& problem, int max_coalition_size, Columns& 
     if (t.value > 0) min_value = std::min(min_value, t.value);
   }
   const double eps = std::isfinite(min_value) ? 1e-3 * min_value / (n_robots + 1) : 0;
+  // Among optima with the fewest robots, the least total distance from the
+  // members to their tasks' places (where both are known): each member adds
+  // at most eps / (n + 1), so all of them together stay below one eps and
+  // never outweigh a robot fewer. Without it the solver's first optimum sends
+  // robots from across the arena while equal ones stand next to the task.
+  const double reach = LargestDistance(problem);
+  const double eps_distance = reach > 0 ? eps / (n_robots + 1) / reach : 0;
   auto add_col = [&](double obj, std::string name) {
     m.objective.push_back(obj);
     m.names.push_back(std::move(name));
@@ -98,7 +119,8 @@ IlpModel BuildIlpModel(const Problem& problem, int max_coalition_size, Columns& 
     const int y = add_col(task.value, "y[" + task.id + "]");
     cols.y[t] = y;
     for (int r : members) {
-      const int x = add_col(-eps, "x[" + problem.robots[r].id + "," + task.id + "]");
+      const int x = add_col(-eps - eps_distance * Distance(problem.robots[r], task),
+                            "x[" + problem.robots[r].id + "," + task.id + "]");
       cols.x[t][r] = x;
       robot_rows[r].push_back(x);
       m.rows.push_back({{x, y}, {1, -1}, -std::numeric_limits<double>::infinity(), 0});  // link

@@ -84,12 +84,15 @@ WheelCommand JamMonitor::StepAsideCommand(int robot, const sim::RobotReadings& r
 sim::Vec2 JamMonitor::AsidePoint(int r, int blocked, const std::vector<JamRobot>& robots) const {
   // Off the blocked robot's line of travel: first to the side it already
   // stands on, then the other; a full step, else half of one, where it stays
-  // 10 cm clear of every other robot (packed spares leave less than a step).
+  // 10 cm clear of every other robot and the walls (packed spares leave less
+  // than a step).
   const sim::Vec2 at = At(robots[r].pose), from = At(robots[blocked].pose);
   const sim::Vec2 heading{std::cos(robots[blocked].pose.theta), std::sin(robots[blocked].pose.theta)};
   const double own_side = sim::Cross(heading, at - from) >= 0 ? 1.0 : -1.0;
   auto clearance = [&](sim::Vec2 p) {
+    const double rr = robots[r].radius;
     double c = 1e9;
+    if (arena_) c = std::min({p.x - rr, arena_->x - p.x - rr, p.y - rr, arena_->y - p.y - rr});
     for (std::size_t k = 0; k < robots.size(); ++k) {
       if (static_cast<int>(k) == r) continue;
       c = std::min(c, sim::Norm(At(robots[k].pose) - p) - robots[k].radius - robots[r].radius);

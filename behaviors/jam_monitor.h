@@ -34,7 +34,8 @@
 // standing by its idle controller, with no script) steps aside: it drives
 // `aside` m (or half that where a full step would leave it less than 10 cm
 // from another robot) across the nearest driven robot's heading, to the side
-// it already stands on unless only the other has room, with local avoidance,
+// it already stands on unless only the other has room (inside the arena's
+// walls), with local avoidance,
 // and stands there again (resolution "stepped_aside" once every such robot is
 // there, or after `timeout`). Meanwhile that driven robot, if it may yield,
 // backs off 0.4 m and waits, so that it does not pin the idle one. A
@@ -54,6 +55,7 @@
 
 #include <deque>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -111,6 +113,10 @@ class JamMonitor {
  public:
   explicit JamMonitor(JamOptions options) : options_(options) {}
 
+  // The arena [0, width] x [0, height] (world frame, m): an idle robot never
+  // steps aside beyond its walls. Unset, anywhere.
+  void SetArena(double width, double height) { arena_ = sim::Vec2{width, height}; }
+
   // One step: `robots` has one entry per robot of the world, in world order.
   // Returns the jams detected at this step (also kept in Jams()).
   std::vector<JamRecord> Observe(double time, const std::vector<JamRobot>& robots);
@@ -164,6 +170,7 @@ class JamMonitor {
     sim::Vec2 point;     // where it stands again, world frame
   };
   std::map<int, Aside> asides_;         // idle robot stepping aside -> where to
+  std::optional<sim::Vec2> arena_;      // m: width, height; none: no walls
 };
 
 }  // namespace coalesce::behaviors

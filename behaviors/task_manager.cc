@@ -72,6 +72,7 @@ TaskManager::TaskManager(const sim::WorldDef& def, allocation::Problem problem,
     if (types_.back() != nullptr) ResolveTaskNumbers(types_.back()->params, &spec);
   }
   jams_ = JamMonitor(options_.jams);
+  jams_.SetArena(def.arena.width, def.arena.height);
   for (const allocation::Task& t : problem_.tasks) {
     TaskRecord r;
     r.id = t.id;

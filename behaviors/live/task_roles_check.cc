@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <optional>
 #include <utility>
 
 #include "allocation/requirements.h"
@@ -129,6 +130,19 @@ std::vector<std::string> MisfitTypes(const Problem& p, int task) {
   return out;
 }
 
+// Where a task's robots go first, for methods that weigh distance: the box
+// of a box push, the goal of a navigate or forage task, the middle of a
+// sentry's posts; none for a search (find_entity: the target's place is not
+// known) or a type that states neither.
+std::optional<allocation::Position> PlaceOf(const behaviors::TaskSpec& spec) {
+  if (spec.type == "find_entity") return std::nullopt;
+  if (spec.goal) return allocation::Position{spec.goal->x, spec.goal->y, 0};
+  if (spec.posts.empty()) return std::nullopt;
+  sim::Vec2 mid;
+  for (const sim::Vec2& p : spec.posts) mid = mid + (1.0 / spec.posts.size()) * p;
+  return allocation::Position{mid.x, mid.y, 0};
+}
+
 }  // namespace
 
 std::vector<std::string> AttachRoles(const std::vector<behaviors::TaskSpec>& specs, Problem& problem,
@@ -139,6 +153,7 @@ std::vector<std::string> AttachRoles(const std::vector<behaviors::TaskSpec>& spe
     const auto spec = std::find_if(specs.begin(), specs.end(),
                                    [&](const behaviors::TaskSpec& s) { return s.id == t.id; });
     if (spec == specs.end()) continue;
+    if (!t.place) t.place = PlaceOf(*spec);
     const bool states_needs = allocation::StatesRequirements(t);
     t.roles = RolesOf(*spec, t, problem.space);
     if (t.roles.empty()) continue;

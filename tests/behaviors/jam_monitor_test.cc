@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <vector>
 
 namespace coalesce::behaviors {
@@ -215,6 +216,30 @@ TEST(JamMonitorTest, AnIdleRobotInTheWayStepsAsideToTheSideWithRoom) {
   EXPECT_NEAR(robots[1].pose.y, 3.0 - JamOptions{}.aside, 0.15 + 0.05);
   EXPECT_FALSE(m.SteppingAside(1));
   EXPECT_FALSE(m.Yielding(0));
+}
+
+// Beside a wall the idle robot steps to the side away from it, whichever
+// side it stands on: a point beyond the wall is never reached (a scout
+// beside the south wall was told to go there and stood 20 s in the way).
+TEST(JamMonitorTest, AnIdleRobotNeverStepsAsideBeyondTheArenaWalls) {
+  JamMonitor m(JamOptions{});
+  m.SetArena(10, 10);
+  // d drives west (heading pi) into the idle robot, which stands 0.6 m
+  // from the south wall, on d's left: its own side is south, where neither
+  // a full nor a half step leaves 10 cm to the wall.
+  std::vector<JamRobot> robots = {At("d", 5.45, 0.65, 0), At("idle", 5.0, 0.6, -1)};
+  robots[0].pose.theta = M_PI;
+  robots[1].trying = false;
+  robots[1].can_step_aside = true;
+  Hold(m, robots, 0.0, 4.0);
+  ASSERT_TRUE(m.SteppingAside(1));
+  double t = 4;
+  for (int k = 0; k < 40 && m.Jams()[0].end < 0; ++k, t += kStep) {
+    robots[1].pose.y += 0.05;
+    m.Observe(t, robots);
+  }
+  EXPECT_EQ(m.Jams()[0].resolution, "stepped_aside");
+  EXPECT_NEAR(robots[1].pose.y, 0.6 + JamOptions{}.aside, 0.15 + 0.05);
 }
 
 // A robot that moves by a controller or script of its own (a scenario's
