@@ -2,9 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <map>
 #include <numeric>
 #include <set>
 #include <tuple>
+#include <utility>
 
 namespace coalesce::behaviors {
 namespace {
@@ -22,6 +25,59 @@ int Find(std::vector<int>& parent, int i) {
   while (parent[i] != i) i = parent[i] = parent[parent[i]];
   return i;
 }
+
+// The robots in square cells of a side no pair can be close across: a
+// pair's gap counts as close up to max(proximity, a planner's standoff),
+// and the gap is the centre distance less both radii, so robots in cells
+// that are not neighbours are never close.
+class NeighbourGrid {
+ public:
+  NeighbourGrid(const std::vector<JamRobot>& robots, double proximity) {
+    const MotionLimits planner;
+    double radius = 0;
+    for (const JamRobot& r : robots) radius = std::max(radius, r.radius);
+    const double reach = std::max(proximity, planner.clearance + planner.min_free) + 2 * radius;
+    // A margin over the reach: a cell index off by rounding stays safe.
+    side_ = std::isfinite(reach) && reach > 0 ? 1.01 * reach + 1e-6 : 0;
+    for (const JamRobot& r : robots) {
+      if (!std::isfinite(r.pose.x) || !std::isfinite(r.pose.y)) side_ = 0;
+    }
+    for (int r = 0; r < static_cast<int>(robots.size()); ++r) {
+      cells_[CellOf(robots[r].pose)].push_back(r);
+    }
+  }
+
+  // Every robot k > i in i's cell and the eight around it, ascending.
+  void After(int i, const std::vector<JamRobot>& robots, std::vector<int>* out) const {
+    out->clear();
+    const auto [cx, cy] = CellOf(robots[i].pose);
+    for (std::int64_t dx = -1; dx <= 1; ++dx) {
+      for (std::int64_t dy = -1; dy <= 1; ++dy) {
+        const auto it = cells_.find({cx + dx, cy + dy});
+        if (it == cells_.end()) continue;
+        for (int k : it->second) {
+          if (k > i) out->push_back(k);
+        }
+      }
+    }
+    std::sort(out->begin(), out->end());
+  }
+
+ private:
+  using Cell = std::pair<std::int64_t, std::int64_t>;
+  // One cell for all when the reach or a position is not a finite number
+  // of cells: every pair is then a candidate, as without the grid.
+  Cell CellOf(const sim::Pose2& p) const {
+    if (side_ <= 0) return {0, 0};
+    const double x = std::floor(p.x / side_), y = std::floor(p.y / side_);
+    constexpr double kLimit = 1e15;
+    if (!(std::abs(x) < kLimit && std::abs(y) < kLimit)) return {0, 0};
+    return {static_cast<std::int64_t>(x), static_cast<std::int64_t>(y)};
+  }
+
+  double side_ = 0;
+  std::map<Cell, std::vector<int>> cells_;
+};
 
 }  // namespace
 
@@ -206,8 +262,16 @@ std::vector<JamRecord> JamMonitor::Observe(double time, const std::vector<JamRob
   std::iota(parent.begin(), parent.end(), 0);
   std::vector<char> jammed(n, 0);
   auto driven = [&](int r) { return robots[r].task >= 0 && !robots[r].failed; };
+  const NeighbourGrid grid(robots, options_.proximity);
+  std::vector<int> near;
   for (int i = 0; i < n; ++i) {
-    for (int k = i + 1; k < n; ++k) {
+    // The robots after i close enough to matter, in ascending order: the
+    // same pairs, in the same order, as every k > i (unions in the same
+    // order give the same clusters and roots), without the pairs too far
+    // apart that the gap test below would skip (10,000 robots: 50 million
+    // pairs a step).
+    grid.After(i, robots, &near);
+    for (int k : near) {
       if (busy[i] || busy[k]) continue;
       if (robots[i].task >= 0 && robots[i].task == robots[k].task) continue;
       const double gap = sim::Norm(At(robots[i].pose) - At(robots[k].pose)) -

@@ -61,6 +61,12 @@ coalesce_test(cli_run_tests SOURCES cli/run_test.cc cli/run_api_test.cc cli/onbo
 coalesce_test(cli_regress_tests SOURCES cli/regress_test.cc LIBS coalesce_cli)
 add_test(NAME cli.junit_xml COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/cli/junit_test.py
          $<TARGET_FILE:coalesce>)
+# The generated large scenario (tools/gen-scale-scenario) at 200 robots: it
+# loads, runs in physics with live allocation rounds and is reported
+# (tools/bench-scale-scenario); its 10,000-robot version is a benchmark, not a test.
+add_test(NAME scale_scenario_smoke COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/bench-scale-scenario
+         --robots 200 --seconds 20 --binary $<TARGET_FILE:coalesce> --out ${CMAKE_BINARY_DIR}/scale-smoke)
+set_tests_properties(scale_scenario_smoke PROPERTIES PASS_REGULAR_EXPRESSION "allocation rounds: [1-9]")
 coalesce_test(cli_bench_scenarios_tests SOURCES cli/bench_scenarios_test.cc LIBS coalesce_cli)
 target_compile_definitions(cli_run_tests PRIVATE COALESCE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 coalesce_test(cli_bad_input_tests SOURCES cli/bad_input_test.cc LIBS coalesce_cli)

@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <string>
 #include <vector>
 
 namespace coalesce::behaviors {
@@ -53,6 +55,26 @@ TEST(JamMonitorTest, HeadOnStandstillIsOneJamFromTheStartOfTheStandstill) {
   EXPECT_EQ(jams[0].cause, "robots");
   EXPECT_NEAR(jams[0].place.x, 5.25, 1e-9);
   EXPECT_NEAR(jams[0].place.y, 3.0, 1e-9);
+}
+
+// Robots are paired over a neighbour grid (10,000 robots are 50 million
+// pairs a step): pairs at every angle and place, many across the grid's cell
+// edges, are each found, as by trying every pair.
+TEST(JamMonitorTest, EveryCloseDeadlockInACrowdIsFound) {
+  JamMonitor m(JamOptions{});
+  std::vector<JamRobot> robots;
+  std::vector<std::vector<int>> expected;
+  for (int p = 0; p < 60; ++p) {
+    const double x = 1.713 * (p % 10) + 0.05 * p, y = 2.31 * (p / 10);
+    const double angle = 0.37 * p;  // centres 0.5 m apart: bodies 0.1 m
+    const int a = static_cast<int>(robots.size());
+    robots.push_back(At("a" + std::to_string(p), x, y, 2 * p));
+    robots.push_back(At("b" + std::to_string(p), x + 0.5 * std::cos(angle), y + 0.5 * std::sin(angle), 2 * p + 1));
+    expected.push_back({a, a + 1});
+  }
+  std::vector<std::vector<int>> found;
+  for (const JamRecord& j : Hold(m, robots, 0.0, 3.5)) found.push_back(j.robots);
+  EXPECT_EQ(found, expected);
 }
 
 TEST(JamMonitorTest, YieldRuleGoesByTaskPriorityThenRobotId) {
