@@ -2,8 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdint>
-#include <map>
 #include <numeric>
 #include <set>
 #include <tuple>
@@ -29,7 +27,9 @@ int Find(std::vector<int>& parent, int i) {
 // The robots in square cells of a side no pair can be close across: a
 // pair's gap counts as close up to max(proximity, a planner's standoff),
 // and the gap is the centre distance less both radii, so robots in cells
-// that are not neighbours are never close.
+// that are not neighbours are never close. Cells are laid out densely over
+// the robots' bounding box (doubled in side while they would outnumber the
+// robots four times), robots listed by cell in ascending index.
 class NeighbourGrid {
  public:
   NeighbourGrid(const std::vector<JamRobot>& robots, double proximity) {
@@ -39,24 +39,43 @@ class NeighbourGrid {
     const double reach = std::max(proximity, planner.clearance + planner.min_free) + 2 * radius;
     // A margin over the reach: a cell index off by rounding stays safe.
     side_ = std::isfinite(reach) && reach > 0 ? 1.01 * reach + 1e-6 : 0;
-    for (const JamRobot& r : robots) {
-      if (!std::isfinite(r.pose.x) || !std::isfinite(r.pose.y)) side_ = 0;
+    double x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+    for (size_t r = 0; r < robots.size(); ++r) {
+      const sim::Pose2& p = robots[r].pose;
+      // One cell for all when a position is not finite: every pair is then
+      // a candidate, as without the grid.
+      if (!std::isfinite(p.x) || !std::isfinite(p.y)) side_ = 0;
+      x0 = r == 0 ? p.x : std::min(x0, p.x), x1 = r == 0 ? p.x : std::max(x1, p.x);
+      y0 = r == 0 ? p.y : std::min(y0, p.y), y1 = r == 0 ? p.y : std::max(y1, p.y);
     }
-    for (int r = 0; r < static_cast<int>(robots.size()); ++r) {
-      cells_[CellOf(robots[r].pose)].push_back(r);
+    origin_ = {x0, y0};
+    const double most = std::max(4.0 * static_cast<double>(robots.size()), 4096.0);
+    while (side_ > 0 && Span(x1 - x0) * Span(y1 - y0) > most) side_ *= 2;
+    width_ = side_ > 0 ? static_cast<int>(Span(x1 - x0)) : 1;
+    height_ = side_ > 0 ? static_cast<int>(Span(y1 - y0)) : 1;
+    // Counting sort by cell: each cell's robots stay in ascending order.
+    std::vector<int> cell(robots.size());
+    start_.assign(static_cast<size_t>(width_) * height_ + 1, 0);
+    for (size_t r = 0; r < robots.size(); ++r) {
+      cell[r] = Index(Column(robots[r].pose.x, origin_.x, width_), Column(robots[r].pose.y, origin_.y, height_));
+      ++start_[cell[r] + 1];
     }
+    for (size_t c = 1; c < start_.size(); ++c) start_[c] += start_[c - 1];
+    order_.resize(robots.size());
+    std::vector<int> next(start_.begin(), start_.end() - 1);
+    for (size_t r = 0; r < robots.size(); ++r) order_[next[cell[r]]++] = static_cast<int>(r);
   }
 
   // Every robot k > i in i's cell and the eight around it, ascending.
   void After(int i, const std::vector<JamRobot>& robots, std::vector<int>* out) const {
     out->clear();
-    const auto [cx, cy] = CellOf(robots[i].pose);
-    for (std::int64_t dx = -1; dx <= 1; ++dx) {
-      for (std::int64_t dy = -1; dy <= 1; ++dy) {
-        const auto it = cells_.find({cx + dx, cy + dy});
-        if (it == cells_.end()) continue;
-        for (int k : it->second) {
-          if (k > i) out->push_back(k);
+    const int cx = Column(robots[i].pose.x, origin_.x, width_);
+    const int cy = Column(robots[i].pose.y, origin_.y, height_);
+    for (int y = std::max(0, cy - 1); y <= std::min(height_ - 1, cy + 1); ++y) {
+      for (int x = std::max(0, cx - 1); x <= std::min(width_ - 1, cx + 1); ++x) {
+        const int c = Index(x, y);
+        for (int j = start_[c]; j < start_[c + 1]; ++j) {
+          if (order_[j] > i) out->push_back(order_[j]);
         }
       }
     }
@@ -64,19 +83,19 @@ class NeighbourGrid {
   }
 
  private:
-  using Cell = std::pair<std::int64_t, std::int64_t>;
-  // One cell for all when the reach or a position is not a finite number
-  // of cells: every pair is then a candidate, as without the grid.
-  Cell CellOf(const sim::Pose2& p) const {
-    if (side_ <= 0) return {0, 0};
-    const double x = std::floor(p.x / side_), y = std::floor(p.y / side_);
-    constexpr double kLimit = 1e15;
-    if (!(std::abs(x) < kLimit && std::abs(y) < kLimit)) return {0, 0};
-    return {static_cast<std::int64_t>(x), static_cast<std::int64_t>(y)};
+  // Cells along an extent [m].
+  double Span(double extent) const { return std::floor(extent / side_) + 1; }
+  int Column(double v, double origin, int cells) const {
+    if (side_ <= 0) return 0;
+    return std::clamp(static_cast<int>(std::floor((v - origin) / side_)), 0, cells - 1);
   }
+  int Index(int x, int y) const { return x + y * width_; }
 
   double side_ = 0;
-  std::map<Cell, std::vector<int>> cells_;
+  sim::Vec2 origin_;
+  int width_ = 1, height_ = 1;
+  std::vector<int> start_;  // per cell, its first entry in order_ (one past the last: start_[c + 1])
+  std::vector<int> order_;  // robots by cell, ascending within each
 };
 
 }  // namespace
