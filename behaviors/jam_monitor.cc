@@ -5,6 +5,7 @@
 #include <numeric>
 #include <set>
 #include <tuple>
+#include <utility>
 
 namespace coalesce::behaviors {
 namespace {
@@ -26,6 +27,80 @@ int Find(std::vector<int>& parent, int i) {
   while (parent[i] != i) i = parent[i] = parent[parent[i]];
   return i;
 }
+
+// The robots in square cells of a side no pair can be close across: a
+// pair's gap counts as close up to max(proximity, a planner's standoff),
+// and the gap is the centre distance less both radii, so robots in cells
+// that are not neighbours are never close. Cells are laid out densely over
+// the robots' bounding box (doubled in side while they would outnumber the
+// robots four times), robots listed by cell in ascending index.
+class NeighbourGrid {
+ public:
+  NeighbourGrid(const std::vector<JamRobot>& robots, double proximity) {
+    const MotionLimits planner;
+    double radius = 0;
+    for (const JamRobot& r : robots) radius = std::max(radius, r.radius);
+    const double reach = std::max(proximity, planner.clearance + planner.min_free) + 2 * radius;
+    // A margin over the reach: a cell index off by rounding stays safe.
+    side_ = std::isfinite(reach) && reach > 0 ? 1.01 * reach + 1e-6 : 0;
+    double x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+    for (size_t r = 0; r < robots.size(); ++r) {
+      const sim::Pose2& p = robots[r].pose;
+      // One cell for all when a position is not finite: every pair is then
+      // a candidate, as without the grid.
+      if (!std::isfinite(p.x) || !std::isfinite(p.y)) side_ = 0;
+      x0 = r == 0 ? p.x : std::min(x0, p.x), x1 = r == 0 ? p.x : std::max(x1, p.x);
+      y0 = r == 0 ? p.y : std::min(y0, p.y), y1 = r == 0 ? p.y : std::max(y1, p.y);
+    }
+    origin_ = {x0, y0};
+    const double most = std::max(4.0 * static_cast<double>(robots.size()), 4096.0);
+    while (side_ > 0 && Span(x1 - x0) * Span(y1 - y0) > most) side_ *= 2;
+    width_ = side_ > 0 ? static_cast<int>(Span(x1 - x0)) : 1;
+    height_ = side_ > 0 ? static_cast<int>(Span(y1 - y0)) : 1;
+    // Counting sort by cell: each cell's robots stay in ascending order.
+    std::vector<int> cell(robots.size());
+    start_.assign(static_cast<size_t>(width_) * height_ + 1, 0);
+    for (size_t r = 0; r < robots.size(); ++r) {
+      cell[r] = Index(Column(robots[r].pose.x, origin_.x, width_), Column(robots[r].pose.y, origin_.y, height_));
+      ++start_[cell[r] + 1];
+    }
+    for (size_t c = 1; c < start_.size(); ++c) start_[c] += start_[c - 1];
+    order_.resize(robots.size());
+    std::vector<int> next(start_.begin(), start_.end() - 1);
+    for (size_t r = 0; r < robots.size(); ++r) order_[next[cell[r]]++] = static_cast<int>(r);
+  }
+
+  // Every robot k > i in i's cell and the eight around it, ascending.
+  void After(int i, const std::vector<JamRobot>& robots, std::vector<int>* out) const {
+    out->clear();
+    const int cx = Column(robots[i].pose.x, origin_.x, width_);
+    const int cy = Column(robots[i].pose.y, origin_.y, height_);
+    for (int y = std::max(0, cy - 1); y <= std::min(height_ - 1, cy + 1); ++y) {
+      for (int x = std::max(0, cx - 1); x <= std::min(width_ - 1, cx + 1); ++x) {
+        const int c = Index(x, y);
+        for (int j = start_[c]; j < start_[c + 1]; ++j) {
+          if (order_[j] > i) out->push_back(order_[j]);
+        }
+      }
+    }
+    std::sort(out->begin(), out->end());
+  }
+
+ private:
+  // Cells along an extent [m].
+  double Span(double extent) const { return std::floor(extent / side_) + 1; }
+  int Column(double v, double origin, int cells) const {
+    if (side_ <= 0) return 0;
+    return std::clamp(static_cast<int>(std::floor((v - origin) / side_)), 0, cells - 1);
+  }
+  int Index(int x, int y) const { return x + y * width_; }
+
+  double side_ = 0;
+  sim::Vec2 origin_;
+  int width_ = 1, height_ = 1;
+  std::vector<int> start_;  // per cell, its first entry in order_ (one past the last: start_[c + 1])
+  std::vector<int> order_;  // robots by cell, ascending within each
+};
 
 }  // namespace
 
@@ -296,8 +371,16 @@ std::vector<JamRecord> JamMonitor::Observe(double time, const std::vector<JamRob
   std::iota(parent.begin(), parent.end(), 0);
   std::vector<char> jammed(n, 0);
   auto driven = [&](int r) { return robots[r].task >= 0 && !robots[r].failed; };
+  const NeighbourGrid grid(robots, options_.proximity);
+  std::vector<int> near;
   for (int i = 0; i < n; ++i) {
-    for (int k = i + 1; k < n; ++k) {
+    // The robots after i close enough to matter, in ascending order: the
+    // same pairs, in the same order, as every k > i (unions in the same
+    // order give the same clusters and roots), without the pairs too far
+    // apart that the gap test below would skip (10,000 robots: 50 million
+    // pairs a step).
+    grid.After(i, robots, &near);
+    for (int k : near) {
       if (busy[i] || busy[k]) continue;
       if (robots[i].task >= 0 && robots[i].task == robots[k].task) continue;
       const double gap = sim::Norm(At(robots[i].pose) - At(robots[k].pose)) -
