@@ -41,6 +41,9 @@ Pose2 StartPose(const WorldDef& def, const BodyState& b) {
 
 void Set(float* dst, float r, float g, float b) { dst[0] = r, dst[1] = g, dst[2] = b; }
 
+// A failed robot's fill, under its marking (the 2-D renderer's).
+constexpr Color kFailedFill{200, 200, 200};
+
 void SetRgba(mjvGeom& g, Color c, float alpha = 1) {
   g.rgba[0] = c.r / 255.0f, g.rgba[1] = c.g / 255.0f, g.rgba[2] = c.b / 255.0f, g.rgba[3] = alpha;
 }
@@ -185,7 +188,9 @@ MujocoRenderer::MujocoRenderer(const WorldDef& def, int width, int height, int s
   if (g.osmesa == nullptr) throw std::runtime_error("mujoco renderer: OSMesaCreateContextExt failed");
   g.window.assign(static_cast<std::size_t>(width) * height * 4, 0);
   g.MakeCurrent(width, height);
-  const int max_geoms = g.model->ngeom + 2 * static_cast<int>(def_.robots.size()) + 16;
+  // Room for the decor: a heading bar and a failure marking per robot, and
+  // the overlay's task areas (up to ~100 bars each).
+  const int max_geoms = g.model->ngeom + 8 * static_cast<int>(def_.robots.size()) + 4096;
   mjv_defaultScene(&g.scene);
   mjv_makeScene(g.model, &g.scene, max_geoms);
   g.scene_made = true;
@@ -224,6 +229,8 @@ int MujocoRenderer::FrameBody(int mj_body) const {
 
 MujocoRenderer::~MujocoRenderer() = default;
 
+double MujocoRenderer::BodyHeight() { return 2 * MujocoWorld::kHalfHeight; }
+
 // Planar bodies: qpos is the displacement from the pose the model was
 // written with, then the heading (sim/mujoco_world.h); kinematics only.
 void MujocoRenderer::Pose(const std::vector<BodyState>& bodies) {
@@ -257,8 +264,10 @@ void MujocoRenderer::Colour(const std::vector<BodyState>& bodies,
     Color c = b.color;
     if (b.kind == BodyKind::kRobot) {
       if (auto it = robot_colors.find(b.index); it != robot_colors.end()) c = it->second;
+      // Light grey under the failure marking (AddFailedMarks), as the 2-D
+      // renderer fills them: the failure colour is also a coalition's.
       if (std::find(failed_robots.begin(), failed_robots.end(), b.index) != failed_robots.end()) {
-        c = palette::kFailed;
+        c = kFailedFill;
       }
     }
     SetRgba(g, c);
@@ -267,21 +276,83 @@ void MujocoRenderer::Colour(const std::vector<BodyState>& bodies,
 
 namespace {
 
+// One decor geom (drawn, not simulated) of MuJoCo `type` with `size`
+// (MuJoCo's half sizes) at `pos`, turned `yaw` about z; `alpha` < 1 is
+// drawn translucent after the opaque geoms. Dropped when the scene is full.
+void AddGeom(mjvScene& s, int type, Vector3d size, Vector3d pos, double yaw, Color c, float alpha = 1) {
+  if (s.ngeom >= s.maxgeom) return;
+  const Eigen::Matrix3d r = Eigen::AngleAxisd(yaw, Vector3d::UnitZ()).toRotationMatrix();
+  mjtNum mat[9];
+  for (int i = 0; i < 9; ++i) mat[i] = r(i / 3, i % 3);  // row-major
+  const float rgba[4] = {c.r / 255.0f, c.g / 255.0f, c.b / 255.0f, alpha};
+  mjvGeom& g = s.geoms[s.ngeom];
+  mjv_initGeom(&g, type, size.data(), pos.data(), mat, rgba);
+  g.category = mjCAT_DECOR;
+  g.objtype = mjOBJ_UNKNOWN;
+  g.objid = -1;
+  g.segid = s.ngeom++;
+}
+
+// A flat bar `width` m wide from a to b at height z (a segment of a line
+// drawn on the floor or a roof).
+void AddBar(mjvScene& s, Vec2 a, Vec2 b, double z, double width, Color c) {
+  const Vec2 d = b - a;
+  const double length = std::hypot(d.x, d.y);
+  if (length < 1e-9) return;
+  AddGeom(s, mjGEOM_BOX, {length / 2, width / 2, 0.002}, {(a.x + b.x) / 2, (a.y + b.y) / 2, z},
+          std::atan2(d.y, d.x), c);
+}
+
+// A circle of `n` bars on the floor, each `on` (0..1) of its arc: 1 is a
+// solid rim, less a dashed circle.
+void AddRing(mjvScene& s, Vec2 centre, double r, int n, double on, double width, Color c) {
+  for (int i = 0; i < n; ++i) {
+    const double a0 = 2 * M_PI * i / n, a1 = a0 + 2 * M_PI * on / n;
+    AddBar(s, {centre.x + r * std::cos(a0), centre.y + r * std::sin(a0)},
+           {centre.x + r * std::cos(a1), centre.y + r * std::sin(a1)}, 0.004, width, c);
+  }
+}
+
+// Each task's area on the floor, as the 2-D renderer draws it from above
+// (Renderer::DrawTaskAreas): a goal area a translucent disc in a solid rim,
+// a watched circle dashed with the floor left clear.
+void AddTaskAreas(mjvScene& s, const std::vector<TaskMark>& tasks) {
+  for (const TaskMark& t : tasks) {
+    if (!t.has_place || t.radius <= 0 || t.area == TaskArea::kNone) continue;
+    const Color c{t.color.r, t.color.g, t.color.b};
+    const int n = std::clamp(static_cast<int>(2 * M_PI * t.radius / 0.12), 24, 96);
+    if (t.area == TaskArea::kGoal) {
+      AddGeom(s, mjGEOM_CYLINDER, {t.radius, 0.001, 0}, {t.place.x, t.place.y, 0.002}, 0, c, 0.2f);
+      AddRing(s, t.place, t.radius, n, 1.0, 0.04, c);
+    } else {
+      AddRing(s, t.place, t.radius, std::max(12, n / 2), 0.55, 0.04, c);
+    }
+  }
+}
+
+// A failed robot: an outline and a cross corner to corner on its roof, in
+// the failure colour, as the 2-D renderer marks it from above.
+void AddFailedMarks(mjvScene& s, const std::vector<BodyState>& bodies, const std::vector<int>& failed) {
+  const double roof = 2 * MujocoWorld::kHalfHeight + 0.002;
+  for (const BodyState& b : bodies) {
+    if (b.kind != BodyKind::kRobot || std::find(failed.begin(), failed.end(), b.index) == failed.end()) continue;
+    const Vec2 half = HalfExtents(b.shape);
+    const double width = 0.15 * std::min(half.x, half.y);
+    const double hx = 0.8 * half.x, hy = 0.8 * half.y;
+    const auto at = [&b](double x, double y) { return ToWorld(b.pose, {x, y}); };
+    AddBar(s, at(-hx, -hy), at(hx, hy), roof, width, palette::kFailed);
+    AddBar(s, at(-hx, hy), at(hx, -hy), roof, width, palette::kFailed);
+    const double ex = half.x - width / 2, ey = half.y - width / 2;
+    const Vec2 corners[] = {at(-ex, -ey), at(ex, -ey), at(ex, ey), at(-ex, ey)};
+    for (int i = 0; i < 4; ++i) AddBar(s, corners[i], corners[(i + 1) % 4], roof, width, palette::kFailed);
+  }
+}
+
 // Decor: the floor (a thin slab under the arena) and a dark bar on each
 // robot's front, so headings read in the picture.
 void AddDecor(mjvScene& s, const WorldDef& def, const std::vector<BodyState>& bodies) {
   const auto add = [&s](int type, Vector3d size, Vector3d pos, double yaw, Color c) {
-    if (s.ngeom >= s.maxgeom) return;
-    const Eigen::Matrix3d r = Eigen::AngleAxisd(yaw, Vector3d::UnitZ()).toRotationMatrix();
-    mjtNum mat[9];
-    for (int i = 0; i < 9; ++i) mat[i] = r(i / 3, i % 3);  // row-major
-    const float rgba[4] = {c.r / 255.0f, c.g / 255.0f, c.b / 255.0f, 1};
-    mjvGeom& g = s.geoms[s.ngeom];
-    mjv_initGeom(&g, type, size.data(), pos.data(), mat, rgba);
-    g.category = mjCAT_DECOR;
-    g.objtype = mjOBJ_UNKNOWN;
-    g.objid = -1;
-    g.segid = s.ngeom++;
+    AddGeom(s, type, size, pos, yaw, c);
   };
   const ArenaDef& a = def.arena;
   const double wall = a.walls ? a.wall_thickness : 0;
@@ -373,14 +444,14 @@ void MujocoRenderer::Draw(const CameraFrame& frame, double fovy, double znear, d
 }
 
 Image MujocoRenderer::RenderPerspective(const std::vector<BodyState>& bodies,
-                                        const PerspectiveCamera& camera,
-                                        const std::map<int, Color>& robot_colors,
-                                        const std::vector<int>& failed_robots) {
+                                        const PerspectiveCamera& camera, const RenderOverlay& overlay) {
   Pose(bodies);
   Gl& g = *gl_;
   mjv_updateScene(g.model, g.data, &g.option, &g.perturb, &g.camera, mjCAT_ALL, &g.scene);
-  Colour(bodies, robot_colors, failed_robots);
+  Colour(bodies, overlay.robot_colors, overlay.failed_robots);
   AddDecor(g.scene, def_, bodies);
+  AddTaskAreas(g.scene, overlay.tasks);
+  AddFailedMarks(g.scene, bodies, overlay.failed_robots);
   const CameraFrame frame = PerspectiveFrame(def_.arena, camera, static_cast<double>(width_) / height_);
   // Far enough for the ground around the arena (AddDecor) up to near the
   // horizon; 24 depth bits keep centimetres apart at tens of metres.

@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "sim/image.h"
+#include "sim/render.h"
 #include "sim/render_view.h"
 #include "sim/sensor_readings.h"
 #include "sim/world.h"
@@ -66,6 +67,8 @@ class MujocoRenderer {
   // Height of an onboard camera above the floor [m]: half the bodies'
   // height, so boxes and robots fill the middle rows.
   static constexpr double kMountHeight = 0.1;
+  // The height of every body's top [m] (the prisms of sim/mujoco_world.h).
+  static double BodyHeight();
 
   // Builds `def`'s model for drawing (copied), `width` x `height` pixels,
   // `samples` multisamples per pixel (0: none), a `shadow_size` square
@@ -79,12 +82,16 @@ class MujocoRenderer {
 
   // The whole arena from `camera`, bodies posed as `bodies` (World::Bodies(),
   // matched by kind and index; a body not given stays at its start), lit
-  // from above, with shadows when the renderer has a shadow map.
-  // `robot_colors` replaces robots' fills (key: robot index),
-  // `failed_robots` are drawn in the failure colour. Top row first.
+  // from above, with shadows when the renderer has a shadow map. Of
+  // `overlay`, what lies in the scene is drawn as MuJoCo decor geoms, so
+  // bodies hide it as they stand: robot_colors replace robots' fills,
+  // failed_robots are light grey with a cross and an outline in
+  // palette::kFailed on their roofs, and each task's area lies on the floor
+  // (a goal: a translucent disc in a solid rim; a watched circle: dashed).
+  // Marks, labels and the legend are the 2-D renderer's (Renderer with
+  // view kPerspective). Top row first.
   Image RenderPerspective(const std::vector<BodyState>& bodies, const PerspectiveCamera& camera,
-                          const std::map<int, Color>& robot_colors = {},
-                          const std::vector<int>& failed_robots = {});
+                          const RenderOverlay& overlay = {});
 
   // What camera device `camera` of robot `robot` sees: level, from its
   // mount (OnboardFrame), its fov horizontally, nothing beyond its range;

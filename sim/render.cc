@@ -239,11 +239,39 @@ struct Renderer::Frame {
   };
   std::vector<PendingLabel> labels;
   std::vector<PixelBox> obstacles;  // bodies and marks labels must not cover
+  // The perspective view: world points are projected through this camera
+  // into the scene's pw x height pixels (null: top-down, through `view`).
+  const CameraFrame* camera = nullptr;
+  double fovy = 45;  // [deg]
+  int pw = 0, ph = 0;
 
-  Vec2 Px(Vec2 p) const { return {view.origin_x + view.scale * p.x, view.origin_y - view.scale * p.y}; }
+  // The pixel of world point `p` at height `z` [m] (top-down: z is
+  // ignored); a point behind the perspective camera lands far off the image.
+  Vec2 Px(Vec2 p, double z = 0) const {
+    if (camera == nullptr) return {view.origin_x + view.scale * p.x, view.origin_y - view.scale * p.y};
+    const Point3 q = ProjectToImage(*camera, fovy, pw, ph, {p.x, p.y, z});
+    return q.z > 0 ? Vec2{q.x, q.y} : Vec2{-1e9, -1e9};
+  }
+  // The perspective view: the box body `b` covers, its footprint and its
+  // top projected.
+  PixelBox ProjectedBounds(const BodyState& b) const {
+    std::vector<Vec2> px;
+    for (const Vec2& p : ShapeOutlineWorld(b.shape, b.pose, 40)) {
+      px.push_back(Px(p));
+      px.push_back(Px(p, MujocoRenderer::BodyHeight()));
+    }
+    return BoundsOf(px);
+  }
   std::vector<Vec2> PxAll(std::vector<Vec2> pts) const {
     for (Vec2& p : pts) p = Px(p);
     return pts;
+  }
+  void IndexRobots() {
+    for (const BodyState& b : bodies) {
+      if (b.kind != BodyKind::kRobot || b.index < 0) continue;
+      if (static_cast<std::size_t>(b.index) >= robot_body.size()) robot_body.resize(b.index + 1, nullptr);
+      robot_body[b.index] = &b;
+    }
   }
   const BodyState* Robot(int i) const {
     return i >= 0 && static_cast<std::size_t>(i) < robot_body.size() ? robot_body[i] : nullptr;
@@ -589,6 +617,10 @@ void Renderer::DrawScaleBarAndTime(Frame& f) {
   f.list.FillRect(x0 + bar - 2, bar_y - 4, x0 + bar, bar_y + 7, ink);
   f.text.push_back({label, options_.font_px, x0 + bar + 6, text_top, kInk});
   f.obstacles.push_back({x0, bar_y - 4, x0 + bar + 6 + m.width, h});
+  DrawTime(f);
+}
+
+void Renderer::DrawTime(Frame& f) {
   if (f.overlay.time >= 0) {
     char text[48];
     std::snprintf(text, sizeof text, "t = %.2f s", f.overlay.time);
@@ -654,7 +686,13 @@ std::string FitText(TextRenderer& tr, const std::string& text, int size, int wid
 
 void Renderer::DrawLegend(Frame& f) {
   if (!options_.legend) return;
-  const std::vector<LegendEntry> entries = f.overlay.legend.empty() ? DefaultLegend(f.def, f.overlay) : f.overlay.legend;
+  std::vector<LegendEntry> entries = f.overlay.legend.empty() ? DefaultLegend(f.def, f.overlay) : f.overlay.legend;
+  if (f.camera != nullptr && f.overlay.legend.empty()) {
+    // The perspective view draws no fields and no trails: not in its legend.
+    std::erase_if(entries, [](const LegendEntry& e) {
+      return e.symbol == LegendSymbol::kField || e.symbol == LegendSymbol::kTrail;
+    });
+  }
   const PixelBox panel = LegendPanel();
   const int size = std::max(6, options_.font_px - 2);
   const int row = std::max(18, text_->Measure("Ag", size).Height() + 4);
@@ -708,8 +746,8 @@ void Renderer::PlaceLabels(Frame& f) {
     const Vec2 half = HalfExtents(b.shape);
     const int r_px = static_cast<int>(std::lround(std::max(half.x, half.y) * f.view.scale));
     const TextMetrics m = text_->Measure(b.id, options_.id_font_px);
-    add(layout.Place(BoxAround(f.Px({b.pose.x, b.pose.y}), r_px), m.width, m.Height()), b.id, kInk,
-        options_.id_font_px, false);
+    const PixelBox anchor = f.camera != nullptr ? f.ProjectedBounds(b) : BoxAround(f.Px({b.pose.x, b.pose.y}), r_px);
+    add(layout.Place(anchor, m.width, m.Height()), b.id, kInk, options_.id_font_px, false);
   }
 }
 
@@ -769,33 +807,73 @@ Image Renderer::ReadBack(const Frame& f) {
   return image;
 }
 
-// MuJoCo's view of the same states. The model is built from the definition
-// at the first frame (and again for another world): rendering needs no
-// MuJoCo physics, so a Box2D run draws it too.
+// MuJoCo's view of the same states, what lies in the scene drawn as decor
+// (task areas, failed robots' markings: MujocoRenderer::RenderPerspective),
+// under the 2-D renderer's marks, labels and legend, placed at the pixels
+// the camera projects their world points to. The marks are screen-space
+// icons, so they read at any depth, and text is FreeType's as from above.
+// The model is built from the definition at the first frame (and again for
+// another world): rendering needs no MuJoCo physics, so a Box2D run draws
+// it too. The scene fills the image left of the legend panel.
 Image Renderer::RenderPerspective(const WorldDef& def, const std::vector<BodyState>& bodies,
                                   const RenderOverlay& overlay) {
+  const int pw = std::max(1, options_.width - (options_.legend ? options_.legend_width : 0));
+  const int h = options_.height;
   if (!perspective_ || perspective_world_ != def.name ||
       perspective_->def().robots.size() != def.robots.size() ||
       perspective_->def().objects.size() != def.objects.size()) {
-    perspective_ = std::make_unique<MujocoRenderer>(def, options_.width, options_.height,
-                                                    options_.perspective_samples,
+    perspective_ = std::make_unique<MujocoRenderer>(def, pw, h, options_.perspective_samples,
                                                     options_.perspective_shadow_size);
     perspective_world_ = def.name;
   }
-  Image image = perspective_->RenderPerspective(bodies, options_.camera, overlay.robot_colors,
-                                                overlay.failed_robots);
-  if (overlay.time >= 0) {
-    char text[48];
-    std::snprintf(text, sizeof text, "t = %.2f s", overlay.time);
-    text_->Draw(&image, text, options_.font_px, 5, 4, 255, 255, 255);
-    text_->Draw(&image, text, options_.font_px, 4, 3, kInk.r, kInk.g, kInk.b);
-  }
-  return image;
+  const Image scene = perspective_->RenderPerspective(bodies, options_.camera, overlay);
+  const CameraFrame camera = PerspectiveFrame(def.arena, options_.camera, static_cast<double>(pw) / h);
+  DrawList& list = *draw_list_;
+  list.Clear();
+  list.SetAntialias(options_.antialias);
+  Frame f{def, bodies, overlay, ComputeView(def.arena), list, {}, {}, {}, {}};
+  f.camera = &camera;
+  f.fovy = options_.camera.fovy;
+  f.pw = pw;
+  f.ph = h;
+  f.IndexRobots();
+  AddProjectedBodies(f);
+  DrawTaskMarks(f);
+  DrawTime(f);
+  DrawLegend(f);
+  PlaceLabels(f);
+  MakeCurrent();
+  SetUpFrame();
+  DrawScenePixels(scene);
+  Submit();
+  glFinish();
+  return ReadBack(f);
 }
 
-Image Renderer::Render(const WorldDef& def, const std::vector<BodyState>& bodies, const RenderOverlay& overlay) {
-  if (options_.view == RenderView::kPerspective) return RenderPerspective(def, bodies, overlay);
-  MakeCurrent();
+// Labels keep off every body's projected box.
+void Renderer::AddProjectedBodies(Frame& f) {
+  for (const BodyState& b : f.bodies) {
+    if (b.kind != BodyKind::kWall) f.obstacles.push_back(f.ProjectedBounds(b));
+  }
+}
+
+// MuJoCo's picture drawn into this context's buffer from the bottom-left
+// corner (GL counts rows from the bottom), before the frame's marks.
+void Renderer::DrawScenePixels(const Image& scene) {
+  scene_rows_.resize(scene.rgb.size());
+  const std::size_t row = static_cast<std::size_t>(scene.width) * 3;
+  for (int y = 0; y < scene.height; ++y) {
+    std::memcpy(scene_rows_.data() + row * (scene.height - 1 - y), scene.rgb.data() + row * y, row);
+  }
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  glWindowPos2i(0, 0);
+  glDrawPixels(scene.width, scene.height, GL_RGB, GL_UNSIGNED_BYTE, scene_rows_.data());
+}
+
+// The GL state every frame starts from: pixel coordinates (origin top-left,
+// y down), no depth test, blending by source alpha, cleared to the
+// background.
+void Renderer::SetUpFrame() {
   const int w = options_.width, h = options_.height;
   glViewport(0, 0, w, h);
   glMatrixMode(GL_PROJECTION);
@@ -811,16 +889,18 @@ Image Renderer::Render(const WorldDef& def, const std::vector<BodyState>& bodies
   const Color bg = options_.background;
   glClearColor(bg.r / 255.0f, bg.g / 255.0f, bg.b / 255.0f, 1.0f);
   glClear(GL_COLOR_BUFFER_BIT);
+}
+
+Image Renderer::Render(const WorldDef& def, const std::vector<BodyState>& bodies, const RenderOverlay& overlay) {
+  if (options_.view == RenderView::kPerspective) return RenderPerspective(def, bodies, overlay);
+  MakeCurrent();
+  SetUpFrame();
 
   DrawList& list = *draw_list_;
   list.Clear();
   list.SetAntialias(options_.antialias);
   Frame f{def, bodies, overlay, ComputeView(def.arena), list, {}, {}, {}, {}};
-  for (const BodyState& b : bodies) {
-    if (b.kind != BodyKind::kRobot || b.index < 0) continue;
-    if (static_cast<std::size_t>(b.index) >= f.robot_body.size()) f.robot_body.resize(b.index + 1, nullptr);
-    f.robot_body[b.index] = &b;
-  }
+  f.IndexRobots();
   // Floor up: areas under trails under fields under bodies, marks and
   // labels on top; the legend in its own panel.
   DrawFloorAndWalls(f);

@@ -197,8 +197,11 @@ struct RenderOptions {
   Color wall{60, 60, 70};
   // kPerspective: the frame is MuJoCo's perspective view from `camera`
   // (sim/mujoco_render.h) instead of the top-down drawing: the bodies in
-  // their colours (the overlay's robot_colors and failed_robots apply), lit
-  // from above, and the time; no fields, labels, task marks or legend.
+  // their colours (robot_colors apply), lit from above, failed robots grey
+  // with the failure cross on their roofs and task areas on the floor
+  // (MuJoCo decor, so bodies hide them), under the 2-D marks (outcomes,
+  // posts, detections), labels placed off the projected bodies, the time
+  // and the legend panel, as from above. No fields, sight lines or trails.
   // Works on either engine (the model is built from the definition, for
   // drawing only).
   RenderView view = RenderView::kTopDown;
@@ -269,6 +272,7 @@ class Renderer {
   };
   View ComputeView(const ArenaDef& arena) const;
   void MakeCurrent();
+  void SetUpFrame();
   // The frame's parts, in drawing order (render.cc).
   struct Frame;
   void DrawFloorAndWalls(Frame& f);
@@ -280,6 +284,10 @@ class Renderer {
   void DrawLines(Frame& f);
   void DrawTaskMarks(Frame& f);
   void DrawScaleBarAndTime(Frame& f);
+  void DrawTime(Frame& f);
+  // The perspective view's parts: MuJoCo's picture under the 2-D marks.
+  void DrawScenePixels(const Image& scene);
+  void AddProjectedBodies(Frame& f);
   void DrawLegend(Frame& f);
   void PlaceLabels(Frame& f);
   void Submit();
@@ -298,6 +306,7 @@ class Renderer {
   std::string gl_info_;
   std::unique_ptr<MujocoRenderer> perspective_;  // built at the first perspective frame
   std::string perspective_world_;                // the name of the world it was built for
+  std::vector<std::uint8_t> scene_rows_;         // its picture bottom row first, for glDrawPixels
 };
 
 

@@ -259,5 +259,129 @@ TEST(MujocoRenderTest, SameInputSamePixels) {
             b.RenderPerspective(world->Bodies(), camera).rgb);
 }
 
+// The perspective view through the 2-D renderer (Renderer, view
+// kPerspective): the overlay's marks at the pixels the camera projects
+// their world points to, the legend in a panel of its own.
+struct PerspectiveScene {
+  WorldDef def = Scene({4.5, 1.5, 0});
+  std::unique_ptr<World> world = MakeWorld("box2d", def);
+  RenderOptions options;
+  PerspectiveScene() {
+    options.view = RenderView::kPerspective;
+    options.legend = true;
+  }
+  // Where world point p lands in the image (the scene fills the part left
+  // of the legend panel).
+  Point3 Project(const Renderer& r, Point3 p) const {
+    const int pw = r.options().width - r.options().legend_width;
+    const CameraFrame frame = PerspectiveFrame(def.arena, r.options().camera, double(pw) / r.options().height);
+    return ProjectToImage(frame, r.options().camera.fovy, pw, r.options().height, p);
+  }
+};
+
+bool Greenish(Color c) { return c.g > c.r + 60 && c.g > c.b + 20; }
+bool Vermillion(Color c) { return c.r > c.g + 60 && c.r > c.b + 100; }
+
+// Whether any pixel within `r` of (x, y) passes `test`.
+template <typename Test>
+bool AnyNear(const Image& image, double x, double y, int r, Test test) {
+  for (int j = static_cast<int>(y) - r; j <= static_cast<int>(y) + r; ++j) {
+    for (int i = static_cast<int>(x) - r; i <= static_cast<int>(x) + r; ++i) {
+      if (i >= 0 && j >= 0 && i < image.width && j < image.height && test(image.At(i, j))) return true;
+    }
+  }
+  return false;
+}
+
+TEST(MujocoRenderTest, PerspectiveMarksASucceededTaskAtItsProjectedPixel) {
+  PerspectiveScene s;
+  Renderer renderer(s.options);
+  RenderOverlay overlay;
+  TaskMark task;
+  task.label = "goal1 succeeded";
+  task.place = {3, 4.5};
+  task.has_place = true;
+  task.outcome = TaskOutcome::kSucceeded;
+  overlay.tasks.push_back(task);
+  const Image image = renderer.Render(s.def, s.world->Bodies(), overlay);
+  Keep(image, "perspective_marks");
+  const Point3 at = s.Project(renderer, {3, 4.5, 0});
+  EXPECT_TRUE(AnyNear(image, at.x, at.y, 4, Greenish));
+  const Image plain = renderer.Render(s.def, s.world->Bodies());
+  EXPECT_FALSE(AnyNear(plain, at.x, at.y, 4, Greenish));
+  // Its label is placed off the projected bodies and inside the scene.
+  bool found = false;
+  for (const PixelBox& b : renderer.label_boxes()) {
+    found |= b.x0 >= 0 && b.y0 >= 0 && b.x1 <= image.width - s.options.legend_width && b.y1 <= image.height &&
+             std::abs((b.x0 + b.x1) / 2.0 - at.x) < 200 && std::abs((b.y0 + b.y1) / 2.0 - at.y) < 60;
+  }
+  EXPECT_TRUE(found);
+}
+
+TEST(MujocoRenderTest, PerspectiveLegendPanelHoldsTheTypeSwatchAndCoversNoBody) {
+  PerspectiveScene s;
+  Renderer renderer(s.options);
+  const Image image = renderer.Render(s.def, s.world->Bodies());
+  const PixelBox panel = renderer.LegendPanel();
+  ASSERT_EQ(panel.x0, 640 - s.options.legend_width);
+  // Every body's projected centre lies left of the panel.
+  for (const BodyState& b : s.world->Bodies()) {
+    EXPECT_LT(s.Project(renderer, {b.pose.x, b.pose.y, 0.1}).x, panel.x0) << b.id;
+  }
+  // The robot type's swatch (blue) is in the panel, the box's red is not.
+  int blue = 0, red = 0;
+  for (int y = panel.y0; y < panel.y1; ++y) {
+    for (int x = panel.x0; x < panel.x1; ++x) blue += Bluish(image.At(x, y)), red += Reddish(image.At(x, y));
+  }
+  EXPECT_GT(blue, 50);
+  EXPECT_EQ(red, 0);
+}
+
+TEST(MujocoRenderTest, PerspectiveFailedRobotIsGreyWithTheFailureCross) {
+  PerspectiveScene s;
+  Renderer renderer(s.options);
+  RenderOverlay overlay;
+  overlay.failed_robots = {0};
+  const Point3 roof = s.Project(renderer, {1, 3, MujocoRenderer::BodyHeight()});
+  const Image failed = renderer.Render(s.def, s.world->Bodies(), overlay);
+  Keep(failed, "perspective_failed");
+  EXPECT_TRUE(Vermillion(failed.At(static_cast<int>(roof.x), static_cast<int>(roof.y))));
+  EXPECT_FALSE(AnyNear(failed, roof.x, roof.y, 6, Bluish));
+  const Image fine = renderer.Render(s.def, s.world->Bodies());
+  EXPECT_TRUE(Bluish(fine.At(static_cast<int>(roof.x), static_cast<int>(roof.y))));
+  EXPECT_FALSE(AnyNear(fine, roof.x, roof.y, 6, Vermillion));
+}
+
+TEST(MujocoRenderTest, PerspectiveGoalAreaTintsTheFloorAndAWatchedCircleIsDashed) {
+  PerspectiveScene s;
+  Renderer renderer(s.options);
+  RenderOverlay overlay;
+  TaskMark goal;
+  goal.place = {3, 4.5};
+  goal.has_place = true;
+  goal.area = TaskArea::kGoal;
+  goal.radius = 0.8;
+  goal.color = {0, 114, 178, 255};
+  TaskMark watch = goal;
+  watch.place = {4.5, 4};
+  watch.area = TaskArea::kWatch;
+  watch.radius = 0.6;
+  overlay.tasks = {goal, watch};
+  const Image image = renderer.Render(s.def, s.world->Bodies(), overlay);
+  Keep(image, "perspective_areas");
+  const Image plain = renderer.Render(s.def, s.world->Bodies());
+  // Inside the goal disc, off its centre's mark: the floor tinted blue.
+  const Point3 inside = s.Project(renderer, {3.4, 4.5, 0});
+  const Color tinted = image.At(static_cast<int>(inside.x), static_cast<int>(inside.y));
+  const Color floor = plain.At(static_cast<int>(inside.x), static_cast<int>(inside.y));
+  EXPECT_GT(tinted.b - tinted.r, floor.b - floor.r + 20) << int(tinted.r) << "," << int(tinted.b);
+  // The rim is drawn; the watched circle's inside keeps the floor.
+  const Point3 rim = s.Project(renderer, {3.8, 4.5, 0});
+  EXPECT_TRUE(AnyNear(image, rim.x, rim.y, 2, Bluish));
+  const Point3 watched = s.Project(renderer, {4.5, 4, 0});
+  EXPECT_EQ(image.At(static_cast<int>(watched.x), static_cast<int>(watched.y)).r,
+            plain.At(static_cast<int>(watched.x), static_cast<int>(watched.y)).r);
+}
+
 }  // namespace
 }  // namespace coalesce::sim
