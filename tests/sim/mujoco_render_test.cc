@@ -335,6 +335,17 @@ TEST(MujocoRenderTest, PerspectiveLegendPanelHoldsTheTypeSwatchAndCoversNoBody) 
   }
   EXPECT_GT(blue, 50);
   EXPECT_EQ(red, 0);
+  // Below the legend the panel is bare background: the scene stops at its
+  // edge (drawn into the part left of it).
+  int scene = 0;
+  for (int y = panel.y1 / 2; y < panel.y1; ++y) {
+    for (int x = panel.x0; x < panel.x1; ++x) {
+      const Color c = image.At(x, y);
+      const Color bg = s.options.background;
+      scene += c.r != bg.r || c.g != bg.g || c.b != bg.b;
+    }
+  }
+  EXPECT_EQ(scene, 0);
 }
 
 TEST(MujocoRenderTest, PerspectiveFailedRobotIsGreyWithTheFailureCross) {
