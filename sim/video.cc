@@ -104,8 +104,42 @@ VideoWriter::VideoWriter(const std::string& path, int width, int height, const V
     throw std::runtime_error(path + ": cannot start '" + options.ffmpeg + "': " + std::strerror(rc));
   }
   fd_ = fds[1];
-  if (out_width_ != width_ || out_height_ != height_) {
-    padded_.assign(static_cast<std::size_t>(out_width_) * out_height_ * 3, 0);
+  // A pipe a frame deep (Linux allows up to 1 MiB unprivileged; a failure
+  // leaves the default 64 kB, which only costs waiting).
+  ::fcntl(fd_, F_SETPIPE_SZ, static_cast<int>(static_cast<std::size_t>(out_width_) * out_height_ * 3));
+  writer_ = std::thread(&VideoWriter::WriteQueued, this);
+}
+
+void VideoWriter::WriteQueued() {
+  std::unique_lock<std::mutex> lock(mutex_);
+  for (;;) {
+    changed_.wait(lock, [this] { return stop_ || !queue_.empty(); });
+    if (queue_.empty()) return;  // stopped, and everything written
+    std::vector<std::uint8_t> frame = std::move(queue_.front());
+    queue_.pop_front();
+    lock.unlock();
+    std::string why;
+    const bool ok = WriteAll(fd_, frame.data(), frame.size(), &why);
+    lock.lock();
+    if (!ok && write_error_.empty()) write_error_ = why;
+    if (!ok) queue_.clear();  // ffmpeg is gone: nothing more can be sent
+    spare_.push_back(std::move(frame));
+    changed_.notify_all();
+  }
+}
+
+// Lets the writer finish the queue, then ends it; its error becomes ours.
+void VideoWriter::StopWriter() {
+  if (!writer_.joinable()) return;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    stop_ = true;
+  }
+  changed_.notify_all();
+  writer_.join();
+  if (!write_error_.empty() && !failed_) {
+    error_ = path_ + ": " + write_error_;
+    failed_ = true;
   }
 }
 
@@ -140,33 +174,49 @@ bool VideoWriter::WriteFrame(const Image& frame) {
     failed_ = true;
     return false;
   }
-  const std::uint8_t* data = frame.rgb.data();
-  std::size_t size = frame.rgb.size();
-  if (!padded_.empty()) {
-    const std::size_t in_stride = static_cast<std::size_t>(width_) * 3;
-    const std::size_t out_stride = static_cast<std::size_t>(out_width_) * 3;
-    for (int y = 0; y < out_height_; ++y) {
-      const std::uint8_t* src = frame.rgb.data() + in_stride * std::min(y, height_ - 1);
-      std::uint8_t* dst = padded_.data() + out_stride * y;
-      std::memcpy(dst, src, in_stride);
-      if (out_width_ != width_) std::memcpy(dst + in_stride, src + in_stride - 3, 3);
-    }
-    data = padded_.data();
-    size = padded_.size();
-  }
-  std::string why;
-  if (!WriteAll(fd_, data, size, &why)) {
-    error_ = path_ + ": " + why;
+  std::unique_lock<std::mutex> lock(mutex_);
+  // Back pressure: at most kQueued frames wait for ffmpeg.
+  changed_.wait(lock, [this] { return queue_.size() < kQueued || !write_error_.empty(); });
+  if (!write_error_.empty()) {
+    error_ = path_ + ": " + write_error_;
     failed_ = true;
     return false;
   }
+  std::vector<std::uint8_t> buffer;
+  if (!spare_.empty()) {
+    buffer = std::move(spare_.back());
+    spare_.pop_back();
+  }
+  lock.unlock();
+  CopyPadded(frame, &buffer);
+  lock.lock();
+  queue_.push_back(std::move(buffer));
+  changed_.notify_all();
   ++frames_;
   return true;
+}
+
+// The frame as ffmpeg reads it: padded to even sizes with the edge pixels.
+void VideoWriter::CopyPadded(const Image& frame, std::vector<std::uint8_t>* out) const {
+  if (out_width_ == width_ && out_height_ == height_) {
+    out->assign(frame.rgb.begin(), frame.rgb.end());
+    return;
+  }
+  out->resize(static_cast<std::size_t>(out_width_) * out_height_ * 3);
+  const std::size_t in_stride = static_cast<std::size_t>(width_) * 3;
+  const std::size_t out_stride = static_cast<std::size_t>(out_width_) * 3;
+  for (int y = 0; y < out_height_; ++y) {
+    const std::uint8_t* src = frame.rgb.data() + in_stride * std::min(y, height_ - 1);
+    std::uint8_t* dst = out->data() + out_stride * y;
+    std::memcpy(dst, src, in_stride);
+    if (out_width_ != width_) std::memcpy(dst + in_stride, src + in_stride - 3, 3);
+  }
 }
 
 int VideoWriter::Close() {
   if (closed_) return status_;
   closed_ = true;
+  StopWriter();
   if (fd_ >= 0) ::close(fd_);
   fd_ = -1;
   if (pid_ <= 0) return status_ = -1;

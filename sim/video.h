@@ -4,8 +4,12 @@
 
 #include <sys/types.h>
 
+#include <condition_variable>
 #include <cstdint>
+#include <deque>
+#include <mutex>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "sim/image.h"
@@ -26,6 +30,12 @@ struct VideoOptions {
 // -c:v libx264 -pix_fmt yuv420p -crf CRF -preset PRESET OUT` with its stdin a
 // pipe. yuv420p needs even sizes: an odd width or height is padded by one
 // column or row repeating the edge pixels. Not copyable; the destructor closes.
+//
+// Frames are copied into a queue of kQueued and written into the pipe (made
+// a frame deep) by a thread of the writer's own, so drawing the next frame
+// overlaps ffmpeg's encoding of the last: the caller pays the copy, not
+// the wait for the encoder, unless ffmpeg falls kQueued frames behind.
+// The file is the same as written in the caller's thread.
 class VideoWriter {
  public:
   // Starts ffmpeg for frames of width x height pixels. Throws
@@ -36,9 +46,13 @@ class VideoWriter {
   VideoWriter(const VideoWriter&) = delete;
   VideoWriter& operator=(const VideoWriter&) = delete;
 
-  // Sends one frame; it must be width x height. Returns false (and keeps the
-  // reason in error()) when ffmpeg has gone away or the size is wrong; later
-  // frames are then ignored.
+  // Frames held between WriteFrame and the pipe at most.
+  static constexpr std::size_t kQueued = 4;
+
+  // Queues one frame; it must be width x height. Returns false (and keeps
+  // the reason in error()) when the size is wrong or ffmpeg has gone away
+  // (noticed by the writer thread: up to kQueued frames after it went);
+  // later frames are then ignored.
   bool WriteFrame(const Image& frame);
 
   // Closes the pipe and waits for ffmpeg. Returns ffmpeg's exit status (0:
@@ -69,7 +83,19 @@ class VideoWriter {
   bool closed_ = false;
   int status_ = 0;
   std::string error_;
-  std::vector<std::uint8_t> padded_;
+
+  // The writer thread: takes frames from queue_ in order and writes them
+  // into the pipe; buffers go back to spare_ for reuse.
+  void WriteQueued();
+  void StopWriter();
+  void CopyPadded(const Image& frame, std::vector<std::uint8_t>* out) const;
+  std::thread writer_;
+  std::mutex mutex_;
+  std::condition_variable changed_;
+  std::deque<std::vector<std::uint8_t>> queue_;  // guarded by mutex_
+  std::vector<std::vector<std::uint8_t>> spare_;  // guarded by mutex_
+  bool stop_ = false;                             // guarded by mutex_
+  std::string write_error_;                       // guarded by mutex_; "" while writes succeed
 };
 
 }  // namespace coalesce::sim

@@ -778,5 +778,36 @@ TEST(VideoWriterTest, FailingFfmpegReportsItsStatus) {
   EXPECT_NE(video.error().find("No such file or directory"), std::string::npos) << video.error();
 }
 
+// Frames are handed to a writer thread: WriteFrame returns while ffmpeg has
+// not read a byte yet (a stand-in that reads only once told to), and Close
+// delivers every queued frame.
+TEST(VideoWriterTest, FramesAreQueuedWhileTheEncoderIsBusy) {
+  const fs::path dir = fs::temp_directory_path() / ("coalesce-video-queue-" + std::to_string(getpid()));
+  fs::create_directories(dir);
+  const fs::path go = dir / "go", script = dir / "slow-ffmpeg", got = dir / "bytes";
+  {
+    std::FILE* f = std::fopen(script.c_str(), "w");
+    ASSERT_NE(f, nullptr);
+    std::fprintf(f, "#!/bin/sh\nwhile [ ! -e '%s' ]; do sleep 0.01; done\nwc -c > '%s'\n", go.c_str(), got.c_str());
+    std::fclose(f);
+    fs::permissions(script, fs::perms::owner_all);
+  }
+  VideoOptions options;
+  options.ffmpeg = script.string();
+  VideoWriter video((dir / "out.mp4").string(), 640, 480, options);
+  // The old writer blocked in the first write (a 64 kB pipe nobody reads).
+  for (std::size_t i = 0; i < VideoWriter::kQueued; ++i) ASSERT_TRUE(video.WriteFrame(Image(640, 480)));
+  EXPECT_FALSE(fs::exists(got));
+  std::fclose(std::fopen(go.c_str(), "w"));
+  ASSERT_EQ(video.Close(), 0) << video.error();
+  std::FILE* f = std::fopen(got.c_str(), "r");
+  ASSERT_NE(f, nullptr);
+  long bytes = 0;
+  ASSERT_EQ(std::fscanf(f, "%ld", &bytes), 1);
+  std::fclose(f);
+  EXPECT_EQ(bytes, static_cast<long>(VideoWriter::kQueued) * 640 * 480 * 3);
+  fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace coalesce::sim
