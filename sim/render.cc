@@ -687,10 +687,11 @@ std::string FitText(TextRenderer& tr, const std::string& text, int size, int wid
 void Renderer::DrawLegend(Frame& f) {
   if (!options_.legend) return;
   std::vector<LegendEntry> entries = f.overlay.legend.empty() ? DefaultLegend(f.def, f.overlay) : f.overlay.legend;
-  if (f.camera != nullptr && f.overlay.legend.empty()) {
-    // The perspective view draws no fields and no trails: not in its legend.
+  if (f.camera != nullptr) {
+    // The perspective view draws no fields, lines or trails: not in its legend.
     std::erase_if(entries, [](const LegendEntry& e) {
-      return e.symbol == LegendSymbol::kField || e.symbol == LegendSymbol::kTrail;
+      return e.symbol == LegendSymbol::kField || e.symbol == LegendSymbol::kLine ||
+             e.symbol == LegendSymbol::kTrail;
     });
   }
   const PixelBox panel = LegendPanel();

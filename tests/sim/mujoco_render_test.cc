@@ -346,6 +346,19 @@ TEST(MujocoRenderTest, PerspectiveLegendPanelHoldsTheTypeSwatchAndCoversNoBody) 
     }
   }
   EXPECT_EQ(scene, 0);
+  // A field the view does not draw is not in its legend, even when asked.
+  RenderOverlay overlay;
+  overlay.legend = {{LegendSymbol::kRobot, {0, 114, 178, 255}, "scout"},
+                    {LegendSymbol::kField, FieldColor(FieldKind::kCamera), "camera"}};
+  const Image asked = renderer.Render(s.def, s.world->Bodies(), overlay);
+  int orange = 0;
+  for (int y = panel.y0; y < panel.y1; ++y) {
+    for (int x = panel.x0; x < panel.x1; ++x) {
+      const Color c = asked.At(x, y);
+      orange += c.r > c.b + 80 && c.g > c.b + 40;
+    }
+  }
+  EXPECT_EQ(orange, 0);
 }
 
 TEST(MujocoRenderTest, PerspectiveFailedRobotIsGreyWithTheFailureCross) {
