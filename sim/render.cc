@@ -253,12 +253,13 @@ struct Renderer::Frame {
     return q.z > 0 ? Vec2{q.x, q.y} : Vec2{-1e9, -1e9};
   }
   // The perspective view: the box body `b` covers, its footprint and its
-  // top projected.
+  // top projected; empty when part of it is behind the camera.
   PixelBox ProjectedBounds(const BodyState& b) const {
     std::vector<Vec2> px;
     for (const Vec2& p : ShapeOutlineWorld(b.shape, b.pose, 40)) {
       px.push_back(Px(p));
       px.push_back(Px(p, MujocoRenderer::BodyHeight()));
+      if (px[px.size() - 2].x < -1e8 || px.back().x < -1e8) return {};
     }
     return BoundsOf(px);
   }
@@ -748,6 +749,7 @@ void Renderer::PlaceLabels(Frame& f) {
     const int r_px = static_cast<int>(std::lround(std::max(half.x, half.y) * f.view.scale));
     const TextMetrics m = text_->Measure(b.id, options_.id_font_px);
     const PixelBox anchor = f.camera != nullptr ? f.ProjectedBounds(b) : BoxAround(f.Px({b.pose.x, b.pose.y}), r_px);
+    if (anchor.Width() <= 0) continue;  // behind the perspective camera
     add(layout.Place(anchor, m.width, m.Height()), b.id, kInk, options_.id_font_px, false);
   }
 }

@@ -5,9 +5,11 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <set>
 #include <string>
+#include <vector>
 
 #include "sim/image.h"
 #include "sim/render.h"
@@ -806,6 +808,48 @@ TEST(VideoWriterTest, FramesAreQueuedWhileTheEncoderIsBusy) {
   ASSERT_EQ(std::fscanf(f, "%ld", &bytes), 1);
   std::fclose(f);
   EXPECT_EQ(bytes, static_cast<long>(VideoWriter::kQueued) * 640 * 480 * 3);
+  fs::remove_all(dir);
+}
+
+// The frame rate and the x264 preset reach ffmpeg's command line (a
+// stand-in that writes its arguments, one a line).
+TEST(VideoWriterTest, FrameRateAndPresetReachTheEncoder) {
+  const fs::path dir = fs::temp_directory_path() / ("coalesce-video-args-" + std::to_string(getpid()));
+  fs::create_directories(dir);
+  const fs::path script = dir / "args-ffmpeg", got = dir / "args";
+  {
+    std::FILE* f = std::fopen(script.c_str(), "w");
+    ASSERT_NE(f, nullptr);
+    std::fprintf(f, "#!/bin/sh\nprintf '%%s\\n' \"$@\" > '%s'\ncat > /dev/null\n", got.c_str());
+    std::fclose(f);
+    fs::permissions(script, fs::perms::owner_all);
+  }
+  VideoOptions options;
+  options.ffmpeg = script.string();
+  options.fps = 12.5;
+  options.preset = "veryfast";
+  options.crf = 30;
+  VideoWriter video((dir / "out.mp4").string(), 64, 48, options);
+  ASSERT_TRUE(video.WriteFrame(Image(64, 48)));
+  ASSERT_EQ(video.Close(), 0) << video.error();
+  std::vector<std::string> args;
+  {
+    std::FILE* f = std::fopen(got.c_str(), "r");
+    ASSERT_NE(f, nullptr);
+    char line[256];
+    while (std::fgets(line, sizeof line, f)) args.emplace_back(line, std::strcspn(line, "\n"));
+    std::fclose(f);
+  }
+  const auto after = [&](const std::string& flag) {
+    for (std::size_t i = 0; i + 1 < args.size(); ++i) {
+      if (args[i] == flag) return args[i + 1];
+    }
+    return std::string("(missing)");
+  };
+  EXPECT_EQ(after("-r"), "12.5");
+  EXPECT_EQ(after("-preset"), "veryfast");
+  EXPECT_EQ(after("-crf"), "30");
+  EXPECT_EQ(after("-s"), "64x48");
   fs::remove_all(dir);
 }
 
