@@ -16,6 +16,7 @@ add_library(coalesce_behaviors STATIC
   local_planner.cc
   grid_planner.cc
   navigate.cc
+  localization_filter.cc
   find_entity.cc
   live_visibility.cc
   comm_channel.cc
@@ -23,6 +24,7 @@ add_library(coalesce_behaviors STATIC
   task_jams.cc
   jam_monitor.cc
 )
-target_link_libraries(coalesce_behaviors PUBLIC coalesce_sim coalesce_allocation)
+# Eigen: the localization filter's fixed-size matrices (its header is public).
+target_link_libraries(coalesce_behaviors PUBLIC coalesce_sim coalesce_allocation Eigen3::Eigen)
 add_library(coalesce::behaviors ALIAS coalesce_behaviors)
 add_subdirectory(live)

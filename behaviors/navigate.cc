@@ -11,10 +11,12 @@
 namespace coalesce::behaviors {
 namespace {
 
-// Blend weights of a new fix against the dead-reckoned prediction: a light
-// complementary filter that smooths gps and fiducial noise.
+// Blend weight of a gps fix against the dead-reckoned prediction: a light
+// complementary filter that smooths gps noise. Its estimate's variance in
+// steady state is kGpsBlend / (2 - kGpsBlend) of the gps's (an exponential
+// smoother over white noise), the covariance a gps member broadcasts.
 constexpr double kGpsBlend = 0.4;
-constexpr double kFiducialBlend = 0.5;
+constexpr double kGpsVarianceFactor = kGpsBlend / (2.0 - kGpsBlend);
 // A localizer's pose older than this [s] is not used for a fix.
 constexpr double kMaxPoseAge = 0.5;
 // A pose whose own last fix is older than this [s] is too stale to localize
@@ -80,24 +82,67 @@ std::string Format(const char* fmt, double value) {
   return buf;
 }
 
-}  // namespace
-
-sim::Pose2 PoseFromFiducial(const sim::Pose2& seen_pose, const sim::FiducialDetection& detection,
-                            const sim::Pose2& mount) {
-  const double sensor_theta = sim::WrapAngle(seen_pose.theta - detection.heading);
-  const double ray = sensor_theta + detection.bearing;
-  const sim::Vec2 sensor{seen_pose.x - detection.range * std::cos(ray),
-                         seen_pose.y - detection.range * std::sin(ray)};
-  const double theta = sim::WrapAngle(sensor_theta - mount.theta);
-  const double c = std::cos(theta), s = std::sin(theta);
-  return {sensor.x - (c * mount.x - s * mount.y), sensor.y - (s * mount.x + c * mount.y), theta};
+// A device attribute, or `fallback` for a definition built in code without
+// its defaults resolved.
+double AttrOr(const sim::DeviceDef& d, const char* key, double fallback) {
+  const auto it = d.attributes.find(key);
+  return it == d.attributes.end() ? fallback : it->second;
 }
+
+// The localization filter's noise from the member's own devices
+// (worlds/README.md's attributes): the first odometry and fiducial device.
+LocalizationFilter FilterFor(const sim::RobotTypeDef* type) {
+  OdometryNoise odometry;
+  FiducialNoise fiducial;
+  bool have_odometry = false, have_fiducial = false;
+  for (const sim::DeviceDef& d : type != nullptr ? type->devices : std::vector<sim::DeviceDef>{}) {
+    const sim::DeviceKind kind = sim::ParseDeviceKind(d.kind);
+    if (kind == sim::DeviceKind::kOdometry && !have_odometry) {
+      odometry = {AttrOr(d, "noise_v", odometry.v), AttrOr(d, "noise_w", odometry.w)};
+      have_odometry = true;
+    } else if (kind == sim::DeviceKind::kFiducial && !have_fiducial) {
+      fiducial = {AttrOr(d, "noise_range", fiducial.range), AttrOr(d, "noise_bearing", fiducial.bearing),
+                  AttrOr(d, "noise_heading", fiducial.heading)};
+      have_fiducial = true;
+    }
+  }
+  return LocalizationFilter(odometry, fiducial);
+}
+
+// What a gps member broadcasts as its estimate's covariance: the blend's
+// steady state over the gps's noise (noise_xy, noise_theta).
+Matrix3 GpsCovariance(const sim::RobotTypeDef* type) {
+  double xy = 0.05, theta = 0.02;
+  for (const sim::DeviceDef& d : type != nullptr ? type->devices : std::vector<sim::DeviceDef>{}) {
+    if (sim::ParseDeviceKind(d.kind) != sim::DeviceKind::kGps) continue;
+    xy = AttrOr(d, "noise_xy", xy);
+    theta = AttrOr(d, "noise_theta", theta);
+    break;
+  }
+  return kGpsVarianceFactor * Vector3(xy * xy, xy * xy, theta * theta).asDiagonal().toDenseMatrix();
+}
+
+// The covariance of a teammate's pose moved forward by dt [s] at (v, w): its
+// broadcast covariance grown as the filter's prediction would (P2-P3), the
+// teammate's odometry noise taken as the observer's own.
+Matrix3 ExtrapolatedCovariance(const sim::Pose2& pose, const Matrix3& covariance, double v, double w,
+                               double dt, const OdometryNoise& noise) {
+  if (!(dt > 0)) return covariance;
+  LocalizationFilter f(noise, FiducialNoise{});
+  f.Reset(pose, covariance);
+  f.Predict({v * dt, 0, w * dt}, dt);
+  return f.Covariance();
+}
+
+}  // namespace
 
 const std::vector<NumberParam>& NavigateParams() {
   constexpr double kTiny = 1e-9, kInf = std::numeric_limits<double>::infinity();
   static const std::vector<NumberParam> params = {
       {.name = "lost_timeout", .default_value = 10, .min = kTiny, .max = kInf,
-       .help = "a follower may go this long without a fix", .unit = "s"},
+       .help = "a follower may go this long without its first fix", .unit = "s"},
+      {.name = "lost_trace", .default_value = 0.0625, .min = kTiny, .max = kInf,
+       .help = "a follower whose position covariance trace passes this is lost", .unit = "m^2"},
       {.name = "spacing", .default_value = 1.2, .min = kTiny, .max = kInf,
        .help = "between line slots behind the goal (the judge measures the slots with it)", .unit = "m"},
       {.name = "speed", .default_value = 0.5, .min = kTiny, .max = kInf, .help = "cruise speed",
@@ -113,6 +158,7 @@ void NavigateBehavior::Start(double time, const TaskSpec& task, const std::vecto
   task_ = task;
   start_time_ = time;
   lost_timeout_ = TaskNumber(task, NavigateParams(), "lost_timeout");
+  lost_trace_ = TaskNumber(task, NavigateParams(), "lost_trace");
   spacing_ = TaskNumber(task, NavigateParams(), "spacing");
   speed_ = TaskNumber(task, NavigateParams(), "speed");
   replan_after_ = TaskNumber(task, NavigateParams(), "replan_after");
@@ -126,6 +172,8 @@ void NavigateBehavior::Start(double time, const TaskSpec& task, const std::vecto
     m.member = members[i];
     m.fiducial_id = members[i].fiducial_id >= 0 ? members[i].fiducial_id : members[i].robot + 1;
     m.limits = LimitsOf(members[i].type, speed_);
+    m.filter = FilterFor(members[i].type);
+    m.gps_covariance = GpsCovariance(members[i].type);
     if (members[i].type != nullptr) {
       for (const sim::DeviceDef& d : members[i].type->devices) {
         if (sim::ParseDeviceKind(d.kind) == sim::DeviceKind::kGps) m.gps = true;
@@ -152,6 +200,14 @@ bool NavigateBehavior::PoseEstimate(int member, sim::Pose2* pose, double* stamp)
     return false;
   *pose = members_[member].est;
   if (stamp != nullptr) *stamp = members_[member].estimate_time;
+  return true;
+}
+
+bool NavigateBehavior::Filtered(int member, Matrix3* covariance) const {
+  if (member < 0 || member >= static_cast<int>(members_.size())) return false;
+  const MemberState& m = members_[member];
+  if (!m.has_pose || m.leader_now || !m.filter.Initialized()) return false;
+  if (covariance != nullptr) *covariance = m.filter.Covariance();
   return true;
 }
 
@@ -245,7 +301,12 @@ void NavigateBehavior::UpdateOdometry(MemberState& m, const sim::RobotReadings& 
       m.w = delta.theta / dt;
     }
     if (m.has_pose) {
-      m.est = Compose(m.est, delta);
+      if (m.filter.Initialized()) {
+        m.filter.Predict(delta, dt);  // P1-P3
+        m.est = m.filter.Pose();
+      } else {
+        m.est = Compose(m.est, delta);
+      }
       m.estimate_time = od->stamp;
       m.updated = true;
     }
@@ -266,6 +327,7 @@ void NavigateBehavior::UpdateGps(MemberState& m, const sim::RobotReadings& r) {
   m.depth = 0;
   m.localizer = -1;
   m.updated = true;
+  m.filter.Clear();  // gps leads; the filter starts again if it dies
 }
 
 NavigateBehavior::PoseMessage NavigateBehavior::LatestPose(const Channel& channel, int robot,
@@ -282,6 +344,10 @@ NavigateBehavior::PoseMessage NavigateBehavior::LatestPose(const Channel& channe
     p.fix_time = it->values[6];
     p.arrived = it->values[7] != 0;
     p.estimate_time = it->values[8];
+    if (it->values.size() >= 15) {
+      const std::vector<double>& c = it->values;
+      p.covariance << c[9], c[10], c[11], c[10], c[12], c[13], c[11], c[13], c[14];
+    }
   }
   return p;
 }
@@ -335,14 +401,8 @@ NavigateBehavior::FixResult NavigateBehavior::TryFiducialFix(double time, int i,
   // A teammate that will post a fresher pose later in this step is waited
   // for, so a chain resolves front to back within one step.
   if (!final_pass && members_[best].fid_pending && best_pose.time < time) return FixResult::kDefer;
-  const sim::Pose2 seen = Extrapolate(best_pose.pose, best_pose.arrived ? 0 : best_pose.v,
-                                      best_pose.arrived ? 0 : best_pose.w,
-                                      fid->stamp - best_pose.estimate_time);
   const sim::Pose2 mount = fid->def != nullptr ? fid->def->mount : sim::Pose2{};
-  const sim::Pose2 measured = PoseFromFiducial(seen, *best_detection, mount);
-  // The odometry prediction may lag the fiducial stamp slightly; the blend
-  // absorbs it.
-  m.est = m.has_pose ? Blend(m.est, measured, kFiducialBlend) : measured;
+  FilterFix(m, *best_detection, mount, best_pose, fid->stamp);
   if (m.localizer != best) m.trail.clear();
   m.has_pose = true;
   m.estimate_time = fid->stamp;
@@ -366,14 +426,40 @@ NavigateBehavior::FixResult NavigateBehavior::TryFiducialFix(double time, int i,
   return FixResult::kFixed;
 }
 
+// One fiducial detection of a teammate into the member's filter: the
+// teammate's broadcast pose and covariance moved forward to the detection's
+// stamp, then U1-U5 (or the first fix).
+void NavigateBehavior::FilterFix(MemberState& m, const sim::FiducialDetection& detection,
+                                 const sim::Pose2& mount, const PoseMessage& seen_pose, double stamp) {
+  const double v = seen_pose.arrived ? 0 : seen_pose.v, w = seen_pose.arrived ? 0 : seen_pose.w;
+  const double dt = stamp - seen_pose.estimate_time;
+  const sim::Pose2 seen = Extrapolate(seen_pose.pose, v, w, dt);
+  const Matrix3 seen_covariance =
+      ExtrapolatedCovariance(seen_pose.pose, seen_pose.covariance, v, w, dt, m.filter.Odometry());
+  // A member that had a pose (its gps just died) carries it into the filter
+  // with the covariance it broadcast; one without starts from the detection.
+  // The odometry prediction may lag the fiducial stamp slightly: the
+  // filter's slip terms absorb it.
+  if (!m.filter.Initialized() && m.has_pose) m.filter.Reset(m.est, m.gps_covariance);
+  if (m.filter.Initialized()) {
+    m.filter.Update(detection, mount, seen, seen_covariance);
+  } else {
+    m.filter.Initialize(detection, mount, seen, seen_covariance);
+  }
+  m.est = m.filter.Pose();
+  m.fix_trace = m.filter.PositionTrace();
+}
+
 void NavigateBehavior::PostPose(double time, MemberState& m, Channel& channel) {
   if (!m.has_pose || m.posted) return;
   Message msg;
   msg.from = m.member.robot;
   msg.time = time;
   msg.topic = "pose";
+  const Matrix3& c = m.filter.Initialized() ? m.filter.Covariance() : m.gps_covariance;
   msg.values = {m.est.x, m.est.y, m.est.theta, m.arrived ? 0.0 : m.v, m.arrived ? 0.0 : m.w,
-                static_cast<double>(m.depth), m.fix_time, m.arrived ? 1.0 : 0.0, m.estimate_time};
+                static_cast<double>(m.depth), m.fix_time, m.arrived ? 1.0 : 0.0, m.estimate_time,
+                c(0, 0), c(0, 1), c(0, 2), c(1, 1), c(1, 2), c(2, 2)};
   channel.Post(msg);
   m.posted = true;
 }
@@ -583,6 +669,25 @@ WheelCommand NavigateBehavior::Command(double time, MemberState& m, const sim::R
   return SteerCommand(choice, distance, lim);
 }
 
+// Why a member without gps is lost, after its id; empty while it is not. A
+// member that never localized is lost after lost_timeout; one with an
+// estimate when the position uncertainty it gained since its last fix
+// passes lost_trace (a gps member whose gps died counts from the covariance
+// it broadcast).
+std::string NavigateBehavior::LostReason(double time, const MemberState& m) const {
+  if (!m.has_pose) {
+    const double since = time - start_time_;
+    if (since <= lost_timeout_) return "";
+    return " has not localized through a teammate for " + Format("%.1f", since) + " s";
+  }
+  if (!m.filter.Initialized()) return "";
+  const double gained = m.filter.PositionTrace() - m.fix_trace;
+  if (gained <= lost_trace_) return "";
+  return "'s position uncertainty grew by " + Format("%.4f", gained) + " m^2 (covariance trace) in " +
+         Format("%.1f", time - m.fix_time) + " s without a fix, past " + Format("%.4f", lost_trace_) +
+         " m^2";
+}
+
 std::vector<WheelCommand> NavigateBehavior::Step(double time,
                                                  const std::vector<const sim::RobotReadings*>& readings,
                                                  Channel& channel) {
@@ -605,6 +710,12 @@ std::vector<WheelCommand> NavigateBehavior::Step(double time,
     const sim::DeviceReading* gps = m.gps ? readings[i]->FirstOf(sim::DeviceKind::kGps) : nullptr;
     m.leader_now = gps != nullptr && gps->enabled && gps->valid;
     if (m.leader_now) UpdateGps(m, *readings[i]);
+    // A gps that died leaves its last estimate to the filter, with the
+    // covariance the member broadcast, so its uncertainty grows from there.
+    if (!m.leader_now && m.has_pose && !m.filter.Initialized()) {
+      m.filter.Reset(m.est, m.gps_covariance);
+      m.fix_trace = m.filter.PositionTrace();
+    }
     if (m.updated && m.leader_now) PostPose(time, m, channel);
     const sim::DeviceReading* fid = readings[i]->FirstOf(sim::DeviceKind::kFiducial);
     if (!m.leader_now && fid != nullptr && fid->valid && fid->stamp > m.fid_stamp) {
@@ -673,11 +784,9 @@ std::vector<WheelCommand> NavigateBehavior::Step(double time,
   }
   for (const MemberState& m : members_) {
     if (m.leader_now || m.arrived) continue;
-    const double since = std::max(m.fix_time, start_time_);
-    if (time - since > lost_timeout_) {
+    if (const std::string lost = LostReason(time, m); !lost.empty()) {
       status_.state = BehaviorState::kFailed;
-      status_.reason = "lost localizer: " + m.member.id + " has not localized through a teammate for " +
-                       Format("%.1f", time - since) + " s";
+      status_.reason = "lost localizer: " + m.member.id + lost;
       return std::vector<WheelCommand>(n);
     }
   }

@@ -6,8 +6,12 @@
 // global pose arrives over the channel (topic "pose"), the relative pose
 // comes from the fiducial detection of the teammate's body. The teammate may
 // itself be localized that way, so a line of followers localizes leader ->
-// follower 1 -> follower 2 -> ... Between fixes every member dead-reckons on
-// odometry. Followers keep their localizer in the fiducial's field of view
+// follower 1 -> follower 2 -> ... A follower's estimate is an extended Kalman
+// filter (behaviors/localization_filter.h): predicted from its odometry's
+// increments, updated from each fiducial detection of its localizer combined
+// with the localizer's broadcast pose and covariance. A gps member keeps its
+// light blend of gps fixes and odometry and broadcasts that blend's
+// steady-state covariance. Followers keep their localizer in the fiducial's field of view
 // and within its range (turning toward it first, closing up on it); a
 // localizer waits while a follower tracking it falls behind or reacquires it.
 //
@@ -19,7 +23,16 @@
 //                          least as many entries as there are members);
 //   time_limit             s; 0: none;
 //   numbers (declared with ranges in NavigateParams(), `coalesce list tasks`):
-//   numbers["lost_timeout"]  s a follower may go without a fix [10];
+//   numbers["lost_timeout"]  s a follower may go without its first fix [10]
+//                            (and a tracker's report is heard this long);
+//   numbers["lost_trace"]    m^2: a follower whose position covariance
+//                            trace (sigma_x^2 + sigma_y^2) grew this much
+//                            since its last fix is lost [0.0625: twice the
+//                            RMS radial error dead reckoning added is then
+//                            0.5 m, the slot tolerance of the line
+//                            scenarios]. What a fix leaves (a long chain's
+//                            inherited uncertainty) is not being lost: the
+//                            follower still sees the robot it follows;
 //   numbers["spacing"]       m between line slots [1.2];
 //   numbers["speed"]         m/s cruise speed [0.5];
 //   numbers["replan_after"]  s without getting 0.25 m nearer the goal along
@@ -39,7 +52,9 @@
 //
 // Messages posted (Message::values):
 //   "pose"   x, y, theta [m, rad, world], v [m/s], w [rad/s], depth (0 gps, k
-//            k-th in a chain), fix_time [s], arrived (0/1), estimate_time [s]
+//            k-th in a chain), fix_time [s], arrived (0/1), estimate_time [s],
+//            then the estimate's covariance (xx, xy, xt, yy, yt, tt) [m^2,
+//            m rad, rad^2]; a pose without those six counts as exact
 //   "track"  localizer robot, range [m], bearing [rad, body frame], sensor range
 //            [m], half field of view [rad], arrived (0/1)
 #ifndef COALESCE_BEHAVIORS_NAVIGATE_H_
@@ -53,18 +68,13 @@
 
 #include "behaviors/grid_planner.h"
 #include "behaviors/local_planner.h"
+#include "behaviors/localization_filter.h"
 #include "behaviors/task_behavior.h"
 
 namespace coalesce::behaviors {
 
-// The global pose of the observer's body from a fiducial detection of a body
-// whose global pose is `seen_pose`: the detection gives range, bearing and
-// relative heading in the sensor frame, and `mount` is the sensor's pose in
-// the observer's body frame. theta_s = theta_seen - heading, sensor origin =
-// seen position - range * (cos, sin)(theta_s + bearing), then the mount is
-// undone.
-sim::Pose2 PoseFromFiducial(const sim::Pose2& seen_pose, const sim::FiducialDetection& detection,
-                            const sim::Pose2& mount);
+// PoseFromFiducial (a pose from one fiducial detection) lives with the
+// filter, behaviors/localization_filter.h.
 
 // The numeric parameters of navigate tasks (TaskSpec::numbers) with their
 // defaults and ranges: the type's declaration (task_registry.cc), which the
@@ -82,6 +92,10 @@ class NavigateBehavior final : public TaskBehavior {
   // `stamp` [s], if given, gets the simulated time the estimate is for (its
   // last odometry, gps or fiducial update). For tests and the recorder.
   bool PoseEstimate(int member, sim::Pose2* pose, double* stamp = nullptr) const;
+  // Whether the member's estimate comes from the localization filter now (it
+  // localizes through a teammate, not by gps) and, if so, its covariance
+  // (x, y, theta). For the task manager's error statistics and tests.
+  bool Filtered(int member, Matrix3* covariance = nullptr) const;
   // The member index a follower last localized through, -1 if none.
   int Localizer(int member) const;
   // How often the member planned its path to the goal over the static map
@@ -98,6 +112,7 @@ class NavigateBehavior final : public TaskBehavior {
     double fix_time = 0;
     bool arrived = false;
     double estimate_time = 0;
+    Matrix3 covariance = Matrix3::Zero();
   };
   struct Tracker {
     double time = -1e18;
@@ -115,6 +130,10 @@ class NavigateBehavior final : public TaskBehavior {
     bool has_pose = false;
     sim::Pose2 est;
     double estimate_time = 0;
+    // Without gps: the filter holds the estimate (est mirrors its pose).
+    LocalizationFilter filter;
+    Matrix3 gps_covariance = Matrix3::Zero();  // what a gps member broadcasts
+    double fix_trace = 0;  // m^2, the filter's position trace after its last fix
     double fix_time = -1e18;   // s, last gps or fiducial fix
     int depth = 0;
     bool odom_started = false;
@@ -154,6 +173,9 @@ class NavigateBehavior final : public TaskBehavior {
   FixResult TryFiducialFix(double time, int i, const sim::RobotReadings& r, Channel& channel,
                            bool final_pass);
   void PostPose(double time, MemberState& m, Channel& channel);
+  void FilterFix(MemberState& m, const sim::FiducialDetection& detection, const sim::Pose2& mount,
+                 const PoseMessage& seen_pose, double stamp);
+  std::string LostReason(double time, const MemberState& m) const;
   void ReadTracks(double time, MemberState& m, Channel& channel);
   void AssignGoals();
   bool MustWait(double time, const MemberState& m) const;
@@ -165,6 +187,7 @@ class NavigateBehavior final : public TaskBehavior {
   TaskSpec task_;
   double start_time_ = 0;
   double lost_timeout_ = 10;
+  double lost_trace_ = 0.0625;
   double spacing_ = 1.2;
   double speed_ = 0.5;
   double replan_after_ = 3;

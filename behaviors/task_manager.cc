@@ -353,6 +353,7 @@ void TaskManager::Step(double time, const std::vector<sim::BodyState>& bodies,
     const std::size_t posted = it->channel->Posted();
     const std::vector<WheelCommand> cmds = it->behavior->Step(time, readings, *it->channel);
     records_[it->task].messages += static_cast<int>(it->channel->Posted() - posted);
+    SampleLocalization(*it, bodies, robot_body);
     for (size_t i = 0; i < it->members.size() && i < cmds.size(); ++i) {
       commands_[it->members[i].robot] = cmds[i];
     }

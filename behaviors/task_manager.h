@@ -56,6 +56,19 @@ struct TaskEvent {
   std::map<std::string, std::string> texts;  // method, reason, ...
 };
 
+// Cooperative localization in a navigate coalition: one member's filtered
+// pose estimate (behaviors/localization_filter.h) held against its true pose
+// at every step it localized through a teammate (summary.json
+// tasks[].localization).
+struct LocalizationError {
+  std::string robot;
+  int samples = 0;           // steps sampled
+  double sum_squares = 0;    // m^2, of the position error
+  double max_error = 0;      // m
+  double final_trace = 0;    // m^2, sigma_x^2 + sigma_y^2 at the last sample
+  double RmsError() const;   // m
+};
+
 // What happened to one task, for summary.json and expectations.
 struct TaskRecord {
   std::string id;
@@ -80,6 +93,7 @@ struct TaskRecord {
   std::string enables;                       // a plan step: the task it is a precondition of
   std::string waiting_on;                    // the precondition (TaskSpec::after) it last waited on
   int messages = 0;                          // posted on its coalition channels, every coalition it had
+  std::vector<LocalizationError> localization;  // navigate: per filtered member, first sampled first
   // With TaskManagerOptions::reference_optimal, of the last round that
   // offered it: the method's and `optimal`'s total value on that round's
   // problem; -1 when not computed, and optimal_note says why.
@@ -222,6 +236,12 @@ class TaskManager {
   void WatchJams(double time, const std::vector<sim::BodyState>& bodies,
                  const std::vector<int>& robot_body, const sim::RobotSensors& sensors);
   void EmitJam(const JamRecord& jam, const std::string& type);
+  // task_manager_plan.cc: a navigate coalition's filtered estimates against
+  // the true poses, into its record's `localization` and its measured
+  // localization_rms_error, localization_max_error and
+  // localization_final_trace (the worst member's).
+  void SampleLocalization(const Running& run, const std::vector<sim::BodyState>& bodies,
+                          const std::vector<int>& robot_body);
   // task_manager_plan.cc: the live pieces IQ-ASyMTRe needs.
   // The round's visibility query, from the sensors' models and the world now.
   // `snapshot` is the round's problem (its robots' devices after faults).

@@ -192,6 +192,44 @@ bool TaskManager::PreconditionsMet(double time, int task) {
   return true;
 }
 
+double LocalizationError::RmsError() const {
+  return samples > 0 ? std::sqrt(sum_squares / samples) : 0.0;
+}
+
+void TaskManager::SampleLocalization(const Running& run, const std::vector<sim::BodyState>& bodies,
+                                     const std::vector<int>& robot_body) {
+  const auto* nav = dynamic_cast<const NavigateBehavior*>(run.behavior.get());
+  if (nav == nullptr) return;
+  TaskRecord& rec = records_[run.task];
+  bool sampled = false;
+  for (int i = 0; i < static_cast<int>(run.members.size()); ++i) {
+    Matrix3 covariance;
+    sim::Pose2 est;
+    if (!nav->Filtered(i, &covariance) || !nav->PoseEstimate(i, &est)) continue;
+    const sim::Pose2& truth = bodies[robot_body[run.members[i].robot]].pose;
+    const double error = std::hypot(est.x - truth.x, est.y - truth.y);
+    const std::string& id = def_.robots[run.members[i].robot].id;
+    auto e = std::find_if(rec.localization.begin(), rec.localization.end(),
+                          [&](const LocalizationError& l) { return l.robot == id; });
+    if (e == rec.localization.end()) e = rec.localization.insert(rec.localization.end(), {.robot = id});
+    ++e->samples;
+    e->sum_squares += error * error;
+    e->max_error = std::max(e->max_error, error);
+    e->final_trace = covariance(0, 0) + covariance(1, 1);
+    sampled = true;
+  }
+  if (!sampled) return;
+  double rms = 0, worst = 0, trace = 0;
+  for (const LocalizationError& l : rec.localization) {
+    rms = std::max(rms, l.RmsError());
+    worst = std::max(worst, l.max_error);
+    trace = std::max(trace, l.final_trace);
+  }
+  rec.measured["localization_rms_error"] = rms;
+  rec.measured["localization_max_error"] = worst;
+  rec.measured["localization_final_trace"] = trace;
+}
+
 std::vector<std::pair<int, int>> TaskManager::LocalizationLinks() const {
   std::vector<std::pair<int, int>> links;
   for (const Running& run : running_) {

@@ -91,6 +91,8 @@ coalesce_test(iq_asymtre_files_tests SOURCES allocation/iq_asymtre_files_test.cc
 target_compile_definitions(iq_asymtre_files_tests PRIVATE COALESCE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 coalesce_test(behaviors_nav_tests SOURCES behaviors/navigate_test.cc behaviors/find_entity_test.cc
   behaviors/jam_live_test.cc LIBS coalesce_live)
+coalesce_test(behaviors_localization_filter_tests SOURCES behaviors/localization_filter_test.cc
+  LIBS coalesce_behaviors)
 coalesce_test(behaviors_fault_tests SOURCES behaviors/faults_test.cc LIBS coalesce_live)
 coalesce_test(cli_faults_tests SOURCES cli/faults_run_test.cc LIBS coalesce_cli)
 coalesce_test(cli_box_push_roles_tests SOURCES cli/box_push_roles_test.cc LIBS coalesce_cli)

@@ -41,7 +41,7 @@ std::string OnboardName(const std::string& robot, const std::string& device, dou
 sim::JsonValue TaskRecordJson(const behaviors::TaskRecord& t) {
   sim::JsonValue measured = sim::JsonValue::Object();
   for (const auto& [k, v] : t.measured) measured.Set(k, v);
-  return sim::JsonValue::Object({{"id", t.id},
+  sim::JsonValue entry = sim::JsonValue::Object({{"id", t.id},
                                  {"type", t.type},
                                  {"outcome", behaviors::TaskOutcome(t)},
                                  {"coalition", StringList(t.coalition)},
@@ -62,6 +62,20 @@ sim::JsonValue TaskRecordJson(const behaviors::TaskRecord& t) {
                                  {"round_optimal", t.round_optimal},
                                  {"optimal_note", t.optimal_note},
                                  {"failed_members", StringList(t.failed_members)}});  // faults: found faulty
+  // Only a task with members localized through a teammate has the section,
+  // so every other summary reads as before.
+  if (!t.localization.empty()) {
+    sim::JsonValue list = sim::JsonValue::Array();
+    for (const behaviors::LocalizationError& l : t.localization) {
+      list.Push(sim::JsonValue::Object({{"robot", l.robot},
+                                        {"samples", l.samples},
+                                        {"rms_error", l.RmsError()},
+                                        {"max_error", l.max_error},
+                                        {"final_trace", l.final_trace}}));
+    }
+    entry.Set("localization", std::move(list));
+  }
+  return entry;
 }
 
 RunOutput::RunOutput(const Run& run, OutputOptions options)

@@ -170,6 +170,74 @@ TEST(NavigateTest, LeaderAndFollowerWithoutGpsBothReachTheirGoals) {
   EXPECT_LT(worst_error, 0.2);
 }
 
+TEST(NavigateTest, TheFollowersFilterIsConsistentWithItsError) {
+  // The filter's covariance must describe the follower's real error: the
+  // squared position error, normalised by the covariance trace, averages
+  // near 1 (well under the 9 of a 3-sigma miss) over the run, and the trace
+  // stays far under the lost bound while the leader is in view.
+  sim::WorldDef def = Arena(10, 6);
+  def.robots.push_back(Robot("lead", "leader", {2.0, 2.0, 0.0}));
+  def.robots.push_back(Robot("foll", "follower", {1.0, 3.2, 0.0}));
+  TaskSpec task;
+  task.type = "navigate";
+  task.posts = {{8.0, 2.0}, {6.8, 3.2}};
+  task.goal_radius = 0.3;
+  task.time_limit = 40;
+  NavigateBehavior nav;
+  double normalised = 0, worst_trace = 0;
+  int samples = 0;
+  const auto result = RunTask(def, 3, nav, task, {0, 1}, 45, [&](const sim::World& w, const sim::SensorSystem&) {
+    Matrix3 p;
+    sim::Pose2 est;
+    if (!nav.Filtered(1, &p) || !nav.PoseEstimate(1, &est)) return;
+    EXPECT_FALSE(nav.Filtered(0));  // the leader has gps
+    const sim::Pose2 truth = w.Bodies()[w.RobotBody(1)].pose;
+    const double e2 = std::pow(est.x - truth.x, 2) + std::pow(est.y - truth.y, 2);
+    normalised += e2 / (p(0, 0) + p(1, 1));
+    worst_trace = std::max(worst_trace, p(0, 0) + p(1, 1));
+    ++samples;
+  });
+  ASSERT_EQ(result.status.state, BehaviorState::kDone) << result.status.reason;
+  ASSERT_GT(samples, 100);
+  EXPECT_LT(normalised / samples, 3.0);
+  EXPECT_GT(normalised / samples, 0.05);  // nor wildly pessimistic
+  EXPECT_LT(worst_trace, 0.01);
+}
+
+TEST(NavigateTest, AFollowerIsLostWhenItsCovarianceGrowsPastTheBoundWithoutAFix) {
+  // The occlusion run below with a bound the dead reckoning behind the
+  // pillar passes within a few steps: the follower fails on its covariance
+  // (seconds before lost_timeout could have applied) and names it; in view
+  // of its leader it never does, whatever the bound, since each fix resets
+  // what it gained.
+  sim::WorldDef def = Arena(10, 6);
+  sim::ObstacleDef pillar;
+  pillar.id = "pillar";
+  pillar.shape.kind = sim::ShapeKind::kCircle;
+  pillar.shape.radius = 0.25;
+  pillar.pose = {4.6, 2.6, 0};
+  def.obstacles.push_back(pillar);
+  def.robots.push_back(Robot("lead", "leader", {2.0, 2.0, 0.0}));
+  def.robots.push_back(Robot("foll", "follower", {1.0, 3.2, 0.0}));
+  TaskSpec task;
+  task.type = "navigate";
+  task.posts = {{8.0, 2.0}, {6.8, 3.2}};
+  task.goal_radius = 0.3;
+  task.time_limit = 40;
+  task.numbers["lost_trace"] = 2e-4;
+  NavigateBehavior nav;
+  double last_seen = -1;
+  const auto result = RunTask(def, 2, nav, task, {0, 1}, 45, [&](const sim::World& w, const sim::SensorSystem& s) {
+    for (const sim::FiducialDetection& d : s.Readings(1).FirstOf(sim::DeviceKind::kFiducial)->fiducial.detections)
+      if (d.fiducial_id == 1) last_seen = w.Time();
+  });
+  ASSERT_EQ(result.status.state, BehaviorState::kFailed);
+  EXPECT_NE(result.status.reason.find("lost localizer: foll's position uncertainty grew"), std::string::npos)
+      << result.status.reason;
+  EXPECT_GT(last_seen, 0.0);
+  EXPECT_LT(result.end_time - last_seen, 5.0);  // well inside the 10 s lost_timeout
+}
+
 TEST(NavigateTest, FollowerDeadReckonsThroughAnOcclusionAndReacquiresItsLeader) {
   sim::WorldDef def = Arena(10, 6);
   // A pillar between the two lanes: it hides the leader from the follower
