@@ -38,3 +38,7 @@ expect:
   - {task: nav_F, outcome: succeeded}
   - {robot: F, position: [8.0, 3.0], within: 1.6}   # 1.2 m behind its leader at the goal, from whichever side S led it in
   - {faults: {faults_detected: {min: 1, max: 1}, repairs: {min: 1}, completed_despite_faults: {min: 1}}}
+  # F's filtered estimate (behaviors/localization_filter.h) against its true pose over the run,
+  # through L, the dead reckoning round the fault and S: half a line slot's 0.5 m tolerance,
+  # so the estimate alone cannot take a follower out of its slot (seeds 1-30: at most 0.05 m).
+  - {task: nav_F, measured: {localization_rms_error: {max: 0.25}}}

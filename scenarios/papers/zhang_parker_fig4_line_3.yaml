@@ -57,6 +57,10 @@ expect:
   # Fig. 4: the grand coalition; Fig. 5: its quality 0.75^3.
   - {task: nav_line, outcome: succeeded}
   - {task: nav_line, measured: {farthest_from_goal: {max: 0.4}, line_slot_error: {max: 0.5}}}  # true poses: the leader at the goal, each follower in its slot
+  # Each follower's filtered estimate against its true pose over the run (the worst follower's
+  # RMS): half the 0.5 m slot tolerance, so the estimate alone cannot take a follower out of
+  # its slot (seeds 1-30: at most 0.11 m).
+  - {task: nav_line, measured: {localization_rms_error: {max: 0.25}}}
   - {task: nav_line, robots: [F1, F2, F3, L]}
   - {task: nav_line, score: {approx: 0.4218750000, tol: 1.0e-6}}
   - {robot: L, position: [11.5, 2.0], within: 0.4}
