@@ -130,12 +130,19 @@ std::vector<std::string> MisfitTypes(const Problem& p, int task) {
   return out;
 }
 
-// Where a task's robots go first, for methods that weigh distance: the box
-// of a box push, the goal of a navigate or forage task, the middle of a
-// sentry's posts; none for a search (find_entity: the target's place is not
-// known) or a type that states neither.
+// Where a task's robots go first, for methods that weigh distance: the
+// middle of a box's rear face (where its pushers stand; from the box's
+// centre, robots beyond its front looked as near), the goal of a navigate or
+// forage task, the middle of a sentry's posts; none for a search
+// (find_entity: the target's place is not known) or a type that states none.
 std::optional<allocation::Position> PlaceOf(const behaviors::TaskSpec& spec) {
   if (spec.type == "find_entity") return std::nullopt;
+  if (spec.goal && spec.type == "box_push") {
+    const auto length = spec.numbers.find("box_length");
+    const double back = length == spec.numbers.end() ? 0.5 : 0.5 * length->second;
+    const sim::Vec2 rear = *spec.goal - back * spec.direction;
+    return allocation::Position{rear.x, rear.y, 0};
+  }
   if (spec.goal) return allocation::Position{spec.goal->x, spec.goal->y, 0};
   if (spec.posts.empty()) return std::nullopt;
   sim::Vec2 mid;
