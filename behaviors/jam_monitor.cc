@@ -102,6 +102,18 @@ class NeighbourGrid {
   std::vector<int> order_;  // robots by cell, ascending within each
 };
 
+// Toward `point` [world frame] from `pose`, with local avoidance from the
+// robot's own range readings; stops within kAtRetreat of it.
+WheelCommand SteerToward(const sim::Pose2& pose, sim::Vec2 point, const sim::RobotReadings& readings,
+                         const MotionLimits& limits) {
+  const sim::Vec2 rel = sim::ToBody(pose, point);
+  const double distance = sim::Norm(rel);
+  if (distance < kAtRetreat) return {};
+  const ObstacleScan scan = CollectObstacles(readings);
+  const SteerChoice choice = ChooseSector(scan, std::atan2(rel.y, rel.x), limits, 0);
+  return SteerCommand(choice, distance, limits);
+}
+
 }  // namespace
 
 bool JamMonitor::Stuck(int robot) const {
@@ -137,23 +149,12 @@ bool JamMonitor::BlockedByDead(int robot) const {
 
 WheelCommand JamMonitor::YieldCommand(int robot, const sim::RobotReadings& readings,
                                       const MotionLimits& limits) const {
-  const Yield& y = yields_.at(now_[robot].task);
-  const sim::Vec2 rel = sim::ToBody(now_[robot].pose, y.retreat.at(robot));
-  const double distance = sim::Norm(rel);
-  if (distance < kAtRetreat) return {};
-  const ObstacleScan scan = CollectObstacles(readings);
-  const SteerChoice choice = ChooseSector(scan, std::atan2(rel.y, rel.x), limits, 0);
-  return SteerCommand(choice, distance, limits);
+  return SteerToward(now_[robot].pose, yields_.at(now_[robot].task).retreat.at(robot), readings, limits);
 }
 
 WheelCommand JamMonitor::StepAsideCommand(int robot, const sim::RobotReadings& readings,
                                           const MotionLimits& limits) const {
-  const sim::Vec2 rel = sim::ToBody(now_[robot].pose, asides_.at(robot).point);
-  const double distance = sim::Norm(rel);
-  if (distance < kAtRetreat) return {};
-  const ObstacleScan scan = CollectObstacles(readings);
-  const SteerChoice choice = ChooseSector(scan, std::atan2(rel.y, rel.x), limits, 0);
-  return SteerCommand(choice, distance, limits);
+  return SteerToward(now_[robot].pose, asides_.at(robot).point, readings, limits);
 }
 
 sim::Vec2 JamMonitor::AsidePoint(int r, int blocked, const std::vector<JamRobot>& robots) const {
