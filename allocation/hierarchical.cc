@@ -63,6 +63,16 @@ std::string Shortfall(const ResourceSpace& space, const std::vector<double>& hav
   return "no qualified robot";
 }
 
+double DistanceToPlace(const Problem& problem, const Task& task, const std::vector<int>& robots) {
+  if (!task.place) return 0;
+  double sum = 0;
+  for (int r : robots) {
+    const std::optional<Position>& p = problem.robots[r].pose;
+    if (p) sum += std::hypot(p->x - task.place->x, p->y - task.place->y);
+  }
+  return sum;
+}
+
 std::string ManagerLabel(const HierarchicalCoalition::Manager& m) {
   return m.name + " (layer " + std::to_string(m.layer) + ")";
 }
@@ -372,6 +382,8 @@ std::vector<bool> HierarchicalCoalition::ScreenRobots(const Problem& problem, co
     std::string why;
     if (busy[r]) {
       why = "busy (B(R) = 1)";
+    } else if (!task.Reaches(static_cast<int>(r))) {
+      why = "no way to the task's place (common check)";
     } else {
       for (size_t k = 0; k < dims && why.empty(); ++k) {
         if (!AtLeast(f[k], robot_level[k])) {
@@ -616,7 +628,10 @@ void HierarchicalCoalition::OptimalSelector::Offer(const CoalitionCandidate& c) 
   const bool inside = d >= sigma1_ && d <= sigma2_;
   if (inside) {
     ++in_window_;
-    if (best_index_ < 0 || d > best_.matching_degree) {
+    // Equal degrees (a team of one robot type ties everywhere; the paper
+    // does not say) go to the coalition nearest the task's place.
+    const bool nearer_tie = d == best_.matching_degree && c.distance < best_.distance;
+    if (best_index_ < 0 || d > best_.matching_degree || nearer_tie) {
       best_index_ = offered_;
       best_ = c;
     }
@@ -712,6 +727,7 @@ Result HierarchicalCoalition::Allocate(const Problem& problem,
     SearchOutcome found = SearchCoalitions(
         problem, task, tree, options, t, [&](CoalitionCandidate& c) {
           c.matching_degree = MatchingDegree(requirement, c.vector, f_max, f_min);
+          c.distance = DistanceToPlace(problem, task, c.robots);
           selector.Offer(c);
         });
     selector.Finish();

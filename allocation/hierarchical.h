@@ -97,6 +97,7 @@ class HierarchicalCoalition : public Method {
     int manager = -1;               // the manager whose Com() produced it
     int number = 0;                 // 1-based position in Omega_rc (the paper's "no. 26")
     double matching_degree = 0;     // eq. 2, filled by the caller
+    double distance = 0;            // members to the task's place, summed (0: no place); the tie rule
   };
 
   struct SearchOptions {

@@ -342,7 +342,11 @@ struct Context {
 // executable solution (its own-pose chain from InstantiateOnRobots, plus an
 // EPS for every other information need, which the executor perceives
 // itself: the box, pucks or intruder are not robots, so no visibility query
-// applies) has the lowest expected cost; ties go to the lower index. The
+// applies) has the lowest expected cost; ties go to the robot that adds most
+// to a summed requirement still unmet (below), then to the one nearest the
+// task's place (the paper's costs are the schemas', blind to where robots
+// stand, so a team of one type ties everywhere; the nearest serves sooner),
+// then to the lower index. The
 // coalition is the union of the executors and their chains; its cost is the
 // sum, its quality the product, and it must pass the common check
 // (requirements.h: the task's needs, vectors, max_size).
@@ -352,61 +356,134 @@ struct RoleBid {
   std::map<std::string, int> slots;    // "<role><i>" -> executor
 };
 
-RoleBid BidForRoles(const Context& ctx, int t, const std::vector<bool>& taken, long long& states) {
+// What the paper's schemas cannot express: a requirement the members' values
+// add up to (bumper.force 55 from pushers of 5, 15 and 25). Per summed
+// dimension with a requirement, the part `robots` leave unmet.
+std::vector<double> UnmetSums(const Problem& p, int t, const std::vector<int>& robots) {
+  const std::vector<double>& req = p.tasks[t].coalition_requires;
+  std::vector<double> unmet(req.size(), 0.0);
+  const std::vector<double> have = CombineResources(p, robots);
+  for (size_t d = 0; d < req.size() && d < p.space.dimensions.size(); ++d) {
+    if (p.space.dimensions[d].combine != Combine::kSum || req[d] <= 0) continue;
+    unmet[d] = std::max(0.0, req[d] - (d < have.size() ? have[d] : 0.0));
+  }
+  return unmet;
+}
+
+// The share of the unmet sums robot `e` would cover.
+double Covers(const Robot& e, const std::vector<double>& unmet, const std::vector<double>& req) {
+  double share = 0;
+  for (size_t d = 0; d < unmet.size() && d < e.resources.size(); ++d) {
+    if (unmet[d] > 0) share += std::min(unmet[d], e.resources[d]) / req[d];
+  }
+  return share;
+}
+
+double DistanceToPlace(const Robot& r, const Task& t) {
+  if (!r.pose || !t.place) return kInf;
+  return std::hypot(r.pose->x - t.place->x, r.pose->y - t.place->y);
+}
+
+struct ExecutorChoice {
+  double expected = kInf;  // kInf: no free robot can execute the view
+  double covers = 0;
+  double distance = kInf;  // to the task's place; kInf when either is unknown
+  InstantiatedSolution solution;
+  std::string shortfall;   // the first refusal
+};
+
+ExecutorChoice ChooseExecutor(const Context& ctx, int t, const IqExecutorView& v, const std::vector<bool>& used,
+                              const std::vector<double>& unmet, long long& states) {
   const Problem& p = ctx.problem;
   const IqAsymtreConfig& cfg = ctx.config;
   const double gamma = ctx.specs[t].gamma;
+  const double perceive = static_cast<double>(v.perceived.size()) * (cfg.costs.sensor + cfg.costs.perceptual);
+  ExecutorChoice best;
+  for (int e = 0; e < static_cast<int>(p.robots.size()); ++e) {
+    if (used[e] || !p.tasks[t].Reaches(e)) continue;
+    const std::string why = IqExecutorShortfall(p.robots[e], v);
+    if (!why.empty()) {
+      if (best.shortfall.empty()) best.shortfall = p.robots[e].id + ": " + why;
+      continue;
+    }
+    std::vector<InstantiatedSolution> options;
+    if (v.own_pose_sources.empty()) {
+      options.push_back({{e}, {e}, {}, cfg.costs.motor, 1});
+    } else {
+      const Context::RoleSchemas& rs = ctx.role_schemas.at(v.own_pose_sources);
+      const int k = v.own_pose_via_teammate ? cfg.k : 1;
+      const Instantiation inst = InstantiateOnRobots(rs.library, rs.solutions, p, *ctx.visibility, cfg.model, e,
+                                                     used, gamma, {k, cfg.max_states, p.tasks[t].value});
+      states += inst.states;
+      options = inst.solutions;
+      if (options.empty() && best.shortfall.empty()) best.shortfall = p.robots[e].id + ": no own pose";
+    }
+    const double covers = Covers(p.robots[e], unmet, p.tasks[t].coalition_requires);
+    const double distance = DistanceToPlace(p.robots[e], p.tasks[t]);
+    for (InstantiatedSolution& o : options) {
+      o.cost += perceive;
+      const double ex = ExpectedCost(o.cost, o.quality, gamma);
+      const bool tie = ex == best.expected;
+      if (ex < best.expected || (tie && covers > best.covers) ||
+          (tie && covers == best.covers && distance < best.distance)) {
+        best = {ex, covers, distance, o, best.shortfall};
+      }
+    }
+  }
+  return best;
+}
+
+void AddExecutor(const IqExecutorView& v, const InstantiatedSolution& chosen, std::vector<bool>& used, RoleBid& bid) {
+  for (int r : chosen.robots) used[r] = true;
+  bid.slots[v.role + std::to_string(v.instance)] = chosen.chain.front();
+  bid.solution.chain.push_back(chosen.chain.front());
+  bid.solution.robots.insert(bid.solution.robots.end(), chosen.robots.begin(), chosen.robots.end());
+  bid.solution.cost += chosen.cost;
+  bid.solution.quality *= chosen.quality;
+}
+
+bool Unmet(const std::vector<double>& unmet) {
+  return std::any_of(unmet.begin(), unmet.end(), [](double u) { return u > 0; });
+}
+
+// While a summed requirement is unmet, further instances of the first role
+// with devices of its own (a push's pushers), each the free executor that
+// covers most of what is missing at the lowest expected cost, up to the
+// task's max_size: the role's count is the fewest robots that could meet it
+// (behaviors/live/task_roles_check.cc), not the fewest these free ones can.
+void GrowForSums(const Context& ctx, int t, std::vector<bool>& used, long long& states, RoleBid& bid) {
+  const Problem& p = ctx.problem;
+  const auto role = std::find_if(ctx.executors[t].begin(), ctx.executors[t].end(),
+                                 [](const IqExecutorView& v) { return !v.needs.empty(); });
+  if (role == ctx.executors[t].end()) return;
+  IqExecutorView more = *role;
+  for (const IqExecutorView& v : ctx.executors[t]) more.instance = std::max(more.instance, v.instance);
+  const int max_size = p.tasks[t].max_size > 0 ? p.tasks[t].max_size : static_cast<int>(p.robots.size());
+  for (std::vector<double> unmet = UnmetSums(p, t, bid.solution.robots);
+       Unmet(unmet) && static_cast<int>(bid.solution.robots.size()) < max_size;
+       unmet = UnmetSums(p, t, bid.solution.robots)) {
+    ++more.instance;
+    const ExecutorChoice c = ChooseExecutor(ctx, t, more, used, unmet, states);
+    if (c.expected == kInf || c.covers <= 0) return;
+    AddExecutor(more, c.solution, used, bid);
+  }
+}
+
+RoleBid BidForRoles(const Context& ctx, int t, const std::vector<bool>& taken, long long& states) {
+  const Problem& p = ctx.problem;
   RoleBid bid;
   bid.solution.quality = 1;
   std::vector<bool> used = taken;
   for (const IqExecutorView& v : ctx.executors[t]) {
-    const double perceive =
-        static_cast<double>(v.perceived.size()) * (cfg.costs.sensor + cfg.costs.perceptual);
-    double best = kInf;
-    InstantiatedSolution chosen;
-    std::string shortfall;
-    for (int e = 0; e < static_cast<int>(p.robots.size()); ++e) {
-      if (used[e]) continue;
-      const std::string why = IqExecutorShortfall(p.robots[e], v);
-      if (!why.empty()) {
-        if (shortfall.empty()) shortfall = p.robots[e].id + ": " + why;
-        continue;
-      }
-      std::vector<InstantiatedSolution> options;
-      if (v.own_pose_sources.empty()) {
-        options.push_back({{e}, {e}, {}, cfg.costs.motor, 1});
-      } else {
-        const Context::RoleSchemas& rs = ctx.role_schemas.at(v.own_pose_sources);
-        const int k = v.own_pose_via_teammate ? cfg.k : 1;
-        const Instantiation inst = InstantiateOnRobots(rs.library, rs.solutions, p, *ctx.visibility,
-                                                       cfg.model, e, used, gamma,
-                                                       {k, cfg.max_states, p.tasks[t].value});
-        states += inst.states;
-        options = inst.solutions;
-        if (options.empty() && shortfall.empty()) shortfall = p.robots[e].id + ": no own pose";
-      }
-      for (InstantiatedSolution& o : options) {
-        o.cost += perceive;
-        const double ex = ExpectedCost(o.cost, o.quality, gamma);
-        if (ex < best) {
-          best = ex;
-          chosen = o;
-        }
-      }
-    }
-    const std::string name = v.role + std::to_string(v.instance);
-    if (best == kInf) {
-      bid.why = "no free robot can execute role " + name +
-                (shortfall.empty() ? "" : " (first refusal " + shortfall + ")");
+    const ExecutorChoice c = ChooseExecutor(ctx, t, v, used, UnmetSums(p, t, bid.solution.robots), states);
+    if (c.expected == kInf) {
+      bid.why = "no free robot can execute role " + v.role + std::to_string(v.instance) +
+                (c.shortfall.empty() ? "" : " (first refusal " + c.shortfall + ")");
       return bid;
     }
-    for (int r : chosen.robots) used[r] = true;
-    bid.slots[name] = chosen.chain.front();
-    bid.solution.chain.push_back(chosen.chain.front());
-    bid.solution.robots.insert(bid.solution.robots.end(), chosen.robots.begin(), chosen.robots.end());
-    bid.solution.cost += chosen.cost;
-    bid.solution.quality *= chosen.quality;
+    AddExecutor(v, c.solution, used, bid);
   }
+  GrowForSums(ctx, t, used, states, bid);
   std::sort(bid.solution.robots.begin(), bid.solution.robots.end());
   std::string why;
   if (!MeetsTask(p, t, bid.solution.robots, &why)) bid.why = "the role coalition fails the task: " + why;
@@ -601,7 +678,7 @@ Result IqAsymtre::Allocate(const Problem& problem, const Tree& params) const {
       const PotentialSolutions& sol = ctx.solutions[ctx.solution_of[t]];
       int traced = 0;
       for (int e : ctx.specs[t].executors) {
-        if (taken[e]) continue;
+        if (taken[e] || !p.tasks[t].Reaches(e)) continue;
         const Instantiation inst =
             InstantiateOnRobots(ctx.library, sol, p, *ctx.visibility, cfg.model, e, taken,
                                 ctx.specs[t].gamma, {cfg.k, cfg.max_states, p.tasks[t].value});
@@ -737,7 +814,7 @@ Result IqAsymtre::Allocate(const Problem& problem, const Tree& params) const {
       double motor = 0;
       for (int ms : sol.motor_schemas) motor += ctx.library.schemas[ms].cost;
       for (int e : ctx.specs[t].executors) {
-        if (taken[e]) continue;
+        if (taken[e] || !p.tasks[t].Reaches(e)) continue;
         for (int provider = 0; provider < n_robots; ++provider) {
           if (provider == e || taken[provider]) continue;
           const std::vector<Label> terminal =

@@ -101,6 +101,13 @@ std::vector<int> RobotLevelUnfit(const Problem& problem, const Task& task,
   return unfit;
 }
 
+// `available` without `dropped` (both ascending).
+void Drop(std::vector<int>& available, const std::vector<int>& dropped) {
+  std::vector<int> kept;
+  std::set_difference(available.begin(), available.end(), dropped.begin(), dropped.end(), std::back_inserter(kept));
+  available = std::move(kept);
+}
+
 std::vector<int> AvailableRobots(const Problem& problem, const std::vector<bool>& taken) {
   std::vector<int> available;
   for (int r = 0; r < static_cast<int>(problem.robots.size()); ++r) {
@@ -709,15 +716,19 @@ Result OnlineLoop(const Problem& problem, ServeTask serve) {
       continue;
     }
     std::vector<int> available = AvailableRobots(problem, taken);
+    std::vector<int> cut_off;
+    std::set_intersection(available.begin(), available.end(), task.out_of_reach.begin(),
+                          task.out_of_reach.end(), std::back_inserter(cut_off));
+    if (!cut_off.empty()) {
+      result.trace.push_back({"reach", t, cut_off, "dropped", "no way to the task's place (common check)", 0});
+      Drop(available, cut_off);
+    }
     const std::vector<int> unfit = RobotLevelUnfit(problem, task, available);
     if (!unfit.empty()) {
       result.trace.push_back({"robot_requires", t, unfit, "dropped",
                               "below the task's robot-level requirement (outside eq. 8; "
                               "common check)", 0});
-      std::vector<int> kept;
-      std::set_difference(available.begin(), available.end(), unfit.begin(), unfit.end(),
-                          std::back_inserter(kept));
-      available = std::move(kept);
+      Drop(available, unfit);
     }
     std::optional<TaskChecker> checker;
     if (NeedsCommonCheck(task)) checker.emplace(problem, t);

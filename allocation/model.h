@@ -5,6 +5,7 @@
 #ifndef COALESCE_ALLOCATION_MODEL_H_
 #define COALESCE_ALLOCATION_MODEL_H_
 
+#include <algorithm>
 #include <map>
 #include <memory>
 #include <optional>
@@ -159,6 +160,14 @@ struct Task {
   // IQ-ASyMTRe schemas each method reads are derived from them there.
   std::vector<Role> roles{};
   Tree params;                      // method-specific task data (a map or null)
+  // Robots (indices into Problem::robots, ascending) with no way to the
+  // task's place on the static map (a closed room: the live loop's
+  // behaviors::Regions): never members of its coalition, as busy robots are
+  // never members of any. Empty in allocation-only files.
+  std::vector<int> out_of_reach{};
+  bool Reaches(int robot) const {
+    return !std::binary_search(out_of_reach.begin(), out_of_reach.end(), robot);
+  }
 };
 
 // What a robot's device perceives of another robot now.

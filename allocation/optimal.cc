@@ -306,11 +306,15 @@ bool EnumerateMinimalCoalitions(const Problem& problem, int task, int max_size,
     }
   }
   std::vector<int> eligible;
-  int busy = 0, screened = 0;
+  int busy = 0, screened = 0, cut_off = 0;
   for (int r = 0; r < static_cast<int>(problem.robots.size()); ++r) {
     const Robot& robot = problem.robots[r];
     if (robot.busy) {
       ++busy;
+      continue;
+    }
+    if (!t.Reaches(r)) {
+      ++cut_off;
       continue;
     }
     bool ok = true;
@@ -331,6 +335,7 @@ bool EnumerateMinimalCoalitions(const Problem& problem, int task, int max_size,
   none_reason.clear();
   if (n == 0) {
     none_reason = "no eligible robot (" + std::to_string(busy) + " busy, " +
+                  (cut_off > 0 ? std::to_string(cut_off) + " with no way to its place, " : "") +
                   std::to_string(screened) + " below robot_requires, the rest contribute "
                   "nothing)";
     return true;

@@ -35,11 +35,12 @@ struct Columns {
 };
 
 // Whether a robot can be a member of task t's coalition at all: not busy,
-// every robot_requires met, and every min-type coalition requirement met by
+// within the task's reach, every robot_requires met, and every min-type coalition requirement met by
 // the robot itself (the minimum over members reaches it only if each member
 // does). The comparisons are MeetsTask's.
-bool MayJoin(const Problem& problem, const Task& t, const Robot& robot) {
-  if (robot.busy) return false;
+bool MayJoin(const Problem& problem, const Task& t, int r) {
+  const Robot& robot = problem.robots[r];
+  if (robot.busy || !t.Reaches(r)) return false;
   const auto& dims = problem.space.dimensions;
   for (size_t d = 0; d < t.robot_requires.size() && d < dims.size(); ++d) {
     const double v = d < robot.resources.size() ? robot.resources[d] : 0.0;
@@ -113,7 +114,7 @@ IlpModel BuildIlpModel(const Problem& problem, int max_coalition_size, Columns& 
     if (!(task.value > 0)) continue;
     std::vector<int> members;
     for (int r = 0; r < n_robots; ++r) {
-      if (MayJoin(problem, task, problem.robots[r])) members.push_back(r);
+      if (MayJoin(problem, task, r)) members.push_back(r);
     }
     if (members.empty()) continue;
     const int y = add_col(task.value, "y[" + task.id + "]");
@@ -452,7 +453,7 @@ Result OptimalIlp::Allocate(const Problem& problem, const OptimalIlpOptions& o) 
     if (served) continue;
     if (reason[t].empty()) {
       reason[t] = !(problem.tasks[t].value > 0) ? "value 0: serving it adds nothing"
-                  : cols.y[t] < 0 ? "no robot may join (busy, robot_requires or a min-type requirement)"
+                  : cols.y[t] < 0 ? "no robot may join (busy, out of reach, robot_requires or a min-type requirement)"
                   : proven ? "not in the optimum (infeasible, or its robots serve more value elsewhere)"
                            : "not in the best solution found";
     }

@@ -153,9 +153,11 @@ bool MeetsTask(const Problem& problem, int task, const std::vector<int>& robots,
       if (robots[j] == robots[i]) return fail("robot " + problem.robots[robots[i]].id + " twice");
     }
   }
-  // (e) busy robots serve their current task.
+  // (e) busy robots serve their current task; robots out of its reach
+  // cannot get there.
   for (int r : robots) {
     if (problem.robots[r].busy) return fail("robot " + problem.robots[r].id + " is busy");
+    if (!t.Reaches(r)) return fail("robot " + problem.robots[r].id + " has no way to the task's place");
   }
   // (d)
   if (t.max_size > 0 && static_cast<int>(robots.size()) > t.max_size) {
@@ -282,7 +284,7 @@ bool TaskChecker::Meets(const std::vector<int>& robots, const std::vector<double
     }
   }
   for (int r : robots) {
-    if (problem_.robots[r].busy) return false;
+    if (problem_.robots[r].busy || !t.Reaches(r)) return false;
   }
   if (t.max_size > 0 && static_cast<int>(robots.size()) > t.max_size) return false;
   for (size_t d = 0; d < t.robot_requires.size() && d < dims.size(); ++d) {

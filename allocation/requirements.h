@@ -29,7 +29,7 @@ std::vector<double> CombineResources(const Problem& problem, const std::vector<i
 //      every dimension with a requirement > 0;
 //  (c) every member meets robot_requires;
 //  (d) the coalition has at most max_size members (when max_size > 0);
-//  (e) no member is busy;
+//  (e) no member is busy or out of the task's reach (Task::out_of_reach);
 //  and the coalition is not empty.
 // On failure `why` (when given) says which condition failed first; on success
 // `slots` (when given) receives one filling: slot name -> robot index, for the

@@ -81,7 +81,9 @@ std::string WhyCannotPlay(const Problem& problem, int member, const std::vector<
 // The device form of a task for the methods whose papers count devices by
 // kind (Chen et al.'s device needs and key resource, eq. 8; Ren et al.'s
 // requirement vector is computed from it): the task's needs, or those
-// RoleNeeds gives a task with roles that states none, with every need that
+// RoleNeeds gives a task with roles that states no device needs (none, or
+// only vectors: a summed bumper.force, which the common check still
+// judges), with every need that
 // admits alternative kinds (an information need: the box's pose from a
 // fiducial, camera or laser) fixed to the declared kind most robots of the
 // problem carry (ties: the first listed); a need no declared kind can fill

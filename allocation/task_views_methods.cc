@@ -63,7 +63,10 @@ std::vector<Constraint> WithoutSlots(const std::vector<Constraint>& constraints,
 Task DeviceView(const Problem& problem, const Task& task) {
   if (task.roles.empty()) return task;
   Task view = task;
-  if (view.needs.empty() && !StatesRequirements(view)) RoleNeeds(view, &view.needs, &view.constraints);
+  // A task that states no device needs (none, or only vectors such as a
+  // summed bumper.force) is read through its roles' devices: Chen et al.'s
+  // method counts devices, and the common check still judges the vectors.
+  if (view.needs.empty()) RoleNeeds(view, &view.needs, &view.constraints);
   std::vector<Need> kept;
   std::vector<std::string> dropped;
   for (Need n : view.needs) {

@@ -65,12 +65,14 @@ std::string Fmt(double v) {
   return os.str();
 }
 
-// Section IV-D: robots with the same type and the same devices and
-// capabilities are interchangeable.
-std::string ClassKey(const Robot& robot, const std::vector<double>& caps) {
+// Robots are one class (section IV-D) when they are interchangeable: the
+// same type, capabilities and devices, and out of reach of the same tasks.
+std::string ClassKey(const Problem& problem, int r, const std::vector<double>& caps) {
+  const Robot& robot = problem.robots[r];
   std::ostringstream os;
   os.precision(17);
   os << robot.type << '|';
+  for (size_t t = 0; t < problem.tasks.size(); ++t) os << (problem.tasks[t].Reaches(r) ? "" : "^" + std::to_string(t));
   for (double c : caps) os << c << ',';
   for (const Device& d : robot.devices) {
     os << '|' << d.kind;
@@ -291,6 +293,7 @@ class CoalitionScreen {
     fits_.assign(n * n_tasks, 1);
     for (size_t c = 0; c < n; ++c) {
       for (size_t t = 0; t < n_tasks; ++t) {
+        if (!problem.tasks[t].Reaches(classes[c].members.front())) fits_[c * n_tasks + t] = 0;
         for (size_t u = 0; u < d; ++u) {
           if (robot_req[t][u] > 0 && Greater(robot_req[t][u], classes[c].caps[u])) fits_[c * n_tasks + t] = 0;
         }
@@ -695,7 +698,7 @@ Result VigAdams::Allocate(const Problem& problem, const VigAdamsOptions& opt) co
     for (int r = 0; r < n_robots; ++r) {
       if (problem.robots[r].busy) continue;
       const std::string key =
-          opt.class_reduction ? ClassKey(problem.robots[r], robot_caps[r]) : std::to_string(r);
+          opt.class_reduction ? ClassKey(problem, r, robot_caps[r]) : std::to_string(r);
       size_t c = 0;
       while (c < keys.size() && keys[c] != key) ++c;
       if (c == keys.size()) {
@@ -801,6 +804,7 @@ Result VigAdams::Allocate(const Problem& problem, const VigAdamsOptions& opt) co
           if (requirement[t][u] > 0 && Greater(requirement[t][u], coal[u])) covers = false;
         }
         for (const auto& [cls, cnt] : parts) {
+          covers = covers && task.Reaches(classes[cls].members.front());
           for (size_t u = 0; u < dims.size() && covers; ++u) {
             if (robot_req[t][u] > 0 && Greater(robot_req[t][u], classes[cls].caps[u]))
               covers = false;

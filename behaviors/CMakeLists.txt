@@ -15,6 +15,7 @@ add_library(coalesce_behaviors STATIC
   sentry.cc
   local_planner.cc
   grid_planner.cc
+  reach.cc
   navigate.cc
   localization_filter.cc
   find_entity.cc

@@ -112,6 +112,30 @@ bool GridMap::LineOfSight(sim::Vec2 a, sim::Vec2 b) const {
   return true;
 }
 
+namespace {
+
+// Calls `step(n, diagonal)` for every free cell n one 8-connected step from
+// cell `c`; a diagonal step only between two free cells (no corner cutting).
+// DistanceField and Regions share it, so what one can reach the other joins.
+template <typename Step>
+void ForEachStep(const GridMap& map, int c, Step step) {
+  const int nx = map.Width(), ny = map.Height();
+  const int cx = c % nx, cy = c / nx;
+  for (int dy = -1; dy <= 1; ++dy) {
+    for (int dx = -1; dx <= 1; ++dx) {
+      if (dx == 0 && dy == 0) continue;
+      const int x = cx + dx, y = cy + dy;
+      if (x < 0 || y < 0 || x >= nx || y >= ny) continue;
+      const int n = y * nx + x;
+      if (!map.Free(n)) continue;
+      if (dx != 0 && dy != 0 && (!map.Free(cy * nx + x) || !map.Free(y * nx + cx))) continue;
+      step(n, dx != 0 && dy != 0);
+    }
+  }
+}
+
+}  // namespace
+
 DistanceField::DistanceField(const GridMap& map, sim::Vec2 start, const std::vector<char>* avoid,
                              double avoid_cost)
     : map_(map) {
@@ -123,32 +147,46 @@ DistanceField::DistanceField(const GridMap& map, sim::Vec2 start, const std::vec
   std::priority_queue<Item, std::vector<Item>, std::greater<Item>> open;
   dist_[s] = 0;
   open.push({0, s});
-  const int nx = map.Width(), ny = map.Height();
   const double h = map.CellSize();
   while (!open.empty()) {
     const auto [d, c] = open.top();
     open.pop();
     if (d > dist_[c]) continue;
-    const int cx = c % nx, cy = c / nx;
-    for (int dy = -1; dy <= 1; ++dy) {
-      for (int dx = -1; dx <= 1; ++dx) {
-        if (dx == 0 && dy == 0) continue;
-        const int x = cx + dx, y = cy + dy;
-        if (x < 0 || y < 0 || x >= nx || y >= ny) continue;
-        const int n = y * nx + x;
-        if (!map.Free(n)) continue;
-        // A diagonal step only between two free cells: no corner cutting.
-        if (dx != 0 && dy != 0 && (!map.Free(cy * nx + x) || !map.Free(y * nx + cx))) continue;
-        const double penalty = avoid != nullptr && (*avoid)[n] ? avoid_cost : 0.0;
-        const double nd = d + h * ((dx != 0 && dy != 0) ? M_SQRT2 : 1.0) + penalty;
-        if (nd < dist_[n]) {
-          dist_[n] = nd;
-          parent_[n] = c;
-          open.push({nd, n});
-        }
+    ForEachStep(map, c, [&](int n, bool diagonal) {
+      const double penalty = avoid != nullptr && (*avoid)[n] ? avoid_cost : 0.0;
+      const double nd = d + h * (diagonal ? M_SQRT2 : 1.0) + penalty;
+      if (nd < dist_[n]) {
+        dist_[n] = nd;
+        parent_[n] = c;
+        open.push({nd, n});
       }
-    }
+    });
   }
+}
+
+Regions::Regions(const GridMap& map) : map_(map), label_(map.Cells(), -1) {
+  int next = 0;
+  std::vector<int> stack;
+  for (int seed = 0; seed < map.Cells(); ++seed) {
+    if (!map.Free(seed) || label_[seed] >= 0) continue;
+    label_[seed] = next;
+    stack.push_back(seed);
+    while (!stack.empty()) {
+      const int c = stack.back();
+      stack.pop_back();
+      ForEachStep(map, c, [&](int n, bool) {
+        if (label_[n] >= 0) return;
+        label_[n] = next;
+        stack.push_back(n);
+      });
+    }
+    ++next;
+  }
+}
+
+int Regions::Of(sim::Vec2 p) const {
+  const int c = map_.NearestFree(map_.CellOf(p));
+  return c < 0 ? -1 : label_[c];
 }
 
 bool DistanceField::Reachable(int cell) const { return dist_[cell] < kInf; }

@@ -75,6 +75,22 @@ class DistanceField {
   std::vector<int> parent_;
 };
 
+// The connected parts of the map's free cells (the steps DistanceField takes):
+// two places in different regions have no way between them on the static
+// map, for a robot whose clearance is the map's `inflate` (a room whose walls
+// have no gap it fits through).
+class Regions {
+ public:
+  explicit Regions(const GridMap& map);
+  // The region of the free cell nearest `p` (GridMap::NearestFree); -1 when
+  // none is near (inside an obstacle).
+  int Of(sim::Vec2 p) const;
+
+ private:
+  const GridMap& map_;
+  std::vector<int> label_;  // per cell; -1: not free
+};
+
 // Where to drive next along `path` (from PathTo): the farthest point of it
 // within `lookahead` m of `from` that `from` still sees in a straight line,
 // so the robot cuts the grid's staircase corners but not a wall's corner.

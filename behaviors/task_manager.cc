@@ -65,6 +65,7 @@ TaskManager::TaskManager(const sim::WorldDef& def, allocation::Problem problem,
   // One static map for every task's global planning (built once: the walls
   // and obstacles never move).
   map_ = std::make_shared<const GridMap>(def_);
+  reach_ = std::make_unique<const ReachMap>(def_);
   for (TaskSpec& spec : specs_) {
     spec.map = map_;
     // Each task's type, looked up once: its judge, parameters and flags.
@@ -142,6 +143,7 @@ void TaskManager::AllocationRound(double time, const std::vector<sim::BodyState>
     snapshot.tasks.push_back(problem_.tasks[t]);
   }
   if (offered.empty()) return;
+  MarkOutOfReach(*reach_, snapshot);
   const allocation::Result result = allocation::RunMethod(options_.method, snapshot, options_.params);
   for (int t : offered) ++records_[t].rounds;
   if (options_.reference_optimal) ReferenceOptimal(snapshot, result, offered);

@@ -30,6 +30,7 @@
 #include "behaviors/comm_channel.h"
 #include "behaviors/fault_monitor.h"
 #include "behaviors/jam_monitor.h"
+#include "behaviors/reach.h"
 #include "behaviors/task_behavior.h"
 #include "behaviors/task_registry.h"
 #include "sim/sensors.h"
@@ -316,6 +317,7 @@ class TaskManager {
   int faults_detected_ = 0;
   const sim::RobotSensors* sensors_ = nullptr;  // the last Step's, for rounds and judging
   std::shared_ptr<const GridMap> map_;      // the static map every TaskSpec shares
+  std::unique_ptr<const ReachMap> reach_;   // who has a way to a task's place
   std::shared_ptr<CommModel> comm_;         // who hears whom, updated before behaviors step
   std::vector<int> enables_;                // per task: the task it is a precondition of, -1
   std::vector<int> waits_on_;               // per task: the plan step task it waits on, -1

@@ -59,6 +59,17 @@ foreach(method ${COALESCE_METHODS})
                    --no-video --out ${CMAKE_BINARY_DIR}/scenario_methods-out/warehouse_30-${method}
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 endforeach()
+# Papers' pushes under a method the papers' files do not name: IQ-ASyMTRe
+# reads Table II's two laser slots as two pushers and the ftc40 push's summed
+# bumper.force 55 as three at least (behaviors/live/task_roles_check.cc), and
+# its ties among equal-cost executors go to the nearest (Table III's team of
+# one type). Their expect: minus the file method's allocation criteria holds.
+foreach(name vig_adams_table2_reading1_run vig_adams_table3_reading1_run vig_adams_ftc40_a_run)
+  add_test(NAME scenario_methods.${name}.iq-asymtre
+           COMMAND coalesce run ${PROJECT_SOURCE_DIR}/scenarios/papers/${name}.yaml --method iq-asymtre --quiet
+                   --no-video --out ${CMAKE_BINARY_DIR}/scenario_methods-out/${name}-iq-asymtre
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+endforeach()
 coalesce_test(sim_world_tests
   SOURCES sim/box2d_world_test.cc sim/determinism_test.cc sim/validate_test.cc
   LIBS coalesce_sim)

@@ -17,18 +17,11 @@ namespace {
 using allocation::Problem;
 using allocation::Role;
 
-// Devices of the role's kinds the task's stated requirements ask for: the
-// counts of its needs, and of its requires vector where a dimension is a
-// device kind (device form: that dimension counts devices). A role without
-// devices of its own is counted by the kinds it reads its information from
-// (a forager's camera). 0 when the requirements name none of them.
-int StatedCount(const allocation::Task& t, const allocation::ResourceSpace& space, const Role& role) {
-  std::vector<std::string> kinds;
-  for (const allocation::Need& n : role.needs) kinds.push_back(n.kind);
-  for (const allocation::InfoNeed& info : role.info) {
-    if (!role.needs.empty() || info.what == "own_pose") continue;
-    kinds.insert(kinds.end(), info.sources.begin(), info.sources.end());
-  }
+// How many of the task's stated devices of `kinds` there are: the counts of
+// its needs, and of its requires vector where a dimension is one of the
+// kinds (device form: that dimension counts devices).
+int StatedOf(const allocation::Task& t, const allocation::ResourceSpace& space,
+             const std::vector<std::string>& kinds) {
   const auto named = [&](const std::string& k) { return std::find(kinds.begin(), kinds.end(), k) != kinds.end(); };
   int count = 0;
   for (const allocation::Need& n : t.needs) count += named(n.kind) ? n.count : 0;
@@ -40,12 +33,50 @@ int StatedCount(const allocation::Task& t, const allocation::ResourceSpace& spac
   return count;
 }
 
+// The fewest robots of the team whose values of summed dimension `d` reach
+// the task's requirement there (the largest first); 0 when none is asked.
+int FewestForSum(const Problem& p, const allocation::Task& t, size_t d) {
+  if (d >= t.coalition_requires.size() || t.coalition_requires[d] <= 0) return 0;
+  std::vector<double> values;
+  for (const allocation::Robot& r : p.robots) values.push_back(d < r.resources.size() ? r.resources[d] : 0);
+  std::sort(values.rbegin(), values.rend());
+  double sum = 0;
+  for (size_t n = 0; n < values.size(); ++n) {
+    if ((sum += values[n]) >= t.coalition_requires[d]) return static_cast<int>(n + 1);
+  }
+  return static_cast<int>(values.size());
+}
+
+// The robots role `role` needs by the task's stated requirements: as many as
+// they ask for devices of the role's own kinds, or for the kinds one of its
+// information needs reads from (each member reads from a device of its own:
+// two laser slots of a push are two pushers), or as the fewest robots whose
+// summed attribute (bumper.force) of one of its kinds meets the requirement;
+// the largest of these. 0 when the requirements name none of them.
+int StatedCount(const Problem& p, const allocation::Task& t, const Role& role) {
+  const allocation::ResourceSpace& space = p.space;
+  std::vector<std::string> own;
+  for (const allocation::Need& n : role.needs) own.push_back(n.kind);
+  int count = StatedOf(t, space, own);
+  for (const allocation::InfoNeed& info : role.info) {
+    if (info.what != "own_pose") count = std::max(count, StatedOf(t, space, info.sources));
+  }
+  for (size_t d = 0; d < space.dimensions.size(); ++d) {
+    const std::string& name = space.dimensions[d].name;
+    const size_t dot = name.find('.');
+    const bool summed = space.dimensions[d].combine == allocation::Combine::kSum;
+    if (summed && dot != std::string::npos && std::find(own.begin(), own.end(), name.substr(0, dot)) != own.end()) {
+      count = std::max(count, FewestForSum(p, t, d));
+    }
+  }
+  return count;
+}
+
 // The table's roles for task `t`. A task with requirements of its own and no
 // role count in its numbers gets, per counted role, as many robots as its
 // requirements ask for devices of the role's kinds, or one when they name
 // none: the file's requirements, not the table's default, say how many.
-std::vector<Role> RolesOf(const behaviors::TaskSpec& spec, const allocation::Task& t,
-                          const allocation::ResourceSpace& space) {
+std::vector<Role> RolesOf(const behaviors::TaskSpec& spec, const allocation::Task& t, const Problem& p) {
   const behaviors::TaskTypeInfo* type = behaviors::TaskRegistry::Global().Find(spec.type);
   if (type == nullptr || !type->roles) return {};
   std::vector<Role> roles = type->roles(spec);
@@ -56,7 +87,7 @@ std::vector<Role> RolesOf(const behaviors::TaskSpec& spec, const allocation::Tas
   if (!allocation::StatesRequirements(t) || counted) return roles;
   for (Role& r : roles) {
     if (r.count == 0) continue;  // an optional role stays optional
-    const int stated = StatedCount(t, space, r);
+    const int stated = StatedCount(p, t, r);
     r.count = stated > 0 ? stated : 1;
   }
   return roles;
@@ -162,7 +193,7 @@ std::vector<std::string> AttachRoles(const std::vector<behaviors::TaskSpec>& spe
     if (spec == specs.end()) continue;
     if (!t.place) t.place = PlaceOf(*spec);
     const bool states_needs = allocation::StatesRequirements(t);
-    t.roles = RolesOf(*spec, t, problem.space);
+    t.roles = RolesOf(*spec, t, problem);
     if (t.roles.empty()) continue;
     allocation::DeriveNeedsFromRoles(problem, i);
     const std::string at = "tasks[" + std::to_string(i) + "]";

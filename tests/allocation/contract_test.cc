@@ -142,6 +142,34 @@ TEST_P(MethodContractTest, KeepsTheContractOnRandomInstances) {
   }
 }
 
+// A robot out of a task's reach (Task::out_of_reach: the live loop's static
+// map gives it no way to the task's place) is never in that task's
+// coalition: every robot a method chose is put out of its task's reach, and
+// the method's next answer uses none of them there.
+TEST_P(MethodContractTest, NeverSendsARobotWhereItCannotGo) {
+  const std::string method = GetParam();
+  int rechecked = 0;
+  for (int i = 0; i < kInstances; ++i) {
+    SCOPED_TRACE("instance " + std::to_string(i));
+    Problem p = Instance(i);
+    Result first;
+    try {
+      first = RunMethod(method, p, Tree());
+    } catch (const InputError&) {
+      continue;  // a form the method does not model (the test above)
+    }
+    for (const Assignment& a : first.assignments) p.tasks[a.task].out_of_reach = a.robots;  // sorted
+    const Result next = RunMethod(method, p, Tree());
+    for (const Assignment& a : next.assignments) {
+      for (int x : a.robots) {
+        EXPECT_TRUE(p.tasks[a.task].Reaches(x)) << p.tasks[a.task].id << ": " << p.robots[x].id;
+      }
+      ++rechecked;
+    }
+  }
+  EXPECT_GT(rechecked, 0) << "no task could be served without its first coalition";
+}
+
 INSTANTIATE_TEST_SUITE_P(AllMethods, MethodContractTest, ::testing::ValuesIn(MethodNames()),
                          [](const ::testing::TestParamInfo<std::string>& info) {
                            std::string s = info.param;

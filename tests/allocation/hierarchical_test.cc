@@ -17,6 +17,7 @@
 
 #include "allocation/method.h"
 #include "tests/allocation/ren2021_table1.h"
+#include "tests/allocation/test_util.h"
 
 namespace coalesce::allocation {
 namespace {
@@ -509,6 +510,27 @@ TEST(HierarchicalAllocate, UnassignedWhenNothingInWindow) {
   const Result none = H().Allocate(p, HierarchicalParams{});
   ASSERT_EQ(none.unassigned.size(), 1u);
   EXPECT_EQ(none.stats.generated, 0);
+}
+
+// Equal matching degrees (four identical pushers: every pair ties) go to the
+// coalition nearest the task's place, not to the first in search order.
+TEST(HierarchicalAllocate, EqualDegreesGoToTheCoalitionNearestThePlace) {
+  Problem p;
+  p.space = testing::PusherSpace();
+  for (int i = 0; i < 4; ++i) {
+    p.robots.push_back(testing::DeviceRobot(p.space, "r" + std::to_string(i + 1), {testing::Dev("bumper", {{"push", 10}})}));
+    p.robots.back().pose = Position{i < 2 ? i * 1.0 : 6.0 + i, 0, 0};
+  }
+  Task t;
+  t.id = "push";
+  t.value = 10;
+  t.needs = {{"", "bumper", 2, {}}};
+  t.max_size = 2;  // eq. 5's argmax would take three pushers' surplus
+  t.place = Position{8.5, 0, 0};
+  p.tasks = {t};
+  const Result r = RunMethod("hierarchical", p, Tree());
+  ASSERT_EQ(r.assignments.size(), 1u);
+  EXPECT_EQ(r.assignments[0].robots, (std::vector<int>{2, 3}));
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 // The global planner's grid over a static map: cells, shortest paths round
-// walls, line of sight, and what is unreachable.
+// walls, line of sight, and what is unreachable (Regions, ReachMap).
 #include "behaviors/grid_planner.h"
+#include "behaviors/reach.h"
 
 #include <gtest/gtest.h>
 
@@ -83,6 +84,69 @@ TEST(GridPlannerTest, AnEnclosedRoomIsUnreachable) {
   EXPECT_FALSE(field.Reachable(map.CellOf({1.0, 8.0})));
   EXPECT_TRUE(field.PathTo(map.CellOf({1.0, 8.0})).empty());
   EXPECT_TRUE(field.Reachable(map.CellOf({9.0, 2.0})));
+}
+
+// A robot type of the default body (0.45 x 0.38 m) and one robot at `at`.
+sim::WorldDef WithRobot(sim::WorldDef def, sim::Vec2 at) {
+  def.robot_types["bot"].name = "bot";
+  sim::RobotDef r;
+  r.id = "r1";
+  r.type = "bot";
+  r.pose = {at.x, at.y, 0};
+  def.robots.push_back(r);
+  return def;
+}
+
+// 10 x 10 m, a wall along y = 5 leaving a gap of `gap` m at the east wall.
+sim::WorldDef GapArena(double gap) {
+  sim::WorldDef def;
+  def.arena.width = 10;
+  def.arena.height = 10;
+  def.arena.walls = true;
+  const double len = 10 - gap;
+  def.obstacles.push_back(Wall("wall", {0.5 * len, 5.0}, {0.5 * len, 0.05}));
+  return def;
+}
+
+TEST(ReachTest, ARobotShutInARoomIsCutOffFromPlacesOutside) {
+  const ReachMap closed(WithRobot(GapArena(0), {2, 2}));
+  EXPECT_TRUE(closed.CutOff(0, {2, 2}, {2, 8}));
+  EXPECT_FALSE(closed.CutOff(0, {2, 2}, {8, 3}));  // the same room
+  const ReachMap open(WithRobot(GapArena(3), {2, 2}));
+  EXPECT_FALSE(open.CutOff(0, {2, 2}, {2, 8}));
+}
+
+TEST(ReachTest, AGapNarrowerThanTheRobotClosesTheRoomAndAWiderOneOpensIt) {
+  // The body is 0.38 m wide: it turns to pass lengthwise.
+  EXPECT_TRUE(ReachMap(WithRobot(GapArena(0.3), {2, 2})).CutOff(0, {2, 2}, {2, 8}));
+  EXPECT_FALSE(ReachMap(WithRobot(GapArena(0.7), {2, 2})).CutOff(0, {2, 2}, {2, 8}));
+}
+
+TEST(ReachTest, APlaceInsideAnObstacleOrAWorldWithoutObstaclesCutsNobodyOff) {
+  sim::WorldDef def = WithRobot(GapArena(0), {2, 2});
+  def.obstacles.push_back(Wall("block", {5, 8}, {1.5, 1.5}));
+  EXPECT_FALSE(ReachMap(def).CutOff(0, {2, 2}, {5, 8}));  // no free cell near the block's middle
+  sim::WorldDef bare = WithRobot(GapArena(0), {2, 2});
+  bare.obstacles.clear();
+  EXPECT_FALSE(ReachMap(bare).CutOff(0, {2, 2}, {2, 8}));
+}
+
+TEST(ReachTest, MarkOutOfReachListsTheFreeRobotsCutOffFromEachTasksPlace) {
+  const ReachMap reach(WithRobot(WithRobot(GapArena(0), {2, 2}), {2, 8}));
+  allocation::Problem p;
+  p.robots.resize(2);
+  p.robots[0].pose = allocation::Position{2, 2, 0};
+  p.robots[1].pose = allocation::Position{2, 8, 0};
+  p.tasks.resize(3);
+  p.tasks[0].place = allocation::Position{8, 2, 0};  // south room
+  p.tasks[1].place = allocation::Position{8, 8, 0};  // north room
+  MarkOutOfReach(reach, p);
+  EXPECT_EQ(p.tasks[0].out_of_reach, std::vector<int>{1});
+  EXPECT_EQ(p.tasks[1].out_of_reach, std::vector<int>{0});
+  EXPECT_TRUE(p.tasks[2].out_of_reach.empty());  // no place
+  p.robots[1].busy = true;
+  MarkOutOfReach(reach, p);
+  EXPECT_TRUE(p.tasks[0].out_of_reach.empty());  // busy robots are no one's to exclude
 }
 
 }  // namespace
