@@ -229,25 +229,6 @@ bool NearIsFor(const NearBodies& near, Vec2 origin, int self) {
          near.origin.y == origin.y;
 }
 
-// The bits of v moved to the even bit positions: one half of a Morton code.
-std::uint64_t SpreadBits(std::uint32_t v) {
-  std::uint64_t x = v;
-  x = (x | (x << 16)) & 0x0000FFFF0000FFFFull;
-  x = (x | (x << 8)) & 0x00FF00FF00FF00FFull;
-  x = (x | (x << 4)) & 0x0F0F0F0F0F0F0F0Full;
-  x = (x | (x << 2)) & 0x3333333333333333ull;
-  x = (x | (x << 1)) & 0x5555555555555555ull;
-  return x;
-}
-
-// The cell column (or row) of coordinate v from `lo` at pitch `cell`, in
-// [0, 65535]; 0 for a non-finite coordinate.
-std::uint32_t CellCoordinate(double v, double lo, double cell) {
-  const double c = (v - lo) / cell;
-  if (!(c >= 0)) return 0;
-  return static_cast<std::uint32_t>(std::min(c, 65535.0));
-}
-
 BumpSide SideOf(Vec2 p, Vec2 half) {
   const double nx = std::fabs(p.x) / std::max(half.x, 1e-12);
   const double ny = std::fabs(p.y) / std::max(half.y, 1e-12);
@@ -382,7 +363,6 @@ void SensorSystem::Reset() {
       out.updates = 0;
     }
   }
-  order_.clear();  // refreshed at the next Update
   robot_positions_.clear();
   for (const RobotState& rs : robots_) robot_positions_.push_back({rs.start_pose.x, rs.start_pose.y});
   device_updates_ = 0;
@@ -756,43 +736,9 @@ void SensorSystem::IntegrateOdometry(int robot, DeviceState& dev,
   p.theta = WrapAngle(p.theta + dth);
 }
 
-void SensorSystem::RefreshOrder(const std::vector<BodyState>& bodies) {
-  const int n = RobotCount();
-  order_.resize(static_cast<std::size_t>(n));
-  for (int r = 0; r < n; ++r) order_[static_cast<std::size_t>(r)] = r;
-  if (rendered_ != nullptr || n < 2) return;
-  constexpr double kInf = std::numeric_limits<double>::infinity();
-  Vec2 lo{kInf, kInf}, hi{-kInf, -kInf};
-  for (int r = 0; r < n; ++r) {
-    const Pose2& p = bodies[static_cast<std::size_t>(robot_body_[r])].pose;
-    if (!std::isfinite(p.x) || !std::isfinite(p.y)) continue;
-    lo = {std::min(lo.x, p.x), std::min(lo.y, p.y)};
-    hi = {std::max(hi.x, p.x), std::max(hi.y, p.y)};
-  }
-  if (!(lo.x <= hi.x)) return;  // no finite position: definition order
-  // Coarser than the grid only when 65536 cells do not span the robots.
-  const double cell =
-      std::max(options_.cell_size, std::max(hi.x - lo.x, hi.y - lo.y) / 65535.0);
-  order_keys_.resize(static_cast<std::size_t>(n));
-  for (int r = 0; r < n; ++r) {
-    const Pose2& p = bodies[static_cast<std::size_t>(robot_body_[r])].pose;
-    const std::uint64_t key = SpreadBits(CellCoordinate(p.x, lo.x, cell)) |
-                              SpreadBits(CellCoordinate(p.y, lo.y, cell)) << 1;
-    order_keys_[static_cast<std::size_t>(r)] = {key, r};
-  }
-  std::sort(order_keys_.begin(), order_keys_.end());
-  for (int k = 0; k < n; ++k)
-    order_[static_cast<std::size_t>(k)] = order_keys_[static_cast<std::size_t>(k)].second;
-}
-
 void SensorSystem::Update(double time, const std::vector<BodyState>& bodies,
                           const std::vector<Contact>& contacts) {
   MapBodies(bodies);
-  if (order_.size() != robots_.size() || updates_since_order_ >= kOrderRefreshUpdates) {
-    RefreshOrder(bodies);
-    updates_since_order_ = 0;
-  }
-  ++updates_since_order_;
   const double dt = has_time_ ? time - last_time_ : 0.0;
   for (auto& list : contacts_of_robot_) list.clear();
   for (std::size_t k = 0; k < contacts.size(); ++k) {
@@ -806,11 +752,9 @@ void SensorSystem::Update(double time, const std::vector<BodyState>& bodies,
   bool index_built = false;
   memo_.self = -1;  // bodies moved: no visibility carries over between updates
   near_.radius = -1;
-  // In spatial order (RefreshOrder): the order changes no reading.
-  for (std::size_t k = 0; k < order_.size(); ++k) {
-    const int r = order_[k];
+  for (int r = 0; r < RobotCount(); ++r) {
     RobotState& rs = robots_[r];
-    if (k + 1 < order_.size()) PrefetchDueDevices(order_[k + 1], time);
+    if (r + 1 < RobotCount()) PrefetchDueDevices(r + 1, time);
     robot_positions_[r] = {bodies[robot_body_[r]].pose.x, bodies[robot_body_[r]].pose.y};
     Slot* slots = slots_.data() + slot_begin_[static_cast<std::size_t>(r)];
     for (std::size_t i = 0; i < rs.devices.size(); ++i) {

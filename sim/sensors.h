@@ -237,28 +237,12 @@ class SensorSystem final : public RobotSensors {
               const std::vector<BodyState>& bodies);
   void IntegrateOdometry(int robot, DeviceState& dev, const std::vector<BodyState>& bodies,
                          double dt);
-  // Puts order_ in Morton order of the robots' grid cells (SensorOptions::
-  // cell_size), so that robots sensed one after another are neighbours and
-  // share most of the bodies they test: those stay in cache. In definition
-  // order (at random over the arena at 10,000 robots), nearly every
-  // candidate's state was a cache miss. No reading depends on the order:
-  // each device draws from its own stream, and the memos (visibility, the
-  // gathered bodies) are kept per robot and sensor origin. Definition order
-  // is kept with a rendered camera, whose last image is observable.
-  void RefreshOrder(const std::vector<BodyState>& bodies);
 
   std::uint64_t seed_;
   SensorOptions options_;
   std::vector<RobotState> robots_;
   std::vector<Slot> slots_;
   std::vector<int> slot_begin_;
-  // Robot indices in the order Update senses them (RefreshOrder), refreshed
-  // every kOrderRefreshUpdates Updates: robots move a fraction of a cell in
-  // that time, and a stale order costs only cache misses.
-  static constexpr int kOrderRefreshUpdates = 30;
-  std::vector<int> order_;
-  std::vector<std::pair<std::uint64_t, int>> order_keys_;  // scratch: (Morton code, robot)
-  int updates_since_order_ = 0;
   std::vector<std::string> object_color_names_;  // by object index
   std::vector<int> robot_body_;                  // robot index -> body index
   std::vector<int> body_robot_;                  // body index -> robot index or -1
