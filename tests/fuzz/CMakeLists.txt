@@ -13,7 +13,11 @@ foreach(target fuzz_scenario fuzz_problem)
   add_executable(${target} ${target}.cc)
   target_link_libraries(${target} PRIVATE coalesce_live)
 endforeach()
-foreach(target fuzz_world fuzz_scenario fuzz_problem)
+# The experiment file is read by the sweep library (tools/sweep), which
+# plans runs over the scenario loader.
+add_executable(fuzz_experiment fuzz_experiment.cc)
+target_link_libraries(fuzz_experiment PRIVATE coalesce_sweep)
+foreach(target fuzz_world fuzz_scenario fuzz_problem fuzz_experiment)
   target_compile_definitions(${target} PRIVATE COALESCE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_link_options(${target} PRIVATE -fsanitize=fuzzer)
 endforeach()

@@ -161,6 +161,14 @@ TEST_F(SweepTest, BadExperimentFilesExitTwoWithPositionAndWriteNothing) {
        "4:31: faults[0].drive.p: expected a number in [0, 1], got the number 1.5"},
       {"scenarios: [{generate: {robots: 10}}]\nmethods: all\nseeds: [1]\n",
        "1:1: (top): expected a duration: (generated scenarios have no duration of their own), got none"},
+      // A few lines of grid or seeds that would expand past memory (fuzz_experiment).
+      {head + "methods: [{name: vig-adams, params: {k: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11], "
+              "window: [0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9], "
+              "ftc: {lambda: [0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1]}}}]\nseeds: [1]\n",
+       "2:37: methods[0].params: expected a grid of at most 1000 cells, got 1100 cells"},
+      {head + "methods: all\nseeds: {first: 1, count: 100000}\nfaults: [none, {name: d, drive: {p: 0.5, window: [1, 2]}}]\n",
+       "3:8: seeds: expected an experiment of at most 1000000 runs (scenarios x methods x faults x seeds), "
+       "got 1400000 runs"},
       {"scenarios: [{file: bad_scenario.yaml}]\nmethods: all\nseeds: [1]\n", "bad_scenario.yaml:2:1: wrold: expected one of the keys"},
   };
   Write("bad_scenario.yaml", "name: x\nwrold: {}\n");

@@ -489,9 +489,11 @@ int Collect(const Plan& plan, double sweep_wall, const CollectPrep& prep, cli::I
     if (has("round_optimum")) {
       md << " " << StatMd(Describe(c.round_gap), 0) << " (" << c.round_gap.size() << ") |";
     }
-    auto count = [&c](const std::string& k) {
-      const auto it = c.status_counts.find(k);
-      return it == c.status_counts.end() ? 0 : it->second;
+    // The counts by reference, not `[&c]`: clang 14 (tools/fuzz) cannot
+    // capture a structured binding.
+    auto count = [&counts = c.status_counts](const std::string& k) {
+      const auto it = counts.find(k);
+      return it == counts.end() ? 0 : it->second;
     };
     const int not_ok = c.runs - count("ok") - count("expectations_failed");
     md << " " << (not_ok > 0 ? std::to_string(not_ok) + " (" + statuses + ")" : "0") << " |\n";

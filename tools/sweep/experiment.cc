@@ -15,6 +15,12 @@ namespace {
 
 using sim::Node;
 
+// Limits that keep a few lines of grid from expanding past memory: ten
+// axes of ten values are 1e10 cells. A real grid is a few dozen cells; a
+// sweep of a million runs is weeks of cluster time.
+constexpr long long kMaxGridCells = 1000;
+constexpr long long kMaxRuns = 1000000;
+
 // A parameter grid: nested maps flatten into dotted keys; a list is one
 // axis of the grid (no method parameter takes a list).
 void FlattenParams(const Node& n, const std::string& prefix,
@@ -57,6 +63,12 @@ std::vector<MethodEntry> ReadMethod(const Node& n) {
       if (!v.IsScalar()) v.Fail("a scalar parameter value");
       if (auto bad = live::CheckParam(*info, key, v.ToTree())) v.Fail(bad->expected, bad->got);
     }
+  }
+  double cells = 1;  // a double: the product of many axes overflows an integer
+  for (const auto& axis : axes) cells *= static_cast<double>(axis.second.size());
+  if (cells > kMaxGridCells) {
+    params->Fail("a grid of at most " + std::to_string(kMaxGridCells) + " cells",
+                 FormatDouble(cells) + " cells");
   }
   std::vector<MethodEntry> out = {MethodEntry{name, {}}};
   for (const auto& [key, values] : axes) {
@@ -161,6 +173,21 @@ std::vector<std::uint64_t> ReadSeeds(const Node& seeds) {
   return out;
 }
 
+// The plan's size, (scenarios x seeds) x methods x faults, before MakePlan
+// builds a command line for each run.
+void CheckRunCount(const Experiment& e, const Node& seeds) {
+  long long runs = 0;
+  const long long cells = static_cast<long long>(e.methods.size() * e.faults.size());
+  for (const ScenarioEntry& s : e.scenarios) {
+    runs += cells * static_cast<long long>(s.seeds.empty() ? e.seeds.size() : s.seeds.size());
+  }
+  if (runs > kMaxRuns) {
+    seeds.Fail("an experiment of at most " + std::to_string(kMaxRuns) +
+                   " runs (scenarios x methods x faults x seeds)",
+               std::to_string(runs) + " runs");
+  }
+}
+
 }  // namespace
 
 const std::vector<std::string>& MeasureNames() {
@@ -169,15 +196,16 @@ const std::vector<std::string>& MeasureNames() {
   return names;
 }
 
-Experiment LoadExperiment(const std::string& file) {
-  std::unique_ptr<sim::Document> doc = sim::Document::Load(file);
-  const Node root = doc->Root();
+namespace {
+
+Experiment ReadExperiment(const sim::Document& doc, const std::string& text, const std::string& file) {
+  const Node root = doc.Root();
   if (!root.IsMap()) root.Fail("an experiment (a map with scenarios, methods, seeds)");
   root.CheckKeys({"name", "description", "scenarios", "methods", "seeds", "faults", "duration", "optimal_per_round",
                   "run_timeout", "measures"});
   Experiment e;
   e.file = file;
-  e.text = ReadFile(file);
+  e.text = text;
   e.name = std::filesystem::path(file).stem().string();
   if (auto n = root.Find("name")) e.name = n->String();
   if (auto d = root.Find("description")) d->String();
@@ -249,6 +277,7 @@ Experiment LoadExperiment(const std::string& file) {
     }
   }
 
+  CheckRunCount(e, root.Get("seeds"));
   e.measures = MeasureNames();
   if (auto m = root.Find("measures")) {
     e.measures.clear();
@@ -256,6 +285,17 @@ Experiment LoadExperiment(const std::string& file) {
     if (e.measures.empty()) m->Fail("at least one measure");
   }
   return e;
+}
+
+}  // namespace
+
+Experiment LoadExperiment(const std::string& file) {
+  std::unique_ptr<sim::Document> doc = sim::Document::Load(file);
+  return ReadExperiment(*doc, ReadFile(file), file);
+}
+
+Experiment ParseExperiment(const std::string& text, const std::string& file) {
+  return ReadExperiment(*sim::Document::Parse(text, file), text, file);
 }
 
 }  // namespace coalesce::sweep

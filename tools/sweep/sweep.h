@@ -86,6 +86,9 @@ struct Experiment {
 // Reads and checks an experiment file; bad input throws sim::LoadError
 // with file:line:col, before anything is written.
 Experiment LoadExperiment(const std::string& file);
+// The same for `text` read as if from `file` (scenario paths resolve beside
+// it): the fuzz target's entry, which reads and writes no file of its own.
+Experiment ParseExperiment(const std::string& text, const std::string& file);
 
 // The measures summary.md may report (README).
 const std::vector<std::string>& MeasureNames();
