@@ -169,6 +169,10 @@ TEST_F(SweepTest, BadExperimentFilesExitTwoWithPositionAndWriteNothing) {
       {head + "methods: all\nseeds: {first: 1, count: 100000}\nfaults: [none, {name: d, drive: {p: 0.5, window: [1, 2]}}]\n",
        "3:8: seeds: expected an experiment of at most 1000000 runs (scenarios x methods x faults x seeds), "
        "got 1400000 runs"},
+      // A share of 1e308 made the generator's count inf (tools/mutate-inputs: a hang).
+      {"scenarios: [{generate: {robots: 10, mix: {laser: 0.5, camera: 1e308}}}]\nmethods: all\nseeds: [1]\n"
+       "duration: 5\n",
+       "1:63: scenarios[0].generate.mix.camera: expected a number in [0, 1e+06], got the number 1e+308"},
       {"scenarios: [{file: bad_scenario.yaml}]\nmethods: all\nseeds: [1]\n", "bad_scenario.yaml:2:1: wrold: expected one of the keys"},
   };
   Write("bad_scenario.yaml", "name: x\nwrold: {}\n");

@@ -104,7 +104,9 @@ GeneratorSpec ReadGenerator(const Node& n, std::vector<int>& sizes) {
       if (k != "laser" && k != "camera" && k != "bumper") {
         mix->Get(k).Fail("a fraction of laser, camera or bumper robots", "the type \"" + k + "\"");
       }
-      g.mix[k] = v.NonNegativeNumber();
+      // Shares, normalised by their sum; bounded, because the generator's
+      // count robots * share / sum overflows to inf at 1e308 (a hang).
+      g.mix[k] = v.NumberIn(0, 1e6);
       total += g.mix[k];
     }
     if (total <= 0) mix->Fail("fractions with a positive sum");
