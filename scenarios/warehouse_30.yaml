@@ -151,10 +151,15 @@ expect:
   - {object: crate_a, displacement: {min: 1.0}}
   # What the methods do differently (seed 30, 2026-12-21; tools/bench/results/methods.txt):
   # - vig-adams, iq-asymtre and optimal-ilp carry out all 8 tasks.
-  # - hierarchical leaves the convoy unassigned: Ren et al.'s matching degree
-  #   (eq. 5) puts every coalition that can play leader and followers beyond
-  #   sigma2 = 1.5 (each seeker, leader and pusher over-supplies the roles'
-  #   needs); it carries out the other 7.
+  # - hierarchical (s10: equal matching degrees go to the coalition nearest
+  #   the task's place; robots out of a task's reach are screened out) serves
+  #   the convoy with F1, L1 and F4 on this seed (on seeds 1 and 3 Ren et
+  #   al.'s matching degree, eq. 5, still puts every coalition that can play
+  #   leader and followers beyond sigma2 = 1.5: each seeker, leader and
+  #   pusher over-supplies the roles' needs). Its red foragers are now the
+  #   scouts s2 and s3, who deliver 1 of 2 pucks in 80 s: s3 searches among
+  #   the guards in the north (the forage search's gap in a crowded arena,
+  #   issue 13; the same task fails on seeds 1 and 2 and succeeds on 3).
   # - leader-follower and exhaustive-15 (Chen et al.'s utility, blind to
   #   distance beyond the monitoring distance) lead the convoy with the
   #   seekers k2 and k3 from the north-west corner and take pusher p4 as the
@@ -170,7 +175,7 @@ expect:
   - {task: push_crate_b, outcome: succeeded, method: iq-asymtre}
   - {task: push_crate_b, outcome: succeeded, method: optimal-ilp}
   - {task: gather_red, outcome: succeeded, method: vig-adams}
-  - {task: gather_red, outcome: succeeded, method: hierarchical}
+  - {task: gather_red, outcome: failed, method: hierarchical}
   - {task: gather_red, outcome: succeeded, method: iq-asymtre}
   - {task: gather_red, outcome: succeeded, method: optimal-ilp}
   - {task: gather_blue, outcome: succeeded, method: vig-adams}
@@ -180,6 +185,6 @@ expect:
   - {task: convoy, outcome: succeeded, method: vig-adams}
   - {task: convoy, outcome: succeeded, method: iq-asymtre}
   - {task: convoy, outcome: succeeded, method: optimal-ilp}
-  - {task: convoy, outcome: unassigned, method: hierarchical}
+  - {task: convoy, outcome: succeeded, method: hierarchical}
   - {task: convoy, outcome: failed, method: leader-follower}
   - {task: convoy, outcome: failed, method: exhaustive-15}
