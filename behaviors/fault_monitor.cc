@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <stdexcept>
 
 #include "sim/geometry.h"
@@ -34,11 +35,39 @@ const sim::DeviceReading* PoseSource(double time, const sim::RobotReadings& r,
 }  // namespace
 
 FaultMonitor::FaultMonitor(const sim::WorldDef& def, FaultMonitorOptions options)
-    : options_(options), robots_(def.robots.size()) {
+    : def_(&def), options_(options), robots_(def.robots.size()) {
   for (size_t r = 0; r < def.robots.size(); ++r) {
     auto it = def.robot_types.find(def.robots[r].type);
-    if (it != def.robot_types.end()) robots_[r].wheel_base = it->second.wheel_base;
+    if (it == def.robot_types.end()) continue;
+    robots_[r].wheel_base = it->second.wheel_base;
+    robots_[r].max_force = it->second.max_force;
   }
+}
+
+void FaultMonitor::NoteBodies(const std::vector<sim::BodyState>& bodies) {
+  body_drag_.assign(bodies.size(), std::numeric_limits<double>::infinity());
+  for (size_t b = 0; b < bodies.size(); ++b) {
+    if (bodies[b].kind != sim::BodyKind::kObject) continue;
+    if (bodies[b].index < 0 || bodies[b].index >= static_cast<int>(def_->objects.size())) continue;
+    const sim::ObjectDef& o = def_->objects[bodies[b].index];
+    body_drag_[b] = o.mass * def_->physics.gravity * o.ground_friction;
+  }
+}
+
+bool FaultMonitor::Blocked(const RobotState& s, const sim::RobotReadings& readings,
+                           bool forward) const {
+  const sim::BumpSide side = forward ? sim::BumpSide::kFront : sim::BumpSide::kBack;
+  for (const sim::DeviceReading* d : readings.AllOf(sim::DeviceKind::kBumper)) {
+    if (!d->valid) continue;
+    // A reading that lists no contacts (synthetic) blocks by its flags.
+    if (d->bumper.contacts.empty() && (forward ? d->bumper.front : d->bumper.back)) return true;
+    for (const sim::BumpContact& c : d->bumper.contacts) {
+      if (c.side != side) continue;
+      const bool known = c.body >= 0 && c.body < static_cast<int>(body_drag_.size());
+      if (!known || body_drag_[c.body] >= kShovedFraction * s.max_force) return true;
+    }
+  }
+  return false;
 }
 
 bool FaultMonitor::Probing(int robot) const { return robots_.at(robot).probing; }
@@ -125,6 +154,48 @@ void FaultMonitor::CheckDevices(double time, int robot, const sim::RobotReadings
   }
 }
 
+void FaultMonitor::EndProbe(double time, int robot, std::vector<FaultDetection>* out) {
+  RobotState& s = robots_[robot];
+  double moved = 0, turned = 0, t0 = 0, t1 = 0;
+  const bool ok = Measured(s, s.probe_start, time, &moved, &turned, &t0, &t1);
+  // What the probe asked for between the mean times of the averaged ends
+  // (0.2 m of a 0.3 m probe with the defaults: measured against the whole
+  // probe a healthy robot backing off at 70 % of the probe's speed, wedged
+  // on a teammate, fell short and was judged stalled). A turn probe asks
+  // for a back-off and a turn at once; a body wedged against a corner may
+  // give part of each (a spare pressed on a dead robot's face backed off
+  // 40 % while turning 45 %), a dead drive almost nothing of either. Healthy
+  // when the two fractions together reach one half and it moved more than
+  // gps noise (a dead drive's averaged fixes wander some 5 cm).
+  const double span = std::max(t1 - t0, 1e-6);
+  const double want_t = s.probe_v * span, want_r = s.probe_w * span;
+  double fraction = 0;
+  if (want_t > 0) fraction += moved / want_t;
+  if (want_r > 0) fraction += turned / want_r;
+  const bool beyond_noise = moved >= kMinTranslationThreshold || turned >= kMinRotationThreshold;
+  const bool healthy = ok && fraction >= 0.5 && beyond_noise;
+  const std::string motion = Fmt("%.3f m, %.3f rad", moved, turned);
+  FaultDetection f;
+  f.robot = robot;
+  if (ok && !healthy) {
+    s.stalled = true;
+    f.how = "stalled";
+    f.detail = s.suspicion + "; a reverse probe moved it " + motion + " of " +
+               Fmt("%.3f m, %.3f rad", want_t, want_r) + " (" + s.source + ")";
+    out->push_back(std::move(f));
+    // Its probe's poses stay: where it stands (MeanPose).
+    s.probing = false;
+    s.probe = {};
+    s.commands.clear();
+    return;
+  }
+  f.how = "probe_cleared";
+  f.detail = "a reverse probe moved it " + motion;
+  out->push_back(std::move(f));
+  // Blocked, not broken (or too few samples to tell): watch afresh.
+  ResetMotion(robot);
+}
+
 void FaultMonitor::CheckStall(double time, int robot, const WheelCommand& commanded,
                               const sim::RobotReadings& readings,
                               std::vector<FaultDetection>* out) {
@@ -147,45 +218,7 @@ void FaultMonitor::CheckStall(double time, int robot, const WheelCommand& comman
   }
 
   if (s.probing) {
-    if (time - s.probe_start < options_.probe_time - kSlack) return;
-    double moved = 0, turned = 0;
-    const bool ok = Measured(s, s.probe_start, time, &moved, &turned, nullptr, nullptr);
-    // A turn probe asks for a back-off and a turn at once; a body wedged
-    // against a corner may give part of each (a spare pressed on a dead
-    // robot's face backed off 0.117 of 0.300 m while turning 0.434 of
-    // 0.909 rad), a dead drive almost nothing of either. Healthy when the
-    // two fractions together reach one half.
-    double fraction = 0;
-    if (s.probe_expected_t > 0) fraction += moved / s.probe_expected_t;
-    if (s.probe_expected_r > 0) fraction += turned / s.probe_expected_r;
-    const bool healthy = ok && fraction >= 0.5;
-    if (!healthy && ok) {
-      s.stalled = true;
-      FaultDetection f;
-      f.robot = robot;
-      f.how = "stalled";
-      f.detail = s.suspicion + "; a reverse probe moved it " +
-                 Fmt("%.3f m, %.3f rad", moved, turned) + " of " +
-                 Fmt("%.3f m, %.3f rad", s.probe_expected_t, s.probe_expected_r) + " (" +
-                 s.source + ")";
-      out->push_back(std::move(f));
-    }
-    if (healthy || !ok) {
-      FaultDetection f;
-      f.robot = robot;
-      f.how = "probe_cleared";
-      f.detail = "a reverse probe moved it " + Fmt("%.3f m, %.3f rad", moved, turned);
-      out->push_back(std::move(f));
-    }
-    if (s.stalled) {
-      // Its probe's poses stay: where it stands (MeanPose).
-      s.probing = false;
-      s.probe = {};
-      s.commands.clear();
-      return;
-    }
-    // Blocked, not broken (or too few samples to tell): watch afresh.
-    ResetMotion(robot);
+    if (time - s.probe_start >= options_.probe_time - kSlack) EndProbe(time, robot, out);
     return;
   }
 
@@ -235,13 +268,10 @@ void FaultMonitor::CheckStall(double time, int robot, const WheelCommand& comman
                        : kMinRotationThreshold);
   if (!short_t || !short_r) return;
   // A robot whose bumper touches something on the side it is driving toward
-  // is blocked (pushing a box that does not give yet, against a wall), and a
-  // probe would pull it off its work.
-  if (told_t) {
-    for (const sim::DeviceReading* d : readings.AllOf(sim::DeviceKind::kBumper)) {
-      if (d->valid && (v_int > 0 ? d->bumper.front : d->bumper.back)) return;
-    }
-  }
+  // that its drive cannot shove is blocked (pushing a box that does not give
+  // yet, against a wall), and a probe would pull it off its work. A puck at
+  // its bumper that does not move is no such thing: its drive is dead.
+  if (told_t && Blocked(s, readings, v_int > 0)) return;
 
   // Suspect: probe with the opposite motion.
   s.suspicion = "commanded " + Fmt("%.3f m, %.3f rad", want_t, want_r) + " in " +
@@ -253,8 +283,8 @@ void FaultMonitor::CheckStall(double time, int robot, const WheelCommand& comman
   if (told_t) {
     const double sign = v_int > 0 ? -1 : 1;
     s.probe = {sign * speed, sign * speed};
-    s.probe_expected_t = speed * options_.probe_time;
-    s.probe_expected_r = 0;
+    s.probe_v = speed;
+    s.probe_w = 0;
   } else {
     // Turning left (w > 0) is probed by turning right while backing off: a
     // body that cannot turn is mostly wedged against something it touches
@@ -262,8 +292,8 @@ void FaultMonitor::CheckStall(double time, int robot, const WheelCommand& comman
     // Either half of the motion clears it; a dead drive gives neither.
     const double sign = w_int > 0 ? 1 : -1;
     s.probe = {-speed + sign * 0.5 * speed, -speed - sign * 0.5 * speed};
-    s.probe_expected_t = speed * options_.probe_time;
-    s.probe_expected_r = speed / b * options_.probe_time;
+    s.probe_v = speed;
+    s.probe_w = speed / b;
   }
   s.poses.clear();
   s.poses.push_back({source->stamp, source->pose.pose});
@@ -287,8 +317,8 @@ bool FaultMonitor::StartProbe(double time, int robot, const sim::RobotReadings& 
   s.probing = true;
   s.probe_start = time;
   s.probe = {-options_.probe_speed, -options_.probe_speed};
-  s.probe_expected_t = options_.probe_speed * options_.probe_time;
-  s.probe_expected_r = 0;
+  s.probe_v = options_.probe_speed;
+  s.probe_w = 0;
   s.suspicion = "its task's behavior gave up";
   return true;
 }

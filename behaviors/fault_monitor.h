@@ -16,15 +16,27 @@
 //   rad and moved less than kStallFraction of it (at least
 //   kMinTranslationThreshold m / kMinRotationThreshold rad), and did not
 //   clearly translate or turn otherwise, is suspect; so is none whose
-//   bumper touches something on the side it drives toward (blocked). A
-//   healthy robot pushing against something it cannot move looks the same,
-//   so a suspect is probed: for `probe_time` seconds it is commanded the
-//   opposite motion (back off at `probe_speed`; or, for a stalled turn, back
-//   off at `probe_speed` while turning the other way at half that wheel
-//   speed: a body that cannot turn is mostly wedged against a corner). A
-//   robot whose probe motion, as fractions of the probe's translation and
-//   of its turn added together, reaches one half is healthy (it was
+//   bumper touches something on the side it drives toward that its drive
+//   cannot shove (blocked: a wall, a crate, a robot; NoteBodies tells which
+//   bodies are light enough to give way, a puck, and pressing on one of
+//   those is no block: a forager that died carrying has its puck at its
+//   bumper). A healthy robot pushing against something it cannot move looks
+//   the same, so a suspect is probed: for `probe_time` seconds it is
+//   commanded the opposite motion (back off at `probe_speed`; or, for a
+//   stalled turn, back off at `probe_speed` while turning the other way at
+//   half that wheel speed: a body that cannot turn is mostly wedged against
+//   a corner). The probe's motion is measured like a window's (averaged
+//   ends) against the probe's command between the mean times of those ends;
+//   a robot whose motion, as fractions of that translation and of that turn
+//   added together, reaches one half, and that moved more than gps noise
+//   (kMinTranslationThreshold or kMinRotationThreshold), is healthy (it was
 //   blocked, not broken); one that does not is stalled.
+//
+//   The bound: a dead drive whose behavior keeps commanding motion, not
+//   pressed on anything it cannot shove, is found stalled within
+//   stall_window + probe_time + one pose period of the fault (3.6 s with the
+//   defaults and a 10 Hz gps). One pressed on a wall, crate or robot is
+//   found when its behavior turns away or gives up (the watchdog probe).
 // - A silent device. A device whose last reading is older than
 //   `silent_periods` periods (1 / rate, rate from DeviceDef "rate" [10 Hz])
 //   has stopped producing readings (a pure resource such as an arm or comm
@@ -42,6 +54,7 @@
 
 #include "behaviors/controller.h"
 #include "sim/sensor_readings.h"
+#include "sim/world.h"
 #include "sim/world_def.h"
 
 namespace coalesce::behaviors {
@@ -82,6 +95,15 @@ class FaultMonitor {
   // `def` must outlive the monitor (robot types give wheel bases and device
   // rates).
   FaultMonitor(const sim::WorldDef& def, FaultMonitorOptions options);
+
+  // Which bodies a robot's drive shoves aside (`bodies` is World::Bodies();
+  // objects whose floor friction is under kShovedFraction of the robot
+  // type's max_force): pressing on one does not make a robot blocked.
+  // Without it every bumper contact blocks.
+  void NoteBodies(const std::vector<sim::BodyState>& bodies);
+  // Of its drive force: a body with less floor friction gives way (a 0.2 kg
+  // puck needs 1 N of a 25 N drive; a 10 kg crate 49 N).
+  static constexpr double kShovedFraction = 0.25;
 
   // One observation of robot `robot` at simulated time `time` [s]:
   // `commanded` is what its wheels were told over the step that just ended,
@@ -125,6 +147,7 @@ class FaultMonitor {
   };
   struct RobotState {
     double wheel_base = 0.3;
+    double max_force = 25;  // N, its drive's
     std::deque<Sample> poses;
     std::deque<CommandSample> commands;
     double last_stamp = -1;
@@ -132,7 +155,7 @@ class FaultMonitor {
     bool probing = false;
     double probe_start = 0;
     WheelCommand probe;
-    double probe_expected_t = 0, probe_expected_r = 0;
+    double probe_v = 0, probe_w = 0;  // |m/s|, |rad/s| the probe commands
     std::string suspicion;  // what the window measured
     bool stalled = false;
     std::vector<std::string> lost;  // silent devices, in detection order
@@ -145,11 +168,18 @@ class FaultMonitor {
                 double* rotation, double* t0, double* t1) const;
   void CheckDevices(double time, int robot, const sim::RobotReadings& readings,
                     std::vector<FaultDetection>* out);
+  // Whether a bumper contact on the side it drives toward (forward or
+  // back) is with something its drive cannot shove.
+  bool Blocked(const RobotState& s, const sim::RobotReadings& readings, bool forward) const;
+  // Ends a probe: stalled or cleared, from its motion since probe_start.
+  void EndProbe(double time, int robot, std::vector<FaultDetection>* out);
   void CheckStall(double time, int robot, const WheelCommand& commanded,
                   const sim::RobotReadings& readings, std::vector<FaultDetection>* out);
 
+  const sim::WorldDef* def_;
   FaultMonitorOptions options_;
   std::vector<RobotState> robots_;
+  std::vector<double> body_drag_;  // N of floor friction per body; infinite: not shoved
 };
 
 }  // namespace coalesce::behaviors

@@ -150,6 +150,7 @@ void TaskManager::MonitorFaults(double time, const std::vector<sim::BodyState>& 
   if (!options_.faults.enabled) return;
   if (monitor_ == nullptr) {
     monitor_ = std::make_unique<FaultMonitor>(def_, options_.faults);
+    monitor_->NoteBodies(bodies);  // pucks give way: pressing on one is no block
     failed_.assign(def_.robots.size(), false);
   }
   std::vector<FaultDetection> found;

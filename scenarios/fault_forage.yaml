@@ -5,6 +5,13 @@
 # probed with a reverse motion; f1 is dropped, the task is announced again
 # and the method forms {f2, f3} from the robots left. The red puck still
 # ends in the goal area.
+#
+# A healthy robot that is probed backs off: on seed 8 f3, wedged on f2,
+# backed off 0.146 m in the probe; judged against the whole probe's 0.3 m
+# it was declared stalled and the task failed for want of two cameras. The
+# probe is measured between the mean times of its averaged ends (0.2 m with
+# the default fault_monitor keys: stall_window 2 s, average 0.5 s,
+# probe_time 1.5 s, probe_speed 0.2 m/s), and 0.12 m (gps noise) clears it.
 name: fault_forage
 world: {arena: {width: 6, height: 6}}
 seed: 5

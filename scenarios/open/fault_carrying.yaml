@@ -14,14 +14,20 @@
 # the face (west, 1.2 m to the wall, leaves no room to go round the puck),
 # then goes round it and pushes it north.
 #
-# Open: 80 of 100 seeds pass (tools/bench/results/seeds_midtask_faults.txt,
-# "After (s9)"), the committed seed 5 among the failures. The set-up is
-# tight rather than unfair: the fault is found 2.5-8 s after it (the dead
-# forager's bumper on its puck reads as blocked until its behavior backs
-# off), the spare starts 5.5 m away at 0.35 m/s, and slide, loop round the
-# puck and push take some 20 s; the failing seeds run out of the 58 s
-# deadline with the puck on its way (14), or the puck was not slid (5).
-# Not run by CTest.
+# Open: 89 of 100 seeds pass (tools/bench/results/seeds_midtask_faults.txt,
+# "After (s10)"; 80 after s9), the committed seed 5 among the passes. The
+# fault is now found 2.3-3.0 s after it on every seed (the fault monitor's
+# bound, stall_window + probe_time + a gps period: a puck at a dead bumper
+# is no block, behaviors/fault_monitor.h); it was 2.5-8.3 s while the
+# puck's contact read as blocked. The set-up is tight rather than unfair:
+# the spare starts 5.5 m away at 0.35 m/s, and slide, loop round the puck
+# and push take some 20 s of the 58 s deadline. The 11 failures: on 7 the
+# puck is not slid off (seed 7 read: the spare's side runs 9-10 cm above
+# the dead face, its gps fixes scatter 5-8 cm and its heading 0.1 rad, so
+# the 0.14 rad tilt toward the face does not bring it down, and its
+# bumper's corner passes over the puck); on 2 it is slid but left beside
+# the face or pushed west; on 2 it is on its way at the deadline. Not run
+# by CTest.
 name: fault_carrying
 world: {arena: {width: 6, height: 6}}
 seed: 5

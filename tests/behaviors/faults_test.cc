@@ -200,6 +200,59 @@ TEST(FaultMonitorTest, AFrontBumpWhileDrivingForwardIsBlockedNotSuspect) {
   EXPECT_TRUE(found.empty());
 }
 
+// A forager that died carrying has its puck at its bumper: a 0.2 kg puck
+// gives way to any drive, so pressing on one that does not move is no block
+// and the dead drive is probed and found stalled within stall_window +
+// probe_time (it was read as blocked until its behavior backed off, 2.5-8 s
+// late). A 10 kg crate at the bumper still blocks.
+TEST(FaultMonitorTest, APuckAtTheBumperDoesNotHideADeadDrive) {
+  for (const double mass : {0.2, 10.0}) {
+    SCOPED_TRACE(mass);
+    Synthetic s;
+    sim::ObjectDef object;
+    object.id = "o";
+    object.mass = mass;
+    s.def.objects = {object};
+    FaultMonitor m(s.def, On());
+    sim::BodyState body;
+    body.kind = sim::BodyKind::kObject;
+    body.index = 0;
+    m.NoteBodies({body});
+    s.readings.devices[2].bumper.contacts = {{0, {0.2, 0}, sim::BumpSide::kFront}};
+    const auto found =
+        Drive(m, s, 0, 4.0, {0.3, 0.3}, [](double) { return sim::Pose2{1, 1, 0}; }, true);
+    if (mass < 1) {
+      EXPECT_EQ(Hows(found), (std::vector<std::string>{"probe_started", "stalled"}));
+    } else {
+      EXPECT_TRUE(found.empty());
+    }
+  }
+}
+
+// The probe is measured between the mean times of its averaged ends (1.0 s
+// of a 1.5 s probe): f3 of fault_forage seed 8, wedged on a teammate, backed
+// off at 70 % of the probe's speed and was judged stalled against the whole
+// probe's 0.3 m. Fixes that drift 0.11 m, gps noise, still read stalled.
+TEST(FaultMonitorTest, AProbeIsMeasuredOverTheTimesItsEndsStandFor) {
+  for (const double speed : {0.14, 0.11}) {
+    SCOPED_TRACE(speed);
+    Synthetic s;
+    FaultMonitor m(s.def, On());
+    double probe_start = -1;
+    std::vector<FaultDetection> out;
+    for (double t = 0; t < 4.0; t += kDt) {
+      if (m.Probing(0) && probe_start < 0) probe_start = t;
+      const double x = probe_start < 0 ? 1.0 : 1.0 - speed * (t - probe_start);
+      s.Report(t, {x, 1, 0});
+      m.Observe(t, 0, m.Probing(0) ? m.ProbeCommand(0) : WheelCommand{0.3, 0.3}, true, s.readings,
+                &out);
+    }
+    ASSERT_GE(probe_start, 0);
+    ASSERT_EQ(out.size(), 2u);
+    EXPECT_EQ(out[1].how, speed > 0.12 ? "probe_cleared" : "stalled") << out[1].detail;
+  }
+}
+
 TEST(FaultMonitorTest, ARobotThatMovesAsCommandedOrIsNotCommandedIsNeverSuspect) {
   Synthetic s;
   FaultMonitor m(s.def, On());
