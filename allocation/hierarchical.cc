@@ -727,7 +727,7 @@ Result HierarchicalCoalition::Allocate(const Problem& problem,
     SearchOutcome found = SearchCoalitions(
         problem, task, tree, options, t, [&](CoalitionCandidate& c) {
           c.matching_degree = MatchingDegree(requirement, c.vector, f_max, f_min);
-          c.distance = DistanceToPlace(problem, task, c.robots);
+          if (selector.MayWin(c.matching_degree)) c.distance = DistanceToPlace(problem, task, c.robots);
           selector.Offer(c);
         });
     selector.Finish();

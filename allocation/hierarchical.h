@@ -97,7 +97,8 @@ class HierarchicalCoalition : public Method {
     int manager = -1;               // the manager whose Com() produced it
     int number = 0;                 // 1-based position in Omega_rc (the paper's "no. 26")
     double matching_degree = 0;     // eq. 2, filled by the caller
-    double distance = 0;            // members to the task's place, summed (0: no place); the tie rule
+    double distance = 0;            // members to the task's place, summed (0: no place); the tie
+                                    // rule, filled by the caller where OptimalSelector::MayWin
   };
 
   struct SearchOptions {
@@ -204,6 +205,11 @@ class HierarchicalCoalition : public Method {
     OptimalSelector(double sigma1, double sigma2, int task_index, long long trace_limit,
                     std::vector<TraceEntry>* trace);
     void Offer(const CoalitionCandidate& candidate);
+    // Whether a candidate of degree `d` would win or tie the best so far:
+    // only then is its distance (the tie rule) worth computing.
+    bool MayWin(double d) const {
+      return d >= sigma1_ && d <= sigma2_ && (best_index_ < 0 || d >= best_.matching_degree);
+    }
     void Finish();
     bool found() const { return best_index_ >= 0; }
     long long best_index() const { return best_index_; }  // 0-based, in offer order; -1: none
