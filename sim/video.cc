@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -52,7 +53,60 @@ bool WriteAll(int fd, const std::uint8_t* data, std::size_t size, std::string* e
   return ok;
 }
 
+// BT.601 studio swing in 16.16 fixed point, the matrix swscale applies to
+// rgb24 -> yuv420p when nothing else is asked: Y' = 16 + (65.481 R +
+// 128.553 G + 24.966 B) / 255, Cb = 128 + (-37.797 R - 74.203 G + 112 B) /
+// 255, Cr = 128 + (112 R - 93.786 G - 18.214 B) / 255. Each chroma row sums
+// to 0, so greys get exactly 128.
+constexpr int kYr = 16829, kYg = 33039, kYb = 6416;
+constexpr int kUr = -9714, kUg = -19070, kUb = 28784;
+constexpr int kVr = 28784, kVg = -24103, kVb = -4681;
+
+inline std::uint8_t Luma(const std::uint8_t* p) {
+  return static_cast<std::uint8_t>((kYr * p[0] + kYg * p[1] + kYb * p[2] + (16 << 16) + (1 << 15)) >> 16);
+}
+
+// Cb or Cr of the sums r, g, b of four pixels (hence 18 bits of shift).
+inline std::uint8_t Chroma(int kr, int kg, int kb, int r, int g, int b) {
+  return static_cast<std::uint8_t>((kr * r + kg * g + kb * b + (128 << 18) + (1 << 17)) >> 18);
+}
+
 }  // namespace
+
+// One pass over pairs of rows: four lumas and the two chroma samples of
+// each 2 x 2 block, the block's colours averaged (rows and columns past
+// the frame repeat its last one, the padding of odd sizes).
+void RgbToYuv420p(const Image& frame, int out_width, int out_height, std::vector<std::uint8_t>* out) {
+  const int w = frame.width, h = frame.height;
+  const int cw = out_width / 2, ch = out_height / 2;
+  const std::size_t luma = static_cast<std::size_t>(out_width) * out_height;
+  out->resize(luma + 2 * static_cast<std::size_t>(cw) * ch);
+  std::uint8_t* y_plane = out->data();
+  std::uint8_t* u_plane = y_plane + luma;
+  std::uint8_t* v_plane = u_plane + static_cast<std::size_t>(cw) * ch;
+  const std::size_t stride = static_cast<std::size_t>(w) * 3;
+  for (int cy = 0; cy < ch; ++cy) {
+    const std::uint8_t* row0 = frame.rgb.data() + stride * std::min(2 * cy, h - 1);
+    const std::uint8_t* row1 = frame.rgb.data() + stride * std::min(2 * cy + 1, h - 1);
+    std::uint8_t* y0 = y_plane + static_cast<std::size_t>(out_width) * 2 * cy;
+    std::uint8_t* y1 = y0 + out_width;
+    std::uint8_t* u = u_plane + static_cast<std::size_t>(cw) * cy;
+    std::uint8_t* v = v_plane + static_cast<std::size_t>(cw) * cy;
+    for (int cx = 0; cx < cw; ++cx) {
+      const int a = 3 * (2 * cx), b = 3 * std::min(2 * cx + 1, w - 1);
+      const std::uint8_t *p00 = row0 + a, *p01 = row0 + b, *p10 = row1 + a, *p11 = row1 + b;
+      y0[2 * cx] = Luma(p00);
+      y0[2 * cx + 1] = Luma(p01);
+      y1[2 * cx] = Luma(p10);
+      y1[2 * cx + 1] = Luma(p11);
+      const int r = p00[0] + p01[0] + p10[0] + p11[0];
+      const int g = p00[1] + p01[1] + p10[1] + p11[1];
+      const int bl = p00[2] + p01[2] + p10[2] + p11[2];
+      u[cx] = Chroma(kUr, kUg, kUb, r, g, bl);
+      v[cx] = Chroma(kVr, kVg, kVb, r, g, bl);
+    }
+  }
+}
 
 VideoWriter::VideoWriter(const std::string& path, int width, int height, const VideoOptions& options)
     : path_(path), width_(width), height_(height) {
@@ -69,10 +123,9 @@ VideoWriter::VideoWriter(const std::string& path, int width, int height, const V
   const std::string fps = FormatFps(options.fps);
   const std::string crf = std::to_string(options.crf);
   std::vector<std::string> args = {options.ffmpeg, "-loglevel", "error", "-y",
-                                   "-f", "rawvideo", "-pix_fmt", "rgb24", "-s", size,
+                                   "-f", "rawvideo", "-pix_fmt", "yuv420p", "-s", size,
                                    "-r", fps, "-i", "-", "-c:v", "libx264",
-                                   "-pix_fmt", "yuv420p", "-crf", crf,
-                                   "-preset", options.preset, path};
+                                   "-crf", crf, "-preset", options.preset, path};
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
@@ -106,7 +159,7 @@ VideoWriter::VideoWriter(const std::string& path, int width, int height, const V
   fd_ = fds[1];
   // A pipe a frame deep (Linux allows up to 1 MiB unprivileged; a failure
   // leaves the default 64 kB, which only costs waiting).
-  ::fcntl(fd_, F_SETPIPE_SZ, static_cast<int>(static_cast<std::size_t>(out_width_) * out_height_ * 3));
+  ::fcntl(fd_, F_SETPIPE_SZ, static_cast<int>(static_cast<std::size_t>(out_width_) * out_height_ * 3 / 2));
   writer_ = std::thread(&VideoWriter::WriteQueued, this);
 }
 
@@ -115,15 +168,19 @@ void VideoWriter::WriteQueued() {
   for (;;) {
     changed_.wait(lock, [this] { return stop_ || !queue_.empty(); });
     if (queue_.empty()) return;  // stopped, and everything written
-    std::vector<std::uint8_t> frame = std::move(queue_.front());
+    Image frame = std::move(queue_.front());
     queue_.pop_front();
     lock.unlock();
+    RgbToYuv420p(frame, out_width_, out_height_, &yuv_);
+    lock.lock();
+    spare_.push_back(std::move(frame));
+    changed_.notify_all();
+    lock.unlock();
     std::string why;
-    const bool ok = WriteAll(fd_, frame.data(), frame.size(), &why);
+    const bool ok = WriteAll(fd_, yuv_.data(), yuv_.size(), &why);
     lock.lock();
     if (!ok && write_error_.empty()) write_error_ = why;
     if (!ok) queue_.clear();  // ffmpeg is gone: nothing more can be sent
-    spare_.push_back(std::move(frame));
     changed_.notify_all();
   }
 }
@@ -182,35 +239,20 @@ bool VideoWriter::WriteFrame(const Image& frame) {
     failed_ = true;
     return false;
   }
-  std::vector<std::uint8_t> buffer;
+  Image buffer;
   if (!spare_.empty()) {
     buffer = std::move(spare_.back());
     spare_.pop_back();
   }
   lock.unlock();
-  CopyPadded(frame, &buffer);
+  buffer.width = frame.width;
+  buffer.height = frame.height;
+  buffer.rgb.assign(frame.rgb.begin(), frame.rgb.end());
   lock.lock();
   queue_.push_back(std::move(buffer));
   changed_.notify_all();
   ++frames_;
   return true;
-}
-
-// The frame as ffmpeg reads it: padded to even sizes with the edge pixels.
-void VideoWriter::CopyPadded(const Image& frame, std::vector<std::uint8_t>* out) const {
-  if (out_width_ == width_ && out_height_ == height_) {
-    out->assign(frame.rgb.begin(), frame.rgb.end());
-    return;
-  }
-  out->resize(static_cast<std::size_t>(out_width_) * out_height_ * 3);
-  const std::size_t in_stride = static_cast<std::size_t>(width_) * 3;
-  const std::size_t out_stride = static_cast<std::size_t>(out_width_) * 3;
-  for (int y = 0; y < out_height_; ++y) {
-    const std::uint8_t* src = frame.rgb.data() + in_stride * std::min(y, height_ - 1);
-    std::uint8_t* dst = out->data() + out_stride * y;
-    std::memcpy(dst, src, in_stride);
-    if (out_width_ != width_) std::memcpy(dst + in_stride, src + in_stride - 3, 3);
-  }
 }
 
 int VideoWriter::Close() {

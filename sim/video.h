@@ -1,4 +1,4 @@
-// H.264 MP4 output by piping raw RGB frames into an ffmpeg child process.
+// H.264 MP4 output by piping raw frames into an ffmpeg child process.
 #ifndef COALESCE_SIM_VIDEO_H_
 #define COALESCE_SIM_VIDEO_H_
 
@@ -26,16 +26,26 @@ struct VideoOptions {
   std::string ffmpeg = "ffmpeg";    // executable, searched on PATH when it has no '/'
 };
 
-// Runs `ffmpeg -loglevel error -y -f rawvideo -pix_fmt rgb24 -s WxH -r FPS -i -
-// -c:v libx264 -pix_fmt yuv420p -crf CRF -preset PRESET OUT` with its stdin a
-// pipe. yuv420p needs even sizes: an odd width or height is padded by one
-// column or row repeating the edge pixels. Not copyable; the destructor closes.
+// Runs `ffmpeg -loglevel error -y -f rawvideo -pix_fmt yuv420p -s WxH -r FPS
+// -i - -c:v libx264 -crf CRF -preset PRESET OUT` with its stdin a pipe.
+// yuv420p needs even sizes: an odd width or height is padded by one column
+// or row repeating the edge pixels. Not copyable; the destructor closes.
 //
-// Frames are copied into a queue of kQueued and written into the pipe (made
-// a frame deep) by a thread of the writer's own, so drawing the next frame
-// overlaps ffmpeg's encoding of the last: the caller pays the copy, not
-// the wait for the encoder, unless ffmpeg falls kQueued frames behind.
-// The file is the same as written in the caller's thread.
+// Frames are copied into a queue of kQueued; a thread of the writer's own
+// converts each to yuv420p (RgbToYuv420p) and writes it into the pipe (made
+// a frame deep), so drawing the next frame overlaps the conversion and
+// ffmpeg's encoding of the last: the caller pays the copy, not the wait for
+// the encoder, unless ffmpeg falls kQueued frames behind. Converting here
+// rather than in ffmpeg (swscale, ~1.1 ms of its 2.9 ms a 640x480 frame)
+// halves the bytes through the pipe; our conversion costs ~0.3 ms
+// (tools/bench/results/render.txt).
+// `frame` as yuv420p planes (Y, then Cb, then Cr) of out_width x out_height
+// (even, at most one more than the frame's), in `out`: BT.601 studio
+// swing, the matrix ffmpeg's swscale used on our rgb24 frames (a decoder
+// given no colour tags assumes it below 720 lines), each chroma sample the
+// mean of its 2 x 2 pixels; a padding column or row repeats the edge.
+void RgbToYuv420p(const Image& frame, int out_width, int out_height, std::vector<std::uint8_t>* out);
+
 class VideoWriter {
  public:
   // Starts ffmpeg for frames of width x height pixels. Throws
@@ -84,16 +94,16 @@ class VideoWriter {
   int status_ = 0;
   std::string error_;
 
-  // The writer thread: takes frames from queue_ in order and writes them
-  // into the pipe; buffers go back to spare_ for reuse.
+  // The writer thread: takes frames from queue_ in order, converts them
+  // into yuv_ and writes that into the pipe; buffers go back to spare_.
   void WriteQueued();
   void StopWriter();
-  void CopyPadded(const Image& frame, std::vector<std::uint8_t>* out) const;
+  std::vector<std::uint8_t> yuv_;  // the writer thread's only
   std::thread writer_;
   std::mutex mutex_;
   std::condition_variable changed_;
-  std::deque<std::vector<std::uint8_t>> queue_;  // guarded by mutex_
-  std::vector<std::vector<std::uint8_t>> spare_;  // guarded by mutex_
+  std::deque<Image> queue_;                       // guarded by mutex_
+  std::vector<Image> spare_;                      // guarded by mutex_
   bool stop_ = false;                             // guarded by mutex_
   std::string write_error_;                       // guarded by mutex_; "" while writes succeed
 };

@@ -757,6 +757,97 @@ TEST_F(RenderTest, VideoPadsOddSizes) {
   fs::remove_all(dir);
 }
 
+// The writer's conversion: BT.601 studio swing (the matrix of swscale's
+// rgb24 -> yuv420p, which ffmpeg applied before), chroma the average of
+// each 2 x 2 block, odd sizes padded with the edge.
+TEST(VideoWriterTest, RgbToYuv420pGivesTheBt601Values) {
+  struct Case {
+    std::uint8_t r, g, b;
+    int y, u, v;
+  };
+  // ITU-R BT.601's studio-swing values of the primaries, white and black.
+  const Case cases[] = {{255, 255, 255, 235, 128, 128}, {0, 0, 0, 16, 128, 128}, {255, 0, 0, 81, 90, 240},
+                        {0, 255, 0, 145, 54, 34},       {0, 0, 255, 41, 240, 110}, {128, 128, 128, 126, 128, 128}};
+  for (const Case& c : cases) {
+    Image frame(2, 2);
+    for (std::size_t i = 0; i < frame.rgb.size(); i += 3) {
+      frame.rgb[i] = c.r;
+      frame.rgb[i + 1] = c.g;
+      frame.rgb[i + 2] = c.b;
+    }
+    std::vector<std::uint8_t> yuv;
+    RgbToYuv420p(frame, 2, 2, &yuv);
+    ASSERT_EQ(yuv.size(), 6u);
+    EXPECT_EQ(yuv[0], c.y) << int(c.r) << "," << int(c.g) << "," << int(c.b);
+    EXPECT_EQ(yuv[3], c.y);
+    EXPECT_EQ(yuv[4], c.u) << int(c.r) << "," << int(c.g) << "," << int(c.b);
+    EXPECT_EQ(yuv[5], c.v) << int(c.r) << "," << int(c.g) << "," << int(c.b);
+  }
+  // 3 x 1, padded to 4 x 2: the last column and the only row repeat; the
+  // chroma of the right block is the third pixel's (red), the left one
+  // averages white and black.
+  Image odd(3, 1);
+  const std::uint8_t px[] = {255, 255, 255, 0, 0, 0, 255, 0, 0};
+  std::copy(px, px + 9, odd.rgb.begin());
+  std::vector<std::uint8_t> yuv;
+  RgbToYuv420p(odd, 4, 2, &yuv);
+  ASSERT_EQ(yuv.size(), 12u);
+  const std::vector<std::uint8_t> luma(yuv.begin(), yuv.begin() + 8);
+  EXPECT_EQ(luma, (std::vector<std::uint8_t>{235, 16, 81, 81, 235, 16, 81, 81}));
+  EXPECT_EQ(yuv[8], 128);
+  EXPECT_EQ(yuv[9], 90);
+  EXPECT_EQ(yuv[10], 128);
+  EXPECT_EQ(yuv[11], 240);
+}
+
+// A video decodes back to the frames sent: blocks of the palette's colours
+// through the writer (lossless x264, crf 0) and ffmpeg's decoder come back
+// within a few levels at each block's inside (chroma is shared by 2 x 2
+// pixels, so block edges blur by design).
+TEST_F(RenderTest, VideoDecodesToTheFramesSent) {
+  if (!HaveFfmpeg()) GTEST_SKIP() << "ffmpeg/ffprobe not installed";
+  const fs::path dir = ScratchDir("decode");
+  const std::string path = (dir / "blocks.mp4").string();
+  const Color colors[] = {palette::kOrange, palette::kSkyBlue, palette::kBluishGreen, palette::kYellow,
+                          palette::kBlue,   palette::kVermillion, palette::kReddishPurple, {250, 250, 244}};
+  Image frame(64, 32);
+  for (int y = 0; y < 32; ++y) {
+    for (int x = 0; x < 64; ++x) {
+      const Color c = colors[(x / 16) + 4 * (y / 16)];
+      std::uint8_t* p = frame.rgb.data() + (static_cast<std::size_t>(y) * 64 + x) * 3;
+      p[0] = c.r;
+      p[1] = c.g;
+      p[2] = c.b;
+    }
+  }
+  VideoOptions lossless;
+  lossless.crf = 0;
+  {
+    VideoWriter video(path, 64, 32, lossless);
+    for (int i = 0; i < 3; ++i) ASSERT_TRUE(video.WriteFrame(frame)) << video.error();
+    ASSERT_EQ(video.Close(), 0) << video.error();
+  }
+  const std::string raw = (dir / "decoded.rgb").string();
+  ASSERT_EQ(std::system(("ffmpeg -v error -y -i '" + path + "' -frames:v 1 -f rawvideo -pix_fmt rgb24 '" + raw + "'").c_str()), 0);
+  std::FILE* f = std::fopen(raw.c_str(), "rb");
+  ASSERT_NE(f, nullptr);
+  std::vector<std::uint8_t> decoded(frame.rgb.size());
+  ASSERT_EQ(std::fread(decoded.data(), 1, decoded.size(), f), decoded.size());
+  std::fclose(f);
+  int worst = 0;
+  for (int y = 0; y < 32; ++y) {
+    for (int x = 0; x < 64; ++x) {
+      if (x % 16 < 2 || x % 16 > 13 || y % 16 < 2 || y % 16 > 13) continue;  // block edges
+      for (int k = 0; k < 3; ++k) {
+        const std::size_t i = (static_cast<std::size_t>(y) * 64 + x) * 3 + k;
+        worst = std::max(worst, std::abs(decoded[i] - frame.rgb[i]));
+      }
+    }
+  }
+  EXPECT_LE(worst, 3);
+  fs::remove_all(dir);
+}
+
 TEST(VideoWriterTest, MissingFfmpegIsAClearError) {
   VideoOptions options;
   options.ffmpeg = "/nonexistent/bin/ffmpeg";
@@ -807,7 +898,8 @@ TEST(VideoWriterTest, FramesAreQueuedWhileTheEncoderIsBusy) {
   long bytes = 0;
   ASSERT_EQ(std::fscanf(f, "%ld", &bytes), 1);
   std::fclose(f);
-  EXPECT_EQ(bytes, static_cast<long>(VideoWriter::kQueued) * 640 * 480 * 3);
+  // yuv420p: a byte and a half a pixel.
+  EXPECT_EQ(bytes, static_cast<long>(VideoWriter::kQueued) * 640 * 480 * 3 / 2);
   fs::remove_all(dir);
 }
 
@@ -850,6 +942,7 @@ TEST(VideoWriterTest, FrameRateAndPresetReachTheEncoder) {
   EXPECT_EQ(after("-preset"), "veryfast");
   EXPECT_EQ(after("-crf"), "30");
   EXPECT_EQ(after("-s"), "64x48");
+  EXPECT_EQ(after("-pix_fmt"), "yuv420p");  // the frames come converted
   fs::remove_all(dir);
 }
 
