@@ -128,10 +128,62 @@ void DrawList::FillStar(Vec2 centre, const std::vector<Vec2>& px, ColorA c) {
   // pixel across it.
   const std::vector<Vec2> inner = OffsetPolygon(p, -kHalfFringe);
   const std::vector<Vec2> outer = OffsetPolygon(p, kHalfFringe);
-  for (std::size_t i = 0; i < inner.size(); ++i) {
-    Triangle(centre, inner[i], inner[(i + 1) % inner.size()], solid, solid, solid);
-  }
+  const std::size_t n = inner.size();
+  // The fan's two triangles at inner[0] as they are (around a wedge's
+  // apex they overlap, and blended overlap shows); the rest in fat pieces.
+  Triangle(centre, inner[n - 1], inner[0], solid, solid, solid);
+  Triangle(centre, inner[0], inner[1], solid, solid, solid);
+  FillFanBody(centre, inner, solid);
   Ring(inner, outer, solid, clear);
+}
+
+namespace {
+
+// Twice the signed area of triangle a, b, c.
+double Cross(Vec2 a, Vec2 b, Vec2 c) { return (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x); }
+
+}  // namespace
+
+// The fan triangles (centre, q[i], q[i + 1]) for i in 1..n-2 cover the
+// polygon centre, q[1], ..., q[n-1] once when they turn one way. A fan of
+// a wide wedge is slivers meeting at the apex: llvmpipe shades every 4 x 4
+// block a sliver's edge crosses for each sliver touching it, so a laser's
+// 270 degree fan cost twice its pixels. The same polygon cut into convex
+// pieces (each of centre and consecutive q's), each triangulated by
+// halving its arc, covers exactly the same pixels once (the fill rule
+// gives a pixel on an inner edge to one side only, and the colour is
+// constant), in triangles as fat as the outline allows.
+void DrawList::FillFanBody(Vec2 centre, const std::vector<Vec2>& q, const std::uint8_t* c) {
+  const std::size_t n = q.size();
+  if (n < 3) return;
+  const double sign = Cross(centre, q[1], q[2]) >= 0 ? 1.0 : -1.0;
+  std::size_t first = 1;
+  while (first + 1 < n) {
+    // Extend the piece centre, q[first..last] while it stays strictly convex.
+    std::size_t last = first + 1;
+    if (sign * Cross(centre, q[first], q[last]) <= 0) {
+      Triangle(centre, q[first], q[last], c, c, c);  // not a fan that turns one way: as it was
+      first = last;
+      continue;
+    }
+    while (last + 1 < n && sign * Cross(q[last - 1], q[last], q[last + 1]) > 0 &&
+           sign * Cross(q[last], q[last + 1], centre) > 0 && sign * Cross(q[last + 1], centre, q[first]) > 0) {
+      ++last;
+    }
+    Triangle(centre, q[first], q[last], c, c, c);
+    FillArcSegment(q, first, last, c);
+    first = last;
+  }
+}
+
+// The convex polygon q[a..b] (its chord q[a], q[b] closing it), halved at
+// its middle point until only triangles are left.
+void DrawList::FillArcSegment(const std::vector<Vec2>& q, std::size_t a, std::size_t b, const std::uint8_t* c) {
+  if (b - a < 2) return;
+  const std::size_t m = a + (b - a) / 2;
+  Triangle(q[a], q[m], q[b], c, c, c);
+  FillArcSegment(q, a, m, c);
+  FillArcSegment(q, m, b, c);
 }
 
 void DrawList::FillBordered(const std::vector<Vec2>& px, ColorA fill, ColorA edge, double width) {

@@ -67,6 +67,9 @@ class DrawList {
   void Triangle(Vec2 a, Vec2 b, Vec2 c, const std::uint8_t* ca, const std::uint8_t* cb,
                 const std::uint8_t* cc);
   void Push(Vec2 p, const std::uint8_t* rgba);
+  // The fan (centre, q[i], q[i + 1]), i in 1..n-2, in fat triangles (draw_list.cc).
+  void FillFanBody(Vec2 centre, const std::vector<Vec2>& q, const std::uint8_t* c);
+  void FillArcSegment(const std::vector<Vec2>& q, std::size_t a, std::size_t b, const std::uint8_t* c);
   // The fringe ring between `inner` and `outer` (same length, closed).
   void Ring(const std::vector<Vec2>& inner, const std::vector<Vec2>& outer, const std::uint8_t* c_in,
             const std::uint8_t* c_out);
