@@ -1,6 +1,7 @@
 # coalesce::allocation: the problem model, the problem file reader (from a
 # Tree: no parser) and every coalition method. Pure and deterministic: the
-# standard library and Eigen only, never sim/, yaml-cpp or an engine.
+# standard library only, never sim/, yaml-cpp or an engine (nor Eigen, which
+# no file here includes: sim/ and behaviors/ link it where they use it).
 add_library(coalesce_allocation STATIC
   tree.cc
   tree_reader.cc
@@ -23,7 +24,7 @@ add_library(coalesce_allocation STATIC
   visibility.cc
   instances.cc
 )
-target_link_libraries(coalesce_allocation PUBLIC coalesce_options Eigen3::Eigen)
+target_link_libraries(coalesce_allocation PUBLIC coalesce_options)
 add_library(coalesce::allocation ALIAS coalesce_allocation)
 # optimal-ilp's solvers (Debian: coinor-libcbc-dev, libglpk-dev), private to
 # the library: no public header includes them.

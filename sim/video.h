@@ -26,6 +26,13 @@ struct VideoOptions {
   std::string ffmpeg = "ffmpeg";    // executable, searched on PATH when it has no '/'
 };
 
+// `frame` as yuv420p planes (Y, then Cb, then Cr) of out_width x out_height
+// (even, at most one more than the frame's), in `out`: BT.601 studio
+// swing, the matrix ffmpeg's swscale used on our rgb24 frames (a decoder
+// given no colour tags assumes it below 720 lines), each chroma sample the
+// mean of its 2 x 2 pixels; a padding column or row repeats the edge.
+void RgbToYuv420p(const Image& frame, int out_width, int out_height, std::vector<std::uint8_t>* out);
+
 // Runs `ffmpeg -loglevel error -y -f rawvideo -pix_fmt yuv420p -s WxH -r FPS
 // -i - -c:v libx264 -crf CRF -preset PRESET OUT` with its stdin a pipe.
 // yuv420p needs even sizes: an odd width or height is padded by one column
@@ -37,15 +44,8 @@ struct VideoOptions {
 // ffmpeg's encoding of the last: the caller pays the copy, not the wait for
 // the encoder, unless ffmpeg falls kQueued frames behind. Converting here
 // rather than in ffmpeg (swscale, ~1.1 ms of its 2.9 ms a 640x480 frame)
-// halves the bytes through the pipe; our conversion costs ~0.3 ms
+// halves the bytes through the pipe; our conversion costs ~0.4 ms
 // (tools/bench/results/render.txt).
-// `frame` as yuv420p planes (Y, then Cb, then Cr) of out_width x out_height
-// (even, at most one more than the frame's), in `out`: BT.601 studio
-// swing, the matrix ffmpeg's swscale used on our rgb24 frames (a decoder
-// given no colour tags assumes it below 720 lines), each chroma sample the
-// mean of its 2 x 2 pixels; a padding column or row repeats the edge.
-void RgbToYuv420p(const Image& frame, int out_width, int out_height, std::vector<std::uint8_t>* out);
-
 class VideoWriter {
  public:
   // Starts ffmpeg for frames of width x height pixels. Throws
