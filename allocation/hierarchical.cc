@@ -63,14 +63,15 @@ std::string Shortfall(const ResourceSpace& space, const std::vector<double>& hav
   return "no qualified robot";
 }
 
-double DistanceToPlace(const Problem& problem, const Task& task, const std::vector<int>& robots) {
-  if (!task.place) return 0;
-  double sum = 0;
-  for (int r : robots) {
+// Each robot's distance to the task's place (0 without a pose or a place),
+// once per task: the tie rule sums them over many tied candidates.
+std::vector<double> DistancesToPlace(const Problem& problem, const Task& task) {
+  std::vector<double> d(problem.robots.size(), 0.0);
+  for (size_t r = 0; r < d.size() && task.place; ++r) {
     const std::optional<Position>& p = problem.robots[r].pose;
-    if (p) sum += std::hypot(p->x - task.place->x, p->y - task.place->y);
+    if (p) d[r] = std::hypot(p->x - task.place->x, p->y - task.place->y);
   }
-  return sum;
+  return d;
 }
 
 std::string ManagerLabel(const HierarchicalCoalition::Manager& m) {
@@ -724,10 +725,14 @@ Result HierarchicalCoalition::Allocate(const Problem& problem,
     // Algorithm 1's trace comes before eq. 5's, so eq. 5 entries wait here.
     std::vector<TraceEntry> eq5_trace;
     OptimalSelector selector(params.sigma1, params.sigma2, t, params.trace_candidates, &eq5_trace);
+    const std::vector<double> to_place = DistancesToPlace(problem, task);
     SearchOutcome found = SearchCoalitions(
         problem, task, tree, options, t, [&](CoalitionCandidate& c) {
           c.matching_degree = MatchingDegree(requirement, c.vector, f_max, f_min);
-          if (selector.MayWin(c.matching_degree)) c.distance = DistanceToPlace(problem, task, c.robots);
+          if (selector.MayWin(c.matching_degree)) {
+            c.distance = 0;
+            for (int r : c.robots) c.distance += to_place[r];
+          }
           selector.Offer(c);
         });
     selector.Finish();
