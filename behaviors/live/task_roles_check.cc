@@ -73,9 +73,9 @@ int StatedCount(const Problem& p, const allocation::Task& t, const Role& role) {
 }
 
 // The table's roles for task `t`. A task with requirements of its own and no
-// role count in its numbers gets, per counted role, as many robots as its
-// requirements ask for devices of the role's kinds, or one when they name
-// none: the file's requirements, not the table's default, say how many.
+// role count in its numbers gets, per counted role, StatedCount robots, or
+// one when its requirements name none of the role's kinds: the file's
+// requirements, not the table's default, say how many.
 std::vector<Role> RolesOf(const behaviors::TaskSpec& spec, const allocation::Task& t, const Problem& p) {
   const behaviors::TaskTypeInfo* type = behaviors::TaskRegistry::Global().Find(spec.type);
   if (type == nullptr || !type->roles) return {};
