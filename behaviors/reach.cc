@@ -39,7 +39,7 @@ bool ReachMap::CutOff(int robot, sim::Vec2 from, sim::Vec2 to) const {
 void MarkOutOfReach(const ReachMap& reach, allocation::Problem& snapshot) {
   for (allocation::Task& t : snapshot.tasks) {
     t.out_of_reach.clear();
-    if (!t.place) continue;
+    if (!t.place || reach.Open()) continue;
     for (int r = 0; r < static_cast<int>(snapshot.robots.size()); ++r) {
       const allocation::Robot& robot = snapshot.robots[r];
       if (robot.busy || !robot.pose) continue;

@@ -27,6 +27,8 @@ class ReachMap {
   // differ. A place inside an obstacle, or next to none of the free cells,
   // is never cut off (only a certain exclusion excludes).
   bool CutOff(int robot, sim::Vec2 from, sim::Vec2 to) const;
+  // Whether nobody can be cut off anywhere (a world without obstacles).
+  bool Open() const { return layers_.empty(); }
 
  private:
   struct Layer {
