@@ -174,8 +174,12 @@ void DeriveNeedsFromRoles(Problem& problem, int task) {
   const bool device_form = !problem.space.kinds.empty() || problem.space.dimensions.empty();
   if (StatesRequirements(t) || t.roles.empty() || !device_form) return;
   RoleNeeds(t, &t.needs, &t.constraints);
+  DeclareNeededKinds(problem, t.needs);
+}
+
+void DeclareNeededKinds(Problem& problem, const std::vector<Need>& needs) {
   const size_t before = problem.space.kinds.size();
-  DeclareKinds(t.needs, problem.space);
+  DeclareKinds(needs, problem.space);
   if (problem.space.kinds.size() == before) return;
   // The new kinds' dimensions come after the declared ones (rarity after
   // every declared kind), so a stated requirement vector keeps its meaning
@@ -187,6 +191,19 @@ void DeriveNeedsFromRoles(Problem& problem, int task) {
     if (!other.coalition_requires.empty()) other.coalition_requires.resize(dims, 0.0);
     if (!other.robot_requires.empty()) other.robot_requires.resize(dims, 0.0);
   }
+}
+
+void RequireMember(Problem& problem, int task, int robot) {
+  Robot& r = problem.robots[robot];
+  const std::string kind = kMemberKindPrefix + r.id;
+  if (std::none_of(r.devices.begin(), r.devices.end(), [&](const Device& d) { return d.kind == kind; })) {
+    r.devices.push_back({kind, kind, {}});
+  }
+  Need need;
+  need.slot = kind;
+  need.kind = kind;
+  problem.tasks[task].needs.push_back(need);
+  DeclareNeededKinds(problem, {need});
 }
 
 RoleBinding BindRoles(const Problem& problem, int task, const std::vector<int>& robots) {

@@ -35,6 +35,21 @@ namespace coalesce::allocation {
 // plain numeric form.
 void DeriveNeedsFromRoles(Problem& problem, int task);
 
+// Declares every kind `needs` name that the problem's resource space lacks
+// (rarity after the declared ones, no attributes) and derives the robots'
+// resource vectors again; a stated requirement vector gets zeros appended.
+void DeclareNeededKinds(Problem& problem, const std::vector<Need>& needs);
+
+// A task that is one robot's own (Zhang and Parker's per-robot tasks: F1
+// localizes, F1 navigates; IQ-ASyMTRe makes that robot the executor) needs
+// the robot among its members under every method: the task gets a need of
+// kind "member:<id>" and the robot alone a marker device of that kind (no
+// device of the world; it is never lost to a fault). Every method that
+// counts devices by kind then picks the robot, and the common check
+// (requirements.h) refuses a coalition without it.
+inline constexpr const char* kMemberKindPrefix = "member:";
+void RequireMember(Problem& problem, int task, int robot);
+
 // The needs and constraints DeriveNeedsFromRoles gives `task`, appended to
 // `needs` and `constraints` (kinds as the roles name them, declared or not).
 void RoleNeeds(const Task& task, std::vector<Need>* needs, std::vector<Constraint>* constraints);

@@ -118,25 +118,73 @@ std::vector<int> Concretize(Parts parts, const std::vector<RobotClass>& classes)
   return robots;
 }
 
-// Concretize without allocating (k <= 64): the members into `out`, ascending;
-// returns their number.
-int ConcretizeInto(Parts parts, const std::vector<RobotClass>& classes, std::array<int, 64>& out) {
-  int n = 0;
-  for (const auto& [cls, count] : parts) {
-    for (int i = 0; i < count; ++i) out[n++] = classes[cls].members[i];
-  }
-  std::sort(out.begin(), out.begin() + n);
-  return n;
-}
+// The concrete members a coalition sends to a task: of each class, the
+// available robots nearest the task's place, ties by index. Section IV-D's
+// classes are interchangeable in the model, so the value is the same for any
+// members; the paper does not say which go, and the lowest indices sent a
+// leader of one group to a follower 9 m away in another, which it could not
+// see (zhang_parker_fig6_live). A task without a place, or robots without
+// poses, get the lowest indices (and so does every task with the param
+// nearest_members: false). Orders are cached per (class, task) for one
+// stage-2 iteration (members leave between iterations).
+class NearestMembers {
+ public:
+  NearestMembers(const Problem& problem, const std::vector<RobotClass>& classes, bool by_distance)
+      : problem_(problem),
+        classes_(classes),
+        by_distance_(by_distance),
+        cache_(classes.size() * problem.tasks.size()) {}
 
-// The lower robot indices first (the tie-break of stage 2, on coalitions of
-// equal size).
-bool LowerRobots(Parts a, Parts b, const std::vector<RobotClass>& classes) {
-  std::array<int, 64> ra, rb;
-  const int na = ConcretizeInto(a, classes, ra);
-  const int nb = ConcretizeInto(b, classes, rb);
-  return std::lexicographical_compare(ra.begin(), ra.begin() + na, rb.begin(), rb.begin() + nb);
-}
+  // The members, ascending.
+  std::vector<int> Members(Parts parts, int task) {
+    std::vector<int> robots;
+    for (const auto& [cls, count] : parts) {
+      const Entry& e = Get(cls, task);
+      robots.insert(robots.end(), e.order.begin(), e.order.begin() + count);
+    }
+    std::sort(robots.begin(), robots.end());
+    return robots;
+  }
+
+  // Their summed distance to the task's place (the tie rule of stage 2).
+  double Distance(Parts parts, int task) {
+    double sum = 0;
+    for (const auto& [cls, count] : parts) sum += Get(cls, task).prefix[count];
+    return sum;
+  }
+
+ private:
+  struct Entry {
+    bool filled = false;
+    std::vector<int> order;     // nearest first
+    std::vector<double> prefix;  // prefix[i]: the summed distance of the first i
+  };
+
+  const Entry& Get(int cls, int task) {
+    Entry& e = cache_[static_cast<size_t>(cls) * problem_.tasks.size() + task];
+    if (e.filled) return e;
+    const auto& place = by_distance_ ? problem_.tasks[task].place : std::nullopt;
+    const auto distance = [&](int r) {
+      const auto& pose = problem_.robots[r].pose;
+      return pose && place ? std::hypot(pose->x - place->x, pose->y - place->y) : 0.0;
+    };
+    std::vector<std::pair<double, int>> by;  // (distance, index): ties by index
+    for (int r : classes_[cls].members) by.emplace_back(distance(r), r);
+    std::sort(by.begin(), by.end());
+    e.prefix.assign(1, 0.0);
+    for (const auto& [d, r] : by) {
+      e.order.push_back(r);
+      e.prefix.push_back(e.prefix.back() + d);
+    }
+    e.filled = true;
+    return e;
+  }
+
+  const Problem& problem_;
+  const std::vector<RobotClass>& classes_;
+  bool by_distance_;
+  std::vector<Entry> cache_;
+};
 
 bool Alive(Parts parts, const std::vector<RobotClass>& classes) {
   for (const auto& [cls, count] : parts) {
@@ -422,7 +470,8 @@ VigAdamsOptions VigAdamsOptions::FromParams(const Tree& params) {
   if (!params.is_map())
     throw InputError(PathOr(params, "allocation.params"), "a map", params.Describe());
   params.CheckKeys(
-      {"k", "window", "balance", "ftc", "cost_unused", "class_reduction", "max_candidates"});
+      {"k", "window", "balance", "ftc", "cost_unused", "class_reduction", "nearest_members",
+       "max_candidates"});
   const std::string base = params.path().empty() ? "allocation.params" : params.path();
   if (const Tree* t = params.Find("k")) {
     if (t->kind() != Tree::Kind::kNumber)
@@ -483,6 +532,11 @@ VigAdamsOptions VigAdamsOptions::FromParams(const Tree& params) {
       throw InputError(PathOr(*t, base + ".class_reduction"), "true or false", t->Describe());
     o.class_reduction = t->AsBool();
   }
+  if (const Tree* t = params.Find("nearest_members")) {
+    if (t->kind() != Tree::Kind::kBool)
+      throw InputError(PathOr(*t, base + ".nearest_members"), "true or false", t->Describe());
+    o.nearest_members = t->AsBool();
+  }
   if (const Tree* t = params.Find("max_candidates")) {
     if (t->kind() != Tree::Kind::kNumber)
       throw InputError(PathOr(*t, base + ".max_candidates"), "a whole number in [1, 1e12]",
@@ -516,6 +570,9 @@ std::vector<ParamSpec> VigAdamsParamSpecs() {
        "a map dimension -> cost; a task's params.cost_unused overrides it"},
       {"class_reduction", "bool", "true", "true|false",
        "enumerate multisets of interchangeable robots (section IV-D) instead of subsets"},
+      {"nearest_members", "bool", "true", "true|false",
+       "of interchangeable robots, send the nearest the task's place (false: the lowest indices), "
+       "and break equal keys towards the nearer coalition"},
       {"max_candidates", "integer", "20000000", "[1, 1e12]",
        "refuse a stage-1 enumeration larger than this"},
   };
@@ -962,6 +1019,7 @@ Result VigAdams::Allocate(const Problem& problem, const VigAdamsOptions& opt) co
     double key;
     double bc;
     double ftc;
+    double distance;  // the members' summed distance to the task's place (NearestMembers)
     std::vector<int> robots;
   };
   std::vector<Live> h_ct;     // kept across iterations: its capacity is reused
@@ -1021,6 +1079,7 @@ Result VigAdams::Allocate(const Problem& problem, const VigAdamsOptions& opt) co
     // Step 2: the window around e_max.
     const double threshold = e_max * (1.0 - opt.window);
     window.clear();
+    NearestMembers nearest(problem, classes, opt.nearest_members);
     for (const Live& l : h_ct) {
       const PairEval& p = pair_of(candidates[l.cand], l.pair);
       if (Greater(threshold, p.e)) continue;
@@ -1036,12 +1095,13 @@ Result VigAdams::Allocate(const Problem& problem, const VigAdamsOptions& opt) co
       } else if (opt.balance > 0) {
         key = opt.balance * bc + (1.0 - opt.balance) * p.e / e_max;  // step 3
       }
-      window.push_back({l.cand, l.pair, key, bc, ftc, {}});
-      if (opt.reference_search) window.back().robots = Concretize(parts_of(c), classes);
+      window.push_back({l.cand, l.pair, key, bc, ftc, nearest.Distance(parts_of(c), p.task), {}});
+      if (opt.reference_search) window.back().robots = nearest.Members(parts_of(c), p.task);
     }
     // Steps 4-5 (round 2): the window pair with the highest key; ties go to
-    // the higher value, then the smaller coalition, then the lower robot
-    // indices, then the lower task index.
+    // the higher value, then the smaller coalition, then the one nearer the
+    // task's place (summed distance: ours, the paper is silent), then the
+    // lower robot indices, then the lower task index.
     auto better = [&](const Ranked& a, const Ranked& b) {
       const PairEval& pa = pair_of(candidates[a.cand], a.pair);
       const PairEval& pb = pair_of(candidates[b.cand], b.pair);
@@ -1052,8 +1112,11 @@ Result VigAdams::Allocate(const Problem& problem, const VigAdamsOptions& opt) co
       const Candidate& ca = candidates[a.cand];
       const Candidate& cb = candidates[b.cand];
       if (ca.size != cb.size) return ca.size < cb.size;
-      if (LowerRobots(parts_of(ca), parts_of(cb), classes)) return true;
-      if (LowerRobots(parts_of(cb), parts_of(ca), classes)) return false;
+      if (Greater(b.distance, a.distance)) return true;
+      if (Greater(a.distance, b.distance)) return false;
+      const std::vector<int> ra = nearest.Members(parts_of(ca), pa.task);
+      const std::vector<int> rb = nearest.Members(parts_of(cb), pb.task);
+      if (ra != rb) return ra < rb;
       return pa.task < pb.task;
     };
     const size_t kMaxWindowTrace = 20;
@@ -1063,8 +1126,10 @@ Result VigAdams::Allocate(const Problem& problem, const VigAdamsOptions& opt) co
       const size_t top = std::min(window.size(), kMaxWindowTrace);
       std::partial_sort(window.begin(), window.begin() + static_cast<std::ptrdiff_t>(top),
                         window.end(), better);
-      for (size_t i = 0; i < top; ++i)
-        window[i].robots = Concretize(parts_of(candidates[window[i].cand]), classes);
+      for (size_t i = 0; i < top; ++i) {
+        const Ranked& w = window[i];
+        window[i].robots = nearest.Members(parts_of(candidates[w.cand]), pair_of(candidates[w.cand], w.pair).task);
+      }
     }
     result.stats.messages += fanout;
     result.stats.message_bytes += fanout * round2_bytes;

@@ -82,6 +82,10 @@ struct VigAdamsOptions {
   SizeFunctionKind size_function = SizeFunctionKind::kIncreasing;
   UnusedCost cost_unused;
   bool class_reduction = true;          // section IV-D
+  // Which of a class's interchangeable robots go: the nearest the task's
+  // place (true), or the lowest indices, as the papers' Fig. 4 coalitions
+  // {r1, r34, r35} are listed (false).
+  bool nearest_members = true;
   long long max_candidates = 20000000;  // guard on the stage-1 enumeration
   // Not a param: true runs the search as it was before its pruning (every
   // class multiset evaluated against every task, stage 2 rescanning every

@@ -40,7 +40,7 @@ endforeach()
 # judged by the same expect: (what happened in the world).
 # tools/methods-matrix tabulates every physics scenario this way.
 set(COALESCE_METHODS leader-follower exhaustive-15 vig-adams hierarchical iq-asymtre optimal optimal-ilp)
-foreach(name warehouse_mixed convoy_find_entity)
+foreach(name warehouse_mixed convoy_find_entity fault_line_leader)
   foreach(method ${COALESCE_METHODS})
     add_test(NAME scenario_methods.${name}.${method}
              COMMAND coalesce run ${PROJECT_SOURCE_DIR}/scenarios/${name}.yaml --method ${method} --quiet

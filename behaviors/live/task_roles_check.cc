@@ -181,6 +181,24 @@ std::optional<allocation::Position> PlaceOf(const behaviors::TaskSpec& spec) {
   return allocation::Position{mid.x, mid.y, 0};
 }
 
+// A task that names its own robot (params.robot: Zhang and Parker's "F1
+// navigates", IQ-ASyMTRe's executor) has it as a member under every method
+// (allocation/task_views.h RequireMember): without it a leader alone went to
+// F1's goal and F1 stayed (zhang_parker_fig6_live under every method but
+// IQ-ASyMTRe). Not in the plain numeric form, which has no device kinds.
+void RequireOwnRobot(Problem& problem, int task, const sim::Document* doc, const std::string& at) {
+  const allocation::Tree& params = problem.tasks[task].params;
+  const allocation::Tree* robot = params.is_map() ? params.Find("robot") : nullptr;
+  if (robot == nullptr) return;
+  const int r = robot->is_scalar() ? problem.RobotIndex(robot->AsString()) : -1;
+  if (r < 0) {
+    const std::string path = at + ".params.robot";
+    if (doc == nullptr) throw std::invalid_argument(path + ": expected a robot id, got " + robot->Describe());
+    throw sim::LoadError(doc->MarkOf(path), path, "a robot id", robot->Describe());
+  }
+  if (!problem.space.kinds.empty() || problem.space.dimensions.empty()) allocation::RequireMember(problem, task, r);
+}
+
 }  // namespace
 
 std::vector<std::string> AttachRoles(const std::vector<behaviors::TaskSpec>& specs, Problem& problem,
@@ -197,6 +215,7 @@ std::vector<std::string> AttachRoles(const std::vector<behaviors::TaskSpec>& spe
     if (t.roles.empty()) continue;
     allocation::DeriveNeedsFromRoles(problem, i);
     const std::string at = "tasks[" + std::to_string(i) + "]";
+    RequireOwnRobot(problem, i, doc, at);
     if (const auto [expected, got] = UnplayableRole(problem, i); !expected.empty()) {
       if (doc == nullptr) throw std::invalid_argument(at + ".type: expected " + expected + ", got " + got);
       throw sim::LoadError(doc->MarkOf(at + ".type"), at + ".type", expected, got);

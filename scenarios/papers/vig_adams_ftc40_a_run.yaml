@@ -114,7 +114,9 @@ tasks:
     direction: [0, 1]
     deadline: 29
     numbers: {depart: 0.7, approach_speed: 0.6, stagger: 1.5, margin: 0.15}
-allocation: {method: vig-adams, params: {k: 15, window: 0.05, balance: false, cost_unused: 1, class_reduction: true}}
+# nearest_members: false: of interchangeable robots the paper lists the lowest
+# indices (its coalition below); Coalesce's default sends the ones nearest the task.
+allocation: {method: vig-adams, params: {k: 15, window: 0.05, balance: false, cost_unused: 1, class_reduction: true, nearest_members: false}}
 render: {width: 924, height: 360, snapshots_at: [10, 24], fov: false, sight_lines: false}
 expect:
   # Fig. 4(a): the coalition the paper reports, formed by the live loop.

@@ -2,6 +2,8 @@
 // role binding, and RunMethod refusing a coalition that cannot play the roles.
 #include "allocation/task_views.h"
 
+#include <algorithm>
+
 #include <gtest/gtest.h>
 
 #include "allocation/method.h"
@@ -138,6 +140,44 @@ TEST(RunMethodRolesTest, ACoalitionThatCannotPlayTheRolesIsTheMethodsInfeasibleA
   EXPECT_EQ(r.assignments[0].robots, (std::vector<int>{0, 2}));
   EXPECT_EQ(r.assignments[0].roles.at(0), "pusher");
   EXPECT_EQ(r.assignments[0].roles.at(2), "pusher");
+}
+
+TEST(RequireMemberTest, EveryMethodTakesTheRobotATaskIsAbout) {
+  // Zhang and Parker's "F navigates" (params.robot: F): F has no gps and
+  // localizes through a leader. Without the member need every method sent a
+  // leader alone (the roles count one leader, followers beyond it), and F
+  // stayed where it was (zhang_parker_fig6_live). Two leaders, so the need,
+  // not the count, decides.
+  Problem p;
+  p.space.kinds = {{"gps", 1, {}}, {"fiducial", 2, {}}};
+  FinishResourceSpace(p.space);
+  p.robots = {DeviceRobot(p.space, "L1", {Dev("gps"), Dev("fiducial")}),
+              DeviceRobot(p.space, "L2", {Dev("gps"), Dev("fiducial")}),
+              DeviceRobot(p.space, "F", {Dev("fiducial")})};
+  for (int r = 0; r < 3; ++r) p.robots[r].pose = Position{1.0 * r, 0, 0};
+  Task t;
+  t.id = "nav_F";
+  t.type = "navigate";
+  t.value = 100;
+  t.place = Position{5, 0, 0};
+  t.roles = {{"leader", 1, {}, {{"own_pose", {"gps"}, {}}}},
+             {"follower", 0, {}, {{"own_pose", {"gps"}, {"fiducial"}}}}};
+  p.tasks.push_back(t);
+  DeriveNeedsFromRoles(p, 0);
+  RequireMember(p, 0, 2);
+  ASSERT_EQ(p.tasks[0].needs.back().kind, "member:F");
+  EXPECT_EQ(p.robots[2].devices.back().kind, "member:F");
+  EXPECT_FALSE(MeetsTask(p, 0, {0}));
+  EXPECT_TRUE(MeetsTask(p, 0, {0, 2}));
+  for (const char* method : {"leader-follower", "exhaustive-15", "vig-adams", "hierarchical", "optimal",
+                             "optimal-ilp"}) {
+    SCOPED_TRACE(method);
+    const Result r = RunMethod(method, p, Tree());
+    ASSERT_EQ(r.assignments.size(), 1u);
+    const std::vector<int>& robots = r.assignments[0].robots;
+    EXPECT_NE(std::find(robots.begin(), robots.end(), 2), robots.end());
+    EXPECT_EQ(r.assignments[0].roles.at(2), "follower");
+  }
 }
 
 }  // namespace

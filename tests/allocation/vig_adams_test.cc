@@ -224,6 +224,41 @@ TEST(VigAdamsMethod, PusherWatcherCoalitionAndSlots) {
   EXPECT_EQ(r.assignments[0].slots.at("bumper_2"), 1);
 }
 
+TEST(VigAdamsMethod, OfInterchangeableRobotsTheNearestTheTaskGo) {
+  // Four robots of one class (section IV-D): any two give the same value.
+  // The nearest the task's place go (a leader of a far group went to a
+  // follower that could not see it, zhang_parker_fig6_live), and with
+  // nearest_members: false the lowest indices, as the papers' Fig. 4 lists.
+  Problem p;
+  p.space.kinds = {{"bumper", 1, {}}};
+  p.space.dimensions = VigAdams::Dimensions(p.space);
+  for (int i = 0; i < 4; ++i) {
+    p.robots.push_back(MakeRobot("r" + std::to_string(i), "pusher", {Dev("bumper")}));
+    p.robots.back().pose = Position{1.0 * i, 0, 0};
+  }
+  Task t;
+  t.id = "push";
+  t.value = 10;
+  t.place = Position{3.5, 0, 0};
+  for (const char* slot : {"a", "b"}) {
+    Need n;
+    n.slot = slot;
+    n.kind = "bumper";
+    t.needs.push_back(n);
+  }
+  t.constraints = {{Constraint::Kind::kDifferent, {"a", "b"}}};
+  p.tasks.push_back(t);
+  VigAdamsOptions o;
+  o.k = 2;
+  Result r = VigAdams().Allocate(p, o);
+  ASSERT_EQ(r.assignments.size(), 1u);
+  EXPECT_EQ(Ids(p, r.assignments[0].robots), (std::vector<std::string>{"r2", "r3"}));
+  o.nearest_members = false;
+  r = VigAdams().Allocate(p, o);
+  ASSERT_EQ(r.assignments.size(), 1u);
+  EXPECT_EQ(Ids(p, r.assignments[0].robots), (std::vector<std::string>{"r0", "r1"}));
+}
+
 // Three lasers that must sit on three different robots: a and b carry three
 // lasers each, c one. Arc consistency passes {a,c}, {b,c} and {a,b} (every
 // value has a supporting value on another robot), but only {a,b,c} can be
