@@ -14,6 +14,7 @@
 #include <numeric>
 #include <optional>
 #include <sstream>
+#include <tuple>
 #include <utility>
 
 namespace coalesce::allocation {
@@ -88,9 +89,10 @@ class Searcher {
   Searcher(const Problem& problem, const HierarchicalCoalition::ManagerTree& tree,
            const std::vector<double>& requirement,
            const HierarchicalCoalition::SearchOptions& options, int task_index,
-           const HierarchicalCoalition::CandidateSink& sink, bool check_needs)
+           const HierarchicalCoalition::CandidateSink& sink, bool check_needs, bool check_roles)
       : problem_(problem), tree_(tree), requirement_(requirement), options_(options),
-        task_index_(task_index), sink_(sink), check_needs_(check_needs) {
+        task_index_(task_index), sink_(sink), check_needs_(check_needs),
+        check_roles_(check_roles) {
     // Com() may test hundreds of thousands of combinations against the
     // needs: MeetsTask's answer without its per-call allocations.
     if (check_needs_) checker_.emplace(problem_, task_index_);
@@ -109,6 +111,14 @@ class Searcher {
       }
     } else {
       Search(0);
+    }
+    if (out_.role_refused > 0) {
+      TraceEntry e{"Algorithm 1", task_index_, {}, "summary",
+                   std::to_string(out_.role_refused) +
+                       " combinations meeting F(T) cannot play the task's roles (BindRoles): "
+                       "not effective",
+                   0};
+      out_.trace.push_back(std::move(e));
     }
     return std::move(out_);
   }
@@ -225,6 +235,10 @@ class Searcher {
       }
       // v is CombineResources(chosen_): the same operations in the same order.
       if (meets && check_needs_) meets = checker_->Meets(chosen_, &v);
+      if (meets && check_roles_ && !BindRoles(problem_, task_index_, chosen_).ok) {
+        meets = false;
+        ++out_.role_refused;
+      }
       if (meets) {
         // One scratch candidate, reused: no allocation per coalition unless
         // Omega_rc is kept.
@@ -252,6 +266,7 @@ class Searcher {
   const int task_index_;
   const HierarchicalCoalition::CandidateSink& sink_;
   const bool check_needs_;
+  const bool check_roles_;
   std::optional<TaskChecker> checker_;
   HierarchicalCoalition::SearchOutcome out_;
   HierarchicalCoalition::CoalitionCandidate scratch_;
@@ -271,7 +286,9 @@ class Searcher {
 HierarchicalParams HierarchicalParams::FromTree(const Tree& params) {
   HierarchicalParams p;
   if (params.is_null()) return p;
-  params.CheckKeys({"sigma1", "sigma2", "max_combinations", "trace_candidates", "group_size"});
+  params.CheckKeys(
+      {"sigma1", "sigma2", "max_combinations", "trace_candidates", "group_size", "window_fallback"});
+  if (const Tree* t = params.Find("window_fallback")) p.window_fallback = t->AsBool();
   if (const Tree* t = params.Find("group_size")) {
     p.group_size = static_cast<int>(t->AsInt(1, 1000000));
   }
@@ -313,8 +330,12 @@ std::vector<ParamSpec> HierarchicalParamSpecs() {
       {"trace_candidates", "integer", "200", ">= 0",
        "per task, how many candidates get their own eq. 5 trace entry"},
       {"group_size", "integer", "6", "[1, 1000000]",
-       "when no robot has a group: spatial groups of at most this many robots (median "
-       "bisection of the poses) are the bottom managers under one top manager"},
+       "when no robot has a group: groups of at most this many robots are the bottom "
+       "managers under one top manager (for a task with a place the qualified robots "
+       "nearest it first, else a median bisection of the poses)"},
+      {"window_fallback", "bool", "true", "true|false",
+       "when no effective coalition's degree lies within [sigma1, sigma2], the one nearest "
+       "the window wins (false: eq. 5 as printed, the task stays unassigned)"},
   };
 }
 
@@ -418,14 +439,16 @@ HierarchicalCoalition::ManagerTree HierarchicalCoalition::BuildManagerTree(
   return TreeFromPaths(paths);
 }
 
-HierarchicalCoalition::ManagerTree HierarchicalCoalition::BuildManagerTree(
-    const Problem& problem, int default_group_size) {
+bool HierarchicalCoalition::UsesDefaultGroups(const Problem& problem, int default_group_size) {
   bool grouped = false;
   for (const Robot& r : problem.robots) grouped |= !r.group.empty();
-  if (grouped || default_group_size <= 0 ||
-      static_cast<int>(problem.robots.size()) <= default_group_size) {
-    return BuildManagerTree(problem);
-  }
+  return !grouped && default_group_size > 0 &&
+         static_cast<int>(problem.robots.size()) > default_group_size;
+}
+
+HierarchicalCoalition::ManagerTree HierarchicalCoalition::BuildManagerTree(
+    const Problem& problem, int default_group_size) {
+  if (!UsesDefaultGroups(problem, default_group_size)) return BuildManagerTree(problem);
   return TreeFromPaths(SpatialGroups(problem, default_group_size));
 }
 
@@ -458,6 +481,34 @@ void Bisect(const Problem& problem, std::vector<int> robots, int size,
 }
 
 }  // namespace
+
+std::vector<std::vector<std::string>> HierarchicalCoalition::TaskGroups(
+    const Problem& problem, const Task& task, const std::vector<bool>& qualified, int size) {
+  const std::vector<double> f = TaskRequirement(problem, task);
+  const auto& dims = problem.space.dimensions;
+  bool any_dim = false;  // F(T) requires a sum- or max-type dimension
+  for (size_t k = 0; k < f.size(); ++k) any_dim |= f[k] > 0 && dims[k].combine != Combine::kMin;
+  auto supplies = [&](int r) {
+    if (!any_dim) return true;
+    const std::vector<double>& v = problem.robots[r].resources;
+    for (size_t k = 0; k < f.size() && k < v.size(); ++k) {
+      if (f[k] > 0 && dims[k].combine != Combine::kMin && v[k] > 0) return true;
+    }
+    return false;
+  };
+  // Sort keys: (not a supplier, no pose, distance, index).
+  const std::vector<double> to_place = DistancesToPlace(problem, task);
+  std::vector<std::tuple<bool, bool, double, int>> keys;
+  for (int r = 0; r < static_cast<int>(problem.robots.size()); ++r) {
+    keys.emplace_back(!(qualified[r] && supplies(r)), !problem.robots[r].pose, to_place[r], r);
+  }
+  std::sort(keys.begin(), keys.end());
+  std::vector<std::vector<std::string>> paths(problem.robots.size());
+  for (size_t i = 0; i < keys.size(); ++i) {
+    paths[std::get<3>(keys[i])] = {"g" + std::to_string(i / static_cast<size_t>(size) + 1)};
+  }
+  return paths;
+}
 
 std::vector<std::vector<std::string>> HierarchicalCoalition::SpatialGroups(const Problem& problem,
                                                                           int size) {
@@ -565,11 +616,12 @@ HierarchicalCoalition::SearchOutcome HierarchicalCoalition::SearchCoalitions(
   const std::vector<double> requirement = TaskRequirement(problem, task);
   // The needs are checked only for a task of the problem (MeetsTask takes
   // its index); the step tests pass free-standing vector tasks.
-  const bool check_needs = (!task.needs.empty() || !task.constraints.empty()) &&
-                           task_index >= 0 &&
-                           task_index < static_cast<int>(problem.tasks.size()) &&
-                           &problem.tasks[task_index] == &task;
-  Searcher searcher(problem, tree, requirement, options, task_index, sink, check_needs);
+  const bool of_problem = task_index >= 0 && task_index < static_cast<int>(problem.tasks.size()) &&
+                          &problem.tasks[task_index] == &task;
+  const bool check_needs = (!task.needs.empty() || !task.constraints.empty()) && of_problem;
+  const bool check_roles = !task.roles.empty() && of_problem;
+  Searcher searcher(problem, tree, requirement, options, task_index, sink, check_needs,
+                    check_roles);
   return searcher.Run();
 }
 
@@ -613,9 +665,10 @@ void HierarchicalCoalition::ResourceRange(const Problem& problem, std::vector<do
 
 HierarchicalCoalition::OptimalSelector::OptimalSelector(double sigma1, double sigma2,
                                                         int task_index, long long trace_limit,
-                                                        std::vector<TraceEntry>* trace)
+                                                        std::vector<TraceEntry>* trace,
+                                                        bool fallback)
     : sigma1_(sigma1), sigma2_(sigma2), task_index_(task_index), trace_limit_(trace_limit),
-      trace_(trace) {}
+      trace_(trace), fallback_(fallback) {}
 
 void HierarchicalCoalition::OptimalSelector::Offer(const CoalitionCandidate& c) {
   // Eq. 5 as printed: the argmax of |F(T), F(A_T)| subject to the window.
@@ -635,6 +688,15 @@ void HierarchicalCoalition::OptimalSelector::Offer(const CoalitionCandidate& c) 
     if (best_index_ < 0 || d > best_.matching_degree || nearer_tie) {
       best_index_ = offered_;
       best_ = c;
+    }
+  } else if (fallback_ && best_index_ < 0) {
+    // No candidate inside yet: keep the one nearest the window (the least
+    // surplus beyond sigma2), should none ever lie inside.
+    const double gap = Gap(d);
+    const double best_gap = outside_index_ < 0 ? 0 : Gap(outside_.matching_degree);
+    if (outside_index_ < 0 || gap < best_gap || (gap == best_gap && c.distance < outside_.distance)) {
+      outside_index_ = offered_;
+      outside_ = c;
     }
   }
   if (trace_ != nullptr && offered_ < trace_limit_) {
@@ -656,7 +718,13 @@ void HierarchicalCoalition::OptimalSelector::Finish() {
                            std::to_string(offered_) + " outside the window",
                        0});
   }
-  if (found()) {
+  if (outside()) {
+    trace_->push_back({"eq. 5", task_index_, outside_.robots, "selected",
+                       "no. " + std::to_string(outside_.number) +
+                           ": none within [sigma1, sigma2]; the matching degree nearest the "
+                           "window (window_fallback)",
+                       outside_.matching_degree});
+  } else if (found()) {
     trace_->push_back({"eq. 5", task_index_, best_.robots, "selected",
                        "no. " + std::to_string(best_.number) +
                            ": largest matching degree within [sigma1, sigma2]",
@@ -666,8 +734,8 @@ void HierarchicalCoalition::OptimalSelector::Finish() {
 
 int HierarchicalCoalition::SelectOptimalCoalition(
     const std::vector<CoalitionCandidate>& candidates, double sigma1, double sigma2,
-    int task_index, long long trace_limit, std::vector<TraceEntry>* trace) {
-  OptimalSelector selector(sigma1, sigma2, task_index, trace_limit, trace);
+    int task_index, long long trace_limit, std::vector<TraceEntry>* trace, bool fallback) {
+  OptimalSelector selector(sigma1, sigma2, task_index, trace_limit, trace, fallback);
   for (const CoalitionCandidate& c : candidates) selector.Offer(c);
   selector.Finish();
   return static_cast<int>(selector.best_index());
@@ -696,6 +764,7 @@ Result HierarchicalCoalition::Allocate(const Problem& problem,
   Result result;
   result.method = "hierarchical";
   ManagerTree tree = BuildManagerTree(problem, params.group_size);
+  const bool default_groups = UsesDefaultGroups(problem, params.group_size);
   std::vector<double> f_max, f_min;
   ResourceRange(problem, f_max, f_min);
   std::vector<bool> busy(problem.robots.size());
@@ -716,7 +785,13 @@ Result HierarchicalCoalition::Allocate(const Problem& problem,
   for (int t : order) {
     const Task& task = problem.tasks[t];
     const std::vector<bool> qualified = ScreenRobots(problem, task, busy, t, &result.trace);
-    UpdateManagerVectors(problem, qualified, tree);
+    // The default groups of a task with a place are its own (TaskGroups).
+    ManagerTree task_tree;
+    if (default_groups && task.place) {
+      task_tree = TreeFromPaths(TaskGroups(problem, task, qualified, params.group_size));
+    }
+    ManagerTree& framework = task.place && default_groups ? task_tree : tree;
+    UpdateManagerVectors(problem, qualified, framework);
     SearchOptions options;
     options.max_combinations = params.max_combinations;
     options.max_size = task.max_size;
@@ -724,10 +799,11 @@ Result HierarchicalCoalition::Allocate(const Problem& problem,
     const std::vector<double> requirement = TaskRequirement(problem, task);
     // Algorithm 1's trace comes before eq. 5's, so eq. 5 entries wait here.
     std::vector<TraceEntry> eq5_trace;
-    OptimalSelector selector(params.sigma1, params.sigma2, t, params.trace_candidates, &eq5_trace);
+    OptimalSelector selector(params.sigma1, params.sigma2, t, params.trace_candidates, &eq5_trace,
+                             params.window_fallback);
     const std::vector<double> to_place = DistancesToPlace(problem, task);
     SearchOutcome found = SearchCoalitions(
-        problem, task, tree, options, t, [&](CoalitionCandidate& c) {
+        problem, task, framework, options, t, [&](CoalitionCandidate& c) {
           c.matching_degree = MatchingDegree(requirement, c.vector, f_max, f_min);
           if (selector.MayWin(c.matching_degree)) {
             c.distance = 0;
@@ -768,6 +844,7 @@ Result HierarchicalCoalition::Allocate(const Problem& problem,
     a.details["candidates"] = static_cast<double>(found.found);
     a.details["in_window"] = static_cast<double>(selector.in_window());
     a.details["candidate_no"] = win.number;
+    if (selector.outside()) a.details["outside_window"] = 1;
     a.details["qualified"] =
         static_cast<double>(std::count(qualified.begin(), qualified.end(), true));
     for (int r : a.robots) busy[r] = true;

@@ -36,9 +36,19 @@ struct HierarchicalParams {
   double sigma1 = 0;
   double sigma2 = 1.5;
   // The default manager structure when no robot has a group path (section
-  // II's layers are the scenario's to give): spatial groups of at most
-  // `group_size` robots under one top manager (BuildManagerTree).
+  // II's layers are the scenario's to give): groups of at most `group_size`
+  // robots under one top manager; for a task with a place, the qualified
+  // robots in order of distance to it (TaskGroups), else spatial groups of
+  // the poses (BuildManagerTree).
   int group_size = 6;
+  // Eq. 5 has no solution when Omega_rc is not empty but no coalition's
+  // degree lies within [sigma1, sigma2]. With device counts as dimensions
+  // one surplus device already costs 2 / (f_max + f_min) = 2 > 1.5 wherever
+  // some robot lacks the kind, so a task that every capable coalition
+  // over-supplies was never allocated. true (the general default): the
+  // coalition whose degree lies nearest the window wins (OptimalSelector);
+  // false: the paper's reading, the task stays unassigned.
+  bool window_fallback = true;
   // The most robot combinations one Com(Omega_rl, M) call of Algorithm 1 may
   // enumerate (the paper enumerates all 2^n - 1). When a manager has more,
   // enumeration stops after this many in lexicographic order: coalitions past
@@ -120,6 +130,8 @@ class HierarchicalCoalition : public Method {
     long long managers_pruned = 0;  // subordinates skipped because F(T) is not <= F(M)
     long long managers_combined = 0;  // Com() calls
     long long truncated = 0;        // Com() calls stopped by max_combinations
+    long long role_refused = 0;     // combinations meeting F(T) and the needs that cannot play
+                                    // the task's roles (BindRoles): not effective
     std::vector<TraceEntry> trace;  // step "Algorithm 1"
   };
 
@@ -167,6 +179,24 @@ class HierarchicalCoalition : public Method {
   static ManagerTree BuildManagerTree(const Problem& problem, int default_group_size);
   // The spatial groups above, as one-name group paths per robot.
   static std::vector<std::vector<std::string>> SpatialGroups(const Problem& problem, int size);
+  // Whether the default structure applies: no robot has a group path and the
+  // team has more than `default_group_size` robots (> 0).
+  static bool UsesDefaultGroups(const Problem& problem, int default_group_size);
+  // The default groups for one task with a place, as one-name group paths per
+  // robot (g1 nearest). Chosen beyond the paper, which assumes every robot in
+  // one base and names "the current position of robot" as future work
+  // (section V): fixed spatial groups cut neighbours apart at their medians,
+  // and Com() of Algorithm 1 never combines robots of two groups once any
+  // group has found a coalition (lines 12-15), so the nearest coalition of
+  // robots on either side of a cut was never a candidate. Here the robots
+  // that are qualified (`qualified`) and supply F(T) (a value > 0 in a
+  // required sum- or max-type dimension; every robot when F(T) requires
+  // none) come first, nearest the task's place first (ties: index order;
+  // robots without a pose after those with one), then every other robot in
+  // the same order; the list is cut into groups of `size`.
+  static std::vector<std::vector<std::string>> TaskGroups(const Problem& problem, const Task& task,
+                                                          const std::vector<bool>& qualified,
+                                                          int size);
   // BuildManagerTree over explicit paths (one per robot).
   static ManagerTree TreeFromPaths(const std::vector<std::vector<std::string>>& paths);
 
@@ -179,7 +209,13 @@ class HierarchicalCoalition : public Method {
   // does not meet F(T) is pruned; a bottom manager that meets it enumerates
   // its qualified robots (Com, lines 6-8); after the loop, when Omega_rc is
   // still empty and the manager itself meets F(T), it combines all qualified
-  // robots of its subordinates (lines 12-15).
+  // robots of its subordinates (lines 12-15). For a task of the problem with
+  // roles, a combination is effective only if it can also play them
+  // (BindRoles, task_views.h): F(T) and the needs count devices, while the
+  // roles say which member must carry which together (two pushers, each with
+  // its own bumper and camera), and a coalition that cannot play them is
+  // refused after the allocation, leaving the task unserved when another
+  // effective coalition could have served it.
   // Each member of Omega_rc also goes to `sink` when one is given; with
   // options.keep false it is not stored (the allocation streams it into eq. 5
   // instead of holding tens of thousands of coalitions).
@@ -197,40 +233,54 @@ class HierarchicalCoalition : public Method {
                             std::vector<double>& f_min);
 
   // Eq. 5 one candidate at a time: the largest matching degree among those
-  // with sigma1 <= degree <= sigma2; ties go to the first offered. Traces
-  // (step "eq. 5") the first `trace_limit` candidates, then a summary and the
-  // selected one on Finish(). `trace` may be null; it must outlive the selector.
+  // with sigma1 <= degree <= sigma2; ties go to the first offered. With
+  // `fallback` (HierarchicalParams::window_fallback), when no candidate lies
+  // within the window, the one whose degree is nearest it wins (the least
+  // surplus above sigma2, or the most below sigma1). Equal degrees, and equal
+  // gaps, go to the smaller distance, then to the first. Traces (step "eq.
+  // 5") the first `trace_limit` candidates, then a summary and the selected
+  // one on Finish(). `trace` may be null; it must outlive the selector.
   class OptimalSelector {
    public:
     OptimalSelector(double sigma1, double sigma2, int task_index, long long trace_limit,
-                    std::vector<TraceEntry>* trace);
+                    std::vector<TraceEntry>* trace, bool fallback = false);
     void Offer(const CoalitionCandidate& candidate);
     // Whether a candidate of degree `d` would win or tie the best so far:
     // only then is its distance (the tie rule) worth computing.
     bool MayWin(double d) const {
-      return d >= sigma1_ && d <= sigma2_ && (best_index_ < 0 || d >= best_.matching_degree);
+      if (Inside(d)) return best_index_ < 0 || d >= best_.matching_degree;
+      return fallback_ && best_index_ < 0 &&
+             (outside_index_ < 0 || Gap(d) <= Gap(outside_.matching_degree));
     }
     void Finish();
-    bool found() const { return best_index_ >= 0; }
-    long long best_index() const { return best_index_; }  // 0-based, in offer order; -1: none
-    const CoalitionCandidate& best() const { return best_; }
+    bool found() const { return best_index() >= 0; }
+    // 0-based, in offer order; -1: none.
+    long long best_index() const { return best_index_ >= 0 ? best_index_ : outside_index_; }
+    const CoalitionCandidate& best() const { return best_index_ >= 0 ? best_ : outside_; }
+    // Whether the winner lies outside the window (the fallback chose it).
+    bool outside() const { return best_index_ < 0 && outside_index_ >= 0; }
     long long offered() const { return offered_; }
     long long in_window() const { return in_window_; }
 
    private:
+    bool Inside(double d) const { return d >= sigma1_ && d <= sigma2_; }
+    double Gap(double d) const { return d < sigma1_ ? sigma1_ - d : d - sigma2_; }
     double sigma1_, sigma2_;
     int task_index_;
     long long trace_limit_;
     std::vector<TraceEntry>* trace_;
-    long long offered_ = 0, in_window_ = 0, best_index_ = -1;
-    CoalitionCandidate best_;
+    bool fallback_;
+    long long offered_ = 0, in_window_ = 0, best_index_ = -1, outside_index_ = -1;
+    CoalitionCandidate best_, outside_;
   };
 
   // Eq. 5 over a whole Omega_rc (OptimalSelector on each in turn): the index
-  // of the winner, -1 when none lies within [sigma1, sigma2].
+  // of the winner; -1 when none lies within [sigma1, sigma2] (with
+  // `fallback`: only when Omega_rc is empty).
   static int SelectOptimalCoalition(const std::vector<CoalitionCandidate>& candidates,
                                     double sigma1, double sigma2, int task_index,
-                                    long long trace_limit, std::vector<TraceEntry>* trace);
+                                    long long trace_limit, std::vector<TraceEntry>* trace,
+                                    bool fallback = false);
 };
 
 }  // namespace coalesce::allocation

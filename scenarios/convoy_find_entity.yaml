@@ -61,12 +61,15 @@ render: {snapshot_every: 15}
 expect:
   - {task: find_marker, outcome: succeeded}
   - {robot: marker, distance: {max: 0.05}}
-  # Every method serves the convoy but two:
-  # - hierarchical: Ren et al.'s matching degree (eq. 5) over the required
+  # Every method serves the convoy; two do not carry it out:
+  # - hierarchical: Ren et al.'s matching degree (eq. 2) over the required
   #   dimensions puts every three-robot coalition beyond sigma2 = 1.5, since
   #   each member carries a fiducial where the roles need two (the follower
-  #   slots) and a gps where they need one: over-supply is what the window
-  #   excludes;
+  #   slots): degree 2. The window fallback (allocation/README.md) takes the
+  #   least over-supplied; of those, equal in degree, the tie rule (members'
+  #   summed distance to the goal) takes {scout, F2, F1}: the scout leads from
+  #   4 m short of the goal, 7-8 m from the followers, who lose their
+  #   localizer after 10 s, as under optimal;
   # - optimal: of the coalitions of equal value it takes the first,
   #   {scout, F2, F1}, blind to where they stand: the scout leads from the
   #   marker, 5 m away, and the followers, who see no teammate with a pose,
@@ -79,4 +82,4 @@ expect:
   - {task: convoy, outcome: succeeded, method: iq-asymtre}
   - {task: convoy, outcome: failed, method: optimal}
   - {task: convoy, outcome: succeeded, method: optimal-ilp}
-  - {task: convoy, outcome: unassigned, method: hierarchical}
+  - {task: convoy, outcome: failed, method: hierarchical}

@@ -151,15 +151,15 @@ expect:
   - {object: crate_a, displacement: {min: 1.0}}
   # What the methods do differently (seed 30, 2026-12-21; tools/bench/results/methods.txt):
   # - vig-adams, iq-asymtre and optimal-ilp carry out all 8 tasks.
-  # - hierarchical (s10: equal matching degrees go to the coalition nearest
-  #   the task's place; robots out of a task's reach are screened out) serves
-  #   the convoy with F1, L1 and F4 on this seed (on seeds 1 and 3 Ren et
-  #   al.'s matching degree, eq. 5, still puts every coalition that can play
-  #   leader and followers beyond sigma2 = 1.5: each seeker, leader and
-  #   pusher over-supplies the roles' needs). Its red foragers are now the
-  #   scouts s2 and s3, who deliver 1 of 2 pucks in 80 s: s3 searches among
-  #   the guards in the north (the forage search's gap in a crowded arena,
-  #   issue 13; the same task fails on seeds 1 and 2 and succeeds on 3).
+  # - hierarchical (s11: a task's default manager groups are its nearest
+  #   qualified robots, allocation/README.md) serves the convoy at t = 3 s
+  #   with F1, F4 and L3 (before, with fixed spatial groups, at t = 58 s with
+  #   F1, L1 and F4 on this seed and seed 2, never on seeds 1 and 3). Leaving
+  #   at once through the crowd it has 1-2 of 3 members at the goal by the
+  #   time limit on this seed and seeds 1 and 2 (it succeeds on seed 3). Its
+  #   red foragers, the scouts s2 and s3, deliver 2 of 2 pucks on this seed
+  #   (1 of 2 on seeds 1-3: the forage search's gap in a crowded arena,
+  #   issue 13).
   # - leader-follower and exhaustive-15 (Chen et al.'s utility, blind to
   #   distance beyond the monitoring distance) lead the convoy with the
   #   seekers k2 and k3 from the north-west corner and take pusher p4 as the
@@ -175,7 +175,7 @@ expect:
   - {task: push_crate_b, outcome: succeeded, method: iq-asymtre}
   - {task: push_crate_b, outcome: succeeded, method: optimal-ilp}
   - {task: gather_red, outcome: succeeded, method: vig-adams}
-  - {task: gather_red, outcome: failed, method: hierarchical}
+  - {task: gather_red, outcome: succeeded, method: hierarchical}
   - {task: gather_red, outcome: succeeded, method: iq-asymtre}
   - {task: gather_red, outcome: succeeded, method: optimal-ilp}
   - {task: gather_blue, outcome: succeeded, method: vig-adams}
@@ -185,6 +185,6 @@ expect:
   - {task: convoy, outcome: succeeded, method: vig-adams}
   - {task: convoy, outcome: succeeded, method: iq-asymtre}
   - {task: convoy, outcome: succeeded, method: optimal-ilp}
-  - {task: convoy, outcome: succeeded, method: hierarchical}
+  - {task: convoy, outcome: failed, method: hierarchical}
   - {task: convoy, outcome: failed, method: leader-follower}
   - {task: convoy, outcome: failed, method: exhaustive-15}

@@ -8,7 +8,9 @@
 
 #include "allocation/hierarchical.h"
 #include "allocation/method.h"
+#include "allocation/task_views.h"
 #include "behaviors/live/problem_loader.h"
+#include "behaviors/live/run.h"
 #include "tests/allocation/ren2021_table1.h"
 
 namespace coalesce::allocation {
@@ -66,6 +68,63 @@ TEST(Ren2021Files, T2FileMirrorsTableIAndReproducesSectionIVA) {
   EXPECT_EQ(r.assignments[0].robots, Indices(f.problem, {"R11", "R12", "R15"}));
   EXPECT_EQ(r.assignments[0].details.at("candidate_no"), 5);  // section IV-A: no. 5
   EXPECT_NEAR(r.assignments[0].score, 1.448571, 5e-7);        // paper 1.462313 (s7 range)
+}
+
+// Issue 9's scenarios under the method with its defaults (start poses, no
+// reach: the live rounds also screen the robots shut in rooms).
+
+const Assignment* Of(const Problem& p, const Result& r, const std::string& task) {
+  for (const Assignment& a : r.assignments) {
+    if (p.tasks[a.task].id == task) return &a;
+  }
+  return nullptr;
+}
+
+std::string Reasons(const Result& r) {
+  std::string out;
+  for (const Unassigned& u : r.unassigned) out += u.reason + "; ";
+  return out;
+}
+
+// Vig and Adams' Table III hall: each crate's and post's nearest robots (the
+// file's own coalitions), where the fixed spatial groups cut r3 from r4 and
+// sent the later tasks' coalitions across the hall.
+TEST(HierarchicalScenarios, TableIIIReading1TakesEachTasksNearestCoalition) {
+  const live::LoadedScenario s = live::LoadRunScenario("scenarios/papers/vig_adams_table3_reading1_run.yaml");
+  const Problem& p = s.problem->problem;
+  const Result r = RunMethod("hierarchical", p, Tree());
+  const std::vector<std::pair<std::string, std::vector<std::string>>> want = {
+      {"box1", {"r1", "r2"}},   {"box2", {"r3", "r4"}},   {"box3", {"r5", "r6"}},
+      {"box4", {"r7", "r8"}},   {"forage1", {"r15", "r16", "r17", "r18"}},
+      {"sentry1", {"r9", "r10"}}, {"sentry2", {"r11", "r12"}}};
+  for (const auto& [task, robots] : want) {
+    const Assignment* a = Of(p, r, task);
+    ASSERT_NE(a, nullptr) << task << ": " << Reasons(r);
+    EXPECT_EQ(a->robots, Indices(p, robots)) << task;
+  }
+}
+
+// The convoy's every three-robot coalition carries a fiducial more than the
+// roles use (degree 2 > sigma2); the least over-supplied one leads from the
+// nearest leader.
+TEST(HierarchicalScenarios, ConvoyIsServedThoughEveryCoalitionOverSupplies) {
+  const live::LoadedScenario s = live::LoadRunScenario("scenarios/convoy_find_entity.yaml");
+  const Problem& p = s.problem->problem;
+  const Result r = RunMethod("hierarchical", p, Tree());
+  const Assignment* a = Of(p, r, "convoy");
+  ASSERT_NE(a, nullptr) << Reasons(r);
+  EXPECT_EQ(a->robots, Indices(p, {"F2", "F1", "L1"}));
+  EXPECT_EQ(a->details.at("outside_window"), 1);
+}
+
+// Chen et al.'s t3 states one bumper; box_push's roles ask for two pushers.
+TEST(HierarchicalScenarios, Chen2011T3GetsACoalitionThatCanPlayItsRoles) {
+  const live::LoadedScenario s = live::LoadRunScenario("scenarios/papers/chen2011_section5_run.yaml");
+  const Problem& p = s.problem->problem;
+  const Result r = RunMethod("hierarchical", p, Tree());
+  const Assignment* a = Of(p, r, "t3");
+  ASSERT_NE(a, nullptr) << Reasons(r);
+  EXPECT_TRUE(BindRoles(p, a->task, a->robots).ok);
 }
 
 }  // namespace

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "allocation/method.h"
+#include "allocation/task_views.h"
 #include "tests/allocation/ren2021_table1.h"
 #include "tests/allocation/test_util.h"
 
@@ -405,7 +406,8 @@ TEST(HierarchicalParamsTest, DefaultsAndBadValues) {
   std::vector<std::string> names;
   for (const ParamSpec& s : info->params) names.push_back(s.name);
   EXPECT_EQ(names, (std::vector<std::string>{"sigma1", "sigma2", "max_combinations",
-                                             "trace_candidates", "group_size"}));
+                                             "trace_candidates", "group_size",
+                                             "window_fallback"}));
   EXPECT_EQ(info->params[0].default_value, "0");
 }
 
@@ -501,6 +503,7 @@ TEST(HierarchicalAllocate, UnassignedWhenNothingInWindow) {
   HierarchicalParams narrow;
   narrow.sigma1 = 1.6;
   narrow.sigma2 = 1.7;
+  narrow.window_fallback = false;  // eq. 5 as printed
   const Result r = H().Allocate(p, narrow);
   EXPECT_TRUE(r.assignments.empty());
   ASSERT_EQ(r.unassigned.size(), 1u);
@@ -531,6 +534,134 @@ TEST(HierarchicalAllocate, EqualDegreesGoToTheCoalitionNearestThePlace) {
   const Result r = RunMethod("hierarchical", p, Tree());
   ASSERT_EQ(r.assignments.size(), 1u);
   EXPECT_EQ(r.assignments[0].robots, (std::vector<int>{2, 3}));
+}
+
+// ---------------------------------------------------------------- the choices beyond the paper
+
+// Eight pushers in a row, no groups: the spatial groups of six or fewer cut
+// the row at its median (x = 0-3 | 4-7). A task placed at the cut must get
+// the two robots beside it, {x3, x4}, which no fixed group holds together.
+Problem PushersInARow(double place_x) {
+  Problem p;
+  p.space = testing::PusherSpace();
+  for (int i = 0; i < 8; ++i) {
+    p.robots.push_back(
+        testing::DeviceRobot(p.space, "x" + std::to_string(i), {testing::Dev("bumper", {{"push", 10}})}));
+    p.robots.back().pose = Position{static_cast<double>(i), 0, 0};
+  }
+  Task t;
+  t.id = "push";
+  t.value = 10;
+  t.needs = {{"", "bumper", 2, {}}};
+  t.max_size = 2;
+  t.place = Position{place_x, 0, 0};
+  p.tasks = {t};
+  return p;
+}
+
+TEST(HierarchicalDefaultGroups, ATaskWithAPlaceGetsTheNearestCoalitionAcrossTheMedian) {
+  const Problem p = PushersInARow(3.5);
+  // The fixed groups split the pair.
+  const auto fixed = H::SpatialGroups(p, 6);
+  EXPECT_NE(fixed[3], fixed[4]);
+  const Result r = RunMethod("hierarchical", p, Tree());
+  ASSERT_EQ(r.assignments.size(), 1u);
+  EXPECT_EQ(r.assignments[0].robots, (std::vector<int>{3, 4}));
+}
+
+TEST(HierarchicalDefaultGroups, TaskGroupsPutQualifiedSuppliersNearestFirst) {
+  Problem p = PushersInARow(0);
+  // x1 and x2 become cameras only (they supply none of F(T), bumper 2), x3 is busy.
+  for (int i : {1, 2}) {
+    p.robots[i] = testing::DeviceRobot(p.space, "c" + std::to_string(i), {testing::Dev("camera", {{"fov", 60}})});
+    p.robots[i].pose = Position{static_cast<double>(i), 0, 0};
+  }
+  p.robots[6].pose.reset();  // no pose: after every robot with one
+  std::vector<bool> qualified(8, true);
+  qualified[3] = false;
+  const auto paths = H::TaskGroups(p, p.tasks[0], qualified, 2);
+  using Path = std::vector<std::string>;
+  EXPECT_EQ(paths[0], Path{"g1"});
+  EXPECT_EQ(paths[4], Path{"g1"});
+  EXPECT_EQ(paths[5], Path{"g2"});
+  EXPECT_EQ(paths[7], Path{"g2"});
+  EXPECT_EQ(paths[6], Path{"g3"});  // a supplier without a pose
+  EXPECT_EQ(paths[1], Path{"g3"});  // then the others, nearest first
+  EXPECT_EQ(paths[2], Path{"g4"});
+  EXPECT_EQ(paths[3], Path{"g4"});
+  // Only the default structure is replaced: a team with groups keeps them.
+  EXPECT_TRUE(H::UsesDefaultGroups(p, 6));
+  p.robots[0].group = {"m"};
+  EXPECT_FALSE(H::UsesDefaultGroups(p, 6));
+}
+
+TEST(HierarchicalOptimum, FallbackTakesTheDegreeNearestTheWindow) {
+  // None inside [0.5, 1.5]: 1.7 is nearest (0.2 above), not 0.2 (0.3 below).
+  EXPECT_EQ(H::SelectOptimalCoalition(WithDegrees({2.2, 1.7, 0.2}), 0.5, 1.5, 0, 0, nullptr), -1);
+  EXPECT_EQ(H::SelectOptimalCoalition(WithDegrees({2.2, 1.7, 0.2}), 0.5, 1.5, 0, 0, nullptr, true), 1);
+  EXPECT_EQ(H::SelectOptimalCoalition(WithDegrees({2.2, 0.4, 1.7}), 0.5, 1.5, 0, 0, nullptr, true), 1);
+  // One inside wins over any nearer-looking outside one, wherever it comes.
+  EXPECT_EQ(H::SelectOptimalCoalition(WithDegrees({1.6, 0.6}), 0.5, 1.5, 0, 0, nullptr, true), 1);
+  std::vector<TraceEntry> trace;
+  EXPECT_EQ(H::SelectOptimalCoalition(WithDegrees({2.0}), 0.5, 1.5, 0, 10, &trace, true), 0);
+  ASSERT_EQ(trace.size(), 2u);
+  EXPECT_EQ(trace[1].verdict, "selected");
+  EXPECT_NE(trace[1].why.find("window_fallback"), std::string::npos);
+}
+
+// Device counts as dimensions: every robot with a bumper also has a camera,
+// and one robot has neither (f_min = 0), so each pair of pushers has one
+// camera too many: 2 / (1 + 0) * (1 - 2) = -2, degree 2 > sigma2. The
+// convoy of scenarios/convoy_find_entity.yaml was refused the same way.
+TEST(HierarchicalAllocate, EveryCapableCoalitionOverSuppliesTheWindowFallbackServesIt) {
+  Problem p;
+  p.space = testing::PusherSpace();
+  for (const char* id : {"a", "b", "c"}) {
+    p.robots.push_back(testing::DeviceRobot(
+        p.space, id, {testing::Dev("bumper", {{"push", 10}}), testing::Dev("camera", {{"fov", 60}})}));
+  }
+  p.robots.push_back(testing::DeviceRobot(p.space, "bare", {}));
+  Task t;
+  t.id = "push";
+  t.value = 10;
+  t.needs = {{"", "bumper", 2, {}}, {"", "camera", 1, {}}};
+  p.tasks = {t};
+  const Result r = RunMethod("hierarchical", p, Tree());
+  ASSERT_EQ(r.assignments.size(), 1u) << (r.unassigned.empty() ? "" : r.unassigned[0].reason);
+  EXPECT_EQ(r.assignments[0].robots, (std::vector<int>{0, 1}));  // the least surplus, first found
+  EXPECT_DOUBLE_EQ(r.assignments[0].score, 2.0);
+  EXPECT_EQ(r.assignments[0].details.at("outside_window"), 1);
+  // The paper's eq. 5: none within the window, the task stays unassigned.
+  HierarchicalParams paper;
+  paper.window_fallback = false;
+  const Result strict = H().Allocate(p, paper);
+  EXPECT_TRUE(strict.assignments.empty());
+}
+
+// A task whose stated needs ask for one bumper while its roles ask for two
+// pushers, each with its own: the combinations with one bumper meet F(T) and
+// the needs (degree 0, inside the window) but cannot play the roles; the
+// coalition must be one that can (a, b and a camera).
+TEST(HierarchicalAllocate, EffectiveCoalitionsCanPlayTheTasksRoles) {
+  Problem p;
+  p.space = testing::PusherSpace();
+  for (const char* id : {"a", "b"}) p.robots.push_back(testing::DeviceRobot(p.space, id, {testing::Dev("bumper", {{"push", 10}})}));
+  for (const char* id : {"c", "d", "e"}) p.robots.push_back(testing::DeviceRobot(p.space, id, {testing::Dev("camera", {{"fov", 60}})}));
+  Task t;
+  t.id = "push";
+  t.value = 10;
+  t.needs = {{"", "bumper", 1, {}}, {"", "camera", 1, {}}};
+  t.roles = {Role{"pusher", 2, {{"", "bumper", 1, {}}}, {}}};
+  p.tasks = {t};
+  const Result r = RunMethod("hierarchical", p, Tree());
+  ASSERT_EQ(r.assignments.size(), 1u) << (r.unassigned.empty() ? "" : r.unassigned[0].reason);
+  EXPECT_EQ(r.assignments[0].robots, (std::vector<int>{0, 1, 2}));
+  EXPECT_TRUE(BindRoles(p, 0, r.assignments[0].robots).ok);
+  long long refused = -1;
+  for (const TraceEntry& e : r.trace) {
+    if (e.step == "Algorithm 1" && e.verdict == "summary") refused = std::stoll(e.why);
+  }
+  EXPECT_GT(refused, 0);  // {a, c}, {a, c, d}, ...: traced, never candidates
 }
 
 }  // namespace
