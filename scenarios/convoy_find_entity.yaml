@@ -61,22 +61,18 @@ render: {snapshot_every: 15}
 expect:
   - {task: find_marker, outcome: succeeded}
   - {robot: marker, distance: {max: 0.05}}
-  # Every method serves the convoy but two:
-  # - hierarchical: Ren et al.'s matching degree (eq. 5) over the required
-  #   dimensions puts every three-robot coalition beyond sigma2 = 1.5, since
-  #   each member carries a fiducial where the roles need two (the follower
-  #   slots) and a gps where they need one: over-supply is what the window
-  #   excludes;
-  # - optimal: of the coalitions of equal value it takes the first,
-  #   {scout, F2, F1}, blind to where they stand: the scout leads from the
-  #   marker, 5 m away, and the followers, who see no teammate with a pose,
-  #   lose their localizer after 10 s. The coalition can play the roles by
-  #   its devices (the binding does not ask for today's sightings), so it
-  #   runs and fails in the world.
+  # Every method serves the convoy but one, hierarchical: Ren et al.'s
+  # matching degree (eq. 5) over the required dimensions puts every
+  # three-robot coalition beyond sigma2 = 1.5, since each member carries a
+  # fiducial where the roles need two (the follower slots) and a gps where
+  # they need one: over-supply is what the window excludes. (optimal took
+  # the first of the coalitions of equal value, {scout, F2, F1}, and its
+  # followers lost their localizer, until its ties went to the least total
+  # distance, as optimal-ilp's: {scout, L1, L2}.)
   - {task: convoy, outcome: succeeded, method: vig-adams}
   - {task: convoy, outcome: succeeded, method: leader-follower}
   - {task: convoy, outcome: succeeded, method: exhaustive-15}
   - {task: convoy, outcome: succeeded, method: iq-asymtre}
-  - {task: convoy, outcome: failed, method: optimal}
+  - {task: convoy, outcome: succeeded, method: optimal}
   - {task: convoy, outcome: succeeded, method: optimal-ilp}
   - {task: convoy, outcome: unassigned, method: hierarchical}

@@ -19,12 +19,12 @@
 # Each type has spares. Spares stand by the idle controller; one that a task's
 # robot is jammed against steps aside (behaviors/jam_monitor.h: the convoy's
 # followers pass the spare followers this way). The file's own method is
-# vig-adams; CTest runs it under every registered method but `optimal`
-# (tests/CMakeLists.txt: scenario_methods.warehouse_30.<method>), whose branch
-# and bound reaches its node limit at 30 robots x 8 tasks before it has
-# enumerated the coalitions (every task unassigned after 14 s): optimal-ilp is
-# the exact method at this size. An expectation naming a `method` holds for
-# that method only.
+# vig-adams; CTest runs it under every registered method
+# (tests/CMakeLists.txt: scenario_methods.warehouse_30.<method>), `optimal`
+# included since its branch and bound counts interchangeable robots by class
+# (allocation/README.md; before, robot by robot, it reached its node limit
+# here with every task unassigned). An expectation naming a `method` holds
+# for that method only.
 name: warehouse_30
 world:
   arena: {width: 20, height: 14}

@@ -48,12 +48,9 @@ foreach(name warehouse_mixed convoy_find_entity)
              WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   endforeach()
 endforeach()
-# The 30-robot team: every method but optimal, whose branch and bound reaches
-# its node limit before it has enumerated the coalitions (the file's header).
+# The 30-robot team: every method (optimal's branch and bound over classes
+# of interchangeable robots answers it in milliseconds).
 foreach(method ${COALESCE_METHODS})
-  if(method STREQUAL "optimal")
-    continue()
-  endif()
   add_test(NAME scenario_methods.warehouse_30.${method}
            COMMAND coalesce run ${PROJECT_SOURCE_DIR}/scenarios/warehouse_30.yaml --method ${method} --quiet
                    --no-video --out ${CMAKE_BINARY_DIR}/scenario_methods-out/warehouse_30-${method}

@@ -106,34 +106,67 @@ TEST(SolveExplicitTest, RejectsMalformedInput) {
 
 // Brute force on the resource form: every robot to one task or none; each
 // non-empty coalition must MeetsTask. Returns the best value and, among the
-// best, the fewest robots.
-std::pair<double, int> BruteResource(const Problem& p) {
+// best, the fewest robots, and among those the least total distance from
+// the members to their tasks' places (optimal's tie rule).
+struct BruteBest {
+  double value = 0;
+  int robots = 0;
+  double distance = 0;
+};
+
+double PlaceDistance(const Problem& p, int robot, int task) {
+  const Robot& r = p.robots[robot];
+  const Task& t = p.tasks[task];
+  if (!r.pose || !t.place) return 0;
+  return std::hypot(r.pose->x - t.place->x, r.pose->y - t.place->y);
+}
+
+bool BruteBetter(const BruteBest& a, const BruteBest& b) {
+  if (a.value > b.value + 1e-9) return true;
+  if (a.value < b.value - 1e-9) return false;
+  if (a.robots != b.robots) return a.robots < b.robots;
+  return a.distance < b.distance - 1e-9;
+}
+
+BruteBest BruteResourceWithDistance(const Problem& p) {
   const int n = static_cast<int>(p.robots.size()), m = static_cast<int>(p.tasks.size());
-  std::pair<double, int> best{0, 0};
+  BruteBest best;
   std::vector<int> who(n, 0);  // value m: no task
-  std::vector<int> all(n, 0);
   while (true) {
-    double v = 0;
-    int robots = 0;
+    BruteBest here;
     bool ok = true;
     for (int t = 0; t < m && ok; ++t) {
       std::vector<int> c;
       for (int i = 0; i < n; ++i) {
-        if (who[i] == t) c.push_back(i);
+        if (who[i] == t) {
+          c.push_back(i);
+          here.distance += PlaceDistance(p, i, t);
+        }
       }
       if (c.empty()) continue;
       ok = MeetsTask(p, t, c);
-      v += p.tasks[t].value;
-      robots += static_cast<int>(c.size());
+      here.value += p.tasks[t].value;
+      here.robots += static_cast<int>(c.size());
     }
-    if (ok && (v > best.first + 1e-9 || (std::fabs(v - best.first) <= 1e-9 && robots < best.second))) {
-      best = {v, robots};
-    }
+    if (ok && BruteBetter(here, best)) best = here;
     int i = 0;
     while (i < n && ++who[i] == m + 1) who[i++] = 0;
     if (i == n) break;
   }
   return best;
+}
+
+std::pair<double, int> BruteResource(const Problem& p) {
+  const BruteBest b = BruteResourceWithDistance(p);
+  return {b.value, b.robots};
+}
+
+double MembersDistance(const Problem& p, const Result& r) {
+  double d = 0;
+  for (const Assignment& a : r.assignments) {
+    for (int robot : a.robots) d += PlaceDistance(p, robot, a.task);
+  }
+  return d;
 }
 
 TEST(OptimalMethodTest, EqualsBruteForceOnSmallInstances) {
@@ -226,6 +259,153 @@ TEST(OptimalMethodTest, BadParametersNameTheirPath) {
     FAIL();
   } catch (const InputError& e) {
     EXPECT_EQ(e.path(), "allocation.params.nodes");
+  }
+}
+
+// Teams from a catalogue of robot types (robots of a type interchangeable
+// up to where they stand): the class search must give the brute force's
+// value, robot count and, among those, its least total distance.
+TEST(OptimalMethodTest, EqualsBruteForceWithTheDistanceTieOnCatalogueTeams) {
+  int with_ties = 0;
+  for (int seed = 0; seed < 30; ++seed) {
+    InstanceOptions o;
+    o.robots = 6 + seed % 3;
+    o.tasks = 3;
+    o.robot_types = 2 + seed % 3;
+    o.roles = seed % 2 == 1;
+    const Problem p = RandomInstance(o, 500 + seed);
+    const Result r = RunMethod("optimal", p, Tree());
+    const BruteBest brute = BruteResourceWithDistance(p);
+    ASSERT_EQ(r.stats.extra.at("proven_optimal"), 1) << "seed " << seed;
+    EXPECT_NEAR(TotalValue(p, r), brute.value, 1e-9) << "seed " << seed;
+    int used = 0;
+    for (const Assignment& a : r.assignments) {
+      used += static_cast<int>(a.robots.size());
+      EXPECT_TRUE(MeetsTask(p, a.task, a.robots)) << "seed " << seed;
+    }
+    EXPECT_EQ(used, brute.robots) << "seed " << seed;
+    EXPECT_NEAR(MembersDistance(p, r), brute.distance, 1e-6) << "seed " << seed;
+    if (brute.robots > 0) ++with_ties;
+  }
+  EXPECT_GE(with_ties, 20);
+}
+
+// Two equal robots, two tasks that each take one: the nearest for each task
+// in turn (task a takes the robot at x = 5) would leave task b 16 m to
+// drive; the least total distance sends the robot at x = -10 to a instead.
+TEST(OptimalMethodTest, EqualRobotsGoWhereTheTotalDistanceIsLeast) {
+  Problem p;
+  p.space.dimensions = {{"lift", Combine::kSum, 0}};
+  for (auto [id, x] : std::vector<std::pair<std::string, double>>{{"east", 5}, {"west", -10}}) {
+    Robot r;
+    r.id = id;
+    r.resources = {1};
+    r.pose = Position{x, 0, 0};
+    p.robots.push_back(r);
+  }
+  for (auto [id, x] : std::vector<std::pair<std::string, double>>{{"a", 0}, {"b", 6}}) {
+    Task t;
+    t.id = id;
+    t.value = 10;
+    t.coalition_requires = {1};
+    t.place = Position{x, 0, 0};
+    p.tasks.push_back(t);
+  }
+  const Result r = RunMethod("optimal", p, Tree());
+  ASSERT_EQ(r.assignments.size(), 2u);
+  EXPECT_EQ(r.assignments[0].task, 0);
+  EXPECT_EQ(r.assignments[0].robots, (std::vector<int>{1}));  // west to a: 10 m
+  EXPECT_EQ(r.assignments[1].robots, (std::vector<int>{0}));  // east to b: 1 m
+  EXPECT_EQ(r.stats.extra.at("proven_optimal"), 1);
+}
+
+// Vig and Adams's 40-robot team (section V-A): 20 small robots of 5 units
+// of force, 13 medium of 15, 7 large of 25, one task of 55. Robot by robot
+// the minimal coalitions run to hundreds of thousands (11 of 20 small
+// ones alone: 167,960); by classes of equal robots there are a few dozen,
+// so a budget of 20,000 nodes proves the optimum: three robots, and of the
+// three-robot coalitions the one nearest the task.
+TEST(OptimalMethodTest, FortyRobotTeamOfThreeTypesIsProvenWithinASmallBudget) {
+  Problem p;
+  p.space.dimensions = {{"force", Combine::kSum, 0}};
+  for (int i = 0; i < 40; ++i) {
+    Robot r;
+    r.id = "r" + std::to_string(i + 1);
+    r.resources = {i < 20 ? 5.0 : i < 33 ? 15.0 : 25.0};
+    r.pose = Position{15.0 - 0.37 * i, 0.5, 0};
+    p.robots.push_back(r);
+  }
+  Task t;
+  t.id = "push";
+  t.value = 1;
+  t.coalition_requires = {55};
+  t.place = Position{15, 3, 0};  // at the small robots' end of the row
+  p.tasks.push_back(t);
+  Tree params = Tree::Map("allocation.params");
+  params.Set("node_limit", Tree::Number(20000, "allocation.params.node_limit"));
+  const Result r = RunMethod("optimal", p, params);
+  ASSERT_EQ(r.stats.extra.at("proven_optimal"), 1);
+  ASSERT_EQ(r.assignments.size(), 1u);
+  // 5 + 25 + 25 = 55: the small robot r1 (at the task) and the two large
+  // robots nearest it (r34, r35); 15 + 15 + 25 and 15 + 25 + 25 stand farther.
+  EXPECT_EQ(r.assignments[0].robots, (std::vector<int>{0, 33, 34}));
+  EXPECT_EQ(TotalValue(p, r), TotalValue(p, RunMethod("optimal-ilp", p, Tree())));
+}
+
+// A 30-robot team of five types and eight role-declared tasks (the size of
+// scenarios/warehouse_30.yaml): within a budget of 300,000 nodes the branch
+// and bound proves the optimum optimal-ilp proves, value and robot count.
+TEST(OptimalMethodTest, ThirtyRobotCatalogueTeamAgreesWithTheIlpWithinABudget) {
+  for (int seed = 0; seed < 3; ++seed) {
+    InstanceOptions o;
+    o.robots = 30;
+    o.tasks = 8;
+    o.robot_types = 5;
+    o.roles = true;
+    o.busy_fraction = 0;
+    const Problem p = RandomInstance(o, 3000 + seed);
+    Tree params = Tree::Map("allocation.params");
+    params.Set("node_limit", Tree::Number(300000, "allocation.params.node_limit"));
+    const Result r = RunMethod("optimal", p, params);
+    const Result ilp = RunMethod("optimal-ilp", p, Tree());
+    ASSERT_EQ(ilp.stats.extra.at("proven_optimal"), 1) << "seed " << seed;
+    ASSERT_EQ(r.stats.extra.at("proven_optimal"), 1) << "seed " << seed;
+    EXPECT_NEAR(TotalValue(p, r), TotalValue(p, ilp), 1e-9) << "seed " << seed;
+    const auto robots = [](const Result& res) {
+      int n = 0;
+      for (const Assignment& a : res.assignments) n += static_cast<int>(a.robots.size());
+      return n;
+    };
+    EXPECT_EQ(robots(r), robots(ilp)) << "seed " << seed;
+    EXPECT_GT(TotalValue(p, r), 0) << "seed " << seed;
+  }
+}
+
+// A budget that ends inside the search keeps the best assignment found
+// (the first dive) and says, for every task left out, that it is not
+// proven optimal: never a silent "optimal".
+TEST(OptimalMethodTest, BudgetKeepsTheBestFoundAndSaysItIsNotProven) {
+  InstanceOptions o;
+  o.robots = 9;
+  o.tasks = 5;
+  const Problem p = RandomInstance(o, 11);
+  const Result full = RunMethod("optimal", p, Tree());
+  ASSERT_EQ(full.stats.extra.at("proven_optimal"), 1);
+  ASSERT_GT(full.stats.extra.at("search_nodes"), 7);
+  // Enumeration gets exactly what it used; the search its floor, one dive.
+  Tree params = Tree::Map("allocation.params");
+  params.Set("node_limit", Tree::Number(static_cast<double>(full.stats.generated + 1),
+                                        "allocation.params.node_limit"));
+  const Result r = RunMethod("optimal", p, params);
+  EXPECT_EQ(r.stats.extra.at("proven_optimal"), 0);
+  EXPECT_FALSE(r.assignments.empty());
+  EXPECT_LE(TotalValue(p, r), TotalValue(p, full));
+  for (const Assignment& a : r.assignments) EXPECT_TRUE(MeetsTask(p, a.task, a.robots));
+  for (const Unassigned& u : r.unassigned) {
+    bool served_in_full = false;
+    for (const Assignment& a : full.assignments) served_in_full = served_in_full || a.task == u.task;
+    if (!served_in_full) continue;
+    EXPECT_NE(u.reason.find("not proven optimal"), std::string::npos) << u.reason;
   }
 }
 
