@@ -10,7 +10,7 @@
 // candidate. This is the symmetry breaking that lets the search answer Vig
 // and Adams's 40-robot team and a 30-robot, 8-task warehouse in
 // milliseconds; a team of all-different robots has one robot per class and
-// runs as before.
+// is searched robot by robot.
 // Step 1 (EnumerateMinimalCoalitions): per task, the inclusion-minimal
 // feasible class counts, smallest first. A superset of a feasible coalition
 // adds nothing to the total value (values belong to tasks, not coalitions)
