@@ -61,7 +61,7 @@ render: {snapshot_every: 15}
 expect:
   - {task: find_marker, outcome: succeeded}
   - {robot: marker, distance: {max: 0.05}}
-  # Every method serves the convoy; two do not carry it out:
+  # Every method serves the convoy; one does not carry it out:
   # - hierarchical: Ren et al.'s matching degree (eq. 2) over the required
   #   dimensions puts every three-robot coalition beyond sigma2 = 1.5, since
   #   each member carries a fiducial where the roles need two (the follower
@@ -69,17 +69,15 @@ expect:
   #   least over-supplied; of those, equal in degree, the tie rule (members'
   #   summed distance to the goal) takes {scout, F2, F1}: the scout leads from
   #   4 m short of the goal, 7-8 m from the followers, who lose their
-  #   localizer after 10 s, as under optimal;
-  # - optimal: of the coalitions of equal value it takes the first,
-  #   {scout, F2, F1}, blind to where they stand: the scout leads from the
-  #   marker, 5 m away, and the followers, who see no teammate with a pose,
-  #   lose their localizer after 10 s. The coalition can play the roles by
-  #   its devices (the binding does not ask for today's sightings), so it
-  #   runs and fails in the world.
+  #   localizer after 10 s. The coalition can play the roles by its devices
+  #   (the binding does not ask for today's sightings), so it runs and fails
+  #   in the world. (optimal took the first of the coalitions of equal value,
+  #   {scout, F2, F1}, and failed the same way, until its ties went to the
+  #   least total distance, as optimal-ilp's: {scout, L1, L2}.)
   - {task: convoy, outcome: succeeded, method: vig-adams}
   - {task: convoy, outcome: succeeded, method: leader-follower}
   - {task: convoy, outcome: succeeded, method: exhaustive-15}
   - {task: convoy, outcome: succeeded, method: iq-asymtre}
-  - {task: convoy, outcome: failed, method: optimal}
+  - {task: convoy, outcome: succeeded, method: optimal}
   - {task: convoy, outcome: succeeded, method: optimal-ilp}
   - {task: convoy, outcome: failed, method: hierarchical}
