@@ -540,6 +540,12 @@ int AllocateByPrinciple15(const std::vector<CoalitionCandidate>& candidates) {
       continue;
     }
     if (a.utility < b.utility - kUtilityTieTolerance) continue;
+    // Equal utility: the coalition nearer the task's place (not in the paper).
+    if (a.distance < b.distance - kUtilityTieTolerance) {
+      best = i;
+      continue;
+    }
+    if (a.distance > b.distance + kUtilityTieTolerance) continue;
     if (a.robots != b.robots) {
       if (a.robots < b.robots) best = i;
       continue;
@@ -588,8 +594,9 @@ std::vector<int> TaskOrder(const Problem& problem) {
 LeaderFollowerParams ParseLeaderFollowerParams(const Tree& params) {
   LeaderFollowerParams p;
   if (params.is_null()) return p;
-  params.CheckKeys({"monitoring_distance", "trace_coalitions"});
+  params.CheckKeys({"monitoring_distance", "trace_coalitions", "widen"});
   p.monitoring_distance = ReadMonitoringDistance(params, p.monitoring_distance);
+  if (const Tree* node = ParamNode(params, "widen")) p.widen = node->AsBool();
   if (const Tree* node = ParamNode(params, "trace_coalitions")) {
     p.trace_coalitions = node->AsInt(0, 1LL << 40);
   }
@@ -599,8 +606,9 @@ LeaderFollowerParams ParseLeaderFollowerParams(const Tree& params) {
 Exhaustive15Params ParseExhaustive15Params(const Tree& params) {
   Exhaustive15Params p;
   if (params.is_null()) return p;
-  params.CheckKeys({"monitoring_distance", "scope", "max_pool"});
+  params.CheckKeys({"monitoring_distance", "scope", "max_pool", "widen"});
   p.monitoring_distance = ReadMonitoringDistance(params, p.monitoring_distance);
+  if (const Tree* node = ParamNode(params, "widen")) p.widen = node->AsBool();
   if (const Tree* node = ParamNode(params, "scope")) {
     const std::string scope = node->kind() == Tree::Kind::kString ? node->AsString() : "";
     if (scope == "monitoring") {
@@ -700,6 +708,24 @@ class DeviceTable {
   mutable std::vector<int> touched_;
 };
 
+// RobotProfile::to_place for every robot: its distance to the task's place,
+// 0 without a pose or a place (the tie rule then changes nothing).
+void SetDistancesToPlace(const Problem& problem, const Task& task,
+                         std::vector<RobotProfile>& profiles) {
+  for (size_t r = 0; r < profiles.size(); ++r) {
+    const auto& pose = problem.robots[r].pose;
+    profiles[r].to_place =
+        task.place && pose ? std::hypot(pose->x - task.place->x, pose->y - task.place->y) : 0.0;
+  }
+}
+
+// The members' summed distance to the task's place (principle 15's tie rule).
+double DistanceToPlace(const std::vector<RobotProfile>& profiles, const std::vector<int>& robots) {
+  double sum = 0;
+  for (int r : robots) sum += profiles[r].to_place;
+  return sum;
+}
+
 // The parts both online loops share: serve tasks in TaskOrder, skip what the
 // model cannot express, and take the chosen robots out of the pool.
 template <typename ServeTask>
@@ -733,6 +759,7 @@ Result OnlineLoop(const Problem& problem, ServeTask serve) {
     std::optional<TaskChecker> checker;
     if (NeedsCommonCheck(task)) checker.emplace(problem, t);
     devices.Profile(problem.space, constraints, profiles);
+    SetDistancesToPlace(problem, task, profiles);
     std::optional<Assignment> a =
         serve(t, constraints, available, profiles, checker ? &*checker : nullptr, result);
     if (!a) continue;
@@ -823,6 +850,172 @@ bool RefineForCommonCheck(const Problem& problem, int t, const TaskChecker& chec
   return true;
 }
 
+// What B.1-B.4 and the common check gave one task's preliminary coalitions
+// at one monitoring distance.
+struct Submissions {
+  std::vector<SubmittedCoalition> submitted;
+  std::vector<CoalitionCandidate> candidates;
+  std::vector<char> traced;     // by candidate: its coalition within trace_coalitions
+  std::map<int, int> failures;  // need index -> preliminary coalitions that lacked it; -1: common check
+  size_t preliminary = 0;
+};
+
+// B.1-B.4 on each preliminary coalition of task `t` (A.2 at distance `d`),
+// then max_size and the common check; the first `trace_coalitions` of them
+// traced.
+void SubmitCoalitions(const Problem& problem, int t, const TaskConstraints& constraints,
+                      const std::vector<RobotProfile>& profiles, const TaskChecker* checker,
+                      const std::vector<PreliminaryCoalition>& preliminary, double d,
+                      long long trace_coalitions, Result& result, Submissions& out) {
+  const Task& task = problem.tasks[t];
+  std::vector<SubmittedCoalition>& submitted = out.submitted;
+  std::vector<CoalitionCandidate>& candidates = out.candidates;
+  submitted.reserve(preliminary.size());
+  candidates.reserve(preliminary.size());
+  std::map<int, int>& failures = out.failures;
+  out.preliminary = preliminary.size();
+  // Up to four trace entries per preliminary coalition: reserved, and the
+  // texts appended in place, since at 10,000 robots the trace is most of
+  // the round's time.
+  const long long limit = trace_coalitions;
+  const size_t traced_count = std::min(preliminary.size(), static_cast<size_t>(limit));
+  const size_t needed = result.trace.size() + 4 * traced_count + 3;
+  if (result.trace.capacity() < needed) {
+    result.trace.reserve(std::max(needed, 2 * result.trace.capacity()));
+  }
+  const std::string within = " followers within d = " + Num(d) + " m";
+  std::vector<char>& candidate_traced = out.traced;
+  candidate_traced.reserve(preliminary.size());
+  for (size_t i = 0; i < preliminary.size(); ++i) {
+    const PreliminaryCoalition& c = preliminary[i];
+    const bool traced = i < traced_count;
+    std::vector<TraceEntry>* trace = traced ? &result.trace : nullptr;
+    result.stats.generated += 1;
+    result.stats.evaluated += 1;
+    if (!traced) {
+      SubmittedCoalition sc = RefineCoalition(constraints, profiles, c, nullptr, t, &problem);
+      if (!sc.submitted) {
+        failures[sc.failed_need] += 1;
+        continue;
+      }
+      if (task.max_size > 0 && static_cast<int>(sc.Robots().size()) > task.max_size) continue;
+      std::string why;
+      if (checker != nullptr && !RefineForCommonCheck(problem, t, *checker, c, profiles, sc, why)) {
+        failures[-1] += 1;
+        continue;
+      }
+      std::vector<int> robots = sc.Robots();
+      result.stats.feasible += 1;
+      result.stats.messages += 1;  // the leader's bid to the server
+      const double distance = DistanceToPlace(profiles, robots);
+      candidates.push_back({sc.leader, std::move(robots), sc.utility, distance});
+      candidate_traced.push_back(0);
+      submitted.push_back(std::move(sc));
+      continue;
+    }
+    std::vector<int> members;
+    members.reserve(c.followers.size() + 1);
+    members.push_back(c.leader);
+    members.insert(members.end(), c.followers.begin(), c.followers.end());
+    std::string why = "C_";
+    why += problem.robots[c.leader].id;
+    why += ": ";
+    why += std::to_string(c.followers.size());
+    why += within;
+    result.trace.push_back({"A.2", t, std::move(members), "kept", std::move(why), 0});
+    SubmittedCoalition sc = RefineCoalition(constraints, profiles, c, trace, t, &problem);
+    if (!sc.submitted) {
+      failures[sc.failed_need] += 1;
+      continue;
+    }
+    if (task.max_size > 0 && static_cast<int>(sc.Robots().size()) > task.max_size) {
+      result.trace.push_back({"B.4", t, sc.Robots(), "dropped",
+                              "larger than the task's max_size " + std::to_string(task.max_size),
+                              sc.utility});
+      continue;
+    }
+    if (checker != nullptr) {
+      std::string why;
+      const bool ok = RefineForCommonCheck(problem, t, *checker, c, profiles, sc, why);
+      if (!ok || !why.empty()) {
+        result.trace.push_back({"common check", t, sc.Robots(), ok ? "refined" : "dropped",
+                                "SC_" + problem.robots[c.leader].id + " " + why, sc.utility});
+      }
+      if (!ok) {
+        failures[-1] += 1;
+        continue;
+      }
+    }
+    const std::vector<int> robots = sc.Robots();
+    result.stats.feasible += 1;
+    result.stats.messages += 1;  // the leader's bid to the server
+    candidates.push_back({sc.leader, robots, sc.utility, DistanceToPlace(profiles, robots)});
+    candidate_traced.push_back(1);
+    submitted.push_back(std::move(sc));
+  }
+  if (traced_count < preliminary.size()) {
+    result.trace.push_back(
+        {"A.2", t, {}, "kept",
+         std::to_string(preliminary.size() - traced_count) + " more preliminary coalitions (of " +
+             std::to_string(preliminary.size()) + ") refined but not traced: trace_coalitions = " +
+             std::to_string(limit),
+         0});
+  }
+}
+
+// The diagonal of the bounding box of the robots' poses: a monitoring
+// distance beyond it puts every robot with a pose within d of every leader.
+double PoseSpan(const Problem& problem, const std::vector<int>& robots) {
+  double min_x = std::numeric_limits<double>::infinity(), max_x = -min_x;
+  double min_y = min_x, max_y = -min_x;
+  for (int r : robots) {
+    const auto& pose = problem.robots[r].pose;
+    if (!pose) continue;
+    min_x = std::min(min_x, pose->x);
+    max_x = std::max(max_x, pose->x);
+    min_y = std::min(min_y, pose->y);
+    max_y = std::max(max_y, pose->y);
+  }
+  if (!(max_x >= min_x)) return 0;
+  return std::hypot(max_x - min_x, max_y - min_y);
+}
+
+// Whether a wider monitoring distance may serve task `t` (not in the paper:
+// section III forms coalitions within d only and says nothing of a task no
+// leader's neighbourhood can serve). Only when the available robots together
+// meet every eq. 8 count, so a task the team cannot serve is refused at d as
+// before; and only while d does not yet cover every robot of the pool.
+bool MayWiden(const TaskConstraints& constraints, const std::vector<RobotProfile>& profiles,
+              const std::vector<int>& available, double d, double span) {
+  return d <= span && MeetsConstraints(constraints, profiles, available);
+}
+
+// A.2's trace entry when d doubles.
+TraceEntry WideningEntry(int t, double from, double to) {
+  return {"A.2", t, {}, "widened",
+          "no coalition formed with members within d = " + Num(from) +
+              " m of a leader, and the available robots together meet the constraints: d "
+              "doubled to " + Num(to) + " m (not in the paper, which gives no d)",
+          0};
+}
+
+// The unassigned reason after every preliminary coalition failed.
+std::string SubmissionFailure(const Problem& problem, const TaskConstraints& constraints,
+                              const std::map<int, int>& failures) {
+  std::string reason = "no preliminary coalition submitted (B.3.4):";
+  for (const auto& [q, n] : failures) {
+    if (q < 0) continue;
+    reason += " " + std::to_string(n) + " lacked useful " + KindName(&problem, constraints.needs[q]);
+  }
+  if (failures.count(-1) > 0) {
+    reason += (failures.size() > 1 ? ";" : "") + std::string(" ") +
+              std::to_string(failures.at(-1)) +
+              " failed the task's common check (locational constraints, requires)";
+  }
+  if (failures.empty()) reason = "no submitted coalition within the task's max_size";
+  return reason;
+}
+
 }  // namespace
 
 Result AllocateLeaderFollower(const Problem& problem, const LeaderFollowerParams& params) {
@@ -835,7 +1028,6 @@ Result AllocateLeaderFollower(const Problem& problem, const LeaderFollowerParams
                                  const std::vector<RobotProfile>& profiles,
                                  const TaskChecker* checker,
                                  Result& result) -> std::optional<Assignment> {
-    const Task& task = problem.tasks[t];
     // The server announces the task to every available robot.
     result.stats.messages += static_cast<long long>(available.size());
     const std::vector<int> leaders = NominateLeaders(profiles, available);
@@ -854,110 +1046,30 @@ Result AllocateLeaderFollower(const Problem& problem, const LeaderFollowerParams
       preliminary[i].leader = leaders[i];
       grid->Followers(problem, leaders[i], &taken, preliminary[i].followers);
     }
-    std::vector<SubmittedCoalition> submitted;
-    std::vector<CoalitionCandidate> candidates;
-    submitted.reserve(preliminary.size());
-    candidates.reserve(preliminary.size());
-    std::map<int, int> failures;  // need index -> preliminary coalitions that lacked it
-    // Up to four trace entries per preliminary coalition: reserved, and the
-    // texts appended in place, since at 10,000 robots the trace is most of
-    // the round's time.
-    const long long limit = params.trace_coalitions;
-    const size_t traced_count = std::min(preliminary.size(), static_cast<size_t>(limit));
-    const size_t needed = result.trace.size() + 4 * traced_count + 3;
-    if (result.trace.capacity() < needed) {
-      result.trace.reserve(std::max(needed, 2 * result.trace.capacity()));
+    Submissions s;
+    SubmitCoalitions(problem, t, constraints, profiles, checker, preliminary, d,
+                     params.trace_coalitions, result, s);
+    // No coalition at d: d doubles while the team could serve the task and d
+    // does not cover the whole pool yet.
+    double used = d;
+    if (s.candidates.empty() && params.widen) {
+      const double span = PoseSpan(problem, available);
+      while (s.candidates.empty() && MayWiden(constraints, profiles, available, used, span)) {
+        result.trace.push_back(WideningEntry(t, used, 2 * used));
+        used *= 2;
+        s = Submissions{};
+        SubmitCoalitions(problem, t, constraints, profiles, checker,
+                         FormPreliminaryCoalitions(problem, leaders, available, used), used,
+                         params.trace_coalitions, result, s);
+      }
     }
-    const std::string within = " followers within d = " + Num(d) + " m";
-    std::vector<char> candidate_traced;  // by candidate: its coalition within the limit
-    candidate_traced.reserve(preliminary.size());
-    for (size_t i = 0; i < preliminary.size(); ++i) {
-      const PreliminaryCoalition& c = preliminary[i];
-      const bool traced = i < traced_count;
-      std::vector<TraceEntry>* trace = traced ? &result.trace : nullptr;
-      result.stats.generated += 1;
-      result.stats.evaluated += 1;
-      if (!traced) {
-        SubmittedCoalition sc = RefineCoalition(constraints, profiles, c, nullptr, t, &problem);
-        if (!sc.submitted) {
-          failures[sc.failed_need] += 1;
-          continue;
-        }
-        if (task.max_size > 0 && static_cast<int>(sc.Robots().size()) > task.max_size) continue;
-        std::string why;
-        if (checker != nullptr && !RefineForCommonCheck(problem, t, *checker, c, profiles, sc, why)) {
-          failures[-1] += 1;
-          continue;
-        }
-        std::vector<int> robots = sc.Robots();
-        result.stats.feasible += 1;
-        result.stats.messages += 1;  // the leader's bid to the server
-        candidates.push_back({sc.leader, std::move(robots), sc.utility});
-        candidate_traced.push_back(0);
-        submitted.push_back(std::move(sc));
-        continue;
-      }
-      std::vector<int> members;
-      members.reserve(c.followers.size() + 1);
-      members.push_back(c.leader);
-      members.insert(members.end(), c.followers.begin(), c.followers.end());
-      std::string why = "C_";
-      why += problem.robots[c.leader].id;
-      why += ": ";
-      why += std::to_string(c.followers.size());
-      why += within;
-      result.trace.push_back({"A.2", t, std::move(members), "kept", std::move(why), 0});
-      SubmittedCoalition sc = RefineCoalition(constraints, profiles, c, trace, t, &problem);
-      if (!sc.submitted) {
-        failures[sc.failed_need] += 1;
-        continue;
-      }
-      if (task.max_size > 0 && static_cast<int>(sc.Robots().size()) > task.max_size) {
-        result.trace.push_back({"B.4", t, sc.Robots(), "dropped",
-                                "larger than the task's max_size " + std::to_string(task.max_size),
-                                sc.utility});
-        continue;
-      }
-      if (checker != nullptr) {
-        std::string why;
-        const bool ok = RefineForCommonCheck(problem, t, *checker, c, profiles, sc, why);
-        if (!ok || !why.empty()) {
-          result.trace.push_back({"common check", t, sc.Robots(), ok ? "refined" : "dropped",
-                                  "SC_" + problem.robots[c.leader].id + " " + why, sc.utility});
-        }
-        if (!ok) {
-          failures[-1] += 1;
-          continue;
-        }
-      }
-      const std::vector<int> robots = sc.Robots();
-      result.stats.feasible += 1;
-      result.stats.messages += 1;  // the leader's bid to the server
-      candidates.push_back({sc.leader, robots, sc.utility});
-      candidate_traced.push_back(1);
-      submitted.push_back(std::move(sc));
-    }
-    if (traced_count < preliminary.size()) {
-      result.trace.push_back(
-          {"A.2", t, {}, "kept",
-           std::to_string(preliminary.size() - traced_count) + " more preliminary coalitions (of " +
-               std::to_string(preliminary.size()) + ") refined but not traced: trace_coalitions = " +
-               std::to_string(limit),
-           0});
-    }
+    const std::vector<SubmittedCoalition>& submitted = s.submitted;
+    const std::vector<CoalitionCandidate>& candidates = s.candidates;
+    const std::vector<char>& candidate_traced = s.traced;
     const int win = AllocateByPrinciple15(candidates);
     if (win < 0) {
-      std::string reason = "no preliminary coalition submitted (B.3.4):";
-      for (const auto& [q, n] : failures) {
-        if (q < 0) continue;
-        reason += " " + std::to_string(n) + " lacked useful " + KindName(&problem, constraints.needs[q]);
-      }
-      if (failures.count(-1) > 0) {
-        reason += (failures.size() > 1 ? ";" : "") + std::string(" ") +
-                  std::to_string(failures.at(-1)) +
-                  " failed the task's common check (locational constraints, requires)";
-      }
-      if (failures.empty()) reason = "no submitted coalition within the task's max_size";
+      std::string reason = SubmissionFailure(problem, constraints, s.failures);
+      if (used > d) reason += " (d widened to " + Num(used) + " m)";
       result.unassigned.push_back({t, reason});
       return std::nullopt;
     }
@@ -971,6 +1083,8 @@ Result AllocateLeaderFollower(const Problem& problem, const LeaderFollowerParams
         why = "larger (" + std::to_string(c.robots.size()) + " robots)";
       } else if (c.utility < candidates[win].utility - kUtilityTieTolerance) {
         why = "same size, lower utility";
+      } else if (c.distance > candidates[win].distance + kUtilityTieTolerance) {
+        why = "tie on size and utility: farther from the task's place";
       } else {
         why = "tie on size and utility: lower robot set / leader index wins";
       }
@@ -989,7 +1103,7 @@ Result AllocateLeaderFollower(const Problem& problem, const LeaderFollowerParams
     a.score_name = "utility";
     a.leader = sc.leader;
     a.details["leader_utility"] = sc.leader_utility;
-    a.details["preliminary_coalitions"] = static_cast<double>(preliminary.size());
+    a.details["preliminary_coalitions"] = static_cast<double>(s.preliminary);
     a.details["submitted_coalitions"] = static_cast<double>(candidates.size());
     return a;
   });
@@ -1017,6 +1131,127 @@ void ForEachCombination(const std::vector<int>& pool, int size, Visit visit) {
   }
 }
 
+// The members a coalition led by each leader may draw on: within d of it
+// (the eq. 12-13 structure) or, for scope all, every other available robot.
+std::vector<PreliminaryCoalition> MemberPools(const Problem& problem, const std::vector<int>& leaders,
+                                              const std::vector<int>& available, bool monitoring,
+                                              double d) {
+  if (monitoring) return FormPreliminaryCoalitions(problem, leaders, available, d);
+  std::vector<PreliminaryCoalition> pools;
+  for (int l : leaders) {
+    PreliminaryCoalition c;
+    c.leader = l;
+    for (int r : available) {
+      if (r != l) c.followers.push_back(r);
+    }
+    pools.push_back(std::move(c));
+  }
+  return pools;
+}
+
+// exhaustive-15's search for task t over `pools`: sizes upwards, and (15)
+// among the feasible coalitions of the first size that has one. Without one,
+// nullopt and `reason`; `too_large` when a pool exceeds max_pool.
+std::optional<Assignment> SmallestFeasible(const Problem& problem, int t,
+                                           const TaskConstraints& constraints,
+                                           const std::vector<RobotProfile>& profiles,
+                                           const TaskChecker* checker,
+                                           const std::vector<PreliminaryCoalition>& pools,
+                                           const Exhaustive15Params& params, Result& result,
+                                           std::string& reason, bool& too_large) {
+  const Task& task = problem.tasks[t];
+  const bool monitoring = params.scope == Exhaustive15Params::Scope::kMonitoring;
+  int largest_pool = 0;
+  for (const PreliminaryCoalition& c : pools) {
+    largest_pool = std::max(largest_pool, static_cast<int>(c.followers.size()));
+  }
+  if (largest_pool > params.max_pool) {
+    too_large = true;
+    reason = "a leader has " + std::to_string(largest_pool) + " candidate members, more than max_pool " +
+             std::to_string(params.max_pool);
+    return std::nullopt;
+  }
+  int max_size = largest_pool + 1;
+  if (task.max_size > 0) max_size = std::min(max_size, task.max_size);
+  struct Best {
+    double utility = -1;
+    int leader = -1;
+    bool feasible = false;
+  };
+  long long checked_out = 0;  // met eq. 8 but failed the common check
+  auto trace_checked_out = [&] {
+    if (checked_out == 0) return;
+    result.trace.push_back({"common check", t, {}, "dropped",
+                            std::to_string(checked_out) +
+                                " coalitions met eq. 8 but failed the task's common check "
+                                "(locational constraints, requires)",
+                            0});
+  };
+  for (int size = 1; size <= max_size; ++size) {
+    // Every coalition of this size once, with its best leader: a map keyed
+    // by the sorted robot set, so the outcome is independent of which
+    // leader's pool produced it first.
+    std::map<std::vector<int>, Best> seen;
+    for (const PreliminaryCoalition& pool : pools) {
+      ForEachCombination(pool.followers, size - 1, [&](const std::vector<int>& combo) {
+        std::vector<int> robots = combo;
+        robots.insert(std::upper_bound(robots.begin(), robots.end(), pool.leader), pool.leader);
+        auto [it, fresh] = seen.try_emplace(robots);
+        Best& b = it->second;
+        if (fresh) {
+          result.stats.generated += 1;
+          b.feasible = MeetsConstraints(constraints, profiles, robots);
+          // Beyond eq. 8: the common check drops the coalition.
+          if (b.feasible && checker != nullptr && !checker->Meets(robots)) {
+            b.feasible = false;
+            ++checked_out;
+          }
+          if (b.feasible) result.stats.feasible += 1;
+        }
+        if (!b.feasible) return;
+        result.stats.evaluated += 1;
+        const double u = CoalitionUtility(constraints, profiles, pool.leader, robots);
+        // Leaders are visited in ascending order: equal utility keeps the lower one.
+        if (u > b.utility + kUtilityTieTolerance) {
+          b.utility = u;
+          b.leader = pool.leader;
+        }
+      });
+    }
+    std::vector<CoalitionCandidate> candidates;
+    for (const auto& [robots, b] : seen) {
+      if (b.feasible) {
+        candidates.push_back({b.leader, robots, b.utility, DistanceToPlace(profiles, robots)});
+      }
+    }
+    if (candidates.empty()) continue;
+    trace_checked_out();
+    const int win = AllocateByPrinciple15(candidates);
+    const CoalitionCandidate& c = candidates[win];
+    result.trace.push_back({"(15)", t, c.robots, "selected",
+                            "best of " + std::to_string(candidates.size()) +
+                                " feasible coalitions of the smallest size " +
+                                std::to_string(size) + " (leader " +
+                                problem.robots[c.leader].id + ")",
+                            c.utility});
+    Assignment a;
+    a.task = t;
+    a.robots = c.robots;
+    a.score = c.utility;
+    a.score_name = "utility";
+    a.leader = c.leader;
+    a.details["smallest_feasible"] = static_cast<double>(candidates.size());
+    return a;
+  }
+  trace_checked_out();
+  reason = std::string("no coalition of the available robots meets the constraints") +
+           (monitoring ? " with every member within d of a leader" : "") +
+           (checked_out > 0
+                ? " (" + std::to_string(checked_out) + " met eq. 8 but failed the common check)"
+                : "");
+  return std::nullopt;
+}
+
 }  // namespace
 
 Result AllocateExhaustive15(const Problem& problem, const Exhaustive15Params& params) {
@@ -1026,7 +1261,6 @@ Result AllocateExhaustive15(const Problem& problem, const Exhaustive15Params& pa
                                  const std::vector<RobotProfile>& profiles,
                                  const TaskChecker* checker,
                                  Result& result) -> std::optional<Assignment> {
-    const Task& task = problem.tasks[t];
     const std::vector<int> leaders = NominateLeaders(profiles, available);
     TraceNomination(problem, t, constraints, profiles, available, leaders, result);
     if (leaders.empty()) {
@@ -1034,131 +1268,177 @@ Result AllocateExhaustive15(const Problem& problem, const Exhaustive15Params& pa
           {t, "no available robot holds a useful " + KeyKindName(problem, constraints) + " (A.1)"});
       return std::nullopt;
     }
-    // The members a coalition led by each leader may draw on: within d of it
-    // (the eq. 12-13 structure) or, for scope all, every other available robot.
-    std::vector<PreliminaryCoalition> pools;
-    if (monitoring) {
-      pools = FormPreliminaryCoalitions(problem, leaders, available, params.monitoring_distance);
-    } else {
-      for (int l : leaders) {
-        PreliminaryCoalition c;
-        c.leader = l;
-        for (int r : available) {
-          if (r != l) c.followers.push_back(r);
-        }
-        pools.push_back(std::move(c));
+    double d = params.monitoring_distance;
+    std::string reason;
+    bool too_large = false;
+    std::optional<Assignment> a =
+        SmallestFeasible(problem, t, constraints, profiles, checker,
+                         MemberPools(problem, leaders, available, monitoring, d), params, result,
+                         reason, too_large);
+    // As leader-follower's: d doubles while the team could serve the task.
+    if (!a && monitoring && params.widen && !too_large) {
+      const double span = PoseSpan(problem, available);
+      while (!a && !too_large && MayWiden(constraints, profiles, available, d, span)) {
+        result.trace.push_back(WideningEntry(t, d, 2 * d));
+        d *= 2;
+        a = SmallestFeasible(problem, t, constraints, profiles, checker,
+                             MemberPools(problem, leaders, available, monitoring, d), params,
+                             result, reason, too_large);
       }
+      if (!a && d > params.monitoring_distance) reason += " (d widened to " + Num(d) + " m)";
     }
-    int largest_pool = 0;
-    for (const PreliminaryCoalition& c : pools) {
-      largest_pool = std::max(largest_pool, static_cast<int>(c.followers.size()));
-    }
-    if (largest_pool > params.max_pool) {
-      result.unassigned.push_back({t, "a leader has " + std::to_string(largest_pool) +
-                                          " candidate members, more than max_pool " +
-                                          std::to_string(params.max_pool)});
-      return std::nullopt;
-    }
-    int max_size = largest_pool + 1;
-    if (task.max_size > 0) max_size = std::min(max_size, task.max_size);
-    struct Best {
-      double utility = -1;
-      int leader = -1;
-      bool feasible = false;
-    };
-    long long checked_out = 0;  // met eq. 8 but failed the common check
-    auto trace_checked_out = [&] {
-      if (checked_out == 0) return;
-      result.trace.push_back({"common check", t, {}, "dropped",
-                              std::to_string(checked_out) +
-                                  " coalitions met eq. 8 but failed the task's common check "
-                                  "(locational constraints, requires)",
-                              0});
-    };
-    for (int size = 1; size <= max_size; ++size) {
-      // Every coalition of this size once, with its best leader: a map keyed
-      // by the sorted robot set, so the outcome is independent of which
-      // leader's pool produced it first.
-      std::map<std::vector<int>, Best> seen;
-      for (const PreliminaryCoalition& pool : pools) {
-        ForEachCombination(pool.followers, size - 1, [&](const std::vector<int>& combo) {
-          std::vector<int> robots = combo;
-          robots.insert(std::upper_bound(robots.begin(), robots.end(), pool.leader), pool.leader);
-          auto [it, fresh] = seen.try_emplace(robots);
-          Best& b = it->second;
-          if (fresh) {
-            result.stats.generated += 1;
-            b.feasible = MeetsConstraints(constraints, profiles, robots);
-            // Beyond eq. 8: the common check drops the coalition.
-            if (b.feasible && checker != nullptr && !checker->Meets(robots)) {
-              b.feasible = false;
-              ++checked_out;
-            }
-            if (b.feasible) result.stats.feasible += 1;
-          }
-          if (!b.feasible) return;
-          result.stats.evaluated += 1;
-          const double u = CoalitionUtility(constraints, profiles, pool.leader, robots);
-          // Leaders are visited in ascending order: equal utility keeps the lower one.
-          if (u > b.utility + kUtilityTieTolerance) {
-            b.utility = u;
-            b.leader = pool.leader;
-          }
-        });
-      }
-      std::vector<CoalitionCandidate> candidates;
-      for (const auto& [robots, b] : seen) {
-        if (b.feasible) candidates.push_back({b.leader, robots, b.utility});
-      }
-      if (candidates.empty()) continue;
-      trace_checked_out();
-      const int win = AllocateByPrinciple15(candidates);
-      const CoalitionCandidate& c = candidates[win];
-      result.trace.push_back({"(15)", t, c.robots, "selected",
-                              "best of " + std::to_string(candidates.size()) +
-                                  " feasible coalitions of the smallest size " +
-                                  std::to_string(size) + " (leader " +
-                                  problem.robots[c.leader].id + ")",
-                              c.utility});
-      Assignment a;
-      a.task = t;
-      a.robots = c.robots;
-      a.score = c.utility;
-      a.score_name = "utility";
-      a.leader = c.leader;
-      a.details["smallest_feasible"] = static_cast<double>(candidates.size());
-      return a;
-    }
-    trace_checked_out();
-    result.unassigned.push_back(
-        {t, std::string("no coalition of the available robots meets the constraints") +
-                (monitoring ? " with every member within d of a leader" : "") +
-                (checked_out > 0 ? " (" + std::to_string(checked_out) +
-                                       " met eq. 8 but failed the common check)"
-                                 : "")});
-    return std::nullopt;
+    if (!a) result.unassigned.push_back({t, reason});
+    return a;
   });
 }
 
 namespace {
 
+// A task Chen et al.'s model reads with no device need but which states a
+// requirement vector (Ren et al.'s tasks: allocation/README.md, "One task,
+// every method").
+bool VectorOnly(const Task& task) {
+  if (!task.needs.empty()) return false;
+  const auto positive = [](double v) { return v > 0; };
+  return std::any_of(task.coalition_requires.begin(), task.coalition_requires.end(), positive) ||
+         std::any_of(task.robot_requires.begin(), task.robot_requires.end(), positive);
+}
+
+// What a vector-only task asks of dimension d: its coalition value, else its
+// robot-level one (0: nothing).
+double Asked(const Task& task, size_t d) {
+  if (d < task.coalition_requires.size() && task.coalition_requires[d] > 0) {
+    return task.coalition_requires[d];
+  }
+  return d < task.robot_requires.size() ? task.robot_requires[d] : 0.0;
+}
+
+// Whether the task's coalition requirement on dimension d is a sum.
+bool Summed(const ResourceSpace& space, const Task& task, size_t d) {
+  return space.dimensions[d].combine == Combine::kSum && d < task.coalition_requires.size() &&
+         task.coalition_requires[d] > 0;
+}
+
+double Value(const Robot& robot, size_t d) {
+  return d < robot.resources.size() ? robot.resources[d] : 0.0;
+}
+
+// The fewest robots of the team whose values of dimension d sum to `need`
+// (at least 1): a lower bound on the members of any coalition that meets a
+// summed requirement, as the roles' counts are (allocation/README.md).
+int FewestToSum(const Problem& problem, size_t d, double need) {
+  std::vector<double> values;
+  for (const Robot& r : problem.robots) values.push_back(Value(r, d));
+  std::sort(values.rbegin(), values.rend());
+  double sum = 0;
+  int n = 0;
+  for (double v : values) {
+    if (sum >= need || v <= 0) break;
+    sum += v;
+    ++n;
+  }
+  return std::max(n, 1);
+}
+
+// One dimension as a device kind of one functional element of the same name
+// (eq. 1-4), held once by every robot with a positive value. Its maximum
+// (p_l)_k is the dimension's declared max, else the team's largest value;
+// its rarity the number of robots meeting `strictest`, the strictest minimum
+// any task asks of it (fewer: rarer; A.1's key resource is the rarest
+// dimension the vector asks for). Returns the kind's index.
+int AddVectorKind(Problem& view, size_t d, double strictest) {
+  const ResourceSpace::Dimension& dim = view.space.dimensions[d];
+  double largest = 0;
+  int meeting = 0;
+  for (const Robot& r : view.robots) {
+    largest = std::max(largest, Value(r, d));
+    if (Value(r, d) > 0 && Value(r, d) >= strictest) ++meeting;
+  }
+  ResourceKind kind;
+  // A name a declared kind has already (a count dimension of the device form).
+  kind.name = view.space.KindIndex(dim.name) < 0 ? dim.name : dim.name + " (vector)";
+  kind.rarity = meeting;
+  kind.attributes.push_back({kind.name, dim.max > 0 ? dim.max : (largest > 0 ? largest : 1.0), dim.combine});
+  for (Robot& r : view.robots) {
+    if (Value(r, d) > 0) r.devices.push_back({kind.name, "vector." + dim.name, {{kind.name, Value(r, d)}}});
+  }
+  view.space.kinds.push_back(std::move(kind));
+  return static_cast<int>(view.space.kinds.size()) - 1;
+}
+
+// The kind index per dimension some vector-only task asks for (-1: none).
+std::vector<int> AddVectorKinds(Problem& view) {
+  const size_t dims = view.space.dimensions.size();
+  std::vector<double> strictest(dims, -1);  // -1: not asked
+  for (const Task& t : view.tasks) {
+    if (!VectorOnly(t)) continue;
+    for (size_t d = 0; d < dims; ++d) {
+      const double v = Asked(t, d);
+      if (v > 0) strictest[d] = std::max(strictest[d], Summed(view.space, t, d) ? 0.0 : v);
+    }
+  }
+  std::vector<int> kind_of(dims, -1);
+  for (size_t d = 0; d < dims; ++d) {
+    if (strictest[d] >= 0) kind_of[d] = AddVectorKind(view, d, strictest[d]);
+  }
+  return kind_of;
+}
+
+// `problem` with every vector-only task given device needs of the kinds
+// AddVectorKinds makes, one per asked dimension: a device of at least the
+// asked value (a max or min dimension: some member, resp. every member,
+// reaches it; the common check judges every member), or, for a summed
+// coalition requirement, FewestToSum devices of any value (the common check
+// judges the sum). lambda = 1 for each: the vector gives no weights.
+Problem WithVectorViews(const Problem& problem) {
+  Problem view = problem;
+  const std::vector<int> kind_of = AddVectorKinds(view);
+  for (Task& t : view.tasks) {
+    if (!VectorOnly(t)) continue;
+    for (size_t d = 0; d < kind_of.size(); ++d) {
+      const double v = Asked(t, d);
+      if (v <= 0 || kind_of[d] < 0) continue;
+      Need need;
+      need.kind = view.space.kinds[kind_of[d]].name;
+      need.slot = need.kind;
+      if (Summed(view.space, t, d)) {
+        need.count = FewestToSum(problem, d, v);
+      } else {
+        need.min[need.kind] = v;
+      }
+      t.needs.push_back(std::move(need));
+    }
+  }
+  return view;
+}
+
+// The problem as Chen et al.'s model reads it: tasks with roles in their
+// device form, vector-only tasks through their dimensions. No copy when
+// neither applies (a 10,000-robot round).
+template <typename Allocate>
+Result ChenView(const Problem& problem, Allocate allocate) {
+  const Problem* p = &problem;
+  std::optional<Problem> devices;
+  if (HasRoleTasks(problem)) p = &devices.emplace(WithDeviceViews(problem));
+  if (std::any_of(p->tasks.begin(), p->tasks.end(), VectorOnly)) {
+    return allocate(WithVectorViews(*p));
+  }
+  return allocate(*p);
+}
+
 class LeaderFollowerMethod : public Method {
  public:
   Result Allocate(const Problem& problem, const Tree& params) const override {
-    if (HasRoleTasks(problem)) {
-      return AllocateLeaderFollower(WithDeviceViews(problem), ParseLeaderFollowerParams(params));
-    }
-    return AllocateLeaderFollower(problem, ParseLeaderFollowerParams(params));
+    const LeaderFollowerParams p = ParseLeaderFollowerParams(params);
+    return ChenView(problem, [&](const Problem& view) { return AllocateLeaderFollower(view, p); });
   }
 };
 
 class Exhaustive15Method : public Method {
  public:
   Result Allocate(const Problem& problem, const Tree& params) const override {
-    if (HasRoleTasks(problem)) {
-      return AllocateExhaustive15(WithDeviceViews(problem), ParseExhaustive15Params(params));
-    }
-    return AllocateExhaustive15(problem, ParseExhaustive15Params(params));
+    const Exhaustive15Params p = ParseExhaustive15Params(params);
+    return ChenView(problem, [&](const Problem& view) { return AllocateExhaustive15(view, p); });
   }
 };
 
@@ -1173,7 +1453,10 @@ void RegisterLeaderFollower(Registry& registry) {
          "A.2 monitoring distance d [m]: followers lie closer than d to their leader"},
         {"trace_coalitions", "integer", "200", ">= 0",
          "per task, how many preliminary coalitions get their own A.2-B.4 and (15) trace "
-         "entries (the rest are counted in one entry; the selection is always traced)"}},
+         "entries (the rest are counted in one entry; the selection is always traced)"},
+        {"widen", "bool", "true", "true|false",
+         "no coalition within d although the available robots meet the task: d doubles until "
+         "one forms or d covers them all (not in the paper)"}},
        [] { return std::make_unique<LeaderFollowerMethod>(); },
        [](const Problem&, const Tree& params) { ParseLeaderFollowerParams(params); }});
   registry.Register(
@@ -1185,7 +1468,10 @@ void RegisterLeaderFollower(Registry& registry) {
         {"scope", "enum", "monitoring", "monitoring|all",
          "monitoring: leader-follower coalitions only (the paper's comparison); all: every subset"},
         {"max_pool", "integer", "20", "[1, 30]",
-         "a leader with more candidate members leaves the task unassigned (2^n search)"}},
+         "a leader with more candidate members leaves the task unassigned (2^n search)"},
+        {"widen", "bool", "true", "true|false",
+         "scope monitoring: no feasible coalition within d although the available robots meet "
+         "the task: d doubles until one is found or d covers them all (not in the paper)"}},
        [] { return std::make_unique<Exhaustive15Method>(); },
        [](const Problem&, const Tree& params) { ParseExhaustive15Params(params); }});
 }

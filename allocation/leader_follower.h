@@ -87,12 +87,18 @@ double RobotUtility(const ResourceSpace& space, const Robot& robot,
 // A robot as one task sees it (B.1): per constraint q, its useful device
 // count, its device count of that kind whether useful or not, and weighted
 // utility lambda_q u_{i,q}; suffix[q] = sum over q' >= q (suffix has
-// needs.size() + 1 entries, the last 0).
+// needs.size() + 1 entries, the last 0). to_place: its distance to the
+// task's place (m; 0 without a pose or a place), which only breaks ties of
+// equal utility under principle (15): Chen et al.'s model is blind to
+// distance beyond d, and a team of one type ties everywhere. ProfileRobot
+// leaves it 0; the online loop fills it. B.3.3 keeps its lower-index order
+// among equal followers.
 struct RobotProfile {
   std::vector<int> useful;
   std::vector<int> held;
   std::vector<double> utility;
   std::vector<double> suffix;
+  double to_place = 0;
 };
 RobotProfile ProfileRobot(const ResourceSpace& space, const Robot& robot,
                           const TaskConstraints& constraints);
@@ -153,13 +159,17 @@ struct CoalitionCandidate {
   int leader = -1;
   std::vector<int> robots;  // ascending
   double utility = 0;
+  double distance = 0;      // members' summed distance to the task's place (m)
 };
 
 // Principle (15): among the candidates of smallest size, the one of largest
-// utility. Utilities within kUtilityTieTolerance tie; ties go to the
-// lexicographically smallest robot set, then the lowest leader index (the
-// paper's SC_5(t_2) and SC_9(t_2) are the same set with equal utility 0.7,
-// and it picks SC_5). Returns the index into `candidates`, -1 when empty.
+// utility. Utilities within kUtilityTieTolerance tie; ties go to the smaller
+// summed distance to the task's place (the paper does not say; its scores
+// are blind to distance, so on a team of one type every coalition ties, and
+// the lowest robot indices sent far robots to the crate: warehouse_30), then
+// the lexicographically smallest robot set, then the lowest leader index
+// (the paper's SC_5(t_2) and SC_9(t_2) are the same set with equal utility
+// 0.7, and it picks SC_5). Returns the index into `candidates`, -1 when empty.
 int AllocateByPrinciple15(const std::vector<CoalitionCandidate>& candidates);
 
 // True when the robots' useful devices meet every constraint's count.
@@ -187,8 +197,14 @@ struct LeaderFollowerParams {
   // A 10,000-robot round has thousands of leaders a task, and writing all
   // their entries took most of the round (as hierarchical's trace_candidates).
   long long trace_coalitions = 200;
+  // When no preliminary coalition submits at d but the available robots
+  // together meet the task's constraints, d doubles until one does or d
+  // covers every robot (trace step A.2, verdict "widened"). Not in the paper,
+  // which gives no d: a team spread wider than d (two foragers 4.7 m apart,
+  // d = 3) otherwise never serves a task it can serve.
+  bool widen = true;
 };
-// Reads allocation.params ({monitoring_distance, trace_coalitions}); null
+// Reads allocation.params ({monitoring_distance, trace_coalitions, widen}); null
 // gives the defaults.
 LeaderFollowerParams ParseLeaderFollowerParams(const Tree& params);
 
@@ -209,8 +225,9 @@ struct Exhaustive15Params {
   Scope scope = Scope::kMonitoring;
   double monitoring_distance = 3.0;  // m, > 0, for kMonitoring
   int max_pool = 20;                 // a leader with more candidate members: task unassigned
+  bool widen = true;                 // kMonitoring: d doubles as LeaderFollowerParams::widen
 };
-// Reads {monitoring_distance, scope: monitoring|all, max_pool}.
+// Reads {monitoring_distance, scope: monitoring|all, max_pool, widen}.
 Exhaustive15Params ParseExhaustive15Params(const Tree& params);
 
 // exhaustive-15: for each task in TaskOrder, every coalition of available

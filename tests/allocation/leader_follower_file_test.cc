@@ -76,5 +76,20 @@ TEST(Section5Loader, EveryExpectationPassesThroughTheCommandLine) {
   EXPECT_NE(out.str().find("all 16 expectation(s) passed"), std::string::npos) << out.str();
 }
 
+// Ren et al.'s T1 is a requirement vector only (the plain numeric form):
+// leader-follower and exhaustive-15 refused it ("task has no device needs,
+// so no key resource (A.1)"); read through its dimensions, both serve it
+// with a coalition that meets it.
+TEST(Ren2021Loader, VectorOnlyTaskIsServedByChenEtAl) {
+  const live::ProblemFile file = live::LoadProblemFile("scenarios/papers/ren2021_table1_t1.yaml");
+  for (const char* method : {"leader-follower", "exhaustive-15"}) {
+    SCOPED_TRACE(method);
+    const Result r = RunMethod(method, file.problem, Tree());
+    ASSERT_EQ(r.assignments.size(), 1u) << (r.unassigned.empty() ? "" : r.unassigned[0].reason);
+    std::string why;
+    EXPECT_TRUE(MeetsTask(file.problem, r.assignments[0].task, r.assignments[0].robots, &why)) << why;
+  }
+}
+
 }  // namespace
 }  // namespace coalesce::allocation

@@ -591,9 +591,10 @@ TEST_F(Section5Test, ParamsAreCheckedWithTheirPaths) {
   EXPECT_EQ(RunMethod("leader-follower", p_, Tree()).assignments.size(), 3u);
   const MethodInfo* info = Registry::Global().Find("leader-follower");
   ASSERT_NE(info, nullptr);
-  ASSERT_EQ(info->params.size(), 2u);
+  ASSERT_EQ(info->params.size(), 3u);
   EXPECT_EQ(info->params[0].name, "monitoring_distance");
   EXPECT_EQ(info->params[1].name, "trace_coalitions");
+  EXPECT_EQ(info->params[2].name, "widen");
   ASSERT_NE(Registry::Global().Find("exhaustive-15"), nullptr);
 }
 
@@ -621,6 +622,130 @@ TEST(LeaderFollowerMethod, ConstrainedTasksGoThroughTheCommonCheck) {
     served |= x.task == 1;
   }
   EXPECT_TRUE(served);
+}
+
+// ---------------------------------------------------------------- issue 9: every task the team can serve
+
+// Two robots with one camera each, `gap` metres apart, and a task for two
+// cameras: Chen et al.'s A.2 with d = 3 m puts neither within d of the other.
+Problem SpreadPair(double gap, int cameras_needed) {
+  Problem p;
+  p.space.kinds = {{"camera", 1, {Attr("range", 10)}}};
+  p.robots = {MakeRobot("f1", {Dev("camera", {{"range", 6}})}, 0, 0),
+              MakeRobot("f2", {Dev("camera", {{"range", 6}})}, gap, 0)};
+  Task t;
+  t.id = "gather";
+  t.needs = {MakeNeed("camera", cameras_needed, {}, 1.0)};
+  p.tasks = {t};
+  return p;
+}
+
+bool Widened(const Result& r) {
+  return std::any_of(r.trace.begin(), r.trace.end(),
+                     [](const TraceEntry& e) { return e.step == "A.2" && e.verdict == "widened"; });
+}
+
+// fault_forage's re-announced gather (f2 and f3 4.7 m apart, two cameras):
+// every preliminary coalition failed B.3.4 although the team could serve it.
+TEST(LeaderFollowerWidening, DoublesDWhenTheTeamCanServeTheTask) {
+  const Problem p = SpreadPair(4.7, 2);
+  for (const Result& r : {AllocateLeaderFollower(p, {}), AllocateExhaustive15(p, {})}) {
+    ASSERT_EQ(r.assignments.size(), 1u);
+    EXPECT_EQ(r.assignments[0].robots, (std::vector<int>{0, 1}));
+    EXPECT_TRUE(Widened(r));
+  }
+  // Within d nothing changes: no widening entry.
+  EXPECT_FALSE(Widened(AllocateLeaderFollower(SpreadPair(2.0, 2), {})));
+}
+
+TEST(LeaderFollowerWidening, OffOrTeamTooSmallLeavesTheTaskUnassigned) {
+  LeaderFollowerParams off;
+  off.widen = false;
+  const Result r = AllocateLeaderFollower(SpreadPair(4.7, 2), off);
+  ASSERT_EQ(r.unassigned.size(), 1u);
+  EXPECT_EQ(r.unassigned[0].reason, "no preliminary coalition submitted (B.3.4): 2 lacked useful camera");
+  Exhaustive15Params ex_off;
+  ex_off.widen = false;
+  EXPECT_EQ(AllocateExhaustive15(SpreadPair(4.7, 2), ex_off).unassigned.size(), 1u);
+  // Three cameras from a team of two: no d serves it, and none is tried.
+  const Result three = AllocateLeaderFollower(SpreadPair(4.7, 3), {});
+  ASSERT_EQ(three.unassigned.size(), 1u);
+  EXPECT_FALSE(Widened(three));
+  EXPECT_FALSE(Widened(AllocateExhaustive15(SpreadPair(4.7, 3), {})));
+}
+
+TEST(LeaderFollowerWidening, ParamIsReadAndChecked) {
+  EXPECT_TRUE(ParseLeaderFollowerParams(Tree()).widen);
+  Tree off = Tree::Map("allocation.params");
+  off.Set("widen", Tree::Bool(false, "allocation.params.widen"));
+  EXPECT_FALSE(ParseLeaderFollowerParams(off).widen);
+  EXPECT_FALSE(ParseExhaustive15Params(off).widen);
+  Tree bad = Tree::Map("allocation.params");
+  bad.Set("widen", Tree::Number(3, "allocation.params.widen"));
+  EXPECT_THROW(ParseLeaderFollowerParams(bad), InputError);
+}
+
+// A team of one type ties everywhere on Chen et al.'s utility: the lowest
+// indices sent the pushers farthest from warehouse_30's crate. Equal
+// utilities now go to the robots nearer the task's place.
+TEST(LeaderFollowerTies, EqualUtilitiesGoToTheCoalitionNearestThePlace) {
+  Problem p;
+  p.space.kinds = {{"bumper", 1, {Attr("push", 20)}}};
+  for (int i = 0; i < 4; ++i) {
+    p.robots.push_back(MakeRobot("p" + std::to_string(i), {Dev("bumper", {{"push", 12}})}, 0.5 * i, 0));
+  }
+  Task t;
+  t.id = "push";
+  t.needs = {MakeNeed("bumper", 2, {}, 1.0)};
+  t.place = Position{3.0, 0, 0};
+  p.tasks = {t};
+  // Each leader's B.3.3 takes its lowest-index follower, p0; (15) then takes
+  // the submitted pair nearest the place. exhaustive-15 sees every pair.
+  const Result lf = AllocateLeaderFollower(p, {});
+  ASSERT_EQ(lf.assignments.size(), 1u);
+  EXPECT_EQ(lf.assignments[0].robots, (std::vector<int>{0, 3}));
+  const Result ex = AllocateExhaustive15(p, {});
+  ASSERT_EQ(ex.assignments.size(), 1u);
+  EXPECT_EQ(ex.assignments[0].robots, (std::vector<int>{2, 3}));
+  // (15) itself: equal size and utility, the smaller summed distance.
+  EXPECT_EQ(AllocateByPrinciple15({{0, {0, 1}, 0.7, 5.0}, {2, {2, 3}, 0.7, 1.5}}), 1);
+  // Without a place every distance is 0: the lower set, as before.
+  p.tasks[0].place.reset();
+  EXPECT_EQ(AllocateLeaderFollower(p, {}).assignments[0].robots, (std::vector<int>{0, 1}));
+}
+
+// Ren et al.'s tasks are requirement vectors only (the plain numeric form):
+// no device need, so no key resource (A.1), and both methods refused every
+// one. Each asked dimension is now a device kind of one functional element;
+// the key resource the dimension the fewest robots meet.
+Problem VectorTeam() {
+  Problem p;
+  p.space.dimensions = {{"speed", Combine::kMax, 0}, {"payload", Combine::kSum, 0}};
+  const double speed[] = {0.4, 0.5, 0.7, 0.5};
+  const double payload[] = {5, 4, 2, 5};
+  for (int i = 0; i < 4; ++i) {
+    Robot r = MakeRobot("R" + std::to_string(i + 1), {}, i, 0);
+    r.resources = {speed[i], payload[i]};
+    p.robots.push_back(r);
+  }
+  Task t;
+  t.id = "T";
+  t.coalition_requires = {0.6, 9};
+  p.tasks = {t};
+  return p;
+}
+
+TEST(LeaderFollowerVectors, VectorOnlyTaskHasADimensionAsKeyResource) {
+  const Problem p = VectorTeam();
+  for (const char* method : {"leader-follower", "exhaustive-15"}) {
+    SCOPED_TRACE(method);
+    const Result r = RunMethod(method, p, Tree());
+    ASSERT_EQ(r.assignments.size(), 1u) << (r.unassigned.empty() ? "" : r.unassigned[0].reason);
+    std::string why;
+    EXPECT_TRUE(MeetsTask(p, 0, r.assignments[0].robots, &why)) << why;
+    // speed >= 0.6: only R3 (index 2) meets it, so it is the key resource and R3 leads.
+    EXPECT_EQ(r.assignments[0].leader, 2);
+  }
 }
 
 // The scenario file and the C++ mirror above describe the same instance, and
@@ -856,6 +981,7 @@ TEST(LeaderFollowerProperty, Exhaustive15IsPrinciple15OverTheBruteForce) {
       Exhaustive15Params params;
       params.scope = monitoring ? Exhaustive15Params::Scope::kMonitoring
                                 : Exhaustive15Params::Scope::kAll;
+      params.widen = false;  // the brute force keeps every member within d
       const Result r = AllocateExhaustive15(p, params);
       assigned += static_cast<int>(r.assignments.size());
       SCOPED_TRACE("trial " + std::to_string(trial) + (monitoring ? " monitoring" : " all"));
@@ -935,9 +1061,12 @@ TEST(LeaderFollowerScale, TraceLimitLeavesTheAllocationAlone) {
   int summarised = 0;
   for (int trial = 0; trial < 200; ++trial) {
     const Problem p = RandomProblem(rng, 10 + trial % 20, 4);
-    LeaderFollowerParams limited;
+    // One monitoring distance: a widened d traces its own A.2 entries.
+    LeaderFollowerParams base;
+    base.widen = false;
+    LeaderFollowerParams limited = base;
     limited.trace_coalitions = 1;
-    const Result full = AllocateLeaderFollower(p, {});
+    const Result full = AllocateLeaderFollower(p, base);
     const Result cut = AllocateLeaderFollower(p, limited);
     ASSERT_EQ(full.assignments.size(), cut.assignments.size()) << "trial " << trial;
     for (size_t i = 0; i < full.assignments.size(); ++i) {
