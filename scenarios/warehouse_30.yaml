@@ -166,9 +166,12 @@ expect:
   #   follower; p4, starting west of crate_b, drives into crate_b's pushers
   #   (a jam of two coalitions that neither may yield: a box push is never
   #   made to back off), so both the convoy ("lost localizer: p4 has not
-  #   localized through a teammate for 10.0 s") and push_crate_b fail. Their
-  #   foragers s1-s3 (the scouts nearest the arena's south edge, by
-  #   utility order) deliver 1 of 2 red and 0 of 1 blue pucks in 80 s.
+  #   localized through a teammate for 10.0 s") and push_crate_b fail, also
+  #   with s11's tie rule. Equal utilities go
+  #   to the coalition nearest the task's place (s11): push_tote p1,
+  #   push_crate_a p8 and p9, and the scouts s1, s2 (red) and s3 (blue), who
+  #   deliver 2 of 2 and 1 of 1 pucks (before: p3 to the tote, p1 and p2 to
+  #   crate_a across its path, 1 of 2 red and 0 of 1 blue).
   # - optimal is not run on this file (see the header).
   - {task: push_crate_b, outcome: succeeded, method: vig-adams}
   - {task: push_crate_b, outcome: succeeded, method: hierarchical}
