@@ -37,7 +37,7 @@ TEST(MethodParamsTest, ChecksNameTypeAndRangeOfEachParameter) {
   EXPECT_TRUE(CheckParam(Method("leader-follower"), "monitoring_distance", Tree::Number(0)));
   const auto unknown = CheckParam(Method("leader-follower"), "kk", Tree::Number(1));
   ASSERT_TRUE(unknown);
-  EXPECT_EQ(unknown->expected, "a parameter of leader-follower (monitoring_distance, trace_coalitions)");
+  EXPECT_EQ(unknown->expected, "a parameter of leader-follower (monitoring_distance, trace_coalitions, widen)");
 }
 
 TEST(MethodParamsTest, ScalarsReadAsInAFileAndDottedKeysNest) {
