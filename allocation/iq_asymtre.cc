@@ -43,6 +43,26 @@ void CheckKeysAt(const Tree& t, const std::string& base, const std::vector<std::
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
+// Whether some robot of the team alone fills the task's needs (MeetsTask's
+// needs condition: a coalition of one), busy or not.
+bool OneRobotMeetsNeeds(const Problem& problem, int t) {
+  const Task& task = problem.tasks[t];
+  if (task.needs.empty()) return true;
+  Problem one;
+  one.space = problem.space;
+  Task needs_only;
+  needs_only.needs = task.needs;
+  needs_only.constraints = task.constraints;
+  one.tasks = {needs_only};
+  for (const Robot& r : problem.robots) {
+    Robot free = r;
+    free.busy = false;
+    one.robots = {free};
+    if (MeetsTask(one, 0, {0})) return true;
+  }
+  return false;
+}
+
 std::string Fmt(double v) {
   std::ostringstream s;
   s.precision(6);
@@ -162,9 +182,14 @@ IqTaskSpec ParseIqTask(const Problem& problem, int t, const IqAsymtreConfig& con
   // A navigate task of one robot is the paper's go_to_goal; one whose roles
   // count more (a leader and its followers) gets an executor per role
   // instance like any task with roles (IqExecutorViews).
+  // A task that states device needs no single robot carries (Chen et al.'s
+  // area exploration: two cameras) is read through its roles too: one
+  // executor cannot form a coalition that meets them.
   int instances = 0;
   for (const Role& role : task.roles) instances += role.count;
-  if (task.type == "navigate" && instances <= 1) ms = {"go_to_goal"};
+  if (task.type == "navigate" && instances <= 1 && (task.roles.empty() || OneRobotMeetsNeeds(problem, t))) {
+    ms = {"go_to_goal"};
+  }
   if (task.type == "localize") ms = {"localize"};
   int robot = -1;
   if (!task.params.is_null()) {
@@ -288,11 +313,16 @@ struct Context {
   // (task_views.h, IqExecutorViews), its own pose from the role library of
   // its sources (RoleLibrary).
   std::vector<std::vector<IqExecutorView>> executors;  // task -> views (empty: schema task)
+  // Role tasks: one view per role (instance 1, whatever its count: a
+  // watcher, a follower), for the executors a coalition grows by (GrowForNeeds).
+  std::vector<std::vector<IqExecutorView>> role_views;
   struct RoleSchemas {
     SchemaLibrary library;
     PotentialSolutions solutions;
   };
   std::map<std::vector<std::string>, RoleSchemas> role_schemas;  // own-pose sources -> schemas
+  // Task -> the reward its bids are held against (ReadReward).
+  std::vector<double> reward;
 
   Context(const Problem& p, const IqAsymtreConfig& c, const Visibility* given) : problem(p), config(c) {
     if (given != nullptr) {
@@ -311,9 +341,18 @@ struct Context {
       solution_of.push_back(-1);
       const std::vector<std::string>& ms = specs.back().motor_schemas;
       executors.push_back({});
+      role_views.push_back({});
       if (ms.empty() && !p.tasks[t].roles.empty()) {
         executors.back() = IqExecutorViews(p.tasks[t]);
-        for (const IqExecutorView& v : executors.back()) {
+        for (Role role : p.tasks[t].roles) {
+          Task one;
+          role.count = 1;
+          one.roles = {role};
+          role_views.back().push_back(IqExecutorViews(one).front());
+        }
+        std::vector<IqExecutorView> all = executors.back();
+        all.insert(all.end(), role_views.back().begin(), role_views.back().end());
+        for (const IqExecutorView& v : all) {
           if (v.own_pose_sources.empty() || role_schemas.count(v.own_pose_sources)) continue;
           RoleSchemas rs{RoleLibrary(c.costs, v.own_pose_sources), {}};
           rs.solutions = ExtractPotentialSolutions(rs.library,
@@ -334,6 +373,60 @@ struct Context {
       }
       solution_of.back() = it->second;
     }
+    for (int t = 0; t < static_cast<int>(p.tasks.size()); ++t) reward.push_back(ReadReward(t));
+  }
+
+  // The least expected cost any coalition could have for task t: its
+  // cheapest potential solution at quality 1 (the motor schemas and the
+  // cheapest terminal fragment; per executor for a task with roles). Every
+  // executable coalition costs at least this (quality <= 1).
+  double LeastExpectedCost(int t) const {
+    const auto cheapest = [](const SchemaLibrary& lib, const PotentialSolutions& sol) {
+      double motor = 0, terminal = kInf;
+      for (int ms : sol.motor_schemas) motor += lib.schemas[ms].cost;
+      for (const SolutionFragment& f : sol.terminals) {
+        double c = 0;
+        for (const SchemaUse& u : f.uses) c += lib.schemas[u.schema].cost;
+        terminal = std::min(terminal, c);
+      }
+      return motor + terminal;
+    };
+    if (solution_of[t] >= 0) return cheapest(library, solutions[solution_of[t]]);
+    double least = 0;
+    for (const IqExecutorView& v : executors[t]) {
+      least += static_cast<double>(v.perceived.size()) * (config.costs.sensor + config.costs.perceptual);
+      if (v.own_pose_sources.empty()) {
+        least += config.costs.motor;
+      } else {
+        const RoleSchemas& rs = role_schemas.at(v.own_pose_sources);
+        least += cheapest(rs.library, rs.solutions);
+      }
+    }
+    return least;
+  }
+
+  // Section III-B: a robot bids only when a coalition's expected cost is at
+  // most the task's reward, in the schemas' cost units. A value below the
+  // least expected cost of every coalition (LeastExpectedCost) cannot be such
+  // a reward: no configuration of any team would ever make the task worth
+  // doing, which a file would say by not listing it. It is a value in
+  // another method's units (Chen et al.'s and Ren et al.'s files state 1,
+  // which their methods never compare with a cost; a task without a value
+  // has 0), so the task is read as worth any executable coalition: the
+  // reward is unbounded and the auction still takes the lowest expected
+  // cost. The papers' own rewards (40 to 1000 against costs of 3 to 30)
+  // are read as stated.
+  double ReadReward(int t) const {
+    const double value = problem.tasks[t].value;
+    if (!unsupported[t].empty()) return value;
+    return value < LeastExpectedCost(t) ? kInf : value;
+  }
+
+  // The reward as the trace states it.
+  std::string RewardText(int t) const {
+    if (reward[t] != kInf) return Fmt(reward[t]);
+    return "unbounded (value " + Fmt(problem.tasks[t].value) + " below the least expected cost " +
+           Fmt(LeastExpectedCost(t)) + ": another method's units)";
   }
 };
 
@@ -370,11 +463,66 @@ std::vector<double> UnmetSums(const Problem& p, int t, const std::vector<int>& r
   return unmet;
 }
 
-// The share of the unmet sums robot `e` would cover.
-double Covers(const Robot& e, const std::vector<double>& unmet, const std::vector<double>& req) {
+// Whether `need` is one DeriveNeedsFromRoles gave the task (slot
+// "<role><i>.<what>"), which every executor of its role instance fills by
+// its view, rather than one the file states.
+bool DerivedFromRoles(const Task& task, const Need& need) {
+  for (const Role& role : task.roles) {
+    for (int i = 1; i <= role.count; ++i) {
+      if (need.slot.rfind(role.name + std::to_string(i) + ".", 0) == 0) return true;
+    }
+  }
+  return false;
+}
+
+// Whether the task states requirements of its own: a device need not
+// derived from its roles, or a requirement vector.
+bool StatesOwnRequirements(const Task& task) {
+  const auto any = [](const std::vector<double>& v) {
+    return std::any_of(v.begin(), v.end(), [](double x) { return x > 0; });
+  };
+  const bool stated_need = std::any_of(task.needs.begin(), task.needs.end(),
+                                       [&](const Need& n) { return !DerivedFromRoles(task, n); });
+  return stated_need || any(task.coalition_requires) || any(task.robot_requires);
+}
+
+// How many of robot `r`'s devices fill `need` (eq. 8 per device).
+int Fills(const Robot& r, const Need& need) {
+  return static_cast<int>(std::count_if(r.devices.begin(), r.devices.end(),
+                                        [&](const Device& d) { return DeviceFillsNeed(d, need); }));
+}
+
+// What the paper's schemas cannot express and a coalition of executors still
+// lacks: the unmet part of each summed requirement (UnmetSums), and per
+// device need the task states (Chen et al.'s two cameras, a container of 30)
+// the devices its members do not carry, each need counted on its own (the
+// exact filling is MeetsTask's).
+struct Shortfall {
+  std::vector<double> sums;
+  std::vector<std::pair<const Need*, int>> needs;  // need, devices missing
+};
+
+Shortfall ShortfallOf(const Problem& p, int t, const std::vector<int>& robots) {
+  Shortfall s{UnmetSums(p, t, robots), {}};
+  const Task& task = p.tasks[t];
+  for (const Need& n : task.needs) {
+    if (DerivedFromRoles(task, n)) continue;
+    int have = 0;
+    for (int r : robots) have += Fills(p.robots[r], n);
+    if (have < n.count) s.needs.push_back({&n, n.count - have});
+  }
+  return s;
+}
+
+// The share of the shortfall robot `e` would cover: of each unmet sum, and
+// of each unmet stated need.
+double Covers(const Robot& e, const Shortfall& unmet, const std::vector<double>& req) {
   double share = 0;
-  for (size_t d = 0; d < unmet.size() && d < e.resources.size(); ++d) {
-    if (unmet[d] > 0) share += std::min(unmet[d], e.resources[d]) / req[d];
+  for (size_t d = 0; d < unmet.sums.size() && d < e.resources.size(); ++d) {
+    if (unmet.sums[d] > 0) share += std::min(unmet.sums[d], e.resources[d]) / req[d];
+  }
+  for (const auto& [need, missing] : unmet.needs) {
+    share += std::min(missing, Fills(e, *need)) / static_cast<double>(need->count);
   }
   return share;
 }
@@ -392,8 +540,10 @@ struct ExecutorChoice {
   std::string shortfall;   // the first refusal
 };
 
+// `must_cover`: only robots that cover part of the shortfall (a coalition
+// grown for it).
 ExecutorChoice ChooseExecutor(const Context& ctx, int t, const IqExecutorView& v, const std::vector<bool>& used,
-                              const std::vector<double>& unmet, long long& states) {
+                              const Shortfall& unmet, long long& states, bool must_cover = false) {
   const Problem& p = ctx.problem;
   const IqAsymtreConfig& cfg = ctx.config;
   const double gamma = ctx.specs[t].gamma;
@@ -401,6 +551,8 @@ ExecutorChoice ChooseExecutor(const Context& ctx, int t, const IqExecutorView& v
   ExecutorChoice best;
   for (int e = 0; e < static_cast<int>(p.robots.size()); ++e) {
     if (used[e] || !p.tasks[t].Reaches(e)) continue;
+    const double covers = Covers(p.robots[e], unmet, p.tasks[t].coalition_requires);
+    if (must_cover && covers <= 0) continue;
     const std::string why = IqExecutorShortfall(p.robots[e], v);
     if (!why.empty()) {
       if (best.shortfall.empty()) best.shortfall = p.robots[e].id + ": " + why;
@@ -413,12 +565,11 @@ ExecutorChoice ChooseExecutor(const Context& ctx, int t, const IqExecutorView& v
       const Context::RoleSchemas& rs = ctx.role_schemas.at(v.own_pose_sources);
       const int k = v.own_pose_via_teammate ? cfg.k : 1;
       const Instantiation inst = InstantiateOnRobots(rs.library, rs.solutions, p, *ctx.visibility, cfg.model, e,
-                                                     used, gamma, {k, cfg.max_states, p.tasks[t].value});
+                                                     used, gamma, {k, cfg.max_states, ctx.reward[t]});
       states += inst.states;
       options = inst.solutions;
       if (options.empty() && best.shortfall.empty()) best.shortfall = p.robots[e].id + ": no own pose";
     }
-    const double covers = Covers(p.robots[e], unmet, p.tasks[t].coalition_requires);
     const double distance = DistanceToPlace(p.robots[e], p.tasks[t]);
     for (InstantiatedSolution& o : options) {
       o.cost += perceive;
@@ -459,13 +610,52 @@ void GrowForSums(const Context& ctx, int t, std::vector<bool>& used, long long& 
   IqExecutorView more = *role;
   for (const IqExecutorView& v : ctx.executors[t]) more.instance = std::max(more.instance, v.instance);
   const int max_size = p.tasks[t].max_size > 0 ? p.tasks[t].max_size : static_cast<int>(p.robots.size());
-  for (std::vector<double> unmet = UnmetSums(p, t, bid.solution.robots);
-       Unmet(unmet) && static_cast<int>(bid.solution.robots.size()) < max_size;
-       unmet = UnmetSums(p, t, bid.solution.robots)) {
+  for (Shortfall unmet = ShortfallOf(p, t, bid.solution.robots);
+       Unmet(unmet.sums) && static_cast<int>(bid.solution.robots.size()) < max_size;
+       unmet = ShortfallOf(p, t, bid.solution.robots)) {
     ++more.instance;
     const ExecutorChoice c = ChooseExecutor(ctx, t, more, used, unmet, states);
     if (c.expected == kInf || c.covers <= 0) return;
     AddExecutor(more, c.solution, used, bid);
+  }
+}
+
+// The next instance of `role` in the bid (1 + the instances it has).
+IqExecutorView NextInstance(const Context& ctx, int t, size_t role, const RoleBid& bid) {
+  IqExecutorView v = ctx.role_views[t][role];
+  while (bid.slots.count(v.role + std::to_string(v.instance))) ++v.instance;
+  return v;
+}
+
+// While a device need the task states is unmet (Chen et al.'s area search
+// asks for two cameras, its pushers carry one), one more executor: of
+// whichever role (a box push's watcher, a navigate task's follower) has a
+// free robot covering part of it at the lowest expected cost (ties: covers
+// most, then nearest, then the first role), up to the task's max_size. The
+// schemas say what an executor needs to run its motor schema; the stated
+// needs say what the coalition must bring, which Zhang and Parker's tasks
+// did not state.
+void GrowForNeeds(const Context& ctx, int t, std::vector<bool>& used, long long& states, RoleBid& bid) {
+  const Problem& p = ctx.problem;
+  const int max_size = p.tasks[t].max_size > 0 ? p.tasks[t].max_size : static_cast<int>(p.robots.size());
+  for (Shortfall unmet = ShortfallOf(p, t, bid.solution.robots);
+       !unmet.needs.empty() && static_cast<int>(bid.solution.robots.size()) < max_size;
+       unmet = ShortfallOf(p, t, bid.solution.robots)) {
+    ExecutorChoice best;
+    IqExecutorView best_view;
+    for (size_t r = 0; r < ctx.role_views[t].size(); ++r) {
+      const IqExecutorView v = NextInstance(ctx, t, r, bid);
+      const ExecutorChoice c = ChooseExecutor(ctx, t, v, used, unmet, states, true);
+      if (c.expected == kInf) continue;
+      const bool tie = c.expected == best.expected;
+      if (c.expected < best.expected || (tie && c.covers > best.covers) ||
+          (tie && c.covers == best.covers && c.distance < best.distance)) {
+        best = c;
+        best_view = v;
+      }
+    }
+    if (best.expected == kInf) return;
+    AddExecutor(best_view, best.solution, used, bid);
   }
 }
 
@@ -475,7 +665,7 @@ RoleBid BidForRoles(const Context& ctx, int t, const std::vector<bool>& taken, l
   bid.solution.quality = 1;
   std::vector<bool> used = taken;
   for (const IqExecutorView& v : ctx.executors[t]) {
-    const ExecutorChoice c = ChooseExecutor(ctx, t, v, used, UnmetSums(p, t, bid.solution.robots), states);
+    const ExecutorChoice c = ChooseExecutor(ctx, t, v, used, ShortfallOf(p, t, bid.solution.robots), states);
     if (c.expected == kInf) {
       bid.why = "no free robot can execute role " + v.role + std::to_string(v.instance) +
                 (c.shortfall.empty() ? "" : " (first refusal " + c.shortfall + ")");
@@ -484,6 +674,7 @@ RoleBid BidForRoles(const Context& ctx, int t, const std::vector<bool>& taken, l
     AddExecutor(v, c.solution, used, bid);
   }
   GrowForSums(ctx, t, used, states, bid);
+  GrowForNeeds(ctx, t, used, states, bid);
   std::sort(bid.solution.robots.begin(), bid.solution.robots.end());
   std::string why;
   if (!MeetsTask(p, t, bid.solution.robots, &why)) bid.why = "the role coalition fails the task: " + why;
@@ -660,7 +851,7 @@ Result IqAsymtre::Allocate(const Problem& problem, const Tree& params) const {
         ++executable_count[t];
         const double expected = ExpectedCost(rb.solution.cost, rb.solution.quality, ctx.specs[t].gamma);
         lowest[t] = std::min(lowest[t], expected);
-        const bool beneficial = expected <= p.tasks[t].value;
+        const bool beneficial = expected <= ctx.reward[t];
         std::string roles;
         for (const auto& [slot, r] : rb.slots) roles += (roles.empty() ? "" : ", ") + slot + " " + p.robots[r].id;
         result.trace.push_back({"Algorithm 2: Easy Auction bid", t, rb.solution.robots,
@@ -668,7 +859,7 @@ Result IqAsymtre::Allocate(const Problem& problem, const Tree& params) const {
                                 "roles " + roles + ": quality " + Fmt(rb.solution.quality) +
                                     ", cost " + Fmt(rb.solution.cost) + ", expected cost " +
                                     Fmt(expected) + (beneficial ? " <= reward " : " > reward ") +
-                                    Fmt(p.tasks[t].value),
+                                    ctx.RewardText(t),
                                 expected});
         if (!beneficial) continue;
         ++result.stats.messages;
@@ -681,15 +872,23 @@ Result IqAsymtre::Allocate(const Problem& problem, const Tree& params) const {
         if (taken[e] || !p.tasks[t].Reaches(e)) continue;
         const Instantiation inst =
             InstantiateOnRobots(ctx.library, sol, p, *ctx.visibility, cfg.model, e, taken,
-                                ctx.specs[t].gamma, {cfg.k, cfg.max_states, p.tasks[t].value});
+                                ctx.specs[t].gamma, {cfg.k, cfg.max_states, ctx.reward[t]});
         truncated |= inst.truncated;
         result.stats.generated += inst.states;
         for (const InstantiatedSolution& s : inst.solutions) {
+          // The schemas judge what the motor schema needs; a requirement the
+          // task states itself (Ren et al.'s robot_requires) is the common
+          // check's, as for a role coalition.
+          std::string why;
+          if (StatesOwnRequirements(p.tasks[t]) && !MeetsTask(p, t, s.robots, &why)) {
+            if (role_reason[t].empty()) role_reason[t] = "no executable coalition meets the task: " + why;
+            continue;
+          }
           ++result.stats.evaluated;
           ++executable_count[t];
           const double expected = ExpectedCost(s.cost, s.quality, ctx.specs[t].gamma);
           lowest[t] = std::min(lowest[t], expected);
-          const bool beneficial = expected <= p.tasks[t].value;
+          const bool beneficial = expected <= ctx.reward[t];
           if (traced < 50) {
             ++traced;
             result.trace.push_back({"Algorithm 2: Easy Auction bid", t, s.robots,
@@ -697,7 +896,7 @@ Result IqAsymtre::Allocate(const Problem& problem, const Tree& params) const {
                                     "quality " + Fmt(s.quality) + ", cost " + Fmt(s.cost) +
                                         ", expected cost " + Fmt(expected) +
                                         (beneficial ? " <= reward " : " > reward ") +
-                                        Fmt(p.tasks[t].value),
+                                        ctx.RewardText(t),
                                     expected});
           }
           if (!beneficial) continue;
@@ -710,7 +909,7 @@ Result IqAsymtre::Allocate(const Problem& problem, const Tree& params) const {
       const Task& ta = p.tasks[a.task];
       const Task& tb = p.tasks[b.task];
       if (ta.priority != tb.priority) return ta.priority > tb.priority;
-      const double na = ta.value - a.expected, nb = tb.value - b.expected;
+      const double na = ctx.reward[a.task] - a.expected, nb = ctx.reward[b.task] - b.expected;
       if (na != nb) return na > nb;
       if (a.expected != b.expected) return a.expected < b.expected;
       if (a.solution.robots.size() != b.solution.robots.size()) {
@@ -719,10 +918,21 @@ Result IqAsymtre::Allocate(const Problem& problem, const Tree& params) const {
       if (a.task != b.task) return a.task < b.task;
       return a.solution.robots < b.solution.robots;
     });
+    // Tasks are announced by priority (Algorithm 1's announcement order): a
+    // task whose every bid lost to a conflict this round bids first in the
+    // next, with the robots left, before any task of lower priority is
+    // awarded (Chen et al.'s area exploration lost its cameras to the
+    // search's coalition; the transport, of lower priority, would have taken
+    // the two left in the same round).
     std::vector<bool> had_bid(n_tasks, false);
-    for (const Bid& b : bids) {
+    bool held = false;
+    for (size_t i = 0; i < bids.size(); ++i) {
+      const Bid& b = bids[i];
+      if (i > 0 && p.tasks[b.task].priority < p.tasks[bids[i - 1].task].priority) {
+        for (size_t j = 0; j < i; ++j) held |= !assigned[bids[j].task];
+      }
       had_bid[b.task] = true;
-      if (assigned[b.task]) continue;
+      if (assigned[b.task] || held) continue;
       bool free = true;
       for (int r : b.solution.robots) free &= !taken[r];
       if (!free) continue;
@@ -746,7 +956,7 @@ Result IqAsymtre::Allocate(const Problem& problem, const Tree& params) const {
       }
       a.details["expected_cost"] = b.expected;
       a.details["cost"] = b.solution.cost;
-      a.details["reward"] = p.tasks[b.task].value;
+      if (ctx.reward[b.task] != kInf) a.details["reward"] = ctx.reward[b.task];
       a.details["success_ratio"] = SuccessRatio(b.solution.quality, ctx.specs[b.task].gamma);
       a.details["executor"] = b.executor;
       a.details["awarded_at"] = at;
@@ -770,7 +980,7 @@ Result IqAsymtre::Allocate(const Problem& problem, const Tree& params) const {
         reason[t] = role_reason[t].empty() ? "no executable coalition" : role_reason[t];
       } else {
         reason[t] = "no beneficial bid: lowest expected cost " + Fmt(lowest[t]) + " > reward " +
-                    Fmt(p.tasks[t].value);
+                    ctx.RewardText(t);
       }
       result.trace.push_back({"Algorithm 1: to announced list", t, {}, "announced", reason[t], 0});
     }
@@ -849,14 +1059,14 @@ Result IqAsymtre::Allocate(const Problem& problem, const Tree& params) const {
             }
             const double info_cost = cfg.find_entity_cost + cfg.find_entity_cost_per_m * distance;
             const double total = info_cost + best;
-            const bool beneficial = total <= p.tasks[t].value;
+            const bool beneficial = total <= ctx.reward[t];
             result.trace.push_back(
                 {"Algorithm 2: IMS Auction information task request", t, Sorted({observer, target}),
                  beneficial ? "submitted" : "dropped",
                  "find-entity by " + p.robots[observer].id + " for " + p.robots[target].id +
                      " (provider " + p.robots[provider].id + "): task cost " + Fmt(info_cost) +
                      " + enabled expected cost " + Fmt(best) +
-                     (beneficial ? " <= reward " : " > reward ") + Fmt(p.tasks[t].value),
+                     (beneficial ? " <= reward " : " > reward ") + ctx.RewardText(t),
                  total});
             if (!beneficial) continue;
             ++result.stats.messages;

@@ -8,7 +8,9 @@
 #include <string>
 
 #include "allocation/method.h"
+#include "allocation/requirements.h"
 #include "behaviors/live/problem_loader.h"
+#include "behaviors/live/run.h"
 
 namespace coalesce::allocation {
 namespace {
@@ -76,6 +78,28 @@ TEST(IqAsymtreFiles, Fig8PlansFindEntity) {
   EXPECT_EQ(p.robots[r.plan[0].robots[0]].id, "F3");
   EXPECT_EQ(p.robots[r.plan[0].target].id, "L3");
   EXPECT_EQ(p.tasks[r.plan[0].enables].id, "nav_F3");
+}
+
+// Other papers' physics files under iq-asymtre, as `coalesce run --method
+// iq-asymtre` reads them (roles attached, the other method's params not
+// passed): Chen et al.'s tasks state device needs beyond their roles' (two
+// cameras for the area search, whose pushers carry one), and both files'
+// values (1) are no rewards in the schemas' cost units. Every task gets a
+// coalition that meets it.
+TEST(IqAsymtreFiles, OtherPapersRunFilesGetEveryTaskACoalitionThatMeetsIt) {
+  for (const char* name : {"chen2011_section5_run.yaml", "ren2021_table1_run.yaml"}) {
+    SCOPED_TRACE(name);
+    const live::LoadedScenario s =
+        live::LoadRunScenario(std::string(COALESCE_SOURCE_DIR) + "/scenarios/papers/" + name);
+    const Problem& p = s.problem->problem;
+    const Result r = RunMethod("iq-asymtre", p, Tree());
+    for (const auto& u : r.unassigned) ADD_FAILURE() << p.tasks[u.task].id << ": " << u.reason;
+    ASSERT_EQ(r.assignments.size(), p.tasks.size());
+    for (const Assignment& a : r.assignments) {
+      std::string why;
+      EXPECT_TRUE(MeetsTask(p, a.task, a.robots, &why)) << p.tasks[a.task].id << ": " << why;
+    }
+  }
 }
 
 }  // namespace

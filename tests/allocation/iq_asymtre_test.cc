@@ -273,6 +273,32 @@ TEST(IqCost, ExpectedCostAgainstReward) {
   EXPECT_NEAR(r.assignments[0].details.at("expected_cost"), 7 / 0.5625, 1e-9);
 }
 
+TEST(IqCost, AValueBelowEveryCoalitionsCostIsReadAsAnotherMethods) {
+  // F's navigate task: the least expected cost of any coalition is MS 1 +
+  // gps (ES 1 + PS 1) = 3 (F has no gps, so its own is 7 / sqrt(0.75)). A
+  // value of 3 is a reward in the schemas' units and 8.08 exceeds it; a
+  // value below 3 (Chen et al.'s and Ren et al.'s files state 1, a task
+  // without one has 0) can be no such reward, and the task is served.
+  Problem p;
+  p.robots = {Follower("F", 0, 0, 0), Leader("L", 2, 0, 0)};
+  const Tree params = Params({{"reliability", Tree::Number(1)}, {"ims", Tree::Bool(false)}});
+  p.tasks = {Nav("nav", "F", 3)};
+  Result r = IqAsymtre().Allocate(p, params);
+  ASSERT_EQ(r.unassigned.size(), 1u);
+  EXPECT_NE(r.unassigned[0].reason.find("no beneficial bid"), std::string::npos) << r.unassigned[0].reason;
+  for (const double value : {2.9, 1.0, 0.0}) {
+    p.tasks = {Nav("nav", "F", value)};
+    r = IqAsymtre().Allocate(p, params);
+    ASSERT_EQ(r.assignments.size(), 1u) << value;
+    EXPECT_EQ(Ids(p, r.assignments[0].robots), (std::vector<std::string>{"F", "L"}));
+    EXPECT_NEAR(r.assignments[0].details.at("expected_cost"), 7 / std::sqrt(0.75), 1e-12);
+    EXPECT_FALSE(r.assignments[0].details.contains("reward"));
+    bool unbounded = false;
+    for (const TraceEntry& e : r.trace) unbounded |= e.why.find("reward unbounded") != std::string::npos;
+    EXPECT_TRUE(unbounded) << value;
+  }
+}
+
 TEST(IqCounts, FeasibleVersusExecutableOnAHandCheckedTeam) {
   // L1 and L2 lead; F1 sees L1 at 2 m; F2 sees F1 at 2 m (and not L1, 4 m:
   // the edge of range); L2 is far away.
