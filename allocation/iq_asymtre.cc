@@ -5,8 +5,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <map>
+#include <iterator>
 #include <limits>
+#include <map>
 #include <memory>
 #include <numbers>
 #include <sstream>
@@ -51,7 +52,10 @@ bool OneRobotMeetsNeeds(const Problem& problem, int t) {
   Problem one;
   one.space = problem.space;
   Task needs_only;
-  needs_only.needs = task.needs;
+  // The task's own robot (RequireMember) is the executor the paper's
+  // schemas already name (params.robot), not a need one robot must carry.
+  std::copy_if(task.needs.begin(), task.needs.end(), std::back_inserter(needs_only.needs),
+               [](const Need& n) { return n.kind.rfind(kMemberKindPrefix, 0) != 0; });
   needs_only.constraints = task.constraints;
   one.tasks = {needs_only};
   for (const Robot& r : problem.robots) {
@@ -465,8 +469,10 @@ std::vector<double> UnmetSums(const Problem& p, int t, const std::vector<int>& r
 
 // Whether `need` is one DeriveNeedsFromRoles gave the task (slot
 // "<role><i>.<what>"), which every executor of its role instance fills by
-// its view, rather than one the file states.
+// its view, or the task's own robot (RequireMember: params.robot, which this
+// method makes the executor), rather than one the file states.
 bool DerivedFromRoles(const Task& task, const Need& need) {
+  if (need.kind.rfind(kMemberKindPrefix, 0) == 0) return true;
   for (const Role& role : task.roles) {
     for (int i = 1; i <= role.count; ++i) {
       if (need.slot.rfind(role.name + std::to_string(i) + ".", 0) == 0) return true;
