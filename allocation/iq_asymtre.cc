@@ -55,7 +55,7 @@ bool OneRobotMeetsNeeds(const Problem& problem, int t) {
   // The task's own robot (RequireMember) is the executor the paper's
   // schemas already name (params.robot), not a need one robot must carry.
   std::copy_if(task.needs.begin(), task.needs.end(), std::back_inserter(needs_only.needs),
-               [](const Need& n) { return n.kind.rfind(kMemberKindPrefix, 0) != 0; });
+               [](const Need& n) { return !IsMemberNeed(n); });
   needs_only.constraints = task.constraints;
   one.tasks = {needs_only};
   for (const Robot& r : problem.robots) {
@@ -472,7 +472,7 @@ std::vector<double> UnmetSums(const Problem& p, int t, const std::vector<int>& r
 // its view, or the task's own robot (RequireMember: params.robot, which this
 // method makes the executor), rather than one the file states.
 bool DerivedFromRoles(const Task& task, const Need& need) {
-  if (need.kind.rfind(kMemberKindPrefix, 0) == 0) return true;
+  if (IsMemberNeed(need)) return true;
   for (const Role& role : task.roles) {
     for (int i = 1; i <= role.count; ++i) {
       if (need.slot.rfind(role.name + std::to_string(i) + ".", 0) == 0) return true;

@@ -206,6 +206,13 @@ void RequireMember(Problem& problem, int task, int robot) {
   DeclareNeededKinds(problem, {need});
 }
 
+int RequiredMember(const Problem& problem, const Task& task) {
+  for (const Need& n : task.needs) {
+    if (IsMemberNeed(n)) return problem.RobotIndex(n.kind.substr(std::string(kMemberKindPrefix).size()));
+  }
+  return -1;
+}
+
 RoleBinding BindRoles(const Problem& problem, int task, const std::vector<int>& robots) {
   const Task& t = problem.tasks[task];
   RoleBinding b;

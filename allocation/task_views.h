@@ -50,6 +50,12 @@ void DeclareNeededKinds(Problem& problem, const std::vector<Need>& needs);
 inline constexpr const char* kMemberKindPrefix = "member:";
 void RequireMember(Problem& problem, int task, int robot);
 
+// Whether `need` is such a member need.
+inline bool IsMemberNeed(const Need& need) { return need.kind.rfind(kMemberKindPrefix, 0) == 0; }
+
+// The robot RequireMember made a member of `task`, or -1.
+int RequiredMember(const Problem& problem, const Task& task);
+
 // The needs and constraints DeriveNeedsFromRoles gives `task`, appended to
 // `needs` and `constraints` (kinds as the roles name them, declared or not).
 void RoleNeeds(const Task& task, std::vector<Need>* needs, std::vector<Constraint>* constraints);

@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "allocation/method.h"
+#include "allocation/task_views.h"
 #include "behaviors/grid_planner.h"
 #include "behaviors/task_registry.h"
 
@@ -34,15 +35,15 @@ void ObserveTaskTarget(double time, int body, const std::vector<sim::BodyState>&
   if (sim::Norm(bodies[body].velocity) > 0.05) *moved_at = time;
 }
 
-// A task that is one robot's own (params.robot: Zhang and Parker's "F1
-// navigates", live/task_roles_check.cc) is where that robot is now, for the
+// A task that is one robot's own (its member need, RequireMember, from
+// params.robot in live/task_roles_check.cc: Zhang and Parker's "F1
+// navigates") is where that robot is now, for the
 // methods that weigh distance and for reach: its helpers go to it first (a
 // leader must come within its follower's fiducial range). Its goal as the
 // place sent the leader nearest the goal, which the follower 5.6 m behind
 // could not see (scenarios/fault_line_leader.yaml under vig-adams).
 void PlaceAtOwnRobot(allocation::Problem& snapshot, allocation::Task& task) {
-  const allocation::Tree* robot = task.params.is_map() ? task.params.Find("robot") : nullptr;
-  const int r = robot != nullptr && robot->is_scalar() ? snapshot.RobotIndex(robot->AsString()) : -1;
+  const int r = allocation::RequiredMember(snapshot, task);
   if (r >= 0 && snapshot.robots[r].pose) task.place = snapshot.robots[r].pose;
 }
 

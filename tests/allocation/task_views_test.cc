@@ -167,6 +167,7 @@ TEST(RequireMemberTest, EveryMethodTakesTheRobotATaskIsAbout) {
   RequireMember(p, 0, 2);
   ASSERT_EQ(p.tasks[0].needs.back().kind, "member:F");
   EXPECT_EQ(p.robots[2].devices.back().kind, "member:F");
+  EXPECT_EQ(RequiredMember(p, p.tasks[0]), 2);
   EXPECT_FALSE(MeetsTask(p, 0, {0}));
   EXPECT_TRUE(MeetsTask(p, 0, {0, 2}));
   for (const char* method : {"leader-follower", "exhaustive-15", "vig-adams", "hierarchical", "optimal",
