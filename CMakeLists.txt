@@ -47,6 +47,24 @@ if(COALESCE_FUZZ)
   add_link_options(-fsanitize=address)
 endif()
 
+# Debug information stays in .dwo files beside the objects instead of being
+# copied into each of the ~35 test executables, which link every library
+# (116 MB each, 3.4 GB a RelWithDebInfo tree; CI's three trees ran its
+# machine out of disk), and what the executables keep is compressed: 12 MB
+# each, 0.9 GB a tree. gdb and llvm-symbolizer read .dwo files; binutils'
+# addr2line does not, nor do the sanitizers' reports, so a sanitized build
+# keeps line tables only (-g1, all its reports need), compressed.
+option(COALESCE_SPLIT_DWARF "Debug information in .dwo files, compressed in executables" ON)
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  set(coalesce_debug_config "$<CONFIG:Debug,RelWithDebInfo>")
+  if(COALESCE_SANITIZE OR COALESCE_FUZZ)
+    add_compile_options($<${coalesce_debug_config}:-g1>)
+  elseif(COALESCE_SPLIT_DWARF)
+    add_compile_options($<${coalesce_debug_config}:-gsplit-dwarf>)
+  endif()
+  add_link_options($<${coalesce_debug_config}:LINKER:--compress-debug-sections=zlib>)
+endif()
+
 find_package(box2d REQUIRED)
 find_package(mujoco REQUIRED)
 find_package(Eigen3 REQUIRED NO_MODULE)
