@@ -54,6 +54,9 @@ constexpr double kRoundClear = 0.12;   // m round the puck and a dead robot the 
 constexpr double kRoundKeepOut = 50.0; // m a kept-out cell costs: a path crosses one only to leave it
 constexpr double kRoundLookahead = 0.6; // m along that loop's path: steered smoothly, no turns in place
 constexpr double kRoundDone = 0.2;     // m from the point behind the puck: the approach takes over
+constexpr double kOnFace = 0.3;       // m: a pushed puck lies this near the front face (body frame)
+constexpr double kLookRange = 1.5;   // m: a puck lost this near is looked for by turning on the spot
+constexpr double kLookWheel = 0.15;   // m/s of each wheel, opposite ways, while doing so
 constexpr double kFreshFix = 0.5;     // s without sight of its puck: the next fix starts the mean afresh
 
 // The loader's and the run's facts, not parameters: 0 when absent.
@@ -166,6 +169,7 @@ bool ForageBehavior::DeliveredAhead(const Agent& a, const sim::Pose2& pose, doub
 
 bool ForageBehavior::FindPuck(double time, Agent& a, const sim::RobotReadings& r,
                               const sim::Pose2& pose, bool tracking) {
+  const double reach = FrontReach(a.member.type);
   double best = 1e9;
   sim::Vec2 best_p, best_local;
   for (const sim::DeviceReading* d : r.AllOf(sim::DeviceKind::kCamera)) {
@@ -174,12 +178,17 @@ bool ForageBehavior::FindPuck(double time, Agent& a, const sim::RobotReadings& r
       if (b.color_name.empty() || (!task_.color.empty() && b.color_name != task_.color)) continue;
       const sim::Vec2 p = SensedPoint(pose, *d, b.distance, b.bearing);
       if (tracking) {
-        // Only the puck being tracked: the blob nearest the estimate.
+        // Only the puck being tracked: the blob nearest the estimate. One
+        // being pushed rides on the front face: a blob off it is another
+        // puck (a delivered one beside the goal drew the estimate to itself,
+        // and the pusher stopped, believing its own puck in place).
         const double gap = sim::Norm(p - a.puck);
+        const sim::Vec2 local = SensedPoint(sim::Pose2{}, *d, b.distance, b.bearing);
+        if (a.phase == Phase::kPush && (local.x > reach + kOnFace || std::abs(local.y) > kOnFace)) continue;
         if (gap < 0.35 && gap < best) {
           best = gap;
           best_p = p;
-          best_local = SensedPoint(sim::Pose2{}, *d, b.distance, b.bearing);
+          best_local = local;
         }
         continue;
       }
@@ -273,6 +282,8 @@ WheelCommand ForageBehavior::StepAgent(double time, Agent& a, const sim::RobotRe
     // theirs first, so two wedged members do not meet again).
     a.ignore_at = a.puck;
     a.ignore_until = time + kIgnoreBase + kIgnorePerIndex * a.index;
+    // A teammate may take it meanwhile, and the search returns to it after.
+    channel.Post({a.member.robot, time, "puck", {a.puck.x, a.puck.y}});
     // Sliding off a dead robot's face failed this way: try the other next.
     if (a.phase == Phase::kClear) a.clear_flip = !a.clear_flip;
     a.turn_sign = a.turn_sign > 0 ? -1 : 1;
@@ -297,8 +308,22 @@ WheelCommand ForageBehavior::StepAgent(double time, Agent& a, const sim::RobotRe
     }
     // A puck against a dead robot's face does not move off by itself, and
     // that robot hides it from most sides while the pusher gets to the face.
+    // Nor does one it is turning to face (Phase::kAlign, which has its own
+    // time limit): the approach may end with the puck behind its camera.
     const bool pinned_still = a.phase == Phase::kClear && a.clear_stage != 2;
-    if (!pinned_still && time - a.puck_seen > (a.phase == Phase::kPush ? kLost : kLostApproach)) {
+    if (!pinned_still && a.phase != Phase::kAlign &&
+        time - a.puck_seen > (a.phase == Phase::kPush ? kLost : kLostApproach)) {
+      // The puck is likely still about where it was last seen, in cells the
+      // search counts as seen: a report sends the search (its own and its
+      // teammates') back to look there first.
+      channel.Post({a.member.robot, time, "puck", {a.puck.x, a.puck.y}});
+      // Lost from close by (it slid off the bumper's side, out of the
+      // camera's view): turn round on the spot, toward where it was last
+      // seen first; the search's FindPuck takes it up when in view.
+      if (sim::Norm(a.puck - p) < kLookRange) {
+        a.look_sign = a.puck_local.y >= 0 ? 1.0 : -1.0;
+        a.look_until = time + 2 * M_PI * wheel_base / (2 * kLookWheel);
+      }
       set_phase(Phase::kSearch);
       return {};
     }
@@ -354,7 +379,11 @@ WheelCommand ForageBehavior::StepAgent(double time, Agent& a, const sim::RobotRe
         if (sim::Norm(side - p) < 0.15 || sim::Dot(p - a.puck, u) < -0.3) a.detour = false;
         return DriveAround(a, r, pose, side);
       }
-      if (sim::Norm(behind - p) < 0.1) {
+      // Within 0.2 m DriveTo closes in along its heading only, so a point
+      // that lies beside it is never reached: there it is behind enough.
+      const sim::Vec2 gap = behind - p;
+      const double ahead = sim::Dot(gap, sim::Vec2{std::cos(pose.theta), std::sin(pose.theta)});
+      if (sim::Norm(gap) < 0.1 || (sim::Norm(gap) < 0.2 && std::abs(ahead) < 0.05)) {
         set_phase(Phase::kAlign);
         return {};
       }
@@ -381,7 +410,7 @@ WheelCommand ForageBehavior::StepAgent(double time, Agent& a, const sim::RobotRe
       // Contact is judged in the body frame from the camera alone: the gps
       // fix's noise (5 cm) is as large as the margin.
       const sim::Vec2 local = a.puck_local;
-      if (local.x > reach + 0.3 || std::abs(local.y) > 0.25) {
+      if (local.x > reach + kOnFace || std::abs(local.y) > kOnFace - 0.05) {
         // The puck slipped off the front: get behind it again.
         set_phase(Phase::kApproach);
         return {};
@@ -686,6 +715,8 @@ int ForageBehavior::PlanSearch(double time, Agent& a, const sim::Pose2& pose) co
   a.goal_is_hint = false;
   for (const Claim& rep : a.reported) {
     if ((rep.robot >= 0 && time - rep.time > kReportLife) || taken(rep.at)) continue;
+    // Not the puck it is wedged on and leaving alone for now (its own report).
+    if (time < a.ignore_until && sim::Norm(rep.at - a.ignore_at) < kClaimRadius) continue;
     // A dead member's puck is looked for from in front of it: from beside
     // or behind, its body hides what lies at its bumper.
     const int c = map.NearestFree(map.CellOf(rep.robot >= 0 ? rep.at : rep.at + kHintView * HintAhead(rep)));
@@ -758,6 +789,10 @@ WheelCommand ForageBehavior::Search(double time, Agent& a, const sim::RobotReadi
   if (time - a.last_view_post >= kViewPost) {
     channel.Post({a.member.robot, time, "view", {cam.x, cam.y, cam.theta, a.cam_half_fov, a.cam_reach}});
     a.last_view_post = time;
+  }
+  if (time < a.look_until) {
+    a.progress_since = time;  // turning on the spot on purpose, not stuck
+    return {-a.look_sign * kLookWheel, a.look_sign * kLookWheel};
   }
   if (time < a.wander_until) {
     // Wedged bodies do not turn free: reverse out first.

@@ -25,11 +25,19 @@
 // Getting to a puck: a member drives to the point behind it (or round its
 // side) with local avoidance of robots and of the other pucks its camera
 // sees (a straight drive shoved a teammate's puck across the room), straight
-// in over the last 0.6 m. A member after a puck that neither moves 0.2 m nor
+// in over the last 0.6 m; within 0.1 m of that point, or within 0.2 m with
+// the point square to its heading (the last 0.2 m are driven along the
+// heading only), it turns to the puck and pushes. While pushing it tracks
+// only a blob on its front face (0.3 m): another puck near the goal is not
+// taken for its own. A puck out of sight for 8 s (1.5 s while pushed; not
+// while turning to face it) is given up and reported ("puck") where it was
+// last seen, so the search returns there first; one lost within 1.5 m (slid
+// off the bumper's side) is looked for by turning once on the spot, toward
+// the side it was last seen on. A member after a puck that neither moves 0.2 m nor
 // turns 0.5 rad for 3 s (pushing: whose puck gets no 0.2 m nearer its place)
 // is wedged, head on with a teammate or one in its lane: it backs off and
 // leaves that puck for 3 s plus 2 s per place in the coalition, so two
-// wedged members do not meet on it again.
+// wedged members do not meet on it again, and reports it for the others.
 //
 // After a repair (TaskSpec::blocked and blocked_heading: where failed former
 // members stand and face): the point in front of each is searched first,
@@ -158,6 +166,8 @@ class ForageBehavior final : public TaskBehavior {
     double progress_since = 0;
     double steer = 0;           // last local-planner direction [rad, body]
     double wander_until = -1;   // s: random walk out of a spot it is stuck in
+    double look_until = -1;     // s: turning on the spot for a puck lost close by...
+    double look_sign = 1;       // ...this way (+: left)
     // Wedged while after a puck: where and when it last moved or turned,
     // and the puck it then leaves alone for a while.
     sim::Pose2 moved_at;

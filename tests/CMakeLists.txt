@@ -56,6 +56,18 @@ foreach(method ${COALESCE_METHODS})
                    --no-video --out ${CMAKE_BINARY_DIR}/scenario_methods-out/warehouse_30-${method}
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 endforeach()
+# Seeds of the 30-robot team (vig-adams, its own method) on which the red
+# foragers s2 and s3 delivered 1 of 2 pucks (session 11's sweep over seeds
+# 185-192, tools/bench/results/seeds_s11_185.txt): on 185 s3 stood beside the
+# point behind red1 until it counted itself wedged, and s2 gave red1 up while
+# turning to face it; on 189 red2 slid off s2's bumper out of its camera's
+# view and the search never came back to it (behaviors/forage.h).
+foreach(seed 185 189)
+  add_test(NAME scenario_seeds.warehouse_30.${seed}
+           COMMAND coalesce run ${PROJECT_SOURCE_DIR}/scenarios/warehouse_30.yaml --seed ${seed} --quiet
+                   --no-video --out ${CMAKE_BINARY_DIR}/scenario_seeds-out/warehouse_30-${seed}
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+endforeach()
 # Papers' pushes under a method the papers' files do not name: IQ-ASyMTRe
 # reads Table II's two laser slots as two pushers and the ftc40 push's summed
 # bumper.force 55 as three at least (behaviors/live/task_roles_check.cc), and

@@ -191,6 +191,32 @@ TEST(CleanupTest, WithoutTheArenaExtentItFailsAtStart) {
   EXPECT_NE(cleanup.Status().reason.find("arena_width"), std::string::npos);
 }
 
+// The point behind the puck (the far side from the goal, 0.475 m back for
+// this body) lies 0.15 m beside the forager, square to its heading. Closing
+// in, DriveTo moves along the heading only, so that point is never reached
+// within 0.1 m: the forager used to stand there until it counted itself
+// wedged, backed off and left the puck alone for seconds. Beside the point
+// is behind enough: it turns to the puck and pushes at once.
+TEST(ForageTest, PushesAtOnceWhenThePointBehindThePuckLiesBesideIt) {
+  sim::WorldDef def;
+  def.arena.width = 6;
+  def.arena.height = 6;
+  def.robot_types["forager"] = ForagerType();
+  const sim::Vec2 puck{1.45, 2.0};
+  const sim::Vec2 u{0.947, -0.32};  // puck to goal: behind = puck - 0.475 u = (1.0, 2.15)
+  def.objects.push_back(harness::Puck("red1", puck, "red"));
+  def.robots.push_back(harness::Robot("f1", "forager", {1.0, 2.0, 0.0}));
+  TaskSpec task = ForageTask();
+  task.goal = puck + 3.0 * u;
+  task.count = 1;
+  TaskRun run(def, 5);
+  ForageBehavior forage(false);
+  run.Run(forage, task, {run.MemberFor("f1", "")}, 3.0);
+  const sim::Pose2 moved = run.Object(0).pose;
+  // Pushed 0.15 m or more toward the goal within 3 s (it used to stand still).
+  EXPECT_GT(sim::Dot(sim::Vec2{moved.x, moved.y} - puck, u), 0.15) << moved.x << ", " << moved.y;
+}
+
 // A forager that died carrying (d1, standing still, not a member) left its
 // puck against its bumper, on the way to the goal straight ahead of it; the
 // point behind the puck is inside d1. Told where d1 stands (TaskSpec::blocked
