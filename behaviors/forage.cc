@@ -54,7 +54,6 @@ constexpr double kRoundClear = 0.12;   // m round the puck and a dead robot the 
 constexpr double kRoundKeepOut = 50.0; // m a kept-out cell costs: a path crosses one only to leave it
 constexpr double kRoundLookahead = 0.6; // m along that loop's path: steered smoothly, no turns in place
 constexpr double kRoundDone = 0.2;     // m from the point behind the puck: the approach takes over
-constexpr double kSamePuck = 2 * kPuckRadius;  // m: deliveries this near are of one puck
 constexpr double kOnFace = 0.3;       // m: a pushed puck lies this near the front face (body frame)
 constexpr double kLookRange = 1.5;   // m: a puck lost this near is looked for by turning on the spot
 constexpr double kLookWheel = 0.15;   // m/s of each wheel, opposite ways, while doing so
@@ -237,12 +236,6 @@ void ForageBehavior::ReadMessages(Agent& a, const Channel& channel) {
   };
   for (const Message& m : NewMessages(channel, a.member.robot, &a.cursor)) {
     if (m.topic == "delivered") {
-      // Two pucks' centres are never nearer than two radii: a delivery
-      // there is one already counted (a member lost its own puck beside it
-      // and took that one up).
-      const bool again = m.values.size() >= 2 && std::any_of(a.delivered_at.begin(), a.delivered_at.end(),
-          [&](const sim::Vec2& q) { return sim::Norm(q - sim::Vec2{m.values[0], m.values[1]}) < kSamePuck; });
-      if (again) continue;
       ++a.deliveries;
       if (m.values.size() >= 2) a.delivered_at.push_back({m.values[0], m.values[1]});
     } else if (m.topic == "claim" && m.values.size() >= 2) {

@@ -5,12 +5,10 @@
 
 #include <gtest/gtest.h>
 
-#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <memory>
-#include <vector>
 
 #include "behaviors/grid_planner.h"
 #include "tests/behaviors/task_harness.h"
@@ -67,17 +65,7 @@ TEST(ForageTest, DeliversTwoRedPucksIntoTheGoalArea) {
   EXPECT_EQ(s.state, BehaviorState::kDone) << s.phase << ": " << s.reason;
   EXPECT_LT(end, 60.0);
   EXPECT_GE(RedPucksIn(run, *task.goal, task.goal_radius), 2);
-  // Every delivery posted counts once: two at one spot (nearer than two puck
-  // radii) are of one puck, posted again by a member that took it up.
-  std::vector<sim::Vec2> spots;
-  for (const Message& m : run.Messages().All()) {
-    if (m.topic != "delivered") continue;
-    const sim::Vec2 q{m.values[0], m.values[1]};
-    if (std::none_of(spots.begin(), spots.end(), [&](sim::Vec2 s) { return sim::Norm(s - q) < 0.1; })) {
-      spots.push_back(q);
-    }
-  }
-  EXPECT_EQ(static_cast<int>(spots.size()), forage.Delivered());
+  EXPECT_EQ(run.Messages().Count("delivered"), forage.Delivered());
   // The green puck is not the task's colour: nobody went for it or took it
   // to the goal.
   const sim::Pose2 green = run.Object(3).pose;
