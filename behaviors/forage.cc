@@ -55,7 +55,7 @@ constexpr double kRoundKeepOut = 50.0; // m a kept-out cell costs: a path crosse
 constexpr double kRoundLookahead = 0.6; // m along that loop's path: steered smoothly, no turns in place
 constexpr double kRoundDone = 0.2;     // m from the point behind the puck: the approach takes over
 constexpr double kOnFace = 0.3;       // m: a pushed puck lies this near the front face (body frame)
-constexpr double kLookRange = 1.5;   // m: a puck lost this near is looked for by turning on the spot
+constexpr double kLookRange = 1.5;    // m: a puck lost this near is looked for by turning on the spot
 constexpr double kLookWheel = 0.15;   // m/s of each wheel, opposite ways, while doing so
 constexpr double kFreshFix = 0.5;     // s without sight of its puck: the next fix starts the mean afresh
 
@@ -184,7 +184,8 @@ bool ForageBehavior::FindPuck(double time, Agent& a, const sim::RobotReadings& r
         // and the pusher stopped, believing its own puck in place).
         const double gap = sim::Norm(p - a.puck);
         const sim::Vec2 local = SensedPoint(sim::Pose2{}, *d, b.distance, b.bearing);
-        if (a.phase == Phase::kPush && (local.x > reach + kOnFace || std::abs(local.y) > kOnFace)) continue;
+        if (a.phase == Phase::kPush && (local.x > reach + kOnFace || std::abs(local.y) > kOnFace))
+          continue;
         if (gap < 0.35 && gap < best) {
           best = gap;
           best_p = p;
