@@ -33,11 +33,11 @@
 // while turning to face it) is given up and reported ("puck") where it was
 // last seen, so the search returns there first; one lost within 1.5 m (slid
 // off the bumper's side) is looked for by turning once on the spot, toward
-// the side it was last seen on. A member after a puck that neither moves 0.2 m nor
-// turns 0.5 rad for 3 s (pushing: whose puck gets no 0.2 m nearer its place)
-// is wedged, head on with a teammate or one in its lane: it backs off and
-// leaves that puck for 3 s plus 2 s per place in the coalition, so two
-// wedged members do not meet on it again, and reports it for the others.
+// the side it was last seen on. A member after a puck that neither moves
+// 0.2 m nor turns 0.5 rad for 3 s (pushing: whose puck gets no 0.2 m nearer
+// its place) is wedged, head on with a teammate or one in its lane: it backs
+// off and leaves that puck for 3 s plus 2 s per place in the coalition, so
+// two wedged members do not meet on it again, and reports it for the others.
 //
 // After a repair (TaskSpec::blocked and blocked_heading: where failed former
 // members stand and face): the point in front of each is searched first,
