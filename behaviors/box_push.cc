@@ -261,8 +261,16 @@ void BoxPushBehavior::PlanAroundBlocked(const std::vector<sim::Vec2>& blocked) {
   // Narrower than one pusher: nothing fits beside it; push as planned.
 }
 
+double BoxPushBehavior::MeanFaceHeading(const Agent& a) {
+  if (a.face_fixes == 0 || a.box_frozen) return a.face_heading;
+  return std::atan2(a.face_mean.y, a.face_mean.x);
+}
+
 sim::Vec2 BoxPushBehavior::StagingPointFor(const Agent& a, int slot) const {
-  const sim::Vec2 n{std::cos(a.face_heading), std::sin(a.face_heading)};
+  // The mean face heading: a slot 2 m from the centre moves 4 cm with each
+  // 0.02 rad of one fit's noise.
+  const double heading = MeanFaceHeading(a);
+  const sim::Vec2 n{std::cos(heading), std::sin(heading)};
   const sim::Vec2 side{-n.y, n.x};
   double back = half_length_ + standoff_ + FrontReach(a.member.type);
   double offset = 0.5 * (lane_lo_ + lane_hi_);
@@ -321,9 +329,20 @@ bool BoxPushBehavior::SenseBox(Agent& a, const sim::RobotReadings& r, const sim:
     a.box = a.box + (1.0 / std::min(a.box_fixes, 10)) * (p - a.box);
     seen = true;
   };
+  // Each reading once: the devices report at 10 Hz, the behavior steps at the
+  // physics rate, and a reading taken six times over made the mean of "ten
+  // fixes" a mean of two.
+  const SensedStamps before = a.sensed;
   bool heading_from_laser = false;
+  bool heading_fixed = false;  // a face heading measured this step
   for (const sim::DeviceReading* d : r.AllOf(sim::DeviceKind::kLaser)) {
     if (!d->valid || a.box_fixes == 0) continue;
+    if (d->stamp <= before.laser) {
+      heading_from_laser = heading_from_laser || a.laser_fit;  // its fit still holds
+      continue;
+    }
+    a.sensed.laser = std::max(a.sensed.laser, d->stamp);
+    a.laser_fit = false;
     // Fit a line to the beam hits on the box (near the estimate): the face's
     // direction is the principal axis of those points.
     std::vector<sim::Vec2> pts;
@@ -350,20 +369,25 @@ bool BoxPushBehavior::SenseBox(Agent& a, const sim::RobotReadings& r, const sim:
     const double face_angle = 0.5 * std::atan2(2 * sxy, sxx - syy);
     a.face_heading = NearestFaceNormal(face_angle, reference);
     heading_from_laser = true;
+    heading_fixed = true;
+    a.laser_fit = true;
   }
   for (const sim::DeviceReading* d : r.AllOf(sim::DeviceKind::kFiducial)) {
-    if (!d->valid) continue;
+    if (!d->valid || d->stamp <= before.fiducial) continue;
+    a.sensed.fiducial = std::max(a.sensed.fiducial, d->stamp);
     for (const sim::FiducialDetection& det : d->fiducial.detections) {
       if (!MatchesBox(det.fiducial_id, "")) continue;
       add_fix(SensedPoint(pose, *d, det.range, det.bearing));
       if (!heading_from_laser) {
         const double mount = d->def != nullptr ? d->def->mount.theta : 0.0;
         a.face_heading = NearestFaceNormal(pose.theta + mount + det.heading, reference);
+        heading_fixed = true;
       }
     }
   }
   for (const sim::DeviceReading* d : r.AllOf(sim::DeviceKind::kCamera)) {
-    if (!d->valid) continue;
+    if (!d->valid || d->stamp <= before.camera) continue;
+    a.sensed.camera = std::max(a.sensed.camera, d->stamp);
     for (const sim::CameraBlob& b : d->camera.blobs) {
       if (MatchesBox(b.fiducial_id, b.color_name)) add_fix(SensedPoint(pose, *d, b.distance, b.bearing));
     }
@@ -371,6 +395,15 @@ bool BoxPushBehavior::SenseBox(Agent& a, const sim::RobotReadings& r, const sim:
   // A face more than 30 degrees off the requested direction is not the rear
   // face; keep the requested direction.
   if (std::abs(sim::WrapAngle(a.face_heading - reference)) > M_PI / 6) a.face_heading = reference;
+  if (heading_fixed) {
+    // Running mean of the last ten face headings (MeanFaceHeading): one fit
+    // was off by up to 0.05 rad (the beams' noise, and the one gps heading,
+    // 0.02 rad of noise, that placed its points), and the pusher aligned on
+    // it, pushing the box that far off its face normal.
+    ++a.face_fixes;
+    const sim::Vec2 u{std::cos(a.face_heading), std::sin(a.face_heading)};
+    a.face_mean = a.face_mean + (1.0 / std::min(a.face_fixes, 10)) * (u - a.face_mean);
+  }
   if (seen) a.box_seen = true;
   return seen;
 }
@@ -477,13 +510,23 @@ WheelCommand BoxPushBehavior::StepPusher(double time, Agent& a, const sim::Robot
     }
     case Phase::kAlign: {
       if (!a.box_frozen) SenseBox(a, r, pose);
-      if (sim::Norm(StagingPoint(a) - sim::Vec2{pose.x, pose.y}) > 2.5 * kArrive) {
+      // Both the fix and the filtered position must be off: a single gps
+      // fix is off by 5 cm (1 sigma per axis) and the staging point moves
+      // with every fix of the box, so raw fixes alone sent a pusher that
+      // stood still back to approach (the outer pushers of the 40-robot
+      // push, for 43 s); the filter alone lags a pusher that has just
+      // arrived.
+      const sim::Vec2 staging = StagingPoint(a);
+      if (std::min(sim::Norm(staging - sim::Vec2{pose.x, pose.y}),
+                   sim::Norm(staging - a.filter.value())) > 2 * kArrive) {
         // The estimate moved the staging point: go there again.
         set_phase(Phase::kApproach);
         return {};
       }
-      const double error = sim::WrapAngle(a.face_heading - pose.theta);
+      const double face = MeanFaceHeading(a);
+      const double error = sim::WrapAngle(face - pose.theta);
       if (std::abs(error) < kAlignTolerance && time - a.phase_since > 0.5 && a.box_seen) {
+        a.face_heading = face;
         a.box_frozen = true;
         set_phase(Phase::kWait);
         channel.Post({a.member.robot, time, "ready", {static_cast<double>(a.slot)}});
@@ -494,7 +537,7 @@ WheelCommand BoxPushBehavior::StepPusher(double time, Agent& a, const sim::Robot
         status_ = {BehaviorState::kFailed, "align",
                    a.member.id + " did not find the box near its expected position"};
       }
-      return TurnTo(pose, a.face_heading, 0.15);
+      return TurnTo(pose, face, 0.15);
     }
     case Phase::kWait: {
       if (a.slot == 0 && !a.push_posted) {

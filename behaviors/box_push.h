@@ -67,9 +67,11 @@
 // Phases of a pusher: approach (drive to its staging point behind its slot of
 // the face, by a side waypoint when it starts in front of the box), align
 // (turn perpendicular to the face: the laser's fit of the face when it has a
-// laser, else the fiducial's relative heading, else the push direction; a
-// camera gives no face orientation, but its fixes of the box centre place the
-// staging point, and a pusher is ready only once it has seen the box), wait (posts "ready"; the
+// laser, else the fiducial's relative heading, else the push direction,
+// averaged over the last ten; a camera gives no face orientation, but its
+// fixes of the box centre place the staging point, and a pusher is ready only
+// once it has seen the box; it goes back to approach when both its gps fix
+// and its filtered position are 12 cm off the staging point), wait (posts "ready"; the
 // first pusher posts "push" once every pusher and the watcher are ready: the synchronizing
 // message), push (common speed, heading held; progress counted from the
 // first front bump), done or stalled. Messages: "ready" {slot}, "push"
@@ -110,6 +112,10 @@ class BoxPushBehavior final : public TaskBehavior {
  private:
   enum class Role { kIdle, kPusher, kWatcher };
   enum class Phase { kApproach, kAlign, kWait, kPush, kDone, kStalled, kIdle };
+  // The newest reading of each kind SenseBox has used [s].
+  struct SensedStamps {
+    double laser = -1, fiducial = -1, camera = -1;
+  };
   struct Agent {
     Member member;
     Role role = Role::kIdle;
@@ -121,6 +127,10 @@ class BoxPushBehavior final : public TaskBehavior {
     bool box_seen = false;
     bool box_frozen = false;       // estimate fixed once aligned
     double face_heading = 0;       // rad, world: push heading perpendicular to the face
+    sim::Vec2 face_mean;           // running mean of its unit vectors (SenseBox)
+    int face_fixes = 0;
+    SensedStamps sensed;
+    bool laser_fit = false;        // its last laser reading fitted the face
     bool started = false;          // first approach step taken
     bool detour = false;           // still going to the side waypoint
     bool lane_back = false;        // still going to the point behind its slot (PlanLaneBacks)
@@ -167,6 +177,9 @@ class BoxPushBehavior final : public TaskBehavior {
   // camera and laser; returns whether it saw the box this step.
   bool SenseBox(Agent& a, const sim::RobotReadings& r, const sim::Pose2& pose);
   sim::Vec2 StagingPoint(const Agent& a) const { return StagingPointFor(a, a.slot); }
+  // The running mean of `a`'s face headings (face_mean) until its estimate
+  // is frozen, then the frozen one.
+  static double MeanFaceHeading(const Agent& a);
   // Where slot `slot` stands by `a`'s estimate of the box.
   sim::Vec2 StagingPointFor(const Agent& a, int slot) const;
   // Whether `a`'s straight way from `p` to its staging point runs through

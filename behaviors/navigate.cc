@@ -49,6 +49,9 @@ constexpr double kPlanProgress = 0.25;
 constexpr double kBlockedCost = 4.0;
 // Scan points within this range [m] count as blocking when replanning.
 constexpr double kBlockerRange = 1.2;
+// The line's direction comes from the anchor's fixes within this distance
+// [m] of its first one (LineOrigin).
+constexpr double kLineOriginRadius = 0.3;
 
 sim::Pose2 Blend(const sim::Pose2& prior, const sim::Pose2& fix, double alpha) {
   return {prior.x + alpha * (fix.x - prior.x), prior.y + alpha * (fix.y - prior.y),
@@ -164,6 +167,11 @@ void NavigateBehavior::Start(double time, const TaskSpec& task, const std::vecto
   speed_ = TaskNumber(task, NavigateParams(), "speed");
   replan_after_ = TaskNumber(task, NavigateParams(), "replan_after");
   members_.clear();
+  line_anchor_ = -1;
+  line_fixed_ = false;
+  line_stamp_ = -1;
+  line_first_ = line_sum_ = {};
+  line_samples_ = 0;
   member_of_fiducial_.clear();
   member_of_robot_.clear();
   status_ = {};
@@ -321,6 +329,7 @@ void NavigateBehavior::UpdateGps(MemberState& m, const sim::RobotReadings& r) {
   const sim::DeviceReading* gps = r.FirstOf(sim::DeviceKind::kGps);
   if (gps == nullptr || !gps->valid || gps->stamp <= m.gps_stamp) return;
   m.gps_stamp = gps->stamp;
+  m.gps_fix = {gps->pose.pose.x, gps->pose.pose.y};
   m.est = m.has_pose ? Blend(m.est, gps->pose.pose, kGpsBlend) : gps->pose.pose;
   m.has_pose = true;
   m.estimate_time = gps->stamp;
@@ -494,22 +503,49 @@ void NavigateBehavior::AssignGoals() {
     }
     return;
   }
-  if (members_[0].goal_set || !task_.goal.has_value()) return;
-  // The line's direction comes from the first member that knows where it is,
-  // preferring one with gps: slots run back from the goal toward it.
-  const MemberState* anchor = nullptr;
-  for (const MemberState& m : members_) {
-    if (m.has_pose && (anchor == nullptr || (m.gps && !anchor->gps))) anchor = &m;
+  if (line_fixed_ || !task_.goal.has_value()) return;
+  if (line_anchor_ < 0) {
+    // The first member that knows where it is, preferring one with gps.
+    for (size_t i = 0; i < n; ++i) {
+      const MemberState& m = members_[i];
+      if (m.has_pose && (line_anchor_ < 0 || (m.gps && !members_[line_anchor_].gps))) {
+        line_anchor_ = static_cast<int>(i);
+      }
+    }
+    if (line_anchor_ < 0) return;
   }
-  if (anchor == nullptr) return;
+  sim::Vec2 origin;
+  if (!LineOrigin(&origin)) return;
   const sim::Vec2 goal = *task_.goal;
-  sim::Vec2 back{anchor->est.x - goal.x, anchor->est.y - goal.y};
+  sim::Vec2 back = origin - goal;
   const double len = sim::Norm(back);
   back = len > 1e-6 ? (1.0 / len) * back : sim::Vec2{-1, 0};
   for (size_t i = 0; i < n; ++i) {
     members_[i].goal = goal + (spacing_ * static_cast<double>(i)) * back;
     members_[i].goal_set = true;
   }
+}
+
+bool NavigateBehavior::LineOrigin(sim::Vec2* origin) {
+  // Slots run back from the goal toward where the anchor started. One fix
+  // of it (gps: 5 cm per axis) 4 m from the goal turned the line of the
+  // Fig. 4 scenarios by 0.7 degrees, 0.2 m at the ninth slot 18 m back; the
+  // mean of its fixes while it is still near its first one is steadier.
+  const MemberState& a = members_[line_anchor_];
+  const bool by_gps = a.leader_now && a.gps_stamp >= 0;
+  const double stamp = by_gps ? a.gps_stamp : a.estimate_time;
+  if (stamp <= line_stamp_) return false;
+  line_stamp_ = stamp;
+  const sim::Vec2 p = by_gps ? a.gps_fix : sim::Vec2{a.est.x, a.est.y};
+  if (line_samples_ == 0) line_first_ = p;
+  if (sim::Norm(p - line_first_) > kLineOriginRadius) {
+    line_fixed_ = true;
+    return false;
+  }
+  line_sum_ = line_sum_ + p;
+  ++line_samples_;
+  *origin = (1.0 / line_samples_) * line_sum_;
+  return true;
 }
 
 bool NavigateBehavior::MustWait(double time, const MemberState& m) const {

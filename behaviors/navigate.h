@@ -18,7 +18,9 @@
 // TaskSpec fields read:
 //   goal, goal_radius      all members go to `goal`, spaced in a line behind it
 //                          (member 0 at the goal, member k at k * spacing back
-//                          along the approach direction); or
+//                          along the approach direction: toward where the
+//                          leader started, the mean of its fixes within 0.3 m
+//                          of its first); or
 //   posts                  one goal per member, in member order (when it has at
 //                          least as many entries as there are members);
 //   time_limit             s; 0: none;
@@ -130,6 +132,7 @@ class NavigateBehavior final : public TaskBehavior {
     bool has_pose = false;
     sim::Pose2 est;
     double estimate_time = 0;
+    sim::Vec2 gps_fix;  // the last gps fix itself (est blends it in)
     // Without gps: the filter holds the estimate (est mirrors its pose).
     LocalizationFilter filter;
     Matrix3 gps_covariance = Matrix3::Zero();  // what a gps member broadcasts
@@ -177,7 +180,13 @@ class NavigateBehavior final : public TaskBehavior {
                  const PoseMessage& seen_pose, double stamp);
   std::string LostReason(double time, const MemberState& m) const;
   void ReadTracks(double time, MemberState& m, Channel& channel);
+  // Sets the members' goals: the posts, or the line's slots (refined from
+  // the anchor's fixes near its start, LineOrigin).
   void AssignGoals();
+  // Feeds the line anchor's newest position to the mean of its start
+  // (kLineOriginRadius) into `origin`; false when the anchor has no new
+  // position or has left its start.
+  bool LineOrigin(sim::Vec2* origin);
   bool MustWait(double time, const MemberState& m) const;
   WheelCommand Command(double time, MemberState& m, const sim::RobotReadings& r);
   PoseMessage LatestPose(const Channel& channel, int robot, int from) const;
@@ -192,6 +201,12 @@ class NavigateBehavior final : public TaskBehavior {
   double speed_ = 0.5;
   double replan_after_ = 3;
   std::vector<MemberState> members_;
+  // The line's direction: the mean of the anchor's positions near its start.
+  int line_anchor_ = -1;  // member index, -1 not chosen yet
+  bool line_fixed_ = false;
+  double line_stamp_ = -1;  // s, of the anchor's last position used
+  sim::Vec2 line_first_, line_sum_;
+  int line_samples_ = 0;
   std::map<int, int> member_of_fiducial_;  // fiducial id -> member index
   std::map<int, int> member_of_robot_;     // robot index -> member index
   BehaviorStatus status_;

@@ -56,16 +56,30 @@ foreach(method ${COALESCE_METHODS})
                    --no-video --out ${CMAKE_BINARY_DIR}/scenario_methods-out/warehouse_30-${method}
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 endforeach()
-# Seeds of the 30-robot team (vig-adams, its own method) on which the red
-# foragers s2 and s3 delivered 1 of 2 pucks (session 11's sweep over seeds
-# 185-192, tools/bench/results/seeds_s11_185.txt): on 185 s3 stood beside the
-# point behind red1 until it counted itself wedged, and s2 gave red1 up while
-# turning to face it; on 189 red2 slid off s2's bumper out of its camera's
-# view and the search never came back to it (behaviors/forage.h).
-foreach(seed 185 189)
-  add_test(NAME scenario_seeds.warehouse_30.${seed}
-           COMMAND coalesce run ${PROJECT_SOURCE_DIR}/scenarios/warehouse_30.yaml --seed ${seed} --quiet
-                   --no-video --out ${CMAKE_BINARY_DIR}/scenario_seeds-out/warehouse_30-${seed}
+# Seeds on which a behavior failed in a sweep over fresh seeds (tools/sweep-seeds),
+# as regression tests of what happened in the world (each file's expect:):
+# - warehouse_30 185, 189 (vig-adams, its own method), where the red foragers
+#   s2 and s3 delivered 1 of 2 pucks (session 11's sweep over seeds 185-192,
+#   tools/bench/results/seeds_s11_185.txt): on 185 s3 stood beside the point
+#   behind red1 until it counted itself wedged, and s2 gave red1 up while
+#   turning to face it; on 189 red2 slid off s2's bumper out of its camera's
+#   view and the search never came back to it (behaviors/forage.h);
+# - vig_adams_ftc40_c_run 10, 13, where the box did not move in 43 s: the
+#   outermost pushers (2 m from the box's centre) went back from align to
+#   approach on every noisy gps fix and were never ready (behaviors/box_push.cc,
+#   kAlign);
+# - zhang_parker_fig4_line_9 13, where F3 ended 0.54 m from its place: the
+#   line's direction came from the leader's first gps fix 4 m from the goal,
+#   turning the line by 2 degrees (behaviors/navigate.cc, LineOrigin).
+foreach(case warehouse_30:185 warehouse_30:189 papers/vig_adams_ftc40_c_run:10
+             papers/vig_adams_ftc40_c_run:13 papers/zhang_parker_fig4_line_9:13)
+  string(REPLACE ":" ";" parts ${case})
+  list(GET parts 0 file)
+  list(GET parts 1 seed)
+  get_filename_component(name ${file} NAME)
+  add_test(NAME scenario_seeds.${name}.${seed}
+           COMMAND coalesce run ${PROJECT_SOURCE_DIR}/scenarios/${file}.yaml --seed ${seed} --quiet
+                   --no-video --out ${CMAKE_BINARY_DIR}/scenario_seeds-out/${name}-${seed}
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 endforeach()
 # Papers' pushes under a method the papers' files do not name: IQ-ASyMTRe
