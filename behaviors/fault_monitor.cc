@@ -238,11 +238,13 @@ void FaultMonitor::CheckStall(double time, int robot, const WheelCommand& comman
   // A dead drive is commanded on and on (its behavior keeps trying); a robot
   // that was told to move only for part of the window and then stood still
   // is not suspect.
-  int commanding = 0;
+  int commanding = 0, driving = 0;
   for (const CommandSample& c : s.commands) {
     commanding += std::abs(c.v) > 0.02 || std::abs(c.w) > 0.1 ? 1 : 0;
+    driving += std::abs(c.v) > 0.02 ? 1 : 0;
   }
-  if (commanding < 0.8 * static_cast<double>(s.commands.size())) return;
+  const double steps = static_cast<double>(s.commands.size());
+  if (commanding < 0.8 * steps) return;
   double moved = 0, turned = 0, t0 = 0, t1 = 0;
   if (!Measured(s, s.commands.front().time, time, &moved, &turned, &t0, &t1)) return;
   // Commanded motion between the times the averaged ends stand for, each
@@ -255,7 +257,11 @@ void FaultMonitor::CheckStall(double time, int robot, const WheelCommand& comman
     w_int += s.commands[i].w * (hi - lo);
   }
   const double want_t = std::abs(v_int), want_r = std::abs(w_int);
-  const bool told_t = want_t >= kMinCommandedTranslation;
+  // Told to translate only over a window of driving: a pusher that turned
+  // on the spot (align) for half of it and then set off had 0.19 m
+  // commanded in the rest, of which its drive's start-up lag left 0.12 m,
+  // and the probe pulled it off the box as the push began.
+  const bool told_t = want_t >= kMinCommandedTranslation && driving >= 0.8 * steps;
   const bool told_r = want_r >= kMinCommandedRotation;
   if (!told_t && !told_r) return;
   // A dead drive moves (almost) not at all, in either sense: a robot that

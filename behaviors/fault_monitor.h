@@ -12,9 +12,11 @@
 //   averages out) is compared with the commanded motion between the mean
 //   times of those two ends (the integral of the commanded forward speed
 //   (l + r) / 2 and yaw rate (r - l) / wheel_base). A robot that was told
-//   to move at least kMinCommandedTranslation m or kMinCommandedRotation
-//   rad and moved less than kStallFraction of it (at least
-//   kMinTranslationThreshold m / kMinRotationThreshold rad), and did not
+//   to move at least kMinCommandedTranslation m (over a window with forward
+//   motion commanded on at least 80 % of its steps: a drive's start-up lag
+//   is most of a short drive) or kMinCommandedRotation rad and moved less
+//   than kStallFraction of it (at least kMinTranslationThreshold m /
+//   kMinRotationThreshold rad), and did not
 //   clearly translate or turn otherwise, is suspect; so is none whose
 //   bumper touches something on the side it drives toward that its drive
 //   cannot shove (blocked: a wall, a crate, a robot; NoteBodies tells which

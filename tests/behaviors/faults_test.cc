@@ -268,6 +268,29 @@ TEST(FaultMonitorTest, ARobotThatMovesAsCommandedOrIsNotCommandedIsNeverSuspect)
   EXPECT_TRUE(more.empty());
 }
 
+// A pusher turns a little on the spot (align: 0.2 rad/s, not enough turn to
+// count), then sets off at 0.2 m/s, its drive 0.4 s behind the command. A
+// window holding both had 0.19 m commanded and 0.11 m moved: it was probed
+// as the push began (fault_midpush seed 50), and the push failed.
+TEST(FaultMonitorTest, ATurnOnTheSpotThenASlowStartIsNotSuspect) {
+  Synthetic s;
+  FaultMonitor m(s.def, On());
+  const double w = 0.2, half = 0.5 * w * s.def.robot_types["bot"].wheel_base;
+  auto found = Drive(m, s, 0, 1.0, {-half, half}, [&](double t) {
+    return sim::Pose2{1, 1, w * t};
+  });
+  const auto more = Drive(m, s, 1.0, 1.6, {0.2, 0.2}, [&](double t) {
+    return sim::Pose2{1 + 0.2 * std::max(0.0, t - 1.4), 1, w};
+  });
+  found.insert(found.end(), more.begin(), more.end());
+  EXPECT_TRUE(found.empty()) << found.front().how << ": " << found.front().detail;
+  // A drive dead from the start of the same drive is still found.
+  const auto dead = Drive(m, s, 2.6, 4.0, {0.2, 0.2}, [&](double) {
+    return sim::Pose2{1.24, 1, w};
+  });
+  EXPECT_EQ(Hows(dead), (std::vector<std::string>{"probe_started", "stalled"}));
+}
+
 TEST(FaultMonitorTest, AWatchdogProbeTellsADeadDriveFromAHealthyOne) {
   // When a behavior gives up, its members are probed whatever their history:
   // one that backs off is healthy, one that does not is stalled.
