@@ -167,6 +167,23 @@ bool ForageBehavior::DeliveredAhead(const Agent& a, const sim::Pose2& pose, doub
   return false;
 }
 
+bool ForageBehavior::TakenElsewhere(double time, const Agent& a, sim::Vec2 p) const {
+  // A blob at a teammate's claim or at a reported delivery, while the
+  // estimate is not there, is that other puck: within the tracking gate it
+  // drew the estimate over in a few steps (a pusher going for a puck beside
+  // the goal took up the one delivered there and delivered it again).
+  auto elsewhere = [&](sim::Vec2 q) {
+    return sim::Norm(q - p) < kClaimRadius && sim::Norm(q - a.puck) >= kClaimRadius;
+  };
+  for (const sim::Vec2& q : a.delivered_at) {
+    if (elsewhere(q)) return true;
+  }
+  for (const Claim& c : a.claims) {
+    if (c.robot != a.member.robot && time - c.time < kClaimLife && elsewhere(c.at)) return true;
+  }
+  return false;
+}
+
 bool ForageBehavior::FindPuck(double time, Agent& a, const sim::RobotReadings& r,
                               const sim::Pose2& pose, bool tracking) {
   const double reach = FrontReach(a.member.type);
@@ -185,6 +202,8 @@ bool ForageBehavior::FindPuck(double time, Agent& a, const sim::RobotReadings& r
         const double gap = sim::Norm(p - a.puck);
         const sim::Vec2 local = SensedPoint(sim::Pose2{}, *d, b.distance, b.bearing);
         if (a.phase == Phase::kPush && (local.x > reach + kOnFace || std::abs(local.y) > kOnFace))
+          continue;
+        if (a.phase != Phase::kPush && a.phase != Phase::kClear && TakenElsewhere(time, a, p))
           continue;
         if (gap < 0.35 && gap < best) {
           best = gap;

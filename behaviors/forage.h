@@ -29,8 +29,10 @@
 // the point square to its heading (the last 0.2 m are driven along the
 // heading only), it turns to the puck and pushes. While pushing it tracks
 // only a blob on its front face (0.3 m): another puck near the goal is not
-// taken for its own. A puck out of sight for 8 s (1.5 s while pushed; not
-// while turning to face it) is given up and reported ("puck") where it was
+// taken for its own; while going to it and turning to it, not a blob at a
+// teammate's claim or a reported delivery that its estimate is not near
+// (it drew the estimate over to a delivered puck, delivered again). A puck out of sight for 8 s
+// (1.5 s while pushed; not while turning to face it) is given up and reported ("puck") where it was
 // last seen, so the search returns there first; one lost within 1.5 m (slid
 // off the bumper's side) is looked for by turning once on the spot, toward
 // the side it was last seen on. A member after a puck that neither moves
@@ -230,8 +232,12 @@ class ForageBehavior final : public TaskBehavior {
   // Whether a reported delivery lies in the corridor its body sweeps next
   // (body frame: at most `sweep` m ahead of its front, within its width).
   bool DeliveredAhead(const Agent& a, const sim::Pose2& pose, double sweep) const;
+  // Whether the blob at `p` is another puck than the one `a` tracks: at a
+  // teammate's claim or a reported delivery that its estimate is not near.
+  bool TakenElsewhere(double time, const Agent& a, sim::Vec2 p) const;
   // The nearest visible puck of the task's colour not in place, not claimed
-  // by another member; false when none. Updates `a.puck` when tracking.
+  // by another member; false when none. Updates `a.puck` when tracking
+  // (approaching or turning to it: not from a blob TakenElsewhere).
   bool FindPuck(double time, Agent& a, const sim::RobotReadings& r, const sim::Pose2& pose,
                 bool tracking);
 

@@ -70,9 +70,14 @@ endforeach()
 #   kAlign);
 # - zhang_parker_fig4_line_9 13, where F3 ended 0.54 m from its place: the
 #   line's direction came from the leader's first gps fix 4 m from the goal,
-#   turning the line by 2 degrees (behaviors/navigate.cc, LineOrigin).
+#   turning the line by 2 degrees (behaviors/navigate.cc, LineOrigin);
+# - vig_adams_table3_reading1_run 36, where forage1 reported 3 deliveries with
+#   2 pucks in place: r18, going for a puck beside the goal, took up the one
+#   r16 had delivered there and delivered it again (behaviors/forage.cc,
+#   TakenElsewhere).
 foreach(case warehouse_30:185 warehouse_30:189 papers/vig_adams_ftc40_c_run:10
-             papers/vig_adams_ftc40_c_run:13 papers/zhang_parker_fig4_line_9:13)
+             papers/vig_adams_ftc40_c_run:13 papers/zhang_parker_fig4_line_9:13
+             papers/vig_adams_table3_reading1_run:36)
   string(REPLACE ":" ";" parts ${case})
   list(GET parts 0 file)
   list(GET parts 1 seed)
