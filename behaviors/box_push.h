@@ -174,7 +174,8 @@ class BoxPushBehavior final : public TaskBehavior {
   WheelCommand StepWatcher(double time, Agent& a, const sim::RobotReadings& r, Channel& channel);
   void ReadMessages(double time, Agent& a, const Channel& channel);
   // Refines the agent's box estimate and face heading from its fiducial,
-  // camera and laser; returns whether it saw the box this step.
+  // camera and laser, each reading once; returns whether a new reading
+  // showed the box this step.
   bool SenseBox(Agent& a, const sim::RobotReadings& r, const sim::Pose2& pose);
   sim::Vec2 StagingPoint(const Agent& a) const { return StagingPointFor(a, a.slot); }
   // The running mean of `a`'s face headings (face_mean) until its estimate
