@@ -71,9 +71,9 @@
 // averaged over the last ten; a camera gives no face orientation, but its
 // fixes of the box centre place the staging point, and a pusher is ready only
 // once it has seen the box; it goes back to approach when both its gps fix
-// and its filtered position are 12 cm off the staging point), wait (posts "ready"; the
-// first pusher posts "push" once every pusher and the watcher are ready: the synchronizing
-// message), push (common speed, heading held; progress counted from the
+// and its filtered position are 12 cm off the staging point), wait (posts
+// "ready"; the first pusher posts "push" once every pusher and the watcher
+// are ready: the synchronizing message), push (common speed, heading held; progress counted from the
 // first front bump), done or stalled. Messages: "ready" {slot}, "push"
 // {time}, "box_progress" {metres} (watcher), "done" {metres}, "stall"
 // {metres}.

@@ -31,9 +31,10 @@
 // only a blob on its front face (0.3 m): another puck near the goal is not
 // taken for its own; while going to it and turning to it, not a blob at a
 // teammate's claim or a reported delivery that its estimate is not near
-// (it drew the estimate over to a delivered puck, delivered again). A puck out of sight for 8 s
-// (1.5 s while pushed; not while turning to face it) is given up and reported ("puck") where it was
-// last seen, so the search returns there first; one lost within 1.5 m (slid
+// (it drew the estimate over to a delivered puck, delivered again). A puck
+// out of sight for 8 s (1.5 s while pushed; not while turning to face it) is
+// given up and reported ("puck") where it was last seen, so the search
+// returns there first; one lost within 1.5 m (slid
 // off the bumper's side) is looked for by turning once on the spot, toward
 // the side it was last seen on. A member after a puck that neither moves
 // 0.2 m nor turns 0.5 rad for 3 s (pushing: whose puck gets no 0.2 m nearer
