@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <optional>
 
 #include "allocation/task_views.h"
 
@@ -261,16 +262,8 @@ void BoxPushBehavior::PlanAroundBlocked(const std::vector<sim::Vec2>& blocked) {
   // Narrower than one pusher: nothing fits beside it; push as planned.
 }
 
-double BoxPushBehavior::MeanFaceHeading(const Agent& a) {
-  if (a.face_fixes == 0 || a.box_frozen) return a.face_heading;
-  return std::atan2(a.face_mean.y, a.face_mean.x);
-}
-
 sim::Vec2 BoxPushBehavior::StagingPointFor(const Agent& a, int slot) const {
-  // The mean face heading: a slot 2 m from the centre moves 4 cm with each
-  // 0.02 rad of one fit's noise.
-  const double heading = MeanFaceHeading(a);
-  const sim::Vec2 n{std::cos(heading), std::sin(heading)};
+  const sim::Vec2 n{std::cos(a.face_heading), std::sin(a.face_heading)};
   const sim::Vec2 side{-n.y, n.x};
   double back = half_length_ + standoff_ + FrontReach(a.member.type);
   double offset = 0.5 * (lane_lo_ + lane_hi_);
@@ -334,7 +327,7 @@ bool BoxPushBehavior::SenseBox(Agent& a, const sim::RobotReadings& r, const sim:
   // fixes" a mean of two.
   const SensedStamps before = a.sensed;
   bool heading_from_laser = false;
-  bool heading_fixed = false;  // a face heading measured this step
+  std::optional<double> fit;  // a face heading measured this step
   for (const sim::DeviceReading* d : r.AllOf(sim::DeviceKind::kLaser)) {
     if (!d->valid || a.box_fixes == 0) continue;
     if (d->stamp <= before.laser) {
@@ -367,9 +360,8 @@ bool BoxPushBehavior::SenseBox(Agent& a, const sim::RobotReadings& r, const sim:
       syy += q.y * q.y;
     }
     const double face_angle = 0.5 * std::atan2(2 * sxy, sxx - syy);
-    a.face_heading = NearestFaceNormal(face_angle, reference);
+    fit = NearestFaceNormal(face_angle, reference);
     heading_from_laser = true;
-    heading_fixed = true;
     a.laser_fit = true;
   }
   for (const sim::DeviceReading* d : r.AllOf(sim::DeviceKind::kFiducial)) {
@@ -380,8 +372,7 @@ bool BoxPushBehavior::SenseBox(Agent& a, const sim::RobotReadings& r, const sim:
       add_fix(SensedPoint(pose, *d, det.range, det.bearing));
       if (!heading_from_laser) {
         const double mount = d->def != nullptr ? d->def->mount.theta : 0.0;
-        a.face_heading = NearestFaceNormal(pose.theta + mount + det.heading, reference);
-        heading_fixed = true;
+        fit = NearestFaceNormal(pose.theta + mount + det.heading, reference);
       }
     }
   }
@@ -392,17 +383,19 @@ bool BoxPushBehavior::SenseBox(Agent& a, const sim::RobotReadings& r, const sim:
       if (MatchesBox(b.fiducial_id, b.color_name)) add_fix(SensedPoint(pose, *d, b.distance, b.bearing));
     }
   }
-  // A face more than 30 degrees off the requested direction is not the rear
-  // face; keep the requested direction.
-  if (std::abs(sim::WrapAngle(a.face_heading - reference)) > M_PI / 6) a.face_heading = reference;
-  if (heading_fixed) {
-    // Running mean of the last ten face headings (MeanFaceHeading): one fit
-    // was off by up to 0.05 rad (the beams' noise, and the one gps heading,
-    // 0.02 rad of noise, that placed its points), and the pusher aligned on
-    // it, pushing the box that far off its face normal.
+  if (fit) {
+    // A face more than 30 degrees off the requested direction is not the rear
+    // face; keep the requested direction.
+    if (std::abs(sim::WrapAngle(*fit - reference)) > M_PI / 6) fit = reference;
+    // The face heading is the running mean of the last ten fits: one fit was
+    // off by up to 0.05 rad (the beams' noise, and the one gps heading, 0.02
+    // rad of noise, that placed its points), and the pusher aligned on it,
+    // pushing the box that far off its face normal; a staging point 2 m from
+    // the centre moved 4 cm with each 0.02 rad.
     ++a.face_fixes;
-    const sim::Vec2 u{std::cos(a.face_heading), std::sin(a.face_heading)};
+    const sim::Vec2 u{std::cos(*fit), std::sin(*fit)};
     a.face_mean = a.face_mean + (1.0 / std::min(a.face_fixes, 10)) * (u - a.face_mean);
+    a.face_heading = std::atan2(a.face_mean.y, a.face_mean.x);
   }
   if (seen) a.box_seen = true;
   return seen;
@@ -523,10 +516,8 @@ WheelCommand BoxPushBehavior::StepPusher(double time, Agent& a, const sim::Robot
         set_phase(Phase::kApproach);
         return {};
       }
-      const double face = MeanFaceHeading(a);
-      const double error = sim::WrapAngle(face - pose.theta);
+      const double error = sim::WrapAngle(a.face_heading - pose.theta);
       if (std::abs(error) < kAlignTolerance && time - a.phase_since > 0.5 && a.box_seen) {
-        a.face_heading = face;
         a.box_frozen = true;
         set_phase(Phase::kWait);
         channel.Post({a.member.robot, time, "ready", {static_cast<double>(a.slot)}});
@@ -537,7 +528,7 @@ WheelCommand BoxPushBehavior::StepPusher(double time, Agent& a, const sim::Robot
         status_ = {BehaviorState::kFailed, "align",
                    a.member.id + " did not find the box near its expected position"};
       }
-      return TurnTo(pose, face, 0.15);
+      return TurnTo(pose, a.face_heading, 0.15);
     }
     case Phase::kWait: {
       if (a.slot == 0 && !a.push_posted) {

@@ -126,8 +126,9 @@ class BoxPushBehavior final : public TaskBehavior {
     int box_fixes = 0;
     bool box_seen = false;
     bool box_frozen = false;       // estimate fixed once aligned
-    double face_heading = 0;       // rad, world: push heading perpendicular to the face
-    sim::Vec2 face_mean;           // running mean of its unit vectors (SenseBox)
+    double face_heading = 0;       // rad, world: push heading perpendicular to the face,
+                                   // the direction of face_mean once a face was fitted
+    sim::Vec2 face_mean;           // running mean of the fits' unit vectors (SenseBox)
     int face_fixes = 0;
     SensedStamps sensed;
     bool laser_fit = false;        // its last laser reading fitted the face
@@ -178,9 +179,6 @@ class BoxPushBehavior final : public TaskBehavior {
   // showed the box this step.
   bool SenseBox(Agent& a, const sim::RobotReadings& r, const sim::Pose2& pose);
   sim::Vec2 StagingPoint(const Agent& a) const { return StagingPointFor(a, a.slot); }
-  // The running mean of `a`'s face headings (face_mean) until its estimate
-  // is frozen, then the frozen one.
-  static double MeanFaceHeading(const Agent& a);
   // Where slot `slot` stands by `a`'s estimate of the box.
   sim::Vec2 StagingPointFor(const Agent& a, int slot) const;
   // Whether `a`'s straight way from `p` to its staging point runs through
