@@ -43,6 +43,7 @@
 
 #include "allocation/method.h"
 #include "allocation/requirements.h"
+#include "allocation/task_views.h"
 
 namespace coalesce::allocation {
 namespace {
@@ -66,11 +67,59 @@ double Distance(const Robot& robot, const Task& task) {
   return std::hypot(robot.pose->x - task.place->x, robot.pose->y - task.place->y);
 }
 
-// What MeetsTask reads of a robot, as bytes: its devices (kind and
-// attributes; not the name, which no condition reads), its resources, and
-// whether each task reaches it. Robots with equal signatures are
-// interchangeable in every coalition of every task.
-std::string Signature(const Problem& problem, int r) {
+bool CarriesAny(const Robot& robot, const std::vector<std::string>& kinds) {
+  return std::any_of(robot.devices.begin(), robot.devices.end(), [&](const Device& d) {
+    return std::find(kinds.begin(), kinds.end(), d.kind) != kinds.end();
+  });
+}
+
+// The information needs of `t`'s roles for which the role binding follows
+// sighting chains (task_views.h, MembersWithInfo): the problem says who sees
+// whom, the need may be derived through a teammate (InfoNeed::via_teammate),
+// its role must be played (a count, or the task's own robot, who may play
+// any role), and some robot of the team lacks a source but carries a via
+// device. Elsewhere sightings change no answer.
+std::vector<const InfoNeed*> SightingNeeds(const Problem& problem, const Task& t) {
+  std::vector<const InfoNeed*> out;
+  if (problem.visibility == nullptr) return out;
+  const bool own = RequiredMember(problem, t) >= 0;
+  for (const Role& role : t.roles) {
+    if (role.count == 0 && !own) continue;
+    for (const InfoNeed& info : role.info) {
+      if (info.via_teammate.empty()) continue;
+      const bool needy =
+          std::any_of(problem.robots.begin(), problem.robots.end(), [&](const Robot& r) {
+            return !CarriesAny(r, info.sources) && CarriesAny(r, info.via_teammate);
+          });
+      if (needy) out.push_back(&info);
+    }
+  }
+  return out;
+}
+
+// Per robot, whether it can be a link of some task's sighting chain: it
+// carries a source or a via device of one of its SightingNeeds. Who sees
+// whom tells such robots apart, so each is its own class.
+std::vector<bool> ChainLinks(const Problem& problem) {
+  std::vector<bool> link(problem.robots.size(), false);
+  for (const Task& t : problem.tasks) {
+    for (const InfoNeed* info : SightingNeeds(problem, t)) {
+      for (size_t r = 0; r < problem.robots.size(); ++r) {
+        const Robot& robot = problem.robots[r];
+        if (CarriesAny(robot, info->sources) || CarriesAny(robot, info->via_teammate))
+          link[r] = true;
+      }
+    }
+  }
+  return link;
+}
+
+// What MeetsTask and the role binding read of a robot, as bytes: its
+// devices (kind and attributes; not the name, which no condition reads), its
+// resources, whether each task reaches it, and its index when it is a chain
+// link (ChainLinks). Robots with equal signatures are interchangeable in
+// every coalition of every task.
+std::string Signature(const Problem& problem, int r, bool chain_link) {
   const Robot& robot = problem.robots[r];
   std::string s;
   const auto add_number = [&s](double v) {
@@ -91,6 +140,7 @@ std::string Signature(const Problem& problem, int r) {
   s += '\2';
   for (double v : robot.resources) add_number(v);
   for (const Task& t : problem.tasks) s += t.Reaches(r) ? 'y' : 'n';
+  if (chain_link) s += "\3" + std::to_string(r);
   return s;
 }
 
@@ -100,6 +150,7 @@ std::string Signature(const Problem& problem, int r) {
 std::vector<RobotClass> FormRobotClasses(const Problem& problem, bool merge) {
   std::vector<RobotClass> classes;
   std::map<std::string, int> class_of;
+  const std::vector<bool> chain_link = merge ? ChainLinks(problem) : std::vector<bool>();
   for (int r = 0; r < static_cast<int>(problem.robots.size()); ++r) {
     if (problem.robots[r].busy) continue;
     if (!merge) {
@@ -107,7 +158,7 @@ std::vector<RobotClass> FormRobotClasses(const Problem& problem, bool merge) {
       continue;
     }
     const auto [it, fresh] =
-        class_of.emplace(Signature(problem, r), static_cast<int>(classes.size()));
+        class_of.emplace(Signature(problem, r, chain_link[r]), static_cast<int>(classes.size()));
     if (fresh) {
       classes.push_back({{r}});
     } else {
@@ -386,7 +437,20 @@ struct Search {
 // Whether a robot adds to a need or to a summed or maximal requirement of
 // the task: a device filling a need, a positive value in a summed dimension,
 // or a value reaching the requirement of a maximal dimension.
+// Whether `robot` can be an inner link of one of `needs`' sighting chains:
+// it lacks the need's sources and carries its via device.
+bool IsRelay(const Robot& robot, const std::vector<const InfoNeed*>& needs) {
+  return std::any_of(needs.begin(), needs.end(), [&](const InfoNeed* info) {
+    return !CarriesAny(robot, info->sources) && CarriesAny(robot, info->via_teammate);
+  });
+}
+
 bool CanContribute(const Problem& problem, const Task& t, const Robot& robot) {
+  // A relay of a sighting chain (F2 between F1 and the leader) fills no
+  // slot, yet without it the task's own robot cannot play its role.
+  for (const InfoNeed* info : SightingNeeds(problem, t)) {
+    if (CarriesAny(robot, info->via_teammate)) return true;
+  }
   for (const Need& need : t.needs) {
     for (const Device& d : robot.devices) {
       if (DeviceFillsNeed(d, need)) return true;
@@ -411,15 +475,32 @@ bool CanContribute(const Problem& problem, const Task& t, const Robot& robot) {
 // per summed dimension the prefix sum plus min(suffix sum, remaining slots x
 // suffix maximum), per maximal dimension the larger of the prefix and suffix
 // maxima, per need the qualifying devices likewise. Each count vector is
-// judged on one representative coalition (each class's first robots).
+// judged on one representative coalition (each class's first robots), by
+// MeetsTask and, for a task with roles, by the role binding every method's
+// answer goes through (BindRoles): a coalition the binding refuses is never
+// executed, so it is no candidate. Both read what the class signature holds
+// (sightings included: a robot in a sighting chain is its own class).
 class CoalitionSearch {
  public:
+  // relay: per eligible position, whether its class is a chain's relay
+  // (IsRelay); at most core_cap members of a coalition are not.
   CoalitionSearch(const Problem& problem, int task, const std::vector<RobotClass>& classes,
-                  const std::vector<int>& eligible, long long& budget, Stats& stats,
-                  std::vector<Candidate>& out)
-      : problem_(problem), checker_(problem, task), classes_(classes), eligible_(eligible),
-        budget_(budget), stats_(stats), out_(out), n_(static_cast<int>(eligible.size())),
-        use_masks_(n_ <= 64), count_(n_, 0) {
+                  const std::vector<int>& eligible, const std::vector<bool>& relay, int core_cap,
+                  long long& budget, Stats& stats, std::vector<Candidate>& out)
+      : problem_(problem),
+        task_(task),
+        bind_roles_(!problem.tasks[task].roles.empty()),
+        checker_(problem, task),
+        classes_(classes),
+        eligible_(eligible),
+        relay_(relay),
+        core_cap_(core_cap),
+        budget_(budget),
+        stats_(stats),
+        out_(out),
+        n_(static_cast<int>(eligible.size())),
+        use_masks_(n_ <= 64),
+        count_(n_, 0) {
     const Task& t = problem.tasks[task];
     const auto& dims = problem.space.dimensions;
     for (size_t d = 0; d < t.coalition_requires.size() && d < dims.size(); ++d) {
@@ -460,7 +541,7 @@ class CoalitionSearch {
   bool Run(int k) {
     k_ = k;
     levels_.assign(k + 1, std::vector<double>(bounds_.size(), 0.0));
-    return Extend(0, 0, 0, 0);
+    return Extend(0, 0, 0, 0, 0);
   }
 
  private:
@@ -527,20 +608,22 @@ class CoalitionSearch {
     }
     std::sort(coalition.begin(), coalition.end());
     if (!checker_.Meets(coalition)) return;
+    if (bind_roles_ && !BindRoles(problem_, task_, coalition).ok) return;
     ++stats_.feasible;
     c.size = k_;
     out_.push_back(std::move(c));
     found_.push_back(std::move(f));
   }
 
-  bool Extend(int placed, int from, int depth, std::uint64_t mask) {
+  bool Extend(int placed, int from, int depth, std::uint64_t mask, int core) {
     if (placed == k_) {
       Judge(mask);
       return true;
     }
     for (int p = from; p < n_; ++p) {
       const std::uint64_t m = use_masks_ ? (mask | (std::uint64_t{1} << p)) : 0;
-      for (int c = 1; c <= std::min(Size(p), k_ - placed); ++c) {
+      const int most = relay_[p] ? Size(p) : std::min(Size(p), core_cap_ - core);
+      for (int c = 1; c <= std::min(most, k_ - placed); ++c) {
         if (--budget_ < 0) return false;
         ++stats_.generated;
         count_[p] = c;
@@ -552,7 +635,7 @@ class CoalitionSearch {
         // A larger count of this class contains the found coalition too.
         if (ContainsFound(m)) break;
         if (!Completable(depth + 1, p + 1, k_ - placed - c)) continue;
-        if (!Extend(placed + c, p + 1, depth + 1, m)) return false;
+        if (!Extend(placed + c, p + 1, depth + 1, m, core + (relay_[p] ? 0 : c))) return false;
       }
       count_[p] = 0;
     }
@@ -560,9 +643,13 @@ class CoalitionSearch {
   }
 
   const Problem& problem_;
+  int task_;
+  bool bind_roles_;  // the task has roles
   TaskChecker checker_;
   const std::vector<RobotClass>& classes_;
   const std::vector<int>& eligible_;  // class indices
+  const std::vector<bool>& relay_;    // per eligible position
+  int core_cap_;
   long long& budget_;
   Stats& stats_;
   std::vector<Candidate>& out_;
@@ -669,11 +756,24 @@ long long SlotFillers(const Task& t) {
 // and m X < R_d + X: m < R_d / v + 1 either way); the bound takes
 // floor(R_d / v) + 1, rounded up against floating point. Without such
 // requirements, any single member of a feasible coalition is feasible
-// alone.
+// alone. Sighting chains (SightingNeeds) add members that fill no slot and
+// cannot leave: in a minimal coalition each is on a simple chain from a
+// role instance that derives its information to a member with a source.
+// Its inner links are relays (IsRelay: one with the source ends the chain),
+// so besides the relays a minimal coalition holds at most the bound below
+// plus one chain end per such role instance; CoalitionSearch caps the
+// members that are not relays at that, and the relays at their number.
 int MinimalSizeBound(const Problem& problem, const Task& t, const std::vector<RobotClass>& classes,
                      const std::vector<int>& eligible) {
   const auto& dims = problem.space.dimensions;
   long long bound = SlotFillers(t);
+  if (!SightingNeeds(problem, t).empty()) {
+    for (const Role& role : t.roles) {
+      const bool chained = std::any_of(role.info.begin(), role.info.end(),
+                                       [](const InfoNeed& i) { return !i.via_teammate.empty(); });
+      if (chained) bound += std::max(role.count, RequiredMember(problem, t) >= 0 ? 1 : 0);
+    }
+  }
   for (size_t d = 0; d < t.coalition_requires.size() && d < dims.size(); ++d) {
     const double req = t.coalition_requires[d];
     if (!(req > 0) || dims[d].combine == Combine::kMin) continue;
@@ -706,8 +806,16 @@ bool EnumerateMinimalCoalitions(const Problem& problem, int task, int max_size,
   int k_cap = n;
   if (t.max_size > 0) k_cap = std::min(k_cap, t.max_size);
   if (max_size > 0) k_cap = std::min(k_cap, max_size);
-  const int k_max = std::min(k_cap, MinimalSizeBound(problem, t, classes, eligible));
-  CoalitionSearch search(problem, task, classes, eligible, budget, stats, out);
+  const std::vector<const InfoNeed*> sighting_needs = SightingNeeds(problem, t);
+  std::vector<bool> relay;
+  int relays = 0;
+  for (int k : eligible) {
+    relay.push_back(IsRelay(problem.robots[classes[k].robots[0]], sighting_needs));
+    relays += relay.back() ? static_cast<int>(classes[k].robots.size()) : 0;
+  }
+  const int core = MinimalSizeBound(problem, t, classes, eligible);
+  const int k_max = std::min(k_cap, core + relays);
+  CoalitionSearch search(problem, task, classes, eligible, relay, core, budget, stats, out);
   bool complete = true;
   for (int k = 1; k <= k_max && complete; ++k) complete = search.Run(k);
   for (Candidate& c : out) {

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "allocation/requirements.h"
+#include "allocation/task_views.h"
 
 namespace coalesce::allocation {
 namespace {
@@ -406,13 +407,73 @@ Result OptimalIlp::Allocate(const Problem& problem, const Tree& params) const {
   return Allocate(problem, OptimalIlpOptions::FromParams(params));
 }
 
+namespace {
+
+// At most this many solves per allocation: each refused coalition adds one
+// cut, and a team's sighting chains rarely need more than a few.
+constexpr int kBindingRounds = 64;
+
+// The role binding every method's answer goes through (BindRoles,
+// task_views.h) is not in the programme's rows: sighting chains and role
+// matchings are no linear family. A served coalition the binding refuses
+// gets a cut and the programme is solved again. The binding is monotone
+// (more members never bind fewer roles), so when coalition C of task t is
+// refused so is every subset of C, and the cut sum_{r not in C} x_{r,t} >=
+// y_t removes them all and no coalition the binding accepts (a stuck
+// sighting chain's cut is stronger, below). Returns the last solution; `settled` is false when the
+// rounds ran out with a refused coalition left (the caller's binding then drops it).
+IlpSolution SolveWithBinding(const Problem& problem, IlpModel& model, const Columns& cols,
+                             const OptimalIlpOptions& o, int* cuts, bool* settled) {
+  *cuts = 0;
+  for (int round = 0;; ++round) {
+    IlpSolution sol = SolveIlp(model, o.solver, o.time_limit);
+    *settled = true;
+    if (!sol.feasible) return sol;
+    for (int t = 0; t < static_cast<int>(problem.tasks.size()); ++t) {
+      if (cols.y[t] < 0 || sol.values[cols.y[t]] < 0.5 || problem.tasks[t].roles.empty()) continue;
+      std::vector<int> robots;
+      IlpModel::Row cut{{cols.y[t]}, {-1}, 0, std::numeric_limits<double>::infinity()};
+      for (const auto& [r, x] : cols.x[t]) {
+        if (sol.values[x] > 0.5) {
+          robots.push_back(r);
+        } else {
+          cut.col.push_back(x);
+          cut.coef.push_back(1);
+        }
+      }
+      if (BindRoles(problem, t, robots).ok) continue;
+      // A stuck sighting chain has a stronger cut: some robot the chain's
+      // members see joins (ChainFrontier).
+      if (const auto frontier = ChainFrontier(problem, t, robots)) {
+        cut = {{cols.y[t]}, {-1}, 0, std::numeric_limits<double>::infinity()};
+        for (int v : *frontier) {
+          const auto x = cols.x[t].find(v);
+          if (x == cols.x[t].end()) continue;
+          cut.col.push_back(x->second);
+          cut.coef.push_back(1);
+        }
+      }
+      *settled = false;
+      if (round + 1 < kBindingRounds) {
+        model.rows.push_back(std::move(cut));
+        ++*cuts;
+      }
+    }
+    if (*settled || round + 1 >= kBindingRounds) return sol;
+  }
+}
+
+}  // namespace
+
 Result OptimalIlp::Allocate(const Problem& problem, const OptimalIlpOptions& o) const {
   Result result;
   result.method = "optimal-ilp";
   Columns cols;
-  const IlpModel model = BuildIlpModel(problem, o.max_coalition_size, cols);
-  const IlpSolution sol = SolveIlp(model, o.solver, o.time_limit);
-  bool proven = sol.proven_optimal;
+  IlpModel model = BuildIlpModel(problem, o.max_coalition_size, cols);
+  int cuts = 0;
+  bool settled = true;
+  const IlpSolution sol = SolveWithBinding(problem, model, cols, o, &cuts, &settled);
+  bool proven = sol.proven_optimal && settled;
   const int n_tasks = static_cast<int>(problem.tasks.size());
   result.stats.generated = static_cast<long long>(model.objective.size());
   result.stats.evaluated = static_cast<long long>(model.rows.size());
@@ -474,6 +535,7 @@ Result OptimalIlp::Allocate(const Problem& problem, const OptimalIlpOptions& o) 
   result.stats.extra["columns"] = static_cast<double>(model.objective.size());
   result.stats.extra["rows"] = static_cast<double>(model.rows.size());
   result.stats.extra["nodes"] = static_cast<double>(sol.nodes);
+  result.stats.extra["binding_cuts"] = cuts;
   result.trace.push_back({"ilp", -1, {}, proven ? "optimal" : "not proven",
                           sol.status + ": " + std::to_string(model.objective.size()) +
                               " columns, " + std::to_string(model.rows.size()) +

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <functional>
+#include <optional>
 
 #include "allocation/requirements.h"
 
@@ -111,17 +112,92 @@ std::string WhyUnfilled(const Role& role, size_t k, const std::vector<std::vecto
   return "its members cannot fill every role with a different robot";
 }
 
-// Whether coalition member `member` can derive `info` through a teammate:
-// another member has a source (Zhang and Parker's F_G(self) <= F_G(X) +
-// F_R(self, X) with X that member). Whether its via device will see that
-// teammate is the behavior's to bring about (navigate lines followers up
-// behind the leader); the binding asks for devices, not for today's sightings,
-// so that it is the same check for every method and for the optimum's model.
-bool TeammateHasIt(const Problem& problem, int member, const std::vector<int>& robots, const InfoNeed& info) {
-  for (int m : robots) {
-    if (m != member && CarriesKind(problem.robots[m], info.sources)) return true;
+// The members of coalition `robots` that have `info`, flagged in coalition
+// order: those carrying a source, then, until no more are added, those whose
+// via device sees a member that has it (Zhang and Parker, section IV-A:
+// F_G(self) <= F_G(X) + F_R(self, X), applied link by link, so a line of
+// followers localizes leader -> F3 -> F2 -> F1). Sightings are the problem's
+// (the live round's sensors, or poses in an allocation-only file): a
+// follower whose fiducial sees no localized teammate turns on the spot and
+// never gets its first fix (navigate.cc), so a coalition that gives it none
+// cannot carry the task out. Without visibility the binding asks for devices
+// only: any member with a via device has it once another member has a source.
+std::vector<bool> MembersWithInfo(const Problem& problem, const std::vector<int>& robots,
+                                  const InfoNeed& info) {
+  const size_t n = robots.size();
+  std::vector<bool> has(n, false);
+  int sources = 0;
+  for (size_t m = 0; m < n; ++m) {
+    has[m] = CarriesKind(problem.robots[robots[m]], info.sources);
+    sources += has[m] ? 1 : 0;
+  }
+  if (info.via_teammate.empty() || sources == 0) return has;
+  auto sees_one_that_has = [&](size_t m) {
+    const Robot& r = problem.robots[robots[m]];
+    for (size_t d = 0; d < r.devices.size(); ++d) {
+      const auto& via = info.via_teammate;
+      if (std::find(via.begin(), via.end(), r.devices[d].kind) == via.end()) continue;
+      if (problem.visibility == nullptr) return true;
+      for (size_t o = 0; o < n; ++o) {
+        if (o != m && has[o] && problem.visibility->Sees(robots[m], static_cast<int>(d), robots[o]))
+          return true;
+      }
+    }
+    return false;
+  };
+  for (bool grew = true; grew;) {
+    grew = false;
+    for (size_t m = 0; m < n; ++m) {
+      if (has[m] || !sees_one_that_has(m)) continue;
+      has[m] = true;
+      grew = true;
+    }
+  }
+  return has;
+}
+
+// Whether `observer`'s device of a kind in `via` sees `target`.
+bool SeesVia(const Problem& problem, int observer, const std::vector<std::string>& via,
+             int target) {
+  const auto& devices = problem.robots[observer].devices;
+  for (size_t d = 0; d < devices.size(); ++d) {
+    if (std::find(via.begin(), via.end(), devices[d].kind) == via.end()) continue;
+    if (problem.visibility->Sees(observer, static_cast<int>(d), target)) return true;
   }
   return false;
+}
+
+// The robots outside coalition `robots` through which member `member`'s
+// chain for `info` could go on: those seen by the members it reaches by
+// sightings (itself included), none of which has the information.
+std::vector<int> Frontier(const Problem& problem, int member, const std::vector<int>& robots,
+                          const InfoNeed& info) {
+  std::vector<int> reached{member}, out;
+  for (size_t i = 0; i < reached.size(); ++i) {
+    for (int r : robots) {
+      if (std::find(reached.begin(), reached.end(), r) == reached.end() &&
+          SeesVia(problem, reached[i], info.via_teammate, r)) {
+        reached.push_back(r);
+      }
+    }
+  }
+  for (int v = 0; v < static_cast<int>(problem.robots.size()); ++v) {
+    if (std::find(robots.begin(), robots.end(), v) != robots.end()) continue;
+    if (std::any_of(reached.begin(), reached.end(),
+                    [&](int u) { return SeesVia(problem, u, info.via_teammate, v); })) {
+      out.push_back(v);
+    }
+  }
+  return out;
+}
+
+// Whether coalition member `member` can derive `info` through the coalition
+// (MembersWithInfo).
+bool TeammateHasIt(const Problem& problem, int member, const std::vector<int>& robots,
+                   const InfoNeed& info) {
+  const auto it = std::find(robots.begin(), robots.end(), member);
+  if (it == robots.end()) return false;
+  return MembersWithInfo(problem, robots, info)[static_cast<size_t>(it - robots.begin())];
 }
 
 }  // namespace
@@ -143,10 +219,47 @@ std::string WhyCannotPlay(const Problem& problem, int member, const std::vector<
     if (info.via_teammate.empty()) return lacks;
     if (!CarriesKind(r, info.via_teammate)) return lacks + " (nor a " + KindList(info.via_teammate) + " to derive it through a teammate)";
     if (!TeammateHasIt(problem, member, robots, info)) {
-      return lacks + ", nor a teammate with one to derive it through";
+      if (problem.visibility == nullptr)
+        return lacks + ", nor a teammate with one to derive it through";
+      return lacks + ", and its " + KindList(info.via_teammate) +
+             " sees no coalition member that has it, nor one that derives it so";
     }
   }
   return "";
+}
+
+std::optional<std::vector<int>> ChainFrontier(const Problem& problem, int task,
+                                              const std::vector<int>& robots) {
+  const Task& t = problem.tasks[task];
+  const int own = RequiredMember(problem, t);
+  if (problem.visibility == nullptr || own < 0 ||
+      std::find(robots.begin(), robots.end(), own) == robots.end()) {
+    return std::nullopt;
+  }
+  const Robot& r = problem.robots[own];
+  std::vector<int> frontier;
+  for (const Role& role : t.roles) {
+    if (!CarriesDevices(r, role)) continue;  // never this robot's role
+    const InfoNeed* stuck = nullptr;
+    for (const InfoNeed& info : role.info) {
+      if (CarriesKind(r, info.sources)) continue;
+      if (info.via_teammate.empty() || !CarriesKind(r, info.via_teammate)) {
+        stuck = nullptr;  // no chain gives it this role
+        break;
+      }
+      if (stuck == nullptr && !TeammateHasIt(problem, own, robots, info)) stuck = &info;
+    }
+    if (stuck == nullptr) {
+      if (WhyCannotPlay(problem, own, robots, role).empty())
+        return std::nullopt;  // it can play this one
+      continue;
+    }
+    for (int v : Frontier(problem, own, robots, *stuck)) {
+      if (std::find(frontier.begin(), frontier.end(), v) == frontier.end()) frontier.push_back(v);
+    }
+  }
+  std::sort(frontier.begin(), frontier.end());
+  return frontier;
 }
 
 void RoleNeeds(const Task& task, std::vector<Need>* needs, std::vector<Constraint>* constraints) {
@@ -265,6 +378,17 @@ RoleBinding BindRoles(const Problem& problem, int task, const std::vector<int>& 
       if (role.empty()) role = kSpareRole;
     }
     b.role_of[robots[m]] = role;
+  }
+  // The task's own robot (F1 navigates) standing aside as a spare would
+  // report the task done with it where it started.
+  const int own = RequiredMember(problem, t);
+  const auto own_at = std::find(robots.begin(), robots.end(), own);
+  if (own_at != robots.end() && b.role_of[own] == kSpareRole) {
+    b.why = problem.robots[own].id + ", the task's own robot, can play none of its roles";
+    const size_t m = static_cast<size_t>(own_at - robots.begin());
+    for (size_t k = 0; k < t.roles.size(); ++k)
+      b.why += (k == 0 ? ": " : "; ") + t.roles[k].name + ": " + why[m][k];
+    return b;
   }
   b.ok = true;
   return b;

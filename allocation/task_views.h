@@ -11,6 +11,7 @@
 #define COALESCE_ALLOCATION_TASK_VIEWS_H_
 
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -92,6 +93,18 @@ RoleBinding BindRoles(const Problem& problem, int task, const std::vector<int>& 
 // own via device and another member with a source.
 std::string WhyCannotPlay(const Problem& problem, int member, const std::vector<int>& robots,
                           const Role& role);
+
+// For an exact method's cuts (optimal-ilp): when the task's own robot
+// (RequiredMember) is in coalition `robots` and the only thing that keeps it
+// from playing a role is a sighting chain it lacks (MembersWithInfo: no
+// member it reaches by sightings has the information), the robots outside
+// the coalition that those members see. Every coalition in which it plays a
+// role holds one of them: its chain must leave the members it reaches. An
+// empty list: no coalition lets it play a role. nullopt: the coalition
+// fails (or passes) the binding for another reason, or the problem says
+// nothing of sightings.
+std::optional<std::vector<int>> ChainFrontier(const Problem& problem, int task,
+                                              const std::vector<int>& robots);
 
 // Per-method views
 //

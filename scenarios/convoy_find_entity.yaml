@@ -61,19 +61,18 @@ render: {snapshot_every: 15}
 expect:
   - {task: find_marker, outcome: succeeded}
   - {robot: marker, distance: {max: 0.05}}
-  # Every method serves the convoy; three do not carry it out:
+  # Every method serves the convoy; two do not carry it out:
   # - hierarchical: Ren et al.'s matching degree (eq. 2) over the required
   #   dimensions puts every three-robot coalition beyond sigma2 = 1.5, since
   #   each member carries a fiducial where the roles need two (the follower
   #   slots): degree 2. The window fallback (allocation/README.md) takes the
-  #   least over-supplied; of those, equal in degree, the tie rule (members'
-  #   summed distance to the goal) takes {scout, F2, F1}: the scout leads from
-  #   4 m short of the goal, 7-8 m from the followers, who lose their
-  #   localizer after 10 s. The coalition can play the roles by its devices
-  #   (the binding does not ask for today's sightings), so it runs and fails
-  #   in the world. (optimal took the first of the coalitions of equal value,
-  #   {scout, F2, F1}, and failed the same way, until its ties went to the
-  #   least total distance, as optimal-ilp's: {scout, L1, L2}.)
+  #   least over-supplied that can play the roles (BindRoles, inside Com).
+  #   Until s14 that was {scout, F2, F1}: the scout leads from 4 m short of
+  #   the goal, 7-8 m from the followers, who never saw it and lost their
+  #   localizer after 10 s. The binding now asks each follower for a chain
+  #   of sightings to a member with gps, so that coalition is refused; after
+  #   the scout's find_marker it takes {F2, F1, L1} at t = 40.6 s, which
+  #   arrives at t = 59.6 s.
   - {task: convoy, outcome: succeeded, method: vig-adams}
   # - leader-follower and exhaustive-15: Chen et al.'s utility ties {F1, L1,
   #   L2} and {F2, L1, L2}; equal utilities go to the coalition nearest the
@@ -87,4 +86,4 @@ expect:
   - {task: convoy, outcome: succeeded, method: iq-asymtre}
   - {task: convoy, outcome: succeeded, method: optimal}
   - {task: convoy, outcome: succeeded, method: optimal-ilp}
-  - {task: convoy, outcome: failed, method: hierarchical}
+  - {task: convoy, outcome: succeeded, method: hierarchical}

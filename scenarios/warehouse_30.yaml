@@ -161,17 +161,17 @@ expect:
   #   (1 of 2 on seeds 1-3: the forage search's gap in a crowded arena,
   #   issue 13).
   # - leader-follower and exhaustive-15 (Chen et al.'s utility, blind to
-  #   distance beyond the monitoring distance) lead the convoy with the
-  #   seekers k2 and k3 from the north-west corner and take pusher p4 as the
-  #   follower; p4, starting west of crate_b, drives into crate_b's pushers
-  #   (a jam of two coalitions that neither may yield: a box push is never
-  #   made to back off), so both the convoy ("lost localizer: p4 has not
-  #   localized through a teammate for 10.0 s") and push_crate_b fail, also
-  #   with s11's tie rule. Equal utilities go
+  #   distance beyond the monitoring distance) pick the seekers k2 and k3
+  #   from the north-west corner to lead the convoy and pusher p4 to follow.
+  #   p4's fiducial sees neither, so the role binding (s14: a follower needs
+  #   a chain of sightings to a member with gps, allocation/README.md)
+  #   refuses the coalition and the convoy stays unassigned with that
+  #   reason. Until s14 it ran: p4, never localized, drove into crate_b's
+  #   pushers and both tasks failed; now p4 stays free and push_crate_b
+  #   succeeds under both methods (p5 and p7). Equal utilities go
   #   to the coalition nearest the task's place (s11): push_tote p1,
-  #   push_crate_a p8 and p9, and the scouts s1, s2 (red) and s3 (blue), who
-  #   deliver 2 of 2 and 1 of 1 pucks (before: p3 to the tote, p1 and p2 to
-  #   crate_a across its path, 1 of 2 red and 0 of 1 blue).
+  #   push_crate_a p3 and p9 (exhaustive-15: p8 and p9), and the scouts s1,
+  #   s2 (red) and s3 (blue), who deliver 2 of 2 and 1 of 1 pucks.
   # - optimal is not run on this file (see the header).
   - {task: push_crate_b, outcome: succeeded, method: vig-adams}
   - {task: push_crate_b, outcome: succeeded, method: hierarchical}
@@ -189,5 +189,7 @@ expect:
   - {task: convoy, outcome: succeeded, method: iq-asymtre}
   - {task: convoy, outcome: succeeded, method: optimal-ilp}
   - {task: convoy, outcome: failed, method: hierarchical}
-  - {task: convoy, outcome: failed, method: leader-follower}
-  - {task: convoy, outcome: failed, method: exhaustive-15}
+  - {task: convoy, outcome: unassigned, method: leader-follower}
+  - {task: convoy, outcome: unassigned, method: exhaustive-15}
+  - {task: push_crate_b, outcome: succeeded, method: leader-follower}
+  - {task: push_crate_b, outcome: succeeded, method: exhaustive-15}

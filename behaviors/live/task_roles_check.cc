@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <memory>
 #include <optional>
 #include <utility>
 
@@ -203,6 +204,14 @@ void RequireOwnRobot(Problem& problem, int task, const sim::Document* doc, const
 
 std::vector<std::string> AttachRoles(const std::vector<behaviors::TaskSpec>& specs, Problem& problem,
                                      const sim::Document* doc) {
+  // Whether a robot could ever play a role is a question of devices: today's
+  // sightings (an allocation-only file's `visibility`) are each round's
+  // binding's to judge, since robots move. Restored on every way out.
+  struct DevicesOnly {
+    Problem& p;
+    std::shared_ptr<const allocation::Visibility> saved = std::exchange(p.visibility, nullptr);
+    ~DevicesOnly() { p.visibility = std::move(saved); }
+  } devices_only{problem};
   std::vector<std::string> warnings;
   for (int i = 0; i < static_cast<int>(problem.tasks.size()); ++i) {
     allocation::Task& t = problem.tasks[i];

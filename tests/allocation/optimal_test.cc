@@ -355,6 +355,11 @@ TEST(OptimalMethodTest, FortyRobotTeamOfThreeTypesIsProvenWithinASmallBudget) {
 // A 30-robot team of five types and eight role-declared tasks (the size of
 // scenarios/warehouse_30.yaml): within a budget of 300,000 nodes the branch
 // and bound proves the optimum optimal-ilp proves, value and robot count.
+// The binding asks for devices here (no visibility): with sightings, every
+// robot that may be a link of a follower's chain is its own class and the
+// relays widen the enumeration (optimal.cc, MinimalSizeBound), which this
+// budget does not cover; SightingChainsAreSearchedForTheTasksOwnRobot below
+// checks the chains.
 TEST(OptimalMethodTest, ThirtyRobotCatalogueTeamAgreesWithTheIlpWithinABudget) {
   for (int seed = 0; seed < 3; ++seed) {
     InstanceOptions o;
@@ -363,7 +368,8 @@ TEST(OptimalMethodTest, ThirtyRobotCatalogueTeamAgreesWithTheIlpWithinABudget) {
     o.robot_types = 5;
     o.roles = true;
     o.busy_fraction = 0;
-    const Problem p = RandomInstance(o, 3000 + seed);
+    Problem p = RandomInstance(o, 3000 + seed);
+    p.visibility = nullptr;
     Tree params = Tree::Map("allocation.params");
     params.Set("node_limit", Tree::Number(300000, "allocation.params.node_limit"));
     const Result r = RunMethod("optimal", p, params);

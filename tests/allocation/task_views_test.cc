@@ -2,12 +2,15 @@
 // role binding, and RunMethod refusing a coalition that cannot play the roles.
 #include "allocation/task_views.h"
 
-#include <algorithm>
-
 #include <gtest/gtest.h>
+
+#include <algorithm>
+#include <memory>
+#include <optional>
 
 #include "allocation/method.h"
 #include "allocation/requirements.h"
+#include "allocation/visibility.h"
 #include "tests/allocation/test_util.h"
 
 namespace coalesce::allocation {
@@ -129,8 +132,11 @@ TEST(RunMethodRolesTest, ACoalitionThatCannotPlayTheRolesIsTheMethodsInfeasibleA
   EXPECT_EQ(r.unassigned[0].reason,
             "the method's coalition {a, b} cannot play the task's roles: 1 of the coalition's 2 members can "
             "play pusher (2 needed): b has no fiducial, camera or laser for the target_pose");
+  // optimal searches the coalitions the binding accepts: {a, c}, though the
+  // stated needs alone would take {a, b} as well.
   r = RunMethod("optimal", p, Tree());
-  EXPECT_TRUE(r.assignments.empty());
+  ASSERT_EQ(r.assignments.size(), 1u);
+  EXPECT_EQ(r.assignments[0].robots, (std::vector<int>{0, 2}));
   // With the needs derived from the roles the same method finds {a, c}, and
   // the members arrive bound to their roles.
   p = PushProblem();
@@ -178,6 +184,81 @@ TEST(RequireMemberTest, EveryMethodTakesTheRobotATaskIsAbout) {
     const std::vector<int>& robots = r.assignments[0].robots;
     EXPECT_NE(std::find(robots.begin(), robots.end(), 2), robots.end());
     EXPECT_EQ(r.assignments[0].roles.at(2), "follower");
+  }
+}
+
+// Zhang and Parker's Fig. 4 line as an allocation-only problem: F1
+// navigates, and its fiducial (4 m, 180 degrees ahead) sees only F2, 2.5 m
+// ahead; F2 sees F3, F3 the leader. A coalition {L, F1} has the devices but
+// F1 would never get a fix; only the chain through F2 and F3 can carry the
+// task out. X, a second gps robot behind F1, is seen by nobody.
+Problem LineProblem() {
+  Problem p;
+  p.space.kinds = {{"gps", 1, {}},
+                   {"fiducial", 2, {{"range", 10, Combine::kMax}, {"fov", 360, Combine::kMax}}}};
+  FinishResourceSpace(p.space);
+  const Device eye = Dev("fiducial", {{"range", 4}, {"fov", 180}});
+  p.robots = {DeviceRobot(p.space, "L", {Dev("gps"), eye}), DeviceRobot(p.space, "F3", {eye}),
+              DeviceRobot(p.space, "F2", {eye}), DeviceRobot(p.space, "F1", {eye}),
+              DeviceRobot(p.space, "X", {Dev("gps"), eye})};
+  const double xs[] = {8.5, 6.0, 3.5, 1.0, -4.0};
+  for (int r = 0; r < 5; ++r) p.robots[r].pose = Position{xs[r], 0, 0};
+  Task t;
+  t.id = "nav_F1";
+  t.type = "navigate";
+  t.value = 100;
+  t.place = Position{12, 0, 0};
+  t.roles = {{"leader", 1, {}, {{"own_pose", {"gps"}, {}}}},
+             {"follower", 0, {}, {{"own_pose", {"gps"}, {"fiducial"}}}}};
+  p.tasks.push_back(t);
+  DeriveNeedsFromRoles(p, 0);
+  RequireMember(p, 0, 3);
+  p.visibility = std::make_shared<GeometricVisibility>(p.robots);
+  return p;
+}
+
+TEST(SightingChainTest, TheTasksOwnRobotNeedsAChainOfSightingsToASource) {
+  const Problem p = LineProblem();
+  RoleBinding b = BindRoles(p, 0, {0, 3});
+  EXPECT_FALSE(b.ok);
+  EXPECT_EQ(b.why,
+            "F1, the task's own robot, can play none of its roles: leader: F1 has no gps for the "
+            "own_pose; "
+            "follower: F1 has no gps for the own_pose, and its fiducial sees no coalition member "
+            "that has it, "
+            "nor one that derives it so");
+  EXPECT_EQ(ChainFrontier(p, 0, {0, 3}), (std::vector<int>{2}));
+  EXPECT_EQ(ChainFrontier(p, 0, {0, 2, 3}), (std::vector<int>{1}));
+  EXPECT_EQ(ChainFrontier(p, 0, {0, 1, 2, 3}), std::nullopt);  // it binds
+  b = BindRoles(p, 0, {0, 1, 2, 3});
+  ASSERT_TRUE(b.ok) << b.why;
+  EXPECT_EQ(b.role_of.at(3), "follower");
+  // Without sightings the devices alone decide, as before.
+  Problem blind = p;
+  blind.visibility = nullptr;
+  EXPECT_TRUE(BindRoles(blind, 0, {0, 3}).ok);
+}
+
+TEST(SightingChainTest, ExactMethodsFindTheChainAndTheOthersSayWhyTheirsCannotPlay) {
+  const Problem p = LineProblem();
+  for (const char* method : {"optimal", "optimal-ilp", "hierarchical"}) {
+    SCOPED_TRACE(method);
+    const Result r = RunMethod(method, p, Tree());
+    ASSERT_EQ(r.assignments.size(), 1u);
+    EXPECT_EQ(r.assignments[0].robots, (std::vector<int>{0, 1, 2, 3}));
+    EXPECT_EQ(r.assignments[0].roles.at(3), "follower");
+  }
+  EXPECT_EQ(RunMethod("optimal-ilp", p, Tree()).stats.extra.at("proven_optimal"), 1);
+  // Chen et al.'s and Vig and Adams' models see devices only: their
+  // coalition {L, F1} is refused, with the reason.
+  for (const char* method : {"leader-follower", "exhaustive-15", "vig-adams"}) {
+    SCOPED_TRACE(method);
+    const Result r = RunMethod(method, p, Tree());
+    EXPECT_TRUE(r.assignments.empty());
+    ASSERT_EQ(r.unassigned.size(), 1u);
+    EXPECT_NE(r.unassigned[0].reason.find("cannot play the task's roles: F1, the task's own robot"),
+              std::string::npos)
+        << r.unassigned[0].reason;
   }
 }
 
