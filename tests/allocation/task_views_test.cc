@@ -248,7 +248,9 @@ TEST(SightingChainTest, ExactMethodsFindTheChainAndTheOthersSayWhyTheirsCannotPl
     EXPECT_EQ(r.assignments[0].robots, (std::vector<int>{0, 1, 2, 3}));
     EXPECT_EQ(r.assignments[0].roles.at(3), "follower");
   }
-  EXPECT_EQ(RunMethod("optimal-ilp", p, Tree()).stats.extra.at("proven_optimal"), 1);
+  const Result ilp = RunMethod("optimal-ilp", p, Tree());
+  EXPECT_EQ(ilp.stats.extra.at("proven_optimal"), 1);
+  EXPECT_EQ(ilp.stats.extra.at("binding_cuts"), 2);  // F2 must join, then F3 (ChainFrontier)
   // Chen et al.'s and Vig and Adams' models see devices only: their
   // coalition {L, F1} is refused, with the reason.
   for (const char* method : {"leader-follower", "exhaustive-15", "vig-adams"}) {
