@@ -187,6 +187,13 @@ class Visibility {
  public:
   virtual ~Visibility() = default;
   virtual std::optional<Sighting> Sees(int observer, int device, int target) const = 0;
+  // Whether the device would see `target` once `observer` has turned on the
+  // spot: Sees without its field of view (range and occlusion still hold).
+  // A follower that sees no teammate turns until it does (navigate.cc), so
+  // the role binding's sighting chains ask this. Default: Sees.
+  virtual bool SeesAfterTurning(int observer, int device, int target) const {
+    return Sees(observer, device, target).has_value();
+  }
 };
 
 struct Problem {

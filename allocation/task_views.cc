@@ -117,10 +117,11 @@ std::string WhyUnfilled(const Role& role, size_t k, const std::vector<std::vecto
 // via device sees a member that has it (Zhang and Parker, section IV-A:
 // F_G(self) <= F_G(X) + F_R(self, X), applied link by link, so a line of
 // followers localizes leader -> F3 -> F2 -> F1). Sightings are the problem's
-// (the live round's sensors, or poses in an allocation-only file): a
-// follower whose fiducial sees no localized teammate turns on the spot and
-// never gets its first fix (navigate.cc), so a coalition that gives it none
-// cannot carry the task out. Without visibility the binding asks for devices
+// (the live round's sensors, or poses in an allocation-only file), taken
+// after turning on the spot (Visibility::SeesAfterTurning): a follower whose
+// fiducial sees no localized teammate turns until it does (navigate.cc), and
+// never gets its first fix when none is in range and in sight, so a
+// coalition that gives it none cannot carry the task out. Without visibility the binding asks for devices
 // only: any member with a via device has it once another member has a source.
 std::vector<bool> MembersWithInfo(const Problem& problem, const std::vector<int>& robots,
                                   const InfoNeed& info) {
@@ -139,7 +140,7 @@ std::vector<bool> MembersWithInfo(const Problem& problem, const std::vector<int>
       if (std::find(via.begin(), via.end(), r.devices[d].kind) == via.end()) continue;
       if (problem.visibility == nullptr) return true;
       for (size_t o = 0; o < n; ++o) {
-        if (o != m && has[o] && problem.visibility->Sees(robots[m], static_cast<int>(d), robots[o]))
+        if (o != m && has[o] && problem.visibility->SeesAfterTurning(robots[m], static_cast<int>(d), robots[o]))
           return true;
       }
     }
@@ -156,13 +157,13 @@ std::vector<bool> MembersWithInfo(const Problem& problem, const std::vector<int>
   return has;
 }
 
-// Whether `observer`'s device of a kind in `via` sees `target`.
+// Whether `observer`'s device of a kind in `via` sees `target` (after turning).
 bool SeesVia(const Problem& problem, int observer, const std::vector<std::string>& via,
              int target) {
   const auto& devices = problem.robots[observer].devices;
   for (size_t d = 0; d < devices.size(); ++d) {
     if (std::find(via.begin(), via.end(), devices[d].kind) == via.end()) continue;
-    if (problem.visibility->Sees(observer, static_cast<int>(d), target)) return true;
+    if (problem.visibility->SeesAfterTurning(observer, static_cast<int>(d), target)) return true;
   }
   return false;
 }
@@ -222,7 +223,7 @@ std::string WhyCannotPlay(const Problem& problem, int member, const std::vector<
       if (problem.visibility == nullptr)
         return lacks + ", nor a teammate with one to derive it through";
       return lacks + ", and its " + KindList(info.via_teammate) +
-             " sees no coalition member that has it, nor one that derives it so";
+             " sees no coalition member that has it, nor one that derives it so, in any direction";
     }
   }
   return "";

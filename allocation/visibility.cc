@@ -17,6 +17,15 @@ double QualityExponent(const Device& dev, const std::string& key) {
 GeometricVisibility::GeometricVisibility(const std::vector<Robot>& robots) : robots_(robots) {}
 
 std::optional<Sighting> GeometricVisibility::Sees(int observer, int device, int target) const {
+  return SeesWithin(observer, device, target, false);
+}
+
+bool GeometricVisibility::SeesAfterTurning(int observer, int device, int target) const {
+  return SeesWithin(observer, device, target, true).has_value();
+}
+
+std::optional<Sighting> GeometricVisibility::SeesWithin(int observer, int device, int target,
+                                                        bool turning) const {
   const int n = static_cast<int>(robots_.size());
   if (observer < 0 || observer >= n || target < 0 || target >= n || observer == target) {
     return std::nullopt;
@@ -29,7 +38,7 @@ std::optional<Sighting> GeometricVisibility::Sees(int observer, int device, int 
   // A device sees when it has a field of view and a range (its kind's, from
   // the table, or a declared kind's stated ones); a gps or an arm does not.
   if (!dev.attributes.contains("fov") || !dev.attributes.contains("range")) return std::nullopt;
-  const double fov_deg = dev.Attr("fov");
+  const double fov_deg = turning ? 360.0 : dev.Attr("fov");
   const double range = dev.Attr("range");
   if (fov_deg <= 0 || range <= 0) return std::nullopt;
   const double dx = t.pose->x - o.pose->x;

@@ -26,8 +26,12 @@ class GeometricVisibility : public Visibility {
  public:
   explicit GeometricVisibility(const std::vector<Robot>& robots);
   std::optional<Sighting> Sees(int observer, int device, int target) const override;
+  // Within range, whatever the bearing.
+  bool SeesAfterTurning(int observer, int device, int target) const override;
 
  private:
+  // Sees, the field of view taken as 360 degrees when `turning`.
+  std::optional<Sighting> SeesWithin(int observer, int device, int target, bool turning) const;
   std::vector<Robot> robots_;
 };
 

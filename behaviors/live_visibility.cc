@@ -72,6 +72,20 @@ std::optional<allocation::Sighting> LiveVisibility::Sees(int observer, int devic
   return out;
 }
 
+bool LiveVisibility::SeesAfterTurning(int observer, int device, int target) const {
+  const int n = static_cast<int>(devices_.size());
+  if (observer < 0 || observer >= n || target < 0 || target >= n || observer == target) return false;
+  if (device < 0 || device >= static_cast<int>(devices_[observer].size())) return false;
+  const DeviceRef& ref = devices_[observer][device];
+  if (!ref.usable || observer >= static_cast<int>(robot_body_.size()) ||
+      target >= static_cast<int>(robot_body_.size())) {
+    return false;
+  }
+  sim::DeviceDef all_round = ref.copy;
+  all_round.attributes["fov"] = 360;
+  return sim::DeviceSees(index_, bodies_, robot_body_[observer], all_round, robot_body_[target]).has_value();
+}
+
 bool LiveVisibility::FiducialSees(int observer, int target) const {
   if (observer < 0 || observer >= static_cast<int>(devices_.size())) return false;
   for (size_t d = 0; d < devices_[observer].size(); ++d) {

@@ -37,6 +37,9 @@ class LiveVisibility final : public allocation::Visibility {
   // heading [rad] and quality (sim::FiducialQuality) of the noise-free
   // sighting, or nullopt.
   std::optional<allocation::Sighting> Sees(int observer, int device, int target) const override;
+  // Sees with the device's field of view widened to 360 degrees (its mount
+  // as it is: the robot turns about its centre).
+  bool SeesAfterTurning(int observer, int device, int target) const override;
 
   // Whether any fiducial device of robot `observer` sees robot `target` now.
   bool FiducialSees(int observer, int target) const;

@@ -163,12 +163,14 @@ expect:
   # - leader-follower and exhaustive-15 (Chen et al.'s utility, blind to
   #   distance beyond the monitoring distance) pick the seekers k2 and k3
   #   from the north-west corner to lead the convoy and pusher p4 to follow.
-  #   p4's fiducial sees neither, so the role binding (s14: a follower needs
-  #   a chain of sightings to a member with gps, allocation/README.md)
-  #   refuses the coalition and the convoy stays unassigned with that
-  #   reason. Until s14 it ran: p4, never localized, drove into crate_b's
-  #   pushers and both tasks failed; now p4 stays free and push_crate_b
-  #   succeeds under both methods (p5 and p7). Equal utilities go
+  #   Until s14 the convoy ran from t = 3 s: p4, never localized, drove into
+  #   crate_b's pushers and both tasks failed. The role binding now asks a
+  #   follower for a chain of sightings to a member with gps (after turning
+  #   on the spot, allocation/README.md), which p4 has from t = 13 s, when k2
+  #   and k3 have come within its fiducial's range; push_crate_b (p5 and p7)
+  #   has started by then and succeeds, and the convoy still fails: p4 loses
+  #   its localizer on the way ("lost localizer: p4's position uncertainty
+  #   grew ... without a fix"). Equal utilities go
   #   to the coalition nearest the task's place (s11): push_tote p1,
   #   push_crate_a p3 and p9 (exhaustive-15: p8 and p9), and the scouts s1,
   #   s2 (red) and s3 (blue), who deliver 2 of 2 and 1 of 1 pucks.
@@ -189,7 +191,7 @@ expect:
   - {task: convoy, outcome: succeeded, method: iq-asymtre}
   - {task: convoy, outcome: succeeded, method: optimal-ilp}
   - {task: convoy, outcome: failed, method: hierarchical}
-  - {task: convoy, outcome: unassigned, method: leader-follower}
-  - {task: convoy, outcome: unassigned, method: exhaustive-15}
+  - {task: convoy, outcome: failed, method: leader-follower}
+  - {task: convoy, outcome: failed, method: exhaustive-15}
   - {task: push_crate_b, outcome: succeeded, method: leader-follower}
   - {task: push_crate_b, outcome: succeeded, method: exhaustive-15}

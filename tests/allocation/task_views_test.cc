@@ -226,13 +226,20 @@ TEST(SightingChainTest, TheTasksOwnRobotNeedsAChainOfSightingsToASource) {
             "own_pose; "
             "follower: F1 has no gps for the own_pose, and its fiducial sees no coalition member "
             "that has it, "
-            "nor one that derives it so");
+            "nor one that derives it so, in any direction");
   EXPECT_EQ(ChainFrontier(p, 0, {0, 3}), (std::vector<int>{2}));
   EXPECT_EQ(ChainFrontier(p, 0, {0, 2, 3}), (std::vector<int>{1}));
   EXPECT_EQ(ChainFrontier(p, 0, {0, 1, 2, 3}), std::nullopt);  // it binds
   b = BindRoles(p, 0, {0, 1, 2, 3});
   ASSERT_TRUE(b.ok) << b.why;
   EXPECT_EQ(b.role_of.at(3), "follower");
+  // A follower turns on the spot to find its localizer (navigate.cc): F1
+  // facing away from F2 still has its chain (Fig. 8's F3 and L3).
+  Problem turned = p;
+  turned.robots[3].pose->theta = 3.14159;
+  turned.visibility = std::make_shared<GeometricVisibility>(turned.robots);
+  EXPECT_FALSE(turned.visibility->Sees(3, 0, 2).has_value());
+  EXPECT_TRUE(BindRoles(turned, 0, {0, 1, 2, 3}).ok);
   // Without sightings the devices alone decide, as before.
   Problem blind = p;
   blind.visibility = nullptr;
