@@ -21,7 +21,12 @@
 #    two robots (50 N) cannot move it and three (75 N) can (measured with
 #    scripted pushers at 0.3 m/s for 8 s: two 1.6 cm, three 2.06 m). The paper's summed
 #    payload (a sum resource) becomes summed push. The load is pushed 1 m
-#    south, away from group 3's row.
+#    south, away from group 3's row. The task declares the three pushers
+#    (numbers.pushers, the box_push role count), which the paper's vectors
+#    cannot say: payload 10 from two robots of 5 met them, and optimal,
+#    optimal-ilp and iq-asymtre sent two pushers, who stalled (0.07 m). The
+#    role binding now refuses two under every method; hierarchical's no. 5
+#    has three anyway.
 #
 # What was reconstructed for the world (the paper gives no geometry or bodies):
 #  - the robots' devices follow Table I where the simulator has a counterpart:
@@ -119,7 +124,7 @@ tasks:
     target: load_t2
     distance: 1.0
     direction: [0, -1]
-    numbers: {box_length: 1.0, box_width: 1.6, margin: 0.1}   # along and across the push (south); margin: gps noise in the pushers' own progress
+    numbers: {pushers: 3, box_length: 1.0, box_width: 1.6, margin: 0.1}   # three pushers (58.9 N, above); along and across the push (south); margin: gps noise in the pushers' own progress
     deadline: 25
     requires:       {speed: 0.5, camera_angle: 40, camera_pixels: 1310720, laser_angle: 270, laser_range: 10, payload: 10, arm_length: 70}
     robot_requires: {speed: 0.5, camera_angle: 40, camera_pixels: 1310720, laser_angle: 270, laser_range: 10, payload: 2, arm_length: 70}
