@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "allocation/csp.h"
+#include "allocation/task_views.h"
 
 namespace coalesce::allocation {
 namespace {
@@ -1005,7 +1006,8 @@ Result VigAdams::Allocate(const Problem& problem, const VigAdamsOptions& opt) co
   // ---- Stage 2: final coalition formation.
   std::vector<bool> task_alive(n_tasks, true);
   int tasks_left = n_tasks;
-  long long false_positives = 0, csp_nodes = 0;
+  long long false_positives = 0, csp_nodes = 0, role_rejects = 0;
+  std::vector<std::string> role_why(n_tasks);  // the first role binding refusal per task
   const long long round1_bytes = 12 + 8;
   const long long round2_bytes = 12 + 4 + (n_robots + 7) / 8 + 8 + 8;
   int iteration = 1;
@@ -1185,6 +1187,21 @@ Result VigAdams::Allocate(const Problem& problem, const VigAdamsOptions& opt) co
       }
       result.trace.push_back({"csp", pick.task, chosen.robots, "kept", "solved: " + why, pick.e});
     }
+    // The CSP over the task's roles (BindRoles), which the paper's slots
+    // cannot say (each pusher sees the box; a follower's chain of sightings
+    // to a member with gps): a pair whose members cannot play the roles goes
+    // as a false positive does, and the next best pair is chosen, so the
+    // common binding after the method never drops a vig-adams coalition.
+    if (!task.roles.empty()) {
+      if (const RoleBinding b = BindRoles(problem, pick.task, chosen.robots); !b.ok) {
+        ++role_rejects;
+        if (role_why[pick.task].empty()) role_why[pick.task] = b.why;
+        pick.dead = true;
+        result.trace.push_back({"role binding", pick.task, chosen.robots, "dropped",
+                                b.why + "; the next best pair is chosen", pick.e});
+        continue;
+      }
+    }
     Assignment a;
     a.task = pick.task;
     a.robots = chosen.robots;
@@ -1219,14 +1236,16 @@ Result VigAdams::Allocate(const Problem& problem, const VigAdamsOptions& opt) co
     ++iteration;
   }
   result.stats.extra["csp.false_positives"] = static_cast<double>(false_positives);
+  result.stats.extra["role_binding.rejects"] = static_cast<double>(role_rejects);
   result.stats.extra["csp.search_nodes"] = static_cast<double>(csp_nodes);
   for (int t = 0; t < n_tasks; ++t) {
     if (!task_alive[t]) continue;
-    result.unassigned.push_back(
-        {t,
-         feasible_per_task[t] == 0
-             ? "no coalition of at most k robots meets the requirements and locational constraints"
-             : "no beneficial coalition left among the remaining robots"});
+    std::string why =
+        feasible_per_task[t] == 0
+            ? "no coalition of at most k robots meets the requirements and locational constraints"
+            : "no beneficial coalition left among the remaining robots";
+    if (!role_why[t].empty()) why += " (the best cannot play the task's roles: " + role_why[t] + ")";
+    result.unassigned.push_back({t, why});
   }
   std::vector<bool> used(n_robots, false);
   for (const Assignment& a : result.assignments) {

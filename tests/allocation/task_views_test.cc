@@ -117,8 +117,8 @@ TEST(BindRolesTest, AFollowerWithoutPoseLocalizesThroughATeammateWithOne) {
 
 TEST(RunMethodRolesTest, ACoalitionThatCannotPlayTheRolesIsTheMethodsInfeasibleAnswer) {
   // The task states its own needs (two bumpers on different robots), which
-  // say nothing of seeing the box: Vig and Adams' CSP by needs picks {a, b}
-  // (fewest robots, first in order), and b is blind.
+  // say nothing of seeing the box: Chen et al.'s needs pick {a, b} (fewest
+  // robots, first in order), and b is blind.
   Problem p = PushProblem();
   Need bumper;
   bumper.kind = "bumper";
@@ -126,12 +126,19 @@ TEST(RunMethodRolesTest, ACoalitionThatCannotPlayTheRolesIsTheMethodsInfeasibleA
   p.tasks[0].needs = {bumper, bumper};
   p.tasks[0].needs[1].slot = "push_b";
   p.tasks[0].constraints = {{Constraint::Kind::kDifferent, {"push_a", "push_b"}}};
-  Result r = RunMethod("vig-adams", p, Tree());
+  for (int i = 0; i < 4; ++i) p.robots[i].pose = Position{1.0 * i, 0, 0};  // all within Chen et al.'s d
+  Result r = RunMethod("exhaustive-15", p, Tree());
   EXPECT_TRUE(r.assignments.empty());
   ASSERT_EQ(r.unassigned.size(), 1u);
   EXPECT_EQ(r.unassigned[0].reason,
             "the method's coalition {a, b} cannot play the task's roles: 1 of the coalition's 2 members can "
             "play pusher (2 needed): b has no fiducial, camera or laser for the target_pose");
+  // Vig and Adams' CSP solves the roles too (vig_adams.cc, stage 2): the
+  // refused pair goes as a false positive does, and the next best, {a, c}, forms.
+  r = RunMethod("vig-adams", p, Tree());
+  ASSERT_EQ(r.assignments.size(), 1u);
+  EXPECT_EQ(r.assignments[0].robots, (std::vector<int>{0, 2}));
+  EXPECT_EQ(r.stats.extra.at("role_binding.rejects"), 1);
   // optimal searches the coalitions the binding accepts: {a, c}, though the
   // stated needs alone would take {a, b} as well.
   r = RunMethod("optimal", p, Tree());
