@@ -192,13 +192,41 @@ std::vector<int> Frontier(const Problem& problem, int member, const std::vector<
   return out;
 }
 
+// MembersWithInfo per information need, for one coalition: BindRoles asks
+// it of every member and role, and each answer walks the sightings.
+using ChainMemo = std::map<const InfoNeed*, std::vector<bool>>;
+
 // Whether coalition member `member` can derive `info` through the coalition
-// (MembersWithInfo).
-bool TeammateHasIt(const Problem& problem, int member, const std::vector<int>& robots,
-                   const InfoNeed& info) {
+// (MembersWithInfo; computed once per need when `memo` is given).
+bool TeammateHasIt(const Problem& problem, int member, const std::vector<int>& robots, const InfoNeed& info,
+                   ChainMemo* memo) {
   const auto it = std::find(robots.begin(), robots.end(), member);
   if (it == robots.end()) return false;
-  return MembersWithInfo(problem, robots, info)[static_cast<size_t>(it - robots.begin())];
+  const size_t m = static_cast<size_t>(it - robots.begin());
+  if (memo == nullptr) return MembersWithInfo(problem, robots, info)[m];
+  auto [at, fresh] = memo->try_emplace(&info);
+  if (fresh) at->second = MembersWithInfo(problem, robots, info);
+  return at->second[m];
+}
+
+// WhyCannotPlay, with BindRoles' memo.
+std::string WhyCannotPlayIn(const Problem& problem, int member, const std::vector<int>& robots, const Role& role,
+                            ChainMemo* memo) {
+  const Robot& r = problem.robots[member];
+  if (!CarriesDevices(r, role)) return r.id + " lacks the devices";
+  for (const InfoNeed& info : role.info) {
+    if (CarriesKind(r, info.sources)) continue;
+    const std::string lacks = r.id + " has no " + KindList(info.sources) + " for the " + info.what;
+    if (info.via_teammate.empty()) return lacks;
+    if (!CarriesKind(r, info.via_teammate)) return lacks + " (nor a " + KindList(info.via_teammate) + " to derive it through a teammate)";
+    if (!TeammateHasIt(problem, member, robots, info, memo)) {
+      if (problem.visibility == nullptr)
+        return lacks + ", nor a teammate with one to derive it through";
+      return lacks + ", and its " + KindList(info.via_teammate) +
+             " sees no coalition member that has it, nor one that derives it so, in any direction";
+    }
+  }
+  return "";
 }
 
 }  // namespace
@@ -212,21 +240,7 @@ bool StatesRequirements(const Task& task) {
 
 std::string WhyCannotPlay(const Problem& problem, int member, const std::vector<int>& robots,
                        const Role& role) {
-  const Robot& r = problem.robots[member];
-  if (!CarriesDevices(r, role)) return r.id + " lacks the devices";
-  for (const InfoNeed& info : role.info) {
-    if (CarriesKind(r, info.sources)) continue;
-    const std::string lacks = r.id + " has no " + KindList(info.sources) + " for the " + info.what;
-    if (info.via_teammate.empty()) return lacks;
-    if (!CarriesKind(r, info.via_teammate)) return lacks + " (nor a " + KindList(info.via_teammate) + " to derive it through a teammate)";
-    if (!TeammateHasIt(problem, member, robots, info)) {
-      if (problem.visibility == nullptr)
-        return lacks + ", nor a teammate with one to derive it through";
-      return lacks + ", and its " + KindList(info.via_teammate) +
-             " sees no coalition member that has it, nor one that derives it so, in any direction";
-    }
-  }
-  return "";
+  return WhyCannotPlayIn(problem, member, robots, role, nullptr);
 }
 
 std::optional<std::vector<int>> ChainFrontier(const Problem& problem, int task,
@@ -248,7 +262,7 @@ std::optional<std::vector<int>> ChainFrontier(const Problem& problem, int task,
         stuck = nullptr;  // no chain gives it this role
         break;
       }
-      if (stuck == nullptr && !TeammateHasIt(problem, own, robots, info)) stuck = &info;
+      if (stuck == nullptr && !TeammateHasIt(problem, own, robots, info, nullptr)) stuck = &info;
     }
     if (stuck == nullptr) {
       if (WhyCannotPlay(problem, own, robots, role).empty())
@@ -341,9 +355,10 @@ RoleBinding BindRoles(const Problem& problem, int task, const std::vector<int>& 
   const size_t n = robots.size();
   std::vector<std::vector<bool>> can(n, std::vector<bool>(t.roles.size()));
   std::vector<std::vector<std::string>> why(n, std::vector<std::string>(t.roles.size()));
+  ChainMemo memo;
   for (size_t m = 0; m < n; ++m) {
     for (size_t k = 0; k < t.roles.size(); ++k) {
-      why[m][k] = WhyCannotPlay(problem, robots[m], robots, t.roles[k]);
+      why[m][k] = WhyCannotPlayIn(problem, robots[m], robots, t.roles[k], &memo);
       can[m][k] = why[m][k].empty();
     }
   }
