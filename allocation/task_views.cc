@@ -121,8 +121,8 @@ std::string WhyUnfilled(const Role& role, size_t k, const std::vector<std::vecto
 // after turning on the spot (Visibility::SeesAfterTurning): a follower whose
 // fiducial sees no localized teammate turns until it does (navigate.cc), and
 // never gets its first fix when none is in range and in sight, so a
-// coalition that gives it none cannot carry the task out. Without visibility the binding asks for devices
-// only: any member with a via device has it once another member has a source.
+// coalition that gives it none cannot carry the task out. Without visibility the binding asks for
+// devices only: any member with a via device has it once another member has a source.
 std::vector<bool> MembersWithInfo(const Problem& problem, const std::vector<int>& robots,
                                   const InfoNeed& info) {
   const size_t n = robots.size();
@@ -140,7 +140,8 @@ std::vector<bool> MembersWithInfo(const Problem& problem, const std::vector<int>
       if (std::find(via.begin(), via.end(), r.devices[d].kind) == via.end()) continue;
       if (problem.visibility == nullptr) return true;
       for (size_t o = 0; o < n; ++o) {
-        if (o != m && has[o] && problem.visibility->SeesAfterTurning(robots[m], static_cast<int>(d), robots[o]))
+        if (o != m && has[o] &&
+            problem.visibility->SeesAfterTurning(robots[m], static_cast<int>(d), robots[o]))
           return true;
       }
     }
@@ -198,8 +199,8 @@ using ChainMemo = std::map<const InfoNeed*, std::vector<bool>>;
 
 // Whether coalition member `member` can derive `info` through the coalition
 // (MembersWithInfo; computed once per need when `memo` is given).
-bool TeammateHasIt(const Problem& problem, int member, const std::vector<int>& robots, const InfoNeed& info,
-                   ChainMemo* memo) {
+bool TeammateHasIt(const Problem& problem, int member, const std::vector<int>& robots,
+                   const InfoNeed& info, ChainMemo* memo) {
   const auto it = std::find(robots.begin(), robots.end(), member);
   if (it == robots.end()) return false;
   const size_t m = static_cast<size_t>(it - robots.begin());
@@ -210,8 +211,8 @@ bool TeammateHasIt(const Problem& problem, int member, const std::vector<int>& r
 }
 
 // WhyCannotPlay, with BindRoles' memo.
-std::string WhyCannotPlayIn(const Problem& problem, int member, const std::vector<int>& robots, const Role& role,
-                            ChainMemo* memo) {
+std::string WhyCannotPlayIn(const Problem& problem, int member, const std::vector<int>& robots,
+                            const Role& role, ChainMemo* memo) {
   const Robot& r = problem.robots[member];
   if (!CarriesDevices(r, role)) return r.id + " lacks the devices";
   for (const InfoNeed& info : role.info) {
@@ -239,7 +240,7 @@ bool StatesRequirements(const Task& task) {
 }
 
 std::string WhyCannotPlay(const Problem& problem, int member, const std::vector<int>& robots,
-                       const Role& role) {
+                          const Role& role) {
   return WhyCannotPlayIn(problem, member, robots, role, nullptr);
 }
 

@@ -1244,7 +1244,8 @@ Result VigAdams::Allocate(const Problem& problem, const VigAdamsOptions& opt) co
         feasible_per_task[t] == 0
             ? "no coalition of at most k robots meets the requirements and locational constraints"
             : "no beneficial coalition left among the remaining robots";
-    if (!role_why[t].empty()) why += " (the best cannot play the task's roles: " + role_why[t] + ")";
+    if (!role_why[t].empty())
+      why += " (the best cannot play the task's roles: " + role_why[t] + ")";
     result.unassigned.push_back({t, why});
   }
   std::vector<bool> used(n_robots, false);

@@ -74,7 +74,8 @@ std::optional<allocation::Sighting> LiveVisibility::Sees(int observer, int devic
 
 bool LiveVisibility::SeesAfterTurning(int observer, int device, int target) const {
   const int n = static_cast<int>(devices_.size());
-  if (observer < 0 || observer >= n || target < 0 || target >= n || observer == target) return false;
+  if (observer < 0 || observer >= n || target < 0 || target >= n || observer == target)
+    return false;
   if (device < 0 || device >= static_cast<int>(devices_[observer].size())) return false;
   const DeviceRef& ref = devices_[observer][device];
   if (!ref.usable || observer >= static_cast<int>(robot_body_.size()) ||
@@ -83,7 +84,8 @@ bool LiveVisibility::SeesAfterTurning(int observer, int device, int target) cons
   }
   sim::DeviceDef all_round = ref.copy;
   all_round.attributes["fov"] = 360;
-  return sim::DeviceSees(index_, bodies_, robot_body_[observer], all_round, robot_body_[target]).has_value();
+  return sim::DeviceSees(index_, bodies_, robot_body_[observer], all_round, robot_body_[target])
+      .has_value();
 }
 
 bool LiveVisibility::FiducialSees(int observer, int target) const {

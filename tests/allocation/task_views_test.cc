@@ -126,7 +126,8 @@ TEST(RunMethodRolesTest, ACoalitionThatCannotPlayTheRolesIsTheMethodsInfeasibleA
   p.tasks[0].needs = {bumper, bumper};
   p.tasks[0].needs[1].slot = "push_b";
   p.tasks[0].constraints = {{Constraint::Kind::kDifferent, {"push_a", "push_b"}}};
-  for (int i = 0; i < 4; ++i) p.robots[i].pose = Position{1.0 * i, 0, 0};  // all within Chen et al.'s d
+  for (int i = 0; i < 4; ++i)
+    p.robots[i].pose = Position{1.0 * i, 0, 0};  // all within Chen et al.'s d
   Result r = RunMethod("exhaustive-15", p, Tree());
   EXPECT_TRUE(r.assignments.empty());
   ASSERT_EQ(r.unassigned.size(), 1u);
