@@ -434,9 +434,6 @@ struct Search {
   }
 };
 
-// Whether a robot adds to a need or to a summed or maximal requirement of
-// the task: a device filling a need, a positive value in a summed dimension,
-// or a value reaching the requirement of a maximal dimension.
 // Whether `robot` can be an inner link of one of `needs`' sighting chains:
 // it lacks the need's sources and carries its via device.
 bool IsRelay(const Robot& robot, const std::vector<const InfoNeed*>& needs) {
@@ -445,6 +442,10 @@ bool IsRelay(const Robot& robot, const std::vector<const InfoNeed*>& needs) {
   });
 }
 
+// Whether a robot adds to a need or to a summed or maximal requirement of
+// the task: a device filling a need, a positive value in a summed dimension,
+// or a value reaching the requirement of a maximal dimension, or it may
+// relay a sighting chain.
 bool CanContribute(const Problem& problem, const Task& t, const Robot& robot) {
   // A relay of a sighting chain (F2 between F1 and the leader) fills no
   // slot, yet without it the task's own robot cannot play its role.

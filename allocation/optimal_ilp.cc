@@ -420,8 +420,9 @@ constexpr int kBindingRounds = 64;
 // (more members never bind fewer roles), so when coalition C of task t is
 // refused so is every subset of C, and the cut sum_{r not in C} x_{r,t} >=
 // y_t removes them all and no coalition the binding accepts (a stuck
-// sighting chain's cut is stronger, below). Returns the last solution; `settled` is false when the
-// rounds ran out with a refused coalition left (the caller's binding then drops it).
+// sighting chain's cut is stronger, below). Each solve has the whole time
+// limit. Returns the last solution; `settled` is false when the rounds ran
+// out with a refused coalition left (the caller's binding then drops it).
 IlpSolution SolveWithBinding(const Problem& problem, IlpModel& model, const Columns& cols,
                              const OptimalIlpOptions& o, int* cuts, bool* settled) {
   *cuts = 0;
