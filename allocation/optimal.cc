@@ -67,12 +67,6 @@ double Distance(const Robot& robot, const Task& task) {
   return std::hypot(robot.pose->x - task.place->x, robot.pose->y - task.place->y);
 }
 
-bool CarriesAny(const Robot& robot, const std::vector<std::string>& kinds) {
-  return std::any_of(robot.devices.begin(), robot.devices.end(), [&](const Device& d) {
-    return std::find(kinds.begin(), kinds.end(), d.kind) != kinds.end();
-  });
-}
-
 // The information needs of `t`'s roles for which the role binding follows
 // sighting chains (task_views.h, MembersWithInfo): the problem says who sees
 // whom, the need may be derived through a teammate (InfoNeed::via_teammate),
@@ -89,7 +83,7 @@ std::vector<const InfoNeed*> SightingNeeds(const Problem& problem, const Task& t
       if (info.via_teammate.empty()) continue;
       const bool needy =
           std::any_of(problem.robots.begin(), problem.robots.end(), [&](const Robot& r) {
-            return !CarriesAny(r, info.sources) && CarriesAny(r, info.via_teammate);
+            return !CarriesKind(r, info.sources) && CarriesKind(r, info.via_teammate);
           });
       if (needy) out.push_back(&info);
     }
@@ -106,7 +100,7 @@ std::vector<bool> ChainLinks(const Problem& problem) {
     for (const InfoNeed* info : SightingNeeds(problem, t)) {
       for (size_t r = 0; r < problem.robots.size(); ++r) {
         const Robot& robot = problem.robots[r];
-        if (CarriesAny(robot, info->sources) || CarriesAny(robot, info->via_teammate))
+        if (CarriesKind(robot, info->sources) || CarriesKind(robot, info->via_teammate))
           link[r] = true;
       }
     }
@@ -438,7 +432,7 @@ struct Search {
 // it lacks the need's sources and carries its via device.
 bool IsRelay(const Robot& robot, const std::vector<const InfoNeed*>& needs) {
   return std::any_of(needs.begin(), needs.end(), [&](const InfoNeed* info) {
-    return !CarriesAny(robot, info->sources) && CarriesAny(robot, info->via_teammate);
+    return !CarriesKind(robot, info->sources) && CarriesKind(robot, info->via_teammate);
   });
 }
 
@@ -450,7 +444,7 @@ bool CanContribute(const Problem& problem, const Task& t, const Robot& robot) {
   // A relay of a sighting chain (F2 between F1 and the leader) fills no
   // slot, yet without it the task's own robot cannot play its role.
   for (const InfoNeed* info : SightingNeeds(problem, t)) {
-    if (CarriesAny(robot, info->via_teammate)) return true;
+    if (CarriesKind(robot, info->via_teammate)) return true;
   }
   for (const Need& need : t.needs) {
     for (const Device& d : robot.devices) {

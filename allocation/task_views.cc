@@ -76,13 +76,6 @@ bool CarriesDevices(const Robot& r, const Role& role) {
   return fill(0);
 }
 
-bool CarriesKind(const Robot& r, const std::vector<std::string>& kinds) {
-  for (const Device& d : r.devices) {
-    if (std::find(kinds.begin(), kinds.end(), d.kind) != kinds.end()) return true;
-  }
-  return false;
-}
-
 std::string KindList(const std::vector<std::string>& kinds) {
   std::string out;
   for (size_t i = 0; i < kinds.size(); ++i) out += (i == 0 ? "" : i + 1 == kinds.size() ? " or " : ", ") + kinds[i];
@@ -231,6 +224,13 @@ std::string WhyCannotPlayIn(const Problem& problem, int member, const std::vecto
 }
 
 }  // namespace
+
+bool CarriesKind(const Robot& r, const std::vector<std::string>& kinds) {
+  for (const Device& d : r.devices) {
+    if (std::find(kinds.begin(), kinds.end(), d.kind) != kinds.end()) return true;
+  }
+  return false;
+}
 
 bool StatesRequirements(const Task& task) {
   const auto any = [](const std::vector<double>& v) {

@@ -61,6 +61,9 @@ int RequiredMember(const Problem& problem, const Task& task);
 // `needs` and `constraints` (kinds as the roles name them, declared or not).
 void RoleNeeds(const Task& task, std::vector<Need>* needs, std::vector<Constraint>* constraints);
 
+// Whether robot `r` carries a device of one of `kinds`.
+bool CarriesKind(const Robot& r, const std::vector<std::string>& kinds);
+
 // Whether a task states needs, or a requirement vector with a value > 0.
 bool StatesRequirements(const Task& task);
 
